@@ -1,0 +1,29 @@
+"""The JCI 2014 simplified estimation method: pure numerics (numpy/scipy in, numbers out).
+
+No web, no database, no I/O. Knots, metres, degrees and G at the call; SI inside.
+"""
+
+from .chart import Chart, SeatRow, build_chart, limit_wave_table
+from .criteria import Criterion
+from .envelope import LIMITS, describe
+from .errors import InvalidInput
+from .forward import Acceleration, vertical_acceleration
+from .hull import Hull
+from .inverse import MODES, limit_speed, limit_wave_height
+
+__all__ = [
+    "Acceleration",
+    "Chart",
+    "Criterion",
+    "Hull",
+    "InvalidInput",
+    "LIMITS",
+    "MODES",
+    "SeatRow",
+    "build_chart",
+    "describe",
+    "limit_speed",
+    "limit_wave_height",
+    "limit_wave_table",
+    "vertical_acceleration",
+]

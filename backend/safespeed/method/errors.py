@@ -1,0 +1,73 @@
+"""Physically invalid input is an error that names the parameter and what is allowed (SPEC §4)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+
+class InvalidInput(ValueError):
+    """An input the method cannot be evaluated for (not merely outside the tested envelope)."""
+
+    def __init__(self, parameter: str, value: Any, allowed: str) -> None:
+        self.parameter = parameter
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"{parameter}={value!r} is invalid: allowed {allowed}")
+
+
+def _as_float_array(parameter: str, value: Any) -> np.ndarray:
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInput(parameter, value, "a number") from None
+    if not np.all(np.isfinite(array)):
+        raise InvalidInput(parameter, value, "a finite number")
+    return array
+
+
+def require(
+    parameter: str,
+    value: Any,
+    *,
+    gt: float | None = None,
+    ge: float | None = None,
+    lt: float | None = None,
+    le: float | None = None,
+) -> np.ndarray:
+    """Return `value` as a float array, raising InvalidInput unless every element is in range."""
+    array = _as_float_array(parameter, value)
+    bad = np.zeros(array.shape, dtype=bool)
+    if gt is not None:
+        bad |= array <= gt
+    if ge is not None:
+        bad |= array < ge
+    if lt is not None:
+        bad |= array >= lt
+    if le is not None:
+        bad |= array > le
+    if np.any(bad):
+        offending = array[bad].flat[0] if array.ndim else float(array)
+        raise InvalidInput(parameter, float(offending), describe_range(gt=gt, ge=ge, lt=lt, le=le))
+    return array
+
+
+def describe_range(
+    *, gt: float | None = None, ge: float | None = None, lt: float | None = None, le: float | None = None
+) -> str:
+    parts = []
+    if gt is not None:
+        parts.append(f"> {_fmt(gt)}")
+    if ge is not None:
+        parts.append(f">= {_fmt(ge)}")
+    if lt is not None:
+        parts.append(f"< {_fmt(lt)}")
+    if le is not None:
+        parts.append(f"<= {_fmt(le)}")
+    return " and ".join(parts) if parts else "a finite number"
+
+
+def _fmt(x: float) -> str:
+    return str(int(x)) if math.isfinite(x) and float(x).is_integer() else repr(x)
