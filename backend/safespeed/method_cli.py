@@ -1,0 +1,200 @@
+"""Engine sub-commands: accel, chart, limit-wave, impact. Other tools call these: keep them stable."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from typing import Any
+
+
+from .method import Criterion, Hull, SeatRow, build_chart, limit_wave_table, vertical_acceleration
+from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart
+from .method.impact import seat_impact
+from .method.inverse import MODES
+
+
+def _float_list(parameter: str):
+    def parse(text: str) -> list[float]:
+        try:
+            values = [float(v) for v in text.split(",") if v.strip()]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{parameter}: comma-separated numbers expected, got {text!r}")
+        if not values:
+            raise argparse.ArgumentTypeError(f"{parameter}: at least one number expected")
+        return values
+
+    return parse
+
+
+def _finite(parameter: str):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{parameter}: a number expected, got {text!r}")
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{parameter}: a finite number expected, got {text!r}")
+        return value
+
+    return parse
+
+
+def _add_hull(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--lpp", type=_finite("--lpp"), required=True, help="length between perpendiculars [m]")
+    parser.add_argument("--beam", type=_finite("--beam"), required=True, help="breadth B [m]")
+    parser.add_argument("--deadrise", type=_finite("--deadrise"), required=True, help="midship deadrise β [deg]")
+
+
+def _hull(args: argparse.Namespace) -> Hull:
+    return Hull(args.lpp, args.beam, args.deadrise)
+
+
+def _print_json(obj: Any) -> None:
+    print(json.dumps(obj, ensure_ascii=False))
+
+
+def _stats(stats) -> dict:
+    return {
+        "mean_g": float(stats.mean_g),
+        "significant_g": float(stats.significant_g),
+        "max_1000_g": float(stats.max_1000_g),
+    }
+
+
+def _accel(args: argparse.Namespace) -> int:
+    result = vertical_acceleration(
+        _hull(args), args.ss, args.speed, args.hs, args.t1, mitigation=not args.no_mitigation
+    )
+    out = {"down": _stats(result.down), "up": _stats(result.up), "froude": float(result.froude), "flags": result.flags()}
+    if args.json:
+        _print_json(out)
+    else:
+        print(f"Fn {out['froude']:.4f}  (impact mitigation {'off' if args.no_mitigation else 'on'})")
+        for direction in ("down", "up"):
+            s = out[direction]
+            print(f"{direction:>4}: mean {s['mean_g']:.4f} G  significant {s['significant_g']:.4f} G  "
+                  f"1/1000 max {s['max_1000_g']:.4f} G")
+        if out["flags"]:
+            print("outside the envelope: " + ", ".join(out["flags"]))
+    return 0
+
+
+def _cell_text(cell: dict, min_speed_kn: float) -> str:
+    mark = "*" if cell["flags"] else ""
+    if cell["status"] == "service":
+        return "service" + mark
+    if cell["status"] == "below_min":
+        return f"<={min_speed_kn:g}kn" + mark
+    return f"{cell['speed_kn']:.1f}" + mark
+
+
+def format_chart_table(chart: dict) -> str:
+    """The published chart's layout: one line per seat row, one column per band."""
+    bands = chart["bands_m"]
+    header = ["row", "ss"] + [f"H<={b:g}m" for b in bands] + [f"H>{bands[-1]:g}m"]
+    lines = []
+    over = "suspend" if chart["over_top_band"]["advice"] == "suspend" else f"<={chart['min_speed_kn']:g}kn"
+    for i, row in enumerate(chart["rows"], start=1):
+        label = row["label"] or str(i)
+        lines.append([label, f"{row['ss']:.1f}"] + [_cell_text(c, chart["min_speed_kn"]) for c in row["cells"]] + [over])
+    widths = [max(len(r[j]) for r in [header] + lines) for j in range(len(header))]
+    fmt = lambda r: "  ".join(v.rjust(w) for v, w in zip(r, widths))  # noqa: E731
+    crit = chart["criterion"]
+    title = (f"Limit speed [kn] where the {crit['kind']} 1/1000 maximum reaches {crit['threshold_g']:g} G "
+             f"(mode {chart['mode']}, impact mitigation {'on' if chart['mitigation'] else 'off'}, "
+             f"service {chart['service_speed_kn']:g} kn)")
+    out = [title, fmt(header)] + [fmt(r) for r in lines]
+    if chart["flags"]:
+        out.append("* outside the method's envelope: " + ", ".join(chart["flags"]))
+    return "\n".join(out)
+
+
+def _chart(args: argparse.Namespace) -> int:
+    criterion = Criterion(args.criterion, args.threshold, args.lcg_ss)
+    chart: Chart = build_chart(
+        _hull(args),
+        [SeatRow(ss, str(i)) for i, ss in enumerate(args.seat_ss, start=1)],
+        args.service_speed,
+        min_speed_kn=args.min_speed,
+        bands_m=args.bands,
+        mode=args.mode,
+        criterion=criterion,
+        mitigation=not args.no_mitigation,
+    )
+    data = chart.as_dict()
+    if args.json:
+        _print_json(data)
+    else:
+        print(format_chart_table(data))
+    return 0
+
+
+def _limit_wave(args: argparse.Namespace) -> int:
+    table = limit_wave_table(_hull(args), args.ss, args.speeds, mode=args.mode, mitigation=not args.no_mitigation)
+    data = table.as_dict()
+    if args.json:
+        _print_json(data)
+    else:
+        print("H1/3 [m] at which the downward 1/1000 maximum reaches 1 G")
+        print("speed  " + "  ".join(f"ss {s:>4g}" for s in data["ss"]))
+        for speed, row, flags in zip(data["speeds_kn"], data["limit_hs_m"], data["flags"]):
+            cells = ["   -  " if h is None else f"{h:5.2f}{'*' if f else ' '}" for h, f in zip(row, flags)]
+            print(f"{speed:4g}kn " + "  ".join(c.rjust(7) for c in cells))
+    return 0
+
+
+def _impact(args: argparse.Namespace) -> int:
+    result = seat_impact(args.accel_g, args.wave_period, args.speed, args.heading)
+    data = {k: v for k, v in result.as_dict().items() if k != "risk"}
+    if args.json:
+        _print_json(data)
+    elif not result.lift_off:
+        print("no lift-off: the seat's downward acceleration stays below 1 G")
+    else:
+        print(f"lift-off; seat impact {result.impact_velocity_mps:.2f} m/s, largest separation "
+              f"{result.max_separation_m:.2f} m ({result.risk})")
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("accel", help="vertical acceleration at a station (forward method 1)")
+    _add_hull(p)
+    p.add_argument("--ss", type=_finite("--ss"), required=True, help="station, 0 = AP, 10 = FP")
+    p.add_argument("--speed", type=_finite("--speed"), required=True, help="speed [kn]")
+    p.add_argument("--hs", type=_finite("--hs"), required=True, help="significant wave height H1/3 [m]")
+    p.add_argument("--t1", type=_finite("--t1"), default=None, help="mean wave period [s]; default tied sea 3.86·√H")
+    p.add_argument("--no-mitigation", action="store_true", help="without the 0.9 impact mitigation")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_accel)
+
+    p = subparsers.add_parser("chart", help="the bridge chart: limit speed per seat row and wave band")
+    _add_hull(p)
+    p.add_argument("--service-speed", type=_finite("--service-speed"), required=True, help="service speed [kn]")
+    p.add_argument("--seat-ss", type=_float_list("--seat-ss"), required=True, help="seat-row stations, front first")
+    p.add_argument("--bands", type=_float_list("--bands"), default=list(DEFAULT_BANDS_M), help="band upper edges [m]")
+    p.add_argument("--min-speed", type=_finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
+    p.add_argument("--mode", choices=MODES, default="exact")
+    p.add_argument("--criterion", choices=("downward", "upward", "hsc"), default="downward")
+    p.add_argument("--threshold", type=_finite("--threshold"), default=None, help="criterion threshold [G]")
+    p.add_argument("--lcg-ss", type=_finite("--lcg-ss"), default=None, help="LCG station (HSC criterion)")
+    p.add_argument("--no-mitigation", action="store_true")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_chart)
+
+    p = subparsers.add_parser("limit-wave", help="wave height at which −1 G occurs per station and speed")
+    _add_hull(p)
+    p.add_argument("--ss", type=_float_list("--ss"), default=[8.0, 7.0, 6.0, 5.0])
+    p.add_argument("--speeds", type=_float_list("--speeds"), default=[10.0, 15.0, 20.0, 25.0])
+    p.add_argument("--mode", choices=MODES, default="exact")
+    p.add_argument("--no-mitigation", action="store_true")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_limit_wave)
+
+    p = subparsers.add_parser("impact", help="seat lift-off and impact velocity (regular head waves)")
+    p.add_argument("--accel-g", type=_finite("--accel-g"), required=True, help="downward acceleration amplitude [G]")
+    p.add_argument("--wave-period", type=_finite("--wave-period"), required=True, help="wave period [s]")
+    p.add_argument("--speed", type=_finite("--speed"), required=True, help="speed [kn]")
+    p.add_argument("--heading", type=_finite("--heading"), default=180.0, help="wave heading [deg], 180 = head seas")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_impact)
