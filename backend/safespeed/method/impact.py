@@ -77,5 +77,6 @@ def seat_impact_at_frequency(accel_g: float, omega_e_rad_s: float) -> SeatImpact
 def seat_impact(accel_g: float, wave_period_s: float, speed_kn: float, heading_deg: float = 180.0) -> SeatImpact:
     """Lift-off and impact for a seat whose downward acceleration amplitude is accel_g [G] in regular
     waves of period wave_period_s met at speed_kn and heading_deg (180 = head seas)."""
-    omega_e = float(encounter_frequency_rad_s(wave_period_s, speed_kn, heading_deg))
+    period = require("wave_period_s", wave_period_s, gt=0.0)
+    omega_e = float(encounter_frequency_rad_s(period, speed_kn, heading_deg))
     return seat_impact_at_frequency(accel_g, omega_e)
