@@ -8,7 +8,7 @@ from tests.validation_data import PUBLISHED_BANDS_M, particulars, published_char
 
 VESSELS = [f"exship{i}" for i in range(1, 7)]
 # The one cell whose printed digit differs (27.9 printed, 27.82 computed): consistent with the seat's
-# station being printed rounded to 0.1 (ss 5.6 ± 0.05 moves this cell by ±0.15 kn).
+# station being printed rounded to 0.1 (ss 5.55–5.65 gives 28.09–27.55 kn).
 PRINTED_DIGIT_MISMATCHES = {("exship6", 6, 1.0)}
 
 

@@ -1,0 +1,76 @@
+"""`make bench`: prints timings of the engine (and of the other parts as they register here).
+
+Numbers, not a pass/fail test: the targets are printed beside them for a reader to compare.
+"""
+
+from __future__ import annotations
+
+import importlib
+import statistics
+import time
+from typing import Callable
+
+import numpy as np
+
+from safespeed.method import Hull, SeatRow, build_chart, vertical_acceleration
+
+HULL = Hull(20.0, 4.0, 12.5)  # validation vessel exship1
+SEATS_12 = [SeatRow(7.8 - 0.2 * i, str(i + 1)) for i in range(12)]
+BANDS_5 = (0.5, 1.0, 1.5, 2.0, 2.5)
+
+# Other benchmark modules (PDF, HTTP load) expose `run() -> list[tuple[str, float, str]]`.
+EXTRA_BENCHMARKS = ("bench_pdf",)
+
+
+def timed(func: Callable[[], object], repeat: int, number: int) -> float:
+    """Median seconds per call over `repeat` batches of `number` calls, after a warm-up call."""
+    func()
+    samples = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            func()
+        samples.append((time.perf_counter() - start) / number)
+    return statistics.median(samples)
+
+
+def engine_benchmarks() -> list[tuple[str, float, str]]:
+    speeds = np.linspace(0.0, 45.0, 100)[:, None, None]
+    stations = np.linspace(0.0, 10.0, 101)[None, :, None]
+    heights = np.linspace(0.05, 3.0, 50)[None, None, :]
+    return [
+        ("forward, one evaluation", timed(lambda: vertical_acceleration(HULL, 7.6, 25.0, 1.0), 7, 2000), "—"),
+        (
+            "exact chart, 12 rows × 5 bands (+ second table)",
+            timed(lambda: build_chart(HULL, SEATS_12, 34.5, bands_m=BANDS_5), 7, 50),
+            "≤ 5 ms",
+        ),
+        (
+            "jci2014 chart, 12 rows × 5 bands (+ second table)",
+            timed(lambda: build_chart(HULL, SEATS_12, 34.5, bands_m=BANDS_5, mode="jci2014"), 7, 50),
+            "—",
+        ),
+        (
+            "grid 100 speeds × 101 stations × 50 heights",
+            timed(lambda: vertical_acceleration(HULL, stations, speeds, heights), 5, 5),
+            "≤ 50 ms",
+        ),
+    ]
+
+
+def main() -> None:
+    rows = engine_benchmarks()
+    for name in EXTRA_BENCHMARKS:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError:
+            continue
+        rows.extend(module.run())
+    width = max(len(r[0]) for r in rows)
+    print(f"{'benchmark'.ljust(width)}  {'median':>12}  target")
+    for name, seconds, target in rows:
+        print(f"{name.ljust(width)}  {seconds * 1000:9.3f} ms  {target}")
+
+
+if __name__ == "__main__":
+    main()
