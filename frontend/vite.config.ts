@@ -1,4 +1,4 @@
-import { defineConfig } from "vite";
+import { defineConfig } from "vitest/config";
 import preact from "@preact/preset-vite";
 
 // The FastAPI service serves the build (backend/safespeed/spa.py); `npm run dev` proxies the API to it.

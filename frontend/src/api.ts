@@ -1,0 +1,147 @@
+import { getLang } from "./i18n";
+
+// The one place that talks to /api/v1: cookie session, CSRF header on unsafe methods, ETags, and
+// problem+json errors turned into ApiError with field details.
+
+export interface FieldError {
+  field: string;
+  message: string;
+  allowed?: string | null;
+}
+
+export interface Problem {
+  type?: string;
+  title?: string;
+  status?: number;
+  detail?: string | null;
+  errors?: FieldError[];
+}
+
+export type FailureKind = "network" | "server" | "auth" | "forbidden" | "not_found" | "conflict" | "invalid" | "rate_limited" | "other";
+
+export class ApiError extends Error {
+  constructor(
+    readonly kind: FailureKind,
+    readonly status: number,
+    readonly problem: Problem | null,
+  ) {
+    super(problem?.detail || problem?.title || `${kind} (${status})`);
+  }
+
+  get fieldErrors(): FieldError[] {
+    return this.problem?.errors ?? [];
+  }
+}
+
+function kindOf(status: number): FailureKind {
+  if (status === 401) return "auth";
+  if (status === 403) return "forbidden";
+  if (status === 404) return "not_found";
+  if (status === 409 || status === 412) return "conflict";
+  if (status === 422 || status === 400) return "invalid";
+  if (status === 429) return "rate_limited";
+  if (status >= 500) return "server";
+  return "other";
+}
+
+let csrfToken: string | null = null;
+
+export function setCsrfToken(token: string | null): void {
+  csrfToken = token;
+}
+
+// Connection state for the banner: a failed fetch marks it lost, the next answer restores it.
+type Listener = (state: ConnectionState) => void;
+export interface ConnectionState {
+  lost: boolean;
+  serverError: boolean;
+}
+let connection: ConnectionState = { lost: false, serverError: false };
+const connectionListeners = new Set<Listener>();
+
+function setConnection(next: ConnectionState): void {
+  if (next.lost === connection.lost && next.serverError === connection.serverError) return;
+  connection = next;
+  connectionListeners.forEach((f) => f(connection));
+}
+
+export function onConnection(f: Listener): () => void {
+  connectionListeners.add(f);
+  f(connection);
+  return () => void connectionListeners.delete(f);
+}
+
+export function clearServerError(): void {
+  setConnection({ ...connection, serverError: false });
+}
+
+// A 401 anywhere sends the app back to the login screen.
+let onUnauthorized: () => void = () => {};
+export function setUnauthorizedHandler(f: () => void): void {
+  onUnauthorized = f;
+}
+
+export interface Response<T> {
+  data: T;
+  etag: string | null;
+}
+
+export interface RequestOptions {
+  ifMatch?: string | null;
+  signal?: AbortSignal;
+  /** Background calls (live chart) do not raise the global server-error banner. */
+  quiet?: boolean;
+}
+
+export async function request<T>(method: string, path: string, body?: unknown, opts: RequestOptions = {}): Promise<Response<T>> {
+  const headers: Record<string, string> = { Accept: "application/json, application/problem+json", "Accept-Language": getLang() };
+  if (body !== undefined) headers["Content-Type"] = "application/json";
+  if (method !== "GET" && method !== "HEAD" && csrfToken) headers["X-CSRF-Token"] = csrfToken;
+  if (opts.ifMatch) headers["If-Match"] = opts.ifMatch;
+  let res: globalThis.Response;
+  try {
+    res = await fetch(`/api/v1${path}`, {
+      method,
+      headers,
+      body: body === undefined ? undefined : JSON.stringify(body),
+      credentials: "same-origin",
+      signal: opts.signal,
+    });
+  } catch (e) {
+    if (e instanceof DOMException && e.name === "AbortError") throw e;
+    setConnection({ ...connection, lost: true });
+    throw new ApiError("network", 0, null);
+  }
+  // A server error raises the banner; the next foreground success takes it down.
+  let serverError = connection.serverError;
+  if (!opts.quiet) serverError = res.status >= 500 ? true : res.ok ? false : serverError;
+  setConnection({ lost: false, serverError });
+  const text = await res.text();
+  let parsed: unknown = null;
+  if (text) {
+    try {
+      parsed = JSON.parse(text);
+    } catch {
+      parsed = null;
+    }
+  }
+  if (!res.ok) {
+    const kind = kindOf(res.status);
+    if (kind === "auth" && path !== "/auth/login" && path !== "/me") onUnauthorized();
+    throw new ApiError(kind, res.status, (parsed as Problem) ?? { status: res.status, title: res.statusText });
+  }
+  return { data: parsed as T, etag: res.headers.get("ETag") };
+}
+
+export const api = {
+  get: <T>(path: string, opts?: RequestOptions) => request<T>("GET", path, undefined, opts),
+  post: <T>(path: string, body?: unknown, opts?: RequestOptions) => request<T>("POST", path, body ?? {}, opts),
+  patch: <T>(path: string, body: unknown, opts?: RequestOptions) => request<T>("PATCH", path, body, opts),
+  del: <T>(path: string, opts?: RequestOptions) => request<T>("DELETE", path, undefined, opts),
+};
+
+/** Query string from the defined entries only. */
+export function qs(params: Record<string, string | number | null | undefined>): string {
+  const entries = Object.entries(params).filter(([, v]) => v !== undefined && v !== null && v !== "");
+  return entries.length ? `?${new URLSearchParams(entries.map(([k, v]) => [k, String(v)])).toString()}` : "";
+}

@@ -1,0 +1,369 @@
+// Seating-layout editor: a to-scale plan view (SVG) with the ss grid, FP/AP, and seat rows as bars to
+// drag or move with the arrow keys, plus a table to type each row's label, seats and position.
+import type { ComponentChildren } from "preact";
+import { useRef, useState } from "preact/hooks";
+import { t, type MsgKey } from "../i18n";
+import {
+  formatPosition,
+  nudge,
+  planScale,
+  screenXFromSs,
+  snap,
+  ssFromPosition,
+  ssFromScreenX,
+  type Position,
+  type PositionRef,
+} from "../geometry";
+import { FieldMessages, NumberInput, type FieldErrors } from "./fields";
+
+export interface EditRow {
+  key: number;
+  label: string;
+  seats: number | null;
+  position: { ref: PositionRef; value: number | null };
+}
+
+const VIEW_W = 1000;
+const MARGIN_X = 60;
+const MARGIN_Y = 46;
+
+// Plan shape is schematic (the particulars give no waterline): parallel sides aft of ss 6, an
+// elliptic entrance forward; only Lpp and B are to scale.
+export function halfBeamFraction(ss: number): number {
+  if (ss <= 6) return 1;
+  const u = Math.min(1, (ss - 6) / 4);
+  return Math.sqrt(Math.max(0, 1 - u * u));
+}
+
+function rowSs(row: EditRow, lppM: number): number | null {
+  const v = row.position.value;
+  if (v === null || Number.isNaN(v)) return null;
+  return ssFromPosition({ ref: row.position.ref, value: v }, lppM);
+}
+
+interface Props {
+  lppM: number | null;
+  beamM: number | null;
+  rows: EditRow[];
+  onChange?: (rows: EditRow[]) => void;
+  selected: number | null;
+  onSelect?: (key: number | null) => void;
+  errors?: FieldErrors;
+  readOnly?: boolean;
+  /** Stations to draw faintly (e.g. the last approved layout in the review diff). */
+  ghostSs?: number[];
+  /** Shown beside the rows table (the live chart), so it stays in view while editing. */
+  aside?: ComponentChildren;
+}
+
+export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, errors = {}, readOnly = false, ghostSs, aside }: Props) {
+  const svgRef = useRef<SVGSVGElement>(null);
+  const [dragKey, setDragKey] = useState<number | null>(null);
+
+  const valid = lppM !== null && beamM !== null && lppM > 0 && beamM > 0 && Number.isFinite(lppM) && Number.isFinite(beamM);
+  const viewH = valid ? Math.round(Math.min(420, Math.max(200, 2 * MARGIN_Y + ((VIEW_W - 2 * MARGIN_X) * beamM) / lppM))) : 200;
+  const scale = valid ? planScale(lppM, beamM, VIEW_W, viewH, MARGIN_Y) : null;
+  // Centre horizontally: planScale fits by the tighter axis, so a beamy hull leaves room at the sides.
+  const s = scale && { ...scale, x0: (VIEW_W - scale.lppM * scale.pxPerM) / 2 };
+
+  const update = (key: number, patch: Partial<EditRow>) => onChange?.(rows.map((r) => (r.key === key ? { ...r, ...patch } : r)));
+
+  const svgX = (clientX: number, clientY: number): number => {
+    const svg = svgRef.current!;
+    const pt = svg.createSVGPoint();
+    pt.x = clientX;
+    pt.y = clientY;
+    return pt.matrixTransform(svg.getScreenCTM()!.inverse()).x;
+  };
+
+  const moveTo = (row: EditRow, ss: number) => {
+    if (!valid) return;
+    const pos = snap(ss, row.position.ref, lppM);
+    if (pos.value !== row.position.value) update(row.key, { position: pos });
+  };
+
+  const onKey = (e: KeyboardEvent, row: EditRow) => {
+    if (readOnly || !valid) return;
+    const v = row.position.value;
+    const steps = e.shiftKey ? 10 : 1;
+    if (e.key === "ArrowRight" || e.key === "ArrowUp" || e.key === "ArrowLeft" || e.key === "ArrowDown") {
+      e.preventDefault();
+      const dir = e.key === "ArrowRight" || e.key === "ArrowUp" ? 1 : -1;
+      const from: Position = { ref: row.position.ref, value: v === null || Number.isNaN(v) ? 0 : v };
+      update(row.key, { position: nudge(from, dir * steps, lppM) });
+    } else if (e.key === "Delete" || e.key === "Backspace") {
+      e.preventDefault();
+      removeRow(row.key);
+    }
+  };
+
+  const addRow = () => {
+    const used = new Set(rows.map((r) => r.label));
+    let n = rows.length + 1;
+    while (used.has(t("row_n", { n }))) n++;
+    const key = Math.max(0, ...rows.map((r) => r.key)) + 1;
+    // A new row goes half-way into the largest gap so it never lands on an existing one.
+    const stations = [0, ...rows.map((r) => (valid ? rowSs(r, lppM) : null)).filter((x): x is number => x !== null), 10].sort((a, b) => a - b);
+    let best = 5;
+    let gap = -1;
+    for (let i = 1; i < stations.length; i++) {
+      if (stations[i] - stations[i - 1] > gap) {
+        gap = stations[i] - stations[i - 1];
+        best = (stations[i] + stations[i - 1]) / 2;
+      }
+    }
+    const row: EditRow = { key, label: t("row_n", { n }), seats: 10, position: { ref: "ss", value: Math.round(best * 10) / 10 } };
+    onChange?.([...rows, row]);
+    onSelect?.(key);
+  };
+
+  const removeRow = (key: number) => {
+    onChange?.(rows.filter((r) => r.key !== key));
+    onSelect?.(null);
+  };
+
+  const changeRef = (row: EditRow, ref: PositionRef) => {
+    const ss = valid ? rowSs(row, lppM) : null;
+    // Keep the row where it is: re-express the same station in the new reference, snapped to its step.
+    const value = ss === null ? null : snap(ss, ref, lppM!).value;
+    update(row.key, { position: { ref, value } });
+  };
+
+  return (
+    <div class="layout-editor">
+      {!readOnly && <p class="help">{t("layout_help")}</p>}
+      <svg
+        ref={svgRef}
+        class="plan"
+        viewBox={`0 0 ${VIEW_W} ${viewH}`}
+        role="group"
+        aria-label={t("plan_view")}
+        data-testid="plan"
+        onPointerMove={(e) => {
+          if (dragKey === null || !s) return;
+          const row = rows.find((r) => r.key === dragKey);
+          if (row) moveTo(row, ssFromScreenX(svgX(e.clientX, e.clientY), s));
+        }}
+        onPointerUp={() => setDragKey(null)}
+        onPointerCancel={() => setDragKey(null)}
+      >
+        {s && valid ? (
+          <>
+            <Hull s={s} />
+            {ghostSs?.map((g, i) => {
+              const x = screenXFromSs(g, s);
+              return <line key={`g${i}`} class="ghost-row" x1={x} x2={x} y1={s.y0} y2={s.y0 + s.beamPx} />;
+            })}
+            {rows.map((row) => {
+              const ss = rowSs(row, lppM);
+              if (ss === null || ss < 0 || ss > 10) return null;
+              const x = screenXFromSs(ss, s);
+              const half = (halfBeamFraction(ss) * s.beamPx) / 2 - 4;
+              const mid = s.y0 + s.beamPx / 2;
+              const barW = Math.max(10, Math.min(22, 0.45 * s.pxPerM));
+              const isSel = row.key === selected;
+              const hasError = Object.keys(errors).some((f) => f.startsWith(`seat_rows.${rows.indexOf(row)}.`));
+              return (
+                <g
+                  key={row.key}
+                  class={`seat-row${isSel ? " selected" : ""}${hasError ? " invalid" : ""}${readOnly ? "" : " draggable"}`}
+                  tabIndex={readOnly ? undefined : 0}
+                  role={readOnly ? "img" : "slider"}
+                  aria-label={t("row_at", { label: row.label, seats: row.seats ?? "–", ss: ss.toFixed(1) })}
+                  aria-valuemin={readOnly ? undefined : 0}
+                  aria-valuemax={readOnly ? undefined : 10}
+                  aria-valuenow={readOnly ? undefined : ss}
+                  data-row-key={row.key}
+                  data-ss={ss.toFixed(2)}
+                  onFocus={() => onSelect?.(row.key)}
+                  onKeyDown={(e) => onKey(e, row)}
+                  onPointerDown={(e) => {
+                    if (readOnly) return;
+                    e.preventDefault();
+                    (e.currentTarget as SVGGElement).focus();
+                    onSelect?.(row.key);
+                    setDragKey(row.key);
+                    svgRef.current?.setPointerCapture(e.pointerId);
+                  }}
+                >
+                  <rect class="seat-bar" x={x - barW / 2} y={mid - half} width={barW} height={2 * half} rx={3} />
+                  <text class="seat-label" x={x} y={mid - half - 8} text-anchor="middle">
+                    {row.label}
+                  </text>
+                  <text class="seat-count" x={x} y={mid + half + 16} text-anchor="middle">
+                    {row.seats ?? "–"}
+                  </text>
+                </g>
+              );
+            })}
+          </>
+        ) : (
+          <text x={VIEW_W / 2} y={viewH / 2} text-anchor="middle" class="plan-empty">
+            {t("chart_needs_input")}
+          </text>
+        )}
+      </svg>
+
+      <div class="layout-lower">
+      <div class="rows-pane">
+      <table class="rows-table">
+        <thead>
+          <tr>
+            <th>{t("row_label")}</th>
+            <th>{t("seats")}</th>
+            <th>{t("position_ref")}</th>
+            <th>{t("position")}</th>
+            <th>{t("station_ss")}</th>
+            {!readOnly && <th>{t("actions")}</th>}
+          </tr>
+        </thead>
+        <tbody>
+          {rows.length === 0 && (
+            <tr>
+              <td colSpan={6} class="muted">
+                {t("no_rows")}
+              </td>
+            </tr>
+          )}
+          {rows.map((row, i) => {
+            const ss = valid ? rowSs(row, lppM) : null;
+            const base = `seat_rows.${i}`;
+            const posError = errors[`${base}.position.value`] ?? errors[`${base}.position`] ?? errors[`${base}.ss`];
+            return (
+              <tr key={row.key} class={row.key === selected ? "selected" : ""} data-row-index={i} onClick={() => onSelect?.(row.key)}>
+                <td>
+                  {readOnly ? (
+                    row.label
+                  ) : (
+                    <input
+                      name={`${base}.label`}
+                      aria-label={t("row_label")}
+                      value={row.label}
+                      aria-invalid={errors[`${base}.label`] ? "true" : undefined}
+                      onInput={(e) => update(row.key, { label: (e.currentTarget as HTMLInputElement).value })}
+                    />
+                  )}
+                  <FieldMessages field={`${base}.label`} error={errors[`${base}.label`]} />
+                </td>
+                <td>
+                  {readOnly ? (
+                    row.seats
+                  ) : (
+                    <NumberInput field={`${base}.seats`} label={t("seats")} value={row.seats} onValue={(v) => update(row.key, { seats: v })} error={errors[`${base}.seats`]} />
+                  )}
+                  <FieldMessages field={`${base}.seats`} error={errors[`${base}.seats`]} />
+                </td>
+                <td>
+                  {readOnly ? (
+                    t(`ref_${row.position.ref}` as MsgKey)
+                  ) : (
+                    <select
+                      name={`${base}.position.ref`}
+                      aria-label={t("position_ref")}
+                      value={row.position.ref}
+                      onChange={(e) => changeRef(row, (e.currentTarget as HTMLSelectElement).value as PositionRef)}
+                    >
+                      <option value="ss">{t("ref_ss")}</option>
+                      <option value="from_fp_m">{t("ref_from_fp_m")}</option>
+                      <option value="from_ap_m">{t("ref_from_ap_m")}</option>
+                    </select>
+                  )}
+                </td>
+                <td>
+                  {readOnly ? (
+                    row.position.value === null ? "–" : formatPosition(row.position as Position)
+                  ) : (
+                    <NumberInput
+                      field={`${base}.position.value`}
+                      label={t("position")}
+                      value={row.position.value}
+                      onValue={(v) => update(row.key, { position: { ref: row.position.ref, value: v } })}
+                      error={posError}
+                    />
+                  )}
+                  <FieldMessages field={`${base}.position.value`} error={posError} />
+                </td>
+                <td class="num" data-testid="row-ss">
+                  {ss === null ? "–" : ss.toFixed(2)}
+                </td>
+                {!readOnly && (
+                  <td>
+                    <button type="button" class="btn-small btn-danger" onClick={() => removeRow(row.key)}>
+                      {t("delete_row")}
+                    </button>
+                  </td>
+                )}
+              </tr>
+            );
+          })}
+        </tbody>
+      </table>
+      {!readOnly && (
+        <button type="button" class="btn" onClick={addRow} data-testid="add-row">
+          {t("add_row")}
+        </button>
+      )}
+      <FieldMessages field="seat_rows" error={errors["seat_rows"]} />
+      </div>
+      {aside && <div class="aside-pane">{aside}</div>}
+      </div>
+    </div>
+  );
+}
+
+function Hull({ s }: { s: ReturnType<typeof planScale> }) {
+  const top: string[] = [];
+  const bottom: string[] = [];
+  const mid = s.y0 + s.beamPx / 2;
+  for (let i = 0; i <= 100; i++) {
+    const ss = i / 10;
+    const x = screenXFromSs(ss, s);
+    const h = (halfBeamFraction(ss) * s.beamPx) / 2;
+    top.push(`${x.toFixed(1)},${(mid - h).toFixed(1)}`);
+    bottom.unshift(`${x.toFixed(1)},${(mid + h).toFixed(1)}`);
+  }
+  const xAp = screenXFromSs(0, s);
+  const xFp = screenXFromSs(10, s);
+  const gridTop = s.y0 - 22;
+  const gridBottom = s.y0 + s.beamPx + 6;
+  // Scale bar: the largest of 1/2/5/10/20 m that fits in a fifth of the hull.
+  const barM = [20, 10, 5, 2, 1].find((m) => m <= s.lppM / 5) ?? 1;
+  return (
+    <g class="hull">
+      {Array.from({ length: 11 }, (_, i) => {
+        const x = screenXFromSs(i, s);
+        return (
+          <g key={i} class="ss-grid">
+            <line x1={x} x2={x} y1={gridTop + 6} y2={gridBottom} />
+            <text x={x} y={gridTop} text-anchor="middle">
+              {i}
+            </text>
+          </g>
+        );
+      })}
+      <polygon class="hull-outline" points={[...top, ...bottom].join(" ")} />
+      <line class="centreline" x1={xAp} x2={xFp} y1={mid} y2={mid} />
+      <text class="perp" x={xAp} y={gridBottom + 18} text-anchor="middle">
+        AP
+      </text>
+      <text class="perp" x={xFp} y={gridBottom + 18} text-anchor="middle">
+        FP
+      </text>
+      <text class="perp-note" x={xFp + 8} y={mid + 4}>
+        {t("bow")} ▶
+      </text>
+      <text class="perp-note" x={xAp - 8} y={mid + 4} text-anchor="end">
+        {t("stern")}
+      </text>
+      <g class="scale-bar">
+        <line x1={xAp} x2={xAp + barM * s.pxPerM} y1={gridBottom + 30} y2={gridBottom + 30} />
+        <text x={xAp + barM * s.pxPerM + 6} y={gridBottom + 34}>
+          {barM} m
+        </text>
+      </g>
+      <text class="ss-caption" x={(xAp + xFp) / 2} y={gridTop - 14} text-anchor="middle">
+        ss · Lpp {s.lppM} m
+      </text>
+    </g>
+  );
+}

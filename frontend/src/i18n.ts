@@ -1,0 +1,235 @@
+// Every user-visible string, Japanese first. The chosen language persists in localStorage.
+import { useEffect, useState } from "preact/hooks";
+
+export type Lang = "ja" | "en";
+
+const TABLE = {
+  app_title: { ja: "腰椎骨折事故を防ぐための操船資料", en: "Bridge chart for preventing lumbar fractures" },
+  app_short: { ja: "safespeed", en: "safespeed" },
+  lang_toggle: { ja: "English", en: "日本語" },
+  lang_toggle_label: { ja: "表示言語を英語に切り替える", en: "Switch the display language to Japanese" },
+  loading: { ja: "読み込み中…", en: "Loading…" },
+  // auth
+  login_title: { ja: "ログイン", en: "Log in" },
+  email: { ja: "メールアドレス", en: "Email" },
+  password: { ja: "パスワード", en: "Password" },
+  login: { ja: "ログイン", en: "Log in" },
+  logout: { ja: "ログアウト", en: "Log out" },
+  login_failed: { ja: "メールアドレスまたはパスワードが違います。", en: "The email or password is wrong." },
+  login_rate_limited: { ja: "ログインの試行が多すぎます。しばらく待ってからやり直してください。", en: "Too many login attempts. Wait a while and try again." },
+  signed_in_as: { ja: "ログイン中", en: "Signed in as" },
+  // nav
+  nav_fleet: { ja: "船舶一覧", en: "Fleet" },
+  nav_review: { ja: "審査待ち", en: "Review queue" },
+  nav_admin: { ja: "組織の管理", en: "Organisation" },
+  nav_verify: { ja: "承認番号の確認", en: "Verify an approval" },
+  // failures
+  err_network: { ja: "サーバーに接続できません。ネットワークを確認してください。接続が戻ると自動で再試行します。", en: "Cannot reach the server. Check the network; it retries when the connection is back." },
+  err_server: { ja: "サーバーでエラーが発生しました。時間をおいて再度お試しください。", en: "The server had an error. Please try again in a moment." },
+  err_forbidden: { ja: "この操作を行う権限がありません。", en: "You are not allowed to do this." },
+  err_not_found: { ja: "見つかりません。", en: "Not found." },
+  err_session: { ja: "セッションが切れました。もう一度ログインしてください。", en: "Your session has ended. Please log in again." },
+  err_conflict: { ja: "この船舶は他の人によって更新されています。最新の内容を読み込み直してください（あなたの変更は失われます）。", en: "Someone else has changed this vessel. Reload the latest version (your changes will be lost)." },
+  reload: { ja: "最新を読み込む", en: "Reload latest" },
+  err_invalid: { ja: "入力内容に誤りがあります。赤字の項目を確認してください。", en: "Some entries are invalid. Check the fields marked in red." },
+  unsaved_confirm: { ja: "保存していない変更があります。このページを離れますか？", en: "You have unsaved changes. Leave this page?" },
+  dismiss: { ja: "閉じる", en: "Dismiss" },
+  // fleet
+  fleet_title: { ja: "船舶一覧", en: "Fleet" },
+  new_vessel: { ja: "船舶を追加", en: "Add a vessel" },
+  vessel_name: { ja: "船名", en: "Vessel name" },
+  registration_number: { ja: "船舶番号", en: "Registration number" },
+  gross_tonnage: { ja: "総トン数", en: "Gross tonnage" },
+  hull_type_note: { ja: "船型（備考）", en: "Hull type (note)" },
+  chart_status: { ja: "操船資料の状態", en: "Chart status" },
+  revision: { ja: "版", en: "Revision" },
+  approval_number: { ja: "承認番号", en: "Approval number" },
+  no_vessels: { ja: "船舶が登録されていません。", en: "No vessels yet." },
+  status_draft: { ja: "作成中", en: "Draft" },
+  status_submitted: { ja: "審査中", en: "Submitted" },
+  status_approved: { ja: "承認済み", en: "Approved" },
+  status_rejected: { ja: "差し戻し", en: "Rejected" },
+  status_superseded: { ja: "失効（新版承認）", en: "Superseded" },
+  status_revoked: { ja: "取消し", en: "Revoked" },
+  status_withdrawn: { ja: "取下げ", en: "Withdrawn" },
+  status_valid: { ja: "有効", en: "Valid" },
+  // editor
+  vessel: { ja: "船舶", en: "Vessel" },
+  particulars: { ja: "主要目", en: "Principal particulars" },
+  lpp_m: { ja: "垂線間長 Lpp [m]", en: "Length Lpp [m]" },
+  beam_m: { ja: "型幅 B [m]", en: "Beam B [m]" },
+  deadrise_deg: { ja: "船底勾配 β [度]", en: "Deadrise β [deg]" },
+  service_speed_kn: { ja: "航海速力 [kn]", en: "Service speed [kn]" },
+  min_speed_kn: { ja: "最低速力 [kn]", en: "Minimum speed [kn]" },
+  lcg_ss: { ja: "重心位置 LCG [ss]（任意）", en: "LCG station [ss] (optional)" },
+  save: { ja: "保存", en: "Save" },
+  saving: { ja: "保存中…", en: "Saving…" },
+  saved: { ja: "保存しました（第{n}版）。", en: "Saved (revision {n})." },
+  unsaved: { ja: "未保存の変更があります", en: "Unsaved changes" },
+  locked_note: { ja: "この版は申請済みのため変更できません。保存すると新しい版になります。", en: "This revision was submitted and is locked; saving makes a new revision." },
+  required: { ja: "入力してください", en: "Required" },
+  not_a_number: { ja: "数値を入力してください", en: "Enter a number" },
+  allowed: { ja: "許容範囲", en: "allowed" },
+  warning: { ja: "注意", en: "Warning" },
+  // layout
+  layout_title: { ja: "座席配置", en: "Seating layout" },
+  layout_help: { ja: "座席列をドラッグするか、選択して矢印キー（←→、Shiftで1.0刻み）で移動できます。位置は0.1 ss または 0.1 m 単位に揃います。", en: "Drag a seat row, or select it and move it with the arrow keys (← →, Shift for 1.0 steps). Positions snap to 0.1 ss or 0.1 m." },
+  add_row: { ja: "座席列を追加", en: "Add a seat row" },
+  delete_row: { ja: "削除", en: "Delete" },
+  row_label: { ja: "列名", en: "Label" },
+  seats: { ja: "座席数", en: "Seats" },
+  position: { ja: "位置", en: "Position" },
+  position_ref: { ja: "基準", en: "Reference" },
+  ref_ss: { ja: "ss（スクエアステーション）", en: "ss (square station)" },
+  ref_from_fp_m: { ja: "FPからの距離 [m]", en: "metres from FP" },
+  ref_from_ap_m: { ja: "APからの距離 [m]", en: "metres from AP" },
+  station_ss: { ja: "ss", en: "ss" },
+  no_rows: { ja: "座席列がありません。「座席列を追加」で追加してください。", en: "No seat rows. Use “Add a seat row”." },
+  plan_view: { ja: "平面図（縮尺どおり）", en: "Plan view (to scale)" },
+  bow: { ja: "船首", en: "Bow" },
+  stern: { ja: "船尾", en: "Stern" },
+  row_n: { ja: "第{n}列", en: "Row {n}" },
+  row_at: { ja: "{label}：{seats}席、ss {ss}", en: "{label}: {seats} seats, ss {ss}" },
+  // chart
+  live_chart: { ja: "操船資料（入力に合わせて更新）", en: "Chart (updates as you edit)" },
+  chart_updating: { ja: "更新中…", en: "Updating…" },
+  chart_needs_input: { ja: "主要目と座席列を入力すると表示されます。", en: "Enter the particulars and seat rows to see the chart." },
+  wave_height: { ja: "有義波高 H1/3", en: "Wave height H1/3" },
+  seat_row: { ja: "座席列", en: "Seat row" },
+  cell_service: { ja: "航海速力", en: "Service speed" },
+  cell_limit: { ja: "制限速力", en: "Limit speed" },
+  cell_below_min: { ja: "最低速力以下", en: "Minimum speed or less" },
+  legend: { ja: "凡例", en: "Legend" },
+  legend_service: { ja: "緑：航海速力で航行可", en: "Green: service speed allowed" },
+  legend_limit: { ja: "橙：制限速力 [kn] 以下で航行", en: "Orange: keep to the limit speed [kn]" },
+  legend_below_min: { ja: "黄：最低速力以下", en: "Yellow: minimum speed or less" },
+  advice_suspend: { ja: "航行の中止を検討", en: "Consider suspending the voyage" },
+  graphs: { ja: "グラフ", en: "Graphs" },
+  graph_limit_title: { ja: "座席列ごとの制限速力と波高", en: "Limit speed against wave height, per seat row" },
+  graph_acc_title: { ja: "船長方向の下向き加速度（1/1000最大値）", en: "Downward acceleration along the hull (1/1000 maximum)" },
+  speed_kn: { ja: "速力 [kn]", en: "Speed [kn]" },
+  hs_m: { ja: "有義波高 [m]", en: "Wave height [m]" },
+  accel_g: { ja: "加速度 [G]", en: "Acceleration [G]" },
+  criterion_line: { ja: "基準値", en: "Criterion" },
+  // actions
+  download_pdf_ja: { ja: "PDF（日本語）", en: "PDF (Japanese)" },
+  download_pdf_en: { ja: "PDF（英語）", en: "PDF (English)" },
+  submit: { ja: "承認を申請", en: "Submit for approval" },
+  submit_confirm: { ja: "第{n}版を承認申請します。申請後この版は変更できません。", en: "Submit revision {n} for approval? The revision is locked afterwards." },
+  submitted_ok: { ja: "申請しました。", en: "Submitted." },
+  save_first: { ja: "先に保存してください。", en: "Save first." },
+  history: { ja: "改訂履歴", en: "Revision history" },
+  changes: { ja: "変更点", en: "What changed" },
+  first_revision: { ja: "初版", en: "First revision" },
+  no_changes: { ja: "変更なし", en: "No changes" },
+  created_at: { ja: "作成日時", en: "Created" },
+  row_added: { ja: "座席列「{label}」を追加", en: "Added row “{label}”" },
+  row_removed: { ja: "座席列「{label}」を削除", en: "Removed row “{label}”" },
+  row_moved: { ja: "座席列「{label}」 ss {from} → {to}", en: "Row “{label}” ss {from} → {to}" },
+  row_seats: { ja: "座席列「{label}」 座席数 {from} → {to}", en: "Row “{label}” seats {from} → {to}" },
+  // review
+  review_title: { ja: "審査待ちの申請", en: "Submission queue" },
+  filter_status: { ja: "状態", en: "Status" },
+  filter_search: { ja: "船名・会社名で絞り込み", en: "Filter by vessel or company" },
+  all: { ja: "すべて", en: "All" },
+  organisation: { ja: "会社", en: "Company" },
+  submitted_at: { ja: "申請日時", en: "Submitted" },
+  no_submissions: { ja: "該当する申請はありません。", en: "No submissions match." },
+  open: { ja: "開く", en: "Open" },
+  submission: { ja: "申請", en: "Submission" },
+  diff_title: { ja: "前回承認版との違い", en: "Difference from the last approved revision" },
+  no_previous_approval: { ja: "承認済みの版はありません（初回申請）。", en: "No earlier approved revision (first submission)." },
+  comment: { ja: "コメント", en: "Comment" },
+  approve: { ja: "承認する", en: "Approve" },
+  reject: { ja: "差し戻す", en: "Reject" },
+  reject_needs_comment: { ja: "差し戻しにはコメントが必要です。", en: "A rejection needs a comment." },
+  decided: { ja: "処理しました：{status}", en: "Done: {status}" },
+  reviewer: { ja: "審査者", en: "Reviewer" },
+  field: { ja: "項目", en: "Field" },
+  before: { ja: "前", en: "Before" },
+  after: { ja: "後", en: "After" },
+  // admin
+  admin_title: { ja: "組織の管理", en: "Organisation admin" },
+  users: { ja: "ユーザー", en: "Users" },
+  role: { ja: "役割", en: "Role" },
+  add_user: { ja: "ユーザーを追加", en: "Add user" },
+  role_operator_viewer: { ja: "閲覧者", en: "Viewer" },
+  role_operator_editor: { ja: "編集者", en: "Editor" },
+  role_org_admin: { ja: "組織管理者", en: "Organisation admin" },
+  role_jci_reviewer: { ja: "JCI審査者", en: "JCI reviewer" },
+  role_system_admin: { ja: "システム管理者", en: "System admin" },
+  tokens: { ja: "APIトークン", en: "API tokens" },
+  token_name: { ja: "トークン名", en: "Token name" },
+  create_token: { ja: "トークンを発行", en: "Create token" },
+  token_once: { ja: "このトークンは今回しか表示されません。安全な場所に保存してください：", en: "This token is shown only once. Store it somewhere safe:" },
+  last_used: { ja: "最終使用", en: "Last used" },
+  never: { ja: "未使用", en: "Never" },
+  revoke: { ja: "無効にする", en: "Revoke" },
+  revoke_confirm: { ja: "このトークンを無効にしますか？", en: "Revoke this token?" },
+  no_tokens: { ja: "トークンはありません。", en: "No tokens." },
+  // verify
+  verify_title: { ja: "承認番号の確認", en: "Verify an approval" },
+  verify_help: { ja: "操船資料に記載の承認番号を入力してください。", en: "Enter the approval number printed on the chart." },
+  verify: { ja: "確認", en: "Verify" },
+  verify_unknown: { ja: "この承認番号は登録されていません。", en: "This approval number is not on record." },
+  verify_valid: { ja: "有効な承認です", en: "This approval is valid" },
+  verify_superseded: { ja: "この承認は新しい版の承認により失効しています", en: "This approval has been superseded by a later one" },
+  verify_revoked: { ja: "この承認は取り消されています", en: "This approval has been revoked" },
+  approved_at: { ja: "承認日", en: "Approved on" },
+  chart_digest: { ja: "資料のダイジェスト", en: "Chart digest" },
+  back: { ja: "戻る", en: "Back" },
+  actions: { ja: "操作", en: "Actions" },
+} as const satisfies Record<string, Record<Lang, string>>;
+
+export type MsgKey = keyof typeof TABLE;
+
+const STORAGE_KEY = "safespeed.lang";
+
+function initialLang(): Lang {
+  try {
+    const stored = localStorage.getItem(STORAGE_KEY);
+    if (stored === "ja" || stored === "en") return stored;
+  } catch {
+    // storage blocked (private mode): fall back to the default
+  }
+  return "ja";
+}
+
+let current: Lang = typeof localStorage === "undefined" ? "ja" : initialLang();
+const listeners = new Set<(l: Lang) => void>();
+
+export function getLang(): Lang {
+  return current;
+}
+
+export function setLang(lang: Lang): void {
+  current = lang;
+  try {
+    localStorage.setItem(STORAGE_KEY, lang);
+  } catch {
+    // not persisted, still switched for this page
+  }
+  document.documentElement.lang = lang;
+  listeners.forEach((f) => f(lang));
+}
+
+export function t(key: MsgKey, vars?: Record<string, string | number>): string {
+  let s: string = TABLE[key][current];
+  if (vars) for (const [k, v] of Object.entries(vars)) s = s.split(`{${k}}`).join(String(v));
+  return s;
+}
+
+export function isMsgKey(key: string): key is MsgKey {
+  return key in TABLE;
+}
+
+/** Re-renders the calling component when the language changes. */
+export function useLang(): Lang {
+  const [lang, set] = useState(current);
+  useEffect(() => {
+    listeners.add(set);
+    return () => void listeners.delete(set);
+  }, []);
+  return lang;
+}
+

@@ -1,0 +1,162 @@
+import { render } from "preact";
+import { useEffect, useState } from "preact/hooks";
+import { api, clearServerError, onConnection, setCsrfToken, setUnauthorizedHandler, type ConnectionState } from "./api";
+import { getLang, setLang, t, useLang } from "./i18n";
+import { linkClick, match, navigate, setDirty, usePath } from "./router";
+import type { Me } from "./types";
+import { Admin } from "./views/Admin";
+import { Fleet } from "./views/Fleet";
+import { Login } from "./views/Login";
+import { ReviewQueue, SubmissionView } from "./views/Review";
+import { Verify } from "./views/Verify";
+import { VesselEditor } from "./views/VesselEditor";
+import "./styles.css";
+
+function homeFor(me: Me): string {
+  return me.role === "jci_reviewer" ? "/review" : "/";
+}
+
+function ConnectionBanner() {
+  const [state, setState] = useState<ConnectionState>({ lost: false, serverError: false });
+  useEffect(() => onConnection(setState), []);
+  useEffect(() => {
+    // While the connection is lost, probe the server so the banner clears on its own.
+    if (!state.lost) return;
+    const id = setInterval(() => void fetch("/healthz").then(() => api.get("/me", { quiet: true }).catch(() => undefined), () => undefined), 5000);
+    return () => clearInterval(id);
+  }, [state.lost]);
+  if (state.lost)
+    return (
+      <div class="banner banner-error sticky" role="alert" data-testid="connection-lost">
+        {t("err_network")}
+      </div>
+    );
+  if (state.serverError)
+    return (
+      <div class="banner banner-error sticky" role="alert" data-testid="server-error">
+        {t("err_server")}{" "}
+        <button class="btn btn-small" onClick={clearServerError}>
+          {t("dismiss")}
+        </button>
+      </div>
+    );
+  return null;
+}
+
+function App() {
+  const lang = useLang();
+  const path = usePath();
+  const [me, setMe] = useState<Me | null | undefined>(undefined);
+
+  useEffect(() => {
+    document.documentElement.lang = lang;
+  }, [lang]);
+
+  useEffect(() => {
+    setUnauthorizedHandler(() => {
+      setDirty(false);
+      setMe(null);
+      setCsrfToken(null);
+    });
+    api
+      .get<Me>("/me")
+      .then((r) => {
+        setCsrfToken(r.data.csrf_token);
+        setMe(r.data);
+      })
+      // Not logged in, or the server unreachable (the banner says which): show the login form.
+      .catch(() => setMe(null));
+  }, []);
+
+  useEffect(() => {
+    if (me && path === "/login") navigate(homeFor(me), true);
+  }, [me, path]);
+
+  const logout = async () => {
+    try {
+      await api.post("/auth/logout");
+    } finally {
+      setCsrfToken(null);
+      setMe(null);
+      navigate("/login");
+    }
+  };
+
+  const verify = match("/verify/:number", path);
+  const isVerify = path === "/verify" || verify !== null;
+
+  let page;
+  if (isVerify) page = <Verify number={verify?.number ?? null} />;
+  else if (me === undefined) page = <p class="muted">{t("loading")}</p>;
+  else if (me === null)
+    page = (
+      <Login
+        onLogin={(m) => {
+          setMe(m);
+          navigate(homeFor(m), true);
+        }}
+      />
+    );
+  else {
+    const vessel = match("/vessels/:id", path);
+    const sub = match("/review/:id", path);
+    if (path === "/login") page = null;
+    else if (vessel) page = <VesselEditor key={vessel.id} id={vessel.id === "new" ? null : vessel.id} me={me} />;
+    else if (sub) page = <SubmissionView id={sub.id} me={me} />;
+    else if (path === "/review") page = <ReviewQueue />;
+    else if (path === "/admin") page = <Admin me={me} />;
+    else if (me.role === "jci_reviewer" && path === "/") page = <ReviewQueue />;
+    else page = <Fleet me={me} />;
+  }
+
+  const isReviewer = me?.role === "jci_reviewer";
+  const isAdmin = me?.role === "org_admin" || me?.role === "system_admin";
+  return (
+    <>
+      <header class="topbar">
+        <a class="brand" href={me ? homeFor(me) : "/"} onClick={linkClick}>
+          <span class="brand-main">{t("app_title")}</span>
+        </a>
+        <nav>
+          {me && !isReviewer && (
+            <a href="/" onClick={linkClick} class={path === "/" ? "active" : ""}>
+              {t("nav_fleet")}
+            </a>
+          )}
+          {me && isReviewer && (
+            <a href="/review" onClick={linkClick} class={path.startsWith("/review") ? "active" : ""}>
+              {t("nav_review")}
+            </a>
+          )}
+          {me && isAdmin && (
+            <a href="/admin" onClick={linkClick} class={path === "/admin" ? "active" : ""}>
+              {t("nav_admin")}
+            </a>
+          )}
+          <a href="/verify" onClick={linkClick} class={isVerify ? "active" : ""}>
+            {t("nav_verify")}
+          </a>
+        </nav>
+        <div class="topbar-right">
+          <button class="btn btn-small lang-toggle" onClick={() => setLang(getLang() === "ja" ? "en" : "ja")} aria-label={t("lang_toggle_label")} data-testid="lang-toggle">
+            {t("lang_toggle")}
+          </button>
+          {me && (
+            <>
+              <span class="who" data-testid="who">
+                {me.email} · {me.organisation.name}
+              </span>
+              <button class="btn btn-small" onClick={logout} data-testid="logout">
+                {t("logout")}
+              </button>
+            </>
+          )}
+        </div>
+      </header>
+      <ConnectionBanner />
+      <main>{page}</main>
+    </>
+  );
+}
+
+render(<App />, document.getElementById("app")!);

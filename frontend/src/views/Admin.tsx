@@ -1,0 +1,170 @@
+// Organisation admin: users and API tokens (a new token is shown once).
+import { useEffect, useState } from "preact/hooks";
+import { api, ApiError, qs } from "../api";
+import { Banner, Field, TextInput, problemMessage, type FieldErrors } from "../components/fields";
+import { t, useLang, type MsgKey } from "../i18n";
+import type { Me, Page, Role, Token, User } from "../types";
+import { failureText, formatDate } from "./VesselEditor";
+
+const OPERATOR_ROLES: Role[] = ["operator_viewer", "operator_editor", "org_admin"];
+
+export function Admin({ me }: { me: Me }) {
+  useLang();
+  const [users, setUsers] = useState<User[] | null>(null);
+  const [tokens, setTokens] = useState<Token[] | null>(null);
+  const [error, setError] = useState<string | null>(null);
+  const [email, setEmail] = useState("");
+  const [password, setPassword] = useState("");
+  const [role, setRole] = useState<Role>("operator_editor");
+  const [userErrors, setUserErrors] = useState<FieldErrors>({});
+  const [tokenName, setTokenName] = useState("");
+  const [newToken, setNewToken] = useState<string | null>(null);
+
+  const load = () => {
+    api
+      .get<Page<User>>(`/users${qs({ limit: 200 })}`)
+      .then((r) => setUsers(r.data.items))
+      .catch((e) => e instanceof ApiError && setError(failureText(e)));
+    api
+      .get<Page<Token>>(`/tokens${qs({ limit: 200 })}`)
+      .then((r) => setTokens(r.data.items))
+      .catch((e) => e instanceof ApiError && setError(failureText(e)));
+  };
+  useEffect(load, []);
+
+  const addUser = async (e: Event) => {
+    e.preventDefault();
+    setUserErrors({});
+    try {
+      await api.post("/users", { email, password, role });
+      setEmail("");
+      setPassword("");
+      load();
+    } catch (err) {
+      if (!(err instanceof ApiError)) throw err;
+      const errs: FieldErrors = {};
+      for (const f of err.fieldErrors) errs[f.field] = problemMessage(f.message, f.allowed);
+      setUserErrors(errs);
+      if (!err.fieldErrors.length) setError(failureText(err));
+    }
+  };
+
+  const createToken = async (e: Event) => {
+    e.preventDefault();
+    try {
+      const res = await api.post<{ token: string }>("/tokens", { name: tokenName });
+      setNewToken(res.data.token);
+      setTokenName("");
+      load();
+    } catch (err) {
+      if (err instanceof ApiError) setError(failureText(err));
+    }
+  };
+
+  const revoke = async (tok: Token) => {
+    if (!window.confirm(t("revoke_confirm"))) return;
+    try {
+      await api.del(`/tokens/${tok.id}`);
+      load();
+    } catch (err) {
+      if (err instanceof ApiError) setError(failureText(err));
+    }
+  };
+
+  return (
+    <div>
+      <header class="page-head">
+        <h1>
+          {t("admin_title")}: {me.organisation.name}
+        </h1>
+      </header>
+      {error && <Banner kind="error">{error}</Banner>}
+      <section class="card">
+        <h2>{t("users")}</h2>
+        <table class="list">
+          <thead>
+            <tr>
+              <th>{t("email")}</th>
+              <th>{t("role")}</th>
+            </tr>
+          </thead>
+          <tbody>
+            {(users ?? []).map((u) => (
+              <tr key={u.id}>
+                <td>{u.email}</td>
+                <td>{t(`role_${u.role}` as MsgKey)}</td>
+              </tr>
+            ))}
+          </tbody>
+        </table>
+        <form class="inline-form" onSubmit={addUser}>
+          <Field field="email" label={t("email")} error={userErrors.email}>
+            <TextInput field="email" type="email" value={email} onValue={setEmail} error={userErrors.email} required />
+          </Field>
+          <Field field="password" label={t("password")} error={userErrors.password}>
+            <TextInput field="password" type="password" value={password} onValue={setPassword} error={userErrors.password} autocomplete="new-password" required />
+          </Field>
+          <Field field="role" label={t("role")} error={userErrors.role}>
+            <select id="f-role" value={role} onChange={(e) => setRole((e.currentTarget as HTMLSelectElement).value as Role)}>
+              {OPERATOR_ROLES.map((r) => (
+                <option key={r} value={r}>
+                  {t(`role_${r}` as MsgKey)}
+                </option>
+              ))}
+            </select>
+          </Field>
+          <button class="btn btn-primary" type="submit">
+            {t("add_user")}
+          </button>
+        </form>
+      </section>
+      <section class="card">
+        <h2>{t("tokens")}</h2>
+        {newToken && (
+          <Banner kind="warning">
+            {t("token_once")} <code class="mono" data-testid="new-token">{newToken}</code>
+          </Banner>
+        )}
+        {tokens && tokens.length === 0 && <p class="muted">{t("no_tokens")}</p>}
+        {tokens && tokens.length > 0 && (
+          <table class="list">
+            <thead>
+              <tr>
+                <th>{t("token_name")}</th>
+                <th>{t("created_at")}</th>
+                <th>{t("last_used")}</th>
+                <th />
+              </tr>
+            </thead>
+            <tbody>
+              {tokens.map((tok) => (
+                <tr key={tok.id}>
+                  <td>{tok.name}</td>
+                  <td>{formatDate(tok.created_at)}</td>
+                  <td>{tok.last_used_at ? formatDate(tok.last_used_at) : t("never")}</td>
+                  <td>
+                    {tok.revoked ? (
+                      <span class="badge badge-revoked">{t("status_revoked")}</span>
+                    ) : (
+                      <button class="btn btn-small btn-danger" onClick={() => revoke(tok)}>
+                        {t("revoke")}
+                      </button>
+                    )}
+                  </td>
+                </tr>
+              ))}
+            </tbody>
+          </table>
+        )}
+        <form class="inline-form" onSubmit={createToken}>
+          <Field field="token_name" label={t("token_name")}>
+            <TextInput field="token_name" value={tokenName} onValue={setTokenName} required />
+          </Field>
+          <button class="btn btn-primary" type="submit">
+            {t("create_token")}
+          </button>
+        </form>
+      </section>
+    </div>
+  );
+}

@@ -1,0 +1,238 @@
+// JCI reviewer: the submission queue with filters, and one submission with its particulars, layout,
+// chart and the difference from the last approved revision; approve or reject with a comment.
+import { useEffect, useState } from "preact/hooks";
+import { api, ApiError, qs } from "../api";
+import { ChangeList } from "../components/ChangeList";
+import { ChartTable } from "../components/ChartTable";
+import { Banner, Field } from "../components/fields";
+import { LayoutEditor } from "../components/LayoutEditor";
+import { StatusBadge } from "../components/StatusBadge";
+import { diffRevisions, PARTICULAR_FIELDS } from "../diff";
+import { t, useLang, type MsgKey } from "../i18n";
+import { linkClick } from "../router";
+import type { Chart, Me, Page, Revision, Submission } from "../types";
+import { failureText, formatDate } from "./VesselEditor";
+
+const STATUSES = ["submitted", "approved", "rejected", "withdrawn"] as const;
+
+export function ReviewQueue() {
+  useLang();
+  const [status, setStatus] = useState<string>("submitted");
+  const [search, setSearch] = useState("");
+  const [items, setItems] = useState<Submission[] | null>(null);
+  const [error, setError] = useState<ApiError | null>(null);
+
+  useEffect(() => {
+    setItems(null);
+    api
+      .get<Page<Submission>>(`/submissions${qs({ status: status || null, limit: 200 })}`)
+      .then((r) => setItems(r.data.items))
+      .catch((e) => e instanceof ApiError && setError(e));
+  }, [status]);
+
+  const q = search.trim().toLowerCase();
+  const shown = (items ?? []).filter((s) => !q || s.vessel_name.toLowerCase().includes(q) || (s.organisation_name ?? "").toLowerCase().includes(q));
+
+  return (
+    <div>
+      <header class="page-head">
+        <h1>{t("review_title")}</h1>
+      </header>
+      <div class="filters">
+        <label>
+          {t("filter_status")}{" "}
+          <select value={status} onChange={(e) => setStatus((e.currentTarget as HTMLSelectElement).value)} data-testid="filter-status">
+            <option value="">{t("all")}</option>
+            {STATUSES.map((s) => (
+              <option key={s} value={s}>
+                {t(`status_${s}` as MsgKey)}
+              </option>
+            ))}
+          </select>
+        </label>
+        <label>
+          {t("filter_search")}{" "}
+          <input type="search" value={search} onInput={(e) => setSearch((e.currentTarget as HTMLInputElement).value)} />
+        </label>
+      </div>
+      {error && <Banner kind="error">{failureText(error)}</Banner>}
+      {items === null && !error && <p class="muted">{t("loading")}</p>}
+      {items && shown.length === 0 && <p class="muted">{t("no_submissions")}</p>}
+      {shown.length > 0 && (
+        <table class="list" data-testid="queue">
+          <thead>
+            <tr>
+              <th>{t("vessel_name")}</th>
+              <th>{t("organisation")}</th>
+              <th>{t("revision")}</th>
+              <th>{t("submitted_at")}</th>
+              <th>{t("filter_status")}</th>
+              <th />
+            </tr>
+          </thead>
+          <tbody>
+            {shown.map((s) => (
+              <tr key={s.id} data-vessel={s.vessel_name}>
+                <td>{s.vessel_name}</td>
+                <td>{s.organisation_name}</td>
+                <td class="num">{s.revision_number}</td>
+                <td>{formatDate(s.submitted_at)}</td>
+                <td>
+                  <StatusBadge status={s.status} />
+                </td>
+                <td>
+                  <a class="btn btn-small" href={`/review/${s.id}`} onClick={linkClick}>
+                    {t("open")}
+                  </a>
+                </td>
+              </tr>
+            ))}
+          </tbody>
+        </table>
+      )}
+    </div>
+  );
+}
+
+function rowsOf(r: Revision) {
+  return r.seat_rows.map((row, i) => ({ key: i + 1, label: row.label, seats: row.seats, position: { ...row.position } }));
+}
+
+export function SubmissionView({ id, me }: { id: string; me: Me }) {
+  useLang();
+  const [sub, setSub] = useState<Submission | null>(null);
+  const [rev, setRev] = useState<Revision | null>(null);
+  const [approved, setApproved] = useState<Revision | null | undefined>(undefined);
+  const [chart, setChart] = useState<Chart | null>(null);
+  const [comment, setComment] = useState("");
+  const [error, setError] = useState<string | null>(null);
+  const [notice, setNotice] = useState<string | null>(null);
+  const [busy, setBusy] = useState(false);
+
+  const load = async () => {
+    try {
+      const s = (await api.get<Submission>(`/submissions/${id}`)).data;
+      setSub(s);
+      const [r, c, hist] = await Promise.all([
+        api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${s.revision_number}`),
+        api.get<Chart>(`/vessels/${s.vessel_id}/chart${qs({ revision: s.revision_number })}`),
+        api.get<Page<Submission>>(`/submissions${qs({ vessel_id: s.vessel_id, status: "approved", limit: 100 })}`),
+      ]);
+      setRev(r.data);
+      setChart(c.data);
+      // The last approved revision before this one, whatever its approval's later fate.
+      const prior = hist.data.items.filter((x) => x.vessel_id === s.vessel_id && x.revision_number < s.revision_number).sort((a, b) => b.revision_number - a.revision_number)[0];
+      setApproved(prior ? (await api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${prior.revision_number}`)).data : null);
+    } catch (e) {
+      if (e instanceof ApiError) setError(failureText(e));
+    }
+  };
+
+  useEffect(() => {
+    void load();
+  }, [id]);
+
+  const decide = async (action: "approve" | "reject") => {
+    if (action === "reject" && !comment.trim()) {
+      setError(t("reject_needs_comment"));
+      return;
+    }
+    setBusy(true);
+    setError(null);
+    try {
+      const res = await api.post<Submission>(`/submissions/${id}/${action}`, { comment: comment.trim() || null });
+      setSub(res.data);
+      setNotice(t("decided", { status: t(`status_${res.data.status}` as MsgKey) }));
+    } catch (e) {
+      if (e instanceof ApiError) setError(failureText(e));
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  if (!sub) return error ? <Banner kind="error">{error}</Banner> : <p class="muted">{t("loading")}</p>;
+  const canDecide = me.role === "jci_reviewer" && sub.status === "submitted";
+  return (
+    <div>
+      <header class="page-head">
+        <h1>
+          {t("submission")}: {sub.vessel_name} <span class="muted">{t("revision")} {sub.revision_number}</span> <StatusBadge status={sub.status} />
+        </h1>
+        <a class="btn" href="/review" onClick={linkClick}>
+          {t("back")}
+        </a>
+      </header>
+      {notice && <Banner kind="success">{notice}</Banner>}
+      {error && <Banner kind="error">{error}</Banner>}
+      <p>
+        {t("organisation")}: {sub.organisation_name} · {t("submitted_at")}: {formatDate(sub.submitted_at)}
+        {sub.approval_number && (
+          <>
+            {" "}
+            · {t("approval_number")}: <strong data-testid="approval-number">{sub.approval_number}</strong>
+          </>
+        )}
+      </p>
+      {rev && (
+        <section class="card">
+          <h2>{t("particulars")}</h2>
+          <table class="list particulars">
+            <tbody>
+              {PARTICULAR_FIELDS.map((f) => (
+                <tr key={f}>
+                  <th>{t(f as MsgKey)}</th>
+                  <td class="num">{rev.particulars[f] ?? "–"}</td>
+                  {approved && <td class={`num muted${approved.particulars[f] !== rev.particulars[f] ? " changed" : ""}`}>{approved.particulars[f] ?? "–"}</td>}
+                </tr>
+              ))}
+            </tbody>
+          </table>
+        </section>
+      )}
+      {rev && (
+        <section class="card">
+          <h2>{t("layout_title")}</h2>
+          <LayoutEditor
+            lppM={rev.particulars.lpp_m}
+            beamM={rev.particulars.beam_m}
+            rows={rowsOf(rev)}
+            selected={null}
+            readOnly
+            ghostSs={approved ? approved.seat_rows.map((r) => r.ss) : undefined}
+            aside={chart && <ChartTable chart={chart} />}
+          />
+        </section>
+      )}
+      <section class="card" data-testid="diff">
+        <h2>{t("diff_title")}</h2>
+        {approved === undefined ? (
+          <p class="muted">{t("loading")}</p>
+        ) : approved === null ? (
+          <p class="muted">{t("no_previous_approval")}</p>
+        ) : (
+          rev && <ChangeList changes={diffRevisions(approved, rev)} />
+        )}
+      </section>
+      {canDecide && (
+        <section class="card">
+          <Field field="comment" label={t("comment")}>
+            <textarea id="f-comment" rows={3} value={comment} onInput={(e) => setComment((e.currentTarget as HTMLTextAreaElement).value)} />
+          </Field>
+          <div class="actions">
+            <button class="btn btn-primary" disabled={busy} onClick={() => decide("approve")} data-testid="approve">
+              {t("approve")}
+            </button>
+            <button class="btn btn-danger" disabled={busy} onClick={() => decide("reject")} data-testid="reject">
+              {t("reject")}
+            </button>
+          </div>
+        </section>
+      )}
+      {sub.comment && (
+        <p>
+          {t("comment")}: {sub.comment}
+        </p>
+      )}
+    </div>
+  );
+}

@@ -1,0 +1,423 @@
+// Vessel editor: particulars, the seating layout, the live chart and graphs, PDF, submit, history.
+import { useEffect, useMemo, useRef, useState } from "preact/hooks";
+import { api, ApiError, qs } from "../api";
+import { ChangeList } from "../components/ChangeList";
+import { ChartTable } from "../components/ChartTable";
+import { Banner, Field, localNumberError, NumberInput, problemMessage, TextInput, type FieldErrors } from "../components/fields";
+import { Graphs } from "../components/Graphs";
+import { LayoutEditor, type EditRow } from "../components/LayoutEditor";
+import { StatusBadge } from "../components/StatusBadge";
+import { diffRevisions } from "../diff";
+import { ssFromPosition } from "../geometry";
+import { getLang, t, useLang, type MsgKey } from "../i18n";
+import { navigate, setDirty } from "../router";
+import type { Chart, Me, Page, Particulars, Revision, Vessel, Warning } from "../types";
+
+interface Draft {
+  name: string;
+  registration_number: string;
+  gross_tonnage: number | null;
+  hull_type_note: string;
+  particulars: { [K in keyof Particulars]: number | null };
+  rows: EditRow[];
+}
+
+const EMPTY: Draft = {
+  name: "",
+  registration_number: "",
+  gross_tonnage: null,
+  hull_type_note: "",
+  particulars: { lpp_m: null, beam_m: null, deadrise_deg: null, service_speed_kn: null, min_speed_kn: 5, lcg_ss: null },
+  rows: [],
+};
+
+function fromVessel(v: Vessel): Draft {
+  const r = v.current_revision;
+  return {
+    name: v.name,
+    registration_number: v.registration_number ?? "",
+    gross_tonnage: v.gross_tonnage,
+    hull_type_note: v.hull_type_note ?? "",
+    particulars: r ? { ...r.particulars } : { ...EMPTY.particulars },
+    rows: (r?.seat_rows ?? []).map((row, i) => ({ key: i + 1, label: row.label, seats: row.seats, position: { ...row.position } })),
+  };
+}
+
+function particularsBody(d: Draft) {
+  return { ...d.particulars };
+}
+
+function rowsBody(d: Draft) {
+  return d.rows.map((r) => ({ label: r.label, seats: r.seats, position: { ref: r.position.ref, value: r.position.value } }));
+}
+
+function body(d: Draft) {
+  return {
+    name: d.name,
+    registration_number: d.registration_number.trim() || null,
+    gross_tonnage: d.gross_tonnage,
+    hull_type_note: d.hull_type_note.trim() || null,
+    particulars: particularsBody(d),
+    seat_rows: rowsBody(d),
+  };
+}
+
+const PARTICULARS: { key: keyof Particulars; required: boolean }[] = [
+  { key: "lpp_m", required: true },
+  { key: "beam_m", required: true },
+  { key: "deadrise_deg", required: true },
+  { key: "service_speed_kn", required: true },
+  { key: "min_speed_kn", required: true },
+  { key: "lcg_ss", required: false },
+];
+
+/** Empty or non-numeric entries, found before anything is sent; ranges are the API's to judge. */
+function localErrors(d: Draft): FieldErrors {
+  const errs: FieldErrors = {};
+  for (const { key, required } of PARTICULARS) {
+    const e = localNumberError(d.particulars[key], required);
+    if (e) errs[`particulars.${key}`] = e;
+  }
+  d.rows.forEach((r, i) => {
+    const s = localNumberError(r.seats, true);
+    if (s) errs[`seat_rows.${i}.seats`] = s;
+    const p = localNumberError(r.position.value, true);
+    if (p) errs[`seat_rows.${i}.position.value`] = p;
+  });
+  return errs;
+}
+
+function errorsFrom(e: ApiError): FieldErrors {
+  const errs: FieldErrors = {};
+  for (const f of e.fieldErrors) errs[f.field] = problemMessage(f.message, f.allowed);
+  return errs;
+}
+
+function warningsByField(ws: Warning[]): FieldErrors {
+  const out: FieldErrors = {};
+  for (const w of ws) out[w.field] = out[w.field] ? `${out[w.field]} / ${w.message}` : w.message;
+  return out;
+}
+
+const LIVE_DEBOUNCE_MS = 250;
+
+export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
+  useLang();
+  const canEdit = me.role === "operator_editor" || me.role === "org_admin" || me.role === "system_admin";
+  const [vessel, setVessel] = useState<Vessel | null>(null);
+  const [etag, setEtag] = useState<string | null>(null);
+  const [draft, setDraft] = useState<Draft>(EMPTY);
+  const [loadError, setLoadError] = useState<ApiError | null>(null);
+  const [saveErrors, setSaveErrors] = useState<FieldErrors>({});
+  const [liveErrors, setLiveErrors] = useState<FieldErrors>({});
+  const [warnings, setWarnings] = useState<Warning[]>([]);
+  const [chart, setChart] = useState<Chart | null>(null);
+  const [chartBusy, setChartBusy] = useState(false);
+  const [selected, setSelected] = useState<number | null>(null);
+  const [busy, setBusy] = useState(false);
+  const [notice, setNotice] = useState<{ kind: "success" | "error" | "info"; text: string } | null>(null);
+  const [conflict, setConflict] = useState(false);
+  const [history, setHistory] = useState<Revision[]>([]);
+
+  const load = async () => {
+    if (id === null) return;
+    try {
+      const res = await api.get<Vessel>(`/vessels/${id}`);
+      setVessel(res.data);
+      setEtag(res.etag);
+      setDraft(fromVessel(res.data));
+      setSaveErrors({});
+      setConflict(false);
+      setLoadError(null);
+      loadHistory();
+    } catch (e) {
+      if (e instanceof ApiError) setLoadError(e);
+    }
+  };
+
+  const loadHistory = async () => {
+    if (id === null) return;
+    try {
+      const res = await api.get<Page<Revision>>(`/vessels/${id}/revisions${qs({ limit: 100 })}`);
+      const full = await Promise.all(
+        res.data.items.map(async (r) => (r.seat_rows ? r : (await api.get<Revision>(`/vessels/${id}/revisions/${r.number}`)).data)),
+      );
+      setHistory(full.sort((a, b) => b.number - a.number));
+    } catch {
+      // history is secondary; the banner already says if the server is down
+    }
+  };
+
+  useEffect(() => {
+    setDirty(false);
+    void load();
+    return () => setDirty(false);
+  }, [id]);
+
+  const baseline = useMemo(() => JSON.stringify(body(vessel ? fromVessel(vessel) : EMPTY)), [vessel]);
+  const dirty = JSON.stringify(body(draft)) !== baseline;
+  useEffect(() => setDirty(dirty && canEdit), [dirty, canEdit]);
+
+  const local = localErrors(draft);
+  const liveKey = JSON.stringify({ p: particularsBody(draft), r: rowsBody(draft) });
+  const liveCtl = useRef<AbortController | null>(null);
+
+  // Live chart: debounced, the previous call aborted, so dragging never queues stale answers.
+  useEffect(() => {
+    const localLive = Object.keys(local).some((k) => k.startsWith("particulars.") || k.startsWith("seat_rows."));
+    if (localLive || draft.rows.length === 0) {
+      setLiveErrors({});
+      return;
+    }
+    const timer = setTimeout(async () => {
+      liveCtl.current?.abort();
+      const ctl = new AbortController();
+      liveCtl.current = ctl;
+      setChartBusy(true);
+      try {
+        const res = await api.post<Chart>("/estimate/chart", { particulars: particularsBody(draft), seat_rows: rowsBody(draft) }, { signal: ctl.signal, quiet: true });
+        setChart(res.data);
+        setWarnings(res.data.warnings ?? []);
+        setLiveErrors({});
+      } catch (e) {
+        if (e instanceof ApiError && e.kind === "invalid") setLiveErrors(errorsFrom(e));
+      } finally {
+        if (liveCtl.current === ctl) setChartBusy(false);
+      }
+    }, LIVE_DEBOUNCE_MS);
+    return () => clearTimeout(timer);
+  }, [liveKey, getLang()]);
+
+  const errors: FieldErrors = { ...saveErrors, ...liveErrors, ...local };
+  const warningMap = warningsByField(warnings);
+
+  const edit = (patch: Partial<Draft>) => {
+    setDraft((d) => ({ ...d, ...patch }));
+    setSaveErrors({});
+    setNotice(null);
+  };
+  const editParticular = (key: keyof Particulars, value: number | null) => edit({ particulars: { ...draft.particulars, [key]: value } });
+
+  const save = async () => {
+    if (!draft.name.trim()) {
+      setSaveErrors({ name: t("required") });
+      return;
+    }
+    if (Object.keys(local).length) {
+      setNotice({ kind: "error", text: t("err_invalid") });
+      return;
+    }
+    setBusy(true);
+    try {
+      const res = id === null ? await api.post<Vessel>("/vessels", body(draft)) : await api.patch<Vessel>(`/vessels/${id}`, body(draft), { ifMatch: etag });
+      setVessel(res.data);
+      setEtag(res.etag);
+      setDraft(fromVessel(res.data));
+      setDirty(false);
+      setNotice({ kind: "success", text: t("saved", { n: res.data.current_revision?.number ?? 1 }) });
+      if (id === null) navigate(`/vessels/${res.data.id}`, true);
+      else loadHistory();
+    } catch (e) {
+      if (!(e instanceof ApiError)) throw e;
+      if (e.status === 412) setConflict(true);
+      else if (e.kind === "invalid") {
+        setSaveErrors(errorsFrom(e));
+        setNotice({ kind: "error", text: t("err_invalid") });
+      } else setNotice({ kind: "error", text: failureText(e) });
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  const submit = async () => {
+    if (!vessel?.current_revision) return;
+    if (!window.confirm(t("submit_confirm", { n: vessel.current_revision.number }))) return;
+    setBusy(true);
+    try {
+      await api.post(`/vessels/${vessel.id}/submissions`, {});
+      setNotice({ kind: "success", text: t("submitted_ok") });
+      await load();
+    } catch (e) {
+      if (e instanceof ApiError) setNotice({ kind: "error", text: failureText(e) });
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  if (loadError) return <Banner kind="error">{failureText(loadError)}</Banner>;
+  if (id !== null && !vessel) return <p class="muted">{t("loading")}</p>;
+
+  const p = draft.particulars;
+  const lpp = p.lpp_m !== null && !Number.isNaN(p.lpp_m) ? p.lpp_m : null;
+  const beam = p.beam_m !== null && !Number.isNaN(p.beam_m) ? p.beam_m : null;
+  const rev = vessel?.current_revision ?? null;
+  const graphParticulars: Particulars | null =
+    Object.keys(local).some((k) => k.startsWith("particulars.")) || Object.keys(liveErrors).some((k) => k.startsWith("particulars.")) ? null : (p as Particulars);
+  const graphRows = lpp
+    ? draft.rows
+        .filter((r) => r.position.value !== null && !Number.isNaN(r.position.value))
+        .map((r) => ({ label: r.label, ss: ssFromPosition({ ref: r.position.ref, value: r.position.value! }, lpp) }))
+    : [];
+  // A submitted revision is locked; a new one comes from editing, so only an unlocked saved one can go.
+  const canSubmit = Boolean(vessel && !dirty && rev && !rev.locked);
+
+  return (
+    <div class="editor">
+      <header class="page-head">
+        <h1>
+          {vessel ? vessel.name : t("new_vessel")} {vessel && <StatusBadge status={vessel.status} />}
+          {rev && (
+            <span class="muted rev-no">
+              {" "}
+              {t("revision")} {rev.number}
+            </span>
+          )}
+        </h1>
+        <div class="actions">
+          {dirty && canEdit && <span class="tag tag-unsaved">{t("unsaved")}</span>}
+          {canEdit && (
+            <button class="btn btn-primary" onClick={save} disabled={busy || (!dirty && id !== null)} data-testid="save">
+              {busy ? t("saving") : t("save")}
+            </button>
+          )}
+          {vessel && (
+            <>
+              <a class={`btn${dirty ? " disabled" : ""}`} href={`/api/v1/vessels/${vessel.id}/chart.pdf?lang=ja`} download data-testid="pdf-ja">
+                {t("download_pdf_ja")}
+              </a>
+              <a class={`btn${dirty ? " disabled" : ""}`} href={`/api/v1/vessels/${vessel.id}/chart.pdf?lang=en`} download data-testid="pdf-en">
+                {t("download_pdf_en")}
+              </a>
+            </>
+          )}
+          {vessel && canEdit && (
+            <button class="btn" onClick={submit} disabled={busy || !canSubmit} title={dirty ? t("save_first") : undefined} data-testid="submit">
+              {t("submit")}
+            </button>
+          )}
+        </div>
+      </header>
+      {conflict && (
+        <Banner kind="error">
+          {t("err_conflict")}{" "}
+          <button class="btn" onClick={() => void load()} data-testid="reload">
+            {t("reload")}
+          </button>
+        </Banner>
+      )}
+      {notice && <Banner kind={notice.kind}>{notice.text}</Banner>}
+      {rev?.locked && canEdit && <Banner kind="info">{t("locked_note")}</Banner>}
+      {vessel?.approval && (
+        <p>
+          {t("approval_number")}: <strong data-testid="approval-number">{vessel.approval.number}</strong> <StatusBadge status={vessel.approval.status} />
+        </p>
+      )}
+
+      <section class="card">
+        <h2>{t("vessel")}</h2>
+        <div class="form-grid">
+          <Field field="name" label={t("vessel_name")} error={errors.name}>
+            <TextInput field="name" value={draft.name} onValue={(v) => edit({ name: v })} error={errors.name} disabled={!canEdit} required />
+          </Field>
+          <Field field="registration_number" label={t("registration_number")} error={errors.registration_number}>
+            <TextInput field="registration_number" value={draft.registration_number} onValue={(v) => edit({ registration_number: v })} disabled={!canEdit} />
+          </Field>
+          <Field field="gross_tonnage" label={t("gross_tonnage")} error={errors.gross_tonnage}>
+            <NumberInput field="gross_tonnage" value={draft.gross_tonnage} onValue={(v) => edit({ gross_tonnage: v })} disabled={!canEdit} error={errors.gross_tonnage} />
+          </Field>
+          <Field field="hull_type_note" label={t("hull_type_note")} error={errors.hull_type_note}>
+            <TextInput field="hull_type_note" value={draft.hull_type_note} onValue={(v) => edit({ hull_type_note: v })} disabled={!canEdit} />
+          </Field>
+        </div>
+        <h2>{t("particulars")}</h2>
+        <div class="form-grid">
+          {PARTICULARS.map(({ key }) => (
+            <Field key={key} field={`particulars.${key}`} label={t(key as MsgKey)} error={errors[`particulars.${key}`]} warning={warningMap[`particulars.${key}`]}>
+              <NumberInput field={`particulars.${key}`} value={p[key]} onValue={(v) => editParticular(key, v)} error={errors[`particulars.${key}`]} disabled={!canEdit} />
+            </Field>
+          ))}
+        </div>
+      </section>
+
+      <section class="card">
+        <h2>{t("layout_title")}</h2>
+        <LayoutEditor
+          lppM={lpp}
+          beamM={beam}
+          rows={draft.rows}
+          onChange={(rows) => edit({ rows })}
+          selected={selected}
+          onSelect={setSelected}
+          errors={errors}
+          readOnly={!canEdit}
+          aside={
+            <div class="live-chart" data-testid="live-chart">
+              <h3>
+                {t("live_chart")} {chartBusy && <span class="muted">{t("chart_updating")}</span>}
+              </h3>
+              {chart && draft.rows.length ? <ChartTable chart={chart} busy={chartBusy} /> : <p class="muted">{t("chart_needs_input")}</p>}
+              {warnings.filter((w) => !w.field.startsWith("particulars.")).map((w, i) => (
+                <div key={i} class="field-warning">
+                  <span class="tag tag-warning">{t("warning")}</span> {w.message}
+                </div>
+              ))}
+            </div>
+          }
+        />
+      </section>
+
+      <section class="card">
+        <h2>{t("graphs")}</h2>
+        <Graphs particulars={graphParticulars} rows={graphRows} thresholdG={chart?.criterion.threshold_g ?? null} />
+      </section>
+
+      {vessel && (
+        <section class="card">
+          <h2>{t("history")}</h2>
+          <table class="list" data-testid="history">
+            <thead>
+              <tr>
+                <th>{t("revision")}</th>
+                <th>{t("created_at")}</th>
+                <th>{t("changes")}</th>
+              </tr>
+            </thead>
+            <tbody>
+              {history.map((r, i) => {
+                const prev = history[i + 1];
+                return (
+                  <tr key={r.number}>
+                    <td>{r.number}</td>
+                    <td>{formatDate(r.created_at)}</td>
+                    <td>{prev ? <ChangeList changes={diffRevisions(prev, r)} /> : t("first_revision")}</td>
+                  </tr>
+                );
+              })}
+            </tbody>
+          </table>
+        </section>
+      )}
+    </div>
+  );
+}
+
+export function formatDate(iso: string | null | undefined): string {
+  if (!iso) return "–";
+  const d = new Date(iso);
+  return Number.isNaN(d.getTime()) ? iso : d.toLocaleString(getLang() === "ja" ? "ja-JP" : "en-GB");
+}
+
+export function failureText(e: ApiError): string {
+  const base: Partial<Record<ApiError["kind"], MsgKey>> = {
+    network: "err_network",
+    server: "err_server",
+    forbidden: "err_forbidden",
+    not_found: "err_not_found",
+    auth: "err_session",
+    conflict: "err_conflict",
+    invalid: "err_invalid",
+  };
+  const key = base[e.kind];
+  const detail = e.problem?.detail;
+  return key ? (detail && e.kind !== "network" && e.kind !== "server" ? `${t(key)} (${detail})` : t(key)) : e.message;
+}
