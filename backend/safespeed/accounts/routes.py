@@ -1,0 +1,90 @@
+from __future__ import annotations
+
+import uuid
+from typing import Annotated
+
+from fastapi import APIRouter, Depends, Request, Response, status
+
+from ..api_types import Page, PageParams
+from . import service
+from .deps import AppSettings, CurrentPrincipal, DbSession
+from .principal import Principal
+from .schemas import LoginOut, LoginRequest, MeOut, OrganisationOut, TokenCreate, TokenCreated, TokenOut
+
+router = APIRouter(tags=["accounts"])
+
+
+def me_out(principal: Principal) -> MeOut:
+    return MeOut(
+        id=principal.user_id,
+        email=principal.email,
+        role=principal.role,
+        organisation=OrganisationOut(id=principal.organisation_id, name=principal.organisation_name, kind=principal.organisation_kind),
+        csrf_token=principal.csrf_token,
+        token_id=principal.token_id,
+    )
+
+
+@router.post("/auth/login", response_model=LoginOut)
+def login(body: LoginRequest, request: Request, response: Response, db: DbSession, settings: AppSettings) -> LoginOut:
+    client = request.client.host if request.client else "unknown"
+    old = request.cookies.get(settings.session_cookie_name)
+    user, token = service.login(db, settings, body.email, body.password, client, old)
+    response.set_cookie(
+        settings.session_cookie_name,
+        token,
+        max_age=settings.session_max_age_s,
+        httponly=True,
+        secure=settings.cookie_secure,
+        samesite="lax",
+        path="/",
+    )
+    principal = service.principal_from_session(db, settings, token)
+    return LoginOut(user=me_out(principal), csrf_token=principal.csrf_token)
+
+
+@router.post("/auth/logout", status_code=status.HTTP_204_NO_CONTENT)
+def logout(request: Request, principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> Response:
+    token = request.cookies.get(settings.session_cookie_name)
+    if token:
+        service.logout(db, token)
+    response = Response(status_code=status.HTTP_204_NO_CONTENT)
+    response.delete_cookie(settings.session_cookie_name, path="/", secure=settings.cookie_secure, httponly=True, samesite="lax")
+    return response
+
+
+@router.get("/me", response_model=MeOut)
+def me(principal: CurrentPrincipal) -> MeOut:
+    return me_out(principal)
+
+
+def _token_out(token) -> TokenOut:
+    return TokenOut.model_validate(token, from_attributes=True)
+
+
+@router.get("/tokens", response_model=Page[TokenOut])
+def list_tokens(principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[TokenOut]:
+    tokens, total = service.list_tokens(db, principal, page.limit, page.offset)
+    return Page[TokenOut](items=[_token_out(t) for t in tokens], total=total, limit=page.limit, offset=page.offset)
+
+
+@router.post("/tokens", response_model=TokenCreated, status_code=status.HTTP_201_CREATED)
+def create_token(body: TokenCreate, principal: CurrentPrincipal, db: DbSession) -> TokenCreated:
+    service.require_token_admin(principal)
+    org = service.organisation_of(db, principal)
+    token, secret = service.create_token(db, principal, org, body.name, body.role)
+    db.commit()
+    return TokenCreated(**_token_out(token).model_dump(), token=secret)
+
+
+@router.get("/tokens/{token_id}", response_model=TokenOut)
+def get_token(token_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> TokenOut:
+    token = service.token_for_principal(db, principal, token_id)
+    service.require_token_admin(principal)
+    return _token_out(token)
+
+
+@router.delete("/tokens/{token_id}", status_code=status.HTTP_204_NO_CONTENT)
+def revoke_token(token_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Response:
+    service.revoke_token(db, principal, token_id)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)

@@ -1,0 +1,53 @@
+from __future__ import annotations
+
+import datetime as dt
+import uuid
+from typing import Literal
+
+from pydantic import BaseModel, Field
+
+from ..api_types import RequestModel
+
+
+class LoginRequest(RequestModel):
+    email: str = Field(min_length=3, max_length=320)
+    password: str = Field(min_length=1, max_length=1000)
+
+
+class OrganisationOut(BaseModel):
+    id: uuid.UUID
+    name: str
+    kind: Literal["operator", "inspector"]
+
+
+class MeOut(BaseModel):
+    id: uuid.UUID | None
+    email: str | None
+    role: str
+    organisation: OrganisationOut
+    csrf_token: str | None
+    token_id: uuid.UUID | None = None
+
+
+class LoginOut(BaseModel):
+    user: MeOut
+    csrf_token: str
+
+
+class TokenCreate(RequestModel):
+    name: str = Field(min_length=1, max_length=100)
+    role: Literal["viewer", "editor"] = "viewer"
+
+
+class TokenOut(BaseModel):
+    id: uuid.UUID
+    name: str
+    role: str
+    prefix: str
+    created_at: dt.datetime
+    last_used_at: dt.datetime | None
+    revoked_at: dt.datetime | None
+
+
+class TokenCreated(TokenOut):
+    token: str = Field(description="The secret; shown this once only.")

@@ -1,0 +1,209 @@
+from __future__ import annotations
+
+import datetime as dt
+import uuid
+
+from sqlalchemy import delete, func, select
+from sqlalchemy.orm import Session
+
+from ..approvals.audit import record
+from ..problems import Problem, conflict, forbidden, invalid, not_found
+from ..settings import Settings
+from .models import ORG_KINDS, ROLES, ROLES_BY_ORG_KIND, ApiToken, LoginFailure, Organisation, User, UserSession
+from .principal import Principal
+from .security import (
+    API_TOKEN_PREFIX,
+    csrf_token_for,
+    hash_password,
+    needs_rehash,
+    new_secret,
+    secret_hash,
+    verify_password,
+)
+from ..db import utcnow
+
+# A token's last-used time is written at most this often, so that reads stay reads.
+TOKEN_LAST_USED_RESOLUTION = dt.timedelta(seconds=60)
+
+
+def normalise_email(email: str) -> str:
+    return email.strip().lower()
+
+
+def create_organisation(db: Session, name: str, kind: str) -> Organisation:
+    if kind not in ORG_KINDS:
+        raise invalid("kind", f"unknown organisation kind {kind!r}", " or ".join(ORG_KINDS))
+    if db.scalar(select(Organisation).where(Organisation.name == name)) is not None:
+        raise conflict(f"an organisation named {name!r} exists")
+    org = Organisation(name=name, kind=kind)
+    db.add(org)
+    db.flush()
+    record(db, None, "organisation.create", "organisation", org.id, organisation_id=org.id, after={"name": name, "kind": kind})
+    return org
+
+
+def organisation_by_name(db: Session, name: str) -> Organisation:
+    org = db.scalar(select(Organisation).where(Organisation.name == name))
+    if org is None:
+        raise not_found("organisation")
+    return org
+
+
+def create_user(db: Session, org: Organisation, email: str, role: str, password: str) -> User:
+    email = normalise_email(email)
+    if role not in ROLES:
+        raise invalid("role", f"unknown role {role!r}", ", ".join(ROLES))
+    if role not in ROLES_BY_ORG_KIND[org.kind]:
+        raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]))
+    if len(password) < 10:
+        raise invalid("password", "password too short", "at least 10 characters")
+    if db.scalar(select(User).where(User.email == email)) is not None:
+        raise conflict(f"a user {email!r} exists")
+    user = User(organisation_id=org.id, email=email, role=role, password_hash=hash_password(password))
+    db.add(user)
+    db.flush()
+    record(db, None, "user.create", "user", user.id, organisation_id=org.id, after={"email": email, "role": role})
+    return user
+
+
+def principal_for_user(user: User, csrf_token: str | None = None) -> Principal:
+    org = user.organisation
+    return Principal(
+        organisation_id=org.id,
+        organisation_name=org.name,
+        organisation_kind=org.kind,
+        role=user.role,
+        user_id=user.id,
+        email=user.email,
+        csrf_token=csrf_token,
+    )
+
+
+def _check_rate_limit(db: Session, settings: Settings, email: str, client: str) -> None:
+    since = utcnow() - dt.timedelta(seconds=settings.login_failure_window_s)
+    by_email = db.scalar(select(func.count()).select_from(LoginFailure).where(LoginFailure.email == email, LoginFailure.at > since))
+    by_client = db.scalar(
+        select(func.count()).select_from(LoginFailure).where(LoginFailure.client == client, LoginFailure.at > since)
+    )
+    if by_email >= settings.login_max_failures_per_email or by_client >= settings.login_max_failures_per_client:
+        raise Problem(
+            429,
+            "Too Many Requests",
+            "Too many failed logins; wait before trying again.",
+            headers={"Retry-After": str(settings.login_failure_window_s)},
+        )
+
+
+def login(db: Session, settings: Settings, email: str, password: str, client: str, old_session_token: str | None) -> tuple[User, str]:
+    """Check the password (rate-limited per e-mail and per client) and open a new session; returns
+    the user and the new session token. Any session the browser had is ended (rotation)."""
+    email = normalise_email(email)
+    _check_rate_limit(db, settings, email, client)
+    user = db.scalar(select(User).where(User.email == email))
+    password_ok = verify_password(user.password_hash if user else None, password)
+    if user is None or not user.active or not password_ok:
+        db.add(LoginFailure(email=email, client=client))
+        db.commit()
+        raise Problem(401, "Unauthorized", "Wrong e-mail or password.")
+    if needs_rehash(user.password_hash):
+        user.password_hash = hash_password(password)
+    db.execute(delete(LoginFailure).where(LoginFailure.email == email))
+    if old_session_token:
+        db.execute(delete(UserSession).where(UserSession.token_hash == secret_hash(old_session_token)))
+    token = new_secret()
+    db.add(
+        UserSession(
+            token_hash=secret_hash(token),
+            user_id=user.id,
+            expires_at=utcnow() + dt.timedelta(seconds=settings.session_max_age_s),
+        )
+    )
+    db.commit()
+    return user, token
+
+
+def logout(db: Session, session_token: str) -> None:
+    db.execute(delete(UserSession).where(UserSession.token_hash == secret_hash(session_token)))
+    db.commit()
+
+
+def principal_from_session(db: Session, settings: Settings, session_token: str) -> Principal | None:
+    session = db.scalar(select(UserSession).where(UserSession.token_hash == secret_hash(session_token)))
+    if session is None or session.expires_at <= utcnow() or not session.user.active:
+        return None
+    return principal_for_user(session.user, csrf_token_for(session_token, settings.secret_key))
+
+
+def principal_from_token(db: Session, token: str) -> Principal | None:
+    api_token = db.scalar(select(ApiToken).where(ApiToken.token_hash == secret_hash(token), ApiToken.revoked_at.is_(None)))
+    if api_token is None:
+        return None
+    now = utcnow()
+    if api_token.last_used_at is None or now - api_token.last_used_at > TOKEN_LAST_USED_RESOLUTION:
+        api_token.last_used_at = now
+        db.commit()
+    org = api_token.organisation
+    return Principal(
+        organisation_id=org.id,
+        organisation_name=org.name,
+        organisation_kind=org.kind,
+        role=api_token.role,
+        token_id=api_token.id,
+    )
+
+
+# What a token may act as: never more than reading and, for operators, editing.
+TOKEN_ROLES_BY_ORG_KIND = {"operator": ("viewer", "editor"), "inspector": ("viewer",)}
+
+
+def create_token(db: Session, principal: Principal | None, org: Organisation, name: str, role: str) -> tuple[ApiToken, str]:
+    allowed = TOKEN_ROLES_BY_ORG_KIND[org.kind]
+    if role not in allowed:
+        raise invalid("role", f"a token of an {org.kind} organisation cannot have role {role!r}", " or ".join(allowed))
+    secret = new_secret(API_TOKEN_PREFIX)
+    token = ApiToken(
+        organisation_id=org.id,
+        name=name,
+        role=role,
+        token_hash=secret_hash(secret),
+        prefix=secret[: len(API_TOKEN_PREFIX) + 4],
+        created_by_id=principal.user_id if principal else None,
+    )
+    db.add(token)
+    db.flush()
+    record(db, principal, "token.create", "api_token", token.id, organisation_id=org.id, after={"name": name, "role": role})
+    return token, secret
+
+
+def require_token_admin(principal: Principal) -> None:
+    if not principal.can_manage_tokens:
+        raise forbidden("Only an organisation administrator manages API tokens.")
+
+
+def list_tokens(db: Session, principal: Principal, limit: int, offset: int) -> tuple[list[ApiToken], int]:
+    require_token_admin(principal)
+    where = ApiToken.organisation_id == principal.organisation_id
+    total = db.scalar(select(func.count()).select_from(ApiToken).where(where))
+    tokens = db.scalars(select(ApiToken).where(where).order_by(ApiToken.created_at, ApiToken.id).limit(limit).offset(offset)).all()
+    return list(tokens), total
+
+
+def token_for_principal(db: Session, principal: Principal, token_id: uuid.UUID) -> ApiToken:
+    token = db.get(ApiToken, token_id)
+    if token is None or token.organisation_id != principal.organisation_id:
+        raise not_found("token")
+    return token
+
+
+def revoke_token(db: Session, principal: Principal, token_id: uuid.UUID) -> None:
+    token = token_for_principal(db, principal, token_id)
+    require_token_admin(principal)
+    if token.revoked_at is None:
+        token.revoked_at = utcnow()
+        record(db, principal, "token.revoke", "api_token", token.id, organisation_id=token.organisation_id,
+               before={"revoked_at": None}, after={"revoked_at": token.revoked_at})
+    db.commit()
+
+
+def organisation_of(db: Session, principal: Principal) -> Organisation:
+    return db.get(Organisation, principal.organisation_id)

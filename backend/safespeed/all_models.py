@@ -1,0 +1,8 @@
+"""Imports every domain's tables so that Base.metadata is complete (for Alembic and the tests)."""
+
+from .accounts import models as accounts_models  # noqa: F401
+from .approvals import audit, models as approvals_models  # noqa: F401
+from .vessels import models as vessels_models  # noqa: F401
+from .db import Base
+
+metadata = Base.metadata

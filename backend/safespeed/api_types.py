@@ -1,0 +1,31 @@
+"""Field types shared by the request and response schemas of every domain."""
+
+from __future__ import annotations
+
+from typing import Annotated, Generic, TypeVar
+
+from pydantic import BaseModel, ConfigDict, Field, Strict
+
+# Strict: "20" is not a number here (a safety record must not guess); NaN and ±Infinity are refused.
+FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
+WholeNumber = Annotated[int, Strict()]
+
+T = TypeVar("T")
+
+
+class RequestModel(BaseModel):
+    """Request bodies: unknown fields are an error (a typo must not silently fall back to a default)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+class Page(BaseModel, Generic[T]):
+    items: list[T]
+    total: int
+    limit: int
+    offset: int
+
+
+class PageParams(BaseModel):
+    limit: int = Field(default=50, ge=1, le=200)
+    offset: int = Field(default=0, ge=0)

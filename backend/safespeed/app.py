@@ -1,0 +1,76 @@
+"""The ASGI application. `create_app()` mounts every domain's router under /api/v1 and leaves `/`
+and every other non-API path free for the browser app.
+
+To extend: add a module path to ROUTER_MODULES (its `router` is mounted under /api/v1) or to
+EXTENSION_MODULES (its `install(app)` runs last, e.g. to serve the browser app with a fallback)."""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+from fastapi import FastAPI
+from fastapi.responses import JSONResponse
+from sqlalchemy import text
+from sqlalchemy.exc import DBAPIError
+from sqlalchemy.orm import Session, sessionmaker
+
+from . import __version__
+from .accounts.deps import DbSession
+from .db import make_engine, make_session_factory
+from .problems import PROBLEM_MEDIA_TYPE, Problem, install_handlers
+from .settings import Settings, get_settings
+from .web import BodySizeLimit, SecurityHeaders
+
+API_PREFIX = "/api/v1"
+ROUTER_MODULES: tuple[str, ...] = (
+    "safespeed.accounts.routes",
+    "safespeed.vessels.routes",
+    "safespeed.approvals.routes",
+)
+EXTENSION_MODULES: tuple[str, ...] = ()
+
+
+def create_app(settings: Settings | None = None, *, session_factory: sessionmaker[Session] | None = None) -> FastAPI:
+    """session_factory: for tests that run each request inside a transaction they roll back."""
+    settings = settings or get_settings()
+    app = FastAPI(
+        title="safespeed",
+        version=__version__,
+        summary="Lumbar-fracture-prevention bridge charts, their approval by the inspection body, and REST",
+        openapi_url=f"{API_PREFIX}/openapi.json",
+        docs_url="/api/docs",
+        redoc_url=None,
+    )
+    app.state.settings = settings
+    if session_factory is None:
+        app.state.engine = make_engine(settings.database_url)
+        session_factory = make_session_factory(app.state.engine)
+    app.state.session_factory = session_factory
+
+    install_handlers(app)
+    app.add_middleware(SecurityHeaders, api_prefix=API_PREFIX)
+    app.add_middleware(BodySizeLimit, max_bytes=settings.max_request_body_bytes)
+
+    for module in ROUTER_MODULES:
+        imported = importlib.import_module(module)
+        app.include_router(imported.router, prefix=API_PREFIX)
+
+    @app.get("/healthz", tags=["operations"])
+    def healthz() -> dict[str, Any]:
+        """The process is up (says nothing about the database)."""
+        return {"status": "ok", "version": __version__}
+
+    @app.get("/readyz", tags=["operations"])
+    def readyz(db: DbSession) -> Any:
+        """Ready to serve: the database answers. 503 otherwise, so a proxy takes this process out."""
+        try:
+            db.execute(text("SELECT 1"))
+        except DBAPIError:
+            problem = Problem(503, "Service Unavailable", "The database is unreachable.", headers={"Retry-After": "5"})
+            return JSONResponse(problem.body(), status_code=503, media_type=PROBLEM_MEDIA_TYPE, headers=problem.headers)
+        return {"status": "ready"}
+
+    for module in EXTENSION_MODULES:
+        importlib.import_module(module).install(app)
+    return app

@@ -1,0 +1,82 @@
+from __future__ import annotations
+
+import uuid
+from typing import Annotated, Literal
+
+from fastapi import APIRouter, Depends, status
+
+from ..accounts.deps import CurrentPrincipal, DbSession
+from ..api_types import Page, PageParams
+from . import service
+from .schemas import (
+    ApprovalOut,
+    AuditEntryOut,
+    Rejection,
+    ReviewDecision,
+    Revocation,
+    SubmissionCreate,
+    SubmissionOut,
+    VerificationOut,
+)
+
+router = APIRouter(tags=["approvals"])
+
+
+def _out(db, submission) -> SubmissionOut:
+    return SubmissionOut.model_validate(service.submission_view(db, submission))
+
+
+@router.post("/vessels/{vessel_id}/submissions", response_model=SubmissionOut, status_code=status.HTTP_201_CREATED)
+def submit(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession, body: SubmissionCreate | None = None) -> SubmissionOut:
+    return _out(db, service.submit(db, principal, vessel_id, body or SubmissionCreate()))
+
+
+@router.get("/submissions", response_model=Page[SubmissionOut])
+def list_submissions(
+    principal: CurrentPrincipal,
+    db: DbSession,
+    page: Annotated[PageParams, Depends()],
+    status: Literal["submitted", "approved", "rejected", "withdrawn"] | None = None,
+    vessel_id: uuid.UUID | None = None,
+) -> Page[SubmissionOut]:
+    items, total = service.list_submissions(db, principal, page.limit, page.offset, status, vessel_id)
+    return Page[SubmissionOut](items=[_out(db, s) for s in items], total=total, limit=page.limit, offset=page.offset)
+
+
+@router.get("/submissions/{submission_id}", response_model=SubmissionOut)
+def get_submission(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> SubmissionOut:
+    return _out(db, service.submission_for_principal(db, principal, submission_id))
+
+
+@router.post("/submissions/{submission_id}/approve", response_model=SubmissionOut)
+def approve(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession, body: ReviewDecision | None = None) -> SubmissionOut:
+    return _out(db, service.approve(db, principal, submission_id, body.comment if body else None))
+
+
+@router.post("/submissions/{submission_id}/reject", response_model=SubmissionOut)
+def reject(submission_id: uuid.UUID, body: Rejection, principal: CurrentPrincipal, db: DbSession) -> SubmissionOut:
+    return _out(db, service.reject(db, principal, submission_id, body.comment))
+
+
+@router.post("/submissions/{submission_id}/withdraw", response_model=SubmissionOut)
+def withdraw(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> SubmissionOut:
+    return _out(db, service.withdraw(db, principal, submission_id))
+
+
+@router.post("/approvals/{number}/revoke", response_model=ApprovalOut)
+def revoke(number: str, body: Revocation, principal: CurrentPrincipal, db: DbSession) -> ApprovalOut:
+    return ApprovalOut.model_validate(service.approval_view(db, service.revoke(db, principal, number, body.reason)))
+
+
+@router.get("/verify/{number}", response_model=VerificationOut, tags=["public"])
+def verify(number: str, db: DbSession) -> VerificationOut:
+    """Public: anyone holding a sheet checks its approval number here, without logging in."""
+    return VerificationOut.model_validate(service.verification(db, number))
+
+
+@router.get("/audit", response_model=Page[AuditEntryOut])
+def audit_log(
+    principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()], entity_id: str | None = None
+) -> Page[AuditEntryOut]:
+    entries, total = service.list_audit(db, principal, page.limit, page.offset, entity_id)
+    return Page[AuditEntryOut](items=[AuditEntryOut.model_validate(e) for e in entries], total=total, limit=page.limit, offset=page.offset)

@@ -1,0 +1,289 @@
+from __future__ import annotations
+
+import json
+import uuid
+from typing import Any
+
+from sqlalchemy import func, or_, select
+from sqlalchemy.exc import IntegrityError
+from sqlalchemy.orm import Session
+
+from ..accounts.models import Organisation
+from ..accounts.principal import Principal
+from ..db import utcnow
+from ..problems import conflict, forbidden, not_found
+from ..vessels import service as vessels
+from ..vessels.models import ChartRecord, Vessel, VesselRevision
+from .audit import AuditEntry, record
+from .models import Approval, ApprovalCounter, Submission
+from .schemas import SubmissionCreate
+
+APPROVAL_PREFIX = "JCI"
+
+
+def _snapshot(submission: Submission) -> dict[str, Any]:
+    return {"status": submission.status, "reviewed_by": submission.reviewed_by, "review_comment": submission.review_comment}
+
+
+def submission_for_principal(db: Session, principal: Principal, submission_id: uuid.UUID, *, for_update: bool = False) -> Submission:
+    query = select(Submission).where(Submission.id == submission_id)
+    if not principal.is_inspector:
+        query = query.where(Submission.organisation_id == principal.organisation_id)
+    if for_update:
+        query = query.with_for_update().execution_options(populate_existing=True)
+    submission = db.scalar(query)
+    if submission is None:
+        raise not_found("submission")
+    return submission
+
+
+def submit(db: Session, principal: Principal, vessel_id: uuid.UUID, body: SubmissionCreate) -> Submission:
+    """Submit a revision's chart to the inspection body; the revision is locked from here on."""
+    vessel = vessels.vessel_for_principal(db, principal, vessel_id, for_update=True)
+    vessels.require_editor(principal, vessel)
+    if vessel.archived:
+        raise conflict("The vessel is archived.")
+    open_submission = db.scalar(select(Submission.id).where(Submission.vessel_id == vessel.id, Submission.status == "submitted"))
+    if open_submission is not None:
+        raise conflict("This vessel already has a submission under review; withdraw it first.")
+    revision = vessels.revision_of(db, vessel, body.revision)
+    options = body.options.model_dump() if body.options is not None else None
+    chart = vessels.chart_for_revision(db, vessel, revision, options)
+    revision.locked = True
+    submission = Submission(
+        organisation_id=vessel.organisation_id,
+        vessel_id=vessel.id,
+        revision_id=revision.id,
+        chart_id=chart.id,
+        status="submitted",
+        comment=body.comment,
+        submitted_by=principal.actor,
+    )
+    db.add(submission)
+    db.flush()
+    record(db, principal, "submission.create", "submission", submission.id, organisation_id=vessel.organisation_id,
+           after={"vessel_id": str(vessel.id), "revision": revision.number, "chart_digest": chart.digest})
+    db.commit()
+    return submission
+
+
+def _require_reviewer(principal: Principal) -> None:
+    if not principal.can_review:
+        raise forbidden("Only a reviewer of the inspection body decides on submissions.")
+
+
+def _open_for_review(db: Session, principal: Principal, submission_id: uuid.UUID) -> Submission:
+    submission = submission_for_principal(db, principal, submission_id, for_update=True)
+    _require_reviewer(principal)
+    if submission.status != "submitted":
+        raise conflict(f"The submission is {submission.status}, not under review.")
+    return submission
+
+
+def _next_approval_number(db: Session, year: int) -> tuple[int, str]:
+    query = select(ApprovalCounter).where(ApprovalCounter.year == year).with_for_update().execution_options(populate_existing=True)
+    counter = db.scalar(query)
+    if counter is None:
+        try:
+            with db.begin_nested():
+                db.add(ApprovalCounter(year=year, last_sequence=0))
+                db.flush()
+        except IntegrityError:  # another approval opened the year at the same moment
+            pass
+        counter = db.scalar(query)
+    counter.last_sequence += 1
+    return counter.last_sequence, f"{APPROVAL_PREFIX}-{year}-{counter.last_sequence:06d}"
+
+
+def approve(db: Session, principal: Principal, submission_id: uuid.UUID, comment: str | None) -> Submission:
+    """Approve: number the approval, and supersede the vessel's earlier valid approval."""
+    submission = _open_for_review(db, principal, submission_id)
+    before = _snapshot(submission)
+    now = utcnow()
+    sequence, number = _next_approval_number(db, now.year)
+    approval = Approval(
+        number=number,
+        year=now.year,
+        sequence=sequence,
+        submission_id=submission.id,
+        vessel_id=submission.vessel_id,
+        revision_id=submission.revision_id,
+        chart_id=submission.chart_id,
+        approving_organisation_id=principal.organisation_id,
+        approved_at=now,
+        approved_by=principal.actor,
+        status="valid",
+    )
+    db.add(approval)
+    db.flush()
+    earlier = db.scalars(
+        select(Approval).where(Approval.vessel_id == submission.vessel_id, Approval.status == "valid", Approval.id != approval.id)
+    ).all()
+    for old in earlier:
+        old.status = "superseded"
+        old.superseded_at = now
+        old.superseded_by_id = approval.id
+        record(db, principal, "approval.supersede", "approval", old.number, organisation_id=submission.organisation_id,
+               before={"status": "valid"}, after={"status": "superseded", "superseded_by": number})
+    submission.status = "approved"
+    submission.reviewed_at = now
+    submission.reviewed_by = principal.actor
+    submission.review_comment = comment
+    record(db, principal, "submission.approve", "submission", submission.id, organisation_id=submission.organisation_id,
+           before=before, after={**_snapshot(submission), "approval_number": number})
+    db.commit()
+    return submission
+
+
+def reject(db: Session, principal: Principal, submission_id: uuid.UUID, comment: str) -> Submission:
+    submission = _open_for_review(db, principal, submission_id)
+    before = _snapshot(submission)
+    submission.status = "rejected"
+    submission.reviewed_at = utcnow()
+    submission.reviewed_by = principal.actor
+    submission.review_comment = comment
+    record(db, principal, "submission.reject", "submission", submission.id, organisation_id=submission.organisation_id,
+           before=before, after=_snapshot(submission))
+    db.commit()
+    return submission
+
+
+def withdraw(db: Session, principal: Principal, submission_id: uuid.UUID) -> Submission:
+    submission = submission_for_principal(db, principal, submission_id, for_update=True)
+    if not principal.can_edit_vessels or submission.organisation_id != principal.organisation_id:
+        raise forbidden("Only an editor of the operating organisation withdraws its submissions.")
+    if submission.status != "submitted":
+        raise conflict(f"The submission is {submission.status}; only one under review can be withdrawn.")
+    before = _snapshot(submission)
+    submission.status = "withdrawn"
+    record(db, principal, "submission.withdraw", "submission", submission.id, organisation_id=submission.organisation_id,
+           before=before, after=_snapshot(submission))
+    db.commit()
+    return submission
+
+
+def list_submissions(db: Session, principal: Principal, limit: int, offset: int, status: str | None,
+                     vessel_id: uuid.UUID | None) -> tuple[list[Submission], int]:
+    where = []
+    if not principal.is_inspector:
+        where.append(Submission.organisation_id == principal.organisation_id)
+    if status is not None:
+        where.append(Submission.status == status)
+    if vessel_id is not None:
+        where.append(Submission.vessel_id == vessel_id)
+    total = db.scalar(select(func.count()).select_from(Submission).where(*where))
+    items = db.scalars(
+        select(Submission).where(*where).order_by(Submission.submitted_at.desc(), Submission.id).limit(limit).offset(offset)
+    ).all()
+    return list(items), total
+
+
+def approval_by_number(db: Session, number: str, *, for_update: bool = False) -> Approval:
+    query = select(Approval).where(Approval.number == number)
+    if for_update:
+        query = query.with_for_update().execution_options(populate_existing=True)
+    approval = db.scalar(query)
+    if approval is None:
+        raise not_found("approval")
+    return approval
+
+
+def revoke(db: Session, principal: Principal, number: str, reason: str) -> Approval:
+    approval = approval_by_number(db, number, for_update=True)
+    _require_reviewer(principal)
+    if approval.status == "revoked":
+        raise conflict("The approval is already revoked.")
+    before = {"status": approval.status}
+    approval.status = "revoked"
+    approval.revoked_at = utcnow()
+    approval.revoked_by = principal.actor
+    approval.revoke_reason = reason
+    organisation_id = db.scalar(select(Vessel.organisation_id).where(Vessel.id == approval.vessel_id))
+    record(db, principal, "approval.revoke", "approval", approval.number, organisation_id=organisation_id,
+           before=before, after={"status": "revoked", "reason": reason})
+    db.commit()
+    return approval
+
+
+def approval_view(db: Session, approval: Approval | None) -> dict[str, Any] | None:
+    if approval is None:
+        return None
+    superseded_by = db.scalar(select(Approval.number).where(Approval.id == approval.superseded_by_id)) if approval.superseded_by_id else None
+    return {
+        "number": approval.number,
+        "status": approval.status,
+        "approved_at": approval.approved_at,
+        "approved_by": approval.approved_by,
+        "superseded_at": approval.superseded_at,
+        "superseded_by": superseded_by,
+        "revoked_at": approval.revoked_at,
+        "revoke_reason": approval.revoke_reason,
+    }
+
+
+def submission_view(db: Session, submission: Submission) -> dict[str, Any]:
+    revision = db.get(VesselRevision, submission.revision_id)
+    organisation = db.get(Organisation, submission.organisation_id)
+    digest = db.scalar(select(ChartRecord.digest).where(ChartRecord.id == submission.chart_id))
+    approval = db.scalar(select(Approval).where(Approval.submission_id == submission.id))
+    return {
+        "id": submission.id,
+        "vessel_id": submission.vessel_id,
+        "vessel_name": revision.name,
+        "organisation": {"id": organisation.id, "name": organisation.name},
+        "revision": revision.number,
+        "status": submission.status,
+        "comment": submission.comment,
+        "submitted_at": submission.submitted_at,
+        "submitted_by": submission.submitted_by,
+        "reviewed_at": submission.reviewed_at,
+        "reviewed_by": submission.reviewed_by,
+        "review_comment": submission.review_comment,
+        "chart_digest": digest,
+        "approval": approval_view(db, approval),
+    }
+
+
+def verification(db: Session, number: str) -> dict[str, Any]:
+    approval = approval_by_number(db, number)
+    revision = db.get(VesselRevision, approval.revision_id)
+    organisation = db.get(Organisation, approval.approving_organisation_id)
+    digest = db.scalar(select(ChartRecord.digest).where(ChartRecord.id == approval.chart_id))
+    view = approval_view(db, approval)
+    return {
+        "approval_number": approval.number,
+        "status": approval.status,
+        "vessel_name": revision.name,
+        "registration_number": revision.registration_number,
+        "revision": revision.number,
+        "approved_at": approval.approved_at,
+        "approving_organisation": organisation.name,
+        "chart_digest": digest,
+        "superseded_by": view["superseded_by"],
+        "revoked_at": approval.revoked_at,
+    }
+
+
+def list_audit(db: Session, principal: Principal, limit: int, offset: int, entity_id: str | None) -> tuple[list[dict], int]:
+    """Administrators see their organisation's log; the inspection body also sees every submission
+    and approval change (but not the operators' own edits)."""
+    if principal.role not in ("org_admin", "system_admin", "reviewer"):
+        raise forbidden("Only administrators and reviewers read the audit log.")
+    where = []
+    if principal.is_inspector:
+        where.append(or_(AuditEntry.organisation_id == principal.organisation_id,
+                         AuditEntry.entity_type.in_(("submission", "approval"))))
+    else:
+        where.append(AuditEntry.organisation_id == principal.organisation_id)
+    if entity_id is not None:
+        where.append(AuditEntry.entity_id == entity_id)
+    total = db.scalar(select(func.count()).select_from(AuditEntry).where(*where))
+    entries = db.scalars(select(AuditEntry).where(*where).order_by(AuditEntry.at.desc(), AuditEntry.id).limit(limit).offset(offset)).all()
+    return [
+        {
+            "id": e.id, "at": e.at, "actor": e.actor, "action": e.action, "entity_type": e.entity_type, "entity_id": e.entity_id,
+            "before": json.loads(e.before_json) if e.before_json else None,
+            "after": json.loads(e.after_json) if e.after_json else None,
+        }
+        for e in entries
+    ], total

@@ -1,0 +1,165 @@
+"""RFC 9457 problem details: every error the API gives is application/problem+json with, where
+input is at fault, the field (dotted path, list indices as segments: `seat_rows.2.position.value`),
+a message and the allowed range."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from sqlalchemy.exc import DBAPIError, OperationalError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from .method.errors import InvalidInput
+
+PROBLEM_MEDIA_TYPE = "application/problem+json"
+log = logging.getLogger("safespeed.problems")
+
+
+@dataclass
+class FieldError:
+    field: str
+    message: str
+    allowed: str | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"field": self.field, "message": self.message, "allowed": self.allowed}
+
+
+@dataclass
+class Problem(Exception):
+    status: int
+    title: str
+    detail: str | None = None
+    errors: list[FieldError] = field(default_factory=list)
+    headers: dict[str, str] | None = None
+
+    def body(self) -> dict[str, Any]:
+        body: dict[str, Any] = {
+            "type": "about:blank" if not self.errors else "/problems/invalid-input",
+            "title": self.title,
+            "status": self.status,
+            "detail": self.detail,
+        }
+        if self.errors:
+            body["errors"] = [e.as_dict() for e in self.errors]
+        return body
+
+
+def not_found(what: str = "resource") -> Problem:
+    return Problem(404, "Not Found", f"No such {what}.")
+
+
+def forbidden(detail: str) -> Problem:
+    return Problem(403, "Forbidden", detail)
+
+
+def conflict(detail: str) -> Problem:
+    return Problem(409, "Conflict", detail)
+
+
+def invalid(field_path: str, message: str, allowed: str | None = None) -> Problem:
+    return Problem(422, "Unprocessable Content", message, [FieldError(field_path, message, allowed)])
+
+
+def problem_response(problem: Problem) -> JSONResponse:
+    return JSONResponse(problem.body(), status_code=problem.status, media_type=PROBLEM_MEDIA_TYPE, headers=problem.headers)
+
+
+# Bodies and query strings are named by their own fields: `particulars.lpp_m`, not `body.particulars.lpp_m`.
+_LOCATION_PREFIXES = {"body", "query", "path", "header", "cookie"}
+
+
+def _field_path(loc: tuple[Any, ...]) -> str:
+    parts = list(loc)
+    if parts and parts[0] in _LOCATION_PREFIXES:
+        parts = parts[1:]
+    # Discriminated/union members add their tag (e.g. "float") to the location; it names no field.
+    parts = [p for p in parts if not (isinstance(p, str) and p in {"float", "int", "str", "list[float]", "function-after[_finite(), float]"})]
+    return ".".join(str(p) for p in parts) or "body"
+
+
+def _allowed(error: dict[str, Any]) -> str | None:
+    ctx = error.get("ctx") or {}
+    bounds = [f"{symbol} {ctx[key]}" for key, symbol in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")) if key in ctx]
+    if bounds:
+        return " and ".join(bounds)
+    kind = error.get("type", "")
+    if kind in {"finite_number", "float_type", "float_parsing"}:
+        return "a finite number"
+    if kind in {"int_type", "int_parsing", "int_from_float"}:
+        return "a whole number"
+    if kind in {"string_type"}:
+        return "a string"
+    if kind in {"bool_type"}:
+        return "true or false"
+    if kind == "literal_error" and "expected" in ctx:
+        return f"one of {ctx['expected']}"
+    if kind in {"too_short", "too_long"}:
+        low, high = ctx.get("min_length"), ctx.get("max_length")
+        if kind == "too_short":
+            return f"at least {low}"
+        return f"at most {high}"
+    if kind == "string_too_short":
+        return f"at least {ctx.get('min_length')} characters"
+    if kind == "string_too_long":
+        return f"at most {ctx.get('max_length')} characters"
+    if kind == "extra_forbidden":
+        return "no such field"
+    if kind == "missing":
+        return "required"
+    return ctx.get("allowed")
+
+
+def validation_problem(errors: list[dict[str, Any]]) -> Problem:
+    field_errors = [FieldError(_field_path(tuple(e.get("loc", ()))), e.get("msg", "invalid"), _allowed(e)) for e in errors]
+    detail = "; ".join(f"{e.field}: {e.message}" for e in field_errors[:5])
+    return Problem(422, "Unprocessable Content", detail, field_errors)
+
+
+def invalid_input_problem(exc: InvalidInput, field_names: dict[str, str] | None = None) -> Problem:
+    """The engine's InvalidInput as a 422 naming the API field (engine parameter names mapped)."""
+    name = (field_names or {}).get(exc.parameter, exc.parameter)
+    value = exc.value if isinstance(exc.value, (int, float, str)) else str(exc.value)
+    return invalid(name, f"{name}={value!r} is invalid", exc.allowed)
+
+
+def install_handlers(app: FastAPI) -> None:
+    @app.exception_handler(Problem)
+    async def _problem(_request: Request, exc: Problem) -> JSONResponse:
+        return problem_response(exc)
+
+    @app.exception_handler(RequestValidationError)
+    async def _validation(_request: Request, exc: RequestValidationError) -> JSONResponse:
+        return problem_response(validation_problem(list(exc.errors())))
+
+    @app.exception_handler(InvalidInput)
+    async def _invalid_input(_request: Request, exc: InvalidInput) -> JSONResponse:
+        return problem_response(invalid_input_problem(exc))
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http(_request: Request, exc: StarletteHTTPException) -> JSONResponse:
+        titles = {404: "Not Found", 405: "Method Not Allowed", 401: "Unauthorized", 403: "Forbidden", 413: "Content Too Large"}
+        return problem_response(
+            Problem(exc.status_code, titles.get(exc.status_code, "Error"), str(exc.detail), headers=getattr(exc, "headers", None))
+        )
+
+    @app.exception_handler(OperationalError)
+    async def _db_down(_request: Request, exc: OperationalError) -> JSONResponse:
+        log.warning("database unavailable: %s", exc.orig)
+        return problem_response(
+            Problem(503, "Service Unavailable", "The database is unavailable; try again shortly.", headers={"Retry-After": "5"})
+        )
+
+    @app.exception_handler(DBAPIError)
+    async def _db_error(_request: Request, exc: DBAPIError) -> JSONResponse:
+        if exc.connection_invalidated:
+            return problem_response(
+                Problem(503, "Service Unavailable", "The database connection was lost; try again.", headers={"Retry-After": "5"})
+            )
+        log.exception("database error")
+        return problem_response(Problem(500, "Internal Server Error", "A database error occurred."))

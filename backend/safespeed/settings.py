@@ -1,0 +1,62 @@
+"""Service configuration from the environment (prefix SAFESPEED_), e.g. SAFESPEED_DATABASE_URL."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, model_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+DEVELOPMENT_SECRET_KEY = "development-only-secret-key-do-not-use-in-production"
+# backend/safespeed/settings.py → repository root; right for a source checkout and an editable install.
+REPOSITORY_ROOT = Path(__file__).resolve().parents[2]
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="SAFESPEED_", extra="ignore")
+
+    environment: Literal["development", "test", "production"] = "production"
+    database_url: str = f"sqlite:///{REPOSITORY_ROOT / 'var' / 'safespeed.db'}"
+    secret_key: str = DEVELOPMENT_SECRET_KEY
+    migrations_dir: Path = REPOSITORY_ROOT / "migrations"
+    public_base_url: str = "http://127.0.0.1:8000"
+    """Where the service is reached from outside: the verification links (QR codes) point here."""
+
+    session_cookie_name: str = "safespeed_session"
+    session_cookie_secure: bool | None = None
+    """None: secure everywhere but in development (plain-http localhost)."""
+    session_max_age_s: int = Field(default=12 * 3600, gt=0)
+
+    login_max_failures_per_email: int = Field(default=5, gt=0)
+    login_max_failures_per_client: int = Field(default=20, gt=0)
+    login_failure_window_s: int = Field(default=15 * 60, gt=0)
+
+    max_request_body_bytes: int = Field(default=1_000_000, gt=0)
+    demo_password: str | None = None
+
+    @model_validator(mode="after")
+    def _refuse_default_secret(self) -> "Settings":
+        if self.environment != "development" and self.secret_key == DEVELOPMENT_SECRET_KEY:
+            raise ValueError(
+                "SAFESPEED_SECRET_KEY must be set outside development (SAFESPEED_ENVIRONMENT=development)"
+            )
+        if self.environment != "development" and len(self.secret_key) < 32:
+            raise ValueError("SAFESPEED_SECRET_KEY must be at least 32 characters")
+        return self
+
+    @property
+    def cookie_secure(self) -> bool:
+        if self.session_cookie_secure is not None:
+            return self.session_cookie_secure
+        return self.environment != "development"
+
+    @property
+    def is_sqlite(self) -> bool:
+        return self.database_url.startswith("sqlite")
+
+
+@lru_cache
+def get_settings() -> Settings:
+    return Settings()

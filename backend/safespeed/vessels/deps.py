@@ -1,0 +1,20 @@
+"""Reusable dependency for routes under /vessels/{vessel_id}: the vessel, tenancy-checked (404
+for another organisation's vessel)."""
+
+from __future__ import annotations
+
+import uuid
+from typing import Annotated
+
+from fastapi import Depends
+
+from ..accounts.deps import CurrentPrincipal, DbSession
+from .models import Vessel
+from .service import vessel_for_principal
+
+
+def visible_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Vessel:
+    return vessel_for_principal(db, principal, vessel_id)
+
+
+VisibleVessel = Annotated[Vessel, Depends(visible_vessel)]

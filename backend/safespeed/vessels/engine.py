@@ -1,0 +1,196 @@
+"""Thin adapter between the API and the pure engine (safespeed.method): API shapes in, engine
+calls, engine errors renamed to the API's field paths, envelope flags turned into warnings."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from .. import method
+from ..method.chart import DEFAULT_BANDS_M
+from ..method.envelope import LIMITS
+from ..problems import invalid, invalid_input_problem
+
+# Engine parameter → API field, for requests that carry particulars + seat_rows + options.
+CHART_FIELDS = {
+    "lpp_m": "particulars.lpp_m",
+    "beam_m": "particulars.beam_m",
+    "deadrise_deg": "particulars.deadrise_deg",
+    "service_speed_kn": "particulars.service_speed_kn",
+    "min_speed_kn": "particulars.min_speed_kn",
+    "lcg_ss": "particulars.lcg_ss",
+    "seat_ss": "seat_rows",
+    "bands_m": "options.bands_m",
+    "threshold_g": "options.criterion.threshold_g",
+    "criterion": "options.criterion.kind",
+    "mode": "options.mode",
+}
+ESTIMATE_FIELDS = {**CHART_FIELDS, "threshold_g": "criterion.threshold_g", "criterion": "criterion.kind", "mode": "mode"}
+
+# Which input a flag is about, so that the editor can show the warning beside the field.
+FLAG_FIELDS = {
+    "lpp_m": "particulars.lpp_m",
+    "lpp_over_b": "particulars.beam_m",
+    "deadrise_deg": "particulars.deadrise_deg",
+    "speed_kn": "particulars.service_speed_kn",
+    "froude_extrapolated": "particulars.service_speed_kn",
+    "hs_m": "options.bands_m",
+    "t1_s": "options.bands_m",
+    "wavelength_m": "options.bands_m",
+    "limit_hs_above_3m": "limit_wave",
+}
+
+
+def canonical_json(value: Any) -> str:
+    """The one serialisation digests are taken of: sorted keys, no spaces, shortest float repr."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+
+
+def sha256_hex(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def ss_from_position(ref: str, value: float, lpp_m: float) -> float:
+    """ss = 10·x_from_AP/Lpp, x_from_AP = Lpp − x_from_FP."""
+    if ref == "ss":
+        return float(value)
+    from_ap_m = value if ref == "from_ap_m" else lpp_m - value
+    return 10.0 * from_ap_m / lpp_m
+
+
+def seat_rows_with_ss(rows: Sequence[Mapping[str, Any]], lpp_m: float, field_prefix: str = "seat_rows") -> list[dict]:
+    """Rows as {label, seats, position{ref,value}, ss}; a position outside the hull is a 422 naming it."""
+    out = []
+    for index, row in enumerate(rows):
+        ref, value = row["position"]["ref"], float(row["position"]["value"])
+        ss = ss_from_position(ref, value, lpp_m)
+        if not 0.0 <= ss <= 10.0:
+            allowed = "0–10" if ref == "ss" else f"0–{lpp_m:g} m (ss 0–10 for Lpp {lpp_m:g} m)"
+            raise invalid(
+                f"{field_prefix}.{index}.position.value",
+                f"seat row {index + 1} lies at ss {ss:.3g}, outside the hull",
+                allowed,
+            )
+        out.append({"label": row.get("label") or str(index + 1), "seats": int(row["seats"]), "position": {"ref": ref, "value": value}, "ss": ss})
+    return out
+
+
+def hull(particulars: Mapping[str, Any], field_names: Mapping[str, str] = CHART_FIELDS) -> method.Hull:
+    try:
+        return method.Hull(particulars["lpp_m"], particulars["beam_m"], particulars["deadrise_deg"])
+    except method.InvalidInput as exc:
+        raise invalid_input_problem(exc, dict(field_names)) from None
+
+
+def criterion(kind: str, threshold_g: float | None, lcg_ss: float | None, field_names: Mapping[str, str]) -> method.Criterion:
+    try:
+        return method.Criterion(kind=kind, threshold_g=threshold_g, lcg_ss=lcg_ss if kind == "hsc" else None)
+    except method.InvalidInput as exc:
+        raise invalid_input_problem(exc, dict(field_names)) from None
+
+
+def resolved_options(options: Mapping[str, Any], particulars: Mapping[str, Any]) -> dict[str, Any]:
+    """Options with every default filled in, as stored with a chart and digested."""
+    crit = options.get("criterion") or {}
+    return {
+        "mode": options.get("mode", "exact"),
+        "criterion": {"kind": crit.get("kind", "downward"), "threshold_g": crit.get("threshold_g")},
+        "bands_m": [float(b) for b in options.get("bands_m", DEFAULT_BANDS_M)],
+        "min_speed_kn": float(options["min_speed_kn"] if options.get("min_speed_kn") is not None else particulars["min_speed_kn"]),
+        "mitigation": bool(options.get("mitigation", True)),
+        "over_top_band": options.get("over_top_band", "suspend"),
+    }
+
+
+def compute_chart(particulars: Mapping[str, Any], seat_rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> dict:
+    """The engine's chart dict for rows that already carry their ss; options as resolved_options gives."""
+    hull_ = hull(particulars)
+    crit = criterion(options["criterion"]["kind"], options["criterion"]["threshold_g"], particulars.get("lcg_ss"), CHART_FIELDS)
+    min_speed = options["min_speed_kn"]
+    if min_speed > particulars["service_speed_kn"]:
+        raise invalid("options.min_speed_kn" if min_speed != particulars["min_speed_kn"] else "particulars.min_speed_kn",
+                      "the minimum speed is above the service speed", f"<= {particulars['service_speed_kn']:g} kn")
+    try:
+        chart = method.build_chart(
+            hull_,
+            [method.SeatRow(row["ss"], row["label"]) for row in seat_rows],
+            particulars["service_speed_kn"],
+            min_speed_kn=min_speed,
+            bands_m=options["bands_m"],
+            mode=options["mode"],
+            criterion=crit,
+            mitigation=options["mitigation"],
+            over_top_band=options["over_top_band"],
+        )
+    except method.InvalidInput as exc:
+        raise invalid_input_problem(exc, CHART_FIELDS) from None
+    return chart.as_dict()
+
+
+def warnings_for(flags: Sequence[str]) -> list[dict[str, str]]:
+    return [
+        {"field": FLAG_FIELDS.get(code, code), "code": code, "message": LIMITS[code].en, "message_ja": LIMITS[code].ja}
+        for code in flags
+        if code in LIMITS
+    ]
+
+
+def _list(array: np.ndarray) -> list:
+    return np.asarray(array, dtype=float).tolist()
+
+
+def acceleration(request: Mapping[str, Any]) -> dict:
+    hull_ = hull(request["particulars"], ESTIMATE_FIELDS)
+    ss = request["ss"] if isinstance(request["ss"], list) else [request["ss"]]
+    try:
+        result = method.vertical_acceleration(
+            hull_, np.asarray(ss, dtype=float), request["speed_kn"], request["hs_m"], request.get("t1_s"),
+            mitigation=request.get("mitigation", True),
+        )
+    except method.InvalidInput as exc:
+        raise invalid_input_problem(exc, ESTIMATE_FIELDS) from None
+
+    def stats(s) -> dict:
+        return {"mean_g": _list(s.mean_g), "significant_g": _list(s.significant_g), "max_1000_g": _list(s.max_1000_g)}
+
+    flags = [result.flags((i,)) for i in range(len(ss))]
+    all_flags = sorted({f for per_ss in flags for f in per_ss})
+    return {
+        "ss": [float(s) for s in ss],
+        "speed_kn": request["speed_kn"],
+        "hs_m": request["hs_m"],
+        "down": stats(result.down),
+        "up": stats(result.up),
+        "froude": float(np.asarray(result.froude).flat[0]),
+        "flags": flags,
+        "warnings": warnings_for(all_flags),
+    }
+
+
+def limit_speed(request: Mapping[str, Any]) -> dict:
+    particulars = request["particulars"]
+    hull_ = hull(particulars, ESTIMATE_FIELDS)
+    crit_in = request.get("criterion") or {}
+    crit = criterion(crit_in.get("kind", "downward"), crit_in.get("threshold_g"), particulars.get("lcg_ss"), ESTIMATE_FIELDS)
+    ss = np.asarray(request["ss"], dtype=float)
+    hs = np.asarray(request["hs_m"], dtype=float)
+    try:
+        result = method.limit_speed(
+            hull_, ss[:, None], hs[None, :], particulars["service_speed_kn"], criterion=crit,
+            t1_s=request.get("t1_s"), mitigation=request.get("mitigation", True), mode=request.get("mode", "exact"),
+        )
+    except method.InvalidInput as exc:
+        raise invalid_input_problem(exc, ESTIMATE_FIELDS) from None
+    speeds = [[None if np.isnan(v) else float(v) for v in row] for row in np.asarray(result.speed_kn, dtype=float)]
+    return {
+        "ss": ss.tolist(),
+        "hs_m": hs.tolist(),
+        "service_speed_kn": particulars["service_speed_kn"],
+        "mode": request.get("mode", "exact"),
+        "criterion": crit.as_dict(),
+        "speed_kn": speeds,
+    }

@@ -1,0 +1,146 @@
+from __future__ import annotations
+
+import uuid
+from typing import Annotated, Literal
+
+from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
+
+from ..accounts.deps import CurrentPrincipal, DbSession
+from ..api_types import Page, PageParams
+from ..problems import invalid
+from . import engine, service
+from .deps import VisibleVessel
+from .schemas import (
+    EstimateAccelerationRequest,
+    EstimateChartRequest,
+    EstimateLimitSpeedRequest,
+    RevisionOut,
+    RevisionSummary,
+    VesselCreate,
+    VesselOut,
+    VesselPatch,
+)
+
+router = APIRouter(tags=["vessels"])
+estimate_router = APIRouter(prefix="/estimate", tags=["estimate"])
+
+
+def _vessel_response(db, vessel, response: Response) -> VesselOut:
+    response.headers["ETag"] = service.etag(vessel)
+    return VesselOut.model_validate(service.vessel_view(db, vessel))
+
+
+@router.get("/vessels", response_model=Page[VesselOut])
+def list_vessels(
+    principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()], archived: bool = False
+) -> Page[VesselOut]:
+    vessels, total = service.list_vessels(db, principal, page.limit, page.offset, archived)
+    items = [VesselOut.model_validate(service.vessel_view(db, v)) for v in vessels]
+    return Page[VesselOut](items=items, total=total, limit=page.limit, offset=page.offset)
+
+
+@router.post("/vessels", response_model=VesselOut, status_code=status.HTTP_201_CREATED)
+def create_vessel(body: VesselCreate, principal: CurrentPrincipal, db: DbSession, response: Response) -> VesselOut:
+    vessel = service.create_vessel(db, principal, body)
+    response.headers["Location"] = f"/api/v1/vessels/{vessel.id}"
+    return _vessel_response(db, vessel, response)
+
+
+@router.get("/vessels/{vessel_id}", response_model=VesselOut)
+def get_vessel(vessel: VisibleVessel, db: DbSession, response: Response) -> VesselOut:
+    return _vessel_response(db, vessel, response)
+
+
+@router.patch("/vessels/{vessel_id}", response_model=VesselOut)
+def patch_vessel(
+    vessel_id: uuid.UUID,
+    body: VesselPatch,
+    principal: CurrentPrincipal,
+    db: DbSession,
+    response: Response,
+    if_match: Annotated[str | None, Header()] = None,
+) -> VesselOut:
+    vessel = service.update_vessel(db, principal, vessel_id, body, if_match)
+    return _vessel_response(db, vessel, response)
+
+
+@router.delete("/vessels/{vessel_id}", status_code=status.HTTP_204_NO_CONTENT)
+def delete_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Response:
+    service.delete_vessel(db, principal, vessel_id)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+@router.get("/vessels/{vessel_id}/revisions", response_model=Page[RevisionSummary])
+def list_revisions(vessel: VisibleVessel, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[RevisionSummary]:
+    revisions, total = service.list_revisions(db, vessel, page.limit, page.offset)
+    items = [RevisionSummary.model_validate(r, from_attributes=True) for r in revisions]
+    return Page[RevisionSummary](items=items, total=total, limit=page.limit, offset=page.offset)
+
+
+@router.get("/vessels/{vessel_id}/revisions/{number}", response_model=RevisionOut)
+def get_revision(vessel: VisibleVessel, number: Annotated[int, Path(ge=1)], db: DbSession) -> Response:
+    revision = service.revision_of(db, vessel, number)
+    body = engine.canonical_json(RevisionOut.model_validate(service.revision_snapshot(revision)).model_dump(mode="json"))
+    return Response(body, media_type="application/json")
+
+
+def _bands(text: str | None) -> list[float] | None:
+    if text is None:
+        return None
+    try:
+        bands = [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise invalid("bands", "bands must be comma-separated wave heights in metres", "e.g. 0.5,1,1.5,2") from None
+    if not bands or any(not (0 < b <= 20) for b in bands):
+        raise invalid("bands", "each band must be a wave height in metres", "> 0 and <= 20")
+    return bands
+
+
+@router.get("/vessels/{vessel_id}/chart", responses={200: {"content": {"application/json": {}}}})
+def get_chart(
+    vessel_id: uuid.UUID,
+    principal: CurrentPrincipal,
+    db: DbSession,
+    revision: Annotated[int | None, Query(ge=1)] = None,
+    mode: Literal["exact", "jci2014"] | None = None,
+    criterion: Literal["downward", "upward", "hsc"] | None = None,
+    threshold_g: Annotated[float | None, Query(gt=0, le=20, allow_inf_nan=False)] = None,
+    bands: Annotated[str | None, Query(max_length=200, description="comma-separated band upper edges [m]")] = None,
+    min_speed: Annotated[float | None, Query(ge=0, le=100, allow_inf_nan=False)] = None,
+    mitigation: bool | None = None,
+) -> Response:
+    """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
+    options and warnings. Without options, a submitted revision shows its submitted chart."""
+    given = {
+        "mode": mode,
+        "criterion": None if criterion is None and threshold_g is None else {"kind": criterion or "downward", "threshold_g": threshold_g},
+        "bands_m": _bands(bands),
+        "min_speed_kn": min_speed,
+        "mitigation": mitigation,
+    }
+    options = {k: v for k, v in given.items() if v is not None} or None
+    view = service.chart_view(db, principal, vessel_id, revision, options)
+    return Response(engine.canonical_json(view.document), media_type="application/json",
+                    headers={"ETag": f'"{view.chart.digest}"'})
+
+
+@estimate_router.post("/chart")
+def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> dict:
+    particulars = body.particulars.model_dump()
+    rows = engine.seat_rows_with_ss([r.model_dump() for r in body.seat_rows], particulars["lpp_m"])
+    options = engine.resolved_options(body.options.model_dump(), particulars)
+    result = engine.compute_chart(particulars, rows, options)
+    return {**result, "seat_rows": rows, "options": options, "warnings": engine.warnings_for(result["flags"])}
+
+
+@estimate_router.post("/acceleration")
+def estimate_acceleration(body: EstimateAccelerationRequest, principal: CurrentPrincipal) -> dict:
+    return engine.acceleration(body.model_dump())
+
+
+@estimate_router.post("/limit-speed")
+def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrincipal) -> dict:
+    return engine.limit_speed(body.model_dump())
+
+
+router.include_router(estimate_router)

@@ -1,0 +1,352 @@
+from __future__ import annotations
+
+import json
+import uuid
+from dataclasses import dataclass
+from typing import Any
+
+from sqlalchemy import delete, exists, func, select
+from sqlalchemy.exc import IntegrityError
+from sqlalchemy.orm import Session
+
+from ..accounts.principal import Principal
+from ..approvals.audit import record
+from ..approvals.models import Approval, Submission
+from ..db import utcnow
+from ..problems import Problem, conflict, forbidden, invalid, not_found
+from . import engine
+from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
+from .schemas import VesselCreate, VesselPatch
+
+PARTICULAR_FIELDS = ("lpp_m", "beam_m", "deadrise_deg", "service_speed_kn", "min_speed_kn", "lcg_ss")
+IDENTITY_FIELDS = ("name", "registration_number", "gross_tonnage", "hull_type_note")
+# Fields a PATCH may set to null (clearing them); the others must stay present.
+NULLABLE_FIELDS = {"registration_number", "gross_tonnage", "hull_type_note", "lcg_ss"}
+
+
+# --- tenancy -------------------------------------------------------------------------------------
+
+
+def visible_vessels(principal: Principal):
+    """Operators see their own organisation's vessels; the inspection body sees those submitted to it."""
+    if principal.is_inspector:
+        return exists().where(Submission.vessel_id == Vessel.id)
+    return Vessel.organisation_id == principal.organisation_id
+
+
+def vessel_for_principal(db: Session, principal: Principal, vessel_id: uuid.UUID, *, for_update: bool = False) -> Vessel:
+    """The vessel if this principal may see it, else 404 (never 403: existence is not disclosed)."""
+    query = select(Vessel).where(Vessel.id == vessel_id, visible_vessels(principal))
+    if for_update:
+        query = query.with_for_update().execution_options(populate_existing=True)
+    vessel = db.scalar(query)
+    if vessel is None:
+        raise not_found("vessel")
+    return vessel
+
+
+def require_editor(principal: Principal, vessel: Vessel | None = None) -> None:
+    if not principal.can_edit_vessels or (vessel is not None and vessel.organisation_id != principal.organisation_id):
+        raise forbidden("Only an editor of the operating organisation changes its vessels.")
+
+
+# --- revisions -----------------------------------------------------------------------------------
+
+
+def revision_of(db: Session, vessel: Vessel, number: int | None = None) -> VesselRevision:
+    number = vessel.current_revision_number if number is None else number
+    revision = db.scalar(select(VesselRevision).where(VesselRevision.vessel_id == vessel.id, VesselRevision.number == number))
+    if revision is None:
+        raise not_found("revision")
+    return revision
+
+
+def particulars_of(revision: VesselRevision) -> dict[str, Any]:
+    return {name: getattr(revision, name) for name in PARTICULAR_FIELDS}
+
+
+def seat_rows_of(revision: VesselRevision) -> list[dict[str, Any]]:
+    return [
+        {"label": r.label, "seats": r.seats, "position": {"ref": r.position_ref, "value": r.position_value}, "ss": r.ss}
+        for r in revision.seat_rows
+    ]
+
+
+def etag(vessel: Vessel) -> str:
+    return f'"{vessel.id}.{vessel.current_revision_number}"'
+
+
+def _checked(particulars: dict[str, Any], seat_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Validate a would-be revision like the engine will; returns the rows with their ss."""
+    engine.hull(particulars)
+    if particulars["min_speed_kn"] > particulars["service_speed_kn"]:
+        raise invalid("particulars.min_speed_kn", "the minimum speed is above the service speed",
+                      f"<= {particulars['service_speed_kn']:g} kn")
+    return engine.seat_rows_with_ss(seat_rows, particulars["lpp_m"])
+
+
+def _new_revision(vessel: Vessel, number: int, identity: dict[str, Any], particulars: dict[str, Any],
+                  rows: list[dict[str, Any]], principal: Principal) -> VesselRevision:
+    revision = VesselRevision(vessel_id=vessel.id, number=number, created_by=principal.actor, **identity, **particulars)
+    revision.seat_rows = [
+        SeatRowRecord(position_index=i, label=r["label"], seats=r["seats"], position_ref=r["position"]["ref"],
+                      position_value=r["position"]["value"], ss=r["ss"])
+        for i, r in enumerate(rows)
+    ]
+    return revision
+
+
+def create_vessel(db: Session, principal: Principal, body: VesselCreate) -> Vessel:
+    require_editor(principal)
+    particulars = body.particulars.model_dump()
+    rows = _checked(particulars, [r.model_dump() for r in body.seat_rows])
+    identity = {name: getattr(body, name) for name in IDENTITY_FIELDS}
+    vessel = Vessel(organisation_id=principal.organisation_id, current_revision_number=1)
+    db.add(vessel)
+    db.flush()
+    revision = _new_revision(vessel, 1, identity, particulars, rows, principal)
+    db.add(revision)
+    db.flush()
+    record(db, principal, "vessel.create", "vessel", vessel.id, organisation_id=vessel.organisation_id,
+           after=revision_snapshot(revision))
+    db.commit()
+    return vessel
+
+
+def _matches(if_match: str, current: str) -> bool:
+    candidates = [tag.strip().removeprefix("W/") for tag in if_match.split(",")]
+    return current in candidates
+
+
+def update_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID, body: VesselPatch, if_match: str | None) -> Vessel:
+    """A PATCH makes a new revision. The vessel row is locked (PostgreSQL) for the check-and-insert,
+    and the unique (vessel, number) refuses a second writer of the same number on any backend."""
+    vessel = vessel_for_principal(db, principal, vessel_id, for_update=True)
+    require_editor(principal, vessel)
+    if vessel.archived:
+        raise conflict("The vessel is archived.")
+    if not if_match:
+        raise Problem(428, "Precondition Required", "Send If-Match with the ETag of the revision you edited.")
+    if not _matches(if_match, etag(vessel)):
+        raise Problem(412, "Precondition Failed", "The vessel was changed since you read it; reload and edit again.")
+    patch = body.model_dump(exclude_unset=True)
+    for name, value in patch.items():
+        if value is None and name not in NULLABLE_FIELDS and name not in ("particulars", "seat_rows"):
+            raise invalid(name, f"{name} cannot be null", "a value")
+    for name, value in (patch.get("particulars") or {}).items():
+        if value is None and name not in NULLABLE_FIELDS:
+            raise invalid(f"particulars.{name}", f"particulars.{name} cannot be null", "a value")
+    if patch.get("particulars") is None and "particulars" in patch:
+        raise invalid("particulars", "particulars cannot be null", "an object")
+    if patch.get("seat_rows") is None and "seat_rows" in patch:
+        raise invalid("seat_rows", "seat_rows cannot be null", "one or more seat rows")
+
+    base = revision_of(db, vessel)
+    identity = {name: patch.get(name, getattr(base, name)) for name in IDENTITY_FIELDS}
+    particulars = {**particulars_of(base), **(patch.get("particulars") or {})}
+    # Rows entered in metres keep their metres; their ss follows a changed Lpp.
+    rows_in = patch["seat_rows"] if "seat_rows" in patch else seat_rows_of(base)
+    rows = _checked(particulars, rows_in)
+
+    number = vessel.current_revision_number + 1
+    revision = _new_revision(vessel, number, identity, particulars, rows, principal)
+    try:
+        with db.begin_nested():
+            db.add(revision)
+            vessel.current_revision_number = number
+            vessel.updated_at = utcnow()
+            db.flush()
+    except IntegrityError:
+        db.rollback()
+        raise Problem(412, "Precondition Failed", "Another edit of this revision landed first; reload and edit again.") from None
+    record(db, principal, "vessel.update", "vessel", vessel.id, organisation_id=vessel.organisation_id,
+           before=revision_snapshot(base), after=revision_snapshot(revision))
+    db.commit()
+    return vessel
+
+
+def delete_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID) -> str:
+    """Archive a vessel that was ever submitted (its records must stay); delete one that never was."""
+    vessel = vessel_for_principal(db, principal, vessel_id, for_update=True)
+    require_editor(principal, vessel)
+    submitted = db.scalar(select(exists().where(Submission.vessel_id == vessel.id)))
+    if submitted:
+        if not vessel.archived:
+            vessel.archived = True
+            vessel.updated_at = utcnow()
+            record(db, principal, "vessel.archive", "vessel", vessel.id, organisation_id=vessel.organisation_id,
+                   before={"archived": False}, after={"archived": True})
+        db.commit()
+        return "archived"
+    snapshot = revision_snapshot(revision_of(db, vessel))
+    revision_ids = select(VesselRevision.id).where(VesselRevision.vessel_id == vessel.id)
+    db.execute(delete(ChartRecord).where(ChartRecord.revision_id.in_(revision_ids)))
+    db.execute(delete(SeatRowRecord).where(SeatRowRecord.revision_id.in_(revision_ids)))
+    db.execute(delete(VesselRevision).where(VesselRevision.vessel_id == vessel.id))
+    db.delete(vessel)
+    record(db, principal, "vessel.delete", "vessel", vessel_id, organisation_id=principal.organisation_id, before=snapshot)
+    db.commit()
+    return "deleted"
+
+
+def list_vessels(db: Session, principal: Principal, limit: int, offset: int, include_archived: bool) -> tuple[list[Vessel], int]:
+    where = [visible_vessels(principal)]
+    if not include_archived:
+        where.append(Vessel.archived.is_(False))
+    total = db.scalar(select(func.count()).select_from(Vessel).where(*where))
+    vessels = db.scalars(select(Vessel).where(*where).order_by(Vessel.created_at, Vessel.id).limit(limit).offset(offset)).all()
+    return list(vessels), total
+
+
+def list_revisions(db: Session, vessel: Vessel, limit: int, offset: int) -> tuple[list[VesselRevision], int]:
+    where = VesselRevision.vessel_id == vessel.id
+    total = db.scalar(select(func.count()).select_from(VesselRevision).where(where))
+    revisions = db.scalars(select(VesselRevision).where(where).order_by(VesselRevision.number).limit(limit).offset(offset)).all()
+    return list(revisions), total
+
+
+# --- views ---------------------------------------------------------------------------------------
+
+
+def revision_snapshot(revision: VesselRevision) -> dict[str, Any]:
+    """A revision as the API shows it. Built from immutable columns only, so that an approved
+    revision reads back byte-identical whatever happens to the vessel later."""
+    return {
+        "number": revision.number,
+        **{name: getattr(revision, name) for name in IDENTITY_FIELDS},
+        "particulars": particulars_of(revision),
+        "seat_rows": seat_rows_of(revision),
+        "locked": revision.locked,
+        "created_at": revision.created_at.isoformat(),
+        "created_by": revision.created_by,
+    }
+
+
+def latest_approval(db: Session, vessel_id: uuid.UUID) -> Approval | None:
+    return db.scalar(select(Approval).where(Approval.vessel_id == vessel_id).order_by(Approval.approved_at.desc(), Approval.sequence.desc()).limit(1))
+
+
+def _approval_summary(db: Session, approval: Approval | None) -> dict[str, Any] | None:
+    if approval is None:
+        return None
+    number = db.scalar(select(VesselRevision.number).where(VesselRevision.id == approval.revision_id))
+    return {"number": approval.number, "approved_at": approval.approved_at, "status": approval.status, "revision": number}
+
+
+def vessel_status(db: Session, vessel: Vessel, revision: VesselRevision) -> str:
+    submission = db.scalar(
+        select(Submission).where(Submission.revision_id == revision.id).order_by(Submission.submitted_at.desc()).limit(1)
+    )
+    if submission is None or submission.status == "withdrawn":
+        return "draft"
+    if submission.status != "approved":
+        return submission.status
+    approval = db.scalar(select(Approval).where(Approval.submission_id == submission.id))
+    return {"valid": "approved", "superseded": "superseded", "revoked": "revoked"}[approval.status]
+
+
+def vessel_view(db: Session, vessel: Vessel) -> dict[str, Any]:
+    revision = revision_of(db, vessel)
+    snapshot = revision_snapshot(revision)
+    return {
+        "id": vessel.id,
+        "organisation_id": vessel.organisation_id,
+        **{name: snapshot[name] for name in IDENTITY_FIELDS},
+        "archived": vessel.archived,
+        "status": vessel_status(db, vessel, revision),
+        "current_revision": snapshot,
+        "approval": _approval_summary(db, latest_approval(db, vessel.id)),
+        "created_at": vessel.created_at,
+        "updated_at": vessel.updated_at,
+    }
+
+
+# --- charts --------------------------------------------------------------------------------------
+
+
+def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None) -> ChartRecord:
+    """The stored chart for these options and this engine version, computed and stored if new."""
+    from .. import __version__ as engine_version
+
+    particulars = particulars_of(revision)
+    options = engine.resolved_options(options_in or {}, particulars)
+    options_key = engine.sha256_hex(engine.canonical_json(options))
+    query = select(ChartRecord).where(
+        ChartRecord.revision_id == revision.id, ChartRecord.options_key == options_key, ChartRecord.engine_version == engine_version
+    )
+    existing = db.scalar(query)
+    if existing is not None:
+        return existing
+    rows = seat_rows_of(revision)
+    result = engine.compute_chart(particulars, rows, options)
+    inputs = {
+        "vessel": {"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
+                   "revision": revision.number},
+        "particulars": particulars,
+        "seat_rows": rows,
+    }
+    digest = engine.sha256_hex(engine.canonical_json({"inputs": inputs, "options": options, "outputs": result}))
+    chart = ChartRecord(
+        revision_id=revision.id,
+        options_key=options_key,
+        engine_version=result["engine_version"],
+        options_json=engine.canonical_json(options),
+        inputs_json=engine.canonical_json(inputs),
+        result_json=engine.canonical_json(result),
+        digest=digest,
+    )
+    try:
+        with db.begin_nested():
+            db.add(chart)
+            db.flush()
+    except IntegrityError:  # computed concurrently by another request: theirs is the same chart
+        return db.scalar(query)
+    return chart
+
+
+def chart_document(chart: ChartRecord) -> dict[str, Any]:
+    """The chart as the API returns it: the engine's dict (as `safespeed chart --json`) plus its
+    digest, inputs, options and warnings."""
+    result = json.loads(chart.result_json)
+    return {
+        **result,
+        "digest": chart.digest,
+        "inputs": json.loads(chart.inputs_json),
+        "options": json.loads(chart.options_json),
+        "warnings": engine.warnings_for(result["flags"]),
+    }
+
+
+@dataclass(frozen=True)
+class ChartView:
+    """What a chart page or PDF needs: the vessel, the revision, the stored chart and its approval."""
+
+    vessel: Vessel
+    revision: VesselRevision
+    chart: ChartRecord
+    document: dict[str, Any]
+    approval: Approval | None
+
+
+def chart_view(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None = None,
+               options: dict[str, Any] | None = None) -> ChartView:
+    """The chart of a revision (current by default). Without options, a revision that was submitted
+    shows the very chart that was submitted (and approved); otherwise the default options."""
+    vessel = vessel_for_principal(db, principal, vessel_id)
+    revision = revision_of(db, vessel, revision_number)
+    chart = None
+    approval = None
+    submission = db.scalar(
+        select(Submission)
+        .where(Submission.revision_id == revision.id, Submission.status.in_(("submitted", "approved")))
+        .order_by(Submission.submitted_at.desc())
+        .limit(1)
+    )
+    if submission is not None:
+        approval = db.scalar(select(Approval).where(Approval.submission_id == submission.id))
+        if options is None:
+            chart = db.get(ChartRecord, submission.chart_id)
+    if chart is None:
+        chart = chart_for_revision(db, vessel, revision, options)
+        db.commit()
+    return ChartView(vessel, revision, chart, chart_document(chart), approval)
