@@ -60,7 +60,8 @@ def new_id() -> uuid.UUID:
 def make_engine(database_url: str) -> Engine:
     url = make_url(database_url)
     if url.get_backend_name() == "sqlite":
-        engine = create_engine(url, connect_args={"timeout": 15})
+        # The pool hands a connection to one thread at a time; requests run in a thread pool.
+        engine = create_engine(url, connect_args={"timeout": 15, "check_same_thread": False})
         _use_real_sqlite_transactions(engine)
         return engine
     if url.drivername == "postgresql":
