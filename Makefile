@@ -7,7 +7,19 @@ PYTHON ?= python3
 
 .PHONY: install run test bench clean docs
 
-install: $(STAMP)
+# The browser app: npm ci when the lock file changes, a rebuild when its sources do.
+APP := backend/safespeed/static/app/index.html
+NODE_STAMP := frontend/node_modules/.package-lock.json
+FRONTEND_SRC := $(shell find frontend/src -type f) frontend/index.html frontend/vite.config.ts frontend/tsconfig.json
+
+install: $(STAMP) $(APP)
+
+$(NODE_STAMP): frontend/package.json frontend/package-lock.json
+	cd frontend && npm ci --no-audit --no-fund
+	touch $@
+
+$(APP): $(NODE_STAMP) $(FRONTEND_SRC)
+	cd frontend && npm run build
 
 $(STAMP): pyproject.toml scripts/install-system-deps.sh
 	bash scripts/install-system-deps.sh
@@ -29,4 +41,4 @@ docs: install
 	$(PY) scripts/make_method_docs.py
 
 clean:
-	rm -rf $(VENV) var build *.egg-info
+	rm -rf $(VENV) var build *.egg-info frontend/node_modules backend/safespeed/static/app

@@ -7,6 +7,7 @@ packages=(
   libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz-subset0 libharfbuzz0b  # WeasyPrint
   poppler-utils           # pdftotext / pdftoppm in the PDF tests
   chromium                # the browser tests (Playwright drives /usr/bin/chromium)
+  fonts-noto-cjk          # Japanese glyphs for Chromium in the browser tests
   postgresql-client       # pg_isready in CI
 )
 missing=()

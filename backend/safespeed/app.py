@@ -28,7 +28,7 @@ ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.vessels.routes",
     "safespeed.approvals.routes",
 )
-EXTENSION_MODULES: tuple[str, ...] = ()
+EXTENSION_MODULES: tuple[str, ...] = ("safespeed.spa",)
 
 
 def create_app(settings: Settings | None = None, *, session_factory: sessionmaker[Session] | None = None) -> FastAPI:

@@ -13,7 +13,7 @@ import { VesselEditor } from "./views/VesselEditor";
 import "./styles.css";
 
 function homeFor(me: Me): string {
-  return me.role === "jci_reviewer" ? "/review" : "/";
+  return me.role === "reviewer" ? "/review" : "/";
 }
 
 function ConnectionBanner() {
@@ -105,11 +105,11 @@ function App() {
     else if (sub) page = <SubmissionView id={sub.id} me={me} />;
     else if (path === "/review") page = <ReviewQueue />;
     else if (path === "/admin") page = <Admin me={me} />;
-    else if (me.role === "jci_reviewer" && path === "/") page = <ReviewQueue />;
+    else if (me.role === "reviewer" && path === "/") page = <ReviewQueue />;
     else page = <Fleet me={me} />;
   }
 
-  const isReviewer = me?.role === "jci_reviewer";
+  const isReviewer = me?.role === "reviewer";
   const isAdmin = me?.role === "org_admin" || me?.role === "system_admin";
   return (
     <>

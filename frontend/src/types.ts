@@ -1,11 +1,11 @@
 // API shapes as in docs/contract.md.
 import type { Position } from "./geometry";
 
-export type Role = "operator_viewer" | "operator_editor" | "org_admin" | "jci_reviewer" | "system_admin";
+export type Role = "viewer" | "editor" | "org_admin" | "reviewer" | "system_admin";
 
 export interface Me {
-  id: number | string;
-  email: string;
+  id: string | null;
+  email: string | null;
   role: Role;
   organisation: { id: number | string; name: string; kind: "operator" | "inspector" };
   csrf_token: string;
@@ -49,7 +49,7 @@ export interface Vessel {
   archived: boolean;
   status: VesselStatus;
   current_revision: Revision | null;
-  approval: { number: string; approved_at: string; status: string } | null;
+  approval: { number: string; approved_at: string; status: "valid" | "superseded" | "revoked"; revision: number } | null;
 }
 
 export interface Page<T> {
@@ -63,6 +63,7 @@ export interface Warning {
   field: string;
   code: string;
   message: string;
+  message_ja?: string;
 }
 
 export type CellStatus = "service" | "limit" | "below_min";
@@ -88,25 +89,30 @@ export interface Chart {
 }
 
 export interface Submission {
-  id: number | string;
-  vessel_id: number | string;
+  id: string;
+  vessel_id: string;
   vessel_name: string;
-  organisation_name: string;
-  revision_number: number;
+  organisation: { id: string; name: string };
+  revision: number;
   status: "submitted" | "approved" | "rejected" | "withdrawn";
-  submitted_at: string;
-  decided_at: string | null;
-  reviewer_email: string | null;
   comment: string | null;
-  approval_number: string | null;
+  submitted_at: string;
+  submitted_by: string;
+  reviewed_at: string | null;
+  reviewed_by: string | null;
+  review_comment: string | null;
+  chart_digest: string;
+  approval: { number: string; status: "valid" | "superseded" | "revoked"; approved_at: string } | null;
 }
 
 export interface Token {
-  id: number | string;
+  id: string;
   name: string;
+  role: "viewer" | "editor";
+  prefix: string;
   created_at: string;
   last_used_at: string | null;
-  revoked: boolean;
+  revoked_at: string | null;
 }
 
 export interface User {
@@ -117,9 +123,13 @@ export interface User {
 
 export interface VerifyResult {
   approval_number: string;
-  vessel_name: string;
-  revision: number;
   status: "valid" | "superseded" | "revoked";
+  vessel_name: string;
+  registration_number: string | null;
+  revision: number;
   approved_at: string;
+  approving_organisation: string;
   chart_digest: string;
+  superseded_by: string | null;
+  revoked_at: string | null;
 }

@@ -6,7 +6,7 @@ import { t, useLang, type MsgKey } from "../i18n";
 import type { Me, Page, Role, Token, User } from "../types";
 import { failureText, formatDate } from "./VesselEditor";
 
-const OPERATOR_ROLES: Role[] = ["operator_viewer", "operator_editor", "org_admin"];
+const OPERATOR_ROLES: Role[] = ["viewer", "editor", "org_admin"];
 
 export function Admin({ me }: { me: Me }) {
   useLang();
@@ -15,7 +15,8 @@ export function Admin({ me }: { me: Me }) {
   const [error, setError] = useState<string | null>(null);
   const [email, setEmail] = useState("");
   const [password, setPassword] = useState("");
-  const [role, setRole] = useState<Role>("operator_editor");
+  const [role, setRole] = useState<Role>("editor");
+  const [tokenRole, setTokenRole] = useState<Token["role"]>("viewer");
   const [userErrors, setUserErrors] = useState<FieldErrors>({});
   const [tokenName, setTokenName] = useState("");
   const [newToken, setNewToken] = useState<string | null>(null);
@@ -52,7 +53,7 @@ export function Admin({ me }: { me: Me }) {
   const createToken = async (e: Event) => {
     e.preventDefault();
     try {
-      const res = await api.post<{ token: string }>("/tokens", { name: tokenName });
+      const res = await api.post<{ token: string }>("/tokens", { name: tokenName, role: tokenRole });
       setNewToken(res.data.token);
       setTokenName("");
       load();
@@ -131,6 +132,7 @@ export function Admin({ me }: { me: Me }) {
             <thead>
               <tr>
                 <th>{t("token_name")}</th>
+                <th>{t("token_role")}</th>
                 <th>{t("created_at")}</th>
                 <th>{t("last_used")}</th>
                 <th />
@@ -139,11 +141,14 @@ export function Admin({ me }: { me: Me }) {
             <tbody>
               {tokens.map((tok) => (
                 <tr key={tok.id}>
-                  <td>{tok.name}</td>
+                  <td>
+                    {tok.name} <span class="mono muted">{tok.prefix}…</span>
+                  </td>
+                  <td>{t(`role_${tok.role}` as MsgKey)}</td>
                   <td>{formatDate(tok.created_at)}</td>
                   <td>{tok.last_used_at ? formatDate(tok.last_used_at) : t("never")}</td>
                   <td>
-                    {tok.revoked ? (
+                    {tok.revoked_at ? (
                       <span class="badge badge-revoked">{t("status_revoked")}</span>
                     ) : (
                       <button class="btn btn-small btn-danger" onClick={() => revoke(tok)}>
@@ -159,6 +164,12 @@ export function Admin({ me }: { me: Me }) {
         <form class="inline-form" onSubmit={createToken}>
           <Field field="token_name" label={t("token_name")}>
             <TextInput field="token_name" value={tokenName} onValue={setTokenName} required />
+          </Field>
+          <Field field="token_role" label={t("token_role")}>
+            <select id="f-token_role" value={tokenRole} onChange={(e) => setTokenRole((e.currentTarget as HTMLSelectElement).value as Token["role"])}>
+              <option value="viewer">{t("role_viewer")}</option>
+              <option value="editor">{t("role_editor")}</option>
+            </select>
           </Field>
           <button class="btn btn-primary" type="submit">
             {t("create_token")}

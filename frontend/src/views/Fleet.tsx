@@ -5,13 +5,13 @@ import { StatusBadge } from "../components/StatusBadge";
 import { t, useLang } from "../i18n";
 import { linkClick } from "../router";
 import type { Me, Page, Vessel } from "../types";
-import { failureText } from "./VesselEditor";
+import { canEditVessels, failureText } from "./VesselEditor";
 
 export function Fleet({ me }: { me: Me }) {
   useLang();
   const [vessels, setVessels] = useState<Vessel[] | null>(null);
   const [error, setError] = useState<ApiError | null>(null);
-  const canEdit = me.role === "operator_editor" || me.role === "org_admin" || me.role === "system_admin";
+  const canEdit = canEditVessels(me);
 
   useEffect(() => {
     api

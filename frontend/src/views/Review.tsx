@@ -31,7 +31,7 @@ export function ReviewQueue() {
   }, [status]);
 
   const q = search.trim().toLowerCase();
-  const shown = (items ?? []).filter((s) => !q || s.vessel_name.toLowerCase().includes(q) || (s.organisation_name ?? "").toLowerCase().includes(q));
+  const shown = (items ?? []).filter((s) => !q || s.vessel_name.toLowerCase().includes(q) || s.organisation.name.toLowerCase().includes(q));
 
   return (
     <div>
@@ -74,8 +74,8 @@ export function ReviewQueue() {
             {shown.map((s) => (
               <tr key={s.id} data-vessel={s.vessel_name}>
                 <td>{s.vessel_name}</td>
-                <td>{s.organisation_name}</td>
-                <td class="num">{s.revision_number}</td>
+                <td>{s.organisation.name}</td>
+                <td class="num">{s.revision}</td>
                 <td>{formatDate(s.submitted_at)}</td>
                 <td>
                   <StatusBadge status={s.status} />
@@ -114,15 +114,15 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
       const s = (await api.get<Submission>(`/submissions/${id}`)).data;
       setSub(s);
       const [r, c, hist] = await Promise.all([
-        api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${s.revision_number}`),
-        api.get<Chart>(`/vessels/${s.vessel_id}/chart${qs({ revision: s.revision_number })}`),
+        api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${s.revision}`),
+        api.get<Chart>(`/vessels/${s.vessel_id}/chart${qs({ revision: s.revision })}`),
         api.get<Page<Submission>>(`/submissions${qs({ vessel_id: s.vessel_id, status: "approved", limit: 100 })}`),
       ]);
       setRev(r.data);
       setChart(c.data);
       // The last approved revision before this one, whatever its approval's later fate.
-      const prior = hist.data.items.filter((x) => x.vessel_id === s.vessel_id && x.revision_number < s.revision_number).sort((a, b) => b.revision_number - a.revision_number)[0];
-      setApproved(prior ? (await api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${prior.revision_number}`)).data : null);
+      const prior = hist.data.items.filter((x) => x.revision < s.revision).sort((a, b) => b.revision - a.revision)[0];
+      setApproved(prior ? (await api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${prior.revision}`)).data : null);
     } catch (e) {
       if (e instanceof ApiError) setError(failureText(e));
     }
@@ -151,12 +151,12 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
   };
 
   if (!sub) return error ? <Banner kind="error">{error}</Banner> : <p class="muted">{t("loading")}</p>;
-  const canDecide = me.role === "jci_reviewer" && sub.status === "submitted";
+  const canDecide = me.role === "reviewer" && sub.status === "submitted";
   return (
     <div>
       <header class="page-head">
         <h1>
-          {t("submission")}: {sub.vessel_name} <span class="muted">{t("revision")} {sub.revision_number}</span> <StatusBadge status={sub.status} />
+          {t("submission")}: {sub.vessel_name} <span class="muted">{t("revision")} {sub.revision}</span> <StatusBadge status={sub.status} />
         </h1>
         <a class="btn" href="/review" onClick={linkClick}>
           {t("back")}
@@ -165,11 +165,11 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
       {notice && <Banner kind="success">{notice}</Banner>}
       {error && <Banner kind="error">{error}</Banner>}
       <p>
-        {t("organisation")}: {sub.organisation_name} · {t("submitted_at")}: {formatDate(sub.submitted_at)}
-        {sub.approval_number && (
+        {t("organisation")}: {sub.organisation.name} · {t("submitted_at")}: {formatDate(sub.submitted_at)} ({sub.submitted_by})
+        {sub.approval && (
           <>
             {" "}
-            · {t("approval_number")}: <strong data-testid="approval-number">{sub.approval_number}</strong>
+            · {t("approval_number")}: <strong data-testid="approval-number">{sub.approval.number}</strong> <StatusBadge status={sub.approval.status} />
           </>
         )}
       </p>
@@ -230,7 +230,12 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
       )}
       {sub.comment && (
         <p>
-          {t("comment")}: {sub.comment}
+          {t("comment")} ({sub.submitted_by}): {sub.comment}
+        </p>
+      )}
+      {sub.review_comment && (
+        <p data-testid="review-comment">
+          {t("comment")} ({sub.reviewed_by}): {sub.review_comment}
         </p>
       )}
     </div>

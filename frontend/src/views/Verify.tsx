@@ -54,10 +54,32 @@ export function Verify({ number }: { number: string | null }) {
             <dd>{result.approval_number}</dd>
             <dt>{t("vessel_name")}</dt>
             <dd>{result.vessel_name}</dd>
+            {result.registration_number && (
+              <>
+                <dt>{t("registration_number")}</dt>
+                <dd>{result.registration_number}</dd>
+              </>
+            )}
             <dt>{t("revision")}</dt>
             <dd>{result.revision}</dd>
             <dt>{t("approved_at")}</dt>
             <dd>{formatDate(result.approved_at)}</dd>
+            <dt>{t("approving_organisation")}</dt>
+            <dd>{result.approving_organisation}</dd>
+            {result.superseded_by && (
+              <>
+                <dt>{t("superseded_by")}</dt>
+                <dd>
+                  <a href={`/verify/${encodeURIComponent(result.superseded_by)}`}>{result.superseded_by}</a>
+                </dd>
+              </>
+            )}
+            {result.revoked_at && (
+              <>
+                <dt>{t("revoked_at")}</dt>
+                <dd>{formatDate(result.revoked_at)}</dd>
+              </>
+            )}
             <dt>{t("chart_digest")}</dt>
             <dd class="mono">{result.chart_digest}</dd>
           </dl>

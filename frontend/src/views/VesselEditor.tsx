@@ -93,9 +93,13 @@ function errorsFrom(e: ApiError): FieldErrors {
   return errs;
 }
 
+function warningText(w: Warning): string {
+  return getLang() === "ja" && w.message_ja ? w.message_ja : w.message;
+}
+
 function warningsByField(ws: Warning[]): FieldErrors {
   const out: FieldErrors = {};
-  for (const w of ws) out[w.field] = out[w.field] ? `${out[w.field]} / ${w.message}` : w.message;
+  for (const w of ws) out[w.field] = out[w.field] ? `${out[w.field]} / ${warningText(w)}` : warningText(w);
   return out;
 }
 
@@ -103,7 +107,7 @@ const LIVE_DEBOUNCE_MS = 250;
 
 export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   useLang();
-  const canEdit = me.role === "operator_editor" || me.role === "org_admin" || me.role === "system_admin";
+  const canEdit = canEditVessels(me);
   const [vessel, setVessel] = useState<Vessel | null>(null);
   const [etag, setEtag] = useState<string | null>(null);
   const [draft, setDraft] = useState<Draft>(EMPTY);
@@ -358,7 +362,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
               {chart && draft.rows.length ? <ChartTable chart={chart} busy={chartBusy} /> : <p class="muted">{t("chart_needs_input")}</p>}
               {warnings.filter((w) => !w.field.startsWith("particulars.")).map((w, i) => (
                 <div key={i} class="field-warning">
-                  <span class="tag tag-warning">{t("warning")}</span> {w.message}
+                  <span class="tag tag-warning">{t("warning")}</span> {warningText(w)}
                 </div>
               ))}
             </div>
@@ -399,6 +403,10 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       )}
     </div>
   );
+}
+
+export function canEditVessels(me: Me): boolean {
+  return me.organisation.kind === "operator" && (me.role === "editor" || me.role === "org_admin");
 }
 
 export function formatDate(iso: string | null | undefined): string {
