@@ -42,12 +42,17 @@ def engine_benchmarks() -> list[tuple[str, float, str]]:
         ("forward, one evaluation", timed(lambda: vertical_acceleration(HULL, 7.6, 25.0, 1.0), 7, 2000), "—"),
         (
             "exact chart, 12 rows × 5 bands (+ second table)",
-            timed(lambda: build_chart(HULL, SEATS_12, 34.5, bands_m=BANDS_5), 7, 50),
+            timed(lambda: build_chart(HULL, SEATS_12, 34.5, bands_m=BANDS_5, seat_impact=False), 7, 50),
             "≤ 5 ms",
         ),
         (
+            "  the same with per-cell seat impact",
+            timed(lambda: build_chart(HULL, SEATS_12, 34.5, bands_m=BANDS_5), 7, 50),
+            "—",
+        ),
+        (
             "jci2014 chart, 12 rows × 5 bands (+ second table)",
-            timed(lambda: build_chart(HULL, SEATS_12, 34.5, bands_m=BANDS_5, mode="jci2014"), 7, 50),
+            timed(lambda: build_chart(HULL, SEATS_12, 34.5, bands_m=BANDS_5, mode="jci2014", seat_impact=False), 7, 50),
             "—",
         ),
         (

@@ -5,6 +5,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from safespeed.method import Criterion, Hull, SeatRow, build_chart, limit_speed, limit_wave_height, vertical_acceleration
+from safespeed.method.constants import K0
 from safespeed.method.envelope import froude_number
 
 lpp = st.floats(13.0, 25.0)
@@ -29,12 +30,13 @@ def test_no_nan_or_negative_anywhere_in_the_envelope(hull, ss, speed_kn, hs_m, m
         assert np.isfinite(value) and value >= 0.0
 
 
-@settings(max_examples=100, deadline=None)
-@given(hulls(lb=st.floats(3.3, 5.65), beta=st.floats(18.0, 24.0)), station, height)
-def test_downward_acceleration_rises_with_speed_inside_the_data_range(hull, ss, hs_m):
-    """Inside the tank data (Fn ≤ 1.36, Lpp/B and β between the reference hulls) the method is
-    monotonic in speed. Outside it (β extrapolated below 18° or above 24°) the fits can dip by a
-    fraction of a percent: see test_deadrise_extrapolation_dips_are_small."""
+@settings(max_examples=150, deadline=None)
+@given(hulls(lb=st.floats(3.3, 5.65), beta=st.floats(18.0, 24.0)), station, st.floats(0.5, 4.0))
+def test_downward_acceleration_rises_with_speed_inside_the_data_range(hull, ss, wavelength_over_lpp):
+    """Inside the tank data (Fn ≤ 1.36, λ/Lpp 0.5–4, Lpp/B and β between the reference hulls) the
+    method is monotonic in speed. Outside it (β extrapolated below 18° or above 24°, very short waves)
+    the fits can dip by a fraction of a percent: see test_deadrise_extrapolation_dips_are_small."""
+    hs_m = wavelength_over_lpp * hull.lpp_m / K0
     fn_max_speed_kn = 1.36 * np.sqrt(9.807 * hull.lpp_m) / (1852 / 3600)
     speeds = np.linspace(0.0, fn_max_speed_kn, 200)
     down = vertical_acceleration(hull, ss, speeds, hs_m).down.max_1000_g

@@ -11,11 +11,14 @@ from typing import Literal, Sequence
 import numpy as np
 
 from .. import __version__
+from .constants import DOWN_MAX1000_PER_MEAN, FN_DATA_MAX, TIED_SEA_T1_PER_SQRT_H, WAVELENGTH_PER_T1_SQ
 from .criteria import Criterion
 from .envelope import froude_number, hull_flags
-from .constants import FN_DATA_MAX, TIED_SEA_T1_PER_SQRT_H, WAVELENGTH_PER_T1_SQ
 from .errors import InvalidInput, require
+from .exposure import encounter_frequency_rad_s
+from .forward import mean_amplitude_g
 from .hull import Hull
+from .impact import seat_impacts
 from .inverse import MODES, Mode, limit_speed, limit_wave_height
 
 DEFAULT_BANDS_M: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0)
@@ -36,12 +39,38 @@ class SeatRow:
 
 
 @dataclass(frozen=True, slots=True)
+class ServiceSpeedImpact:
+    """What happens to a passenger in this row who stays at the service speed in this band (SPEC §9,
+    a regular-wave estimate): the seat's downward 1/1000 maximum as amplitude, head-sea encounter
+    frequency of the band's mean period."""
+
+    accel_g: float
+    lift_off: bool
+    impact_velocity_mps: float | None
+    max_separation_m: float | None
+    risk: str
+
+    def as_dict(self) -> dict:
+        return {
+            "accel_g": self.accel_g,
+            "lift_off": self.lift_off,
+            "impact_velocity_mps": self.impact_velocity_mps,
+            "max_separation_m": self.max_separation_m,
+            "risk": self.risk,
+        }
+
+
+@dataclass(frozen=True, slots=True)
 class Cell:
     band_m: float
     status: Status
     speed_kn: float | None
     """Exact limit speed (capped); None for "service"."""
     flags: list[str]
+    impact: ServiceSpeedImpact | None = None
+    """None when the chart was built without seat impact."""
+    encounters: float | None = None
+    """With a route criterion: waves met on the route at the cell's speed (or the service speed)."""
 
     def as_dict(self) -> dict:
         return {
@@ -51,6 +80,8 @@ class Cell:
             "speed_exact_kn": self.speed_kn,
             "color": COLOR[self.status],
             "flags": self.flags,
+            "impact": None if self.impact is None else self.impact.as_dict(),
+            "encounters": self.encounters,
         }
 
 
@@ -116,7 +147,7 @@ class Chart:
         }
 
 
-def _sea_flags(hs_m: float, t1_s: float) -> list[str]:
+def sea_flags(hs_m: float, t1_s: float) -> list[str]:
     flags = []
     if hs_m > 3.0:
         flags.append("hs_m")
@@ -127,7 +158,7 @@ def _sea_flags(hs_m: float, t1_s: float) -> list[str]:
     return flags
 
 
-def _speed_flags(hull: Hull, speed_kn: float) -> list[str]:
+def speed_flags(hull: Hull, speed_kn: float) -> list[str]:
     flags = []
     if speed_kn > 45.0:
         flags.append("speed_kn")
@@ -157,9 +188,11 @@ def build_chart(
     mitigation: bool = True,
     band_t1_s: Sequence[float] | None = None,
     over_top_band: OverTopBand = "suspend",
+    seat_impact: bool = True,
 ) -> Chart:
     """The chart for `seats` (front to back). band_t1_s gives a mean period per band (route data);
-    without it each band is the tied sea at its upper edge."""
+    without it each band is the tied sea at its upper edge. seat_impact adds, per cell, the lift-off
+    and impact of a passenger who stays at the service speed (SPEC §9)."""
     if mode not in MODES:
         raise InvalidInput("mode", mode, "exact or jci2014")
     if not seats:
@@ -188,10 +221,13 @@ def build_chart(
         mode=mode,
     )
     base_flags = hull_flags(hull)
-    band_periods = [
-        float(TIED_SEA_T1_PER_SQRT_H * np.sqrt(b)) if t1_bands is None else float(t1_bands[j])
-        for j, b in enumerate(bands)
-    ]
+    periods = TIED_SEA_T1_PER_SQRT_H * np.sqrt(np.asarray(bands)) if t1_bands is None else t1_bands
+    band_periods = [float(p) for p in periods]
+    impacts = (
+        _service_speed_impacts(hull, seat_ss, np.asarray(bands), periods, t1_bands, service, mitigation)
+        if seat_impact
+        else None
+    )
 
     rows = []
     for i, seat in enumerate(seats):
@@ -210,8 +246,14 @@ def build_chart(
             else:
                 status = "limit"
             evaluated_to = service if speed is None else max(speed, float(limits.bracket_top_kn[i, j]))
-            flags = base_flags + _sea_flags(band, band_periods[j]) + _speed_flags(hull, evaluated_to)
-            cell = Cell(band, status, speed, flags)
+            flags = base_flags + sea_flags(band, band_periods[j]) + speed_flags(hull, evaluated_to)
+            encounters = (
+                None
+                if criterion.route_length_km is None
+                else float(criterion.encounters(np.asarray(service if speed is None else speed), np.asarray(band),
+                                                None if t1_bands is None else t1_bands[j]))
+            )
+            cell = Cell(band, status, speed, flags, None if impacts is None else impacts[i][j], encounters)
             cells.append(cell)
             previous = cell
         rows.append(Row(seat, cells))
@@ -223,6 +265,40 @@ def build_chart(
     return Chart(
         hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags
     )
+
+
+def _service_speed_impacts(
+    hull: Hull,
+    seat_ss: np.ndarray,
+    bands: np.ndarray,
+    periods: np.ndarray,
+    t1_bands: np.ndarray | None,
+    service: float,
+    mitigation: bool,
+) -> list[list[ServiceSpeedImpact]]:
+    accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(
+        hull, "down", seat_ss[:, None], service, bands[None, :],
+        None if t1_bands is None else t1_bands[None, :], mitigation=mitigation,
+    )
+    result = seat_impacts(accel, encounter_frequency_rad_s(periods, service)[None, :])
+    risk = result.risk
+
+    def maybe(x: float) -> float | None:
+        return None if np.isnan(x) else float(x)
+
+    return [
+        [
+            ServiceSpeedImpact(
+                float(accel[i, j]),
+                bool(result.lift_off[i, j]),
+                maybe(result.impact_velocity_mps[i, j]),
+                maybe(result.max_separation_m[i, j]),
+                str(risk[i, j]),
+            )
+            for j in range(accel.shape[1])
+        ]
+        for i in range(accel.shape[0])
+    ]
 
 
 def limit_wave_table(
@@ -249,9 +325,9 @@ def limit_wave_table(
         for j in range(len(ss_a)):
             h = float(heights[i, j])
             value = None if np.isnan(h) else h
-            cell_flags = base + _speed_flags(hull, float(speed))
+            cell_flags = base + speed_flags(hull, float(speed))
             if value is not None:
-                cell_flags += _sea_flags(value, float(TIED_SEA_T1_PER_SQRT_H * np.sqrt(value)))
+                cell_flags += sea_flags(value, float(TIED_SEA_T1_PER_SQRT_H * np.sqrt(value)))
                 if value > LIMIT_HS_FLAG_ABOVE_M:
                     cell_flags.append("limit_hs_above_3m")
             row_values.append(value)

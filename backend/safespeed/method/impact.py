@@ -4,7 +4,8 @@ The seat moves z = Z·sin(ω_e·t) with acceleration amplitude a·g. For a > 1 t
 seat when the seat's downward acceleration reaches 1 g (sin θ₀ = 1/a), then falls freely until the seat
 meets them again. In θ = ω_e·t and φ = θ − θ₀ the separation, in units of g/ω_e², is
     D(φ) = a·(sin θ₀ + φ·cos θ₀ − sin(θ₀ + φ)) − φ²/2,
-and the relative velocity at re-contact, in units of g/ω_e, is a·(cos θ₀ − cos(θ₀ + φ)) − φ.
+and the relative velocity, in units of g/ω_e, is D'(φ) = a·(cos θ₀ − cos(θ₀ + φ)) − φ. Re-contact is
+the first root of D, the largest separation is where D' = 0 before it. Vectorised over seats and seas.
 """
 
 from __future__ import annotations
@@ -12,17 +13,34 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 from .constants import G_MPS2
 from .errors import require
 from .exposure import encounter_frequency_rad_s
+from .roots import first_crossing_bracket, refine_root
 
 DANGER_IMPACT_MPS = 2.0  # JTSB: above this the impact is dangerous (red)
+_SCAN_POINTS = 160
+# Metres and metres per second to well below the model's own accuracy; tighter costs iterations
+# for seats at several G, whose long flights make the residual large in absolute terms.
+_TOLERANCE = 1e-9
 
-# The free fall always ends within one period of the seat's motion plus the fall time; the scan only
-# brackets the first re-contact.
-_SCAN_POINTS = 4000
+
+def risk_level(lift_off: np.ndarray, impact_velocity_mps: np.ndarray) -> np.ndarray:
+    """JTSB's colours: danger (> 2.0 m/s), caution (lift-off below that), none (no lift-off)."""
+    return np.where(~lift_off, "none", np.where(impact_velocity_mps > DANGER_IMPACT_MPS, "danger", "caution"))
+
+
+@dataclass(frozen=True, slots=True)
+class SeatImpacts:
+    lift_off: np.ndarray
+    impact_velocity_mps: np.ndarray
+    """NaN where there is no lift-off."""
+    max_separation_m: np.ndarray
+
+    @property
+    def risk(self) -> np.ndarray:
+        return risk_level(self.lift_off, self.impact_velocity_mps)
 
 
 @dataclass(frozen=True, slots=True)
@@ -33,10 +51,7 @@ class SeatImpact:
 
     @property
     def risk(self) -> str:
-        """JTSB's colours: danger (> 2.0 m/s), caution (lift-off below that), none (no lift-off)."""
-        if not self.lift_off:
-            return "none"
-        return "danger" if self.impact_velocity_mps > DANGER_IMPACT_MPS else "caution"
+        return str(risk_level(np.asarray(self.lift_off), np.asarray(self.impact_velocity_mps or 0.0)))
 
     def as_dict(self) -> dict:
         return {
@@ -47,36 +62,54 @@ class SeatImpact:
         }
 
 
-def _separation(phi: np.ndarray | float, a: float, theta0: float) -> np.ndarray:
+def _separation(phi: np.ndarray, a: np.ndarray, theta0: np.ndarray) -> np.ndarray:
     return a * (np.sin(theta0) + phi * np.cos(theta0) - np.sin(theta0 + phi)) - 0.5 * np.square(phi)
 
 
-def seat_impact_at_frequency(accel_g: float, omega_e_rad_s: float) -> SeatImpact:
-    a = float(require("accel_g", accel_g, ge=0.0))
-    omega = float(require("encounter_frequency_rad_s", omega_e_rad_s, gt=0.0))
-    if a <= 1.0:
-        return SeatImpact(False, None, None)
-    theta0 = float(np.arcsin(1.0 / a))
-    # D > 0 just after lift-off and D → −∞; the fall cannot outlast 2a + 2π in θ (D < 0 beyond it).
-    phi_end = 2.0 * a + 2.0 * np.pi
-    phi = np.linspace(0.0, phi_end, _SCAN_POINTS)[1:]
-    d = _separation(phi, a, theta0)
-    i = int(np.nonzero(d <= 0.0)[0][0])
-    if i == 0:
-        # a so close to 1 that the flight is shorter than the scan step (and D drowns in rounding):
-        # the passenger barely leaves the seat and lands with no speed to speak of.
-        return SeatImpact(True, 0.0, 0.0)
-    contact = brentq(_separation, phi[i - 1], phi[i], args=(a, theta0), xtol=1e-14)
-    relative = a * (np.cos(theta0) - np.cos(theta0 + contact)) - contact
-    peak = minimize_scalar(lambda p: -_separation(p, a, theta0), bounds=(0.0, contact), method="bounded",
-                           options={"xatol": 1e-12})
-    scale_m = G_MPS2 / omega**2
-    return SeatImpact(True, float(abs(relative) * G_MPS2 / omega), float(-peak.fun * scale_m))
+def _relative_velocity(phi: np.ndarray, a: np.ndarray, theta0: np.ndarray) -> np.ndarray:
+    return a * (np.cos(theta0) - np.cos(theta0 + phi)) - phi
+
+
+def _first_root_after_lift_off(func, a: np.ndarray, theta0: np.ndarray, phi_end: np.ndarray, active: np.ndarray):
+    """First φ in (0, phi_end] where func(φ) (positive just after lift-off) reaches ≤ 0."""
+    # Quadratic spacing: fine near lift-off, where short flights (a just above 1) end.
+    phi = phi_end[..., None] * np.square(np.linspace(0.0, 1.0, _SCAN_POINTS + 1)[1:])
+    values = -func(phi, a[..., None], theta0[..., None])
+    idx, found = first_crossing_bracket(values, 0.0)
+    usable = active & found & (idx > 0)
+    prev = np.maximum(idx - 1, 0)
+    pick = lambda arr, i: np.take_along_axis(arr, i[..., None], -1)[..., 0]  # noqa: E731
+    root = refine_root(
+        lambda p: -func(p, a, theta0), pick(phi, prev), pick(phi, idx), pick(values, prev), pick(values, idx), usable,
+        f_tol=_TOLERANCE, x_tol=_TOLERANCE,
+    )
+    return root, usable
+
+
+def seat_impacts(accel_g: np.ndarray | float, omega_e_rad_s: np.ndarray | float) -> SeatImpacts:
+    """Lift-off, impact velocity and largest separation for downward acceleration amplitudes accel_g [G]
+    at encounter frequencies omega_e_rad_s (broadcast)."""
+    a_in = require("accel_g", accel_g, ge=0.0)
+    omega = require("encounter_frequency_rad_s", omega_e_rad_s, gt=0.0)
+    a_in, omega = np.broadcast_arrays(a_in, omega)
+    lift = a_in > 1.0
+    a = np.where(lift, a_in, 2.0)  # placeholder where nothing lifts, masked out below
+    theta0 = np.arcsin(1.0 / a)
+    # D → −∞ like −φ²/2: the flight cannot outlast φ = 2a + 2π.
+    contact, landed = _first_root_after_lift_off(_separation, a, theta0, 2.0 * a + 2.0 * np.pi, lift)
+    peak, peaked = _first_root_after_lift_off(_relative_velocity, a, theta0, np.where(landed, contact, 1.0), landed)
+    # Lift-offs with no bracket are a so close to 1 that the flight is shorter than the scan step and
+    # D drowns in rounding: the passenger barely leaves the seat and lands with no speed to speak of.
+    velocity = np.where(landed, np.abs(_relative_velocity(contact, a, theta0)) * G_MPS2 / omega, 0.0)
+    separation = np.where(peaked, _separation(peak, a, theta0) * G_MPS2 / omega**2, 0.0)
+    return SeatImpacts(lift, np.where(lift, velocity, np.nan), np.where(lift, separation, np.nan))
 
 
 def seat_impact(accel_g: float, wave_period_s: float, speed_kn: float, heading_deg: float = 180.0) -> SeatImpact:
     """Lift-off and impact for a seat whose downward acceleration amplitude is accel_g [G] in regular
     waves of period wave_period_s met at speed_kn and heading_deg (180 = head seas)."""
     period = require("wave_period_s", wave_period_s, gt=0.0)
-    omega_e = float(encounter_frequency_rad_s(period, speed_kn, heading_deg))
-    return seat_impact_at_frequency(accel_g, omega_e)
+    result = seat_impacts(accel_g, encounter_frequency_rad_s(period, speed_kn, heading_deg))
+    if not bool(result.lift_off):
+        return SeatImpact(False, None, None)
+    return SeatImpact(True, float(result.impact_velocity_mps), float(result.max_separation_m))

@@ -1,15 +1,14 @@
 """Limit speed and limit wave height (SPEC §6): where the criterion is first reached.
 
-Exact mode brackets the first crossing on a fine scan and refines it by bisection, vectorised over
-all cells at once (a scalar brentq per cell would cost ~30× more in Python overhead; bisection to
-1e-12 kn is as exact). JCI-2014 mode reproduces the published charts: a 5-kn grid with linear
-interpolation and the raw polynomials.
+Exact mode brackets the first crossing on a scan and refines it to machine precision, vectorised over
+all cells at once (a scalar brentq per cell would cost ~30× more in Python overhead). JCI-2014 mode
+reproduces the published charts: a 5-kn grid with linear interpolation and the raw polynomials.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Literal
+from typing import Literal
 
 import numpy as np
 
@@ -17,6 +16,7 @@ from .criteria import Criterion
 from .errors import require
 from .forward import SpeedRange, validate_station
 from .hull import Hull
+from .roots import first_crossing_bracket, refine_root
 
 Mode = Literal["exact", "jci2014"]
 MODES: tuple[str, ...] = ("exact", "jci2014")
@@ -25,56 +25,10 @@ SPEED_SCAN_STEP_KN = 0.5
 HS_SCAN_STEP_M = 0.05
 HS_SEARCH_MAX_M = 5.0
 JCI_GRID_STEP_KN = 5.0
-ILLINOIS_STEPS = 12
-BISECTION_STEPS = 50
-ROOT_TOLERANCE = 1e-12
 
 
 def speed_range_for(mode: Mode) -> SpeedRange:
     return "raw" if mode == "jci2014" else "extended"
-
-
-def _first_crossing_bracket(values: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray]:
-    """Index of the first grid point at or above the threshold (last axis), and whether there is one."""
-    reached = values >= threshold
-    return np.argmax(reached, axis=-1), np.any(reached, axis=-1)
-
-
-def _refine_root(
-    excess: Callable[[np.ndarray], np.ndarray],
-    low: np.ndarray,
-    high: np.ndarray,
-    f_low: np.ndarray,
-    f_high: np.ndarray,
-    active: np.ndarray,
-) -> np.ndarray:
-    """Vectorised Illinois false position for excess(low) < 0 <= excess(high); superlinear, so a
-    dozen evaluations reach machine precision where bisection needs forty. Elements that have not
-    converged by then finish by bisection on their (already tiny) bracket. Only `active` elements need converge."""
-    a, b = low.astype(float).copy(), high.astype(float).copy()
-    fa, fb = f_low.astype(float).copy(), f_high.astype(float).copy()
-    for _ in range(ILLINOIS_STEPS):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            c = np.where(fb != fa, (a * fb - b * fa) / (fb - fa), 0.5 * (a + b))
-        c = np.where((c > np.minimum(a, b)) & (c < np.maximum(a, b)), c, 0.5 * (a + b))
-        fc = excess(c)
-        crossed = np.sign(fc) != np.sign(fb)
-        a, fa = np.where(crossed, b, a), np.where(crossed, fb, fa * 0.5)
-        b, fb = c, fc
-        if not np.any(active & (np.abs(fb) > ROOT_TOLERANCE)):
-            break
-    lo, hi = np.minimum(a, b), np.maximum(a, b)
-    unconverged = active & (np.abs(fb) > ROOT_TOLERANCE)
-    if np.any(unconverged):
-        f_lo = excess(lo)
-        for _ in range(BISECTION_STEPS):
-            mid = 0.5 * (lo + hi)
-            f_mid = excess(mid)
-            go_low = np.sign(f_mid) != np.sign(f_lo)
-            hi = np.where(go_low, mid, hi)
-            lo, f_lo = np.where(go_low, lo, mid), np.where(go_low, f_lo, f_mid)
-        b = np.where(unconverged, 0.5 * (lo + hi), b)
-    return b
 
 
 @dataclass(frozen=True, slots=True)
@@ -110,7 +64,7 @@ def limit_speed(
         def per_cell(a: np.ndarray | None) -> np.ndarray | None:
             return None if a is None else a[cell]
 
-        return criterion.max_1000_g(
+        return criterion.peak_g(
             hull, per_cell(ss_a), speeds, per_cell(hs), per_cell(t1), mitigation, speed_range
         )
 
@@ -118,7 +72,7 @@ def limit_speed(
     if mode == "jci2014":
         grid = np.arange(0.0, np.ceil(service / JCI_GRID_STEP_KN) * JCI_GRID_STEP_KN + 1e-9, JCI_GRID_STEP_KN)
         values = peak(grid, grid_cell)
-        idx, found = _first_crossing_bracket(values, criterion.threshold_g)
+        idx, found = first_crossing_bracket(values, criterion.threshold_g)
         prev = np.maximum(idx - 1, 0)
         v0 = np.take_along_axis(values, prev[..., None], -1)[..., 0]
         v1 = np.take_along_axis(values, idx[..., None], -1)[..., 0]
@@ -131,7 +85,7 @@ def limit_speed(
     steps = max(int(np.ceil(service / SPEED_SCAN_STEP_KN)), 1)
     grid = np.linspace(0.0, service, steps + 1)
     values = peak(grid, grid_cell)
-    idx, found = _first_crossing_bracket(values, criterion.threshold_g)
+    idx, found = first_crossing_bracket(values, criterion.threshold_g)
     prev = np.maximum(idx - 1, 0)
     f_low = np.take_along_axis(values, prev[..., None], -1)[..., 0] - criterion.threshold_g
     f_high = np.take_along_axis(values, idx[..., None], -1)[..., 0] - criterion.threshold_g
@@ -139,7 +93,7 @@ def limit_speed(
     def excess(speeds: np.ndarray) -> np.ndarray:
         return peak(speeds) - criterion.threshold_g
 
-    refined = _refine_root(excess, grid[prev], grid[idx], np.minimum(f_low, -0.0), f_high, found & (idx > 0))
+    refined = refine_root(excess, grid[prev], grid[idx], np.minimum(f_low, -0.0), f_high, found & (idx > 0))
     speed = np.where(found, np.where(idx == 0, 0.0, refined), np.nan)
     return SpeedLimits(speed, np.where(found, speed, service))
 
@@ -161,8 +115,8 @@ def limit_wave_height(
     ss_a, speed = np.broadcast_to(ss_a, shape), np.broadcast_to(speed, shape)
     speed_range = speed_range_for(mode)
     grid = np.arange(HS_SCAN_STEP_M, max_hs_m + 1e-9, HS_SCAN_STEP_M)
-    values = criterion.max_1000_g(hull, ss_a[..., None], speed[..., None], grid, None, mitigation, speed_range)
-    idx, found = _first_crossing_bracket(values, criterion.threshold_g)
+    values = criterion.peak_g(hull, ss_a[..., None], speed[..., None], grid, None, mitigation, speed_range)
+    idx, found = first_crossing_bracket(values, criterion.threshold_g)
     prev = np.maximum(idx - 1, 0)
     low = np.where(idx == 0, 0.0, grid[prev])
     f_low = np.where(
@@ -173,6 +127,6 @@ def limit_wave_height(
     def excess(hs: np.ndarray) -> np.ndarray:
         # H = 0 is a calm sea (no acceleration); the forward method itself needs H > 0.
         safe = np.maximum(hs, 1e-12)
-        return criterion.max_1000_g(hull, ss_a, speed, safe, None, mitigation, speed_range) - criterion.threshold_g
+        return criterion.peak_g(hull, ss_a, speed, safe, None, mitigation, speed_range) - criterion.threshold_g
 
-    return np.where(found, _refine_root(excess, low, grid[idx], f_low, f_high, found), np.nan)
+    return np.where(found, refine_root(excess, low, grid[idx], f_low, f_high, found), np.nan)
