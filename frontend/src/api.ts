@@ -93,8 +93,8 @@ export interface RequestOptions {
   quiet?: boolean;
 }
 
-export async function request<T>(method: string, path: string, body?: unknown, opts: RequestOptions = {}): Promise<Response<T>> {
-  const headers: Record<string, string> = { Accept: "application/json, application/problem+json", "Accept-Language": getLang() };
+async function send(method: string, path: string, body: unknown, opts: RequestOptions, accept: string): Promise<globalThis.Response> {
+  const headers: Record<string, string> = { Accept: accept, "Accept-Language": getLang() };
   if (body !== undefined) headers["Content-Type"] = "application/json";
   if (method !== "GET" && method !== "HEAD" && csrfToken) headers["X-CSRF-Token"] = csrfToken;
   if (opts.ifMatch) headers["If-Match"] = opts.ifMatch;
@@ -116,21 +116,33 @@ export async function request<T>(method: string, path: string, body?: unknown, o
   let serverError = connection.serverError;
   if (!opts.quiet) serverError = res.status >= 500 ? true : res.ok ? false : serverError;
   setConnection({ lost: false, serverError });
+  return res;
+}
+
+async function failure(res: globalThis.Response, path: string): Promise<ApiError> {
+  let problem: Problem | null = null;
+  try {
+    problem = (await res.json()) as Problem;
+  } catch {
+    problem = { status: res.status, title: res.statusText };
+  }
+  const kind = kindOf(res.status);
+  if (kind === "auth" && path !== "/auth/login" && path !== "/me") onUnauthorized();
+  return new ApiError(kind, res.status, problem);
+}
+
+export async function request<T>(method: string, path: string, body?: unknown, opts: RequestOptions = {}): Promise<Response<T>> {
+  const res = await send(method, path, body, opts, "application/json, application/problem+json");
+  if (!res.ok) throw await failure(res, path);
   const text = await res.text();
-  let parsed: unknown = null;
-  if (text) {
-    try {
-      parsed = JSON.parse(text);
-    } catch {
-      parsed = null;
-    }
-  }
-  if (!res.ok) {
-    const kind = kindOf(res.status);
-    if (kind === "auth" && path !== "/auth/login" && path !== "/me") onUnauthorized();
-    throw new ApiError(kind, res.status, (parsed as Problem) ?? { status: res.status, title: res.statusText });
-  }
-  return { data: parsed as T, etag: res.headers.get("ETag") };
+  return { data: (text ? JSON.parse(text) : null) as T, etag: res.headers.get("ETag") };
+}
+
+/** A file from the API (the chart PDF), with the same error handling as JSON calls. */
+export async function requestBlob(path: string): Promise<Blob> {
+  const res = await send("GET", path, undefined, {}, "application/pdf, application/problem+json");
+  if (!res.ok) throw await failure(res, path);
+  return res.blob();
 }
 
 export const api = {

@@ -49,7 +49,12 @@ interface AccResponse {
 
 export function Graphs({ particulars, rows, thresholdG }: Props) {
   useLang();
-  const [speed, setSpeed] = useState<number | null>(particulars?.service_speed_kn ?? 25);
+  const [speed, setSpeed] = useState<number | null>(particulars?.service_speed_kn ?? null);
+  // The speed follows the service speed until the user picks one of their own.
+  const speedTouched = useRef(false);
+  useEffect(() => {
+    if (!speedTouched.current && particulars) setSpeed(particulars.service_speed_kn);
+  }, [particulars?.service_speed_kn]);
   const [hs, setHs] = useState<number | null>(1.0);
   const [limit, setLimit] = useState<LimitResponse | null>(null);
   const [acc, setAcc] = useState<AccResponse | null>(null);
@@ -105,8 +110,8 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
     xaxis: { title: { text: t("hs_m") }, range: [0, 3.1] },
     yaxis: { title: { text: t("speed_kn") }, rangemode: "tozero" },
     margin: { l: 56, r: 16, t: 40, b: 48 },
-    height: 320,
-    legend: { orientation: "h", y: -0.25 },
+    height: 360,
+    legend: { orientation: "h", y: -0.3 },
     shapes:
       particulars === null
         ? []
@@ -145,14 +150,21 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
 
   return (
     <section class="graphs" aria-label={t("graphs")}>
-      {error && <div class="field-error">{error}</div>}
+      {error && <div class="field-error graphs-error">{error}</div>}
       <div class="graph-col">
         <div class="graph" ref={limitRef} data-testid="graph-limit" />
       </div>
       <div class="graph-col">
         <div class="graph-controls">
           <Field field="graph.speed_kn" label={t("speed_kn")}>
-            <NumberInput field="graph.speed_kn" value={speed} onValue={setSpeed} />
+            <NumberInput
+              field="graph.speed_kn"
+              value={speed}
+              onValue={(v) => {
+                speedTouched.current = true;
+                setSpeed(v);
+              }}
+            />
           </Field>
           <Field field="graph.hs_m" label={t("hs_m")}>
             <NumberInput field="graph.hs_m" value={hs} onValue={setHs} />

@@ -226,7 +226,8 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
             </tr>
           )}
           {rows.map((row, i) => {
-            const ss = valid ? rowSs(row, lppM) : null;
+            // The station needs Lpp only; the drawing needs B as well.
+            const ss = lppM !== null && lppM > 0 ? rowSs(row, lppM) : null;
             const base = `seat_rows.${i}`;
             const posError = errors[`${base}.position.value`] ?? errors[`${base}.position`] ?? errors[`${base}.ss`];
             return (
@@ -361,8 +362,8 @@ function Hull({ s }: { s: ReturnType<typeof planScale> }) {
           {barM} m
         </text>
       </g>
-      <text class="ss-caption" x={(xAp + xFp) / 2} y={gridTop - 14} text-anchor="middle">
-        ss · Lpp {s.lppM} m
+      <text class="ss-caption" x={xFp} y={gridBottom + 34} text-anchor="end">
+        ss 0–10 · Lpp {s.lppM} m · B {Number((s.beamPx / s.pxPerM).toFixed(2))} m
       </text>
     </g>
   );

@@ -1,6 +1,6 @@
 // Vessel editor: particulars, the seating layout, the live chart and graphs, PDF, submit, history.
 import { useEffect, useMemo, useRef, useState } from "preact/hooks";
-import { api, ApiError, qs } from "../api";
+import { api, ApiError, qs, requestBlob } from "../api";
 import { ChangeList } from "../components/ChangeList";
 import { ChartTable } from "../components/ChartTable";
 import { Banner, Field, localNumberError, NumberInput, problemMessage, TextInput, type FieldErrors } from "../components/fields";
@@ -105,6 +105,10 @@ function warningsByField(ws: Warning[]): FieldErrors {
 
 const LIVE_DEBOUNCE_MS = 250;
 
+// A new vessel's editor is replaced by the saved vessel's at its own URL; the "saved" notice
+// travels across that remount here.
+let flash: string | null = null;
+
 export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   useLang();
   const canEdit = canEditVessels(me);
@@ -119,7 +123,11 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   const [chartBusy, setChartBusy] = useState(false);
   const [selected, setSelected] = useState<number | null>(null);
   const [busy, setBusy] = useState(false);
-  const [notice, setNotice] = useState<{ kind: "success" | "error" | "info"; text: string } | null>(null);
+  const [notice, setNotice] = useState<{ kind: "success" | "error" | "info"; text: string } | null>(() => {
+    const text = flash;
+    flash = null;
+    return text ? { kind: "success", text } : null;
+  });
   const [conflict, setConflict] = useState(false);
   const [history, setHistory] = useState<Revision[]>([]);
 
@@ -218,9 +226,14 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       setEtag(res.etag);
       setDraft(fromVessel(res.data));
       setDirty(false);
-      setNotice({ kind: "success", text: t("saved", { n: res.data.current_revision?.number ?? 1 }) });
-      if (id === null) navigate(`/vessels/${res.data.id}`, true);
-      else loadHistory();
+      const saved = t("saved", { n: res.data.current_revision?.number ?? 1 });
+      if (id === null) {
+        flash = saved;
+        navigate(`/vessels/${res.data.id}`, true);
+      } else {
+        setNotice({ kind: "success", text: saved });
+        loadHistory();
+      }
     } catch (e) {
       if (!(e instanceof ApiError)) throw e;
       if (e.status === 412) setConflict(true);
@@ -248,6 +261,24 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
     }
   };
 
+  const downloadPdf = async (lang: "ja" | "en") => {
+    if (!vessel) return;
+    try {
+      const blob = await requestBlob(`/vessels/${vessel.id}/chart.pdf${qs({ lang })}`);
+      const url = URL.createObjectURL(blob);
+      const a = document.createElement("a");
+      a.href = url;
+      a.download = `${vessel.name}-rev${vessel.current_revision?.number ?? 1}-${lang}.pdf`;
+      document.body.appendChild(a);
+      a.click();
+      a.remove();
+      // The click has handed the blob to the download; free it once that has started.
+      setTimeout(() => URL.revokeObjectURL(url), 10_000);
+    } catch (e) {
+      if (e instanceof ApiError) setNotice({ kind: "error", text: failureText(e) });
+    }
+  };
+
   if (loadError) return <Banner kind="error">{failureText(loadError)}</Banner>;
   if (id !== null && !vessel) return <p class="muted">{t("loading")}</p>;
 
@@ -261,6 +292,8 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
     ? draft.rows
         .filter((r) => r.position.value !== null && !Number.isNaN(r.position.value))
         .map((r) => ({ label: r.label, ss: ssFromPosition({ ref: r.position.ref, value: r.position.value! }, lpp) }))
+        // A row off the hull is already flagged at its field; the graphs show the others.
+        .filter((r) => r.ss >= 0 && r.ss <= 10)
     : [];
   // A submitted revision is locked; a new one comes from editing, so only an unlocked saved one can go.
   const canSubmit = Boolean(vessel && !dirty && rev && !rev.locked);
@@ -286,12 +319,12 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
           )}
           {vessel && (
             <>
-              <a class={`btn${dirty ? " disabled" : ""}`} href={`/api/v1/vessels/${vessel.id}/chart.pdf?lang=ja`} download data-testid="pdf-ja">
+              <button class="btn" onClick={() => downloadPdf("ja")} disabled={dirty} title={dirty ? t("save_first") : undefined} data-testid="pdf-ja">
                 {t("download_pdf_ja")}
-              </a>
-              <a class={`btn${dirty ? " disabled" : ""}`} href={`/api/v1/vessels/${vessel.id}/chart.pdf?lang=en`} download data-testid="pdf-en">
+              </button>
+              <button class="btn" onClick={() => downloadPdf("en")} disabled={dirty} title={dirty ? t("save_first") : undefined} data-testid="pdf-en">
                 {t("download_pdf_en")}
-              </a>
+              </button>
             </>
           )}
           {vessel && canEdit && (

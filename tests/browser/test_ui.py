@@ -1,0 +1,87 @@
+"""Language toggle, validation errors at their field, and the unsaved-changes and conflict guards."""
+
+from __future__ import annotations
+
+import pytest
+from playwright.sync_api import expect
+
+from .conftest import OPERATOR, login, shot
+
+pytestmark = pytest.mark.browser
+
+
+def test_language_toggle_shows_japanese_and_english_and_persists(page, server) -> None:
+    page.goto(f"{server.url}/login")
+    assert page.locator("h1").inner_text() == "ログイン"
+    assert page.get_attribute("html", "lang") == "ja"
+    shot(page, "10-login-ja")
+    page.click("[data-testid=lang-toggle]")
+    assert page.locator("h1").inner_text() == "Log in"
+    assert page.get_attribute("html", "lang") == "en"
+    page.reload()
+    assert page.locator("h1").inner_text() == "Log in"
+    login(page, server, OPERATOR)
+    page.wait_for_selector("[data-testid=fleet]")
+    assert page.locator("h1").inner_text() == "Fleet"
+    page.locator("[data-testid=fleet] a").first.click()
+    page.wait_for_selector("[data-testid=chart-table]")
+    assert "Service speed" in page.locator("[data-testid=chart-table]").inner_text()
+    shot(page, "11-editor-en")
+    page.click("[data-testid=lang-toggle]")
+    assert "航海速力" in page.locator("[data-testid=chart-table]").inner_text()
+
+
+def _open_demo_vessel(page, server) -> None:
+    login(page, server, OPERATOR)
+    page.locator("[data-testid=fleet] a", has_text="Demo Ferry 1").click()
+    page.wait_for_selector("[data-testid=chart-table]")
+
+
+def test_validation_errors_show_at_their_field(page, server) -> None:
+    _open_demo_vessel(page, server)
+    # The API's range check (problem+json naming particulars.lpp_m) shows under the Lpp input.
+    page.fill("#f-particulars-lpp_m", "0")
+    error = page.locator("[data-error-for='particulars.lpp_m']")
+    error.wait_for()
+    assert "0" in error.inner_text()
+    assert page.get_attribute("#f-particulars-lpp_m", "aria-invalid") == "true"
+    # A seat row put outside the hull is named at its own position field.
+    page.fill("#f-particulars-lpp_m", "20")
+    page.fill("input[name='seat_rows.0.position.value']", "12")
+    page.locator("[data-error-for='seat_rows.0.position.value']").wait_for()
+    # Not a number: said before anything is sent.
+    page.fill("#f-particulars-beam_m", "abc")
+    assert page.locator("[data-error-for='particulars.beam_m']").inner_text() == "数値を入力してください"
+    shot(page, "12-validation-errors")
+
+
+def test_leaving_with_unsaved_changes_warns(page, server) -> None:
+    _open_demo_vessel(page, server)
+    page.fill("#f-particulars-service_speed_kn", "30")
+    messages: list[str] = []
+
+    def dismiss(dialog) -> None:
+        messages.append(dialog.message)
+        dialog.dismiss()
+
+    page.once("dialog", dismiss)
+    page.locator(".topbar nav a").first.click()
+    assert messages and "保存していない変更" in messages[0]
+    assert "/vessels/" in page.url
+
+
+def test_stale_save_offers_to_reload(context, server) -> None:
+    first, second = context.new_page(), context.new_page()
+    _open_demo_vessel(first, server)
+    second.goto(first.url)
+    second.wait_for_selector("[data-testid=chart-table]")
+    first.fill("#f-particulars-service_speed_kn", "33")
+    first.click("[data-testid=save]")
+    first.wait_for_selector(".banner-success")
+    second.fill("#f-particulars-service_speed_kn", "31")
+    second.click("[data-testid=save]")
+    second.wait_for_selector("[data-testid=reload]")
+    shot(second, "13-conflict")
+    second.click("[data-testid=reload]")
+    expect(second.locator("#f-particulars-service_speed_kn")).to_have_value("33")
+    expect(second.locator("[data-testid=reload]")).to_have_count(0)
