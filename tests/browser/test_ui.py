@@ -85,3 +85,37 @@ def test_stale_save_offers_to_reload(context, server) -> None:
     second.click("[data-testid=reload]")
     expect(second.locator("#f-particulars-service_speed_kn")).to_have_value("33")
     expect(second.locator("[data-testid=reload]")).to_have_count(0)
+
+
+def test_lost_connection_is_said_plainly(context, page, server) -> None:
+    _open_demo_vessel(page, server)
+    context.set_offline(True)
+    page.fill("#f-particulars-service_speed_kn", "30")
+    page.click("[data-testid=save]")
+    banner = page.locator("[data-testid=connection-lost]")
+    banner.wait_for()
+    assert "サーバーに接続できません" in banner.inner_text()
+    shot(page, "14-connection-lost", full_page=False)
+    context.set_offline(False)
+    # Back online, the next call clears the banner and the save goes through.
+    page.click("[data-testid=save]")
+    page.wait_for_selector(".banner-success")
+    expect(banner).to_have_count(0)
+
+
+def test_admin_creates_an_api_token_shown_once(page, server) -> None:
+    login(page, server, OPERATOR)
+    page.click(".topbar nav a[href='/admin']")
+    page.fill("#f-token_name", "SMS integration")
+    page.select_option("#f-token_role", "viewer")
+    page.click("form:has(#f-token_name) button[type=submit]")
+    secret = page.locator("[data-testid=new-token]")
+    secret.wait_for()
+    assert len(secret.inner_text()) > 20
+    row = page.locator("table.list tr", has_text="SMS integration")
+    row.wait_for()
+    assert "未使用" in row.inner_text()
+    shot(page, "15-admin")
+    page.once("dialog", lambda d: d.accept())
+    row.locator("button").click()
+    expect(row.locator(".badge-revoked")).to_have_count(1)

@@ -13,6 +13,8 @@ export function Admin({ me }: { me: Me }) {
   const [users, setUsers] = useState<User[] | null>(null);
   const [tokens, setTokens] = useState<Token[] | null>(null);
   const [error, setError] = useState<string | null>(null);
+  const [usersError, setUsersError] = useState<string | null>(null);
+  const [tokensError, setTokensError] = useState<string | null>(null);
   const [email, setEmail] = useState("");
   const [password, setPassword] = useState("");
   const [role, setRole] = useState<Role>("editor");
@@ -24,12 +26,18 @@ export function Admin({ me }: { me: Me }) {
   const load = () => {
     api
       .get<Page<User>>(`/users${qs({ limit: 200 })}`)
-      .then((r) => setUsers(r.data.items))
-      .catch((e) => e instanceof ApiError && setError(failureText(e)));
+      .then((r) => {
+        setUsers(r.data.items);
+        setUsersError(null);
+      })
+      .catch((e) => e instanceof ApiError && setUsersError(failureText(e)));
     api
       .get<Page<Token>>(`/tokens${qs({ limit: 200 })}`)
-      .then((r) => setTokens(r.data.items))
-      .catch((e) => e instanceof ApiError && setError(failureText(e)));
+      .then((r) => {
+        setTokens(r.data.items);
+        setTokensError(null);
+      })
+      .catch((e) => e instanceof ApiError && setTokensError(failureText(e)));
   };
   useEffect(load, []);
 
@@ -82,6 +90,7 @@ export function Admin({ me }: { me: Me }) {
       {error && <Banner kind="error">{error}</Banner>}
       <section class="card">
         <h2>{t("users")}</h2>
+        {usersError && <Banner kind="error">{usersError}</Banner>}
         <table class="list">
           <thead>
             <tr>
@@ -121,6 +130,7 @@ export function Admin({ me }: { me: Me }) {
       </section>
       <section class="card">
         <h2>{t("tokens")}</h2>
+        {tokensError && <Banner kind="error">{tokensError}</Banner>}
         {newToken && (
           <Banner kind="warning">
             {t("token_once")} <code class="mono" data-testid="new-token">{newToken}</code>
