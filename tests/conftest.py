@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import uuid
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -64,23 +65,39 @@ def sqlite_database(tmp_path_factory) -> Iterator[Engine]:
     engine.dispose()
 
 
-@pytest.fixture(scope="session")
-def postgres_url() -> Iterator[str]:
-    from safespeed.db import migrate
-
+@contextmanager
+def private_postgres_database() -> Iterator[str]:
+    """A new, empty PostgreSQL database of our own, dropped afterwards; yields its URL."""
     admin_url = _postgres_admin_url()
     name = f"safespeed_test_{uuid.uuid4().hex[:12]}"
     admin = create_engine(admin_url, isolation_level="AUTOCOMMIT")
     with admin.connect() as connection:
         connection.execute(text(f'CREATE DATABASE "{name}"'))
-    url = make_url(admin_url).set(database=name).render_as_string(hide_password=False)
     try:
-        migrate(service_settings(url))
-        yield url
+        yield make_url(admin_url).set(database=name).render_as_string(hide_password=False)
     finally:
         with admin.connect() as connection:
             connection.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
         admin.dispose()
+
+
+@pytest.fixture(scope="session")
+def postgres_url() -> Iterator[str]:
+    from safespeed.db import migrate
+
+    with private_postgres_database() as url:
+        migrate(service_settings(url))
+        yield url
+
+
+@pytest.fixture(params=["sqlite", "postgres"])
+def empty_database_url(request, tmp_path) -> Iterator[str]:
+    """An unmigrated database for tests that commit for real (CLI, concurrency), on both backends."""
+    if request.param == "sqlite":
+        yield f"sqlite:///{tmp_path / 'safespeed.db'}"
+        return
+    with private_postgres_database() as url:
+        yield url
 
 
 @pytest.fixture(scope="session")

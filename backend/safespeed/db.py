@@ -73,7 +73,9 @@ def make_engine(database_url: str) -> Engine:
 
 def _use_real_sqlite_transactions(engine: Engine) -> None:
     """pysqlite's own transaction handling breaks SAVEPOINT and defers BEGIN; take it over
-    (the SQLAlchemy-documented recipe) and turn on foreign keys."""
+    (the SQLAlchemy-documented recipe) and turn on foreign keys. BEGIN IMMEDIATE takes the write
+    lock up front: SQLite has no row locks, and two deferred transactions that both read and then
+    write would fail with "database is locked" instead of one waiting for the other."""
 
     @event.listens_for(engine, "connect")
     def _connect(dbapi_connection, _record) -> None:
@@ -86,7 +88,7 @@ def _use_real_sqlite_transactions(engine: Engine) -> None:
 
     @event.listens_for(engine, "begin")
     def _begin(connection) -> None:
-        connection.exec_driver_sql("BEGIN")
+        connection.exec_driver_sql("BEGIN IMMEDIATE")
 
 
 def make_session_factory(engine: Engine) -> sessionmaker[Session]:

@@ -1,0 +1,100 @@
+"""Browser sessions (HTTP-only cookie + CSRF header), login rate limit, bearer tokens."""
+
+from __future__ import annotations
+
+from tests.conftest import TEST_PASSWORD, exship1_vessel_body
+
+
+def test_login_sets_an_http_only_cookie_and_me_answers(factory):
+    account = factory.user(factory.organisation("operator"), "editor")
+    client = factory.anonymous()
+    assert client.get("/api/v1/me").status_code == 401
+    response = client.post("/api/v1/auth/login", json={"email": account.email.upper(), "password": TEST_PASSWORD})
+    assert response.status_code == 200
+    cookie = response.headers["set-cookie"]
+    assert cookie.startswith("safespeed_session=") and "HttpOnly" in cookie and "SameSite=lax" in cookie
+    me = client.get("/api/v1/me").json()
+    assert me["email"] == account.email and me["role"] == "editor"
+    assert me["organisation"]["kind"] == "operator" and me["csrf_token"] == response.json()["csrf_token"]
+
+
+def test_unsafe_requests_with_the_cookie_need_the_csrf_header(factory):
+    client = factory.operator()
+    csrf = client.headers.pop("X-CSRF-Token")
+    refused = client.post("/api/v1/vessels", json=exship1_vessel_body())
+    assert refused.status_code == 403 and refused.headers["content-type"] == "application/problem+json"
+    wrong = client.post("/api/v1/vessels", json=exship1_vessel_body(), headers={"X-CSRF-Token": "0" * 64})
+    assert wrong.status_code == 403
+    assert client.get("/api/v1/vessels").json()["total"] == 0
+    assert client.post("/api/v1/vessels", json=exship1_vessel_body(), headers={"X-CSRF-Token": csrf}).status_code == 201
+
+
+def test_login_rotates_the_session_and_logout_ends_it(factory):
+    account = factory.user(factory.organisation("operator"))
+    client = factory.login(account)
+    first_cookie = client.cookies.get("safespeed_session")
+    again = client.post("/api/v1/auth/login", json={"email": account.email, "password": TEST_PASSWORD})
+    assert again.status_code == 200
+    second_cookie = client.cookies.get("safespeed_session")
+    assert second_cookie != first_cookie
+
+    old = factory.anonymous()
+    old.cookies.set("safespeed_session", first_cookie)
+    assert old.get("/api/v1/me").status_code == 401
+
+    client.headers["X-CSRF-Token"] = again.json()["csrf_token"]
+    assert client.post("/api/v1/auth/logout").status_code == 204
+    replay = factory.anonymous()
+    replay.cookies.set("safespeed_session", second_cookie)
+    assert replay.get("/api/v1/me").status_code == 401
+
+
+def test_wrong_passwords_are_rate_limited_per_email(factory, settings):
+    account = factory.user(factory.organisation("operator"))
+    client = factory.anonymous()
+    for _ in range(settings.login_max_failures_per_email):
+        assert client.post("/api/v1/auth/login", json={"email": account.email, "password": "wrong password"}).status_code == 401
+    limited = client.post("/api/v1/auth/login", json={"email": account.email, "password": TEST_PASSWORD})
+    assert limited.status_code == 429 and int(limited.headers["Retry-After"]) > 0
+    assert limited.headers["content-type"] == "application/problem+json"
+    # Another account from the same client is not locked by these few failures.
+    other = factory.user(factory.organisation("operator"))
+    assert client.post("/api/v1/auth/login", json={"email": other.email, "password": TEST_PASSWORD}).status_code == 200
+
+
+def test_unknown_email_and_wrong_password_look_the_same(factory):
+    account = factory.user(factory.organisation("operator"))
+    client = factory.anonymous()
+    unknown = client.post("/api/v1/auth/login", json={"email": "nobody@example.test", "password": TEST_PASSWORD})
+    wrong = client.post("/api/v1/auth/login", json={"email": account.email, "password": "not it"})
+    assert unknown.status_code == wrong.status_code == 401
+    assert unknown.json() == wrong.json()
+
+
+def test_a_token_is_shown_once_and_revoking_stops_it_at_once(factory):
+    admin = factory.operator("org_admin")
+    created = admin.post("/api/v1/tokens", json={"name": "safety management system", "role": "viewer"})
+    assert created.status_code == 201
+    secret = created.json()["token"]
+    listed = admin.get("/api/v1/tokens").json()["items"]
+    assert [t["name"] for t in listed] == ["safety management system"]
+    assert all("token" not in t for t in listed) and secret not in admin.get("/api/v1/tokens").text
+    assert secret.startswith(listed[0]["prefix"])
+
+    sms = factory.anonymous()
+    sms.headers["Authorization"] = f"Bearer {secret}"
+    assert sms.get("/api/v1/vessels").status_code == 200
+    assert admin.get(f"/api/v1/tokens/{created.json()['id']}").json()["last_used_at"] is not None
+
+    assert admin.delete(f"/api/v1/tokens/{created.json()['id']}").status_code == 204
+    refused = sms.get("/api/v1/vessels")
+    assert refused.status_code == 401 and refused.headers["content-type"] == "application/problem+json"
+    assert admin.get(f"/api/v1/tokens/{created.json()['id']}").json()["revoked_at"] is not None
+
+
+def test_garbage_credentials_are_401(factory):
+    client = factory.anonymous()
+    assert client.get("/api/v1/vessels", headers={"Authorization": "Bearer nonsense"}).status_code == 401
+    assert client.get("/api/v1/vessels", headers={"Authorization": "Basic dXNlcjpwYXNz"}).status_code == 401
+    client.cookies.set("safespeed_session", "forged")
+    assert client.get("/api/v1/vessels").status_code == 401

@@ -1,0 +1,88 @@
+"""Health, readiness, database outages, size limits, headers, configuration."""
+
+from __future__ import annotations
+
+import pytest
+from fastapi.testclient import TestClient
+
+from safespeed.app import create_app
+from tests.conftest import exship1_vessel_body, service_settings
+
+UNREACHABLE_DATABASES = [
+    "postgresql+psycopg://postgres@127.0.0.1:1/safespeed",
+    "sqlite:////nonexistent-directory/safespeed.db",
+]
+
+
+def test_healthz_and_readyz(factory):
+    client = factory.anonymous()
+    assert client.get("/healthz").json()["status"] == "ok"
+    assert client.get("/readyz").json() == {"status": "ready"}
+
+
+@pytest.mark.parametrize("database_url", UNREACHABLE_DATABASES, ids=["postgres", "sqlite"])
+def test_an_unreachable_database_is_503_not_500(database_url):
+    with TestClient(create_app(service_settings(database_url))) as client:
+        assert client.get("/healthz").status_code == 200
+        ready = client.get("/readyz")
+        assert ready.status_code == 503 and ready.headers["content-type"] == "application/problem+json"
+        for response in (
+            client.get("/api/v1/vessels", headers={"Authorization": "Bearer sst_whatever"}),
+            client.post("/api/v1/auth/login", json={"email": "a@example.test", "password": "x"}),
+            client.get("/api/v1/verify/JCI-2026-000001"),
+        ):
+            assert response.status_code == 503, response.text
+            assert response.headers["content-type"] == "application/problem+json"
+            assert response.headers["Retry-After"]
+
+
+def test_the_real_engine_path_serves_when_the_database_is_there(settings, database):
+    # Without the test's session factory: the app makes its own engine from the URL.
+    with TestClient(create_app(settings)) as client:
+        assert client.get("/readyz").status_code == 200
+
+
+def test_a_body_over_the_limit_is_413(factory, settings):
+    client = factory.operator()
+    padding = "x" * (settings.max_request_body_bytes + 1)
+    response = client.post("/api/v1/vessels", json=exship1_vessel_body(hull_type_note=padding))
+    assert response.status_code == 413 and response.headers["content-type"] == "application/problem+json"
+
+    def chunks():
+        for _ in range(settings.max_request_body_bytes // 65536 + 2):
+            yield b" " * 65536
+
+    streamed = client.post("/api/v1/vessels", content=chunks(), headers={"content-type": "application/json"})
+    assert streamed.status_code == 413
+    assert client.get("/api/v1/vessels").json()["total"] == 0
+
+
+def test_security_headers(factory):
+    response = factory.operator().get("/api/v1/me")
+    assert response.headers["x-content-type-options"] == "nosniff"
+    assert response.headers["x-frame-options"] == "DENY"
+    assert "frame-ancestors 'none'" in response.headers["content-security-policy"]
+    assert response.headers["cache-control"] == "no-store"
+
+
+def test_deeply_nested_json_is_a_client_error(factory):
+    client = factory.operator()
+    response = client.post("/api/v1/vessels", content=b"[" * 100_000 + b"]" * 100_000, headers={"content-type": "application/json"})
+    assert 400 <= response.status_code < 500
+
+
+def test_openapi_and_docs_are_served(factory):
+    client = factory.anonymous()
+    spec = client.get("/api/v1/openapi.json").json()
+    assert "/api/v1/vessels/{vessel_id}/chart" in spec["paths"] and "/api/v1/verify/{number}" in spec["paths"]
+    assert client.get("/api/docs").status_code == 200
+
+
+def test_the_default_secret_key_is_refused_outside_development():
+    from pydantic import ValidationError
+
+    from safespeed.settings import Settings
+
+    with pytest.raises(ValidationError, match="SAFESPEED_SECRET_KEY"):
+        Settings(environment="production")
+    assert Settings(environment="development").environment == "development"
