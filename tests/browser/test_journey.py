@@ -8,6 +8,7 @@ import re
 import subprocess
 
 import pytest
+from playwright.sync_api import expect
 
 from .conftest import ARTIFACTS, OPERATOR, REVIEWER, login, logout, shot
 
@@ -160,3 +161,22 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     assert "有効な承認です" in result.inner_text()
     assert VESSEL in result.inner_text()
     shot(page, "08-verify-valid")
+
+    # Editing the approved vessel makes revision 2; history and the reviewer's diff say what changed.
+    page.goto(server.url)
+    page.locator(f"[data-testid=fleet] tr[data-vessel='{VESSEL}'] a").click()
+    page.wait_for_selector("[data-testid=chart-table]")
+    page.fill("#f-particulars-service_speed_kn", "30")
+    page.click("[data-testid=save]")
+    page.wait_for_selector(".banner-success")
+    history = page.locator("[data-testid=history] tbody tr").first
+    expect(history).to_contain_text("航海速力 [kn]: 32 → 30")
+    page.once("dialog", lambda d: d.accept())
+    page.click("[data-testid=submit]")
+    page.wait_for_selector("h1 .badge[data-status=submitted]")
+    shot(page, "09-revision-2-submitted")
+    logout(page)
+    login(page, server, REVIEWER)
+    page.locator(f"[data-testid=queue] tr[data-vessel='{VESSEL}'] a").click()
+    expect(page.locator("[data-testid=diff]")).to_contain_text("航海速力 [kn]: 32 → 30")
+    shot(page, "09-review-diff")

@@ -177,6 +177,13 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
         <section class="card">
           <h2>{t("particulars")}</h2>
           <table class="list particulars">
+            <thead>
+              <tr>
+                <th />
+                <th>{t("this_revision")}</th>
+                {approved && <th>{t("approved_revision")}</th>}
+              </tr>
+            </thead>
             <tbody>
               {PARTICULAR_FIELDS.map((f) => (
                 <tr key={f}>

@@ -104,6 +104,8 @@ function warningsByField(ws: Warning[]): FieldErrors {
 }
 
 const LIVE_DEBOUNCE_MS = 250;
+// While a drag goes on the debounce would never settle; this many ms apart the chart updates anyway.
+const LIVE_MAX_WAIT_MS = 600;
 
 // A new vessel's editor is replaced by the saved vessel's at its own URL; the "saved" notice
 // travels across that remount here.
@@ -173,6 +175,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   const local = localErrors(draft);
   const liveKey = JSON.stringify({ p: particularsBody(draft), r: rowsBody(draft) });
   const liveCtl = useRef<AbortController | null>(null);
+  const lastLive = useRef(0);
 
   // Live chart: debounced, the previous call aborted, so dragging never queues stale answers.
   useEffect(() => {
@@ -181,7 +184,9 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       setLiveErrors({});
       return;
     }
+    const wait = Math.min(LIVE_DEBOUNCE_MS, Math.max(0, lastLive.current + LIVE_MAX_WAIT_MS - Date.now()));
     const timer = setTimeout(async () => {
+      lastLive.current = Date.now();
       liveCtl.current?.abort();
       const ctl = new AbortController();
       liveCtl.current = ctl;
@@ -196,7 +201,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       } finally {
         if (liveCtl.current === ctl) setChartBusy(false);
       }
-    }, LIVE_DEBOUNCE_MS);
+    }, wait);
     return () => clearTimeout(timer);
   }, [liveKey, getLang()]);
 
