@@ -15,12 +15,11 @@ from sqlalchemy import text
 from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import Session, sessionmaker
 
-from . import __version__
+from . import __version__, hardening
 from .accounts.deps import DbSession
 from .db import make_engine, make_session_factory
 from .problems import PROBLEM_MEDIA_TYPE, Problem, install_handlers
 from .settings import Settings, get_settings
-from .web import BodySizeLimit, SecurityHeaders
 
 API_PREFIX = "/api/v1"
 ROUTER_MODULES: tuple[str, ...] = (
@@ -49,8 +48,7 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
     app.state.session_factory = session_factory
 
     install_handlers(app)
-    app.add_middleware(SecurityHeaders, api_prefix=API_PREFIX)
-    app.add_middleware(BodySizeLimit, max_bytes=settings.max_request_body_bytes)
+    hardening.install(app, settings, API_PREFIX)
 
     for module in ROUTER_MODULES:
         imported = importlib.import_module(module)

@@ -34,6 +34,8 @@ class Settings(BaseSettings):
     login_failure_window_s: int = Field(default=15 * 60, gt=0)
 
     max_request_body_bytes: int = Field(default=1_000_000, gt=0)
+    forwarded_allow_ips: str = "127.0.0.1"
+    """Proxies trusted for X-Forwarded-Proto/-For (comma-separated IPs/CIDRs, "*" = any; empty = none)."""
     demo_password: str | None = None
 
     @model_validator(mode="after")

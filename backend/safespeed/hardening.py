@@ -1,0 +1,95 @@
+"""The request-hardening stack around the application, installed by `create_app()` through `install()`.
+
+Outermost first: the trusted proxy's X-Forwarded-Proto/-For (so that HSTS and the login rate limit
+see the real scheme and client, and nobody else can claim them), the security headers (on every
+response, the 413 and depth refusals included), the body size limit, the JSON depth limit."""
+
+from __future__ import annotations
+
+import json
+import re
+
+from fastapi import FastAPI
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from uvicorn.middleware.proxy_headers import ProxyHeadersMiddleware
+
+from .settings import Settings
+from .web import BodySizeLimit, SecurityHeaders
+
+# The deepest a real request goes is ~5 (vessel → seat_rows → row → position → value); 32 leaves room
+# for clients' wrappers while refusing the bracket bombs that exhaust the parser.
+MAX_JSON_DEPTH = 32
+_TOKENS = re.compile(rb'"(?:[^"\\]|\\.)*"|[\[\]{}]', re.DOTALL)
+
+
+def json_depth(body: bytes) -> int:
+    """Deepest nesting of brackets outside string literals (the body need not be valid JSON)."""
+    depth = deepest = 0
+    for match in _TOKENS.finditer(body):
+        token = match.group()
+        if token in (b"[", b"{"):
+            depth += 1
+            deepest = max(deepest, depth)
+        elif token in (b"]", b"}"):
+            depth -= 1
+    return deepest
+
+
+class JsonDepthLimit:
+    """400 problem+json, naming the body and the allowed depth, for JSON nested deeper than max_depth."""
+
+    def __init__(self, app: ASGIApp, max_depth: int = MAX_JSON_DEPTH) -> None:
+        self.app = app
+        self.max_depth = max_depth
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http" or scope["method"] in ("GET", "HEAD", "OPTIONS", "DELETE"):
+            await self.app(scope, receive, send)
+            return
+        content_type = dict(scope.get("headers", [])).get(b"content-type", b"").split(b";")[0].strip().lower()
+        if not (content_type == b"application/json" or content_type.endswith(b"+json")):
+            await self.app(scope, receive, send)
+            return
+        # The body size limit runs outside this one, so what is buffered here is bounded.
+        chunks: list[bytes] = []
+        while True:
+            message = await receive()
+            if message["type"] != "http.request":
+                break
+            chunks.append(message.get("body", b""))
+            if not message.get("more_body", False):
+                break
+        body = b"".join(chunks)
+        if json_depth(body) > self.max_depth:
+            allowed = f"at most {self.max_depth} levels of nesting"
+            problem = {
+                "type": "/problems/invalid-input",
+                "title": "Bad Request",
+                "status": 400,
+                "detail": f"The JSON body is nested too deeply ({allowed}).",
+                "errors": [{"field": "body", "message": "JSON nested too deeply", "allowed": allowed}],
+            }
+            encoded = json.dumps(problem).encode()
+            await send({"type": "http.response.start", "status": 400, "headers": [
+                (b"content-type", b"application/problem+json"), (b"content-length", str(len(encoded)).encode())]})
+            await send({"type": "http.response.body", "body": encoded})
+            return
+        delivered = False
+
+        async def replay() -> Message:
+            nonlocal delivered
+            if delivered:
+                return await receive()
+            delivered = True
+            return {"type": "http.request", "body": body, "more_body": False}
+
+        await self.app(scope, replay, send)
+
+
+def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
+    # add_middleware wraps what is there, so the innermost goes first.
+    app.add_middleware(JsonDepthLimit)
+    app.add_middleware(BodySizeLimit, max_bytes=settings.max_request_body_bytes)
+    app.add_middleware(SecurityHeaders, api_prefix=api_prefix)
+    if settings.forwarded_allow_ips:
+        app.add_middleware(ProxyHeadersMiddleware, trusted_hosts=settings.forwarded_allow_ips)
