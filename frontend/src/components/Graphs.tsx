@@ -1,6 +1,6 @@
 // Plotly graphs beside the chart: limit speed against wave height per seat row, and the downward
 // 1/1000 acceleration along the hull at a chosen speed and sea. Both call the stateless estimate API.
-import Plotly from "plotly.js-basic-dist-min";
+import type Plotly from "plotly.js-basic-dist-min";
 import { useEffect, useRef, useState } from "preact/hooks";
 import { api, ApiError } from "../api";
 import { t, useLang } from "../i18n";
@@ -18,12 +18,23 @@ interface Props {
   thresholdG: number | null;
 }
 
+// Plotly is most of the bundle: load it only when a graph is first drawn, not for login or lists.
+let plotly: Promise<typeof Plotly> | null = null;
+function loadPlotly(): Promise<typeof Plotly> {
+  plotly ??= import("plotly.js-basic-dist-min").then((m) => m.default);
+  return plotly;
+}
+
 function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial<Plotly.Layout>) {
   const ref = useRef<HTMLDivElement>(null);
   useEffect(() => {
-    if (ref.current && data) void Plotly.react(ref.current, data, layout, { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] });
+    const el = ref.current;
+    if (el && data) void loadPlotly().then((P) => P.react(el, data, layout, { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] }));
   });
-  useEffect(() => () => ref.current && Plotly.purge(ref.current), []);
+  useEffect(() => {
+    const el = ref.current;
+    return () => void (el && plotly?.then((P) => P.purge(el)));
+  }, []);
   return ref;
 }
 
