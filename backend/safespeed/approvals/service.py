@@ -189,8 +189,8 @@ def approval_by_number(db: Session, number: str, *, for_update: bool = False) ->
 
 
 def revoke(db: Session, principal: Principal, number: str, reason: str) -> Approval:
+    _require_reviewer(principal)  # before the lookup: a non-reviewer learns nothing of which numbers exist
     approval = approval_by_number(db, number, for_update=True)
-    _require_reviewer(principal)
     if approval.status == "revoked":
         raise conflict("The approval is already revoked.")
     before = {"status": approval.status}
