@@ -36,6 +36,9 @@ def service_settings(database_url: str, **overrides: Any):
         secret_key=TEST_SECRET_KEY,
         database_url=database_url,
         session_cookie_secure=False,
+        # Cheap argon2 in tests: the cost is a setting, the algorithm and code path are the real ones.
+        password_hash_time_cost=1,
+        password_hash_memory_kib=1024,
         **overrides,
     )
 

@@ -17,6 +17,7 @@ from sqlalchemy.orm import Session, sessionmaker
 
 from . import __version__, hardening
 from .accounts.deps import DbSession
+from .accounts.security import configure_password_hashing
 from .db import make_engine, make_session_factory
 from .problems import PROBLEM_MEDIA_TYPE, Problem, install_handlers
 from .settings import Settings, get_settings
@@ -42,6 +43,7 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
         redoc_url=None,
     )
     app.state.settings = settings
+    configure_password_hashing(settings.password_hash_time_cost, settings.password_hash_memory_kib)
     if session_factory is None:
         app.state.engine = make_engine(settings.database_url)
         session_factory = make_session_factory(app.state.engine)

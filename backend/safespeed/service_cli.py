@@ -32,9 +32,12 @@ DEMO_HOST, DEMO_PORT = "127.0.0.1", 8000
 
 
 def _settings():
+    from .accounts.security import configure_password_hashing
     from .settings import Settings
 
-    return Settings()
+    settings = Settings()
+    configure_password_hashing(settings.password_hash_time_cost, settings.password_hash_memory_kib)
+    return settings
 
 
 def _session(settings):

@@ -33,6 +33,10 @@ class Settings(BaseSettings):
     login_max_failures_per_client: int = Field(default=20, gt=0)
     login_failure_window_s: int = Field(default=15 * 60, gt=0)
 
+    password_hash_time_cost: int = Field(default=3, ge=1)
+    password_hash_memory_kib: int = Field(default=65536, ge=8)
+    """argon2id cost (the RFC 9106 low-memory profile by default)."""
+
     max_request_body_bytes: int = Field(default=1_000_000, gt=0)
     forwarded_allow_ips: str = "127.0.0.1"
     """Proxies trusted for X-Forwarded-Proto/-For (comma-separated IPs/CIDRs, "*" = any; empty = none)."""

@@ -19,6 +19,8 @@ def cli(monkeypatch, capsys, empty_database_url):
     monkeypatch.setenv("SAFESPEED_ENVIRONMENT", "test")
     monkeypatch.setenv("SAFESPEED_SECRET_KEY", TEST_SECRET_KEY)
     monkeypatch.setenv("SAFESPEED_DEMO_PASSWORD", "a demo password")
+    monkeypatch.setenv("SAFESPEED_PASSWORD_HASH_TIME_COST", "1")
+    monkeypatch.setenv("SAFESPEED_PASSWORD_HASH_MEMORY_KIB", "1024")
 
     def run(*args: str, stdin: str = "") -> tuple[int, str, str]:
         monkeypatch.setattr(sys, "stdin", io.StringIO(stdin))

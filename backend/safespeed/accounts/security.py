@@ -13,6 +13,16 @@ _hasher = PasswordHasher()
 # Verified against when the e-mail is unknown, so that a miss costs as long as a wrong password.
 _DUMMY_HASH = _hasher.hash("no such user")
 
+
+def configure_password_hashing(time_cost: int, memory_kib: int) -> None:
+    """Set the argon2id cost for this process (from the settings); hashes made with other costs
+    still verify and are upgraded at the next login."""
+    global _hasher, _DUMMY_HASH
+    if (_hasher.time_cost, _hasher.memory_cost) == (time_cost, memory_kib):
+        return
+    _hasher = PasswordHasher(time_cost=time_cost, memory_cost=memory_kib)
+    _DUMMY_HASH = _hasher.hash("no such user")
+
 API_TOKEN_PREFIX = "sst_"
 
 
