@@ -188,6 +188,9 @@ const TABLE = {
 
 export type MsgKey = keyof typeof TABLE;
 
+/** The whole table, for the completeness test. */
+export const MESSAGES: Readonly<Record<MsgKey, Record<Lang, string>>> = TABLE;
+
 const STORAGE_KEY = "safespeed.lang";
 
 function initialLang(): Lang {

@@ -1,4 +1,5 @@
-"""The frontend's vitest suite (editor geometry, revision diff), run from pytest so `make test` covers it."""
+"""The frontend's vitest suite (editor geometry and snapping, revision diff, i18n table), run from pytest so
+`make test` covers it."""
 
 from __future__ import annotations
 
