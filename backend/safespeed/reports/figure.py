@@ -1,0 +1,99 @@
+"""The plan-view figure: hull to scale (Lpp × B; the outline between is schematic), the seat rows at
+their stations and the ss scale, AP (ss 0) left, FP (ss 10) right. Returns inline SVG markup."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from markupsafe import Markup, escape
+
+# Drawing box in CSS px (1/96 in); the template sizes the <svg> by its viewBox.
+WIDTH_PX = 440.0
+MAX_HULL_HEIGHT_PX = 120.0
+MARGIN_X_PX = 22.0
+TOP_PX = 18.0
+SCALE_GAP_PX = 12.0
+OUTLINE_POINTS = 48
+SCALE_BAR_STEPS_M = (1.0, 2.0, 5.0, 10.0)
+# Inside the SVG: WeasyPrint styles inline SVG from its own <style>, not from the page's stylesheet.
+SVG_STYLE = (
+    "text{font-family:SafespeedIPAexGothic,sans-serif;font-size:9px;fill:#000}"
+    ".hull{fill:#eef2f6;stroke:#1f2d3d;stroke-width:1.4}"
+    ".centreline{stroke:#8a97a6;stroke-width:0.6;stroke-dasharray:4 3}"
+    ".seat{stroke:#b3261e;stroke-width:1.6}"
+    ".seat-label{font-size:9px;font-weight:bold;text-anchor:middle;fill:#b3261e}"
+    ".axis,.tick{stroke:#000;stroke-width:0.8}"
+    ".tick-label,.end-label,.axis-label{text-anchor:middle}"
+    ".end-label{font-weight:bold}"
+    ".scale-bar{fill:#000}"
+    ".bow-label{text-anchor:end}"
+)
+
+
+def _half_breadth(t: float) -> float:
+    """Fraction of B/2 at t = x/Lpp: nearly parallel aft, a fine pointed bow (a typical planing plan)."""
+    if t <= 0.5:
+        return 0.9 + 0.1 * t / 0.5
+    u = (t - 0.5) / 0.5
+    return 1.0 - u * u
+
+
+def _n(value: float) -> str:
+    return f"{value:.2f}".rstrip("0").rstrip(".")
+
+
+def hull_plan_svg(
+    lpp_m: float, beam_m: float, seat_ss: Sequence[float], *, bow_label: str, scale_label: str
+) -> Markup:
+    """scale_label is a format string with {v} for the scale bar's length in metres."""
+    px_per_m = min((WIDTH_PX - 2 * MARGIN_X_PX) / lpp_m, MAX_HULL_HEIGHT_PX / beam_m)
+    length_px, breadth_px = lpp_m * px_per_m, beam_m * px_per_m
+    x0 = (WIDTH_PX - length_px) / 2
+    centre_y = TOP_PX + breadth_px / 2
+
+    def x_at(ss: float) -> float:
+        return x0 + ss / 10.0 * length_px
+
+    upper, lower = [], []
+    for i in range(OUTLINE_POINTS + 1):
+        t = i / OUTLINE_POINTS
+        half = _half_breadth(t) * breadth_px / 2
+        upper.append(f"{_n(x0 + t * length_px)},{_n(centre_y - half)}")
+        lower.append(f"{_n(x0 + t * length_px)},{_n(centre_y + half)}")
+    outline = " ".join(upper + lower[::-1])
+
+    parts = [
+        f'<polygon class="hull" points="{outline}"/>',
+        f'<line class="centreline" x1="{_n(x0)}" y1="{_n(centre_y)}" x2="{_n(x0 + length_px)}" y2="{_n(centre_y)}"/>',
+    ]
+    for number, ss in enumerate(seat_ss, start=1):
+        x = x_at(ss)
+        half = _half_breadth(ss / 10.0) * breadth_px / 2 * 0.86
+        parts.append(f'<line class="seat" x1="{_n(x)}" y1="{_n(centre_y - half)}" x2="{_n(x)}" y2="{_n(centre_y + half)}"/>')
+        label_y = TOP_PX - 5 if number % 2 else centre_y + breadth_px / 2 + 9
+        parts.append(f'<text class="seat-label" x="{_n(x)}" y="{_n(label_y)}">{number}</text>')
+
+    scale_y = TOP_PX + breadth_px + SCALE_GAP_PX
+    parts.append(f'<line class="axis" x1="{_n(x_at(0))}" y1="{_n(scale_y)}" x2="{_n(x_at(10))}" y2="{_n(scale_y)}"/>')
+    for ss in range(11):
+        x = x_at(ss)
+        parts.append(f'<line class="tick" x1="{_n(x)}" y1="{_n(scale_y - 3)}" x2="{_n(x)}" y2="{_n(scale_y + 3)}"/>')
+        parts.append(f'<text class="tick-label" x="{_n(x)}" y="{_n(scale_y + 12)}">{ss}</text>')
+    parts.append(f'<text class="end-label" x="{_n(x_at(0))}" y="{_n(scale_y + 23)}">AP</text>')
+    parts.append(f'<text class="end-label" x="{_n(x_at(10))}" y="{_n(scale_y + 23)}">FP</text>')
+    parts.append(f'<text class="axis-label" x="{_n(x_at(5))}" y="{_n(scale_y + 23)}">ss</text>')
+    bar_m = max((m for m in SCALE_BAR_STEPS_M if m <= lpp_m / 3), default=SCALE_BAR_STEPS_M[0])
+    bar_y = scale_y + 34
+    bar_x = x_at(0)
+    parts.append(f'<rect class="scale-bar" x="{_n(bar_x)}" y="{_n(bar_y - 2)}" width="{_n(bar_m * px_per_m)}" height="3"/>')
+    parts.append(
+        f'<text class="scale-label" x="{_n(bar_x + bar_m * px_per_m + 4)}" y="{_n(bar_y + 2)}">'
+        f"{escape(scale_label.format(v=f'{bar_m:g}'))}</text>"
+    )
+    parts.append(f'<text class="bow-label" x="{_n(x_at(10))}" y="{_n(bar_y + 2)}">{escape(bow_label)} →</text>')
+    height = bar_y + 8
+    body = f"<style>{SVG_STYLE}</style>" + "".join(parts)
+    return Markup(
+        f'<svg class="hull-plan" xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {_n(WIDTH_PX)} {_n(height)}" '
+        f'width="{_n(WIDTH_PX)}" height="{_n(height)}">{body}</svg>'
+    )

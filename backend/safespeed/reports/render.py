@@ -1,0 +1,363 @@
+"""The one-page bridge chart (SPEC §7) as PDF and as HTML, from a sheet of primitives.
+
+A sheet is plain data (strings, numbers, lists, dicts): the vessel, the engine's chart dict, the
+approval (None = draft) and the time the data was generated. The same sheet gives the same bytes:
+every date in the PDF comes from the sheet, never from the clock, and nothing is fetched from outside.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import hashlib
+import json
+import threading
+from functools import lru_cache
+from importlib import resources
+from io import BytesIO
+from typing import Any, Iterable, Mapping
+
+import segno
+from jinja2 import Environment, PackageLoader, select_autoescape
+from markupsafe import Markup
+from weasyprint import CSS, HTML
+from weasyprint.text.fonts import FontConfiguration
+from weasyprint.urls import FatalURLFetchingError, URLFetcher, URLFetcherResponse
+
+from .. import __version__
+from ..method.envelope import LIMITS
+from .figure import hull_plan_svg
+from .texts import HULL_FLAG_FIELDS, LANGS, TEXT
+
+ASSET_SCHEME = "safespeed-asset"
+FONT_URL = f"{ASSET_SCHEME}:fonts/ipaexg.ttf"
+# Table 1's rows share this height; fewer rows get taller rows and larger type, up to a maximum.
+TABLE1_ROWS_HEIGHT_MM = 84.0
+ROW_HEIGHT_MAX_MM = 14.0
+# Names longer than this many characters are set smaller so that the header keeps to its lines.
+NAME_FULL_SIZE_CHARS = 24
+NAME_PT = 14.0
+# A sheet that still overflows one page (say a very long name) is retried with rows shrunk this much.
+SHRINK_STEPS: tuple[float, ...] = (1.0, 0.85, 0.7, 0.55)
+STATUS_COLOURS: dict[str, str] = {"green": "#8fd694", "orange": "#f7a541", "yellow": "#fff176"}
+"""The cell backgrounds of table 1 (CSS); the tests sample the rendered page for exactly these."""
+
+
+class RefusedURL(FatalURLFetchingError):
+    """Raised for any URL but a bundled asset or a data: URI; fatal, so a render never half-succeeds."""
+
+
+class InMemoryFetcher(URLFetcher):
+    """Serves the bundled font and data: URIs only. file://, http(s):// and everything else is refused,
+    so no text on a sheet can make the renderer read the server's files or the network."""
+
+    def __init__(self) -> None:
+        super().__init__(allowed_protocols=("data",), fail_on_errors=True)
+        self.requested: list[str] = []
+
+    def fetch(self, url: str, headers: Mapping[str, str] | None = None) -> URLFetcherResponse:
+        self.requested.append(url)
+        if url == FONT_URL:
+            return URLFetcherResponse(url, BytesIO(_font_bytes()), {"Content-Type": "font/ttf"})
+        if url.lower().startswith("data:"):
+            return super().fetch(url, headers)
+        raise RefusedURL(f"refused to fetch {url!r}: only bundled assets and data: URIs are served")
+
+
+@lru_cache(maxsize=1)
+def _font_bytes() -> bytes:
+    return resources.files(__package__).joinpath("fonts/ipaexg.ttf").read_bytes()
+
+
+@lru_cache(maxsize=1)
+def _environment() -> Environment:
+    return Environment(
+        loader=PackageLoader(__package__, "templates"),
+        autoescape=select_autoescape(default=True, default_for_string=True),
+        trim_blocks=True,
+        lstrip_blocks=True,
+    )
+
+
+FONT_FACE_CSS = f"@font-face {{ font-family: SafespeedIPAexGothic; src: url({FONT_URL}); }}"
+
+# The font configuration (which loads the 6 MB font) and the parsed stylesheet are made once and
+# reused, which keeps the warm render fast. Pango and fontconfig are not safe across threads, so
+# renders are serialised.
+_render_lock = threading.Lock()
+_font_config: FontConfiguration | None = None
+_stylesheet: CSS | None = None
+
+
+def _shared_font_config() -> FontConfiguration:
+    global _font_config
+    if _font_config is None:
+        _font_config = FontConfiguration()
+    return _font_config
+
+
+def _shared_stylesheet(fetcher: InMemoryFetcher) -> CSS:
+    global _stylesheet
+    if _stylesheet is None:
+        static_css = resources.files(__package__).joinpath("templates/chart.css").read_text(encoding="utf-8")
+        _stylesheet = CSS(string=FONT_FACE_CSS + static_css, url_fetcher=fetcher, font_config=_shared_font_config())
+    return _stylesheet
+
+
+# ---------------------------------------------------------------------------------------------------
+# The sheet
+
+
+def chart_digest(chart: Mapping[str, Any]) -> str:
+    """SHA-256 of the chart dict in canonical JSON: names exactly the numbers printed."""
+    canonical = json.dumps(chart, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+    return hashlib.sha256(canonical.encode()).hexdigest()
+
+
+def _iso_datetime(value: dt.datetime | str) -> str:
+    moment = dt.datetime.fromisoformat(value) if isinstance(value, str) else value
+    if moment.tzinfo is None:
+        moment = moment.replace(tzinfo=dt.timezone.utc)
+    return moment.astimezone(dt.timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z")
+
+
+def _iso_date(value: dt.date | str) -> str:
+    if isinstance(value, dt.datetime):
+        return value.astimezone(dt.timezone.utc).date().isoformat() if value.tzinfo else value.date().isoformat()
+    return value.isoformat() if isinstance(value, dt.date) else dt.date.fromisoformat(value[:10]).isoformat()
+
+
+def sheet_from_chart(
+    chart: Mapping[str, Any],
+    *,
+    name: str,
+    generated_at: dt.datetime | str,
+    registration: str | None = None,
+    approval: Mapping[str, Any] | None = None,
+    revision: int | None = None,
+) -> dict[str, Any]:
+    """The renderer's input. chart: `build_chart(...).as_dict()`. approval: None for a draft, else
+    {"number", "date", "organisation", "verify_url"}. generated_at: when the data was made (a revision's
+    or an approval's time), so a re-download prints the same time."""
+    hull = chart["hull"]
+    return {
+        "vessel": {"name": str(name), "registration": None if registration is None else str(registration)},
+        "particulars": {
+            "lpp_m": hull["lpp_m"],
+            "beam_m": hull["beam_m"],
+            "lpp_over_b": hull["lpp_over_b"],
+            "deadrise_deg": hull["deadrise_deg"],
+            "service_speed_kn": chart["service_speed_kn"],
+            "min_speed_kn": chart["min_speed_kn"],
+        },
+        "chart": json.loads(json.dumps(chart)),
+        "chart_digest": chart_digest(chart),
+        "revision": revision,
+        "approval": None
+        if approval is None
+        else {
+            "number": str(approval["number"]),
+            "date": _iso_date(approval["date"]),
+            "organisation": str(approval["organisation"]),
+            "verify_url": str(approval["verify_url"]),
+        },
+        "generated_at": _iso_datetime(generated_at),
+    }
+
+
+# ---------------------------------------------------------------------------------------------------
+# What the template prints
+
+
+def _num(value: float, decimals: int | None = None) -> str:
+    return f"{value:.{decimals}f}" if decimals is not None else f"{value:g}"
+
+
+class _Notes:
+    """Numbers the envelope flags in the engine's order; each cell shows the numbers of its own flags."""
+
+    def __init__(self, codes: Iterable[str], lang: str) -> None:
+        present = set(codes)
+        ordered = [c for c in LIMITS if c in present] + sorted(present - set(LIMITS))
+        self.number = {code: i for i, code in enumerate(ordered, start=1)}
+        self.items = [
+            {"mark": f"*{i}", "text": getattr(LIMITS[code], lang) if code in LIMITS else code}
+            for code, i in self.number.items()
+        ]
+
+    def marks(self, codes: Iterable[str]) -> str:
+        return " ".join(f"*{self.number[c]}" for c in sorted(set(codes), key=self.number.__getitem__))
+
+
+def _criterion_key(kind: str, base: str) -> str:
+    return base if kind == "downward" else f"{base}_{kind}"
+
+
+def _clamp(value: float, low: float, high: float) -> float:
+    return max(low, min(high, value))
+
+
+def _rows_size(row_count: int, shrink: float) -> dict[str, float]:
+    height = min(ROW_HEIGHT_MAX_MM, TABLE1_ROWS_HEIGHT_MM / row_count) * shrink
+    return {
+        "height_mm": round(height, 2),
+        "padding_mm": round(_clamp((height - 6.0) / 4, 0.0, 0.8), 2),
+        "number_pt": round(_clamp(height * 1.45, 7.0, 20.0), 1),
+        "status_pt": round(_clamp(height * 0.9, 6.5, 11.0), 1),
+        "label_pt": round(_clamp(height * 0.8, 6.5, 11.0), 1),
+    }
+
+
+def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
+    if lang not in LANGS:
+        raise ValueError(f"lang must be one of {', '.join(LANGS)}, got {lang!r}")
+    t = TEXT[lang]
+    chart = sheet["chart"]
+    part = sheet["particulars"]
+    criterion = chart["criterion"]
+    g = _num(criterion["threshold_g"])
+    minimum = _num(chart["min_speed_kn"])
+    hull_codes = {c for c in chart["flags"] if c in HULL_FLAG_FIELDS}
+    notes = _Notes(chart["flags"], lang)
+
+    def cell_marks(codes: Iterable[str]) -> str:
+        return notes.marks(set(codes) - hull_codes)
+
+    rows = []
+    for number, row in enumerate(chart["rows"], start=1):
+        cells = []
+        for cell in row["cells"]:
+            if cell["status"] == "service":
+                text = t["cell_service"]
+            elif cell["status"] == "below_min":
+                text = t["cell_below_min"].format(v=minimum)
+            else:
+                text = _num(cell["speed_kn"], 1)
+            cells.append({"status": cell["status"], "color": cell["color"], "text": text,
+                          "marks": cell_marks(cell["flags"])})
+        label = row["label"]
+        rows.append({
+            "number": number,
+            "label": label if label and label != str(number) else t["row_label"].format(n=number),
+            "ss": _num(row["ss"], 1),
+            "cells": cells,
+        })
+
+    over = chart["over_top_band"]
+    top = _num(over["above_m"], 1)
+    if over["advice"] == "suspend":
+        over_text, over_legend = t["over_suspend"], t["legend_over_suspend"].format(h=top)
+    else:
+        over_text = t["over_min_speed"].format(v=minimum)
+        over_legend = t["legend_over_min_speed"].format(h=top, v=minimum)
+
+    wave = chart["limit_wave"]
+    wave_rows = [
+        {
+            "speed": t["speed_kn"].format(v=_num(speed)),
+            "cells": [
+                {"text": t["not_reached"] if h is None else _num(h, 1), "marks": cell_marks(codes)}
+                for h, codes in zip(values, flags)
+            ],
+        }
+        for speed, values, flags in zip(wave["speeds_kn"], wave["limit_hs_m"], wave["flags"])
+    ]
+
+    kind = criterion["kind"]
+    criterion_text = t[f"criterion_{kind}"].format(
+        g=g, lcg="" if criterion.get("lcg_ss") is None else _num(criterion["lcg_ss"])
+    )
+    hull_marks = {field: notes.marks([code]) for code, field in HULL_FLAG_FIELDS.items() if code in hull_codes}
+    generated = dt.datetime.fromisoformat(sheet["generated_at"].replace("Z", "+00:00"))
+    approval = sheet["approval"]
+    digest = sheet["chart_digest"]
+
+    return {
+        "t": t,
+        "lang": lang,
+        "rows_size": _rows_size(len(rows), shrink),
+        "colours": STATUS_COLOURS,
+        "vessel": sheet["vessel"],
+        "name_pt": round(_clamp(NAME_PT * NAME_FULL_SIZE_CHARS / max(len(sheet["vessel"]["name"]), 1), 9.0, NAME_PT), 1),
+        "particulars": [
+            {"label": t["lpp"], "value": f"{_num(part['lpp_m'])} m", "marks": hull_marks.get("lpp", "")},
+            {"label": t["beam"], "value": f"{_num(part['beam_m'])} m", "marks": ""},
+            {"label": t["lpp_over_b"], "value": _num(part["lpp_over_b"], 2), "marks": hull_marks.get("lpp_over_b", "")},
+            {"label": t["deadrise"], "value": f"{_num(part['deadrise_deg'])}°", "marks": hull_marks.get("deadrise", "")},
+            {"label": t["service_speed"], "value": t["speed_kn"].format(v=_num(part["service_speed_kn"])), "marks": ""},
+            {"label": t["min_speed"], "value": t["speed_kn"].format(v=_num(part["min_speed_kn"])), "marks": ""},
+        ],
+        "method": [
+            {"label": t["criterion"], "value": criterion_text},
+            {"label": t["mitigation"], "value": t["mitigation_on" if chart["mitigation"] else "mitigation_off"]},
+            {"label": t["mode"], "value": t.get(f"mode_{chart['mode']}", chart["mode"])},
+            {"label": t["engine"], "value": f"safespeed {chart['engine_version']}"},
+            {"label": t["digest"], "value": digest[:16]},
+        ],
+        "revision": sheet["revision"],
+        "table1_title": t[_criterion_key(kind, "table1_title")].format(g=g),
+        "bands": [t["band"].format(h=_num(b, 1)) for b in chart["bands_m"]],
+        "over_band": t["over_band"].format(h=top),
+        "over_text": over_text,
+        "rows": rows,
+        "legend": [
+            {"color": "green", "text": t["legend_service"].format(v=_num(chart["service_speed_kn"]))},
+            {"color": "orange", "text": t["legend_limit"]},
+            {"color": "yellow", "text": t["legend_below_min"].format(v=minimum)},
+        ],
+        "over_legend": over_legend,
+        "table2_title": t[_criterion_key(kind, "table2_title")].format(g=g),
+        "wave_ss": [f"ss{_num(s)}" for s in wave["ss"]],
+        "wave_rows": wave_rows,
+        "wave_has_gaps": any(h is None for values in wave["limit_hs_m"] for h in values),
+        "figure": hull_plan_svg(
+            part["lpp_m"], part["beam_m"], [r["ss"] for r in chart["rows"]],
+            bow_label=t["figure_bow"], scale_label=t["figure_scale"],
+        ),
+        "advice": [t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],
+        "disclaimer": [t["disclaimer_method"], t["disclaimer_severest"], t["disclaimer_alone"]],
+        "notes": notes.items,
+        "approval": approval,
+        "qr": None if approval is None else _qr_svg(approval["verify_url"]),
+        "generated": generated.strftime("%Y-%m-%d %H:%M UTC"),
+        "meta": {
+            "title": f"{t['title']} — {sheet['vessel']['name']}",
+            "author": approval["organisation"] if approval else "safespeed",
+            "generator": f"safespeed {__version__}",
+            "date": sheet["generated_at"],
+            "digest": digest,
+            "approval_number": approval["number"] if approval else "DRAFT",
+        },
+    }
+
+
+def _qr_svg(url: str) -> Markup:
+    out = BytesIO()
+    segno.make(url, error="m").save(out, kind="svg", xmldecl=False, svgns=True, nl=False, omitsize=True, border=2)
+    return Markup(out.getvalue().decode("ascii"))
+
+
+def _html(sheet: Mapping[str, Any], lang: str, shrink: float, *, for_pdf: bool) -> str:
+    return _environment().get_template("chart.html").render(for_pdf=for_pdf, **_view(sheet, lang, shrink))
+
+
+def render_chart_html(sheet: Mapping[str, Any], lang: str = "ja") -> str:
+    """The sheet as a standalone HTML page (the PDF's template) for the browser; it uses the
+    browser's own Japanese font rather than downloading the bundled one."""
+    return _html(sheet, lang, SHRINK_STEPS[0], for_pdf=False)
+
+
+def render_chart_pdf(sheet: Mapping[str, Any], lang: str = "ja", *, fetcher: InMemoryFetcher | None = None) -> bytes:
+    """The sheet as a one-page A4 landscape PDF. Byte-identical for the same sheet and lang.
+    fetcher: pass one to inspect what the renderer asked for."""
+    fetcher = fetcher or InMemoryFetcher()
+    with _render_lock:
+        for shrink in SHRINK_STEPS:
+            html = _html(sheet, lang, shrink, for_pdf=True)
+            document = HTML(string=html, url_fetcher=fetcher).render(
+                stylesheets=[_shared_stylesheet(fetcher)], font_config=_shared_font_config()
+            )
+            if len(document.pages) == 1:
+                break
+        else:
+            raise ValueError(f"the chart does not fit on one page ({len(sheet['chart']['rows'])} seat rows)")
+        return document.write_pdf(pdf_identifier=sheet["chart_digest"][:32].encode(), custom_metadata=True)

@@ -1,0 +1,73 @@
+"""`safespeed pdf` and the plan-view figure."""
+
+from __future__ import annotations
+
+import re
+
+from safespeed.cli import main
+from safespeed.reports.figure import hull_plan_svg
+
+from . import pdftools
+
+ARGS = ["pdf", "--lpp", "20", "--beam", "4", "--deadrise", "12.5", "--service-speed", "34.5",
+        "--seat-ss", "7.6,7.2,6.8,6.4,6.0,5.6", "--name", "テスト丸", "--mode", "jci2014"]
+
+
+def test_cli_writes_a_one_page_draft(tmp_path, monkeypatch):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1764547200")  # 2025-12-01T00:00:00Z
+    out = tmp_path / "chart.pdf"
+    assert main(ARGS + ["--registration", "JP-1", "--out", str(out)]) == 0
+    pdf = out.read_bytes()
+    info = pdftools.info(pdf)
+    assert info["Pages"] == "1"
+    assert info["CreationDate"] == "2025-12-01T00:00:00Z"
+    text = pdftools.text(pdf)
+    assert "テスト丸" in text and "JP-1" in text and "DRAFT" in text
+    for speed in ("10.6", "12.3", "14.0", "16.1", "18.4", "5.9", "21.0", "7.1", "5.1"):
+        assert speed in text.split()
+
+
+def test_cli_is_reproducible_under_source_date_epoch(tmp_path, monkeypatch):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1764547200")
+    first, second = tmp_path / "a.pdf", tmp_path / "b.pdf"
+    assert main(ARGS + ["--lang", "en", "--out", str(first)]) == 0
+    assert main(ARGS + ["--lang", "en", "--out", str(second)]) == 0
+    assert first.read_bytes() == second.read_bytes()
+    assert "Operating guide to prevent lumbar spine fractures" in pdftools.text(first.read_bytes())
+
+
+def test_cli_bad_input_exits_2_with_one_line(tmp_path, capsys):
+    out = tmp_path / "chart.pdf"
+    bad = list(ARGS)
+    bad[bad.index("--lpp") + 1] = "-3"
+    assert main(bad + ["--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "lpp_m" in err
+    assert not out.exists()
+
+
+def _lines(svg: str, cls: str) -> list[dict[str, float]]:
+    return [
+        {k: float(v) for k, v in re.findall(r'(x1|y1|x2|y2)="([\d.]+)"', m)}
+        for m in re.findall(rf'<line class="{cls}"([^>]*)/>', svg)
+    ]
+
+
+def test_figure_is_to_scale_with_seat_rows_on_the_ss_scale():
+    svg = str(hull_plan_svg(20.0, 4.0, [7.6, 5.0, 1.0], bow_label="Bow", scale_label="{v} m"))
+    ticks = _lines(svg, "tick")
+    assert len(ticks) == 11
+    ap, fp = ticks[0]["x1"], ticks[10]["x1"]
+    seats = _lines(svg, "seat")
+    assert [round((s["x1"] - ap) / (fp - ap) * 10, 2) for s in seats] == [7.6, 5.0, 1.0]
+    assert ">AP<" in svg and ">FP<" in svg and ">Bow →<" in svg
+    points = [tuple(map(float, p.split(","))) for p in re.search(r'points="([^"]+)"', svg)[1].split()]
+    length = max(x for x, _ in points) - min(x for x, _ in points)
+    breadth = max(y for _, y in points) - min(y for _, y in points)
+    assert abs(length / breadth - 20.0 / 4.0) < 0.01
+    assert abs(length - (fp - ap)) < 0.01
+
+
+def test_figure_escapes_its_labels():
+    svg = str(hull_plan_svg(20.0, 4.0, [5.0], bow_label="<b>", scale_label="{v} m"))
+    assert "<b>" not in svg and "&lt;b&gt;" in svg

@@ -1,0 +1,325 @@
+"""The one-page bridge chart PDF, read back with poppler: text, page count, colours, fonts, bytes."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+from weasyprint import HTML
+
+from safespeed.method import LIMITS, Hull, SeatRow, build_chart
+from safespeed.reports.render import (
+    FONT_URL,
+    STATUS_COLOURS,
+    InMemoryFetcher,
+    RefusedURL,
+    _qr_svg,
+    render_chart_html,
+    render_chart_pdf,
+)
+
+from . import pdftools
+from .conftest import APPROVAL, exship1_chart, make_sheet
+
+CJK = re.compile(r"[\u3000-\u30ff\u3400-\u9fff\uff00-\uffef]")
+COLOUR_TOLERANCE = 3
+
+
+def _hex_rgb(colour: str) -> tuple[int, int, int]:
+    return tuple(int(colour[i : i + 2], 16) for i in (1, 3, 5))  # type: ignore[return-value]
+
+
+def _limit_speeds(chart: dict) -> list[str]:
+    return [f"{c['speed_kn']:.1f}" for row in chart["rows"] for c in row["cells"] if c["status"] == "limit"]
+
+
+def _flagged_chart(rows: int = 8) -> dict:
+    """Outside the envelope on every count: Lpp 30 m, Lpp/B 7.5, β 8°, 50 kn service speed."""
+    ss = [round(9.6 - 8.8 * i / max(rows - 1, 1), 1) for i in range(rows)]
+    return build_chart(Hull(30.0, 4.0, 8.0), [SeatRow(s, str(i)) for i, s in enumerate(ss, start=1)], 50.0).as_dict()
+
+
+# --- text -------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("pdf_fixture", ["approved_pdf", "approved_pdf_en"])
+def test_text_shows_vessel_approval_and_every_speed_of_table_1(request, pdf_fixture):
+    text = pdftools.text(request.getfixturevalue(pdf_fixture))
+    assert "高速艇 みさき" in text
+    assert "JP-123-4567" in text
+    assert APPROVAL["number"] in text and APPROVAL["date"] in text and APPROVAL["organisation"] in text
+    assert APPROVAL["verify_url"] in text
+    speeds = _limit_speeds(exship1_chart())
+    assert speeds == ["10.6", "12.3", "14.0", "16.1", "18.4", "5.9", "21.0", "7.1", "5.1"]
+    words = pdftools.text(request.getfixturevalue(pdf_fixture)).split()
+    for speed in speeds:
+        assert speed in words
+
+
+def test_japanese_sheet_has_title_headings_advice_and_disclaimer(approved_pdf):
+    text = pdftools.text(approved_pdf).replace("\n", "")
+    for phrase in (
+        "腰椎骨折事故を防ぐための操船資料",
+        "表1",
+        "表2",
+        "座席位置とSS",
+        "シートベルト",
+        "クッション",
+        "後方の座席",
+        "見張り",
+        "この資料だけに頼って運航してはならない",
+        "5ノット以下",
+        "基準速度",
+        "運航中止",
+    ):
+        assert phrase in text, phrase
+
+
+def test_english_sheet_is_fully_translated():
+    sheet = make_sheet(name="Misaki Express", registration="JP-123-4567")
+    sheet["approval"]["organisation"] = "Japan Craft Inspection Organization"
+    text = pdftools.text(render_chart_pdf(sheet, "en"))
+    assert "Operating guide to prevent lumbar spine fractures" in text
+    assert not CJK.findall(text), sorted(set(CJK.findall(text)))
+    flat = " ".join(text.split())
+    for phrase in ("5 kn or less", "Service", "Suspend", "seat belt", "never operate by this sheet alone", "lookout"):
+        assert phrase in flat, phrase
+
+
+def test_table_2_prints_the_limit_wave_heights_per_speed(approved_pdf):
+    layout = pdftools.text(approved_pdf, layout=True)
+    wave = exship1_chart()["limit_wave"]
+    for speed, heights in zip(wave["speeds_kn"], wave["limit_hs_m"]):
+        row = r"\s+".join([f"{speed:g}ノット"] + [re.escape(f"{h:.1f}") for h in heights])
+        assert re.search(row, layout), row
+    assert re.search(r"ss8\s+ss7\s+ss6\s+ss5", layout)
+
+
+def _header_text(pdf: bytes) -> str:
+    """The header's left part (title, vessel, particulars), beside the approval box, in reading order."""
+    words = pdftools.words(pdf)
+    box = next(w for w in words if w.text in ("承認", "Approval", "未承認（DRAFT）", "DRAFT"))
+    table1 = next(w for w in words if w.text in ("表1", "Table") and w.y_min > box.y_min)
+    return " ".join(pdftools.text(pdf, layout=True, crop=(0, 0, box.x_min - 8, table1.y_min - 2)).split())
+
+
+def test_header_has_particulars_criterion_mode_engine_and_digest(approved_sheet, approved_pdf):
+    # pdftotext drops the narrow spaces between a label and its value: compare without spaces.
+    text = "".join(_header_text(approved_pdf).split())
+    for phrase in ("腰椎骨折事故を防ぐための操船資料", "高速艇 みさき", "登録番号: JP-123-4567",
+                   "Lpp 20 m", "B 4 m", "Lpp/B 5.00", "β 12.5°", "基準速度 34.5ノット", "最低速度 5ノット",
+                   "下向き加速度", "JCI 2014互換", "safespeed 0.1.0", approved_sheet["chart_digest"][:16]):
+        assert "".join(phrase.split()) in text, phrase
+
+
+# --- page -------------------------------------------------------------------------------------------
+
+
+def test_a4_landscape_one_page_with_metadata_from_the_data(approved_pdf):
+    info = pdftools.info(approved_pdf)
+    assert info["Pages"] == "1"
+    assert info["Page size"].startswith("841.89 x 595.276 pts (A4)")
+    assert info["Title"] == "腰椎骨折事故を防ぐための操船資料 — 高速艇 みさき"
+    assert info["Author"] == APPROVAL["organisation"]
+    assert info["CreationDate"] == info["ModDate"] == "2026-12-01T00:30:00Z"
+
+
+@pytest.mark.parametrize("rows", [1, 6, 14, 24])
+@pytest.mark.parametrize("lang", ["ja", "en"])
+def test_exactly_one_page_for_any_row_count_and_a_long_name(rows, lang):
+    sheet = make_sheet(_flagged_chart(rows), approved=False, name="長い船名の高速旅客船" * 12)
+    assert pdftools.info(render_chart_pdf(sheet, lang))["Pages"] == "1"
+
+
+def test_a_chart_that_cannot_fit_one_page_is_refused_not_split():
+    with pytest.raises(ValueError, match="one page"):
+        render_chart_pdf(make_sheet(_flagged_chart(60), approved=False), "ja")
+
+
+def test_cells_are_green_orange_yellow_as_the_chart_says(approved_pdf):
+    """Each status label of table 1 is sampled just above the word, inside its cell."""
+    chart = exship1_chart()
+    words = pdftools.words(approved_pdf)
+    ss_header = next(w for w in words if w.text == "ss")
+    over_header = next(w for w in words if w.text == "m超")
+    table2_title = next(w for w in words if w.text == "表2")
+    legend = next(w for w in words if w.text.startswith("緑「基準速度」"))
+    cells = [
+        w for w in words
+        if ss_header.x_max < w.x_min and w.x_max < table2_title.x_min and over_header.y_max < w.y_min < legend.y_min
+    ]
+    expected_colour = {"基準速度": "green", "5ノット以下": "yellow", "運航中止": "yellow"}
+    expected_colour.update({speed: "orange" for speed in _limit_speeds(chart)})
+    assert {w.text for w in cells} <= set(expected_colour), {w.text for w in cells} - set(expected_colour)
+
+    statuses = [c["status"] for row in chart["rows"] for c in row["cells"]]
+    counts = {colour: sum(1 for w in cells if expected_colour[w.text] == colour) for colour in STATUS_COLOURS}
+    assert counts == {
+        "green": statuses.count("service"),
+        "orange": statuses.count("limit"),
+        "yellow": statuses.count("below_min") + 1,  # + the merged "over 2.0 m" cell
+    }
+
+    page = pdftools.raster(approved_pdf)
+    for word in cells:
+        sampled = page.rgb(word.x_mid, word.y_min - 3)
+        wanted = _hex_rgb(STATUS_COLOURS[expected_colour[word.text]])
+        assert all(abs(a - b) <= COLOUR_TOLERANCE for a, b in zip(sampled, wanted)), (word, sampled, wanted)
+
+
+# --- fonts ------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("pdf_fixture", ["approved_pdf", "approved_pdf_en", "draft_pdf"])
+def test_only_the_bundled_ipaex_font_is_used_embedded_and_subsetted(request, pdf_fixture):
+    pdf = request.getfixturevalue(pdf_fixture)
+    fonts = pdftools.fonts(pdf)
+    assert fonts
+    for font in fonts:
+        assert re.fullmatch(r"[A-Z]{6}\+SafespeedIPAexGothic(-Bold)?", font["name"]), font
+        assert (font["emb"], font["sub"], font["uni"]) == ("yes", "yes", "yes"), font
+    assert len(pdf) < 200_000, "the 6 MB font must be subsetted"
+
+
+def test_a_cold_render_fetches_the_font_from_memory_only(approved_sheet):
+    code = (
+        "import json, sys\n"
+        "from safespeed.reports.render import InMemoryFetcher, render_chart_pdf\n"
+        "f = InMemoryFetcher(); render_chart_pdf(json.load(sys.stdin), 'ja', fetcher=f); print(f.requested)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], input=json.dumps(approved_sheet),
+                         check=True, capture_output=True, text=True)
+    assert out.stdout.strip() == repr([FONT_URL])
+
+
+# --- reproducibility --------------------------------------------------------------------------------
+
+
+def test_same_sheet_renders_byte_identical(approved_sheet, approved_pdf, draft_pdf):
+    assert render_chart_pdf(approved_sheet, "ja") == approved_pdf
+    assert render_chart_pdf(make_sheet(approved=False), "ja") == draft_pdf
+    assert approved_pdf != draft_pdf
+
+
+def test_byte_identical_across_processes(approved_sheet, approved_pdf):
+    """A fresh interpreter (cold font cache, another hash seed) given the sheet as JSON (it is plain
+    data) writes the same bytes."""
+    code = (
+        "import json, sys\n"
+        "from safespeed.reports.render import render_chart_pdf\n"
+        "sys.stdout.buffer.write(render_chart_pdf(json.load(sys.stdin), 'ja'))\n"
+    )
+    env = {**os.environ, "PYTHONHASHSEED": "12345"}
+    out = subprocess.run([sys.executable, "-c", code], input=json.dumps(approved_sheet).encode(),
+                         check=True, capture_output=True, env=env)
+    assert out.stdout == approved_pdf
+
+
+def test_the_generation_time_comes_from_the_sheet():
+    later = make_sheet(generated_at="2027-01-02T03:04:05Z")
+    pdf = render_chart_pdf(later, "en")
+    assert pdftools.info(pdf)["CreationDate"] == "2027-01-02T03:04:05Z"
+    assert "Generated: 2027-01-02 03:04 UTC" in pdftools.text(pdf)
+
+
+# --- approval ---------------------------------------------------------------------------------------
+
+
+def test_draft_has_watermark_and_no_approval(draft_pdf):
+    text = pdftools.text(draft_pdf)
+    assert "DRAFT" in text and "未承認" in text
+    assert APPROVAL["number"] not in text
+    assert pdftools.info(draft_pdf)["Author"] == "safespeed"
+
+
+def test_approved_sheet_has_no_draft_mark_and_a_qr_of_the_verify_url(approved_sheet, approved_pdf):
+    assert "DRAFT" not in pdftools.text(approved_pdf)
+    html = render_chart_html(approved_sheet, "ja")
+    assert _qr_svg(APPROVAL["verify_url"]) in html
+    assert 'class="segno"' not in render_chart_html(make_sheet(approved=False), "ja")
+
+
+# --- envelope flags ---------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("lang", ["ja", "en"])
+def test_envelope_flags_are_footnoted_with_the_engines_wording(lang):
+    chart = _flagged_chart()
+    assert {"lpp_m", "lpp_over_b", "deadrise_deg", "speed_kn", "froude_extrapolated"} <= set(chart["flags"])
+    pdf = render_chart_pdf(make_sheet(chart), lang)
+    lines = [" ".join(line.split()) for line in pdftools.text(pdf, layout=True).splitlines()]
+    for number, code in enumerate([c for c in LIMITS if c in chart["flags"]], start=1):
+        assert any(line.endswith(f"*{number} {getattr(LIMITS[code], lang)}") for line in lines), code
+    # Hull flags mark the particular, not every cell; the speed flags mark the service-speed cells.
+    assert "Lpp30m*1" in "".join(_header_text(pdf).split())
+    service = "基準速度" if lang == "ja" else "Service"
+    assert sum(line.count(f"{service} *4 *5") for line in lines) == sum(
+        1 for row in chart["rows"] for c in row["cells"] if c["status"] == "service"
+    )
+
+
+def test_a_chart_inside_the_envelope_has_no_notes(approved_pdf):
+    text = pdftools.text(approved_pdf)
+    assert "*1" not in text and "手法の適用範囲外" not in text
+
+
+# --- hostile text -----------------------------------------------------------------------------------
+
+HOSTILE_NAME = "<script>alert(1)</script> url(file:///etc/passwd)"
+HOSTILE_REGISTRATION = '"><img src="file:///etc/passwd">'
+
+
+@pytest.mark.parametrize("lang", ["ja", "en"])
+def test_hostile_text_is_printed_literally_and_fetches_nothing(lang):
+    sheet = make_sheet(name=HOSTILE_NAME, registration=HOSTILE_REGISTRATION)
+    fetcher = InMemoryFetcher()
+    text = "".join(_header_text(render_chart_pdf(sheet, lang, fetcher=fetcher)).split())
+    assert "".join(HOSTILE_NAME.split()) in text
+    assert "".join(HOSTILE_REGISTRATION.split()) in text
+    assert set(fetcher.requested) <= {FONT_URL}
+
+    html = render_chart_html(sheet, lang)
+    assert "<script>" not in html and "<img" not in html
+    assert "&lt;script&gt;alert(1)&lt;/script&gt; url(file:///etc/passwd)" in html
+
+
+@pytest.mark.parametrize(
+    "url", ["file:///etc/passwd", "FILE:///etc/passwd", "http://example.com/x.png", "https://example.com/f.ttf",
+            "ftp://example.com/x", "safespeed-asset:fonts/../../settings.py", "/etc/passwd"],
+)
+def test_the_fetcher_refuses_files_and_the_network(url):
+    with pytest.raises(RefusedURL):
+        InMemoryFetcher().fetch(url)
+
+
+def test_the_fetcher_serves_the_bundled_font_and_data_uris():
+    fetcher = InMemoryFetcher()
+    assert fetcher.fetch(FONT_URL).read(4) == b"\x00\x01\x00\x00"
+    assert fetcher.fetch("data:text/plain;base64,b2s=").read() == b"ok"
+
+
+def test_a_refused_url_stops_the_render():
+    html = '<p>x</p><img src="file:///etc/passwd">'
+    with pytest.raises(RefusedURL):
+        HTML(string=html, url_fetcher=InMemoryFetcher()).write_pdf()
+
+
+# --- HTML view --------------------------------------------------------------------------------------
+
+
+def test_html_view_is_the_same_sheet_without_the_embedded_font(approved_sheet):
+    html = render_chart_html(approved_sheet, "en")
+    assert "@font-face" not in html and "safespeed-asset" not in html
+    assert '<html lang="en">' in html
+    for speed in _limit_speeds(approved_sheet["chart"]):
+        assert f">{speed}<" in html
+    assert "Operating guide to prevent lumbar spine fractures" in html
+
+
+def test_unknown_language_is_refused(approved_sheet):
+    with pytest.raises(ValueError, match="lang"):
+        render_chart_html(approved_sheet, "fr")
