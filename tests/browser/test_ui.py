@@ -119,3 +119,19 @@ def test_admin_creates_an_api_token_shown_once(page, server) -> None:
     page.once("dialog", lambda d: d.accept())
     row.locator("button").click()
     expect(row.locator(".badge-revoked")).to_have_count(1)
+
+
+def test_server_error_is_said_plainly(page, server) -> None:
+    login(page, server, OPERATOR)
+    page.wait_for_selector("[data-testid=fleet]")
+    # Fault injection: the real server cannot be made to fail on cue, so one answer is replaced.
+    page.route("**/api/v1/vessels?*", lambda route: route.fulfill(
+        status=503, content_type="application/problem+json",
+        body='{"type":"about:blank","title":"Service Unavailable","status":503,"detail":"The database is unavailable; try again shortly."}',
+    ))
+    page.reload()
+    banner = page.locator("[data-testid=server-error]")
+    banner.wait_for()
+    assert "サーバーでエラーが発生しました" in banner.inner_text()
+    assert page.locator(".banner-error", has_text="サーバーでエラーが発生しました").count() >= 1
+    shot(page, "16-server-error", full_page=False)
