@@ -98,3 +98,33 @@ def test_garbage_credentials_are_401(factory):
     assert client.get("/api/v1/vessels", headers={"Authorization": "Basic dXNlcjpwYXNz"}).status_code == 401
     client.cookies.set("safespeed_session", "forged")
     assert client.get("/api/v1/vessels").status_code == 401
+
+
+def test_an_administrator_manages_the_users_of_its_own_organisation(factory):
+    org = factory.organisation("operator")
+    admin = factory.operator("org_admin", organisation=org)
+    added = admin.post("/api/v1/users", json={"email": "deckhand@ferry.example", "password": TEST_PASSWORD, "role": "viewer"})
+    assert added.status_code == 201 and added.json()["role"] == "viewer" and "password" not in added.text
+    assert "deckhand@ferry.example" in [u["email"] for u in admin.get("/api/v1/users").json()["items"]]
+    deckhand = factory.anonymous()
+    assert deckhand.post("/api/v1/auth/login", json={"email": "deckhand@ferry.example", "password": TEST_PASSWORD}).status_code == 200
+
+    refused = [
+        {"email": "r@ferry.example", "password": TEST_PASSWORD, "role": "reviewer"},  # not a role of an operator
+        {"email": "s@ferry.example", "password": TEST_PASSWORD, "role": "system_admin"},  # above the admin
+        {"email": "short@ferry.example", "password": "short", "role": "viewer"},
+        {"email": "deckhand@ferry.example", "password": TEST_PASSWORD, "role": "viewer"},  # exists
+    ]
+    assert [admin.post("/api/v1/users", json=body).status_code for body in refused] == [422, 403, 422, 409]
+
+    editor = factory.operator("editor", organisation=org)
+    assert editor.get("/api/v1/users").status_code == 403
+    assert editor.post("/api/v1/users", json={"email": "e2@ferry.example", "password": TEST_PASSWORD, "role": "org_admin"}).status_code == 403
+
+    other_admin = factory.operator("org_admin")
+    assert added.json()["id"] not in [u["id"] for u in other_admin.get("/api/v1/users").json()["items"]]
+    assert other_admin.delete(f"/api/v1/users/{added.json()['id']}").status_code == 404
+
+    assert admin.delete(f"/api/v1/users/{added.json()['id']}").status_code == 204
+    assert deckhand.get("/api/v1/me").status_code == 401  # deactivation ends the session at once
+    assert deckhand.post("/api/v1/auth/login", json={"email": "deckhand@ferry.example", "password": TEST_PASSWORD}).status_code == 401

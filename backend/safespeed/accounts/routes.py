@@ -9,7 +9,17 @@ from ..api_types import Page, PageParams
 from . import service
 from .deps import AppSettings, CurrentPrincipal, DbSession
 from .principal import Principal
-from .schemas import LoginOut, LoginRequest, MeOut, OrganisationOut, TokenCreate, TokenCreated, TokenOut
+from .schemas import (
+    LoginOut,
+    LoginRequest,
+    MeOut,
+    OrganisationOut,
+    TokenCreate,
+    TokenCreated,
+    TokenOut,
+    UserCreate,
+    UserOut,
+)
 
 router = APIRouter(tags=["accounts"])
 
@@ -87,4 +97,23 @@ def get_token(token_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -
 @router.delete("/tokens/{token_id}", status_code=status.HTTP_204_NO_CONTENT)
 def revoke_token(token_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Response:
     service.revoke_token(db, principal, token_id)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+@router.get("/users", response_model=Page[UserOut])
+def list_users(principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[UserOut]:
+    users, total = service.list_users(db, principal, page.limit, page.offset)
+    items = [UserOut.model_validate(u, from_attributes=True) for u in users]
+    return Page[UserOut](items=items, total=total, limit=page.limit, offset=page.offset)
+
+
+@router.post("/users", response_model=UserOut, status_code=status.HTTP_201_CREATED)
+def add_user(body: UserCreate, principal: CurrentPrincipal, db: DbSession) -> UserOut:
+    user = service.add_user(db, principal, body.email, body.role, body.password)
+    return UserOut.model_validate(user, from_attributes=True)
+
+
+@router.delete("/users/{user_id}", status_code=status.HTTP_204_NO_CONTENT)
+def deactivate_user(user_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Response:
+    service.deactivate_user(db, principal, user_id)
     return Response(status_code=status.HTTP_204_NO_CONTENT)

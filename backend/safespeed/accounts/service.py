@@ -49,7 +49,7 @@ def organisation_by_name(db: Session, name: str) -> Organisation:
     return org
 
 
-def create_user(db: Session, org: Organisation, email: str, role: str, password: str) -> User:
+def create_user(db: Session, org: Organisation, email: str, role: str, password: str, principal: Principal | None = None) -> User:
     email = normalise_email(email)
     if role not in ROLES:
         raise invalid("role", f"unknown role {role!r}", ", ".join(ROLES))
@@ -62,7 +62,7 @@ def create_user(db: Session, org: Organisation, email: str, role: str, password:
     user = User(organisation_id=org.id, email=email, role=role, password_hash=hash_password(password))
     db.add(user)
     db.flush()
-    record(db, None, "user.create", "user", user.id, organisation_id=org.id, after={"email": email, "role": role})
+    record(db, principal, "user.create", "user", user.id, organisation_id=org.id, after={"email": email, "role": role})
     return user
 
 
@@ -202,6 +202,50 @@ def revoke_token(db: Session, principal: Principal, token_id: uuid.UUID) -> None
         token.revoked_at = utcnow()
         record(db, principal, "token.revoke", "api_token", token.id, organisation_id=token.organisation_id,
                before={"revoked_at": None}, after={"revoked_at": token.revoked_at})
+    db.commit()
+
+
+def require_user_admin(principal: Principal) -> None:
+    if not principal.can_manage_tokens:
+        raise forbidden("Only an organisation administrator manages users.")
+
+
+def list_users(db: Session, principal: Principal, limit: int, offset: int) -> tuple[list[User], int]:
+    require_user_admin(principal)
+    where = User.organisation_id == principal.organisation_id
+    total = db.scalar(select(func.count()).select_from(User).where(where))
+    users = db.scalars(select(User).where(where).order_by(User.created_at, User.id).limit(limit).offset(offset)).all()
+    return list(users), total
+
+
+def add_user(db: Session, principal: Principal, email: str, role: str, password: str) -> User:
+    """An administrator adds a user to their own organisation, never above their own role."""
+    require_user_admin(principal)
+    if role == "system_admin" and principal.role != "system_admin":
+        raise forbidden("Only a system administrator makes system administrators.")
+    user = create_user(db, organisation_of(db, principal), email, role, password, principal)
+    db.commit()
+    return user
+
+
+def user_for_principal(db: Session, principal: Principal, user_id: uuid.UUID) -> User:
+    user = db.get(User, user_id)
+    if user is None or user.organisation_id != principal.organisation_id:
+        raise not_found("user")
+    return user
+
+
+def deactivate_user(db: Session, principal: Principal, user_id: uuid.UUID) -> None:
+    """Users are deactivated, not deleted (the audit log names them); their sessions end at once."""
+    user = user_for_principal(db, principal, user_id)
+    require_user_admin(principal)
+    if user.id == principal.user_id:
+        raise conflict("You cannot deactivate yourself.")
+    if user.active:
+        user.active = False
+        db.execute(delete(UserSession).where(UserSession.user_id == user.id))
+        record(db, principal, "user.deactivate", "user", user.id, organisation_id=user.organisation_id,
+               before={"active": True}, after={"active": False})
     db.commit()
 
 
