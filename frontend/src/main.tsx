@@ -2,7 +2,7 @@ import { render } from "preact";
 import { useEffect, useState } from "preact/hooks";
 import { api, clearServerError, onConnection, setCsrfToken, setUnauthorizedHandler, type ConnectionState } from "./api";
 import { getLang, setLang, t, useLang } from "./i18n";
-import { linkClick, match, navigate, setDirty, usePath } from "./router";
+import { confirmLeave, linkClick, match, navigate, setDirty, usePath } from "./router";
 import type { Me } from "./types";
 import { Admin } from "./views/Admin";
 import { Fleet } from "./views/Fleet";
@@ -73,6 +73,7 @@ function App() {
   }, [me, path]);
 
   const logout = async () => {
+    if (!confirmLeave()) return;
     try {
       await api.post("/auth/logout");
     } finally {
@@ -93,7 +94,8 @@ function App() {
       <Login
         onLogin={(m) => {
           setMe(m);
-          navigate(homeFor(m), true);
+          // After a lapsed session, carry on where the user was; from /login, go home.
+          if (location.pathname === "/login" || location.pathname === "/") navigate(homeFor(m), true);
         }}
       />
     );

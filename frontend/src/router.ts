@@ -9,7 +9,7 @@ export function setDirty(value: boolean): void {
   dirty = value;
 }
 
-function confirmLeave(): boolean {
+export function confirmLeave(): boolean {
   if (!dirty) return true;
   if (!window.confirm(t("unsaved_confirm"))) return false;
   dirty = false;
