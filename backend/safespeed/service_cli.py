@@ -84,7 +84,9 @@ def _serve(host: str, port: int, workers: int) -> int:
 def cmd_serve(args: argparse.Namespace) -> int:
     from .db import migrate
 
-    migrate(_settings())
+    settings = _settings()  # a bad configuration stops here, before any worker starts
+    if not args.no_migrate:
+        migrate(settings)
     return _serve(args.host, args.port, args.workers)
 
 
@@ -205,6 +207,7 @@ def register(subparsers) -> None:
     p.add_argument("--host", default="127.0.0.1")
     p.add_argument("--port", type=int, default=8000)
     p.add_argument("--workers", type=int, default=1, help="uvicorn worker processes (the app is stateless)")
+    p.add_argument("--no-migrate", action="store_true", help="skip migrating (when a separate step runs `safespeed migrate`)")
     p.set_defaults(func=_problem_guard(cmd_serve))
 
     p = subparsers.add_parser("migrate", help="bring the database (SAFESPEED_DATABASE_URL) to the newest schema")
