@@ -203,7 +203,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       }
     }, wait);
     return () => clearTimeout(timer);
-  }, [liveKey, getLang()]);
+  }, [liveKey]);
 
   const errors: FieldErrors = { ...saveErrors, ...liveErrors, ...local };
   const warningMap = warningsByField(warnings);
