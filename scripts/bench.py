@@ -12,7 +12,7 @@ from typing import Callable
 
 import numpy as np
 
-from safespeed.method import Hull, SeatRow, build_chart, vertical_acceleration
+from safespeed.method import ChartRequest, Hull, SeatRow, build_chart, build_charts, vertical_acceleration
 
 HULL = Hull(20.0, 4.0, 12.5)  # validation vessel exship1
 SEATS_12 = [SeatRow(7.8 - 0.2 * i, str(i + 1)) for i in range(12)]
@@ -32,6 +32,19 @@ def timed(func: Callable[[], object], repeat: int, number: int) -> float:
             func()
         samples.append((time.perf_counter() - start) / number)
     return statistics.median(samples)
+
+
+def reissue_fleet_cpu_s(n_vessels: int = 10_000) -> float:
+    """CPU seconds to re-issue a fleet's charts (six rows × four bands, with seat impact) in one batch."""
+    rng = np.random.default_rng(2026)
+    requests = []
+    for _ in range(n_vessels):
+        lpp = rng.uniform(13, 25)
+        seats = [SeatRow(float(ss)) for ss in np.sort(rng.uniform(4, 8, 6))[::-1]]
+        requests.append(ChartRequest(Hull(lpp, lpp / rng.uniform(3, 6), rng.uniform(10, 30)), seats, rng.uniform(20, 45)))
+    start = time.process_time()
+    build_charts(requests)
+    return time.process_time() - start
 
 
 def engine_benchmarks() -> list[tuple[str, float, str]]:
@@ -60,6 +73,7 @@ def engine_benchmarks() -> list[tuple[str, float, str]]:
             timed(lambda: vertical_acceleration(HULL, stations, speeds, heights), 5, 5),
             "≤ 50 ms",
         ),
+        ("re-issue 10,000 vessels' charts, CPU time (batch)", reissue_fleet_cpu_s(), "≤ 10 s"),
     ]
 
 

@@ -3,7 +3,7 @@
 No web, no database, no I/O. Knots, metres, degrees and G at the call; SI inside.
 """
 
-from .chart import Chart, SeatRow, build_chart, limit_wave_table
+from .chart import Chart, ChartRequest, SeatRow, build_chart, build_charts, limit_wave_table
 from .criteria import Criterion
 from .envelope import LIMITS, describe
 from .errors import InvalidInput
@@ -14,6 +14,7 @@ from .inverse import MODES, limit_speed, limit_wave_height
 __all__ = [
     "Acceleration",
     "Chart",
+    "ChartRequest",
     "Criterion",
     "Hull",
     "InvalidInput",
@@ -21,6 +22,7 @@ __all__ = [
     "MODES",
     "SeatRow",
     "build_chart",
+    "build_charts",
     "describe",
     "limit_speed",
     "limit_wave_height",

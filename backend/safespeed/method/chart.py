@@ -5,19 +5,27 @@ A pure layer on the inverse problems; `Chart.as_dict()` is the JSON the CLI and 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal, Sequence
 
 import numpy as np
 
 from .. import __version__
-from .constants import DOWN_MAX1000_PER_MEAN, FN_DATA_MAX, TIED_SEA_T1_PER_SQRT_H, WAVELENGTH_PER_T1_SQ
+from .constants import (
+    DOWN_MAX1000_PER_MEAN,
+    FN_DATA_MAX,
+    G_MPS2,
+    KN_TO_MPS,
+    TIED_SEA_T1_PER_SQRT_H,
+    WAVELENGTH_PER_T1_SQ,
+)
 from .criteria import Criterion
-from .envelope import froude_number, hull_flags
+from .envelope import LIMITS, hull_flags
 from .errors import InvalidInput, require
 from .exposure import encounter_frequency_rad_s
 from .forward import mean_amplitude_g
-from .hull import Hull
+from .hull import Hull, Hulls
 from .impact import seat_impacts
 from .inverse import MODES, Mode, limit_speed, limit_wave_height
 
@@ -147,22 +155,26 @@ class Chart:
         }
 
 
+# Plain floats, not numpy scalars: these run once per chart cell, tens of thousands of times in a batch.
+_FN_PER_KN_ROOT_M = KN_TO_MPS / math.sqrt(G_MPS2)
+
+
 def sea_flags(hs_m: float, t1_s: float) -> list[str]:
     flags = []
-    if hs_m > 3.0:
+    if hs_m > LIMITS["hs_m"].high:
         flags.append("hs_m")
-    if t1_s > 7.22:
+    if t1_s > LIMITS["t1_s"].high:
         flags.append("t1_s")
-    if WAVELENGTH_PER_T1_SQ * t1_s**2 > 81.0:
+    if WAVELENGTH_PER_T1_SQ * t1_s * t1_s > LIMITS["wavelength_m"].high:
         flags.append("wavelength_m")
     return flags
 
 
 def speed_flags(hull: Hull, speed_kn: float) -> list[str]:
     flags = []
-    if speed_kn > 45.0:
+    if speed_kn > LIMITS["speed_kn"].high:
         flags.append("speed_kn")
-    if float(froude_number(speed_kn, hull.lpp_m)) > FN_DATA_MAX:
+    if speed_kn * _FN_PER_KN_ROOT_M / math.sqrt(hull.lpp_m) > FN_DATA_MAX:
         flags.append("froude_extrapolated")
     return flags
 
@@ -174,6 +186,44 @@ def validate_bands(bands_m: Sequence[float]) -> list[float]:
     if np.any(np.diff(bands) <= 0):
         raise InvalidInput("bands_m", list(bands_m), "strictly ascending wave heights")
     return [float(b) for b in bands]
+
+
+@dataclass(frozen=True, slots=True)
+class ChartRequest:
+    """One vessel's chart inputs, validated. band_t1_s gives a mean period per band (route data);
+    without it each band is the tied sea at its upper edge."""
+
+    hull: Hull
+    seats: Sequence[SeatRow]
+    service_speed_kn: float
+    min_speed_kn: float = DEFAULT_MIN_SPEED_KN
+    bands_m: Sequence[float] = DEFAULT_BANDS_M
+    band_t1_s: Sequence[float] | None = None
+
+    def __post_init__(self) -> None:
+        if not self.seats:
+            raise InvalidInput("seat_rows", [], "at least one seat row")
+        service = float(require("service_speed_kn", self.service_speed_kn, gt=0.0))
+        minimum = float(require("min_speed_kn", self.min_speed_kn, ge=0.0))
+        if minimum > service:
+            raise InvalidInput("min_speed_kn", minimum, f"<= service speed {service:g} kn")
+        bands = validate_bands(self.bands_m)
+        require("seat_ss", [s.ss for s in self.seats], ge=0.0, le=10.0)
+        if self.band_t1_s is not None:
+            periods = require("band_t1_s", list(self.band_t1_s), gt=0.0)
+            if periods.shape != (len(bands),):
+                raise InvalidInput("band_t1_s", list(self.band_t1_s), f"one period per band ({len(bands)})")
+            object.__setattr__(self, "band_t1_s", [float(t) for t in periods])
+        object.__setattr__(self, "service_speed_kn", service)
+        object.__setattr__(self, "min_speed_kn", minimum)
+        object.__setattr__(self, "bands_m", bands)
+        object.__setattr__(self, "seats", list(self.seats))
+
+    @property
+    def band_periods_s(self) -> list[float]:
+        if self.band_t1_s is not None:
+            return list(self.band_t1_s)
+        return [float(TIED_SEA_T1_PER_SQRT_H * np.sqrt(b)) for b in self.bands_m]
 
 
 def build_chart(
@@ -190,52 +240,100 @@ def build_chart(
     over_top_band: OverTopBand = "suspend",
     seat_impact: bool = True,
 ) -> Chart:
-    """The chart for `seats` (front to back). band_t1_s gives a mean period per band (route data);
-    without it each band is the tied sea at its upper edge. seat_impact adds, per cell, the lift-off
-    and impact of a passenger who stays at the service speed (SPEC §9)."""
+    """The chart for `seats` (front to back). seat_impact adds, per cell, the lift-off and impact of a
+    passenger who stays at the service speed (SPEC §9)."""
+    request = ChartRequest(hull, seats, service_speed_kn, min_speed_kn, bands_m, band_t1_s)
+    return build_charts(
+        [request], mode=mode, criterion=criterion, mitigation=mitigation, over_top_band=over_top_band,
+        seat_impact=seat_impact,
+    )[0]
+
+
+# Cells solved per vectorised pass in the batch path: bounds the (cells × scan points) temporaries.
+BATCH_CELLS = 4096
+
+
+def build_charts(
+    requests: Sequence[ChartRequest],
+    *,
+    mode: Mode = "exact",
+    criterion: Criterion = Criterion(),
+    mitigation: bool = True,
+    over_top_band: OverTopBand = "suspend",
+    seat_impact: bool = True,
+) -> list[Chart]:
+    """Many vessels' charts at once (e.g. re-issuing a fleet after an engine update): every cell of every
+    vessel goes through the same vectorised solves, so the cost per chart is a fraction of build_chart's."""
     if mode not in MODES:
         raise InvalidInput("mode", mode, "exact or jci2014")
-    if not seats:
-        raise InvalidInput("seat_rows", [], "at least one seat row")
-    service = float(require("service_speed_kn", service_speed_kn, gt=0.0))
-    minimum = float(require("min_speed_kn", min_speed_kn, ge=0.0))
-    if minimum > service:
-        raise InvalidInput("min_speed_kn", minimum, f"<= service speed {service:g} kn")
-    bands = validate_bands(bands_m)
-    seat_ss = require("seat_ss", [s.ss for s in seats], ge=0.0, le=10.0)
-    if band_t1_s is not None:
-        t1_bands = require("band_t1_s", list(band_t1_s), gt=0.0)
-        if t1_bands.shape != (len(bands),):
-            raise InvalidInput("band_t1_s", list(band_t1_s), f"one period per band ({len(bands)})")
-    else:
-        t1_bands = None
+    solved: list[dict] = [{} for _ in requests]
+    for tied in (True, False):
+        group = [k for k, r in enumerate(requests) if (r.band_t1_s is None) == tied]
+        if group:
+            _solve_cells(requests, group, tied, solved, mode, criterion, mitigation, seat_impact)
+    tables = _limit_wave_tables([r.hull for r in requests], criterion=criterion, mitigation=mitigation, mode=mode)
+    return [
+        _assemble(r, solved[k], tables[k], mode, criterion, mitigation, over_top_band)
+        for k, r in enumerate(requests)
+    ]
 
-    limits = limit_speed(
-        hull,
-        seat_ss[:, None],
-        np.asarray(bands)[None, :],
-        service,
-        criterion=criterion,
-        t1_s=None if t1_bands is None else t1_bands[None, :],
-        mitigation=mitigation,
-        mode=mode,
-    )
+
+def _solve_cells(requests, group, tied, solved, mode, criterion, mitigation, seat_impact) -> None:
+    """Solves every cell of the requests in `group` (all tied seas, or all with band periods)."""
+    layouts: dict[tuple[int, int], list[int]] = {}
+    for k in group:
+        layouts.setdefault((len(requests[k].seats), len(requests[k].bands_m)), []).append(k)
+    for members in layouts.values():
+        step = max(BATCH_CELLS // (len(requests[members[0]].seats) * len(requests[members[0]].bands_m)), 1)
+        for lo in range(0, len(members), step):
+            _solve_layout([requests[k] for k in members[lo : lo + step]], members[lo : lo + step], tied,
+                          solved, mode, criterion, mitigation, seat_impact)
+
+
+def _solve_layout(batch, indices, tied, solved, mode, criterion, mitigation, seat_impact) -> None:
+    """Vessels with the same number of rows and bands as arrays (vessel, row, band): the speed-dependent
+    part of the method is evaluated once per vessel and broadcast over its cells."""
+    hulls = Hulls.of([r.hull for r in batch])[:, None, None]
+    service = np.array([r.service_speed_kn for r in batch])[:, None, None]
+    ss = np.array([[seat.ss for seat in r.seats] for r in batch])[:, :, None]
+    hs = np.array([r.bands_m for r in batch])[:, None, :]
+    periods = np.array([r.band_periods_s for r in batch])[:, None, :]
+    t1 = None if tied else periods
+    limits = limit_speed(hulls, ss, hs, service, criterion=criterion, t1_s=t1, mitigation=mitigation, mode=mode)
+    impact = None
+    if seat_impact:
+        accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(hulls, "down", ss, service, hs, t1, mitigation=mitigation)
+        impacts = seat_impacts(accel, encounter_frequency_rad_s(periods, service))
+        accel = np.broadcast_to(accel, impacts.lift_off.shape)
+        impact = (accel, impacts.lift_off, impacts.impact_velocity_mps, impacts.max_separation_m, impacts.risk)
+    for n, k in enumerate(indices):
+        solved[k] = {
+            "speed": limits.speed_kn[n],
+            "bracket_top": limits.bracket_top_kn[n],
+            "impact": None if impact is None else tuple(part[n] for part in impact),
+        }
+
+
+def _maybe(x: float) -> float | None:
+    return None if math.isnan(x) else x
+
+
+def _assemble(
+    r: ChartRequest, solved: dict, table: LimitWaveTable, mode: Mode, criterion: Criterion, mitigation: bool,
+    over_top_band: OverTopBand,
+) -> Chart:
+    hull, service, minimum, bands = r.hull, r.service_speed_kn, r.min_speed_kn, r.bands_m
     base_flags = hull_flags(hull)
-    periods = TIED_SEA_T1_PER_SQRT_H * np.sqrt(np.asarray(bands)) if t1_bands is None else t1_bands
-    band_periods = [float(p) for p in periods]
-    impacts = (
-        _service_speed_impacts(hull, seat_ss, np.asarray(bands), periods, t1_bands, service, mitigation)
-        if seat_impact
-        else None
-    )
-
+    band_periods = r.band_periods_s
+    # Python lists: element access on numpy arrays costs ~10× more, and this runs per cell.
+    limit_speeds, bracket_tops = solved["speed"].tolist(), solved["bracket_top"].tolist()
+    impact = None if solved["impact"] is None else [part.tolist() for part in solved["impact"]]
     rows = []
-    for i, seat in enumerate(seats):
+    for i, seat in enumerate(r.seats):
         cells: list[Cell] = []
         previous: Cell | None = None
         for j, band in enumerate(bands):
-            raw = float(limits.speed_kn[i, j])
-            speed = None if np.isnan(raw) else raw
+            speed = _maybe(limit_speeds[i][j])
             if previous is not None and previous.speed_kn is not None:
                 # The method's curve decays for long waves: a higher band never allows more speed.
                 speed = previous.speed_kn if speed is None else min(speed, previous.speed_kn)
@@ -245,60 +343,27 @@ def build_chart(
                 status = "below_min"
             else:
                 status = "limit"
-            evaluated_to = service if speed is None else max(speed, float(limits.bracket_top_kn[i, j]))
+            evaluated_to = service if speed is None else max(speed, bracket_tops[i][j])
             flags = base_flags + sea_flags(band, band_periods[j]) + speed_flags(hull, evaluated_to)
             encounters = (
                 None
                 if criterion.route_length_km is None
-                else float(criterion.encounters(np.asarray(service if speed is None else speed), np.asarray(band),
-                                                None if t1_bands is None else t1_bands[j]))
+                else float(criterion.encounters(
+                    np.asarray(service if speed is None else speed), np.asarray(band),
+                    None if r.band_t1_s is None else np.asarray(r.band_t1_s[j]),
+                ))
             )
-            cell = Cell(band, status, speed, flags, None if impacts is None else impacts[i][j], encounters)
+            cell_impact = None if impact is None else ServiceSpeedImpact(
+                impact[0][i][j], impact[1][i][j], _maybe(impact[2][i][j]), _maybe(impact[3][i][j]), impact[4][i][j]
+            )
+            cell = Cell(band, status, speed, flags, cell_impact, encounters)
             cells.append(cell)
             previous = cell
         rows.append(Row(seat, cells))
-
-    table = limit_wave_table(hull, criterion=criterion, mitigation=mitigation, mode=mode)
     all_flags = sorted({f for row in rows for c in row.cells for f in c.flags} | {
         f for row in table.flags for cell in row for f in cell
     })
-    return Chart(
-        hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags
-    )
-
-
-def _service_speed_impacts(
-    hull: Hull,
-    seat_ss: np.ndarray,
-    bands: np.ndarray,
-    periods: np.ndarray,
-    t1_bands: np.ndarray | None,
-    service: float,
-    mitigation: bool,
-) -> list[list[ServiceSpeedImpact]]:
-    accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(
-        hull, "down", seat_ss[:, None], service, bands[None, :],
-        None if t1_bands is None else t1_bands[None, :], mitigation=mitigation,
-    )
-    result = seat_impacts(accel, encounter_frequency_rad_s(periods, service)[None, :])
-    risk = result.risk
-
-    def maybe(x: float) -> float | None:
-        return None if np.isnan(x) else float(x)
-
-    return [
-        [
-            ServiceSpeedImpact(
-                float(accel[i, j]),
-                bool(result.lift_off[i, j]),
-                maybe(result.impact_velocity_mps[i, j]),
-                maybe(result.max_separation_m[i, j]),
-                str(risk[i, j]),
-            )
-            for j in range(accel.shape[1])
-        ]
-        for i in range(accel.shape[0])
-    ]
+    return Chart(hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags)
 
 
 def limit_wave_table(
@@ -311,27 +376,48 @@ def limit_wave_table(
     mode: Mode = "exact",
 ) -> LimitWaveTable:
     """Second chart table (普及用資料): H1/3 at which the criterion is reached, per speed × station."""
+    return _limit_wave_tables([hull], ss, speeds_kn, criterion=criterion, mitigation=mitigation, mode=mode)[0]
+
+
+def _limit_wave_tables(
+    hulls: Sequence[Hull],
+    ss: Sequence[float] = SECOND_TABLE_SS,
+    speeds_kn: Sequence[float] = SECOND_TABLE_SPEEDS_KN,
+    *,
+    criterion: Criterion,
+    mitigation: bool,
+    mode: Mode,
+) -> list[LimitWaveTable]:
     ss_a = np.asarray(list(ss), dtype=float)
     speeds = np.asarray(list(speeds_kn), dtype=float)
-    heights = limit_wave_height(
-        hull, ss_a[None, :], speeds[:, None], criterion=criterion, mitigation=mitigation, mode=mode
-    )
-    base = hull_flags(hull)
-    values: list[list[float | None]] = []
-    flags: list[list[list[str]]] = []
-    for i, speed in enumerate(speeds):
-        row_values: list[float | None] = []
-        row_flags: list[list[str]] = []
-        for j in range(len(ss_a)):
-            h = float(heights[i, j])
-            value = None if np.isnan(h) else h
-            cell_flags = base + speed_flags(hull, float(speed))
-            if value is not None:
-                cell_flags += sea_flags(value, float(TIED_SEA_T1_PER_SQRT_H * np.sqrt(value)))
-                if value > LIMIT_HS_FLAG_ABOVE_M:
-                    cell_flags.append("limit_hs_above_3m")
-            row_values.append(value)
-            row_flags.append(cell_flags)
-        values.append(row_values)
-        flags.append(row_flags)
-    return LimitWaveTable([float(s) for s in speeds], [float(s) for s in ss_a], values, flags)
+    per_hull = len(speeds) * len(ss_a)
+    heights = np.empty((len(hulls), len(speeds), len(ss_a)))
+    step = max(BATCH_CELLS // per_hull, 1)
+    for lo in range(0, len(hulls), step):
+        part = Hulls.of(list(hulls[lo : lo + step]))
+        heights[lo : lo + step] = limit_wave_height(
+            part[:, None, None], ss_a[None, None, :], speeds[None, :, None],
+            criterion=criterion, mitigation=mitigation, mode=mode,
+        )
+    heights_list = heights.tolist()
+    tables = []
+    for k, hull in enumerate(hulls):
+        base = hull_flags(hull)
+        values: list[list[float | None]] = []
+        flags: list[list[list[str]]] = []
+        for i, speed in enumerate(speeds):
+            row_values: list[float | None] = []
+            row_flags: list[list[str]] = []
+            for j in range(len(ss_a)):
+                value = _maybe(heights_list[k][i][j])
+                cell_flags = base + speed_flags(hull, float(speed))
+                if value is not None:
+                    cell_flags += sea_flags(value, float(TIED_SEA_T1_PER_SQRT_H * np.sqrt(value)))
+                    if value > LIMIT_HS_FLAG_ABOVE_M:
+                        cell_flags.append("limit_hs_above_3m")
+                row_values.append(value)
+                row_flags.append(cell_flags)
+            values.append(row_values)
+            flags.append(row_flags)
+        tables.append(LimitWaveTable([float(s) for s in speeds], [float(s) for s in ss_a], values, flags))
+    return tables

@@ -45,16 +45,22 @@ _SECANTS = {direction: _secant_lines(matrix) for direction, matrix in _MATRIX.it
 
 def coefficients(direction: Direction, fn: np.ndarray, speed_range: SpeedRange = "extended") -> np.ndarray:
     """B and C of every reference hull at Froude number fn: shape fn.shape + (8,), ordered
-    (A.B, A.C, B.B, B.C, C.B, C.C, LI.B, LI.C). All sixteen quartics in one matrix product,
+    (A.B, A.C, B.B, B.C, C.B, C.C, LI.B, LI.C). All sixteen quartics at once by Horner's rule,
     because this is the inner loop of every inverse problem."""
     fn = np.asarray(fn, dtype=float)[..., None]
-    values = (fn ** _POWERS) @ _MATRIX[direction]
+    matrix = _MATRIX[direction]
+    values = matrix[0] * fn + matrix[1]
+    for row in matrix[2:]:
+        values = values * fn + row
     if speed_range == "raw":
+        return values
+    beyond_range = fn > k.FN_DATA_MAX
+    if not np.any(beyond_range):
         return values
     at_max, slope = _SECANTS[direction]
     beyond = at_max + slope * (fn - k.FN_DATA_MAX)
     beyond = np.where(_IS_C, np.maximum(beyond, k.C_FLOOR), beyond)
-    return np.where(fn > k.FN_DATA_MAX, beyond, values)
+    return np.where(beyond_range, beyond, values)
 
 
 def _reference_amplitudes(

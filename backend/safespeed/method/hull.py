@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import require
 
 
@@ -21,3 +23,43 @@ class Hull:
     @property
     def lpp_over_b(self) -> float:
         return self.lpp_m / self.beam_m
+
+
+@dataclass(frozen=True, slots=True)
+class Hulls:
+    """Many hulls at once, element by element (the batch path: re-issuing a fleet's charts).
+
+    Duck-types Hull for the forward method and the inverse problems: its fields are arrays that
+    broadcast against the stations, speeds and seas they are evaluated with."""
+
+    lpp_m: np.ndarray
+    beam_m: np.ndarray
+    deadrise_deg: np.ndarray
+
+    @classmethod
+    def of(cls, hulls: "list[Hull]") -> "Hulls":
+        return cls(
+            np.array([h.lpp_m for h in hulls]),
+            np.array([h.beam_m for h in hulls]),
+            np.array([h.deadrise_deg for h in hulls]),
+        )
+
+    @property
+    def lpp_over_b(self) -> np.ndarray:
+        return self.lpp_m / self.beam_m
+
+    def __getitem__(self, index) -> "Hulls":
+        return Hulls(self.lpp_m[index], self.beam_m[index], self.deadrise_deg[index])
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return self.lpp_m.shape
+
+
+def index_hull(hull: "Hull | Hulls", index) -> "Hull | Hulls":
+    """The hull(s) matching `index` of the cell arrays: a single hull applies to every cell."""
+    return hull[index] if isinstance(hull, Hulls) else hull
+
+
+def hull_shape(hull: "Hull | Hulls") -> tuple[int, ...]:
+    return hull.shape if isinstance(hull, Hulls) else ()

@@ -15,14 +15,14 @@ import numpy as np
 from .criteria import Criterion
 from .errors import require
 from .forward import SpeedRange, validate_station
-from .hull import Hull
+from .hull import Hull, Hulls, hull_shape, index_hull
 from .roots import first_crossing_bracket, refine_root
 
 Mode = Literal["exact", "jci2014"]
 MODES: tuple[str, ...] = ("exact", "jci2014")
 
-SPEED_SCAN_STEP_KN = 0.5
-HS_SCAN_STEP_M = 0.05
+SPEED_SCAN_STEP_KN = 1.0
+HS_SCAN_STEP_M = 0.1
 HS_SEARCH_MAX_M = 5.0
 JCI_GRID_STEP_KN = 5.0
 
@@ -40,24 +40,27 @@ class SpeedLimits:
 
 
 def limit_speed(
-    hull: Hull,
+    hull: Hull | Hulls,
     ss: np.ndarray | float,
     hs_m: np.ndarray | float,
-    service_speed_kn: float,
+    service_speed_kn: np.ndarray | float,
     *,
     criterion: Criterion = Criterion(),
     t1_s: np.ndarray | float | None = None,
     mitigation: bool = True,
     mode: Mode = "exact",
 ) -> SpeedLimits:
-    """Limit speed per (ss, H), broadcast over both; tied sea unless t1_s is given."""
+    """Limit speed per (ss, H), broadcast over both (and over the hulls and service speeds when those
+    are arrays); tied sea unless t1_s is given."""
     ss_a = validate_station(ss)
     hs = require("hs_m", hs_m, gt=0.0)
-    service = float(require("service_speed_kn", service_speed_kn, gt=0.0))
+    service = require("service_speed_kn", service_speed_kn, gt=0.0)
     t1 = None if t1_s is None else require("t1_s", t1_s, gt=0.0)
-    shape = np.broadcast_shapes(ss_a.shape, hs.shape, () if t1 is None else t1.shape)
-    ss_a, hs = np.broadcast_to(ss_a, shape), np.broadcast_to(hs, shape)
-    t1 = None if t1 is None else np.broadcast_to(t1, shape)
+    # Inputs keep their own shapes and broadcast only in the arithmetic: a fleet laid out as
+    # (vessel, row, band) evaluates the speed polynomials once per vessel, not once per cell.
+    shape = np.broadcast_shapes(
+        ss_a.shape, hs.shape, service.shape, hull_shape(hull), () if t1 is None else t1.shape
+    )
     speed_range = speed_range_for(mode)
 
     def peak(speeds: np.ndarray, cell: tuple = (...,)) -> np.ndarray:
@@ -65,41 +68,45 @@ def limit_speed(
             return None if a is None else a[cell]
 
         return criterion.peak_g(
-            hull, per_cell(ss_a), speeds, per_cell(hs), per_cell(t1), mitigation, speed_range
+            index_hull(hull, cell), per_cell(ss_a), speeds, per_cell(hs), per_cell(t1), mitigation, speed_range
         )
 
     grid_cell = (..., None)  # broadcast each cell against the speed grid on a new last axis
+    pick = lambda a, i: np.take_along_axis(a, i[..., None], -1)[..., 0]  # noqa: E731
     if mode == "jci2014":
-        grid = np.arange(0.0, np.ceil(service / JCI_GRID_STEP_KN) * JCI_GRID_STEP_KN + 1e-9, JCI_GRID_STEP_KN)
-        values = peak(grid, grid_cell)
+        top = np.ceil(service / JCI_GRID_STEP_KN) * JCI_GRID_STEP_KN  # first grid speed at or past service
+        grid = np.arange(0.0, float(np.max(top)) + 1e-9, JCI_GRID_STEP_KN)
+        values = np.where(grid <= top[..., None] + 1e-9, peak(grid, grid_cell), -np.inf)
         idx, found = first_crossing_bracket(values, criterion.threshold_g)
         prev = np.maximum(idx - 1, 0)
-        v0 = np.take_along_axis(values, prev[..., None], -1)[..., 0]
-        v1 = np.take_along_axis(values, idx[..., None], -1)[..., 0]
+        v0, v1 = pick(values, prev), pick(values, idx)
         with np.errstate(divide="ignore", invalid="ignore"):
             crossing = grid[prev] + (criterion.threshold_g - v0) / (v1 - v0) * JCI_GRID_STEP_KN
         speed = np.where(idx == 0, 0.0, crossing)
         speed = np.where(found & (speed <= service), speed, np.nan)
-        return SpeedLimits(speed, np.where(found, grid[idx], service))
+        return SpeedLimits(speed, np.where(found, grid[idx], np.broadcast_to(service, shape)))
 
-    steps = max(int(np.ceil(service / SPEED_SCAN_STEP_KN)), 1)
-    grid = np.linspace(0.0, service, steps + 1)
+    steps = max(int(np.ceil(float(np.max(service)) / SPEED_SCAN_STEP_KN)), 1)
+    grid = service[..., None] * np.linspace(0.0, 1.0, steps + 1)
     values = peak(grid, grid_cell)
+    grid = np.broadcast_to(grid, values.shape)
     idx, found = first_crossing_bracket(values, criterion.threshold_g)
     prev = np.maximum(idx - 1, 0)
-    f_low = np.take_along_axis(values, prev[..., None], -1)[..., 0] - criterion.threshold_g
-    f_high = np.take_along_axis(values, idx[..., None], -1)[..., 0] - criterion.threshold_g
+    f_low = pick(values, prev) - criterion.threshold_g
+    f_high = pick(values, idx) - criterion.threshold_g
 
     def excess(speeds: np.ndarray) -> np.ndarray:
         return peak(speeds) - criterion.threshold_g
 
-    refined = refine_root(excess, grid[prev], grid[idx], np.minimum(f_low, -0.0), f_high, found & (idx > 0))
+    refined = refine_root(
+        excess, pick(grid, prev), pick(grid, idx), np.minimum(f_low, -0.0), f_high, found & (idx > 0)
+    )
     speed = np.where(found, np.where(idx == 0, 0.0, refined), np.nan)
-    return SpeedLimits(speed, np.where(found, speed, service))
+    return SpeedLimits(speed, np.where(found, speed, np.broadcast_to(service, shape)))
 
 
 def limit_wave_height(
-    hull: Hull,
+    hull: Hull | Hulls,
     ss: np.ndarray | float,
     speed_kn: np.ndarray | float,
     *,
@@ -111,11 +118,11 @@ def limit_wave_height(
     """Lowest tied-sea H1/3 [m] reaching the criterion per (ss, U), NaN where none up to max_hs_m."""
     ss_a = validate_station(ss)
     speed = require("speed_kn", speed_kn, ge=0.0)
-    shape = np.broadcast_shapes(ss_a.shape, speed.shape)
-    ss_a, speed = np.broadcast_to(ss_a, shape), np.broadcast_to(speed, shape)
     speed_range = speed_range_for(mode)
     grid = np.arange(HS_SCAN_STEP_M, max_hs_m + 1e-9, HS_SCAN_STEP_M)
-    values = criterion.peak_g(hull, ss_a[..., None], speed[..., None], grid, None, mitigation, speed_range)
+    values = criterion.peak_g(
+        index_hull(hull, (..., None)), ss_a[..., None], speed[..., None], grid, None, mitigation, speed_range
+    )
     idx, found = first_crossing_bracket(values, criterion.threshold_g)
     prev = np.maximum(idx - 1, 0)
     low = np.where(idx == 0, 0.0, grid[prev])
