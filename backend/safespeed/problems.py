@@ -74,12 +74,14 @@ def problem_response(problem: Problem) -> JSONResponse:
 _LOCATION_PREFIXES = {"body", "query", "path", "header", "cookie"}
 
 
-def _field_path(loc: tuple[Any, ...]) -> str:
+def _field_path(loc: tuple[Any, ...], error_type: str = "") -> str:
     parts = list(loc)
     if parts and parts[0] in _LOCATION_PREFIXES:
         parts = parts[1:]
-    # Discriminated/union members add their tag (e.g. "float") to the location; it names no field.
-    parts = [p for p in parts if not (isinstance(p, str) and p in {"float", "int", "str", "list[float]", "function-after[_finite(), float]"})]
+    # A union adds its member's tag (e.g. "list[constrained-float]") to the location; our field names are
+    # identifiers. The last part of an unknown field is the client's own spelling, kept as sent.
+    keep_last = error_type == "extra_forbidden"
+    parts = [p for i, p in enumerate(parts) if not isinstance(p, str) or p.isidentifier() or (keep_last and i == len(parts) - 1)]
     return ".".join(str(p) for p in parts) or "body"
 
 
@@ -116,7 +118,7 @@ def _allowed(error: dict[str, Any]) -> str | None:
 
 
 def validation_problem(errors: list[dict[str, Any]]) -> Problem:
-    field_errors = [FieldError(_field_path(tuple(e.get("loc", ()))), e.get("msg", "invalid"), _allowed(e)) for e in errors]
+    field_errors = [FieldError(_field_path(tuple(e.get("loc", ())), e.get("type", "")), e.get("msg", "invalid"), _allowed(e)) for e in errors]
     detail = "; ".join(f"{e.field}: {e.message}" for e in field_errors[:5])
     return Problem(422, "Unprocessable Content", detail, field_errors)
 

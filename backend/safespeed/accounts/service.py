@@ -102,6 +102,8 @@ def login(db: Session, settings: Settings, email: str, password: str, client: st
     user = db.scalar(select(User).where(User.email == email))
     password_ok = verify_password(user.password_hash if user else None, password)
     if user is None or not user.active or not password_ok:
+        # Failures older than the window count for nothing; dropping them keeps the table small.
+        db.execute(delete(LoginFailure).where(LoginFailure.email == email, LoginFailure.at <= utcnow() - dt.timedelta(seconds=settings.login_failure_window_s)))
         db.add(LoginFailure(email=email, client=client))
         db.commit()
         raise Problem(401, "Unauthorized", "Wrong e-mail or password.")
@@ -110,6 +112,7 @@ def login(db: Session, settings: Settings, email: str, password: str, client: st
     db.execute(delete(LoginFailure).where(LoginFailure.email == email))
     if old_session_token:
         db.execute(delete(UserSession).where(UserSession.token_hash == secret_hash(old_session_token)))
+    db.execute(delete(UserSession).where(UserSession.user_id == user.id, UserSession.expires_at <= utcnow()))
     token = new_secret()
     db.add(
         UserSession(
