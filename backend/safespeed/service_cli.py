@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 from typing import Callable
 
+from pydantic import ValidationError
+
 from .problems import Problem
 
 DEMO_OPERATOR = "Demo Ferry"
@@ -60,8 +62,8 @@ def _problem_guard(func: Callable[[argparse.Namespace], int]) -> Callable[[argpa
             if problem.errors:
                 detail = "; ".join(f"{e.field}: {e.message}" + (f" (allowed: {e.allowed})" if e.allowed else "") for e in problem.errors)
             return _fail(detail)
-        except ValueError as exc:  # pydantic-settings refusing a configuration
-            return _fail(str(exc).splitlines()[-1] if str(exc) else repr(exc))
+        except ValidationError as exc:  # the settings refusing a configuration
+            return _fail("; ".join(f"{'.'.join(map(str, e['loc'])) or 'settings'}: {e['msg']}" for e in exc.errors()))
 
     return run
 

@@ -82,3 +82,10 @@ def test_seed_demo_needs_a_password_outside_development(cli, monkeypatch):
     assert cli("migrate")[0] == 0
     code, _, err = cli("seed-demo")
     assert code == 2 and "SAFESPEED_DEMO_PASSWORD" in err
+
+
+def test_serve_refuses_the_default_secret_key_outside_development(monkeypatch, capsys):
+    monkeypatch.setenv("SAFESPEED_ENVIRONMENT", "production")
+    monkeypatch.delenv("SAFESPEED_SECRET_KEY", raising=False)
+    assert main(["serve", "--port", "1"]) == 2
+    assert "SAFESPEED_SECRET_KEY must be set" in capsys.readouterr().err
