@@ -11,7 +11,8 @@ from typing import Any
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
-from sqlalchemy.exc import DBAPIError, OperationalError
+from sqlalchemy.exc import DBAPIError, IntegrityError, OperationalError
+from sqlalchemy.exc import TimeoutError as PoolTimeoutError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from .method.errors import InvalidInput
@@ -156,6 +157,19 @@ def install_handlers(app: FastAPI) -> None:
         return problem_response(
             Problem(503, "Service Unavailable", "The database is unavailable; try again shortly.", headers={"Retry-After": "5"})
         )
+
+    @app.exception_handler(PoolTimeoutError)
+    async def _pool_exhausted(_request: Request, exc: PoolTimeoutError) -> JSONResponse:
+        log.warning("no database connection free: %s", exc)
+        return problem_response(
+            Problem(503, "Service Unavailable", "The service is busy; try again shortly.", headers={"Retry-After": "2"})
+        )
+
+    @app.exception_handler(IntegrityError)
+    async def _integrity(_request: Request, exc: IntegrityError) -> JSONResponse:
+        # A uniqueness race the service's own checks could not see (two requests at once).
+        log.info("integrity conflict: %s", exc.orig)
+        return problem_response(Problem(409, "Conflict", "A concurrent change conflicted with this one; reload and retry."))
 
     @app.exception_handler(DBAPIError)
     async def _db_error(_request: Request, exc: DBAPIError) -> JSONResponse:
