@@ -14,6 +14,8 @@ from weasyprint import HTML
 from safespeed.method import LIMITS, Hull, SeatRow, build_chart
 from safespeed.reports.render import (
     FONT_URL,
+    MAX_BANDS,
+    MAX_SEAT_ROWS,
     STATUS_COLOURS,
     InMemoryFetcher,
     RefusedURL,
@@ -128,11 +130,23 @@ def test_a4_landscape_one_page_with_metadata_from_the_data(approved_pdf):
     assert info["CreationDate"] == info["ModDate"] == "2026-12-01T00:30:00Z"
 
 
-@pytest.mark.parametrize("rows", [1, 6, 14, 24])
+@pytest.mark.parametrize("rows", [1, 6, 14, MAX_SEAT_ROWS])
 @pytest.mark.parametrize("lang", ["ja", "en"])
-def test_exactly_one_page_for_any_row_count_and_a_long_name(rows, lang):
-    sheet = make_sheet(_flagged_chart(rows), approved=False, name="長い船名の高速旅客船" * 12)
+def test_exactly_one_page_up_to_the_most_rows_with_the_longest_texts(rows, lang):
+    sheet = make_sheet(_flagged_chart(rows), name="長い船名の高速旅客船" * 20, registration="R" * 40)
+    sheet["approval"]["organisation"] = "O" * 200
     assert pdftools.info(render_chart_pdf(sheet, lang))["Pages"] == "1"
+
+
+@pytest.mark.parametrize("bands", [1, MAX_BANDS])
+def test_exactly_one_page_up_to_the_most_wave_bands(bands):
+    edges = [round(3.0 * (i + 1) / bands, 2) for i in range(bands)]
+    ss = [round(9.6 - 8.8 * i / (MAX_SEAT_ROWS - 1), 1) for i in range(MAX_SEAT_ROWS)]
+    chart = build_chart(Hull(20.0, 4.0, 12.5), [SeatRow(x) for x in ss], 34.5, bands_m=edges).as_dict()
+    pdf = render_chart_pdf(make_sheet(chart, name="長" * 200), "ja")
+    assert pdftools.info(pdf)["Pages"] == "1"
+    text = pdftools.text(pdf)
+    assert all(f"〜{edge:g}" in text for edge in edges)
 
 
 def test_a_chart_that_cannot_fit_one_page_is_refused_not_split():

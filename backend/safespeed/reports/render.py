@@ -38,6 +38,13 @@ NAME_FULL_SIZE_CHARS = 24
 NAME_PT = 14.0
 # A sheet that still overflows one page (say a very long name) is retried with rows shrunk this much.
 SHRINK_STEPS: tuple[float, ...] = (1.0, 0.85, 0.7, 0.55)
+SMALLEST_TYPE_SHRINK = 0.75
+MAX_SEAT_ROWS = 24
+MAX_BANDS = 8
+"""The most seat rows and wave bands the one-page sheet is promised to hold (with a 200-character name)."""
+FULL_SIZE_BANDS = 5
+# Approval states other than valid print the approval struck through by a watermark.
+WATERMARKS: dict[str, str] = {"superseded": "SUPERSEDED", "revoked": "REVOKED"}
 STATUS_COLOURS: dict[str, str] = {"green": "#8fd694", "orange": "#f7a541", "yellow": "#fff176"}
 """The cell backgrounds of table 1 (CSS); the tests sample the rendered page for exactly these."""
 
@@ -134,10 +141,12 @@ def sheet_from_chart(
     registration: str | None = None,
     approval: Mapping[str, Any] | None = None,
     revision: int | None = None,
+    digest: str | None = None,
 ) -> dict[str, Any]:
     """The renderer's input. chart: `build_chart(...).as_dict()`. approval: None for a draft, else
-    {"number", "date", "organisation", "verify_url"}. generated_at: when the data was made (a revision's
-    or an approval's time), so a re-download prints the same time."""
+    {"number", "date", "organisation", "verify_url", "status" (valid | superseded | revoked; default
+    valid)}. generated_at: when the data was made (a revision's or an approval's time), so a
+    re-download prints the same time. digest: the stored chart's own digest, if it has one."""
     hull = chart["hull"]
     return {
         "vessel": {"name": str(name), "registration": None if registration is None else str(registration)},
@@ -150,7 +159,7 @@ def sheet_from_chart(
             "min_speed_kn": chart["min_speed_kn"],
         },
         "chart": json.loads(json.dumps(chart)),
-        "chart_digest": chart_digest(chart),
+        "chart_digest": digest or chart_digest(chart),
         "revision": revision,
         "approval": None
         if approval is None
@@ -159,6 +168,7 @@ def sheet_from_chart(
             "date": _iso_date(approval["date"]),
             "organisation": str(approval["organisation"]),
             "verify_url": str(approval["verify_url"]),
+            "status": str(approval.get("status", "valid")),
         },
         "generated_at": _iso_datetime(generated_at),
     }
@@ -170,6 +180,12 @@ def sheet_from_chart(
 
 def _num(value: float, decimals: int | None = None) -> str:
     return f"{value:.{decimals}f}" if decimals is not None else f"{value:g}"
+
+
+def _height(value_m: float) -> str:
+    """A band edge as printed charts show it, at least one decimal: 1.0, 1.25."""
+    text = f"{value_m:g}"
+    return text if "." in text else f"{text}.0"
 
 
 class _Notes:
@@ -196,14 +212,16 @@ def _clamp(value: float, low: float, high: float) -> float:
     return max(low, min(high, value))
 
 
-def _rows_size(row_count: int, shrink: float) -> dict[str, float]:
+def _rows_size(row_count: int, band_count: int, shrink: float) -> dict[str, float]:
     height = min(ROW_HEIGHT_MAX_MM, TABLE1_ROWS_HEIGHT_MM / row_count) * shrink
+    narrow = min(1.0, FULL_SIZE_BANDS / band_count)  # more bands, narrower cells
+    smallest = 6.5 * max(shrink, SMALLEST_TYPE_SHRINK)
     return {
         "height_mm": round(height, 2),
         "padding_mm": round(_clamp((height - 6.0) / 4, 0.0, 0.8), 2),
-        "number_pt": round(_clamp(height * 1.45, 7.0, 20.0), 1),
-        "status_pt": round(_clamp(height * 0.9, 6.5, 11.0), 1),
-        "label_pt": round(_clamp(height * 0.8, 6.5, 11.0), 1),
+        "number_pt": round(_clamp(height * 1.45 * narrow, smallest + 0.5, 20.0), 1),
+        "status_pt": round(_clamp(height * 0.9 * narrow, smallest, 11.0), 1),
+        "label_pt": round(_clamp(height * 0.8, smallest, 11.0), 1),
     }
 
 
@@ -243,7 +261,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         })
 
     over = chart["over_top_band"]
-    top = _num(over["above_m"], 1)
+    top = _height(over["above_m"])
     if over["advice"] == "suspend":
         over_text, over_legend = t["over_suspend"], t["legend_over_suspend"].format(h=top)
     else:
@@ -274,7 +292,9 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     return {
         "t": t,
         "lang": lang,
-        "rows_size": _rows_size(len(rows), shrink),
+        "rows_size": _rows_size(len(rows), len(chart["bands_m"]), shrink),
+        "side_size": {"figure_pct": round(100 * shrink), "wave_pt": round(11 * shrink, 1),
+                      "wave_padding_mm": round(0.8 * shrink, 2)},
         "colours": STATUS_COLOURS,
         "vessel": sheet["vessel"],
         "name_pt": round(_clamp(NAME_PT * NAME_FULL_SIZE_CHARS / max(len(sheet["vessel"]["name"]), 1), 9.0, NAME_PT), 1),
@@ -295,7 +315,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         ],
         "revision": sheet["revision"],
         "table1_title": t[_criterion_key(kind, "table1_title")].format(g=g),
-        "bands": [t["band"].format(h=_num(b, 1)) for b in chart["bands_m"]],
+        "bands": [t["band"].format(h=_height(b)) for b in chart["bands_m"]],
         "over_band": t["over_band"].format(h=top),
         "over_text": over_text,
         "rows": rows,
@@ -317,6 +337,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "disclaimer": [t["disclaimer_method"], t["disclaimer_severest"], t["disclaimer_alone"]],
         "notes": notes.items,
         "approval": approval,
+        "approval_invalid": None if approval is None or approval["status"] == "valid" else t[f"status_{approval['status']}"],
+        "watermark": "DRAFT" if approval is None else WATERMARKS.get(approval["status"]),
         "qr": None if approval is None else _qr_svg(approval["verify_url"]),
         "generated": generated.strftime("%Y-%m-%d %H:%M UTC"),
         "meta": {
@@ -326,6 +348,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             "date": sheet["generated_at"],
             "digest": digest,
             "approval_number": approval["number"] if approval else "DRAFT",
+            "approval_status": approval["status"] if approval else "draft",
         },
     }
 

@@ -77,8 +77,9 @@ TEXT: Final[dict[str, dict[str, str]]] = {
         "approval_date": "承認日",
         "approval_org": "承認機関",
         "verify": "真正性の確認",
+        "status_superseded": "新しい版の承認に置き換えられた（この資料は無効）",
+        "status_revoked": "承認は取り消された（この資料は無効）",
         "generated": "作成日時",
-        "page_note": "本資料は1枚で完結する。船橋の操船位置に掲示すること。",
     },
     "en": {
         "title": "Operating guide to prevent lumbar spine fractures",
@@ -149,8 +150,9 @@ TEXT: Final[dict[str, dict[str, str]]] = {
         "approval_date": "Approved on",
         "approval_org": "Approved by",
         "verify": "Verify",
+        "status_superseded": "SUPERSEDED by a newer approval: this sheet is no longer valid",
+        "status_revoked": "Approval REVOKED: this sheet is not valid",
         "generated": "Generated",
-        "page_note": "This sheet is complete on one page. Keep it at the conning position.",
     },
 }
 
