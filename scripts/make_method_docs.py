@@ -1,4 +1,5 @@
-"""Regenerates the validation section of docs/method.md from ../shared/validation/.
+"""Regenerates the generated parts of docs/method.md and the whole of docs/validation.md from
+shared/validation/ (the same code as the app's /validation page).
 
 `make docs` runs it; tests/method/test_docs.py fails when the committed text is stale.
 """
@@ -9,26 +10,34 @@ import os
 import sys
 from pathlib import Path
 
-from safespeed.validation.compare import markdown_tables
+from safespeed.validation.compare import errata_markdown, markdown_report, markdown_tables
 
 REPO = Path(__file__).resolve().parents[1]
-DOC = REPO / "docs" / "method.md"
-BEGIN, END = "<!-- validation:begin -->", "<!-- validation:end -->"
+METHOD_DOC = REPO / "docs" / "method.md"
+VALIDATION_DOC = REPO / "docs" / "validation.md"
 
 
 def validation_dir() -> Path:
     return Path(os.environ.get("SAFESPEED_SHARED_DIR", REPO.parent / "shared")) / "validation"
 
 
-def render(text: str, tables: str) -> str:
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    return f"{head}{BEGIN}\n{tables}{END}{tail}"
+def replace_section(text: str, name: str, body: str) -> str:
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    return f"{head}{begin}\n{body}{end}{tail}"
+
+
+def method_doc(text: str, data: Path) -> str:
+    text = replace_section(text, "errata", errata_markdown())
+    return replace_section(text, "validation", markdown_tables(data))
 
 
 def main() -> int:
-    DOC.write_text(render(DOC.read_text(encoding="utf-8"), markdown_tables(validation_dir())), encoding="utf-8")
-    print(f"wrote {DOC.relative_to(REPO)}")
+    data = validation_dir()
+    METHOD_DOC.write_text(method_doc(METHOD_DOC.read_text(encoding="utf-8"), data), encoding="utf-8")
+    VALIDATION_DOC.write_text(markdown_report(data), encoding="utf-8")
+    print(f"wrote {METHOD_DOC.relative_to(REPO)} and {VALIDATION_DOC.relative_to(REPO)}")
     return 0
 
 

@@ -1,4 +1,7 @@
+import filecmp
 import sys
+
+from safespeed.validation.compare import BUNDLED_DIR, compare_charts, markdown_report, validation_report
 
 from tests.validation_data import REPO_ROOT, VALIDATION_DIR
 
@@ -6,18 +9,25 @@ sys.path.insert(0, str(REPO_ROOT / "scripts"))
 import make_method_docs  # noqa: E402
 
 
-def test_docs_method_validation_section_is_current():
-    """`make docs` regenerates it; a stale committed copy would mislead a reviewer."""
-    doc = (REPO_ROOT / "docs" / "method.md").read_text(encoding="utf-8")
-    from safespeed.validation.compare import markdown_tables
+def test_docs_are_current():
+    """`make docs` regenerates them; a stale committed copy would mislead a reviewer."""
+    method = (REPO_ROOT / "docs" / "method.md").read_text(encoding="utf-8")
+    assert make_method_docs.method_doc(method, VALIDATION_DIR) == method
+    assert (REPO_ROOT / "docs" / "validation.md").read_text(encoding="utf-8") == markdown_report(VALIDATION_DIR)
 
-    assert make_method_docs.render(doc, markdown_tables(VALIDATION_DIR)) == doc
+
+def test_bundled_validation_data_equals_shared():
+    for path in VALIDATION_DIR.glob("*.csv"):
+        assert filecmp.cmp(path, BUNDLED_DIR / path.name, shallow=False), path.name
 
 
 def test_validation_summary_numbers():
-    from safespeed.validation.compare import compare_charts
-
     cells = compare_charts(VALIDATION_DIR)
     assert len(cells) == 144
     assert sum(c.jci2014_matches_digit for c in cells) == 143
     assert all(c.exact_within_half_knot for c in cells)
+    report = validation_report()
+    assert report["summary"] == {"chart_cells": 144, "jci2014_matches": 143, "exact_within_0_5_kn": 144,
+                                 "case_values": 57}
+    assert all(c["relative_error"] < 5e-7 for c in report["cases"] if c["computed"] is not None)
+    assert len(report["impact"]) == 14 and len(report["errata"]) >= 10

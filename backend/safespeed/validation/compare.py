@@ -1,6 +1,8 @@
-"""Compares the engine with the published charts, worked cases and the JTSB impact table.
+"""Compares the engine with the published numbers: the worked cases, the six charts and the JTSB impact
+table. The CSVs are the steering side's (shared/validation/), bundled in data/ so that the running
+service can show its own validation page; a test keeps the copies equal to shared/.
 
-Reads the steering side's CSV files (the only I/O here); the comparison itself is pure.
+Reads those files (the only I/O here); the comparison itself is pure.
 """
 
 from __future__ import annotations
@@ -9,8 +11,14 @@ import csv
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..method import Hull, SeatRow, build_chart
+import numpy as np
+
+from ..method import Hull, SeatRow, build_chart, vertical_acceleration
+from ..method.envelope import froude_number
+from ..method.forward import coefficients, hull_amplitude_at_fp, reference_amplitudes, station_ratio
 from ..method.impact import seat_impact
+
+BUNDLED_DIR = Path(__file__).with_name("data")
 
 BANDS_M = (0.5, 1.0, 1.5, 2.0)
 VESSELS = tuple(f"exship{i}" for i in range(1, 7))
@@ -19,6 +27,87 @@ VESSELS = tuple(f"exship{i}" for i in range(1, 7))
 def _read(path: Path) -> list[dict[str, str]]:
     with path.open(newline="", encoding="utf-8") as f:
         return list(csv.DictReader(f))
+
+
+# Worked cases of §4.2.4.8.3: Lpp 18.1 m, Lpp/B 4.11, β 24°, ss 8, downward. The inputs the printed
+# numbers were really computed with (SPEC §3 errata).
+CASE_HULL = Hull(18.1, 18.1 / 4.11, 24.0)
+CASE_SS = 8.0
+CASES = {
+    "1": {"speed_kn": 25.0, "t1_s": 5.5, "hs_m": (5.5 / 3.86) ** 2, "tied": True, "mitigation": False},
+    "2": {"speed_kn": 20.0, "t1_s": 6.7, "hs_m": (6.7 / 3.86) ** 2, "tied": True, "mitigation": True},
+    "3": {"speed_kn": 25.0, "t1_s": 6.7, "hs_m": 1.0, "tied": False, "mitigation": False},
+}
+CASE_MISPRINTS = {
+    ("1", "LI_B"): 16.660419,  # printed 16.66872; case 3 prints the right value
+    ("1", "sig_ge3"): 1.2959038,  # printed 1.295038, a digit dropped
+    ("3", "Ap_LB_beta"): 6.484209208,  # printed 6.484208208; its own STEP 5 value needs ...209...
+}
+# The "ss ≤ 3.0" lines are not Eq. 4-2-23 and do not apply at ss = 8 (SPEC §3); the rest are inputs.
+CASE_NOT_APPLICABLE = {"Ap_ss_le3", "step6_le3", "A_mean_le3", "sig_le3", "max1000_le3"}
+CASE_INPUTS = {"U_kt", "T1_printed", "H_printed", "reduce"}
+
+
+def case_study_values(case: str) -> dict[str, float]:
+    """Every STEP value of a worked case, named as in case_studies.csv."""
+    c = CASES[case]
+    fn = froude_number(c["speed_kn"], CASE_HULL.lpp_m)
+    x = 1.56 * c["t1_s"] ** 2 / CASE_HULL.lpp_m
+    bc = coefficients("down", fn, "extended")
+    values: dict[str, float] = {}
+    for i, hull in enumerate(("A", "B", "C", "LI")):
+        values[f"{hull}_B"], values[f"{hull}_C"] = float(bc[2 * i]), float(bc[2 * i + 1])
+    amps = reference_amplitudes("down", fn, x)
+    for hull, a in amps.items():
+        values[f"Ap_{hull}"] = float(a)
+    a_lb, a_lb_beta = hull_amplitude_at_fp(CASE_HULL, np.stack([amps[h] for h in ("A", "B", "C", "LI")], axis=-1))
+    values["Ap_LB"], values["Ap_LB_beta"] = float(a_lb), float(a_lb_beta)
+    values["Ap_ss_ge3"] = float(a_lb_beta * station_ratio("down", np.asarray(CASE_SS)))
+    values["step6_ge3"] = values["Ap_ss_ge3"] * (0.9 if c["mitigation"] else 1.0)
+    result = vertical_acceleration(
+        CASE_HULL, CASE_SS, c["speed_kn"], c["hs_m"], None if c["tied"] else c["t1_s"], mitigation=c["mitigation"]
+    )
+    values["A_mean_ge3"] = float(result.down.mean_g)
+    values["sig_ge3"] = float(result.down.significant_g)
+    values["max1000_ge3"] = float(result.down.max_1000_g)
+    return values
+
+
+@dataclass(frozen=True)
+class CaseComparison:
+    case: str
+    quantity: str
+    printed: float
+    expected: float
+    """The printed value, or its correction where it is a misprint."""
+    computed: float | None
+    """None for inputs and for the printed lines that do not apply."""
+    note: str
+
+    @property
+    def relative_error(self) -> float | None:
+        return None if self.computed is None else abs(self.computed - self.expected) / abs(self.expected)
+
+
+def compare_cases(validation_dir: Path = BUNDLED_DIR) -> list[CaseComparison]:
+    computed = {case: case_study_values(case) for case in CASES}
+    out = []
+    for r in _read(validation_dir / "case_studies.csv"):
+        if r["case"] not in CASES:
+            continue
+        printed = float(r["published"])
+        key = (r["case"], r["quantity"])
+        applies = r["quantity"] not in CASE_INPUTS | CASE_NOT_APPLICABLE
+        note = r["note"]
+        if r["quantity"] in CASE_NOT_APPLICABLE:
+            note = note or "not Eq. 4-2-23; does not apply at ss 8"
+        out.append(
+            CaseComparison(
+                r["case"], r["quantity"], printed, CASE_MISPRINTS.get(key, printed),
+                computed[r["case"]][r["quantity"]] if applies else None, note,
+            )
+        )
+    return out
 
 
 @dataclass(frozen=True)
@@ -50,7 +139,7 @@ def _printed(cell: dict) -> str:
     return {"service": "SERVICE", "below_min": "LE5"}.get(cell["status"]) or f"{cell['speed_kn']:.1f}"
 
 
-def compare_charts(validation_dir: Path) -> list[ChartCellComparison]:
+def compare_charts(validation_dir: Path = BUNDLED_DIR) -> list[ChartCellComparison]:
     ships = {r["vessel"]: r for r in _read(validation_dir / "particulars.csv")}
     out = []
     for vessel in VESSELS:
@@ -85,7 +174,7 @@ class ImpactComparison:
     computed_m: float | None
 
 
-def compare_impact(validation_dir: Path) -> list[ImpactComparison]:
+def compare_impact(validation_dir: Path = BUNDLED_DIR) -> list[ImpactComparison]:
     out = []
     for r in _read(validation_dir / "seat_impact_nankyu10_table13_11.6kn.csv"):
         result = seat_impact(float(r["max_vertical_acc_G"]), 4.0, float(r["condition_value"]))
@@ -106,7 +195,7 @@ def _fmt(x: float | None, digits: int = 2) -> str:
     return "—" if x is None else f"{x:.{digits}f}"
 
 
-def markdown_tables(validation_dir: Path) -> str:
+def markdown_tables(validation_dir: Path = BUNDLED_DIR) -> str:
     cells = compare_charts(validation_dir)
     lines = []
     n_limit = sum(1 for c in cells if c.published not in ("SERVICE", "LE5"))
@@ -140,3 +229,106 @@ def markdown_tables(validation_dir: Path) -> str:
             f"{_fmt(r.published_m)} | {_fmt(r.computed_m)} |"
         )
     return "\n".join(lines) + "\n"
+
+
+@dataclass(frozen=True)
+class Erratum:
+    where: str
+    printed: str
+    used: str
+
+
+# Where the printed report disagrees with its own numbers, and what the engine does (SPEC §3, §6).
+ERRATA: tuple[Erratum, ...] = (
+    Erratum("STEP 4 deadrise formula", "A'_LI as the base", "A'(LB) as the base (all worked numbers use it)"),
+    Erratum("Table 4-2-5 Lpp/B of hulls A and B", "23.4/4.5, 14.95/4.5", "5.65 and 3.3 (the report's numbers use them)"),
+    Erratum("case 1 inputs", "T1 6.7 s, H 3.0 m", "T1 5.5 s, H = (5.5/3.86)² = 2.030 m, tied sea"),
+    Erratum("case 2 inputs", "H 3.0 m", "H = (6.7/3.86)² = 3.0128 m, tied sea"),
+    Erratum("case 1 hull LI, B", "16.66872", "16.660419 (as case 3 prints)"),
+    Erratum("case 1 significant value", "1.295038", "1.2959038 (a digit dropped)"),
+    Erratum("case 3 A'(LB, β)", "6.484208208", "6.484209208 (its own STEP 5 value needs it; found by this engine)"),
+    Erratum("the \"ss ≤ 3.0\" lines of the cases", "−0.8 × the ss ≥ 3 line",
+            "not Eq. 4-2-23 (which gives −1.0 × at ss 8) and not applicable at ss 8: not reproduced"),
+    Erratum("method 2 (Tables 4-2-8/4-2-9)", "quartics in x", "misprinted coefficients; reproduces 166/288 chart cells: not used"),
+    Erratum("§5.5 limit-wave-height tables", "per-ship tables",
+            "made by a program that converted the reference hulls' roots with each reference hull's own Lpp; they "
+            "contradict §5.4 and the report's own limit-speed tables and reverse the effect of deadrise. The engine "
+            "computes limit wave heights with the forward method of §3, so its second table differs from them"),
+    Erratum("exship6 row 6 at 1.0 m", "27.9 kn",
+            "27.82 kn in JCI-2014 mode: the seat's ss is printed to 0.1, and ss 5.55–5.65 gives 28.09–27.55 kn"),
+)
+
+
+def errata_markdown() -> str:
+    lines = ["| # | where | printed | what the engine uses |", "|---|---|---|---|"]
+    lines += [f"| {i} | {e.where} | {e.printed} | {e.used} |" for i, e in enumerate(ERRATA, start=1)]
+    return "\n".join(lines) + "\n"
+
+
+def _cases_markdown(validation_dir: Path) -> str:
+    rows = compare_cases(validation_dir)
+    checked = [r for r in rows if r.computed is not None]
+    worst = max(r.relative_error for r in checked)
+    lines = [
+        f"Worked cases 1–3 (§4.2.4.8.3): {len(checked)} STEP values computed, all within {worst:.1e} relative of "
+        "the printed (or corrected) value; inputs and the inapplicable \"ss ≤ 3\" lines are listed but not computed.",
+        "",
+        "| case | quantity | printed | expected | computed | note |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        computed = "—" if r.computed is None else f"{r.computed:.10g}"
+        lines.append(f"| {r.case} | {r.quantity} | {r.printed:.10g} | {r.expected:.10g} | {computed} | {r.note} |")
+    return "\n".join(lines) + "\n"
+
+
+def markdown_report(validation_dir: Path = BUNDLED_DIR) -> str:
+    """docs/validation.md: every published number against the engine, with the errata explained."""
+    return "\n".join([
+        "# Validation: every published number against the engine",
+        "",
+        "Generated by `make docs` from `shared/validation/` by the same code as the app's /validation page "
+        "(`backend/safespeed/validation/compare.py`). Engine: the JCI 2014 simplified method as described in "
+        "`docs/method.md`.",
+        "",
+        "## Worked cases",
+        "",
+        _cases_markdown(validation_dir),
+        "## Published charts and the seat-impact table",
+        "",
+        markdown_tables(validation_dir),
+        "## Errata",
+        "",
+        errata_markdown(),
+    ])
+
+
+def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
+    """The same comparison as JSON, for the /validation page."""
+    cases = compare_cases(validation_dir)
+    cells = compare_charts(validation_dir)
+    return {
+        "cases": [
+            {"case": c.case, "quantity": c.quantity, "printed": c.printed, "expected": c.expected,
+             "computed": c.computed, "relative_error": c.relative_error, "note": c.note}
+            for c in cases
+        ],
+        "charts": [
+            {"vessel": c.vessel, "seat_row": c.seat_row, "ss": c.ss, "band_m": c.band_m, "published": c.published,
+             "jci2014": c.jci2014, "exact": c.exact, "jci2014_kn": c.jci2014_kn, "exact_kn": c.exact_kn,
+             "jci2014_matches": c.jci2014_matches_digit, "exact_within_0_5_kn": c.exact_within_half_knot}
+            for c in cells
+        ],
+        "impact": [
+            {"position": r.position, "accel_g": r.accel_g, "published_mps": r.published_mps,
+             "computed_mps": r.computed_mps, "published_m": r.published_m, "computed_m": r.computed_m}
+            for r in compare_impact(validation_dir)
+        ],
+        "errata": [{"where": e.where, "printed": e.printed, "used": e.used} for e in ERRATA],
+        "summary": {
+            "chart_cells": len(cells),
+            "jci2014_matches": sum(c.jci2014_matches_digit for c in cells),
+            "exact_within_0_5_kn": sum(c.exact_within_half_knot for c in cells),
+            "case_values": sum(c.computed is not None for c in cases),
+        },
+    }
