@@ -68,3 +68,28 @@ def test_estimate_acceleration_equals_the_engine(factory):
 def test_estimates_need_a_login(factory):
     body = {"particulars": _exship1_particulars(), "ss": [7.6], "hs_m": [1.0]}
     assert factory.anonymous().post("/api/v1/estimate/limit-speed", json=body).status_code == 401
+
+
+def test_a_route_criterion_gives_the_engines_voyage_chart(factory):
+    from safespeed.method import Criterion, SeatRow, build_chart
+
+    client = factory.operator()
+    body = exship1_vessel_body()
+    response = client.post(
+        "/api/v1/estimate/chart",
+        json={"particulars": body["particulars"], "seat_rows": body["seat_rows"],
+              "options": {"criterion": {"kind": "downward", "route_length_km": 30.0}}},
+    )
+    assert response.status_code == 200, response.text
+    seats = [SeatRow(r["position"]["value"], r["label"]) for r in body["seat_rows"]]
+    expected = build_chart(Hull(20.0, 4.0, 12.5), seats, 34.5, criterion=Criterion(route_length_km=30.0)).as_dict()
+    assert {key: response.json()[key] for key in expected} == expected
+    assert response.json()["criterion"]["statistic"] == "voyage_max"
+
+    upward = client.post(
+        "/api/v1/estimate/chart",
+        json={"particulars": body["particulars"], "seat_rows": body["seat_rows"],
+              "options": {"criterion": {"kind": "upward", "route_length_km": 30.0}}},
+    )
+    assert upward.status_code == 422
+    assert upward.json()["errors"][0]["field"] == "options.criterion.route_length_km"

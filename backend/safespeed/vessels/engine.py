@@ -26,10 +26,17 @@ CHART_FIELDS = {
     "seat_ss": "seat_rows",
     "bands_m": "options.bands_m",
     "threshold_g": "options.criterion.threshold_g",
+    "route_length_km": "options.criterion.route_length_km",
     "criterion": "options.criterion.kind",
     "mode": "options.mode",
 }
-ESTIMATE_FIELDS = {**CHART_FIELDS, "threshold_g": "criterion.threshold_g", "criterion": "criterion.kind", "mode": "mode"}
+ESTIMATE_FIELDS = {
+    **CHART_FIELDS,
+    "threshold_g": "criterion.threshold_g",
+    "route_length_km": "criterion.route_length_km",
+    "criterion": "criterion.kind",
+    "mode": "mode",
+}
 
 # Which input a flag is about, so that the editor can show the warning beside the field.
 FLAG_FIELDS = {
@@ -86,9 +93,15 @@ def hull(particulars: Mapping[str, Any], field_names: Mapping[str, str] = CHART_
         raise invalid_input_problem(exc, dict(field_names)) from None
 
 
-def criterion(kind: str, threshold_g: float | None, lcg_ss: float | None, field_names: Mapping[str, str]) -> method.Criterion:
+def criterion(crit: Mapping[str, Any], lcg_ss: float | None, field_names: Mapping[str, str]) -> method.Criterion:
+    kind = crit.get("kind", "downward")
     try:
-        return method.Criterion(kind=kind, threshold_g=threshold_g, lcg_ss=lcg_ss if kind == "hsc" else None)
+        return method.Criterion(
+            kind=kind,
+            threshold_g=crit.get("threshold_g"),
+            lcg_ss=lcg_ss if kind == "hsc" else None,
+            route_length_km=crit.get("route_length_km"),
+        )
     except method.InvalidInput as exc:
         raise invalid_input_problem(exc, dict(field_names)) from None
 
@@ -96,20 +109,24 @@ def criterion(kind: str, threshold_g: float | None, lcg_ss: float | None, field_
 def resolved_options(options: Mapping[str, Any], particulars: Mapping[str, Any]) -> dict[str, Any]:
     """Options with every default filled in, as stored with a chart and digested."""
     crit = options.get("criterion") or {}
+    resolved_criterion = {"kind": crit.get("kind", "downward"), "threshold_g": crit.get("threshold_g")}
+    if crit.get("route_length_km") is not None:  # only when set, so that older charts keep their options key
+        resolved_criterion["route_length_km"] = float(crit["route_length_km"])
     return {
         "mode": options.get("mode", "exact"),
-        "criterion": {"kind": crit.get("kind", "downward"), "threshold_g": crit.get("threshold_g")},
+        "criterion": resolved_criterion,
         "bands_m": [float(b) for b in options.get("bands_m", DEFAULT_BANDS_M)],
         "min_speed_kn": float(options["min_speed_kn"] if options.get("min_speed_kn") is not None else particulars["min_speed_kn"]),
         "mitigation": bool(options.get("mitigation", True)),
         "over_top_band": options.get("over_top_band", "suspend"),
+        "seat_impact": bool(options.get("seat_impact", True)),
     }
 
 
 def compute_chart(particulars: Mapping[str, Any], seat_rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> dict:
     """The engine's chart dict for rows that already carry their ss; options as resolved_options gives."""
     hull_ = hull(particulars)
-    crit = criterion(options["criterion"]["kind"], options["criterion"]["threshold_g"], particulars.get("lcg_ss"), CHART_FIELDS)
+    crit = criterion(options["criterion"], particulars.get("lcg_ss"), CHART_FIELDS)
     min_speed = options["min_speed_kn"]
     if min_speed > particulars["service_speed_kn"]:
         raise invalid("options.min_speed_kn" if min_speed != particulars["min_speed_kn"] else "particulars.min_speed_kn",
@@ -125,6 +142,7 @@ def compute_chart(particulars: Mapping[str, Any], seat_rows: Sequence[Mapping[st
             criterion=crit,
             mitigation=options["mitigation"],
             over_top_band=options["over_top_band"],
+            seat_impact=options["seat_impact"],
         )
     except method.InvalidInput as exc:
         raise invalid_input_problem(exc, CHART_FIELDS) from None
@@ -174,8 +192,7 @@ def acceleration(request: Mapping[str, Any]) -> dict:
 def limit_speed(request: Mapping[str, Any]) -> dict:
     particulars = request["particulars"]
     hull_ = hull(particulars, ESTIMATE_FIELDS)
-    crit_in = request.get("criterion") or {}
-    crit = criterion(crit_in.get("kind", "downward"), crit_in.get("threshold_g"), particulars.get("lcg_ss"), ESTIMATE_FIELDS)
+    crit = criterion(request.get("criterion") or {}, particulars.get("lcg_ss"), ESTIMATE_FIELDS)
     ss = np.asarray(request["ss"], dtype=float)
     hs = np.asarray(request["hs_m"], dtype=float)
     try:

@@ -105,18 +105,22 @@ def get_chart(
     mode: Literal["exact", "jci2014"] | None = None,
     criterion: Literal["downward", "upward", "hsc"] | None = None,
     threshold_g: Annotated[float | None, Query(gt=0, le=20, allow_inf_nan=False)] = None,
+    route_length_km: Annotated[float | None, Query(gt=0, le=2000, allow_inf_nan=False)] = None,
     bands: Annotated[str | None, Query(max_length=200, description="comma-separated band upper edges [m]")] = None,
     min_speed: Annotated[float | None, Query(ge=0, le=100, allow_inf_nan=False)] = None,
     mitigation: bool | None = None,
+    seat_impact: bool | None = None,
 ) -> Response:
     """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
     options and warnings. Without options, a submitted revision shows its submitted chart."""
     given = {
         "mode": mode,
-        "criterion": None if criterion is None and threshold_g is None else {"kind": criterion or "downward", "threshold_g": threshold_g},
+        "criterion": None if criterion is None and threshold_g is None and route_length_km is None
+        else {"kind": criterion or "downward", "threshold_g": threshold_g, "route_length_km": route_length_km},
         "bands_m": _bands(bands),
         "min_speed_kn": min_speed,
         "mitigation": mitigation,
+        "seat_impact": seat_impact,
     }
     options = {k: v for k, v in given.items() if v is not None} or None
     view = service.chart_view(db, principal, vessel_id, revision, options)

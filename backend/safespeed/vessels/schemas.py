@@ -73,6 +73,8 @@ class VesselPatch(RequestModel):
 class CriterionIn(RequestModel):
     kind: Literal["downward", "upward", "hsc"] = "downward"
     threshold_g: Annotated[FiniteFloat, Field(gt=0, le=20)] | None = None
+    route_length_km: Annotated[FiniteFloat, Field(gt=0, le=2000)] | None = None
+    """Downward only: the expected maximum over the waves met on a route this long, not the 1/1000."""
 
 
 class ChartOptions(RequestModel):
@@ -83,6 +85,8 @@ class ChartOptions(RequestModel):
     """None: the vessel's minimum speed."""
     mitigation: StrictBool = True
     over_top_band: Literal["suspend", "min_speed"] = "suspend"
+    seat_impact: StrictBool = True
+    """Per cell, the lift-off and impact of a passenger at service speed (a regular-wave estimate)."""
 
 
 class EstimateChartRequest(RequestModel):
