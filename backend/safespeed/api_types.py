@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Generic, TypeVar
+from typing import Annotated, Any, Generic, TypeVar
 
-from pydantic import BaseModel, ConfigDict, Field, Strict
+from pydantic import BaseModel, ConfigDict, Field, Strict, field_validator
+from pydantic_core import PydanticCustomError
 
 # Strict: "20" is not a number here (a safety record must not guess); NaN and ±Infinity are refused.
 FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
@@ -14,9 +15,25 @@ T = TypeVar("T")
 
 
 class RequestModel(BaseModel):
-    """Request bodies: unknown fields are an error (a typo must not silently fall back to a default)."""
+    """Request bodies: unknown fields are an error (a typo must not silently fall back to a default);
+    text may not hold NUL characters (PostgreSQL cannot store them)."""
 
     model_config = ConfigDict(extra="forbid")
+
+    @field_validator("*", mode="after")
+    @classmethod
+    def _no_nul(cls, value: Any) -> Any:
+        if isinstance(value, str) and "\x00" in value:
+            raise ValueError("must not contain NUL characters")
+        return value
+
+    @field_validator("*", mode="after")
+    @classmethod
+    def _no_nul_characters(cls, value: Any) -> Any:
+        # PostgreSQL cannot store U+0000 in text (a 500 otherwise); refuse it at the field, on every backend.
+        if isinstance(value, str) and "\x00" in value:
+            raise PydanticCustomError("nul_character", "NUL characters are not allowed", {"allowed": "text without U+0000"})
+        return value
 
 
 class Page(BaseModel, Generic[T]):
@@ -28,4 +45,4 @@ class Page(BaseModel, Generic[T]):
 
 class PageParams(BaseModel):
     limit: int = Field(default=50, ge=1, le=200)
-    offset: int = Field(default=0, ge=0)
+    offset: int = Field(default=0, ge=0, le=1_000_000_000)

@@ -35,6 +35,32 @@ def json_depth(body: bytes) -> int:
     return deepest
 
 
+async def _send_problem(send: Send, status: int, title: str, detail: str, field: str, message: str, allowed: str) -> None:
+    problem = {"type": "/problems/invalid-input", "title": title, "status": status, "detail": detail,
+               "errors": [{"field": field, "message": message, "allowed": allowed}]}
+    encoded = json.dumps(problem).encode()
+    await send({"type": "http.response.start", "status": status, "headers": [
+        (b"content-type", b"application/problem+json"), (b"content-length", str(len(encoded)).encode())]})
+    await send({"type": "http.response.body", "body": encoded})
+
+
+class NoNulInUrl:
+    """400 for a NUL character in the path or query: no id, number or option has one, and PostgreSQL
+    cannot even compare text containing it (a 500 otherwise)."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] == "http":
+            for where, raw in (("path", scope.get("raw_path") or scope["path"].encode()), ("query", scope.get("query_string", b""))):
+                if b"%00" in raw or b"\x00" in raw or (where == "path" and "\x00" in scope["path"]):
+                    await _send_problem(send, 400, "Bad Request", f"The {where} contains a NUL character.",
+                                        where, "NUL characters are not allowed", "text without U+0000")
+                    return
+        await self.app(scope, receive, send)
+
+
 class JsonDepthLimit:
     """400 problem+json, naming the body and the allowed depth, for JSON nested deeper than max_depth."""
 
@@ -62,17 +88,8 @@ class JsonDepthLimit:
         body = b"".join(chunks)
         if json_depth(body) > self.max_depth:
             allowed = f"at most {self.max_depth} levels of nesting"
-            problem = {
-                "type": "/problems/invalid-input",
-                "title": "Bad Request",
-                "status": 400,
-                "detail": f"The JSON body is nested too deeply ({allowed}).",
-                "errors": [{"field": "body", "message": "JSON nested too deeply", "allowed": allowed}],
-            }
-            encoded = json.dumps(problem).encode()
-            await send({"type": "http.response.start", "status": 400, "headers": [
-                (b"content-type", b"application/problem+json"), (b"content-length", str(len(encoded)).encode())]})
-            await send({"type": "http.response.body", "body": encoded})
+            await _send_problem(send, 400, "Bad Request", f"The JSON body is nested too deeply ({allowed}).",
+                                "body", "JSON nested too deeply", allowed)
             return
         delivered = False
 
@@ -89,6 +106,7 @@ class JsonDepthLimit:
 def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
     # add_middleware wraps what is there, so the innermost goes first.
     app.add_middleware(JsonDepthLimit)
+    app.add_middleware(NoNulInUrl)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_request_body_bytes)
     app.add_middleware(SecurityHeaders, api_prefix=api_prefix)
     if settings.forwarded_allow_ips:

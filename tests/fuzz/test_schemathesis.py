@@ -1,0 +1,135 @@
+"""Schemathesis against /api/v1/openapi.json, in-process (ASGI), on SQLite and PostgreSQL: every
+operation, as an operator administrator (cookie + CSRF), an editor token (bearer) and a JCI reviewer
+(cookie + CSRF), with valid and invalid data. No answer is a 5xx, and every answer matches the
+schema documented for its status. Path ids point at real seeded objects, so that the handlers behind
+the 404 are fuzzed too.
+
+Bounded for CI: FUZZ_EXAMPLES examples per operation and principal, derandomised (the same cases on
+every run), no shrinking. SAFESPEED_FUZZ_EXAMPLES raises it for a longer local run."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import pytest
+import schemathesis
+from fastapi.testclient import TestClient
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+from schemathesis.checks import not_a_server_error
+from schemathesis.generation import GenerationMode
+from schemathesis.specs.openapi.checks import response_schema_conformance
+
+from safespeed.app import create_app
+from safespeed.db import migrate
+from tests.conftest import TEST_PASSWORD, exship1_vessel_body, private_postgres_database, service_settings
+
+FUZZ_EXAMPLES = int(os.environ.get("SAFESPEED_FUZZ_EXAMPLES", "12"))
+API = "/api/v1"
+PRINCIPALS = ("operator_cookie", "editor_token", "reviewer_cookie")
+
+
+def _operations() -> list[tuple[str, str]]:
+    # The spec alone: an app on an unused SQLite URL never opens it.
+    spec = create_app(service_settings("sqlite:///unused-fuzz.db")).openapi()
+    return [(m.upper(), p) for p, item in spec["paths"].items() for m in item if m in ("get", "post", "put", "patch", "delete")]
+
+
+@dataclass
+class Target:
+    app: object
+    schema: object
+    client: TestClient
+    auth: dict[str, dict]
+    ids: dict[str, str]
+
+
+def _login(client: TestClient, email: str) -> dict:
+    response = client.post(f"{API}/auth/login", json={"email": email, "password": TEST_PASSWORD})
+    assert response.status_code == 200, response.text
+    client.cookies.clear()  # else the next login would end this session (rotation)
+    return {"cookies": {"safespeed_session": response.cookies["safespeed_session"]},
+            "headers": {"X-CSRF-Token": response.json()["csrf_token"]}}
+
+
+@pytest.fixture(scope="module", params=["sqlite", "postgres"])
+def target(request, tmp_path_factory) -> Iterator[Target]:
+    from safespeed.accounts.service import create_organisation, create_token, create_user
+
+    if request.param == "sqlite":
+        url = f"sqlite:///{tmp_path_factory.mktemp('fuzz') / 'fuzz.db'}"
+        yield from _target(url, create_organisation, create_user, create_token)
+    else:
+        with private_postgres_database() as url:
+            yield from _target(url, create_organisation, create_user, create_token)
+
+
+def _target(url, create_organisation, create_user, create_token) -> Iterator[Target]:
+    settings_ = service_settings(url, login_max_failures_per_email=10_000, login_max_failures_per_client=10_000)
+    migrate(settings_)
+    app = create_app(settings_)
+    with app.state.session_factory() as db:
+        operator = create_organisation(db, "Fuzz Ferry", "operator")
+        inspector = create_organisation(db, "Fuzz JCI", "inspector")
+        create_user(db, operator, "admin@fuzz.example", "org_admin", TEST_PASSWORD)
+        create_user(db, inspector, "reviewer@fuzz.example", "reviewer", TEST_PASSWORD)
+        _, secret = create_token(db, None, operator, "fuzz editor", "editor")
+        db.commit()
+    client = TestClient(app)
+    auth = {
+        "operator_cookie": _login(client, "admin@fuzz.example"),
+        "editor_token": {"cookies": {}, "headers": {"Authorization": f"Bearer {secret}"}},
+        "reviewer_cookie": _login(client, "reviewer@fuzz.example"),
+    }
+    admin = auth["operator_cookie"]
+    draft = client.post(f"{API}/vessels", json=exship1_vessel_body(), **admin).json()
+    submitted = client.post(f"{API}/vessels", json=exship1_vessel_body(name="Submitted"), **admin).json()
+    submission = client.post(f"{API}/vessels/{submitted['id']}/submissions", json={}, **admin).json()
+    approved = client.post(f"{API}/submissions/{submission['id']}/approve", json={}, **auth["reviewer_cookie"]).json()
+    ids = {"vessel_id": draft["id"], "submission_id": submission["id"], "number": approved["approval"]["number"]}
+    schema = schemathesis.openapi.from_asgi(f"{API}/openapi.json", app)
+    yield Target(app, schema, client, auth, ids)
+    client.close()
+    app.state.engine.dispose()
+
+
+def _fixed_path_parameters(target: Target, method: str, path: str) -> dict[str, object]:
+    fixed = {}
+    for name in ("vessel_id", "submission_id", "number"):
+        if "{" + name + "}" not in path:
+            continue
+        if name == "number" and "/revisions/" in path:
+            fixed[name] = 1
+        elif not (method == "DELETE" and name == "vessel_id"):  # deleting the seeded vessel would end the run
+            fixed[name] = target.ids[name]
+    return fixed  # {token_id} stays generated: revoking the fuzzing token would end the run too
+
+
+@pytest.mark.parametrize("principal", PRINCIPALS)
+@pytest.mark.parametrize("method, path", _operations())
+def test_no_5xx_and_every_response_matches_its_schema(target, principal, method, path):
+    operation = target.schema[path][method]
+    fixed = _fixed_path_parameters(target, method, path)
+    strategy = st.one_of(
+        operation.as_strategy(GenerationMode.POSITIVE, path_parameters=fixed or None),
+        operation.as_strategy(GenerationMode.NEGATIVE, path_parameters=fixed or None),
+    )
+    # Logging in or out ends the session it is sent with; those two get a session of their own.
+    session_ending = path in (f"{API}/auth/login", f"{API}/auth/logout") and principal != "editor_token"
+    email = "reviewer@fuzz.example" if principal == "reviewer_cookie" else "admin@fuzz.example"
+
+    @settings(max_examples=FUZZ_EXAMPLES, derandomize=True, deadline=None, database=None,
+              phases=[Phase.explicit, Phase.generate], suppress_health_check=list(HealthCheck))
+    @given(case=strategy)
+    def run(case) -> None:
+        credentials = _login(target.client, email) if session_ending else target.auth[principal]
+        headers = dict(credentials["headers"])
+        if method == "PATCH" and "vessel_id" in fixed:
+            # Mostly the current ETag, so that the body is what gets examined, not the precondition.
+            headers["If-Match"] = target.client.get(f"{API}/vessels/{fixed['vessel_id']}", **target.auth["operator_cookie"]).headers["ETag"]
+        response = case.call(headers=headers, cookies=credentials["cookies"])
+        case.validate_response(response, checks=[not_a_server_error, response_schema_conformance])
+
+    run()
