@@ -15,17 +15,9 @@ T = TypeVar("T")
 
 
 class RequestModel(BaseModel):
-    """Request bodies: unknown fields are an error (a typo must not silently fall back to a default);
-    text may not hold NUL characters (PostgreSQL cannot store them)."""
+    """Request bodies: unknown fields are an error (a typo must not silently fall back to a default)."""
 
     model_config = ConfigDict(extra="forbid")
-
-    @field_validator("*", mode="after")
-    @classmethod
-    def _no_nul(cls, value: Any) -> Any:
-        if isinstance(value, str) and "\x00" in value:
-            raise ValueError("must not contain NUL characters")
-        return value
 
     @field_validator("*", mode="after")
     @classmethod

@@ -11,7 +11,7 @@ from typing import Any
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
-from sqlalchemy.exc import DBAPIError, IntegrityError, OperationalError
+from sqlalchemy.exc import DataError, DBAPIError, IntegrityError, OperationalError
 from sqlalchemy.exc import TimeoutError as PoolTimeoutError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
@@ -170,6 +170,12 @@ def install_handlers(app: FastAPI) -> None:
         # A uniqueness race the service's own checks could not see (two requests at once).
         log.info("integrity conflict: %s", exc.orig)
         return problem_response(Problem(409, "Conflict", "A concurrent change conflicted with this one; reload and retry."))
+
+    @app.exception_handler(DataError)
+    async def _data(_request: Request, exc: DataError) -> JSONResponse:
+        # Input the schemas let through but the database cannot hold (e.g. NUL in a path parameter).
+        log.info("database refused a value: %s", exc.orig)
+        return problem_response(Problem(422, "Unprocessable Content", "A value in the request cannot be stored or searched for."))
 
     @app.exception_handler(DBAPIError)
     async def _db_error(_request: Request, exc: DBAPIError) -> JSONResponse:

@@ -136,3 +136,14 @@ def test_envelope_inputs_are_computed_and_flagged_not_refused(factory):
     assert warned["lpp_m"]["field"] == "particulars.lpp_m" and warned["lpp_m"]["message"] == "Lpp outside 13–25 m"
     stored = client.post("/api/v1/vessels", json=body)
     assert stored.status_code == 201
+
+
+def test_nul_characters_and_huge_numbers_are_client_errors(factory):
+    client = factory.operator()
+    bad_name = client.post("/api/v1/vessels", json=exship1_vessel_body(name="Ferry\x00One"))
+    _assert_problem(bad_name, "name", "U+0000")
+    vessel = factory.vessel(client)
+    assert client.get(f"/api/v1/vessels/{vessel['id']}/revisions/{2**40}").status_code == 422
+    assert client.get("/api/v1/vessels", params={"offset": 2**70}).status_code == 422
+    assert 400 <= factory.anonymous().get("/api/v1/verify/JCI-2026%00").status_code < 500
+    assert 400 <= client.get("/api/v1/audit", params={"entity_id": "a\x00b"}).status_code < 500

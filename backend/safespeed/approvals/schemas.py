@@ -13,7 +13,7 @@ Comment = Annotated[str, Field(max_length=4000)]
 
 
 class SubmissionCreate(RequestModel):
-    revision: Annotated[int, Field(ge=1)] | None = None
+    revision: Annotated[int, Field(ge=1, le=1_000_000)] | None = None
     """None: the current revision."""
     options: ChartOptions | None = None
     """None: the default chart options."""

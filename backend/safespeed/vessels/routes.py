@@ -78,7 +78,7 @@ def list_revisions(vessel: VisibleVessel, db: DbSession, page: Annotated[PagePar
 
 
 @router.get("/vessels/{vessel_id}/revisions/{number}", response_model=RevisionOut)
-def get_revision(vessel: VisibleVessel, number: Annotated[int, Path(ge=1)], db: DbSession) -> Response:
+def get_revision(vessel: VisibleVessel, number: Annotated[int, Path(ge=1, le=1_000_000)], db: DbSession) -> Response:
     revision = service.revision_of(db, vessel, number)
     body = engine.canonical_json(RevisionOut.model_validate(service.revision_snapshot(revision)).model_dump(mode="json"))
     return Response(body, media_type="application/json")
@@ -101,7 +101,7 @@ def get_chart(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
     db: DbSession,
-    revision: Annotated[int | None, Query(ge=1)] = None,
+    revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
     mode: Literal["exact", "jci2014"] | None = None,
     criterion: Literal["downward", "upward", "hsc"] | None = None,
     threshold_g: Annotated[float | None, Query(gt=0, le=20, allow_inf_nan=False)] = None,
