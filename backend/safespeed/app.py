@@ -27,6 +27,7 @@ ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.accounts.routes",
     "safespeed.vessels.routes",
     "safespeed.approvals.routes",
+    "safespeed.reports.routes",
 )
 EXTENSION_MODULES: tuple[str, ...] = ("safespeed.spa",)
 
