@@ -105,6 +105,9 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     )
     after = _row_cells(page, 5)
     assert after != before
+    # Mid-drag answers may show on the way; the last one is for where the row was let go.
+    expect(page.locator("[data-testid=chart-table] tbody tr").nth(5).locator("th")).to_contain_text(f"ss {_row_ss(page, 5):.1f}")
+    page.wait_for_timeout(800)
     shot(page, "03-editor-row-moved-forward")
 
     # Keyboard: the selected row moves by 0.1 ss per arrow key.
@@ -170,7 +173,7 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     page.click("[data-testid=save]")
     page.wait_for_selector(".banner-success")
     history = page.locator("[data-testid=history] tbody tr").first
-    expect(history).to_contain_text("航海速力 [kn]: 32 → 30")
+    expect(history).to_contain_text("基準速度 [kn]: 32 → 30")
     page.once("dialog", lambda d: d.accept())
     page.click("[data-testid=submit]")
     page.wait_for_selector("h1 .badge[data-status=submitted]")
@@ -178,5 +181,5 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     logout(page)
     login(page, server, REVIEWER)
     page.locator(f"[data-testid=queue] tr[data-vessel='{VESSEL}'] a").click()
-    expect(page.locator("[data-testid=diff]")).to_contain_text("航海速力 [kn]: 32 → 30")
+    expect(page.locator("[data-testid=diff]")).to_contain_text("基準速度 [kn]: 32 → 30")
     shot(page, "09-review-diff")

@@ -25,10 +25,12 @@ def test_language_toggle_shows_japanese_and_english_and_persists(page, server) -
     assert page.locator("h1").inner_text() == "Fleet"
     page.locator("[data-testid=fleet] a").first.click()
     page.wait_for_selector("[data-testid=chart-table]")
-    assert "Service speed" in page.locator("[data-testid=chart-table]").inner_text()
+    assert "Service" in page.locator("[data-testid=chart-table]").inner_text()
+    assert "kn or less" in page.locator("[data-testid=chart-table]").inner_text()
     shot(page, "11-editor-en")
     page.click("[data-testid=lang-toggle]")
-    assert "航海速力" in page.locator("[data-testid=chart-table]").inner_text()
+    assert "基準速度" in page.locator("[data-testid=chart-table]").inner_text()
+    assert "ノット以下" in page.locator("[data-testid=chart-table]").inner_text()
 
 
 def _open_demo_vessel(page, server) -> None:

@@ -3,14 +3,14 @@
 import { t } from "../i18n";
 import type { Chart, ChartCell } from "../types";
 
+// Band headings as on the printed sheet: each band runs up to its upper edge.
 export function bandLabel(bands: number[], i: number): string {
-  const b = bands[i];
-  return i === 0 ? `≤ ${b.toFixed(1)} m` : `${bands[i - 1].toFixed(1)}–${b.toFixed(1)} m`;
+  return t("band_upto", { h: bands[i].toFixed(1) });
 }
 
-function Cell({ cell, rowIndex, bandIndex }: { cell: ChartCell; rowIndex: number; bandIndex: number }) {
+function Cell({ cell, rowIndex, bandIndex, minSpeed }: { cell: ChartCell; rowIndex: number; bandIndex: number; minSpeed: number }) {
   const text =
-    cell.status === "service" ? t("cell_service") : cell.status === "limit" ? `${cell.speed_kn?.toFixed(1)} kn` : t("cell_below_min");
+    cell.status === "service" ? t("cell_service") : cell.status === "limit" ? `${cell.speed_kn?.toFixed(1)} kn` : t("cell_below_min", { v: minSpeed });
   return (
     <td
       class={`cell cell-${cell.color}`}
@@ -41,7 +41,7 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
                 {bandLabel(chart.bands_m, i)}
               </th>
             ))}
-            {chart.over_top_band && <th scope="col">&gt; {chart.over_top_band.above_m.toFixed(1)} m</th>}
+            {chart.over_top_band && <th scope="col">{t("band_over", { h: chart.over_top_band.above_m.toFixed(1) })}</th>}
           </tr>
         </thead>
         <tbody>
@@ -51,11 +51,11 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
                 {row.label} <span class="muted">(ss {row.ss.toFixed(1)})</span>
               </th>
               {row.cells.map((cell, b) => (
-                <Cell key={b} cell={cell} rowIndex={r} bandIndex={b} />
+                <Cell key={b} cell={cell} rowIndex={r} bandIndex={b} minSpeed={chart.min_speed_kn} />
               ))}
               {chart.over_top_band && r === 0 && (
                 <td class={`cell cell-${chart.over_top_band.color} over-top`} rowSpan={chart.rows.length}>
-                  {chart.over_top_band.advice === "suspend" ? t("advice_suspend") : t("cell_below_min")}
+                  {chart.over_top_band.advice === "suspend" ? t("advice_suspend") : t("cell_below_min", { v: chart.min_speed_kn })}
                 </td>
               )}
             </tr>
@@ -64,13 +64,13 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
       </table>
       <ul class="legend" aria-label={t("legend")}>
         <li>
-          <span class="swatch cell-green" /> {t("legend_service")}
+          <span class="swatch cell-green" /> {t("legend_service", { v: chart.service_speed_kn })}
         </li>
         <li>
           <span class="swatch cell-orange" /> {t("legend_limit")}
         </li>
         <li>
-          <span class="swatch cell-yellow" /> {t("legend_below_min")}
+          <span class="swatch cell-yellow" /> {t("legend_below_min", { v: chart.min_speed_kn })}
         </li>
       </ul>
     </div>
