@@ -102,7 +102,7 @@ def vessel_chart_pdf(
     db: DbSession,
     settings: AppSettings,
     lang: Lang = "ja",
-    revision: Annotated[int | None, Query(ge=1)] = None,
+    revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
 ) -> Response:
     """The bridge chart of a revision (current by default) as the one-page A4 PDF: DRAFT until the
     revision is approved, then with the approval number, date, organisation and verification QR."""
@@ -119,7 +119,7 @@ def vessel_chart_html(
     db: DbSession,
     settings: AppSettings,
     lang: Lang = "ja",
-    revision: Annotated[int | None, Query(ge=1)] = None,
+    revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
 ) -> Response:
     """The same sheet as an HTML page (the PDF's template), for the browser."""
     view = chart_view(db, principal, vessel_id, revision)
