@@ -32,7 +32,7 @@ BAD_VESSELS = [
     ("bool for a number", _with("particulars.deadrise_deg", True), "particulars.deadrise_deg", "finite"),
     ("Lpp 0", _with("particulars.lpp_m", 0), "particulars.lpp_m", "> 0"),
     ("Lpp negative", _with("particulars.lpp_m", -3.0), "particulars.lpp_m", "> 0"),
-    ("deadrise 90", _with("particulars.deadrise_deg", 90), "particulars.deadrise_deg", "< 90"),
+    ("deadrise 90", _with("particulars.deadrise_deg", 90), "particulars.deadrise_deg", "<= 50"),
     ("ss above 10", _with("seat_rows.0.position.value", 10.5), "seat_rows.0.position.value", "0–10"),
     ("ss below 0", _with("seat_rows.2.position.value", -0.1), "seat_rows.2.position.value", "0–10"),
     ("metres beyond the hull", _with("seat_rows.1.position", {"ref": "from_fp_m", "value": 25.0}), "seat_rows.1.position.value", "0–20 m"),

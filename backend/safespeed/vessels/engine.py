@@ -72,7 +72,13 @@ def ss_from_position(ref: str, value: float, lpp_m: float) -> float:
 def seat_rows_with_ss(rows: Sequence[Mapping[str, Any]], lpp_m: float, field_prefix: str = "seat_rows") -> list[dict]:
     """Rows as {label, seats, position{ref,value}, ss}; a position outside the hull is a 422 naming it."""
     out = []
+    labels: set[str] = set()
     for index, row in enumerate(rows):
+        label = row.get("label") or str(index + 1)
+        if label in labels:  # two rows of one name make the chart ambiguous to the crew reading it
+            raise invalid(f"{field_prefix}.{index}.label", f"seat row {index + 1} repeats the label {label!r}",
+                          "a label used once in the layout")
+        labels.add(label)
         ref, value = row["position"]["ref"], float(row["position"]["value"])
         ss = ss_from_position(ref, value, lpp_m)
         if not 0.0 <= ss <= 10.0:
@@ -82,7 +88,7 @@ def seat_rows_with_ss(rows: Sequence[Mapping[str, Any]], lpp_m: float, field_pre
                 f"seat row {index + 1} lies at ss {ss:.3g}, outside the hull",
                 allowed,
             )
-        out.append({"label": row.get("label") or str(index + 1), "seats": int(row["seats"]), "position": {"ref": ref, "value": value}, "ss": ss})
+        out.append({"label": label, "seats": int(row["seats"]), "position": {"ref": ref, "value": value}, "ss": ss})
     return out
 
 

@@ -13,7 +13,8 @@ from ..api_types import FiniteFloat, RequestModel, WholeNumber
 
 LppM = Annotated[FiniteFloat, Field(gt=0, le=500)]
 BeamM = Annotated[FiniteFloat, Field(gt=0, le=100)]
-DeadriseDeg = Annotated[FiniteFloat, Field(ge=0, lt=90)]
+# 50°: far past any planing hull (deep-V ~25°, the method's envelope 10–30°); 89° is a wall, not a bottom.
+DeadriseDeg = Annotated[FiniteFloat, Field(ge=0, le=50)]
 SpeedKn = Annotated[FiniteFloat, Field(gt=0, le=100)]
 MinSpeedKn = Annotated[FiniteFloat, Field(ge=0, le=100)]
 Station = Annotated[FiniteFloat, Field(ge=0, le=10)]
