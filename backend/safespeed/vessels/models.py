@@ -49,7 +49,7 @@ class VesselRevision(Base):
     created_by: Mapped[str] = mapped_column(String(320))
 
     seat_rows: Mapped[list[SeatRowRecord]] = relationship(
-        order_by="SeatRowRecord.position_index", lazy="selectin", cascade="all, delete-orphan"
+        order_by="SeatRowRecord.position_index", lazy="select", cascade="all, delete-orphan"
     )
 
 

@@ -124,7 +124,7 @@ def get_chart(
     }
     options = {k: v for k, v in given.items() if v is not None} or None
     view = service.chart_view(db, principal, vessel_id, revision, options)
-    return Response(engine.canonical_json(view.document), media_type="application/json",
+    return Response(view.body, media_type="application/json",
                     headers={"ETag": f'"{view.chart.digest}"'})
 
 

@@ -1,7 +1,9 @@
 from __future__ import annotations
 
 import json
+import threading
 import uuid
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
@@ -317,6 +319,28 @@ def chart_document(chart: ChartRecord) -> dict[str, Any]:
     }
 
 
+# Chart records never change, so their serialised responses can be kept per process by id; an edit
+# makes a new revision, hence a new chart id, so nothing stale can be served.
+_CHART_BODIES: OrderedDict[uuid.UUID, bytes] = OrderedDict()
+_CHART_BODIES_MAX = 512
+_chart_bodies_lock = threading.Lock()
+
+
+def chart_body(chart: ChartRecord) -> bytes:
+    """The chart's API response body (canonical JSON of chart_document), from the cache when warm."""
+    with _chart_bodies_lock:
+        body = _CHART_BODIES.get(chart.id)
+        if body is not None:
+            _CHART_BODIES.move_to_end(chart.id)
+            return body
+    body = engine.canonical_json(chart_document(chart)).encode()
+    with _chart_bodies_lock:
+        _CHART_BODIES[chart.id] = body
+        while len(_CHART_BODIES) > _CHART_BODIES_MAX:
+            _CHART_BODIES.popitem(last=False)
+    return body
+
+
 @dataclass(frozen=True)
 class ChartView:
     """What a chart page or PDF needs: the vessel, the revision, the stored chart and its approval."""
@@ -324,8 +348,15 @@ class ChartView:
     vessel: Vessel
     revision: VesselRevision
     chart: ChartRecord
-    document: dict[str, Any]
     approval: Approval | None
+
+    @property
+    def document(self) -> dict[str, Any]:
+        return chart_document(self.chart)
+
+    @property
+    def body(self) -> bytes:
+        return chart_body(self.chart)
 
 
 def chart_view(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None = None,
@@ -349,4 +380,4 @@ def chart_view(db: Session, principal: Principal, vessel_id: uuid.UUID, revision
     if chart is None:
         chart = chart_for_revision(db, vessel, revision, options)
         db.commit()
-    return ChartView(vessel, revision, chart, chart_document(chart), approval)
+    return ChartView(vessel, revision, chart, approval)
