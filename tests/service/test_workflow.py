@@ -205,3 +205,17 @@ def test_demo_vessel_chart_is_the_engines_chart(app, db):
         expected = build_chart(Hull(20.0, 4.0, 12.5), seats, 34.5, mode=mode, criterion=Criterion()).as_dict()
         assert {key: response[key] for key in expected} == expected
     assert [cell["speed_kn"] for cell in jci["rows"][0]["cells"]][1] == 10.6
+
+
+def test_the_current_chart_follows_an_edit(factory):
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    url = f"/api/v1/vessels/{vessel['id']}"
+    first = operator.get(f"{url}/chart")
+    assert operator.get(f"{url}/chart").content == first.content  # served again from the store/cache
+    etag = operator.get(url).headers["ETag"]
+    operator.patch(url, json={"particulars": {"service_speed_kn": 25.0}}, headers={"If-Match": etag})
+    second = operator.get(f"{url}/chart")
+    assert second.json()["service_speed_kn"] == 25.0 and second.json()["digest"] != first.json()["digest"]
+    assert second.headers["ETag"] != first.headers["ETag"]
+    assert operator.get(f"{url}/chart", params={"revision": 1}).content == first.content
