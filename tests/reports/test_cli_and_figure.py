@@ -36,6 +36,11 @@ def test_cli_is_reproducible_under_source_date_epoch(tmp_path, monkeypatch):
     assert "Operating guide to prevent lumbar spine fractures" in pdftools.text(first.read_bytes())
 
 
+def test_cli_writes_to_standard_output(capsysbinary):
+    assert main(ARGS + ["--out", "-"]) == 0
+    assert pdftools.info(capsysbinary.readouterr().out)["Pages"] == "1"
+
+
 def test_cli_bad_input_exits_2_with_one_line(tmp_path, capsys):
     out = tmp_path / "chart.pdf"
     bad = list(ARGS)

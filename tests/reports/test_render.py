@@ -11,7 +11,7 @@ import sys
 import pytest
 from weasyprint import HTML
 
-from safespeed.method import LIMITS, Hull, SeatRow, build_chart
+from safespeed.method import LIMITS, Criterion, Hull, SeatRow, build_chart
 from safespeed.reports.render import (
     FONT_URL,
     MAX_BANDS,
@@ -116,6 +116,22 @@ def test_header_has_particulars_criterion_mode_engine_and_digest(approved_sheet,
                    "Lpp 20 m", "B 4 m", "Lpp/B 5.00", "β 12.5°", "基準速度 34.5ノット", "最低速度 5ノット",
                    "下向き加速度", "JCI 2014互換", "safespeed 0.1.0", approved_sheet["chart_digest"][:16]):
         assert "".join(phrase.split()) in text, phrase
+
+
+@pytest.mark.parametrize(
+    "criterion, ja, en",
+    [
+        (Criterion("upward", 5.0), "上向き加速度（1/1000最大期待値）が 5 G", "seat upward acceleration (expected 1/1000 maximum) of 5 G"),
+        (Criterion("hsc", lcg_ss=4.5), "重心位置（ss 4.5）", "at the LCG (ss 4.5"),
+        (Criterion(route_length_km=30), "航路 30 km での最大期待値", "expected maximum over a 30 km route"),
+    ],
+)
+def test_every_criterion_is_named_in_both_languages(criterion, ja, en):
+    seats = [SeatRow(ss) for ss in (7.6, 6.0)]
+    chart = build_chart(Hull(20.0, 4.0, 12.5), seats, 34.5, criterion=criterion).as_dict()
+    for lang, phrase in (("ja", ja), ("en", en)):
+        text = "".join(_header_text(render_chart_pdf(make_sheet(chart), lang)).split())
+        assert "".join(phrase.split()) in text, (lang, phrase)
 
 
 # --- page -------------------------------------------------------------------------------------------

@@ -281,8 +281,11 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     ]
 
     kind = criterion["kind"]
-    criterion_text = t[f"criterion_{kind}"].format(
-        g=g, lcg="" if criterion.get("lcg_ss") is None else _num(criterion["lcg_ss"])
+    over_route = criterion.get("statistic") == "voyage_max"
+    criterion_text = t[f"criterion_{kind}" + ("_route" if over_route else "")].format(
+        g=g,
+        lcg="" if criterion.get("lcg_ss") is None else _num(criterion["lcg_ss"]),
+        km=_num(criterion["route_length_km"]) if over_route else "",
     )
     hull_marks = {field: notes.marks([code]) for code, field in HULL_FLAG_FIELDS.items() if code in hull_codes}
     generated = dt.datetime.fromisoformat(sheet["generated_at"].replace("Z", "+00:00"))
