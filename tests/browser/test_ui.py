@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from playwright.sync_api import expect
 
-from .conftest import OPERATOR, login, shot
+from .conftest import OPERATOR, REVIEWER, login, logout, shot
 
 pytestmark = pytest.mark.browser
 
@@ -137,3 +137,38 @@ def test_server_error_is_said_plainly(page, server) -> None:
     assert "サーバーでエラーが発生しました" in banner.inner_text()
     assert page.locator(".banner-error", has_text="サーバーでエラーが発生しました").count() >= 1
     shot(page, "16-server-error", full_page=False)
+
+
+def test_reviewer_rejects_with_a_comment_and_the_operator_sees_it(context, page, server) -> None:
+    login(page, server, OPERATOR)
+    # Set-up through the API (same cookie session), so this test owns its vessel.
+    csrf = context.request.get(f"{server.url}/api/v1/me").json()["csrf_token"]
+    created = context.request.post(
+        f"{server.url}/api/v1/vessels",
+        headers={"X-CSRF-Token": csrf},
+        data={
+            "name": "Reject Maru",
+            "particulars": {"lpp_m": 18, "beam_m": 4, "deadrise_deg": 15, "service_speed_kn": 28},
+            "seat_rows": [{"label": "A", "seats": 12, "position": {"ref": "ss", "value": 6}}],
+        },
+    )
+    assert created.status == 201, created.text()
+    page.goto(f"{server.url}/vessels/{created.json()['id']}")
+    page.once("dialog", lambda d: d.accept())
+    page.click("[data-testid=submit]")
+    page.wait_for_selector("h1 .badge[data-status=submitted]")
+    logout(page)
+
+    login(page, server, REVIEWER)
+    page.locator("[data-testid=queue] tr[data-vessel='Reject Maru'] a").click()
+    page.click("[data-testid=reject]")
+    expect(page.locator(".banner-error")).to_contain_text("コメントが必要")
+    page.fill("#f-comment", "座席Aの位置を確認してください。")
+    page.click("[data-testid=reject]")
+    page.wait_for_selector("h1 .badge[data-status=rejected]")
+    logout(page)
+
+    login(page, server, OPERATOR)
+    badge = page.locator("[data-testid=fleet] tr[data-vessel='Reject Maru'] .badge")
+    expect(badge).to_have_attribute("data-status", "rejected")
+    expect(badge).to_have_text("差し戻し")

@@ -25,15 +25,25 @@ function loadPlotly(): Promise<typeof Plotly> {
   return plotly;
 }
 
+const PLOT_CONFIG: Partial<Plotly.Config> = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
+
 function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial<Plotly.Layout>) {
   const ref = useRef<HTMLDivElement>(null);
+  const alive = useRef(true);
+  // Draws run one after another, and none after the graph has left the page: Plotly fails on a
+  // purged div (seen as "_redrawFromAutoMarginCount" of undefined when leaving the editor).
+  const queue = useRef<Promise<unknown>>(Promise.resolve());
   useEffect(() => {
     const el = ref.current;
-    if (el && data) void loadPlotly().then((P) => P.react(el, data, layout, { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] }));
+    if (!el || !data) return;
+    queue.current = queue.current.then(loadPlotly).then((P) => (alive.current ? P.react(el, data, layout, PLOT_CONFIG) : undefined));
   });
   useEffect(() => {
     const el = ref.current;
-    return () => void (el && plotly?.then((P) => P.purge(el)));
+    return () => {
+      alive.current = false;
+      void queue.current.then(() => el && plotly?.then((P) => P.purge(el)));
+    };
   }, []);
   return ref;
 }
@@ -120,9 +130,10 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
     title: { text: t("graph_limit_title"), font: { size: 14 } },
     xaxis: { title: { text: t("hs_m") }, range: [0, 3.1] },
     yaxis: { title: { text: t("speed_kn") }, rangemode: "tozero" },
-    margin: { l: 56, r: 16, t: 40, b: 48 },
-    height: 360,
-    legend: { orientation: "h", y: -0.3 },
+    // Fixed margins: auto-expanding ones redraw later, on their own timer, even after a purge.
+    margin: { l: 56, r: 16, t: 40, b: 110, autoexpand: false } as Partial<Plotly.Margin>, // autoexpand: missing from the typings
+    height: 380,
+    legend: { orientation: "h", y: -0.3, yanchor: "top" },
     shapes:
       particulars === null
         ? []
@@ -150,7 +161,7 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
     title: { text: t("graph_acc_title"), font: { size: 14 } },
     xaxis: { title: { text: "ss (AP 0 → FP 10)" }, range: [0, 10], dtick: 1 },
     yaxis: { title: { text: t("accel_g") }, rangemode: "tozero" },
-    margin: { l: 56, r: 16, t: 40, b: 48 },
+    margin: { l: 56, r: 16, t: 40, b: 48, autoexpand: false } as Partial<Plotly.Margin>,
     height: 320,
     showlegend: false,
     shapes:
