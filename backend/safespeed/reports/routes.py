@@ -13,6 +13,7 @@ from urllib.parse import quote
 from fastapi import APIRouter, Query, Response
 from pydantic import Field
 
+from .. import __version__
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..accounts.models import Organisation
 from ..problems import invalid
@@ -76,9 +77,10 @@ def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
 
 
 def _etag(sheet: dict[str, Any], lang: str) -> str:
+    """What the bytes depend on: the stored chart, the approval state, the language and the renderer."""
     approval = sheet["approval"]
     state = "draft" if approval is None else f"{approval['number']}.{approval['status']}"
-    return f'"{sheet["chart_digest"]}.{state}.{lang}"'
+    return f'"{sheet["chart_digest"]}.{state}.{lang}.{__version__}"'
 
 
 def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = None) -> str:
@@ -87,11 +89,9 @@ def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = No
     return f"safespeed-chart-{subject}{revision}-{lang}.pdf"
 
 
-def _pdf_response(sheet: dict[str, Any], lang: str, filename: str) -> Response:
-    return Response(render_chart_pdf(sheet, lang), media_type=PDF_MEDIA_TYPE, headers={
-        "ETag": _etag(sheet, lang),
-        "Content-Disposition": f'inline; filename="{filename}"',
-    })
+def _pdf_response(sheet: dict[str, Any], lang: str, filename: str, extra_headers: dict[str, str]) -> Response:
+    headers = {"Content-Disposition": f'inline; filename="{filename}"', **extra_headers}
+    return Response(render_chart_pdf(sheet, lang), media_type=PDF_MEDIA_TYPE, headers=headers)
 
 
 @router.get("/vessels/{vessel_id}/chart.pdf", response_class=Response,
@@ -108,7 +108,7 @@ def vessel_chart_pdf(
     revision is approved, then with the approval number, date, organisation and verification QR."""
     view = chart_view(db, principal, vessel_id, revision)
     sheet = _vessel_sheet(db, settings, view)
-    return _pdf_response(sheet, lang, _filename(sheet, lang, vessel_id))
+    return _pdf_response(sheet, lang, _filename(sheet, lang, vessel_id), {"ETag": _etag(sheet, lang)})
 
 
 @router.get("/vessels/{vessel_id}/chart.html", response_class=Response,
@@ -147,4 +147,4 @@ def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPrincipa
         registration=body.registration_number,
         generated_at=body.generated_at or dt.datetime.now(dt.timezone.utc),
     )
-    return _pdf_response(sheet, body.lang, _filename(sheet, body.lang))
+    return _pdf_response(sheet, body.lang, _filename(sheet, body.lang), {})
