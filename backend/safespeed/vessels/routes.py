@@ -5,6 +5,7 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
 
+from .. import chart_cache
 from ..accounts.deps import CurrentPrincipal, DbSession
 from ..api_types import Page, PageParams
 from ..problems import invalid
@@ -128,13 +129,13 @@ def get_chart(
                     headers={"ETag": f'"{view.chart.digest}"'})
 
 
-@estimate_router.post("/chart")
-def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> dict:
+@estimate_router.post("/chart", responses={200: {"content": {"application/json": {}}}})
+def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
+    """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process."""
     particulars = body.particulars.model_dump()
     rows = engine.seat_rows_with_ss([r.model_dump() for r in body.seat_rows], particulars["lpp_m"])
     options = engine.resolved_options(body.options.model_dump(), particulars)
-    result = engine.compute_chart(particulars, rows, options)
-    return {**result, "seat_rows": rows, "options": options, "warnings": engine.warnings_for(result["flags"])}
+    return Response(chart_cache.estimate_body(particulars, rows, options), media_type="application/json")
 
 
 @estimate_router.post("/acceleration")

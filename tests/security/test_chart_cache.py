@@ -1,0 +1,76 @@
+"""The per-process chart caches never serve a stale chart, another tenant's chart or a chart to a
+revoked token: an edit makes a new revision and a new chart; an estimate with any input changed is a
+new key; the cached bytes equal a fresh computation; the caches sit behind authentication."""
+
+from __future__ import annotations
+
+import json
+
+from safespeed import chart_cache
+from safespeed.vessels import engine
+from tests.conftest import exship1_vessel_body
+
+API = "/api/v1"
+
+
+def test_an_edit_makes_a_new_chart_and_the_old_revision_keeps_its_own(factory):
+    client = factory.operator("editor")
+    vessel = factory.vessel(client)
+    url = f"{API}/vessels/{vessel['id']}"
+    first, again = client.get(f"{url}/chart"), client.get(f"{url}/chart")
+    assert first.status_code == 200 and first.content == again.content  # the second came from the cache
+    patched = client.patch(url, json={"particulars": {"service_speed_kn": 28.0}}, headers={"If-Match": client.get(url).headers["ETag"]})
+    assert patched.status_code == 200
+    after = client.get(f"{url}/chart")
+    assert after.json()["digest"] != first.json()["digest"]
+    assert after.json()["service_speed_kn"] == 28.0 and first.json()["service_speed_kn"] == 34.5
+    assert after.json()["inputs"]["vessel"]["revision"] == 2
+    old = client.get(f"{url}/chart", params={"revision": 1})
+    assert old.content == first.content
+
+
+def test_estimates_are_keyed_by_every_input_and_equal_a_fresh_computation(factory):
+    client = factory.operator("editor")
+    body = {k: v for k, v in exship1_vessel_body().items() if k in ("particulars", "seat_rows")}
+    first = client.post(f"{API}/estimate/chart", json=body)
+    assert first.status_code == 200 and first.headers["content-type"] == "application/json"
+    hits = chart_cache.ESTIMATES.hits
+    assert client.post(f"{API}/estimate/chart", json=body).content == first.content
+    assert chart_cache.ESTIMATES.hits == hits + 1
+
+    particulars = {**body["particulars"], "lcg_ss": None}
+    rows = engine.seat_rows_with_ss(body["seat_rows"], particulars["lpp_m"])
+    options = engine.resolved_options({}, particulars)
+    fresh = engine.compute_chart(particulars, rows, options)
+    assert json.loads(first.content) == {**fresh, "seat_rows": rows, "options": options, "warnings": engine.warnings_for(fresh["flags"])}
+
+    variants = [
+        {**body, "seat_rows": [{**body["seat_rows"][0], "position": {"ref": "ss", "value": 7.5}}, *body["seat_rows"][1:]]},
+        {**body, "particulars": {**body["particulars"], "deadrise_deg": 14.0}},
+        {**body, "options": {"bands_m": [0.5, 1.0, 1.5, 2.0, 2.5]}},
+        {**body, "options": {"mode": "jci2014"}},
+        {**body, "seat_rows": [{**body["seat_rows"][0], "label": "renamed"}, *body["seat_rows"][1:]]},
+    ]
+    seen = {first.content}
+    for variant in variants:
+        response = client.post(f"{API}/estimate/chart", json=variant)
+        assert response.status_code == 200, response.text
+        assert response.content not in seen
+        seen.add(response.content)
+
+
+def test_the_caches_are_behind_authentication_and_tenancy(factory):
+    admin = factory.operator("org_admin")
+    vessel = factory.vessel(admin)
+    body = {k: v for k, v in exship1_vessel_body().items() if k in ("particulars", "seat_rows")}
+    created = admin.post(f"{API}/tokens", json={"name": "sms"}).json()
+    sms = factory.anonymous()
+    sms.headers["Authorization"] = f"Bearer {created['token']}"
+    assert sms.get(f"{API}/vessels/{vessel['id']}/chart").status_code == 200  # warm
+    assert sms.post(f"{API}/estimate/chart", json=body).status_code == 200
+    other_tenant = factory.operator()
+    assert other_tenant.get(f"{API}/vessels/{vessel['id']}/chart").status_code == 404
+    assert admin.delete(f"{API}/tokens/{created['id']}").status_code == 204
+    assert sms.get(f"{API}/vessels/{vessel['id']}/chart").status_code == 401
+    assert sms.post(f"{API}/estimate/chart", json=body).status_code == 401
+    assert factory.anonymous().post(f"{API}/estimate/chart", json=body).status_code == 401
