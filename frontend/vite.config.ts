@@ -12,6 +12,7 @@ export default defineConfig({
   server: {
     proxy: {
       "/api": "http://127.0.0.1:8000",
+      "/healthz": "http://127.0.0.1:8000",
     },
   },
   test: {

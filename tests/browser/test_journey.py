@@ -158,12 +158,19 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     assert badge.inner_text() == "承認済み"
     shot(page, "07-fleet-approved")
 
-    page.goto(f"{server.url}/verify/{number}")
-    result = page.locator("[data-testid=verify-result]")
-    assert result.get_attribute("data-status") == "valid"
-    assert "有効な承認です" in result.inner_text()
-    assert VESSEL in result.inner_text()
-    shot(page, "08-verify-valid")
+    # The verify page is public: a fresh browser context, never logged in.
+    public = page.context.browser.new_context(viewport={"width": 1000, "height": 700}, locale="ja-JP")
+    try:
+        anonymous = public.new_page()
+        anonymous.goto(f"{server.url}/verify/{number}")
+        result = anonymous.locator("[data-testid=verify-result]")
+        expect(result).to_have_attribute("data-status", "valid")
+        assert "有効な承認です" in result.inner_text()
+        assert VESSEL in result.inner_text()
+        assert anonymous.locator("[data-testid=who]").count() == 0
+        shot(anonymous, "08-verify-valid")
+    finally:
+        public.close()
 
     # Editing the approved vessel makes revision 2; history and the reviewer's diff say what changed.
     page.goto(server.url)
