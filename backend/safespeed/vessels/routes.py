@@ -36,7 +36,7 @@ def list_vessels(
     principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()], archived: bool = False
 ) -> Page[VesselOut]:
     vessels, total = service.list_vessels(db, principal, page.limit, page.offset, archived)
-    items = [VesselOut.model_validate(service.vessel_view(db, v)) for v in vessels]
+    items = [VesselOut.model_validate(view) for view in service.vessel_views(db, vessels)]
     return Page[VesselOut](items=items, total=total, limit=page.limit, offset=page.offset)
 
 

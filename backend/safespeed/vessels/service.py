@@ -7,7 +7,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import delete, exists, func, select
+from sqlalchemy import and_, delete, exists, func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -210,57 +210,85 @@ def list_revisions(db: Session, vessel: Vessel, limit: int, offset: int) -> tupl
 # --- views ---------------------------------------------------------------------------------------
 
 
-def revision_snapshot(revision: VesselRevision) -> dict[str, Any]:
+def revision_snapshot(revision: VesselRevision, seat_rows: list[SeatRowRecord] | None = None) -> dict[str, Any]:
     """A revision as the API shows it. Built from immutable columns only, so that an approved
     revision reads back byte-identical whatever happens to the vessel later."""
+    rows = revision.seat_rows if seat_rows is None else seat_rows
     return {
         "number": revision.number,
         **{name: getattr(revision, name) for name in IDENTITY_FIELDS},
         "particulars": particulars_of(revision),
-        "seat_rows": seat_rows_of(revision),
+        "seat_rows": [
+            {"label": r.label, "seats": r.seats, "position": {"ref": r.position_ref, "value": r.position_value}, "ss": r.ss}
+            for r in rows
+        ],
         "locked": revision.locked,
         "created_at": revision.created_at.isoformat(),
         "created_by": revision.created_by,
     }
 
 
-def latest_approval(db: Session, vessel_id: uuid.UUID) -> Approval | None:
-    return db.scalar(select(Approval).where(Approval.vessel_id == vessel_id).order_by(Approval.approved_at.desc(), Approval.sequence.desc()).limit(1))
+_STATUS_OF_APPROVAL = {"valid": "approved", "superseded": "superseded", "revoked": "revoked"}
 
 
-def _approval_summary(db: Session, approval: Approval | None) -> dict[str, Any] | None:
-    if approval is None:
-        return None
-    number = db.scalar(select(VesselRevision.number).where(VesselRevision.id == approval.revision_id))
-    return {"number": approval.number, "approved_at": approval.approved_at, "status": approval.status, "revision": number}
+def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
+    """The API view of many vessels in a fixed handful of queries (not a handful per vessel)."""
+    if not vessels:
+        return []
+    ids = [v.id for v in vessels]
+    revisions = {
+        r.vessel_id: r
+        for r in db.scalars(
+            select(VesselRevision)
+            .join(Vessel, and_(Vessel.id == VesselRevision.vessel_id, Vessel.current_revision_number == VesselRevision.number))
+            .where(Vessel.id.in_(ids))
+        )
+    }
+    revision_ids = [r.id for r in revisions.values()]
+    rows: dict[uuid.UUID, list[SeatRowRecord]] = {rid: [] for rid in revision_ids}
+    for row in db.scalars(select(SeatRowRecord).where(SeatRowRecord.revision_id.in_(revision_ids)).order_by(SeatRowRecord.position_index)):
+        rows[row.revision_id].append(row)
+    latest_submission: dict[uuid.UUID, Submission] = {}
+    for submission in db.scalars(select(Submission).where(Submission.revision_id.in_(revision_ids)).order_by(Submission.submitted_at)):
+        latest_submission[submission.revision_id] = submission
+    approvals = list(db.scalars(select(Approval).where(Approval.vessel_id.in_(ids)).order_by(Approval.approved_at, Approval.sequence)))
+    approval_of_submission = {a.submission_id: a for a in approvals}
+    latest_approval = {a.vessel_id: a for a in approvals}
+    approved_numbers = dict(
+        db.execute(select(VesselRevision.id, VesselRevision.number).where(VesselRevision.id.in_([a.revision_id for a in latest_approval.values()]))).all()
+    ) if latest_approval else {}
 
-
-def vessel_status(db: Session, vessel: Vessel, revision: VesselRevision) -> str:
-    submission = db.scalar(
-        select(Submission).where(Submission.revision_id == revision.id).order_by(Submission.submitted_at.desc()).limit(1)
-    )
-    if submission is None or submission.status == "withdrawn":
-        return "draft"
-    if submission.status != "approved":
-        return submission.status
-    approval = db.scalar(select(Approval).where(Approval.submission_id == submission.id))
-    return {"valid": "approved", "superseded": "superseded", "revoked": "revoked"}[approval.status]
+    views = []
+    for vessel in vessels:
+        revision = revisions[vessel.id]
+        submission = latest_submission.get(revision.id)
+        if submission is None or submission.status == "withdrawn":
+            status = "draft"
+        elif submission.status == "approved":
+            status = _STATUS_OF_APPROVAL[approval_of_submission[submission.id].status]
+        else:
+            status = submission.status
+        approval = latest_approval.get(vessel.id)
+        snapshot = revision_snapshot(revision, rows[revision.id])
+        views.append({
+            "id": vessel.id,
+            "organisation_id": vessel.organisation_id,
+            **{name: snapshot[name] for name in IDENTITY_FIELDS},
+            "archived": vessel.archived,
+            "status": status,
+            "current_revision": snapshot,
+            "approval": None if approval is None else {
+                "number": approval.number, "approved_at": approval.approved_at, "status": approval.status,
+                "revision": approved_numbers[approval.revision_id],
+            },
+            "created_at": vessel.created_at,
+            "updated_at": vessel.updated_at,
+        })
+    return views
 
 
 def vessel_view(db: Session, vessel: Vessel) -> dict[str, Any]:
-    revision = revision_of(db, vessel)
-    snapshot = revision_snapshot(revision)
-    return {
-        "id": vessel.id,
-        "organisation_id": vessel.organisation_id,
-        **{name: snapshot[name] for name in IDENTITY_FIELDS},
-        "archived": vessel.archived,
-        "status": vessel_status(db, vessel, revision),
-        "current_revision": snapshot,
-        "approval": _approval_summary(db, latest_approval(db, vessel.id)),
-        "created_at": vessel.created_at,
-        "updated_at": vessel.updated_at,
-    }
+    return vessel_views(db, [vessel])[0]
 
 
 # --- charts --------------------------------------------------------------------------------------
