@@ -116,9 +116,11 @@ export interface Token {
 }
 
 export interface User {
-  id: number | string;
+  id: string;
   email: string;
   role: Role;
+  active: boolean;
+  created_at: string;
 }
 
 export interface VerifyResult {

@@ -105,6 +105,28 @@ def test_lost_connection_is_said_plainly(context, page, server) -> None:
     expect(banner).to_have_count(0)
 
 
+def test_admin_adds_and_deactivates_a_user(page, server) -> None:
+    login(page, server, OPERATOR)
+    page.click(".topbar nav a[href='/admin']")
+    page.wait_for_selector("[data-testid=users] tr[data-user='operator@demo.example']")
+    form = page.locator("form:has(#f-password)")
+    page.fill("#f-email", "deckhand@demo.example")
+    page.fill("#f-password", "short")
+    page.select_option("#f-role", "viewer")
+    form.locator("button[type=submit]").click()
+    page.locator("[data-error-for=password]").wait_for()
+    page.fill("#f-password", "a-long-enough-password")
+    form.locator("button[type=submit]").click()
+    row = page.locator("[data-testid=users] tr[data-user='deckhand@demo.example']")
+    expect(row).to_contain_text("閲覧者")
+    expect(row).to_contain_text("有効")
+    page.once("dialog", lambda d: d.accept())
+    row.locator("button").click()
+    expect(row).to_contain_text("無効")
+    # The admin cannot lock themselves out from here.
+    expect(page.locator("[data-testid=users] tr[data-user='operator@demo.example'] button")).to_have_count(0)
+
+
 def test_admin_creates_an_api_token_shown_once(page, server) -> None:
     login(page, server, OPERATOR)
     page.click(".topbar nav a[href='/admin']")

@@ -12,7 +12,6 @@ export function Admin({ me }: { me: Me }) {
   useLang();
   const [users, setUsers] = useState<User[] | null>(null);
   const [tokens, setTokens] = useState<Token[] | null>(null);
-  const [error, setError] = useState<string | null>(null);
   const [usersError, setUsersError] = useState<string | null>(null);
   const [tokensError, setTokensError] = useState<string | null>(null);
   const [email, setEmail] = useState("");
@@ -20,6 +19,7 @@ export function Admin({ me }: { me: Me }) {
   const [role, setRole] = useState<Role>("editor");
   const [tokenRole, setTokenRole] = useState<Token["role"]>("viewer");
   const [userErrors, setUserErrors] = useState<FieldErrors>({});
+  const [userNotice, setUserNotice] = useState<string | null>(null);
   const [tokenName, setTokenName] = useState("");
   const [newToken, setNewToken] = useState<string | null>(null);
 
@@ -44,17 +44,29 @@ export function Admin({ me }: { me: Me }) {
   const addUser = async (e: Event) => {
     e.preventDefault();
     setUserErrors({});
+    setUserNotice(null);
     try {
       await api.post("/users", { email, password, role });
       setEmail("");
       setPassword("");
+      setUserNotice(t("user_added"));
       load();
     } catch (err) {
       if (!(err instanceof ApiError)) throw err;
       const errs: FieldErrors = {};
       for (const f of err.fieldErrors) errs[f.field] = problemMessage(f.message, f.allowed);
       setUserErrors(errs);
-      if (!err.fieldErrors.length) setError(failureText(err));
+      if (!err.fieldErrors.length) setUsersError(failureText(err));
+    }
+  };
+
+  const deactivate = async (u: User) => {
+    if (!window.confirm(t("deactivate_confirm"))) return;
+    try {
+      await api.del(`/users/${u.id}`);
+      load();
+    } catch (err) {
+      if (err instanceof ApiError) setUsersError(failureText(err));
     }
   };
 
@@ -66,7 +78,7 @@ export function Admin({ me }: { me: Me }) {
       setTokenName("");
       load();
     } catch (err) {
-      if (err instanceof ApiError) setError(failureText(err));
+      if (err instanceof ApiError) setTokensError(failureText(err));
     }
   };
 
@@ -76,7 +88,7 @@ export function Admin({ me }: { me: Me }) {
       await api.del(`/tokens/${tok.id}`);
       load();
     } catch (err) {
-      if (err instanceof ApiError) setError(failureText(err));
+      if (err instanceof ApiError) setTokensError(failureText(err));
     }
   };
 
@@ -87,22 +99,36 @@ export function Admin({ me }: { me: Me }) {
           {t("admin_title")}: {me.organisation.name}
         </h1>
       </header>
-      {error && <Banner kind="error">{error}</Banner>}
       <section class="card">
         <h2>{t("users")}</h2>
         {usersError && <Banner kind="error">{usersError}</Banner>}
-        <table class="list">
+        {userNotice && <Banner kind="success">{userNotice}</Banner>}
+        <table class="list" data-testid="users">
           <thead>
             <tr>
               <th>{t("email")}</th>
               <th>{t("role")}</th>
+              <th>{t("created_at")}</th>
+              <th>{t("filter_status")}</th>
+              <th />
             </tr>
           </thead>
           <tbody>
             {(users ?? []).map((u) => (
-              <tr key={u.id}>
+              <tr key={u.id} data-user={u.email}>
                 <td>{u.email}</td>
                 <td>{t(`role_${u.role}` as MsgKey)}</td>
+                <td>{formatDate(u.created_at)}</td>
+                <td>
+                  <span class={`badge ${u.active ? "badge-approved" : "badge-revoked"}`}>{u.active ? t("user_active") : t("user_inactive")}</span>
+                </td>
+                <td>
+                  {u.active && u.id !== me.id && (
+                    <button class="btn btn-small btn-danger" onClick={() => deactivate(u)}>
+                      {t("deactivate")}
+                    </button>
+                  )}
+                </td>
               </tr>
             ))}
           </tbody>
