@@ -119,6 +119,10 @@ def migrate(settings: Settings, connection=None) -> None:
     """Bring the schema to the newest migration (what `safespeed migrate` and `serve` run)."""
     from alembic import command
 
+    if not (settings.migrations_dir / "env.py").is_file():
+        raise FileNotFoundError(
+            f"no Alembic migrations in {settings.migrations_dir}; set SAFESPEED_MIGRATIONS_DIR to the repository's migrations/"
+        )
     url = make_url(settings.database_url)
     if url.get_backend_name() == "sqlite" and url.database and url.database != ":memory:":
         Path(url.database).parent.mkdir(parents=True, exist_ok=True)

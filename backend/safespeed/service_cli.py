@@ -62,6 +62,8 @@ def _problem_guard(func: Callable[[argparse.Namespace], int]) -> Callable[[argpa
             if problem.errors:
                 detail = "; ".join(f"{e.field}: {e.message}" + (f" (allowed: {e.allowed})" if e.allowed else "") for e in problem.errors)
             return _fail(detail)
+        except FileNotFoundError as exc:
+            return _fail(str(exc))
         except ValidationError as exc:  # the settings refusing a configuration
             return _fail("; ".join(f"{'.'.join(map(str, e['loc'])) or 'settings'}: {e['msg']}" for e in exc.errors()))
 
