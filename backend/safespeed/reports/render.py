@@ -30,6 +30,7 @@ from .texts import HULL_FLAG_FIELDS, LANGS, TEXT
 
 ASSET_SCHEME = "safespeed-asset"
 FONT_URL = f"{ASSET_SCHEME}:fonts/ipaexg.ttf"
+FONT_FACE_CSS = f"@font-face {{ font-family: SafespeedIPAexGothic; src: url({FONT_URL}); }}"
 # Table 1's rows share this height; fewer rows get taller rows and larger type, up to a maximum.
 TABLE1_ROWS_HEIGHT_MM = 84.0
 ROW_HEIGHT_MAX_MM = 14.0
@@ -85,8 +86,6 @@ def _environment() -> Environment:
     )
 
 
-FONT_FACE_CSS = f"@font-face {{ font-family: SafespeedIPAexGothic; src: url({FONT_URL}); }}"
-
 # The font configuration (which loads the 6 MB font) and the parsed stylesheet are made once and
 # reused, which keeps the warm render fast. Pango and fontconfig are not safe across threads, so
 # renders are serialised.
@@ -128,9 +127,10 @@ def _iso_datetime(value: dt.datetime | str) -> str:
 
 
 def _iso_date(value: dt.date | str) -> str:
-    if isinstance(value, dt.datetime):
-        return value.astimezone(dt.timezone.utc).date().isoformat() if value.tzinfo else value.date().isoformat()
-    return value.isoformat() if isinstance(value, dt.date) else dt.date.fromisoformat(value[:10]).isoformat()
+    """The UTC date of a moment (like every time on the sheet), or a plain date as it is."""
+    if isinstance(value, dt.datetime) or (isinstance(value, str) and len(value) > 10):
+        return _iso_datetime(value)[:10]
+    return (dt.date.fromisoformat(value) if isinstance(value, str) else value).isoformat()
 
 
 def sheet_from_chart(
@@ -250,8 +250,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
                 text = t["cell_below_min"].format(v=minimum)
             else:
                 text = _num(cell["speed_kn"], 1)
-            cells.append({"status": cell["status"], "color": cell["color"], "text": text,
-                          "marks": cell_marks(cell["flags"])})
+            cells.append({"status": cell["status"], "text": text, "marks": cell_marks(cell["flags"])})
         label = row["label"]
         rows.append({
             "number": number,
