@@ -28,6 +28,8 @@ ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.vessels.routes",
     "safespeed.approvals.routes",
     "safespeed.reports.routes",
+    "safespeed.voyages.routes",
+    "safespeed.validation.routes",
 )
 EXTENSION_MODULES: tuple[str, ...] = ("safespeed.spa",)
 

@@ -118,7 +118,10 @@ def resolved_options(options: Mapping[str, Any], particulars: Mapping[str, Any])
     resolved_criterion = {"kind": crit.get("kind", "downward"), "threshold_g": crit.get("threshold_g")}
     if crit.get("route_length_km") is not None:  # only when set, so that older charts keep their options key
         resolved_criterion["route_length_km"] = float(crit["route_length_km"])
+    # Likewise only when a route gives them: its mean period per band, and which route it was.
+    route_extras = {key: options[key] for key in ("band_t1_s", "route") if options.get(key) is not None}
     return {
+        **route_extras,
         "mode": options.get("mode", "exact"),
         "criterion": resolved_criterion,
         "bands_m": [float(b) for b in options.get("bands_m", DEFAULT_BANDS_M)],
@@ -149,6 +152,7 @@ def compute_chart(particulars: Mapping[str, Any], seat_rows: Sequence[Mapping[st
             mitigation=options["mitigation"],
             over_top_band=options["over_top_band"],
             seat_impact=options["seat_impact"],
+            band_t1_s=options.get("band_t1_s"),
         )
     except method.InvalidInput as exc:
         raise invalid_input_problem(exc, CHART_FIELDS) from None

@@ -6,6 +6,7 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
 
 from .. import chart_cache
+from ..method.chart import DEFAULT_BANDS_M
 from ..accounts.deps import CurrentPrincipal, DbSession
 from ..api_types import Page, PageParams
 from ..problems import invalid
@@ -111,6 +112,7 @@ def get_chart(
     min_speed: Annotated[float | None, Query(ge=0, le=100, allow_inf_nan=False)] = None,
     mitigation: bool | None = None,
     seat_impact: bool | None = None,
+    route: Annotated[uuid.UUID | None, Query(description="a route of this vessel: voyage exposure over its encounters")] = None,
 ) -> Response:
     """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
     options and warnings. Without options, a submitted revision shows its submitted chart."""
@@ -124,6 +126,11 @@ def get_chart(
         "seat_impact": seat_impact,
     }
     options = {k: v for k, v in given.items() if v is not None} or None
+    if route is not None:
+        from ..voyages.service import chart_options_for, route_of
+
+        vessel = service.vessel_for_principal(db, principal, vessel_id)
+        options = chart_options_for(route_of(db, vessel, route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
     view = service.chart_view(db, principal, vessel_id, revision, options)
     return Response(view.body, media_type="application/json",
                     headers={"ETag": f'"{view.chart.digest}"'})

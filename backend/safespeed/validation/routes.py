@@ -1,0 +1,22 @@
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+from fastapi import APIRouter
+
+from .compare import validation_report
+
+router = APIRouter(tags=["validation"])
+
+
+@lru_cache(maxsize=1)
+def _report() -> dict[str, Any]:
+    return validation_report()
+
+
+@router.get("/validation")
+def validation() -> dict[str, Any]:
+    """Public: every published number against what this engine computes, with the errata. No login:
+    it holds no operator's data, and anyone relying on a chart should be able to check the engine."""
+    return _report()

@@ -1,0 +1,24 @@
+from __future__ import annotations
+
+import datetime as dt
+import uuid
+
+from sqlalchemy import Float, ForeignKey, String, Text, Uuid
+from sqlalchemy.orm import Mapped, mapped_column
+
+from ..db import Base, UTCDateTime, new_id, utcnow
+
+
+class VoyageRoute(Base):
+    """A route of a vessel: its length and, optionally, the typical mean wave period per band
+    (JSON list of {band_m, t1_s}); bands without one are taken as the tied sea."""
+
+    __tablename__ = "voyage_routes"
+
+    id: Mapped[uuid.UUID] = mapped_column(Uuid, primary_key=True, default=new_id)
+    vessel_id: Mapped[uuid.UUID] = mapped_column(ForeignKey("vessels.id"), index=True)
+    name: Mapped[str] = mapped_column(String(200))
+    length_km: Mapped[float] = mapped_column(Float)
+    band_periods_json: Mapped[str] = mapped_column(Text, default="[]")
+    created_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
+    created_by: Mapped[str] = mapped_column(String(320))

@@ -1,0 +1,91 @@
+from __future__ import annotations
+
+import uuid
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Depends, Query, Response, status
+
+from ..accounts.deps import CurrentPrincipal, DbSession
+from ..api_types import Page, PageParams
+from ..method import SeatRow
+from ..method.briefing import build_briefing
+from ..method.errors import InvalidInput
+from ..problems import invalid_input_problem
+from ..vessels import engine as vessel_engine
+from ..vessels import service as vessel_service
+from ..vessels.deps import VisibleVessel
+from . import service
+from .schemas import RouteIn, RouteOut
+
+router = APIRouter(tags=["routes and briefing"])
+
+BRIEFING_FIELDS = {
+    "hs_m": "hs",
+    "t1_s": "t1",
+    "crossing_speed_kn": "speed",
+    "route_length_km": "route",
+    "service_speed_kn": "particulars.service_speed_kn",
+    "min_speed_kn": "particulars.min_speed_kn",
+}
+
+
+@router.get("/vessels/{vessel_id}/routes", response_model=Page[RouteOut])
+def list_routes(vessel: VisibleVessel, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[RouteOut]:
+    routes, total = service.list_routes(db, vessel, page.limit, page.offset)
+    return Page[RouteOut](items=[RouteOut.model_validate(service.route_view(r)) for r in routes], total=total,
+                          limit=page.limit, offset=page.offset)
+
+
+@router.post("/vessels/{vessel_id}/routes", response_model=RouteOut, status_code=status.HTTP_201_CREATED)
+def create_route(body: RouteIn, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> RouteOut:
+    return RouteOut.model_validate(service.route_view(service.create_route(db, principal, vessel, body)))
+
+
+@router.get("/vessels/{vessel_id}/routes/{route_id}", response_model=RouteOut)
+def get_route(route_id: uuid.UUID, vessel: VisibleVessel, db: DbSession) -> RouteOut:
+    return RouteOut.model_validate(service.route_view(service.route_of(db, vessel, route_id)))
+
+
+@router.delete("/vessels/{vessel_id}/routes/{route_id}", status_code=status.HTTP_204_NO_CONTENT)
+def delete_route(route_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> Response:
+    service.delete_route(db, principal, vessel, route_id)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+@router.get("/vessels/{vessel_id}/briefing")
+def briefing(
+    vessel: VisibleVessel,
+    db: DbSession,
+    hs: Annotated[float, Query(gt=0, le=20, allow_inf_nan=False, description="forecast H1/3 [m]")],
+    t1: Annotated[float | None, Query(gt=0, le=30, allow_inf_nan=False, description="forecast mean period [s]")] = None,
+    speed: Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, description="crossing speed [kn]")] = None,
+    route: uuid.UUID | None = None,
+) -> dict[str, Any]:
+    """Today's sea on the current revision: per seat row the highest speed under −1 G, the rows to close
+    at the crossing speed (default: the service speed), and what slowing down costs on the route."""
+    revision = vessel_service.revision_of(db, vessel)
+    particulars = vessel_service.particulars_of(revision)
+    rows = vessel_service.seat_rows_of(revision)
+    chosen = None if route is None else service.route_of(db, vessel, route)
+    try:
+        result = build_briefing(
+            vessel_engine.hull(particulars),
+            [SeatRow(r["ss"], r["label"]) for r in rows],
+            particulars["service_speed_kn"],
+            hs,
+            t1_s=t1,
+            crossing_speed_kn=speed,
+            route_length_km=None if chosen is None else chosen.length_km,
+            min_speed_kn=particulars["min_speed_kn"],
+        ).as_dict()
+    except InvalidInput as exc:
+        raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
+    return {
+        **result,
+        "vessel": {"id": str(vessel.id), "name": revision.name, "revision": revision.number},
+        "service_speed_kn": particulars["service_speed_kn"],
+        "min_speed_kn": particulars["min_speed_kn"],
+        "route": None if chosen is None else RouteOut.model_validate(service.route_view(chosen)).model_dump(mode="json"),
+        "warnings": vessel_engine.warnings_for(result["flags"]),
+        "model_note": "Constant speed straight into head seas with no avoiding action (the severest case).",
+    }
