@@ -86,36 +86,40 @@ def _field_path(loc: tuple[Any, ...], error_type: str = "") -> str:
     return ".".join(str(p) for p in parts) or "body"
 
 
+_ALLOWED_BY_TYPE = {
+    "finite_number": "a finite number",
+    "float_type": "a finite number",
+    "float_parsing": "a finite number",
+    "int_type": "a whole number",
+    "int_parsing": "a whole number",
+    "int_from_float": "a whole number",
+    "string_type": "a string",
+    "bool_type": "true or false",
+    "extra_forbidden": "no such field",
+    "missing": "required",
+}
+
+
 def _allowed(error: dict[str, Any]) -> str | None:
+    """The allowed range or kind of value, in the words the field errors use everywhere."""
     ctx = error.get("ctx") or {}
     bounds = [f"{symbol} {ctx[key]}" for key, symbol in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")) if key in ctx]
     if bounds:
         return " and ".join(bounds)
     kind = error.get("type", "")
-    if kind in {"finite_number", "float_type", "float_parsing"}:
-        return "a finite number"
-    if kind in {"int_type", "int_parsing", "int_from_float"}:
-        return "a whole number"
-    if kind in {"string_type"}:
-        return "a string"
-    if kind in {"bool_type"}:
-        return "true or false"
     if kind == "literal_error" and "expected" in ctx:
         return f"one of {ctx['expected']}"
-    if kind in {"too_short", "too_long"}:
-        low, high = ctx.get("min_length"), ctx.get("max_length")
-        if kind == "too_short":
-            return f"at least {low}"
-        return f"at most {high}"
+    if kind == "too_short":
+        return f"at least {ctx.get('min_length')}"
+    if kind == "too_long":
+        return f"at most {ctx.get('max_length')}"
     if kind == "string_too_short":
         return f"at least {ctx.get('min_length')} characters"
     if kind == "string_too_long":
         return f"at most {ctx.get('max_length')} characters"
-    if kind == "extra_forbidden":
-        return "no such field"
-    if kind == "missing":
-        return "required"
-    return ctx.get("allowed")
+    if kind == "string_pattern_mismatch":
+        return f"matching {ctx.get('pattern')}"
+    return _ALLOWED_BY_TYPE.get(kind, ctx.get("allowed"))
 
 
 def validation_problem(errors: list[dict[str, Any]]) -> Problem:
