@@ -11,6 +11,7 @@ from sqlalchemy import and_, delete, exists, func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
+from .. import __version__ as engine_version
 from ..accounts.principal import Principal
 from ..approvals.audit import record
 from ..approvals.models import Approval, Submission
@@ -296,8 +297,6 @@ def vessel_view(db: Session, vessel: Vessel) -> dict[str, Any]:
 
 def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None) -> ChartRecord:
     """The stored chart for these options and this engine version, computed and stored if new."""
-    from .. import __version__ as engine_version
-
     particulars = particulars_of(revision)
     options = engine.resolved_options(options_in or {}, particulars)
     options_key = engine.sha256_hex(engine.canonical_json(options))
