@@ -21,6 +21,7 @@ BODIES = {
     ("POST", "/api/v1/submissions/{submission_id}/approve"): {},
     ("POST", "/api/v1/submissions/{submission_id}/reject"): {"comment": "hijacked"},
     ("POST", "/api/v1/approvals/{number}/revoke"): {"reason": "hijacked"},
+    ("POST", "/api/v1/vessels/{vessel_id}/routes"): {"name": "hijacked", "length_km": 10.0},
 }
 NOT_FOUND_NUMBER = "JCI-1999-999999"
 
@@ -37,6 +38,9 @@ def tenants(factory):
     assert pending.status_code == 201
     token_b = b.post(f"{API}/tokens", json={"name": "B's SMS", "role": "editor"})
     assert token_b.status_code == 201
+    route_b = b.post(f"{API}/vessels/{vessel_b1['id']}/routes", json={"name": "B's route", "length_km": 30.0})
+    assert route_b.status_code == 201
+    users_b = [u["id"] for u in b.get(f"{API}/users").json()["items"]]
     return {
         "a_cookie": a,
         "a_token": factory.token_client(org_a, "editor"),
@@ -45,9 +49,12 @@ def tenants(factory):
             "vessel_id": [vessel_b1["id"], vessel_b2["id"]],
             "submission_id": [approved["id"], pending.json()["id"]],
             "token_id": [token_b.json()["id"]],
+            "route_id": [route_b.json()["id"]],
+            "user_id": users_b,
             "number": [approved["approval"]["number"] if approved.get("approval") else None],
         },
-        "b_ids": {vessel_b1["id"], vessel_b2["id"], approved["id"], pending.json()["id"], token_b.json()["id"]},
+        "b_ids": {vessel_b1["id"], vessel_b2["id"], approved["id"], pending.json()["id"], token_b.json()["id"],
+                  route_b.json()["id"], *users_b},
     }
 
 
