@@ -80,11 +80,7 @@ def engine_benchmarks() -> list[tuple[str, float, str]]:
 def main() -> None:
     rows = engine_benchmarks()
     for name in EXTRA_BENCHMARKS:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError:
-            continue
-        rows.extend(module.run())
+        rows.extend(importlib.import_module(name).run())
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark'.ljust(width)}  {'median':>12}  target")
     for name, seconds, target in rows:

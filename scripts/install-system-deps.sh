@@ -9,7 +9,11 @@ packages=(
   chromium                # the browser tests (Playwright drives /usr/bin/chromium)
   fonts-noto-cjk          # Japanese glyphs for Chromium in the browser tests
   postgresql-client       # pg_isready in CI
+  wrk                     # HTTP load generator for `make bench` (scripts/bench_http.py)
 )
+# The browser app's build needs Node.js 20 or newer; machines of this kind ship it. Debian's own
+# (18 on bookworm) is the fallback where there is none at all.
+command -v node >/dev/null || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
