@@ -219,3 +219,18 @@ def test_the_current_chart_follows_an_edit(factory):
     assert second.json()["service_speed_kn"] == 25.0 and second.json()["digest"] != first.json()["digest"]
     assert second.headers["ETag"] != first.headers["ETag"]
     assert operator.get(f"{url}/chart", params={"revision": 1}).content == first.content
+
+
+def test_an_empty_or_same_patch_makes_no_revision_and_charts_revalidate(factory):
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    url = f"/api/v1/vessels/{vessel['id']}"
+    etag = operator.get(url).headers["ETag"]
+    for same in ({}, {"name": "Exship One", "particulars": {"lpp_m": 20.0}}):
+        response = operator.patch(url, json=same, headers={"If-Match": etag})
+        assert response.status_code == 200 and response.headers["ETag"] == etag
+    assert operator.get(f"{url}/revisions").json()["total"] == 1
+
+    chart = operator.get(f"{url}/chart")
+    again = operator.get(f"{url}/chart", headers={"If-None-Match": chart.headers["ETag"]})
+    assert again.status_code == 304 and again.content == b""

@@ -103,6 +103,7 @@ def get_chart(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
     db: DbSession,
+    if_none_match: Annotated[str | None, Header()] = None,
     revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
     mode: Literal["exact", "jci2014"] | None = None,
     criterion: Literal["downward", "upward", "hsc"] | None = None,
@@ -132,8 +133,10 @@ def get_chart(
         vessel = service.vessel_for_principal(db, principal, vessel_id)
         options = chart_options_for(route_of(db, vessel, route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
     view = service.chart_view(db, principal, vessel_id, revision, options)
-    return Response(view.body, media_type="application/json",
-                    headers={"ETag": f'"{view.chart.digest}"'})
+    etag = f'"{view.chart.digest}"'
+    if if_none_match is not None and etag in [tag.strip().removeprefix("W/") for tag in if_none_match.split(",")]:
+        return Response(status_code=304, headers={"ETag": etag})  # a chart's digest names its bytes for good
+    return Response(view.body, media_type="application/json", headers={"ETag": etag})
 
 
 @estimate_router.post("/chart", responses={200: {"content": {"application/json": {}}}})

@@ -150,6 +150,14 @@ def update_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID, body:
     # Rows entered in metres keep their metres; their ss follows a changed Lpp.
     rows_in = patch["seat_rows"] if "seat_rows" in patch else seat_rows_of(base)
     rows = _checked(particulars, rows_in)
+    unchanged = (
+        identity == {name: getattr(base, name) for name in IDENTITY_FIELDS}
+        and particulars == particulars_of(base)
+        and rows == seat_rows_of(base)
+    )
+    if unchanged:  # nothing to record: no new revision, the ETag stays
+        db.rollback()
+        return vessel
 
     number = vessel.current_revision_number + 1
     revision = _new_revision(vessel, number, identity, particulars, rows, principal)
