@@ -86,3 +86,26 @@ def test_the_default_secret_key_is_refused_outside_development():
     with pytest.raises(ValidationError, match="SAFESPEED_SECRET_KEY"):
         Settings(environment="production")
     assert Settings(environment="development").environment == "development"
+
+
+def test_lost_postgres_connections_are_replaced_by_themselves(postgres_url):
+    """The server drops every connection (a restart, a failover): the next requests still succeed."""
+    from sqlalchemy import create_engine, text
+    from sqlalchemy.engine import make_url
+
+    app = create_app(service_settings(postgres_url))
+    with TestClient(app) as client:
+        assert client.get("/readyz").status_code == 200
+        assert client.get("/api/v1/verify/JCI-1999-000001").status_code == 404
+        name = make_url(postgres_url).database
+        killer = create_engine(make_url(postgres_url).set(database="test"), isolation_level="AUTOCOMMIT")
+        with killer.connect() as connection:
+            killed = connection.execute(
+                text("SELECT count(pg_terminate_backend(pid)) FROM pg_stat_activity WHERE datname = :name AND pid <> pg_backend_pid()"),
+                {"name": name},
+            ).scalar()
+        killer.dispose()
+        assert killed >= 1
+        assert client.get("/readyz").status_code == 200
+        assert client.get("/api/v1/verify/JCI-1999-000001").status_code == 404
+    app.state.engine.dispose()
