@@ -5,7 +5,7 @@ PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: install run test bench clean docs
+.PHONY: install run test bench clean docs constraints
 
 # The browser app: npm ci when the lock file changes, a rebuild when its sources do.
 APP := backend/safespeed/static/app/index.html
@@ -21,12 +21,17 @@ $(NODE_STAMP): frontend/package.json frontend/package-lock.json
 $(APP): $(NODE_STAMP) $(FRONTEND_SRC)
 	cd frontend && npm run build
 
-$(STAMP): pyproject.toml scripts/install-system-deps.sh
+# constraints.txt pins the versions the suite last passed with (regenerate with `make constraints`),
+# so that a new upstream release cannot turn a fresh machine's CI red.
+$(STAMP): pyproject.toml constraints.txt scripts/install-system-deps.sh
 	bash scripts/install-system-deps.sh
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q -e '.[test]'
+	$(PIP) install -q -c constraints.txt -e '.[test]'
 	touch $(STAMP)
+
+constraints:
+	$(PIP) freeze --exclude-editable | grep -v '^safespeed' > constraints.txt
 
 run: install
 	$(VENV)/bin/safespeed demo
