@@ -172,6 +172,8 @@ def test_seat_positions_in_metres_are_kept_and_converted(factory):
 def test_archive_instead_of_delete_once_submitted(factory):
     operator = factory.operator()
     draft = factory.vessel(operator)
+    route = operator.post(f"/api/v1/vessels/{draft['id']}/routes", json={"name": "Hakata–Iki", "length_km": 70.0})
+    assert route.status_code == 201, route.text
     assert operator.delete(f"/api/v1/vessels/{draft['id']}").status_code == 204
     assert operator.get(f"/api/v1/vessels/{draft['id']}").status_code == 404
 

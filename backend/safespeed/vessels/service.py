@@ -17,6 +17,7 @@ from ..approvals.audit import record
 from ..approvals.models import Approval, Submission
 from ..db import utcnow
 from ..problems import Problem, conflict, forbidden, invalid, not_found
+from ..voyages.models import VoyageRoute
 from . import engine
 from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
 from .schemas import VesselCreate, VesselPatch
@@ -194,6 +195,7 @@ def delete_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID) -> st
     db.execute(delete(ChartRecord).where(ChartRecord.revision_id.in_(revision_ids)))
     db.execute(delete(SeatRowRecord).where(SeatRowRecord.revision_id.in_(revision_ids)))
     db.execute(delete(VesselRevision).where(VesselRevision.vessel_id == vessel.id))
+    db.execute(delete(VoyageRoute).where(VoyageRoute.vessel_id == vessel.id))
     db.delete(vessel)
     record(db, principal, "vessel.delete", "vessel", vessel_id, organisation_id=principal.organisation_id, before=snapshot)
     db.commit()
