@@ -37,6 +37,8 @@ HOSTILE = [
     ("float seats", "seat_rows.0.seats", 6.5, "seat_rows.0.seats", "whole"),
     ("bool for a number", "particulars.beam_m", True, "particulars.beam_m", "finite"),
     ("null for a number", "particulars.beam_m", None, "particulars.beam_m", "finite|a value"),
+    ("subnormal beam (Lpp/B overflows)", "particulars.beam_m", 5e-324, "particulars.beam_m", "Lpp/B 0.25–30"),
+    ("beam five times the length", "particulars.beam_m", 100.0, "particulars.beam_m", "Lpp/B 0.25–30"),
     ("beta 89", "particulars.deadrise_deg", 89.0, "particulars.deadrise_deg", "<= 50"),
     ("negative beta", "particulars.deadrise_deg", -5.0, "particulars.deadrise_deg", ">= 0"),
     ("ss above 10", "seat_rows.2.position.value", 10.5, "seat_rows.2.position.value", "0–10"),
