@@ -128,3 +128,13 @@ def test_an_administrator_manages_the_users_of_its_own_organisation(factory):
     assert admin.delete(f"/api/v1/users/{added.json()['id']}").status_code == 204
     assert deckhand.get("/api/v1/me").status_code == 401  # deactivation ends the session at once
     assert deckhand.post("/api/v1/auth/login", json={"email": "deckhand@ferry.example", "password": TEST_PASSWORD}).status_code == 401
+
+
+def test_logins_and_logouts_are_in_the_audit_log(factory):
+    account = factory.user(factory.organisation("operator"), "org_admin")
+    client = factory.login(account)
+    me = client.get("/api/v1/me").json()
+    assert client.post("/api/v1/auth/logout").status_code == 204
+    admin = factory.login(account)
+    actions = [e["action"] for e in admin.get("/api/v1/audit", params={"entity_id": me["id"]}).json()["items"]]
+    assert actions.count("session.login") == 2 and actions.count("session.logout") == 1

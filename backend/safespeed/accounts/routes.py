@@ -57,7 +57,7 @@ def login(body: LoginRequest, request: Request, response: Response, db: DbSessio
 def logout(request: Request, principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> Response:
     token = request.cookies.get(settings.session_cookie_name)
     if token:
-        service.logout(db, token)
+        service.logout(db, principal, token)
     response = Response(status_code=status.HTTP_204_NO_CONTENT)
     response.delete_cookie(settings.session_cookie_name, path="/", secure=settings.cookie_secure, httponly=True, samesite="lax")
     return response

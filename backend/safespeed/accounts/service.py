@@ -121,12 +121,15 @@ def login(db: Session, settings: Settings, email: str, password: str, client: st
             expires_at=utcnow() + dt.timedelta(seconds=settings.session_max_age_s),
         )
     )
+    record(db, principal_for_user(user), "session.login", "user", user.id, organisation_id=user.organisation_id,
+           after={"client": client})
     db.commit()
     return user, token
 
 
-def logout(db: Session, session_token: str) -> None:
+def logout(db: Session, principal: Principal, session_token: str) -> None:
     db.execute(delete(UserSession).where(UserSession.token_hash == secret_hash(session_token)))
+    record(db, principal, "session.logout", "user", principal.user_id, organisation_id=principal.organisation_id)
     db.commit()
 
 
