@@ -19,7 +19,7 @@ SEATS_12 = [SeatRow(7.8 - 0.2 * i, str(i + 1)) for i in range(12)]
 BANDS_5 = (0.5, 1.0, 1.5, 2.0, 2.5)
 
 # Other benchmark modules (PDF, HTTP load) expose `run() -> list[tuple[str, float, str]]`.
-EXTRA_BENCHMARKS = ("bench_pdf",)
+EXTRA_BENCHMARKS = ("bench_pdf", "bench_http")
 
 
 def timed(func: Callable[[], object], repeat: int, number: int) -> float:
@@ -84,7 +84,14 @@ def main() -> None:
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark'.ljust(width)}  {'median':>12}  target")
     for name, seconds, target in rows:
-        print(f"{name.ljust(width)}  {seconds * 1000:9.3f} ms  {target}")
+        # Rows are seconds unless their name says it is a rate or a count (bench_http).
+        if name.endswith("(req/s)"):
+            shown = f"{seconds:9.1f} /s "
+        elif name.endswith("(count)"):
+            shown = f"{seconds:9.0f}    "
+        else:
+            shown = f"{seconds * 1000:9.3f} ms"
+        print(f"{name.ljust(width)}  {shown}  {target}")
 
 
 if __name__ == "__main__":

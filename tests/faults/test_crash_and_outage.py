@@ -86,7 +86,8 @@ def _assert_nothing_half_made(database_url: str) -> None:
 
 
 def test_kill_9_during_a_write_burst_loses_no_acknowledged_write(fresh_database, servers):
-    headers = {"Authorization": f"Bearer {seed_token(fresh_database)}"}
+    secret = seed_token(fresh_database)
+    headers = {"Authorization": f"Bearer {secret}"}
     server = Server(fresh_database, workers=2)
     servers.append(server)
     server.start()
@@ -118,6 +119,8 @@ def test_kill_9_during_a_write_burst_loses_no_acknowledged_write(fresh_database,
             assert (submission["vessel_id"], submission["revision"], submission["status"]) == (vessel_id, number, "submitted")
             chart = client.get(f"{API}/vessels/{vessel_id}/chart", params={"revision": number})
             assert chart.status_code == 200 and chart.json()["digest"] == submission["chart_digest"]
+    # The servers' own logs (access log included) never carry the bearer token.
+    assert "POST /api/v1/vessels" in server.log() and secret not in server.log() + restarted.log()
 
 
 def test_a_stopped_database_is_503_and_service_recovers_by_itself(private_postgres, fresh_database, servers):
