@@ -44,6 +44,14 @@ def fonts(pdf: bytes) -> list[dict[str, str]]:
     return rows
 
 
+def images(pdf: bytes) -> list[dict[str, str]]:
+    """pdfimages -list rows, the columns up to interp: page, num, type, width, height, color, comp,
+    bpc, enc, interp."""
+    lines = _run("pdfimages", pdf, "-list").decode().splitlines()
+    header = lines[0].split()[:10]
+    return [dict(zip(header, line.split())) for line in lines[2:]]
+
+
 @dataclass(frozen=True)
 class Word:
     text: str

@@ -19,7 +19,7 @@ from safespeed.reports.render import (
     STATUS_COLOURS,
     InMemoryFetcher,
     RefusedURL,
-    _qr_svg,
+    qr_data_uri,
     render_chart_html,
     render_chart_pdf,
 )
@@ -223,7 +223,7 @@ def test_a_cold_render_fetches_the_font_from_memory_only(approved_sheet):
     )
     out = subprocess.run([sys.executable, "-c", code], input=json.dumps(approved_sheet),
                          check=True, capture_output=True, text=True)
-    assert out.stdout.strip() == repr([FONT_URL])
+    assert out.stdout.strip() == repr([FONT_URL, qr_data_uri(approved_sheet["approval"]["verify_url"])])
 
 
 # --- reproducibility --------------------------------------------------------------------------------
@@ -266,11 +266,14 @@ def test_draft_has_watermark_and_no_approval(draft_pdf):
     assert pdftools.info(draft_pdf)["Author"] == "safespeed"
 
 
-def test_approved_sheet_has_no_draft_mark_and_a_qr_of_the_verify_url(approved_sheet, approved_pdf):
+def test_approved_sheet_has_no_draft_mark_and_a_qr_of_the_verify_url(approved_sheet, approved_pdf, draft_pdf):
     assert "DRAFT" not in pdftools.text(approved_pdf)
-    html = render_chart_html(approved_sheet, "ja")
-    assert _qr_svg(APPROVAL["verify_url"]) in html
-    assert 'class="segno"' not in render_chart_html(make_sheet(approved=False), "ja")
+    assert f'src="{qr_data_uri(APPROVAL["verify_url"])}"' in render_chart_html(approved_sheet, "ja")
+    assert 'class="qr"' not in render_chart_html(make_sheet(approved=False), "ja")
+    # One image, the QR: a module per pixel, drawn without smoothing so that it scans.
+    (qr,) = [image for image in pdftools.images(approved_pdf) if image["type"] == "image"]
+    assert qr["width"] == qr["height"] and qr["interp"] == "no"
+    assert pdftools.images(draft_pdf) == []
 
 
 # --- envelope flags ---------------------------------------------------------------------------------
@@ -310,10 +313,11 @@ def test_hostile_text_is_printed_literally_and_fetches_nothing(lang):
     text = "".join(_header_text(render_chart_pdf(sheet, lang, fetcher=fetcher)).split())
     assert "".join(HOSTILE_NAME.split()) in text
     assert "".join(HOSTILE_REGISTRATION.split()) in text
-    assert set(fetcher.requested) <= {FONT_URL}
+    assert set(fetcher.requested) <= {FONT_URL, qr_data_uri(APPROVAL["verify_url"])}
 
     html = render_chart_html(sheet, lang)
-    assert "<script>" not in html and "<img" not in html
+    assert "<script>" not in html and '<img src="file:' not in html
+    assert html.count("<img") == 1  # the QR code
     assert "&lt;script&gt;alert(1)&lt;/script&gt; url(file:///etc/passwd)" in html
 
 

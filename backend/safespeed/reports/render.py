@@ -7,6 +7,7 @@ every date in the PDF comes from the sheet, never from the clock, and nothing is
 
 from __future__ import annotations
 
+import base64
 import datetime as dt
 import hashlib
 import json
@@ -341,7 +342,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "approval": approval,
         "approval_invalid": None if approval is None or approval["status"] == "valid" else t[f"status_{approval['status']}"],
         "watermark": "DRAFT" if approval is None else WATERMARKS.get(approval["status"]),
-        "qr": None if approval is None else _qr_svg(approval["verify_url"]),
+        "qr": None if approval is None else qr_data_uri(approval["verify_url"]),
         "generated": generated.strftime("%Y-%m-%d %H:%M UTC"),
         "meta": {
             "title": f"{t['title']} — {sheet['vessel']['name']}",
@@ -355,10 +356,12 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     }
 
 
-def _qr_svg(url: str) -> Markup:
+def qr_data_uri(url: str) -> str:
+    """The QR code as a one-pixel-per-module PNG data: URI, scaled up without smoothing by the page.
+    (As inline SVG its path took WeasyPrint a fifth of the whole render.)"""
     out = BytesIO()
-    segno.make(url, error="m").save(out, kind="svg", xmldecl=False, svgns=True, nl=False, omitsize=True, border=2)
-    return Markup(out.getvalue().decode("ascii"))
+    segno.make(url, error="m").save(out, kind="png", scale=1, border=2, light=None)
+    return "data:image/png;base64," + base64.b64encode(out.getvalue()).decode("ascii")
 
 
 def _html(sheet: Mapping[str, Any], lang: str, shrink: float, *, for_pdf: bool) -> str:

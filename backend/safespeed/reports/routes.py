@@ -28,8 +28,8 @@ router = APIRouter(tags=["charts"])
 
 Lang = Literal["ja", "en"]
 PDF_MEDIA_TYPE = "application/pdf"
-# The HTML view is the PDF's own page: inline styles and inline SVG only, nothing fetched.
-HTML_VIEW_CSP = "default-src 'none'; style-src 'unsafe-inline'; frame-ancestors 'self'"
+# The HTML view is the PDF's own page: inline styles, inline SVG and the QR as a data: image; nothing fetched.
+HTML_VIEW_CSP = "default-src 'none'; style-src 'unsafe-inline'; img-src data:; frame-ancestors 'self'"
 
 
 class EstimateChartPdfRequest(EstimateChartRequest):
