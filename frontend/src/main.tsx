@@ -5,9 +5,11 @@ import { getLang, setLang, t, useLang } from "./i18n";
 import { confirmLeave, linkClick, match, navigate, setDirty, usePath } from "./router";
 import type { Me } from "./types";
 import { Admin } from "./views/Admin";
+import { Briefing } from "./views/Briefing";
 import { Fleet } from "./views/Fleet";
 import { Login } from "./views/Login";
 import { ReviewQueue, SubmissionView } from "./views/Review";
+import { Validation } from "./views/Validation";
 import { Verify } from "./views/Verify";
 import { VesselEditor } from "./views/VesselEditor";
 import "./styles.css";
@@ -88,6 +90,7 @@ function App() {
 
   let page;
   if (isVerify) page = <Verify number={verify?.number ?? null} />;
+  else if (path === "/validation") page = <Validation />;
   else if (me === undefined) page = <p class="muted">{t("loading")}</p>;
   else if (me === null)
     page = (
@@ -101,8 +104,10 @@ function App() {
     );
   else {
     const vessel = match("/vessels/:id", path);
+    const briefing = match("/vessels/:id/briefing", path);
     const sub = match("/review/:id", path);
     if (path === "/login") page = null;
+    else if (briefing) page = <Briefing key={briefing.id} id={briefing.id} />;
     else if (vessel) page = <VesselEditor key={vessel.id} id={vessel.id === "new" ? null : vessel.id} me={me} />;
     else if (sub) page = <SubmissionView id={sub.id} me={me} />;
     else if (path === "/review") page = <ReviewQueue />;
@@ -137,6 +142,9 @@ function App() {
           )}
           <a href="/verify" onClick={linkClick} class={isVerify ? "active" : ""}>
             {t("nav_verify")}
+          </a>
+          <a href="/validation" onClick={linkClick} class={path === "/validation" ? "active" : ""} data-testid="nav-validation">
+            {t("nav_validation")}
           </a>
         </nav>
         <div class="topbar-right">

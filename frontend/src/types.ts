@@ -74,6 +74,9 @@ export interface ChartCell {
   speed_kn: number | null;
   color: "green" | "orange" | "yellow";
   flags: string[];
+  impact?: CellImpact | null;
+  /** Waves met over the route (voyage-exposure charts only). */
+  encounters?: number | null;
 }
 
 export interface Chart {
@@ -81,7 +84,8 @@ export interface Chart {
   service_speed_kn: number;
   min_speed_kn: number;
   bands_m: number[];
-  criterion: { kind: string; threshold_g: number; statistic: string };
+  criterion: { kind: string; threshold_g: number; statistic: string; route_length_km?: number | null };
+  options?: { route?: { id: string; name: string } };
   over_top_band: { above_m: number; status: string; color: string; advice: string } | null;
   rows: { label: string; ss: number; cells: ChartCell[] }[];
   flags: string[];
@@ -134,4 +138,58 @@ export interface VerifyResult {
   chart_digest: string;
   superseded_by: string | null;
   revoked_at: string | null;
+}
+
+// Issue 6: seat impact, routes, the morning briefing and the validation report.
+export type Risk = "danger" | "caution" | "none";
+
+export interface CellImpact {
+  accel_g: number;
+  lift_off: boolean;
+  impact_velocity_mps: number | null;
+  max_separation_m: number | null;
+  risk: Risk;
+}
+
+export interface VoyageRoute {
+  id: string;
+  vessel_id: string;
+  name: string;
+  length_km: number;
+  band_periods: { band_m: number; t1_s: number }[];
+  created_at: string;
+}
+
+export interface Briefing {
+  sea: { hs_m: number; t1_s: number; tied: boolean };
+  crossing_speed_kn: number;
+  route_length_km: number | null;
+  rows: { label: string; ss: number; max_speed_kn: number | null; status: CellStatus; close_at_crossing: boolean; flags: string[] }[];
+  options: { closed_rows: string[]; speed_kn: number; passage_min: number | null; delay_min: number | null }[];
+  flags: string[];
+  vessel: { id: string; name: string; revision: number };
+  service_speed_kn: number;
+  min_speed_kn: number;
+  route: VoyageRoute | null;
+  warnings: Warning[];
+}
+
+export interface ValidationReport {
+  cases: { case: string; quantity: string; printed: number; expected: number; computed: number | null; relative_error: number | null; note: string }[];
+  charts: {
+    vessel: string;
+    seat_row: string;
+    ss: number;
+    band_m: number;
+    published: string;
+    jci2014: string;
+    exact: string;
+    jci2014_kn: number | null;
+    exact_kn: number | null;
+    jci2014_matches: boolean;
+    exact_within_0_5_kn: boolean;
+  }[];
+  impact: { position: string; accel_g: number; published_mps: number | null; computed_mps: number | null; published_m: number | null; computed_m: number | null }[];
+  errata: { where: string; printed: string; used: string }[];
+  summary: { chart_cells: number; jci2014_matches: number; exact_within_0_5_kn: number; case_values: number };
 }

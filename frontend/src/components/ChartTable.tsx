@@ -1,34 +1,85 @@
 // The bridge chart as on paper: one row per seat row, one column per wave-height band; green =
 // service speed, orange = limit speed in kn, yellow = minimum speed or less, each with a text label.
+import { useState } from "preact/hooks";
 import { t } from "../i18n";
-import type { Chart, ChartCell } from "../types";
+import { formatEncounters, impactLines, riskLabel } from "../risk";
+import type { Chart, ChartCell, Risk } from "../types";
+import "../risk.css";
+
+// The risk shading stays on across the app's charts and re-mounts until switched off.
+let riskShading = false;
 
 // Band headings as on the printed sheet: each band runs up to its upper edge.
 export function bandLabel(bands: number[], i: number): string {
   return t("band_upto", { h: bands[i].toFixed(1) });
 }
 
-function Cell({ cell, rowIndex, bandIndex, minSpeed }: { cell: ChartCell; rowIndex: number; bandIndex: number; minSpeed: number }) {
+function Cell({ cell, rowIndex, bandIndex, minSpeed, showRisk }: { cell: ChartCell; rowIndex: number; bandIndex: number; minSpeed: number; showRisk: boolean }) {
   const text =
     cell.status === "service" ? t("cell_service") : cell.status === "limit" ? `${cell.speed_kn?.toFixed(1)} kn` : t("cell_below_min", { v: minSpeed });
+  const impact = showRisk ? cell.impact : null;
+  const tip = impact ? impactLines(impact).join("\n") : null;
+  const flags = cell.flags.length ? cell.flags.join(", ") : null;
   return (
     <td
-      class={`cell cell-${cell.color}`}
+      class={`cell ${impact ? `risk risk-${impact.risk}` : `cell-${cell.color}`}`}
       data-testid={`cell-${rowIndex}-${bandIndex}`}
       data-status={cell.status}
       data-speed={cell.speed_kn ?? ""}
-      title={cell.flags.length ? cell.flags.join(", ") : undefined}
+      data-risk={impact?.risk}
+      data-encounters={cell.encounters ?? undefined}
+      title={[tip, flags].filter(Boolean).join("\n") || undefined}
+      // Focusable while shaded, so keyboard users get the numbers too (shown by CSS on focus).
+      tabIndex={impact ? 0 : undefined}
     >
       <span class="cell-main">{text}</span>
-      {cell.status === "limit" && <span class="cell-sub">{t("cell_limit")}</span>}
+      {cell.status === "limit" && !impact && <span class="cell-sub">{t("cell_limit")}</span>}
+      {impact && <span class="risk-label">{riskLabel(impact.risk)}</span>}
+      {cell.encounters != null && <span class="cell-n">{formatEncounters(cell.encounters)}</span>}
       {cell.flags.length > 0 && <span class="cell-flag" aria-label={t("warning")}>⚠</span>}
+      {tip && (
+        <span class="risk-tip" role="tooltip">
+          {tip}
+        </span>
+      )}
     </td>
   );
 }
 
+const RISKS: Risk[] = ["danger", "caution", "none"];
+
 export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
+  const [showRisk, setShowRisk] = useState(riskShading);
+  const hasImpact = chart.rows.some((r) => r.cells.some((c) => c.impact));
+  const voyage = chart.criterion.statistic === "voyage_max";
   return (
     <div class={`chart${busy ? " busy" : ""}`}>
+      {hasImpact && (
+        <div class="risk-toggle">
+          <label>
+            <input
+              type="checkbox"
+              checked={showRisk}
+              data-testid="risk-toggle"
+              onChange={(e) => {
+                riskShading = (e.currentTarget as HTMLInputElement).checked;
+                setShowRisk(riskShading);
+              }}
+            />{" "}
+            {t("risk_toggle")}
+          </label>
+          {showRisk && (
+            <p class="risk-note" data-testid="risk-note">
+              {t("risk_note")}
+            </p>
+          )}
+        </div>
+      )}
+      {voyage && (
+        <p class="criterion-note" data-testid="voyage-criterion">
+          {t("voyage_criterion", { name: chart.options?.route?.name ?? "", km: chart.criterion.route_length_km ?? "", g: chart.criterion.threshold_g })}
+        </p>
+      )}
       <table class="chart-table" data-testid="chart-table">
         <caption>
           {t("wave_height")} × {t("seat_row")} · {t("service_speed_kn")} {chart.service_speed_kn} · {t("min_speed_kn")} {chart.min_speed_kn}
@@ -51,7 +102,7 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
                 {row.label} <span class="muted">(ss {row.ss.toFixed(1)})</span>
               </th>
               {row.cells.map((cell, b) => (
-                <Cell key={b} cell={cell} rowIndex={r} bandIndex={b} minSpeed={chart.min_speed_kn} />
+                <Cell key={b} cell={cell} rowIndex={r} bandIndex={b} minSpeed={chart.min_speed_kn} showRisk={showRisk} />
               ))}
               {chart.over_top_band && r === 0 && (
                 <td class={`cell cell-${chart.over_top_band.color} over-top`} rowSpan={chart.rows.length}>
@@ -62,6 +113,15 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
           ))}
         </tbody>
       </table>
+      {showRisk && hasImpact && (
+        <ul class="legend" aria-label={t("risk_legend")} data-testid="risk-legend">
+          {RISKS.map((r) => (
+            <li key={r}>
+              <span class={`swatch risk-${r}`} /> {riskLabel(r)}: {t(`risk_legend_${r}`)}
+            </li>
+          ))}
+        </ul>
+      )}
       <ul class="legend" aria-label={t("legend")}>
         <li>
           <span class="swatch cell-green" /> {t("legend_service", { v: chart.service_speed_kn })}

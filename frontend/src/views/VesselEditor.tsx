@@ -6,11 +6,12 @@ import { ChartTable } from "../components/ChartTable";
 import { Banner, Field, localNumberError, NumberInput, problemMessage, TextInput, type FieldErrors } from "../components/fields";
 import { Graphs } from "../components/Graphs";
 import { LayoutEditor, type EditRow } from "../components/LayoutEditor";
+import { Routes } from "../components/Routes";
 import { StatusBadge } from "../components/StatusBadge";
 import { diffRevisions } from "../diff";
 import { ssFromPosition } from "../geometry";
 import { getLang, t, useLang, type MsgKey } from "../i18n";
-import { navigate, setDirty } from "../router";
+import { linkClick, navigate, setDirty } from "../router";
 import type { Chart, Me, Page, Particulars, Revision, Vessel, Warning } from "../types";
 
 interface Draft {
@@ -102,6 +103,9 @@ function warningsByField(ws: Warning[]): FieldErrors {
   for (const w of ws) out[w.field] = out[w.field] ? `${out[w.field]} / ${warningText(w)}` : warningText(w);
   return out;
 }
+
+// The service's default bands, for route periods before the live chart has answered.
+const DEFAULT_BANDS_M = [0.5, 1, 1.5, 2];
 
 const LIVE_DEBOUNCE_MS = 250;
 // While a drag goes on the debounce would never settle; this many ms apart the chart updates anyway.
@@ -332,6 +336,11 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
               </button>
             </>
           )}
+          {vessel && rev && (
+            <a class="btn" href={`/vessels/${vessel.id}/briefing`} onClick={linkClick} data-testid="briefing-link">
+              {t("briefing_open_link")}
+            </a>
+          )}
           {vessel && canEdit && (
             <button class="btn" onClick={submit} disabled={busy || !canSubmit} title={dirty ? t("save_first") : undefined} data-testid="submit">
               {t("submit")}
@@ -412,6 +421,13 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
         <h2>{t("graphs")}</h2>
         <Graphs particulars={graphParticulars} rows={graphRows} thresholdG={chart?.criterion.threshold_g ?? null} />
       </section>
+
+      {vessel && rev && (
+        <section class="card">
+          <h2>{t("routes_title")}</h2>
+          <Routes vesselId={String(vessel.id)} canEdit={canEdit} bands={chart?.bands_m ?? DEFAULT_BANDS_M} />
+        </section>
+      )}
 
       {vessel && (
         <section class="card">

@@ -1,0 +1,208 @@
+// Morning briefing: today's forecast on the vessel's current revision — per seat row the highest speed under
+// the criterion, the rows to close at the crossing speed, and what each slower option costs on the route.
+import { useEffect, useState } from "preact/hooks";
+import { api, ApiError, qs } from "../api";
+import { Banner, Field, localNumberError, NumberInput, problemMessage, type FieldErrors } from "../components/fields";
+import { getLang, t, useLang } from "../i18n";
+import { formatMinutes } from "../risk";
+import { linkClick } from "../router";
+import type { Briefing as BriefingResult, Page, Vessel, VoyageRoute, Warning } from "../types";
+import { failureText } from "./VesselEditor";
+import "../risk.css";
+
+// The API names its query parameters; the form's fields carry the same names.
+const FIELDS = ["hs", "t1", "speed", "route"] as const;
+
+function warningText(w: Warning): string {
+  return getLang() === "ja" && w.message_ja ? w.message_ja : w.message;
+}
+
+export function Briefing({ id }: { id: string }) {
+  useLang();
+  const [vessel, setVessel] = useState<Vessel | null>(null);
+  const [routes, setRoutes] = useState<VoyageRoute[]>([]);
+  const [hs, setHs] = useState<number | null>(null);
+  const [t1, setT1] = useState<number | null>(null);
+  const [speed, setSpeed] = useState<number | null>(null);
+  const [route, setRoute] = useState("");
+  const [errors, setErrors] = useState<FieldErrors>({});
+  const [error, setError] = useState<string | null>(null);
+  const [result, setResult] = useState<BriefingResult | null>(null);
+  const [busy, setBusy] = useState(false);
+
+  useEffect(() => {
+    (async () => {
+      try {
+        const v = (await api.get<Vessel>(`/vessels/${id}`)).data;
+        setVessel(v);
+        setSpeed(v.current_revision?.particulars.service_speed_kn ?? null);
+        setRoutes((await api.get<Page<VoyageRoute>>(`/vessels/${id}/routes${qs({ limit: 100 })}`)).data.items);
+      } catch (e) {
+        if (e instanceof ApiError) setError(failureText(e));
+      }
+    })();
+  }, [id]);
+
+  const run = async (e: Event) => {
+    e.preventDefault();
+    const errs: FieldErrors = {};
+    const h = localNumberError(hs, true);
+    if (h) errs.hs = h;
+    const p = localNumberError(t1, false);
+    if (p) errs.t1 = p;
+    const s = localNumberError(speed, false);
+    if (s) errs.speed = s;
+    setErrors(errs);
+    if (Object.keys(errs).length) return;
+    setBusy(true);
+    setError(null);
+    try {
+      setResult((await api.get<BriefingResult>(`/vessels/${id}/briefing${qs({ hs, t1, speed, route: route || null })}`)).data);
+    } catch (err) {
+      if (!(err instanceof ApiError)) throw err;
+      setResult(null);
+      const fieldErrs: FieldErrors = {};
+      for (const f of err.fieldErrors) if ((FIELDS as readonly string[]).includes(f.field)) fieldErrs[f.field] = problemMessage(f.message, f.allowed);
+      if (Object.keys(fieldErrs).length) setErrors(fieldErrs);
+      else setError(failureText(err));
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  if (error && !vessel) return <Banner kind="error">{error}</Banner>;
+  if (!vessel) return <p class="muted">{t("loading")}</p>;
+  const r = result;
+  const closed = r ? r.rows.filter((row) => row.close_at_crossing).map((row) => row.label) : [];
+
+  return (
+    <div class="briefing" data-testid="briefing">
+      <header class="page-head">
+        <h1>
+          {t("briefing_title")} · {vessel.name}
+          {r && (
+            <span class="muted rev-no">
+              {" "}
+              {t("revision")} {r.vessel.revision}
+            </span>
+          )}
+        </h1>
+        <div class="actions no-print">
+          <a class="btn" href={`/vessels/${id}`} onClick={linkClick}>
+            {t("back")}
+          </a>
+          {r && (
+            <button class="btn" onClick={() => window.print()} data-testid="briefing-print">
+              {t("print")}
+            </button>
+          )}
+        </div>
+      </header>
+
+      <form class="card briefing-form" onSubmit={run}>
+        <div class="form-grid">
+          <Field field="hs" label={t("briefing_hs")} error={errors.hs}>
+            <NumberInput field="hs" value={hs} onValue={setHs} error={errors.hs} />
+          </Field>
+          <Field field="t1" label={t("briefing_t1")} error={errors.t1}>
+            <NumberInput field="t1" value={t1} onValue={setT1} error={errors.t1} />
+          </Field>
+          <Field field="speed" label={t("briefing_speed")} error={errors.speed}>
+            <NumberInput field="speed" value={speed} onValue={setSpeed} error={errors.speed} />
+          </Field>
+          <Field field="route" label={t("briefing_route")} error={errors.route}>
+            <select id="f-route" value={route} onChange={(e) => setRoute((e.currentTarget as HTMLSelectElement).value)}>
+              <option value="">{t("briefing_no_route")}</option>
+              {routes.map((x) => (
+                <option key={x.id} value={x.id}>
+                  {x.name} ({x.length_km} km)
+                </option>
+              ))}
+            </select>
+          </Field>
+        </div>
+        <p class="muted">{t("briefing_help")}</p>
+        <button class="btn btn-primary" type="submit" disabled={busy} data-testid="briefing-run">
+          {busy ? t("loading") : t("briefing_run")}
+        </button>
+      </form>
+      {error && <Banner kind="error">{error}</Banner>}
+
+      {r && (
+        <section class="card briefing-result" data-testid="briefing-result">
+          <p class="briefing-sea" data-testid="briefing-sea">
+            {t("briefing_sea", { hs: r.sea.hs_m.toFixed(2), t1: r.sea.t1_s.toFixed(2) })} {r.sea.tied && <span class="muted">{t("briefing_tied")}</span>}
+            <br />
+            {t("briefing_crossing", { v: r.crossing_speed_kn })}
+            {r.route && (
+              <>
+                {" · "}
+                {t("briefing_on_route", { name: r.route.name, km: r.route.length_km })}
+              </>
+            )}
+          </p>
+          {r.warnings.map((w, i) => (
+            <div key={i} class="field-warning" data-testid="briefing-warning">
+              <span class="tag tag-warning">{t("warning")}</span> {warningText(w)}
+            </div>
+          ))}
+          <p class={`briefing-verdict ${closed.length ? "verdict-close" : "verdict-ok"}`} data-testid="briefing-verdict">
+            {closed.length ? t("briefing_close_rows", { rows: closed.join(", "), v: r.crossing_speed_kn }) : t("briefing_all_open", { v: r.crossing_speed_kn })}
+          </p>
+
+          <h2>{t("briefing_rows_title")}</h2>
+          <table class="list briefing-rows" data-testid="briefing-rows">
+            <thead>
+              <tr>
+                <th>{t("seat_row")}</th>
+                <th>ss</th>
+                <th>{t("briefing_max_speed")}</th>
+                <th>{t("briefing_at_crossing", { v: r.crossing_speed_kn })}</th>
+              </tr>
+            </thead>
+            <tbody>
+              {r.rows.map((row) => (
+                <tr key={row.label} class={row.close_at_crossing ? "row-closed" : ""} data-testid="briefing-row" data-label={row.label} data-close={String(row.close_at_crossing)}>
+                  <th scope="row">{row.label}</th>
+                  <td>{row.ss.toFixed(1)}</td>
+                  <td data-testid="briefing-max-speed">
+                    {row.status === "service"
+                      ? t("briefing_up_to_service", { v: r.service_speed_kn })
+                      : row.status === "below_min"
+                        ? t("cell_below_min", { v: r.min_speed_kn })
+                        : `${row.max_speed_kn?.toFixed(1)} kn`}
+                  </td>
+                  <td>{row.close_at_crossing ? <strong class="closed-mark">✖ {t("briefing_close")}</strong> : <span>○ {t("briefing_open")}</span>}</td>
+                </tr>
+              ))}
+            </tbody>
+          </table>
+
+          <h2>{t("briefing_options_title")}</h2>
+          {!r.route && <p class="muted">{t("briefing_options_no_route")}</p>}
+          <table class="list briefing-options" data-testid="briefing-options">
+            <thead>
+              <tr>
+                <th>{t("briefing_closed_rows")}</th>
+                <th>{t("speed_kn")}</th>
+                <th>{t("briefing_passage_min")}</th>
+                <th>{t("briefing_delay_min")}</th>
+              </tr>
+            </thead>
+            <tbody>
+              {r.options.map((o, i) => (
+                <tr key={i} data-testid="briefing-option" data-speed={o.speed_kn}>
+                  <td>{o.closed_rows.length ? o.closed_rows.join(", ") : t("briefing_none_closed")}</td>
+                  <td>{o.speed_kn.toFixed(1)}</td>
+                  <td>{formatMinutes(o.passage_min)}</td>
+                  <td>{formatMinutes(o.delay_min)}</td>
+                </tr>
+              ))}
+            </tbody>
+          </table>
+          <p class="muted">{t("briefing_model_note")}</p>
+        </section>
+      )}
+    </div>
+  );
+}
