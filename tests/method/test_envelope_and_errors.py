@@ -104,3 +104,15 @@ def test_minimum_speed_and_over_band_options():
     strict = build_chart(hull, seats, 34.5, min_speed_kn=10.0, over_top_band="min_speed").as_dict()
     assert strict["rows"][1]["cells"][2]["status"] == "below_min"  # 7.1 kn < 10 kn
     assert strict["over_top_band"] == {"above_m": 2.0, "status": "below_min", "color": "yellow", "advice": "min_speed"}
+
+
+@pytest.mark.parametrize("beam_m", [5e-324, 1e-300, 0.5, 100.0])
+def test_lpp_over_b_that_describes_no_craft_is_an_error(beam_m):
+    with pytest.raises(InvalidInput) as err:
+        Hull(20.0, beam_m, 12.5)
+    assert err.value.parameter == "beam_m"
+    assert err.value.allowed.startswith("Lpp/B 0.25–30")
+
+
+def test_lpp_over_b_outside_the_envelope_but_sane_is_flagged():
+    assert vertical_acceleration(Hull(20.0, 2.0, 12.5), 8, 20, 1.0).flags() == ["lpp_over_b"]

@@ -6,7 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import require
+from .errors import InvalidInput, require
+
+LPP_OVER_B_SANE = (0.25, 30.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -19,6 +21,14 @@ class Hull:
         object.__setattr__(self, "lpp_m", float(require("lpp_m", self.lpp_m, gt=0)))
         object.__setattr__(self, "beam_m", float(require("beam_m", self.beam_m, gt=0)))
         object.__setattr__(self, "deadrise_deg", float(require("deadrise_deg", self.deadrise_deg, ge=0, lt=90)))
+        # The envelope (3–6) is flagged, not refused; outside these no craft exists, and a beam of
+        # 1e-308 m would overflow Lpp/B to infinity.
+        low, high = LPP_OVER_B_SANE
+        if not low <= self.lpp_m / self.beam_m <= high:
+            raise InvalidInput(
+                "beam_m", self.beam_m,
+                f"Lpp/B {low:g}–{high:g}: beam {self.lpp_m / high:.3g}–{self.lpp_m / low:.3g} m for Lpp {self.lpp_m:g} m",
+            )
 
     @property
     def lpp_over_b(self) -> float:

@@ -92,22 +92,11 @@ def seat_rows_with_ss(rows: Sequence[Mapping[str, Any]], lpp_m: float, field_pre
     return out
 
 
-# Sanity limits on Lpp/B (the method's envelope, 3–6, is flagged, not refused): outside them no craft
-# exists, and a beam of 1e-308 m would overflow Lpp/B to infinity (a 500 when the chart is serialised).
-LPP_OVER_B_LIMITS = (0.25, 30.0)
-
-
 def hull(particulars: Mapping[str, Any], field_names: Mapping[str, str] = CHART_FIELDS) -> method.Hull:
     try:
-        made = method.Hull(particulars["lpp_m"], particulars["beam_m"], particulars["deadrise_deg"])
+        return method.Hull(particulars["lpp_m"], particulars["beam_m"], particulars["deadrise_deg"])
     except method.InvalidInput as exc:
         raise invalid_input_problem(exc, dict(field_names)) from None
-    low, high = LPP_OVER_B_LIMITS
-    if not low <= made.lpp_over_b <= high:
-        lpp = made.lpp_m
-        raise invalid(field_names.get("beam_m", "beam_m"), f"Lpp/B = {made.lpp_over_b:.3g} describes no craft",
-                      f"Lpp/B {low:g}–{high:g}: beam {lpp / high:.3g}–{lpp / low:.3g} m for Lpp {lpp:g} m")
-    return made
 
 
 def criterion(crit: Mapping[str, Any], lcg_ss: float | None, field_names: Mapping[str, str]) -> method.Criterion:
