@@ -1,7 +1,8 @@
 from __future__ import annotations
 
+import datetime as dt
 import uuid
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, Query, Response, status
 
@@ -10,7 +11,8 @@ from ..api_types import Page, PageParams
 from ..method import SeatRow
 from ..method.briefing import build_briefing
 from ..method.errors import InvalidInput
-from ..problems import invalid_input_problem
+from ..problems import invalid, invalid_input_problem
+from ..reports.briefing import MAX_SEAT_ROWS, render_briefing_pdf, sheet_from_briefing
 from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
 from ..vessels.deps import VisibleVessel
@@ -52,17 +54,28 @@ def delete_route(route_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentP
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
 
+# The briefing's query, shared by the JSON and the PDF so that both refuse the same input the same way.
+HsQuery = Annotated[float, Query(gt=0, le=20, allow_inf_nan=False, description="forecast H1/3 [m]")]
+T1Query = Annotated[float | None, Query(gt=0, le=30, allow_inf_nan=False, description="forecast mean period [s]")]
+SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, description="crossing speed [kn]")]
+
+
 @router.get("/vessels/{vessel_id}/briefing")
 def briefing(
     vessel: VisibleVessel,
     db: DbSession,
-    hs: Annotated[float, Query(gt=0, le=20, allow_inf_nan=False, description="forecast H1/3 [m]")],
-    t1: Annotated[float | None, Query(gt=0, le=30, allow_inf_nan=False, description="forecast mean period [s]")] = None,
-    speed: Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, description="crossing speed [kn]")] = None,
+    hs: HsQuery,
+    t1: T1Query = None,
+    speed: SpeedQuery = None,
     route: uuid.UUID | None = None,
 ) -> dict[str, Any]:
     """Today's sea on the current revision: per seat row the highest speed under −1 G, the rows to close
     at the crossing speed (default: the service speed), and what slowing down costs on the route."""
+    return briefing_of(db, vessel, hs, t1, speed, route)
+
+
+def briefing_of(db, vessel, hs: float, t1: float | None, speed: float | None, route: uuid.UUID | None) -> dict[str, Any]:
+    """The briefing as the JSON endpoint answers it; the briefing PDF prints exactly this."""
     revision = vessel_service.revision_of(db, vessel)
     particulars = vessel_service.particulars_of(revision)
     rows = vessel_service.seat_rows_of(revision)
@@ -82,10 +95,35 @@ def briefing(
         raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
     return {
         **result,
-        "vessel": {"id": str(vessel.id), "name": revision.name, "revision": revision.number},
+        "vessel": {"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
+                   "revision": revision.number},
         "service_speed_kn": particulars["service_speed_kn"],
         "min_speed_kn": particulars["min_speed_kn"],
         "route": None if chosen is None else RouteOut.model_validate(service.route_view(chosen)).model_dump(mode="json"),
         "warnings": vessel_engine.warnings_for(result["flags"]),
         "model_note": "Constant speed straight into head seas with no avoiding action (the severest case).",
     }
+
+
+@router.get("/vessels/{vessel_id}/briefing.pdf", response_class=Response,
+            responses={200: {"content": {"application/pdf": {}}, "description": "the one-page A4 briefing"}})
+def briefing_pdf(
+    vessel: VisibleVessel,
+    db: DbSession,
+    hs: HsQuery,
+    t1: T1Query = None,
+    speed: SpeedQuery = None,
+    route: uuid.UUID | None = None,
+    lang: Literal["ja", "en"] = "ja",
+    issued_at: Annotated[dt.datetime | None, Query(description="the forecast's issue time; default: this UTC minute")] = None,
+) -> Response:
+    """The briefing above as the one-page A4 sheet for the morning safety meeting. The only time on it
+    is issued_at, so the same forecast and issue time give the same bytes."""
+    brief = briefing_of(db, vessel, hs, t1, speed, route)
+    if len(brief["rows"]) > MAX_SEAT_ROWS:
+        raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows")
+    issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
+    sheet = sheet_from_briefing(brief, issued_at=issued)
+    filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"
+    return Response(render_briefing_pdf(sheet, lang), media_type="application/pdf",
+                    headers={"Content-Disposition": f'inline; filename="{filename}"'})

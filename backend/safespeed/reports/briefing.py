@@ -1,0 +1,215 @@
+"""The A4 morning-briefing sheet (issue 6) as PDF and as HTML, from a sheet of primitives.
+
+The sheet is the briefing API's own answer (GET /vessels/{id}/briefing) plus the registration and the
+forecast's issue time, so the PDF prints exactly the numbers the API gives. It reuses the bridge chart's
+machinery (render.py): the Jinja environment with autoescape, the in-memory fetcher, the bundled font
+and the render lock. The same sheet gives the same bytes: the only time printed is the issue time
+from the sheet, and the PDF identifier is the sheet's digest.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+from importlib import resources
+from typing import Any, Mapping
+
+from weasyprint import CSS, HTML
+
+from .. import __version__
+from ..method.constants import TIED_SEA_T1_PER_SQRT_H
+from .render import (
+    FONT_FACE_CSS,
+    InMemoryFetcher,
+    _environment,
+    _iso_datetime,
+    _Notes,
+    _num,
+    _render_lock,
+    _shared_font_config,
+    chart_digest,
+)
+from .texts import BRIEFING_TEXT, LANGS, TEXT
+
+CRITERION_G = 1.0
+"""The briefing's criterion: build_briefing's default, the seat's downward 1 G."""
+# The two tables share this height; fewer rows get taller rows and larger type, up to a maximum.
+TABLES_HEIGHT_MM = 140.0
+ROW_HEIGHT_MAX_MM = 13.0
+SHRINK_STEPS: tuple[float, ...] = (1.0, 0.85, 0.7)
+MAX_SEAT_ROWS = 24
+"""The most seat rows the one-page briefing is promised to hold (with a 200-character name)."""
+
+_stylesheet: CSS | None = None
+
+
+def _briefing_stylesheet(fetcher: InMemoryFetcher) -> CSS:
+    # Parsed once, like the chart's: the font face is loaded into the shared font configuration.
+    global _stylesheet
+    if _stylesheet is None:
+        static_css = resources.files(__package__).joinpath("templates/briefing.css").read_text(encoding="utf-8")
+        _stylesheet = CSS(string=FONT_FACE_CSS + static_css, url_fetcher=fetcher, font_config=_shared_font_config())
+    return _stylesheet
+
+
+def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime | str) -> dict[str, Any]:
+    """The renderer's input. briefing: the briefing API's JSON (vessel, sea, crossing speed, route, rows,
+    options, flags, service and minimum speed). issued_at: the forecast's issue time, printed as the
+    sheet's time, so the same forecast prints the same sheet."""
+    vessel = briefing["vessel"]
+    registration = vessel.get("registration_number")
+    route = briefing.get("route")
+    sheet = {
+        "vessel": {
+            "name": str(vessel["name"]),
+            "registration": None if registration is None else str(registration),
+            "revision": vessel.get("revision"),
+        },
+        "service_speed_kn": float(briefing["service_speed_kn"]),
+        "min_speed_kn": float(briefing["min_speed_kn"]),
+        "sea": {"hs_m": float(briefing["sea"]["hs_m"]), "t1_s": float(briefing["sea"]["t1_s"]),
+                "tied": bool(briefing["sea"]["tied"])},
+        "crossing_speed_kn": float(briefing["crossing_speed_kn"]),
+        "route": None if route is None else {"name": str(route["name"]), "length_km": float(route["length_km"])},
+        "rows": [
+            {"label": str(r["label"]), "ss": float(r["ss"]), "max_speed_kn": float(r["max_speed_kn"]),
+             "status": str(r["status"]), "close_at_crossing": bool(r["close_at_crossing"]),
+             "flags": [str(f) for f in r["flags"]]}
+            for r in briefing["rows"]
+        ],
+        "options": [
+            {"closed_rows": [str(c) for c in o["closed_rows"]], "speed_kn": float(o["speed_kn"]),
+             "passage_min": None if o["passage_min"] is None else float(o["passage_min"]),
+             "delay_min": None if o["delay_min"] is None else float(o["delay_min"])}
+            for o in briefing["options"]
+        ],
+        "flags": [str(f) for f in briefing["flags"]],
+        "issued_at": _iso_datetime(issued_at),
+    }
+    sheet["digest"] = chart_digest(sheet)
+    return sheet
+
+
+def _row_label(label: str, number: int, t: Mapping[str, str]) -> str:
+    return label if label and label != str(number) else t["row_label"].format(n=number)
+
+
+def _closed_text(closed: list[str], b: Mapping[str, str]) -> str:
+    # Options always close the front rows, so the first and the last name them all.
+    if not closed:
+        return b["closed_none"]
+    return closed[0] if len(closed) == 1 else f"{closed[0]} 〜 {closed[-1]}"
+
+
+def _minutes(value: float | None, template: str) -> str:
+    return "—" if value is None else template.format(m=f"{value:.0f}")
+
+
+def _rows_size(row_count: int, shrink: float) -> dict[str, float]:
+    height = min(ROW_HEIGHT_MAX_MM, TABLES_HEIGHT_MM / max(row_count, 1)) * shrink
+    return {
+        "height_mm": round(height, 2),
+        "number_pt": round(max(7.0, min(16.0, height * 1.5)), 1),
+        "text_pt": round(max(6.5, min(10.5, height * 1.05)), 1),
+    }
+
+
+def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
+    if lang not in LANGS:
+        raise ValueError(f"lang must be one of {', '.join(LANGS)}, got {lang!r}")
+    t, b = TEXT[lang], BRIEFING_TEXT[lang]
+    g = _num(CRITERION_G)
+    minimum = _num(sheet["min_speed_kn"])
+    notes = _Notes(sheet["flags"], lang)
+    # Flags every row has come from the sea or the hull: marked once on the forecast, not on every row.
+    common = set.intersection(*(set(r["flags"]) for r in sheet["rows"])) if sheet["rows"] else set()
+
+    rows = []
+    for number, row in enumerate(sheet["rows"], start=1):
+        rows.append({
+            "number": number,
+            "label": _row_label(row["label"], number, t),
+            "ss": _num(row["ss"], 1),
+            "status": row["status"],
+            "speed": t["cell_service"] if row["status"] == "service" else _num(row["max_speed_kn"], 1),
+            "below_min": b["speed_below_min"].format(m=minimum) if row["status"] == "below_min" else None,
+            "close": row["close_at_crossing"],
+            "marks": notes.marks(set(row["flags"]) - common),
+        })
+
+    labels = {r["label"]: _row_label(r["label"], n, t) for n, r in enumerate(sheet["rows"], start=1)}
+    options = [
+        {
+            "closed": _closed_text([labels.get(c, c) for c in o["closed_rows"]], b),
+            "speed": _num(o["speed_kn"], 1),
+            "passage": _minutes(o["passage_min"], b["minutes"]),
+            "delay": _minutes(o["delay_min"], b["delay"]),
+        }
+        for o in sheet["options"]
+    ]
+
+    sea = sheet["sea"]
+    t1 = _num(sea["t1_s"], 1)
+    route = sheet["route"]
+    vessel = sheet["vessel"]
+    issued = dt.datetime.fromisoformat(sheet["issued_at"].replace("Z", "+00:00"))
+    crossing = t["speed_kn"].format(v=_num(sheet["crossing_speed_kn"]))
+    issued_text = issued.strftime("%Y-%m-%d %H:%M UTC")
+    return {
+        "t": t,
+        "b": b,
+        "lang": lang,
+        "size": _rows_size(len(rows), shrink),
+        "vessel": vessel,
+        "forecast": [
+            {"label": b["issued"], "value": issued_text},
+            {"label": b["hs"], "value": f"{_num(sea['hs_m'], 2)} m"},
+            {"label": b["t1"], "value": b["t1_tied" if sea["tied"] else "t1_given"].format(
+                t=t1, k=_num(TIED_SEA_T1_PER_SQRT_H))},
+            {"label": b["crossing"], "value": crossing},
+            {"label": b["route"], "value": b["no_route"] if route is None else b["route_value"].format(
+                name=route["name"], km=_num(route["length_km"]))},
+            {"label": t["service_speed"], "value": t["speed_kn"].format(v=_num(sheet["service_speed_kn"]))},
+            {"label": t["min_speed"], "value": t["speed_kn"].format(v=minimum)},
+        ],
+        "issued": issued_text,
+        "common_marks": notes.marks(common),
+        "rows_title": b["rows_title"].format(g=g),
+        "col_close": b["col_close"].format(v=_num(sheet["crossing_speed_kn"])),
+        "rows": rows,
+        "options": options,
+        "no_options": b["no_options"].format(g=g),
+        "has_route": route is not None,
+        "notes": notes.items,
+        "advice": [t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],
+        "disclaimer": [t["disclaimer_method"], t["disclaimer_severest"], t["disclaimer_alone"]],
+        "meta": {
+            "title": f"{b['title']} — {vessel['name']}",
+            "generator": f"safespeed {__version__}",
+            "date": sheet["issued_at"],
+            "digest": sheet["digest"],
+        },
+    }
+
+
+def _html(sheet: Mapping[str, Any], lang: str, shrink: float, *, for_pdf: bool) -> str:
+    return _environment().get_template("briefing.html").render(for_pdf=for_pdf, **_view(sheet, lang, shrink))
+
+
+def render_briefing_html(sheet: Mapping[str, Any], lang: str = "ja") -> str:
+    """The sheet as a standalone HTML page (the PDF's template), with the browser's own fonts."""
+    return _html(sheet, lang, SHRINK_STEPS[0], for_pdf=False)
+
+
+def render_briefing_pdf(sheet: Mapping[str, Any], lang: str = "ja", *, fetcher: InMemoryFetcher | None = None) -> bytes:
+    """The sheet as a one-page A4 portrait PDF, byte-identical for the same sheet and lang."""
+    fetcher = fetcher or InMemoryFetcher()
+    with _render_lock:
+        for shrink in SHRINK_STEPS:
+            document = HTML(string=_html(sheet, lang, shrink, for_pdf=True), url_fetcher=fetcher).render(
+                stylesheets=[_briefing_stylesheet(fetcher)], font_config=_shared_font_config()
+            )
+            if len(document.pages) == 1:
+                break
+        else:
+            raise ValueError(f"the briefing does not fit on one page ({len(sheet['rows'])} seat rows)")
+        return document.write_pdf(pdf_identifier=sheet["digest"][:32].encode(), custom_metadata=True)
