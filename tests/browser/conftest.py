@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Iterator
 
 import pytest
+from playwright.sync_api import expect
 
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "test-artifacts"
@@ -114,9 +115,19 @@ def browser():
 @pytest.fixture
 def context(browser):
     ctx = browser.new_context(viewport={"width": 1400, "height": 900}, accept_downloads=True, locale="ja-JP")
-    ctx.set_default_timeout(15_000)
+    # Generous: the suite shares two cores with everything else `make test` runs.
+    ctx.set_default_timeout(45_000)
+    expect.set_options(timeout=30_000)
     yield ctx
     ctx.close()
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_makereport(item, call):
+    report = yield
+    if report.when == "call":
+        item.browser_failed = report.failed
+    return report
 
 
 @pytest.fixture
@@ -125,6 +136,8 @@ def page(context, request):
     errors: list[str] = []
     pg.on("pageerror", lambda e: errors.append(str(e)))
     yield pg
+    if getattr(request.node, "browser_failed", False):
+        shot(pg, f"FAILED-{request.node.name}")
     assert not errors, f"uncaught errors in the page: {errors}"
 
 

@@ -48,6 +48,15 @@ def _row_cells(page, i: int) -> list[str]:
     return [c.inner_text() for c in page.locator(f"[data-testid^=cell-{i}-]").all()]
 
 
+def _set_ref(page, i: int, ref: str) -> None:
+    """Changing the reference re-expresses the position; let that land before typing over it
+    (fill's select-all would otherwise meet the re-render and append to the new text)."""
+    value = page.locator(f"input[name='seat_rows.{i}.position.value']")
+    before = value.input_value()
+    page.select_option(f"select[name='seat_rows.{i}.position.ref']", ref)
+    expect(value).not_to_have_value(before)
+
+
 def _add_row(page) -> int:
     n = page.locator(".rows-table tbody tr[data-row-index]").count()
     page.click("[data-testid=add-row]")
@@ -72,10 +81,10 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     page.fill(f"input[name='seat_rows.{i}.position.value']", "7.5")
     page.fill(f"input[name='seat_rows.{i}.seats']", "8")
     i = _add_row(page)
-    page.select_option(f"select[name='seat_rows.{i}.position.ref']", "from_fp_m")
+    _set_ref(page, i, "from_fp_m")
     page.fill(f"input[name='seat_rows.{i}.position.value']", "6")
     i = _add_row(page)
-    page.select_option(f"select[name='seat_rows.{i}.position.ref']", "from_ap_m")
+    _set_ref(page, i, "from_ap_m")
     page.fill(f"input[name='seat_rows.{i}.position.value']", "12")
     page.fill(f"input[name='seat_rows.{i}.label']", "中央列")
     assert [_row_ss(page, k) for k in range(3)] == [7.5, 7.0, 6.0]
@@ -190,3 +199,18 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     page.locator(f"[data-testid=queue] tr[data-vessel='{VESSEL}'] a").click()
     expect(page.locator("[data-testid=diff]")).to_contain_text("基準速度 [kn]: 32 → 30")
     shot(page, "09-review-diff")
+
+    # Approving revision 2 supersedes the first approval; revoking the second is said on its page.
+    page.click("[data-testid=approve]")
+    second = page.locator("[data-testid=approval-number]").inner_text()
+    assert second != number
+    page.fill("#f-reason", "確認のための取消し")
+    page.once("dialog", lambda d: d.accept())
+    page.click("[data-testid=revoke]")
+    expect(page.locator("[data-testid=approval-number] + .badge")).to_have_attribute("data-status", "revoked")
+    for approval, status, words in ((number, "superseded", "失効"), (second, "revoked", "取り消されています")):
+        page.goto(f"{server.url}/verify/{approval}")
+        result = page.locator("[data-testid=verify-result]")
+        expect(result).to_have_attribute("data-status", status)
+        expect(result).to_contain_text(words)
+    shot(page, "09-verify-revoked")

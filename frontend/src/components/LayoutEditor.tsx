@@ -45,7 +45,8 @@ interface Props {
   lppM: number | null;
   beamM: number | null;
   rows: EditRow[];
-  onChange?: (rows: EditRow[]) => void;
+  /** Gets an updater, applied to the latest rows: two events before a re-render must not lose the first. */
+  onChange?: (update: (rows: EditRow[]) => EditRow[]) => void;
   selected: number | null;
   onSelect?: (key: number | null) => void;
   errors?: FieldErrors;
@@ -66,7 +67,8 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
   // Centre horizontally: planScale fits by the tighter axis, so a beamy hull leaves room at the sides.
   const s = scale && { ...scale, x0: (VIEW_W - scale.lppM * scale.pxPerM) / 2 };
 
-  const update = (key: number, patch: Partial<EditRow>) => onChange?.(rows.map((r) => (r.key === key ? { ...r, ...patch } : r)));
+  const update = (key: number, patch: (row: EditRow) => Partial<EditRow>) =>
+    onChange?.((latest) => latest.map((r) => (r.key === key ? { ...r, ...patch(r) } : r)));
 
   const svgX = (clientX: number, clientY: number): number => {
     const svg = svgRef.current!;
@@ -79,7 +81,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
   const moveTo = (row: EditRow, ss: number) => {
     if (!valid) return;
     const pos = snap(ss, row.position.ref, lppM);
-    if (pos.value !== row.position.value) update(row.key, { position: pos });
+    if (pos.value !== row.position.value) update(row.key, () => ({ position: pos }));
   };
 
   const onKey = (e: KeyboardEvent, row: EditRow) => {
@@ -90,7 +92,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
       e.preventDefault();
       const dir = e.key === "ArrowRight" || e.key === "ArrowUp" ? 1 : -1;
       const from: Position = { ref: row.position.ref, value: v === null || Number.isNaN(v) ? 0 : v };
-      update(row.key, { position: nudge(from, dir * steps, lppM) });
+      update(row.key, () => ({ position: nudge(from, dir * steps, lppM) }));
     } else if (e.key === "Delete" || e.key === "Backspace") {
       e.preventDefault();
       removeRow(row.key);
@@ -113,21 +115,21 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
       }
     }
     const row: EditRow = { key, label: t("row_n", { n }), seats: 10, position: { ref: "ss", value: Math.round(best * 10) / 10 } };
-    onChange?.([...rows, row]);
+    onChange?.((latest) => [...latest, row]);
     onSelect?.(key);
   };
 
   const removeRow = (key: number) => {
-    onChange?.(rows.filter((r) => r.key !== key));
+    onChange?.((latest) => latest.filter((r) => r.key !== key));
     onSelect?.(null);
   };
 
-  const changeRef = (row: EditRow, ref: PositionRef) => {
-    const ss = valid ? rowSs(row, lppM) : null;
-    // Keep the row where it is: re-express the same station in the new reference, snapped to its step.
-    const value = ss === null ? null : snap(ss, ref, lppM!).value;
-    update(row.key, { position: { ref, value } });
-  };
+  const changeRef = (row: EditRow, ref: PositionRef) =>
+    update(row.key, (latest) => {
+      const ss = lppM !== null && lppM > 0 ? rowSs(latest, lppM) : null;
+      // Keep the row where it is: re-express the same station in the new reference, snapped to its step.
+      return { position: { ref, value: ss === null ? null : snap(ss, ref, lppM!).value } };
+    });
 
   return (
     <div class="layout-editor">
@@ -241,7 +243,10 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
                       aria-label={t("row_label")}
                       value={row.label}
                       aria-invalid={errors[`${base}.label`] ? "true" : undefined}
-                      onInput={(e) => update(row.key, { label: (e.currentTarget as HTMLInputElement).value })}
+                      onInput={(e) => {
+                        const label = (e.currentTarget as HTMLInputElement).value;
+                        update(row.key, () => ({ label }));
+                      }}
                     />
                   )}
                   <FieldMessages field={`${base}.label`} error={errors[`${base}.label`]} />
@@ -250,7 +255,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
                   {readOnly ? (
                     row.seats
                   ) : (
-                    <NumberInput field={`${base}.seats`} label={t("seats")} value={row.seats} onValue={(v) => update(row.key, { seats: v })} error={errors[`${base}.seats`]} />
+                    <NumberInput field={`${base}.seats`} label={t("seats")} value={row.seats} onValue={(v) => update(row.key, () => ({ seats: v }))} error={errors[`${base}.seats`]} />
                   )}
                   <FieldMessages field={`${base}.seats`} error={errors[`${base}.seats`]} />
                 </td>
@@ -278,7 +283,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
                       field={`${base}.position.value`}
                       label={t("position")}
                       value={row.position.value}
-                      onValue={(v) => update(row.key, { position: { ref: row.position.ref, value: v } })}
+                      onValue={(v) => update(row.key, (latest) => ({ position: { ref: latest.position.ref, value: v } }))}
                       error={posError}
                     />
                   )}

@@ -7,7 +7,7 @@ import { getLang, t, useLang } from "../i18n";
 import { formatMinutes } from "../risk";
 import { linkClick } from "../router";
 import type { Briefing as BriefingResult, Page, Vessel, VoyageRoute, Warning } from "../types";
-import { failureText } from "./VesselEditor";
+import { failureText, formatDate } from "./VesselEditor";
 import "../risk.css";
 
 // The API names its query parameters; the form's fields carry the same names.
@@ -28,6 +28,8 @@ export function Briefing({ id }: { id: string }) {
   const [errors, setErrors] = useState<FieldErrors>({});
   const [error, setError] = useState<string | null>(null);
   const [result, setResult] = useState<BriefingResult | null>(null);
+  // When it was computed: a printed briefing says which morning it was for.
+  const [computedAt, setComputedAt] = useState<string | null>(null);
   const [busy, setBusy] = useState(false);
 
   useEffect(() => {
@@ -58,6 +60,7 @@ export function Briefing({ id }: { id: string }) {
     setError(null);
     try {
       setResult((await api.get<BriefingResult>(`/vessels/${id}/briefing${qs({ hs, t1, speed, route: route || null })}`)).data);
+      setComputedAt(new Date().toISOString());
     } catch (err) {
       if (!(err instanceof ApiError)) throw err;
       setResult(null);
@@ -131,6 +134,8 @@ export function Briefing({ id }: { id: string }) {
       {r && (
         <section class="card briefing-result" data-testid="briefing-result">
           <p class="briefing-sea" data-testid="briefing-sea">
+            {t("briefing_computed_at", { at: formatDate(computedAt) })}
+            <br />
             {t("briefing_sea", { hs: r.sea.hs_m.toFixed(2), t1: r.sea.t1_s.toFixed(2) })} {r.sea.tied && <span class="muted">{t("briefing_tied")}</span>}
             <br />
             {t("briefing_crossing", { v: r.crossing_speed_kn })}

@@ -108,6 +108,7 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
   const [error, setError] = useState<string | null>(null);
   const [notice, setNotice] = useState<string | null>(null);
   const [busy, setBusy] = useState(false);
+  const [reason, setReason] = useState("");
 
   const load = async () => {
     try {
@@ -143,6 +144,26 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
       const res = await api.post<Submission>(`/submissions/${id}/${action}`, { comment: comment.trim() || null });
       setSub(res.data);
       setNotice(t("decided", { status: t(`status_${res.data.status}` as MsgKey) }));
+    } catch (e) {
+      if (e instanceof ApiError) setError(failureText(e));
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  const revoke = async () => {
+    if (!sub?.approval) return;
+    if (!reason.trim()) {
+      setError(t("revoke_needs_reason"));
+      return;
+    }
+    if (!window.confirm(t("revoke_approval_confirm", { number: sub.approval.number }))) return;
+    setBusy(true);
+    setError(null);
+    try {
+      await api.post(`/approvals/${encodeURIComponent(sub.approval.number)}/revoke`, { reason: reason.trim() });
+      setSub((await api.get<Submission>(`/submissions/${id}`)).data);
+      setNotice(t("decided", { status: t("status_revoked") }));
     } catch (e) {
       if (e instanceof ApiError) setError(failureText(e));
     } finally {
@@ -233,6 +254,16 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
               {t("reject")}
             </button>
           </div>
+        </section>
+      )}
+      {me.role === "reviewer" && sub.approval?.status === "valid" && (
+        <section class="card">
+          <Field field="reason" label={t("revoke_reason")}>
+            <textarea id="f-reason" rows={2} value={reason} onInput={(e) => setReason((e.currentTarget as HTMLTextAreaElement).value)} />
+          </Field>
+          <button class="btn btn-danger" disabled={busy} onClick={revoke} data-testid="revoke">
+            {t("revoke_approval")}
+          </button>
         </section>
       )}
       {sub.comment && (

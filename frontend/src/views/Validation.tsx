@@ -52,7 +52,7 @@ export function Validation() {
             {t("val_sum_exact")}
           </li>
           <li>
-            <strong data-testid="val-cases">{s.case_values}</strong> {t("val_sum_cases", { e: formatRelError(maxError) })}
+            <strong data-testid="val-case-count">{s.case_values}</strong> {t("val_sum_cases", { e: formatRelError(maxError) })}
           </li>
         </ul>
         <p class="muted">{t("val_modes")}</p>
@@ -164,10 +164,19 @@ export function Validation() {
               <tr key={r.position}>
                 <th scope="row">{r.position}</th>
                 <td>{r.accel_g.toFixed(2)}</td>
-                <td>{num(r.published_mps)}</td>
-                <td>{num(r.computed_mps)}</td>
-                <td>{num(r.published_m)}</td>
-                <td>{num(r.computed_m)}</td>
+                {r.published_mps === null && r.computed_mps === null ? (
+                  // below 1 G the passenger stays seated: neither side has an impact to give
+                  <td colSpan={4} class="muted">
+                    {t("risk_none")}
+                  </td>
+                ) : (
+                  <>
+                    <td>{num(r.published_mps)}</td>
+                    <td>{num(r.computed_mps)}</td>
+                    <td>{num(r.published_m)}</td>
+                    <td>{num(r.computed_m)}</td>
+                  </>
+                )}
               </tr>
             ))}
           </tbody>

@@ -217,7 +217,12 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
     setSaveErrors({});
     setNotice(null);
   };
-  const editParticular = (key: keyof Particulars, value: number | null) => edit({ particulars: { ...draft.particulars, [key]: value } });
+  const editParticular = (key: keyof Particulars, value: number | null) => {
+    // From the latest draft, not this render's: quick successive inputs must all land.
+    setDraft((d) => ({ ...d, particulars: { ...d.particulars, [key]: value } }));
+    setSaveErrors({});
+    setNotice(null);
+  };
 
   const save = async () => {
     if (!draft.name.trim()) {
@@ -396,7 +401,11 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
           lppM={lpp}
           beamM={beam}
           rows={draft.rows}
-          onChange={(rows) => edit({ rows })}
+          onChange={(updater) => {
+            setDraft((d) => ({ ...d, rows: updater(d.rows) }));
+            setSaveErrors({});
+            setNotice(null);
+          }}
           selected={selected}
           onSelect={setSelected}
           errors={errors}
