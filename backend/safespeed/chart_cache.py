@@ -10,6 +10,7 @@ from __future__ import annotations
 import threading
 from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from . import __version__
@@ -59,3 +60,86 @@ def estimate_body(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, An
         return engine.canonical_json(document).encode()
 
     return ESTIMATES.get_or_make(estimate_key(particulars, rows, options), make)
+
+
+# --- GET /api/v1/vessels/{id}/chart without options --------------------------------------------
+# Chart records and revisions never change, so two maps stay true for the life of the process:
+# chart id → (digest, body), and revision id → its chart under the default options. What can change
+# (the current revision, an open submission, who may see the vessel) is read on every request, in one
+# query, which also applies the tenancy rule; only then do the maps answer.
+
+CHARTS: OrderedDict[object, tuple[str, bytes]] = OrderedDict()
+DEFAULT_CHART_OF_REVISION: OrderedDict[object, object] = OrderedDict()
+_maps_lock = threading.Lock()
+
+
+@dataclass(frozen=True)
+class Lookup:
+    revision_id: object
+    submitted_chart_id: object | None
+
+
+# Plain SQL, built once: this runs on every chart request, and SQLAlchemy's statement building and
+# ORM loading cost more than the query itself. The tenancy rule is vessels.service.visible_vessels'.
+_LOOKUP_SQL = """
+SELECT r.id, (SELECT s.chart_id FROM submissions s
+              WHERE s.revision_id = r.id AND s.status IN ('submitted', 'approved')
+              ORDER BY s.submitted_at DESC LIMIT 1)
+FROM vessel_revisions r JOIN vessels v ON v.id = r.vessel_id
+WHERE v.id = :vessel_id AND r.number = COALESCE(:number, v.current_revision_number) AND {visible}
+"""
+_OPERATOR_SEES = "v.organisation_id = :organisation_id"
+_INSPECTOR_SEES = "EXISTS (SELECT 1 FROM submissions s2 WHERE s2.vessel_id = v.id)"
+
+
+def _lookup_statement(visible: str):
+    from sqlalchemy import Integer, Uuid, bindparam, text
+
+    return text(_LOOKUP_SQL.format(visible=visible)).bindparams(
+        bindparam("vessel_id", type_=Uuid()), bindparam("number", type_=Integer()),
+        *([bindparam("organisation_id", type_=Uuid())] if ":organisation_id" in visible else []),
+    ).columns(id=Uuid(), chart_id=Uuid())
+
+
+_STATEMENTS: dict[bool, object] = {}
+
+
+def lookup(db, principal, vessel_id, revision_number: int | None) -> Lookup | None:
+    """The revision and its open (submitted or approved) submission's chart, if the principal may see
+    the vessel; None otherwise (the caller's full path then answers, with its 404)."""
+    inspector = principal.is_inspector
+    statement = _STATEMENTS.get(inspector)
+    if statement is None:
+        statement = _STATEMENTS[inspector] = _lookup_statement(_INSPECTOR_SEES if inspector else _OPERATOR_SEES)
+    params = {"vessel_id": vessel_id, "number": revision_number}
+    if not inspector:
+        params["organisation_id"] = principal.organisation_id
+    row = db.execute(statement, params).first()
+    return None if row is None else Lookup(row[0], row[1])
+
+
+def cached(found: Lookup) -> tuple[str, bytes] | None:
+    with _maps_lock:
+        chart_id = found.submitted_chart_id or DEFAULT_CHART_OF_REVISION.get(found.revision_id)
+        return CHARTS.get(chart_id) if chart_id is not None else None
+
+
+def remember(found: Lookup | None, view) -> None:
+    """After the full path answered: keep its chart, and note it as the revision's default chart
+    when it is the chart of the default options (not a submission's chart of other options)."""
+    digest, body = view.chart.digest, view.body
+    default_options = engine.canonical_json(engine.resolved_options({}, _particulars(view.revision)))
+    with _maps_lock:
+        CHARTS[view.chart.id] = (digest, body)
+        while len(CHARTS) > MAX_ENTRIES:
+            CHARTS.popitem(last=False)
+        if found is not None and view.chart.options_json == default_options:
+            DEFAULT_CHART_OF_REVISION[found.revision_id] = view.chart.id
+            while len(DEFAULT_CHART_OF_REVISION) > 8 * MAX_ENTRIES:
+                DEFAULT_CHART_OF_REVISION.popitem(last=False)
+
+
+def _particulars(revision) -> dict[str, Any]:
+    from .vessels.service import particulars_of
+
+    return particulars_of(revision)

@@ -74,3 +74,24 @@ def test_the_caches_are_behind_authentication_and_tenancy(factory):
     assert sms.get(f"{API}/vessels/{vessel['id']}/chart").status_code == 401
     assert sms.post(f"{API}/estimate/chart", json=body).status_code == 401
     assert factory.anonymous().post(f"{API}/estimate/chart", json=body).status_code == 401
+
+
+def test_the_cached_chart_follows_submission_and_withdrawal(factory):
+    operator = factory.operator("editor")
+    reviewer = factory.reviewer()
+    vessel = factory.vessel(operator)
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    assert reviewer.get(url).status_code == 404  # never submitted: invisible to the inspection body
+    default = operator.get(url).json()
+    assert operator.get(url).json()["digest"] == default["digest"] and default["mode"] == "exact"
+    assert reviewer.get(url).status_code == 404  # a warm cache changes nothing about who may see it
+
+    submitted = operator.post(f"{API}/vessels/{vessel['id']}/submissions", json={"options": {"mode": "jci2014"}})
+    assert submitted.status_code == 201
+    for client in (operator, reviewer):  # now the submitted chart, whatever was cached before
+        shown = client.get(url).json()
+        assert shown["mode"] == "jci2014" and shown["digest"] == submitted.json()["chart_digest"]
+    assert operator.post(f"{API}/submissions/{submitted.json()['id']}/withdraw").status_code == 200
+    back = operator.get(url).json()
+    assert back["mode"] == "exact" and back["digest"] == default["digest"]
+    assert operator.get(url, headers={"If-None-Match": f'"{default["digest"]}"'}).status_code == 304

@@ -132,11 +132,19 @@ def get_chart(
 
         vessel = service.vessel_for_principal(db, principal, vessel_id)
         options = chart_options_for(route_of(db, vessel, route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
-    view = service.chart_view(db, principal, vessel_id, revision, options)
-    etag = f'"{view.chart.digest}"'
+    # Without options, one query (tenancy, current revision, open submission) finds a cached chart.
+    found = chart_cache.lookup(db, principal, vessel_id, revision) if options is None else None
+    hit = chart_cache.cached(found) if found is not None else None
+    if hit is None:
+        view = service.chart_view(db, principal, vessel_id, revision, options)
+        if options is None:
+            chart_cache.remember(found, view)
+        hit = (view.chart.digest, view.body)
+    digest, body = hit
+    etag = f'"{digest}"'
     if if_none_match is not None and etag in [tag.strip().removeprefix("W/") for tag in if_none_match.split(",")]:
         return Response(status_code=304, headers={"ETag": etag})  # a chart's digest names its bytes for good
-    return Response(view.body, media_type="application/json", headers={"ETag": etag})
+    return Response(body, media_type="application/json", headers={"ETag": etag})
 
 
 @estimate_router.post("/chart", responses={200: {"content": {"application/json": {}}}})
