@@ -40,7 +40,8 @@ def list_submissions(
     vessel_id: uuid.UUID | None = None,
 ) -> Page[SubmissionOut]:
     items, total = service.list_submissions(db, principal, page.limit, page.offset, status, vessel_id)
-    return Page[SubmissionOut](items=[_out(db, s) for s in items], total=total, limit=page.limit, offset=page.offset)
+    views = [SubmissionOut.model_validate(view) for view in service.submission_views(db, items)]
+    return Page[SubmissionOut](items=views, total=total, limit=page.limit, offset=page.offset)
 
 
 @router.get("/submissions/{submission_id}", response_model=SubmissionOut)

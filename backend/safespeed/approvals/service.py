@@ -205,10 +205,7 @@ def revoke(db: Session, principal: Principal, number: str, reason: str) -> Appro
     return approval
 
 
-def approval_view(db: Session, approval: Approval | None) -> dict[str, Any] | None:
-    if approval is None:
-        return None
-    superseded_by = db.scalar(select(Approval.number).where(Approval.id == approval.superseded_by_id)) if approval.superseded_by_id else None
+def _approval_dict(approval: Approval, superseded_by: str | None) -> dict[str, Any]:
     return {
         "number": approval.number,
         "status": approval.status,
@@ -221,27 +218,49 @@ def approval_view(db: Session, approval: Approval | None) -> dict[str, Any] | No
     }
 
 
+def approval_view(db: Session, approval: Approval | None) -> dict[str, Any] | None:
+    if approval is None:
+        return None
+    superseded_by = db.scalar(select(Approval.number).where(Approval.id == approval.superseded_by_id)) if approval.superseded_by_id else None
+    return _approval_dict(approval, superseded_by)
+
+
+def submission_views(db: Session, submissions: list[Submission]) -> list[dict[str, Any]]:
+    """The API view of many submissions in a fixed handful of queries."""
+    if not submissions:
+        return []
+    revisions = {r.id: r for r in db.scalars(select(VesselRevision).where(VesselRevision.id.in_({s.revision_id for s in submissions})))}
+    organisations = {o.id: o for o in db.scalars(select(Organisation).where(Organisation.id.in_({s.organisation_id for s in submissions})))}
+    digests = dict(db.execute(select(ChartRecord.id, ChartRecord.digest).where(ChartRecord.id.in_({s.chart_id for s in submissions}))).all())
+    approvals = {a.submission_id: a for a in db.scalars(select(Approval).where(Approval.submission_id.in_([s.id for s in submissions])))}
+    successor_ids = {a.superseded_by_id for a in approvals.values() if a.superseded_by_id}
+    successors = dict(db.execute(select(Approval.id, Approval.number).where(Approval.id.in_(successor_ids))).all()) if successor_ids else {}
+    views = []
+    for submission in submissions:
+        revision = revisions[submission.revision_id]
+        organisation = organisations[submission.organisation_id]
+        approval = approvals.get(submission.id)
+        views.append({
+            "id": submission.id,
+            "vessel_id": submission.vessel_id,
+            "vessel_name": revision.name,
+            "organisation": {"id": organisation.id, "name": organisation.name},
+            "revision": revision.number,
+            "status": submission.status,
+            "comment": submission.comment,
+            "submitted_at": submission.submitted_at,
+            "submitted_by": submission.submitted_by,
+            "reviewed_at": submission.reviewed_at,
+            "reviewed_by": submission.reviewed_by,
+            "review_comment": submission.review_comment,
+            "chart_digest": digests[submission.chart_id],
+            "approval": None if approval is None else _approval_dict(approval, successors.get(approval.superseded_by_id)),
+        })
+    return views
+
+
 def submission_view(db: Session, submission: Submission) -> dict[str, Any]:
-    revision = db.get(VesselRevision, submission.revision_id)
-    organisation = db.get(Organisation, submission.organisation_id)
-    digest = db.scalar(select(ChartRecord.digest).where(ChartRecord.id == submission.chart_id))
-    approval = db.scalar(select(Approval).where(Approval.submission_id == submission.id))
-    return {
-        "id": submission.id,
-        "vessel_id": submission.vessel_id,
-        "vessel_name": revision.name,
-        "organisation": {"id": organisation.id, "name": organisation.name},
-        "revision": revision.number,
-        "status": submission.status,
-        "comment": submission.comment,
-        "submitted_at": submission.submitted_at,
-        "submitted_by": submission.submitted_by,
-        "reviewed_at": submission.reviewed_at,
-        "reviewed_by": submission.reviewed_by,
-        "review_comment": submission.review_comment,
-        "chart_digest": digest,
-        "approval": approval_view(db, approval),
-    }
+    return submission_views(db, [submission])[0]
 
 
 def verification(db: Session, number: str) -> dict[str, Any]:
