@@ -82,6 +82,7 @@ def test_whole_workflow(factory):
         "number": second_number, "approved_at": after["approval"]["approved_at"], "status": "revoked", "revision": 2
     }
     assert public.get("/api/v1/verify/JCI-1999-000001").status_code == 404
+    assert public.get(f"/api/v1/verify/{first_number.lower()}").json()["approval_number"] == first_number
 
     audit = operator.get("/api/v1/audit", params={"entity_id": vessel_id}).json()
     assert {e["action"] for e in audit["items"]} == {"vessel.create", "vessel.update"}

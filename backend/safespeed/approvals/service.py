@@ -179,7 +179,8 @@ def list_submissions(db: Session, principal: Principal, limit: int, offset: int,
 
 
 def approval_by_number(db: Session, number: str, *, for_update: bool = False) -> Approval:
-    query = select(Approval).where(Approval.number == number)
+    # Numbers are read off paper and typed in: forgive case and surrounding spaces.
+    query = select(Approval).where(Approval.number == number.strip().upper())
     if for_update:
         query = query.with_for_update().execution_options(populate_existing=True)
     approval = db.scalar(query)
