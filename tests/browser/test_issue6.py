@@ -118,6 +118,13 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     expect(first.locator("td").nth(3)).to_have_text(str(round(on_route["options"][0]["delay_min"])))
     shot(page, "i6-03-briefing-ja")
 
+    # The A4 briefing sheet of exactly this briefing.
+    with page.expect_download() as download:
+        page.click("[data-testid=briefing-pdf-ja]")
+    assert download.value.url.startswith("blob:")
+    with open(download.value.path(), "rb") as f:
+        assert f.read(5) == b"%PDF-"
+
     page.click("[data-testid=lang-toggle]")
     expect(page.locator("[data-testid=briefing-verdict]")).to_contain_text("close seat rows")
     shot(page, "i6-04-briefing-en")

@@ -1,7 +1,7 @@
 // Morning briefing: today's forecast on the vessel's current revision — per seat row the highest speed under
 // the criterion, the rows to close at the crossing speed, and what each slower option costs on the route.
 import { useEffect, useState } from "preact/hooks";
-import { api, ApiError, qs } from "../api";
+import { api, ApiError, qs, requestBlob } from "../api";
 import { Banner, Field, localNumberError, NumberInput, problemMessage, type FieldErrors } from "../components/fields";
 import { getLang, t, useLang } from "../i18n";
 import { formatMinutes } from "../risk";
@@ -30,6 +30,8 @@ export function Briefing({ id }: { id: string }) {
   const [result, setResult] = useState<BriefingResult | null>(null);
   // When it was computed: a printed briefing says which morning it was for.
   const [computedAt, setComputedAt] = useState<string | null>(null);
+  // The query the shown result answers, so the PDF is of exactly that briefing.
+  const [shownQuery, setShownQuery] = useState<Record<string, number | string | null>>({});
   const [busy, setBusy] = useState(false);
 
   useEffect(() => {
@@ -59,7 +61,9 @@ export function Briefing({ id }: { id: string }) {
     setBusy(true);
     setError(null);
     try {
-      setResult((await api.get<BriefingResult>(`/vessels/${id}/briefing${qs({ hs, t1, speed, route: route || null })}`)).data);
+      const query = { hs, t1, speed, route: route || null };
+      setResult((await api.get<BriefingResult>(`/vessels/${id}/briefing${qs(query)}`)).data);
+      setShownQuery(query);
       setComputedAt(new Date().toISOString());
     } catch (err) {
       if (!(err instanceof ApiError)) throw err;
@@ -70,6 +74,23 @@ export function Briefing({ id }: { id: string }) {
       else setError(failureText(err));
     } finally {
       setBusy(false);
+    }
+  };
+
+  const downloadPdf = async (lang: "ja" | "en") => {
+    try {
+      const blob = await requestBlob(`/vessels/${id}/briefing.pdf${qs({ ...shownQuery, lang })}`);
+      const url = URL.createObjectURL(blob);
+      const a = document.createElement("a");
+      a.href = url;
+      a.download = `${vessel?.name ?? "briefing"}-briefing-${lang}.pdf`;
+      document.body.appendChild(a);
+      a.click();
+      a.remove();
+      // The click has handed the blob to the download; free it once that has started.
+      setTimeout(() => URL.revokeObjectURL(url), 10_000);
+    } catch (e) {
+      if (e instanceof ApiError) setError(failureText(e));
     }
   };
 
@@ -98,6 +119,16 @@ export function Briefing({ id }: { id: string }) {
             <button class="btn" onClick={() => window.print()} data-testid="briefing-print">
               {t("print")}
             </button>
+          )}
+          {r && (
+            <>
+              <button class="btn" onClick={() => void downloadPdf("ja")} data-testid="briefing-pdf-ja">
+                {t("download_pdf_ja")}
+              </button>
+              <button class="btn" onClick={() => void downloadPdf("en")} data-testid="briefing-pdf-en">
+                {t("download_pdf_en")}
+              </button>
+            </>
           )}
         </div>
       </header>
