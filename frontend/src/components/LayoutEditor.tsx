@@ -25,7 +25,7 @@ export interface EditRow {
 
 const VIEW_W = 1000;
 const MARGIN_X = 60;
-const MARGIN_Y = 46;
+const MARGIN_Y = 62;
 
 // Plan shape is schematic (the particulars give no waterline): parallel sides aft of ss 6, an
 // elliptic entrance forward; only Lpp and B are to scale.
@@ -66,6 +66,19 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
   const scale = valid ? planScale(lppM, beamM, VIEW_W, viewH, MARGIN_Y) : null;
   // Centre horizontally: planScale fits by the tighter axis, so a beamy hull leaves room at the sides.
   const s = scale && { ...scale, x0: (VIEW_W - scale.lppM * scale.pxPerM) / 2 };
+
+  // Labels of rows closer than a label's width take turns one line higher, so both stay legible.
+  const raised = new Set<number>();
+  if (s) {
+    const placed = rows
+      .map((r) => ({ key: r.key, ss: lppM ? rowSs(r, lppM) : null }))
+      .filter((r): r is { key: number; ss: number } => r.ss !== null)
+      .sort((a, b) => a.ss - b.ss);
+    for (let i = 1; i < placed.length; i++) {
+      const gapPx = screenXFromSs(placed[i].ss, s) - screenXFromSs(placed[i - 1].ss, s);
+      if (gapPx < 56 && !raised.has(placed[i - 1].key)) raised.add(placed[i].key);
+    }
+  }
 
   const update = (key: number, patch: (row: EditRow) => Partial<EditRow>) =>
     onChange?.((latest) => latest.map((r) => (r.key === key ? { ...r, ...patch(r) } : r)));
@@ -189,7 +202,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
                   }}
                 >
                   <rect class="seat-bar" x={x - barW / 2} y={mid - half} width={barW} height={2 * half} rx={3} />
-                  <text class="seat-label" x={x} y={mid - half - 8} text-anchor="middle">
+                  <text class="seat-label" x={x} y={mid - half - (raised.has(row.key) ? 24 : 8)} text-anchor="middle">
                     {row.label}
                   </text>
                   <text class="seat-count" x={x} y={mid + half + 16} text-anchor="middle">
@@ -330,7 +343,8 @@ function Hull({ s }: { s: ReturnType<typeof planScale> }) {
   }
   const xAp = screenXFromSs(0, s);
   const xFp = screenXFromSs(10, s);
-  const gridTop = s.y0 - 22;
+  // Room between the grid numbers and the hull for two lines of row labels.
+  const gridTop = s.y0 - 40;
   const gridBottom = s.y0 + s.beamPx + 6;
   // Scale bar: the largest of 1/2/5/10/20 m that fits in a fifth of the hull.
   const barM = [20, 10, 5, 2, 1].find((m) => m <= s.lppM / 5) ?? 1;
