@@ -82,9 +82,9 @@ class Lookup:
 # Plain SQL, built once: this runs on every chart request, and SQLAlchemy's statement building and
 # ORM loading cost more than the query itself. The tenancy rule is vessels.service.visible_vessels'.
 _LOOKUP_SQL = """
-SELECT r.id, (SELECT s.chart_id FROM submissions s
-              WHERE s.revision_id = r.id AND s.status IN ('submitted', 'approved')
-              ORDER BY s.submitted_at DESC LIMIT 1)
+SELECT r.id AS id, (SELECT s.chart_id FROM submissions s
+                    WHERE s.revision_id = r.id AND s.status IN ('submitted', 'approved')
+                    ORDER BY s.submitted_at DESC LIMIT 1) AS chart_id
 FROM vessel_revisions r JOIN vessels v ON v.id = r.vessel_id
 WHERE v.id = :vessel_id AND r.number = COALESCE(:number, v.current_revision_number) AND {visible}
 """

@@ -3,7 +3,7 @@ from __future__ import annotations
 import datetime as dt
 import uuid
 
-from sqlalchemy import delete, func, select
+from sqlalchemy import String, Uuid, bindparam, delete, func, select, text, update
 from sqlalchemy.orm import Session
 
 from ..approvals.audit import record
@@ -20,7 +20,7 @@ from .security import (
     secret_hash,
     verify_password,
 )
-from ..db import utcnow
+from ..db import UTCDateTime, utcnow
 
 # A token's last-used time is written at most this often, so that reads stay reads.
 TOKEN_LAST_USED_RESOLUTION = dt.timedelta(seconds=60)
@@ -140,21 +140,35 @@ def principal_from_session(db: Session, settings: Settings, session_token: str) 
     return principal_for_user(session.user, csrf_token_for(session_token, settings.secret_key))
 
 
+# Every REST request runs this: plain SQL built once, since SQLAlchemy's ORM statement building and
+# loading cost several times the query itself (see scripts/bench_http.py).
+_TOKEN_LOOKUP = (
+    text(
+        "SELECT t.id AS token_id, t.role AS role, t.last_used_at AS last_used_at, o.id AS organisation_id, "
+        "o.name AS organisation_name, o.kind AS organisation_kind FROM api_tokens t "
+        "JOIN organisations o ON o.id = t.organisation_id WHERE t.token_hash = :token_hash AND t.revoked_at IS NULL"
+    )
+    .bindparams(bindparam("token_hash", type_=String()))
+    .columns(token_id=Uuid(), role=String(), last_used_at=UTCDateTime(), organisation_id=Uuid(),
+             organisation_name=String(), organisation_kind=String())
+)
+
+
 def principal_from_token(db: Session, token: str) -> Principal | None:
-    api_token = db.scalar(select(ApiToken).where(ApiToken.token_hash == secret_hash(token), ApiToken.revoked_at.is_(None)))
-    if api_token is None:
+    row = db.execute(_TOKEN_LOOKUP, {"token_hash": secret_hash(token)}).first()
+    if row is None:
         return None
+    token_id, role, last_used_at, organisation_id, organisation_name, organisation_kind = row
     now = utcnow()
-    if api_token.last_used_at is None or now - api_token.last_used_at > TOKEN_LAST_USED_RESOLUTION:
-        api_token.last_used_at = now
+    if last_used_at is None or now - last_used_at > TOKEN_LAST_USED_RESOLUTION:
+        db.execute(update(ApiToken).where(ApiToken.id == token_id).values(last_used_at=now))
         db.commit()
-    org = api_token.organisation
     return Principal(
-        organisation_id=org.id,
-        organisation_name=org.name,
-        organisation_kind=org.kind,
-        role=api_token.role,
-        token_id=api_token.id,
+        organisation_id=organisation_id,
+        organisation_name=organisation_name,
+        organisation_kind=organisation_kind,
+        role=role,
+        token_id=token_id,
     )
 
 
