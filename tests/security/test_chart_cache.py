@@ -95,3 +95,22 @@ def test_the_cached_chart_follows_submission_and_withdrawal(factory):
     back = operator.get(url).json()
     assert back["mode"] == "exact" and back["digest"] == default["digest"]
     assert operator.get(url, headers={"If-None-Match": f'"{default["digest"]}"'}).status_code == 304
+
+
+def test_a_warm_chart_is_served_by_the_one_query_path(factory, monkeypatch):
+    from safespeed.vessels import service
+
+    operator = factory.operator("editor")
+    vessel = factory.vessel(operator)
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    default = operator.get(url).json()
+    submission = operator.post(f"{API}/vessels/{vessel['id']}/submissions", json={"options": {"mode": "jci2014"}}).json()
+    submitted = operator.get(url).json()
+
+    def full_path(*args, **kwargs):
+        raise AssertionError("a warm chart went down the full path")
+
+    monkeypatch.setattr(service, "chart_view", full_path)
+    assert operator.get(url).json()["digest"] == submitted["digest"] == submission["chart_digest"]
+    assert operator.post(f"{API}/submissions/{submission['id']}/withdraw").status_code == 200
+    assert operator.get(url).json()["digest"] == default["digest"]
