@@ -76,6 +76,15 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     page.click("[data-testid=route-add]")
     expect(routes.locator("[data-testid=route-row]")).to_have_count(1)
     expect(routes.locator("[data-testid=route-row]")).to_contain_text("4.5 s")
+    # A second route, deleted again.
+    page.fill("#f-route-name", "臨時便")
+    page.fill("#f-route-length_km", "12")
+    page.click("[data-testid=route-add]")
+    expect(routes.locator("[data-testid=route-row]")).to_have_count(2)
+    page.once("dialog", lambda d: d.accept())
+    routes.locator("[data-testid=route-row]", has_text="臨時便").locator("[data-testid=route-delete]").click()
+    expect(routes.locator("[data-testid=route-row]")).to_have_count(1)
+    expect(routes.locator("[data-testid=route-row]")).not_to_contain_text("臨時便")
     route_id = context.request.get(f"{api}/vessels/{vessel_id}/routes").json()["items"][0]["id"]
     routes.locator("[data-testid=route-select]").select_option(route_id)
     voyage = routes.locator("[data-testid=route-chart]")
@@ -87,6 +96,12 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     n = voyage_chart["rows"][0]["cells"][1]["encounters"]
     expect(voyage.locator("[data-testid=cell-0-1] .cell-n")).to_have_text(f"N={round(n):,}")
     _shot_of(routes, "i6-02-route-voyage-chart-ja")
+    # Both charts on the page follow one switch.
+    voyage.locator("[data-testid=risk-toggle]").uncheck()
+    expect(high).not_to_have_attribute("data-risk", "danger")
+    expect(high).to_have_class(re.compile(r"\bcell-(green|orange|yellow)\b"))
+    live.locator("[data-testid=risk-toggle]").check()
+    expect(voyage.locator("[data-testid=cell-0-0]")).to_have_attribute("data-risk", "none")
 
     # The morning briefing: H1/3 1.0 m at 20 kn, checked against the API's own answer.
     page.click("[data-testid=briefing-link]")

@@ -1,13 +1,15 @@
 // The bridge chart as on paper: one row per seat row, one column per wave-height band; green =
 // service speed, orange = limit speed in kn, yellow = minimum speed or less, each with a text label.
-import { useState } from "preact/hooks";
+import { useEffect, useState } from "preact/hooks";
 import { t } from "../i18n";
 import { formatEncounters, impactLines, riskLabel } from "../risk";
 import type { Chart, ChartCell, Risk } from "../types";
 import "../risk.css";
 
-// The risk shading stays on across the app's charts and re-mounts until switched off.
+// The risk shading stays on across the app's charts and re-mounts until switched off; every chart on
+// the page follows the one switched.
 let riskShading = false;
+const riskListeners = new Set<(on: boolean) => void>();
 
 // Band headings as on the printed sheet: each band runs up to its upper edge.
 export function bandLabel(bands: number[], i: number): string {
@@ -50,6 +52,10 @@ const RISKS: Risk[] = ["danger", "caution", "none"];
 
 export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
   const [showRisk, setShowRisk] = useState(riskShading);
+  useEffect(() => {
+    riskListeners.add(setShowRisk);
+    return () => void riskListeners.delete(setShowRisk);
+  }, []);
   const hasImpact = chart.rows.some((r) => r.cells.some((c) => c.impact));
   const voyage = chart.criterion.statistic === "voyage_max";
   return (
@@ -63,7 +69,7 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
               data-testid="risk-toggle"
               onChange={(e) => {
                 riskShading = (e.currentTarget as HTMLInputElement).checked;
-                setShowRisk(riskShading);
+                riskListeners.forEach((f) => f(riskShading));
               }}
             />{" "}
             {t("risk_toggle")}
