@@ -18,7 +18,7 @@ from . import pdftools
 
 ROUTE = {"name": "本渡—三角", "length_km": 30.0}
 ISSUED = "2026-12-13T05:00:00Z"
-SEAT_TABLE = (0, 0, 320, 842)
+SEAT_TABLE = (0, 0, 315, 842)
 """The left half of the page (points), where table 1 is: table 2 sits to its right on the same lines."""
 
 
