@@ -120,7 +120,7 @@ def _server(url: str, workers: int) -> Iterator[str]:
                 log.seek(0)
                 raise RuntimeError(f"uvicorn did not start:\n{log.read().decode(errors='replace')}")
             time.sleep(0.2)
-        yield base
+        yield base, lambda: _group_cpu_seconds(process.pid)
     finally:
         os.killpg(process.pid, signal.SIGTERM)
         try:
@@ -128,6 +128,20 @@ def _server(url: str, workers: int) -> Iterator[str]:
         except subprocess.TimeoutExpired:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
+
+
+def _group_cpu_seconds(group: int) -> float:
+    """CPU time (user + system) of every process in the server's process group, from /proc."""
+    ticks = os.sysconf("SC_CLK_TCK")
+    total = 0
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue  # the process ended meanwhile
+        if int(fields[2]) == group:  # field 5, pgrp (fields here start at field 3, state)
+            total += int(fields[11]) + int(fields[12])  # utime, stime
+    return total / ticks
 
 
 _UNITS = {"us": 1e-6, "ms": 1e-3, "s": 1.0, "m": 60.0}
@@ -168,7 +182,7 @@ def measure() -> tuple[str, list[tuple[str, dict[str, float]]]]:
         raise RuntimeError("wrk is not installed (scripts/install-system-deps.sh installs it)")
     with _database() as (url, backend):
         token = _seed(url)
-        with _server(url, WORKERS) as base:
+        with _server(url, WORKERS) as (base, server_cpu):
             headers = {"Authorization": f"Bearer {token}"}
             vessel = httpx.post(f"{base}/api/v1/vessels", json=VESSEL, headers=headers, timeout=30).json()
             chart_url = f"{base}/api/v1/vessels/{vessel['id']}/chart"
@@ -179,10 +193,18 @@ def measure() -> tuple[str, list[tuple[str, dict[str, float]]]]:
                 assert httpx.post(f"{base}/api/v1/estimate/chart", json=ESTIMATE, headers=headers, timeout=30).status_code == 200
             pdf = httpx.get(pdf_url, headers=headers, timeout=60)
             assert pdf.status_code == 200 and pdf.content.startswith(b"%PDF"), pdf.text[:200]
+            def timed_wrk(*args) -> dict[str, float]:
+                # The server's own CPU per request says what the load costs, however busy the machine.
+                before = server_cpu()
+                result = _wrk(*args)
+                requests = result["rps"] * SECONDS
+                result["cpu_ms"] = (server_cpu() - before) / requests * 1000 if requests else float("nan")
+                return result
+
             results = [
-                ("POST /api/v1/estimate/chart", _wrk(f"{base}/api/v1/estimate/chart", token, SECONDS, CONNECTIONS, ESTIMATE)),
-                ("GET /api/v1/vessels/{id}/chart", _wrk(chart_url, token, SECONDS, CONNECTIONS)),
-                ("GET /api/v1/vessels/{id}/chart.pdf", _wrk(pdf_url, token, SECONDS, max(2, WORKERS * 2))),
+                ("POST /api/v1/estimate/chart", timed_wrk(f"{base}/api/v1/estimate/chart", token, SECONDS, CONNECTIONS, ESTIMATE)),
+                ("GET /api/v1/vessels/{id}/chart", timed_wrk(chart_url, token, SECONDS, CONNECTIONS)),
+                ("GET /api/v1/vessels/{id}/chart.pdf", timed_wrk(pdf_url, token, SECONDS, max(2, WORKERS * 2))),
             ]
     return f"{backend}, {WORKERS} uvicorn workers, wrk {CONNECTIONS} connections, {SECONDS} s each", results
 
@@ -199,17 +221,19 @@ def run() -> list[tuple[str, float, str]]:
             (f"HTTP {name} p50", r["p50"], "—"),
             (f"HTTP {name} p99", r["p99"], f"< {TARGET_P99_S * 1000:.0f} ms" if chart else "—"),
             (f"HTTP {name} errors (count)", float(r["errors"]), "0"),
+            (f"HTTP {name} server CPU per request", r["cpu_ms"] / 1000, "—"),
         ]
     return rows
 
 
 def main() -> None:
     setup, results = measure()
-    print(f"HTTP load on loopback: {setup}")
-    print(f"{'endpoint':38} {'req/s':>9} {'p50 ms':>8} {'p99 ms':>8} {'errors':>7}  target")
+    print(f"HTTP load on loopback: {setup}; load average before: {os.getloadavg()[0]:.1f}")
+    print(f"{'endpoint':38} {'req/s':>9} {'p50 ms':>8} {'p99 ms':>8} {'errors':>7} {'CPU ms/req':>10}  target")
     for name, r in results:
         target = "reported" if "chart.pdf" in name else f"≥ {TARGET_RPS:.0f} req/s, p99 < {TARGET_P99_S * 1000:.0f} ms, 0 errors"
-        print(f"{name:38} {r['rps']:9.1f} {r['p50'] * 1000:8.2f} {r['p99'] * 1000:8.2f} {r['errors']:7d}  {target}")
+        print(f"{name:38} {r['rps']:9.1f} {r['p50'] * 1000:8.2f} {r['p99'] * 1000:8.2f} {r['errors']:7d} {r['cpu_ms']:10.2f}  {target}")
+    print(f"load average after: {os.getloadavg()[0]:.1f} (the machine's {os.cpu_count()} cores are shared with wrk and anything else running)")
 
 
 if __name__ == "__main__":
