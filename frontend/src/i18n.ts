@@ -224,7 +224,7 @@ const TABLE = {
   route_name: { ja: "航路名", en: "Route name" },
   route_length_km: { ja: "航路長 [km]", en: "Length [km]" },
   route_periods: { ja: "波高帯ごとの平均波周期", en: "Mean wave period per band" },
-  route_period_for: { ja: "〜{h} m の平均周期 T1 [s]（任意）", en: "Mean period T1 up to {h} m [s] (optional)" },
+  route_periods_legend: { ja: "波高帯ごとの平均波周期 T1 [s]（任意）", en: "Mean wave period T1 per band [s] (optional)" },
   route_period_help: { ja: "周期を入力しない波高帯は、波高に応じた標準的な周期（風浪の関係）で計算します。", en: "Bands without a period use the period tied to the wave height (wind sea)." },
   route_tied_sea: { ja: "すべて標準周期（風浪の関係）", en: "all tied to the wave height (wind sea)" },
   route_add: { ja: "航路を追加", en: "Add a route" },

@@ -71,6 +71,10 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     routes = page.locator("[data-testid=routes]")
     routes.scroll_into_view_if_needed()
     page.fill("#f-route-name", "本港–島港")
+    # The API's range check shows at the field.
+    page.fill("#f-route-length_km", "0")
+    page.click("[data-testid=route-add]")
+    expect(routes.locator("[data-error-for=route-length_km]")).to_contain_text("> 0")
     page.fill("#f-route-length_km", "30")
     page.fill("#f-route-t1-1", "4.5")
     page.click("[data-testid=route-add]")

@@ -138,12 +138,17 @@ export function Routes({ vesselId, canEdit, bands }: Props) {
             <Field field="route-length_km" label={t("route_length_km")} error={errors.length_km}>
               <NumberInput field="route-length_km" value={lengthKm} onValue={setLengthKm} error={errors.length_km} />
             </Field>
-            {bands.map((b) => (
-              <Field key={b} field={`route-t1-${b}`} label={t("route_period_for", { h: b.toFixed(1) })} error={periodError(b)}>
-                <NumberInput field={`route-t1-${b}`} value={periods[b] ?? null} onValue={(v) => setPeriods((p) => ({ ...p, [b]: v }))} error={periodError(b)} />
-              </Field>
-            ))}
           </div>
+          <fieldset class="route-periods">
+            <legend>{t("route_periods_legend")}</legend>
+            <div class="form-grid">
+              {bands.map((b) => (
+                <Field key={b} field={`route-t1-${b}`} label={t("band_upto", { h: b.toFixed(1) })} error={periodError(b)}>
+                  <NumberInput field={`route-t1-${b}`} value={periods[b] ?? null} onValue={(v) => setPeriods((p) => ({ ...p, [b]: v }))} error={periodError(b)} />
+                </Field>
+              ))}
+            </div>
+          </fieldset>
           <p class="muted">{t("route_period_help")}</p>
           <button class="btn" onClick={() => void add()} disabled={busy} data-testid="route-add">
             {t("route_add")}
