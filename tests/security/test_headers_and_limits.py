@@ -118,3 +118,16 @@ def test_json_depth_counts_brackets_outside_strings_only():
     assert json_depth(b'"\\\\"' + b"[[]]") == 2  # an escaped backslash ends its string
     assert json_depth(b"") == 0
     assert json_depth(_nested(MAX_JSON_DEPTH + 1)) == MAX_JSON_DEPTH + 1
+
+
+@pytest.mark.parametrize("database", ["sqlite", "postgres"], indirect=True)
+def test_a_nul_character_in_the_url_is_400_naming_where(factory):
+    client = factory.operator()
+    for url, where in (("/api/v1/verify/JCI-2026-%00", "path"), ("/api/v1/approvals/%00/revoke", "path"),
+                       ("/api/v1/audit?entity_id=a%00b", "query"), ("/api/v1/vessels?archived=%00", "query")):
+        response = client.request("POST" if url.endswith("revoke") else "GET", url, json={"reason": "x"})
+        assert response.status_code == 400, (url, response.status_code, response.text)
+        assert response.json()["errors"] == [{"field": where, "message": "NUL characters are not allowed", "allowed": "text without U+0000"}]
+        _assert_common(response)
+    # The same lookups without the NUL answer normally (here: nothing found).
+    assert factory.anonymous().get("/api/v1/verify/JCI-2026-000000").status_code == 404
