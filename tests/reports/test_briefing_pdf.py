@@ -131,7 +131,8 @@ def test_bad_input_is_the_json_endpoints_422(factory, params, field):
     assert response.json() == operator.get(f"/api/v1/vessels/{vessel['id']}/briefing", params=params).json()
 
 
-@pytest.mark.parametrize(("params", "field"), [({"lang": "fr"}, "lang"), ({"issued_at": "this morning"}, "issued_at")])
+@pytest.mark.parametrize(("params", "field"), [({"lang": "fr"}, "lang"), ({"issued_at": "this morning"}, "issued_at"),
+                                               ({"issued_at": "0001-01-01T00:00:00+05:00"}, "issued_at")])
 def test_bad_lang_or_issue_time_is_422(factory, params, field):
     operator = factory.operator()
     vessel = factory.vessel(operator)
@@ -169,3 +170,13 @@ def test_hostile_text_is_printed_literally_and_fetches_nothing():
     pdf = render_briefing_pdf(sheet, "en", fetcher=fetcher)
     assert all(url == FONT_URL for url in fetcher.requested)
     assert 'file:///etc/passwd' in pdftools.text(pdf) and "<b>1</b>" in pdftools.text(pdf)
+
+
+def test_more_seat_rows_than_the_page_holds_is_422(factory):
+    operator = factory.operator()
+    rows = [{"label": f"row {i + 1}", "seats": 4, "position": {"ref": "ss", "value": 7.6 - 0.1 * i}}
+            for i in range(MAX_SEAT_ROWS + 1)]
+    vessel = factory.vessel(operator, seat_rows=rows)
+    response = operator.get(f"/api/v1/vessels/{vessel['id']}/briefing.pdf", params={"hs": 1.0})
+    assert response.status_code == 422 and response.headers["content-type"] == "application/problem+json"
+    assert [e["field"] for e in response.json()["errors"]] == ["seat_rows"]

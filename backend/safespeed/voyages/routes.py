@@ -119,6 +119,9 @@ def briefing_pdf(
 ) -> Response:
     """The briefing above as the one-page A4 sheet for the morning safety meeting. The only time on it
     is issued_at, so the same forecast and issue time give the same bytes."""
+    # A forecast is issued in our time; years 1 and 9999 would also overflow turning into UTC.
+    if issued_at is not None and not 2000 <= issued_at.year <= 2100:
+        raise invalid("issued_at", "issued_at is out of range", "a date and time in the years 2000 to 2100")
     brief = briefing_of(db, vessel, hs, t1, speed, route)
     if len(brief["rows"]) > MAX_SEAT_ROWS:
         raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows")
