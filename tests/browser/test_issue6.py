@@ -112,6 +112,10 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     page.wait_for_selector("[data-testid=briefing]")
     expect(page.locator("#f-speed")).to_have_value("34.5")
     page.fill("#f-hs", "1.0")
+    # Faster than the service speed: the API's allowed range at the field.
+    page.fill("#f-speed", "40")
+    page.click("[data-testid=briefing-run]")
+    expect(page.locator("[data-error-for=speed]")).to_contain_text("34.5")
     page.fill("#f-speed", "20")
     page.click("[data-testid=briefing-run]")
     page.wait_for_selector("[data-testid=briefing-result]")
