@@ -21,13 +21,20 @@ interface Props {
 // Plotly is most of the bundle: load it only when a graph is first drawn, not for login or lists.
 let plotly: Promise<typeof Plotly> | null = null;
 function loadPlotly(): Promise<typeof Plotly> {
-  plotly ??= import("plotly.js-basic-dist-min").then((m) => m.default);
+  plotly ??= import("plotly.js-basic-dist-min").then(
+    (m) => m.default,
+    (e) => {
+      // Offline before the chunk came: forget the failure so the next draw fetches it again.
+      plotly = null;
+      throw e;
+    },
+  );
   return plotly;
 }
 
 const PLOT_CONFIG: Partial<Plotly.Config> = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
 
-function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial<Plotly.Layout>) {
+function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial<Plotly.Layout>, onFailure: (failed: boolean) => void) {
   const ref = useRef<HTMLDivElement>(null);
   const alive = useRef(true);
   // Draws run one after another, and none after the graph has left the page: Plotly fails on a
@@ -36,7 +43,13 @@ function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial<Plotly
   useEffect(() => {
     const el = ref.current;
     if (!el || !data) return;
-    queue.current = queue.current.then(loadPlotly).then((P) => (alive.current ? P.react(el, data, layout, PLOT_CONFIG) : undefined));
+    queue.current = queue.current
+      .then(loadPlotly)
+      .then((P) => (alive.current ? P.react(el, data, layout, PLOT_CONFIG) : undefined))
+      .then(
+        () => alive.current && onFailure(false),
+        () => alive.current && onFailure(true),
+      );
   });
   useEffect(() => {
     const el = ref.current;
@@ -80,6 +93,7 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
   const [limit, setLimit] = useState<LimitResponse | null>(null);
   const [acc, setAcc] = useState<AccResponse | null>(null);
   const [error, setError] = useState<string | null>(null);
+  const [plotFailed, setPlotFailed] = useState(false);
   const input = useDebounced({ particulars, rows, speed, hs }, DEBOUNCE_MS);
 
   useEffect(() => {
@@ -140,7 +154,7 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
         : [
             { type: "line", xref: "paper", x0: 0, x1: 1, y0: particulars.min_speed_kn, y1: particulars.min_speed_kn, line: { dash: "dot", color: "#b8860b" } },
           ],
-  });
+  }, setPlotFailed);
 
   const accData: Partial<Plotly.PlotData>[] | null = acc
     ? [
@@ -168,11 +182,12 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
       thresholdG === null
         ? []
         : [{ type: "line", xref: "paper", x0: 0, x1: 1, y0: thresholdG, y1: thresholdG, line: { dash: "dash", color: "#c0392b" } }],
-  });
+  }, setPlotFailed);
 
   return (
     <section class="graphs" aria-label={t("graphs")}>
       {error && <div class="field-error graphs-error">{error}</div>}
+      {plotFailed && <div class="field-error graphs-error">{t("err_network")}</div>}
       <div class="graph-col">
         <div class="graph" ref={limitRef} data-testid="graph-limit" />
       </div>
