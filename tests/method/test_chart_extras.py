@@ -81,3 +81,22 @@ def test_band_periods_from_a_route():
     with pytest.raises(InvalidInput):
         build_chart(HULL, SEATS, 34.5, band_t1_s=[4.0])
     assert np.isfinite(longer["rows"][1]["cells"][3]["impact"]["accel_g"])
+
+
+def test_route_search_starts_at_the_minimum_speed():
+    """Slower means more waves on the route: at a crawl the expected maximum grows without bound, so
+    a cell is a limit above the minimum speed or below_min, never 'limit at 0 kn'."""
+    route = Criterion(route_length_km=30.0)
+    chart = build_chart(HULL, SEATS, 34.5, criterion=route, bands_m=(0.5, 1.0, 1.5, 2.0, 3.0)).as_dict()
+    statuses = set()
+    for row in chart["rows"]:
+        for cell in row["cells"]:
+            statuses.add(cell["status"])
+            if cell["status"] == "limit":
+                assert cell["speed_exact_kn"] > 5.0
+    assert "below_min" in statuses
+    front_high = chart["rows"][0]["cells"][4]
+    assert front_high["status"] == "below_min" and front_high["speed_exact_kn"] == pytest.approx(5.0)
+    with pytest.raises(InvalidInput) as err:
+        build_chart(HULL, SEATS, 34.5, criterion=route, mode="jci2014")
+    assert err.value.parameter == "mode"

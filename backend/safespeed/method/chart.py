@@ -250,7 +250,7 @@ def build_chart(
 
 
 # Cells solved per vectorised pass in the batch path: bounds the (cells × scan points) temporaries.
-BATCH_CELLS = 4096
+BATCH_CELLS = 16384
 
 
 def build_charts(
@@ -266,6 +266,8 @@ def build_charts(
     vessel goes through the same vectorised solves, so the cost per chart is a fraction of build_chart's."""
     if mode not in MODES:
         raise InvalidInput("mode", mode, "exact or jci2014")
+    if mode == "jci2014" and criterion.route_length_km is not None:
+        raise InvalidInput("mode", mode, "exact with a route (JCI-2014 mode reproduces the fixed 1/1000 charts)")
     solved: list[dict] = [{} for _ in requests]
     for tied in (True, False):
         group = [k for k, r in enumerate(requests) if (r.band_t1_s is None) == tied]
@@ -299,7 +301,12 @@ def _solve_layout(batch, indices, tied, solved, mode, criterion, mitigation, sea
     hs = np.array([r.bands_m for r in batch])[:, None, :]
     periods = np.array([r.band_periods_s for r in batch])[:, None, :]
     t1 = None if tied else periods
-    limits = limit_speed(hulls, ss, hs, service, criterion=criterion, t1_s=t1, mitigation=mitigation, mode=mode)
+    # Over a route, slower means more waves met: below the minimum speed the expected maximum grows
+    # without bound (a drifting craft), so the search for where it is reached starts at the minimum.
+    voyage = criterion.route_length_km is not None
+    start = np.array([r.min_speed_kn for r in batch])[:, None, None] if voyage else 0.0
+    limits = limit_speed(hulls, ss, hs, service, criterion=criterion, t1_s=t1, mitigation=mitigation, mode=mode,
+                         search_from_kn=start)
     impact = None
     if seat_impact:
         accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(hulls, "down", ss, service, hs, t1, mitigation=mitigation)
@@ -325,6 +332,13 @@ def _assemble(
     hull, service, minimum, bands = r.hull, r.service_speed_kn, r.min_speed_kn, r.bands_m
     base_flags = hull_flags(hull)
     band_periods = r.band_periods_s
+    band_flags = [base_flags + sea_flags(band, period) for band, period in zip(bands, band_periods)]
+    voyage = criterion.route_length_km is not None
+
+    def below_minimum(speed: float) -> bool:
+        # Over a route the search starts at the minimum: reached there means at or below it.
+        return speed < minimum or (voyage and speed <= minimum)
+
     # Python lists: element access on numpy arrays costs ~10× more, and this runs per cell.
     limit_speeds, bracket_tops = solved["speed"].tolist(), solved["bracket_top"].tolist()
     impact = None if solved["impact"] is None else [part.tolist() for part in solved["impact"]]
@@ -339,12 +353,12 @@ def _assemble(
                 speed = previous.speed_kn if speed is None else min(speed, previous.speed_kn)
             if speed is None:
                 status: Status = "service"
-            elif speed < minimum or (previous is not None and previous.status == "below_min"):
+            elif below_minimum(speed) or (previous is not None and previous.status == "below_min"):
                 status = "below_min"
             else:
                 status = "limit"
             evaluated_to = service if speed is None else max(speed, bracket_tops[i][j])
-            flags = base_flags + sea_flags(band, band_periods[j]) + speed_flags(hull, evaluated_to)
+            flags = band_flags[j] + speed_flags(hull, evaluated_to)
             encounters = (
                 None
                 if criterion.route_length_km is None

@@ -20,7 +20,7 @@ from .exposure import encounter_frequency_rad_s
 from .roots import first_crossing_bracket, refine_root
 
 DANGER_IMPACT_MPS = 2.0  # JTSB: above this the impact is dangerous (red)
-_SCAN_POINTS = 160
+_SCAN_POINTS = 64
 # Metres and metres per second to well below the model's own accuracy; tighter costs iterations
 # for seats at several G, whose long flights make the residual large in absolute terms.
 _TOLERANCE = 1e-9

@@ -13,7 +13,7 @@ from typing import Literal
 import numpy as np
 
 from .criteria import Criterion
-from .errors import require
+from .errors import InvalidInput, require
 from .forward import SpeedRange, validate_station
 from .hull import Hull, Hulls, hull_shape, index_hull
 from .roots import first_crossing_bracket, refine_root
@@ -49,9 +49,11 @@ def limit_speed(
     t1_s: np.ndarray | float | None = None,
     mitigation: bool = True,
     mode: Mode = "exact",
+    search_from_kn: np.ndarray | float = 0.0,
 ) -> SpeedLimits:
     """Limit speed per (ss, H), broadcast over both (and over the hulls and service speeds when those
-    are arrays); tied sea unless t1_s is given."""
+    are arrays); tied sea unless t1_s is given. The search runs from search_from_kn (default 0) up to
+    the service speed; a criterion already reached at its start gives search_from_kn."""
     ss_a = validate_station(ss)
     hs = require("hs_m", hs_m, gt=0.0)
     service = require("service_speed_kn", service_speed_kn, gt=0.0)
@@ -71,6 +73,11 @@ def limit_speed(
             index_hull(hull, cell), per_cell(ss_a), speeds, per_cell(hs), per_cell(t1), mitigation, speed_range
         )
 
+    start = require("search_from_kn", search_from_kn, ge=0.0)
+    if np.any(start >= service):
+        raise InvalidInput("search_from_kn", float(np.max(start)), "below the service speed")
+    if mode == "jci2014" and np.any(start > 0.0):
+        raise InvalidInput("search_from_kn", float(np.max(start)), "0 in JCI-2014 mode (its grid starts at 0 kn)")
     grid_cell = (..., None)  # broadcast each cell against the speed grid on a new last axis
     pick = lambda a, i: np.take_along_axis(a, i[..., None], -1)[..., 0]  # noqa: E731
     if mode == "jci2014":
@@ -86,8 +93,8 @@ def limit_speed(
         speed = np.where(found & (speed <= service), speed, np.nan)
         return SpeedLimits(speed, np.where(found, grid[idx], np.broadcast_to(service, shape)))
 
-    steps = max(int(np.ceil(float(np.max(service)) / SPEED_SCAN_STEP_KN)), 1)
-    grid = service[..., None] * np.linspace(0.0, 1.0, steps + 1)
+    steps = max(int(np.ceil(float(np.max(service - start)) / SPEED_SCAN_STEP_KN)), 1)
+    grid = start[..., None] + (service - start)[..., None] * np.linspace(0.0, 1.0, steps + 1)
     values = peak(grid, grid_cell)
     grid = np.broadcast_to(grid, values.shape)
     idx, found = first_crossing_bracket(values, criterion.threshold_g)
@@ -101,7 +108,7 @@ def limit_speed(
     refined = refine_root(
         excess, pick(grid, prev), pick(grid, idx), np.minimum(f_low, -0.0), f_high, found & (idx > 0)
     )
-    speed = np.where(found, np.where(idx == 0, 0.0, refined), np.nan)
+    speed = np.where(found, np.where(idx == 0, np.broadcast_to(start, shape), refined), np.nan)
     return SpeedLimits(speed, np.where(found, speed, np.broadcast_to(service, shape)))
 
 
