@@ -5,6 +5,7 @@ import uuid
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, Query, Response, status
+from sqlalchemy.orm import Session
 
 from ..accounts.deps import CurrentPrincipal, DbSession
 from ..api_types import Page, PageParams
@@ -16,6 +17,7 @@ from ..reports.briefing import MAX_SEAT_ROWS, render_briefing_pdf, sheet_from_br
 from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
 from ..vessels.deps import VisibleVessel
+from ..vessels.models import Vessel
 from . import service
 from .schemas import RouteIn, RouteOut
 
@@ -74,7 +76,8 @@ def briefing(
     return briefing_of(db, vessel, hs, t1, speed, route)
 
 
-def briefing_of(db, vessel, hs: float, t1: float | None, speed: float | None, route: uuid.UUID | None) -> dict[str, Any]:
+def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None,
+                route: uuid.UUID | None) -> dict[str, Any]:
     """The briefing as the JSON endpoint answers it; the briefing PDF prints exactly this."""
     revision = vessel_service.revision_of(db, vessel)
     particulars = vessel_service.particulars_of(revision)
