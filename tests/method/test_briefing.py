@@ -7,17 +7,27 @@ HULL = Hull(20.0, 4.0, 12.5)  # exship1
 SEATS = [SeatRow(ss, str(i)) for i, ss in enumerate((7.6, 7.2, 6.8, 6.4, 6.0, 5.6), start=1)]
 
 
-@pytest.mark.parametrize("band_m", [0.5, 1.0, 1.5, 2.0])
-def test_briefing_speeds_equal_the_chart_limit_speeds_for_the_same_sea(band_m):
-    chart = build_chart(HULL, SEATS, 34.5, bands_m=[band_m], seat_impact=False).as_dict()
-    brief = build_briefing(HULL, SEATS, 34.5, band_m).as_dict()
+@pytest.mark.parametrize("band_j", range(4))
+def test_briefing_speeds_equal_the_chart_cells_for_the_same_sea(band_j):
+    chart = build_chart(HULL, SEATS, 34.5, seat_impact=False).as_dict()
+    brief = build_briefing(HULL, SEATS, 34.5, chart["bands_m"][band_j]).as_dict()
     for chart_row, row in zip(chart["rows"], brief["rows"]):
-        cell = chart_row["cells"][0]
+        cell = chart_row["cells"][band_j]
         assert row["status"] == cell["status"]
         if cell["status"] == "service":
             assert row["max_speed_exact_kn"] == 34.5
         else:
             assert row["max_speed_exact_kn"] == pytest.approx(cell["speed_exact_kn"], abs=1e-9)
+
+
+def test_briefing_never_allows_more_speed_in_a_higher_sea():
+    """Past ~2 m the tied sea's waves are long enough for the raw limit to rise again (exship1's front
+    row: 1.5 kn at 2 m, 6.7 kn at 3.5 m); the briefing caps like the chart does."""
+    speeds = [[r["max_speed_exact_kn"] for r in build_briefing(HULL, SEATS, 34.5, hs).as_dict()["rows"]]
+              for hs in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5)]
+    for lower, higher in zip(speeds, speeds[1:]):
+        assert all(hi <= lo + 1e-12 for lo, hi in zip(lower, higher))
+    assert speeds[-1][0] == pytest.approx(speeds[3][0], abs=1e-9)
 
 
 def test_rows_to_close_and_the_time_cost_by_hand():

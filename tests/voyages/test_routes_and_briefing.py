@@ -66,9 +66,10 @@ def test_briefing_equals_the_chart_limit_speeds_for_the_same_sea(factory):
         brief = operator.get(f"/api/v1/vessels/{vessel['id']}/briefing", params={"hs": band}).json()
         for chart_row, row in zip(chart["rows"], brief["rows"]):
             cell = chart_row["cells"][j]
+            assert row["status"] == cell["status"]
             if cell["status"] == "service":
-                assert row["status"] == "service" and row["max_speed_kn"] == 34.5
-            elif j == 0 or chart_row["cells"][j - 1]["status"] == "service":  # uncapped cells
+                assert row["max_speed_kn"] == 34.5
+            else:  # capped cells too: the briefing caps over the chart's bands like the chart
                 assert row["max_speed_exact_kn"] == pytest.approx(cell["speed_exact_kn"], abs=1e-9)
 
 

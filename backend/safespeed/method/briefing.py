@@ -8,7 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .chart import DEFAULT_MIN_SPEED_KN, SeatRow, Status, sea_flags, speed_flags
+from .chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, SeatRow, Status, sea_flags, speed_flags
 from .constants import KN_TO_MPS
 from .criteria import Criterion
 from .envelope import hull_flags
@@ -97,6 +97,7 @@ def build_briefing(
     criterion: Criterion = Criterion(),
     mitigation: bool = True,
     mode: Mode = "exact",
+    chart_bands_m: Sequence[float] = DEFAULT_BANDS_M,
 ) -> Briefing:
     if not seats:
         raise InvalidInput("seat_rows", [], "at least one seat row")
@@ -110,9 +111,16 @@ def build_briefing(
     period = float(tied_sea_period_s(hs)) if t1_s is None else float(require("t1_s", t1_s, gt=0.0))
 
     seat_ss = np.array([s.ss for s in seats], dtype=float)
-    limits = limit_speed(
-        hull, seat_ss, hs, service, criterion=criterion, t1_s=t1_s, mitigation=mitigation, mode=mode
+    # In a tied sea a higher sea is also a longer one, and past ~2 m the method's acceleration decays,
+    # so the raw limit speed can rise again with H. The chart caps each band at the band before it;
+    # the briefing does the same over the chart's bands below today's H, so it never allows more
+    # speed than the bridge chart does for that sea.
+    heights = [h for h in chart_bands_m if h < hs] + [hs] if t1_s is None else [hs]
+    raw = limit_speed(
+        hull, seat_ss[:, None], np.asarray(heights)[None, :], service, criterion=criterion, t1_s=t1_s,
+        mitigation=mitigation, mode=mode,
     ).speed_kn
+    limits = np.where(np.all(np.isnan(raw), axis=1), np.nan, np.nanmin(np.where(np.isnan(raw), np.inf, raw), axis=1))
     base = hull_flags(hull) + sea_flags(hs, period)
     rows = []
     for seat, limit in zip(seats, limits):
