@@ -19,7 +19,7 @@ from . import __version__, hardening
 from .accounts.deps import DbSession
 from .accounts.security import configure_password_hashing
 from .db import make_engine, make_session_factory
-from .problems import PROBLEM_MEDIA_TYPE, Problem, install_handlers
+from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_handlers
 from .settings import Settings, get_settings
 
 API_PREFIX = "/api/v1"
@@ -57,7 +57,7 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
 
     for module in ROUTER_MODULES:
         imported = importlib.import_module(module)
-        app.include_router(imported.router, prefix=API_PREFIX)
+        app.include_router(imported.router, prefix=API_PREFIX, responses=PROBLEM_RESPONSES)
 
     @app.get("/healthz", tags=["operations"])
     def healthz() -> dict[str, Any]:

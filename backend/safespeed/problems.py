@@ -11,6 +11,7 @@ from typing import Any
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
+from pydantic import BaseModel
 from sqlalchemy.exc import DataError, DBAPIError, IntegrityError, OperationalError
 from sqlalchemy.exc import TimeoutError as PoolTimeoutError
 from starlette.exceptions import HTTPException as StarletteHTTPException
@@ -49,6 +50,36 @@ class Problem(Exception):
         if self.errors:
             body["errors"] = [e.as_dict() for e in self.errors]
         return body
+
+
+class FieldErrorOut(BaseModel):
+    field: str
+    message: str
+    allowed: str | None = None
+
+
+class ProblemOut(BaseModel):
+    """An error as the API sends it (application/problem+json), documented so clients and the
+    schemathesis run check every error body too."""
+
+    type: str
+    title: str
+    status: int
+    detail: str | None = None
+    errors: list[FieldErrorOut] | None = None
+
+
+_PROBLEM_CONTENT = {PROBLEM_MEDIA_TYPE: {"schema": {"$ref": "#/components/schemas/ProblemOut"}}}
+# Every API operation may answer these; "422" here also replaces FastAPI's default validation schema.
+PROBLEM_RESPONSES: dict[int | str, dict[str, Any]] = {
+    status: {"description": description, "model": ProblemOut, "content": _PROBLEM_CONTENT}
+    for status, description in (
+        (400, "Bad request (e.g. JSON nested too deeply, NUL in the URL)"), (401, "Not authenticated"),
+        (403, "Not allowed (role, CSRF)"), (404, "Not found, or not yours"), (409, "Conflict with the current state"),
+        (412, "If-Match is stale"), (413, "Body too large"), (422, "Invalid input, at the field"),
+        (428, "If-Match required"), (429, "Too many failed logins"), (503, "Database unavailable"),
+    )
+}
 
 
 def not_found(what: str = "resource") -> Problem:
