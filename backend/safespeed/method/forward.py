@@ -84,7 +84,9 @@ def hull_amplitude_at_fp(hull: Hull, amplitudes: np.ndarray) -> tuple[np.ndarray
     `amplitudes` has the hulls A, B, C, LI on its last axis."""
     a_hull_a, a_hull_b, a_hull_c, a_li = (amplitudes[..., i] for i in range(4))
     a_lb = a_hull_b + (a_hull_a - a_hull_b) * (hull.lpp_over_b - k.LB_HULL_B) / (k.LB_HULL_A - k.LB_HULL_B)
-    deadrise_effect = (a_hull_c - a_li) / a_li
+    # Waves hundreds of hull lengths long underflow every A'_k to 0: no acceleration, and no deadrise
+    # effect to speak of (rather than 0/0 = NaN, which would read as "criterion never reached").
+    deadrise_effect = np.divide(a_hull_c - a_li, a_li, out=np.zeros(np.broadcast(a_hull_c, a_li).shape), where=a_li != 0)
     beta_fraction = (hull.deadrise_deg - k.BETA_REF_DEG) / (k.BETA_HULL_C_DEG - k.BETA_REF_DEG)
     return a_lb, a_lb * (1.0 + deadrise_effect * beta_fraction)
 
