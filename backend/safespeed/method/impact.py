@@ -93,16 +93,20 @@ def seat_impacts(accel_g: np.ndarray | float, omega_e_rad_s: np.ndarray | float)
     omega = require("encounter_frequency_rad_s", omega_e_rad_s, gt=0.0)
     a_in, omega = np.broadcast_arrays(a_in, omega)
     lift = a_in > 1.0
-    a = np.where(lift, a_in, 2.0)  # placeholder where nothing lifts, masked out below
+    velocity = np.full(a_in.shape, np.nan)
+    separation = np.full(a_in.shape, np.nan)
+    # Only the seats that lift off need the flight solved (in a chart, about half of the cells).
+    a, w = a_in[lift], omega[lift]
     theta0 = np.arcsin(1.0 / a)
+    everyone = np.ones(a.shape, dtype=bool)
     # D → −∞ like −φ²/2: the flight cannot outlast φ = 2a + 2π.
-    contact, landed = _first_root_after_lift_off(_separation, a, theta0, 2.0 * a + 2.0 * np.pi, lift)
+    contact, landed = _first_root_after_lift_off(_separation, a, theta0, 2.0 * a + 2.0 * np.pi, everyone)
     peak, peaked = _first_root_after_lift_off(_relative_velocity, a, theta0, np.where(landed, contact, 1.0), landed)
     # Lift-offs with no bracket are a so close to 1 that the flight is shorter than the scan step and
     # D drowns in rounding: the passenger barely leaves the seat and lands with no speed to speak of.
-    velocity = np.where(landed, np.abs(_relative_velocity(contact, a, theta0)) * G_MPS2 / omega, 0.0)
-    separation = np.where(peaked, _separation(peak, a, theta0) * G_MPS2 / omega**2, 0.0)
-    return SeatImpacts(lift, np.where(lift, velocity, np.nan), np.where(lift, separation, np.nan))
+    velocity[lift] = np.where(landed, np.abs(_relative_velocity(contact, a, theta0)) * G_MPS2 / w, 0.0)
+    separation[lift] = np.where(peaked, _separation(peak, a, theta0) * G_MPS2 / w**2, 0.0)
+    return SeatImpacts(lift, velocity, separation)
 
 
 def seat_impact(accel_g: float, wave_period_s: float, speed_kn: float, heading_deg: float = 180.0) -> SeatImpact:
