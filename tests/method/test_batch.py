@@ -31,7 +31,7 @@ def assert_same_chart(a: dict, b: dict) -> None:
         for ca, cb in zip(row_a["cells"], row_b["cells"], strict=True):
             assert (ca["status"], ca["speed_kn"], ca["color"], ca["flags"]) == (
                 cb["status"], cb["speed_kn"], cb["color"], cb["flags"])
-            assert ca["speed_exact_kn"] == pytest.approx(cb["speed_exact_kn"], abs=1e-9)
+            assert ca["speed_exact_kn"] == pytest.approx(cb["speed_exact_kn"], abs=1e-7)
             if ca["impact"] is not None:
                 assert ca["impact"]["risk"] == cb["impact"]["risk"]
                 assert ca["impact"]["accel_g"] == pytest.approx(cb["impact"]["accel_g"], rel=1e-12)

@@ -17,7 +17,7 @@ def test_briefing_speeds_equal_the_chart_cells_for_the_same_sea(band_j):
         if cell["status"] == "service":
             assert row["max_speed_exact_kn"] == 34.5
         else:
-            assert row["max_speed_exact_kn"] == pytest.approx(cell["speed_exact_kn"], abs=1e-9)
+            assert row["max_speed_exact_kn"] == pytest.approx(cell["speed_exact_kn"], abs=1e-7)
 
 
 def test_briefing_never_allows_more_speed_in_a_higher_sea():
@@ -27,7 +27,7 @@ def test_briefing_never_allows_more_speed_in_a_higher_sea():
               for hs in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5)]
     for lower, higher in zip(speeds, speeds[1:]):
         assert all(hi <= lo + 1e-12 for lo, hi in zip(lower, higher))
-    assert speeds[-1][0] == pytest.approx(speeds[3][0], abs=1e-9)
+    assert speeds[-1][0] == pytest.approx(speeds[3][0], abs=1e-7)
 
 
 def test_rows_to_close_and_the_time_cost_by_hand():

@@ -70,7 +70,7 @@ def test_briefing_equals_the_chart_limit_speeds_for_the_same_sea(factory):
             if cell["status"] == "service":
                 assert row["max_speed_kn"] == 34.5
             else:  # capped cells too: the briefing caps over the chart's bands like the chart
-                assert row["max_speed_exact_kn"] == pytest.approx(cell["speed_exact_kn"], abs=1e-9)
+                assert row["max_speed_exact_kn"] == pytest.approx(cell["speed_exact_kn"], abs=1e-7)
 
 
 def test_briefing_with_route_and_crossing_speed(factory):

@@ -55,9 +55,15 @@ def _outside(code: str, value: np.ndarray) -> np.ndarray:
     return out
 
 
+def _outside_scalar(code: str, value: float) -> bool:
+    limit = LIMITS[code]
+    return (limit.low is not None and value < limit.low) or (limit.high is not None and value > limit.high)
+
+
 def hull_flags(hull: Hull) -> list[str]:
+    # Plain floats: this runs once per chart, ten thousand times when a fleet is re-issued.
     values = {"lpp_m": hull.lpp_m, "lpp_over_b": hull.lpp_over_b, "deadrise_deg": hull.deadrise_deg}
-    return [code for code, value in values.items() if bool(_outside(code, np.asarray(value)))]
+    return [code for code, value in values.items() if _outside_scalar(code, value)]
 
 
 def froude_number(speed_kn: np.ndarray | float, lpp_m: float) -> np.ndarray:

@@ -25,6 +25,9 @@ SPEED_SCAN_STEP_KN = 1.0
 HS_SCAN_STEP_M = 0.1
 HS_SEARCH_MAX_M = 5.0
 JCI_GRID_STEP_KN = 5.0
+# Relative to the speed (≈ 2e-8 kn at 20 kn): the criterion is met to ~1e-9 G, and the batch path needs
+# far fewer iterations than at 1e-12, where some cells fall back to bisection.
+SPEED_REL_TOLERANCE = 1e-9
 
 
 def speed_range_for(mode: Mode) -> SpeedRange:
@@ -106,7 +109,8 @@ def limit_speed(
         return peak(speeds) - criterion.threshold_g
 
     refined = refine_root(
-        excess, pick(grid, prev), pick(grid, idx), np.minimum(f_low, -0.0), f_high, found & (idx > 0)
+        excess, pick(grid, prev), pick(grid, idx), np.minimum(f_low, -0.0), f_high, found & (idx > 0),
+        x_tol=SPEED_REL_TOLERANCE,
     )
     speed = np.where(found, np.where(idx == 0, np.broadcast_to(start, shape), refined), np.nan)
     return SpeedLimits(speed, np.where(found, speed, np.broadcast_to(service, shape)))
