@@ -78,6 +78,18 @@ def cmd_migrate(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_reissue_charts(args: argparse.Namespace) -> int:
+    import time
+
+    from .vessels.service import reissue_charts
+
+    with _session(_settings()) as db:
+        started = time.process_time()
+        made = reissue_charts(db)
+        print(f"charts issued: {made} ({time.process_time() - started:.1f} s CPU)")
+    return 0
+
+
 def _serve(host: str, port: int, workers: int) -> int:
     import uvicorn
 
@@ -234,6 +246,9 @@ def register(subparsers) -> None:
     p.add_argument("--name", required=True, help="what the token is for")
     p.add_argument("--role", default="viewer", choices=("viewer", "editor"))
     p.set_defaults(func=_problem_guard(cmd_create_token))
+
+    p = subparsers.add_parser("reissue-charts", help="compute every current revision's default chart for this engine version")
+    p.set_defaults(func=_problem_guard(cmd_reissue_charts))
 
     p = subparsers.add_parser("seed-demo", help="create the demo organisations, users and vessel (idempotent)")
     p.set_defaults(func=_problem_guard(cmd_seed_demo))

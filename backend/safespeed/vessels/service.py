@@ -305,19 +305,15 @@ def vessel_view(db: Session, vessel: Vessel) -> dict[str, Any]:
 # --- charts --------------------------------------------------------------------------------------
 
 
-def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None) -> ChartRecord:
-    """The stored chart for these options and this engine version, computed and stored if new."""
-    particulars = particulars_of(revision)
-    options = engine.resolved_options(options_in or {}, particulars)
-    options_key = engine.sha256_hex(engine.canonical_json(options))
-    query = select(ChartRecord).where(
+def _chart_query(revision: VesselRevision, options_key: str):
+    return select(ChartRecord).where(
         ChartRecord.revision_id == revision.id, ChartRecord.options_key == options_key, ChartRecord.engine_version == engine_version
     )
-    existing = db.scalar(query)
-    if existing is not None:
-        return existing
-    rows = seat_rows_of(revision)
-    result = engine.compute_chart(particulars, rows, options)
+
+
+def _store_chart(db: Session, vessel: Vessel, revision: VesselRevision, rows: list[dict[str, Any]],
+                 options: dict[str, Any], options_key: str, result: dict[str, Any]) -> ChartRecord:
+    particulars = particulars_of(revision)
     inputs = {
         "vessel": {"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
                    "revision": revision.number},
@@ -339,8 +335,61 @@ def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, op
             db.add(chart)
             db.flush()
     except IntegrityError:  # computed concurrently by another request: theirs is the same chart
-        return db.scalar(query)
+        return db.scalar(_chart_query(revision, options_key))
     return chart
+
+
+def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None) -> ChartRecord:
+    """The stored chart for these options and this engine version, computed and stored if new."""
+    particulars = particulars_of(revision)
+    options = engine.resolved_options(options_in or {}, particulars)
+    options_key = engine.sha256_hex(engine.canonical_json(options))
+    existing = db.scalar(_chart_query(revision, options_key))
+    if existing is not None:
+        return existing
+    rows = seat_rows_of(revision)
+    return _store_chart(db, vessel, revision, rows, options, options_key, engine.compute_chart(particulars, rows, options))
+
+
+REISSUE_BATCH_VESSELS = 2000
+
+
+def reissue_charts(db: Session) -> int:
+    """Computes the default chart of every vessel's current revision that has none for this engine
+    version (after an engine update), in vectorised batches of the engine; returns how many were made.
+    Charts already stored (approved ones included) are never touched."""
+    from .. import method
+
+    pending = []
+    for vessel, revision in db.execute(
+        select(Vessel, VesselRevision).join(
+            VesselRevision,
+            and_(VesselRevision.vessel_id == Vessel.id, VesselRevision.number == Vessel.current_revision_number),
+        ).order_by(Vessel.id)
+    ).all():
+        particulars = particulars_of(revision)
+        options = engine.resolved_options({}, particulars)
+        options_key = engine.sha256_hex(engine.canonical_json(options))
+        if db.scalar(select(ChartRecord.id).where(ChartRecord.revision_id == revision.id,
+                                                  ChartRecord.options_key == options_key,
+                                                  ChartRecord.engine_version == engine_version)) is None:
+            pending.append((vessel, revision, particulars, options, options_key))
+    made = 0
+    for lo in range(0, len(pending), REISSUE_BATCH_VESSELS):
+        batch = pending[lo : lo + REISSUE_BATCH_VESSELS]
+        rows_of = [seat_rows_of(revision) for _, revision, _, _, _ in batch]
+        requests = [
+            method.ChartRequest(engine.hull(particulars), [method.SeatRow(r["ss"], r["label"]) for r in rows],
+                                particulars["service_speed_kn"], options["min_speed_kn"], options["bands_m"])
+            for (_, _, particulars, options, _), rows in zip(batch, rows_of)
+        ]
+        # The default options are the same for every vessel, so one batch serves them all.
+        charts = method.build_charts(requests)
+        for (vessel, revision, _, options, options_key), rows, chart in zip(batch, rows_of, charts):
+            _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict())
+            made += 1
+        db.commit()
+    return made
 
 
 def chart_document(chart: ChartRecord) -> dict[str, Any]:
