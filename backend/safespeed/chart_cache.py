@@ -26,6 +26,14 @@ class LRU:
         self._lock = threading.Lock()
         self.hits = self.misses = 0
 
+    def get(self, key: str) -> bytes | None:
+        with self._lock:
+            value = self._items.get(key)
+            if value is not None:
+                self._items.move_to_end(key)
+                self.hits += 1
+            return value
+
     def get_or_make(self, key: str, make: Callable[[], bytes]) -> bytes:
         with self._lock:
             value = self._items.get(key)
@@ -49,6 +57,11 @@ def estimate_key(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any
     return engine.sha256_hex(engine.canonical_json(
         {"engine": __version__, "particulars": particulars, "seat_rows": rows, "options": options}
     ))
+
+
+def cached_estimate_body(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> bytes | None:
+    """The estimate's body if this process has it (no engine run, so cheap enough for the event loop)."""
+    return ESTIMATES.get(estimate_key(particulars, rows, options))
 
 
 def estimate_body(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> bytes:

@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from collections.abc import Iterator
+from collections.abc import AsyncIterator
 from pathlib import Path
 
+import anyio.to_thread
 from fastapi import Request
 from sqlalchemy import DateTime, Engine, MetaData, create_engine, event
 from sqlalchemy.engine import make_url
@@ -66,8 +67,11 @@ def make_engine(database_url: str) -> Engine:
         return engine
     if url.drivername == "postgresql":
         url = url.set(drivername="postgresql+psycopg")
+    # pool_size covers a worker's usual concurrency: connections beyond it (overflow) are opened and
+    # closed per request, and each PostgreSQL connect forks a backend (measured: 2.5 % of a worker's
+    # samples at 8 concurrent requests with pool_size=5, plus the fork on the database's side).
     return create_engine(
-        url, pool_pre_ping=True, pool_size=5, max_overflow=5, connect_args={"connect_timeout": 5}
+        url, pool_pre_ping=True, pool_size=16, max_overflow=8, connect_args={"connect_timeout": 5}
     )
 
 
@@ -95,13 +99,19 @@ def make_session_factory(engine: Engine) -> sessionmaker[Session]:
     return sessionmaker(bind=engine, expire_on_commit=False)
 
 
-def get_db(request: Request) -> Iterator[Session]:
-    """FastAPI dependency: one session per request, closed (rolled back if uncommitted) at the end."""
+async def get_db(request: Request) -> AsyncIterator[Session]:
+    """FastAPI dependency: one session per request, closed (rolled back if uncommitted) at the end.
+    async, so that making the session (no I/O: it connects on first use) costs no thread-pool hop.
+    Closing it talks to the database, so it runs in a thread, as FastAPI runs a sync dependency's
+    exit: shielded from cancellation (the connection goes back to the pool even if the client left)
+    and outside the pool's capacity limit (threads all waiting for a database connection must not
+    keep the one that would return it from running)."""
     session = request.app.state.session_factory()
     try:
         yield session
     finally:
-        session.close()
+        with anyio.CancelScope(shield=True):
+            await anyio.to_thread.run_sync(session.close, limiter=anyio.CapacityLimiter(1))
 
 
 def alembic_config(settings: Settings, connection=None):

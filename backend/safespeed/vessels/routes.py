@@ -4,6 +4,7 @@ import uuid
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
+from fastapi.concurrency import run_in_threadpool
 
 from .. import chart_cache
 from ..method.chart import DEFAULT_BANDS_M
@@ -148,12 +149,17 @@ def get_chart(
 
 
 @estimate_router.post("/chart", responses={200: {"content": {"application/json": {}}}})
-def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
-    """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process."""
+async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
+    """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
+    async: a cache hit is answered on the event loop, without a thread-pool hop; only an engine run
+    (seconds of CPU) goes to the pool."""
     particulars = body.particulars.model_dump()
     rows = engine.seat_rows_with_ss([r.model_dump() for r in body.seat_rows], particulars["lpp_m"])
     options = engine.resolved_options(body.options.model_dump(), particulars)
-    return Response(chart_cache.estimate_body(particulars, rows, options), media_type="application/json")
+    cached = chart_cache.cached_estimate_body(particulars, rows, options)
+    if cached is None:
+        cached = await run_in_threadpool(chart_cache.estimate_body, particulars, rows, options)
+    return Response(cached, media_type="application/json")
 
 
 @estimate_router.post("/acceleration")
