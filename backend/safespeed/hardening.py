@@ -10,11 +10,11 @@ import json
 import re
 
 from fastapi import FastAPI
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import ASGIApp, Receive, Scope, Send
 from uvicorn.middleware.proxy_headers import ProxyHeadersMiddleware
 
 from .settings import Settings
-from .web import BodySizeLimit, SecurityHeaders
+from .web import BodySizeLimit, SecurityHeaders, replaying
 
 # The deepest a real request goes is ~5 (vessel → seat_rows → row → position → value); 32 leaves room
 # for clients' wrappers while refusing the bracket bombs that exhaust the parser.
@@ -91,16 +91,7 @@ class JsonDepthLimit:
             await _send_problem(send, 400, "Bad Request", f"The JSON body is nested too deeply ({allowed}).",
                                 "body", "JSON nested too deeply", allowed)
             return
-        delivered = False
-
-        async def replay() -> Message:
-            nonlocal delivered
-            if delivered:
-                return await receive()
-            delivered = True
-            return {"type": "http.request", "body": body, "more_body": False}
-
-        await self.app(scope, replay, send)
+        await self.app(scope, replaying(body, receive), send)
 
 
 def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
