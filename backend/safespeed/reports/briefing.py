@@ -10,15 +10,13 @@ from the sheet, and the PDF identifier is the sheet's digest.
 from __future__ import annotations
 
 import datetime as dt
-from importlib import resources
 from typing import Any, Mapping
 
-from weasyprint import CSS, HTML
+from weasyprint import HTML
 
 from .. import __version__
 from ..method.constants import TIED_SEA_T1_PER_SQRT_H
 from .render import (
-    FONT_FACE_CSS,
     InMemoryFetcher,
     _environment,
     _iso_datetime,
@@ -27,6 +25,7 @@ from .render import (
     _render_lock,
     _shared_font_config,
     chart_digest,
+    shared_stylesheet,
 )
 from .texts import BRIEFING_TEXT, LANGS, TEXT
 
@@ -38,18 +37,6 @@ ROW_HEIGHT_MAX_MM = 13.0
 SHRINK_STEPS: tuple[float, ...] = (1.0, 0.85, 0.7)
 MAX_SEAT_ROWS = 24
 """The most seat rows the one-page briefing is promised to hold (with a 200-character name)."""
-
-_stylesheet: CSS | None = None
-
-
-def _briefing_stylesheet(fetcher: InMemoryFetcher) -> CSS:
-    # Parsed once, like the chart's: the font face is loaded into the shared font configuration.
-    global _stylesheet
-    if _stylesheet is None:
-        static_css = resources.files(__package__).joinpath("templates/briefing.css").read_text(encoding="utf-8")
-        _stylesheet = CSS(string=FONT_FACE_CSS + static_css, url_fetcher=fetcher, font_config=_shared_font_config())
-    return _stylesheet
-
 
 def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime | str) -> dict[str, Any]:
     """The renderer's input. briefing: the briefing API's JSON (vessel, sea, crossing speed, route, rows,
@@ -206,7 +193,7 @@ def render_briefing_pdf(sheet: Mapping[str, Any], lang: str = "ja", *, fetcher: 
     with _render_lock:
         for shrink in SHRINK_STEPS:
             document = HTML(string=_html(sheet, lang, shrink, for_pdf=True), url_fetcher=fetcher).render(
-                stylesheets=[_briefing_stylesheet(fetcher)], font_config=_shared_font_config()
+                stylesheets=[shared_stylesheet("briefing.css", fetcher)], font_config=_shared_font_config()
             )
             if len(document.pages) == 1:
                 break

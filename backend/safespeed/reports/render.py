@@ -92,7 +92,7 @@ def _environment() -> Environment:
 # renders are serialised.
 _render_lock = threading.Lock()
 _font_config: FontConfiguration | None = None
-_stylesheet: CSS | None = None
+_stylesheets: dict[str, CSS] = {}
 
 
 def _shared_font_config() -> FontConfiguration:
@@ -102,12 +102,15 @@ def _shared_font_config() -> FontConfiguration:
     return _font_config
 
 
-def _shared_stylesheet(fetcher: InMemoryFetcher) -> CSS:
-    global _stylesheet
-    if _stylesheet is None:
-        static_css = resources.files(__package__).joinpath("templates/chart.css").read_text(encoding="utf-8")
-        _stylesheet = CSS(string=FONT_FACE_CSS + static_css, url_fetcher=fetcher, font_config=_shared_font_config())
-    return _stylesheet
+def shared_stylesheet(css_name: str, fetcher: InMemoryFetcher) -> CSS:
+    """A template's stylesheet with the bundled font face, parsed once per process (the font face is
+    loaded into the shared font configuration)."""
+    stylesheet = _stylesheets.get(css_name)
+    if stylesheet is None:
+        static_css = resources.files(__package__).joinpath(f"templates/{css_name}").read_text(encoding="utf-8")
+        stylesheet = CSS(string=FONT_FACE_CSS + static_css, url_fetcher=fetcher, font_config=_shared_font_config())
+        _stylesheets[css_name] = stylesheet
+    return stylesheet
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -382,7 +385,7 @@ def render_chart_pdf(sheet: Mapping[str, Any], lang: str = "ja", *, fetcher: InM
         for shrink in SHRINK_STEPS:
             html = _html(sheet, lang, shrink, for_pdf=True)
             document = HTML(string=html, url_fetcher=fetcher).render(
-                stylesheets=[_shared_stylesheet(fetcher)], font_config=_shared_font_config()
+                stylesheets=[shared_stylesheet("chart.css", fetcher)], font_config=_shared_font_config()
             )
             if len(document.pages) == 1:
                 break
