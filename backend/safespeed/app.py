@@ -7,6 +7,8 @@ EXTENSION_MODULES (its `install(app)` runs last, e.g. to serve the browser app w
 from __future__ import annotations
 
 import importlib
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI
@@ -16,6 +18,7 @@ from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import Session, sessionmaker
 
 from . import __version__, hardening
+from .fast_lane import FastLane, PostgresReads, Reads, SessionReads
 from .accounts.deps import DbSession
 from .accounts.security import configure_password_hashing
 from .db import make_engine, make_session_factory
@@ -34,10 +37,17 @@ ROUTER_MODULES: tuple[str, ...] = (
 EXTENSION_MODULES: tuple[str, ...] = ("safespeed.spa",)
 
 
+@asynccontextmanager
+async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    yield
+    await app.state.fast_lane_reads.close()
+
+
 def create_app(settings: Settings | None = None, *, session_factory: sessionmaker[Session] | None = None) -> FastAPI:
     """session_factory: for tests that run each request inside a transaction they roll back."""
     settings = settings or get_settings()
     app = FastAPI(
+        lifespan=_lifespan,
         title="safespeed",
         version=__version__,
         summary="Lumbar-fracture-prevention bridge charts, their approval by the inspection body, and REST",
@@ -48,11 +58,14 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
     app.state.settings = settings
     configure_password_hashing(settings.password_hash_time_cost, settings.password_hash_memory_kib)
     if session_factory is None:
-        app.state.engine = make_engine(settings.database_url)
+        app.state.engine = make_engine(settings.database_url, settings.database_pool_size, settings.database_max_overflow)
         session_factory = make_session_factory(app.state.engine)
     app.state.session_factory = session_factory
 
     install_handlers(app)
+    # add_middleware wraps what is there: the fast lane goes inside the hardening stack.
+    app.state.fast_lane_reads = _fast_lane_reads(app, settings)
+    app.add_middleware(FastLane, api_prefix=API_PREFIX, reads=app.state.fast_lane_reads)
     hardening.install(app, settings, API_PREFIX)
 
     for module in ROUTER_MODULES:
@@ -77,3 +90,11 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
     for module in EXTENSION_MODULES:
         importlib.import_module(module).install(app)
     return app
+
+
+def _fast_lane_reads(app: FastAPI, settings: Settings) -> Reads:
+    """On PostgreSQL the fast lane has connections of its own; on SQLite, and with the tests' session
+    factory (a transaction rolled back after each test), it uses the application's sessions."""
+    if getattr(app.state, "engine", None) is not None and not settings.is_sqlite:
+        return PostgresReads(app.state.engine.url, settings.fast_lane_connections)
+    return SessionReads(app.state.session_factory)

@@ -59,6 +59,13 @@ def estimate_key(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any
     ))
 
 
+def estimate_inputs(request) -> tuple[dict[str, Any], list[dict], dict[str, Any]]:
+    """(particulars, seat rows with ss, resolved options) of a validated EstimateChartRequest."""
+    particulars = request.particulars.model_dump()
+    rows = engine.seat_rows_with_ss([r.model_dump() for r in request.seat_rows], particulars["lpp_m"])
+    return particulars, rows, engine.resolved_options(request.options.model_dump(), particulars)
+
+
 def cached_estimate_body(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> bytes | None:
     """The estimate's body if this process has it (no engine run, so cheap enough for the event loop)."""
     return ESTIMATES.get(estimate_key(particulars, rows, options))
@@ -117,18 +124,32 @@ def _lookup_statement(visible: str):
 _STATEMENTS: dict[bool, object] = {}
 
 
-def lookup(db, principal, vessel_id, revision_number: int | None) -> Lookup | None:
-    """The revision and its open (submitted or approved) submission's chart, if the principal may see
-    the vessel; None otherwise (the caller's full path then answers, with its 404)."""
+def lookup_statement(principal):
+    """The lookup for this kind of principal (the fast lane compiles it once per kind too)."""
     inspector = principal.is_inspector
     statement = _STATEMENTS.get(inspector)
     if statement is None:
         statement = _STATEMENTS[inspector] = _lookup_statement(_INSPECTOR_SEES if inspector else _OPERATOR_SEES)
+    return statement
+
+
+def lookup_params(principal, vessel_id, revision_number: int | None) -> dict[str, Any]:
     params = {"vessel_id": vessel_id, "number": revision_number}
-    if not inspector:
+    if not principal.is_inspector:
         params["organisation_id"] = principal.organisation_id
-    row = db.execute(statement, params).first()
+    return params
+
+
+def lookup(db, principal, vessel_id, revision_number: int | None) -> Lookup | None:
+    """The revision and its open (submitted or approved) submission's chart, if the principal may see
+    the vessel; None otherwise (the caller's full path then answers, with its 404)."""
+    row = db.execute(lookup_statement(principal), lookup_params(principal, vessel_id, revision_number)).first()
     return None if row is None else Lookup(row[0], row[1])
+
+
+def not_modified(etag: str, if_none_match: str | None) -> bool:
+    """If-None-Match names this chart (its digest names its bytes for good, so a 304 is safe)."""
+    return if_none_match is not None and etag in [tag.strip().removeprefix("W/") for tag in if_none_match.split(",")]
 
 
 def cached(found: Lookup) -> tuple[str, bytes] | None:

@@ -58,7 +58,7 @@ def new_id() -> uuid.UUID:
     return uuid.uuid4()
 
 
-def make_engine(database_url: str) -> Engine:
+def make_engine(database_url: str, pool_size: int = 8, max_overflow: int = 4) -> Engine:
     url = make_url(database_url)
     if url.get_backend_name() == "sqlite":
         # The pool hands a connection to one thread at a time; requests run in a thread pool.
@@ -67,11 +67,10 @@ def make_engine(database_url: str) -> Engine:
         return engine
     if url.drivername == "postgresql":
         url = url.set(drivername="postgresql+psycopg")
-    # pool_size covers a worker's usual concurrency: connections beyond it (overflow) are opened and
-    # closed per request, and each PostgreSQL connect forks a backend (measured: 2.5 % of a worker's
-    # samples at 8 concurrent requests with pool_size=5, plus the fork on the database's side).
+    # pool_size covers a worker's usual concurrency off the fast lane: connections beyond it (overflow)
+    # are opened and closed per request, and each PostgreSQL connect forks a backend.
     return create_engine(
-        url, pool_pre_ping=True, pool_size=16, max_overflow=8, connect_args={"connect_timeout": 5}
+        url, pool_pre_ping=True, pool_size=pool_size, max_overflow=max_overflow, connect_args={"connect_timeout": 5}
     )
 
 

@@ -141,8 +141,8 @@ def principal_from_session(db: Session, settings: Settings, session_token: str) 
 
 
 # Every REST request runs this: plain SQL built once, since SQLAlchemy's ORM statement building and
-# loading cost several times the query itself (see scripts/bench_http.py).
-_TOKEN_LOOKUP = (
+# loading cost several times the query itself (see scripts/bench_http.py). The fast lane runs it too.
+TOKEN_LOOKUP = (
     text(
         "SELECT t.id AS token_id, t.role AS role, t.last_used_at AS last_used_at, o.id AS organisation_id, "
         "o.name AS organisation_name, o.kind AS organisation_kind FROM api_tokens t "
@@ -154,22 +154,32 @@ _TOKEN_LOOKUP = (
 )
 
 
-def principal_from_token(db: Session, token: str) -> Principal | None:
-    row = db.execute(_TOKEN_LOOKUP, {"token_hash": secret_hash(token)}).first()
-    if row is None:
-        return None
+def token_lookup_params(token: str) -> dict[str, str]:
+    return {"token_hash": secret_hash(token)}
+
+
+def token_principal(row) -> tuple[Principal, bool]:
+    """The principal of a TOKEN_LOOKUP row, and whether its last-used time is due to be written."""
     token_id, role, last_used_at, organisation_id, organisation_name, organisation_kind = row
-    now = utcnow()
-    if last_used_at is None or now - last_used_at > TOKEN_LAST_USED_RESOLUTION:
-        db.execute(update(ApiToken).where(ApiToken.id == token_id).values(last_used_at=now))
-        db.commit()
-    return Principal(
+    principal = Principal(
         organisation_id=organisation_id,
         organisation_name=organisation_name,
         organisation_kind=organisation_kind,
         role=role,
         token_id=token_id,
     )
+    return principal, last_used_at is None or utcnow() - last_used_at > TOKEN_LAST_USED_RESOLUTION
+
+
+def principal_from_token(db: Session, token: str) -> Principal | None:
+    row = db.execute(TOKEN_LOOKUP, token_lookup_params(token)).first()
+    if row is None:
+        return None
+    principal, touch = token_principal(row)
+    if touch:
+        db.execute(update(ApiToken).where(ApiToken.id == principal.token_id).values(last_used_at=utcnow()))
+        db.commit()
+    return principal
 
 
 # What a token may act as: never more than reading and, for operators, editing.

@@ -143,8 +143,8 @@ def get_chart(
         hit = (view.chart.digest, view.body)
     digest, body = hit
     etag = f'"{digest}"'
-    if if_none_match is not None and etag in [tag.strip().removeprefix("W/") for tag in if_none_match.split(",")]:
-        return Response(status_code=304, headers={"ETag": etag})  # a chart's digest names its bytes for good
+    if chart_cache.not_modified(etag, if_none_match):
+        return Response(status_code=304, headers={"ETag": etag})
     return Response(body, media_type="application/json", headers={"ETag": etag})
 
 
@@ -153,12 +153,10 @@ async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal
     """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
     async: a cache hit is answered on the event loop, without a thread-pool hop; only an engine run
     (seconds of CPU) goes to the pool."""
-    particulars = body.particulars.model_dump()
-    rows = engine.seat_rows_with_ss([r.model_dump() for r in body.seat_rows], particulars["lpp_m"])
-    options = engine.resolved_options(body.options.model_dump(), particulars)
-    cached = chart_cache.cached_estimate_body(particulars, rows, options)
+    inputs = chart_cache.estimate_inputs(body)
+    cached = chart_cache.cached_estimate_body(*inputs)
     if cached is None:
-        cached = await run_in_threadpool(chart_cache.estimate_body, particulars, rows, options)
+        cached = await run_in_threadpool(chart_cache.estimate_body, *inputs)
     return Response(cached, media_type="application/json")
 
 
