@@ -14,11 +14,14 @@ x-app: &app
     SAFESPEED_PUBLIC_BASE_URL: ${SAFESPEED_PUBLIC_BASE_URL:-https://safespeed.example}
     # The proxy's address range, so that X-Forwarded-Proto/-For are believed from it only.
     SAFESPEED_FORWARDED_ALLOW_IPS: ${SAFESPEED_FORWARDED_ALLOW_IPS:-172.16.0.0/12}
+    # Each worker holds up to 18 PostgreSQL connections (docs/deploy.md): replicas × workers × 18 must
+    # stay under the db's max_connections below.
     SAFESPEED_WORKERS: ${SAFESPEED_WORKERS:-4}
 
 services:
   db:
     image: postgres:16-bookworm
+    command: ["postgres", "-c", "max_connections=200"]  # two app replicas of 4 workers, and headroom
     environment:
       POSTGRES_DB: safespeed
       POSTGRES_USER: safespeed

@@ -5,7 +5,8 @@ PostgreSQL database (created on the server the tests use, 127.0.0.1:5432, and dr
 SQLite if that server is unreachable), authenticated with a bearer token like a safety-management
 system. Endpoints: POST /api/v1/estimate/chart (the live editor and SMS), GET /api/v1/vessels/{id}/chart
 and, for throughput, the PDF sheet. Each is warmed first, so the per-process chart caches are hot:
-that is the steady state the targets are about (a cold chart costs one engine run, see bench.py).
+that is the steady state the targets are about (a cold chart costs one engine run, see bench.py), and
+the state in which the fast lane (safespeed/fast_lane.py) answers the two chart endpoints.
 
 Environment: BENCH_HTTP_WORKERS (default 2, one per core here), BENCH_HTTP_SECONDS (default 10),
 BENCH_HTTP_CONNECTIONS (default 16)."""

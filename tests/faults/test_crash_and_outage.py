@@ -133,11 +133,18 @@ def test_a_stopped_database_is_503_and_service_recovers_by_itself(private_postgr
         created = client.post(f"{API}/vessels", json=_body("before the outage", 3))
         assert created.status_code == 201
         vessel_id = created.json()["id"]
+        chart_url = f"{API}/vessels/{vessel_id}/chart"
+        estimate = {k: v for k, v in _body("estimate", 3).items() if k in ("particulars", "seat_rows")}
+        # Twice each: the second is answered from the warm caches by the fast lane's own connections.
+        charts = [client.get(chart_url) for _ in range(2)]
+        estimates = [client.post(f"{API}/estimate/chart", json=estimate) for _ in range(2)]
+        assert {r.status_code for r in charts + estimates} == {200}
+        assert charts[0].content == charts[1].content and estimates[0].content == estimates[1].content
 
         private_postgres.stop()
         try:
             for method, path, body in (("GET", "/readyz", None), ("GET", f"{API}/vessels", None),
-                                       ("GET", f"{API}/vessels/{vessel_id}/chart", None),
+                                       ("GET", chart_url, None), ("POST", f"{API}/estimate/chart", estimate),
                                        ("POST", f"{API}/vessels", _body("during the outage", 2))):
                 started = time.monotonic()
                 response = client.request(method, path, json=body)
@@ -155,6 +162,9 @@ def test_a_stopped_database_is_503_and_service_recovers_by_itself(private_postgr
             time.sleep(0.5)
         vessels = client.get(f"{API}/vessels").json()
         assert [v["name"] for v in vessels["items"]] == ["before the outage"]
+        for _ in range(2):  # the fast lane's dead connections are dropped and made anew
+            assert client.get(chart_url).content == charts[0].content
+            assert client.post(f"{API}/estimate/chart", json=estimate).content == estimates[0].content
         assert client.post(f"{API}/vessels", json=_body("after the outage", 2)).status_code == 201
     assert "Traceback" not in server.log()
 
