@@ -11,9 +11,10 @@ from __future__ import annotations
 import asyncio
 import datetime as dt
 import uuid
-from collections.abc import Iterator
+from collections.abc import Coroutine, Iterator
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any, TypeVar
 
-import anyio
 import psycopg
 import pytest
 from sqlalchemy import create_engine, text, update
@@ -24,7 +25,14 @@ from safespeed.fast_lane import PostgresReads
 from tests.conftest import Factory, exship1_vessel_body, private_postgres_database, service_settings
 
 API = "/api/v1"
+T = TypeVar("T")
 ESTIMATE = {k: v for k, v in exship1_vessel_body().items() if k in ("particulars", "seat_rows")}
+
+
+def _run(coroutine: Coroutine[Any, Any, T]) -> T:
+    """asyncio.run in a thread of its own: the browser tests' Playwright keeps a loop running in this one."""
+    with ThreadPoolExecutor(1) as thread:
+        return thread.submit(asyncio.run, coroutine).result()
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +56,7 @@ def deployed_factory(deployed_postgres_url) -> Iterator[Factory]:
     yield made
     made.close()
     db.close()
-    anyio.run(app.state.fast_lane_reads.close)
+    _run(app.state.fast_lane_reads.close())
     app.state.engine.dispose()
 
 
@@ -263,7 +271,7 @@ def test_a_burst_waits_for_the_few_connections_and_never_opens_more(deployed_fac
         finally:
             await reads.close()
 
-    answers, idle, waiting = asyncio.run(burst())
+    answers, idle, waiting = _run(burst())
     assert answers == [True] * 20 and made == [1, 2] and idle == 2 and waiting == 0
     assert reads.opened == 0 and reads.idle == []
 
@@ -291,7 +299,7 @@ def test_a_request_waits_a_bounded_time_then_takes_the_full_path(deployed_factor
         finally:
             await reads.close()
 
-    assert asyncio.run(scenario()) == [False, True, "held", True, 1, 0]
+    assert _run(scenario()) == [False, True, "held", True, 1, 0]
 
 
 def test_a_dropped_connection_makes_way_for_a_waiter_and_cancelled_waiters_leave_no_trace(deployed_factory):
@@ -320,4 +328,4 @@ def test_a_dropped_connection_makes_way_for_a_waiter_and_cancelled_waiters_leave
             await reads.close()
 
     # The failed connection is closed; its place goes to the live waiter, which makes a new one.
-    assert asyncio.run(scenario()) == [2, None, True, 1, 1, 0]
+    assert _run(scenario()) == [2, None, True, 1, 1, 0]
