@@ -209,15 +209,17 @@ class PostgresReads:
 
 
 def _bearer(scope: Scope) -> tuple[str | None, str | None]:
-    """(bearer token or None, If-None-Match or None) of a request."""
-    token = if_none_match = None
+    """(bearer token or None, If-None-Match or None) of a request; the first of each header, as the routes read them."""
+    authorization = if_none_match = None
     for name, value in scope["headers"]:
-        if name == b"authorization":
-            scheme, _, secret = value.decode("latin-1").partition(" ")
-            token = secret.strip() if scheme.lower() == "bearer" and secret.strip() else None
-        elif name == b"if-none-match":
+        if name == b"authorization" and authorization is None:
+            authorization = value.decode("latin-1")
+        elif name == b"if-none-match" and if_none_match is None:
             if_none_match = value.decode("latin-1")
-    return token, if_none_match
+    if authorization is None:
+        return None, if_none_match
+    scheme, _, secret = authorization.partition(" ")
+    return (secret.strip() if scheme.lower() == "bearer" and secret.strip() else None), if_none_match
 
 
 class FastLane:

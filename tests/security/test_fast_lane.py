@@ -161,6 +161,10 @@ def test_other_tenants_revoked_tokens_and_inspectors_before_submission_get_the_r
     forged = lane.anonymous()
     forged.headers["Authorization"] = f"Bearer {created['token']}x"
     assert forged.get(url).status_code == 401 and forged.post(f"{API}/estimate/chart", json=ESTIMATE).status_code == 401
+    # Two Authorization headers: the first decides, on both paths (here another tenant's token).
+    twice = lane.anonymous().get(url, headers=[("Authorization", other_tenant.headers["Authorization"]),
+                                               ("Authorization", f"Bearer {created['token']}")])
+    assert twice.status_code == 404
     assert dict(fast_lane.ANSWERED) == before
 
     assert admin.delete(f"{API}/tokens/{created['id']}").status_code == 204
