@@ -8,6 +8,7 @@ packages=(
   poppler-utils           # pdftotext / pdftoppm in the PDF tests
   chromium                # the browser tests (Playwright drives /usr/bin/chromium)
   fonts-noto-cjk          # Japanese glyphs for Chromium in the browser tests
+  postgresql              # the server: the tests' database, and initdb/pg_ctl for the fault tests
   postgresql-client       # pg_isready in CI
   wrk                     # HTTP load generator for `make bench` (scripts/bench_http.py)
 )
