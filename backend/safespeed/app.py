@@ -18,10 +18,10 @@ from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import Session, sessionmaker
 
 from . import __version__, hardening
-from .fast_lane import FastLane, PostgresReads, Reads, SessionReads
 from .accounts.deps import DbSession
 from .accounts.security import configure_password_hashing
 from .db import make_engine, make_session_factory
+from .fast_lane import FastLane, PostgresReads, Reads, SessionReads
 from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_handlers
 from .settings import Settings, get_settings
 

@@ -124,9 +124,8 @@ def _lookup_statement(visible: str):
 _STATEMENTS: dict[bool, object] = {}
 
 
-def lookup_statement(principal):
-    """The lookup for this kind of principal (the fast lane compiles it once per kind too)."""
-    inspector = principal.is_inspector
+def lookup_statement(inspector: bool):
+    """The lookup for an inspector's principal, or for an operator's (limited to its organisation)."""
     statement = _STATEMENTS.get(inspector)
     if statement is None:
         statement = _STATEMENTS[inspector] = _lookup_statement(_INSPECTOR_SEES if inspector else _OPERATOR_SEES)
@@ -143,7 +142,7 @@ def lookup_params(principal, vessel_id, revision_number: int | None) -> dict[str
 def lookup(db, principal, vessel_id, revision_number: int | None) -> Lookup | None:
     """The revision and its open (submitted or approved) submission's chart, if the principal may see
     the vessel; None otherwise (the caller's full path then answers, with its 404)."""
-    row = db.execute(lookup_statement(principal), lookup_params(principal, vessel_id, revision_number)).first()
+    row = db.execute(lookup_statement(principal.is_inspector), lookup_params(principal, vessel_id, revision_number)).first()
     return None if row is None else Lookup(row[0], row[1])
 
 

@@ -58,7 +58,11 @@ def new_id() -> uuid.UUID:
     return uuid.uuid4()
 
 
-def make_engine(database_url: str, pool_size: int = 8, max_overflow: int = 4) -> Engine:
+def make_engine(
+    database_url: str,
+    pool_size: int = Settings.model_fields["database_pool_size"].default,
+    max_overflow: int = Settings.model_fields["database_max_overflow"].default,
+) -> Engine:
     url = make_url(database_url)
     if url.get_backend_name() == "sqlite":
         # The pool hands a connection to one thread at a time; requests run in a thread pool.

@@ -108,17 +108,15 @@ class PostgresReads:
         self.waiters: deque[asyncio.Future[psycopg.AsyncConnection | None]] = deque()
         self._dialect = psycopg_dialect()
         self._token_sql = str(TOKEN_LOOKUP.compile(dialect=self._dialect))
-        self._lookup_sql: dict[bool, str] = {}
+        self._lookup_sql = {inspector: str(chart_cache.lookup_statement(inspector).compile(dialect=self._dialect))
+                            for inspector in (False, True)}
 
     async def chart(self, token: str, vessel_id: uuid.UUID) -> tuple[str, bytes] | None:
         async def read(connection: psycopg.AsyncConnection) -> tuple[str, bytes] | None:
             principal = await self._principal(connection, token)
             if principal is None:
                 return None
-            sql = self._lookup_sql.get(principal.is_inspector)
-            if sql is None:
-                sql = self._lookup_sql[principal.is_inspector] = str(
-                    chart_cache.lookup_statement(principal).compile(dialect=self._dialect))
+            sql = self._lookup_sql[principal.is_inspector]
             row = await (await connection.execute(sql, chart_cache.lookup_params(principal, vessel_id, None))).fetchone()
             return chart_cache.cached(chart_cache.Lookup(row[0], row[1])) if row is not None else None
 
@@ -208,18 +206,22 @@ class PostgresReads:
             await connection.close()
 
 
-def _bearer(scope: Scope) -> tuple[str | None, str | None]:
-    """(bearer token or None, If-None-Match or None) of a request; the first of each header, as the routes read them."""
-    authorization = if_none_match = None
+def _headers(scope: Scope) -> tuple[str | None, str | None, bytes]:
+    """(bearer token or None, If-None-Match or None, media type) of a request; the first of each
+    header, as the routes read them."""
+    authorization = if_none_match = content_type = None
     for name, value in scope["headers"]:
         if name == b"authorization" and authorization is None:
             authorization = value.decode("latin-1")
         elif name == b"if-none-match" and if_none_match is None:
             if_none_match = value.decode("latin-1")
-    if authorization is None:
-        return None, if_none_match
-    scheme, _, secret = authorization.partition(" ")
-    return (secret.strip() if scheme.lower() == "bearer" and secret.strip() else None), if_none_match
+        elif name == b"content-type" and content_type is None:
+            content_type = value
+    token = None
+    if authorization is not None:
+        scheme, _, secret = authorization.partition(" ")
+        token = secret.strip() if scheme.lower() == "bearer" and secret.strip() else None
+    return token, if_none_match, (content_type or b"").split(b";")[0].strip().lower()
 
 
 class FastLane:
@@ -242,7 +244,7 @@ class FastLane:
         await self.app(scope, receive, send)
 
     async def _chart(self, scope: Scope, send: Send, vessel_id: uuid.UUID) -> bool:
-        token, if_none_match = _bearer(scope)
+        token, if_none_match, _ = _headers(scope)
         hit = await self.reads.chart(token, vessel_id) if token is not None else None
         if hit is None:
             return False
@@ -257,11 +259,8 @@ class FastLane:
 
     async def _estimate(self, scope: Scope, receive: Receive, send: Send) -> Receive | None:
         """None when answered; else the receive to hand on (the body, once read, is replayed)."""
-        token, _ = _bearer(scope)
-        if token is None:
-            return receive
-        content_type = dict(scope["headers"]).get(b"content-type", b"").split(b";")[0].strip().lower()
-        if content_type != b"application/json":
+        token, _, content_type = _headers(scope)
+        if token is None or content_type != b"application/json":
             return receive
         chunks: list[bytes] = []
         while True:  # bounded: the body size limit runs outside

@@ -11,7 +11,7 @@ from __future__ import annotations
 import asyncio
 import datetime as dt
 import uuid
-from collections.abc import Coroutine, Iterator
+from collections.abc import Callable, Coroutine, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
 
@@ -257,6 +257,20 @@ def _token_reads(factory: Factory, size: int, wait_s: float) -> tuple[str, Postg
     return secret, PostgresReads(factory.app.state.engine.url, size=size, wait_s=wait_s)
 
 
+async def _holding_a_connection(reads: PostgresReads, until: asyncio.Event, outcome: Callable[[], object]) -> asyncio.Task:
+    """A task that holds one of the reads' connections until `until` is set, then ends with outcome()."""
+    held = asyncio.Event()
+
+    async def hold(connection):
+        held.set()
+        await until.wait()
+        return outcome()
+
+    task = asyncio.create_task(reads._with_connection(hold))
+    await held.wait()
+    return task
+
+
 def test_a_burst_waits_for_the_few_connections_and_never_opens_more(deployed_factory, monkeypatch):
     secret, reads = _token_reads(deployed_factory, size=2, wait_s=5.0)
     made: list[int] = []
@@ -284,16 +298,9 @@ def test_a_request_waits_a_bounded_time_then_takes_the_full_path(deployed_factor
     secret, reads = _token_reads(deployed_factory, size=1, wait_s=0.05)
 
     async def scenario() -> list[object]:
-        held, release = asyncio.Event(), asyncio.Event()
-
-        async def hold(connection):
-            held.set()
-            await release.wait()
-            return "held"
-
+        release = asyncio.Event()
         try:
-            holder = asyncio.create_task(reads._with_connection(hold))
-            await held.wait()
+            holder = await _holding_a_connection(reads, release, lambda: "held")
             started = asyncio.get_running_loop().time()
             timed_out = await reads.authenticated(secret)  # the only connection is held past wait_s
             waited_s = asyncio.get_running_loop().time() - started
@@ -310,16 +317,13 @@ def test_a_dropped_connection_makes_way_for_a_waiter_and_cancelled_waiters_leave
     secret, reads = _token_reads(deployed_factory, size=1, wait_s=5.0)
 
     async def scenario() -> list[object]:
-        held, fail = asyncio.Event(), asyncio.Event()
+        fail = asyncio.Event()
 
-        async def fails(connection):
-            held.set()
-            await fail.wait()
+        def went_away():
             raise psycopg.OperationalError("the server went away")
 
         try:
-            failing = asyncio.create_task(reads._with_connection(fails))
-            await held.wait()
+            failing = await _holding_a_connection(reads, fail, went_away)
             cancelled = asyncio.create_task(reads.authenticated(secret))
             waiting = asyncio.create_task(reads.authenticated(secret))
             await asyncio.sleep(0)

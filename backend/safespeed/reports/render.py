@@ -19,7 +19,6 @@ from typing import Any, Iterable, Mapping
 
 import segno
 from jinja2 import Environment, PackageLoader, select_autoescape
-from markupsafe import Markup
 from weasyprint import CSS, HTML
 from weasyprint.text.fonts import FontConfiguration
 from weasyprint.urls import FatalURLFetchingError, URLFetcher, URLFetcherResponse
