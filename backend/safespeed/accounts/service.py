@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import datetime as dt
+import hashlib
 import uuid
 
 from sqlalchemy import String, Uuid, bindparam, delete, func, select, text, update
@@ -79,33 +80,60 @@ def principal_for_user(user: User, csrf_token: str | None = None) -> Principal:
     )
 
 
-def _check_rate_limit(db: Session, settings: Settings, email: str, client: str) -> None:
-    since = utcnow() - dt.timedelta(seconds=settings.login_failure_window_s)
+CLIENT_KEY_MAX = 64  # login_failures.client is VARCHAR(64)
+
+
+def client_key(address: str) -> str:
+    """What the login limit stores for a client address: the address itself when it fits the column,
+    else a digest of it. A long (forwarded) address must never make the failure's insert fail, since the
+    count is what stops the next guess."""
+    if len(address) <= CLIENT_KEY_MAX and address.isascii() and address.isprintable():
+        return address
+    return "sha256:" + hashlib.sha256(address.encode("utf-8", "surrogatepass")).hexdigest()[: CLIENT_KEY_MAX - 7]
+
+
+def _too_many(settings: Settings) -> Problem:
+    return Problem(
+        429,
+        "Too Many Requests",
+        "Too many failed logins; wait before trying again.",
+        headers={"Retry-After": str(settings.login_failure_window_s)},
+    )
+
+
+def _claim_attempt(db: Session, settings: Settings, email: str, client: str) -> uuid.UUID:
+    """Record this attempt as a failure first, commit, then count (it included): the k-th attempt to
+    commit sees at least k rows, so however many run in parallel (processes, machines), at most the
+    limit get to check a password. Counting first and inserting after the check let 27 of 40 parallel
+    guesses through. A refused attempt takes its row back (it checked nothing, so it must not lengthen
+    the lockout without bound); an allowed one keeps it, and a right password clears the e-mail's rows."""
+    now = utcnow()
+    since = now - dt.timedelta(seconds=settings.login_failure_window_s)
+    # Failures older than the window count for nothing; dropping them keeps the table small.
+    db.execute(delete(LoginFailure).where(LoginFailure.email == email, LoginFailure.at <= since))
+    attempt = LoginFailure(email=email, client=client, at=now)
+    db.add(attempt)
+    db.commit()
     by_email = db.scalar(select(func.count()).select_from(LoginFailure).where(LoginFailure.email == email, LoginFailure.at > since))
     by_client = db.scalar(
         select(func.count()).select_from(LoginFailure).where(LoginFailure.client == client, LoginFailure.at > since)
     )
-    if by_email >= settings.login_max_failures_per_email or by_client >= settings.login_max_failures_per_client:
-        raise Problem(
-            429,
-            "Too Many Requests",
-            "Too many failed logins; wait before trying again.",
-            headers={"Retry-After": str(settings.login_failure_window_s)},
-        )
+    db.commit()
+    if by_email > settings.login_max_failures_per_email or by_client > settings.login_max_failures_per_client:
+        db.execute(delete(LoginFailure).where(LoginFailure.id == attempt.id))
+        db.commit()
+        raise _too_many(settings)
+    return attempt.id
 
 
 def login(db: Session, settings: Settings, email: str, password: str, client: str, old_session_token: str | None) -> tuple[User, str]:
     """Check the password (rate-limited per e-mail and per client) and open a new session; returns
     the user and the new session token. Any session the browser had is ended (rotation)."""
     email = normalise_email(email)
-    _check_rate_limit(db, settings, email, client)
+    _claim_attempt(db, settings, email, client_key(client))
     user = db.scalar(select(User).where(User.email == email))
     password_ok = verify_password(user.password_hash if user else None, password)
     if user is None or not user.active or not password_ok:
-        # Failures older than the window count for nothing; dropping them keeps the table small.
-        db.execute(delete(LoginFailure).where(LoginFailure.email == email, LoginFailure.at <= utcnow() - dt.timedelta(seconds=settings.login_failure_window_s)))
-        db.add(LoginFailure(email=email, client=client))
-        db.commit()
         raise Problem(401, "Unauthorized", "Wrong e-mail or password.")
     if needs_rehash(user.password_hash):
         user.password_hash = hash_password(password)
@@ -122,7 +150,7 @@ def login(db: Session, settings: Settings, email: str, password: str, client: st
         )
     )
     record(db, principal_for_user(user), "session.login", "user", user.id, organisation_id=user.organisation_id,
-           after={"client": client})
+           after={"client": client_key(client)})
     db.commit()
     return user, token
 
