@@ -93,7 +93,9 @@ def cmd_reissue_charts(args: argparse.Namespace) -> int:
 def _serve(host: str, port: int, workers: int) -> int:
     import uvicorn
 
-    uvicorn.run("safespeed.app:create_app", factory=True, host=host, port=port, workers=workers, proxy_headers=True)
+    # The app believes X-Forwarded-* from SAFESPEED_FORWARDED_ALLOW_IPS only (hardening.install); uvicorn's
+    # own proxy_headers would trust loopback whatever that setting says.
+    uvicorn.run("safespeed.app:create_app", factory=True, host=host, port=port, workers=workers, proxy_headers=False)
     return 0
 
 
