@@ -6,7 +6,7 @@ import pytest
 from safespeed.method import ChartRequest, Criterion, Hull, SeatRow, build_chart, build_charts
 
 
-def fleet(n: int, seed: int = 7) -> list[ChartRequest]:
+def fleet(n: int, seed: int = 7, fn_max: float = 10.0) -> list[ChartRequest]:
     rng = np.random.default_rng(seed)
     requests = []
     for i in range(n):
@@ -14,8 +14,10 @@ def fleet(n: int, seed: int = 7) -> list[ChartRequest]:
         seats = [SeatRow(float(s), str(k)) for k, s in enumerate(np.sort(rng.uniform(3, 9, 3 + i % 4))[::-1])]
         bands = (0.5, 1.0, 1.5, 2.0) if i % 3 else (0.75, 1.25, 2.5)
         periods = None if i % 5 else [3.0 + 0.5 * j for j in range(len(bands))]
+        # JCI-2014 mode's raw quartics go negative past Fn 1.36 (refused, R5): its fleet stays below.
+        service = min(rng.uniform(20, 45), fn_max * (9.807 * lpp) ** 0.5 * 3600 / 1852)
         requests.append(
-            ChartRequest(Hull(lpp, lpp / rng.uniform(3, 6), rng.uniform(10, 30)), seats, rng.uniform(20, 45),
+            ChartRequest(Hull(lpp, lpp / rng.uniform(3, 6), rng.uniform(10, 30)), seats, service,
                          bands_m=bands, band_t1_s=periods)
         )
     return requests
@@ -44,7 +46,7 @@ def assert_same_chart(a: dict, b: dict) -> None:
 
 @pytest.mark.parametrize("mode", ["exact", "jci2014"])
 def test_batch_equals_single(mode):
-    requests = fleet(40)
+    requests = fleet(40, fn_max=1.2 if mode == "jci2014" else 10.0)
     batch = build_charts(requests, mode=mode)
     for request, chart in zip(requests, batch):
         single = build_chart(request.hull, request.seats, request.service_speed_kn, bands_m=request.bands_m,

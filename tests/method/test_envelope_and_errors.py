@@ -118,8 +118,10 @@ def test_lpp_over_b_outside_the_envelope_but_sane_is_flagged():
     assert vertical_acceleration(Hull(20.0, 2.0, 12.5), 8, 20, 1.0).flags() == ["lpp_over_b"]
 
 
-def test_extremely_long_waves_give_no_acceleration_not_nan():
-    # λ/Lpp in the thousands: exp(−C·x) underflows for every reference hull.
-    r = vertical_acceleration(Hull(13.0, 4.0, 12.5), 8.0, 20.0, 2.0, t1_s=400.0)
-    assert np.isfinite(r.down.max_1000_g) and float(r.down.max_1000_g) == 0.0
-    assert {"t1_s", "wavelength_m"} <= set(r.flags())
+def test_extremely_long_waves_are_refused_not_zero():
+    # λ/Lpp in the thousands: exp(−C·x) underflows for every reference hull, so the method's mean
+    # amplitude is 0 G: outside its domain (R5), not a calm sea.
+    with pytest.raises(InvalidInput) as err:
+        vertical_acceleration(Hull(13.0, 4.0, 12.5), 8.0, 20.0, 2.0, t1_s=400.0)
+    assert err.value.parameter == "t1_s" and err.value.value == pytest.approx(400.0)
+    assert err.value.allowed.startswith("<= 97.9 s")

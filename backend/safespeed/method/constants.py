@@ -28,3 +28,8 @@ FN_SECANT_FROM: Final = 0.85
 C_FLOOR: Final = 0.05
 
 EULER_GAMMA: Final = 0.5772
+
+# Envelope limits the method's domain (domain.py) is derived from, as well as the flags (envelope.py).
+ENVELOPE_LPP_MIN_M: Final = 13.0
+ENVELOPE_SPEED_MAX_KN: Final = 45.0
+ENVELOPE_WAVELENGTH_MAX_M: Final = 81.0

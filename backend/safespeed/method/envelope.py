@@ -7,7 +7,15 @@ from typing import Final
 
 import numpy as np
 
-from .constants import FN_DATA_MAX, G_MPS2, KN_TO_MPS, WAVELENGTH_PER_T1_SQ
+from .constants import (
+    ENVELOPE_LPP_MIN_M,
+    ENVELOPE_SPEED_MAX_KN,
+    ENVELOPE_WAVELENGTH_MAX_M,
+    FN_DATA_MAX,
+    G_MPS2,
+    KN_TO_MPS,
+    WAVELENGTH_PER_T1_SQ,
+)
 from .hull import Hull
 
 
@@ -25,13 +33,13 @@ class Limit:
 LIMITS: Final[dict[str, Limit]] = {
     limit.code: limit
     for limit in (
-        Limit("lpp_m", 13.0, 25.0, "m", "Lpp outside 13–25 m", "Lppが13〜25 mの範囲外"),
+        Limit("lpp_m", ENVELOPE_LPP_MIN_M, 25.0, "m", "Lpp outside 13–25 m", "Lppが13〜25 mの範囲外"),
         Limit("lpp_over_b", 3.0, 6.0, "", "Lpp/B outside 3–6", "Lpp/Bが3〜6の範囲外"),
         Limit("deadrise_deg", 10.0, 30.0, "deg", "deadrise outside 10–30°", "デッドライズ角が10〜30°の範囲外"),
-        Limit("speed_kn", 0.0, 45.0, "kn", "speed above 45 kn", "速力が45ノット超"),
+        Limit("speed_kn", 0.0, ENVELOPE_SPEED_MAX_KN, "kn", "speed above 45 kn", "速力が45ノット超"),
         Limit("hs_m", None, 3.0, "m", "wave height above 3.0 m", "有義波高が3.0 m超"),
         Limit("t1_s", None, 7.22, "s", "mean wave period above 7.22 s", "平均波周期が7.22秒超"),
-        Limit("wavelength_m", None, 81.0, "m", "wavelength above 81 m", "波長が81 m超"),
+        Limit("wavelength_m", None, ENVELOPE_WAVELENGTH_MAX_M, "m", "wavelength above 81 m", "波長が81 m超"),
         Limit(
             "froude_extrapolated",
             None,

@@ -12,57 +12,14 @@ from typing import Literal
 import numpy as np
 
 from . import constants as k
-from .coefficients import HULLS, TABLE_4_2_7
+from .coefficients import HULLS, SpeedRange, coefficients
+from .domain import out_of_domain
 from .envelope import condition_masks, flags_at, froude_number, hull_flags
 from .errors import require
 from .hull import Hull
 
 Direction = Literal["down", "up"]
-SpeedRange = Literal["extended", "raw"]
-"""extended: secant past Fn 1.36 (default); raw: the quartics as printed (JCI 2014 compatibility)."""
-
-
-_POWERS = np.arange(4, -1, -1)
-
-
-def _coefficient_matrix(direction: str) -> np.ndarray:
-    """Quartic coefficients, one column per (hull, B|C): shape (5, 2·len(HULLS))."""
-    return np.array([TABLE_4_2_7[(direction, hull, name)] for hull in HULLS for name in ("B", "C")]).T
-
-
-_MATRIX = {direction: _coefficient_matrix(direction) for direction in ("down", "up")}
-_IS_C = np.array([name == "C" for _ in HULLS for name in ("B", "C")])
-
-
-def _secant_lines(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    at_from = (k.FN_SECANT_FROM ** _POWERS) @ matrix
-    at_max = (k.FN_DATA_MAX ** _POWERS) @ matrix
-    return at_max, (at_max - at_from) / (k.FN_DATA_MAX - k.FN_SECANT_FROM)
-
-
-_SECANTS = {direction: _secant_lines(matrix) for direction, matrix in _MATRIX.items()}
-
-
-def coefficients(direction: Direction, fn: np.ndarray, speed_range: SpeedRange = "extended") -> np.ndarray:
-    """B and C of every reference hull at Froude number fn: shape fn.shape + (8,), ordered
-    (A.B, A.C, B.B, B.C, C.B, C.C, LI.B, LI.C). All sixteen quartics at once by Horner's rule,
-    because this is the inner loop of every inverse problem."""
-    fn = np.asarray(fn, dtype=float)[..., None]
-    matrix = _MATRIX[direction]
-    values = matrix[0] * fn + matrix[1]
-    for row in matrix[2:]:
-        values = values * fn + row
-    if speed_range == "raw":
-        return values
-    beyond_range = fn > k.FN_DATA_MAX
-    if not np.any(beyond_range):
-        return values
-    at_max, slope = _SECANTS[direction]
-    beyond = at_max + slope * (fn - k.FN_DATA_MAX)
-    beyond = np.where(_IS_C, np.maximum(beyond, k.C_FLOOR), beyond)
-    return np.where(beyond_range, beyond, values)
-
-
+__all__ = ["SpeedRange", "coefficients"]  # re-exported: callers of the forward method use them
 def _reference_amplitudes(
     direction: Direction, fn: np.ndarray, x: np.ndarray, speed_range: SpeedRange
 ) -> np.ndarray:
@@ -121,14 +78,20 @@ def _mean_amplitude_g(
         nondimensional = nondimensional * k.IMPACT_MITIGATION_FACTOR
     if tied or mitigation:
         # Tied sea: H = x·Lpp/K0, so both branches are A'·H/Lpp.
-        return nondimensional * (x / k.K0 if tied else hs_m / hull.lpp_m)
-    # Independent sea, no mitigation: the report's rule, discontinuous at H = 0.9·H_tied.
-    h_tied = (period / k.TIED_SEA_T1_PER_SQRT_H) ** 2
-    return np.where(
-        hs_m < k.IMPACT_MITIGATION_FACTOR * h_tied,
-        nondimensional * hs_m / hull.lpp_m,
-        nondimensional * hs_m**2 / (hull.lpp_m * h_tied),
-    )
+        mean = nondimensional * (x / k.K0 if tied else hs_m / hull.lpp_m)
+    else:
+        # Independent sea, no mitigation: the report's rule, discontinuous at H = 0.9·H_tied.
+        h_tied = (period / k.TIED_SEA_T1_PER_SQRT_H) ** 2
+        mean = np.where(
+            hs_m < k.IMPACT_MITIGATION_FACTOR * h_tied,
+            nondimensional * hs_m / hull.lpp_m,
+            nondimensional * hs_m**2 / (hull.lpp_m * h_tied),
+        )
+    # R5: a mean amplitude ≤ 0 (or not finite) is outside the method's domain, never a number.
+    error = out_of_domain(hull, direction, fn, x, mean, speed_range, "hs_m" if tied else "t1_s")
+    if error is not None:
+        raise error
+    return mean
 
 
 def mean_amplitude_g(

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .domain import require_deadrise_in_domain
 from .errors import InvalidInput, require
 
 LPP_OVER_B_SANE = (0.25, 30.0)
@@ -21,6 +22,7 @@ class Hull:
         object.__setattr__(self, "lpp_m", float(require("lpp_m", self.lpp_m, gt=0)))
         object.__setattr__(self, "beam_m", float(require("beam_m", self.beam_m, gt=0)))
         object.__setattr__(self, "deadrise_deg", float(require("deadrise_deg", self.deadrise_deg, ge=0, lt=90)))
+        require_deadrise_in_domain(self.deadrise_deg)
         # The envelope (3–6) is flagged, not refused; outside these no craft exists, and a beam of
         # 1e-308 m would overflow Lpp/B to infinity.
         low, high = LPP_OVER_B_SANE

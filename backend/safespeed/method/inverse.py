@@ -7,6 +7,7 @@ reproduces the published charts: a 5-kn grid with linear interpolation and the r
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Literal
 
@@ -42,6 +43,17 @@ class SpeedLimits:
     """Highest speed evaluated to find it (for the Fn > 1.36 flag)."""
 
 
+@contextmanager
+def _speed_named(parameter: str):
+    """The forward method names `speed_kn`; here the speeds searched are bounded by `parameter`."""
+    try:
+        yield
+    except InvalidInput as exc:
+        if exc.parameter != "speed_kn":
+            raise
+        raise InvalidInput(parameter, exc.value, exc.allowed) from None
+
+
 def limit_speed(
     hull: Hull | Hulls,
     ss: np.ndarray | float,
@@ -57,6 +69,11 @@ def limit_speed(
     """Limit speed per (ss, H), broadcast over both (and over the hulls and service speeds when those
     are arrays); tied sea unless t1_s is given. The search runs from search_from_kn (default 0) up to
     the service speed; a criterion already reached at its start gives search_from_kn."""
+    with _speed_named("service_speed_kn"):
+        return _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, mode, search_from_kn)
+
+
+def _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, mode, search_from_kn) -> SpeedLimits:
     ss_a = validate_station(ss)
     hs = require("hs_m", hs_m, gt=0.0)
     service = require("service_speed_kn", service_speed_kn, gt=0.0)

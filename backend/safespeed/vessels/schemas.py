@@ -10,11 +10,13 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, Field, StrictBool
 
 from ..api_types import FiniteFloat, RequestModel, WholeNumber
+from ..method.domain import DEADRISE_DOMAIN_DEG
 
 LppM = Annotated[FiniteFloat, Field(gt=0, le=500)]
 BeamM = Annotated[FiniteFloat, Field(gt=0, le=100)]
-# 50°: far past any planing hull (deep-V ~25°, the method's envelope 10–30°); 89° is a wall, not a bottom.
-DeadriseDeg = Annotated[FiniteFloat, Field(ge=0, le=50)]
+# The method's domain (R5): outside it the deadrise correction gives a negative G for some sea and speed
+# of the envelope. It contains the envelope 10–30° (flagged, not refused) and any real planing hull.
+DeadriseDeg = Annotated[FiniteFloat, Field(ge=DEADRISE_DOMAIN_DEG[0], le=DEADRISE_DOMAIN_DEG[1])]
 SpeedKn = Annotated[FiniteFloat, Field(gt=0, le=100)]
 MinSpeedKn = Annotated[FiniteFloat, Field(ge=0, le=100)]
 Station = Annotated[FiniteFloat, Field(ge=0, le=10)]
