@@ -16,6 +16,10 @@ speed = st.floats(0.0, 45.0)
 height = st.floats(0.05, 3.0)
 
 
+def breaking_height_m(t1_s):
+    return 9.807 * t1_s**2 / (2 * np.pi) / 7.0
+
+
 @st.composite
 def hulls(draw, lb=lb, beta=beta):
     length = draw(lpp)
@@ -56,7 +60,7 @@ def test_deadrise_extrapolation_dips_are_small(hull, ss, hs_m):
 @given(hulls(), station, speed, st.floats(2.0, 7.22), st.booleans())
 def test_downward_acceleration_rises_with_wave_height_at_fixed_period(hull, ss, speed_kn, t1_s, mitigation):
     h_tied = (t1_s / 3.86) ** 2
-    heights = np.linspace(0.05, 3.0, 120)
+    heights = np.linspace(0.05, min(3.0, float(breaking_height_m(t1_s))), 120)  # steeper seas break (R4)
     down = vertical_acceleration(hull, ss, speed_kn, heights, t1_s, mitigation=mitigation).down.max_1000_g
     if mitigation:
         assert np.all(np.diff(down) > 0.0)

@@ -21,10 +21,10 @@ from .constants import (
     WAVELENGTH_PER_T1_SQ,
 )
 from .criteria import Criterion
-from .envelope import LIMITS, hull_flags
+from .envelope import LIMITS, hull_flags, steep_sea
 from .errors import InvalidInput, require
 from .exposure import encounter_frequency_rad_s
-from .forward import mean_amplitude_g
+from .forward import mean_amplitude_g, require_unbroken_sea
 from .hull import Hull, Hulls
 from .impact import seat_impacts
 from .inverse import MODES, Mode, limit_speed, limit_wave_height
@@ -167,6 +167,8 @@ def sea_flags(hs_m: float, t1_s: float) -> list[str]:
         flags.append("t1_s")
     if WAVELENGTH_PER_T1_SQ * t1_s * t1_s > LIMITS["wavelength_m"].high:
         flags.append("wavelength_m")
+    if steep_sea(hs_m, t1_s):
+        flags.append("steep_sea")
     return flags
 
 
@@ -213,6 +215,7 @@ class ChartRequest:
             periods = require("band_t1_s", list(self.band_t1_s), gt=0.0)
             if periods.shape != (len(bands),):
                 raise InvalidInput("band_t1_s", list(self.band_t1_s), f"one period per band ({len(bands)})")
+            require_unbroken_sea(bands, periods, "band_t1_s")  # the band's highest sea is its steepest
             object.__setattr__(self, "band_t1_s", [float(t) for t in periods])
         object.__setattr__(self, "service_speed_kn", service)
         object.__setattr__(self, "min_speed_kn", minimum)

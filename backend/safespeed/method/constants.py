@@ -1,11 +1,18 @@
 """Physical and method constants (SPEC §1, §3, §8)."""
 
+import math
 from typing import Final
 
 G_MPS2: Final = 9.807  # the report's g; reproduces its printed Froude numbers to 1e-7
+
 KN_TO_MPS: Final = 1852.0 / 3600.0
 WAVELENGTH_PER_T1_SQ: Final = 1.56  # deep-water λ = g·T²/2π ≈ 1.56·T² [m]
 TIED_SEA_T1_PER_SQRT_H: Final = 3.86  # tank steepness: T1 = 3.86·√H
+# Sea physics (R4): the deep-water λ = g·T1²/2π (1.5613·T1², of which the method's 1.56 is the rounding).
+DEEP_WATER_WAVELENGTH_PER_T1_SQ: Final = G_MPS2 / (2.0 * math.pi)
+BREAKING_STEEPNESS: Final = 1.0 / 7.0  # Stokes/Michell limit H/λ of a deep-water wave
+# The tank data's tied sea, H/λ with the same λ: 2π/(g·3.86²) ≈ 1/23.26. Steeper seas are flagged.
+TIED_SEA_STEEPNESS: Final = 1.0 / (TIED_SEA_T1_PER_SQRT_H**2 * DEEP_WATER_WAVELENGTH_PER_T1_SQ)
 K0: Final = TIED_SEA_T1_PER_SQRT_H**2 * WAVELENGTH_PER_T1_SQ  # 23.243376
 
 # Reference hulls' Lpp/B and deadrise (Table 4-2-5, the values the report's numbers use).

@@ -14,6 +14,8 @@ from .constants import (
     FN_DATA_MAX,
     G_MPS2,
     KN_TO_MPS,
+    TIED_SEA_T1_PER_SQRT_H,
+    TIED_SEA_STEEPNESS,
     WAVELENGTH_PER_T1_SQ,
 )
 from .hull import Hull
@@ -49,6 +51,24 @@ LIMITS: Final[dict[str, Limit]] = {
             "フルード数が1.36超：水槽試験データ範囲外の外挿",
         ),
         Limit("limit_hs_above_3m", None, 3.0, "m", "limit wave height above 3.0 m", "限界波高が3.0 m超"),
+        # H/λ with λ = g·T1²/2π above the tank's tied sea (T1 < 3.86·√H): waves steeper than any tested.
+        Limit(
+            "steep_sea",
+            None,
+            TIED_SEA_STEEPNESS,
+            "",
+            "sea steeper than the tank data (T1 below 3.86·√H1/3)",
+            "波形勾配が水槽試験データより急（T1が3.86·√H1/3未満）",
+        ),
+        # Not an input limit: the seat-impact model's own range (impact.py), shown the same way.
+        Limit(
+            "impact_model_range",
+            None,
+            None,
+            "",
+            "seat impact beyond the lift-off model's range: treated as dangerous, no impact velocity given",
+            "着座衝撃が浮き上がりモデルの適用範囲外：危険として扱い、衝突速度は示さない",
+        ),
     )
 }
 
@@ -66,6 +86,16 @@ def _outside(code: str, value: np.ndarray) -> np.ndarray:
 def _outside_scalar(code: str, value: float) -> bool:
     limit = LIMITS[code]
     return (limit.low is not None and value < limit.low) or (limit.high is not None and value > limit.high)
+
+
+# Relative: a tied sea computed as T1 = 3.86·√H must not flag itself by a rounding of the last digit.
+_STEEP_TOLERANCE = 1e-9
+
+
+def steep_sea(hs_m, t1_s):
+    """Where the sea is steeper than the tank data's tied sea. Both sides use the same λ (g·T1²/2π), so
+    this is T1 < 3.86·√H whichever constant λ/T1² is taken as."""
+    return np.asarray(t1_s) < TIED_SEA_T1_PER_SQRT_H * np.sqrt(hs_m) * (1.0 - _STEEP_TOLERANCE)
 
 
 def hull_flags(hull: Hull) -> list[str]:
@@ -89,6 +119,7 @@ def condition_masks(
         "hs_m": _outside("hs_m", hs_m),
         "t1_s": _outside("t1_s", t1_s),
         "wavelength_m": _outside("wavelength_m", wavelength_m),
+        "steep_sea": steep_sea(hs_m, t1_s),
         "froude_extrapolated": _outside("froude_extrapolated", froude_number(speed_kn, hull.lpp_m)),
     }
     return {code: np.broadcast_to(mask, shape) for code, mask in masks.items()}

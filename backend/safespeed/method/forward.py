@@ -6,6 +6,7 @@ and get arrays back. Units: knots and metres at the call, G out; SI inside.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -15,7 +16,7 @@ from . import constants as k
 from .coefficients import HULLS, SpeedRange, coefficients
 from .domain import out_of_domain
 from .envelope import condition_masks, flags_at, froude_number, hull_flags
-from .errors import require
+from .errors import InvalidInput, require
 from .hull import Hull
 
 Direction = Literal["down", "up"]
@@ -57,6 +58,26 @@ def station_ratio(direction: Direction, ss: np.ndarray) -> np.ndarray:
 
 def tied_sea_period_s(hs_m: np.ndarray | float) -> np.ndarray:
     return k.TIED_SEA_T1_PER_SQRT_H * np.sqrt(np.asarray(hs_m, dtype=float))
+
+
+def breaking_period_s(hs_m: np.ndarray | float) -> np.ndarray:
+    """Shortest mean period at which a sea of H1/3 hs_m does not break: H/λ = 1/7, λ = g·T1²/2π."""
+    return np.sqrt(np.asarray(hs_m, dtype=float) / (k.BREAKING_STEEPNESS * k.DEEP_WATER_WAVELENGTH_PER_T1_SQ))
+
+
+def require_unbroken_sea(hs_m: np.ndarray, t1_s: np.ndarray, parameter: str = "t1_s") -> None:
+    """R4: an independent H1/3 and T1 steeper than H/λ = 1/7 is no sea (it breaks): refused, naming the
+    period and the shortest allowed for that height."""
+    hs, t1 = np.broadcast_arrays(np.asarray(hs_m, dtype=float), np.asarray(t1_s, dtype=float))
+    minimum = breaking_period_s(hs)
+    broken = t1 < minimum * (1.0 - 1e-12)  # a sea exactly at the limit, rounded, is not broken
+    if np.any(broken):
+        i = np.unravel_index(np.argmax(broken), broken.shape) if broken.ndim else ()
+        raise InvalidInput(
+            parameter, float(t1[i]),
+            f">= {math.ceil(float(minimum[i]) * 100.0) / 100.0:g} s for H1/3 {float(hs[i]):g} m (H/λ <= 1/7 with λ = g·T1²/2π; "
+            "a steeper sea breaks)",
+        )
 
 
 def _mean_amplitude_g(
@@ -160,6 +181,8 @@ def vertical_acceleration(
     speed = require("speed_kn", speed_kn, ge=0.0)
     hs = require("hs_m", hs_m, gt=0.0)
     t1 = None if t1_s is None else require("t1_s", t1_s, gt=0.0)
+    if t1 is not None:
+        require_unbroken_sea(hs, t1)
     fn = froude_number(speed, hull.lpp_m)
     stats = {}
     for direction, sig, peak in (

@@ -15,7 +15,7 @@ import numpy as np
 
 from .criteria import Criterion
 from .errors import InvalidInput, require
-from .forward import SpeedRange, validate_station
+from .forward import SpeedRange, require_unbroken_sea, validate_station
 from .hull import Hull, Hulls, hull_shape, index_hull
 from .roots import first_crossing_bracket, refine_root
 
@@ -78,6 +78,8 @@ def _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, 
     hs = require("hs_m", hs_m, gt=0.0)
     service = require("service_speed_kn", service_speed_kn, gt=0.0)
     t1 = None if t1_s is None else require("t1_s", t1_s, gt=0.0)
+    if t1 is not None:
+        require_unbroken_sea(hs, t1)
     # Inputs keep their own shapes and broadcast only in the arithmetic: a fleet laid out as
     # (vessel, row, band) evaluates the speed polynomials once per vessel, not once per cell.
     shape = np.broadcast_shapes(
