@@ -29,11 +29,12 @@ def _route(client, vessel_id):
 
 
 def _row_line(text: str, label: str) -> str:
-    (line,) = [line for line in text.splitlines() if re.search(rf"\s{re.escape(label)}\s", f" {line} ")]
+    # The table's line: the label followed by its ss (the verdict above the tables names rows too).
+    (line,) = [line for line in text.splitlines() if re.search(rf"\s{re.escape(label)}\s+\d+\.\d\s", f" {line} ")]
     return line
 
 
-@pytest.mark.parametrize(("params", "closed"), [({"hs": 1.0, "speed": 20.0}, 5), ({"hs": 0.75, "speed": 30.0}, 0)])
+@pytest.mark.parametrize(("params", "closed"), [({"hs": 1.0, "speed": 20.0}, 5), ({"hs": 0.5, "speed": 30.0}, 0)])
 def test_the_pdf_prints_the_json_briefing_on_one_a4_portrait_page(factory, params, closed):
     operator = factory.operator()
     vessel = factory.vessel(operator)
@@ -58,7 +59,7 @@ def test_the_pdf_prints_the_json_briefing_on_one_a4_portrait_page(factory, param
     seat_table = pdftools.text(pdf, layout=True, crop=SEAT_TABLE)
     for row in brief["rows"]:
         line = _row_line(seat_table, row["label"])
-        speed = "基準速度" if row["status"] == "service" else f"{row['max_speed_kn']:.1f}"
+        speed = {"service": "基準速度", "suspend": "運航中止"}.get(row["status"], f"{row['max_speed_kn']:.1f}")
         assert speed in line.split(), (line, row)
         assert ("閉鎖する" in line) == row["close_at_crossing"] and ("使用可" in line) != row["close_at_crossing"]
     for option in brief["options"]:
@@ -69,6 +70,41 @@ def test_the_pdf_prints_the_json_briefing_on_one_a4_portrait_page(factory, param
         assert line in plain
     for font in pdftools.fonts(pdf):  # the bundled font only, embedded
         assert re.fullmatch(r"[A-Z]{6}\+SafespeedIPAexGothic(-Bold)?", font["name"]) and font["emb"] == "yes", font
+
+
+@pytest.mark.parametrize("lang", ["ja", "en"])
+def test_above_the_top_band_the_sheet_says_suspend_and_offers_nothing(factory, lang):
+    """Issue 11 case 1 on paper: at 2.5 m ("over 2.0 m: suspend") every row reads suspend, the verdict
+    says make for sheltered water or stay in port, there is no option table, and the sheet names the
+    (unapproved) chart that bounds it."""
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    brief = operator.get(f"/api/v1/vessels/{vessel['id']}/briefing", params={"hs": 2.5}).json()
+    pdf = operator.get(f"/api/v1/vessels/{vessel['id']}/briefing.pdf",
+                       params={"hs": 2.5, "issued_at": ISSUED, "lang": lang}).content
+    assert pdftools.info(pdf)["Pages"] == "1"
+    plain = "".join(pdftools.text(pdf).split())
+    assert "".join(brief["messages"][lang]["verdict"].split()) in plain
+    assert ("未承認（版1の標準チャート）" if lang == "ja" else "NOTapproved:rev.1chart") in plain
+    if lang == "ja":
+        assert "安全な海域へ避難するか港にとどまる" in plain and "未承認" in plain
+        assert plain.count("運航中止") >= 1 + len(brief["rows"])
+        assert "運航中止のため、減速・閉鎖の選択肢はない。" in plain and "閉鎖する座席列" not in plain
+    else:
+        assert "makeforshelteredwaterorstayinport" in plain
+        assert "Rowstoclose" not in plain
+    seat_table = pdftools.text(pdf, layout=True, crop=SEAT_TABLE)
+    for row in brief["rows"]:
+        assert ("運航中止" if lang == "ja" else "Suspend") in _row_line(seat_table, row["label"])
+
+
+def test_an_approved_vessels_sheet_names_its_approval(factory):
+    operator, reviewer = factory.operator(), factory.reviewer()
+    vessel, submission = factory.approved_vessel(operator, reviewer)
+    number = submission["approval"]["number"]
+    pdf = operator.get(f"/api/v1/vessels/{vessel['id']}/briefing.pdf", params={"hs": 1.2, "issued_at": ISSUED}).content
+    plain = "".join(pdftools.text(pdf).split())
+    assert f"承認番号{number}" in plain and "未承認" not in plain
 
 
 def test_same_forecast_same_bytes_and_english(factory):

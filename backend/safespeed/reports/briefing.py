@@ -20,6 +20,7 @@ from .render import (
     InMemoryFetcher,
     _environment,
     _iso_datetime,
+    _height,
     _Notes,
     _num,
     _render_lock,
@@ -31,12 +32,42 @@ from .texts import BRIEFING_TEXT, LANGS, TEXT
 
 CRITERION_G = 1.0
 """The briefing's criterion: build_briefing's default, the seat's downward 1 G."""
-# The two tables share this height; fewer rows get taller rows and larger type, up to a maximum.
-TABLES_HEIGHT_MM = 140.0
+# The two tables share this height (the verdict box above them takes the rest); fewer rows get taller
+# rows and larger type, up to a maximum.
+TABLES_HEIGHT_MM = 128.0
 ROW_HEIGHT_MAX_MM = 13.0
 SHRINK_STEPS: tuple[float, ...] = (1.0, 0.85, 0.7)
 MAX_SEAT_ROWS = 24
 """The most seat rows the one-page briefing is promised to hold (with a 200-character name)."""
+
+def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """Per language, the briefing's verdict and the chart(s) bounding it, in the sheet's own words: the
+    API answers these, the screen shows them and the PDF prints them."""
+    sea, charts = briefing["sea"], briefing["bounding_charts"]
+    labels = [r["label"] for r in briefing["rows"]]
+    closed = [r["label"] for r in briefing["rows"] if r["close_at_crossing"]]
+    # The front rows in a run (the usual case) by their first and last, as the options table names them.
+    run = closed == labels[: len(closed)] and len(closed) > 2
+    out = {}
+    for lang in LANGS:
+        b = BRIEFING_TEXT[lang]
+        if briefing["verdict"] == "suspend":
+            verdict = b[f"verdict_suspend_{briefing['suspend_reason']}"].format(
+                h=_num(sea["hs_m"], 2), top=_height(min(c["bands_m"][-1] for c in charts)),
+                m=_num(briefing["min_speed_kn"]))
+        elif briefing["verdict"] == "close_rows":
+            verdict = b["verdict_close_rows"].format(
+                v=_num(briefing["crossing_speed_kn"]),
+                rows=f"{closed[0]} 〜 {closed[-1]}" if run else ("、" if lang == "ja" else ", ").join(closed))
+        else:
+            verdict = b["verdict_sail"].format(v=_num(briefing["crossing_speed_kn"]))
+        first = charts[0]
+        bound = [b[f"ceiling_{first['source']}"].format(
+            n=first["approval_number"], r=first["revision"], d=(first["digest"] or "")[:16])]
+        bound += [b["ceiling_also"].format(n=c["approval_number"], r=c["revision"]) for c in charts[1:]]
+        out[lang] = {"verdict": verdict, "bounding_chart": bound}
+    return out
+
 
 def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime | str) -> dict[str, Any]:
     """The renderer's input. briefing: the briefing API's JSON (vessel, sea, crossing speed, route, rows,
@@ -58,7 +89,8 @@ def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime |
         "crossing_speed_kn": float(briefing["crossing_speed_kn"]),
         "route": None if route is None else {"name": str(route["name"]), "length_km": float(route["length_km"])},
         "rows": [
-            {"label": str(r["label"]), "ss": float(r["ss"]), "max_speed_kn": float(r["max_speed_kn"]),
+            {"label": str(r["label"]), "ss": float(r["ss"]),
+             "max_speed_kn": None if r["max_speed_kn"] is None else float(r["max_speed_kn"]),
              "status": str(r["status"]), "close_at_crossing": bool(r["close_at_crossing"]),
              "flags": [str(f) for f in r["flags"]]}
             for r in briefing["rows"]
@@ -70,6 +102,14 @@ def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime |
             for o in briefing["options"]
         ],
         "flags": [str(f) for f in briefing["flags"]],
+        "verdict": str(briefing["verdict"]),
+        "suspend_reason": None if briefing["suspend_reason"] is None else str(briefing["suspend_reason"]),
+        "bounding_charts": [
+            {"source": str(c["source"]), "approval_number": None if c["approval_number"] is None else str(c["approval_number"]),
+             "revision": None if c["revision"] is None else int(c["revision"]),
+             "digest": None if c["digest"] is None else str(c["digest"]), "bands_m": [float(h) for h in c["bands_m"]]}
+            for c in briefing["bounding_charts"]
+        ],
         "issued_at": _iso_datetime(issued_at),
     }
     sheet["digest"] = chart_digest(sheet)
@@ -117,7 +157,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             "label": _row_label(row["label"], number, t),
             "ss": _num(row["ss"], 1),
             "status": row["status"],
-            "speed": t["cell_service"] if row["status"] == "service" else _num(row["max_speed_kn"], 1),
+            "speed": t["cell_service"] if row["status"] == "service" else (
+                b["status_suspend"] if row["status"] == "suspend" else _num(row["max_speed_kn"], 1)),
             "below_min": b["speed_below_min"].format(m=minimum) if row["status"] == "below_min" else None,
             "close": row["close_at_crossing"],
             "marks": notes.marks(set(row["flags"]) - common),
@@ -141,6 +182,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     issued = dt.datetime.fromisoformat(sheet["issued_at"].replace("Z", "+00:00"))
     crossing = t["speed_kn"].format(v=_num(sheet["crossing_speed_kn"]))
     issued_text = issued.strftime("%Y-%m-%d %H:%M UTC")
+    ceiling = sheet["bounding_charts"][0]
     return {
         "t": t,
         "b": b,
@@ -157,14 +199,20 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
                 name=route["name"], km=_num(route["length_km"]))},
             {"label": t["service_speed"], "value": t["speed_kn"].format(v=_num(sheet["service_speed_kn"]))},
             {"label": t["min_speed"], "value": t["speed_kn"].format(v=minimum)},
+            {"label": b["ceiling"], "value": b[f"ceiling_short_{ceiling['source']}"].format(
+                n=ceiling["approval_number"], r=ceiling["revision"]) + "".join(
+                b["ceiling_short_also"].format(n=c["approval_number"]) for c in sheet["bounding_charts"][1:])},
         ],
+        "chart_digest": ceiling["digest"],
         "issued": issued_text,
         "common_marks": notes.marks(common),
         "rows_title": b["rows_title"].format(g=g),
         "col_close": b["col_close"].format(v=_num(sheet["crossing_speed_kn"])),
         "rows": rows,
         "options": options,
-        "no_options": b["no_options"].format(g=g),
+        "no_options": b["no_options_suspend" if sheet["verdict"] == "suspend" else "no_options"].format(g=g),
+        "verdict": sheet["verdict"],
+        "messages": briefing_messages(sheet)[lang],
         "has_route": route is not None,
         "notes": notes.items,
         "advice": [t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],

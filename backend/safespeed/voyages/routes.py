@@ -13,7 +13,7 @@ from ..method import SeatRow
 from ..method.briefing import build_briefing
 from ..method.errors import InvalidInput
 from ..problems import invalid, invalid_input_problem
-from ..reports.briefing import MAX_SEAT_ROWS, render_briefing_pdf, sheet_from_briefing
+from ..reports.briefing import MAX_SEAT_ROWS, briefing_messages, render_briefing_pdf, sheet_from_briefing
 from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
 from ..vessels.deps import VisibleVessel
@@ -71,8 +71,10 @@ def briefing(
     speed: SpeedQuery = None,
     route: uuid.UUID | None = None,
 ) -> dict[str, Any]:
-    """Today's sea on the current revision: per seat row the highest speed under −1 G, the rows to close
-    at the crossing speed (default: the service speed), and what slowing down costs on the route."""
+    """Today's sea on the current revision: per seat row the highest speed under −1 G within the bounding
+    chart (the approved one, else the current default chart; `bounding_chart` names it), the rows to
+    close at the crossing speed (default: the service speed), what slowing down costs on the route, and
+    the verdict: sail, close rows, or suspend (above the chart's top band, or no row open)."""
     return briefing_of(db, vessel, hs, t1, speed, route)
 
 
@@ -83,6 +85,8 @@ def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed:
     particulars = vessel_service.particulars_of(revision)
     rows = vessel_service.seat_rows_of(revision)
     chosen = None if route is None else service.route_of(db, vessel, route)
+    # A route changes the passage times, not the ceiling: its briefing is bounded by the same charts.
+    ceilings = service.bounding_charts(db, vessel, revision)
     try:
         result = build_briefing(
             vessel_engine.hull(particulars),
@@ -93,10 +97,11 @@ def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed:
             crossing_speed_kn=speed,
             route_length_km=None if chosen is None else chosen.length_km,
             min_speed_kn=particulars["min_speed_kn"],
+            ceilings=ceilings,
         ).as_dict()
     except InvalidInput as exc:
         raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
-    return {
+    answer = {
         **result,
         "vessel": {"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
                    "revision": revision.number},
@@ -106,6 +111,7 @@ def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed:
         "warnings": vessel_engine.warnings_for(result["flags"]),
         "model_note": "Constant speed straight into head seas with no avoiding action (the severest case).",
     }
+    return {**answer, "messages": briefing_messages(answer)}
 
 
 @router.get("/vessels/{vessel_id}/briefing.pdf", response_class=Response,

@@ -10,9 +10,12 @@ from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
 from ..approvals import audit
+from ..approvals.models import Approval
+from ..method.briefing import ChartCeiling
 from ..method.forward import tied_sea_period_s
 from ..problems import not_found
-from ..vessels.models import Vessel
+from ..vessels import service as vessel_service
+from ..vessels.models import ChartRecord, Vessel, VesselRevision
 from ..vessels.service import require_editor
 from .models import VoyageRoute
 from .schemas import RouteIn
@@ -94,3 +97,25 @@ def chart_options_for(route: VoyageRoute, options: dict[str, Any] | None, bands_
         options["band_t1_s"] = periods
     options["route"] = {"id": str(route.id), "name": route.name}
     return options
+
+
+def bounding_charts(db: Session, vessel: Vessel, revision: VesselRevision) -> list[ChartCeiling]:
+    """The charts a briefing of this revision may never exceed (docs/contract.md, "The chart is the
+    ceiling"), the first naming it. The vessel's valid approval of this very revision: its approved
+    chart alone. Otherwise the revision's default chart (stored like any chart) — and, when an earlier
+    revision is approved, that approved chart too, for every seat row it has at the same station: an
+    edit since the approval never loosens what the master holds on paper."""
+    approval = db.scalar(select(Approval).where(Approval.vessel_id == vessel.id, Approval.status == "valid"))
+    approved = None
+    if approval is not None:
+        chart = db.get(ChartRecord, approval.chart_id)
+        number = db.scalar(select(VesselRevision.number).where(VesselRevision.id == approval.revision_id))
+        approved = ChartCeiling.from_chart(json.loads(chart.result_json), "approved", digest=chart.digest,
+                                           revision=number, approval_number=approval.number)
+        if approval.revision_id == revision.id:
+            return [approved]
+    default = vessel_service.chart_for_revision(db, vessel, revision, None)
+    db.commit()
+    ceilings = [ChartCeiling.from_chart(json.loads(default.result_json), "default", digest=default.digest,
+                                        revision=revision.number)]
+    return ceilings if approved is None else ceilings + [approved]
