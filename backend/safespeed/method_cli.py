@@ -1,4 +1,4 @@
-"""Engine sub-commands: accel, chart, limit-wave, impact. Other tools call these: keep them stable."""
+"""Engine sub-commands: accel, chart, limit-wave, impact, briefing. Other tools call these: keep them stable."""
 
 from __future__ import annotations
 
@@ -10,6 +10,8 @@ from typing import Any
 
 from .method import Criterion, Hull, SeatRow, build_chart, limit_wave_table, vertical_acceleration
 from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart
+from .method.briefing import build_briefing
+from .method.errors import InvalidInput
 from .method.impact import seat_impact
 from .method.inverse import MODES
 
@@ -157,6 +159,73 @@ def _impact(args: argparse.Namespace) -> int:
     return 0
 
 
+# Engine parameter → the briefing command's option, so that an error names what the user typed.
+BRIEFING_OPTIONS = {
+    "lpp_m": "--lpp", "beam_m": "--beam", "deadrise_deg": "--deadrise", "lpp_over_b": "--lpp/--beam",
+    "service_speed_kn": "--service-speed", "seat_ss": "--seat-ss", "seat_rows": "--seat-ss", "hs_m": "--hs",
+    "t1_s": "--t1", "crossing_speed_kn": "--speed", "route_length_km": "--route-km", "min_speed_kn": "--min-speed",
+    "mode": "--mode",
+}
+
+
+def _briefing_row_text(row: dict, answer: dict) -> str:
+    if row["status"] == "suspend":
+        return "SUSPEND"
+    if row["status"] == "service":
+        return f"service {answer['service_speed_kn']:g}"
+    text = f"{row['max_speed_kn']:.1f}"
+    return text + (f" (<{answer['min_speed_kn']:g} min)" if row["status"] == "below_min" else "")
+
+
+def format_briefing(answer: dict) -> str:
+    """The briefing as text: the verdict, what bounds it, a line per seat row, the options."""
+    en = answer["messages"]["en"]
+    sea = answer["sea"]
+    lines = [f"H1/3 {sea['hs_m']:g} m, T1 {sea['t1_s']:.2f} s{' (tied sea)' if sea['tied'] else ''}, "
+             f"crossing speed {answer['crossing_speed_kn']:g} kn", en["verdict"], *en["bounding_chart"]]
+    table = [["row", "ss", "today", "chart cell", "max speed [kn]", "at crossing"]]
+    for row in answer["rows"]:
+        cell = row["chart_cell"]
+        table.append([
+            row["label"], f"{row['ss']:.1f}",
+            "service" if row["computed_speed_kn"] is None else f"{row['computed_speed_kn']:.1f}",
+            "over top band" if cell is None else (cell["status"] if cell["speed_kn"] is None else
+                                                  f"{cell['speed_kn']:.1f} {cell['status']}"),
+            _briefing_row_text(row, answer) + ("*" if row["flags"] else ""),
+            "CLOSE" if row["close_at_crossing"] else "open",
+        ])
+    widths = [max(len(r[j]) for r in table) for j in range(len(table[0]))]
+    lines += ["  ".join(v.rjust(w) for v, w in zip(r, widths)) for r in table]
+    for option in answer["options"]:
+        closed = ", ".join(option["closed_rows"]) or "none"
+        passage = "" if option["passage_min"] is None else (
+            f", passage {option['passage_min']:.0f} min (+{option['delay_min']:.0f} min)")
+        lines.append(f"option: close rows {closed}; sail at {option['speed_kn']:.1f} kn{passage}")
+    if answer["flags"]:
+        lines.append("* outside the method's envelope: " + ", ".join(answer["flags"]))
+    return "\n".join(lines)
+
+
+def _briefing(args: argparse.Namespace) -> int:
+    from .reports.briefing import briefing_answer
+
+    seats = [SeatRow(ss, str(i)) for i, ss in enumerate(args.seat_ss, start=1)]
+    try:
+        # No stored, approved chart here: the ceiling is the chart of these same inputs (the answer
+        # says so: bounding_chart.source "computed", approval_number null).
+        result = build_briefing(_hull(args), seats, args.service_speed, args.hs, t1_s=args.t1,
+                                crossing_speed_kn=args.speed, route_length_km=args.route_km,
+                                min_speed_kn=args.min_speed, mode=args.mode).as_dict()
+    except InvalidInput as exc:
+        raise InvalidInput(BRIEFING_OPTIONS.get(exc.parameter, exc.parameter), exc.value, exc.allowed) from None
+    answer = briefing_answer(result, service_speed_kn=args.service_speed, min_speed_kn=args.min_speed)
+    if args.json:
+        _print_json(answer)
+    else:
+        print(format_briefing(answer))
+    return 0
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("accel", help="vertical acceleration at a station (forward method 1)")
     _add_hull(p)
@@ -190,6 +259,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--no-mitigation", action="store_true")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_limit_wave)
+
+    p = subparsers.add_parser("briefing", help="the morning briefing for today's sea, bounded by the chart")
+    _add_hull(p)
+    p.add_argument("--service-speed", type=_finite("--service-speed"), required=True, help="service speed [kn]")
+    p.add_argument("--seat-ss", type=_float_list("--seat-ss"), required=True, help="seat-row stations, front first")
+    p.add_argument("--hs", type=_finite("--hs"), required=True, help="forecast H1/3 [m]")
+    p.add_argument("--t1", type=_finite("--t1"), default=None, help="forecast mean period [s]; default tied sea")
+    p.add_argument("--speed", type=_finite("--speed"), default=None, help="crossing speed [kn]; default service")
+    p.add_argument("--route-km", type=_finite("--route-km"), default=None, help="route length [km] (passage times)")
+    p.add_argument("--min-speed", type=_finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
+    p.add_argument("--mode", choices=MODES, default="exact")
+    p.add_argument("--json", action="store_true", help="the API's briefing JSON")
+    p.set_defaults(func=_briefing)
 
     p = subparsers.add_parser("impact", help="seat lift-off and impact velocity (regular head waves)")
     p.add_argument("--accel-g", type=_finite("--accel-g"), required=True, help="downward acceleration amplitude [G]")

@@ -15,6 +15,7 @@ from typing import Any, Mapping
 from weasyprint import HTML
 
 from .. import __version__
+from ..vessels.engine import warnings_for
 from ..method.constants import TIED_SEA_T1_PER_SQRT_H
 from .render import (
     InMemoryFetcher,
@@ -40,6 +41,26 @@ SHRINK_STEPS: tuple[float, ...] = (1.0, 0.85, 0.7)
 MAX_SEAT_ROWS = 24
 """The most seat rows the one-page briefing is promised to hold (with a 200-character name)."""
 
+MODEL_NOTE = "Constant speed straight into head seas with no avoiding action (the severest case)."
+
+
+def briefing_answer(result: Mapping[str, Any], *, service_speed_kn: float, min_speed_kn: float,
+                    vessel: Mapping[str, Any] | None = None, route: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The briefing's answer as the API (GET /vessels/{id}/briefing) and `safespeed briefing --json`
+    give it: the engine's briefing (Briefing.as_dict()) with the vessel, speeds, route, warnings, the
+    model's assumption and the ja/en messages."""
+    answer = {
+        **result,
+        "vessel": None if vessel is None else dict(vessel),
+        "service_speed_kn": service_speed_kn,
+        "min_speed_kn": min_speed_kn,
+        "route": None if route is None else dict(route),
+        "warnings": warnings_for(result["flags"]),
+        "model_note": MODEL_NOTE,
+    }
+    return {**answer, "messages": briefing_messages(answer)}
+
+
 def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """Per language, the briefing's verdict and the chart(s) bounding it, in the sheet's own words: the
     API answers these, the screen shows them and the PDF prints them."""
@@ -58,7 +79,8 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         elif briefing["verdict"] == "close_rows":
             verdict = b["verdict_close_rows"].format(
                 v=_num(briefing["crossing_speed_kn"]),
-                rows=f"{closed[0]} 〜 {closed[-1]}" if run else ("、" if lang == "ja" else ", ").join(closed))
+                rows=f"{closed[0]}{' 〜 ' if lang == 'ja' else '–'}{closed[-1]}" if run
+                else ("、" if lang == "ja" else ", ").join(closed))
         else:
             verdict = b["verdict_sail"].format(v=_num(briefing["crossing_speed_kn"]))
         first = charts[0]

@@ -197,27 +197,3 @@ def acceleration(request: Mapping[str, Any]) -> dict:
         "flags": flags,
         "warnings": warnings_for(all_flags),
     }
-
-
-def limit_speed(request: Mapping[str, Any]) -> dict:
-    particulars = request["particulars"]
-    hull_ = hull(particulars, ESTIMATE_FIELDS)
-    crit = criterion(request.get("criterion") or {}, particulars.get("lcg_ss"), ESTIMATE_FIELDS)
-    ss = np.asarray(request["ss"], dtype=float)
-    hs = np.asarray(request["hs_m"], dtype=float)
-    try:
-        result = method.limit_speed(
-            hull_, ss[:, None], hs[None, :], particulars["service_speed_kn"], criterion=crit,
-            t1_s=request.get("t1_s"), mitigation=request.get("mitigation", True), mode=request.get("mode", "exact"),
-        )
-    except method.InvalidInput as exc:
-        raise invalid_input_problem(exc, ESTIMATE_FIELDS) from None
-    speeds = [[None if np.isnan(v) else float(v) for v in row] for row in np.asarray(result.speed_kn, dtype=float)]
-    return {
-        "ss": ss.tolist(),
-        "hs_m": hs.tolist(),
-        "service_speed_kn": particulars["service_speed_kn"],
-        "mode": request.get("mode", "exact"),
-        "criterion": crit.as_dict(),
-        "speed_kn": speeds,
-    }

@@ -167,7 +167,11 @@ def estimate_acceleration(body: EstimateAccelerationRequest, principal: CurrentP
 
 @estimate_router.post("/limit-speed")
 def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrincipal) -> dict:
-    return engine.limit_speed(body.model_dump())
+    """Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
+    default chart of the same inputs (suspend above its top band), with status and flags."""
+    from ..voyages.service import estimate_limit_speed as briefing_limit_speed
+
+    return briefing_limit_speed(body.model_dump())
 
 
 router.include_router(estimate_router)

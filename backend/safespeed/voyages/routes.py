@@ -13,7 +13,7 @@ from ..method import SeatRow
 from ..method.briefing import build_briefing
 from ..method.errors import InvalidInput
 from ..problems import invalid, invalid_input_problem
-from ..reports.briefing import MAX_SEAT_ROWS, briefing_messages, render_briefing_pdf, sheet_from_briefing
+from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_pdf, sheet_from_briefing
 from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
 from ..vessels.deps import VisibleVessel
@@ -101,17 +101,14 @@ def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed:
         ).as_dict()
     except InvalidInput as exc:
         raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
-    answer = {
-        **result,
-        "vessel": {"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
-                   "revision": revision.number},
-        "service_speed_kn": particulars["service_speed_kn"],
-        "min_speed_kn": particulars["min_speed_kn"],
-        "route": None if chosen is None else RouteOut.model_validate(service.route_view(chosen)).model_dump(mode="json"),
-        "warnings": vessel_engine.warnings_for(result["flags"]),
-        "model_note": "Constant speed straight into head seas with no avoiding action (the severest case).",
-    }
-    return {**answer, "messages": briefing_messages(answer)}
+    return briefing_answer(
+        result,
+        vessel={"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
+                "revision": revision.number},
+        service_speed_kn=particulars["service_speed_kn"],
+        min_speed_kn=particulars["min_speed_kn"],
+        route=None if chosen is None else RouteOut.model_validate(service.route_view(chosen)).model_dump(mode="json"),
+    )
 
 
 @router.get("/vessels/{vessel_id}/briefing.pdf", response_class=Response,
