@@ -3,7 +3,7 @@
 import math
 
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, given, reject, settings
 from hypothesis import strategies as st
 
 from safespeed.method import Hull, InvalidInput, SeatRow, build_chart
@@ -186,9 +186,18 @@ periods = st.none() | st.floats(2.0, 9.0)
 
 
 @settings(max_examples=60, deadline=None)
+
+def _briefing_or_refused(*args, **kwargs):
+    """A sea that breaks or a hull outside the method's domain is refused (R4, R5): no briefing to check."""
+    try:
+        return build_briefing(*args, **kwargs)
+    except InvalidInput:
+        reject()
+
+
 @given(hulls, seat_lists, st.floats(20.0, 45.0), seas, periods, st.sampled_from(["exact", "jci2014"]))
 def test_a_briefing_never_allows_more_than_its_bounding_chart(hull, seats, service, hs, t1, mode):
-    brief = build_briefing(hull, seats, service, hs, t1_s=t1, mode=mode)
+    brief = _briefing_or_refused(hull, seats, service, hs, t1_s=t1, mode=mode)
     ceiling = brief.ceilings[0]
     j = ceiling.band_index(hs)
     for row in brief.rows:
@@ -216,8 +225,8 @@ def test_a_briefing_never_allows_more_in_a_higher_sea(hull, seats, service, h1, 
     """Same period rule (tied, or one given T1) for both seas. Across bands it follows from the
     chart's own capping; within a band from R1 (a cell is the band's worst case)."""
     assume(h1 < h2)
-    lower = build_briefing(hull, seats, service, h1, t1_s=t1)
-    higher = build_briefing(hull, seats, service, h2, t1_s=t1)
+    lower = _briefing_or_refused(hull, seats, service, h1, t1_s=t1)
+    higher = _briefing_or_refused(hull, seats, service, h2, t1_s=t1)
     rank = {"service": 0, "limit": 1, "below_min": 2, "suspend": 3}
     for lo, hi in zip(lower.rows, higher.rows):
         assert rank[hi.status] >= rank[lo.status] or (lo.status, hi.status) == ("suspend", "below_min")
