@@ -25,6 +25,7 @@ from .render import (
     _render_lock,
     _shared_font_config,
     chart_digest,
+    fit_label,
     shared_stylesheet,
 )
 from .texts import BRIEFING_TEXT, LANGS, TEXT
@@ -37,6 +38,10 @@ ROW_HEIGHT_MAX_MM = 13.0
 SHRINK_STEPS: tuple[float, ...] = (1.0, 0.85, 0.7)
 MAX_SEAT_ROWS = 24
 """The most seat rows the one-page briefing is promised to hold (with a 200-character name)."""
+# The text widths of the label cells (briefing.css: the tables' widths less their fixed columns and
+# the cells' padding); labels are fitted to them (render.fit_label) so that a row keeps its height.
+ROW_LABEL_TEXT_MM = 27.5
+CLOSED_ROWS_TEXT_MM = 34.0
 
 def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime | str) -> dict[str, Any]:
     """The renderer's input. briefing: the briefing API's JSON (vessel, sea, crossing speed, route, rows,
@@ -110,11 +115,16 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     # Flags every row has come from the sea or the hull: marked once on the forecast, not on every row.
     common = set.intersection(*(set(r["flags"]) for r in sheet["rows"])) if sheet["rows"] else set()
 
+    size = _rows_size(len(sheet["rows"]), shrink)
+    box_mm = size["height_mm"] - 0.9  # the cells' vertical padding and border
+
     rows = []
     for number, row in enumerate(sheet["rows"], start=1):
+        label = _row_label(row["label"], number, t)
         rows.append({
             "number": number,
-            "label": _row_label(row["label"], number, t),
+            "label": label,
+            "fit": fit_label(label, ROW_LABEL_TEXT_MM, box_mm, size["text_pt"]),
             "ss": _num(row["ss"], 1),
             "status": row["status"],
             "speed": t["cell_service"] if row["status"] == "service" else _num(row["max_speed_kn"], 1),
@@ -124,9 +134,22 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         })
 
     labels = {r["label"]: _row_label(r["label"], n, t) for n, r in enumerate(sheet["rows"], start=1)}
+    numbers: dict[str, int] = {}
+    for n, r in enumerate(sheet["rows"], start=1):
+        numbers.setdefault(r["label"], n)
+
+    def closed(rows_closed: list[str]) -> dict[str, Any]:
+        fit = fit_label(_closed_text([labels.get(c, c) for c in rows_closed], b), CLOSED_ROWS_TEXT_MM, box_mm,
+                        size["text_pt"])
+        if fit["text"].endswith("…") and all(c in numbers for c in rows_closed):
+            # Long labels: name the rows by number, as the rows table beside it numbers them.
+            by_number = [t["row_label"].format(n=numbers[c]) for c in rows_closed]
+            fit = fit_label(_closed_text(by_number, b), CLOSED_ROWS_TEXT_MM, box_mm, size["text_pt"])
+        return fit
+
     options = [
         {
-            "closed": _closed_text([labels.get(c, c) for c in o["closed_rows"]], b),
+            "closed": closed(o["closed_rows"]),
             "speed": _num(o["speed_kn"], 1),
             "passage": _minutes(o["passage_min"], b["minutes"]),
             "delay": _minutes(o["delay_min"], b["delay"]),
@@ -145,7 +168,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "t": t,
         "b": b,
         "lang": lang,
-        "size": _rows_size(len(rows), shrink),
+        "size": size,
         "vessel": vessel,
         "forecast": [
             {"label": b["issued"], "value": issued_text},

@@ -44,6 +44,18 @@ MAX_SEAT_ROWS = 24
 MAX_BANDS = 8
 """The most seat rows and wave bands the one-page sheet is promised to hold (with a 200-character name)."""
 FULL_SIZE_BANDS = 5
+# Seat-row labels (up to 40 characters, the schema's limit) are set in their cell: wrapped, then smaller
+# down to LABEL_MIN_PT, and only then shortened with "…" (the row's number and ss beside it identify it).
+LABEL_COL_MM = 18.0
+LABEL_COL_WIDE_MM = 30.0
+# Table 1 is 57% of the A4 landscape text width; its number, ss and over-top columns take 36 mm, and a
+# band column narrower than this wraps its speeds and words onto a third line.
+TABLE1_WIDTH_MM = 160.0
+TABLE1_FIXED_COLS_MM = 36.0
+BAND_COL_MIN_MM = 12.5
+LABEL_MIN_PT = 5.5
+LABEL_LINE_HEIGHT = 1.1
+PT_MM = 25.4 / 72
 # Approval states other than valid print the approval struck through by a watermark.
 WATERMARKS: dict[str, str] = {"superseded": "SUPERSEDED", "revoked": "REVOKED"}
 STATUS_COLOURS: dict[str, str] = {"green": "#8fd694", "orange": "#f7a541", "yellow": "#fff176"}
@@ -74,6 +86,49 @@ class InMemoryFetcher(URLFetcher):
 @lru_cache(maxsize=1)
 def _font_bytes() -> bytes:
     return resources.files(__package__).joinpath("fonts/ipaexg.ttf").read_bytes()
+
+
+@lru_cache(maxsize=1)
+def _advances() -> dict[int, float]:
+    """Advance width of each character of the bundled font, in em."""
+    from fontTools.ttLib import TTFont
+
+    font = TTFont(BytesIO(_font_bytes()), lazy=True)
+    units = font["head"].unitsPerEm
+    metrics = font["hmtx"].metrics
+    return {code: metrics[glyph][0] / units for code, glyph in font.getBestCmap().items()}
+
+
+def _lines_needed(text: str, line_em: float) -> int:
+    """Lines the text takes when broken anywhere (overflow-wrap: anywhere), with a character's worth of
+    slack per line for breaks the layout prefers at spaces."""
+    advances = _advances()
+    lines, used = 1, 0.0
+    for char in text:
+        width = advances.get(ord(char), 1.0)
+        if used + width > line_em - 1.0 and used > 0:
+            lines, used = lines + 1, 0.0
+        used += width
+    return lines
+
+
+def fit_label(text: str, width_mm: float, height_mm: float, pt: float) -> dict[str, Any]:
+    """The label and the type size that fit a width × height box: the largest size from pt down to
+    LABEL_MIN_PT at which the wrapped text fits, else the text shortened with "…" at the smallest."""
+    size = pt
+    while True:
+        line_mm = size * PT_MM * LABEL_LINE_HEIGHT
+        max_lines = max(1, int(height_mm / line_mm))
+        line_em = width_mm / (size * PT_MM)
+        if _lines_needed(text, line_em) <= max_lines:
+            return {"text": text, "pt": round(size, 2), "max_mm": round(max_lines * line_mm, 2)}
+        if size <= LABEL_MIN_PT:
+            break
+        size = max(LABEL_MIN_PT, size - 0.5)
+    cut = text
+    while cut and _lines_needed(cut.rstrip() + "…", line_em) > max_lines:
+        cut = cut[:-1]
+    return {"text": cut.rstrip() + "…", "pt": round(size, 2), "max_mm": round(max_lines * line_mm, 2)}
 
 
 @lru_cache(maxsize=1)
@@ -228,6 +283,26 @@ def _rows_size(row_count: int, band_count: int, shrink: float) -> dict[str, floa
     }
 
 
+def _label_column(rows: list[dict[str, Any]], rows_size: Mapping[str, float], band_count: int) -> float:
+    """Table 1's label column: the usual width when every label fits it at the rows' type size, else
+    wider; each row's label is then fitted to its cell (row["fit"])."""
+    box_mm = rows_size["height_mm"] - 2 * rows_size["padding_mm"] - 0.6  # borders
+    padding_mm = 2.0
+
+    def fits(width_mm: float) -> list[dict[str, Any]]:
+        return [fit_label(r["label"], width_mm - padding_mm, box_mm, rows_size["label_pt"]) for r in rows]
+
+    fitted = fits(LABEL_COL_MM)
+    width = LABEL_COL_MM
+    if any(f["text"] != r["label"] or f["pt"] < rows_size["label_pt"] for f, r in zip(fitted, rows)):
+        room = TABLE1_WIDTH_MM - TABLE1_FIXED_COLS_MM - BAND_COL_MIN_MM * band_count
+        width = round(_clamp(room, LABEL_COL_MM, LABEL_COL_WIDE_MM), 1)
+        fitted = fits(width)
+    for row, fit in zip(rows, fitted):
+        row["fit"] = fit
+    return width
+
+
 def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     if lang not in LANGS:
         raise ValueError(f"lang must be one of {', '.join(LANGS)}, got {lang!r}")
@@ -261,6 +336,9 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             "ss": _num(row["ss"], 1),
             "cells": cells,
         })
+
+    rows_size = _rows_size(len(rows), len(chart["bands_m"]), shrink)
+    label_col_mm = _label_column(rows, rows_size, len(chart["bands_m"]))
 
     over = chart["over_top_band"]
     top = _height(over["above_m"])
@@ -297,7 +375,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     return {
         "t": t,
         "lang": lang,
-        "rows_size": _rows_size(len(rows), len(chart["bands_m"]), shrink),
+        "rows_size": rows_size,
+        "label_col_mm": label_col_mm,
         "side_size": {"figure_pct": round(100 * shrink), "wave_pt": round(11 * shrink, 1),
                       "wave_padding_mm": round(0.8 * shrink, 2)},
         "colours": STATUS_COLOURS,
