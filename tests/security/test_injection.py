@@ -117,3 +117,25 @@ def test_the_browser_app_has_no_html_sink_for_data():
     offending = [f"{p.relative_to(FRONTEND_SRC)}:{n}" for p in sources
                  for n, line in enumerate(p.read_text().splitlines(), 1) if sinks.search(line)]
     assert offending == [], offending
+
+
+# Plotly sets these as its own HTML subset (links, bold, style): in a file that draws with Plotly each must
+# be the app's own text (a literal or an i18n t(...)) or data passed through plotText (frontend/src/plotText.ts).
+PLOTLY_TEXT_PROPERTIES = re.compile(
+    r"\b(name|text|hovertext|hovertemplate|texttemplate|ticktext|legendgrouptitle|meta|customdata)\s*:\s*(.+)")
+SAFE_PLOTLY_VALUE = re.compile(r"""^(t\(|"[^"$`]*"|'[^'$`]*'|\{|plotText\(|\w+\.map\(\(\w+\)\s*=>\s*plotText\()""")
+
+
+def test_every_plotly_text_property_is_escaped_or_the_apps_own():
+    plot_files = [p for p in FRONTEND_SRC.rglob("*.tsx") if "plotly" in p.read_text()]
+    plot_files += [p for p in FRONTEND_SRC.rglob("*.ts") if "plotly" in p.read_text() and not p.name.endswith(".test.ts")]
+    assert plot_files, "no file draws with Plotly any more: update this test"
+    unescaped, checked = [], 0
+    for path in plot_files:
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            for match in PLOTLY_TEXT_PROPERTIES.finditer(line.split("//")[0]):
+                checked += 1
+                if not SAFE_PLOTLY_VALUE.match(match.group(2).strip()):
+                    unescaped.append(f"{path.relative_to(FRONTEND_SRC)}:{n}: {line.strip()}")
+    assert checked >= 5, checked  # the graphs' names, texts and titles were found
+    assert unescaped == [], unescaped

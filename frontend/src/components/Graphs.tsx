@@ -4,6 +4,7 @@ import type Plotly from "plotly.js-basic-dist-min";
 import { useEffect, useRef, useState } from "preact/hooks";
 import { api, ApiError } from "../api";
 import { t, useLang } from "../i18n";
+import { plotText } from "../plotText";
 import type { Particulars } from "../types";
 import { Field, NumberInput } from "./fields";
 
@@ -134,7 +135,7 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
           x: limit.hs_m,
           // null means the service speed is fine at that sea: plot it at the service speed.
           y: limit.speed_kn[i].map((v) => (v === null ? service : v)),
-          name: `${rows[i]?.label ?? ""} (ss ${ss.toFixed(1)})`,
+          name: plotText(`${rows[i]?.label ?? ""} (ss ${ss.toFixed(1)})`),
           mode: "lines+markers",
           type: "scatter",
           line: { color: COLOURS[i % COLOURS.length] },
@@ -162,7 +163,7 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
         {
           x: rows.map((r) => r.ss),
           y: rows.map((r) => interpolate(acc.ss, acc.down.max_1000_g, r.ss)),
-          text: rows.map((r) => r.label),
+          text: rows.map((r) => plotText(r.label)),
           name: t("seat_row"),
           mode: "text+markers",
           textposition: "top center",
