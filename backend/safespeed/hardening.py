@@ -19,12 +19,16 @@ from .web import BodySizeLimit, SecurityHeaders, replaying
 # The deepest a real request goes is ~5 (vessel → seat_rows → row → position → value); 32 leaves room
 # for clients' wrappers while refusing the bracket bombs that exhaust the parser.
 MAX_JSON_DEPTH = 32
-_TOKENS = re.compile(rb'"(?:[^"\\]|\\.)*"|[\[\]{}]', re.DOTALL)
+# The largest real body (24 seat rows of 5 members, particulars, options) has a few hundred object members;
+# 75,000 unknown keys in 1 MB took pydantic 1.6 s to list, for a 6.6 MB answer.
+MAX_JSON_MEMBERS = 4000
+_TOKENS = re.compile(rb'"(?:[^"\\]|\\.)*"|[\[\]{}:]', re.DOTALL)
 
 
-def json_depth(body: bytes) -> int:
-    """Deepest nesting of brackets outside string literals (the body need not be valid JSON)."""
-    depth = deepest = 0
+def json_shape(body: bytes) -> tuple[int, int]:
+    """Deepest nesting of brackets and the number of object members (colons), both outside string
+    literals, in one pass (the body need not be valid JSON)."""
+    depth = deepest = members = 0
     for match in _TOKENS.finditer(body):
         token = match.group()
         if token in (b"[", b"{"):
@@ -32,12 +36,19 @@ def json_depth(body: bytes) -> int:
             deepest = max(deepest, depth)
         elif token in (b"]", b"}"):
             depth -= 1
-    return deepest
+        elif token == b":":
+            members += 1
+    return deepest, members
 
 
-async def _send_problem(send: Send, status: int, title: str, detail: str, field: str, message: str, allowed: str) -> None:
+def json_depth(body: bytes) -> int:
+    return json_shape(body)[0]
+
+
+async def _send_problem(send: Send, status: int, title: str, detail: str, field: str, message: str, allowed: str,
+                        code: str = "invalid", params: dict | None = None) -> None:
     problem = {"type": "/problems/invalid-input", "title": title, "status": status, "detail": detail,
-               "errors": [{"field": field, "message": message, "allowed": allowed}]}
+               "errors": [{"field": field, "message": message, "allowed": allowed, "code": code, "params": params or {}}]}
     encoded = json.dumps(problem).encode()
     await send({"type": "http.response.start", "status": status, "headers": [
         (b"content-type", b"application/problem+json"), (b"content-length", str(len(encoded)).encode())]})
@@ -56,7 +67,8 @@ class NoNulInUrl:
             for where, raw in (("path", scope.get("raw_path") or scope["path"].encode()), ("query", scope.get("query_string", b""))):
                 if b"%00" in raw or b"\x00" in raw or (where == "path" and "\x00" in scope["path"]):
                     await _send_problem(send, 400, "Bad Request", f"The {where} contains a NUL character.",
-                                        where, "NUL characters are not allowed", "text without U+0000")
+                                        where, "NUL characters are not allowed", "text without U+0000",
+                                        "invalid_format", {"forbidden": "U+0000"})
                     return
         await self.app(scope, receive, send)
 
@@ -86,10 +98,16 @@ class JsonDepthLimit:
             if not message.get("more_body", False):
                 break
         body = b"".join(chunks)
-        if json_depth(body) > self.max_depth:
+        depth, members = json_shape(body)
+        if depth > self.max_depth:
             allowed = f"at most {self.max_depth} levels of nesting"
             await _send_problem(send, 400, "Bad Request", f"The JSON body is nested too deeply ({allowed}).",
-                                "body", "JSON nested too deeply", allowed)
+                                "body", "JSON nested too deeply", allowed, "too_long", {"max_depth": self.max_depth})
+            return
+        if members > MAX_JSON_MEMBERS:
+            allowed = f"at most {MAX_JSON_MEMBERS} object members"
+            await _send_problem(send, 422, "Unprocessable Content", f"The JSON body has too many members ({allowed}).",
+                                "body", "too many object members", allowed, "too_long", {"max_members": MAX_JSON_MEMBERS})
             return
         await self.app(scope, replaying(body, receive), send)
 

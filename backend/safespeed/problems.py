@@ -6,7 +6,8 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
-from typing import Any
+import math
+from typing import Any, Literal, get_args
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -22,14 +23,32 @@ PROBLEM_MEDIA_TYPE = "application/problem+json"
 log = logging.getLogger("safespeed.problems")
 
 
+ErrorCode = Literal[
+    "required", "out_of_range", "too_short", "too_long", "invalid_type", "invalid_format", "not_one_of",
+    "duplicate", "not_ascending", "unknown_field", "method_domain", "invalid",
+]
+"""What is wrong with a field, stable for clients to translate (docs/contract.md lists each code's params);
+`message` and `allowed` say the same in English words."""
+ERROR_CODES: tuple[str, ...] = get_args(ErrorCode)
+MAX_FIELD_ERRORS = 50
+"""A 422 names at most this many fields (a body of 75,000 unknown keys got a 6.6 MB answer)."""
+
+
 @dataclass
 class FieldError:
     field: str
     message: str
     allowed: str | None = None
+    code: str = "invalid"
+    params: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.code not in ERROR_CODES:
+            raise ValueError(f"unknown field error code {self.code!r}")
 
     def as_dict(self) -> dict[str, Any]:
-        return {"field": self.field, "message": self.message, "allowed": self.allowed}
+        return {"field": self.field, "message": self.message, "allowed": self.allowed, "code": self.code,
+                "params": self.params}
 
 
 @dataclass
@@ -56,6 +75,8 @@ class FieldErrorOut(BaseModel):
     field: str
     message: str
     allowed: str | None = None
+    code: ErrorCode = "invalid"
+    params: dict[str, Any] = {}
 
 
 class ProblemOut(BaseModel):
@@ -94,8 +115,9 @@ def conflict(detail: str) -> Problem:
     return Problem(409, "Conflict", detail)
 
 
-def invalid(field_path: str, message: str, allowed: str | None = None) -> Problem:
-    return Problem(422, "Unprocessable Content", message, [FieldError(field_path, message, allowed)])
+def invalid(field_path: str, message: str, allowed: str | None = None, code: str = "invalid",
+            params: dict[str, Any] | None = None) -> Problem:
+    return Problem(422, "Unprocessable Content", message, [FieldError(field_path, message, allowed, code, params or {})])
 
 
 def problem_response(problem: Problem) -> JSONResponse:
@@ -153,17 +175,123 @@ def _allowed(error: dict[str, Any]) -> str | None:
     return _ALLOWED_BY_TYPE.get(kind, ctx.get("allowed"))
 
 
+_TYPE_NAMES = {"float": "number", "finite_number": "number", "int": "integer", "string": "string", "bool": "boolean",
+               "list": "array", "tuple": "array", "set": "array", "dict": "object", "model": "object",
+               "model_attributes": "object", "bytes": "string"}
+_FORMATS = {"uuid": "uuid", "datetime": "date-time", "date": "date", "time": "time", "timedelta": "duration",
+            "url": "url", "json": "json", "value_error": None}
+
+
+def _json_number(value: Any) -> Any:
+    """A bound as JSON can carry it (pydantic's ctx may hold Decimals, enums or other objects)."""
+    if isinstance(value, bool) or value is None:
+        return value
+    if isinstance(value, int):
+        return value
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    return number if math.isfinite(number) else str(value)
+
+
+def _expected_values(expected: str) -> list[str]:
+    """pydantic's "'ja' or 'en'" / "'a', 'b' or 'c'" as ["ja", "en"] / ["a", "b", "c"]."""
+    parts = [p for chunk in str(expected).split(" or ") for p in chunk.split(", ")]
+    return [p.strip().strip("'\"") for p in parts if p.strip()]
+
+
+def _code_and_params(error: dict[str, Any]) -> tuple[str, dict[str, Any]]:
+    """The stable code and its parameters for one pydantic error."""
+    kind = error.get("type", "")
+    ctx = error.get("ctx") or {}
+    if kind == "missing":
+        return "required", {}
+    if kind == "extra_forbidden":
+        return "unknown_field", {}
+    bounds = {key: _json_number(ctx[key]) for key in ("gt", "ge", "lt", "le") if key in ctx}
+    if bounds:
+        return "out_of_range", bounds
+    if kind in ("too_short", "string_too_short"):
+        return "too_short", {"min_length": _json_number(ctx.get("min_length"))}
+    if kind in ("too_long", "string_too_long"):
+        return "too_long", {"max_length": _json_number(ctx.get("max_length"))}
+    if kind in ("literal_error", "enum", "union_tag_invalid"):
+        return "not_one_of", {"allowed": _expected_values(ctx.get("expected", ctx.get("expected_tags", "")))}
+    if kind == "string_pattern_mismatch":
+        return "invalid_format", {"pattern": str(ctx.get("pattern"))}
+    if kind == "finite_number":
+        return "invalid_type", {"type": "number"}
+    head, _, tail = kind.partition("_")
+    if tail in ("type", "parsing", "from_float", "from_datetime", "from_date", "invalid") or kind.endswith("_parsing"):
+        if head in _TYPE_NAMES:
+            return "invalid_type", {"type": _TYPE_NAMES[head]}
+        if head in _FORMATS and _FORMATS[head]:
+            return "invalid_format", {"format": _FORMATS[head]}
+    if kind.startswith(("datetime", "date_", "time_", "uuid", "url", "json")):
+        return "invalid_format", {"format": _FORMATS.get(kind.split("_")[0], kind.split("_")[0])}
+    return "invalid", {}
+
+
+def _limited(field_errors: list[FieldError], total: int) -> tuple[list[FieldError], str]:
+    shown = field_errors[:MAX_FIELD_ERRORS]
+    detail = "; ".join(f"{e.field}: {e.message}" for e in shown[:5])
+    if total > len(shown):
+        detail += f" (and {total - len(shown)} more errors; at most {MAX_FIELD_ERRORS} are listed)"
+    return shown, detail
+
+
 def validation_problem(errors: list[dict[str, Any]]) -> Problem:
-    field_errors = [FieldError(_field_path(tuple(e.get("loc", ())), e.get("type", "")), e.get("msg", "invalid"), _allowed(e)) for e in errors]
-    detail = "; ".join(f"{e.field}: {e.message}" for e in field_errors[:5])
-    return Problem(422, "Unprocessable Content", detail, field_errors)
+    field_errors = []
+    for e in errors[:MAX_FIELD_ERRORS]:
+        code, params = _code_and_params(e)
+        message = e.get("msg", "invalid")
+        if len(message) > 200:  # pydantic quotes long inputs in some messages
+            message = message[:199] + "…"
+        field_errors.append(FieldError(_field_path(tuple(e.get("loc", ())), e.get("type", "")), message, _allowed(e), code, params))
+    shown, detail = _limited(field_errors, len(errors))
+    return Problem(422, "Unprocessable Content", detail, shown)
+
+
+# Engine parameters that are also API field names. Any other name the engine raises about (accel_g,
+# n_encounters, search_from_kn, …) is internal: the 422 names the request as a whole instead.
+PUBLIC_ENGINE_NAMES = frozenset({
+    "ss", "speed_kn", "hs_m", "t1_s", "lpp_m", "beam_m", "deadrise_deg", "service_speed_kn", "min_speed_kn",
+    "lcg_ss", "bands_m", "threshold_g", "route_length_km", "mode", "mitigation", "crossing_speed_kn", "seat_rows",
+})
+
+
+def _printable_value(value: Any) -> str | None:
+    """The offending value when it is one number or a short string; never numpy's array text."""
+    if isinstance(value, bool):
+        return repr(value)
+    if isinstance(value, (int, float)):
+        return f"{value:g}" if isinstance(value, float) else str(value)
+    if isinstance(value, str) and len(value) <= 40:
+        return repr(value)
+    try:
+        import numpy as np
+
+        array = np.asarray(value, dtype=float)
+        if array.size == 1:
+            return f"{float(array.reshape(-1)[0]):g}"
+    except (TypeError, ValueError):
+        pass
+    return None
 
 
 def invalid_input_problem(exc: InvalidInput, field_names: dict[str, str] | None = None) -> Problem:
     """The engine's InvalidInput as a 422 naming the API field (engine parameter names mapped)."""
-    name = (field_names or {}).get(exc.parameter, exc.parameter)
-    value = exc.value if isinstance(exc.value, (int, float, str)) else str(exc.value)
-    return invalid(name, f"{name}={value!r} is invalid", exc.allowed)
+    name = (field_names or {}).get(exc.parameter)
+    if name is None and exc.parameter in PUBLIC_ENGINE_NAMES:
+        name = exc.parameter
+    if name is None:
+        message = "these inputs lie outside what the method can compute"
+        return invalid("body", message, "inputs inside the method's domain (see docs/method.md)", "method_domain", {})
+    value = _printable_value(exc.value)
+    message = f"{name}={value} is invalid" if value is not None else f"{name} is invalid"
+    code = "not_ascending" if "ascending" in (exc.allowed or "") else "method_domain"
+    return invalid(name, message, exc.allowed, code, {})
 
 
 def install_handlers(app: FastAPI) -> None:

@@ -103,7 +103,8 @@ def test_json_deeper_than_the_limit_is_400_naming_the_body(factory, path):
         problem = response.json()
         assert response.headers["content-type"] == "application/problem+json"
         assert problem["errors"] == [
-            {"field": "body", "message": "JSON nested too deeply", "allowed": f"at most {MAX_JSON_DEPTH} levels of nesting"}
+            {"field": "body", "message": "JSON nested too deeply", "allowed": f"at most {MAX_JSON_DEPTH} levels of nesting",
+             "code": "too_long", "params": {"max_depth": MAX_JSON_DEPTH}}
         ]
     # At the limit the request reaches the API, which answers with its own validation error.
     within = client.post(path, content=_nested(MAX_JSON_DEPTH), headers={"content-type": "application/json"})

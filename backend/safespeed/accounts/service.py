@@ -33,7 +33,8 @@ def normalise_email(email: str) -> str:
 
 def create_organisation(db: Session, name: str, kind: str) -> Organisation:
     if kind not in ORG_KINDS:
-        raise invalid("kind", f"unknown organisation kind {kind!r}", " or ".join(ORG_KINDS))
+        raise invalid("kind", f"unknown organisation kind {kind!r}", " or ".join(ORG_KINDS), "not_one_of",
+                      {"allowed": list(ORG_KINDS)})
     if db.scalar(select(Organisation).where(Organisation.name == name)) is not None:
         raise conflict(f"an organisation named {name!r} exists")
     org = Organisation(name=name, kind=kind)
@@ -53,11 +54,12 @@ def organisation_by_name(db: Session, name: str) -> Organisation:
 def create_user(db: Session, org: Organisation, email: str, role: str, password: str, principal: Principal | None = None) -> User:
     email = normalise_email(email)
     if role not in ROLES:
-        raise invalid("role", f"unknown role {role!r}", ", ".join(ROLES))
+        raise invalid("role", f"unknown role {role!r}", ", ".join(ROLES), "not_one_of", {"allowed": list(ROLES)})
     if role not in ROLES_BY_ORG_KIND[org.kind]:
-        raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]))
+        raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]),
+                      "not_one_of", {"allowed": list(ROLES_BY_ORG_KIND[org.kind])})
     if len(password) < 10:
-        raise invalid("password", "password too short", "at least 10 characters")
+        raise invalid("password", "password too short", "at least 10 characters", "too_short", {"min_length": 10})
     if db.scalar(select(User).where(User.email == email)) is not None:
         raise conflict(f"a user {email!r} exists")
     user = User(organisation_id=org.id, email=email, role=role, password_hash=hash_password(password))
@@ -217,7 +219,8 @@ TOKEN_ROLES_BY_ORG_KIND = {"operator": ("viewer", "editor"), "inspector": ("view
 def create_token(db: Session, principal: Principal | None, org: Organisation, name: str, role: str) -> tuple[ApiToken, str]:
     allowed = TOKEN_ROLES_BY_ORG_KIND[org.kind]
     if role not in allowed:
-        raise invalid("role", f"a token of an {org.kind} organisation cannot have role {role!r}", " or ".join(allowed))
+        raise invalid("role", f"a token of an {org.kind} organisation cannot have role {role!r}", " or ".join(allowed),
+                      "not_one_of", {"allowed": list(allowed)})
     secret = new_secret(API_TOKEN_PREFIX)
     token = ApiToken(
         organisation_id=org.id,

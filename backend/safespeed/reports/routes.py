@@ -47,9 +47,11 @@ def verify_url(settings: Settings, approval_number: str) -> str:
 
 def _check_fits(chart: dict[str, Any], rows_field: str, bands_field: str) -> None:
     if len(chart["rows"]) > MAX_SEAT_ROWS:
-        raise invalid(rows_field, "too many seat rows for the one-page sheet", f"at most {MAX_SEAT_ROWS} seat rows")
+        raise invalid(rows_field, "too many seat rows for the one-page sheet", f"at most {MAX_SEAT_ROWS} seat rows",
+                      "too_long", {"max_length": MAX_SEAT_ROWS})
     if len(chart["bands_m"]) > MAX_BANDS:
-        raise invalid(bands_field, "too many wave bands for the one-page sheet", f"at most {MAX_BANDS} bands")
+        raise invalid(bands_field, "too many wave bands for the one-page sheet", f"at most {MAX_BANDS} bands",
+                      "too_long", {"max_length": MAX_BANDS})
 
 
 def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:

@@ -77,7 +77,7 @@ def seat_rows_with_ss(rows: Sequence[Mapping[str, Any]], lpp_m: float, field_pre
         label = row.get("label") or str(index + 1)
         if label in labels:  # two rows of one name make the chart ambiguous to the crew reading it
             raise invalid(f"{field_prefix}.{index}.label", f"seat row {index + 1} repeats the label {label!r}",
-                          "a label used once in the layout")
+                          "a label used once in the layout", "duplicate", {"value": label})
         labels.add(label)
         ref, value = row["position"]["ref"], float(row["position"]["value"])
         ss = ss_from_position(ref, value, lpp_m)
@@ -87,6 +87,8 @@ def seat_rows_with_ss(rows: Sequence[Mapping[str, Any]], lpp_m: float, field_pre
                 f"{field_prefix}.{index}.position.value",
                 f"seat row {index + 1} lies at ss {ss:.3g}, outside the hull",
                 allowed,
+                "out_of_range",
+                {"ge": 0, "le": 10, "unit": "ss"} if ref == "ss" else {"ge": 0, "le": lpp_m, "unit": "m"},
             )
         out.append({"label": label, "seats": int(row["seats"]), "position": {"ref": ref, "value": value}, "ss": ss})
     return out
@@ -139,7 +141,8 @@ def compute_chart(particulars: Mapping[str, Any], seat_rows: Sequence[Mapping[st
     min_speed = options["min_speed_kn"]
     if min_speed > particulars["service_speed_kn"]:
         raise invalid("options.min_speed_kn" if min_speed != particulars["min_speed_kn"] else "particulars.min_speed_kn",
-                      "the minimum speed is above the service speed", f"<= {particulars['service_speed_kn']:g} kn")
+                      "the minimum speed is above the service speed", f"<= {particulars['service_speed_kn']:g} kn",
+                      "out_of_range", {"le": particulars["service_speed_kn"], "unit": "kn"})
     try:
         chart = method.build_chart(
             hull_,

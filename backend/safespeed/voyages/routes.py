@@ -127,10 +127,12 @@ def briefing_pdf(
     is issued_at, so the same forecast and issue time give the same bytes."""
     # A forecast is issued in our time; years 1 and 9999 would also overflow turning into UTC.
     if issued_at is not None and not 2000 <= issued_at.year <= 2100:
-        raise invalid("issued_at", "issued_at is out of range", "a date and time in the years 2000 to 2100")
+        raise invalid("issued_at", "issued_at is out of range", "a date and time in the years 2000 to 2100",
+                      "out_of_range", {"ge": "2000-01-01T00:00:00Z", "lt": "2101-01-01T00:00:00Z"})
     brief = briefing_of(db, vessel, hs, t1, speed, route)
     if len(brief["rows"]) > MAX_SEAT_ROWS:
-        raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows")
+        raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows",
+                      "too_long", {"max_length": MAX_SEAT_ROWS})
     issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
     sheet = sheet_from_briefing(brief, issued_at=issued)
     filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"

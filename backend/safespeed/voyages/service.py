@@ -136,7 +136,8 @@ def estimate_limit_speed(request: Mapping[str, Any]) -> dict[str, Any]:
     service, minimum = particulars["service_speed_kn"], particulars["min_speed_kn"]
     mode, mitigation = request.get("mode", "exact"), request.get("mitigation", True)
     if minimum > service:
-        raise invalid("particulars.min_speed_kn", "the minimum speed is above the service speed", f"<= {service:g} kn")
+        raise invalid("particulars.min_speed_kn", "the minimum speed is above the service speed", f"<= {service:g} kn",
+                      "out_of_range", {"le": service, "unit": "kn"})
     try:
         ceiling = computed_ceiling(hull, seats, service, min_speed_kn=minimum, criterion=crit, mitigation=mitigation,
                                    mode=mode)
