@@ -4,6 +4,7 @@ the per-request session dependency, and the Alembic entry points."""
 from __future__ import annotations
 
 import datetime as dt
+import logging
 import uuid
 from collections.abc import AsyncIterator
 from pathlib import Path
@@ -12,6 +13,7 @@ import anyio.to_thread
 from fastapi import Request
 from sqlalchemy import DateTime, Engine, MetaData, create_engine, event
 from sqlalchemy.engine import make_url
+from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import DeclarativeBase, Session, sessionmaker
 from sqlalchemy.types import TypeDecorator
 
@@ -98,6 +100,21 @@ def _use_real_sqlite_transactions(engine: Engine) -> None:
         connection.exec_driver_sql("BEGIN IMMEDIATE")
 
 
+log = logging.getLogger("safespeed.db")
+
+
+def close_session(session: Session) -> None:
+    """Close (roll back) a request's session. By now the route has answered; a connection lost since its
+    last query (a database restart, pg_terminate_backend, a proxy's timeout) must not turn that answer into
+    a broken response, so the failure is logged and the connection dropped from the pool. An uncommitted
+    transaction on a dead connection is rolled back by the server anyway."""
+    try:
+        session.close()
+    except DBAPIError as exc:
+        log.warning("database connection lost before the session closed: %s", exc.orig)
+        session.invalidate()
+
+
 def make_session_factory(engine: Engine) -> sessionmaker[Session]:
     return sessionmaker(bind=engine, expire_on_commit=False)
 
@@ -114,7 +131,7 @@ async def get_db(request: Request) -> AsyncIterator[Session]:
         yield session
     finally:
         with anyio.CancelScope(shield=True):
-            await anyio.to_thread.run_sync(session.close, limiter=anyio.CapacityLimiter(1))
+            await anyio.to_thread.run_sync(close_session, session, limiter=anyio.CapacityLimiter(1))
 
 
 def alembic_config(settings: Settings, connection=None):
