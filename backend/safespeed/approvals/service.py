@@ -73,10 +73,17 @@ def _require_reviewer(principal: Principal) -> None:
 
 
 def _open_for_review(db: Session, principal: Principal, submission_id: uuid.UUID) -> Submission:
-    submission = submission_for_principal(db, principal, submission_id, for_update=True)
+    """The submission under review, locked with its vessel: the vessel first, the order archiving takes
+    them in (vessels.service.delete_vessel), so a decision and an archive never deadlock and an archived
+    vessel's submission is never decided."""
+    vessel_id = submission_for_principal(db, principal, submission_id).vessel_id
     _require_reviewer(principal)
+    vessel = db.scalar(select(Vessel).where(Vessel.id == vessel_id).with_for_update().execution_options(populate_existing=True))
+    submission = submission_for_principal(db, principal, submission_id, for_update=True)
     if submission.status != "submitted":
         raise conflict(f"The submission is {submission.status}, not under review.")
+    if vessel.archived:
+        raise conflict("The vessel is archived; its submission cannot be decided.")
     return submission
 
 

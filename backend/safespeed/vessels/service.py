@@ -85,7 +85,8 @@ def _checked(particulars: dict[str, Any], seat_rows: list[dict[str, Any]]) -> li
     engine.hull(particulars)
     if particulars["min_speed_kn"] > particulars["service_speed_kn"]:
         raise invalid("particulars.min_speed_kn", "the minimum speed is above the service speed",
-                      f"<= {particulars['service_speed_kn']:g} kn")
+                      f"<= {particulars['service_speed_kn']:g} kn", "out_of_range",
+                      {"le": particulars["service_speed_kn"], "unit": "kn"})
     return engine.seat_rows_with_ss(seat_rows, particulars["lpp_m"])
 
 
@@ -136,14 +137,14 @@ def update_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID, body:
     patch = body.model_dump(exclude_unset=True)
     for name, value in patch.items():
         if value is None and name not in NULLABLE_FIELDS and name not in ("particulars", "seat_rows"):
-            raise invalid(name, f"{name} cannot be null", "a value")
+            raise invalid(name, f"{name} cannot be null", "a value", "required")
     for name, value in (patch.get("particulars") or {}).items():
         if value is None and name not in NULLABLE_FIELDS:
-            raise invalid(f"particulars.{name}", f"particulars.{name} cannot be null", "a value")
+            raise invalid(f"particulars.{name}", f"particulars.{name} cannot be null", "a value", "required")
     if patch.get("particulars") is None and "particulars" in patch:
-        raise invalid("particulars", "particulars cannot be null", "an object")
+        raise invalid("particulars", "particulars cannot be null", "an object", "required")
     if patch.get("seat_rows") is None and "seat_rows" in patch:
-        raise invalid("seat_rows", "seat_rows cannot be null", "one or more seat rows")
+        raise invalid("seat_rows", "seat_rows cannot be null", "one or more seat rows", "required")
 
     base = revision_of(db, vessel)
     identity = {name: patch.get(name, getattr(base, name)) for name in IDENTITY_FIELDS}
@@ -188,6 +189,16 @@ def delete_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID) -> st
             vessel.updated_at = utcnow()
             record(db, principal, "vessel.archive", "vessel", vessel.id, organisation_id=vessel.organisation_id,
                    before={"archived": False}, after={"archived": True})
+            # A vessel taken out of service is no longer asking for approval: its open submission is
+            # withdrawn (the reviewer sees why in the audit log). The vessel row is locked first, as a
+            # decision locks it (approvals.service._open_for_review), so neither can slip past the other.
+            open_submissions = db.scalars(select(Submission).where(
+                Submission.vessel_id == vessel.id, Submission.status == "submitted").with_for_update()).all()
+            for submission in open_submissions:
+                submission.status = "withdrawn"
+                record(db, principal, "submission.withdraw", "submission", submission.id,
+                       organisation_id=vessel.organisation_id, before={"status": "submitted"},
+                       after={"status": "withdrawn", "reason": "vessel archived"})
         db.commit()
         return "archived"
     snapshot = revision_snapshot(revision_of(db, vessel))
