@@ -34,7 +34,7 @@ ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.voyages.routes",
     "safespeed.validation.routes",
 )
-EXTENSION_MODULES: tuple[str, ...] = ("safespeed.spa",)
+EXTENSION_MODULES: tuple[str, ...] = ("safespeed.api_docs", "safespeed.spa")
 
 
 @asynccontextmanager
@@ -52,7 +52,7 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
         version=__version__,
         summary="Lumbar-fracture-prevention bridge charts, their approval by the inspection body, and REST",
         openapi_url=f"{API_PREFIX}/openapi.json",
-        docs_url="/api/docs",
+        docs_url=None,  # served by safespeed.api_docs from the pinned package, not a CDN
         redoc_url=None,
     )
     app.state.settings = settings
