@@ -151,6 +151,8 @@ def _impact(args: argparse.Namespace) -> int:
         _print_json(data)
     elif not result.lift_off:
         print("no lift-off: the seat's downward acceleration stays below 1 G")
+    elif not result.in_model_range:
+        print("lift-off beyond the seat-impact model's range (impact_model_range): danger, no impact velocity")
     else:
         print(f"lift-off; seat impact {result.impact_velocity_mps:.2f} m/s, largest separation "
               f"{result.max_separation_m:.2f} m ({result.risk})")

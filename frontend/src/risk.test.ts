@@ -1,6 +1,6 @@
 import { afterEach, describe, expect, it, vi } from "vitest";
 import { setLang } from "./i18n";
-import { formatEncounters, formatMinutes, impactLines, printedCell, riskLabel } from "./risk";
+import { flagText, formatEncounters, formatMinutes, impactLines, printedCell, riskLabel } from "./risk";
 import type { CellImpact } from "./types";
 
 const lifted: CellImpact = { accel_g: 1.5570642, lift_off: true, impact_velocity_mps: 3.1855469, max_separation_m: 0.2309328, risk: "danger" };
@@ -67,5 +67,17 @@ describe("voyage and briefing numbers", () => {
     expect(printedCell("SERVICE")).toBe("Service");
     expect(printedCell("LE5")).toBe("5 kn or less");
     expect(printedCell("27.9")).toBe("27.9 kn");
+  });
+});
+
+describe("flags in the user's language", () => {
+  it("words a seat impact beyond the model's range, with no velocity", () => {
+    const beyond: CellImpact = { ...lifted, impact_velocity_mps: null, max_separation_m: null, flags: ["froude_extrapolated", "impact_model_range"] };
+    const lines = impactLines(beyond);
+    expect(lines).toContain("着座衝撃速度：– m/s");
+    expect(lines.slice(-2)).toEqual(["フルード数が1.36超：水槽試験データ範囲外の外挿", "着座衝撃が浮き上がりモデルの適用範囲外：危険として扱い、衝突速度は示さない"]);
+    english();
+    expect(flagText("steep_sea")).toBe("sea steeper than the tank data (T1 below 3.86·√H1/3)");
+    expect(flagText("unknown_code")).toBe("unknown_code");
   });
 });

@@ -1,5 +1,5 @@
 // Seat-impact risk, voyage exposure and briefing numbers as words: pure formatting of what the API computed.
-import { t, type MsgKey } from "./i18n";
+import { isMsgKey, t, type MsgKey } from "./i18n";
 import type { CellImpact, Risk } from "./types";
 
 const RISK_KEYS: Record<Risk, MsgKey> = { danger: "risk_danger", caution: "risk_caution", none: "risk_none" };
@@ -14,6 +14,12 @@ function fixed(x: number | null, digits: number): string {
   return x === null || !Number.isFinite(x) ? "–" : x.toFixed(digits);
 }
 
+/** An envelope or model-range flag code in the user's language (the code itself if unknown). */
+export function flagText(code: string): string {
+  const key = `flag_${code}`;
+  return isMsgKey(key) ? t(key) : code;
+}
+
 /** The cell's numbers, one per line, for its tooltip. */
 export function impactLines(impact: CellImpact): string[] {
   const lines = [riskLabel(impact.risk), t("impact_lift_off", { v: t(impact.lift_off ? "yes" : "no") })];
@@ -22,7 +28,7 @@ export function impactLines(impact: CellImpact): string[] {
     lines.push(t("impact_separation", { v: fixed(impact.max_separation_m, 2) }));
   }
   lines.push(t("impact_accel", { v: fixed(impact.accel_g, 2) }));
-  return lines;
+  return lines.concat((impact.flags ?? []).map(flagText));
 }
 
 /** The route's encounter count as printed in a cell: whole waves, grouped. */

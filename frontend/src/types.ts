@@ -149,6 +149,8 @@ export interface CellImpact {
   impact_velocity_mps: number | null;
   max_separation_m: number | null;
   risk: Risk;
+  /** Envelope flags of what the impact used, and `impact_model_range` (then no velocity). */
+  flags?: string[];
 }
 
 export interface VoyageRoute {

@@ -24,7 +24,8 @@ def test_cell_impact_is_the_lift_off_model_at_service_speed():
             assert got["accel_g"] == pytest.approx(accel, rel=1e-12)
             assert got["lift_off"] == expected.lift_off == (accel > 1.0)
             assert got["risk"] == expected.risk
-            if expected.lift_off:
+            assert ("impact_model_range" in got["flags"]) == (not expected.in_model_range)
+            if expected.lift_off and expected.in_model_range:
                 assert got["impact_velocity_mps"] == pytest.approx(expected.impact_velocity_mps, rel=1e-6)
                 assert got["max_separation_m"] == pytest.approx(expected.max_separation_m, rel=1e-6)
 
@@ -35,7 +36,7 @@ def test_green_cells_never_lift_off_and_front_rows_are_worse():
         for cell in row["cells"]:
             if cell["status"] == "service":
                 assert cell["impact"]["risk"] == "none"
-    front, back = (r["cells"][2]["impact"] for r in chart["rows"])
+    front, back = (r["cells"][1]["impact"] for r in chart["rows"])
     assert front["impact_velocity_mps"] > back["impact_velocity_mps"] > 0
     assert front["risk"] == "danger"
 

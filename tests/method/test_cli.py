@@ -75,7 +75,12 @@ def test_impact_json():
     assert data["impact_velocity_mps"] == pytest.approx(4.65, abs=0.07)
     assert data["max_separation_m"] == pytest.approx(0.60, abs=0.01)
     none = json.loads(run("impact", "--accel-g", "0.9", "--wave-period", "4", "--speed", "11.6", "--json").stdout)
-    assert none == {"lift_off": False, "impact_velocity_mps": None, "max_separation_m": None}
+    assert none == {"lift_off": False, "impact_velocity_mps": None, "max_separation_m": None, "flags": []}
+    beyond = run("impact", "--accel-g", "3.3", "--wave-period", "4", "--speed", "11.6", "--json")
+    assert json.loads(beyond.stdout) == {"lift_off": True, "impact_velocity_mps": None, "max_separation_m": None,
+                                         "flags": ["impact_model_range"]}
+    text = run("impact", "--accel-g", "3.3", "--wave-period", "4", "--speed", "11.6").stdout
+    assert "impact_model_range" in text and "danger" in text
 
 
 @pytest.mark.parametrize(

@@ -125,3 +125,12 @@ def test_extremely_long_waves_are_refused_not_zero():
         vertical_acceleration(Hull(13.0, 4.0, 12.5), 8.0, 20.0, 2.0, t1_s=400.0)
     assert err.value.parameter == "t1_s" and err.value.value == pytest.approx(400.0)
     assert err.value.allowed.startswith("<= 97.9 s")
+
+
+def test_the_browser_words_every_flag_as_the_engine_does():
+    """The chart table and impact tooltips show flags by code through i18n.ts: same texts as LIMITS."""
+    from tests.validation_data import REPO_ROOT
+
+    source = (REPO_ROOT / "frontend" / "src" / "i18n.ts").read_text(encoding="utf-8")
+    for code, limit in LIMITS.items():
+        assert f'flag_{code}: {{ ja: "{limit.ja}", en: "{limit.en}" }},' in source, code

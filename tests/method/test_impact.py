@@ -2,12 +2,14 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from safespeed.method.exposure import encounter_frequency_rad_s
-from safespeed.method.impact import seat_impact
+from safespeed.method import Hull, SeatRow, build_chart
+from safespeed.method.impact import IMPACT_ACCEL_MAX_G, IMPACT_SEPARATION_MAX_M, seat_impact, seat_impacts
 
-from tests.validation_data import VALIDATION_DIR, read_csv
+from tests.validation_data import VALIDATION_DIR, particulars, read_csv
 
 ROWS = read_csv(VALIDATION_DIR / "seat_impact_nankyu10_table13_11.6kn.csv")
 ROUNDING_G = 0.005  # the accelerations are printed to 0.01 G
@@ -55,8 +57,57 @@ def test_head_sea_encounter_frequency_by_hand():
 
 
 def test_impact_grows_with_acceleration():
-    speeds = [seat_impact(a, 4.0, 11.6).impact_velocity_mps for a in (1.01, 1.1, 1.3, 1.6, 2.0, 3.0)]
+    speeds = [seat_impact(a, 4.0, 11.6).impact_velocity_mps for a in (1.01, 1.1, 1.3, 1.6, 1.8, 1.86)]
     assert all(b > a for a, b in zip(speeds, speeds[1:]))
+
+
+RANK = {"none": 0, "caution": 1, "danger": 2}
+
+
+def test_case_3_risk_and_velocity_never_fall_as_acceleration_rises():
+    """Issue case 3: at ω_e 3.07 rad/s the velocity was 20 m/s at 3.3 G and 0.8 m/s at 4.6 G, with 16 m
+    of separation. Now: monotonic up to the model's range, then danger with no velocity."""
+    a = np.linspace(0.0, 6.0, 6001)
+    result = seat_impacts(a, 3.07)
+    ranks = np.array([RANK[r] for r in result.risk])
+    assert np.all(np.diff(ranks) >= 0)
+    velocity = result.impact_velocity_mps
+    solved = result.lift_off & result.in_model_range
+    assert np.all(np.diff(velocity[solved]) >= 0) and np.all(np.diff(result.max_separation_m[solved]) >= 0)
+    beyond = result.lift_off & ~result.in_model_range
+    assert np.all(np.isnan(velocity[beyond])) and np.all(result.risk[beyond] == "danger")
+    # Once beyond, beyond for every higher acceleration; the bound is where the table stops (1.865 G).
+    first = int(np.argmax(beyond))
+    assert np.all(beyond[first:]) and a[first] == pytest.approx(IMPACT_ACCEL_MAX_G, abs=1.5e-3)
+    assert np.all(result.max_separation_m[solved] <= IMPACT_SEPARATION_MAX_M)
+    for accel in (3.3, 4.6):
+        single = seat_impact(accel, 4.0, 11.6)
+        assert single.risk == "danger" and single.impact_velocity_mps is None and single.flags == ["impact_model_range"]
+
+
+def test_separation_bound_at_long_encounter_periods():
+    # Slow encounters (ω_e 1.5 rad/s): 1.5 G separates the passenger 3.5 m from the seat in the model,
+    # more than a cabin's height: beyond the model's range, though inside its accelerations.
+    result = seat_impacts(np.array([1.2, 1.5]), 1.5)
+    assert list(result.in_model_range) == [True, False] and list(result.risk) == ["danger", "danger"]
+
+
+def test_case_3_exship6_seat_between_two_dangerous_seats_is_dangerous():
+    """Issue case 3: ss 7.12 in exship6's 2.0 m band showed "caution" between ss 7.0 and 7.3 "danger"."""
+    p = particulars()["exship6"]
+    hull = Hull(p["lpp_m"], p["beam_m"], p["deadrise_deg"])
+    chart = build_chart(hull, [SeatRow(7.3), SeatRow(7.12), SeatRow(7.0)], p["service_speed_kn"]).as_dict()
+    impacts = [row["cells"][3]["impact"] for row in chart["rows"]]
+    assert [i["risk"] for i in impacts] == ["danger"] * 3
+    fn_service = p["service_speed_kn"] * 1852 / 3600 / (9.807 * p["lpp_m"]) ** 0.5
+    assert fn_service > 1.36
+    for row in chart["rows"]:
+        for cell in row["cells"]:
+            # The impact is the service speed's: it carries the Fn > 1.36 flag, whatever the cell's speed.
+            assert "froude_extrapolated" in cell["impact"]["flags"]
+            beyond = "impact_model_range" in cell["impact"]["flags"]
+            assert beyond == (cell["impact"]["lift_off"] and cell["impact"]["impact_velocity_mps"] is None)
+    assert "impact_model_range" in chart["flags"]
 
 
 def test_barely_above_one_g_lands_softly():

@@ -26,7 +26,7 @@ from .errors import InvalidInput, require
 from .exposure import encounter_frequency_rad_s
 from .forward import mean_amplitude_g, require_unbroken_sea
 from .hull import Hull, Hulls
-from .impact import seat_impacts
+from .impact import MODEL_RANGE_FLAG, seat_impacts
 from .inverse import MODES, Mode, limit_speed, limit_wave_height
 
 DEFAULT_BANDS_M: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0)
@@ -55,8 +55,11 @@ class ServiceSpeedImpact:
     accel_g: float
     lift_off: bool
     impact_velocity_mps: float | None
+    """None without lift-off, and beyond the model's range (flag impact_model_range)."""
     max_separation_m: float | None
     risk: str
+    flags: list[str] = field(default_factory=list)
+    """Every envelope flag of what this used (hull, the band's sea, the service speed), and the model's range."""
 
     def as_dict(self) -> dict:
         return {
@@ -65,6 +68,7 @@ class ServiceSpeedImpact:
             "impact_velocity_mps": self.impact_velocity_mps,
             "max_separation_m": self.max_separation_m,
             "risk": self.risk,
+            "flags": self.flags,
         }
 
 
@@ -315,7 +319,8 @@ def _solve_layout(batch, indices, tied, solved, mode, criterion, mitigation, sea
         accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(hulls, "down", ss, service, hs, t1, mitigation=mitigation)
         impacts = seat_impacts(accel, encounter_frequency_rad_s(periods, service))
         accel = np.broadcast_to(accel, impacts.lift_off.shape)
-        impact = (accel, impacts.lift_off, impacts.impact_velocity_mps, impacts.max_separation_m, impacts.risk)
+        impact = (accel, impacts.lift_off, impacts.impact_velocity_mps, impacts.max_separation_m, impacts.risk,
+                  impacts.in_model_range)
     for n, k in enumerate(indices):
         solved[k] = {
             "speed": limits.speed_kn[n],
@@ -336,6 +341,7 @@ def _assemble(
     base_flags = hull_flags(hull)
     band_periods = r.band_periods_s
     band_flags = [base_flags + sea_flags(band, period) for band, period in zip(bands, band_periods)]
+    at_service = speed_flags(hull, service)  # the seat impact is the service speed's
     voyage = criterion.route_length_km is not None
 
     def below_minimum(speed: float) -> bool:
@@ -371,13 +377,14 @@ def _assemble(
                 ))
             )
             cell_impact = None if impact is None else ServiceSpeedImpact(
-                impact[0][i][j], impact[1][i][j], _maybe(impact[2][i][j]), _maybe(impact[3][i][j]), impact[4][i][j]
+                impact[0][i][j], impact[1][i][j], _maybe(impact[2][i][j]), _maybe(impact[3][i][j]), impact[4][i][j],
+                band_flags[j] + at_service + ([] if impact[5][i][j] else [MODEL_RANGE_FLAG]),
             )
             cell = Cell(band, status, speed, flags, cell_impact, encounters)
             cells.append(cell)
             previous = cell
         rows.append(Row(seat, cells))
-    all_flags = sorted({f for row in rows for c in row.cells for f in c.flags} | {
+    all_flags = sorted({f for row in rows for c in row.cells for f in c.flags + (c.impact.flags if c.impact else [])} | {
         f for row in table.flags for cell in row for f in cell
     })
     return Chart(hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags)

@@ -20,27 +20,40 @@ from .exposure import encounter_frequency_rad_s
 from .roots import first_crossing_bracket, refine_root
 
 DANGER_IMPACT_MPS = 2.0  # JTSB: above this the impact is dangerous (red)
+# The model's range (R3). Accelerations: JTSB/NMRI Table 13 spans 0.72–1.86 G (printed to 0.01 G), so the
+# model is validated up to 1.865 G; past it the free flight lasts longer than the seat's downstroke and
+# the first re-contact becomes a grazing root that numerics (and the idealised sinusoidal seat) cannot
+# place. Separations: the body cannot rise further above the seat than the cabin lets it; a small
+# craft's cabin is about 2 m high, and the table's largest computed separation is 2.07 m (at the FP).
+# Beyond either bound the passenger is taken as in danger and no velocity is given.
+IMPACT_ACCEL_MAX_G = 1.865
+IMPACT_SEPARATION_MAX_M = 2.1
+MODEL_RANGE_FLAG = "impact_model_range"
 _SCAN_POINTS = 64
 # Metres and metres per second to well below the model's own accuracy; tighter costs iterations
 # for seats at several G, whose long flights make the residual large in absolute terms.
 _TOLERANCE = 1e-9
 
 
-def risk_level(lift_off: np.ndarray, impact_velocity_mps: np.ndarray) -> np.ndarray:
-    """JTSB's colours: danger (> 2.0 m/s), caution (lift-off below that), none (no lift-off)."""
-    return np.where(~lift_off, "none", np.where(impact_velocity_mps > DANGER_IMPACT_MPS, "danger", "caution"))
+def risk_level(lift_off: np.ndarray, impact_velocity_mps: np.ndarray, in_model_range: np.ndarray | bool = True) -> np.ndarray:
+    """JTSB's colours: danger (> 2.0 m/s, or beyond the model's range), caution (lift-off below that),
+    none (no lift-off)."""
+    danger = (impact_velocity_mps > DANGER_IMPACT_MPS) | ~np.asarray(in_model_range, dtype=bool)
+    return np.where(~lift_off, "none", np.where(danger, "danger", "caution"))
 
 
 @dataclass(frozen=True, slots=True)
 class SeatImpacts:
     lift_off: np.ndarray
     impact_velocity_mps: np.ndarray
-    """NaN where there is no lift-off."""
+    """NaN where there is no lift-off, or beyond the model's range."""
     max_separation_m: np.ndarray
+    in_model_range: np.ndarray
+    """False where a lift-off is beyond the model's range (IMPACT_ACCEL_MAX_G, IMPACT_SEPARATION_MAX_M)."""
 
     @property
     def risk(self) -> np.ndarray:
-        return risk_level(self.lift_off, self.impact_velocity_mps)
+        return risk_level(self.lift_off, self.impact_velocity_mps, self.in_model_range)
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,10 +61,16 @@ class SeatImpact:
     lift_off: bool
     impact_velocity_mps: float | None
     max_separation_m: float | None
+    in_model_range: bool = True
 
     @property
     def risk(self) -> str:
-        return str(risk_level(np.asarray(self.lift_off), np.asarray(self.impact_velocity_mps or 0.0)))
+        velocity = np.asarray(np.nan if self.impact_velocity_mps is None else self.impact_velocity_mps)
+        return str(risk_level(np.asarray(self.lift_off), velocity, self.in_model_range))
+
+    @property
+    def flags(self) -> list[str]:
+        return [] if self.in_model_range else [MODEL_RANGE_FLAG]
 
     def as_dict(self) -> dict:
         return {
@@ -59,6 +78,7 @@ class SeatImpact:
             "impact_velocity_mps": self.impact_velocity_mps,
             "max_separation_m": self.max_separation_m,
             "risk": self.risk,
+            "flags": self.flags,
         }
 
 
@@ -95,8 +115,9 @@ def seat_impacts(accel_g: np.ndarray | float, omega_e_rad_s: np.ndarray | float)
     lift = a_in > 1.0
     velocity = np.full(a_in.shape, np.nan)
     separation = np.full(a_in.shape, np.nan)
-    # Only the seats that lift off need the flight solved (in a chart, about half of the cells).
-    a, w = a_in[lift], omega[lift]
+    # Only the seats that lift off within the model's accelerations need the flight solved.
+    solve = lift & (a_in <= IMPACT_ACCEL_MAX_G)
+    a, w = a_in[solve], omega[solve]
     theta0 = np.arcsin(1.0 / a)
     everyone = np.ones(a.shape, dtype=bool)
     # D → −∞ like −φ²/2: the flight cannot outlast φ = 2a + 2π.
@@ -104,9 +125,11 @@ def seat_impacts(accel_g: np.ndarray | float, omega_e_rad_s: np.ndarray | float)
     peak, peaked = _first_root_after_lift_off(_relative_velocity, a, theta0, np.where(landed, contact, 1.0), landed)
     # Lift-offs with no bracket are a so close to 1 that the flight is shorter than the scan step and
     # D drowns in rounding: the passenger barely leaves the seat and lands with no speed to speak of.
-    velocity[lift] = np.where(landed, np.abs(_relative_velocity(contact, a, theta0)) * G_MPS2 / w, 0.0)
-    separation[lift] = np.where(peaked, _separation(peak, a, theta0) * G_MPS2 / w**2, 0.0)
-    return SeatImpacts(lift, velocity, separation)
+    velocity[solve] = np.where(landed, np.abs(_relative_velocity(contact, a, theta0)) * G_MPS2 / w, 0.0)
+    separation[solve] = np.where(peaked, _separation(peak, a, theta0) * G_MPS2 / w**2, 0.0)
+    in_range = ~lift | (solve & (separation <= IMPACT_SEPARATION_MAX_M))
+    velocity[~in_range], separation[~in_range] = np.nan, np.nan
+    return SeatImpacts(lift, velocity, separation, in_range)
 
 
 def seat_impact(accel_g: float, wave_period_s: float, speed_kn: float, heading_deg: float = 180.0) -> SeatImpact:
@@ -116,4 +139,6 @@ def seat_impact(accel_g: float, wave_period_s: float, speed_kn: float, heading_d
     result = seat_impacts(accel_g, encounter_frequency_rad_s(period, speed_kn, heading_deg))
     if not bool(result.lift_off):
         return SeatImpact(False, None, None)
+    if not bool(result.in_model_range):
+        return SeatImpact(True, None, None, in_model_range=False)
     return SeatImpact(True, float(result.impact_velocity_mps), float(result.max_separation_m))

@@ -2,7 +2,7 @@
 // service speed, orange = limit speed in kn, yellow = minimum speed or less, each with a text label.
 import { useEffect, useState } from "preact/hooks";
 import { t } from "../i18n";
-import { formatEncounters, impactLines, riskLabel } from "../risk";
+import { flagText, formatEncounters, impactLines, riskLabel } from "../risk";
 import type { Chart, ChartCell, Risk } from "../types";
 import "../risk.css";
 
@@ -21,7 +21,7 @@ function Cell({ cell, rowIndex, bandIndex, minSpeed, showRisk }: { cell: ChartCe
     cell.status === "service" ? t("cell_service") : cell.status === "limit" ? `${cell.speed_kn?.toFixed(1)} kn` : t("cell_below_min", { v: minSpeed });
   const impact = showRisk ? cell.impact : null;
   const tip = impact ? impactLines(impact).join("\n") : null;
-  const flags = cell.flags.length ? cell.flags.join(", ") : null;
+  const flags = cell.flags.length ? cell.flags.map(flagText).join("\n") : null;
   return (
     <td
       class={`cell ${impact ? `risk risk-${impact.risk}` : `cell-${cell.color}`}`}
