@@ -188,10 +188,21 @@ export interface ValidationReport {
     exact: string;
     jci2014_kn: number | null;
     exact_kn: number | null;
+    exact_edge: string;
+    exact_edge_kn: number | null;
+    worst_hs_m: number | null;
+    band_worst_lower_by_kn: number | null;
     jci2014_matches: boolean;
-    exact_within_0_5_kn: boolean;
+    exact_within_tolerance: boolean;
   }[];
   impact: { position: string; accel_g: number; published_mps: number | null; computed_mps: number | null; published_m: number | null; computed_m: number | null }[];
   errata: { where: string; printed: string; used: string }[];
-  summary: { chart_cells: number; jci2014_matches: number; exact_within_0_5_kn: number; case_values: number };
+  summary: {
+    chart_cells: number;
+    jci2014_matches: number;
+    exact_tolerance_kn: number;
+    exact_within_tolerance: number;
+    band_worst_differs: number;
+    case_values: number;
+  };
 }

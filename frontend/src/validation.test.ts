@@ -11,8 +11,12 @@ const cell = (vessel: string, seat_row: string, ss: number, band_m: number, matc
   exact: "SERVICE",
   jci2014_kn: null,
   exact_kn: null,
+  exact_edge: "SERVICE",
+  exact_edge_kn: null,
+  worst_hs_m: null,
+  band_worst_lower_by_kn: null,
   jci2014_matches: matches,
-  exact_within_0_5_kn: true,
+  exact_within_tolerance: true,
 });
 
 describe("validation grids", () => {

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from safespeed.method import Hull, InvalidInput, SeatRow, build_chart
 from safespeed.method.briefing import ChartCeiling, build_briefing
+from safespeed.method.forward import breaking_period_s
 
 from ..validation_data import particulars, published_chart
 
@@ -188,6 +189,10 @@ periods = st.none() | st.floats(2.0, 9.0)
 @settings(max_examples=60, deadline=None)
 @given(hulls, seat_lists, st.floats(20.0, 45.0), seas, periods, st.sampled_from(["exact", "jci2014"]))
 def test_a_briefing_never_allows_more_than_its_bounding_chart(hull, seats, service, hs, t1, mode):
+    assume(t1 is None or t1 >= float(breaking_period_s(hs)))  # a breaking sea is refused (R4)
+    # JCI-2014 mode's raw quartics past Fn 1.36 (its 5-kn grid runs past the service speed) can give
+    # a negative G: refused (R5).
+    assume(mode == "exact" or math.ceil(service / 5) * 5 * 1852 / 3600 <= 1.36 * math.sqrt(9.807 * hull.lpp_m))
     brief = build_briefing(hull, seats, service, hs, t1_s=t1, mode=mode)
     ceiling = brief.ceilings[0]
     j = ceiling.band_index(hs)
@@ -216,6 +221,7 @@ def test_a_briefing_never_allows_more_in_a_higher_sea(hull, seats, service, h1, 
     """Same period rule (tied, or one given T1) for both seas. Across bands it follows from the
     chart's own capping; within a band from R1 (a cell is the band's worst case)."""
     assume(h1 < h2)
+    assume(t1 is None or t1 >= float(breaking_period_s(h2)))  # a breaking sea is refused (R4)
     lower = build_briefing(hull, seats, service, h1, t1_s=t1)
     higher = build_briefing(hull, seats, service, h2, t1_s=t1)
     rank = {"service": 0, "limit": 1, "below_min": 2, "suspend": 3}
@@ -225,8 +231,6 @@ def test_a_briefing_never_allows_more_in_a_higher_sea(hull, seats, service, h1, 
             assert lo.max_speed_kn is not None and hi.max_speed_kn <= lo.max_speed_kn + 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason="needs R1 (engine helper): the exact cell is its band's worst case; "
-                   "remove this marker when R1 is merged")
 def test_case2_inside_a_band_the_briefing_never_allows_more_than_lower_in_that_band():
     """exship5 row 2: 4.75 kn (below the minimum) at 1.75 m; the edge value 5.24 kn at 2.0 m is a
     cell the briefing may not exceed, but a higher sea may not allow more than 1.75 m does either."""

@@ -25,9 +25,13 @@ def test_validation_summary_numbers():
     cells = compare_charts(VALIDATION_DIR)
     assert len(cells) == 144
     assert sum(c.jci2014_matches_digit for c in cells) == 143
-    assert all(c.exact_within_half_knot for c in cells)
+    assert all(c.exact_edge_within_tolerance for c in cells)
     report = validation_report()
-    assert report["summary"] == {"chart_cells": 144, "jci2014_matches": 143, "exact_within_0_5_kn": 144,
-                                 "case_values": 57}
+    assert report["summary"] == {"chart_cells": 144, "jci2014_matches": 143, "exact_tolerance_kn": 0.25,
+                                 "exact_within_tolerance": 144, "band_worst_differs": 17, "case_values": 57}
+    differing = [c for c in report["charts"] if c["band_worst_lower_by_kn"] is not None]
+    assert all(c["band_worst_lower_by_kn"] >= 0.005 and c["exact_kn"] < c["exact_edge_kn"] for c in differing)
+    case_2 = next(c for c in differing if (c["vessel"], c["seat_row"], c["band_m"]) == ("exship5", "2", 2.0))
+    assert (case_2["exact_edge"], case_2["exact"]) == ("5.2", "LE5")
     assert all(c["relative_error"] < 5e-7 for c in report["cases"] if c["computed"] is not None)
     assert len(report["impact"]) == 14 and len(report["errata"]) >= 10

@@ -21,13 +21,14 @@ def charts(mode: str) -> dict[str, dict]:
             Hull(p["lpp_m"], p["beam_m"], p["deadrise_deg"]),
             [SeatRow(float(r["ss"]), r["seat_row"]) for r in rows],
             p["service_speed_kn"],
-            mode=mode,
+            mode="jci2014" if mode == "jci2014" else "exact",
+            band_rule="upper_edge" if mode == "exact_edge" else None,
         ).as_dict()
         out[vessel] = chart
     return out
 
 
-CHARTS = {mode: charts(mode) for mode in ("jci2014", "exact")}
+CHARTS = {mode: charts(mode) for mode in ("jci2014", "exact", "exact_edge")}
 
 
 def cells():
@@ -49,12 +50,34 @@ def test_jci2014_mode_reproduces_every_cell(vessel, i, j, printed):
         assert cell["speed_exact_kn"] == pytest.approx(float(printed), abs=0.1)
 
 
+# The figure README.md and the /validation page state (EXACT_EDGE_TOLERANCE_KN).
+README_EXACT_TOLERANCE_KN = 0.25
+
+
+def test_the_readme_states_the_tolerance_this_file_asserts():
+    from safespeed.validation.compare import EXACT_EDGE_TOLERANCE_KN
+    from tests.validation_data import REPO_ROOT
+
+    assert EXACT_EDGE_TOLERANCE_KN == README_EXACT_TOLERANCE_KN
+    assert f"within {README_EXACT_TOLERANCE_KN} kn" in (REPO_ROOT / "README.md").read_text(encoding="utf-8")
+
+
 @pytest.mark.parametrize(("vessel", "i", "j", "printed"), list(cells()))
-def test_exact_mode_within_half_a_knot_and_same_status(vessel, i, j, printed):
-    cell = CHARTS["exact"][vessel]["rows"][i]["cells"][j]
+def test_exact_mode_at_the_band_edge_within_the_stated_tolerance_and_same_status(vessel, i, j, printed):
+    cell = CHARTS["exact_edge"][vessel]["rows"][i]["cells"][j]
     assert cell["status"] == status_of(printed)
     if cell["status"] == "limit":
-        assert cell["speed_exact_kn"] == pytest.approx(float(printed), abs=0.5)
+        assert cell["speed_exact_kn"] == pytest.approx(float(printed), abs=README_EXACT_TOLERANCE_KN)
+
+
+@pytest.mark.parametrize(("vessel", "i", "j", "printed"), list(cells()))
+def test_exact_chart_is_never_more_permissive_than_its_edge_value(vessel, i, j, printed):
+    worst = CHARTS["exact"][vessel]["rows"][i]["cells"][j]
+    edge = CHARTS["exact_edge"][vessel]["rows"][i]["cells"][j]
+    rank = {"service": 2, "limit": 1, "below_min": 0}
+    assert rank[worst["status"]] <= rank[edge["status"]]
+    if edge["speed_exact_kn"] is not None:
+        assert worst["speed_exact_kn"] <= edge["speed_exact_kn"] + 1e-9
 
 
 def test_jci2014_mode_matches_the_printed_digit_everywhere_but_one_cell():
@@ -71,7 +94,7 @@ def test_jci2014_mode_matches_the_printed_digit_everywhere_but_one_cell():
 
 def test_exact_and_compatibility_modes_differ_by_at_most_0_4_kn():
     for vessel in VESSELS:
-        for row_j, row_x in zip(CHARTS["jci2014"][vessel]["rows"], CHARTS["exact"][vessel]["rows"]):
+        for row_j, row_x in zip(CHARTS["jci2014"][vessel]["rows"], CHARTS["exact_edge"][vessel]["rows"]):
             for a, b in zip(row_j["cells"], row_x["cells"]):
                 if a["status"] == b["status"] == "limit":
                     assert abs(a["speed_exact_kn"] - b["speed_exact_kn"]) <= 0.4

@@ -16,6 +16,7 @@ from .constants import (
     DOWN_MAX1000_PER_MEAN,
     FN_DATA_MAX,
     G_MPS2,
+    IMPACT_MITIGATION_FACTOR,
     KN_TO_MPS,
     TIED_SEA_T1_PER_SQRT_H,
     WAVELENGTH_PER_T1_SQ,
@@ -24,10 +25,10 @@ from .criteria import Criterion
 from .envelope import LIMITS, hull_flags, steep_sea
 from .errors import InvalidInput, require
 from .exposure import encounter_frequency_rad_s
-from .forward import mean_amplitude_g, require_unbroken_sea
+from .forward import mean_amplitude_g, require_unbroken_sea, tied_sea_period_s
 from .hull import Hull, Hulls
 from .impact import MODEL_RANGE_FLAG, seat_impacts
-from .inverse import MODES, Mode, limit_speed, limit_wave_height
+from .inverse import MODES, SPEED_REL_TOLERANCE, Mode, limit_speed, limit_wave_height
 
 DEFAULT_BANDS_M: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0)
 DEFAULT_MIN_SPEED_KN = 5.0
@@ -83,10 +84,13 @@ class Cell:
     """None when the chart was built without seat impact."""
     encounters: float | None = None
     """With a route criterion: waves met on the route at the cell's speed (or the service speed)."""
+    worst_hs_m: float | None = None
+    """The wave height in the band at which the cell's limit is reached (exact mode: the band's worst)."""
 
     def as_dict(self) -> dict:
         return {
             "band_m": self.band_m,
+            "worst_hs_m": self.worst_hs_m,
             "status": self.status,
             "speed_kn": None if self.speed_kn is None else round(self.speed_kn, 1),
             "speed_exact_kn": self.speed_kn,
@@ -131,11 +135,14 @@ class Chart:
     rows: list[Row]
     limit_wave: LimitWaveTable
     flags: list[str] = field(default_factory=list)
+    band_rule: str = "band_worst"
+    """band_worst: the lowest limit over each band (exact mode); upper_edge: at the band's edge (JCI 2014)."""
 
     def as_dict(self) -> dict:
         return {
             "engine_version": __version__,
             "mode": self.mode,
+            "band_rule": self.band_rule,
             "criterion": self.criterion.as_dict(),
             "mitigation": self.mitigation,
             "hull": {
@@ -246,13 +253,14 @@ def build_chart(
     band_t1_s: Sequence[float] | None = None,
     over_top_band: OverTopBand = "suspend",
     seat_impact: bool = True,
+    band_rule: "BandRule | None" = None,
 ) -> Chart:
     """The chart for `seats` (front to back). seat_impact adds, per cell, the lift-off and impact of a
     passenger who stays at the service speed (SPEC §9)."""
     request = ChartRequest(hull, seats, service_speed_kn, min_speed_kn, bands_m, band_t1_s)
     return build_charts(
         [request], mode=mode, criterion=criterion, mitigation=mitigation, over_top_band=over_top_band,
-        seat_impact=seat_impact,
+        seat_impact=seat_impact, band_rule=band_rule,
     )[0]
 
 
@@ -268,6 +276,7 @@ def build_charts(
     mitigation: bool = True,
     over_top_band: OverTopBand = "suspend",
     seat_impact: bool = True,
+    band_rule: "BandRule | None" = None,
 ) -> list[Chart]:
     """Many vessels' charts at once (e.g. re-issuing a fleet after an engine update): every cell of every
     vessel goes through the same vectorised solves, so the cost per chart is a fraction of build_chart's."""
@@ -275,19 +284,22 @@ def build_charts(
         raise InvalidInput("mode", mode, "exact or jci2014")
     if mode == "jci2014" and criterion.route_length_km is not None:
         raise InvalidInput("mode", mode, "exact with a route (JCI-2014 mode reproduces the fixed 1/1000 charts)")
+    rule = band_rule_for(mode) if band_rule is None else band_rule
+    if rule not in ("band_worst", "upper_edge") or (mode == "jci2014" and rule != "upper_edge"):
+        raise InvalidInput("band_rule", rule, "band_worst or upper_edge in exact mode, upper_edge in JCI-2014 mode")
     solved: list[dict] = [{} for _ in requests]
     for tied in (True, False):
         group = [k for k, r in enumerate(requests) if (r.band_t1_s is None) == tied]
         if group:
-            _solve_cells(requests, group, tied, solved, mode, criterion, mitigation, seat_impact)
+            _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigation, seat_impact)
     tables = _limit_wave_tables([r.hull for r in requests], criterion=criterion, mitigation=mitigation, mode=mode)
     return [
-        _assemble(r, solved[k], tables[k], mode, criterion, mitigation, over_top_band)
+        _assemble(r, solved[k], tables[k], mode, criterion, mitigation, over_top_band, rule)
         for k, r in enumerate(requests)
     ]
 
 
-def _solve_cells(requests, group, tied, solved, mode, criterion, mitigation, seat_impact) -> None:
+def _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigation, seat_impact) -> None:
     """Solves every cell of the requests in `group` (all tied seas, or all with band periods)."""
     layouts: dict[tuple[int, int], list[int]] = {}
     for k in group:
@@ -296,10 +308,72 @@ def _solve_cells(requests, group, tied, solved, mode, criterion, mitigation, sea
         step = max(BATCH_CELLS // (len(requests[members[0]].seats) * len(requests[members[0]].bands_m)), 1)
         for lo in range(0, len(members), step):
             _solve_layout([requests[k] for k in members[lo : lo + step]], members[lo : lo + step], tied,
-                          solved, mode, criterion, mitigation, seat_impact)
+                          solved, mode, rule, criterion, mitigation, seat_impact)
 
 
-def _solve_layout(batch, indices, tied, solved, mode, criterion, mitigation, seat_impact) -> None:
+# R1: in exact mode a cell is the lowest limit speed over its band (previous edge, edge]. The limit is
+# sampled at BAND_SAMPLES heights per band (and the previous edge, the infimum of the open end) in one
+# vectorised pass, then refined once at the vertex of the parabola through the lowest sample and its
+# neighbours. BAND_TOLERANCE_KN is what a dense sampling of the band must not undercut (a test proves it).
+BAND_SAMPLES = 4
+BAND_TOLERANCE_KN = 0.05
+BandRule = Literal["band_worst", "upper_edge"]
+
+
+def band_rule_for(mode: Mode) -> BandRule:
+    """jci2014 keeps the published procedure (the value at the band's upper edge)."""
+    return "upper_edge" if mode == "jci2014" else "band_worst"
+
+
+def band_sample_heights(bands: np.ndarray) -> np.ndarray:
+    """Heights (..., band, sample) in each band (previous edge, edge]: BAND_SAMPLES even steps up to the
+    edge. The previous edge itself (the infimum of the open end) is the band before's last sample."""
+    lower = np.concatenate([np.zeros(bands.shape[:-1] + (1,)), bands[..., :-1]], axis=-1)
+    steps = np.arange(1, BAND_SAMPLES + 1) / BAND_SAMPLES
+    return lower[..., None] + (bands - lower)[..., None] * steps
+
+
+def _with_previous_edge(a: np.ndarray, first: float) -> np.ndarray:
+    """Prepends to each band's samples the band before's last one (`first` for the first band)."""
+    previous = np.concatenate([np.full(a.shape[:-2] + (1, 1), first), a[..., :-1, -1:]], axis=-2)
+    return np.concatenate([previous, a], axis=-1)
+
+
+def _band_worst(solve, heights: np.ndarray):
+    """Lowest limit over each band: `solve(hs, rel_tolerance)` gives (speed, bracket_top) for heights
+    broadcast to the cells; returns speed, bracket top and the wave height of the lowest limit, per cell."""
+    # The samples only choose where the band's lowest limit is (the scan's brackets, interpolated); the two
+    # candidates (the lowest sample and the parabola's vertex) are then solved to full precision.
+    speed, top = solve(heights, None)
+    shape = speed.shape
+    rank = _with_previous_edge(np.where(np.isnan(speed), np.inf, speed), np.inf)
+    top = _with_previous_edge(top, np.nan)
+    heights = _with_previous_edge(np.broadcast_to(heights, shape), 0.0)
+    k = np.argmin(rank, axis=-1)
+    pick = lambda a, i: np.take_along_axis(a, i[..., None], -1)[..., 0]  # noqa: E731
+    best, best_top, best_h = pick(rank, k), pick(top, k), pick(heights, k)
+    # Parabolic vertex through the lowest sample and its neighbours (the nearest three at either end),
+    # kept within the samples either side of the lowest.
+    last = rank.shape[-1] - 1
+    c = np.clip(k, 1, last - 1)
+    h0, h1, h2 = pick(heights, c - 1), pick(heights, c), pick(heights, c + 1)
+    u0, u1, u2 = pick(rank, c - 1), pick(rank, c), pick(rank, c + 1)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        num = (h1 - h0) ** 2 * (u1 - u2) - (h1 - h2) ** 2 * (u1 - u0)
+        den = (h1 - h0) * (u1 - u2) - (h1 - h2) * (u1 - u0)
+        vertex = h1 - 0.5 * num / den
+    low, high = pick(heights, np.maximum(k - 1, 0)), pick(heights, np.minimum(k + 1, last))
+    usable = np.isfinite(u0) & np.isfinite(u1) & np.isfinite(u2) & np.isfinite(vertex) & (den != 0) & (low > 0)
+    vertex = np.where(usable, np.clip(vertex, low, high), h1)
+    candidates = np.stack([np.where(best_h > 0, best_h, h1), vertex], axis=-1)
+    c_speed, c_top = solve(candidates, SPEED_REL_TOLERANCE)
+    c_rank = np.where(np.isnan(c_speed), np.inf, c_speed)
+    j = np.argmin(c_rank, axis=-1)
+    best, best_top, best_h = pick(c_rank, j), pick(c_top, j), pick(candidates, j)
+    return np.where(np.isinf(best), np.nan, best), best_top, best_h
+
+
+def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigation, seat_impact) -> None:
     """Vessels with the same number of rows and bands as arrays (vessel, row, band): the speed-dependent
     part of the method is evaluated once per vessel and broadcast over its cells."""
     hulls = Hulls.of([r.hull for r in batch])[:, None, None]
@@ -312,19 +386,52 @@ def _solve_layout(batch, indices, tied, solved, mode, criterion, mitigation, sea
     # without bound (a drifting craft), so the search for where it is reached starts at the minimum.
     voyage = criterion.route_length_km is not None
     start = np.array([r.min_speed_kn for r in batch])[:, None, None] if voyage else 0.0
-    limits = limit_speed(hulls, ss, hs, service, criterion=criterion, t1_s=t1, mitigation=mitigation, mode=mode,
-                         search_from_kn=start)
+    cell = (..., None)  # one more axis: the heights sampled in each band
+    if rule == "upper_edge":
+        limits = limit_speed(hulls, ss, hs, service, criterion=criterion, t1_s=t1, mitigation=mitigation,
+                             mode=mode, search_from_kn=start)
+        speed, bracket_top = limits.speed_kn, limits.bracket_top_kn
+        worst_hs = np.broadcast_to(hs, speed.shape)
+        samples = hs[cell]
+    else:
+        def solve(heights: np.ndarray, rel_tolerance: float | None):
+            limits = limit_speed(hulls[cell], ss[cell], heights, service[cell], criterion=criterion,
+                                 t1_s=None if t1 is None else t1[cell], mitigation=mitigation, mode=mode,
+                                 search_from_kn=start if np.ndim(start) == 0 else start[cell],
+                                 rel_tolerance=rel_tolerance)
+            return limits.speed_kn, limits.bracket_top_kn
+
+        samples = band_sample_heights(np.array([r.bands_m for r in batch]))[:, None, :, :]
+        if t1 is not None and not mitigation:
+            # The report's rule without mitigation drops ×0.9 at H = 0.9·H_tied: the band's worst sea can
+            # be just below that switch, which no smooth sampling finds.
+            switch = IMPACT_MITIGATION_FACTOR * (periods / TIED_SEA_T1_PER_SQRT_H) ** 2 * (1.0 - 1e-9)
+            switch = np.clip(switch[..., None], samples[..., :1], samples[..., -1:])
+            samples = np.sort(np.concatenate([samples, switch], axis=-1), axis=-1)
+        speed, bracket_top, worst_hs = _band_worst(solve, samples)
     impact = None
     if seat_impact:
-        accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(hulls, "down", ss, service, hs, t1, mitigation=mitigation)
-        impacts = seat_impacts(accel, encounter_frequency_rad_s(periods, service))
+        # A passenger staying at the service speed: the sampled sea of the band that accelerates the seat
+        # most, with that sea's own period.
+        accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(
+            hulls[cell], "down", ss[cell], service[cell], samples, None if t1 is None else t1[cell],
+            mitigation=mitigation,
+        )
+        worst = np.argmax(accel, axis=-1)[..., None]
+        accel = np.take_along_axis(accel, worst, -1)[..., 0]
+        if t1 is None:
+            impact_periods = tied_sea_period_s(np.take_along_axis(np.broadcast_to(samples, np.shape(worst)[:-1] + samples.shape[-1:]), worst, -1)[..., 0])
+        else:
+            impact_periods = periods
+        impacts = seat_impacts(accel, encounter_frequency_rad_s(impact_periods, service))
         accel = np.broadcast_to(accel, impacts.lift_off.shape)
         impact = (accel, impacts.lift_off, impacts.impact_velocity_mps, impacts.max_separation_m, impacts.risk,
                   impacts.in_model_range)
     for n, k in enumerate(indices):
         solved[k] = {
-            "speed": limits.speed_kn[n],
-            "bracket_top": limits.bracket_top_kn[n],
+            "speed": speed[n],
+            "bracket_top": bracket_top[n],
+            "worst_hs": np.broadcast_to(worst_hs, speed.shape)[n],
             "impact": None if impact is None else tuple(part[n] for part in impact),
         }
 
@@ -335,7 +442,7 @@ def _maybe(x: float) -> float | None:
 
 def _assemble(
     r: ChartRequest, solved: dict, table: LimitWaveTable, mode: Mode, criterion: Criterion, mitigation: bool,
-    over_top_band: OverTopBand,
+    over_top_band: OverTopBand, band_rule: str,
 ) -> Chart:
     hull, service, minimum, bands = r.hull, r.service_speed_kn, r.min_speed_kn, r.bands_m
     base_flags = hull_flags(hull)
@@ -350,6 +457,7 @@ def _assemble(
 
     # Python lists: element access on numpy arrays costs ~10× more, and this runs per cell.
     limit_speeds, bracket_tops = solved["speed"].tolist(), solved["bracket_top"].tolist()
+    worst_heights = solved["worst_hs"].tolist()
     impact = None if solved["impact"] is None else [part.tolist() for part in solved["impact"]]
     rows = []
     for i, seat in enumerate(r.seats):
@@ -357,9 +465,11 @@ def _assemble(
         previous: Cell | None = None
         for j, band in enumerate(bands):
             speed = _maybe(limit_speeds[i][j])
+            worst_hs = None if speed is None else worst_heights[i][j]
             if previous is not None and previous.speed_kn is not None:
                 # The method's curve decays for long waves: a higher band never allows more speed.
-                speed = previous.speed_kn if speed is None else min(speed, previous.speed_kn)
+                if speed is None or previous.speed_kn < speed:
+                    speed, worst_hs = previous.speed_kn, previous.worst_hs_m
             if speed is None:
                 status: Status = "service"
             elif below_minimum(speed) or (previous is not None and previous.status == "below_min"):
@@ -380,14 +490,15 @@ def _assemble(
                 impact[0][i][j], impact[1][i][j], _maybe(impact[2][i][j]), _maybe(impact[3][i][j]), impact[4][i][j],
                 band_flags[j] + at_service + ([] if impact[5][i][j] else [MODEL_RANGE_FLAG]),
             )
-            cell = Cell(band, status, speed, flags, cell_impact, encounters)
+            cell = Cell(band, status, speed, flags, cell_impact, encounters, worst_hs)
             cells.append(cell)
             previous = cell
         rows.append(Row(seat, cells))
     all_flags = sorted({f for row in rows for c in row.cells for f in c.flags + (c.impact.flags if c.impact else [])} | {
         f for row in table.flags for cell in row for f in cell
     })
-    return Chart(hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags)
+    return Chart(hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags,
+                 band_rule)
 
 
 def limit_wave_table(

@@ -29,6 +29,7 @@ JCI_GRID_STEP_KN = 5.0
 # Relative to the speed (≈ 2e-8 kn at 20 kn): the criterion is met to ~1e-9 G, and the batch path needs
 # far fewer iterations than at 1e-12, where some cells fall back to bisection.
 SPEED_REL_TOLERANCE = 1e-9
+SCREEN_SCAN_STEPS = 48  # ≤ 1 kn up to 48 kn service speed
 
 
 def speed_range_for(mode: Mode) -> SpeedRange:
@@ -65,15 +66,21 @@ def limit_speed(
     mitigation: bool = True,
     mode: Mode = "exact",
     search_from_kn: np.ndarray | float = 0.0,
+    rel_tolerance: float | None = SPEED_REL_TOLERANCE,
 ) -> SpeedLimits:
     """Limit speed per (ss, H), broadcast over both (and over the hulls and service speeds when those
     are arrays); tied sea unless t1_s is given. The search runs from search_from_kn (default 0) up to
-    the service speed; a criterion already reached at its start gives search_from_kn."""
+    the service speed; a criterion already reached at its start gives search_from_kn. rel_tolerance None
+    screens: the scan's bracket interpolated linearly, not refined (a chart choosing where in a band to
+    solve exactly)."""
     with _speed_named("service_speed_kn"):
-        return _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, mode, search_from_kn)
+        return _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, mode, search_from_kn,
+                            rel_tolerance)
 
 
-def _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, mode, search_from_kn) -> SpeedLimits:
+def _limit_speed(
+    hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, mode, search_from_kn, rel_tolerance
+) -> SpeedLimits:
     ss_a = validate_station(ss)
     hs = require("hs_m", hs_m, gt=0.0)
     service = require("service_speed_kn", service_speed_kn, gt=0.0)
@@ -116,6 +123,9 @@ def _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, 
         return SpeedLimits(speed, np.where(found, grid[idx], np.broadcast_to(service, shape)))
 
     steps = max(int(np.ceil(float(np.max(service - start)) / SPEED_SCAN_STEP_KN)), 1)
+    if rel_tolerance is None:
+        # Screening: a fixed grid per cell, so that a vessel screens alike alone and in a fleet's batch.
+        steps = SCREEN_SCAN_STEPS
     grid = start[..., None] + (service - start)[..., None] * np.linspace(0.0, 1.0, steps + 1)
     values = peak(grid, grid_cell)
     grid = np.broadcast_to(grid, values.shape)
@@ -127,10 +137,15 @@ def _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, 
     def excess(speeds: np.ndarray) -> np.ndarray:
         return peak(speeds) - criterion.threshold_g
 
-    refined = refine_root(
-        excess, pick(grid, prev), pick(grid, idx), np.minimum(f_low, -0.0), f_high, found & (idx > 0),
-        x_tol=SPEED_REL_TOLERANCE,
-    )
+    if rel_tolerance is None:
+        low, high = pick(grid, prev), pick(grid, idx)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            refined = low - f_low * (high - low) / (f_high - f_low)
+    else:
+        refined = refine_root(
+            excess, pick(grid, prev), pick(grid, idx), np.minimum(f_low, -0.0), f_high, found & (idx > 0),
+            x_tol=rel_tolerance,
+        )
     speed = np.where(found, np.where(idx == 0, np.broadcast_to(start, shape), refined), np.nan)
     return SpeedLimits(speed, np.where(found, speed, np.broadcast_to(service, shape)))
 

@@ -110,6 +110,13 @@ def compare_cases(validation_dir: Path = BUNDLED_DIR) -> list[CaseComparison]:
     return out
 
 
+# Exact mode at the band's edge (the published procedure with exact roots) against the printed charts:
+# the figure the README and the /validation page state.
+EXACT_EDGE_TOLERANCE_KN = 0.25
+# Band-worst and edge values closer than this print the same to 0.01 kn: not listed as differing.
+SAME_CELL_KN = 0.005
+
+
 @dataclass(frozen=True)
 class ChartCellComparison:
     vessel: str
@@ -119,20 +126,33 @@ class ChartCellComparison:
     published: str
     jci2014: str
     exact: str
+    """The chart's exact-mode cell: its band's worst case (R1)."""
     jci2014_kn: float | None
     exact_kn: float | None
+    exact_edge: str
+    """Exact mode at the band's upper edge, as the published procedure takes it."""
+    exact_edge_kn: float | None
+    worst_hs_m: float | None
 
     @property
     def jci2014_matches_digit(self) -> bool:
         return self.published == self.jci2014
 
     @property
-    def exact_within_half_knot(self) -> bool:
+    def exact_edge_within_tolerance(self) -> bool:
         if self.published in ("SERVICE", "LE5"):
-            return self.exact == self.published
-        return self.exact_kn is not None and self.exact not in ("SERVICE", "LE5") and abs(
-            self.exact_kn - float(self.published)
-        ) <= 0.5
+            return self.exact_edge == self.published
+        return self.exact_edge_kn is not None and self.exact_edge not in ("SERVICE", "LE5") and abs(
+            self.exact_edge_kn - float(self.published)
+        ) <= EXACT_EDGE_TOLERANCE_KN
+
+    @property
+    def band_worst_lower_by_kn(self) -> float | None:
+        """How much lower the band's worst case is than its edge value; None where they agree."""
+        if self.exact_edge_kn is None or self.exact_kn is None:
+            return None if self.exact == self.exact_edge else float("nan")
+        diff = self.exact_edge_kn - self.exact_kn
+        return diff if diff > SAME_CELL_KN or self.exact != self.exact_edge else None
 
 
 def _printed(cell: dict) -> str:
@@ -147,18 +167,20 @@ def compare_charts(validation_dir: Path = BUNDLED_DIR) -> list[ChartCellComparis
         rows = _read(validation_dir / f"limit_speed_{vessel}.csv")
         hull = Hull(float(p["Lpp_m"]), float(p["B_m"]), float(p["beta_deg"]))
         seats = [SeatRow(float(r["ss"]), r["seat_row"]) for r in rows]
+        service = float(p["service_speed_kn"])
         charts = {
-            mode: build_chart(hull, seats, float(p["service_speed_kn"]), mode=mode).as_dict()
-            for mode in ("jci2014", "exact")
+            "jci2014": build_chart(hull, seats, service, mode="jci2014").as_dict(),
+            "exact": build_chart(hull, seats, service).as_dict(),
+            "exact_edge": build_chart(hull, seats, service, band_rule="upper_edge").as_dict(),
         }
         for i, row in enumerate(rows):
             for j, band in enumerate(BANDS_M):
-                cj = charts["jci2014"]["rows"][i]["cells"][j]
-                cx = charts["exact"]["rows"][i]["cells"][j]
+                cj, cx, ce = (charts[key]["rows"][i]["cells"][j] for key in ("jci2014", "exact", "exact_edge"))
                 out.append(
                     ChartCellComparison(
                         vessel, row["seat_row"], float(row["ss"]), band, row[f"Hw_{band}"],
                         _printed(cj), _printed(cx), cj["speed_exact_kn"], cx["speed_exact_kn"],
+                        _printed(ce), ce["speed_exact_kn"], cx["worst_hs_m"],
                     )
                 )
     return out
@@ -200,21 +222,40 @@ def markdown_tables(validation_dir: Path = BUNDLED_DIR) -> str:
     lines = []
     n_limit = sum(1 for c in cells if c.published not in ("SERVICE", "LE5"))
     digit = sum(c.jci2014_matches_digit for c in cells)
-    within = sum(c.exact_within_half_knot for c in cells)
-    worst = max(abs(c.exact_kn - float(c.published)) for c in cells if c.published not in ("SERVICE", "LE5"))
+    within = sum(c.exact_edge_within_tolerance for c in cells)
+    worst = max(abs(c.exact_edge_kn - float(c.published)) for c in cells if c.published not in ("SERVICE", "LE5"))
+    differing = [c for c in cells if c.band_worst_lower_by_kn is not None]
     lines += [
         f"Published chart cells: {len(cells)} ({n_limit} with a speed). JCI-2014 mode prints the published "
-        f"value in {digit}/{len(cells)} cells (every cell within 0.1 kn); exact mode is within 0.5 kn with the "
-        f"same status in {within}/{len(cells)} (largest difference {worst:.2f} kn).",
+        f"value in {digit}/{len(cells)} cells (every cell within 0.1 kn); exact mode at the band's edge (the "
+        f"published procedure, exact roots) is within {EXACT_EDGE_TOLERANCE_KN} kn with the same status in "
+        f"{within}/{len(cells)} (largest difference {worst:.2f} kn). The exact-mode chart takes each band's worst "
+        f"case (rule R1), lower than the edge value in {len(differing)} cells (listed below the table).",
         "",
-        "| vessel | row | ss | band m | published | JCI-2014 mode | exact mode |",
-        "|---|---|---|---|---|---|---|",
+        "| vessel | row | ss | band m | published | JCI-2014 mode | exact, edge | exact, band worst |",
+        "|---|---|---|---|---|---|---|---|",
     ]
+
+    def shown(code: str, kn: float | None) -> str:
+        return code if code in ("SERVICE", "LE5") else f"{kn:.2f}"
+
     for c in cells:
         mark = "" if c.jci2014_matches_digit else " ≠"
-        exact = c.exact if c.exact in ("SERVICE", "LE5") else f"{c.exact_kn:.2f}"
         lines.append(
-            f"| {c.vessel} | {c.seat_row} | {c.ss:.1f} | {c.band_m:.1f} | {c.published} | {c.jci2014}{mark} | {exact} |"
+            f"| {c.vessel} | {c.seat_row} | {c.ss:.1f} | {c.band_m:.1f} | {c.published} | {c.jci2014}{mark} | "
+            f"{shown(c.exact_edge, c.exact_edge_kn)} | {shown(c.exact, c.exact_kn)} |"
+        )
+    lines += [
+        "",
+        "Cells where the band's worst case is below its edge value (exact mode):",
+        "",
+        "| vessel | row | band m | edge | band worst | at H1/3 m | lower by kn |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in differing:
+        lines.append(
+            f"| {c.vessel} | {c.seat_row} | {c.band_m:.1f} | {shown(c.exact_edge, c.exact_edge_kn)} | "
+            f"{shown(c.exact, c.exact_kn)} | {_fmt(c.worst_hs_m)} | {c.band_worst_lower_by_kn:.2f} |"
         )
     lines += [
         "",
@@ -316,7 +357,9 @@ def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
         "charts": [
             {"vessel": c.vessel, "seat_row": c.seat_row, "ss": c.ss, "band_m": c.band_m, "published": c.published,
              "jci2014": c.jci2014, "exact": c.exact, "jci2014_kn": c.jci2014_kn, "exact_kn": c.exact_kn,
-             "jci2014_matches": c.jci2014_matches_digit, "exact_within_0_5_kn": c.exact_within_half_knot}
+             "exact_edge": c.exact_edge, "exact_edge_kn": c.exact_edge_kn, "worst_hs_m": c.worst_hs_m,
+             "band_worst_lower_by_kn": c.band_worst_lower_by_kn,
+             "jci2014_matches": c.jci2014_matches_digit, "exact_within_tolerance": c.exact_edge_within_tolerance}
             for c in cells
         ],
         "impact": [
@@ -328,7 +371,9 @@ def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
         "summary": {
             "chart_cells": len(cells),
             "jci2014_matches": sum(c.jci2014_matches_digit for c in cells),
-            "exact_within_0_5_kn": sum(c.exact_within_half_knot for c in cells),
+            "exact_tolerance_kn": EXACT_EDGE_TOLERANCE_KN,
+            "exact_within_tolerance": sum(c.exact_edge_within_tolerance for c in cells),
+            "band_worst_differs": sum(c.band_worst_lower_by_kn is not None for c in cells),
             "case_values": sum(c.computed is not None for c in cases),
         },
     }

@@ -47,9 +47,12 @@ export function Validation() {
           </li>
           <li>
             <strong data-testid="val-exact">
-              {s.exact_within_0_5_kn} / {s.chart_cells}
+              {s.exact_within_tolerance} / {s.chart_cells}
             </strong>{" "}
-            {t("val_sum_exact")}
+            {t("val_sum_exact", { t: s.exact_tolerance_kn })}
+          </li>
+          <li>
+            <strong data-testid="val-band-worst-count">{s.band_worst_differs}</strong> {t("val_sum_band_worst")}
           </li>
           <li>
             <strong data-testid="val-case-count">{s.case_values}</strong> {t("val_sum_cases", { e: formatRelError(maxError) })}
@@ -132,7 +135,10 @@ export function Validation() {
                             {t("val_mode_jci2014")}: {printedCell(c.jci2014)} {c.jci2014_matches ? "✓" : "✖"}
                           </span>
                           <span class="val-line">
-                            {t("val_mode_exact")}: {printedCell(c.exact)} {c.exact_within_0_5_kn ? "✓" : "✖"}
+                            {t("val_mode_exact_edge")}: {printedCell(c.exact_edge)} {c.exact_within_tolerance ? "✓" : "✖"}
+                          </span>
+                          <span class="val-line">
+                            {t("val_mode_exact")}: {printedCell(c.exact)}
                           </span>
                         </td>
                       ),
@@ -143,6 +149,39 @@ export function Validation() {
             </table>
           ))}
         </div>
+      </section>
+
+      <section class="card" data-testid="val-band-worst">
+        <h2>{t("val_band_worst")}</h2>
+        <p class="muted">{t("val_band_worst_help")}</p>
+        <table>
+          <thead>
+            <tr>
+              <th>{t("val_vessel")}</th>
+              <th>{t("seat_row")}</th>
+              <th>{t("val_band")}</th>
+              <th>{t("val_mode_exact_edge")}</th>
+              <th>{t("val_mode_exact")}</th>
+              <th>{t("val_at_hs")}</th>
+              <th>{t("val_lower_by")}</th>
+            </tr>
+          </thead>
+          <tbody>
+            {report.charts
+              .filter((c) => c.band_worst_lower_by_kn !== null)
+              .map((c) => (
+                <tr key={`${c.vessel}-${c.seat_row}-${c.band_m}`} data-testid="val-band-worst-row">
+                  <td>{c.vessel}</td>
+                  <td>{c.seat_row}</td>
+                  <td>{t("band_upto", { h: c.band_m.toFixed(1) })}</td>
+                  <td>{num(c.exact_edge_kn)} kn</td>
+                  <td>{num(c.exact_kn)} kn</td>
+                  <td>{num(c.worst_hs_m)} m</td>
+                  <td>{num(c.band_worst_lower_by_kn)} kn</td>
+                </tr>
+              ))}
+          </tbody>
+        </table>
       </section>
 
       <section class="card">
