@@ -13,7 +13,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from . import __version__
+from .engine_identity import ENGINE_VERSION
 from .vessels import engine
 
 MAX_ENTRIES = 512  # a chart body is ~10–40 kB: at most ~20 MB per worker
@@ -55,7 +55,7 @@ ESTIMATES = LRU(MAX_ENTRIES)
 
 def estimate_key(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> str:
     return engine.sha256_hex(engine.canonical_json(
-        {"engine": __version__, "particulars": particulars, "seat_rows": rows, "options": options}
+        {"engine": ENGINE_VERSION, "particulars": particulars, "seat_rows": rows, "options": options}
     ))
 
 

@@ -78,15 +78,35 @@ def cmd_migrate(args: argparse.Namespace) -> int:
     return 0
 
 
+class _ProgressBar:
+    """A one-line bar redrawn in place, for a terminal only (a log or a pipe gets the summary alone)."""
+
+    WIDTH = 30
+
+    def __init__(self, stream) -> None:
+        self.stream, self.shown = stream, None
+
+    def __call__(self, done: int, total: int) -> None:
+        filled = self.WIDTH * done // total if total else self.WIDTH
+        if (filled, done == total) == self.shown and done not in (0, total) and done % 100:
+            return  # redraw on a change of the bar, every 100 charts, and at the ends
+        self.shown = (filled, done == total)
+        self.stream.write(f"\r[{'#' * filled}{'.' * (self.WIDTH - filled)}] {done}/{total} charts")
+        if done == total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
 def cmd_reissue_charts(args: argparse.Namespace) -> int:
     import time
 
+    from .engine_identity import ENGINE_VERSION
     from .vessels.service import reissue_charts
 
     with _session(_settings()) as db:
         started = time.process_time()
-        made = reissue_charts(db)
-        print(f"charts issued: {made} ({time.process_time() - started:.1f} s CPU)")
+        made = reissue_charts(db, _ProgressBar(sys.stdout) if sys.stdout.isatty() else None)
+        print(f"charts issued: {made} ({time.process_time() - started:.1f} s CPU, engine {ENGINE_VERSION})")
     return 0
 
 
@@ -249,7 +269,7 @@ def register(subparsers) -> None:
     p.add_argument("--role", default="viewer", choices=("viewer", "editor"))
     p.set_defaults(func=_problem_guard(cmd_create_token))
 
-    p = subparsers.add_parser("reissue-charts", help="compute every current revision's default chart for this engine version")
+    p = subparsers.add_parser("reissue-charts", help="issue the default chart of every current revision for this engine version (not submitted/approved ones)")
     p.set_defaults(func=_problem_guard(cmd_reissue_charts))
 
     p = subparsers.add_parser("seed-demo", help="create the demo organisations, users and vessel (idempotent)")

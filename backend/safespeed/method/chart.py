@@ -11,7 +11,7 @@ from typing import Literal, Sequence
 
 import numpy as np
 
-from .. import __version__
+from ..engine_identity import ENGINE_VERSION
 from .constants import (
     DOWN_MAX1000_PER_MEAN,
     FN_DATA_MAX,
@@ -140,7 +140,7 @@ class Chart:
 
     def as_dict(self) -> dict:
         return {
-            "engine_version": __version__,
+            "engine_version": ENGINE_VERSION,
             "mode": self.mode,
             "band_rule": self.band_rule,
             "criterion": self.criterion.as_dict(),

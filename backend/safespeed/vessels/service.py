@@ -5,17 +5,17 @@ import threading
 import uuid
 from collections import OrderedDict
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 from sqlalchemy import and_, delete, exists, func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from .. import __version__ as engine_version
 from ..accounts.principal import Principal
 from ..approvals.audit import record
 from ..approvals.models import Approval, Submission
 from ..db import utcnow
+from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import Problem, conflict, forbidden, invalid, not_found
 from ..voyages.models import VoyageRoute
 from . import engine
@@ -354,10 +354,13 @@ def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, op
 REISSUE_BATCH_VESSELS = 2000
 
 
-def reissue_charts(db: Session) -> int:
+def reissue_charts(db: Session, progress: Callable[[int, int], None] | None = None) -> int:
     """Computes the default chart of every vessel's current revision that has none for this engine
-    version (after an engine update), in vectorised batches of the engine; returns how many were made.
-    Charts already stored (approved ones included) are never touched."""
+    version (after an engine update: ENGINE_VERSION changes with the method's source), in vectorised
+    batches of the engine; returns how many were made. progress(done, total) is told after each chart.
+
+    Stored charts are never changed. A submitted or approved revision (locked) gets no new chart: what
+    was submitted, or approved, is the chart of record until a new revision is submitted."""
     from .. import method
 
     pending = []
@@ -365,7 +368,7 @@ def reissue_charts(db: Session) -> int:
         select(Vessel, VesselRevision).join(
             VesselRevision,
             and_(VesselRevision.vessel_id == Vessel.id, VesselRevision.number == Vessel.current_revision_number),
-        ).order_by(Vessel.id)
+        ).where(VesselRevision.locked.is_(False)).order_by(Vessel.id)
     ).all():
         particulars = particulars_of(revision)
         options = engine.resolved_options({}, particulars)
@@ -375,6 +378,8 @@ def reissue_charts(db: Session) -> int:
                                                   ChartRecord.engine_version == engine_version)) is None:
             pending.append((vessel, revision, particulars, options, options_key))
     made = 0
+    if progress is not None:
+        progress(0, len(pending))
     for lo in range(0, len(pending), REISSUE_BATCH_VESSELS):
         batch = pending[lo : lo + REISSUE_BATCH_VESSELS]
         rows_of = [seat_rows_of(revision) for _, revision, _, _, _ in batch]
@@ -388,6 +393,8 @@ def reissue_charts(db: Session) -> int:
         for (vessel, revision, _, options, options_key), rows, chart in zip(batch, rows_of, charts):
             _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict())
             made += 1
+            if progress is not None:
+                progress(made, len(pending))
         db.commit()
     return made
 
