@@ -10,7 +10,7 @@ import os
 import sys
 from pathlib import Path
 
-from safespeed.validation.compare import errata_markdown, markdown_report, markdown_tables
+from safespeed.validation.compare import errata_markdown, markdown_report, markdown_tables, numbers_markdown
 
 REPO = Path(__file__).resolve().parents[1]
 METHOD_DOC = REPO / "docs" / "method.md"
@@ -29,6 +29,7 @@ def replace_section(text: str, name: str, body: str) -> str:
 
 
 def method_doc(text: str, data: Path) -> str:
+    text = replace_section(text, "numbers", numbers_markdown())
     text = replace_section(text, "errata", errata_markdown())
     return replace_section(text, "validation", markdown_tables(data))
 

@@ -35,3 +35,24 @@ def test_validation_summary_numbers():
     assert (case_2["exact_edge"], case_2["exact"]) == ("5.2", "LE5")
     assert all(c["relative_error"] < 5e-7 for c in report["cases"] if c["computed"] is not None)
     assert len(report["impact"]) == 14 and len(report["errata"]) >= 10
+
+
+def test_the_numbers_in_method_md_are_the_codes(monkeypatch):
+    """R8: change a constant and the generated page changes, so a stale page fails test_docs_are_current."""
+    from safespeed.method import chart, inverse
+
+    method = (REPO_ROOT / "docs" / "method.md").read_text(encoding="utf-8")
+    for needle in (f"{inverse.SPEED_SCAN_STEP_KN:g} kn", f"{inverse.SPEED_REL_TOLERANCE:g}",
+                   f"{inverse.HS_SCAN_STEP_M:g} m steps", f"{chart.BAND_TOLERANCE_KN:g} kn lower"):
+        assert needle in method, needle
+    monkeypatch.setattr(inverse, "SPEED_SCAN_STEP_KN", 0.5)
+    assert make_method_docs.method_doc(method, VALIDATION_DIR) != method
+
+
+def test_method_md_states_no_number_the_code_does_not_use_and_no_outside_authority():
+    method = (REPO_ROOT / "docs" / "method.md").read_text(encoding="utf-8")
+    prose = method.split("<!-- numbers:begin -->")[0]
+    # Issue 11 item 8: the page said 0.5 kn scans, |f| ≤ 1e-12 and 0.05 m where the code uses other numbers.
+    for stale in ("≤ 0.5 kn", "|f| ≤ 1e-12", "0.05 m", "shared/"):
+        assert stale not in prose, stale
+    assert "shared/" not in method

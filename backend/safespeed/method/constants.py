@@ -8,7 +8,7 @@ G_MPS2: Final = 9.807  # the report's g; reproduces its printed Froude numbers t
 KN_TO_MPS: Final = 1852.0 / 3600.0
 WAVELENGTH_PER_T1_SQ: Final = 1.56  # deep-water λ = g·T²/2π ≈ 1.56·T² [m]
 TIED_SEA_T1_PER_SQRT_H: Final = 3.86  # tank steepness: T1 = 3.86·√H
-# Sea physics (R4): the deep-water λ = g·T1²/2π (1.5613·T1², of which the method's 1.56 is the rounding).
+# Sea physics (R4): the deep-water λ = g·T1²/2π (1.5608·T1² with this g; the method rounds it to 1.56).
 DEEP_WATER_WAVELENGTH_PER_T1_SQ: Final = G_MPS2 / (2.0 * math.pi)
 BREAKING_STEEPNESS: Final = 1.0 / 7.0  # Stokes/Michell limit H/λ of a deep-water wave
 # The tank data's tied sea, H/λ with the same λ: 2π/(g·3.86²) ≈ 1/23.26. Steeper seas are flagged.
