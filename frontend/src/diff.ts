@@ -1,5 +1,5 @@
 // What changed between two revisions: particulars field by field, seat rows matched by label.
-import type { Particulars, SeatRowOut } from "./types";
+import type { CellStatus, Particulars, SeatRowOut } from "./types";
 
 export type Change =
   | { kind: "particular"; field: keyof Particulars; from: number | null; to: number | null }
@@ -39,4 +39,53 @@ export function diffRevisions(before: Rev, after: Rev): Change[] {
   }
   for (const row of before.seat_rows) if (!seen.has(row.label)) changes.push({ kind: "row_removed", label: row.label, ss: row.ss });
   return changes;
+}
+
+// Chart cells compared per seat row (matched by label) and wave band (matched by its upper edge),
+// at the 0.1 kn the sheet prints: what the reviewer approves is the chart, not only its inputs.
+export interface CellValue {
+  status: CellStatus;
+  speed_kn: number | null;
+}
+
+export interface ChartDiffRow {
+  label: string;
+  kind: "same" | "changed" | "added" | "removed";
+  cells: { band_m: number; before: CellValue | null; after: CellValue | null; changed: boolean }[];
+}
+
+function sameCell(a: CellValue | null, b: CellValue | null): boolean {
+  if (!a || !b) return a === b;
+  if (a.status !== b.status) return false;
+  return a.status !== "limit" || (a.speed_kn ?? NaN).toFixed(1) === (b.speed_kn ?? NaN).toFixed(1);
+}
+
+export function diffCharts(before: ChartLike, after: ChartLike): { bands_m: number[]; rows: ChartDiffRow[]; changed: number } {
+  const bands = [...new Set([...after.bands_m, ...before.bands_m])].sort((x, y) => x - y);
+  const cellsOf = (c: ChartLike, label: string) => {
+    const row = c.rows.find((r) => r.label === label);
+    if (!row) return null;
+    return new Map(row.cells.map((cell, i) => [c.bands_m[i], { status: cell.status, speed_kn: cell.speed_kn }]));
+  };
+  const labels = [...after.rows.map((r) => r.label), ...before.rows.map((r) => r.label).filter((l) => !after.rows.some((r) => r.label === l))];
+  let changed = 0;
+  const rows = labels.map((label): ChartDiffRow => {
+    const a = cellsOf(before, label);
+    const b = cellsOf(after, label);
+    const cells = bands.map((band_m) => {
+      const x = a?.get(band_m) ?? null;
+      const y = b?.get(band_m) ?? null;
+      const diff = Boolean(a && b) && !sameCell(x, y);
+      if (diff) changed++;
+      return { band_m, before: x, after: y, changed: diff };
+    });
+    const kind = !a ? "added" : !b ? "removed" : cells.some((c) => c.changed) ? "changed" : "same";
+    return { label, kind, cells };
+  });
+  return { bands_m: bands, rows, changed };
+}
+
+interface ChartLike {
+  bands_m: number[];
+  rows: { label: string; cells: { status: CellStatus; speed_kn: number | null }[] }[];
 }

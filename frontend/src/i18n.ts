@@ -1,5 +1,6 @@
 // Every user-visible string, Japanese first. The chosen language persists in localStorage.
 import { useEffect, useState } from "preact/hooks";
+import { UX_MESSAGES } from "./i18n_ux";
 
 export type Lang = "ja" | "en";
 
@@ -325,6 +326,7 @@ const TABLE = {
   val_where: { ja: "箇所", en: "Where" },
   val_as_printed: { ja: "報告書の記載", en: "As printed" },
   val_as_used: { ja: "採用した内容と理由", en: "Used, and why" },
+  ...UX_MESSAGES,
 } as const satisfies Record<string, Record<Lang, string>>;
 
 export type MsgKey = keyof typeof TABLE;

@@ -148,7 +148,7 @@ function App() {
           </a>
         </nav>
         <div class="topbar-right">
-          <button class="btn btn-small lang-toggle" onClick={() => setLang(getLang() === "ja" ? "en" : "ja")} aria-label={t("lang_toggle_label")} data-testid="lang-toggle">
+          <button class="btn btn-small lang-toggle" onClick={() => setLang(getLang() === "ja" ? "en" : "ja")} title={t("lang_toggle_label")} lang={getLang() === "ja" ? "en" : "ja"} data-testid="lang-toggle">
             {t("lang_toggle")}
           </button>
           {me && (

@@ -182,21 +182,26 @@ def test_cells_are_green_orange_yellow_as_the_chart_says(approved_pdf):
         w for w in words
         if ss_header.x_max < w.x_min and w.x_max < table2_title.x_min and over_header.y_max < w.y_min < legend.y_min
     ]
-    expected_colour = {"基準速度": "green", "5ノット以下": "yellow", "運航中止": "yellow"}
+    # "suspend" is black and hatched, never the yellow of "minimum speed or less" (issue 13)
+    expected_colour = {"基準速度": "green", "5ノット以下": "yellow", "運航中止": "suspend"}
     expected_colour.update({speed: "orange" for speed in _limit_speeds(chart)})
     assert {w.text for w in cells} <= set(expected_colour), {w.text for w in cells} - set(expected_colour)
 
     statuses = [c["status"] for row in chart["rows"] for c in row["cells"]]
-    counts = {colour: sum(1 for w in cells if expected_colour[w.text] == colour) for colour in STATUS_COLOURS}
+    counts = {colour: sum(1 for w in cells if expected_colour[w.text] == colour) for colour in [*STATUS_COLOURS, "suspend"]}
     assert counts == {
         "green": statuses.count("service"),
         "orange": statuses.count("limit"),
-        "yellow": statuses.count("below_min") + 1,  # + the merged "over 2.0 m" cell
+        "yellow": statuses.count("below_min"),
+        "suspend": 1,  # the merged "over 2.0 m" cell
     }
 
     page = pdftools.raster(approved_pdf)
     for word in cells:
         sampled = page.rgb(word.x_mid, word.y_min - 3)
+        if expected_colour[word.text] == "suspend":
+            assert max(sampled) < 100, (word, sampled)  # dark hatch, far from every band colour
+            continue
         wanted = _hex_rgb(STATUS_COLOURS[expected_colour[word.text]])
         assert all(abs(a - b) <= COLOUR_TOLERANCE for a, b in zip(sampled, wanted)), (word, sampled, wanted)
 

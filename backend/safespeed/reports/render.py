@@ -323,6 +323,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "bands": [t["band"].format(h=_height(b)) for b in chart["bands_m"]],
         "over_band": t["over_band"].format(h=top),
         "over_text": over_text,
+        # suspend has its own black hatched style: it is not the yellow "minimum speed" band
+        "over_status": "suspend" if over["advice"] == "suspend" else "below_min",
         "rows": rows,
         "legend": [
             {"color": "green", "text": t["legend_service"].format(v=_num(chart["service_speed_kn"]))},

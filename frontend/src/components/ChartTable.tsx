@@ -111,8 +111,17 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
                 <Cell key={b} cell={cell} rowIndex={r} bandIndex={b} minSpeed={chart.min_speed_kn} showRisk={showRisk} />
               ))}
               {chart.over_top_band && r === 0 && (
-                <td class={`cell cell-${chart.over_top_band.color} over-top`} rowSpan={chart.rows.length}>
-                  {chart.over_top_band.advice === "suspend" ? t("advice_suspend") : t("cell_below_min", { v: chart.min_speed_kn })}
+                <td
+                  class={`cell over-top ${chart.over_top_band.advice === "suspend" ? "cell-suspend" : "cell-yellow"}`}
+                  rowSpan={chart.rows.length}
+                  data-testid="over-top"
+                  data-advice={chart.over_top_band.advice}
+                >
+                  {chart.over_top_band.advice === "suspend" ? (
+                    <span class="cell-main">{t("advice_suspend")}</span>
+                  ) : (
+                    t("cell_below_min", { v: chart.min_speed_kn })
+                  )}
                 </td>
               )}
             </tr>
@@ -138,6 +147,11 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
         <li>
           <span class="swatch cell-yellow" /> {t("legend_below_min", { v: chart.min_speed_kn })}
         </li>
+        {chart.over_top_band?.advice === "suspend" && (
+          <li data-testid="legend-suspend">
+            <span class="swatch cell-suspend" /> {t("legend_suspend", { h: chart.over_top_band.above_m.toFixed(1) })}
+          </li>
+        )}
       </ul>
     </div>
   );

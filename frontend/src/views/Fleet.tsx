@@ -4,13 +4,15 @@ import { Banner } from "../components/fields";
 import { StatusBadge } from "../components/StatusBadge";
 import { t, useLang } from "../i18n";
 import { linkClick } from "../router";
-import type { Me, Page, Vessel } from "../types";
+import type { Me, Page, Submission, Vessel } from "../types";
 import { canEditVessels, failureText } from "./VesselEditor";
 
 export function Fleet({ me }: { me: Me }) {
   useLang();
   const [vessels, setVessels] = useState<Vessel[] | null>(null);
   const [error, setError] = useState<ApiError | null>(null);
+  // The latest rejection per vessel, so its comment shows in the list (one request for the fleet).
+  const [rejections, setRejections] = useState<Map<string, Submission>>(new Map());
   const canEdit = canEditVessels(me);
 
   useEffect(() => {
@@ -18,6 +20,14 @@ export function Fleet({ me }: { me: Me }) {
       .get<Page<Vessel>>(`/vessels${qs({ limit: 200 })}`)
       .then((r) => setVessels(r.data.items))
       .catch((e) => e instanceof ApiError && setError(e));
+    api
+      .get<Page<Submission>>(`/submissions${qs({ status: "rejected", limit: 200 })}`, { quiet: true })
+      .then((r) => {
+        const latest = new Map<string, Submission>();
+        for (const s of r.data.items) if (!latest.has(String(s.vessel_id))) latest.set(String(s.vessel_id), s);
+        setRejections(latest);
+      })
+      .catch(() => undefined);
   }, []);
 
   return (
@@ -32,8 +42,9 @@ export function Fleet({ me }: { me: Me }) {
       </header>
       {error && <Banner kind="error">{failureText(error)}</Banner>}
       {vessels === null && !error && <p class="muted">{t("loading")}</p>}
-      {vessels && vessels.length === 0 && <p class="muted">{t("no_vessels")}</p>}
+      {vessels && vessels.length === 0 && <p class="muted" data-testid="no-vessels">{canEdit ? t("no_vessels_do") : t("no_vessels")}</p>}
       {vessels && vessels.length > 0 && (
+        <div class="table-scroll">
         <table class="list" data-testid="fleet">
           <thead>
             <tr>
@@ -42,6 +53,7 @@ export function Fleet({ me }: { me: Me }) {
               <th>{t("revision")}</th>
               <th>{t("chart_status")}</th>
               <th>{t("approval_number")}</th>
+              <th>{t("latest_comment")}</th>
             </tr>
           </thead>
           <tbody>
@@ -57,11 +69,15 @@ export function Fleet({ me }: { me: Me }) {
                 <td>
                   <StatusBadge status={v.status} />
                 </td>
-                <td>{v.approval?.number ?? "–"}</td>
+                <td>{v.approval ? `${v.approval.number} ${t("approval_of_revision", { n: v.approval.revision })}` : "–"}</td>
+                <td class="comment-cell" data-testid="fleet-comment">
+                  {v.status === "rejected" ? (rejections.get(String(v.id))?.review_comment ?? "–") : "–"}
+                </td>
               </tr>
             ))}
           </tbody>
         </table>
+        </div>
       )}
     </div>
   );

@@ -3,6 +3,8 @@
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { ChangeList } from "../components/ChangeList";
+import { ChartDiff } from "../components/ChartDiff";
+import { SheetButtons } from "../components/Decisions";
 import { ChartTable } from "../components/ChartTable";
 import { Banner, Field } from "../components/fields";
 import { LayoutEditor } from "../components/LayoutEditor";
@@ -104,6 +106,7 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
   const [rev, setRev] = useState<Revision | null>(null);
   const [approved, setApproved] = useState<Revision | null | undefined>(undefined);
   const [chart, setChart] = useState<Chart | null>(null);
+  const [approvedChart, setApprovedChart] = useState<Chart | null>(null);
   const [comment, setComment] = useState("");
   const [error, setError] = useState<string | null>(null);
   const [notice, setNotice] = useState<string | null>(null);
@@ -123,7 +126,14 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
       setChart(c.data);
       // The last approved revision before this one, whatever its approval's later fate.
       const prior = hist.data.items.filter((x) => x.revision < s.revision).sort((a, b) => b.revision - a.revision)[0];
-      setApproved(prior ? (await api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${prior.revision}`)).data : null);
+      if (prior) {
+        const [pr, pc] = await Promise.all([
+          api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${prior.revision}`),
+          api.get<Chart>(`/vessels/${s.vessel_id}/chart${qs({ revision: prior.revision })}`),
+        ]);
+        setApprovedChart(pc.data);
+        setApproved(pr.data);
+      } else setApproved(null);
     } catch (e) {
       if (e instanceof ApiError) setError(failureText(e));
     }
@@ -131,6 +141,18 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
 
   useEffect(() => {
     void load();
+  }, [id]);
+
+  // Another reviewer's decision or a revocation shows without a reload.
+  useEffect(() => {
+    const timer = setInterval(() => {
+      if (document.hidden) return;
+      api
+        .get<Submission>(`/submissions/${id}`, { quiet: true })
+        .then((r) => setSub((old) => (old && JSON.stringify(old) === JSON.stringify(r.data) ? old : r.data)))
+        .catch(() => undefined);
+    }, 10_000);
+    return () => clearInterval(timer);
   }, [id]);
 
   const decide = async (action: "approve" | "reject") => {
@@ -177,7 +199,9 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
     <div>
       <header class="page-head">
         <h1>
-          {t("submission")}: {sub.vessel_name} <span class="muted">{t("revision")} {sub.revision}</span> <StatusBadge status={sub.status} />
+          {t("submission")}: {sub.vessel_name} <span class="muted">{t("revision")} {sub.revision}</span>{" "}
+          {/* An approval revoked or superseded later is what the sheet is now, not "approved". */}
+          <StatusBadge status={sub.approval && sub.approval.status !== "valid" ? sub.approval.status : sub.status} />
         </h1>
         <a class="btn" href="/review" onClick={linkClick}>
           {t("back")}
@@ -194,6 +218,11 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
           </>
         )}
       </p>
+      <section class="card" data-testid="submitted-sheet">
+        <h2>{t("submitted_sheet")}</h2>
+        <SheetButtons vesselId={sub.vessel_id} name={sub.vessel_name} revision={sub.revision} onError={(e) => setError(failureText(e))} testid="sub-pdf" />
+        <span class="muted small"> {t("chart_digest")}: {sub.chart_digest.slice(0, 12)}</span>
+      </section>
       {rev && (
         <section class="card">
           <h2>{t("particulars")}</h2>
@@ -238,7 +267,15 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
         ) : approved === null ? (
           <p class="muted">{t("no_previous_approval")}</p>
         ) : (
-          rev && <ChangeList changes={diffRevisions(approved, rev)} />
+          rev && (
+            <div class="diff-grid">
+              <div>
+                <h3>{t("inputs_diff_title")}</h3>
+                <ChangeList changes={diffRevisions(approved, rev)} />
+              </div>
+              {approvedChart && chart && <ChartDiff before={approvedChart} after={chart} />}
+            </div>
+          )
         )}
       </section>
       {canDecide && (

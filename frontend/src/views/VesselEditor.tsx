@@ -1,9 +1,10 @@
 // Vessel editor: particulars, the seating layout, the live chart and graphs, PDF, submit, history.
 import { useEffect, useMemo, useRef, useState } from "preact/hooks";
-import { api, ApiError, qs, requestBlob } from "../api";
+import { api, ApiError, qs } from "../api";
 import { ChangeList } from "../components/ChangeList";
 import { ChartTable } from "../components/ChartTable";
 import { Banner, Field, localNumberError, NumberInput, problemMessage, TextInput, type FieldErrors } from "../components/fields";
+import { Decisions, downloadSheet } from "../components/Decisions";
 import { Graphs } from "../components/Graphs";
 import { LayoutEditor, type EditRow } from "../components/LayoutEditor";
 import { Routes } from "../components/Routes";
@@ -12,7 +13,8 @@ import { diffRevisions } from "../diff";
 import { ssFromPosition } from "../geometry";
 import { getLang, t, useLang, type MsgKey } from "../i18n";
 import { linkClick, navigate, setDirty } from "../router";
-import type { Chart, Me, Page, Particulars, Revision, Vessel, Warning } from "../types";
+import { formatDate } from "../time";
+import type { Chart, Me, Page, Particulars, Revision, Submission, Vessel, Warning } from "../types";
 
 interface Draft {
   name: string;
@@ -108,6 +110,7 @@ function warningsByField(ws: Warning[]): FieldErrors {
 const DEFAULT_BANDS_M = [0.5, 1, 1.5, 2];
 
 const LIVE_DEBOUNCE_MS = 250;
+const POLL_MS = 10_000;
 // While a drag goes on the debounce would never settle; this many ms apart the chart updates anyway.
 const LIVE_MAX_WAIT_MS = 600;
 
@@ -136,6 +139,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   });
   const [conflict, setConflict] = useState(false);
   const [history, setHistory] = useState<Revision[]>([]);
+  const [submissions, setSubmissions] = useState<Submission[]>([]);
 
   const load = async () => {
     if (id === null) return;
@@ -148,6 +152,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       setConflict(false);
       setLoadError(null);
       loadHistory();
+      loadSubmissions();
     } catch (e) {
       if (e instanceof ApiError) setLoadError(e);
     }
@@ -166,14 +171,55 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
     }
   };
 
+  const loadSubmissions = async () => {
+    if (id === null) return;
+    try {
+      const res = await api.get<Page<Submission>>(`/submissions${qs({ vessel_id: id, limit: 100 })}`, { quiet: true });
+      setSubmissions(res.data.items);
+    } catch {
+      // secondary, as the history
+    }
+  };
+
   useEffect(() => {
     setDirty(false);
     void load();
     return () => setDirty(false);
   }, [id]);
 
+  // A reviewer's decision shows up without a reload: poll the vessel's status and its submissions.
+  const dirtyRef = useRef(false);
+  const vesselRef = useRef<Vessel | null>(null);
+  vesselRef.current = vessel;
+  useEffect(() => {
+    if (id === null) return;
+    const timer = setInterval(async () => {
+      if (document.hidden) return;
+      try {
+        const res = await api.get<Vessel>(`/vessels/${id}`, { quiet: true });
+        const v = res.data;
+        const old = vesselRef.current;
+        if (!old || (old.status === v.status && JSON.stringify(old.approval) === JSON.stringify(v.approval))) return;
+        void loadSubmissions();
+        if (dirtyRef.current) {
+          // Unsaved edits stay; the status and approval are the server's.
+          const locked = v.current_revision?.locked ?? false;
+          setVessel({ ...old, status: v.status, approval: v.approval, current_revision: old.current_revision && { ...old.current_revision, locked } });
+        } else {
+          setVessel(v);
+          setEtag(res.etag);
+          setDraft(fromVessel(v));
+        }
+      } catch {
+        // the connection banner says if the server is gone
+      }
+    }, POLL_MS);
+    return () => clearInterval(timer);
+  }, [id]);
+
   const baseline = useMemo(() => JSON.stringify(body(vessel ? fromVessel(vessel) : EMPTY)), [vessel]);
   const dirty = JSON.stringify(body(draft)) !== baseline;
+  dirtyRef.current = dirty;
   useEffect(() => setDirty(dirty && canEdit), [dirty, canEdit]);
 
   const local = localErrors(draft);
@@ -278,18 +324,23 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   const downloadPdf = async (lang: "ja" | "en") => {
     if (!vessel) return;
     try {
-      const blob = await requestBlob(`/vessels/${vessel.id}/chart.pdf${qs({ lang })}`);
-      const url = URL.createObjectURL(blob);
-      const a = document.createElement("a");
-      a.href = url;
-      a.download = `${vessel.name}-rev${vessel.current_revision?.number ?? 1}-${lang}.pdf`;
-      document.body.appendChild(a);
-      a.click();
-      a.remove();
-      // The click has handed the blob to the download; free it once that has started.
-      setTimeout(() => URL.revokeObjectURL(url), 10_000);
+      await downloadSheet(vessel.id, vessel.name, vessel.current_revision?.number ?? 1, lang);
     } catch (e) {
       if (e instanceof ApiError) setNotice({ kind: "error", text: failureText(e) });
+    }
+  };
+
+  const withdraw = async (sub: Submission) => {
+    if (!window.confirm(t("withdraw_confirm", { n: sub.revision }))) return;
+    setBusy(true);
+    try {
+      await api.post(`/submissions/${sub.id}/withdraw`, {});
+      setNotice({ kind: "success", text: t("withdrawn_ok") });
+      await load();
+    } catch (e) {
+      if (e instanceof ApiError) setNotice({ kind: "error", text: failureText(e) });
+    } finally {
+      setBusy(false);
     }
   };
 
@@ -309,6 +360,9 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
         // A row off the hull is already flagged at its field; the graphs show the others.
         .filter((r) => r.ss >= 0 && r.ss <= 10)
     : [];
+  // The comment of a rejection stays in view until a later submission replaces it.
+  const latest = submissions[0];
+  const latestRejection = vessel?.status === "rejected" && latest?.status === "rejected" ? latest : null;
   // A submitted revision is locked; a new one comes from editing, so only an unlocked saved one can go.
   const canSubmit = Boolean(vessel && !dirty && rev && !rev.locked);
 
@@ -363,9 +417,18 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       )}
       {notice && <Banner kind={notice.kind}>{notice.text}</Banner>}
       {rev?.locked && canEdit && <Banner kind="info">{t("locked_note")}</Banner>}
+      {latestRejection && (
+        <Banner kind="warning">
+          <span data-testid="rejection-comment">
+            {t("rejected_note", { n: latestRejection.revision, who: latestRejection.reviewed_by ?? "", when: formatDate(latestRejection.reviewed_at) })}
+            <strong class="quote">{latestRejection.review_comment}</strong>
+          </span>
+        </Banner>
+      )}
       {vessel?.approval && (
-        <p>
-          {t("approval_number")}: <strong data-testid="approval-number">{vessel.approval.number}</strong> <StatusBadge status={vessel.approval.status} />
+        <p data-testid="approval-line">
+          {t("approval_number")}: <strong data-testid="approval-number">{vessel.approval.number}</strong> <StatusBadge status={vessel.approval.status} />{" "}
+          <span data-testid="approval-revision">{t("approval_of_revision", { n: vessel.approval.revision })}</span>
         </p>
       )}
 
@@ -440,6 +503,20 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
 
       {vessel && (
         <section class="card">
+          <h2>{t("decisions_title")}</h2>
+          <Decisions
+            vesselId={vessel.id}
+            name={vessel.name}
+            submissions={submissions}
+            canWithdraw={canEdit}
+            onWithdraw={(sub) => void withdraw(sub)}
+            onError={(e) => setNotice({ kind: "error", text: failureText(e) })}
+          />
+        </section>
+      )}
+
+      {vessel && (
+        <section class="card">
           <h2>{t("history")}</h2>
           <table class="list" data-testid="history">
             <thead>
@@ -472,11 +549,7 @@ export function canEditVessels(me: Me): boolean {
   return me.organisation.kind === "operator" && (me.role === "editor" || me.role === "org_admin");
 }
 
-export function formatDate(iso: string | null | undefined): string {
-  if (!iso) return "–";
-  const d = new Date(iso);
-  return Number.isNaN(d.getTime()) ? iso : d.toLocaleString(getLang() === "ja" ? "ja-JP" : "en-GB");
-}
+export { formatDate };
 
 export function failureText(e: ApiError): string {
   const base: Partial<Record<ApiError["kind"], MsgKey>> = {

@@ -1,0 +1,26 @@
+// Messages of the review loop, the phone and the account pages (issue 13), kept apart from i18n.ts so
+// parallel work on the main table does not collide. Japanese first, every key in both languages.
+export const UX_MESSAGES = {
+  lang_ja: { ja: "日本語", en: "Japanese" },
+  lang_en: { ja: "英語", en: "English" },
+  sheet: { ja: "操船資料", en: "Sheet" },
+  sheet_pdf_label: { ja: "第{n}版の操船資料PDF（{lang}）", en: "Sheet of revision {n} as PDF ({lang})" },
+  decisions_title: { ja: "申請と審査の記録", en: "Submissions and decisions" },
+  no_decisions: { ja: "まだ申請していません。保存した版を「承認を申請」で審査に出せます。", en: "Nothing submitted yet. Use “Submit for approval” to send a saved revision for review." },
+  reviewed_by: { ja: "審査者・日時", en: "Reviewed by" },
+  rejected_note: { ja: "第{n}版は差し戻されました（{who}、{when}）。審査者のコメント：", en: "Revision {n} was rejected ({who}, {when}). The reviewer's comment: " },
+  approval_of_revision: { ja: "（第{n}版の承認）", en: "(approval of revision {n})" },
+  withdraw: { ja: "申請を取り下げる", en: "Withdraw" },
+  withdraw_confirm: { ja: "第{n}版の申請を取り下げますか？", en: "Withdraw the submission of revision {n}?" },
+  withdrawn_ok: { ja: "申請を取り下げました。", en: "Submission withdrawn." },
+  latest_comment: { ja: "審査コメント", en: "Reviewer's comment" },
+  no_vessels_do: { ja: "船舶が登録されていません。「船舶を追加」から最初の船を登録してください。", en: "No vessels yet. Use “Add a vessel” to register the first one." },
+  chart_diff_title: { ja: "操船資料の変化（セルごと）", en: "Chart cells that change" },
+  chart_diff_count: { ja: "変化したセル：{n}（旧 → 新）", en: "{n} cells change (old → new)" },
+  chart_diff_none: { ja: "操船資料のセルに変化はありません。", en: "No chart cell changes." },
+  row_new: { ja: "追加", en: "added" },
+  row_gone: { ja: "削除", en: "removed" },
+  inputs_diff_title: { ja: "入力の変化", en: "Input changes" },
+  submitted_sheet: { ja: "申請された操船資料", en: "The submitted sheet" },
+  legend_suspend: { ja: "黒地・斜線「運航中止」：有義波高 {h} m 超では運航を中止し、安全な海域・港へ", en: "Black, hatched “Suspend”: over {h} m wave height, suspend the voyage and make for shelter" },
+} as const;
