@@ -54,8 +54,10 @@ def test_review_loop_decisions_sheets_and_chart_diff(browser, context, page, ser
     expect(rpage.locator("[data-testid=diff] li[data-change=particular]")).to_contain_text("30")
     ja = pdf_text(_download(rpage, "sub-pdf-ja", "issue13-sub-ja.pdf"))
     en = pdf_text(_download(rpage, "sub-pdf-en", "issue13-sub-en.pdf"))
+    # The exact submitted sheet: revision 2, its digest, still a draft while under review.
     assert "Loop Maru" in ja and "Loop Maru" in en
-    assert "DRAFT" in ja and "Revision 2" in en.replace("  ", " ") or "2" in en
+    assert "Revision 2" in en and "DRAFT" in en and s2["chart_digest"][:16] in en
+    assert s2["chart_digest"][:16] in ja
     assert_accessible(rpage, "review submission")
     shot(rpage, "13-review-diff")
     rpage.fill("#f-comment", "座席Dの位置（ss 1.0）の根拠を示してください。")

@@ -77,6 +77,10 @@ def test_japanese_sheet_has_title_headings_advice_and_disclaimer(approved_pdf):
         "5ノット以下",
         "基準速度",
         "運航中止",
+        # why 1 G injures, and whose data the method rests on (issue 13)
+        "座席が1 Gを超えて沈むと体が浮き、戻る座面に叩きつけられて腰椎が潰れる。",
+        "JCI 2014年の調査研究（大阪府立大学の水槽試験）",
+        "海上技術安全研究所（NMRI）・運輸安全委員会（JTSB）",
     ):
         assert phrase in text, phrase
 
@@ -88,7 +92,8 @@ def test_english_sheet_is_fully_translated():
     assert "Operating guide to prevent lumbar spine fractures" in text
     assert not CJK.findall(text), sorted(set(CJK.findall(text)))
     flat = " ".join(text.split())
-    for phrase in ("5 kn or less", "Service", "Suspend", "seat belt", "never operate by this sheet alone", "lookout"):
+    for phrase in ("5 kn or less", "Service", "Suspend", "seat belt", "never operate by this sheet alone", "lookout",
+                   "dropping away faster than 1 G", "JCI's 2014 study with Osaka Prefecture University's tank tests", "NMRI and the JTSB"):
         assert phrase in flat, phrase
 
 
