@@ -206,16 +206,16 @@ def cmd_demo(args: argparse.Namespace) -> int:
     # The server processes read their settings from the environment, so set it for them too.
     os.environ["SAFESPEED_ENVIRONMENT"] = "development"
     os.environ["SAFESPEED_DATABASE_URL"] = f"sqlite:///{database}"
-    os.environ.setdefault("SAFESPEED_PUBLIC_BASE_URL", f"http://{DEMO_HOST}:{DEMO_PORT}")
+    os.environ.setdefault("SAFESPEED_PUBLIC_BASE_URL", f"http://{args.host}:{args.port}")
     settings = _settings()
     migrate(settings)
     with _session(settings) as db:
         logins = seed_demo(db, settings)
-    print(f"safespeed demo: open http://{DEMO_HOST}:{DEMO_PORT}/")
+    print(f"safespeed demo: open http://{args.host}:{args.port}/")
     print(f"  database: {settings.database_url}")
     _print_logins(logins)
     sys.stdout.flush()
-    return _serve(DEMO_HOST, DEMO_PORT, 1)
+    return _serve(args.host, args.port, 1)
 
 
 def register(subparsers) -> None:
@@ -253,6 +253,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("seed-demo", help="create the demo organisations, users and vessel (idempotent)")
     p.set_defaults(func=_problem_guard(cmd_seed_demo))
 
-    p = subparsers.add_parser("demo", help="migrate a SQLite file under ./var/, seed the demo and serve on 127.0.0.1:8000")
+    p = subparsers.add_parser("demo", help="migrate a SQLite file under ./var/, seed the demo and serve (default 127.0.0.1:8000)")
     p.add_argument("--database", default="var/safespeed-demo.db", help="SQLite file (default var/safespeed-demo.db)")
+    p.add_argument("--host", default=DEMO_HOST, help=f"address to listen on (default {DEMO_HOST})")
+    p.add_argument("--port", type=int, default=DEMO_PORT, help=f"port to listen on (default {DEMO_PORT})")
     p.set_defaults(func=_problem_guard(cmd_demo))

@@ -18,6 +18,9 @@ ROLES_BY_ORG_KIND = {
 }
 
 
+DEFAULT_TIME_ZONE = "Asia/Tokyo"
+
+
 class Organisation(Base):
     __tablename__ = "organisations"
 
@@ -25,6 +28,8 @@ class Organisation(Base):
     name: Mapped[str] = mapped_column(String(200), unique=True)
     kind: Mapped[str] = mapped_column(String(20))
     created_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
+    # IANA zone for times on screens and sheets; the ferries this serves run in Japan.
+    time_zone: Mapped[str] = mapped_column(String(64), default=DEFAULT_TIME_ZONE, server_default=DEFAULT_TIME_ZONE)
 
 
 class User(Base):

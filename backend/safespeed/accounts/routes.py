@@ -9,11 +9,16 @@ from ..api_types import Page, PageParams
 from . import service
 from .deps import AppSettings, CurrentPrincipal, DbSession
 from .principal import Principal
+from .models import DEFAULT_TIME_ZONE, Organisation
 from .schemas import (
     LoginOut,
     LoginRequest,
     MeOut,
     OrganisationOut,
+    OrganisationPatch,
+    PasswordChange,
+    SessionOut,
+    UserPatch,
     TokenCreate,
     TokenCreated,
     TokenOut,
@@ -24,12 +29,14 @@ from .schemas import (
 router = APIRouter(tags=["accounts"])
 
 
-def me_out(principal: Principal) -> MeOut:
+def me_out(principal: Principal, db=None) -> MeOut:
+    org = db.get(Organisation, principal.organisation_id) if db is not None else None
     return MeOut(
         id=principal.user_id,
         email=principal.email,
         role=principal.role,
-        organisation=OrganisationOut(id=principal.organisation_id, name=principal.organisation_name, kind=principal.organisation_kind),
+        organisation=OrganisationOut(id=principal.organisation_id, name=principal.organisation_name, kind=principal.organisation_kind,
+                                     time_zone=org.time_zone if org is not None else DEFAULT_TIME_ZONE),
         csrf_token=principal.csrf_token,
         token_id=principal.token_id,
     )
@@ -50,7 +57,7 @@ def login(body: LoginRequest, request: Request, response: Response, db: DbSessio
         path="/",
     )
     principal = service.principal_from_session(db, settings, token)
-    return LoginOut(user=me_out(principal), csrf_token=principal.csrf_token)
+    return LoginOut(user=me_out(principal, db), csrf_token=principal.csrf_token)
 
 
 @router.post("/auth/logout", status_code=status.HTTP_204_NO_CONTENT)
@@ -64,8 +71,30 @@ def logout(request: Request, principal: CurrentPrincipal, db: DbSession, setting
 
 
 @router.get("/me", response_model=MeOut)
-def me(principal: CurrentPrincipal) -> MeOut:
-    return me_out(principal)
+def me(principal: CurrentPrincipal, db: DbSession) -> MeOut:
+    return me_out(principal, db)
+
+
+@router.get("/auth/session", response_model=SessionOut)
+def session(request: Request, db: DbSession, settings: AppSettings) -> SessionOut:
+    """The browser app's start-up check: the logged-in user, or null — 200 either way."""
+    token = request.cookies.get(settings.session_cookie_name)
+    principal = service.principal_from_session(db, settings, token) if token else None
+    return SessionOut(user=me_out(principal, db) if principal is not None else None)
+
+
+@router.post("/me/password", status_code=status.HTTP_204_NO_CONTENT)
+def change_password(body: PasswordChange, request: Request, principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> Response:
+    """Change one's own password; the user's other sessions end, this one stays."""
+    service.change_password(db, principal, request.cookies.get(settings.session_cookie_name), body.current_password, body.new_password)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+@router.patch("/organisation", response_model=OrganisationOut)
+def patch_organisation(body: OrganisationPatch, principal: CurrentPrincipal, db: DbSession) -> OrganisationOut:
+    """An organisation administrator sets the time zone of its screens and sheets."""
+    org = service.set_time_zone(db, principal, body.time_zone)
+    return OrganisationOut(id=org.id, name=org.name, kind=org.kind, time_zone=org.time_zone)
 
 
 def _token_out(token) -> TokenOut:
@@ -110,6 +139,13 @@ def list_users(principal: CurrentPrincipal, db: DbSession, page: Annotated[PageP
 @router.post("/users", response_model=UserOut, status_code=status.HTTP_201_CREATED)
 def add_user(body: UserCreate, principal: CurrentPrincipal, db: DbSession) -> UserOut:
     user = service.add_user(db, principal, body.email, body.role, body.password)
+    return UserOut.model_validate(user, from_attributes=True)
+
+
+@router.patch("/users/{user_id}", response_model=UserOut)
+def patch_user(user_id: uuid.UUID, body: UserPatch, principal: CurrentPrincipal, db: DbSession) -> UserOut:
+    """An organisation administrator changes a user's role or deactivates / reactivates them."""
+    user = service.update_user(db, principal, user_id, body.role, body.active)
     return UserOut.model_validate(user, from_attributes=True)
 
 

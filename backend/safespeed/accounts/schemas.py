@@ -18,6 +18,22 @@ class OrganisationOut(BaseModel):
     id: uuid.UUID
     name: str
     kind: Literal["operator", "inspector"]
+    time_zone: str = "Asia/Tokyo"
+    """IANA time zone the app and the sheets show times in."""
+
+
+class OrganisationPatch(RequestModel):
+    time_zone: str = Field(min_length=1, max_length=64)
+
+
+class PasswordChange(RequestModel):
+    current_password: str = Field(min_length=1, max_length=1000)
+    new_password: str = Field(min_length=10, max_length=1000)
+
+
+class UserPatch(RequestModel):
+    role: Literal["viewer", "editor", "org_admin", "reviewer", "system_admin"] | None = None
+    active: bool | None = None
 
 
 class MeOut(BaseModel):
@@ -65,3 +81,9 @@ class UserOut(BaseModel):
     role: str
     active: bool
     created_at: dt.datetime
+
+
+class SessionOut(BaseModel):
+    """The browser's start-up question, answered 200 either way (no console error when logged out)."""
+
+    user: MeOut | None

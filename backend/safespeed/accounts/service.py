@@ -281,3 +281,65 @@ def deactivate_user(db: Session, principal: Principal, user_id: uuid.UUID) -> No
 
 def organisation_of(db: Session, principal: Principal) -> Organisation:
     return db.get(Organisation, principal.organisation_id)
+
+
+def set_time_zone(db: Session, principal: Principal, time_zone: str) -> Organisation:
+    """An organisation administrator sets the zone its screens and sheets show times in."""
+    from zoneinfo import ZoneInfo, ZoneInfoNotFoundError, available_timezones
+
+    require_user_admin(principal)
+    try:
+        ZoneInfo(time_zone)
+        known = time_zone in available_timezones()
+    except (ZoneInfoNotFoundError, ValueError):
+        known = False
+    if not known:
+        raise invalid("time_zone", f"unknown time zone {time_zone!r}", "an IANA time zone such as Asia/Tokyo")
+    org = organisation_of(db, principal)
+    if org.time_zone != time_zone:
+        record(db, principal, "organisation.time_zone", "organisation", org.id, organisation_id=org.id,
+               before={"time_zone": org.time_zone}, after={"time_zone": time_zone})
+        org.time_zone = time_zone
+    db.commit()
+    return org
+
+
+def change_password(db: Session, principal: Principal, session_token: str | None, current: str, new: str) -> None:
+    """A logged-in user changes their own password; their other sessions end (a stolen one with them)."""
+    if principal.user_id is None:
+        raise forbidden("An API token has no password.")
+    user = db.get(User, principal.user_id)
+    if not verify_password(user.password_hash, current):
+        raise invalid("current_password", "the current password is wrong")
+    if current == new:
+        raise invalid("new_password", "the new password is the current one", "a different password")
+    user.password_hash = hash_password(new)
+    keep = secret_hash(session_token) if session_token else None
+    db.execute(delete(UserSession).where(UserSession.user_id == user.id, *([UserSession.token_hash != keep] if keep else [])))
+    record(db, principal, "user.password", "user", user.id, organisation_id=user.organisation_id)
+    db.commit()
+
+
+def update_user(db: Session, principal: Principal, user_id: uuid.UUID, role: str | None, active: bool | None) -> User:
+    """An administrator changes a user's role or (de)activates them, never themself, never above their own role."""
+    user = user_for_principal(db, principal, user_id)
+    require_user_admin(principal)
+    if user.id == principal.user_id:
+        raise conflict("You cannot change your own role or deactivate yourself.")
+    if role is not None and role != user.role:
+        org = organisation_of(db, principal)
+        if role not in ROLES_BY_ORG_KIND[org.kind]:
+            raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]))
+        if "system_admin" in (role, user.role) and principal.role != "system_admin":
+            raise forbidden("Only a system administrator makes or changes system administrators.")
+        record(db, principal, "user.role", "user", user.id, organisation_id=user.organisation_id,
+               before={"role": user.role}, after={"role": role})
+        user.role = role  # sessions read the role on every request: it holds at once
+    if active is not None and active != user.active:
+        record(db, principal, "user.activate" if active else "user.deactivate", "user", user.id,
+               organisation_id=user.organisation_id, before={"active": user.active}, after={"active": active})
+        user.active = active
+        if not active:
+            db.execute(delete(UserSession).where(UserSession.user_id == user.id))
+    db.commit()
+    return user

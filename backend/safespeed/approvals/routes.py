@@ -3,7 +3,7 @@ from __future__ import annotations
 import uuid
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Depends, status
+from fastapi import APIRouter, Depends, Query, status
 
 from ..accounts.deps import CurrentPrincipal, DbSession
 from ..api_types import Page, PageParams
@@ -38,8 +38,9 @@ def list_submissions(
     page: Annotated[PageParams, Depends()],
     status: Literal["submitted", "approved", "rejected", "withdrawn"] | None = None,
     vessel_id: uuid.UUID | None = None,
+    organisation_id: uuid.UUID | None = None,
 ) -> Page[SubmissionOut]:
-    items, total = service.list_submissions(db, principal, page.limit, page.offset, status, vessel_id)
+    items, total = service.list_submissions(db, principal, page.limit, page.offset, status, vessel_id, organisation_id)
     views = [SubmissionOut.model_validate(view) for view in service.submission_views(db, items)]
     return Page[SubmissionOut](items=views, total=total, limit=page.limit, offset=page.offset)
 
@@ -77,7 +78,13 @@ def verify(number: str, db: DbSession) -> VerificationOut:
 
 @router.get("/audit", response_model=Page[AuditEntryOut])
 def audit_log(
-    principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()], entity_id: str | None = None
+    principal: CurrentPrincipal,
+    db: DbSession,
+    page: Annotated[PageParams, Depends()],
+    entity_id: Annotated[str | None, Query(max_length=100)] = None,
+    entity_type: Annotated[str | None, Query(max_length=50)] = None,
+    action: Annotated[str | None, Query(max_length=100, description="an action, or its prefix ending in '.' (e.g. 'submission.')")] = None,
+    actor: Annotated[str | None, Query(max_length=320)] = None,
 ) -> Page[AuditEntryOut]:
-    entries, total = service.list_audit(db, principal, page.limit, page.offset, entity_id)
+    entries, total = service.list_audit(db, principal, page.limit, page.offset, entity_id, entity_type=entity_type, action=action, actor=actor)
     return Page[AuditEntryOut](items=[AuditEntryOut.model_validate(e) for e in entries], total=total, limit=page.limit, offset=page.offset)

@@ -163,7 +163,7 @@ def withdraw(db: Session, principal: Principal, submission_id: uuid.UUID) -> Sub
 
 
 def list_submissions(db: Session, principal: Principal, limit: int, offset: int, status: str | None,
-                     vessel_id: uuid.UUID | None) -> tuple[list[Submission], int]:
+                     vessel_id: uuid.UUID | None, organisation_id: uuid.UUID | None = None) -> tuple[list[Submission], int]:
     where = []
     if not principal.is_inspector:
         where.append(Submission.organisation_id == principal.organisation_id)
@@ -171,6 +171,8 @@ def list_submissions(db: Session, principal: Principal, limit: int, offset: int,
         where.append(Submission.status == status)
     if vessel_id is not None:
         where.append(Submission.vessel_id == vessel_id)
+    if organisation_id is not None:
+        where.append(Submission.organisation_id == organisation_id)
     total = db.scalar(select(func.count()).select_from(Submission).where(*where))
     items = db.scalars(
         select(Submission).where(*where).order_by(Submission.submitted_at.desc(), Submission.id).limit(limit).offset(offset)
@@ -284,7 +286,8 @@ def verification(db: Session, number: str) -> dict[str, Any]:
     }
 
 
-def list_audit(db: Session, principal: Principal, limit: int, offset: int, entity_id: str | None) -> tuple[list[dict], int]:
+def list_audit(db: Session, principal: Principal, limit: int, offset: int, entity_id: str | None, *,
+               entity_type: str | None = None, action: str | None = None, actor: str | None = None) -> tuple[list[dict], int]:
     """Administrators see their organisation's log; the inspection body also sees every submission
     and approval change (but not the operators' own edits)."""
     if principal.role not in ("org_admin", "system_admin", "reviewer"):
@@ -297,6 +300,13 @@ def list_audit(db: Session, principal: Principal, limit: int, offset: int, entit
         where.append(AuditEntry.organisation_id == principal.organisation_id)
     if entity_id is not None:
         where.append(AuditEntry.entity_id == entity_id)
+    if entity_type is not None:
+        where.append(AuditEntry.entity_type == entity_type)
+    if action is not None:
+        # "submission." matches every submission action; otherwise the exact action
+        where.append(AuditEntry.action.startswith(action, autoescape=True) if action.endswith(".") else AuditEntry.action == action)
+    if actor is not None:
+        where.append(AuditEntry.actor == actor.strip().lower())
     total = db.scalar(select(func.count()).select_from(AuditEntry).where(*where))
     entries = db.scalars(select(AuditEntry).where(*where).order_by(AuditEntry.at.desc(), AuditEntry.id).limit(limit).offset(offset)).all()
     return [

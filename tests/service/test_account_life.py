@@ -1,0 +1,93 @@
+"""The rest of account life (issue 13 item 9) on SQLite and PostgreSQL: the start-up session check,
+changing one's own password, an administrator changing roles and (de)activating users, the
+organisation's time zone, the queue filtered by organisation, the audit log filtered and paged."""
+
+from __future__ import annotations
+
+from tests.conftest import TEST_PASSWORD, exship1_vessel_body
+
+
+def test_session_check_answers_200_logged_out_and_names_the_user_logged_in(factory):
+    anonymous = factory.anonymous()
+    r = anonymous.get("/api/v1/auth/session")
+    assert r.status_code == 200 and r.json() == {"user": None}
+    admin = factory.operator()
+    me = admin.get("/api/v1/auth/session").json()["user"]
+    assert me["role"] == "org_admin" and me["csrf_token"]
+    assert me["organisation"]["time_zone"] == "Asia/Tokyo"
+
+
+def test_change_own_password_ends_other_sessions_and_keeps_this_one(factory):
+    account = factory.user(factory.organisation(), "editor")
+    here, elsewhere = factory.login(account), factory.login(account)
+    wrong = here.post("/api/v1/me/password", json={"current_password": "not it at all", "new_password": "a-new-password-1"})
+    assert wrong.status_code == 422 and wrong.json()["errors"][0]["field"] == "current_password"
+    short = here.post("/api/v1/me/password", json={"current_password": TEST_PASSWORD, "new_password": "short"})
+    assert short.status_code == 422
+    ok = here.post("/api/v1/me/password", json={"current_password": TEST_PASSWORD, "new_password": "a-new-password-1"})
+    assert ok.status_code == 204, ok.text
+    assert here.get("/api/v1/me").status_code == 200
+    assert elsewhere.get("/api/v1/me").status_code == 401
+    client = factory.anonymous()
+    assert client.post("/api/v1/auth/login", json={"email": account.email, "password": TEST_PASSWORD}).status_code == 401
+    assert client.post("/api/v1/auth/login", json={"email": account.email, "password": "a-new-password-1"}).status_code == 200
+
+
+def test_admin_changes_a_role_and_deactivates_and_reactivates(factory):
+    org = factory.organisation()
+    admin = factory.operator("org_admin", organisation=org)
+    viewer_account = factory.user(org, "viewer")
+    viewer = factory.login(viewer_account)
+    users = {u["email"]: u for u in admin.get("/api/v1/users").json()["items"]}
+    uid = users[viewer_account.email]["id"]
+    assert viewer.post("/api/v1/vessels", json=exship1_vessel_body()).status_code == 403
+
+    r = admin.patch(f"/api/v1/users/{uid}", json={"role": "editor"})
+    assert r.status_code == 200 and r.json()["role"] == "editor"
+    assert viewer.get("/api/v1/me").json()["role"] == "editor"  # at once, same session
+    assert viewer.post("/api/v1/vessels", json=exship1_vessel_body()).status_code == 201
+    assert admin.patch(f"/api/v1/users/{uid}", json={"role": "reviewer"}).status_code == 422  # not in an operator
+    assert admin.patch(f"/api/v1/users/{uid}", json={"role": "system_admin"}).status_code in (403, 422)
+
+    assert admin.patch(f"/api/v1/users/{uid}", json={"active": False}).json()["active"] is False
+    assert viewer.get("/api/v1/me").status_code == 401
+    assert admin.patch(f"/api/v1/users/{uid}", json={"active": True}).json()["active"] is True
+    viewer = factory.login(viewer_account)  # deactivation ended the old session; a new login works again
+    assert admin.patch(f"/api/v1/users/{uid}", json={"role": "viewer"}).status_code == 200
+    me_id = admin.get("/api/v1/me").json()["id"]
+    assert admin.patch(f"/api/v1/users/{me_id}", json={"role": "viewer"}).status_code == 409
+    # Only administrators, and only in their own organisation.
+    assert viewer.patch(f"/api/v1/users/{me_id}", json={"role": "viewer"}).status_code in (403, 404)
+    other = factory.operator()
+    assert other.patch(f"/api/v1/users/{uid}", json={"role": "viewer"}).status_code == 404
+    actions = [e["action"] for e in admin.get("/api/v1/audit", params={"entity_id": uid}).json()["items"]]
+    assert {"user.role", "user.deactivate", "user.activate"} <= set(actions)
+
+
+def test_organisation_time_zone_is_set_by_its_admin_and_validated(factory):
+    org = factory.organisation()
+    admin = factory.operator("org_admin", organisation=org)
+    editor = factory.operator("editor", organisation=org)
+    assert editor.patch("/api/v1/organisation", json={"time_zone": "UTC"}).status_code == 403
+    bad = admin.patch("/api/v1/organisation", json={"time_zone": "Mars/Olympus"})
+    assert bad.status_code == 422 and bad.json()["errors"][0]["field"] == "time_zone"
+    assert admin.patch("/api/v1/organisation", json={"time_zone": "Pacific/Guam"}).json()["time_zone"] == "Pacific/Guam"
+    assert editor.get("/api/v1/me").json()["organisation"]["time_zone"] == "Pacific/Guam"
+
+
+def test_reviewer_filters_the_queue_by_organisation_and_pages_the_audit_log(factory):
+    reviewer = factory.reviewer()
+    a, b = factory.operator(), factory.operator()
+    va, vb = factory.vessel(a), factory.vessel(b, name="Other Maru")
+    for client, v in ((a, va), (b, vb)):
+        assert client.post(f"/api/v1/vessels/{v['id']}/submissions", json={}).status_code == 201
+    org_a = a.get("/api/v1/me").json()["organisation"]["id"]
+    only_a = reviewer.get("/api/v1/submissions", params={"organisation_id": org_a}).json()
+    assert only_a["total"] == 1 and only_a["items"][0]["vessel_id"] == va["id"]
+
+    page1 = reviewer.get("/api/v1/audit", params={"action": "submission.", "limit": 1}).json()
+    page2 = reviewer.get("/api/v1/audit", params={"action": "submission.", "limit": 1, "offset": 1}).json()
+    assert page1["total"] >= 2 and page1["items"][0]["id"] != page2["items"][0]["id"]
+    assert all(e["action"].startswith("submission.") for e in page1["items"] + page2["items"])
+    by_type = reviewer.get("/api/v1/audit", params={"entity_type": "submission"}).json()
+    assert by_type["items"] and all(e["entity_type"] == "submission" for e in by_type["items"])
