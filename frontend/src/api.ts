@@ -7,6 +7,9 @@ export interface FieldError {
   field: string;
   message: string;
   allowed?: string | null;
+  /** Stable machine code (required, out_of_range, …) and its parameters, shown in the user's language. */
+  code?: string | null;
+  params?: Record<string, unknown> | null;
 }
 
 export interface Problem {

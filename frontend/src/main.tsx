@@ -3,6 +3,8 @@ import { useEffect, useState } from "preact/hooks";
 import { api, clearServerError, onConnection, setCsrfToken, setUnauthorizedHandler, type ConnectionState } from "./api";
 import { getLang, setLang, t, useLang } from "./i18n";
 import { confirmLeave, linkClick, match, navigate, setDirty, usePath } from "./router";
+import { setTimeZone, timeZone } from "./time";
+import { Account, AuditLog } from "./views/Account";
 import type { Me } from "./types";
 import { Admin } from "./views/Admin";
 import { Briefing } from "./views/Briefing";
@@ -45,6 +47,15 @@ function ConnectionBanner() {
   return null;
 }
 
+// Times are shown in the organisation's zone; say which once, under the bar.
+function TimeZoneNote() {
+  return (
+    <p class="tz-note muted small" data-testid="tz-note">
+      {t("tz_note", { tz: timeZone() })}
+    </p>
+  );
+}
+
 function App() {
   const lang = useLang();
   const path = usePath();
@@ -60,13 +71,15 @@ function App() {
       setMe(null);
       setCsrfToken(null);
     });
+    // /auth/session answers 200 when logged out too: no 401 in the console of a public page.
     api
-      .get<Me>("/me")
+      .get<{ user: Me | null }>("/auth/session")
       .then((r) => {
-        setCsrfToken(r.data.csrf_token);
-        setMe(r.data);
+        setCsrfToken(r.data.user?.csrf_token ?? null);
+        setTimeZone(r.data.user?.organisation.time_zone);
+        setMe(r.data.user);
       })
-      // Not logged in, or the server unreachable (the banner says which): show the login form.
+      // The server unreachable (the banner says so): show the login form.
       .catch(() => setMe(null));
   }, []);
 
@@ -96,6 +109,7 @@ function App() {
     page = (
       <Login
         onLogin={(m) => {
+          setTimeZone(m.organisation.time_zone);
           setMe(m);
           // After a lapsed session, carry on where the user was; from /login, go home.
           if (location.pathname === "/login" || location.pathname === "/") navigate(homeFor(m), true);
@@ -112,6 +126,8 @@ function App() {
     else if (sub) page = <SubmissionView id={sub.id} me={me} />;
     else if (path === "/review") page = <ReviewQueue />;
     else if (path === "/admin") page = <Admin me={me} />;
+    else if (path === "/account") page = <Account me={me} />;
+    else if (path === "/audit") page = <AuditLog me={me} />;
     else if (me.role === "reviewer" && path === "/") page = <ReviewQueue />;
     else page = <Fleet me={me} />;
   }
@@ -140,6 +156,11 @@ function App() {
               {t("nav_admin")}
             </a>
           )}
+          {me && (isAdmin || isReviewer) && (
+            <a href="/audit" onClick={linkClick} class={path === "/audit" ? "active" : ""} data-testid="nav-audit">
+              {t("nav_audit")}
+            </a>
+          )}
           <a href="/verify" onClick={linkClick} class={isVerify ? "active" : ""}>
             {t("nav_verify")}
           </a>
@@ -153,9 +174,9 @@ function App() {
           </button>
           {me && (
             <>
-              <span class="who" data-testid="who">
+              <a class="who" href="/account" onClick={linkClick} data-testid="who" title={t("account_title")}>
                 {me.email} · {me.organisation.name}
-              </span>
+              </a>
               <button class="btn btn-small" onClick={logout} data-testid="logout">
                 {t("logout")}
               </button>
@@ -164,6 +185,7 @@ function App() {
         </div>
       </header>
       <ConnectionBanner />
+      {me && <TimeZoneNote />}
       <main>{page}</main>
     </>
   );

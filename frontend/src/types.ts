@@ -7,7 +7,7 @@ export interface Me {
   id: string | null;
   email: string | null;
   role: Role;
-  organisation: { id: number | string; name: string; kind: "operator" | "inspector" };
+  organisation: { id: number | string; name: string; kind: "operator" | "inspector"; time_zone?: string };
   csrf_token: string;
 }
 

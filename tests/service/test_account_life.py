@@ -91,3 +91,20 @@ def test_reviewer_filters_the_queue_by_organisation_and_pages_the_audit_log(fact
     assert all(e["action"].startswith("submission.") for e in page1["items"] + page2["items"])
     by_type = reviewer.get("/api/v1/audit", params={"entity_type": "submission"}).json()
     assert by_type["items"] and all(e["entity_type"] == "submission" for e in by_type["items"])
+
+
+def test_revision_list_carries_the_inputs_on_request(factory):
+    """The vessel page's history in one request, whatever the number of revisions (issue 13 item 10)."""
+    admin = factory.operator()
+    vessel = factory.vessel(admin)
+    url = f"/api/v1/vessels/{vessel['id']}"
+    etag = admin.get(url).headers["ETag"]
+    body = {"particulars": {**vessel["current_revision"]["particulars"], "service_speed_kn": 30}}
+    assert admin.patch(url, json=body, headers={"If-Match": etag}).status_code == 200
+    plain = admin.get(f"{url}/revisions").json()["items"]
+    assert all(r["seat_rows"] is None for r in plain)
+    full = admin.get(f"{url}/revisions", params={"include": "inputs"}).json()["items"]
+    by_number = {r["number"]: r for r in full}
+    assert by_number[2]["particulars"]["service_speed_kn"] == 30 and by_number[1]["particulars"]["service_speed_kn"] == 34.5
+    assert by_number[2]["seat_rows"] == admin.get(f"{url}/revisions/2").json()["seat_rows"]
+    assert admin.get(f"{url}/revisions", params={"include": "everything"}).status_code == 422

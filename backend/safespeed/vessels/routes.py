@@ -74,9 +74,14 @@ def delete_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSessi
 
 
 @router.get("/vessels/{vessel_id}/revisions", response_model=Page[RevisionSummary])
-def list_revisions(vessel: VisibleVessel, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[RevisionSummary]:
+def list_revisions(
+    vessel: VisibleVessel, db: DbSession, page: Annotated[PageParams, Depends()], include: Literal["inputs"] | None = None
+) -> Page[RevisionSummary]:
     revisions, total = service.list_revisions(db, vessel, page.limit, page.offset)
-    items = [RevisionSummary.model_validate(r, from_attributes=True) for r in revisions]
+    if include == "inputs":
+        items = [RevisionSummary.model_validate(service.revision_snapshot(r)) for r in revisions]
+    else:
+        items = [RevisionSummary(number=r.number, name=r.name, locked=r.locked, created_at=r.created_at, created_by=r.created_by) for r in revisions]
     return Page[RevisionSummary](items=items, total=total, limit=page.limit, offset=page.offset)
 
 

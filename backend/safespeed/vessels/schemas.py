@@ -188,3 +188,6 @@ class RevisionSummary(BaseModel):
     locked: bool
     created_at: dt.datetime
     created_by: str
+    particulars: ParticularsOut | None = None
+    """With ?include=inputs only (the app's revision history shows what changed in one request)."""
+    seat_rows: list[SeatRowOut] | None = None

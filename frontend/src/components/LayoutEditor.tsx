@@ -23,6 +23,59 @@ export interface EditRow {
   position: { ref: PositionRef; value: number | null };
 }
 
+// Seat pitch. A new row goes one pitch aft of the last (0.80 m: a common fore-and-aft pitch of
+// passenger seats on small high-speed craft); rows closer than 0.70 m get a warning, since below that
+// a seated adult's knees no longer fit between the rows, so the layout is very likely mistyped.
+export const NEW_ROW_PITCH_M = 0.8;
+export const MIN_PITCH_M = 0.7;
+// Edits within this time form one undo step (a drag, a burst of typing).
+const UNDO_COALESCE_MS = 600;
+const UNDO_DEPTH = 200;
+
+export type LayoutWarning = { kind: "order"; label: string } | { kind: "close"; a: string; b: string; gap_m: number };
+
+/** Rows out of order (the table should run one way along the hull) and rows closer than MIN_PITCH_M. */
+export function layoutWarnings(rows: EditRow[], lppM: number | null): LayoutWarning[] {
+  if (lppM === null || !(lppM > 0)) return [];
+  const placed = rows.map((r) => ({ label: r.label, ss: rowSs(r, lppM) })).filter((r): r is { label: string; ss: number } => r.ss !== null);
+  const out: LayoutWarning[] = [];
+  if (placed.length >= 3 || placed.length === 2) {
+    // The first step sets the direction (bow to stern or stern to bow); a row that turns back is out of order.
+    let dir = 0;
+    for (let i = 1; i < placed.length; i++) {
+      const d = Math.sign(placed[i].ss - placed[i - 1].ss);
+      if (d === 0) continue;
+      if (dir === 0) dir = d;
+      else if (d !== dir) out.push({ kind: "order", label: placed[i].label });
+    }
+  }
+  const sorted = [...placed].sort((a, b) => a.ss - b.ss);
+  for (let i = 1; i < sorted.length; i++) {
+    const gap = ((sorted[i].ss - sorted[i - 1].ss) * lppM) / 10;
+    if (gap < MIN_PITCH_M) out.push({ kind: "close", a: sorted[i - 1].label, b: sorted[i].label, gap_m: gap });
+  }
+  return out;
+}
+
+/** Rows from spreadsheet cells: label, seats, position (tab- or comma-separated lines; a header line is skipped). */
+export function parseRows(text: string, ref: PositionRef): { rows: { label: string; seats: number; position: { ref: PositionRef; value: number } }[]; bad: number[] } {
+  const rows: { label: string; seats: number; position: { ref: PositionRef; value: number } }[] = [];
+  const bad: number[] = [];
+  text.split(/\r?\n/).forEach((line, i) => {
+    if (!line.trim()) return;
+    const cells = line.split(line.includes("\t") ? "\t" : ",").map((c) => c.trim());
+    const num = (c: string | undefined) => (c === undefined ? NaN : Number(c.replace(/[０-９．]/g, (ch) => (ch === "．" ? "." : String.fromCharCode(ch.charCodeAt(0) - 0xfee0))).replace(",", ".")));
+    const seats = num(cells[1]);
+    const value = num(cells[2]);
+    if (cells.length < 3 || !Number.isFinite(seats) || !Number.isFinite(value)) {
+      if (!(i === 0 && rows.length === 0)) bad.push(i + 1); // the first line may be a header
+      return;
+    }
+    rows.push({ label: cells[0], seats: Math.round(seats), position: { ref, value } });
+  });
+  return { rows, bad };
+}
+
 const VIEW_W = 1000;
 const MARGIN_X = 60;
 const MARGIN_Y = 62;
@@ -57,9 +110,55 @@ interface Props {
   aside?: ComponentChildren;
 }
 
-export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, errors = {}, readOnly = false, ghostSs, aside }: Props) {
+export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selected, onSelect, errors = {}, readOnly = false, ghostSs, aside }: Props) {
   const svgRef = useRef<SVGSVGElement>(null);
+  const rootRef = useRef<HTMLDivElement>(null);
   const [dragKey, setDragKey] = useState<number | null>(null);
+  // Undo / redo of every change to the rows (Ctrl+Z, Ctrl+Shift+Z or Ctrl+Y).
+  const undo = useRef<EditRow[][]>([]);
+  const redo = useRef<EditRow[][]>([]);
+  const lastEdit = useRef(0);
+  const [, setHistoryTick] = useState(0);
+  const [notice, setNotice] = useState<string | null>(null);
+  const [pasteOpen, setPasteOpen] = useState(false);
+  const [pasteText, setPasteText] = useState("");
+  const [pasteRef, setPasteRef] = useState<PositionRef>("ss");
+  const [pasteError, setPasteError] = useState<string | null>(null);
+  const [allSeats, setAllSeats] = useState<number | null>(null);
+
+  const onChange = applyChange && ((updater: (rows: EditRow[]) => EditRow[], coalesce = true) => {
+    const now = Date.now();
+    if (!coalesce || now - lastEdit.current > UNDO_COALESCE_MS) {
+      undo.current = [...undo.current.slice(-UNDO_DEPTH + 1), rows];
+      redo.current = [];
+      setHistoryTick((n) => n + 1);
+    }
+    lastEdit.current = coalesce ? now : 0;
+    applyChange(updater);
+  });
+
+  const step = (from: { current: EditRow[][] }, to: { current: EditRow[][] }) => {
+    const target = from.current[from.current.length - 1];
+    if (!target || !applyChange) return;
+    from.current = from.current.slice(0, -1);
+    to.current = [...to.current, rows];
+    lastEdit.current = 0;
+    applyChange(() => target);
+    setHistoryTick((n) => n + 1);
+    setNotice(null);
+  };
+  const doUndo = () => step(undo, redo);
+  const doRedo = () => step(redo, undo);
+
+  const onRootKey = (e: KeyboardEvent) => {
+    if (readOnly || !(e.ctrlKey || e.metaKey)) return;
+    const k = e.key.toLowerCase();
+    if (k === "z" || k === "y") {
+      e.preventDefault();
+      if (k === "y" || e.shiftKey) doRedo();
+      else doUndo();
+    }
+  };
 
   const valid = lppM !== null && beamM !== null && lppM > 0 && beamM > 0 && Number.isFinite(lppM) && Number.isFinite(beamM);
   const viewH = valid ? Math.round(Math.min(420, Math.max(200, 2 * MARGIN_Y + ((VIEW_W - 2 * MARGIN_X) * beamM) / lppM))) : 200;
@@ -108,7 +207,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
       update(row.key, () => ({ position: nudge(from, dir * steps, lppM) }));
     } else if (e.key === "Delete" || e.key === "Backspace") {
       e.preventDefault();
-      removeRow(row.key);
+      removeRow(row.key, true);
     }
   };
 
@@ -117,25 +216,49 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
     let n = rows.length + 1;
     while (used.has(t("row_n", { n }))) n++;
     const key = Math.max(0, ...rows.map((r) => r.key)) + 1;
-    // A new row goes half-way into the largest gap so it never lands on an existing one.
-    const stations = [0, ...rows.map((r) => (valid ? rowSs(r, lppM) : null)).filter((x): x is number => x !== null), 10].sort((a, b) => a - b);
-    let best = 5;
-    let gap = -1;
-    for (let i = 1; i < stations.length; i++) {
-      if (stations[i] - stations[i - 1] > gap) {
-        gap = stations[i] - stations[i - 1];
-        best = (stations[i] + stations[i - 1]) / 2;
-      }
+    // A new row goes one seat pitch aft of the last row (in that row's reference), or amidships first.
+    const last = rows[rows.length - 1];
+    let position: EditRow["position"] = { ref: "ss", value: 5 };
+    if (last && valid && last.position.value !== null && !Number.isNaN(last.position.value)) {
+      const lastSs = rowSs(last, lppM)!;
+      const ss = Math.max(0, lastSs - (10 * NEW_ROW_PITCH_M) / lppM);
+      position = snap(ss, last.position.ref, lppM);
     }
-    const row: EditRow = { key, label: t("row_n", { n }), seats: 10, position: { ref: "ss", value: Math.round(best * 10) / 10 } };
+    const row: EditRow = { key, label: t("row_n", { n }), seats: last?.seats ?? 10, position };
     onChange?.((latest) => [...latest, row]);
     onSelect?.(key);
   };
 
-  const removeRow = (key: number) => {
-    onChange?.((latest) => latest.filter((r) => r.key !== key));
-    onSelect?.(null);
+  const removeRow = (key: number, fromKeyboard = false) => {
+    const i = rows.findIndex((r) => r.key === key);
+    const label = rows[i]?.label ?? "";
+    onChange?.((latest) => latest.filter((r) => r.key !== key), false);
+    // Focus goes to the neighbouring row (or the add button), not back to the top of the page.
+    const next = rows[i + 1] ?? rows[i - 1];
+    onSelect?.(next ? next.key : null);
+    setNotice(t("row_deleted_undo", { label }));
+    if (fromKeyboard)
+      requestAnimationFrame(() => {
+        const el = next ? rootRef.current?.querySelector<SVGGElement>(`g.seat-row[data-row-key="${next.key}"]`) : rootRef.current?.querySelector<HTMLElement>("[data-testid=add-row]");
+        el?.focus();
+      });
   };
+
+  const applyPaste = () => {
+    const parsed = parseRows(pasteText, pasteRef);
+    if (parsed.bad.length || !parsed.rows.length) {
+      setPasteError(t("paste_bad", { lines: parsed.bad.join(", ") || "–" }));
+      return;
+    }
+    const start = Math.max(0, ...rows.map((r) => r.key)) + 1;
+    onChange?.((latest) => [...latest, ...parsed.rows.map((r, i) => ({ key: start + i, ...r }))], false);
+    setPasteText("");
+    setPasteError(null);
+    setPasteOpen(false);
+    setNotice(t("pasted_n", { n: parsed.rows.length }));
+  };
+
+  const warnings = readOnly ? [] : layoutWarnings(rows, lppM);
 
   const changeRef = (row: EditRow, ref: PositionRef) =>
     update(row.key, (latest) => {
@@ -145,8 +268,76 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
     });
 
   return (
-    <div class="layout-editor">
+    <div class="layout-editor" ref={rootRef} onKeyDown={onRootKey}>
       {!readOnly && <p class="help">{t("layout_help")}</p>}
+      {!readOnly && (
+        <div class="layout-toolbar" role="toolbar" aria-label={t("layout_tools")}>
+          <button type="button" class="btn btn-small" onClick={doUndo} disabled={!undo.current.length} data-testid="undo" title="Ctrl+Z">
+            {t("undo")}
+          </button>
+          <button type="button" class="btn btn-small" onClick={doRedo} disabled={!redo.current.length} data-testid="redo" title="Ctrl+Shift+Z">
+            {t("redo")}
+          </button>
+          <button type="button" class="btn btn-small" onClick={() => setPasteOpen((o) => !o)} aria-expanded={pasteOpen} data-testid="paste-open">
+            {t("paste_rows")}
+          </button>
+          <span class="same-seats">
+            <label for="f-all-seats">{t("same_seats")}</label>{" "}
+            <NumberInput field="all-seats" value={allSeats} onValue={setAllSeats} />{" "}
+            <button
+              type="button"
+              class="btn btn-small"
+              data-testid="apply-seats"
+              disabled={allSeats === null || Number.isNaN(allSeats) || !rows.length}
+              onClick={() => onChange?.((latest) => latest.map((r) => ({ ...r, seats: allSeats })), false)}
+            >
+              {t("apply_all_rows")}
+            </button>
+          </span>
+        </div>
+      )}
+      {pasteOpen && !readOnly && (
+        <div class="paste-box">
+          <label for="f-paste">{t("paste_help")}</label>
+          <textarea id="f-paste" rows={5} value={pasteText} onInput={(e) => setPasteText((e.currentTarget as HTMLTextAreaElement).value)} data-testid="paste-text" />
+          <label>
+            {t("position_ref")}{" "}
+            <select value={pasteRef} onChange={(e) => setPasteRef((e.currentTarget as HTMLSelectElement).value as PositionRef)} data-testid="paste-ref">
+              <option value="ss">{t("ref_ss")}</option>
+              <option value="from_fp_m">{t("ref_from_fp_m")}</option>
+              <option value="from_ap_m">{t("ref_from_ap_m")}</option>
+            </select>
+          </label>{" "}
+          <button type="button" class="btn btn-small btn-primary" onClick={applyPaste} data-testid="paste-apply">
+            {t("paste_add")}
+          </button>
+          {pasteError && (
+            <div class="field-error" role="alert">
+              {pasteError}
+            </div>
+          )}
+        </div>
+      )}
+      {notice && (
+        <div class="banner banner-info layout-notice" role="status" data-testid="layout-notice">
+          {notice}{" "}
+          {undo.current.length > 0 && (
+            <button type="button" class="btn btn-small" onClick={doUndo}>
+              {t("undo")}
+            </button>
+          )}
+        </div>
+      )}
+      {warnings.length > 0 && (
+        <ul class="layout-warnings" data-testid="layout-warnings">
+          {warnings.map((w, i) => (
+            <li key={i} class="field-warning" data-kind={w.kind}>
+              <span class="tag tag-warning">{t("warning")}</span>{" "}
+              {w.kind === "order" ? t("warn_order", { label: w.label }) : t("warn_close", { a: w.a, b: w.b, gap: w.gap_m.toFixed(2), min: MIN_PITCH_M.toFixed(2) })}
+            </li>
+          ))}
+        </ul>
+      )}
       <svg
         ref={svgRef}
         class="plan"
@@ -307,7 +498,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange, selected, onSelect, 
                 </td>
                 {!readOnly && (
                   <td>
-                    <button type="button" class="btn-small btn-danger" onClick={() => removeRow(row.key)}>
+                    <button type="button" class="btn-small btn-danger" onClick={() => removeRow(row.key)} data-testid="delete-row">
                       {t("delete_row")}
                     </button>
                   </td>

@@ -1,11 +1,12 @@
 // A vessel's routes (name, length, typical mean period per band) and the voyage-exposure chart of one of them.
+import { fieldErrorText } from "../fieldErrors";
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { t } from "../i18n";
 import type { Chart, Page, VoyageRoute } from "../types";
 import { failureText } from "../views/VesselEditor";
 import { ChartTable } from "./ChartTable";
-import { Banner, Field, localNumberError, NumberInput, problemMessage, TextInput, type FieldErrors } from "./fields";
+import { Banner, Field, localNumberError, NumberInput, TextInput, type FieldErrors } from "./fields";
 
 interface Props {
   vesselId: string;
@@ -69,7 +70,7 @@ export function Routes({ vesselId, canEdit, bands }: Props) {
       if (!(e instanceof ApiError)) throw e;
       if (e.kind === "invalid") {
         const out: FieldErrors = {};
-        for (const f of e.fieldErrors) out[f.field] = problemMessage(f.message, f.allowed);
+        for (const f of e.fieldErrors) out[f.field] = fieldErrorText(f);
         setErrors(out);
       } else setNotice(failureText(e));
     } finally {

@@ -1,9 +1,11 @@
 // Organisation admin: users and API tokens (a new token is shown once).
-import { useEffect, useState } from "preact/hooks";
+import { useEffect, useMemo, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
-import { Banner, Field, TextInput, problemMessage, type FieldErrors } from "../components/fields";
+import { Banner, Field, TextInput, type FieldErrors } from "../components/fields";
+import { fieldErrorsOf } from "../fieldErrors";
 import { t, useLang, type MsgKey } from "../i18n";
 import type { Me, Page, Role, Token, User } from "../types";
+import { setTimeZone, timeZone } from "../time";
 import { failureText, formatDate } from "./VesselEditor";
 
 const OPERATOR_ROLES: Role[] = ["viewer", "editor", "org_admin"];
@@ -54,16 +56,36 @@ export function Admin({ me }: { me: Me }) {
     } catch (err) {
       if (!(err instanceof ApiError)) throw err;
       const errs: FieldErrors = {};
-      for (const f of err.fieldErrors) errs[f.field] = problemMessage(f.message, f.allowed);
+      Object.assign(errs, fieldErrorsOf(err));
       setUserErrors(errs);
       if (!err.fieldErrors.length) setUsersError(failureText(err));
     }
   };
 
-  const deactivate = async (u: User) => {
-    if (!window.confirm(t("deactivate_confirm"))) return;
+  const [zone, setZone] = useState(me.organisation.time_zone ?? timeZone());
+  const [zoneNotice, setZoneNotice] = useState<{ kind: "success" | "error"; text: string } | null>(null);
+  const zones = useMemo(() => {
+    const intl = Intl as unknown as { supportedValuesOf?: (k: string) => string[] };
+    return intl.supportedValuesOf ? intl.supportedValuesOf("timeZone") : ["Asia/Tokyo", "UTC"];
+  }, []);
+
+  const saveZone = async (e: Event) => {
+    e.preventDefault();
     try {
-      await api.del(`/users/${u.id}`);
+      const res = await api.patch<{ time_zone: string }>("/organisation", { time_zone: zone });
+      setTimeZone(res.data.time_zone);
+      setZoneNotice({ kind: "success", text: t("time_zone_saved") });
+    } catch (err) {
+      if (err instanceof ApiError) setZoneNotice({ kind: "error", text: Object.values(fieldErrorsOf(err))[0] ?? failureText(err) });
+    }
+  };
+
+  const patchUser = async (u: User, patch: { role?: Role; active?: boolean }) => {
+    if (patch.active === false && !window.confirm(t("deactivate_confirm"))) return;
+    setUserNotice(null);
+    try {
+      await api.patch(`/users/${u.id}`, patch);
+      if (patch.role) setUserNotice(t("role_changed"));
       load();
     } catch (err) {
       if (err instanceof ApiError) setUsersError(failureText(err));
@@ -117,15 +139,32 @@ export function Admin({ me }: { me: Me }) {
             {(users ?? []).map((u) => (
               <tr key={u.id} data-user={u.email}>
                 <td>{u.email}</td>
-                <td>{t(`role_${u.role}` as MsgKey)}</td>
+                <td>
+                  {u.id === me.id || !OPERATOR_ROLES.includes(u.role) ? (
+                    t(`role_${u.role}` as MsgKey)
+                  ) : (
+                    <select value={u.role} aria-label={t("role_of", { email: u.email })} data-testid="user-role" onChange={(e) => void patchUser(u, { role: (e.currentTarget as HTMLSelectElement).value as Role })}>
+                      {OPERATOR_ROLES.map((r) => (
+                        <option key={r} value={r}>
+                          {t(`role_${r}` as MsgKey)}
+                        </option>
+                      ))}
+                    </select>
+                  )}
+                </td>
                 <td>{formatDate(u.created_at)}</td>
                 <td>
                   <span class={`badge ${u.active ? "badge-approved" : "badge-revoked"}`}>{u.active ? t("user_active") : t("user_inactive")}</span>
                 </td>
                 <td>
                   {u.active && u.id !== me.id && (
-                    <button class="btn btn-small btn-danger" onClick={() => deactivate(u)}>
+                    <button class="btn btn-small btn-danger" onClick={() => void patchUser(u, { active: false })} data-testid="deactivate">
                       {t("deactivate")}
+                    </button>
+                  )}
+                  {!u.active && (
+                    <button class="btn btn-small" onClick={() => void patchUser(u, { active: true })} data-testid="reactivate">
+                      {t("reactivate")}
                     </button>
                   )}
                 </td>
@@ -151,6 +190,24 @@ export function Admin({ me }: { me: Me }) {
           </Field>
           <button class="btn btn-primary" type="submit">
             {t("add_user")}
+          </button>
+        </form>
+      </section>
+      <section class="card">
+        <h2>{t("time_zone")}</h2>
+        {zoneNotice && <Banner kind={zoneNotice.kind}>{zoneNotice.text}</Banner>}
+        <form class="inline-form" onSubmit={saveZone}>
+          <Field field="time_zone" label={t("time_zone")}>
+            <select id="f-time_zone" value={zone} onChange={(e) => setZone((e.currentTarget as HTMLSelectElement).value)} data-testid="time-zone">
+              {zones.map((z) => (
+                <option key={z} value={z}>
+                  {z}
+                </option>
+              ))}
+            </select>
+          </Field>
+          <button class="btn btn-primary" type="submit" data-testid="save-time-zone">
+            {t("save_time_zone")}
           </button>
         </form>
       </section>

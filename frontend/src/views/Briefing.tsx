@@ -1,8 +1,9 @@
 // Morning briefing: today's forecast on the vessel's current revision — per seat row the highest speed under
 // the criterion, the rows to close at the crossing speed, and what each slower option costs on the route.
+import { fieldErrorText } from "../fieldErrors";
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs, requestBlob } from "../api";
-import { Banner, Field, localNumberError, NumberInput, problemMessage, type FieldErrors } from "../components/fields";
+import { Banner, Field, localNumberError, NumberInput, type FieldErrors } from "../components/fields";
 import { getLang, t, useLang } from "../i18n";
 import { formatMinutes } from "../risk";
 import { linkClick } from "../router";
@@ -69,7 +70,7 @@ export function Briefing({ id }: { id: string }) {
       if (!(err instanceof ApiError)) throw err;
       setResult(null);
       const fieldErrs: FieldErrors = {};
-      for (const f of err.fieldErrors) if ((FIELDS as readonly string[]).includes(f.field)) fieldErrs[f.field] = problemMessage(f.message, f.allowed);
+      for (const f of err.fieldErrors) if ((FIELDS as readonly string[]).includes(f.field)) fieldErrs[f.field] = fieldErrorText(f);
       if (Object.keys(fieldErrs).length) setErrors(fieldErrs);
       else setError(failureText(err));
     } finally {

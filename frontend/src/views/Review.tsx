@@ -8,6 +8,7 @@ import { SheetButtons } from "../components/Decisions";
 import { ChartTable } from "../components/ChartTable";
 import { Banner, Field } from "../components/fields";
 import { LayoutEditor } from "../components/LayoutEditor";
+import { Pager } from "../components/Pager";
 import { StatusBadge } from "../components/StatusBadge";
 import { diffRevisions, PARTICULAR_FIELDS } from "../diff";
 import { t, useLang, type MsgKey } from "../i18n";
@@ -17,23 +18,41 @@ import { failureText, formatDate } from "./VesselEditor";
 
 const STATUSES = ["submitted", "approved", "rejected", "withdrawn"] as const;
 
+const QUEUE_PAGE = 50;
+
 export function ReviewQueue() {
   useLang();
   const [status, setStatus] = useState<string>("submitted");
+  const [orgId, setOrgId] = useState("");
+  const [vesselId, setVesselId] = useState("");
+  const [offset, setOffset] = useState(0);
   const [search, setSearch] = useState("");
   const [items, setItems] = useState<Submission[] | null>(null);
+  const [total, setTotal] = useState(0);
   const [error, setError] = useState<ApiError | null>(null);
+  // Companies and vessels met so far, for the filter menus (the queue is the reviewer's view of them).
+  const [orgs, setOrgs] = useState<Map<string, string>>(new Map());
+  const [vessels, setVessels] = useState<Map<string, string>>(new Map());
 
   useEffect(() => {
     setItems(null);
     api
-      .get<Page<Submission>>(`/submissions${qs({ status: status || null, limit: 200 })}`)
-      .then((r) => setItems(r.data.items))
+      .get<Page<Submission>>(`/submissions${qs({ status: status || null, organisation_id: orgId || null, vessel_id: vesselId || null, limit: QUEUE_PAGE, offset })}`)
+      .then((r) => {
+        setItems(r.data.items);
+        setTotal(r.data.total);
+        setOrgs((m) => new Map([...m, ...r.data.items.map((x) => [String(x.organisation.id), x.organisation.name] as [string, string])]));
+        setVessels((m) => new Map([...m, ...r.data.items.map((x) => [String(x.vessel_id), x.vessel_name] as [string, string])]));
+      })
       .catch((e) => e instanceof ApiError && setError(e));
-  }, [status]);
+  }, [status, orgId, vesselId, offset]);
 
   const q = search.trim().toLowerCase();
   const shown = (items ?? []).filter((s) => !q || s.vessel_name.toLowerCase().includes(q) || s.organisation.name.toLowerCase().includes(q));
+  const pick = (f: (v: string) => void) => (e: Event) => {
+    f((e.currentTarget as HTMLSelectElement).value);
+    setOffset(0);
+  };
 
   return (
     <div>
@@ -43,7 +62,7 @@ export function ReviewQueue() {
       <div class="filters">
         <label>
           {t("filter_status")}{" "}
-          <select value={status} onChange={(e) => setStatus((e.currentTarget as HTMLSelectElement).value)} data-testid="filter-status">
+          <select value={status} onChange={pick(setStatus)} data-testid="filter-status">
             <option value="">{t("all")}</option>
             {STATUSES.map((s) => (
               <option key={s} value={s}>
@@ -53,14 +72,37 @@ export function ReviewQueue() {
           </select>
         </label>
         <label>
+          {t("filter_org")}{" "}
+          <select value={orgId} onChange={pick(setOrgId)} data-testid="filter-org">
+            <option value="">{t("all")}</option>
+            {[...orgs].map(([id, name]) => (
+              <option key={id} value={id}>
+                {name}
+              </option>
+            ))}
+          </select>
+        </label>
+        <label>
+          {t("filter_vessel")}{" "}
+          <select value={vesselId} onChange={pick(setVesselId)} data-testid="filter-vessel">
+            <option value="">{t("all")}</option>
+            {[...vessels].map(([id, name]) => (
+              <option key={id} value={id}>
+                {name}
+              </option>
+            ))}
+          </select>
+        </label>
+        <label>
           {t("filter_search")}{" "}
-          <input type="search" value={search} onInput={(e) => setSearch((e.currentTarget as HTMLInputElement).value)} />
+          <input type="search" value={search} onInput={(e) => setSearch((e.currentTarget as HTMLInputElement).value)} data-testid="filter-search" />
         </label>
       </div>
       {error && <Banner kind="error">{failureText(error)}</Banner>}
       {items === null && !error && <p class="muted">{t("loading")}</p>}
       {items && shown.length === 0 && <p class="muted">{t("no_submissions")}</p>}
       {shown.length > 0 && (
+        <div class="table-scroll">
         <table class="list" data-testid="queue">
           <thead>
             <tr>
@@ -91,7 +133,9 @@ export function ReviewQueue() {
             ))}
           </tbody>
         </table>
+        </div>
       )}
+      <Pager total={total} limit={QUEUE_PAGE} offset={offset} onOffset={setOffset} testid="queue-pager" />
     </div>
   );
 }

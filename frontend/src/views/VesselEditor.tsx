@@ -3,7 +3,8 @@ import { useEffect, useMemo, useRef, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { ChangeList } from "../components/ChangeList";
 import { ChartTable } from "../components/ChartTable";
-import { Banner, Field, localNumberError, NumberInput, problemMessage, TextInput, type FieldErrors } from "../components/fields";
+import { Banner, Field, localNumberError, NumberInput, TextInput, type FieldErrors } from "../components/fields";
+import { fieldErrorsOf } from "../fieldErrors";
 import { Decisions, downloadSheet } from "../components/Decisions";
 import { Graphs } from "../components/Graphs";
 import { LayoutEditor, type EditRow } from "../components/LayoutEditor";
@@ -91,9 +92,7 @@ function localErrors(d: Draft): FieldErrors {
 }
 
 function errorsFrom(e: ApiError): FieldErrors {
-  const errs: FieldErrors = {};
-  for (const f of e.fieldErrors) errs[f.field] = problemMessage(f.message, f.allowed);
-  return errs;
+  return fieldErrorsOf(e);
 }
 
 function warningText(w: Warning): string {
@@ -140,6 +139,8 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   const [conflict, setConflict] = useState(false);
   const [history, setHistory] = useState<Revision[]>([]);
   const [submissions, setSubmissions] = useState<Submission[]>([]);
+  const [touched, setTouched] = useState<Set<string>>(new Set());
+  const [showAll, setShowAll] = useState(false);
 
   const load = async () => {
     if (id === null) return;
@@ -161,7 +162,8 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   const loadHistory = async () => {
     if (id === null) return;
     try {
-      const res = await api.get<Page<Revision>>(`/vessels/${id}/revisions${qs({ limit: 100 })}`);
+      // One request: the inputs come with the list, so the page's request count does not grow with revisions.
+      const res = await api.get<Page<Revision>>(`/vessels/${id}/revisions${qs({ limit: 100, include: "inputs" })}`);
       const full = await Promise.all(
         res.data.items.map(async (r) => (r.seat_rows ? r : (await api.get<Revision>(`/vessels/${id}/revisions/${r.number}`)).data)),
       );
@@ -255,7 +257,12 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
     return () => clearTimeout(timer);
   }, [liveKey]);
 
-  const errors: FieldErrors = { ...saveErrors, ...liveErrors, ...local };
+  // An empty field is not an error until the user has left it or tried to save (issue 13 item 7);
+  // Something typed that is not a number is said at once.
+  const shownLocal = Object.fromEntries(Object.entries(local).filter(([k, v]) => showAll || touched.has(k) || v !== t("required")));
+  const errors: FieldErrors = { ...saveErrors, ...liveErrors, ...shownLocal };
+  // The chart on screen is the last good one while an input is wrong: say so beside it.
+  const chartStale = Boolean(chart) && Object.keys({ ...liveErrors, ...local }).some((k) => k.startsWith("particulars.") || k.startsWith("seat_rows."));
   const warningMap = warningsByField(warnings);
 
   const edit = (patch: Partial<Draft>) => {
@@ -271,6 +278,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   };
 
   const save = async () => {
+    setShowAll(true);
     if (!draft.name.trim()) {
       setSaveErrors({ name: t("required") });
       return;
@@ -367,7 +375,13 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   const canSubmit = Boolean(vessel && !dirty && rev && !rev.locked);
 
   return (
-    <div class="editor">
+    <div
+      class="editor"
+      onFocusOut={(e) => {
+        const name = (e.target as HTMLInputElement | null)?.name;
+        if (name && !touched.has(name)) setTouched((s) => new Set(s).add(name));
+      }}
+    >
       <header class="page-head">
         <h1>
           {vessel ? vessel.name : t("new_vessel")} {vessel && <StatusBadge status={vessel.status} />}
@@ -478,7 +492,20 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
               <h3>
                 {t("live_chart")} {chartBusy && <span class="muted">{t("chart_updating")}</span>}
               </h3>
-              {chart && draft.rows.length ? <ChartTable chart={chart} busy={chartBusy} /> : <p class="muted">{t("chart_needs_input")}</p>}
+              {chartStale && (
+                <div class="banner banner-error stale-note" role="status" data-testid="chart-stale">
+                  {t("chart_stale")}
+                </div>
+              )}
+              {chart && draft.rows.length ? (
+                <div class={chartStale ? "stale" : ""}>
+                  <ChartTable chart={chart} busy={chartBusy} />
+                </div>
+              ) : (
+                <p class="muted" data-testid="chart-empty">
+                  {t("chart_needs_input")}
+                </p>
+              )}
               {warnings.filter((w) => !w.field.startsWith("particulars.")).map((w, i) => (
                 <div key={i} class="field-warning">
                   <span class="tag tag-warning">{t("warning")}</span> {warningText(w)}

@@ -1,0 +1,57 @@
+// API field errors in the user's language: from the stable `code` and its `params` when the server
+// sends them, else the server's own message (with the allowed range) as before.
+import type { ApiError, FieldError } from "./api";
+import { getLang, t, type MsgKey } from "./i18n";
+
+type Params = Record<string, unknown>;
+
+const CODES: Record<string, MsgKey> = {
+  required: "code_required",
+  out_of_range: "code_out_of_range",
+  too_short: "code_too_short",
+  too_long: "code_too_long",
+  invalid_type: "code_invalid_type",
+  invalid_format: "code_invalid_format",
+  not_one_of: "code_not_one_of",
+  duplicate: "code_duplicate",
+  not_ascending: "code_not_ascending",
+  unknown_field: "code_unknown_field",
+  method_domain: "code_method_domain",
+};
+
+function num(v: unknown): string {
+  return typeof v === "number" ? v.toLocaleString(getLang() === "ja" ? "ja-JP" : "en-GB", { maximumFractionDigits: 6 }) : String(v);
+}
+
+function rangeText(p: Params): string | null {
+  const lo = p.min ?? p.ge ?? p.gt ?? p.minimum;
+  const hi = p.max ?? p.le ?? p.lt ?? p.maximum;
+  if (lo !== undefined && hi !== undefined) return t("range_between", { min: num(lo), max: num(hi) });
+  if (lo !== undefined) return t(p.gt !== undefined ? "range_above" : "range_at_least", { min: num(lo) });
+  if (hi !== undefined) return t(p.lt !== undefined ? "range_below" : "range_at_most", { max: num(hi) });
+  return null;
+}
+
+/** The text shown under a field for one API field error. */
+export function fieldErrorText(f: FieldError & { code?: string | null; params?: Params | null }): string {
+  const key = f.code ? CODES[f.code] : undefined;
+  if (!key) return f.allowed ? `${f.message}（${t("allowed")}: ${f.allowed}）` : f.message;
+  const p = f.params ?? {};
+  const vars: Record<string, string> = {};
+  const range = rangeText(p);
+  vars.range = range ?? "";
+  const length = p.min_length ?? p.max_length ?? p.limit;
+  if (length !== undefined) vars.n = num(length);
+  const options = p.allowed ?? p.options ?? p.choices;
+  vars.options = Array.isArray(options) ? options.join(", ") : options !== undefined ? String(options) : (f.allowed ?? "");
+  let text = t(key, vars);
+  // A range the code did not carry comes from the older `allowed` text.
+  if (f.code === "out_of_range" && !range && f.allowed) text = `${t("code_out_of_range_plain")}（${t("allowed")}: ${f.allowed}）`;
+  return text.replace(/（）|\(\)/g, "").trim();
+}
+
+export function fieldErrorsOf(e: ApiError): Record<string, string> {
+  const errs: Record<string, string> = {};
+  for (const f of e.fieldErrors) errs[f.field] = fieldErrorText(f);
+  return errs;
+}
