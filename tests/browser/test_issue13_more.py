@@ -248,9 +248,9 @@ def test_phone_and_tablet(browser, server, size) -> None:
     broken = page.evaluate("""() => [...document.querySelectorAll('[data-testid=chart-table] td.cell .cell-main')].filter((el) => {
         const r = document.createRange(); r.selectNodeContents(el); return r.getClientRects().length > 1; }).map((el) => el.textContent)""")
     assert not broken, f"chart cell text wraps: {broken}"
-    bar = page.locator("svg.plan .seat-row .seat-bar").first
+    bar = page.locator("svg.plan .seat-row .seat-hit").first
     box = bar.bounding_box()
-    assert box["width"] >= 24 and box["height"] >= 24, box
+    assert box["width"] >= 24 and box["height"] >= 24, box  # the touch target (visible bar inside it)
     shot(page, f"13-{size}-vessel")
     assert_accessible(page, f"{size} vessel page")
 

@@ -1,7 +1,7 @@
 // Seating-layout editor: a to-scale plan view (SVG) with the ss grid, FP/AP, and seat rows as bars to
 // drag or move with the arrow keys, plus a table to type each row's label, seats and position.
 import type { ComponentChildren } from "preact";
-import { useRef, useState } from "preact/hooks";
+import { useEffect, useRef, useState } from "preact/hooks";
 import { t, type MsgKey } from "../i18n";
 import {
   formatPosition,
@@ -77,6 +77,7 @@ export function parseRows(text: string, ref: PositionRef): { rows: { label: stri
 }
 
 const VIEW_W = 1000;
+const TOUCH_PX = 28; // WCAG 2.5.8 asks 24 px; a little more for a gloved finger on a wet deck
 const MARGIN_X = 60;
 const MARGIN_Y = 62;
 
@@ -125,6 +126,15 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
   const [pasteRef, setPasteRef] = useState<PositionRef>("ss");
   const [pasteError, setPasteError] = useState<string | null>(null);
   const [allSeats, setAllSeats] = useState<number | null>(null);
+  // Drawing units per screen pixel, so every seat row keeps a touch target of at least 24 px.
+  const [unitsPerPx, setUnitsPerPx] = useState(1);
+  useEffect(() => {
+    const svg = svgRef.current;
+    if (!svg || typeof ResizeObserver === "undefined") return;
+    const ro = new ResizeObserver(() => svg.clientWidth && setUnitsPerPx(VIEW_W / svg.clientWidth));
+    ro.observe(svg);
+    return () => ro.disconnect();
+  }, []);
 
   const onChange = applyChange && ((updater: (rows: EditRow[]) => EditRow[], coalesce = true) => {
     const now = Date.now();
@@ -392,6 +402,9 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
                     svgRef.current?.setPointerCapture(e.pointerId);
                   }}
                 >
+                  {!readOnly && (
+                    <rect class="seat-hit" x={x - Math.max(barW, TOUCH_PX * unitsPerPx) / 2} y={mid - Math.max(half, (TOUCH_PX * unitsPerPx) / 2)} width={Math.max(barW, TOUCH_PX * unitsPerPx)} height={Math.max(2 * half, TOUCH_PX * unitsPerPx)} />
+                  )}
                   <rect class="seat-bar" x={x - barW / 2} y={mid - half} width={barW} height={2 * half} rx={3} />
                   <text class="seat-label" x={x} y={mid - half - (raised.has(row.key) ? 24 : 8)} text-anchor="middle">
                     {row.label}
