@@ -3,9 +3,12 @@
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { ChangeList } from "../components/ChangeList";
+import { ChartDiff } from "../components/ChartDiff";
+import { SheetButtons } from "../components/Decisions";
 import { ChartTable } from "../components/ChartTable";
 import { Banner, Field } from "../components/fields";
 import { LayoutEditor } from "../components/LayoutEditor";
+import { Pager } from "../components/Pager";
 import { StatusBadge } from "../components/StatusBadge";
 import { diffRevisions, PARTICULAR_FIELDS } from "../diff";
 import { t, useLang, type MsgKey } from "../i18n";
@@ -15,23 +18,41 @@ import { failureText, formatDate } from "./VesselEditor";
 
 const STATUSES = ["submitted", "approved", "rejected", "withdrawn"] as const;
 
+const QUEUE_PAGE = 50;
+
 export function ReviewQueue() {
   useLang();
   const [status, setStatus] = useState<string>("submitted");
+  const [orgId, setOrgId] = useState("");
+  const [vesselId, setVesselId] = useState("");
+  const [offset, setOffset] = useState(0);
   const [search, setSearch] = useState("");
   const [items, setItems] = useState<Submission[] | null>(null);
+  const [total, setTotal] = useState(0);
   const [error, setError] = useState<ApiError | null>(null);
+  // Companies and vessels met so far, for the filter menus (the queue is the reviewer's view of them).
+  const [orgs, setOrgs] = useState<Map<string, string>>(new Map());
+  const [vessels, setVessels] = useState<Map<string, string>>(new Map());
 
   useEffect(() => {
     setItems(null);
     api
-      .get<Page<Submission>>(`/submissions${qs({ status: status || null, limit: 200 })}`)
-      .then((r) => setItems(r.data.items))
+      .get<Page<Submission>>(`/submissions${qs({ status: status || null, organisation_id: orgId || null, vessel_id: vesselId || null, limit: QUEUE_PAGE, offset })}`)
+      .then((r) => {
+        setItems(r.data.items);
+        setTotal(r.data.total);
+        setOrgs((m) => new Map([...m, ...r.data.items.map((x) => [String(x.organisation.id), x.organisation.name] as [string, string])]));
+        setVessels((m) => new Map([...m, ...r.data.items.map((x) => [String(x.vessel_id), x.vessel_name] as [string, string])]));
+      })
       .catch((e) => e instanceof ApiError && setError(e));
-  }, [status]);
+  }, [status, orgId, vesselId, offset]);
 
   const q = search.trim().toLowerCase();
   const shown = (items ?? []).filter((s) => !q || s.vessel_name.toLowerCase().includes(q) || s.organisation.name.toLowerCase().includes(q));
+  const pick = (f: (v: string) => void) => (e: Event) => {
+    f((e.currentTarget as HTMLSelectElement).value);
+    setOffset(0);
+  };
 
   return (
     <div>
@@ -41,7 +62,7 @@ export function ReviewQueue() {
       <div class="filters">
         <label>
           {t("filter_status")}{" "}
-          <select value={status} onChange={(e) => setStatus((e.currentTarget as HTMLSelectElement).value)} data-testid="filter-status">
+          <select value={status} onChange={pick(setStatus)} data-testid="filter-status">
             <option value="">{t("all")}</option>
             {STATUSES.map((s) => (
               <option key={s} value={s}>
@@ -51,14 +72,37 @@ export function ReviewQueue() {
           </select>
         </label>
         <label>
+          {t("filter_org")}{" "}
+          <select value={orgId} onChange={pick(setOrgId)} data-testid="filter-org">
+            <option value="">{t("all")}</option>
+            {[...orgs].map(([id, name]) => (
+              <option key={id} value={id}>
+                {name}
+              </option>
+            ))}
+          </select>
+        </label>
+        <label>
+          {t("filter_vessel")}{" "}
+          <select value={vesselId} onChange={pick(setVesselId)} data-testid="filter-vessel">
+            <option value="">{t("all")}</option>
+            {[...vessels].map(([id, name]) => (
+              <option key={id} value={id}>
+                {name}
+              </option>
+            ))}
+          </select>
+        </label>
+        <label>
           {t("filter_search")}{" "}
-          <input type="search" value={search} onInput={(e) => setSearch((e.currentTarget as HTMLInputElement).value)} />
+          <input type="search" value={search} onInput={(e) => setSearch((e.currentTarget as HTMLInputElement).value)} data-testid="filter-search" />
         </label>
       </div>
       {error && <Banner kind="error">{failureText(error)}</Banner>}
       {items === null && !error && <p class="muted">{t("loading")}</p>}
       {items && shown.length === 0 && <p class="muted">{t("no_submissions")}</p>}
       {shown.length > 0 && (
+        <div class="table-scroll">
         <table class="list" data-testid="queue">
           <thead>
             <tr>
@@ -89,7 +133,9 @@ export function ReviewQueue() {
             ))}
           </tbody>
         </table>
+        </div>
       )}
+      <Pager total={total} limit={QUEUE_PAGE} offset={offset} onOffset={setOffset} testid="queue-pager" />
     </div>
   );
 }
@@ -104,6 +150,7 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
   const [rev, setRev] = useState<Revision | null>(null);
   const [approved, setApproved] = useState<Revision | null | undefined>(undefined);
   const [chart, setChart] = useState<Chart | null>(null);
+  const [approvedChart, setApprovedChart] = useState<Chart | null>(null);
   const [comment, setComment] = useState("");
   const [error, setError] = useState<string | null>(null);
   const [notice, setNotice] = useState<string | null>(null);
@@ -123,7 +170,14 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
       setChart(c.data);
       // The last approved revision before this one, whatever its approval's later fate.
       const prior = hist.data.items.filter((x) => x.revision < s.revision).sort((a, b) => b.revision - a.revision)[0];
-      setApproved(prior ? (await api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${prior.revision}`)).data : null);
+      if (prior) {
+        const [pr, pc] = await Promise.all([
+          api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${prior.revision}`),
+          api.get<Chart>(`/vessels/${s.vessel_id}/chart${qs({ revision: prior.revision })}`),
+        ]);
+        setApprovedChart(pc.data);
+        setApproved(pr.data);
+      } else setApproved(null);
     } catch (e) {
       if (e instanceof ApiError) setError(failureText(e));
     }
@@ -131,6 +185,18 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
 
   useEffect(() => {
     void load();
+  }, [id]);
+
+  // Another reviewer's decision or a revocation shows without a reload.
+  useEffect(() => {
+    const timer = setInterval(() => {
+      if (document.hidden) return;
+      api
+        .get<Submission>(`/submissions/${id}`, { quiet: true })
+        .then((r) => setSub((old) => (old && JSON.stringify(old) === JSON.stringify(r.data) ? old : r.data)))
+        .catch(() => undefined);
+    }, 10_000);
+    return () => clearInterval(timer);
   }, [id]);
 
   const decide = async (action: "approve" | "reject") => {
@@ -177,7 +243,9 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
     <div>
       <header class="page-head">
         <h1>
-          {t("submission")}: {sub.vessel_name} <span class="muted">{t("revision")} {sub.revision}</span> <StatusBadge status={sub.status} />
+          {t("submission")}: {sub.vessel_name} <span class="muted">{t("revision")} {sub.revision}</span>{" "}
+          {/* An approval revoked or superseded later is what the sheet is now, not "approved". */}
+          <StatusBadge status={sub.approval && sub.approval.status !== "valid" ? sub.approval.status : sub.status} />
         </h1>
         <a class="btn" href="/review" onClick={linkClick}>
           {t("back")}
@@ -194,6 +262,11 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
           </>
         )}
       </p>
+      <section class="card" data-testid="submitted-sheet">
+        <h2>{t("submitted_sheet")}</h2>
+        <SheetButtons vesselId={sub.vessel_id} name={sub.vessel_name} revision={sub.revision} onError={(e) => setError(failureText(e))} testid="sub-pdf" />
+        <span class="muted small"> {t("chart_digest")}: {sub.chart_digest.slice(0, 12)}</span>
+      </section>
       {rev && (
         <section class="card">
           <h2>{t("particulars")}</h2>
@@ -238,7 +311,15 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
         ) : approved === null ? (
           <p class="muted">{t("no_previous_approval")}</p>
         ) : (
-          rev && <ChangeList changes={diffRevisions(approved, rev)} />
+          rev && (
+            <div class="diff-grid">
+              <div>
+                <h3>{t("inputs_diff_title")}</h3>
+                <ChangeList changes={diffRevisions(approved, rev)} />
+              </div>
+              {approvedChart && chart && <ChartDiff before={approvedChart} after={chart} />}
+            </div>
+          )
         )}
       </section>
       {canDecide && (
