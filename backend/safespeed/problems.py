@@ -290,6 +290,8 @@ def invalid_input_problem(exc: InvalidInput, field_names: dict[str, str] | None 
         return invalid("body", message, "inputs inside the method's domain (see docs/method.md)", "method_domain", {})
     value = _printable_value(exc.value)
     message = f"{name}={value} is invalid" if value is not None else f"{name} is invalid"
+    if exc.bounds:
+        return invalid(name, message, exc.allowed, "out_of_range", dict(exc.bounds))
     code = "not_ascending" if "ascending" in (exc.allowed or "") else "method_domain"
     return invalid(name, message, exc.allowed, code, {})
 

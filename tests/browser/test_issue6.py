@@ -52,8 +52,12 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     expect(high).to_contain_text("危険")
     title = high.get_attribute("title")
     assert "浮き上がり：あり" in title
-    assert re.search(r"着座衝撃速度：\d+\.\d\d m/s", title), title
-    assert re.search(r"最大離間：\d+\.\d\d m", title), title
+    # 3.6 G is beyond the accelerations the JTSB tables span (R3): danger, said so, and no velocity.
+    assert "着座衝撃が浮き上がりモデルの適用範囲外" in title, title
+    assert "着座衝撃速度：– m/s" in title and "最大離間：– m" in title, title
+    chart_cell = context.request.get(f"{api}/vessels/{vessel_id}/chart").json()["rows"][0]["cells"][bands - 1]
+    assert "impact_model_range" in chart_cell["impact"]["flags"]
+    assert chart_cell["impact"]["impact_velocity_mps"] is None
     high.focus()
     expect(high.locator(".risk-tip")).to_be_visible()
     _shot_of(live, "i6-01-risk-shading-ja")
@@ -74,7 +78,7 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     # The API's range check shows at the field.
     page.fill("#f-route-length_km", "0")
     page.click("[data-testid=route-add]")
-    expect(routes.locator("[data-error-for=route-length_km]")).to_contain_text("> 0")
+    expect(routes.locator("[data-error-for=route-length_km]")).to_contain_text("0より大きい値")
     page.fill("#f-route-length_km", "30")
     page.fill("#f-route-t1-1", "4.5")
     page.click("[data-testid=route-add]")

@@ -11,10 +11,13 @@ import numpy as np
 class InvalidInput(ValueError):
     """An input the method cannot be evaluated for (not merely outside the tested envelope)."""
 
-    def __init__(self, parameter: str, value: Any, allowed: str) -> None:
+    def __init__(self, parameter: str, value: Any, allowed: str, bounds: dict[str, float] | None = None) -> None:
         self.parameter = parameter
         self.value = value
         self.allowed = allowed
+        # The numeric range (gt/ge/lt/le) where there is one, so the API can give it as params and the
+        # app can say it in the user's language.
+        self.bounds = bounds
         super().__init__(f"{parameter}={value!r} is invalid: allowed {allowed}")
 
 
@@ -50,7 +53,8 @@ def require(
         bad |= array > le
     if np.any(bad):
         offending = array[bad].flat[0] if array.ndim else float(array)
-        raise InvalidInput(parameter, float(offending), describe_range(gt=gt, ge=ge, lt=lt, le=le))
+        bounds = {k: float(v) for k, v in (("gt", gt), ("ge", ge), ("lt", lt), ("le", le)) if v is not None}
+        raise InvalidInput(parameter, float(offending), describe_range(gt=gt, ge=ge, lt=lt, le=le), bounds)
     return array
 
 

@@ -73,10 +73,11 @@ def require_unbroken_sea(hs_m: np.ndarray, t1_s: np.ndarray, parameter: str = "t
     broken = t1 < minimum * (1.0 - 1e-12)  # a sea exactly at the limit, rounded, is not broken
     if np.any(broken):
         i = np.unravel_index(np.argmax(broken), broken.shape) if broken.ndim else ()
+        shortest_s = math.ceil(float(minimum[i]) * 100.0) / 100.0
         raise InvalidInput(
             parameter, float(t1[i]),
-            f">= {math.ceil(float(minimum[i]) * 100.0) / 100.0:g} s for H1/3 {float(hs[i]):g} m (H/λ <= 1/7 with λ = g·T1²/2π; "
-            "a steeper sea breaks)",
+            f">= {shortest_s:g} s for H1/3 {float(hs[i]):g} m (H/λ <= 1/7 with λ = g·T1²/2π; a steeper sea breaks)",
+            {"ge": shortest_s},
         )
 
 
