@@ -33,6 +33,11 @@ class Settings(BaseSettings):
     login_max_failures_per_client: int = Field(default=20, gt=0)
     login_failure_window_s: int = Field(default=15 * 60, gt=0)
 
+    verify_max_requests_per_client: int = Field(default=60, gt=0)
+    verify_window_s: int = Field(default=60, gt=0)
+    """The public /verify lookup: at most this many per client address and window (a sheet is checked
+    once by a person; sequential approval numbers must not be enumerated quickly)."""
+
     password_hash_time_cost: int = Field(default=3, ge=1)
     password_hash_memory_kib: int = Field(default=65536, ge=8)
     """argon2id cost (the RFC 9106 low-memory profile by default)."""

@@ -3,9 +3,10 @@ from __future__ import annotations
 import uuid
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Depends, status
+from fastapi import APIRouter, Depends, Request, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession
+from ..accounts import ratelimit
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..api_types import Page, PageParams
 from . import service
 from .schemas import (
@@ -69,9 +70,13 @@ def revoke(number: str, body: Revocation, principal: CurrentPrincipal, db: DbSes
     return ApprovalOut.model_validate(service.approval_view(db, service.revoke(db, principal, number, body.reason)))
 
 
-@router.get("/verify/{number}", response_model=VerificationOut, tags=["public"])
-def verify(number: str, db: DbSession) -> VerificationOut:
-    """Public: anyone holding a sheet checks its approval number here, without logging in."""
+@router.get("/verify/{number}", response_model=VerificationOut, tags=["public"],
+            responses={429: {"description": "Too many lookups from this client (Retry-After)"}})
+def verify(number: str, request: Request, db: DbSession, settings: AppSettings) -> VerificationOut:
+    """Public: anyone holding a sheet checks its approval number here, without logging in. Rate-limited
+    per client address across all app processes."""
+    ratelimit.hit(db, "verify", request.client.host if request.client else "unknown",
+                  settings.verify_max_requests_per_client, settings.verify_window_s)
     return VerificationOut.model_validate(service.verification(db, number))
 
 
