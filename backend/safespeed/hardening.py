@@ -19,9 +19,10 @@ from .web import BodySizeLimit, SecurityHeaders, replaying
 # The deepest a real request goes is ~5 (vessel → seat_rows → row → position → value); 32 leaves room
 # for clients' wrappers while refusing the bracket bombs that exhaust the parser.
 MAX_JSON_DEPTH = 32
-# The largest real body (24 seat rows of 5 members, particulars, options) has a few hundred object members;
+# The largest valid body (100 seat rows of 5 members, particulars, options) has about 600 object members, and
+# the hostile-input tests send 1,000 rows to see them refused at seat_rows;
 # 75,000 unknown keys in 1 MB took pydantic 1.6 s to list, for a 6.6 MB answer.
-MAX_JSON_MEMBERS = 4000
+MAX_JSON_MEMBERS = 20_000
 _TOKENS = re.compile(rb'"(?:[^"\\]|\\.)*"|[\[\]{}:]', re.DOTALL)
 
 

@@ -128,7 +128,8 @@ def test_a_nul_character_in_the_url_is_400_naming_where(factory):
                        ("/api/v1/audit?entity_id=a%00b", "query"), ("/api/v1/vessels?archived=%00", "query")):
         response = client.request("POST" if url.endswith("revoke") else "GET", url, json={"reason": "x"})
         assert response.status_code == 400, (url, response.status_code, response.text)
-        assert response.json()["errors"] == [{"field": where, "message": "NUL characters are not allowed", "allowed": "text without U+0000"}]
+        assert response.json()["errors"] == [{"field": where, "message": "NUL characters are not allowed", "allowed": "text without U+0000",
+                                             "code": "invalid_format", "params": {"forbidden": "U+0000"}}]
         _assert_common(response)
     # The same lookups without the NUL answer normally (here: nothing found).
     assert factory.anonymous().get("/api/v1/verify/JCI-2026-000000").status_code == 404

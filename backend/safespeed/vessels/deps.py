@@ -10,7 +10,7 @@ from fastapi import Depends
 
 from ..accounts.deps import CurrentPrincipal, DbSession
 from .models import Vessel
-from .service import vessel_for_principal
+from .service import require_operations_reader, vessel_for_principal
 
 
 def visible_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Vessel:
@@ -18,3 +18,12 @@ def visible_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSess
 
 
 VisibleVessel = Annotated[Vessel, Depends(visible_vessel)]
+
+
+def operated_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Vessel:
+    """A vessel for its operational data (routes, briefings): the operator's own only."""
+    require_operations_reader(principal)
+    return vessel_for_principal(db, principal, vessel_id)
+
+
+OperatedVessel = Annotated[Vessel, Depends(operated_vessel)]

@@ -74,15 +74,17 @@ def delete_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSessi
 
 
 @router.get("/vessels/{vessel_id}/revisions", response_model=Page[RevisionSummary])
-def list_revisions(vessel: VisibleVessel, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[RevisionSummary]:
-    revisions, total = service.list_revisions(db, vessel, page.limit, page.offset)
+def list_revisions(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession,
+                   page: Annotated[PageParams, Depends()]) -> Page[RevisionSummary]:
+    revisions, total = service.list_revisions(db, vessel, page.limit, page.offset, principal)
     items = [RevisionSummary.model_validate(r, from_attributes=True) for r in revisions]
     return Page[RevisionSummary](items=items, total=total, limit=page.limit, offset=page.offset)
 
 
 @router.get("/vessels/{vessel_id}/revisions/{number}", response_model=RevisionOut)
-def get_revision(vessel: VisibleVessel, number: Annotated[int, Path(ge=1, le=1_000_000)], db: DbSession) -> Response:
-    revision = service.revision_of(db, vessel, number)
+def get_revision(vessel: VisibleVessel, principal: CurrentPrincipal, number: Annotated[int, Path(ge=1, le=1_000_000)],
+                 db: DbSession) -> Response:
+    revision = service.revision_of(db, vessel, number, principal)
     body = engine.canonical_json(RevisionOut.model_validate(service.revision_snapshot(revision)).model_dump(mode="json"))
     return Response(body, media_type="application/json")
 

@@ -7,7 +7,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import and_, delete, exists, func, select
+from sqlalchemy import and_, delete, exists, func, select, true
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -31,11 +31,31 @@ NULLABLE_FIELDS = {"registration_number", "gross_tonnage", "hull_type_note", "lc
 # --- tenancy -------------------------------------------------------------------------------------
 
 
+# The one visibility rule. Operators read everything of their own organisation's vessels. The inspection
+# body reads a vessel only through what was submitted to it: the revisions with a submission it was asked
+# to decide (under review, approved or rejected; not one the operator withdrew), their charts and sheets,
+# and nothing of later drafts or of the operator's routes and briefings.
+SUBMITTED_FOR_REVIEW = ("submitted", "approved", "rejected")
+
+
 def visible_vessels(principal: Principal):
-    """Operators see their own organisation's vessels; the inspection body sees those submitted to it."""
+    """Operators see their own organisation's vessels; the inspection body those submitted to it."""
     if principal.is_inspector:
-        return exists().where(Submission.vessel_id == Vessel.id)
+        return exists().where(Submission.vessel_id == Vessel.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
     return Vessel.organisation_id == principal.organisation_id
+
+
+def readable_revisions(principal: Principal):
+    """The revisions of a visible vessel this principal may read (a WHERE clause on VesselRevision)."""
+    if principal.is_inspector:
+        return exists().where(Submission.revision_id == VesselRevision.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
+    return true()
+
+
+def require_operations_reader(principal: Principal) -> None:
+    """Routes and briefings are the operator's own: 404 for the inspection body (existence not disclosed)."""
+    if principal.is_inspector:
+        raise not_found("vessel")
 
 
 def vessel_for_principal(db: Session, principal: Principal, vessel_id: uuid.UUID, *, for_update: bool = False) -> Vessel:
@@ -57,9 +77,16 @@ def require_editor(principal: Principal, vessel: Vessel | None = None) -> None:
 # --- revisions -----------------------------------------------------------------------------------
 
 
-def revision_of(db: Session, vessel: Vessel, number: int | None = None) -> VesselRevision:
-    number = vessel.current_revision_number if number is None else number
-    revision = db.scalar(select(VesselRevision).where(VesselRevision.vessel_id == vessel.id, VesselRevision.number == number))
+def revision_of(db: Session, vessel: Vessel, number: int | None = None, principal: Principal | None = None) -> VesselRevision:
+    """Revision `number` (default: the current one). With a principal, only a revision it may read; the
+    inspection body's default is then the latest revision submitted to it."""
+    query = select(VesselRevision).where(VesselRevision.vessel_id == vessel.id)
+    if principal is not None and principal.is_inspector:
+        query = query.where(readable_revisions(principal))
+        query = query.where(VesselRevision.number == number) if number is not None else query.order_by(VesselRevision.number.desc()).limit(1)
+    else:
+        query = query.where(VesselRevision.number == (vessel.current_revision_number if number is None else number))
+    revision = db.scalar(query)
     if revision is None:
         raise not_found("revision")
     return revision
@@ -222,8 +249,8 @@ def list_vessels(db: Session, principal: Principal, limit: int, offset: int, inc
     return list(vessels), total
 
 
-def list_revisions(db: Session, vessel: Vessel, limit: int, offset: int) -> tuple[list[VesselRevision], int]:
-    where = VesselRevision.vessel_id == vessel.id
+def list_revisions(db: Session, vessel: Vessel, limit: int, offset: int, principal: Principal) -> tuple[list[VesselRevision], int]:
+    where = and_(VesselRevision.vessel_id == vessel.id, readable_revisions(principal))
     total = db.scalar(select(func.count()).select_from(VesselRevision).where(where))
     revisions = db.scalars(select(VesselRevision).where(where).order_by(VesselRevision.number).limit(limit).offset(offset)).all()
     return list(revisions), total
@@ -461,7 +488,7 @@ def chart_view(db: Session, principal: Principal, vessel_id: uuid.UUID, revision
     """The chart of a revision (current by default). Without options, a revision that was submitted
     shows the very chart that was submitted (and approved); otherwise the default options."""
     vessel = vessel_for_principal(db, principal, vessel_id)
-    revision = revision_of(db, vessel, revision_number)
+    revision = revision_of(db, vessel, revision_number, principal)
     chart = None
     approval = None
     submission = db.scalar(

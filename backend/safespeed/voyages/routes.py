@@ -16,7 +16,7 @@ from ..problems import invalid, invalid_input_problem
 from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_pdf, sheet_from_briefing
 from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
-from ..vessels.deps import VisibleVessel
+from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
 from . import service
 from .schemas import RouteIn, RouteOut
@@ -34,24 +34,24 @@ BRIEFING_FIELDS = {
 
 
 @router.get("/vessels/{vessel_id}/routes", response_model=Page[RouteOut])
-def list_routes(vessel: VisibleVessel, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[RouteOut]:
+def list_routes(vessel: OperatedVessel, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[RouteOut]:
     routes, total = service.list_routes(db, vessel, page.limit, page.offset)
     return Page[RouteOut](items=[RouteOut.model_validate(service.route_view(r)) for r in routes], total=total,
                           limit=page.limit, offset=page.offset)
 
 
 @router.post("/vessels/{vessel_id}/routes", response_model=RouteOut, status_code=status.HTTP_201_CREATED)
-def create_route(body: RouteIn, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> RouteOut:
+def create_route(body: RouteIn, vessel: OperatedVessel, principal: CurrentPrincipal, db: DbSession) -> RouteOut:
     return RouteOut.model_validate(service.route_view(service.create_route(db, principal, vessel, body)))
 
 
 @router.get("/vessels/{vessel_id}/routes/{route_id}", response_model=RouteOut)
-def get_route(route_id: uuid.UUID, vessel: VisibleVessel, db: DbSession) -> RouteOut:
+def get_route(route_id: uuid.UUID, vessel: OperatedVessel, db: DbSession) -> RouteOut:
     return RouteOut.model_validate(service.route_view(service.route_of(db, vessel, route_id)))
 
 
 @router.delete("/vessels/{vessel_id}/routes/{route_id}", status_code=status.HTTP_204_NO_CONTENT)
-def delete_route(route_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> Response:
+def delete_route(route_id: uuid.UUID, vessel: OperatedVessel, principal: CurrentPrincipal, db: DbSession) -> Response:
     service.delete_route(db, principal, vessel, route_id)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
@@ -64,7 +64,7 @@ SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, de
 
 @router.get("/vessels/{vessel_id}/briefing")
 def briefing(
-    vessel: VisibleVessel,
+    vessel: OperatedVessel,
     db: DbSession,
     hs: HsQuery,
     t1: T1Query = None,
@@ -114,7 +114,7 @@ def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed:
 @router.get("/vessels/{vessel_id}/briefing.pdf", response_class=Response,
             responses={200: {"content": {"application/pdf": {}}, "description": "the one-page A4 briefing"}})
 def briefing_pdf(
-    vessel: VisibleVessel,
+    vessel: OperatedVessel,
     db: DbSession,
     hs: HsQuery,
     t1: T1Query = None,
