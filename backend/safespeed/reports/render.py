@@ -402,6 +402,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "bands": [t["band"].format(h=_height(b)) for b in chart["bands_m"]],
         "over_band": t["over_band"].format(h=top),
         "over_text": over_text,
+        # suspend has its own black hatched style: it is not the yellow "minimum speed" band
+        "over_status": "suspend" if over["advice"] == "suspend" else "below_min",
         "rows": rows,
         "legend": [
             {"color": "green", "text": t["legend_service"].format(v=_num(chart["service_speed_kn"]))},
@@ -417,8 +419,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             part["lpp_m"], part["beam_m"], [r["ss"] for r in chart["rows"]],
             bow_label=t["figure_bow"], scale_label=t["figure_scale"],
         ),
-        "advice": [t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],
-        "disclaimer": [t["disclaimer_method"], t["disclaimer_severest"], t["disclaimer_alone"]],
+        "advice": [t["advice_why"], t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],
+        "disclaimer": [t["disclaimer_method"], t["disclaimer_severest"], t["disclaimer_alone"], t["disclaimer_sources"]],
         "notes": notes.items,
         "approval": approval,
         "approval_invalid": None if approval is None or approval["status"] == "valid" else t[f"status_{approval['status']}"],
