@@ -1,14 +1,14 @@
 """request counts: per-client request counts per time window (public endpoints' rate limits)
 
 Revision ID: 0003_security
-Revises: 0002
+Revises: 0003_ux
 """
 from alembic import op
 import sqlalchemy as sa
 
 
 revision = '0003_security'
-down_revision = '0002'
+down_revision = '0003_ux'
 branch_labels = None
 depends_on = None
 
