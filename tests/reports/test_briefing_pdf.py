@@ -59,7 +59,7 @@ def test_the_pdf_prints_the_json_briefing_on_one_a4_portrait_page(factory, param
     seat_table = pdftools.text(pdf, layout=True, crop=SEAT_TABLE)
     for row in brief["rows"]:
         line = _row_line(seat_table, row["label"])
-        speed = {"service": "基準速度", "suspend": "運航中止"}.get(row["status"], f"{row['max_speed_kn']:.1f}")
+        speed = {"service": "基準速度", "suspend": "運航中止"}.get(row["status"]) or f"{row['max_speed_kn']:.1f}"
         assert speed in line.split(), (line, row)
         assert ("閉鎖する" in line) == row["close_at_crossing"] and ("使用可" in line) != row["close_at_crossing"]
     for option in brief["options"]:
