@@ -268,6 +268,11 @@ const TABLE = {
   briefing_none_closed: { ja: "なし（全列使用）", en: "None (all rows open)" },
   briefing_passage_min: { ja: "所要時間 [分]", en: "Passage [min]" },
   briefing_delay_min: { ja: "遅れ [分]", en: "Delay [min]" },
+  briefing_suspend: { ja: "運航中止", en: "Suspend" },
+  briefing_chart_cell: { ja: "操船資料の値", en: "Chart cell" },
+  briefing_today: { ja: "本日の海象だけの計算値", en: "Today's sea alone" },
+  briefing_over_top_band: { ja: "最上段超", en: "above top band" },
+  briefing_no_options_suspend: { ja: "運航中止のため、減速・閉鎖の選択肢はありません。", en: "The voyage is suspended: there is no speed or row option." },
   briefing_model_note: {
     ja: "向かい波の中を一定の速力で直進し、避航などの操船をしない場合（最も厳しい条件）の計算です。",
     en: "Computed for constant speed straight into head seas with no avoiding action (the severest case).",

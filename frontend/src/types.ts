@@ -160,13 +160,40 @@ export interface VoyageRoute {
   created_at: string;
 }
 
+/** The chart a briefing may never exceed: the approved one, else the current default chart. */
+export interface BriefingChart {
+  source: "approved" | "default" | "computed";
+  approved: boolean;
+  approval_number: string | null;
+  digest: string | null;
+  revision: number | null;
+  band_m: number | null;
+  above_top_band: boolean;
+}
+
 export interface Briefing {
   sea: { hs_m: number; t1_s: number; tied: boolean };
   crossing_speed_kn: number;
   route_length_km: number | null;
-  rows: { label: string; ss: number; max_speed_kn: number | null; status: CellStatus; close_at_crossing: boolean; flags: string[] }[];
+  rows: {
+    label: string;
+    ss: number;
+    /** null when suspended */
+    max_speed_kn: number | null;
+    /** today's sea alone, before the chart's ceiling; null: not reached up to the service speed */
+    computed_speed_kn: number | null;
+    chart_cell: { band_m: number; status: CellStatus; speed_kn: number | null } | null;
+    status: CellStatus | "suspend";
+    close_at_crossing: boolean;
+    flags: string[];
+  }[];
   options: { closed_rows: string[]; speed_kn: number; passage_min: number | null; delay_min: number | null }[];
   flags: string[];
+  verdict: "sail" | "close_rows" | "suspend";
+  suspend_reason: "above_top_band" | "no_open_row" | null;
+  bounding_chart: BriefingChart;
+  bounding_charts: BriefingChart[];
+  messages: Record<"ja" | "en", { verdict: string; bounding_chart: string[] }>;
   vessel: { id: string; name: string; revision: number };
   service_speed_kn: number;
   min_speed_kn: number;

@@ -1,5 +1,6 @@
 // Morning briefing: today's forecast on the vessel's current revision — per seat row the highest speed under
-// the criterion, the rows to close at the crossing speed, and what each slower option costs on the route.
+// the criterion within the bounding chart (approved, else the default chart; named on the page), the rows to
+// close at the crossing speed, and what each slower option costs on the route; above the chart: suspend.
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs, requestBlob } from "../api";
 import { Banner, Field, localNumberError, NumberInput, problemMessage, type FieldErrors } from "../components/fields";
@@ -182,9 +183,22 @@ export function Briefing({ id }: { id: string }) {
               <span class="tag tag-warning">{t("warning")}</span> {warningText(w)}
             </div>
           ))}
-          <p class={`briefing-verdict ${closed.length ? "verdict-close" : "verdict-ok"}`} data-testid="briefing-verdict">
-            {closed.length ? t("briefing_close_rows", { rows: closed.join(", "), v: r.crossing_speed_kn }) : t("briefing_all_open", { v: r.crossing_speed_kn })}
+          <p
+            class={`briefing-verdict ${r.verdict === "suspend" || closed.length ? "verdict-close" : "verdict-ok"}`}
+            data-testid="briefing-verdict"
+            data-verdict={r.verdict}
+          >
+            {r.verdict === "suspend"
+              ? r.messages[getLang()].verdict
+              : closed.length
+                ? t("briefing_close_rows", { rows: closed.join(", "), v: r.crossing_speed_kn })
+                : t("briefing_all_open", { v: r.crossing_speed_kn })}
           </p>
+          {r.messages[getLang()].bounding_chart.map((line, i) => (
+            <p key={i} class={r.bounding_chart.approved || i > 0 ? "muted" : "field-warning"} data-testid="briefing-ceiling" data-approved={String(r.bounding_chart.approved)}>
+              {line}
+            </p>
+          ))}
 
           <h2>{t("briefing_rows_title")}</h2>
           <table class="list briefing-rows" data-testid="briefing-rows">
@@ -192,21 +206,38 @@ export function Briefing({ id }: { id: string }) {
               <tr>
                 <th>{t("seat_row")}</th>
                 <th>ss</th>
+                <th>{t("briefing_today")}</th>
+                <th>{t("briefing_chart_cell")}{r.bounding_chart.band_m !== null && ` (${t("band_upto", { h: r.bounding_chart.band_m.toFixed(1) })})`}</th>
                 <th>{t("briefing_max_speed")}</th>
                 <th>{t("briefing_at_crossing", { v: r.crossing_speed_kn })}</th>
               </tr>
             </thead>
             <tbody>
               {r.rows.map((row) => (
-                <tr key={row.label} class={row.close_at_crossing ? "row-closed" : ""} data-testid="briefing-row" data-label={row.label} data-close={String(row.close_at_crossing)}>
+                <tr key={row.label} class={row.close_at_crossing ? "row-closed" : ""} data-testid="briefing-row" data-label={row.label} data-close={String(row.close_at_crossing)} data-status={row.status}>
                   <th scope="row">{row.label}</th>
                   <td>{row.ss.toFixed(1)}</td>
+                  {/* Above the chart there is no number to act on: the row is suspended. */}
+                  <td class="muted" data-testid="briefing-today">{row.computed_speed_kn === null || row.status === "suspend" ? "–" : `${row.computed_speed_kn.toFixed(1)} kn`}</td>
+                  <td class="muted" data-testid="briefing-chart-cell">
+                    {row.chart_cell === null
+                      ? t("briefing_over_top_band")
+                      : row.chart_cell.status === "service"
+                        ? t("cell_service")
+                        : row.chart_cell.status === "below_min"
+                          ? t("cell_below_min", { v: r.min_speed_kn })
+                          : `${row.chart_cell.speed_kn?.toFixed(1)} kn`}
+                  </td>
                   <td data-testid="briefing-max-speed">
-                    {row.status === "service"
-                      ? t("briefing_up_to_service", { v: r.service_speed_kn })
-                      : row.status === "below_min"
-                        ? t("cell_below_min", { v: r.min_speed_kn })
-                        : `${row.max_speed_kn?.toFixed(1)} kn`}
+                    {row.status === "suspend" ? (
+                      <strong>{t("briefing_suspend")}</strong>
+                    ) : row.status === "service" ? (
+                      t("briefing_up_to_service", { v: r.service_speed_kn })
+                    ) : row.status === "below_min" ? (
+                      t("cell_below_min", { v: r.min_speed_kn })
+                    ) : (
+                      `${row.max_speed_kn?.toFixed(1)} kn`
+                    )}
                   </td>
                   <td>{row.close_at_crossing ? <strong class="closed-mark">✖ {t("briefing_close")}</strong> : <span>○ {t("briefing_open")}</span>}</td>
                 </tr>
@@ -215,27 +246,33 @@ export function Briefing({ id }: { id: string }) {
           </table>
 
           <h2>{t("briefing_options_title")}</h2>
-          {!r.route && <p class="muted">{t("briefing_options_no_route")}</p>}
-          <table class="list briefing-options" data-testid="briefing-options">
-            <thead>
-              <tr>
-                <th>{t("briefing_closed_rows")}</th>
-                <th>{t("speed_kn")}</th>
-                <th>{t("briefing_passage_min")}</th>
-                <th>{t("briefing_delay_min")}</th>
-              </tr>
-            </thead>
-            <tbody>
-              {r.options.map((o, i) => (
-                <tr key={i} data-testid="briefing-option" data-speed={o.speed_kn}>
-                  <td>{o.closed_rows.length ? o.closed_rows.join(", ") : t("briefing_none_closed")}</td>
-                  <td>{o.speed_kn.toFixed(1)}</td>
-                  <td>{formatMinutes(o.passage_min)}</td>
-                  <td>{formatMinutes(o.delay_min)}</td>
-                </tr>
-              ))}
-            </tbody>
-          </table>
+          {r.verdict === "suspend" ? (
+            <p data-testid="briefing-no-options">{t("briefing_no_options_suspend")}</p>
+          ) : (
+            <>
+              {!r.route && <p class="muted">{t("briefing_options_no_route")}</p>}
+              <table class="list briefing-options" data-testid="briefing-options">
+                <thead>
+                  <tr>
+                    <th>{t("briefing_closed_rows")}</th>
+                    <th>{t("speed_kn")}</th>
+                    <th>{t("briefing_passage_min")}</th>
+                    <th>{t("briefing_delay_min")}</th>
+                  </tr>
+                </thead>
+                <tbody>
+                  {r.options.map((o, i) => (
+                    <tr key={i} data-testid="briefing-option" data-speed={o.speed_kn}>
+                      <td>{o.closed_rows.length ? o.closed_rows.join(", ") : t("briefing_none_closed")}</td>
+                      <td>{o.speed_kn.toFixed(1)}</td>
+                      <td>{formatMinutes(o.passage_min)}</td>
+                      <td>{formatMinutes(o.delay_min)}</td>
+                    </tr>
+                  ))}
+                </tbody>
+              </table>
+            </>
+          )}
           <p class="muted">{t("briefing_model_note")}</p>
         </section>
       )}
