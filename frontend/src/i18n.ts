@@ -1,5 +1,6 @@
 // Every user-visible string, Japanese first. The chosen language persists in localStorage.
 import { useEffect, useState } from "preact/hooks";
+import { UX_MESSAGES } from "./i18n_ux";
 
 export type Lang = "ja" | "en";
 
@@ -208,13 +209,25 @@ const TABLE = {
   risk_danger: { ja: "危険", en: "Danger" },
   risk_caution: { ja: "注意", en: "Caution" },
   risk_none: { ja: "浮き上がりなし", en: "No lift-off" },
-  risk_legend_danger: { ja: "浮き上がり、着座衝撃速度 2.0 m/s 超", en: "lift-off, seat impact faster than 2.0 m/s" },
+  risk_legend_danger: { ja: "浮き上がり、着座衝撃速度 2.0 m/s 超（またはモデルの適用範囲外）", en: "lift-off, seat impact faster than 2.0 m/s (or beyond the model's range)" },
   risk_legend_caution: { ja: "浮き上がり、着座衝撃速度 2.0 m/s 以下", en: "lift-off, seat impact at 2.0 m/s or less" },
   risk_legend_none: { ja: "座席から浮き上がらない", en: "the passenger stays in the seat" },
   impact_lift_off: { ja: "浮き上がり：{v}", en: "Lift-off: {v}" },
   impact_velocity: { ja: "着座衝撃速度：{v} m/s", en: "Seat-impact velocity: {v} m/s" },
   impact_separation: { ja: "最大離間：{v} m", en: "Largest separation: {v} m" },
   impact_accel: { ja: "使用した下向き加速度：{v} G（基準速度）", en: "Downward acceleration used: {v} G (at the service speed)" },
+  // Envelope and model-range flags by code (the engine's LIMITS texts), for chart cells and impacts.
+  flag_lpp_m: { ja: "Lppが13〜25 mの範囲外", en: "Lpp outside 13–25 m" },
+  flag_lpp_over_b: { ja: "Lpp/Bが3〜6の範囲外", en: "Lpp/B outside 3–6" },
+  flag_deadrise_deg: { ja: "デッドライズ角が10〜30°の範囲外", en: "deadrise outside 10–30°" },
+  flag_speed_kn: { ja: "速力が45ノット超", en: "speed above 45 kn" },
+  flag_hs_m: { ja: "有義波高が3.0 m超", en: "wave height above 3.0 m" },
+  flag_t1_s: { ja: "平均波周期が7.22秒超", en: "mean wave period above 7.22 s" },
+  flag_wavelength_m: { ja: "波長が81 m超", en: "wavelength above 81 m" },
+  flag_froude_extrapolated: { ja: "フルード数が1.36超：水槽試験データ範囲外の外挿", en: "Froude number above 1.36: coefficients extrapolated beyond the tank data" },
+  flag_limit_hs_above_3m: { ja: "限界波高が3.0 m超", en: "limit wave height above 3.0 m" },
+  flag_steep_sea: { ja: "波形勾配が水槽試験データより急（T1が3.86·√H1/3未満）", en: "sea steeper than the tank data (T1 below 3.86·√H1/3)" },
+  flag_impact_model_range: { ja: "着座衝撃が浮き上がりモデルの適用範囲外：危険として扱い、衝突速度は示さない", en: "seat impact beyond the lift-off model's range: treated as dangerous, no impact velocity given" },
   encounters_n: { ja: "N={n}", en: "N={n}" },
   voyage_criterion: {
     ja: "基準：航路「{name}」（{km} km）で出会う波の数 N に対する下向き加速度の期待最大値が {g} G を超えないこと（各セルの N は出会う波の数）。",
@@ -285,7 +298,18 @@ const TABLE = {
   },
   val_summary: { ja: "概要", en: "Summary" },
   val_sum_jci2014: { ja: "セル：JCI-2014 モードで公表の操船資料と一致", en: "cells identical to the published charts in JCI-2014 mode" },
-  val_sum_exact: { ja: "セル：厳密計算モードで公表値との差 0.5 ノット以内", en: "cells within 0.5 kn of the published charts in exact mode" },
+  val_sum_exact: { ja: "セル：厳密計算モード（帯の上端の値）で公表値との差 {t} ノット以内", en: "cells within {t} kn of the published charts in exact mode at the band's upper edge" },
+  val_sum_band_worst: { ja: "セル：厳密計算モードの操船資料では帯の中の最悪値が上端の値より低い（下の表）", en: "cells where exact mode's chart takes a band's worst case, lower than its edge value (table below)" },
+  val_mode_exact_edge: { ja: "厳密・上端", en: "Exact, edge" },
+  val_band_worst: { ja: "帯の中の最悪値（厳密計算モード）", en: "Worst case within the band (exact mode)" },
+  val_band_worst_help: {
+    ja: "公表の手順は各帯の上端の波高で制限速力を求めますが、帯の中でさらに低くなることがあります。厳密計算モードの操船資料は帯全体で最も低い値を示します。その値が上端の値と異なるすべての公表セルと差を示します。JCI-2014 モードは公表の手順のままです。",
+    en: "The published procedure takes the limit speed at each band's upper wave height, but inside the band it can be lower. Exact mode's chart shows the lowest over the whole band; every published cell where that differs from the edge value is listed with the difference. JCI-2014 mode keeps the published procedure.",
+  },
+  val_vessel: { ja: "船", en: "Vessel" },
+  val_band: { ja: "波高帯", en: "Band" },
+  val_at_hs: { ja: "最悪となる波高", en: "At H1/3" },
+  val_lower_by: { ja: "上端の値との差", en: "Lower by" },
   val_sum_cases: { ja: "個の計算例の途中値・結果を再現（最大相対誤差 {e}）", en: "worked-case values reproduced (largest relative error {e})" },
   val_modes: {
     ja: "JCI-2014 モードは報告書のプログラムと同じく、5ノット刻みで計算して直線補間し、多項式を適用範囲外でもそのまま使います。厳密計算モード（この装置の標準）は制限速力を数値的に厳密に求めます。",
@@ -330,6 +354,7 @@ const TABLE = {
   val_where: { ja: "箇所", en: "Where" },
   val_as_printed: { ja: "報告書の記載", en: "As printed" },
   val_as_used: { ja: "採用した内容と理由", en: "Used, and why" },
+  ...UX_MESSAGES,
 } as const satisfies Record<string, Record<Lang, string>>;
 
 export type MsgKey = keyof typeof TABLE;
