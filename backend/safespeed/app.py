@@ -11,6 +11,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from typing import Any
 
+import anyio.to_thread
 from fastapi import FastAPI
 from fastapi.responses import JSONResponse
 from sqlalchemy import text
@@ -33,14 +34,31 @@ ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.reports.routes",
     "safespeed.voyages.routes",
     "safespeed.validation.routes",
+    "safespeed.events.routes",
 )
 EXTENSION_MODULES: tuple[str, ...] = ("safespeed.spa",)
 
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    worker = _start_event_worker(app)
     yield
+    if worker is not None:
+        await anyio.to_thread.run_sync(worker.stop)
     await app.state.fast_lane_reads.close()
+
+
+def _start_event_worker(app: FastAPI):
+    """The webhook delivery worker of this process (safespeed/events/delivery.py); not with the tests'
+    session factory (a transaction of their own), nor when disabled in the settings."""
+    settings = app.state.settings
+    if not settings.events_worker_enabled or getattr(app.state, "engine", None) is None:
+        return None
+    from .events.delivery import DeliveryWorker
+
+    worker = DeliveryWorker(settings)
+    worker.start()
+    return worker
 
 
 def create_app(settings: Settings | None = None, *, session_factory: sessionmaker[Session] | None = None) -> FastAPI:

@@ -1,5 +1,5 @@
 """Service sub-commands of `safespeed`: serve, migrate, create-org, create-user, create-token,
-seed-demo and demo (what `make run` calls)."""
+reissue-charts, deliver-events, seed-demo and demo (what `make run` calls)."""
 
 from __future__ import annotations
 
@@ -87,6 +87,25 @@ def cmd_reissue_charts(args: argparse.Namespace) -> int:
         started = time.process_time()
         made = reissue_charts(db)
         print(f"charts issued: {made} ({time.process_time() - started:.1f} s CPU)")
+    return 0
+
+
+def cmd_deliver_events(args: argparse.Namespace) -> int:
+    import signal
+
+    from .events.delivery import DeliveryWorker
+
+    settings = _settings()
+    worker = DeliveryWorker(settings)
+    if args.until_idle:
+        worker.run(until_idle=True)
+        worker.stop()
+        return 0
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, lambda *_: worker.request_stop())
+    print("delivering webhook events; stop with SIGTERM or Ctrl-C", file=sys.stderr, flush=True)
+    worker.run()
+    worker.stop()
     return 0
 
 
@@ -249,6 +268,10 @@ def register(subparsers) -> None:
 
     p = subparsers.add_parser("reissue-charts", help="compute every current revision's default chart for this engine version")
     p.set_defaults(func=_problem_guard(cmd_reissue_charts))
+
+    p = subparsers.add_parser("deliver-events", help="deliver webhook events from the outbox (as each app process does) until stopped")
+    p.add_argument("--until-idle", action="store_true", help="exit when nothing is due (for a cron job)")
+    p.set_defaults(func=_problem_guard(cmd_deliver_events))
 
     p = subparsers.add_parser("seed-demo", help="create the demo organisations, users and vessel (idempotent)")
     p.set_defaults(func=_problem_guard(cmd_seed_demo))

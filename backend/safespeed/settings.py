@@ -49,6 +49,24 @@ class Settings(BaseSettings):
     """Proxies trusted for X-Forwarded-Proto/-For (comma-separated IPs/CIDRs, "*" = any; empty = none)."""
     demo_password: str | None = None
 
+    # Events out (safespeed/events/): the delivery worker in each app process, and the webhooks.
+    events_worker_enabled: bool = True
+    """Run a delivery worker inside each app process (off: run `safespeed deliver-events` instead)."""
+    events_worker_poll_s: float = Field(default=1.0, gt=0, le=300)
+    webhook_timeout_s: float = Field(default=10.0, gt=0, le=60)
+    """The whole of one delivery attempt (connect 5 s at most within it)."""
+    webhook_batch_size: int = Field(default=50, ge=1, le=1000)
+    webhook_concurrency: int = Field(default=8, ge=1, le=64)
+    webhook_retry_base_s: float = Field(default=10.0, gt=0)
+    webhook_retry_max_s: float = Field(default=6 * 3600.0, gt=0)
+    webhook_max_attempts: int = Field(default=15, ge=1)
+    """After this many failed attempts a delivery is given up ("failed"; "send again" queues it anew)."""
+    webhook_disable_after_failures: int = Field(default=20, ge=1)
+    webhook_disable_after_s: float = Field(default=24 * 3600.0, ge=0)
+    """An endpoint is disabled when its run of consecutive failed attempts is this long in count and in time."""
+    webhook_allow_private_networks: bool = False
+    """Allow webhook URLs to localhost and non-public addresses (development, tests, a closed network)."""
+
     @model_validator(mode="after")
     def _refuse_default_secret(self) -> "Settings":
         if self.environment != "development" and self.secret_key == DEVELOPMENT_SECRET_KEY:

@@ -11,6 +11,7 @@ from sqlalchemy.orm import Session
 from ..accounts.models import Organisation
 from ..accounts.principal import Principal
 from ..db import utcnow
+from ..events import service as events
 from ..problems import conflict, forbidden, not_found
 from ..vessels import service as vessels
 from ..vessels.models import ChartRecord, Vessel, VesselRevision
@@ -63,6 +64,8 @@ def submit(db: Session, principal: Principal, vessel_id: uuid.UUID, body: Submis
     db.flush()
     record(db, principal, "submission.create", "submission", submission.id, organisation_id=vessel.organisation_id,
            after={"vessel_id": str(vessel.id), "revision": revision.number, "chart_digest": chart.digest})
+    events.emit(db, "submission.submitted", organisation_id=vessel.organisation_id, subject=vessel.id, inspectors=True,
+                data=_event_data(db, submission.id, submission))
     db.commit()
     return submission
 
@@ -125,12 +128,16 @@ def approve(db: Session, principal: Principal, submission_id: uuid.UUID, comment
         old.superseded_by_id = approval.id
         record(db, principal, "approval.supersede", "approval", old.number, organisation_id=submission.organisation_id,
                before={"status": "valid"}, after={"status": "superseded", "superseded_by": number})
+        events.emit(db, "approval.superseded", organisation_id=submission.organisation_id, subject=old.vessel_id, inspectors=True,
+                    data=_event_data(db, old.submission_id, old, approval_number=old.number, superseded_by=number))
     submission.status = "approved"
     submission.reviewed_at = now
     submission.reviewed_by = principal.actor
     submission.review_comment = comment
     record(db, principal, "submission.approve", "submission", submission.id, organisation_id=submission.organisation_id,
            before=before, after={**_snapshot(submission), "approval_number": number})
+    events.emit(db, "submission.approved", organisation_id=submission.organisation_id, subject=submission.vessel_id,
+                inspectors=True, data=_event_data(db, submission.id, submission, approval_number=number))
     db.commit()
     return submission
 
@@ -144,6 +151,8 @@ def reject(db: Session, principal: Principal, submission_id: uuid.UUID, comment:
     submission.review_comment = comment
     record(db, principal, "submission.reject", "submission", submission.id, organisation_id=submission.organisation_id,
            before=before, after=_snapshot(submission))
+    events.emit(db, "submission.rejected", organisation_id=submission.organisation_id, subject=submission.vessel_id,
+                inspectors=True, data=_event_data(db, submission.id, submission))
     db.commit()
     return submission
 
@@ -158,6 +167,8 @@ def withdraw(db: Session, principal: Principal, submission_id: uuid.UUID) -> Sub
     submission.status = "withdrawn"
     record(db, principal, "submission.withdraw", "submission", submission.id, organisation_id=submission.organisation_id,
            before=before, after=_snapshot(submission))
+    events.emit(db, "submission.withdrawn", organisation_id=submission.organisation_id, subject=submission.vessel_id,
+                inspectors=True, data=_event_data(db, submission.id, submission))
     db.commit()
     return submission
 
@@ -202,8 +213,17 @@ def revoke(db: Session, principal: Principal, number: str, reason: str) -> Appro
     organisation_id = db.scalar(select(Vessel.organisation_id).where(Vessel.id == approval.vessel_id))
     record(db, principal, "approval.revoke", "approval", approval.number, organisation_id=organisation_id,
            before=before, after={"status": "revoked", "reason": reason})
+    events.emit(db, "approval.revoked", organisation_id=organisation_id, subject=approval.vessel_id, inspectors=True,
+                data=_event_data(db, approval.submission_id, approval, approval_number=approval.number))
     db.commit()
     return approval
+
+
+def _event_data(db: Session, submission_id: uuid.UUID, of: Submission | Approval, **extra: Any) -> dict[str, Any]:
+    """An event's data (safespeed/events/schemas.py): ids, the revision number and the chart digest only."""
+    revision = db.scalar(select(VesselRevision.number).where(VesselRevision.id == of.revision_id))
+    digest = db.scalar(select(ChartRecord.digest).where(ChartRecord.id == of.chart_id))
+    return {"submission_id": submission_id, "vessel_id": of.vessel_id, "revision": revision, "chart_digest": digest, **extra}
 
 
 def _approval_dict(approval: Approval, superseded_by: str | None) -> dict[str, Any]:

@@ -16,6 +16,7 @@ from ..accounts.principal import Principal
 from ..approvals.audit import record
 from ..approvals.models import Approval, Submission
 from ..db import utcnow
+from ..events import service as events
 from ..problems import Problem, conflict, forbidden, invalid, not_found
 from ..voyages.models import VoyageRoute
 from . import engine
@@ -385,9 +386,14 @@ def reissue_charts(db: Session) -> int:
         ]
         # The default options are the same for every vessel, so one batch serves them all.
         charts = method.build_charts(requests)
-        for (vessel, revision, _, options, options_key), rows, chart in zip(batch, rows_of, charts):
-            _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict())
-            made += 1
+        stored = [(vessel, revision, _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict()))
+                  for (vessel, revision, _, options, options_key), rows, chart in zip(batch, rows_of, charts)]
+        # The events last, just before the commit (emitting takes the event counter's lock; see events.emit).
+        for vessel, revision, record_ in stored:
+            events.emit(db, "chart.reissued", organisation_id=vessel.organisation_id, subject=vessel.id,
+                        data={"vessel_id": vessel.id, "revision": revision.number, "chart_digest": record_.digest,
+                              "engine_version": record_.engine_version})
+        made += len(stored)
         db.commit()
     return made
 

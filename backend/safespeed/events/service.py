@@ -1,0 +1,270 @@
+"""Emitting events (the outbox), the feed, and managing webhooks. Delivery lives in delivery.py.
+
+Tenancy: an event belongs to the operator's organisation; events of submissions and approvals are
+also visible to the inspection body's organisations (their reviewers see every submission, so they
+see its events). Nothing else is visible across organisations."""
+
+from __future__ import annotations
+
+import base64
+import ipaddress
+import json
+import secrets
+import uuid
+from typing import Any
+from urllib.parse import urlsplit
+
+from sqlalchemy import func, insert, or_, select, update
+from sqlalchemy.orm import Session
+
+from ..accounts.models import Organisation
+from ..accounts.principal import Principal
+from ..approvals.audit import record
+from ..db import utcnow
+from ..problems import conflict, forbidden, invalid, not_found
+from .models import Event, EventCounter, WebhookDelivery, WebhookEndpoint
+from .schemas import DATA_MODELS, EVENT_MODELS, EVENT_TYPES
+
+_EVENT_MODEL = {m.model_fields["type"].annotation.__args__[0]: m for m in EVENT_MODELS}
+COUNTER_ID = 1
+
+
+# --- emitting ------------------------------------------------------------------------------------
+
+
+def emit(db: Session, type_: str, *, organisation_id: uuid.UUID, subject: Any, data: dict[str, Any],
+         inspectors: bool = False) -> uuid.UUID:
+    """Write an event (and its deliveries to every subscribed endpoint that may see it) into the
+    caller's transaction: it exists if and only if the change commits. Call it last before the
+    commit: it takes the event counter's row lock, which every emitting transaction waits for.
+
+    subject: the entity whose events are kept in order (the vessel's id). inspectors: the inspection
+    body's organisations may see it too. data: validated against the type's model (schemas.py)."""
+    if type_ not in _EVENT_MODEL:
+        raise ValueError(f"unknown event type {type_!r}")
+    payload_data = DATA_MODELS[type_].model_validate(data)
+    position = db.execute(
+        update(EventCounter).where(EventCounter.id == COUNTER_ID)
+        .values(last_position=EventCounter.last_position + 1).returning(EventCounter.last_position)
+    ).scalar_one()
+    event_id, at = uuid.uuid4(), utcnow()
+    payload = _EVENT_MODEL[type_](type=type_, id=event_id, at=at, data=payload_data).model_dump_json()
+    db.add(Event(position=position, id=event_id, type=type_, at=at, organisation_id=organisation_id,
+                 inspectors=inspectors, subject=str(subject), payload_json=payload))
+    db.flush()
+    audience = WebhookEndpoint.organisation_id == organisation_id
+    if inspectors:
+        audience = or_(audience, WebhookEndpoint.organisation_id.in_(select(Organisation.id).where(Organisation.kind == "inspector")))
+    endpoints = db.execute(
+        select(WebhookEndpoint.id, WebhookEndpoint.event_types_json).where(WebhookEndpoint.deleted_at.is_(None), audience)
+    ).all()
+    rows = [{"endpoint_id": endpoint_id, "event_position": position, "subject": str(subject), "next_attempt_at": at}
+            for endpoint_id, types in endpoints if type_ in json.loads(types)]
+    if rows:
+        db.execute(insert(WebhookDelivery), rows)
+    return event_id
+
+
+def recording_added(db: Session, *, organisation_id: uuid.UUID, vessel_id: uuid.UUID, recording_id: uuid.UUID,
+                    sha256: str) -> uuid.UUID:
+    """For the recordings feature: call in the transaction that stores a recording, before its commit.
+    Visible to the operator's organisation only."""
+    return emit(db, "recording.added", organisation_id=organisation_id, subject=vessel_id,
+                data={"recording_id": recording_id, "vessel_id": vessel_id, "sha256": sha256})
+
+
+# --- the feed ------------------------------------------------------------------------------------
+
+
+def visible_events(principal: Principal):
+    own = Event.organisation_id == principal.organisation_id
+    return or_(own, Event.inspectors.is_(True)) if principal.is_inspector else own
+
+
+def feed(db: Session, principal: Principal, after: uuid.UUID | None, limit: int) -> tuple[list[dict[str, Any]], uuid.UUID | None]:
+    """Events after the cursor (an event id from an earlier page), oldest first."""
+    where = [visible_events(principal)]
+    if after is not None:
+        position = db.scalar(select(Event.position).where(Event.id == after, visible_events(principal)))
+        if position is None:  # unknown, or another organisation's: the same answer
+            raise invalid("after", "not an event id from this feed", "the next_cursor of an earlier page, or nothing")
+        where.append(Event.position > position)
+    payloads = db.scalars(select(Event.payload_json).where(*where).order_by(Event.position).limit(limit)).all()
+    items = [json.loads(p) for p in payloads]
+    return items, uuid.UUID(items[-1]["id"]) if items else after
+
+
+# --- webhook endpoints ---------------------------------------------------------------------------
+
+
+def require_webhook_admin(principal: Principal) -> None:
+    if not principal.can_manage_tokens:
+        raise forbidden("Only an organisation administrator (logged in) manages webhooks.")
+
+
+def address_allowed(address: str, allow_private: bool) -> bool:
+    ip = ipaddress.ip_address(address.split("%", 1)[0])
+    if isinstance(ip, ipaddress.IPv6Address) and ip.ipv4_mapped is not None:
+        ip = ip.ipv4_mapped
+    return allow_private or (ip.is_global and not ip.is_multicast)
+
+
+def check_url(url: str, allow_private: bool) -> str:
+    """http(s) URLs of a host, without credentials or fragment; unless private networks are allowed
+    (SAFESPEED_WEBHOOK_ALLOW_PRIVATE_NETWORKS), not to localhost or a non-public IP address. Delivery
+    checks the resolved addresses again (delivery.py)."""
+    allowed = "an http:// or https:// URL of a public host, without user:password@ or #fragment"
+    url = url.strip()
+    if any(ord(c) < 33 or ord(c) == 127 for c in url):
+        raise invalid("url", "the URL contains spaces or control characters", allowed)
+    try:
+        parts = urlsplit(url)
+        port = parts.port
+    except ValueError:
+        raise invalid("url", "not a valid URL", allowed) from None
+    if parts.scheme not in ("http", "https"):
+        raise invalid("url", f"scheme {parts.scheme or '(none)'!r} is not allowed", allowed)
+    if not parts.hostname:
+        raise invalid("url", "the URL has no host", allowed)
+    if parts.username is not None or parts.password is not None:
+        raise invalid("url", "credentials in the URL are not allowed (authenticate with the signature)", allowed)
+    if parts.fragment or url.endswith("#"):
+        raise invalid("url", "a fragment (#…) is not allowed", allowed)
+    if port == 0:
+        raise invalid("url", "port 0 is not allowed", allowed)
+    host = parts.hostname
+    if not allow_private:
+        if host == "localhost" or host.endswith(".localhost"):
+            raise invalid("url", "localhost is not allowed", allowed)
+        try:
+            literal = ipaddress.ip_address(host)
+        except ValueError:
+            literal = None
+        if literal is not None and not address_allowed(host, False):
+            raise invalid("url", f"address {host} is not public", allowed)
+    return url
+
+
+def new_webhook_secret() -> str:
+    return "whsec_" + base64.b64encode(secrets.token_bytes(32)).decode()
+
+
+def webhook_view(endpoint: WebhookEndpoint) -> dict[str, Any]:
+    return {
+        "id": endpoint.id, "url": endpoint.url, "event_types": json.loads(endpoint.event_types_json),
+        "enabled": endpoint.enabled, "disabled_at": endpoint.disabled_at, "disabled_reason": endpoint.disabled_reason,
+        "consecutive_failures": endpoint.consecutive_failures, "created_at": endpoint.created_at, "created_by": endpoint.created_by,
+    }
+
+
+def create_webhook(db: Session, principal: Principal, url: str, event_types: list[str], allow_private: bool) -> tuple[WebhookEndpoint, str]:
+    require_webhook_admin(principal)
+    url = check_url(url, allow_private)
+    unknown = set(event_types) - set(EVENT_TYPES)
+    if unknown or not event_types:
+        raise invalid("event_types", "unknown or no event types", ", ".join(EVENT_TYPES))
+    secret = new_webhook_secret()
+    endpoint = WebhookEndpoint(organisation_id=principal.organisation_id, url=url, event_types_json=json.dumps(sorted(set(event_types))),
+                               secret=secret, enabled=True, consecutive_failures=0, created_by=principal.actor)
+    db.add(endpoint)
+    db.flush()
+    record(db, principal, "webhook.create", "webhook", endpoint.id, organisation_id=principal.organisation_id,
+           after={"url": url, "event_types": sorted(set(event_types))})
+    db.commit()
+    return endpoint, secret
+
+
+def _live_endpoints(principal: Principal):
+    return (WebhookEndpoint.organisation_id == principal.organisation_id, WebhookEndpoint.deleted_at.is_(None))
+
+
+def list_webhooks(db: Session, principal: Principal, limit: int, offset: int) -> tuple[list[WebhookEndpoint], int]:
+    require_webhook_admin(principal)
+    where = _live_endpoints(principal)
+    total = db.scalar(select(func.count()).select_from(WebhookEndpoint).where(*where))
+    items = db.scalars(select(WebhookEndpoint).where(*where).order_by(WebhookEndpoint.created_at, WebhookEndpoint.id)
+                       .limit(limit).offset(offset)).all()
+    return list(items), total
+
+
+def webhook_for_principal(db: Session, principal: Principal, webhook_id: uuid.UUID, *, for_update: bool = False) -> WebhookEndpoint:
+    require_webhook_admin(principal)
+    query = select(WebhookEndpoint).where(WebhookEndpoint.id == webhook_id, *_live_endpoints(principal))
+    if for_update:
+        query = query.with_for_update().execution_options(populate_existing=True)
+    endpoint = db.scalar(query)
+    if endpoint is None:
+        raise not_found("webhook")
+    return endpoint
+
+
+def delete_webhook(db: Session, principal: Principal, webhook_id: uuid.UUID) -> None:
+    """The endpoint stops receiving at once; its log is kept (deleted endpoints are not listed)."""
+    endpoint = webhook_for_principal(db, principal, webhook_id, for_update=True)
+    endpoint.deleted_at = utcnow()
+    db.execute(update(WebhookDelivery).where(WebhookDelivery.endpoint_id == endpoint.id, WebhookDelivery.status == "pending")
+               .values(status="cancelled"))
+    record(db, principal, "webhook.delete", "webhook", endpoint.id, organisation_id=endpoint.organisation_id,
+           before={"url": endpoint.url})
+    db.commit()
+
+
+def enable_webhook(db: Session, principal: Principal, webhook_id: uuid.UUID) -> WebhookEndpoint:
+    """Re-enable a disabled endpoint: its queued deliveries go out again, oldest first."""
+    endpoint = webhook_for_principal(db, principal, webhook_id, for_update=True)
+    if not endpoint.enabled:
+        before = {"enabled": False, "disabled_reason": endpoint.disabled_reason}
+        endpoint.enabled = True
+        endpoint.disabled_at = endpoint.disabled_reason = endpoint.failing_since = None
+        endpoint.consecutive_failures = 0
+        now = utcnow()
+        db.execute(update(WebhookDelivery).where(WebhookDelivery.endpoint_id == endpoint.id, WebhookDelivery.status == "pending")
+                   .values(next_attempt_at=now))
+        record(db, principal, "webhook.enable", "webhook", endpoint.id, organisation_id=endpoint.organisation_id,
+               before=before, after={"enabled": True})
+    db.commit()
+    return endpoint
+
+
+def _delivery_view(delivery: WebhookDelivery, event: Event) -> dict[str, Any]:
+    return {
+        "id": delivery.id, "event_id": event.id, "event_type": event.type, "event_at": event.at, "status": delivery.status,
+        "attempts": delivery.attempts, "next_attempt_at": delivery.next_attempt_at if delivery.status == "pending" else None,
+        "last_attempt_at": delivery.last_attempt_at, "last_status_code": delivery.last_status_code,
+        "last_error": delivery.last_error, "delivered_at": delivery.delivered_at,
+    }
+
+
+def list_deliveries(db: Session, principal: Principal, webhook_id: uuid.UUID, limit: int, offset: int,
+                    status: str | None) -> tuple[list[dict[str, Any]], int]:
+    """The endpoint's delivery log, newest event first."""
+    endpoint = webhook_for_principal(db, principal, webhook_id)
+    where = [WebhookDelivery.endpoint_id == endpoint.id]
+    if status is not None:
+        where.append(WebhookDelivery.status == status)
+    total = db.scalar(select(func.count()).select_from(WebhookDelivery).where(*where))
+    rows = db.execute(
+        select(WebhookDelivery, Event).join(Event, Event.position == WebhookDelivery.event_position).where(*where)
+        .order_by(WebhookDelivery.event_position.desc()).limit(limit).offset(offset)
+    ).all()
+    return [_delivery_view(d, e) for d, e in rows], total
+
+
+def retry_delivery(db: Session, principal: Principal, webhook_id: uuid.UUID, delivery_id: uuid.UUID) -> dict[str, Any]:
+    """"Send again": queue the delivery for now, whatever its state (a receiver that lost an event it
+    had acknowledged asks for it again; the webhook-id is the same, so an idempotent receiver is safe)."""
+    endpoint = webhook_for_principal(db, principal, webhook_id)
+    if not endpoint.enabled:
+        raise conflict("The webhook is disabled; enable it first.")
+    delivery = db.scalar(select(WebhookDelivery).where(WebhookDelivery.id == delivery_id, WebhookDelivery.endpoint_id == endpoint.id)
+                         .with_for_update().execution_options(populate_existing=True))
+    if delivery is None:
+        raise not_found("delivery")
+    before = {"status": delivery.status, "attempts": delivery.attempts}
+    delivery.status = "pending"
+    delivery.next_attempt_at = utcnow()
+    event = db.scalar(select(Event).where(Event.position == delivery.event_position))
+    record(db, principal, "webhook.redeliver", "webhook", endpoint.id, organisation_id=endpoint.organisation_id,
+           before=before, after={"status": "pending", "event_id": str(event.id)})
+    db.commit()
+    return _delivery_view(delivery, event)

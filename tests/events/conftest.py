@@ -1,0 +1,74 @@
+"""Events tests: the app with webhooks to loopback allowed and fast retries; a loopback receiver; and
+committed PostgreSQL databases of their own for the tests where workers on other connections (or
+other processes) must see what was written."""
+
+from __future__ import annotations
+
+import uuid
+from collections.abc import Iterator
+
+import pytest
+
+from tests.conftest import private_postgres_database, service_settings
+from tests.events.receiver import Receiver
+
+FAST = {
+    "webhook_allow_private_networks": True,
+    "webhook_retry_base_s": 0.05,
+    "webhook_retry_max_s": 0.2,
+    "webhook_timeout_s": 5.0,
+    "events_worker_poll_s": 0.05,
+}
+
+
+@pytest.fixture
+def settings(database):
+    return service_settings(database.url.render_as_string(hide_password=False), **FAST)
+
+
+@pytest.fixture
+def receiver() -> Iterator[Receiver]:
+    made = Receiver()
+    yield made
+    made.close()
+
+
+@pytest.fixture
+def committed_postgres() -> Iterator[str]:
+    """A new migrated PostgreSQL database whose rows are really committed; dropped afterwards."""
+    from safespeed.db import migrate
+
+    with private_postgres_database() as url:
+        migrate(service_settings(url))
+        yield url
+
+
+def seed(db, kind: str = "operator"):
+    from safespeed.accounts.service import create_organisation
+
+    org = create_organisation(db, f"{kind} {uuid.uuid4().hex[:8]}", kind)
+    db.commit()
+    return org
+
+
+def add_endpoint(db, organisation, url: str, event_types=("chart.reissued",)):
+    """A webhook endpoint through the service, as an administrator of the organisation would make it."""
+    from safespeed.accounts.principal import Principal
+    from safespeed.events.service import create_webhook
+
+    admin = Principal(organisation.id, organisation.name, organisation.kind, "org_admin", user_id=uuid.uuid4(), email="admin@test")
+    return create_webhook(db, admin, url, list(event_types), allow_private=True)
+
+
+def emit_charts(db, organisation, subjects: list[uuid.UUID], per_subject: int) -> list[tuple[uuid.UUID, str]]:
+    """chart.reissued events, interleaved across subjects, one transaction each; returns (subject, event id) in order."""
+    from safespeed.events.service import emit
+
+    made = []
+    for i in range(per_subject):
+        for subject in subjects:
+            event_id = emit(db, "chart.reissued", organisation_id=organisation.id, subject=subject,
+                            data={"vessel_id": subject, "revision": i + 1, "chart_digest": f"{i:064x}", "engine_version": "test"})
+            db.commit()
+            made.append((subject, str(event_id)))
+    return made

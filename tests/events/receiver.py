@@ -1,0 +1,85 @@
+"""A webhook receiver on loopback, as an SMS would write one: it verifies every request's signature with
+the standardwebhooks library, and processes each webhook-id once (a repeat is acknowledged, not
+processed again). It can fail its first requests, or be slow, to test retries and crashes."""
+
+from __future__ import annotations
+
+import threading
+import time
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+from standardwebhooks import Webhook, WebhookVerificationError
+
+
+class Receiver:
+    def __init__(self, fail_first: int = 0, delay_s: float = 0.0, status: int = 204) -> None:
+        self.secrets: dict[str, str] = {}
+        self.fail_first = fail_first
+        self.delay_s = delay_s
+        self.status = status
+        self.lock = threading.Lock()
+        self.requests: list[tuple[str, str, bool]] = []  # (path, webhook-id, signature valid)
+        self.processed: list[tuple[str, dict]] = []  # (path, payload), each (path, id) once, in arrival order
+        self._seen: set[tuple[str, str]] = set()
+        receiver = self
+
+        class Handler(BaseHTTPRequestHandler):
+            protocol_version = "HTTP/1.1"
+
+            def log_message(self, *args) -> None:
+                pass
+
+            def do_POST(self) -> None:
+                body = self.rfile.read(int(self.headers.get("Content-Length", "0")))
+                self.send_response(receiver._handle(self.path, dict(self.headers.items()), body))
+                self.send_header("Content-Length", "0")
+                self.end_headers()
+
+        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.server.daemon_threads = True
+        self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
+        self.thread.start()
+
+    def url(self, path: str) -> str:
+        return f"http://127.0.0.1:{self.server.server_address[1]}{path}"
+
+    def _handle(self, path: str, headers: dict[str, str], body: bytes) -> int:
+        if self.delay_s:
+            time.sleep(self.delay_s)
+        secret = self.secrets.get(path)
+        try:
+            payload = Webhook(secret).verify(body, headers) if secret else None
+            valid = payload is not None
+        except WebhookVerificationError:
+            valid, payload = False, None
+        msg_id = next((v for k, v in headers.items() if k.lower() == "webhook-id"), "")
+        with self.lock:
+            self.requests.append((path, msg_id, valid))
+            if not valid:
+                return 400
+            if self.fail_first > 0:
+                self.fail_first -= 1
+                return 503
+            if (path, msg_id) not in self._seen:
+                assert payload["id"] == msg_id
+                self._seen.add((path, msg_id))
+                self.processed.append((path, payload))
+        return self.status
+
+    def processed_ids(self, path: str) -> list[str]:
+        with self.lock:
+            return [p["id"] for q, p in self.processed if q == path]
+
+    def wait_for(self, path: str, count: int, timeout_s: float = 30.0) -> list[dict]:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            with self.lock:
+                got = [p for q, p in self.processed if q == path]
+            if len(got) >= count:
+                return got
+            time.sleep(0.02)
+        raise AssertionError(f"{path}: {len(got)} of {count} events after {timeout_s} s; requests: {len(self.requests)}")
+
+    def close(self) -> None:
+        self.server.shutdown()
+        self.server.server_close()
