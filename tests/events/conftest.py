@@ -9,7 +9,7 @@ from collections.abc import Iterator
 
 import pytest
 
-from tests.conftest import private_postgres_database, service_settings
+from tests.conftest import TEST_PASSWORD, private_postgres_database, service_settings
 from tests.events.receiver import Receiver
 
 FAST = {
@@ -53,11 +53,11 @@ def seed(db, kind: str = "operator"):
 
 def add_endpoint(db, organisation, url: str, event_types=("chart.reissued",)):
     """A webhook endpoint through the service, as an administrator of the organisation would make it."""
-    from safespeed.accounts.principal import Principal
+    from safespeed.accounts.service import create_user, principal_for_user
     from safespeed.events.service import create_webhook
 
-    admin = Principal(organisation.id, organisation.name, organisation.kind, "org_admin", user_id=uuid.uuid4(), email="admin@test")
-    return create_webhook(db, admin, url, list(event_types), allow_private=True)
+    user = create_user(db, organisation, f"admin-{uuid.uuid4().hex[:8]}@example.test", "org_admin", TEST_PASSWORD)
+    return create_webhook(db, principal_for_user(user), url, list(event_types), allow_private=True)
 
 
 def emit_charts(db, organisation, subjects: list[uuid.UUID], per_subject: int) -> list[tuple[uuid.UUID, str]]:

@@ -5,6 +5,7 @@ processed again). It can fail its first requests, or be slow, to test retries an
 from __future__ import annotations
 
 import threading
+from collections import Counter
 import time
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
@@ -21,6 +22,7 @@ class Receiver:
         self.requests: list[tuple[str, str, bool]] = []  # (path, webhook-id, signature valid)
         self.processed: list[tuple[str, dict]] = []  # (path, payload), each (path, id) once, in arrival order
         self._seen: set[tuple[str, str]] = set()
+        self.acknowledged: Counter[tuple[str, str]] = Counter()  # 2xx answers per (path, webhook-id)
         receiver = self
 
         class Handler(BaseHTTPRequestHandler):
@@ -64,6 +66,7 @@ class Receiver:
                 assert payload["id"] == msg_id
                 self._seen.add((path, msg_id))
                 self.processed.append((path, payload))
+            self.acknowledged[(path, msg_id)] += 1
         return self.status
 
     def processed_ids(self, path: str) -> list[str]:
