@@ -34,6 +34,8 @@ def tenants(factory):
     factory.vessel(a, name="A's own ferry")
     vessel_b1, approved = factory.approved_vessel(b, reviewer)
     vessel_b2 = factory.vessel(b, name="B's second ferry")
+    webhook_b = b.post(f"{API}/webhooks", json={"url": "https://sms.example.org/b", "event_types": ["submission.submitted"]})
+    assert webhook_b.status_code == 201
     pending = b.post(f"{API}/vessels/{vessel_b2['id']}/submissions", json={})
     assert pending.status_code == 201
     token_b = b.post(f"{API}/tokens", json={"name": "B's SMS", "role": "editor"})
@@ -41,6 +43,8 @@ def tenants(factory):
     route_b = b.post(f"{API}/vessels/{vessel_b1['id']}/routes", json={"name": "B's route", "length_km": 30.0})
     assert route_b.status_code == 201
     users_b = [u["id"] for u in b.get(f"{API}/users").json()["items"]]
+    deliveries_b = [d["id"] for d in b.get(f"{API}/webhooks/{webhook_b.json()['id']}/deliveries").json()["items"]]
+    assert deliveries_b, "B's webhook has no delivery to try"
     return {
         "a_cookie": a,
         "a_token": factory.token_client(org_a, "editor"),
@@ -51,10 +55,12 @@ def tenants(factory):
             "token_id": [token_b.json()["id"]],
             "route_id": [route_b.json()["id"]],
             "user_id": users_b,
+            "webhook_id": [webhook_b.json()["id"]],
+            "delivery_id": deliveries_b,
             "number": [approved["approval"]["number"] if approved.get("approval") else None],
         },
         "b_ids": {vessel_b1["id"], vessel_b2["id"], approved["id"], pending.json()["id"], token_b.json()["id"],
-                  route_b.json()["id"], *users_b},
+                  route_b.json()["id"], *users_b, webhook_b.json()["id"], *deliveries_b},
     }
 
 
@@ -77,6 +83,8 @@ def _b_state(ctx) -> str:
     for submission_id in ctx["ids"]["submission_id"]:
         parts.append(b.get(f"{API}/submissions/{submission_id}").text)
     parts.append(json.dumps([{k: v for k, v in t.items() if k != "last_used_at"} for t in b.get(f"{API}/tokens").json()["items"]]))
+    for webhook_id in ctx["ids"]["webhook_id"]:
+        parts += [b.get(f"{API}/webhooks/{webhook_id}").text, b.get(f"{API}/webhooks/{webhook_id}/deliveries").text]
     return "\n".join(parts)
 
 

@@ -1,8 +1,9 @@
-// Organisation admin: users and API tokens (a new token is shown once).
+// Organisation admin: users, API tokens (a new token is shown once) and webhooks.
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { Banner, Field, TextInput, problemMessage, type FieldErrors } from "../components/fields";
 import { t, useLang, type MsgKey } from "../i18n";
+import { Webhooks } from "../components/Webhooks";
 import type { Me, Page, Role, Token, User } from "../types";
 import { failureText, formatDate } from "./VesselEditor";
 
@@ -212,6 +213,7 @@ export function Admin({ me }: { me: Me }) {
           </button>
         </form>
       </section>
+      <Webhooks />
     </div>
   );
 }
