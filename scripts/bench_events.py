@@ -154,7 +154,8 @@ def measure() -> tuple[str, dict[str, float]]:
                 receiver.close()
             delays = np.array([receiver.arrivals[i] - at for i, at in live.items()])
         engine.dispose()
-    setup = f"{backend}, {WORKERS} deliver-events processes, poll {POLL_S} s, {os.cpu_count()} cores shared with the receiver"
+    setup = (f"{backend}, {WORKERS} deliver-events processes, poll {POLL_S} s, {os.cpu_count()} cores shared with the receiver, "
+             f"load average {os.getloadavg()[0]:.1f}")
     return setup, {
         "emit_rate": EVENTS / emit_s, "rate": EVENTS / drain_s, "p50": float(np.percentile(delays, 50)),
         "p99": float(np.percentile(delays, 99)), "bad": float(receiver.bad),

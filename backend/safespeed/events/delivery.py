@@ -189,7 +189,9 @@ def _count_failures(db: Session, settings: Settings, outcomes: list[Outcome]) ->
                        .values(failing_since=results[0].at))
         else:
             after = results[last_ok + 1:]
-            db.execute(update(WebhookEndpoint).where(WebhookEndpoint.id == endpoint_id)
+            healthy = WebhookEndpoint.consecutive_failures != 0 if not after else True
+            # A healthy endpoint's row is not written at all: two workers would queue on its lock for nothing.
+            db.execute(update(WebhookEndpoint).where(WebhookEndpoint.id == endpoint_id, healthy)
                        .values(consecutive_failures=len(after), failing_since=after[0].at if after else None))
             continue
         disabled = db.execute(
