@@ -257,3 +257,42 @@ def test_the_events_are_typed_in_openapi(factory):
         "submission.submitted", "submission.approved", "submission.rejected", "submission.withdrawn",
         "approval.revoked", "approval.superseded", "chart.reissued", "recording.added"}
     assert "/api/v1/webhooks/{webhook_id}/deliveries/{delivery_id}/retry" in schema["paths"]
+
+
+def test_reissuing_charts_for_a_new_engine_version_is_an_event_per_new_chart_for_its_operator_only(factory, db):
+    from safespeed.vessels.service import reissue_charts
+
+    operator = factory.operator("org_admin")
+    vessels = [factory.vessel(operator, name=f"Ferry {i}") for i in range(2)]
+    reviewer = factory.reviewer()
+    before = {e["id"] for e in all_events(reviewer)}
+    made = reissue_charts(db)
+    assert made >= 2
+    reissued = [e for e in all_events(operator) if e["type"] == "chart.reissued"]
+    assert {e["data"]["vessel_id"] for e in reissued} == {v["id"] for v in vessels}
+    for event in reissued:
+        chart = operator.get(f"{API}/vessels/{event['data']['vessel_id']}/chart").json()
+        assert event["data"] == {"vessel_id": event["data"]["vessel_id"], "revision": 1, "chart_digest": chart["digest"],
+                                 "engine_version": chart["engine_version"]}
+    assert reissue_charts(db) == 0
+    assert len([e for e in all_events(operator) if e["type"] == "chart.reissued"]) == len(reissued)  # nothing new, no event
+    # Not the inspection body's (these vessels were never submitted), nor another operator's.
+    assert {e["id"] for e in all_events(reviewer)} == before
+    assert all_events(factory.operator("org_admin")) == []
+
+
+def test_recording_added_is_the_operators_event_only(factory, db):
+    from safespeed.events.service import recording_added
+
+    operator = factory.operator("org_admin")
+    vessel = factory.vessel(operator)
+    organisation = _organisation_of(factory, operator)
+    recording_id = uuid.uuid4()
+    event_id = recording_added(db, organisation_id=organisation.id, vessel_id=uuid.UUID(vessel["id"]),
+                               recording_id=recording_id, sha256="ab" * 32)
+    db.commit()
+    assert feed(operator)["items"] == [{"type": "recording.added", "id": str(event_id), "at": feed(operator)["items"][0]["at"],
+                                        "data": {"recording_id": str(recording_id), "vessel_id": vessel["id"], "sha256": "ab" * 32}}]
+    assert str(event_id) not in {e["id"] for e in all_events(factory.reviewer())}
+    with pytest.raises(ValueError):  # the data is checked against the type's model
+        recording_added(db, organisation_id=organisation.id, vessel_id=uuid.UUID(vessel["id"]), recording_id=recording_id, sha256="x")
