@@ -70,6 +70,12 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
         "SAFESPEED_SESSION_COOKIE_SECURE": "false",
         "SAFESPEED_DEMO_PASSWORD": DEMO_PASSWORD,
         "SAFESPEED_PUBLIC_BASE_URL": url,
+        # test_webhooks.py: a receiver on loopback, fast retries, and an endpoint stopped after two failures
+        "SAFESPEED_WEBHOOK_ALLOW_PRIVATE_NETWORKS": "true",
+        "SAFESPEED_EVENTS_WORKER_POLL_S": "0.2",
+        "SAFESPEED_WEBHOOK_RETRY_BASE_S": "0.1",
+        "SAFESPEED_WEBHOOK_DISABLE_AFTER_FAILURES": "2",
+        "SAFESPEED_WEBHOOK_DISABLE_AFTER_S": "0",
     }
     _cli(env, "migrate")
     _cli(env, "seed-demo")

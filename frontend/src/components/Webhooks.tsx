@@ -150,6 +150,7 @@ export function Webhooks() {
     });
 
   const stopped = (hooks ?? []).filter((h) => !h.enabled);
+  const openHook = (hooks ?? []).find((h) => h.id === open);
   return (
     <section class="card" data-testid="webhooks">
       <h2>{t("wh_title")}</h2>
@@ -183,7 +184,7 @@ export function Webhooks() {
             {hooks.map((h) => (
               <tr key={h.id} data-webhook={h.url}>
                 <td class="mono">{h.url}</td>
-                <td>{h.event_types.map(typeLabel).join("、")}</td>
+                <td>{EVENT_TYPES.filter((x) => h.event_types.includes(x)).map(typeLabel).join("、")}</td>
                 <td>
                   <span class={`badge ${h.enabled ? "badge-approved" : "badge-revoked"}`}>{h.enabled ? t("wh_enabled") : t("wh_disabled")}</span>
                 </td>
@@ -230,7 +231,7 @@ export function Webhooks() {
                     <td>{formatDate(d.event_at)}</td>
                     <td>
                       <span class={`badge ${STATUS_BADGE[d.status]}`}>{t(`wh_status_${d.status}` as MsgKey)}</span>
-                      {d.status === "pending" && d.next_attempt_at && d.attempts > 0 && (
+                      {d.status === "pending" && d.next_attempt_at && d.attempts > 0 && openHook?.enabled && (
                         <span class="muted"> {t("wh_next_attempt", { at: formatDate(d.next_attempt_at) })}</span>
                       )}
                     </td>
@@ -255,7 +256,7 @@ export function Webhooks() {
         <Field field="url" label={t("wh_url")} error={fieldErrors.url}>
           <TextInput field="url" value={url} onValue={setUrl} error={fieldErrors.url} required />
         </Field>
-        <fieldset class="field" data-testid="webhook-types">
+        <fieldset class="field event-types" data-testid="webhook-types">
           <legend>{t("wh_event_types")}</legend>
           {EVENT_TYPES.map((type) => (
             <label key={type} class="checkbox">
