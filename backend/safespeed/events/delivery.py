@@ -26,6 +26,8 @@ from urllib.parse import urlsplit
 
 import httpx
 from sqlalchemy import and_, exists, select, update
+from sqlalchemy.exc import DBAPIError
+from sqlalchemy.exc import TimeoutError as PoolTimeoutError
 from sqlalchemy.orm import Session, aliased, sessionmaker
 from standardwebhooks import Webhook
 
@@ -273,10 +275,14 @@ class DeliveryWorker:
             try:
                 attempted = run_pass(self.session_factory, self.settings, self.sender)
                 failing = False
-            except Exception:  # the database away, most likely: keep trying, say so once per outage
+            except (DBAPIError, PoolTimeoutError) as exc:  # the database away: keep trying, say so once per outage
                 if not failing:
-                    log.exception("event delivery pass failed; retrying every %.1f s", self.settings.events_worker_poll_s)
+                    log.warning("event delivery paused, the database is unavailable (%s); retrying every %.1f s",
+                                str(exc).splitlines()[0][:200], self.settings.events_worker_poll_s)
                 failing, attempted = True, 0
+            except Exception:  # a defect: said in full, and the worker lives on
+                log.exception("event delivery pass failed")
+                attempted = 0
             if attempted == 0:
                 if until_idle:
                     return

@@ -78,7 +78,8 @@ def recording_added(db: Session, *, organisation_id: uuid.UUID, vessel_id: uuid.
 
 def visible_events(principal: Principal):
     own = Event.organisation_id == principal.organisation_id
-    return or_(own, Event.inspectors.is_(True)) if principal.is_inspector else own
+    # `= true`, not `IS true`: the former can use the (inspectors, position) index.
+    return or_(own, Event.inspectors == True) if principal.is_inspector else own  # noqa: E712
 
 
 def feed(db: Session, principal: Principal, after: uuid.UUID | None, limit: int) -> tuple[list[dict[str, Any]], uuid.UUID | None]:
