@@ -33,7 +33,8 @@ def normalise_email(email: str) -> str:
 
 def create_organisation(db: Session, name: str, kind: str) -> Organisation:
     if kind not in ORG_KINDS:
-        raise invalid("kind", f"unknown organisation kind {kind!r}", " or ".join(ORG_KINDS))
+        raise invalid("kind", f"unknown organisation kind {kind!r}", " or ".join(ORG_KINDS), "not_one_of",
+                      {"allowed": list(ORG_KINDS)})
     if db.scalar(select(Organisation).where(Organisation.name == name)) is not None:
         raise conflict(f"an organisation named {name!r} exists")
     org = Organisation(name=name, kind=kind)
@@ -53,11 +54,12 @@ def organisation_by_name(db: Session, name: str) -> Organisation:
 def create_user(db: Session, org: Organisation, email: str, role: str, password: str, principal: Principal | None = None) -> User:
     email = normalise_email(email)
     if role not in ROLES:
-        raise invalid("role", f"unknown role {role!r}", ", ".join(ROLES))
+        raise invalid("role", f"unknown role {role!r}", ", ".join(ROLES), "not_one_of", {"allowed": list(ROLES)})
     if role not in ROLES_BY_ORG_KIND[org.kind]:
-        raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]))
+        raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]),
+                      "not_one_of", {"allowed": list(ROLES_BY_ORG_KIND[org.kind])})
     if len(password) < 10:
-        raise invalid("password", "password too short", "at least 10 characters")
+        raise invalid("password", "password too short", "at least 10 characters", "too_short", {"min_length": 10})
     if db.scalar(select(User).where(User.email == email)) is not None:
         raise conflict(f"a user {email!r} exists")
     user = User(organisation_id=org.id, email=email, role=role, password_hash=hash_password(password))
@@ -217,7 +219,8 @@ TOKEN_ROLES_BY_ORG_KIND = {"operator": ("viewer", "editor"), "inspector": ("view
 def create_token(db: Session, principal: Principal | None, org: Organisation, name: str, role: str) -> tuple[ApiToken, str]:
     allowed = TOKEN_ROLES_BY_ORG_KIND[org.kind]
     if role not in allowed:
-        raise invalid("role", f"a token of an {org.kind} organisation cannot have role {role!r}", " or ".join(allowed))
+        raise invalid("role", f"a token of an {org.kind} organisation cannot have role {role!r}", " or ".join(allowed),
+                      "not_one_of", {"allowed": list(allowed)})
     secret = new_secret(API_TOKEN_PREFIX)
     token = ApiToken(
         organisation_id=org.id,
@@ -309,3 +312,65 @@ def deactivate_user(db: Session, principal: Principal, user_id: uuid.UUID) -> No
 
 def organisation_of(db: Session, principal: Principal) -> Organisation:
     return db.get(Organisation, principal.organisation_id)
+
+
+def set_time_zone(db: Session, principal: Principal, time_zone: str) -> Organisation:
+    """An organisation administrator sets the zone its screens and sheets show times in."""
+    from zoneinfo import ZoneInfo, ZoneInfoNotFoundError, available_timezones
+
+    require_user_admin(principal)
+    try:
+        ZoneInfo(time_zone)
+        known = time_zone in available_timezones()
+    except (ZoneInfoNotFoundError, ValueError):
+        known = False
+    if not known:
+        raise invalid("time_zone", f"unknown time zone {time_zone!r}", "an IANA time zone such as Asia/Tokyo")
+    org = organisation_of(db, principal)
+    if org.time_zone != time_zone:
+        record(db, principal, "organisation.time_zone", "organisation", org.id, organisation_id=org.id,
+               before={"time_zone": org.time_zone}, after={"time_zone": time_zone})
+        org.time_zone = time_zone
+    db.commit()
+    return org
+
+
+def change_password(db: Session, principal: Principal, session_token: str | None, current: str, new: str) -> None:
+    """A logged-in user changes their own password; their other sessions end (a stolen one with them)."""
+    if principal.user_id is None:
+        raise forbidden("An API token has no password.")
+    user = db.get(User, principal.user_id)
+    if not verify_password(user.password_hash, current):
+        raise invalid("current_password", "the current password is wrong")
+    if current == new:
+        raise invalid("new_password", "the new password is the current one", "a different password")
+    user.password_hash = hash_password(new)
+    keep = secret_hash(session_token) if session_token else None
+    db.execute(delete(UserSession).where(UserSession.user_id == user.id, *([UserSession.token_hash != keep] if keep else [])))
+    record(db, principal, "user.password", "user", user.id, organisation_id=user.organisation_id)
+    db.commit()
+
+
+def update_user(db: Session, principal: Principal, user_id: uuid.UUID, role: str | None, active: bool | None) -> User:
+    """An administrator changes a user's role or (de)activates them, never themself, never above their own role."""
+    user = user_for_principal(db, principal, user_id)
+    require_user_admin(principal)
+    if user.id == principal.user_id:
+        raise conflict("You cannot change your own role or deactivate yourself.")
+    if role is not None and role != user.role:
+        org = organisation_of(db, principal)
+        if role not in ROLES_BY_ORG_KIND[org.kind]:
+            raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]))
+        if "system_admin" in (role, user.role) and principal.role != "system_admin":
+            raise forbidden("Only a system administrator makes or changes system administrators.")
+        record(db, principal, "user.role", "user", user.id, organisation_id=user.organisation_id,
+               before={"role": user.role}, after={"role": role})
+        user.role = role  # sessions read the role on every request: it holds at once
+    if active is not None and active != user.active:
+        record(db, principal, "user.activate" if active else "user.deactivate", "user", user.id,
+               organisation_id=user.organisation_id, before={"active": user.active}, after={"active": active})
+        user.active = active
+        if not active:
+            db.execute(delete(UserSession).where(UserSession.user_id == user.id))
+    db.commit()
+    return user

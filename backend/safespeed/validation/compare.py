@@ -110,6 +110,13 @@ def compare_cases(validation_dir: Path = BUNDLED_DIR) -> list[CaseComparison]:
     return out
 
 
+# Exact mode at the band's edge (the published procedure with exact roots) against the printed charts:
+# the figure the README and the /validation page state.
+EXACT_EDGE_TOLERANCE_KN = 0.25
+# Band-worst and edge values closer than this print the same to 0.01 kn: not listed as differing.
+SAME_CELL_KN = 0.005
+
+
 @dataclass(frozen=True)
 class ChartCellComparison:
     vessel: str
@@ -119,20 +126,33 @@ class ChartCellComparison:
     published: str
     jci2014: str
     exact: str
+    """The chart's exact-mode cell: its band's worst case (R1)."""
     jci2014_kn: float | None
     exact_kn: float | None
+    exact_edge: str
+    """Exact mode at the band's upper edge, as the published procedure takes it."""
+    exact_edge_kn: float | None
+    worst_hs_m: float | None
 
     @property
     def jci2014_matches_digit(self) -> bool:
         return self.published == self.jci2014
 
     @property
-    def exact_within_half_knot(self) -> bool:
+    def exact_edge_within_tolerance(self) -> bool:
         if self.published in ("SERVICE", "LE5"):
-            return self.exact == self.published
-        return self.exact_kn is not None and self.exact not in ("SERVICE", "LE5") and abs(
-            self.exact_kn - float(self.published)
-        ) <= 0.5
+            return self.exact_edge == self.published
+        return self.exact_edge_kn is not None and self.exact_edge not in ("SERVICE", "LE5") and abs(
+            self.exact_edge_kn - float(self.published)
+        ) <= EXACT_EDGE_TOLERANCE_KN
+
+    @property
+    def band_worst_lower_by_kn(self) -> float | None:
+        """How much lower the band's worst case is than its edge value; None where they agree."""
+        if self.exact_edge_kn is None or self.exact_kn is None:
+            return None if self.exact == self.exact_edge else float("nan")
+        diff = self.exact_edge_kn - self.exact_kn
+        return diff if diff > SAME_CELL_KN or self.exact != self.exact_edge else None
 
 
 def _printed(cell: dict) -> str:
@@ -147,18 +167,20 @@ def compare_charts(validation_dir: Path = BUNDLED_DIR) -> list[ChartCellComparis
         rows = _read(validation_dir / f"limit_speed_{vessel}.csv")
         hull = Hull(float(p["Lpp_m"]), float(p["B_m"]), float(p["beta_deg"]))
         seats = [SeatRow(float(r["ss"]), r["seat_row"]) for r in rows]
+        service = float(p["service_speed_kn"])
         charts = {
-            mode: build_chart(hull, seats, float(p["service_speed_kn"]), mode=mode).as_dict()
-            for mode in ("jci2014", "exact")
+            "jci2014": build_chart(hull, seats, service, mode="jci2014").as_dict(),
+            "exact": build_chart(hull, seats, service).as_dict(),
+            "exact_edge": build_chart(hull, seats, service, band_rule="upper_edge").as_dict(),
         }
         for i, row in enumerate(rows):
             for j, band in enumerate(BANDS_M):
-                cj = charts["jci2014"]["rows"][i]["cells"][j]
-                cx = charts["exact"]["rows"][i]["cells"][j]
+                cj, cx, ce = (charts[key]["rows"][i]["cells"][j] for key in ("jci2014", "exact", "exact_edge"))
                 out.append(
                     ChartCellComparison(
                         vessel, row["seat_row"], float(row["ss"]), band, row[f"Hw_{band}"],
                         _printed(cj), _printed(cx), cj["speed_exact_kn"], cx["speed_exact_kn"],
+                        _printed(ce), ce["speed_exact_kn"], cx["worst_hs_m"],
                     )
                 )
     return out
@@ -200,21 +222,40 @@ def markdown_tables(validation_dir: Path = BUNDLED_DIR) -> str:
     lines = []
     n_limit = sum(1 for c in cells if c.published not in ("SERVICE", "LE5"))
     digit = sum(c.jci2014_matches_digit for c in cells)
-    within = sum(c.exact_within_half_knot for c in cells)
-    worst = max(abs(c.exact_kn - float(c.published)) for c in cells if c.published not in ("SERVICE", "LE5"))
+    within = sum(c.exact_edge_within_tolerance for c in cells)
+    worst = max(abs(c.exact_edge_kn - float(c.published)) for c in cells if c.published not in ("SERVICE", "LE5"))
+    differing = [c for c in cells if c.band_worst_lower_by_kn is not None]
     lines += [
         f"Published chart cells: {len(cells)} ({n_limit} with a speed). JCI-2014 mode prints the published "
-        f"value in {digit}/{len(cells)} cells (every cell within 0.1 kn); exact mode is within 0.5 kn with the "
-        f"same status in {within}/{len(cells)} (largest difference {worst:.2f} kn).",
+        f"value in {digit}/{len(cells)} cells (every cell within 0.1 kn); exact mode at the band's edge (the "
+        f"published procedure, exact roots) is within {EXACT_EDGE_TOLERANCE_KN} kn with the same status in "
+        f"{within}/{len(cells)} (largest difference {worst:.2f} kn). The exact-mode chart takes each band's worst "
+        f"case (rule R1), lower than the edge value in {len(differing)} cells (listed below the table).",
         "",
-        "| vessel | row | ss | band m | published | JCI-2014 mode | exact mode |",
-        "|---|---|---|---|---|---|---|",
+        "| vessel | row | ss | band m | published | JCI-2014 mode | exact, edge | exact, band worst |",
+        "|---|---|---|---|---|---|---|---|",
     ]
+
+    def shown(code: str, kn: float | None) -> str:
+        return code if code in ("SERVICE", "LE5") else f"{kn:.2f}"
+
     for c in cells:
         mark = "" if c.jci2014_matches_digit else " ≠"
-        exact = c.exact if c.exact in ("SERVICE", "LE5") else f"{c.exact_kn:.2f}"
         lines.append(
-            f"| {c.vessel} | {c.seat_row} | {c.ss:.1f} | {c.band_m:.1f} | {c.published} | {c.jci2014}{mark} | {exact} |"
+            f"| {c.vessel} | {c.seat_row} | {c.ss:.1f} | {c.band_m:.1f} | {c.published} | {c.jci2014}{mark} | "
+            f"{shown(c.exact_edge, c.exact_edge_kn)} | {shown(c.exact, c.exact_kn)} |"
+        )
+    lines += [
+        "",
+        "Cells where the band's worst case is below its edge value (exact mode):",
+        "",
+        "| vessel | row | band m | edge | band worst | at H1/3 m | lower by kn |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in differing:
+        lines.append(
+            f"| {c.vessel} | {c.seat_row} | {c.band_m:.1f} | {shown(c.exact_edge, c.exact_edge_kn)} | "
+            f"{shown(c.exact, c.exact_kn)} | {_fmt(c.worst_hs_m)} | {c.band_worst_lower_by_kn:.2f} |"
         )
     lines += [
         "",
@@ -259,6 +300,41 @@ ERRATA: tuple[Erratum, ...] = (
 )
 
 
+def numbers_markdown() -> str:
+    """docs/method.md's table of the numbers the code uses, from the code's own constants (rule R8)."""
+    from ..method import chart, constants as k, domain, impact, inverse, roots
+    from ..method.envelope import LIMITS
+
+    lim = {code: LIMITS[code] for code in LIMITS}
+    low, high = domain.DEADRISE_DOMAIN_DEG
+    rows = [
+        ("Limit speed, exact mode: scan step", f"{inverse.SPEED_SCAN_STEP_KN:g} kn (at most; the scan divides 0 – service speed evenly)"),
+        ("Limit speed, exact mode: refinement", f"Illinois false position, up to {roots.ILLINOIS_STEPS} steps, then at most "
+         f"{roots.BISECTION_STEPS} bisections; converged when the bracket is within {inverse.SPEED_REL_TOLERANCE:g} of the speed "
+         f"(relative) or the residual within {roots.ROOT_TOLERANCE:g} G"),
+        ("Limit speed, JCI-2014 mode: grid", f"every {inverse.JCI_GRID_STEP_KN:g} kn, linear interpolation"),
+        ("Band worst case (R1): samples per band", f"{chart.BAND_SAMPLES} evenly spaced up to the edge, plus the previous edge; "
+         f"screened on a {inverse.SCREEN_SCAN_STEPS}-step speed scan, then the lowest and the parabola's vertex solved exactly"),
+        ("Band worst case (R1): tolerance", f"no height in the band gives a limit more than {chart.BAND_TOLERANCE_KN:g} kn lower (test)"),
+        ("Limit wave height: scan", f"{inverse.HS_SCAN_STEP_M:g} m steps up to {inverse.HS_SEARCH_MAX_M:g} m, then the same refinement "
+         f"to {roots.ROOT_TOLERANCE:g} G / {roots.X_TOLERANCE:g} m relative"),
+        ("Seat impact: flight scan", f"{impact._SCAN_POINTS} points (quadratically spaced), roots to {impact._TOLERANCE:g}"),
+        ("Seat impact: danger line", f"impact faster than {impact.DANGER_IMPACT_MPS:g} m/s"),
+        ("Seat impact: model range (R3)", f"accelerations up to {impact.IMPACT_ACCEL_MAX_G:g} G, separations up to "
+         f"{impact.IMPACT_SEPARATION_MAX_M:g} m"),
+        ("Method domain (R5): deadrise", f"{low:g}–{high:g}° (the API's bound)"),
+        ("Sea physics (R4): breaking limit", f"H/λ ≤ 1/{1 / k.BREAKING_STEEPNESS:g}, λ = g·T1²/2π = {k.DEEP_WATER_WAVELENGTH_PER_T1_SQ:.4f}·T1² m"),
+        ("Sea physics (R4): steep_sea above", f"H/λ = {k.TIED_SEA_STEEPNESS:.5f} (1/{1 / k.TIED_SEA_STEEPNESS:.2f}: T1 < {k.TIED_SEA_T1_PER_SQRT_H:g}·√H)"),
+        ("Envelope (flagged)", f"Lpp {lim['lpp_m'].low:g}–{lim['lpp_m'].high:g} m, Lpp/B {lim['lpp_over_b'].low:g}–{lim['lpp_over_b'].high:g}, "
+         f"β {lim['deadrise_deg'].low:g}–{lim['deadrise_deg'].high:g}°, U ≤ {lim['speed_kn'].high:g} kn, "
+         f"H1/3 ≤ {lim['hs_m'].high:g} m, T1 ≤ {lim['t1_s'].high:g} s, λ ≤ {lim['wavelength_m'].high:g} m, "
+         f"Fn ≤ {lim['froude_extrapolated'].high:g}"),
+        ("Published charts: exact mode at the edge", f"within {EXACT_EDGE_TOLERANCE_KN:g} kn of every printed cell (test)"),
+    ]
+    lines = ["| what | value in the code |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
+    return "\n".join(lines) + "\n"
+
+
 def errata_markdown() -> str:
     lines = ["| # | where | printed | what the engine uses |", "|---|---|---|---|"]
     lines += [f"| {i} | {e.where} | {e.printed} | {e.used} |" for i, e in enumerate(ERRATA, start=1)]
@@ -287,7 +363,8 @@ def markdown_report(validation_dir: Path = BUNDLED_DIR) -> str:
     return "\n".join([
         "# Validation: every published number against the engine",
         "",
-        "Generated by `make docs` from `shared/validation/` by the same code as the app's /validation page "
+        "Generated by `make docs` from the published numbers (bundled in `backend/safespeed/validation/data/`) by "
+        "the same code as the app's /validation page "
         "(`backend/safespeed/validation/compare.py`). Engine: the JCI 2014 simplified method as described in "
         "`docs/method.md`.",
         "",
@@ -316,7 +393,9 @@ def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
         "charts": [
             {"vessel": c.vessel, "seat_row": c.seat_row, "ss": c.ss, "band_m": c.band_m, "published": c.published,
              "jci2014": c.jci2014, "exact": c.exact, "jci2014_kn": c.jci2014_kn, "exact_kn": c.exact_kn,
-             "jci2014_matches": c.jci2014_matches_digit, "exact_within_0_5_kn": c.exact_within_half_knot}
+             "exact_edge": c.exact_edge, "exact_edge_kn": c.exact_edge_kn, "worst_hs_m": c.worst_hs_m,
+             "band_worst_lower_by_kn": c.band_worst_lower_by_kn,
+             "jci2014_matches": c.jci2014_matches_digit, "exact_within_tolerance": c.exact_edge_within_tolerance}
             for c in cells
         ],
         "impact": [
@@ -328,7 +407,9 @@ def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
         "summary": {
             "chart_cells": len(cells),
             "jci2014_matches": sum(c.jci2014_matches_digit for c in cells),
-            "exact_within_0_5_kn": sum(c.exact_within_half_knot for c in cells),
+            "exact_tolerance_kn": EXACT_EDGE_TOLERANCE_KN,
+            "exact_within_tolerance": sum(c.exact_edge_within_tolerance for c in cells),
+            "band_worst_differs": sum(c.band_worst_lower_by_kn is not None for c in cells),
             "case_values": sum(c.computed is not None for c in cases),
         },
     }
