@@ -22,6 +22,7 @@ BODIES = {
     ("POST", "/api/v1/submissions/{submission_id}/reject"): {"comment": "hijacked"},
     ("POST", "/api/v1/approvals/{number}/revoke"): {"reason": "hijacked"},
     ("POST", "/api/v1/vessels/{vessel_id}/routes"): {"name": "hijacked", "length_km": 10.0},
+    ("PATCH", "/api/v1/users/{user_id}"): {"active": False},
 }
 NOT_FOUND_NUMBER = "JCI-1999-999999"
 
