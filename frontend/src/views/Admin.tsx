@@ -1,9 +1,10 @@
-// Organisation admin: users and API tokens (a new token is shown once).
+// Organisation admin: users, API tokens (a new token is shown once) and webhooks.
 import { useEffect, useMemo, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { Banner, Field, TextInput, type FieldErrors } from "../components/fields";
 import { fieldErrorsOf } from "../fieldErrors";
 import { t, useLang, type MsgKey } from "../i18n";
+import { Webhooks } from "../components/Webhooks";
 import type { Me, Page, Role, Token, User } from "../types";
 import { setTimeZone, timeZone } from "../time";
 import { failureText, formatDate } from "./VesselEditor";
@@ -269,6 +270,7 @@ export function Admin({ me }: { me: Me }) {
           </button>
         </form>
       </section>
+      <Webhooks />
     </div>
   );
 }
