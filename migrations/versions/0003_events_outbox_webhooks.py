@@ -1,14 +1,14 @@
 """events out: the outbox (events, with the counter of their positions), webhook endpoints and deliveries
 
 Revision ID: 0003_events
-Revises: 0003_ux
+Revises: 0003_security
 """
 from alembic import op
 import sqlalchemy as sa
 
 
 revision = '0003_events'
-down_revision = '0003_ux'
+down_revision = '0003_security'
 branch_labels = None
 depends_on = None
 
