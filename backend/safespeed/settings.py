@@ -49,6 +49,14 @@ class Settings(BaseSettings):
     """Proxies trusted for X-Forwarded-Proto/-For (comma-separated IPs/CIDRs, "*" = any; empty = none)."""
     demo_password: str | None = None
 
+    forecast_max_age_h: float = Field(default=12.0, gt=0)
+    """A forecast issued longer ago than this is refused, never used (upload and planner alike)."""
+    forecast_grib2_dir: Path | None = None
+    """GRIB2 drop directory: an organisation's files go in <dir>/<organisation id>/. None: uploads only."""
+    forecast_open_meteo_url: str | None = None
+    """Base URL of an Open-Meteo Marine service (…/v1/marine is appended). None: no forecast is fetched."""
+    forecast_fetch_timeout_s: float = Field(default=10.0, gt=0)
+
     @model_validator(mode="after")
     def _refuse_default_secret(self) -> "Settings":
         if self.environment != "development" and self.secret_key == DEVELOPMENT_SECRET_KEY:

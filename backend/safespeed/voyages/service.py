@@ -25,6 +25,9 @@ def route_view(route: VoyageRoute) -> dict[str, Any]:
         "name": route.name,
         "length_km": route.length_km,
         "band_periods": json.loads(route.band_periods_json),
+        "waypoints": [{"lat": lat, "lon": lon} for lat, lon in json.loads(route.waypoints_json or "[]")],
+        "timetable": json.loads(route.timetable_json or "[]"),
+        "timezone": route.timezone or "Asia/Tokyo",
         "created_at": route.created_at,
     }
 
@@ -51,6 +54,9 @@ def create_route(db: Session, principal: Principal, vessel: Vessel, body: RouteI
         name=body.name,
         length_km=body.length_km,
         band_periods_json=json.dumps([p.model_dump() for p in body.band_periods]),
+        waypoints_json=json.dumps([[w.lat, w.lon] for w in body.waypoints]),
+        timetable_json=json.dumps(body.timetable),
+        timezone=body.timezone,
         created_by=principal.actor,
     )
     db.add(route)

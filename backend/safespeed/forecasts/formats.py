@@ -1,0 +1,405 @@
+"""Reading forecasts: JMA-style GPV GRIB2 (decoded with ecCodes), Open-Meteo Marine JSON and plain CSV,
+each sampled along a route's points into a RouteForecast. Nothing here touches the web or a database.
+
+Which period is the method's T1 (docs/method.md, "Forecasts"): the forecast's mean period. GRIB2 gives
+several; the first present of MEAN_PERIOD_PARAMETERS is taken, the m0/m1 mean period first because that
+is the definition of the tank tests' T1. A peak period alone is refused."""
+
+from __future__ import annotations
+
+import csv
+import datetime as dt
+import io
+import json
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+from .geo import RoutePoint, distance_km
+from .series import FORMATS, Format, ForecastError, PointSeries, RouteForecast, check_values
+
+# GRIB2 code table 4.2, discipline 10 (oceanographic), category 0 (waves).
+HS_PARAMETER = 3
+"""Significant height of combined wind waves and swell (swh)."""
+MEAN_PERIOD_PARAMETERS: tuple[tuple[int, str], ...] = (
+    (25, "mp1"),   # mean period from the first moment, m0/m1: the method's T1 by definition
+    (15, "mwp"),   # mean wave period
+    (28, "mp2"),   # mean zero-crossing period
+    (11, "perpw"),  # primary wave mean period (JMA's wave GPV period)
+)
+PEAK_PERIOD_PARAMETER = 34
+DIRECTION_PARAMETERS: tuple[int, ...] = (14, 10)
+"""Direction of combined wind waves and swell, else the primary wave direction (both: coming from)."""
+COAST_SEARCH_CELLS = 1
+"""A route point whose grid cell is all land takes the worst sea node within this many cells more."""
+OPEN_METEO_MAX_OFFSET_KM = 30.0
+"""An Open-Meteo point answers for the model cell nearest the asked place (~0.25° at worst), so its
+position may lie this far from the route, no farther."""
+MAX_FILE_BYTES = 50_000_000
+
+
+def detect_format(data: bytes) -> Format:
+    if data[:4] == b"GRIB":
+        return "gpv_grib2"
+    head = data.lstrip()[:1]
+    if head in (b"{", b"["):
+        return "open_meteo"
+    if not data.strip():
+        raise ForecastError("file", "the file is empty", "a GRIB2, Open-Meteo JSON or CSV forecast")
+    return "csv"
+
+
+def parse_forecast(data: bytes, source: str, points: Sequence[RoutePoint], *, issued_at: dt.datetime | None = None,
+                   fmt: Format | None = None) -> RouteForecast:
+    """The forecast in `data` (format detected unless given) along the route's sampled points (none: a
+    route known only by its length, for which only a forecast for one place will do)."""
+    if len(data) > MAX_FILE_BYTES:
+        raise ForecastError("file", "the forecast file is too large", f"at most {MAX_FILE_BYTES} bytes")
+    fmt = fmt or detect_format(data)
+    if fmt not in FORMATS:
+        raise ForecastError("format", f"unknown forecast format {fmt!r}", ", ".join(FORMATS))
+    if fmt == "gpv_grib2":
+        forecast = parse_grib2(data, source, points)
+        if issued_at is not None and issued_at != forecast.issued_at:
+            raise ForecastError("issued_at", "a GRIB2 forecast carries its own reference time; issued_at differs",
+                                forecast.issued_at.isoformat())
+        return forecast
+    if issued_at is None:
+        raise ForecastError("issued_at", f"a {fmt} forecast needs its issue time",
+                            "issued_at (ISO 8601 with offset), or '# issued_at: …' in a CSV")
+    if fmt == "open_meteo":
+        return parse_open_meteo(data, source, points, issued_at)
+    return parse_csv(data, source, issued_at)
+
+
+def aware(moment: dt.datetime, field: str) -> dt.datetime:
+    if moment.tzinfo is None:
+        raise ForecastError(field, f"{field} {moment.isoformat()} has no UTC offset", "ISO 8601 with Z or ±hh:mm")
+    return moment.astimezone(dt.timezone.utc)
+
+
+def _iso(text: str, field: str, where: str | None = None) -> dt.datetime:
+    where = where or field
+    try:
+        moment = dt.datetime.fromisoformat(text.strip())
+    except ValueError:
+        raise ForecastError(field, f"{where}: {text!r} is not a date and time", "ISO 8601, e.g. 2026-12-16T06:00+09:00") from None
+    if moment.tzinfo is None:
+        raise ForecastError(field, f"{where}: {text!r} has no UTC offset", "ISO 8601 with Z or ±hh:mm")
+    return moment.astimezone(dt.timezone.utc)
+
+
+def _increasing(times: list[dt.datetime], where: str) -> None:
+    if not times:
+        raise ForecastError("file", f"{where}: no forecast times", "at least two forecast times")
+    if len(times) < 2:
+        raise ForecastError("file", f"{where}: one forecast time only", "at least two forecast times")
+    for a, b in zip(times, times[1:]):
+        if b <= a:
+            raise ForecastError("file", f"{where}: times not increasing at {b.isoformat()}", "strictly increasing times")
+
+
+# --- CSV ---------------------------------------------------------------------------------------------
+
+CSV_COLUMNS = {
+    "time": ("time", "datetime", "valid_time"),
+    "hs_m": ("hs_m", "h1/3", "h13", "hs", "h1/3_m", "wave_height"),
+    "t1_s": ("t1_s", "t1", "wave_period", "mean_period_s"),
+    "dir_deg": ("dir_deg", "direction", "wave_direction", "direction_deg"),
+}
+
+
+def issued_from_csv(data: bytes) -> dt.datetime | None:
+    """`# issued_at: 2026-12-16T06:00+09:00` on a comment line before the header, if there is one."""
+    for line in _text(data).splitlines():
+        stripped = line.strip()
+        if not stripped.startswith("#"):
+            break
+        key, _, value = stripped.lstrip("#").partition(":")
+        if key.strip().lower() == "issued_at" and value.strip():
+            return _iso(value, "issued_at")
+    return None
+
+
+def _text(data: bytes) -> str:
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise ForecastError("file", "the CSV is not UTF-8 text", "UTF-8 CSV with a header row") from None
+
+
+def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast:
+    """time, H1/3 [m], T1 [s][, direction from, degrees]: one place's forecast, taken for the whole route."""
+    lines = [line for line in _text(data).splitlines() if line.strip() and not line.lstrip().startswith("#")]
+    reader = csv.reader(lines)
+    header = [h.strip().lower() for h in next(reader, [])]
+    index: dict[str, int] = {}
+    for name, spellings in CSV_COLUMNS.items():
+        found = [i for i, h in enumerate(header) if h in spellings]
+        if found:
+            index[name] = found[0]
+        elif name != "dir_deg":
+            raise ForecastError("file", f"the CSV has no {name} column", f"a header naming {', '.join(spellings)}")
+    times, hs, t1, dirs = [], [], [], []
+    for number, row in enumerate(reader, start=2):
+        if len(row) < len(header):
+            raise ForecastError("file", f"CSV line {number}: {len(row)} of {len(header)} columns", "every column on every line")
+        times.append(_iso(row[index["time"]], "file", f"CSV line {number} time"))
+        try:
+            hs.append(float(row[index["hs_m"]]))
+            t1.append(float(row[index["t1_s"]]))
+            raw_dir = row[index["dir_deg"]].strip() if "dir_deg" in index else ""
+            dirs.append(float(raw_dir) % 360.0 if raw_dir else None)
+        except ValueError:
+            raise ForecastError("file", f"CSV line {number}: a value is not a number", "numbers for H1/3, T1, direction") from None
+        check_values(hs[-1:], t1[-1:], f"CSV line {number}")
+    _increasing(times, "CSV")
+    return RouteForecast("csv", source, aware(issued_at, "issued_at"), [PointSeries(times, hs, t1, dirs)])
+
+
+# --- Open-Meteo Marine JSON --------------------------------------------------------------------------
+
+
+def _number_list(values: Any, where: str, name: str, length: int, required: bool) -> list[float | None]:
+    if values is None and not required:
+        return [None] * length
+    if not isinstance(values, list) or len(values) != length:
+        raise ForecastError("file", f"{where}: hourly.{name} is not a list as long as hourly.time", "parallel arrays")
+    out: list[float | None] = []
+    for v in values:
+        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
+            raise ForecastError("file", f"{where}: hourly.{name} holds {v!r}", "numbers or null")
+        out.append(None if v is None else float(v))
+    return out
+
+
+def open_meteo_series(response: Any, where: str) -> PointSeries:
+    """One Open-Meteo Marine response (one point): hourly.time in the response's utc_offset_seconds."""
+    if not isinstance(response, dict) or not isinstance(response.get("hourly"), dict):
+        raise ForecastError("file", f"{where}: no hourly block", "an Open-Meteo Marine response with hourly arrays")
+    if response.get("error"):
+        raise ForecastError("file", f"{where}: the provider answered an error: {str(response.get('reason'))[:200]}")
+    hourly, units = response["hourly"], response.get("hourly_units") or {}
+    for name, unit in (("wave_height", "m"), ("wave_period", "s")):
+        if name in units and units[name] != unit:
+            raise ForecastError("file", f"{where}: hourly.{name} is in {units[name]!r}", unit)
+    lat, lon = response.get("latitude"), response.get("longitude")
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (lat, lon)):
+        raise ForecastError("file", f"{where}: no latitude/longitude", "the response's latitude and longitude")
+    offset = response.get("utc_offset_seconds", 0)
+    if not isinstance(offset, int) or abs(offset) > 14 * 3600:
+        raise ForecastError("file", f"{where}: utc_offset_seconds {offset!r}", "whole seconds within ±14 h")
+    zone = dt.timezone(dt.timedelta(seconds=offset))
+    raw_times = hourly.get("time")
+    if not isinstance(raw_times, list) or not all(isinstance(t, str) for t in raw_times):
+        raise ForecastError("file", f"{where}: hourly.time is not a list of times", "ISO 8601 times")
+    try:
+        times = [dt.datetime.fromisoformat(t).replace(tzinfo=zone).astimezone(dt.timezone.utc) if dt.datetime.fromisoformat(t).tzinfo is None
+                 else dt.datetime.fromisoformat(t).astimezone(dt.timezone.utc) for t in raw_times]
+    except ValueError:
+        raise ForecastError("file", f"{where}: hourly.time holds a value that is no time", "ISO 8601 times") from None
+    _increasing(times, where)
+    n = len(times)
+    hs = _number_list(hourly.get("wave_height"), where, "wave_height", n, True)
+    t1 = _number_list(hourly.get("wave_period"), where, "wave_period", n, True)
+    dirs = [None if d is None else d % 360.0 for d in _number_list(hourly.get("wave_direction"), where, "wave_direction", n, False)]
+    check_values(hs, t1, where)
+    return PointSeries(times, hs, t1, dirs, float(lat), float(lon))
+
+
+def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], issued_at: dt.datetime) -> RouteForecast:
+    """A response, or a list of responses (one per point). A route with waypoints: each response is
+    placed at the nearest route point (at most OPEN_METEO_MAX_OFFSET_KM away); a route known only by
+    its length takes a single response for the whole route."""
+    try:
+        document = json.loads(data)
+    except (ValueError, UnicodeDecodeError):
+        raise ForecastError("file", "the file is not valid JSON", "Open-Meteo Marine JSON") from None
+    responses = document if isinstance(document, list) else [document]
+    if not responses:
+        raise ForecastError("file", "an empty list of responses", "at least one Open-Meteo response")
+    series = [open_meteo_series(r, f"response {i + 1}") for i, r in enumerate(responses)]
+    if not points:
+        if len(series) != 1:
+            raise ForecastError("file", f"{len(series)} points for a route without waypoints",
+                                "one point, or waypoints on the route")
+        s = series[0]
+        return RouteForecast("open_meteo", source, aware(issued_at, "issued_at"),
+                             [PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon)])
+    placed = []
+    for i, s in enumerate(series):
+        nearest = min(points, key=lambda p: distance_km(p.lat, p.lon, s.lat, s.lon))
+        off = distance_km(nearest.lat, nearest.lon, s.lat, s.lon)
+        if off > OPEN_METEO_MAX_OFFSET_KM:
+            raise ForecastError("file", f"response {i + 1} at {s.lat:.4f}, {s.lon:.4f} is {off:.0f} km from the route",
+                                f"points within {OPEN_METEO_MAX_OFFSET_KM:g} km of the route")
+        placed.append(PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon, nearest.along_km, nearest.course_deg))
+    return RouteForecast("open_meteo", source, aware(issued_at, "issued_at"), placed)
+
+
+# --- GRIB2 -------------------------------------------------------------------------------------------
+
+
+def _grib_messages(data: bytes) -> list[bytes]:
+    """The file's GRIB messages (section 0 carries each one's length); edition 2 only."""
+    messages, at = [], 0
+    while True:
+        start = data.find(b"GRIB", at)
+        if start < 0:
+            break
+        if len(data) < start + 16:
+            raise ForecastError("file", "the GRIB file is cut short", "whole GRIB2 messages")
+        edition = data[start + 7]
+        if edition != 2:
+            raise ForecastError("file", f"GRIB edition {edition} at byte {start}", "GRIB edition 2")
+        length = int.from_bytes(data[start + 8:start + 16], "big")
+        if length < 16 or start + length > len(data) or data[start + length - 4:start + length] != b"7777":
+            raise ForecastError("file", f"the GRIB2 message at byte {start} is cut short or damaged", "whole GRIB2 messages")
+        messages.append(data[start:start + length])
+        at = start + length
+    if not messages:
+        raise ForecastError("file", "no GRIB2 message in the file", "GRIB2")
+    return messages
+
+
+class _Field:
+    """One GRIB2 field on a regular lat/lon grid, in ascending latitude and longitude."""
+
+    def __init__(self, handle: Any, ec: Any, where: str) -> None:
+        get = ec.codes_get
+        grid = get(handle, "gridType")
+        if grid != "regular_ll":
+            raise ForecastError("file", f"{where}: grid {grid!r}", "a regular latitude/longitude grid (regular_ll)")
+        if get(handle, "jPointsAreConsecutive") or get(handle, "iScansNegatively"):
+            raise ForecastError("file", f"{where}: an unsupported scanning mode", "rows of increasing longitude")
+        ni, nj = get(handle, "Ni"), get(handle, "Nj")
+        if ni < 2 or nj < 2:
+            raise ForecastError("file", f"{where}: a {ni}×{nj} grid", "at least 2×2 grid points")
+        values = np.asarray(ec.codes_get_values(handle), dtype=float).reshape(nj, ni)
+        if get(handle, "bitmapPresent"):
+            values[values == get(handle, "missingValue")] = np.nan
+        lat0, lat1 = get(handle, "latitudeOfFirstGridPointInDegrees"), get(handle, "latitudeOfLastGridPointInDegrees")
+        lon0, lon1 = get(handle, "longitudeOfFirstGridPointInDegrees"), get(handle, "longitudeOfLastGridPointInDegrees")
+        if lon1 < lon0:
+            lon1 += 360.0
+        lats, lons = np.linspace(lat0, lat1, nj), np.linspace(lon0, lon1, ni)
+        if lats[0] > lats[-1]:
+            lats, values = lats[::-1], values[::-1]
+        self.lats, self.lons, self.values = lats, lons, values
+        self.grid_key = (ni, nj, round(lat0, 6), round(lat1, 6), round(lon0, 6), round(lon1, 6))
+
+
+def _cell(lats: np.ndarray, lons: np.ndarray, lat: float, lon: float) -> tuple[int, int, float, float] | None:
+    lon = lons[0] + (lon - lons[0]) % 360.0
+    if not (lats[0] <= lat <= lats[-1] and lons[0] <= lon <= lons[-1]):
+        return None
+    j = min(int(np.searchsorted(lats, lat, side="right")) - 1, len(lats) - 2)
+    i = min(int(np.searchsorted(lons, lon, side="right")) - 1, len(lons) - 2)
+    return j, i, (lat - lats[j]) / (lats[j + 1] - lats[j]), (lon - lons[i]) / (lons[i + 1] - lons[i])
+
+
+def sample_grid(lats: np.ndarray, lons: np.ndarray, hs: np.ndarray, others: Sequence[np.ndarray], lat: float,
+                lon: float, where: str) -> tuple[float, list[float], list[str]]:
+    """H1/3 (and the other fields, paired with it) at one place. All four surrounding nodes at sea:
+    bilinear. Some on land (missing): the highest H1/3 of the sea nodes, with that node's other
+    values (never an average with land, which would understate the sea at the coast), flagged
+    `coastal_sample`. All four on land: the highest of the sea nodes one cell further out, flagged;
+    none there either: refused (the point is on land for this grid)."""
+    cell = _cell(lats, lons, lat, lon)
+    if cell is None:
+        raise ForecastError("waypoints", f"{where} ({lat:.4f}, {lon:.4f}) is outside the forecast grid",
+                            f"latitude {lats[0]:g}..{lats[-1]:g}, longitude {lons[0]:g}..{lons[-1]:g}")
+    j, i, fy, fx = cell
+    block = hs[j:j + 2, i:i + 2]
+    if not np.isnan(block).any():
+        w = np.array([[(1 - fy) * (1 - fx), (1 - fy) * fx], [fy * (1 - fx), fy * fx]])
+        return float((w * block).sum()), [float((w * o[j:j + 2, i:i + 2]).sum()) for o in others], []
+    for ring in range(COAST_SEARCH_CELLS + 1):
+        j0, j1 = max(j - ring, 0), min(j + 2 + ring, len(lats))
+        i0, i1 = max(i - ring, 0), min(i + 2 + ring, len(lons))
+        near = hs[j0:j1, i0:i1]
+        if not np.isnan(near).all():
+            jj, ii = np.unravel_index(int(np.nanargmax(near)), near.shape)
+            return float(near[jj, ii]), [float(o[j0 + jj, i0 + ii]) for o in others], ["coastal_sample"]
+    raise ForecastError("waypoints", f"{where} ({lat:.4f}, {lon:.4f}) is on land for the forecast grid",
+                        "waypoints at sea, within one grid cell of a sea node")
+
+
+def parse_grib2(data: bytes, source: str, points: Sequence[RoutePoint]) -> RouteForecast:
+    """H1/3 and the mean period (and direction, if present) of every forecast step, sampled at the
+    route's points. Needs waypoints: a grid says nothing about a route known only by its length."""
+    import eccodes as ec  # imported here: the library loads only when a GRIB2 file is read
+
+    if not points:
+        raise ForecastError("waypoints", "a GRIB2 forecast needs the route's waypoints", "a route with 2 to 200 waypoints")
+    fields: dict[tuple[int, dt.datetime], _Field] = {}
+    references: set[dt.datetime] = set()
+    grids: set[tuple] = set()
+    for number, message in enumerate(_grib_messages(data), start=1):
+        where = f"GRIB2 message {number}"
+        try:
+            handle = ec.codes_new_from_message(message)
+        except Exception as exc:  # noqa: BLE001 - ecCodes raises its own family; any is a bad file
+            raise ForecastError("file", f"{where} cannot be decoded: {str(exc)[:200]}", "valid GRIB2") from None
+        try:
+            if (ec.codes_get(handle, "discipline"), ec.codes_get(handle, "parameterCategory")) != (10, 0):
+                continue
+            parameter = ec.codes_get(handle, "parameterNumber")
+            if parameter not in (HS_PARAMETER, PEAK_PERIOD_PARAMETER, *DIRECTION_PARAMETERS,
+                                 *(p for p, _ in MEAN_PERIOD_PARAMETERS)):
+                continue
+            references.add(_grib_time(ec.codes_get(handle, "dataDate"), ec.codes_get(handle, "dataTime")))
+            valid = _grib_time(ec.codes_get(handle, "validityDate"), ec.codes_get(handle, "validityTime"))
+            field = _Field(handle, ec, where)
+        except ForecastError:
+            raise
+        except Exception as exc:  # noqa: BLE001
+            raise ForecastError("file", f"{where}: {str(exc)[:200]}", "valid GRIB2") from None
+        finally:
+            ec.codes_release(handle)
+        if (parameter, valid) in fields:
+            raise ForecastError("file", f"{where}: a second field {parameter} for {valid.isoformat()}", "one field per parameter and time")
+        fields[(parameter, valid)] = field
+        grids.add(field.grid_key)
+    hs_times = sorted(t for p, t in fields if p == HS_PARAMETER)
+    if not hs_times:
+        raise ForecastError("file", "no significant wave height (GRIB2 10/0/3) in the file", "a GRIB2 wave forecast with swh")
+    if len(references) > 1:
+        raise ForecastError("file", "fields from more than one model run", "one reference time in a file")
+    if len(grids) > 1:
+        raise ForecastError("file", "fields on different grids", "one grid for every field")
+    period = next((p for p, _ in MEAN_PERIOD_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
+    if period is None:
+        peak = all((PEAK_PERIOD_PARAMETER, t) in fields for t in hs_times)
+        raise ForecastError("file", "no mean wave period at every step" + (" (a peak period is not the method's T1)" if peak else ""),
+                            "one of GRIB2 10/0/" + ", 10/0/".join(str(p) for p, _ in MEAN_PERIOD_PARAMETERS))
+    direction = next((p for p in DIRECTION_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
+    _increasing(hs_times, "GRIB2")
+    grid = fields[(HS_PARAMETER, hs_times[0])]
+    hs_stack = np.stack([fields[(HS_PARAMETER, t)].values for t in hs_times])
+    t1_stack = np.stack([fields[(period, t)].values for t in hs_times])
+    dir_stack = None if direction is None else np.stack([fields[(direction, t)].values for t in hs_times])
+    out = []
+    for n, point in enumerate(points):
+        where = f"route point {n + 1}"
+        hs, t1, dirs, flags = [], [], [], set()
+        for k in range(len(hs_times)):
+            others = [t1_stack[k]] + ([] if dir_stack is None else [_unit(dir_stack[k], np.sin), _unit(dir_stack[k], np.cos)])
+            h, rest, f = sample_grid(grid.lats, grid.lons, hs_stack[k], others, point.lat, point.lon, where)
+            hs.append(h)
+            t1.append(None if math.isnan(rest[0]) else rest[0])
+            dirs.append(None if dir_stack is None or any(math.isnan(v) for v in rest[1:]) else math.degrees(math.atan2(rest[1], rest[2])) % 360.0)
+            flags.update(f)
+        check_values(hs, t1, where)
+        out.append(PointSeries(hs_times, hs, t1, dirs, point.lat, point.lon, point.along_km, point.course_deg, sorted(flags)))
+    return RouteForecast("gpv_grib2", source, min(references), out)
+
+
+def _unit(directions_deg: np.ndarray, fn: Any) -> np.ndarray:
+    """Directions are averaged as unit vectors (so 350° and 10° give 0°, not 180°)."""
+    return fn(np.radians(directions_deg))
+
+
+def _grib_time(date: int, time: int) -> dt.datetime:
+    return dt.datetime(date // 10000, date // 100 % 100, date % 100, time // 100, time % 100, tzinfo=dt.timezone.utc)

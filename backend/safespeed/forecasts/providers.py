@@ -1,0 +1,63 @@
+"""Where an organisation's forecasts come from besides uploads: the newest GRIB2 file in its drop
+directory, or the Open-Meteo Marine service at the installation's configured base URL (one request per
+waypoint). Nothing is fetched unless that URL is configured."""
+
+from __future__ import annotations
+
+import json
+import urllib.parse
+import urllib.request
+from pathlib import Path
+from typing import Sequence
+
+from .formats import MAX_FILE_BYTES
+from .series import ForecastError
+
+GRIB2_SUFFIXES = (".grib2", ".grb2", ".bin")
+OPEN_METEO_HOURLY = "wave_height,wave_period,wave_direction"
+OPEN_METEO_MAX_RESPONSE_BYTES = 5_000_000
+FORECAST_DAYS = 3
+
+
+class ProviderUnavailable(Exception):
+    """The provider has nothing to give (no file, the service is down or answers an error)."""
+
+
+def newest_grib2(directory: Path, organisation: str) -> tuple[bytes, str]:
+    """The most recently modified GRIB2 file of the organisation's drop folder, and its name."""
+    folder = directory / organisation
+    files = [p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in GRIB2_SUFFIXES] if folder.is_dir() else []
+    if not files:
+        raise ProviderUnavailable(f"no GRIB2 file in the drop directory for organisation {organisation}")
+    newest = max(files, key=lambda p: (p.stat().st_mtime_ns, p.name))
+    if newest.stat().st_size > MAX_FILE_BYTES:
+        raise ForecastError("file", f"{newest.name} is too large", f"at most {MAX_FILE_BYTES} bytes")
+    return newest.read_bytes(), newest.name
+
+
+def open_meteo_url(base_url: str, lat: float, lon: float) -> str:
+    query = urllib.parse.urlencode({
+        "latitude": f"{lat:.5f}", "longitude": f"{lon:.5f}", "hourly": OPEN_METEO_HOURLY,
+        "timezone": "GMT", "forecast_days": FORECAST_DAYS, "cell_selection": "sea",
+    })
+    return f"{base_url.rstrip('/')}/v1/marine?{query}"
+
+
+def fetch_open_meteo(base_url: str, waypoints: Sequence[tuple[float, float]], timeout_s: float) -> bytes:
+    """One response per waypoint, as one JSON list (the upload format for several points)."""
+    responses = []
+    for lat, lon in waypoints:
+        url = open_meteo_url(base_url, lat, lon)
+        request = urllib.request.Request(url, headers={"Accept": "application/json"})
+        try:
+            with urllib.request.urlopen(request, timeout=timeout_s) as answer:  # noqa: S310 - the configured http(s) base URL
+                body = answer.read(OPEN_METEO_MAX_RESPONSE_BYTES + 1)
+        except OSError as exc:  # URLError, HTTPError, timeouts: the service is unavailable
+            raise ProviderUnavailable(f"the Open-Meteo service did not answer for {lat:.4f}, {lon:.4f}: {exc}") from None
+        if len(body) > OPEN_METEO_MAX_RESPONSE_BYTES:
+            raise ProviderUnavailable("the Open-Meteo answer is too large")
+        try:
+            responses.append(json.loads(body))
+        except ValueError:
+            raise ProviderUnavailable("the Open-Meteo service answered something that is not JSON") from None
+    return json.dumps(responses).encode()

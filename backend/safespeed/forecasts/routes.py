@@ -1,0 +1,128 @@
+from __future__ import annotations
+
+import datetime as dt
+import uuid
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Depends, File, Form, Query, UploadFile, status
+
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
+from ..problems import forbidden, invalid, not_found
+from ..vessels.deps import VisibleVessel
+from ..vessels.models import Vessel
+from ..vessels.service import require_editor
+from ..voyages import service as route_service
+from . import service
+from .planner import DEFAULT_HOURS, MAX_HOURS
+from .schemas import DeparturesOut, ForecastOut, ProviderIn, ProviderOut
+
+router = APIRouter(tags=["forecasts and departures"])
+
+
+def editable_vessel(vessel: VisibleVessel, principal: CurrentPrincipal) -> Vessel:
+    """The vessel, if this principal edits it: checked before the upload is read (authorisation first)."""
+    require_editor(principal, vessel)
+    return vessel
+
+
+EditableVessel = Annotated[Vessel, Depends(editable_vessel)]
+
+
+def _moment(value: str | None, field: str) -> dt.datetime | None:
+    if value is None or not value.strip():
+        return None
+    try:
+        moment = dt.datetime.fromisoformat(value.strip())
+    except ValueError:
+        raise invalid(field, f"{field} is not a date and time", "ISO 8601 with offset, e.g. 2026-12-16T06:00+09:00") from None
+    if moment.tzinfo is None:
+        raise invalid(field, f"{field} has no UTC offset", "ISO 8601 with Z or ±hh:mm")
+    if not 2000 <= moment.year <= 2100:
+        raise invalid(field, f"{field} is out of range", "a date and time in the years 2000 to 2100")
+    return moment.astimezone(dt.timezone.utc)
+
+
+@router.post("/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut,
+             status_code=status.HTTP_201_CREATED)
+async def upload_forecast(
+    route_id: uuid.UUID,
+    vessel: EditableVessel,
+    principal: CurrentPrincipal,
+    db: DbSession,
+    settings: AppSettings,
+    file: Annotated[UploadFile, File(description="GRIB2, Open-Meteo Marine JSON or CSV (format detected)")],
+    issued_at: Annotated[str | None, Form(description="the forecast's issue time (JSON and CSV; GRIB2 carries its own)")] = None,
+) -> Any:
+    """A forecast for the route, sampled along its waypoints and stored. Refused (422, nothing stored)
+    when malformed, when it does not cover the route, or when older than the configured age."""
+    data = await file.read()
+    moment = _moment(issued_at, "issued_at")
+    record = await _in_thread(service.upload_forecast, db, principal, vessel, route_id, data,
+                              file.filename or "forecast", moment, settings)
+    return service.forecast_view(record, settings, service.utcnow())
+
+
+async def _in_thread(fn, *args):
+    # The parse (ecCodes, numpy) and the database work are blocking: off the event loop.
+    import anyio.to_thread
+
+    return await anyio.to_thread.run_sync(lambda: fn(*args))
+
+
+@router.post("/vessels/{vessel_id}/routes/{route_id}/forecast/fetch", response_model=ForecastOut,
+             status_code=status.HTTP_201_CREATED)
+def fetch_forecast(route_id: uuid.UUID, vessel: EditableVessel, principal: CurrentPrincipal, db: DbSession,
+                   settings: AppSettings) -> Any:
+    """The route's forecast from the organisation's provider (GRIB2 drop directory, Open-Meteo), stored."""
+    record = service.pull_forecast(db, principal, vessel, route_id, settings)
+    return service.forecast_view(record, settings, service.utcnow())
+
+
+@router.get("/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut)
+def get_forecast(route_id: uuid.UUID, vessel: VisibleVessel, db: DbSession, settings: AppSettings) -> Any:
+    """The route's newest forecast: its source, issue time and age (stale says whether it is still used)."""
+    record = service.latest_forecast(db, route_service.route_of(db, vessel, route_id))
+    if record is None:
+        raise not_found("forecast for this route")
+    return service.forecast_view(record, settings, service.utcnow())
+
+
+HoursQuery = Annotated[float, Query(gt=0, le=MAX_HOURS, allow_inf_nan=False, description="hours from `from`")]
+SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, description="crossing speed [kn]")]
+
+
+@router.get("/vessels/{vessel_id}/routes/{route_id}/departures", response_model=DeparturesOut)
+def departures(
+    route_id: uuid.UUID,
+    vessel: VisibleVessel,
+    db: DbSession,
+    settings: AppSettings,
+    from_: Annotated[str | None, Query(alias="from", description="ISO 8601 with offset; default now")] = None,
+    hours: HoursQuery = DEFAULT_HOURS,
+    speed: SpeedQuery = None,
+) -> Any:
+    """Every departure (the route's timetable, else every hour) with the worst forecast sea on its
+    passage and the vessel's briefing for that sea — the approved chart its ceiling, like the briefing."""
+    return service.departures_view(db, vessel, route_id, _moment(from_, "from"), hours, speed, settings)
+
+
+def provider_admin(principal: CurrentPrincipal) -> None:
+    """Org admins of an operator only: checked before the body is read."""
+    if principal.is_inspector or principal.role != "org_admin" or principal.user_id is None:
+        raise forbidden("Only an administrator of the operating organisation chooses its forecast provider.")
+
+
+@router.get("/forecast-provider", response_model=ProviderOut)
+def get_provider(principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> ProviderOut:
+    return ProviderOut(kind=service.provider_kind(db, principal.organisation_id), available=_available(settings))
+
+
+@router.put("/forecast-provider", response_model=ProviderOut, dependencies=[Depends(provider_admin)])
+def put_provider(body: ProviderIn, principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> ProviderOut:
+    """The organisation's forecast provider (org admins); only kinds this installation is configured for."""
+    return ProviderOut(kind=service.set_provider(db, principal, body.kind, settings), available=_available(settings))
+
+
+def _available(settings) -> list[str]:
+    return ["upload"] + (["gpv_grib2_directory"] if settings.forecast_grib2_dir else []) + (
+        ["open_meteo"] if settings.forecast_open_meteo_url else [])

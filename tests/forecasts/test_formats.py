@@ -1,0 +1,205 @@
+"""Reading each forecast format, sampling along the waypoints, and refusing what cannot be used."""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import math
+
+import numpy as np
+import pytest
+
+from safespeed.forecasts.formats import detect_format, parse_forecast, sample_grid
+from safespeed.forecasts.geo import distance_km, relative_heading_deg, sample_route
+from safespeed.forecasts.series import ForecastError, NotCovered, passage_sea
+
+from .gribgen import grib2_forecast
+from .makers import UTC, WAYPOINTS, csv_forecast, open_meteo_file, open_meteo_response
+
+REFERENCE = dt.datetime(2026, 12, 16, 0, 0, tzinfo=UTC)
+POINTS = sample_route(WAYPOINTS)
+
+
+def test_route_sampling_keeps_waypoints_and_spacing():
+    assert (POINTS[0].lat, POINTS[0].lon) == WAYPOINTS[0] and (POINTS[-1].lat, POINTS[-1].lon) == WAYPOINTS[-1]
+    gaps = [distance_km(a.lat, a.lon, b.lat, b.lon) for a, b in zip(POINTS, POINTS[1:])]
+    assert max(gaps) <= 2.0 + 1e-9 and min(gaps) > 0
+    assert POINTS[-1].along_km == pytest.approx(sum(gaps), rel=1e-3)
+    # Heading south-east: course ~140°; waves from the south-east are head seas, from the north-west following.
+    assert 130 < POINTS[0].course_deg < 150
+    assert relative_heading_deg(POINTS[0].course_deg, POINTS[0].course_deg) == 0.0
+    assert relative_heading_deg(90.0, 270.0) == 180.0
+
+
+def _linear_fields():
+    # Known fields: H1/3 rises 1 m per degree north and 0.5 m per degree east, +0.1 m per forecast hour;
+    # the mean period is 4 s + 1 s per degree east; waves from 100°.
+    return {
+        3: lambda la, lo, s: 0.5 + (la - 30.0) + 0.5 * (lo - 129.5) + 0.1 * s,
+        25: lambda la, lo, s: 4.0 + (lo - 129.5),
+        34: lambda la, lo, s: 9.0 + 0 * la,
+        14: lambda la, lo, s: 100.0 + 0 * la,
+    }
+
+
+def test_grib2_known_fields_sampled_bilinearly_along_the_route():
+    data = grib2_forecast(REFERENCE, [0, 3, 6], _linear_fields())
+    assert detect_format(data) == "gpv_grib2"
+    forecast = parse_forecast(data, "test.grib2", POINTS)
+    assert forecast.format == "gpv_grib2" and forecast.issued_at == REFERENCE
+    assert [t.hour for t in forecast.points[0].times] == [0, 3, 6]
+    for point, series in zip(POINTS, forecast.points):
+        for k, step in enumerate((0, 3, 6)):
+            # A linear field is reproduced exactly by bilinear interpolation (to the 16-bit packing).
+            assert series.hs_m[k] == pytest.approx(0.5 + (point.lat - 30) + 0.5 * (point.lon - 129.5) + 0.1 * step, abs=2e-3)
+            assert series.t1_s[k] == pytest.approx(4.0 + point.lon - 129.5, abs=2e-3)  # mp1, not the peak period
+            assert series.dir_deg[k] == pytest.approx(100.0, abs=0.05)
+        assert series.flags == []
+
+
+def test_grib2_direction_averaged_as_vectors():
+    lats, lons = np.array([0.0, 1.0]), np.array([0.0, 1.0])
+    hs = np.ones((2, 2))
+    d = np.radians(np.array([[350.0, 10.0], [350.0, 10.0]]))
+    h, (s, c), flags = sample_grid(lats, lons, hs, [np.sin(d), np.cos(d)], 0.5, 0.5, "p")
+    assert math.degrees(math.atan2(s, c)) % 360 == pytest.approx(0.0, abs=1e-9) or math.degrees(math.atan2(s, c)) % 360 == pytest.approx(360.0, abs=1e-9)
+
+
+def test_grib2_coast_takes_the_worst_sea_node_and_land_is_refused():
+    lats, lons = np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 2.0])
+    hs = np.array([[1.0, 2.0, 0.5], [np.nan, 3.0, 0.5], [np.nan, np.nan, np.nan]])
+    t1 = np.array([[4.0, 5.0, 4.0], [np.nan, 6.0, 4.0], [np.nan, np.nan, np.nan]])
+    # Cell (0..1, 0..1) has one land node: not an average with land, the highest sea node (3.0 m, 6 s).
+    h, (t,), flags = sample_grid(lats, lons, hs, [t1], 0.5, 0.5, "p")
+    assert (h, t, flags) == (3.0, 6.0, ["coastal_sample"])
+    # Fully at sea: bilinear.
+    h, (t,), flags = sample_grid(lats, lons, hs, [t1], 0.5, 1.5, "p")
+    assert h == pytest.approx((2.0 + 0.5 + 3.0 + 0.5) / 4) and flags == []
+    # All four nodes land, one ring out has sea: flagged.
+    land = np.full((4, 4), np.nan)
+    land[0, 0] = 1.2
+    h, _, flags = sample_grid(np.arange(4.0), np.arange(4.0), land, [land], 1.5, 1.5, "p")
+    assert h == 1.2 and flags == ["coastal_sample"]
+    with pytest.raises(ForecastError) as refused:
+        sample_grid(np.arange(6.0), np.arange(6.0), np.where(np.arange(36).reshape(6, 6) == 0, 1.0, np.nan), [], 4.5, 4.5, "p")
+    assert refused.value.field == "waypoints" and "on land" in refused.value.message
+    with pytest.raises(ForecastError, match="outside the forecast grid"):
+        sample_grid(lats, lons, hs, [], 5.0, 0.5, "p")
+
+
+def test_grib2_with_land_on_the_grid_flags_coastal_points():
+    # Land north of 30.97° N: the first waypoint (31.0 N) sits in a cell with land to its north.
+    data = grib2_forecast(REFERENCE, [0, 1], _linear_fields(), land=lambda la, lo: la > 30.97)
+    forecast = parse_forecast(data, "coast.grib2", POINTS)
+    assert forecast.points[0].flags == ["coastal_sample"]
+    assert forecast.points[-1].flags == []
+    # The waypoint is a grid node whose cell (31.00–31.05 N) is all land: the highest sea node one cell
+    # further out, 30.95 N 130.10 E, not an average with land.
+    assert forecast.points[0].hs_m[0] == pytest.approx(0.5 + 0.95 + 0.5 * 0.6, abs=2e-3)
+
+
+@pytest.mark.parametrize("breakage, message", [
+    (lambda d: d[:-10], "cut short"),
+    (lambda d: b"GRIB" + b"\x00\x00\x00\x01" + d[8:], "GRIB edition 1"),
+    (lambda d: d.replace(b"7777", b"7770", 1), "damaged"),
+])
+def test_malformed_grib2_refused(breakage, message):
+    data = grib2_forecast(REFERENCE, [0], _linear_fields())
+    with pytest.raises(ForecastError, match=message):
+        parse_forecast(breakage(data), "bad.grib2", POINTS)
+
+
+def test_grib2_without_mean_period_refused_even_with_a_peak_period():
+    fields = _linear_fields()
+    del fields[25]
+    data = grib2_forecast(REFERENCE, [0, 1], fields)
+    with pytest.raises(ForecastError, match="peak period is not the method's T1"):
+        parse_forecast(data, "peak.grib2", POINTS)
+
+
+def test_grib2_waypoints_outside_grid_refused():
+    data = grib2_forecast(REFERENCE, [0, 1], _linear_fields(), lat_range=(33.0, 34.0))
+    with pytest.raises(ForecastError) as refused:
+        parse_forecast(data, "far.grib2", POINTS)
+    assert refused.value.field == "waypoints"
+
+
+def test_csv_one_place_for_the_whole_route():
+    data = csv_forecast(REFERENCE, 6, lambda k: 1.0 + 0.1 * k, lambda k: 5.0, lambda k: 200.0, issued_at=REFERENCE)
+    assert detect_format(data) == "csv"
+    from safespeed.forecasts.formats import issued_from_csv
+
+    assert issued_from_csv(data) == REFERENCE
+    forecast = parse_forecast(data, "f.csv", POINTS, issued_at=REFERENCE)
+    (series,) = forecast.points
+    assert series.along_km is None and series.times[0] == REFERENCE and series.hs_m[6] == pytest.approx(1.6)
+    assert series.dir_deg[0] == 200.0
+    # Passage 02:30–03:30: the highest sea is at its end (1.35 m), linear between steps.
+    sea = passage_sea(forecast, REFERENCE + dt.timedelta(hours=2, minutes=30), 60.0)
+    assert sea.hs_m == pytest.approx(1.35) and sea.at == REFERENCE + dt.timedelta(hours=3, minutes=30)
+    with pytest.raises(NotCovered):
+        passage_sea(forecast, REFERENCE + dt.timedelta(hours=5, minutes=30), 60.0)
+
+
+@pytest.mark.parametrize("text, message", [
+    (b"time,H1/3\n2026-12-16T00:00Z,1.0\n", "no t1_s column"),
+    (b"time,H1/3,T1\n2026-12-16T00:00,1.0,5\n2026-12-16T01:00,1.0,5\n", "no UTC offset"),
+    (b"time,H1/3,T1\n2026-12-16T00:00Z,abc,5\n2026-12-16T01:00Z,1.0,5\n", "not a number"),
+    (b"time,H1/3,T1\n2026-12-16T00:00Z,-1,5\n2026-12-16T01:00Z,1.0,5\n", "not a sea"),
+    (b"time,H1/3,T1\n2026-12-16T00:00Z,1,0\n2026-12-16T01:00Z,1.0,5\n", "not a sea"),
+    (b"time,H1/3,T1\n2026-12-16T01:00Z,1,5\n2026-12-16T00:00Z,1.0,5\n", "not increasing"),
+    (b"time,H1/3,T1\n2026-12-16T01:00Z,1,5\n", "one forecast time"),
+    (b"\xff\xfe\x00", "not UTF-8"),
+])
+def test_malformed_csv_refused(text, message):
+    with pytest.raises(ForecastError, match=message) as refused:
+        parse_forecast(text, "bad.csv", [], issued_at=REFERENCE)
+    assert refused.value.field == "file"
+
+
+def test_csv_and_json_need_an_issue_time():
+    with pytest.raises(ForecastError) as refused:
+        parse_forecast(csv_forecast(REFERENCE, 2, lambda k: 1.0), "f.csv", [])
+    assert refused.value.field == "issued_at"
+
+
+def test_open_meteo_points_placed_along_the_route_in_their_utc_offset():
+    responses = [open_meteo_response(lat + 0.01, lon, REFERENCE, 24, lambda k, i=i: 1.0 + i, lambda k: 5.5)
+                 for i, (lat, lon) in enumerate(WAYPOINTS)]
+    data = open_meteo_file(responses)
+    assert detect_format(data) == "open_meteo"
+    forecast = parse_forecast(data, "om.json", POINTS, issued_at=REFERENCE)
+    assert [p.along_km for p in forecast.points] == pytest.approx([0.0, POINTS[-1].along_km / 2, POINTS[-1].along_km], abs=1.2)
+    assert forecast.points[0].times[0] == REFERENCE  # JST wall clock + utc_offset_seconds → UTC
+    # Departing at 06:00 at 60 min passage: the last point (3 m) met at 07:00.
+    sea = passage_sea(forecast, REFERENCE + dt.timedelta(hours=6), 60.0)
+    assert sea.hs_m == 3.0 and sea.at == REFERENCE + dt.timedelta(hours=7) and sea.heading_deg is not None
+
+
+def test_open_meteo_gap_on_the_way_is_no_answer():
+    response = open_meteo_response(*WAYPOINTS[0], REFERENCE, 6, lambda k: 1.0, lambda k: 5.0)
+    response["hourly"]["wave_height"][3] = None
+    forecast = parse_forecast(open_meteo_file([response]), "om.json", [], issued_at=REFERENCE)
+    with pytest.raises(NotCovered):
+        passage_sea(forecast, REFERENCE + dt.timedelta(hours=2, minutes=30), 60.0)
+    assert passage_sea(forecast, REFERENCE, 60.0).hs_m == 1.0
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda r: r["hourly"].pop("wave_period"), "wave_period"),
+    (lambda r: r["hourly"]["wave_height"].pop(), "not a list as long"),
+    (lambda r: r["hourly_units"].update(wave_height="ft"), "in 'ft'"),
+    (lambda r: r.pop("latitude"), "latitude"),
+    (lambda r: r["hourly"]["wave_height"].__setitem__(0, "high"), "holds 'high'"),
+    (lambda r: r.update(latitude=35.0), "km from the route"),
+])
+def test_malformed_open_meteo_refused(mutate, message):
+    response = open_meteo_response(*WAYPOINTS[0], REFERENCE, 6, lambda k: 1.0, lambda k: 5.0)
+    mutate(response)
+    with pytest.raises(ForecastError, match=message):
+        parse_forecast(json.dumps([response]).encode(), "om.json", POINTS, issued_at=REFERENCE)
+
+
+def test_not_json_refused():
+    with pytest.raises(ForecastError, match="not valid JSON"):
+        parse_forecast(b"{nope", "x.json", [], issued_at=REFERENCE)
