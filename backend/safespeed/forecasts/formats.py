@@ -8,6 +8,7 @@ is the definition of the tank tests' T1. A peak period alone is refused."""
 from __future__ import annotations
 
 import csv
+import dataclasses
 import datetime as dt
 import io
 import json
@@ -16,7 +17,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .geo import RoutePoint, distance_km
+from .geo import RoutePoint, bearing_deg, distance_km
 from .series import FORMATS, Format, ForecastError, PointSeries, RouteForecast, check_values
 
 # GRIB2 code table 4.2, discipline 10 (oceanographic), category 0 (waves).
@@ -70,7 +71,12 @@ def parse_forecast(data: bytes, source: str, points: Sequence[RoutePoint], *, is
                             "issued_at (ISO 8601 with offset), or '# issued_at: …' in a CSV")
     if fmt == "open_meteo":
         return parse_open_meteo(data, source, points, issued_at)
-    return parse_csv(data, source, issued_at)
+    forecast = parse_csv(data, source, issued_at)
+    if points:
+        # One place for the whole route: the heading to its waves is taken on the route's overall course.
+        course = bearing_deg(points[0].lat, points[0].lon, points[-1].lat, points[-1].lon)
+        forecast.points[0] = dataclasses.replace(forecast.points[0], course_deg=course)
+    return forecast
 
 
 def aware(moment: dt.datetime, field: str) -> dt.datetime:
