@@ -2,12 +2,13 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
-from fastapi import APIRouter, Depends, File, Form, Query, UploadFile, status
+from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile, status
 
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..problems import forbidden, invalid, not_found
+from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
 from ..vessels.deps import VisibleVessel
 from ..vessels.models import Vessel
 from ..vessels.service import require_editor
@@ -110,6 +111,32 @@ def provider_admin(principal: CurrentPrincipal) -> None:
     """Org admins of an operator only: checked before the body is read."""
     if principal.is_inspector or principal.role != "org_admin" or principal.user_id is None:
         raise forbidden("Only an administrator of the operating organisation chooses its forecast provider.")
+
+
+@router.get("/vessels/{vessel_id}/routes/{route_id}/departures.pdf", response_class=Response,
+            responses={200: {"content": {"application/pdf": {}}, "description": "the one-page departures sheet"}})
+def departures_pdf(
+    route_id: uuid.UUID,
+    vessel: VisibleVessel,
+    db: DbSession,
+    settings: AppSettings,
+    from_: Annotated[str | None, Query(alias="from", description="ISO 8601 with offset; default this UTC hour")] = None,
+    hours: HoursQuery = DEFAULT_HOURS,
+    speed: SpeedQuery = None,
+    lang: Literal["ja", "en"] = "ja",
+) -> Response:
+    """The departures above on one A4 page for the morning meeting. The times printed are the forecast's
+    issue and `from`, so the same forecast and `from` give the same bytes."""
+    start = _moment(from_, "from") or service.utcnow().replace(minute=0, second=0, microsecond=0)
+    plan = service.departures_view(db, vessel, route_id, start, hours, speed, settings)
+    sheet = sheet_from_departures(plan)
+    if len(sheet["departures"]) > MAX_DEPARTURES:
+        raise invalid("hours", "too many departures for the one-page sheet", f"at most {MAX_DEPARTURES} departures")
+    if len(sheet["labels"]) > MAX_SEAT_ROWS:
+        raise invalid("seat_rows", "too many seat rows for the one-page sheet", f"at most {MAX_SEAT_ROWS} seat rows")
+    filename = f"safespeed-departures-{route_id}-{sheet['from'][:13].replace(':', '')}-{lang}.pdf"
+    return Response(render_departures_pdf(sheet, lang), media_type="application/pdf",
+                    headers={"Content-Disposition": f'inline; filename="{filename}"'})
 
 
 @router.get("/forecast-provider", response_model=ProviderOut)
