@@ -145,6 +145,22 @@ export async function requestBlob(path: string): Promise<Blob> {
   return res.blob();
 }
 
+/** A multipart form (a forecast file upload), with the CSRF header and the same error handling. */
+export async function postForm<T>(path: string, form: FormData): Promise<Response<T>> {
+  const headers: Record<string, string> = { Accept: "application/json, application/problem+json", "Accept-Language": getLang() };
+  if (csrfToken) headers["X-CSRF-Token"] = csrfToken;
+  let res: globalThis.Response;
+  try {
+    res = await fetch(`/api/v1${path}`, { method: "POST", headers, body: form, credentials: "same-origin" });
+  } catch {
+    setConnection({ ...connection, lost: true });
+    throw new ApiError("network", 0, null);
+  }
+  setConnection({ lost: false, serverError: res.status >= 500 });
+  if (!res.ok) throw await failure(res, path);
+  return { data: (await res.json()) as T, etag: res.headers.get("ETag") };
+}
+
 export const api = {
   get: <T>(path: string, opts?: RequestOptions) => request<T>("GET", path, undefined, opts),
   post: <T>(path: string, body?: unknown, opts?: RequestOptions) => request<T>("POST", path, body ?? {}, opts),

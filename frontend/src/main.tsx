@@ -6,6 +6,7 @@ import { confirmLeave, linkClick, match, navigate, setDirty, usePath } from "./r
 import type { Me } from "./types";
 import { Admin } from "./views/Admin";
 import { Briefing } from "./views/Briefing";
+import { Departures } from "./views/Departures";
 import { Fleet } from "./views/Fleet";
 import { Login } from "./views/Login";
 import { ReviewQueue, SubmissionView } from "./views/Review";
@@ -105,9 +106,11 @@ function App() {
   else {
     const vessel = match("/vessels/:id", path);
     const briefing = match("/vessels/:id/briefing", path);
+    const departures = match("/vessels/:id/departures", path);
     const sub = match("/review/:id", path);
     if (path === "/login") page = null;
     else if (briefing) page = <Briefing key={briefing.id} id={briefing.id} />;
+    else if (departures) page = <Departures key={departures.id} id={departures.id} />;
     else if (vessel) page = <VesselEditor key={vessel.id} id={vessel.id === "new" ? null : vessel.id} me={me} />;
     else if (sub) page = <SubmissionView id={sub.id} me={me} />;
     else if (path === "/review") page = <ReviewQueue />;

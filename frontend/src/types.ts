@@ -157,6 +157,9 @@ export interface VoyageRoute {
   name: string;
   length_km: number;
   band_periods: { band_m: number; t1_s: number }[];
+  waypoints?: { lat: number; lon: number }[];
+  timetable?: string[];
+  timezone?: string;
   created_at: string;
 }
 
@@ -192,4 +195,41 @@ export interface ValidationReport {
   impact: { position: string; accel_g: number; published_mps: number | null; computed_mps: number | null; published_m: number | null; computed_m: number | null }[];
   errata: { where: string; printed: string; used: string }[];
   summary: { chart_cells: number; jci2014_matches: number; exact_within_0_5_kn: number; case_values: number };
+}
+
+// --- departure planner (GET /vessels/{id}/routes/{route_id}/departures) ---
+export interface RouteForecast {
+  id: string;
+  format: "gpv_grib2" | "open_meteo" | "csv";
+  source: string;
+  issued_at: string;
+  age_h: number;
+  max_age_h: number;
+  stale: boolean;
+  valid_from: string;
+  valid_until: string;
+  points: number;
+  flags: string[];
+}
+
+export interface PlannedDeparture {
+  departure_at: string;
+  passage_window_min: number;
+  sea: { hs_m: number; t1_s: number; tied: boolean; heading: "head" | "beam" | "following" | null; heading_deg: number | null; flags: string[] };
+  verdict: "sail" | "close_rows" | "suspend" | "no_basis";
+  rows: { label: string; ss: number; max_speed_kn: number | null; status: "service" | "limit" | "below_min" | "suspend"; close_at_crossing: boolean }[];
+  options: { closed_rows: string[]; speed_kn: number; passage_min: number | null; delay_min: number | null }[];
+  messages?: Record<string, { verdict: string }>;
+  problem: { detail: string } | null;
+}
+
+export interface DeparturesPlan {
+  route: VoyageRoute;
+  forecast: RouteForecast;
+  from: string;
+  hours: number;
+  service_speed_kn: number;
+  min_speed_kn: number;
+  departures: PlannedDeparture[];
+  uncovered_departures: string[];
 }

@@ -115,6 +115,9 @@ export function Briefing({ id }: { id: string }) {
           <a class="btn" href={`/vessels/${id}`} onClick={linkClick}>
             {t("back")}
           </a>
+          <a class="btn" href={`/vessels/${id}/departures`} onClick={linkClick} data-testid="departures-link">
+            {t("dep_link")}
+          </a>
           {r && (
             <button class="btn" onClick={() => window.print()} data-testid="briefing-print">
               {t("print")}

@@ -1,0 +1,268 @@
+// Departure planner: a route's wave forecast (uploaded or fetched) → for every departure, the worst sea on
+// the passage and the vessel's briefing for it, as a departures × seat rows grid in the chart's colours.
+import { useEffect, useState } from "preact/hooks";
+import { api, ApiError, postForm, qs, requestBlob } from "../api";
+import { Banner } from "../components/fields";
+import { getLang, t, useLang, type MsgKey } from "../i18n";
+import { linkClick } from "../router";
+import type { DeparturesPlan, Page, PlannedDeparture, RouteForecast, Vessel, VoyageRoute } from "../types";
+import { failureText, formatDate } from "./VesselEditor";
+import "./departures.css";
+
+const CELL_CLASS: Record<string, string> = { service: "cell-green", limit: "cell-orange", below_min: "cell-yellow", suspend: "cell-suspend" };
+
+function problemText(e: ApiError): string {
+  // Our refusals (stale, malformed, no forecast) explain themselves; the generic text would mislead.
+  const field = e.fieldErrors[0];
+  if (field) return `${field.field}: ${field.message}${field.allowed ? ` (${field.allowed})` : ""}`;
+  return e.problem?.detail && e.status < 500 ? e.problem.detail : failureText(e);
+}
+
+function localTime(iso: string, zone: string): string {
+  return new Date(iso).toLocaleString(getLang() === "ja" ? "ja-JP" : "en-GB", {
+    timeZone: zone, month: "2-digit", day: "2-digit", hour: "2-digit", minute: "2-digit",
+  });
+}
+
+function cellText(row: PlannedDeparture["rows"][number]): string {
+  if (row.status === "service") return t("dep_cell_service");
+  if (row.status === "suspend" || row.max_speed_kn === null) return t("dep_cell_suspend");
+  return row.max_speed_kn.toFixed(1);
+}
+
+export function Departures({ id }: { id: string }) {
+  useLang();
+  const [vessel, setVessel] = useState<Vessel | null>(null);
+  const [routes, setRoutes] = useState<VoyageRoute[]>([]);
+  const [routeId, setRouteId] = useState("");
+  const [forecast, setForecast] = useState<RouteForecast | null>(null);
+  const [plan, setPlan] = useState<DeparturesPlan | null>(null);
+  const [hours, setHours] = useState(48);
+  const [file, setFile] = useState<File | null>(null);
+  const [issuedAt, setIssuedAt] = useState("");
+  const [error, setError] = useState<string | null>(null);
+  const [notice, setNotice] = useState<string | null>(null);
+  const [busy, setBusy] = useState(false);
+
+  useEffect(() => {
+    (async () => {
+      try {
+        setVessel((await api.get<Vessel>(`/vessels/${id}`)).data);
+        const items = (await api.get<Page<VoyageRoute>>(`/vessels/${id}/routes${qs({ limit: 100 })}`)).data.items;
+        setRoutes(items);
+        if (items.length) setRouteId(items[0].id);
+      } catch (e) {
+        if (e instanceof ApiError) setError(failureText(e));
+      }
+    })();
+  }, [id]);
+
+  const load = async (route: string, h: number) => {
+    setPlan(null);
+    setForecast(null);
+    if (!route) return;
+    try {
+      setForecast((await api.get<RouteForecast>(`/vessels/${id}/routes/${route}/forecast`, { quiet: true })).data);
+    } catch (e) {
+      if (e instanceof ApiError && e.status === 404) return;
+      if (e instanceof ApiError) setError(problemText(e));
+      return;
+    }
+    try {
+      setPlan((await api.get<DeparturesPlan>(`/vessels/${id}/routes/${route}/departures${qs({ hours: h })}`)).data);
+      setError(null);
+    } catch (e) {
+      if (e instanceof ApiError) setError(problemText(e));
+    }
+  };
+
+  useEffect(() => void load(routeId, hours), [routeId, hours]);
+
+  const upload = async (e: Event) => {
+    e.preventDefault();
+    if (!file || !routeId) return;
+    setBusy(true);
+    setError(null);
+    setNotice(null);
+    try {
+      const form = new FormData();
+      form.append("file", file);
+      if (issuedAt.trim()) form.append("issued_at", issuedAt.trim());
+      await postForm<RouteForecast>(`/vessels/${id}/routes/${routeId}/forecast`, form);
+      setNotice(t("dep_loaded"));
+      await load(routeId, hours);
+    } catch (err) {
+      if (err instanceof ApiError) setError(problemText(err));
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  const fetchFromProvider = async () => {
+    setBusy(true);
+    setError(null);
+    try {
+      await api.post<RouteForecast>(`/vessels/${id}/routes/${routeId}/forecast/fetch`);
+      setNotice(t("dep_loaded"));
+      await load(routeId, hours);
+    } catch (err) {
+      if (err instanceof ApiError) setError(problemText(err));
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  const downloadPdf = async () => {
+    if (!plan) return;
+    try {
+      const lang = getLang();
+      const blob = await requestBlob(`/vessels/${id}/routes/${routeId}/departures.pdf${qs({ from: plan.from, hours, lang })}`);
+      const url = URL.createObjectURL(blob);
+      const a = document.createElement("a");
+      a.href = url;
+      a.download = `${vessel?.name ?? "vessel"}-departures-${lang}.pdf`;
+      document.body.appendChild(a);
+      a.click();
+      a.remove();
+      setTimeout(() => URL.revokeObjectURL(url), 10_000);
+    } catch (e) {
+      if (e instanceof ApiError) setError(problemText(e));
+    }
+  };
+
+  if (error && !vessel) return <Banner kind="error">{error}</Banner>;
+  if (!vessel) return <p class="muted">{t("loading")}</p>;
+  const zone = plan?.route.timezone ?? "Asia/Tokyo";
+  const labels = plan?.departures.find((d) => d.rows.length)?.rows.map((r) => r.label) ?? [];
+
+  return (
+    <div class="departures" data-testid="departures">
+      <header class="page-head">
+        <h1>
+          {t("dep_title")} · {vessel.name}
+        </h1>
+        <div class="actions no-print">
+          <a class="btn" href={`/vessels/${id}/briefing`} onClick={linkClick}>
+            {t("back")}
+          </a>
+          {plan && (
+            <button class="btn" onClick={() => void downloadPdf()} data-testid="departures-pdf">
+              {t("dep_pdf")}
+            </button>
+          )}
+        </div>
+      </header>
+
+      {routes.length === 0 ? (
+        <Banner kind="info">{t("dep_no_routes")}</Banner>
+      ) : (
+        <form class="card" onSubmit={upload} data-testid="departures-upload">
+          <div class="form-grid">
+            <label>
+              {t("dep_route")}
+              <select id="f-dep-route" value={routeId} onChange={(e) => setRouteId((e.currentTarget as HTMLSelectElement).value)}>
+                {routes.map((r) => (
+                  <option key={r.id} value={r.id}>
+                    {r.name} ({r.length_km} km)
+                  </option>
+                ))}
+              </select>
+            </label>
+            <label>
+              {t("dep_file")}
+              <input id="f-dep-file" type="file" accept=".grib2,.grb2,.bin,.json,.csv,.txt" onChange={(e) => setFile((e.currentTarget as HTMLInputElement).files?.[0] ?? null)} />
+            </label>
+            <label>
+              {t("dep_issued_at")}
+              <input id="f-dep-issued" type="text" value={issuedAt} placeholder="2026-12-16T05:00+09:00" onInput={(e) => setIssuedAt((e.currentTarget as HTMLInputElement).value)} />
+            </label>
+            <label>
+              {t("dep_hours")}
+              <select id="f-dep-hours" value={String(hours)} onChange={(e) => setHours(Number((e.currentTarget as HTMLSelectElement).value))}>
+                {[12, 24, 48].map((h) => (
+                  <option key={h} value={String(h)}>
+                    {h}
+                  </option>
+                ))}
+              </select>
+            </label>
+          </div>
+          <p class="muted">{t("dep_upload_help")}</p>
+          <button class="btn btn-primary" type="submit" disabled={busy || !file} data-testid="departures-send">
+            {busy ? t("loading") : t("dep_send")}
+          </button>{" "}
+          <button class="btn" type="button" disabled={busy} onClick={() => void fetchFromProvider()} data-testid="departures-fetch">
+            {t("dep_fetch")}
+          </button>
+        </form>
+      )}
+      {notice && <Banner kind="success">{notice}</Banner>}
+      {error && <Banner kind="error">{error}</Banner>}
+
+      {routeId && !forecast && !error && <p class="muted" data-testid="departures-none">{t("dep_none")}</p>}
+      {forecast && (
+        <section class="card" data-testid="departures-forecast">
+          <p class="dep-forecast">
+            {t("dep_forecast", { source: forecast.source, format: forecast.format, issued: formatDate(forecast.issued_at), age: forecast.age_h.toFixed(1), max: forecast.max_age_h })}
+            <br />
+            {t("dep_valid", { from: formatDate(forecast.valid_from), until: formatDate(forecast.valid_until) })}
+          </p>
+          {forecast.stale && <Banner kind="warning">{t("dep_stale")}</Banner>}
+        </section>
+      )}
+
+      {plan && (
+        <section class="card" data-testid="departures-plan">
+          <div class="dep-scroll">
+            <table class="dep-grid" data-testid="departures-grid">
+              <thead>
+                <tr>
+                  <th>{t("dep_departure")}</th>
+                  <th>{t("dep_hs")}</th>
+                  <th>{t("dep_t1")}</th>
+                  <th>{t("dep_heading")}</th>
+                  <th>{t("dep_verdict")}</th>
+                  {labels.map((l) => (
+                    <th key={l}>{l}</th>
+                  ))}
+                </tr>
+              </thead>
+              <tbody>
+                {plan.departures.map((d) => (
+                  <tr key={d.departure_at} data-testid="departure" data-verdict={d.verdict} data-at={d.departure_at}>
+                    <th scope="row">{localTime(d.departure_at, zone)}</th>
+                    <td>{d.sea.hs_m.toFixed(2)}</td>
+                    <td>{d.sea.t1_s.toFixed(1)}</td>
+                    <td>{d.sea.heading ? t(`dep_${d.sea.heading}` as MsgKey) : "—"}</td>
+                    <td class={`verdict-${d.verdict}`} title={d.problem?.detail ?? d.messages?.[getLang()]?.verdict ?? ""}>
+                      {t(`dep_${d.verdict}` as MsgKey)}
+                    </td>
+                    {d.verdict === "no_basis"
+                      ? labels.map((l) => (
+                          <td key={l} class="cell-no_basis">
+                            —
+                          </td>
+                        ))
+                      : d.rows.map((row) => (
+                          <td key={row.label} class={CELL_CLASS[row.status]} data-testid="departure-cell" data-status={row.status}>
+                            {cellText(row)}
+                          </td>
+                        ))}
+                  </tr>
+                ))}
+              </tbody>
+            </table>
+          </div>
+          <div class="dep-legend">
+            <span><span class="swatch cell-green" />{t("dep_cell_service")}</span>
+            <span><span class="swatch cell-orange" />{t("dep_legend_limit")}</span>
+            <span><span class="swatch cell-yellow" />{t("dep_legend_below_min")}</span>
+            <span><span class="swatch" style={{ background: "#9e9e9e" }} />{t("dep_suspend")}</span>
+          </div>
+          {plan.uncovered_departures.length > 0 && <p data-testid="departures-uncovered">{t("dep_uncovered", { n: plan.uncovered_departures.length })}</p>}
+          <p class="muted">{t("dep_note")}</p>
+        </section>
+      )}
+    </div>
+  );
+}

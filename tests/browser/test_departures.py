@@ -1,0 +1,93 @@
+"""The departure planner in the browser: from the briefing screen to the planner, a CSV forecast uploaded
+through the form, the departures × rows grid in the chart's colours with the forecast's source and age,
+checked against the API's own answer; a malformed file refused on screen; English; the PDF button."""
+
+from __future__ import annotations
+
+import datetime as dt
+
+import pytest
+from playwright.sync_api import expect
+
+from ..forecasts.makers import WAYPOINTS, csv_forecast, now_hour
+from .conftest import ARTIFACTS, OPERATOR, login, shot
+
+pytestmark = pytest.mark.browser
+
+PARTICULARS = {"lpp_m": 20.0, "beam_m": 4.0, "deadrise_deg": 12.5, "service_speed_kn": 34.5, "min_speed_kn": 5}
+ROWS = [{"label": str(i + 1), "seats": 6, "position": {"ref": "ss", "value": ss}} for i, ss in enumerate((7.6, 7.2, 6.8, 6.4, 6.0, 5.6))]
+
+
+def test_departure_planner_journey(context, page, server, tmp_path) -> None:
+    api = f"{server.url}/api/v1"
+    login(page, server, OPERATOR)
+    csrf = context.request.get(f"{api}/me").json()["csrf_token"]
+    headers = {"X-CSRF-Token": csrf}
+    vessel = context.request.post(f"{api}/vessels", headers=headers,
+                                  data={"name": "Yakushima Jet", "particulars": PARTICULARS, "seat_rows": ROWS})
+    assert vessel.status == 201, vessel.text()
+    vessel_id = vessel.json()["id"]
+    route = context.request.post(f"{api}/vessels/{vessel_id}/routes", headers=headers, data={
+        "name": "Satsuma offshore", "length_km": 29.0, "waypoints": [{"lat": a, "lon": b} for a, b in WAYPOINTS],
+        "timetable": ["07:00", "10:00", "13:00", "16:30"]})
+    assert route.status == 201, route.text()
+    route_id = route.json()["id"]
+
+    page.goto(f"{server.url}/vessels/{vessel_id}/briefing")
+    page.locator("[data-testid=departures-link]").click()
+    expect(page.locator("h1")).to_contain_text("出航判断表")
+    expect(page.locator("[data-testid=departures-none]")).to_be_visible()
+
+    # A malformed file: refused with its reason, nothing shown.
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,H1/3,T1\n2026-12-16T00:00Z,high,5\n")
+    page.locator("#f-dep-file").set_input_files(str(bad))
+    page.locator("#f-dep-issued").fill(now_hour().isoformat())
+    page.locator("[data-testid=departures-send]").click()
+    expect(page.locator(".banner-error, [role=alert]").first).to_contain_text("not a number")
+    expect(page.locator("[data-testid=departures-grid]")).to_have_count(0)
+
+    issued = now_hour() - dt.timedelta(hours=1)
+    good = tmp_path / "forecast.csv"
+    good.write_bytes(csv_forecast(issued, 60, lambda k: 0.3 + 0.04 * k, lambda k: 4.0 + 0.03 * k, lambda k: 135.0,
+                                  issued_at=issued))
+    page.locator("#f-dep-issued").fill("")
+    page.locator("#f-dep-file").set_input_files(str(good))
+    page.locator("[data-testid=departures-send]").click()
+    grid = page.locator("[data-testid=departures-grid]")
+    grid.wait_for()
+    expect(page.locator("[data-testid=departures-forecast]")).to_contain_text("upload:forecast.csv")
+    expect(page.locator("[data-testid=departures-forecast]")).to_contain_text("経過")
+
+    plan = context.request.get(f"{api}/vessels/{vessel_id}/routes/{route_id}/departures", params={"hours": 48}).json()
+    rows = page.locator("[data-testid=departure]")
+    expect(rows).to_have_count(len(plan["departures"]))
+    assert len(plan["departures"]) >= 7
+    colours = {"service": "rgb(207, 236, 207)", "limit": "rgb(255, 211, 168)", "below_min": "rgb(255, 243, 160)",
+               "suspend": "rgb(158, 158, 158)"}
+    seen = set()
+    for i, departure in enumerate(plan["departures"]):
+        row = rows.nth(i)
+        assert row.get_attribute("data-verdict") == departure["verdict"]
+        assert row.get_attribute("data-at") == departure["departure_at"]
+        cells = row.locator("[data-testid=departure-cell]")
+        for j, briefed in enumerate(departure["rows"]):
+            cell = cells.nth(j)
+            assert cell.get_attribute("data-status") == briefed["status"]
+            if briefed["status"] == "limit":
+                assert cell.inner_text() == f"{briefed['max_speed_kn']:.1f}"
+            assert cell.evaluate("e => getComputedStyle(e).backgroundColor") == colours[briefed["status"]]
+            seen.add(briefed["status"])
+    assert len(seen) >= 3 and "suspend" in seen, seen  # a rising sea: from open rows to suspension
+    shot(page, "departures-01-grid-ja")
+
+    # English all the way.
+    page.locator(".lang-toggle, [data-testid=lang-toggle]").first.click()
+    expect(page.locator("h1")).to_contain_text("Departure planner")
+    expect(page.locator("[data-testid=departures-grid] thead")).to_contain_text("Departure")
+    shot(page, "departures-02-grid-en")
+
+    with page.expect_download() as download:
+        page.locator("[data-testid=departures-pdf]").click()
+    assert download.value.suggested_filename.endswith("-departures-en.pdf")
+    ARTIFACTS.mkdir(exist_ok=True)
