@@ -24,9 +24,6 @@ def test_departures_pdf_read_back(factory):
     response = operator.get(url, params={"from": start.isoformat(), "hours": 48})
     assert response.status_code == 200 and response.headers["content-type"] == "application/pdf"
     pdf = response.content
-    import os
-    if os.environ.get("SAFESPEED_KEEP_PDF"):
-        open(os.environ["SAFESPEED_KEEP_PDF"], "wb").write(pdf)
     assert pdftools.info(pdf)["Pages"] == "1"
     text = pdftools.text(pdf)
     plain = "".join(text.split())
