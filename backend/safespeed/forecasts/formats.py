@@ -13,6 +13,7 @@ import datetime as dt
 import io
 import json
 import math
+import threading
 from typing import Any, Sequence
 
 import numpy as np
@@ -38,6 +39,9 @@ OPEN_METEO_MAX_OFFSET_KM = 30.0
 """An Open-Meteo point answers for the model cell nearest the asked place (~0.25° at worst), so its
 position may lie this far from the route, no farther."""
 MAX_FILE_BYTES = 50_000_000
+_ECCODES_LOCK = threading.Lock()
+"""Uploads are parsed in the server's thread pool; ecCodes' handles and its definitions cache are not
+promised to be safe across threads, so decoding is serialised (a coastal GPV file decodes in milliseconds)."""
 
 
 def detect_format(data: bytes) -> Format:
@@ -339,6 +343,12 @@ def parse_grib2(data: bytes, source: str, points: Sequence[RoutePoint]) -> Route
 
     if not points:
         raise ForecastError("waypoints", "a GRIB2 forecast needs the route's waypoints", "a route with 2 to 200 waypoints")
+    with _ECCODES_LOCK:
+        fields, references, grids = _read_fields(ec, data)
+    return _sample_fields(fields, references, grids, source, points)
+
+
+def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], "_Field"], set[dt.datetime], set[tuple]]:
     fields: dict[tuple[int, dt.datetime], _Field] = {}
     references: set[dt.datetime] = set()
     grids: set[tuple] = set()
@@ -368,6 +378,11 @@ def parse_grib2(data: bytes, source: str, points: Sequence[RoutePoint]) -> Route
             raise ForecastError("file", f"{where}: a second field {parameter} for {valid.isoformat()}", "one field per parameter and time")
         fields[(parameter, valid)] = field
         grids.add(field.grid_key)
+    return fields, references, grids
+
+
+def _sample_fields(fields: dict[tuple[int, dt.datetime], "_Field"], references: set[dt.datetime], grids: set[tuple],
+                   source: str, points: Sequence[RoutePoint]) -> RouteForecast:
     hs_times = sorted(t for p, t in fields if p == HS_PARAMETER)
     if not hs_times:
         raise ForecastError("file", "no significant wave height (GRIB2 10/0/3) in the file", "a GRIB2 wave forecast with swh")
