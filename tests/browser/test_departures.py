@@ -85,6 +85,7 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
     page.locator(".lang-toggle, [data-testid=lang-toggle]").first.click()
     expect(page.locator("h1")).to_contain_text("Departure planner")
     expect(page.locator("[data-testid=departures-grid] thead")).to_contain_text("Departure")
+    expect(page.locator("[data-testid=departures]")).not_to_contain_text("予報")  # no Japanese left behind
     shot(page, "departures-02-grid-en")
 
     with page.expect_download() as download:

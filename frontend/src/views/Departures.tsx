@@ -41,7 +41,7 @@ export function Departures({ id }: { id: string }) {
   const [file, setFile] = useState<File | null>(null);
   const [issuedAt, setIssuedAt] = useState("");
   const [error, setError] = useState<string | null>(null);
-  const [notice, setNotice] = useState<string | null>(null);
+  const [notice, setNotice] = useState<MsgKey | null>(null);
   const [busy, setBusy] = useState(false);
 
   useEffect(() => {
@@ -89,7 +89,7 @@ export function Departures({ id }: { id: string }) {
       form.append("file", file);
       if (issuedAt.trim()) form.append("issued_at", issuedAt.trim());
       await postForm<RouteForecast>(`/vessels/${id}/routes/${routeId}/forecast`, form);
-      setNotice(t("dep_loaded"));
+      setNotice("dep_loaded");
       await load(routeId, hours);
     } catch (err) {
       if (err instanceof ApiError) setError(problemText(err));
@@ -103,7 +103,7 @@ export function Departures({ id }: { id: string }) {
     setError(null);
     try {
       await api.post<RouteForecast>(`/vessels/${id}/routes/${routeId}/forecast/fetch`);
-      setNotice(t("dep_loaded"));
+      setNotice("dep_loaded");
       await load(routeId, hours);
     } catch (err) {
       if (err instanceof ApiError) setError(problemText(err));
@@ -196,7 +196,7 @@ export function Departures({ id }: { id: string }) {
           </button>
         </form>
       )}
-      {notice && <Banner kind="success">{notice}</Banner>}
+      {notice && <Banner kind="success">{t(notice)}</Banner>}
       {error && <Banner kind="error">{error}</Banner>}
 
       {routeId && !forecast && !error && <p class="muted" data-testid="departures-none">{t("dep_none")}</p>}
