@@ -1,14 +1,14 @@
 """departure planner: route waypoints and timetable, forecasts per route, provider per organisation
 
 Revision ID: 0003_forecast
-Revises: 0002
+Revises: 0003_ux
 """
 from alembic import op
 import sqlalchemy as sa
 
 
 revision = '0003_forecast'
-down_revision = '0002'
+down_revision = '0003_ux'
 branch_labels = None
 depends_on = None
 
