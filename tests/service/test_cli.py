@@ -74,7 +74,8 @@ def test_seed_demo_is_idempotent(cli):
         assert vessel["current_revision"]["particulars"]["lpp_m"] == 20.0
         assert [r["ss"] for r in vessel["current_revision"]["seat_rows"]] == [7.6, 7.2, 6.8, 6.4, 6.0, 5.6]
         reviewer = client.post("/api/v1/auth/login", json={"email": "reviewer@jci.example", "password": "a demo password"})
-        assert reviewer.json()["user"]["organisation"] == {"id": reviewer.json()["user"]["organisation"]["id"], "name": "JCI", "kind": "inspector"}
+        organisation = reviewer.json()["user"]["organisation"]
+        assert organisation == {"id": organisation["id"], "name": "JCI", "kind": "inspector", "time_zone": "Asia/Tokyo"}
 
 
 def test_seed_demo_needs_a_password_outside_development(cli, monkeypatch):
