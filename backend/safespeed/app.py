@@ -7,8 +7,6 @@ EXTENSION_MODULES (its `install(app)` runs last, e.g. to serve the browser app w
 from __future__ import annotations
 
 import importlib
-from collections.abc import AsyncIterator
-from contextlib import asynccontextmanager
 from typing import Any
 
 from fastapi import FastAPI
@@ -21,7 +19,6 @@ from . import __version__, hardening
 from .accounts.deps import DbSession
 from .accounts.security import configure_password_hashing
 from .db import make_engine, make_session_factory
-from .fast_lane import FastLane, PostgresReads, Reads, SessionReads
 from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_handlers
 from .settings import Settings, get_settings
 
@@ -37,17 +34,10 @@ ROUTER_MODULES: tuple[str, ...] = (
 EXTENSION_MODULES: tuple[str, ...] = ("safespeed.spa",)
 
 
-@asynccontextmanager
-async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
-    yield
-    await app.state.fast_lane_reads.close()
-
-
 def create_app(settings: Settings | None = None, *, session_factory: sessionmaker[Session] | None = None) -> FastAPI:
     """session_factory: for tests that run each request inside a transaction they roll back."""
     settings = settings or get_settings()
     app = FastAPI(
-        lifespan=_lifespan,
         title="safespeed",
         version=__version__,
         summary="Lumbar-fracture-prevention bridge charts, their approval by the inspection body, and REST",
@@ -63,9 +53,6 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
     app.state.session_factory = session_factory
 
     install_handlers(app)
-    # add_middleware wraps what is there: the fast lane goes inside the hardening stack.
-    app.state.fast_lane_reads = _fast_lane_reads(app, settings)
-    app.add_middleware(FastLane, api_prefix=API_PREFIX, reads=app.state.fast_lane_reads)
     hardening.install(app, settings, API_PREFIX)
 
     for module in ROUTER_MODULES:
@@ -90,11 +77,3 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
     for module in EXTENSION_MODULES:
         importlib.import_module(module).install(app)
     return app
-
-
-def _fast_lane_reads(app: FastAPI, settings: Settings) -> Reads:
-    """On PostgreSQL the fast lane has connections of its own; on SQLite, and with the tests' session
-    factory (a transaction rolled back after each test), it uses the application's sessions."""
-    if getattr(app.state, "engine", None) is not None and not settings.is_sqlite:
-        return PostgresReads(app.state.engine.url, settings.fast_lane_connections)
-    return SessionReads(app.state.session_factory)

@@ -71,7 +71,7 @@ def make_engine(
         return engine
     if url.drivername == "postgresql":
         url = url.set(drivername="postgresql+psycopg")
-    # pool_size covers a worker's usual concurrency off the fast lane: connections beyond it (overflow)
+    # pool_size covers a worker's usual concurrency: connections beyond it (overflow)
     # are opened and closed per request, and each PostgreSQL connect forks a backend.
     return create_engine(
         url, pool_pre_ping=True, pool_size=pool_size, max_overflow=max_overflow, connect_args={"connect_timeout": 5}

@@ -2,7 +2,8 @@
 
 Outermost first: the trusted proxy's X-Forwarded-Proto/-For (so that HSTS and the login rate limit
 see the real scheme and client, and nobody else can claim them), the security headers (on every
-response, the 413 and depth refusals included), the body size limit, the JSON depth limit."""
+response, the refusals included), and the request limits (NUL in the URL, one Content-Type, body
+size, JSON depth) in one layer that reads the body once."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from uvicorn.middleware.proxy_headers import ProxyHeadersMiddleware
 
 from .settings import Settings
-from .web import BodySizeLimit, SecurityHeaders, replaying
+from .web import SecurityHeaders, replaying
 
 # The deepest a real request goes is ~5 (vessel → seat_rows → row → position → value); 32 leaves room
 # for clients' wrappers while refusing the bracket bombs that exhaust the parser.
@@ -35,6 +36,13 @@ def json_depth(body: bytes) -> int:
     return deepest
 
 
+async def _send_plain_problem(send: Send, status: int, title: str, detail: str) -> None:
+    encoded = json.dumps({"type": "about:blank", "title": title, "status": status, "detail": detail}).encode()
+    await send({"type": "http.response.start", "status": status, "headers": [
+        (b"content-type", b"application/problem+json"), (b"content-length", str(len(encoded)).encode())]})
+    await send({"type": "http.response.body", "body": encoded})
+
+
 async def _send_problem(send: Send, status: int, title: str, detail: str, field: str, message: str, allowed: str) -> None:
     problem = {"type": "/problems/invalid-input", "title": title, "status": status, "detail": detail,
                "errors": [{"field": field, "message": message, "allowed": allowed}]}
@@ -44,45 +52,65 @@ async def _send_problem(send: Send, status: int, title: str, detail: str, field:
     await send({"type": "http.response.body", "body": encoded})
 
 
-class NoNulInUrl:
-    """400 for a NUL character in the path or query: no id, number or option has one, and PostgreSQL
-    cannot even compare text containing it (a 500 otherwise)."""
+class RequestLimits:
+    """The one layer that looks at a request before the application, reading its head once and its
+    body at most once:
+    - 400 for a NUL character in the path or query: no id, number or option has one, and PostgreSQL
+      cannot even compare text containing it (a 500 otherwise);
+    - 400 for more than one Content-Type header: layers that read different ones of two disagree
+      about what the body is;
+    - 413 for a body over max_bytes, whether it says its length or streams chunked;
+    - 400 for a body nested deeper than max_depth, whatever its Content-Type says (a bracket bomb
+      exhausts the JSON parser's recursion; no body of this API is anything but JSON).
+    The body, once read, is handed on whole."""
 
-    def __init__(self, app: ASGIApp) -> None:
+    def __init__(self, app: ASGIApp, max_bytes: int, max_depth: int = MAX_JSON_DEPTH) -> None:
         self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] == "http":
-            for where, raw in (("path", scope.get("raw_path") or scope["path"].encode()), ("query", scope.get("query_string", b""))):
-                if b"%00" in raw or b"\x00" in raw or (where == "path" and "\x00" in scope["path"]):
-                    await _send_problem(send, 400, "Bad Request", f"The {where} contains a NUL character.",
-                                        where, "NUL characters are not allowed", "text without U+0000")
-                    return
-        await self.app(scope, receive, send)
-
-
-class JsonDepthLimit:
-    """400 problem+json, naming the body and the allowed depth, for JSON nested deeper than max_depth."""
-
-    def __init__(self, app: ASGIApp, max_depth: int = MAX_JSON_DEPTH) -> None:
-        self.app = app
+        self.max_bytes = max_bytes
         self.max_depth = max_depth
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http" or scope["method"] in ("GET", "HEAD", "OPTIONS", "DELETE"):
+        if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        content_type = dict(scope.get("headers", [])).get(b"content-type", b"").split(b";")[0].strip().lower()
-        if not (content_type == b"application/json" or content_type.endswith(b"+json")):
+        for where, raw in (("path", scope.get("raw_path") or scope["path"].encode()), ("query", scope.get("query_string", b""))):
+            if b"%00" in raw or b"\x00" in raw or (where == "path" and "\x00" in scope["path"]):
+                await _send_problem(send, 400, "Bad Request", f"The {where} contains a NUL character.",
+                                    where, "NUL characters are not allowed", "text without U+0000")
+                return
+        content_types = declared = 0
+        length: bytes | None = None
+        for name, value in scope["headers"]:
+            if name == b"content-type":
+                content_types += 1
+            elif name == b"content-length":
+                declared += 1
+                length = value
+            elif name == b"transfer-encoding":
+                declared += 1
+        if content_types > 1:
+            await _send_problem(send, 400, "Bad Request", "The request has more than one Content-Type header.",
+                                "Content-Type", "more than one Content-Type header", "one Content-Type header")
+            return
+        if not declared or length == b"0":  # no body
             await self.app(scope, receive, send)
             return
-        # The body size limit runs outside this one, so what is buffered here is bounded.
+        too_large = f"The request body is limited to {self.max_bytes} bytes."
+        if length is not None and (not length.isdigit() or int(length) > self.max_bytes):
+            await _send_plain_problem(send, 413, "Content Too Large", too_large)
+            return
         chunks: list[bytes] = []
+        size = 0
         while True:
             message = await receive()
-            if message["type"] != "http.request":
-                break
+            if message["type"] != "http.request":  # the client went away: let the app see it
+                await self.app(scope, replaying(b"".join(chunks), receive), send)
+                return
             chunks.append(message.get("body", b""))
+            size += len(chunks[-1])
+            if size > self.max_bytes:
+                await _send_plain_problem(send, 413, "Content Too Large", too_large)
+                return
             if not message.get("more_body", False):
                 break
         body = b"".join(chunks)
@@ -96,9 +124,7 @@ class JsonDepthLimit:
 
 def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
     # add_middleware wraps what is there, so the innermost goes first.
-    app.add_middleware(JsonDepthLimit)
-    app.add_middleware(NoNulInUrl)
-    app.add_middleware(BodySizeLimit, max_bytes=settings.max_request_body_bytes)
+    app.add_middleware(RequestLimits, max_bytes=settings.max_request_body_bytes)
     app.add_middleware(SecurityHeaders, api_prefix=api_prefix)
     if settings.forwarded_allow_ips:
         app.add_middleware(ProxyHeadersMiddleware, trusted_hosts=settings.forwarded_allow_ips)

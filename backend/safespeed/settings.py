@@ -39,10 +39,8 @@ class Settings(BaseSettings):
 
     database_pool_size: int = Field(default=8, ge=1)
     database_max_overflow: int = Field(default=4, ge=0)
-    fast_lane_connections: int = Field(default=6, ge=1)
-    """PostgreSQL connections per worker process: up to pool size + overflow for the application, and
-    up to fast_lane_connections more for the fast lane (safespeed/fast_lane.py). Keep workers × all
-    three under the server's max_connections (or put PgBouncer in between)."""
+    """PostgreSQL connections per worker process: up to pool size + overflow. Keep workers × both
+    under the server's max_connections (or put PgBouncer in between)."""
 
     max_request_body_bytes: int = Field(default=1_000_000, gt=0)
     forwarded_allow_ips: str = "127.0.0.1"

@@ -1,54 +1,8 @@
-"""ASGI middleware: request size limit and security headers."""
+"""ASGI helpers: the body replay of a middleware that has read it, and the security headers."""
 
 from __future__ import annotations
 
-import json
-
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
-
-
-async def _send_problem(send: Send, status: int, title: str, detail: str) -> None:
-    body = json.dumps({"type": "about:blank", "title": title, "status": status, "detail": detail}).encode()
-    await send({"type": "http.response.start", "status": status,
-                "headers": [(b"content-type", b"application/problem+json"), (b"content-length", str(len(body)).encode())]})
-    await send({"type": "http.response.body", "body": body})
-
-
-class BodySizeLimit:
-    """413 for a body over max_bytes, whether it says its length or streams chunked."""
-
-    def __init__(self, app: ASGIApp, max_bytes: int) -> None:
-        self.app = app
-        self.max_bytes = max_bytes
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-        detail = f"The request body is limited to {self.max_bytes} bytes."
-        declared = dict(scope.get("headers", [])).get(b"content-length")
-        if declared is not None:  # the server holds the body to its declared length
-            if declared.isdigit() and int(declared) > self.max_bytes:
-                await _send_problem(send, 413, "Content Too Large", detail)
-                return
-            await self.app(scope, receive, send)
-            return
-        # A streamed (chunked) body is read here, up to the limit, and handed on whole.
-        chunks: list[bytes] = []
-        size = 0
-        while True:
-            message = await receive()
-            if message["type"] != "http.request":
-                break
-            chunks.append(message.get("body", b""))
-            size += len(chunks[-1])
-            if size > self.max_bytes:
-                await _send_problem(send, 413, "Content Too Large", detail)
-                return
-            if not message.get("more_body", False):
-                break
-        body = b"".join(chunks)
-        await self.app(scope, replaying(body, receive), send)
 
 
 def replaying(body: bytes, receive: Receive) -> Receive:

@@ -135,7 +135,7 @@ def test_a_stopped_database_is_503_and_service_recovers_by_itself(private_postgr
         vessel_id = created.json()["id"]
         chart_url = f"{API}/vessels/{vessel_id}/chart"
         estimate = {k: v for k, v in _body("estimate", 3).items() if k in ("particulars", "seat_rows")}
-        # Twice each: the second is answered from the warm caches by the fast lane's own connections.
+        # Twice each: the second is answered from the warm cache (a token lookup and one chart query).
         charts = [client.get(chart_url) for _ in range(2)]
         estimates = [client.post(f"{API}/estimate/chart", json=estimate) for _ in range(2)]
         assert {r.status_code for r in charts + estimates} == {200}
@@ -162,7 +162,7 @@ def test_a_stopped_database_is_503_and_service_recovers_by_itself(private_postgr
             time.sleep(0.5)
         vessels = client.get(f"{API}/vessels").json()
         assert [v["name"] for v in vessels["items"]] == ["before the outage"]
-        for _ in range(2):  # the fast lane's dead connections are dropped and made anew
+        for _ in range(2):  # the pool's dead connections are dropped and made anew
             assert client.get(chart_url).content == charts[0].content
             assert client.post(f"{API}/estimate/chart", json=estimate).content == estimates[0].content
         assert client.post(f"{API}/vessels", json=_body("after the outage", 2)).status_code == 201

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 
-from safespeed import chart_cache
+from safespeed.vessels import charts
 from safespeed.vessels import engine
 from tests.conftest import exship1_vessel_body
 
@@ -17,8 +17,11 @@ def test_an_edit_makes_a_new_chart_and_the_old_revision_keeps_its_own(factory):
     client = factory.operator("editor")
     vessel = factory.vessel(client)
     url = f"{API}/vessels/{vessel['id']}"
-    first, again = client.get(f"{url}/chart"), client.get(f"{url}/chart")
-    assert first.status_code == 200 and first.content == again.content  # the second came from the cache
+    first = client.get(f"{url}/chart")
+    hits = charts.CACHE.hits
+    again = client.get(f"{url}/chart")
+    assert first.status_code == 200 and first.content == again.content
+    assert charts.CACHE.hits >= hits + 2, "the second came from the cache: the revision's chart id, then its body"
     patched = client.patch(url, json={"particulars": {"service_speed_kn": 28.0}}, headers={"If-Match": client.get(url).headers["ETag"]})
     assert patched.status_code == 200
     after = client.get(f"{url}/chart")
@@ -34,9 +37,9 @@ def test_estimates_are_keyed_by_every_input_and_equal_a_fresh_computation(factor
     body = {k: v for k, v in exship1_vessel_body().items() if k in ("particulars", "seat_rows")}
     first = client.post(f"{API}/estimate/chart", json=body)
     assert first.status_code == 200 and first.headers["content-type"] == "application/json"
-    hits = chart_cache.ESTIMATES.hits
+    hits = charts.CACHE.hits
     assert client.post(f"{API}/estimate/chart", json=body).content == first.content
-    assert chart_cache.ESTIMATES.hits == hits + 1
+    assert charts.CACHE.hits == hits + 1
 
     particulars = {**body["particulars"], "lcg_ss": None}
     rows = engine.seat_rows_with_ss(body["seat_rows"], particulars["lpp_m"])
@@ -97,9 +100,7 @@ def test_the_cached_chart_follows_submission_and_withdrawal(factory):
     assert operator.get(url, headers={"If-None-Match": f'"{default["digest"]}"'}).status_code == 304
 
 
-def test_a_warm_chart_is_served_by_the_one_query_path(factory, monkeypatch):
-    from safespeed.vessels import service
-
+def test_a_warm_chart_runs_neither_the_engine_nor_a_chart_query(factory, monkeypatch):
     operator = factory.operator("editor")
     vessel = factory.vessel(operator)
     url = f"{API}/vessels/{vessel['id']}/chart"
@@ -107,10 +108,15 @@ def test_a_warm_chart_is_served_by_the_one_query_path(factory, monkeypatch):
     submission = operator.post(f"{API}/vessels/{vessel['id']}/submissions", json={"options": {"mode": "jci2014"}}).json()
     submitted = operator.get(url).json()
 
-    def full_path(*args, **kwargs):
-        raise AssertionError("a warm chart went down the full path")
+    def cold(*args, **kwargs):
+        raise AssertionError("a warm chart was computed or read again")
 
-    monkeypatch.setattr(service, "chart_view", full_path)
+    for name in ("make_chart", "stored_chart", "revision_inputs"):
+        monkeypatch.setattr(charts, name, cold)
     assert operator.get(url).json()["digest"] == submitted["digest"] == submission["chart_digest"]
     assert operator.post(f"{API}/submissions/{submission['id']}/withdraw").status_code == 200
+    assert operator.get(url).json()["digest"] == default["digest"]
+    monkeypatch.undo()
+    charts.CACHE.clear()  # a cold cache: the stored chart is read, not computed again
+    monkeypatch.setattr(charts, "make_chart", cold)
     assert operator.get(url).json()["digest"] == default["digest"]

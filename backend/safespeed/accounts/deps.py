@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from typing import Annotated
 
+import anyio.to_thread
 from fastapi import Depends, Request
 from sqlalchemy.orm import Session
 
@@ -32,8 +33,8 @@ def _unauthorized(detail: str) -> Problem:
     return Problem(401, "Unauthorized", detail, headers={"WWW-Authenticate": 'Bearer realm="safespeed"'})
 
 
-def current_principal(request: Request, db: DbSession, settings: AppSettings) -> Principal:
-    authorization = request.headers.get("Authorization")
+def _principal(db: Session, settings: Settings, authorization: str | None, session_token: str | None,
+               method: str, csrf: str) -> Principal:
     if authorization is not None:
         scheme, _, token = authorization.partition(" ")
         if scheme.lower() != "bearer" or not token.strip():
@@ -42,17 +43,25 @@ def current_principal(request: Request, db: DbSession, settings: AppSettings) ->
         if principal is None:
             raise _unauthorized("The token is unknown or revoked.")
         return principal
-    session_token = request.cookies.get(settings.session_cookie_name)
     if not session_token:
         raise _unauthorized("Log in or send a bearer token.")
     principal = principal_from_session(db, settings, session_token)
     if principal is None:
         raise _unauthorized("The session has expired; log in again.")
-    if request.method not in SAFE_METHODS:
-        sent = request.headers.get(CSRF_HEADER, "")
-        if not sent or not same_secret(sent, principal.csrf_token or ""):
+    if method not in SAFE_METHODS:
+        if not csrf or not same_secret(csrf, principal.csrf_token or ""):
             raise Problem(403, "Forbidden", f"Missing or wrong {CSRF_HEADER} header.")
     return principal
+
+
+async def current_principal(request: Request, db: DbSession, settings: AppSettings) -> Principal:
+    """async, with its database work in one worker-thread hop; the first of a repeated header counts
+    (Starlette's reading, which every layer uses)."""
+    headers = request.headers
+    return await anyio.to_thread.run_sync(
+        _principal, db, settings, headers.get("Authorization"), request.cookies.get(settings.session_cookie_name),
+        request.method, headers.get(CSRF_HEADER, ""),
+    )
 
 
 CurrentPrincipal = Annotated[Principal, Depends(current_principal)]

@@ -141,7 +141,7 @@ def principal_from_session(db: Session, settings: Settings, session_token: str) 
 
 
 # Every REST request runs this: plain SQL built once, since SQLAlchemy's ORM statement building and
-# loading cost several times the query itself (see scripts/bench_http.py). The fast lane runs it too.
+# loading cost several times the query itself (see scripts/bench_http.py).
 TOKEN_LOOKUP = (
     text(
         "SELECT t.id AS token_id, t.role AS role, t.last_used_at AS last_used_at, o.id AS organisation_id, "

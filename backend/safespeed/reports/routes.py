@@ -20,7 +20,7 @@ from ..problems import invalid
 from ..settings import Settings
 from ..vessels import engine
 from ..vessels.schemas import EstimateChartRequest
-from ..vessels.service import ChartView, chart_view
+from ..vessels.charts import ChartView, chart_view
 from .render import MAX_BANDS, MAX_SEAT_ROWS, render_chart_html, render_chart_pdf, sheet_from_chart
 
 # Sync handlers: FastAPI runs them in its thread pool, so a render never blocks the event loop.
@@ -52,8 +52,12 @@ def _check_fits(chart: dict[str, Any], rows_field: str, bands_field: str) -> Non
         raise invalid(bands_field, "too many wave bands for the one-page sheet", f"at most {MAX_BANDS} bands")
 
 
+# What the API adds to the engine's chart dict; the sheet prints the engine's dict.
+_DOCUMENT_EXTRAS = ("digest", "inputs", "options", "warnings")
+
+
 def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
-    chart = json.loads(view.chart.result_json)
+    chart = {k: v for k, v in json.loads(view.body).items() if k not in _DOCUMENT_EXTRAS}
     _check_fits(chart, "seat_rows", "options.bands_m")
     approval = None
     if view.approval is not None:
@@ -67,12 +71,12 @@ def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
         }
     return sheet_from_chart(
         chart,
-        name=view.revision.name,
-        registration=view.revision.registration_number,
-        generated_at=view.approval.approved_at if view.approval is not None else view.revision.created_at,
+        name=view.inputs.name,
+        registration=view.inputs.registration_number,
+        generated_at=view.approval.approved_at if view.approval is not None else view.inputs.created_at,
         approval=approval,
-        revision=view.revision.number,
-        digest=view.chart.digest,
+        revision=view.inputs.number,
+        digest=view.digest,
     )
 
 

@@ -3,17 +3,17 @@ from __future__ import annotations
 import uuid
 from typing import Annotated, Literal
 
+import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
-from fastapi.concurrency import run_in_threadpool
 
-from .. import chart_cache
 from ..method.chart import DEFAULT_BANDS_M
 from ..accounts.deps import CurrentPrincipal, DbSession
 from ..api_types import Page, PageParams
 from ..problems import invalid
-from . import engine, service
+from . import charts, engine, service
 from .deps import VisibleVessel
 from .schemas import (
+    MAX_BANDS,
     EstimateAccelerationRequest,
     EstimateChartRequest,
     EstimateLimitSpeedRequest,
@@ -96,11 +96,21 @@ def _bands(text: str | None) -> list[float] | None:
         raise invalid("bands", "bands must be comma-separated wave heights in metres", "e.g. 0.5,1,1.5,2") from None
     if not bands or any(not (0 < b <= 20) for b in bands):
         raise invalid("bands", "each band must be a wave height in metres", "> 0 and <= 20")
+    if len(bands) > MAX_BANDS:  # as options.bands_m of a body
+        raise invalid("bands", f"{len(bands)} bands given", f"at most {MAX_BANDS} bands")
     return bands
 
 
+def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Response:
+    digest, body = answer
+    etag = f'"{digest}"'
+    if charts.not_modified(etag, if_none_match):
+        return Response(status_code=304, headers={"ETag": etag})
+    return Response(body, media_type="application/json", headers={"ETag": etag})
+
+
 @router.get("/vessels/{vessel_id}/chart", responses={200: {"content": {"application/json": {}}}})
-def get_chart(
+async def get_chart(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
     db: DbSession,
@@ -117,7 +127,9 @@ def get_chart(
     route: Annotated[uuid.UUID | None, Query(description="a route of this vessel: voyage exposure over its encounters")] = None,
 ) -> Response:
     """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
-    options and warnings. Without options, a submitted revision shows its submitted chart."""
+    options and warnings. Without options, a submitted revision shows its submitted chart. A chart
+    for options is computed, not stored. async: a warm chart costs one database round in a worker
+    thread and no engine run; a cold one runs the engine in the bounded compute pool."""
     given = {
         "mode": mode,
         "criterion": None if criterion is None and threshold_g is None and route_length_km is None
@@ -128,35 +140,35 @@ def get_chart(
         "seat_impact": seat_impact,
     }
     options = {k: v for k, v in given.items() if v is not None} or None
-    if route is not None:
-        from ..voyages.service import chart_options_for, route_of
 
-        vessel = service.vessel_for_principal(db, principal, vessel_id)
-        options = chart_options_for(route_of(db, vessel, route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
-    # Without options, one query (tenancy, current revision, open submission) finds a cached chart.
-    found = chart_cache.lookup(db, principal, vessel_id, revision) if options is None else None
-    hit = chart_cache.cached(found) if found is not None else None
-    if hit is None:
-        view = service.chart_view(db, principal, vessel_id, revision, options)
-        if options is None:
-            chart_cache.remember(found, view)
-        hit = (view.chart.digest, view.body)
-    digest, body = hit
-    etag = f'"{digest}"'
-    if chart_cache.not_modified(etag, if_none_match):
-        return Response(status_code=304, headers={"ETag": etag})
-    return Response(body, media_type="application/json", headers={"ETag": etag})
+    def read() -> charts.Plan:
+        nonlocal options
+        if route is not None:
+            from ..voyages.service import chart_options_for, route_of
+
+            vessel = service.vessel_for_principal(db, principal, vessel_id)
+            options = chart_options_for(route_of(db, vessel, route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
+        plan = charts.plan_chart(db, charts.lookup(db, principal, vessel_id, revision), options)
+        db.rollback()  # the read is over: no transaction is held while the engine runs
+        return plan
+
+    plan = await anyio.to_thread.run_sync(read)
+    answer = plan.answer
+    if answer is None:
+        assert plan.inputs is not None and plan.options is not None
+        chart = await charts.computed(charts.make_chart, plan.inputs, plan.options)
+        answer = await anyio.to_thread.run_sync(charts.finish_chart, db, plan, chart)
+    return _chart_response(answer, if_none_match)
 
 
 @estimate_router.post("/chart", responses={200: {"content": {"application/json": {}}}})
 async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
     """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
-    async: a cache hit is answered on the event loop, without a thread-pool hop; only an engine run
-    (seconds of CPU) goes to the pool."""
-    inputs = chart_cache.estimate_inputs(body)
-    cached = chart_cache.cached_estimate_body(*inputs)
+    async: a cache hit is answered on the event loop; an engine run goes to the compute pool."""
+    inputs = charts.estimate_inputs(body)
+    cached = charts.CACHE.get(charts.estimate_key(*inputs))
     if cached is None:
-        cached = await run_in_threadpool(chart_cache.estimate_body, *inputs)
+        cached = await charts.computed(charts.estimate_body, *inputs)
     return Response(cached, media_type="application/json")
 
 

@@ -22,6 +22,7 @@ WaveHeightM = Annotated[FiniteFloat, Field(gt=0, le=20)]
 PeriodS = Annotated[FiniteFloat, Field(gt=0, le=60)]
 Label = Annotated[str, Field(max_length=40)]
 MAX_SEAT_ROWS = 100
+MAX_BANDS = 12
 
 
 class Particulars(RequestModel):
@@ -81,7 +82,7 @@ class CriterionIn(RequestModel):
 class ChartOptions(RequestModel):
     mode: Literal["exact", "jci2014"] = "exact"
     criterion: CriterionIn = CriterionIn()
-    bands_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=12)] = [0.5, 1.0, 1.5, 2.0]
+    bands_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=MAX_BANDS)] = [0.5, 1.0, 1.5, 2.0]
     min_speed_kn: MinSpeedKn | None = None
     """None: the vessel's minimum speed."""
     mitigation: StrictBool = True

@@ -1,10 +1,6 @@
 from __future__ import annotations
 
-import json
-import threading
 import uuid
-from collections import OrderedDict
-from dataclasses import dataclass
 from typing import Any
 
 from sqlalchemy import and_, delete, exists, func, select
@@ -31,8 +27,10 @@ NULLABLE_FIELDS = {"registration_number", "gross_tonnage", "hull_type_note", "lc
 # --- tenancy -------------------------------------------------------------------------------------
 
 
-def visible_vessels(principal: Principal):
-    """Operators see their own organisation's vessels; the inspection body sees those submitted to it."""
+def readable_vessels(principal: Principal):
+    """The tenancy rule, as a condition on Vessel that every read of a vessel (and of anything of a
+    vessel) applies: operators read their own organisation's vessels; the inspection body reads
+    those submitted to it."""
     if principal.is_inspector:
         return exists().where(Submission.vessel_id == Vessel.id)
     return Vessel.organisation_id == principal.organisation_id
@@ -40,7 +38,7 @@ def visible_vessels(principal: Principal):
 
 def vessel_for_principal(db: Session, principal: Principal, vessel_id: uuid.UUID, *, for_update: bool = False) -> Vessel:
     """The vessel if this principal may see it, else 404 (never 403: existence is not disclosed)."""
-    query = select(Vessel).where(Vessel.id == vessel_id, visible_vessels(principal))
+    query = select(Vessel).where(Vessel.id == vessel_id, readable_vessels(principal))
     if for_update:
         query = query.with_for_update().execution_options(populate_existing=True)
     vessel = db.scalar(query)
@@ -203,7 +201,7 @@ def delete_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID) -> st
 
 
 def list_vessels(db: Session, principal: Principal, limit: int, offset: int, include_archived: bool) -> tuple[list[Vessel], int]:
-    where = [visible_vessels(principal)]
+    where = [readable_vessels(principal)]
     if not include_archived:
         where.append(Vessel.archived.is_(False))
     total = db.scalar(select(func.count()).select_from(Vessel).where(*where))
@@ -311,18 +309,18 @@ def _chart_query(revision: VesselRevision, options_key: str):
     )
 
 
-def _store_chart(db: Session, vessel: Vessel, revision: VesselRevision, rows: list[dict[str, Any]],
-                 options: dict[str, Any], options_key: str, result: dict[str, Any]) -> ChartRecord:
-    particulars = particulars_of(revision)
+def chart_record(vessel_id: uuid.UUID, revision_id: uuid.UUID, number: int, name: str, registration_number: str | None,
+                 particulars: dict[str, Any], rows: list[dict[str, Any]], options: dict[str, Any],
+                 options_key: str, result: dict[str, Any]) -> ChartRecord:
+    """A computed chart as a record (not added to any session), its digest over inputs, options and outputs."""
     inputs = {
-        "vessel": {"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
-                   "revision": revision.number},
+        "vessel": {"id": str(vessel_id), "name": name, "registration_number": registration_number, "revision": number},
         "particulars": particulars,
         "seat_rows": rows,
     }
     digest = engine.sha256_hex(engine.canonical_json({"inputs": inputs, "options": options, "outputs": result}))
-    chart = ChartRecord(
-        revision_id=revision.id,
+    return ChartRecord(
+        revision_id=revision_id,
         options_key=options_key,
         engine_version=result["engine_version"],
         options_json=engine.canonical_json(options),
@@ -330,12 +328,21 @@ def _store_chart(db: Session, vessel: Vessel, revision: VesselRevision, rows: li
         result_json=engine.canonical_json(result),
         digest=digest,
     )
+
+
+def _store_chart(db: Session, vessel: Vessel, revision: VesselRevision, rows: list[dict[str, Any]],
+                 options: dict[str, Any], options_key: str, result: dict[str, Any]) -> ChartRecord:
+    chart = chart_record(vessel.id, revision.id, revision.number, revision.name, revision.registration_number,
+                         particulars_of(revision), rows, options, options_key, result)
     try:
         with db.begin_nested():
             db.add(chart)
             db.flush()
     except IntegrityError:  # computed concurrently by another request: theirs is the same chart
-        return db.scalar(_chart_query(revision, options_key))
+        existing = db.scalar(_chart_query(revision, options_key))
+        if existing is None:  # not a twin: the revision went away under us
+            raise not_found("vessel") from None
+        return existing
     return chart
 
 
@@ -390,80 +397,3 @@ def reissue_charts(db: Session) -> int:
             made += 1
         db.commit()
     return made
-
-
-def chart_document(chart: ChartRecord) -> dict[str, Any]:
-    """The chart as the API returns it: the engine's dict (as `safespeed chart --json`) plus its
-    digest, inputs, options and warnings."""
-    result = json.loads(chart.result_json)
-    return {
-        **result,
-        "digest": chart.digest,
-        "inputs": json.loads(chart.inputs_json),
-        "options": json.loads(chart.options_json),
-        "warnings": engine.warnings_for(result["flags"]),
-    }
-
-
-# Chart records never change, so their serialised responses can be kept per process by id; an edit
-# makes a new revision, hence a new chart id, so nothing stale can be served.
-_CHART_BODIES: OrderedDict[uuid.UUID, bytes] = OrderedDict()
-_CHART_BODIES_MAX = 512
-_chart_bodies_lock = threading.Lock()
-
-
-def chart_body(chart: ChartRecord) -> bytes:
-    """The chart's API response body (canonical JSON of chart_document), from the cache when warm."""
-    with _chart_bodies_lock:
-        body = _CHART_BODIES.get(chart.id)
-        if body is not None:
-            _CHART_BODIES.move_to_end(chart.id)
-            return body
-    body = engine.canonical_json(chart_document(chart)).encode()
-    with _chart_bodies_lock:
-        _CHART_BODIES[chart.id] = body
-        while len(_CHART_BODIES) > _CHART_BODIES_MAX:
-            _CHART_BODIES.popitem(last=False)
-    return body
-
-
-@dataclass(frozen=True)
-class ChartView:
-    """What a chart page or PDF needs: the vessel, the revision, the stored chart and its approval."""
-
-    vessel: Vessel
-    revision: VesselRevision
-    chart: ChartRecord
-    approval: Approval | None
-
-    @property
-    def document(self) -> dict[str, Any]:
-        return chart_document(self.chart)
-
-    @property
-    def body(self) -> bytes:
-        return chart_body(self.chart)
-
-
-def chart_view(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None = None,
-               options: dict[str, Any] | None = None) -> ChartView:
-    """The chart of a revision (current by default). Without options, a revision that was submitted
-    shows the very chart that was submitted (and approved); otherwise the default options."""
-    vessel = vessel_for_principal(db, principal, vessel_id)
-    revision = revision_of(db, vessel, revision_number)
-    chart = None
-    approval = None
-    submission = db.scalar(
-        select(Submission)
-        .where(Submission.revision_id == revision.id, Submission.status.in_(("submitted", "approved")))
-        .order_by(Submission.submitted_at.desc())
-        .limit(1)
-    )
-    if submission is not None:
-        approval = db.scalar(select(Approval).where(Approval.submission_id == submission.id))
-        if options is None:
-            chart = db.get(ChartRecord, submission.chart_id)
-    if chart is None:
-        chart = chart_for_revision(db, vessel, revision, options)
-        db.commit()
-    return ChartView(vessel, revision, chart, approval)

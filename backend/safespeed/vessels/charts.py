@@ -1,0 +1,352 @@
+"""The one read path of a vessel's chart (`GET /vessels/{id}/chart`, the sheet routes) and of a
+stateless estimate (`POST /estimate/chart`), and the one per-process cache behind both.
+
+Consistency: one statement reads, under the tenancy rule, the revision asked for (or the current
+one) and its open submission's chart; everything after keys off the revision id that statement
+returned, so an edit committing meanwhile can neither mix two revisions in one answer nor file one
+revision's chart under another.
+
+Storage: only a revision's chart under the default options is stored (one row per revision, made
+once); a chart for other options is computed and kept in memory only, so a read-only token cannot
+grow the database. Submissions store the chart they submit (approvals.service).
+
+The cache (CACHE) holds facts that never change, so nothing in it is ever invalidated:
+  ("chart", chart id)                     → (digest, body) of a stored chart record (never updated);
+  ("default", revision id)                → the id of the revision's stored default-options chart;
+  ("options", revision id, options key)   → (digest, body) of a chart computed for other options;
+  ("estimate", input digest)              → body of an estimate (the digest covers every input and
+                                             the engine version).
+What does change (the current revision, an open submission, who may see the vessel, whether a token
+is revoked) is read from the database on every request. Eviction: least recently used, bounded by
+the bytes held (CACHE_BYTES per worker process); workers keep their own copies.
+
+Cold charts: the engine's numpy work runs in COMPUTE (a pool of COMPUTE_THREADS threads), never on
+the event loop and never inside a database transaction (SQLite would hold its write lock)."""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+import uuid
+from collections.abc import Callable, Hashable, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Any, TypeVar
+
+from cachetools import LRUCache
+from sqlalchemy import select
+from sqlalchemy.exc import IntegrityError
+from sqlalchemy.orm import Session
+
+from .. import __version__ as engine_version
+from ..accounts.principal import Principal
+from ..approvals.models import Approval, Submission
+from ..problems import not_found
+from . import engine
+from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
+from .service import chart_record, particulars_of, readable_vessels
+
+CACHE_BYTES = 64 * 2**20
+COMPUTE_THREADS = 2
+T = TypeVar("T")
+
+
+def _size(value: object) -> int:
+    if isinstance(value, bytes):
+        return len(value) + 64
+    if isinstance(value, tuple):
+        return len(value[1]) + 128
+    return 64
+
+
+class _Cache:
+    """A thread-safe LRU of at most max_bytes (the sheet and chart routes run in several threads)."""
+
+    def __init__(self, max_bytes: int) -> None:
+        self._items: LRUCache[Hashable, Any] = LRUCache(maxsize=max_bytes, getsizeof=_size)
+        self._lock = threading.Lock()
+        self.hits = self.misses = 0
+
+    def get(self, key: Hashable) -> Any:
+        with self._lock:
+            value = self._items.get(key)
+            if value is None:
+                self.misses += 1
+            else:
+                self.hits += 1
+            return value
+
+    def put(self, key: Hashable, value: Any) -> None:
+        with self._lock:
+            self._items[key] = value
+
+    def clear(self) -> None:
+        with self._lock:
+            self._items.clear()
+
+
+CACHE = _Cache(CACHE_BYTES)
+COMPUTE = ThreadPoolExecutor(COMPUTE_THREADS, thread_name_prefix="chart-compute")
+
+
+async def computed(function: Callable[..., T], *args: Any) -> T:
+    """function(*args) in the compute pool, awaited from the event loop."""
+    return await asyncio.wrap_future(COMPUTE.submit(function, *args))
+
+
+# --- the lookup ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class Found:
+    """What one statement read: the revision (by id, as read) and its open submission, if any."""
+
+    vessel_id: uuid.UUID
+    revision_id: uuid.UUID
+    revision_number: int
+    submission_id: uuid.UUID | None
+    submitted_chart_id: uuid.UUID | None
+
+
+def _open_submission(column):
+    return (
+        select(column)
+        .where(Submission.revision_id == VesselRevision.id, Submission.status.in_(("submitted", "approved")))
+        .order_by(Submission.submitted_at.desc())
+        .limit(1)
+        .scalar_subquery()
+    )
+
+
+def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> Found:
+    """The revision (current by default) of a vessel this principal may read; 404 otherwise."""
+    number = Vessel.current_revision_number if revision_number is None else revision_number
+    row = db.execute(
+        select(VesselRevision.id, VesselRevision.number, _open_submission(Submission.id), _open_submission(Submission.chart_id))
+        .join(Vessel, Vessel.id == VesselRevision.vessel_id)
+        .where(Vessel.id == vessel_id, VesselRevision.number == number, readable_vessels(principal))
+    ).first()
+    if row is None:
+        if revision_number is not None and db.scalar(select(Vessel.id).where(Vessel.id == vessel_id, readable_vessels(principal))):
+            raise not_found("revision")
+        raise not_found("vessel")
+    return Found(vessel_id, row[0], row[1], row[2], row[3])
+
+
+# --- charts -------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class Inputs:
+    """A revision's inputs to the engine, read in the request's transaction, used outside it."""
+
+    vessel_id: uuid.UUID
+    revision_id: uuid.UUID
+    number: int
+    name: str
+    registration_number: str | None
+    particulars: dict[str, Any]
+    rows: list[dict[str, Any]]
+    created_at: Any
+
+
+def revision_inputs(db: Session, found: Found) -> Inputs:
+    """The revision and its seat rows in one statement (one snapshot): a revision deleted meanwhile
+    has no rows here, never a revision without its rows."""
+    pairs = db.execute(
+        select(VesselRevision, SeatRowRecord)
+        .join(SeatRowRecord, SeatRowRecord.revision_id == VesselRevision.id)
+        .where(VesselRevision.id == found.revision_id)
+        .order_by(SeatRowRecord.position_index)
+    ).all()
+    if not pairs:  # deleted since the lookup
+        raise not_found("vessel")
+    revision = pairs[0][0]
+    return Inputs(
+        found.vessel_id, revision.id, revision.number, revision.name, revision.registration_number, particulars_of(revision),
+        [{"label": r.label, "seats": r.seats, "position": {"ref": r.position_ref, "value": r.position_value}, "ss": r.ss}
+         for _, r in pairs],
+        revision.created_at,
+    )
+
+
+def options_key(options: Mapping[str, Any]) -> str:
+    return engine.sha256_hex(engine.canonical_json(options))
+
+
+def make_chart(inputs: Inputs, options: dict[str, Any]) -> ChartRecord:
+    """The engine's chart for a revision as a (not yet stored) record; pure CPU, for the pool."""
+    result = engine.compute_chart(inputs.particulars, inputs.rows, options)
+    return chart_record(inputs.vessel_id, inputs.revision_id, inputs.number, inputs.name, inputs.registration_number,
+                        inputs.particulars, inputs.rows, options, options_key(options), result)
+
+
+def stored_chart(db: Session, revision_id: uuid.UUID, key: str) -> ChartRecord | None:
+    return db.scalar(select(ChartRecord).where(
+        ChartRecord.revision_id == revision_id, ChartRecord.options_key == key, ChartRecord.engine_version == engine_version))
+
+
+def store_chart(db: Session, vessel_id: uuid.UUID, chart: ChartRecord) -> ChartRecord:
+    """Store a computed chart and commit; the one already stored if another request was first.
+    The vessel row is share-locked first (PostgreSQL), so a delete of the vessel either happens
+    before (404 here) or waits for this commit and deletes the chart with the rest."""
+    if db.scalar(select(Vessel.id).where(Vessel.id == vessel_id).with_for_update(read=True)) is None:
+        db.rollback()
+        raise not_found("vessel")
+    try:
+        with db.begin_nested():
+            db.add(chart)
+            db.flush()
+    except IntegrityError:  # computed concurrently by another request: theirs is the same chart
+        existing = stored_chart(db, chart.revision_id, chart.options_key)
+        db.rollback()
+        if existing is None:
+            raise not_found("vessel") from None
+        return existing
+    db.commit()
+    return chart
+
+
+def chart_document(chart: ChartRecord) -> dict[str, Any]:
+    """The chart as the API returns it: the engine's dict (as `safespeed chart --json`) plus its
+    digest, inputs, options and warnings."""
+    import json
+
+    result = json.loads(chart.result_json)
+    return {
+        **result,
+        "digest": chart.digest,
+        "inputs": json.loads(chart.inputs_json),
+        "options": json.loads(chart.options_json),
+        "warnings": engine.warnings_for(result["flags"]),
+    }
+
+
+def body_of(chart: ChartRecord) -> tuple[str, bytes]:
+    return chart.digest, engine.canonical_json(chart_document(chart)).encode()
+
+
+def cached_stored(chart_id: uuid.UUID | None) -> tuple[str, bytes] | None:
+    return None if chart_id is None else CACHE.get(("chart", chart_id))
+
+
+def remember_stored(chart: ChartRecord) -> tuple[str, bytes]:
+    answer = body_of(chart)
+    CACHE.put(("chart", chart.id), answer)
+    return answer
+
+
+@dataclass(frozen=True, slots=True)
+class Plan:
+    """What the read found: the answer, or what is needed to compute it outside the transaction."""
+
+    answer: tuple[str, bytes] | None
+    inputs: Inputs | None = None
+    options: dict[str, Any] | None = None
+    store: bool = False
+
+
+def plan_chart(db: Session, found: Found, options_in: dict[str, Any] | None) -> Plan:
+    """The read half of a chart request (no engine run), for the revision `found` read. Without
+    options, a revision with an open submission shows the very chart submitted; otherwise its
+    default-options chart."""
+    if options_in is None:
+        chart_id = found.submitted_chart_id or CACHE.get(("default", found.revision_id))
+        answer = cached_stored(chart_id)
+        if answer is not None:
+            return Plan(answer)
+        if found.submitted_chart_id is not None:
+            return Plan(remember_stored(db.get(ChartRecord, found.submitted_chart_id)))
+    inputs = revision_inputs(db, found)
+    options = engine.resolved_options(options_in or {}, inputs.particulars)
+    key = options_key(options)
+    if options_in is not None:
+        answer = CACHE.get(("options", found.revision_id, key))
+        if answer is not None:
+            return Plan(answer)
+        return Plan(None, inputs, options, store=False)
+    existing = stored_chart(db, found.revision_id, key)
+    if existing is not None:
+        CACHE.put(("default", found.revision_id), existing.id)
+        return Plan(remember_stored(existing))
+    return Plan(None, inputs, options, store=True)
+
+
+def finish_chart(db: Session, plan: Plan, chart: ChartRecord) -> tuple[str, bytes]:
+    """The write half after a cold computation: store the default chart, or keep an option chart in memory."""
+    assert plan.inputs is not None
+    if not plan.store:
+        answer = body_of(chart)
+        CACHE.put(("options", plan.inputs.revision_id, chart.options_key), answer)
+        return answer
+    stored = store_chart(db, plan.inputs.vessel_id, chart)
+    CACHE.put(("default", plan.inputs.revision_id), stored.id)
+    return remember_stored(stored)
+
+
+def chart_sync(db: Session, found: Found, options: dict[str, Any] | None = None) -> tuple[str, bytes]:
+    """The same answer for callers already in a worker thread (the sheet routes)."""
+    plan = plan_chart(db, found, options)
+    if plan.answer is not None:
+        return plan.answer
+    db.rollback()  # no transaction held during the engine run
+    assert plan.inputs is not None and plan.options is not None
+    return finish_chart(db, plan, COMPUTE.submit(make_chart, plan.inputs, plan.options).result())
+
+
+# --- the sheet's view ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ChartView:
+    """What a chart page or PDF needs: the revision's inputs, the chart and its approval."""
+
+    inputs: Inputs
+    digest: str
+    body: bytes
+    approval: Approval | None
+
+
+def chart_view(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None = None) -> ChartView:
+    """The chart of a revision (current by default) as the sheet shows it: its submitted chart if it
+    has an open submission (with the approval, if any), otherwise its default-options chart."""
+    found = lookup(db, principal, vessel_id, revision_number)
+    inputs = revision_inputs(db, found)
+    approval = None
+    if found.submission_id is not None:
+        approval = db.scalar(select(Approval).where(Approval.submission_id == found.submission_id))
+    digest, body = chart_sync(db, found)
+    return ChartView(inputs, digest, body, approval)
+
+
+# --- estimates ----------------------------------------------------------------------------------
+
+
+def estimate_inputs(request) -> tuple[dict[str, Any], list[dict], dict[str, Any]]:
+    """(particulars, seat rows with ss, resolved options) of a validated EstimateChartRequest."""
+    particulars = request.particulars.model_dump()
+    rows = engine.seat_rows_with_ss([r.model_dump() for r in request.seat_rows], particulars["lpp_m"])
+    return particulars, rows, engine.resolved_options(request.options.model_dump(), particulars)
+
+
+def estimate_key(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> tuple:
+    return ("estimate", engine.sha256_hex(engine.canonical_json(
+        {"engine": engine_version, "particulars": particulars, "seat_rows": rows, "options": options})))
+
+
+def estimate_body(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> bytes:
+    """The estimate's response body (pure CPU, for the pool): the engine's chart dict plus seat_rows,
+    options and warnings."""
+    result = engine.compute_chart(particulars, rows, options)
+    document = {**result, "seat_rows": list(rows), "options": dict(options), "warnings": engine.warnings_for(result["flags"])}
+    body = engine.canonical_json(document).encode()
+    CACHE.put(estimate_key(particulars, rows, options), body)
+    return body
+
+
+def not_modified(etag: str, if_none_match: str | None) -> bool:
+    """If-None-Match names this representation (weak or strong; "*" matches any)."""
+    if if_none_match is None:
+        return False
+    tags = [tag.strip().removeprefix("W/") for tag in if_none_match.split(",")]
+    return etag in tags or "*" in tags

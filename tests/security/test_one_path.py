@@ -1,0 +1,221 @@
+"""The one request path of what safety-management systems poll (a bearer token's chart and estimate)
+answers exactly as a browser session gets it: the same bytes and headers, 304s, tenancy, revocation
+at once, and a lost database connection replaced by itself.
+
+Three set-ups: the application's sessions on SQLite and on PostgreSQL (the tests' rolled-back
+transaction), and PostgreSQL as deployed (its own engine, a private database, committed for real)."""
+
+from __future__ import annotations
+
+import datetime as dt
+import uuid
+from collections.abc import Iterator
+
+import pytest
+from sqlalchemy import create_engine, text, update
+from sqlalchemy.engine import make_url
+
+from safespeed.vessels import charts
+from tests.conftest import Factory, exship1_vessel_body, private_postgres_database, service_settings
+
+API = "/api/v1"
+ESTIMATE = {k: v for k, v in exship1_vessel_body().items() if k in ("particulars", "seat_rows")}
+
+
+@pytest.fixture(scope="module")
+def deployed_postgres_url() -> Iterator[str]:
+    from safespeed.db import migrate
+
+    with private_postgres_database() as url:
+        migrate(service_settings(url))
+        yield url
+
+
+@pytest.fixture
+def deployed_factory(deployed_postgres_url) -> Iterator[Factory]:
+    """The application as `safespeed serve` makes it: its own engine."""
+    from safespeed.app import create_app
+
+    app = create_app(service_settings(deployed_postgres_url))
+    db = app.state.session_factory()
+    made = Factory(app, db)
+    yield made
+    made.close()
+    db.close()
+    app.state.engine.dispose()
+
+
+@pytest.fixture(params=["sqlite", "postgres", "deployed"])
+def database(request):
+    """conftest's backends, and one more: PostgreSQL as deployed."""
+    return request.getfixturevalue("postgres_database" if request.param == "deployed" else f"{request.param}_database")
+
+
+@pytest.fixture
+def lane(request, database) -> Factory:
+    if request.node.callspec.params["database"] == "deployed":
+        return request.getfixturevalue("deployed_factory")
+    return request.getfixturevalue("factory")
+
+
+def _hits() -> int:
+    return charts.CACHE.hits
+
+
+def _head(response) -> dict[str, str]:
+    return {k: v for k, v in response.headers.items() if k != "date"}
+
+
+def test_a_token_chart_is_the_same_bytes_and_head_as_a_browser_gets(lane):
+    org = lane.organisation()
+    browser = lane.operator("editor", org)
+    vessel = lane.vessel(browser)
+    sms = lane.token_client(org)
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    cold = sms.get(url)  # computed and stored
+    before = _hits()
+    warm, full = sms.get(url), browser.get(url)
+    assert _hits() >= before + 4, "both warm reads came from the cache"
+    assert warm.status_code == full.status_code == cold.status_code == 200
+    assert warm.content == full.content == cold.content
+    assert _head(warm) == _head(full) == _head(cold)
+    assert warm.headers["etag"] == f'"{warm.json()["digest"]}"'
+    assert warm.headers["content-type"] == "application/json"
+
+    etag = warm.headers["etag"]
+    token_304 = sms.get(url, headers={"If-None-Match": f'W/"other", {etag}'})
+    browser_304 = browser.get(url, headers={"If-None-Match": f'W/"other", {etag}'})
+    assert token_304.status_code == browser_304.status_code == 304 and token_304.content == b""
+    assert _head(token_304) == _head(browser_304) and token_304.headers["etag"] == etag
+    assert sms.get(url, headers={"If-None-Match": '"something else"'}).content == full.content
+
+
+def test_a_cached_estimate_is_the_same_bytes_as_a_fresh_one(lane):
+    org = lane.organisation()
+    browser, sms = lane.operator("editor", org), lane.token_client(org)
+    first = sms.post(f"{API}/estimate/chart", json=ESTIMATE)
+    before = _hits()
+    again, full = sms.post(f"{API}/estimate/chart", json=ESTIMATE), browser.post(f"{API}/estimate/chart", json=ESTIMATE)
+    assert _hits() == before + 2
+    assert again.status_code == full.status_code == first.status_code == 200
+    assert again.content == full.content == first.content
+    assert _head(again) == _head(full)
+
+    changed = {**ESTIMATE, "particulars": {**ESTIMATE["particulars"], "deadrise_deg": 13.0 + uuid.uuid4().int % 1000 / 1e4}}
+    response = sms.post(f"{API}/estimate/chart", json=changed)
+    assert response.status_code == 200 and response.content != again.content
+    assert response.json()["hull"]["deadrise_deg"] == changed["particulars"]["deadrise_deg"]
+
+
+@pytest.mark.parametrize("body, status", [
+    ({**ESTIMATE, "seat_rows": []}, 422),
+    ({**ESTIMATE, "particulars": {**ESTIMATE["particulars"], "lpp_m": "twenty"}}, 422),
+    ({**ESTIMATE, "seat_rows": [ESTIMATE["seat_rows"][0]] * 2}, 422),
+    ({**ESTIMATE, "surplus": 1}, 422),
+])
+def test_bodies_the_route_refuses_get_a_problem_even_with_the_estimate_cached(lane, body, status):
+    sms = lane.token_client(lane.organisation())
+    assert sms.post(f"{API}/estimate/chart", json=ESTIMATE).status_code == 200
+    response = sms.post(f"{API}/estimate/chart", json=body)
+    assert response.status_code == status and response.headers["content-type"] == "application/problem+json"
+    assert response.json()["errors"], response.text
+    broken = sms.post(f"{API}/estimate/chart", content=b'{"particulars": ', headers={"Content-Type": "application/json"})
+    assert broken.status_code == 422 and broken.headers["content-type"] == "application/problem+json"
+
+
+def test_other_tenants_revoked_tokens_and_inspectors_before_submission_see_nothing_cached(lane):
+    admin = lane.operator("org_admin")
+    vessel = lane.vessel(admin)
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    created = admin.post(f"{API}/tokens", json={"name": "sms"}).json()
+    sms = lane.anonymous()
+    sms.headers["Authorization"] = f"Bearer {created['token']}"
+    assert sms.get(url).status_code == 200 and sms.get(url).status_code == 200  # warm
+    assert sms.post(f"{API}/estimate/chart", json=ESTIMATE).status_code == 200
+
+    other_tenant = lane.token_client(lane.organisation())
+    assert other_tenant.get(url).status_code == 404
+    assert other_tenant.get(url).json()["title"] == "Not Found"
+    assert other_tenant.get(url, params={"revision": 1}).status_code == 404
+    inspector_org = lane.organisation("inspector")
+    inspector = lane.token_client(inspector_org)
+    assert inspector.get(url).status_code == 404
+    forged = lane.anonymous()
+    forged.headers["Authorization"] = f"Bearer {created['token']}x"
+    assert forged.get(url).status_code == 401 and forged.post(f"{API}/estimate/chart", json=ESTIMATE).status_code == 401
+    # Two Authorization headers: the first decides (here another tenant's token).
+    twice = lane.anonymous().get(url, headers=[("Authorization", other_tenant.headers["Authorization"]),
+                                               ("Authorization", f"Bearer {created['token']}")])
+    assert twice.status_code == 404
+
+    assert admin.delete(f"{API}/tokens/{created['id']}").status_code == 204
+    assert sms.get(url).status_code == 401  # at once: every request asks the database
+    assert sms.post(f"{API}/estimate/chart", json=ESTIMATE).status_code == 401
+    assert sms.get(url).headers["www-authenticate"].startswith("Bearer")
+
+    submitted = admin.post(f"{API}/vessels/{vessel['id']}/submissions", json={})
+    assert submitted.status_code == 201
+    seen = inspector.get(url)
+    assert seen.status_code == 200 and seen.json()["digest"] == submitted.json()["chart_digest"]
+    assert inspector.get(url).content == seen.content
+
+
+def test_an_edit_is_never_served_stale(lane):
+    org = lane.organisation()
+    editor, sms = lane.operator("editor", org), lane.token_client(org)
+    vessel = lane.vessel(editor)
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    assert sms.get(url).status_code == 200
+    first = sms.get(url)
+    etag = editor.get(f"{API}/vessels/{vessel['id']}").headers["ETag"]
+    assert editor.patch(f"{API}/vessels/{vessel['id']}", json={"particulars": {"service_speed_kn": 28.0}},
+                        headers={"If-Match": etag}).status_code == 200
+    after = sms.get(url)
+    assert after.json()["service_speed_kn"] == 28.0 and after.json()["digest"] != first.json()["digest"]
+    assert sms.get(url, headers={"If-None-Match": first.headers["etag"]}).status_code == 200
+    assert sms.get(url).content == after.content
+
+
+def test_a_token_whose_last_use_is_due_has_it_recorded_and_reads_write_nothing_else(lane):
+    from safespeed.accounts.models import ApiToken
+    from safespeed.accounts.security import secret_hash
+
+    org = lane.organisation()
+    editor, sms = lane.operator("editor", org), lane.token_client(org)
+    vessel = lane.vessel(editor)
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    assert sms.get(url).status_code == 200
+    long_ago = dt.datetime(2020, 1, 1, tzinfo=dt.timezone.utc)
+    secret = sms.headers["Authorization"].split()[1]
+    lane.db.execute(update(ApiToken).where(ApiToken.token_hash == secret_hash(secret)).values(last_used_at=long_ago))
+    lane.db.commit()
+    assert sms.get(url).status_code == 200
+    lane.db.expire_all()
+    used = lane.db.scalar(text("SELECT last_used_at FROM api_tokens WHERE token_hash = :h"), {"h": secret_hash(secret)})
+    assert used is not None and str(used)[:4] != "2020"
+    assert sms.get(url).status_code == 200
+    again = lane.db.scalar(text("SELECT last_used_at FROM api_tokens WHERE token_hash = :h"), {"h": secret_hash(secret)})
+    assert again == used, "written at most once a minute"
+
+
+def test_lost_connections_are_replaced_and_the_chart_still_answers(deployed_factory, deployed_postgres_url):
+    org = deployed_factory.organisation()
+    editor, sms = deployed_factory.operator("editor", org), deployed_factory.token_client(org)
+    vessel = deployed_factory.vessel(editor)
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    expected = sms.get(url).content
+    assert sms.get(url).content == expected and sms.post(f"{API}/estimate/chart", json=ESTIMATE).status_code == 200
+
+    killer = create_engine(make_url(deployed_postgres_url).set(database="test"), isolation_level="AUTOCOMMIT")
+    with killer.connect() as connection:
+        killed = connection.execute(text(
+            "SELECT count(pg_terminate_backend(pid)) FROM pg_stat_activity WHERE datname = :name AND pid <> pg_backend_pid()"
+        ), {"name": make_url(deployed_postgres_url).database}).scalar()
+    killer.dispose()
+    assert killed >= 1
+    deployed_factory.db.rollback()
+
+    for _ in range(deployed_factory.app.state.settings.database_pool_size + 2):
+        response = sms.get(url)
+        assert response.status_code == 200 and response.content == expected
+    assert sms.post(f"{API}/estimate/chart", json=ESTIMATE).status_code == 200
