@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 import re
+import uuid
 
 import pytest
 from sqlalchemy import select
@@ -28,9 +29,15 @@ def _unsafe_operations(client) -> list[tuple[str, str]]:
     return [(m.upper(), p) for p, item in spec["paths"].items() for m in item if m in UNSAFE]
 
 
-def _concrete(path: str, vessel_id: str) -> str:
-    # Any id will do: the CSRF check comes before the object is looked up.
-    return re.sub(r"{vessel_id}", vessel_id, re.sub(r"{(\w+)}", "00000000-0000-4000-8000-000000000000", path))
+def _a_route() -> dict:
+    return {"name": "Harbour to island", "length_km": 40.0, "band_periods": []}
+
+
+def _concrete(path: str, ids: dict[str, str]) -> str:
+    """The path with the given ids put in; any other id is the zero UUID."""
+    for name, value in ids.items():
+        path = path.replace(f"{{{name}}}", value)
+    return re.sub(r"{(\w+)}", "00000000-0000-4000-8000-000000000000", path)
 
 
 def test_every_unsafe_operation_needs_this_sessions_csrf_token(factory):
@@ -45,7 +52,7 @@ def test_every_unsafe_operation_needs_this_sessions_csrf_token(factory):
     for method, path in operations:
         if path == f"{API}/auth/login":
             continue
-        url = _concrete(path, vessel["id"])
+        url = _concrete(path, {"vessel_id": vessel["id"]})
         for csrf in (None, "", "0" * 64, good.upper(), other_session.headers["X-CSRF-Token"]):
             headers = {} if csrf is None else {"X-CSRF-Token": csrf}
             response = client.request(method, url, headers={**headers, "If-Match": "*"}, json={})
@@ -132,20 +139,45 @@ def test_no_operation_that_takes_a_role_lets_anyone_rise_above_their_own(factory
 
 
 def test_a_viewer_changes_nothing_through_any_operation(factory):
+    """Every unsafe operation on real objects of the viewer's own organisation (a vessel, its
+    route, an open submission, a token, a user) is 403, whatever the body: the role is checked
+    before the body is validated and before anything is looked up."""
     org = factory.organisation("operator")
+    admin = factory.operator("org_admin", organisation=org)
     editor = factory.operator("editor", organisation=org)
     vessel = factory.vessel(editor)
-    before = editor.get(f"{API}/vessels/{vessel['id']}").text
+    submission = editor.post(f"{API}/vessels/{vessel['id']}/submissions", json={})
+    assert submission.status_code == 201
+    route = editor.post(f"{API}/vessels/{vessel['id']}/routes", json=_a_route())
+    assert route.status_code == 201, route.text
+    token = admin.post(f"{API}/tokens", json={"name": "kept"}).json()
+    user = admin.post(f"{API}/users", json={"email": f"kept-{uuid.uuid4().hex[:6]}@example.test", "role": "viewer",
+                                             "password": "long enough password"}).json()
+    ids = {"vessel_id": vessel["id"], "submission_id": submission.json()["id"], "route_id": route.json()["id"],
+           "token_id": token["id"], "user_id": user["id"], "number": "JCI-2026-00001"}
+    viewers = (factory.operator("viewer", organisation=org), factory.token_client(org, "viewer"))
+
+    def state() -> list:
+        tokens = [{k: v for k, v in t.items() if k != "last_used_at"} for t in admin.get(f"{API}/tokens").json()["items"]]
+        return [editor.get(f"{API}/vessels/{vessel['id']}").text, tokens, admin.get(f"{API}/users").text,
+                editor.get(f"{API}/vessels/{vessel['id']}/routes").text, editor.get(f"{API}/submissions").text]
+
+    before = state()
     allowed = {f"{API}/auth/login", f"{API}/auth/logout"}  # and the stateless estimates, which store nothing
-    for viewer in (factory.operator("viewer", organisation=org), factory.token_client(org, "viewer")):
+    bodies = ({"name": "viewer was here"}, {}, {"seat_rows": []}, {"name": 1, "role": "nonsense", "comment": None})
+    probed = 0
+    for viewer in viewers:
         for method, path in _unsafe_operations(viewer):
             if path in allowed or path.startswith(f"{API}/estimate/"):
                 continue
-            url = _concrete(path, vessel["id"])
-            response = viewer.request(method, url, json={"name": "viewer was here"}, headers={"If-Match": "*"})
-            assert response.status_code in (403, 404, 422), (method, path, response.status_code, response.text[:200])
-            assert not 200 <= response.status_code < 300
-    assert editor.get(f"{API}/vessels/{vessel['id']}").text == before
+            url = _concrete(path, ids)
+            assert "00000000-0000-4000-8000-000000000000" not in url, f"no real object for {path}"
+            for body in bodies:
+                response = viewer.request(method, url, json=body, headers={"If-Match": "*"})
+                assert response.status_code == 403, (method, path, body, response.status_code, response.text[:200])
+                probed += 1
+    assert probed >= 2 * 4 * 14
+    assert state() == before  # the viewers' own token may have its last use recorded, nothing else
 
 
 def test_brute_force_is_limited_however_the_email_is_spelled_and_from_many_emails(factory, settings):

@@ -6,7 +6,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from safespeed.app import create_app
-from tests.conftest import exship1_vessel_body, service_settings
+from tests.conftest import service_settings
 
 UNREACHABLE_DATABASES = [
     "postgresql+psycopg://postgres@127.0.0.1:1/safespeed",
@@ -42,33 +42,16 @@ def test_the_real_engine_path_serves_when_the_database_is_there(settings, databa
         assert client.get("/readyz").status_code == 200
 
 
-def test_a_body_over_the_limit_is_413(factory, settings):
-    client = factory.operator()
-    padding = "x" * (settings.max_request_body_bytes + 1)
-    response = client.post("/api/v1/vessels", json=exship1_vessel_body(hull_type_note=padding))
-    assert response.status_code == 413 and response.headers["content-type"] == "application/problem+json"
-
-    def chunks():
-        for _ in range(settings.max_request_body_bytes // 65536 + 2):
-            yield b" " * 65536
-
-    streamed = client.post("/api/v1/vessels", content=chunks(), headers={"content-type": "application/json"})
-    assert streamed.status_code == 413
-    assert client.get("/api/v1/vessels").json()["total"] == 0
-
-
-def test_security_headers(factory):
-    response = factory.operator().get("/api/v1/me")
-    assert response.headers["x-content-type-options"] == "nosniff"
-    assert response.headers["x-frame-options"] == "DENY"
-    assert "frame-ancestors 'none'" in response.headers["content-security-policy"]
-    assert response.headers["cache-control"] == "no-store"
-
-
-def test_deeply_nested_json_is_a_client_error(factory):
+# The size limit, the security headers and the depth limit at every depth are tests/security's
+# (test_headers_and_limits.py); here only what an operator sees of the bracket bomb.
+def test_deeply_nested_json_is_a_400_naming_the_body(factory):
     client = factory.operator()
     response = client.post("/api/v1/vessels", content=b"[" * 100_000 + b"]" * 100_000, headers={"content-type": "application/json"})
-    assert 400 <= response.status_code < 500
+    assert response.status_code == 400 and response.headers["content-type"] == "application/problem+json"
+    assert response.json()["errors"] == [
+        {"field": "body", "message": "JSON nested too deeply", "allowed": "at most 32 levels of nesting"}
+    ]
+    assert client.get("/api/v1/vessels").json()["total"] == 0
 
 
 def test_openapi_and_docs_are_served(factory):

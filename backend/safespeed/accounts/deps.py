@@ -3,6 +3,7 @@ or bearer token; 403 when a cookie request changes state without the CSRF header
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Annotated
 
 import anyio.to_thread
@@ -65,3 +66,20 @@ async def current_principal(request: Request, db: DbSession, settings: AppSettin
 
 
 CurrentPrincipal = Annotated[Principal, Depends(current_principal)]
+
+
+def _requiring(allowed: Callable[[Principal], bool], detail: str):
+    """A principal whose role allows an operation, checked in a dependency: before the body is
+    validated, so that a caller without the role gets 403 whatever it sends."""
+
+    async def role(principal: CurrentPrincipal) -> Principal:
+        if not allowed(principal):
+            raise Problem(403, "Forbidden", detail)
+        return principal
+
+    return Annotated[Principal, Depends(role)]
+
+
+VesselEditor = _requiring(lambda p: p.can_edit_vessels, "Only an editor of the operating organisation changes its vessels.")
+Reviewer = _requiring(lambda p: p.can_review, "Only a reviewer of the inspection body decides on submissions.")
+Administrator = _requiring(lambda p: p.can_manage_tokens, "Only an organisation administrator manages API tokens and users.")

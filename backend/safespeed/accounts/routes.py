@@ -7,7 +7,7 @@ from fastapi import APIRouter, Depends, Request, Response, status
 
 from ..api_types import Page, PageParams
 from . import service
-from .deps import AppSettings, CurrentPrincipal, DbSession
+from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession
 from .principal import Principal
 from .schemas import (
     LoginOut,
@@ -79,7 +79,7 @@ def list_tokens(principal: CurrentPrincipal, db: DbSession, page: Annotated[Page
 
 
 @router.post("/tokens", response_model=TokenCreated, status_code=status.HTTP_201_CREATED)
-def create_token(body: TokenCreate, principal: CurrentPrincipal, db: DbSession) -> TokenCreated:
+def create_token(body: TokenCreate, principal: Administrator, db: DbSession) -> TokenCreated:
     service.require_token_admin(principal)
     org = service.organisation_of(db, principal)
     token, secret = service.create_token(db, principal, org, body.name, body.role)
@@ -95,7 +95,7 @@ def get_token(token_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -
 
 
 @router.delete("/tokens/{token_id}", status_code=status.HTTP_204_NO_CONTENT)
-def revoke_token(token_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Response:
+def revoke_token(token_id: uuid.UUID, principal: Administrator, db: DbSession) -> Response:
     service.revoke_token(db, principal, token_id)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
@@ -108,12 +108,12 @@ def list_users(principal: CurrentPrincipal, db: DbSession, page: Annotated[PageP
 
 
 @router.post("/users", response_model=UserOut, status_code=status.HTTP_201_CREATED)
-def add_user(body: UserCreate, principal: CurrentPrincipal, db: DbSession) -> UserOut:
+def add_user(body: UserCreate, principal: Administrator, db: DbSession) -> UserOut:
     user = service.add_user(db, principal, body.email, body.role, body.password)
     return UserOut.model_validate(user, from_attributes=True)
 
 
 @router.delete("/users/{user_id}", status_code=status.HTTP_204_NO_CONTENT)
-def deactivate_user(user_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Response:
+def deactivate_user(user_id: uuid.UUID, principal: Administrator, db: DbSession) -> Response:
     service.deactivate_user(db, principal, user_id)
     return Response(status_code=status.HTTP_204_NO_CONTENT)

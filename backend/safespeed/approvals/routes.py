@@ -5,7 +5,7 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession
+from ..accounts.deps import CurrentPrincipal, DbSession, Reviewer, VesselEditor
 from ..api_types import Page, PageParams
 from . import service
 from .schemas import (
@@ -27,7 +27,7 @@ def _out(db, submission) -> SubmissionOut:
 
 
 @router.post("/vessels/{vessel_id}/submissions", response_model=SubmissionOut, status_code=status.HTTP_201_CREATED)
-def submit(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession, body: SubmissionCreate | None = None) -> SubmissionOut:
+def submit(vessel_id: uuid.UUID, principal: VesselEditor, db: DbSession, body: SubmissionCreate | None = None) -> SubmissionOut:
     return _out(db, service.submit(db, principal, vessel_id, body or SubmissionCreate()))
 
 
@@ -50,22 +50,22 @@ def get_submission(submission_id: uuid.UUID, principal: CurrentPrincipal, db: Db
 
 
 @router.post("/submissions/{submission_id}/approve", response_model=SubmissionOut)
-def approve(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession, body: ReviewDecision | None = None) -> SubmissionOut:
+def approve(submission_id: uuid.UUID, principal: Reviewer, db: DbSession, body: ReviewDecision | None = None) -> SubmissionOut:
     return _out(db, service.approve(db, principal, submission_id, body.comment if body else None))
 
 
 @router.post("/submissions/{submission_id}/reject", response_model=SubmissionOut)
-def reject(submission_id: uuid.UUID, body: Rejection, principal: CurrentPrincipal, db: DbSession) -> SubmissionOut:
+def reject(submission_id: uuid.UUID, body: Rejection, principal: Reviewer, db: DbSession) -> SubmissionOut:
     return _out(db, service.reject(db, principal, submission_id, body.comment))
 
 
 @router.post("/submissions/{submission_id}/withdraw", response_model=SubmissionOut)
-def withdraw(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> SubmissionOut:
+def withdraw(submission_id: uuid.UUID, principal: VesselEditor, db: DbSession) -> SubmissionOut:
     return _out(db, service.withdraw(db, principal, submission_id))
 
 
 @router.post("/approvals/{number}/revoke", response_model=ApprovalOut)
-def revoke(number: str, body: Revocation, principal: CurrentPrincipal, db: DbSession) -> ApprovalOut:
+def revoke(number: str, body: Revocation, principal: Reviewer, db: DbSession) -> ApprovalOut:
     return ApprovalOut.model_validate(service.approval_view(db, service.revoke(db, principal, number, body.reason)))
 
 

@@ -4,13 +4,18 @@ from the stored chart and the approval record, nothing from the request's clock.
 
 from __future__ import annotations
 
+import asyncio
 import datetime as dt
 import json
 import uuid
-from typing import Annotated, Any, Literal
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from typing import Annotated, Any, Literal, TypeVar
 from urllib.parse import quote
 
-from fastapi import APIRouter, Query, Response
+import anyio.to_thread
+from fastapi import APIRouter, Header, Query, Response
+from fastapi.encoders import jsonable_encoder
 from pydantic import Field
 
 from .. import __version__
@@ -20,14 +25,14 @@ from ..problems import invalid
 from ..settings import Settings
 from ..vessels import engine
 from ..vessels.schemas import EstimateChartRequest
-from ..vessels.charts import ChartView, chart_view
+from ..vessels.charts import CACHE, CACHE_CONTROL, ChartView, chart_view, computed, not_modified
 from .render import MAX_BANDS, MAX_SEAT_ROWS, render_chart_html, render_chart_pdf, sheet_from_chart
 
-# Sync handlers: FastAPI runs them in its thread pool, so a render never blocks the event loop.
 router = APIRouter(tags=["charts"])
 
 Lang = Literal["ja", "en"]
 PDF_MEDIA_TYPE = "application/pdf"
+T = TypeVar("T")
 # The HTML view is the PDF's own page: inline styles, inline SVG and the QR as a data: image; nothing fetched.
 HTML_VIEW_CSP = "default-src 'none'; style-src 'unsafe-inline'; img-src data:; frame-ancestors 'self'"
 
@@ -80,11 +85,12 @@ def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
     )
 
 
-def _etag(sheet: dict[str, Any], lang: str) -> str:
-    """What the bytes depend on: the stored chart, the approval state, the language and the renderer."""
+def _etag(sheet: dict[str, Any], lang: str, kind: str) -> str:
+    """What the bytes depend on: the stored chart, the approval state, the language, the format and
+    the renderer."""
     approval = sheet["approval"]
     state = "draft" if approval is None else f"{approval['number']}.{approval['status']}"
-    return f'"{sheet["chart_digest"]}.{state}.{lang}.{__version__}"'
+    return f'"{sheet["chart_digest"]}.{state}.{lang}.{kind}.{__version__}"'
 
 
 def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = None) -> str:
@@ -93,57 +99,97 @@ def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = No
     return f"safespeed-chart-{subject}{revision}-{lang}.pdf"
 
 
-def _pdf_response(sheet: dict[str, Any], lang: str, filename: str, extra_headers: dict[str, str]) -> Response:
-    headers = {"Content-Disposition": f'inline; filename="{filename}"', **extra_headers}
-    return Response(render_chart_pdf(sheet, lang), media_type=PDF_MEDIA_TYPE, headers=headers)
+# Sheets render in RENDER, one thread (the renderer is serialised anyway: Pango and fontconfig are
+# not thread-safe), so a burst of downloads queues there and never takes the worker threads the
+# JSON API's database work needs. A rendered sheet is kept in the one cache under its ETag, which
+# names everything its bytes depend on (an approved sheet's bytes are kept as they are).
+RENDER = ThreadPoolExecutor(1, thread_name_prefix="sheet-render")
+
+
+async def rendered(render: Callable[..., T], *args: Any) -> T:
+    return await asyncio.wrap_future(RENDER.submit(render, *args))
+
+
+async def _read_sheet(db, principal, settings: Settings, vessel_id: uuid.UUID, revision: int | None) -> dict[str, Any]:
+    def read() -> dict[str, Any]:
+        sheet = _vessel_sheet(db, settings, chart_view(db, principal, vessel_id, revision))
+        db.rollback()
+        return sheet
+
+    return await anyio.to_thread.run_sync(read)
+
+
+async def sheet_response(etag: str, if_none_match: str | None, render: Callable[[dict[str, Any], str], bytes | str],
+                         sheet: dict[str, Any], lang: str, media_type: str, headers: dict[str, str]) -> Response:
+    """304 if the client has this ETag; else the sheet's bytes, from the cache or rendered in RENDER."""
+    head = {"ETag": etag, "Cache-Control": CACHE_CONTROL}
+    if not_modified(etag, if_none_match):
+        return Response(status_code=304, headers=head)
+    key = ("sheet", etag)
+    content = CACHE.get(key)
+    if content is None:
+        rendered_sheet = await rendered(render, sheet, lang)
+        content = rendered_sheet.encode() if isinstance(rendered_sheet, str) else rendered_sheet
+        CACHE.put(key, content)
+    return Response(content, media_type=media_type, headers={**head, **headers})
+
+
+def etagged_json(document: Any, if_none_match: str | None) -> Response:
+    """A JSON document with an ETag of its canonical bytes, and a 304 when the client has them."""
+    text = engine.canonical_json(jsonable_encoder(document))
+    body, etag = text.encode(), f'"{engine.sha256_hex(text)}"'
+    head = {"ETag": etag, "Cache-Control": CACHE_CONTROL}
+    if not_modified(etag, if_none_match):
+        return Response(status_code=304, headers=head)
+    return Response(body, media_type="application/json", headers=head)
 
 
 @router.get("/vessels/{vessel_id}/chart.pdf", response_class=Response,
             responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "the one-page bridge chart"}})
-def vessel_chart_pdf(
+async def vessel_chart_pdf(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
     db: DbSession,
     settings: AppSettings,
     lang: Lang = "ja",
     revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
+    if_none_match: Annotated[str | None, Header()] = None,
 ) -> Response:
     """The bridge chart of a revision (current by default) as the one-page A4 PDF: DRAFT until the
-    revision is approved, then with the approval number, date, organisation and verification QR."""
-    view = chart_view(db, principal, vessel_id, revision)
-    sheet = _vessel_sheet(db, settings, view)
-    return _pdf_response(sheet, lang, _filename(sheet, lang, vessel_id), {"ETag": _etag(sheet, lang)})
+    revision is approved, then with the approval number, date, organisation and verification QR.
+    ETag and If-None-Match (304); rendered once per ETag and worker."""
+    sheet = await _read_sheet(db, principal, settings, vessel_id, revision)
+    return await sheet_response(_etag(sheet, lang, "pdf"), if_none_match, render_chart_pdf, sheet, lang, PDF_MEDIA_TYPE,
+                                {"Content-Disposition": f'inline; filename="{_filename(sheet, lang, vessel_id)}"'})
 
 
 @router.get("/vessels/{vessel_id}/chart.html", response_class=Response,
             responses={200: {"content": {"text/html": {}}, "description": "the sheet as a web page"}})
-def vessel_chart_html(
+async def vessel_chart_html(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
     db: DbSession,
     settings: AppSettings,
     lang: Lang = "ja",
     revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
+    if_none_match: Annotated[str | None, Header()] = None,
 ) -> Response:
     """The same sheet as an HTML page (the PDF's template), for the browser."""
-    view = chart_view(db, principal, vessel_id, revision)
-    sheet = _vessel_sheet(db, settings, view)
-    return Response(render_chart_html(sheet, lang), media_type="text/html; charset=utf-8", headers={
-        "ETag": _etag(sheet, lang),
-        "Content-Security-Policy": HTML_VIEW_CSP,
-        "X-Frame-Options": "SAMEORIGIN",
-    })
+    sheet = await _read_sheet(db, principal, settings, vessel_id, revision)
+    return await sheet_response(_etag(sheet, lang, "html"), if_none_match, render_chart_html, sheet, lang,
+                                "text/html; charset=utf-8",
+                                {"Content-Security-Policy": HTML_VIEW_CSP, "X-Frame-Options": "SAMEORIGIN"})
 
 
 @router.post("/estimate/chart.pdf", response_class=Response, tags=["estimate"],
              responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "a draft bridge chart"}})
-def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPrincipal) -> Response:
+async def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPrincipal) -> Response:
     """A draft sheet for particulars that are not stored: the body of POST /estimate/chart plus the
     name and registration to print and the language."""
     particulars = body.particulars.model_dump()
     rows = engine.seat_rows_with_ss([r.model_dump() for r in body.seat_rows], particulars["lpp_m"])
     options = engine.resolved_options(body.options.model_dump(), particulars)
-    chart = engine.compute_chart(particulars, rows, options)
+    chart = await computed(engine.compute_chart, particulars, rows, options)
     _check_fits(chart, "seat_rows", "options.bands_m")
     sheet = sheet_from_chart(
         chart,
@@ -151,4 +197,6 @@ def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPrincipa
         registration=body.registration_number,
         generated_at=body.generated_at or dt.datetime.now(dt.timezone.utc),
     )
-    return _pdf_response(sheet, body.lang, _filename(sheet, body.lang), {})
+    content = await rendered(render_chart_pdf, sheet, body.lang)
+    return Response(content, media_type=PDF_MEDIA_TYPE,
+                    headers={"Content-Disposition": f'inline; filename="{_filename(sheet, body.lang)}"'})

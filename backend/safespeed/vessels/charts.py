@@ -15,7 +15,10 @@ The cache (CACHE) holds facts that never change, so nothing in it is ever invali
   ("default", revision id)                → the id of the revision's stored default-options chart;
   ("options", revision id, options key)   → (digest, body) of a chart computed for other options;
   ("estimate", input digest)              → body of an estimate (the digest covers every input and
-                                             the engine version).
+                                             the engine version);
+  ("sheet", ETag)                         → a rendered sheet (PDF or HTML; reports.routes), its ETag
+                                             naming chart digest, approval state, language, format
+                                             and renderer version.
 What does change (the current revision, an open submission, who may see the vessel, whether a token
 is revoked) is read from the database on every request. Eviction: least recently used, bounded by
 the bytes held (CACHE_BYTES per worker process); workers keep their own copies.
@@ -48,6 +51,8 @@ from .service import chart_record, particulars_of, readable_vessels
 
 CACHE_BYTES = 64 * 2**20
 COMPUTE_THREADS = 2
+CACHE_CONTROL = "private, no-cache"
+"""For a client's own copy of a chart or sheet: kept (behind authentication), revalidated every time."""
 T = TypeVar("T")
 
 

@@ -7,7 +7,7 @@ import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
 
 from ..method.chart import DEFAULT_BANDS_M
-from ..accounts.deps import CurrentPrincipal, DbSession
+from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams
 from ..problems import invalid
 from . import charts, engine, service
@@ -43,7 +43,7 @@ def list_vessels(
 
 
 @router.post("/vessels", response_model=VesselOut, status_code=status.HTTP_201_CREATED)
-def create_vessel(body: VesselCreate, principal: CurrentPrincipal, db: DbSession, response: Response) -> VesselOut:
+def create_vessel(body: VesselCreate, principal: VesselEditor, db: DbSession, response: Response) -> VesselOut:
     vessel = service.create_vessel(db, principal, body)
     response.headers["Location"] = f"/api/v1/vessels/{vessel.id}"
     return _vessel_response(db, vessel, response)
@@ -58,7 +58,7 @@ def get_vessel(vessel: VisibleVessel, db: DbSession, response: Response) -> Vess
 def patch_vessel(
     vessel_id: uuid.UUID,
     body: VesselPatch,
-    principal: CurrentPrincipal,
+    principal: VesselEditor,
     db: DbSession,
     response: Response,
     if_match: Annotated[str | None, Header()] = None,
@@ -68,7 +68,7 @@ def patch_vessel(
 
 
 @router.delete("/vessels/{vessel_id}", status_code=status.HTTP_204_NO_CONTENT)
-def delete_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Response:
+def delete_vessel(vessel_id: uuid.UUID, principal: VesselEditor, db: DbSession) -> Response:
     service.delete_vessel(db, principal, vessel_id)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
@@ -102,11 +102,14 @@ def _bands(text: str | None) -> list[float] | None:
 
 
 def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Response:
+    """The digest names the chart's bytes for good, so a client may keep them (private: behind
+    authentication) and ask again with If-None-Match (no-cache: tenancy and revocation are checked
+    on every request) for a 304."""
     digest, body = answer
-    etag = f'"{digest}"'
-    if charts.not_modified(etag, if_none_match):
-        return Response(status_code=304, headers={"ETag": etag})
-    return Response(body, media_type="application/json", headers={"ETag": etag})
+    headers = {"ETag": f'"{digest}"', "Cache-Control": charts.CACHE_CONTROL}
+    if charts.not_modified(headers["ETag"], if_none_match):
+        return Response(status_code=304, headers=headers)
+    return Response(body, media_type="application/json", headers=headers)
 
 
 @router.get("/vessels/{vessel_id}/chart", responses={200: {"content": {"application/json": {}}}})

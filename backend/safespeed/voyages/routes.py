@@ -4,16 +4,19 @@ import datetime as dt
 import uuid
 from typing import Annotated, Any, Literal
 
-from fastapi import APIRouter, Depends, Query, Response, status
+import anyio.to_thread
+from fastapi import APIRouter, Depends, Header, Query, Response, status
 from sqlalchemy.orm import Session
 
-from ..accounts.deps import CurrentPrincipal, DbSession
+from .. import __version__
+from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams
 from ..method import SeatRow
 from ..method.briefing import build_briefing
 from ..method.errors import InvalidInput
 from ..problems import invalid, invalid_input_problem
 from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_pdf, sheet_from_briefing
+from ..reports.routes import etagged_json, sheet_response
 from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
 from ..vessels.deps import VisibleVessel
@@ -41,7 +44,7 @@ def list_routes(vessel: VisibleVessel, db: DbSession, page: Annotated[PageParams
 
 
 @router.post("/vessels/{vessel_id}/routes", response_model=RouteOut, status_code=status.HTTP_201_CREATED)
-def create_route(body: RouteIn, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> RouteOut:
+def create_route(body: RouteIn, vessel: VisibleVessel, principal: VesselEditor, db: DbSession) -> RouteOut:
     return RouteOut.model_validate(service.route_view(service.create_route(db, principal, vessel, body)))
 
 
@@ -51,7 +54,7 @@ def get_route(route_id: uuid.UUID, vessel: VisibleVessel, db: DbSession) -> Rout
 
 
 @router.delete("/vessels/{vessel_id}/routes/{route_id}", status_code=status.HTTP_204_NO_CONTENT)
-def delete_route(route_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> Response:
+def delete_route(route_id: uuid.UUID, vessel: VisibleVessel, principal: VesselEditor, db: DbSession) -> Response:
     service.delete_route(db, principal, vessel, route_id)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
@@ -70,12 +73,14 @@ def briefing(
     t1: T1Query = None,
     speed: SpeedQuery = None,
     route: uuid.UUID | None = None,
-) -> dict[str, Any]:
+    if_none_match: Annotated[str | None, Header()] = None,
+) -> Response:
     """Today's sea on the current revision: per seat row the highest speed under −1 G within the bounding
     chart (the approved one, else the current default chart; `bounding_chart` names it), the rows to
     close at the crossing speed (default: the service speed), what slowing down costs on the route, and
-    the verdict: sail, close rows, or suspend (above the chart's top band, or no row open)."""
-    return briefing_of(db, vessel, hs, t1, speed, route)
+    the verdict: sail, close rows, or suspend (above the chart's top band, or no row open).
+    ETag of the answer's bytes; If-None-Match → 304."""
+    return etagged_json(briefing_of(db, vessel, hs, t1, speed, route), if_none_match)
 
 
 def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None,
@@ -113,7 +118,7 @@ def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed:
 
 @router.get("/vessels/{vessel_id}/briefing.pdf", response_class=Response,
             responses={200: {"content": {"application/pdf": {}}, "description": "the one-page A4 briefing"}})
-def briefing_pdf(
+async def briefing_pdf(
     vessel: VisibleVessel,
     db: DbSession,
     hs: HsQuery,
@@ -122,17 +127,20 @@ def briefing_pdf(
     route: uuid.UUID | None = None,
     lang: Literal["ja", "en"] = "ja",
     issued_at: Annotated[dt.datetime | None, Query(description="the forecast's issue time; default: this UTC minute")] = None,
+    if_none_match: Annotated[str | None, Header()] = None,
 ) -> Response:
     """The briefing above as the one-page A4 sheet for the morning safety meeting. The only time on it
     is issued_at, so the same forecast and issue time give the same bytes."""
     # A forecast is issued in our time; years 1 and 9999 would also overflow turning into UTC.
     if issued_at is not None and not 2000 <= issued_at.year <= 2100:
         raise invalid("issued_at", "issued_at is out of range", "a date and time in the years 2000 to 2100")
-    brief = briefing_of(db, vessel, hs, t1, speed, route)
+    brief = await anyio.to_thread.run_sync(briefing_of, db, vessel, hs, t1, speed, route)
     if len(brief["rows"]) > MAX_SEAT_ROWS:
         raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows")
     issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
     sheet = sheet_from_briefing(brief, issued_at=issued)
     filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"
-    return Response(render_briefing_pdf(sheet, lang), media_type="application/pdf",
-                    headers={"Content-Disposition": f'inline; filename="{filename}"'})
+    # The sheet's digest covers everything printed on it (the issue time included).
+    etag = f'"{sheet["digest"]}.{lang}.pdf.{__version__}"'
+    return await sheet_response(etag, if_none_match, render_briefing_pdf, sheet, lang, "application/pdf",
+                                {"Content-Disposition": f'inline; filename="{filename}"'})

@@ -1,0 +1,92 @@
+"""HTTP caching of charts and sheets: an ETag naming the bytes, `Cache-Control: private, no-cache`
+(a client keeps its copy and asks again every time, so tenancy and revocation still apply), a 304 for
+If-None-Match on the chart JSON, chart.pdf and chart.html, rendered sheets kept by their ETag, and
+renders in their own worker, never in the threads the JSON API uses."""
+
+from __future__ import annotations
+
+import threading
+
+import pytest
+
+from safespeed.reports import render, routes
+from safespeed.vessels import charts
+
+API = "/api/v1"
+
+
+@pytest.mark.parametrize("suffix, media_type", [("chart", "application/json"), ("chart.pdf", "application/pdf"),
+                                                ("chart.html", "text/html; charset=utf-8")])
+def test_etag_private_no_cache_and_304(factory, suffix, media_type):
+    org = factory.organisation()
+    vessel = factory.vessel(factory.operator("editor", org))
+    client = factory.token_client(org)
+    url = f"{API}/vessels/{vessel['id']}/{suffix}"
+    first = client.get(url)
+    assert first.status_code == 200 and first.headers["content-type"] == media_type
+    etag = first.headers["etag"]
+    assert etag.startswith('"') and first.headers["cache-control"] == "private, no-cache"
+    again = client.get(url, headers={"If-None-Match": f'"other", W/{etag}'})
+    assert again.status_code == 304 and again.content == b""
+    assert again.headers["etag"] == etag and again.headers["cache-control"] == "private, no-cache"
+    assert client.get(url, headers={"If-None-Match": '"other"'}).content == first.content
+    # Revalidation still asks who is calling: another tenant gets no 304 for a guessed ETag.
+    other = factory.token_client(factory.organisation())
+    assert other.get(url, headers={"If-None-Match": etag}).status_code == 404
+
+
+def test_pdf_and_html_of_one_chart_have_different_etags_and_approval_changes_them(factory):
+    operator = factory.operator("editor")
+    reviewer = factory.reviewer()
+    vessel = factory.vessel(operator)
+    url = f"{API}/vessels/{vessel['id']}"
+    draft_pdf, draft_html = operator.get(f"{url}/chart.pdf"), operator.get(f"{url}/chart.html")
+    assert draft_pdf.headers["etag"] != draft_html.headers["etag"]
+    assert operator.get(f"{url}/chart.pdf", params={"lang": "en"}).headers["etag"] != draft_pdf.headers["etag"]
+    submission = operator.post(f"{url}/submissions", json={}).json()
+    assert reviewer.post(f"{API}/submissions/{submission['id']}/approve", json={}).status_code == 200
+    approved = operator.get(f"{url}/chart.pdf", headers={"If-None-Match": draft_pdf.headers["etag"]})
+    assert approved.status_code == 200 and approved.headers["etag"] != draft_pdf.headers["etag"]
+    assert approved.content != draft_pdf.content
+
+
+def test_a_sheet_is_rendered_once_per_etag_in_the_render_worker(factory, monkeypatch):
+    org = factory.organisation()
+    vessel = factory.vessel(factory.operator("editor", org))
+    client = factory.token_client(org)
+    url = f"{API}/vessels/{vessel['id']}/chart.pdf"
+    threads: list[str] = []
+    real = render.render_chart_pdf
+
+    def counted(sheet, lang="ja"):
+        threads.append(threading.current_thread().name)
+        return real(sheet, lang)
+
+    monkeypatch.setattr(routes, "render_chart_pdf", counted)
+    charts.CACHE.clear()
+    first = client.get(url)
+    assert first.status_code == 200 and first.content.startswith(b"%PDF")
+    hits = charts.CACHE.hits
+    for _ in range(3):
+        assert client.get(url).content == first.content
+    assert charts.CACHE.hits >= hits + 3
+    assert client.get(url, params={"lang": "en"}).status_code == 200
+    assert len(threads) == 2, "rendered once per ETag"
+    assert all(name.startswith("sheet-render") for name in threads), threads
+
+
+@pytest.mark.parametrize("suffix", ["briefing", "briefing.pdf"])
+def test_the_briefing_has_an_etag_and_a_304(factory, suffix):
+    org = factory.organisation()
+    vessel = factory.vessel(factory.operator("editor", org))
+    client = factory.token_client(org)
+    url = f"{API}/vessels/{vessel['id']}/{suffix}"
+    params = {"hs": 1.0, "issued_at": "2026-12-16T06:00:00Z"} if suffix.endswith(".pdf") else {"hs": 1.0}
+    first = client.get(url, params=params)
+    assert first.status_code == 200, first.text
+    etag = first.headers["etag"]
+    assert first.headers["cache-control"] == "private, no-cache"
+    assert client.get(url, params=params, headers={"If-None-Match": etag}).status_code == 304
+    other_sea = client.get(url, params={**params, "hs": 1.5}, headers={"If-None-Match": etag})
+    assert other_sea.status_code == 200 and other_sea.headers["etag"] != etag
+    assert client.get(url, params=params).content == first.content
