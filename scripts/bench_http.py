@@ -1,12 +1,16 @@
 """HTTP load benchmark for `make bench` (scripts/bench.py imports `run`); run alone it prints a table.
 
-wrk on loopback against a real `uvicorn safespeed.app:create_app` with several workers, on a private
-PostgreSQL database (created on the server the tests use, 127.0.0.1:5432, and dropped afterwards;
-SQLite if that server is unreachable), authenticated with a bearer token like a safety-management
-system. Endpoints: POST /api/v1/estimate/chart (the live editor and SMS), GET /api/v1/vessels/{id}/chart
-and, for throughput, the PDF sheet. Each is warmed first, so the per-process chart caches are hot:
-that is the steady state the targets are about (a cold chart costs one engine run, see bench.py), and
-the state in which the fast lane (safespeed/fast_lane.py) answers the two chart endpoints.
+wrk on loopback against real uvicorn servers, authenticated with a bearer token like a
+safety-management system, measured in one run and printed side by side:
+- the framework floor: a bare FastAPI `async def` route with a fixed small body (bench_floor.py);
+- the two chart endpoints (GET /api/v1/vessels/{id}/chart, POST /api/v1/estimate/chart) on
+  PostgreSQL (a private database on the server the tests use, dropped afterwards), warm caches;
+- the same while 32 further connections download the PDFs of 32 different vessels (cold at first:
+  the burst includes their renders);
+- the cached PDF (200 from the cache, and 304) and a cold render (first download of a new vessel);
+- the embedded default: `safespeed serve` with its defaults on SQLite, the chart GET.
+Server CPU per request is read from /proc for the server's process group, so it says what a request
+costs however busy the shared machine is; latencies do not (the load average is printed).
 
 Environment: BENCH_HTTP_WORKERS (default 2, one per core here), BENCH_HTTP_SECONDS (default 10),
 BENCH_HTTP_CONNECTIONS (default 16)."""
@@ -38,7 +42,7 @@ SECONDS = int(os.environ.get("BENCH_HTTP_SECONDS", "10"))
 CONNECTIONS = int(os.environ.get("BENCH_HTTP_CONNECTIONS", "16"))
 POSTGRES_ADMIN_URL = os.environ.get("SAFESPEED_TEST_POSTGRES_URL") or "postgresql+psycopg://postgres@127.0.0.1:5432/test"
 SECRET_KEY = "bench-secret-key-that-is-long-enough-0123456789"
-TARGET_RPS, TARGET_P99_S = 1000.0, 0.050
+PDF_CLIENTS, PDF_VESSELS = 32, 32
 
 VESSEL = {
     "name": "Exship One",
@@ -101,25 +105,24 @@ def _seed(url: str) -> str:
 
 
 @contextmanager
-def _server(url: str, workers: int) -> Iterator[str]:
-    port = _free_port()
-    env = {**os.environ, "SAFESPEED_DATABASE_URL": url, "SAFESPEED_ENVIRONMENT": "test", "SAFESPEED_SECRET_KEY": SECRET_KEY}
-    command = [sys.executable, "-m", "uvicorn", "safespeed.app:create_app", "--factory", "--host", "127.0.0.1",
-               "--port", str(port), "--workers", str(workers), "--log-level", "warning", "--no-access-log"]
+def _server(command: list[str], env: dict[str, str], ready_path: str, port: int) -> Iterator[tuple[str, object]]:
+    """A server started by `command` in its own process group; yields its base URL and a function
+    giving the group's CPU seconds so far."""
     log = tempfile.TemporaryFile()
-    process = subprocess.Popen(command, cwd=REPOSITORY, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    process = subprocess.Popen(command, cwd=REPOSITORY, env={**os.environ, **env}, stdout=log, stderr=subprocess.STDOUT,
+                               start_new_session=True)
     base = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.monotonic() + 60
+        deadline = time.monotonic() + 90
         while True:
             try:
-                if httpx.get(f"{base}/readyz", timeout=1).status_code == 200:
+                if httpx.get(f"{base}{ready_path}", timeout=1).status_code == 200:
                     break
             except httpx.TransportError:
                 pass
             if process.poll() is not None or time.monotonic() > deadline:
                 log.seek(0)
-                raise RuntimeError(f"uvicorn did not start:\n{log.read().decode(errors='replace')}")
+                raise RuntimeError(f"the server did not start:\n{log.read().decode(errors='replace')}")
             time.sleep(0.2)
         yield base, lambda: _group_cpu_seconds(process.pid)
     finally:
@@ -129,6 +132,11 @@ def _server(url: str, workers: int) -> Iterator[str]:
         except subprocess.TimeoutExpired:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
+
+
+def _uvicorn(app: str, port: int, workers: int, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "uvicorn", app, "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers),
+            "--log-level", "warning", "--no-access-log", *extra]
 
 
 def _group_cpu_seconds(group: int) -> float:
@@ -153,18 +161,31 @@ def _seconds(value: str) -> float:
     return float(number) * _UNITS[unit]
 
 
-def _wrk(url: str, token: str, seconds: int, connections: int, body: dict | None = None) -> dict[str, float]:
-    """requests/s, p50, p99 (seconds) and errors (socket errors + non-2xx) of one wrk run."""
+def _wrk_script(token: str | None, body: dict | None = None, paths: list[str] | None = None,
+                headers: dict[str, str] | None = None) -> str:
+    lines = [f'wrk.headers["Authorization"] = "Bearer {token}"'] if token else []
+    lines += [f"wrk.headers[{json.dumps(k)}] = {json.dumps(v)}" for k, v in (headers or {}).items()]
+    if body is not None:
+        lines += ['wrk.method = "POST"', 'wrk.headers["Content-Type"] = "application/json"', f"wrk.body = {json.dumps(json.dumps(body))}"]
+    if paths:
+        lines += ["paths = {" + ", ".join(json.dumps(p) for p in paths) + "}", "counter = 0",
+                  "request = function() counter = counter + 1; return wrk.format(nil, paths[counter % #paths + 1]) end"]
     with tempfile.NamedTemporaryFile("w", suffix=".lua", delete=False) as script:
-        script.write(f'wrk.headers["Authorization"] = "Bearer {token}"\n')
-        if body is not None:
-            script.write('wrk.method = "POST"\nwrk.headers["Content-Type"] = "application/json"\n')
-            script.write(f"wrk.body = {json.dumps(json.dumps(body))}\n")
-    try:
-        out = subprocess.run(["wrk", "-t", "2", "-c", str(connections), "-d", f"{seconds}s", "--timeout", "30s", "--latency", "-s", script.name, url],
-                             capture_output=True, text=True, check=True, timeout=seconds + 60).stdout
-    finally:
-        os.unlink(script.name)
+        script.write("\n".join(lines) + "\n")
+    return script.name
+
+
+def _wrk_start(url: str, script: str, seconds: int, connections: int) -> subprocess.Popen:
+    return subprocess.Popen(["wrk", "-t", "2", "-c", str(connections), "-d", f"{seconds}s", "--timeout", "30s", "--latency",
+                             "-s", script, url], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wrk_result(process: subprocess.Popen, script: str) -> dict[str, float]:
+    """requests/s, p50, p99 (seconds) and errors (socket errors + non-2xx/3xx) of one wrk run."""
+    out, err = process.communicate(timeout=SECONDS + 120)
+    os.unlink(script)
+    if process.returncode != 0:
+        raise RuntimeError(f"wrk failed: {err}")
     rps = float(re.search(r"Requests/sec:\s+([\d.]+)", out).group(1))
     p50 = _seconds(re.search(r"^\s+50%\s+(\S+)", out, re.M).group(1))
     p99 = _seconds(re.search(r"^\s+99%\s+(\S+)", out, re.M).group(1))
@@ -178,49 +199,128 @@ def _wrk(url: str, token: str, seconds: int, connections: int, body: dict | None
     return {"rps": rps, "p50": p50, "p99": p99, "errors": errors}
 
 
+def _timed_wrk(server_cpu, url: str, script: str, connections: int) -> dict[str, float]:
+    """One wrk run, with the server's CPU per request over it."""
+    before = server_cpu()
+    result = _wrk_result(_wrk_start(url, script, SECONDS, connections), script)
+    requests = result["rps"] * SECONDS
+    result["cpu_ms"] = (server_cpu() - before) / requests * 1000 if requests else float("nan")
+    return result
+
+
+def _vessel(base: str, headers: dict[str, str], name: str) -> str:
+    response = httpx.post(f"{base}/api/v1/vessels", json={**VESSEL, "name": name}, headers=headers, timeout=60)
+    assert response.status_code == 201, response.text
+    return response.json()["id"]
+
+
+def _floor() -> dict[str, float]:
+    port = _free_port()
+    command = _uvicorn("bench_floor:app", port, WORKERS, "--app-dir", str(REPOSITORY / "scripts"))
+    with _server(command, {}, "/floor", port) as (base, server_cpu):
+        for _ in range(20):
+            httpx.get(f"{base}/floor")
+        return _timed_wrk(server_cpu, f"{base}/floor", _wrk_script(None), CONNECTIONS)
+
+
+def _postgres_rows(url: str, backend: str) -> list[tuple[str, dict[str, float]]]:
+    token = _seed(url)
+    port = _free_port()
+    env = {"SAFESPEED_DATABASE_URL": url, "SAFESPEED_ENVIRONMENT": "test", "SAFESPEED_SECRET_KEY": SECRET_KEY}
+    with _server(_uvicorn("safespeed.app:create_app", port, WORKERS, "--factory"), env, "/readyz", port) as (base, server_cpu):
+        headers = {"Authorization": f"Bearer {token}"}
+        chart_path = f"/api/v1/vessels/{_vessel(base, headers, 'Exship One')}/chart"
+        pdf_paths = [f"/api/v1/vessels/{_vessel(base, headers, f'Exship {i}')}/chart.pdf" for i in range(PDF_VESSELS)]
+        for _ in range(4 * WORKERS):  # warm every worker (connections land on workers unevenly)
+            assert httpx.get(f"{base}{chart_path}", headers=headers, timeout=30).status_code == 200
+            assert httpx.post(f"{base}/api/v1/estimate/chart", json=ESTIMATE, headers=headers, timeout=30).status_code == 200
+        chart, estimate = f"{base}{chart_path}", f"{base}/api/v1/estimate/chart"
+        rows = [
+            (f"GET /vessels/{{id}}/chart ({backend})", _timed_wrk(server_cpu, chart, _wrk_script(token), CONNECTIONS)),
+            (f"POST /estimate/chart ({backend})", _timed_wrk(server_cpu, estimate, _wrk_script(token, ESTIMATE), CONNECTIONS)),
+        ]
+        # The same two while 32 connections download the PDFs of 32 vessels (never downloaded before).
+        for name, target, script in (("GET /vessels/{id}/chart", chart, lambda: _wrk_script(token)),
+                                     ("POST /estimate/chart", estimate, lambda: _wrk_script(token, ESTIMATE))):
+            pdf_script = _wrk_script(token, paths=pdf_paths if name.startswith("GET") else list(reversed(pdf_paths)))
+            pdfs = _wrk_start(base + pdf_paths[0], pdf_script, SECONDS, PDF_CLIENTS)
+            measured = _timed_wrk(server_cpu, target, script(), CONNECTIONS)
+            downloads = _wrk_result(pdfs, pdf_script)
+            rows.append((f"{name}, {PDF_CLIENTS} PDF clients", measured))
+            rows.append((f"  the PDF downloads meanwhile", downloads))
+        # Cached PDFs: 200 from the cache, and 304 for a client that has it. The renders the burst
+        # queued finish first (each worker renders each sheet once).
+        for _ in range(2 * WORKERS):
+            pdf = httpx.get(base + pdf_paths[0], headers=headers, timeout=600)
+        rows.append(("GET chart.pdf, cached, 200", _timed_wrk(server_cpu, base + pdf_paths[0], _wrk_script(token), CONNECTIONS)))
+        not_modified = _wrk_script(token, headers={"If-None-Match": pdf.headers["etag"]})
+        rows.append(("GET chart.pdf, cached, 304", _timed_wrk(server_cpu, base + pdf_paths[0], not_modified, CONNECTIONS)))
+        cold = []
+        for i in range(5):  # a new vessel's first download: chart computed, sheet rendered
+            path = f"/api/v1/vessels/{_vessel(base, headers, f'Cold {i}')}/chart.pdf"
+            started = time.perf_counter()
+            assert httpx.get(base + path, headers=headers, timeout=60).status_code == 200
+            cold.append(time.perf_counter() - started)
+        cold.sort()
+        rows.append(("GET chart.pdf, cold (median of 5)", {"rps": float("nan"), "p50": cold[2], "p99": cold[-1],
+                                                          "errors": 0, "cpu_ms": float("nan")}))
+    return rows
+
+
+def _embedded_default() -> dict[str, float]:
+    """`safespeed serve` as `make run` gives it: its defaults (SQLite, one worker), a bearer token."""
+    directory = tempfile.mkdtemp(prefix="safespeed-bench-embedded-")
+    try:
+        url = f"sqlite:///{directory}/safespeed.db"
+        port = _free_port()
+        env = {"SAFESPEED_DATABASE_URL": url, "SAFESPEED_ENVIRONMENT": "test", "SAFESPEED_SECRET_KEY": SECRET_KEY}
+        command = [str(Path(sys.executable).with_name("safespeed")), "serve", "--port", str(port)]
+        with _server(command, env, "/readyz", port) as (base, server_cpu):
+            token = _seed(url)
+            headers = {"Authorization": f"Bearer {token}"}
+            chart = f"{base}/api/v1/vessels/{_vessel(base, headers, 'Embedded')}/chart"
+            for _ in range(4):
+                assert httpx.get(chart, headers=headers, timeout=30).status_code == 200
+            return _timed_wrk(server_cpu, chart, _wrk_script(token), CONNECTIONS)
+    finally:
+        shutil.rmtree(directory, ignore_errors=True)
+
+
 def measure() -> tuple[str, list[tuple[str, dict[str, float]]]]:
     if shutil.which("wrk") is None:
         raise RuntimeError("wrk is not installed (scripts/install-system-deps.sh installs it)")
+    load_before = os.getloadavg()[0]
+    rows = [("bare FastAPI async route (floor)", _floor())]
     with _database() as (url, backend):
-        token = _seed(url)
-        with _server(url, WORKERS) as (base, server_cpu):
-            headers = {"Authorization": f"Bearer {token}"}
-            vessel = httpx.post(f"{base}/api/v1/vessels", json=VESSEL, headers=headers, timeout=30).json()
-            chart_url = f"{base}/api/v1/vessels/{vessel['id']}/chart"
-            pdf_url = f"{chart_url}.pdf?lang=ja"
-            # Warm every worker's caches (connections land on workers unevenly, so ask a few times).
-            for _ in range(4 * WORKERS):
-                assert httpx.get(chart_url, headers=headers, timeout=30).status_code == 200
-                assert httpx.post(f"{base}/api/v1/estimate/chart", json=ESTIMATE, headers=headers, timeout=30).status_code == 200
-            pdf = httpx.get(pdf_url, headers=headers, timeout=60)
-            assert pdf.status_code == 200 and pdf.content.startswith(b"%PDF"), pdf.text[:200]
-            def timed_wrk(*args) -> dict[str, float]:
-                # The server's own CPU per request says what the load costs, however busy the machine.
-                before = server_cpu()
-                result = _wrk(*args)
-                requests = result["rps"] * SECONDS
-                result["cpu_ms"] = (server_cpu() - before) / requests * 1000 if requests else float("nan")
-                return result
+        rows += _postgres_rows(url, backend)
+    rows.append(("GET /vessels/{id}/chart, `safespeed serve` defaults (SQLite, 1 worker)", _embedded_default()))
+    setup = (f"{WORKERS} uvicorn workers (the embedded default: 1), wrk {CONNECTIONS} connections, {SECONDS} s each; "
+             f"load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after on {os.cpu_count()} shared cores")
+    return setup, rows
 
-            results = [
-                ("POST /api/v1/estimate/chart", timed_wrk(f"{base}/api/v1/estimate/chart", token, SECONDS, CONNECTIONS, ESTIMATE)),
-                ("GET /api/v1/vessels/{id}/chart", timed_wrk(chart_url, token, SECONDS, CONNECTIONS)),
-                ("GET /api/v1/vessels/{id}/chart.pdf", timed_wrk(pdf_url, token, SECONDS, max(2, WORKERS * 2))),
-            ]
-    return f"{backend}, {WORKERS} uvicorn workers, wrk {CONNECTIONS} connections, {SECONDS} s each", results
+
+TARGETS = {
+    "GET /vessels/{id}/chart (PostgreSQL)": "CPU ≤ 3× floor, p99 < 25 ms, 0 errors",
+    "POST /estimate/chart (PostgreSQL)": "CPU ≤ 3× floor, p99 < 25 ms, 0 errors",
+    "GET /vessels/{id}/chart, 32 PDF clients": "p99 < 50 ms",
+    "POST /estimate/chart, 32 PDF clients": "p99 < 50 ms",
+    "GET chart.pdf, cached, 200": "≥ 100 req/s",
+    "GET chart.pdf, cached, 304": "≥ 100 req/s",
+    "GET chart.pdf, cold (median of 5)": "≤ 0.3 s",
+    "GET /vessels/{id}/chart, `safespeed serve` defaults (SQLite, 1 worker)": "p99 < 50 ms, 0 errors",
+}
 
 
 def run() -> list[tuple[str, float, str]]:
     """Rows for bench.py: latencies in seconds; rates end in '(req/s)' and counts in '(count)'."""
     _, results = measure()
     rows: list[tuple[str, float, str]] = []
-    for endpoint, r in results:
-        chart = "chart.pdf" not in endpoint
-        name = f"{endpoint}, {WORKERS} workers"
+    for name, r in results:
+        target = TARGETS.get(name, "—")
         rows += [
-            (f"HTTP {name} (req/s)", r["rps"], f"≥ {TARGET_RPS:.0f}" if chart else "reported"),
+            (f"HTTP {name} (req/s)", r["rps"], target),
             (f"HTTP {name} p50", r["p50"], "—"),
-            (f"HTTP {name} p99", r["p99"], f"< {TARGET_P99_S * 1000:.0f} ms" if chart else "—"),
+            (f"HTTP {name} p99", r["p99"], "—"),
             (f"HTTP {name} errors (count)", float(r["errors"]), "0"),
             (f"HTTP {name} server CPU per request", r["cpu_ms"] / 1000, "—"),
         ]
@@ -229,12 +329,13 @@ def run() -> list[tuple[str, float, str]]:
 
 def main() -> None:
     setup, results = measure()
-    print(f"HTTP load on loopback: {setup}; load average before: {os.getloadavg()[0]:.1f}")
-    print(f"{'endpoint':38} {'req/s':>9} {'p50 ms':>8} {'p99 ms':>8} {'errors':>7} {'CPU ms/req':>10}  target")
+    floor_cpu = results[0][1]["cpu_ms"]
+    print(f"HTTP load on loopback: {setup}")
+    print(f"{'endpoint':72} {'req/s':>8} {'p50 ms':>8} {'p99 ms':>8} {'errors':>6} {'CPU ms/req':>10} {'× floor':>7}  target")
     for name, r in results:
-        target = "reported" if "chart.pdf" in name else f"≥ {TARGET_RPS:.0f} req/s, p99 < {TARGET_P99_S * 1000:.0f} ms, 0 errors"
-        print(f"{name:38} {r['rps']:9.1f} {r['p50'] * 1000:8.2f} {r['p99'] * 1000:8.2f} {r['errors']:7d} {r['cpu_ms']:10.2f}  {target}")
-    print(f"load average after: {os.getloadavg()[0]:.1f} (the machine's {os.cpu_count()} cores are shared with wrk and anything else running)")
+        ratio = r["cpu_ms"] / floor_cpu if floor_cpu else float("nan")
+        print(f"{name:72} {r['rps']:8.1f} {r['p50'] * 1000:8.2f} {r['p99'] * 1000:8.2f} {r['errors']:6d} "
+              f"{r['cpu_ms']:10.3f} {ratio:7.2f}  {TARGETS.get(name, '')}")
 
 
 if __name__ == "__main__":

@@ -90,12 +90,14 @@ def cmd_reissue_charts(args: argparse.Namespace) -> int:
     return 0
 
 
-def _serve(host: str, port: int, workers: int) -> int:
+def _serve(host: str, port: int, workers: int, access_log: bool = False) -> int:
     import uvicorn
 
     # The app believes X-Forwarded-* from SAFESPEED_FORWARDED_ALLOW_IPS only (hardening.install); uvicorn's
-    # own proxy_headers would trust loopback whatever that setting says.
-    uvicorn.run("safespeed.app:create_app", factory=True, host=host, port=port, workers=workers, proxy_headers=False)
+    # own proxy_headers would trust loopback whatever that setting says. No access log by default: the
+    # proxy in front logs requests, and a line per request is a large part of a cached read's cost.
+    uvicorn.run("safespeed.app:create_app", factory=True, host=host, port=port, workers=workers, proxy_headers=False,
+                access_log=access_log)
     return 0
 
 
@@ -105,7 +107,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     settings = _settings()  # a bad configuration stops here, before any worker starts
     if not args.no_migrate:
         migrate(settings)
-    return _serve(args.host, args.port, args.workers)
+    return _serve(args.host, args.port, args.workers, args.access_log)
 
 
 def cmd_create_org(args: argparse.Namespace) -> int:
@@ -226,6 +228,7 @@ def register(subparsers) -> None:
     p.add_argument("--port", type=int, default=8000)
     p.add_argument("--workers", type=int, default=1, help="uvicorn worker processes (the app is stateless)")
     p.add_argument("--no-migrate", action="store_true", help="skip migrating (when a separate step runs `safespeed migrate`)")
+    p.add_argument("--access-log", action="store_true", help="log every request (off by default; the proxy logs them)")
     p.set_defaults(func=_problem_guard(cmd_serve))
 
     p = subparsers.add_parser("migrate", help="bring the database (SAFESPEED_DATABASE_URL) to the newest schema")

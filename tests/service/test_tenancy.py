@@ -37,11 +37,17 @@ def _cross_tenant_requests(ctx) -> list[tuple[str, str, dict | None]]:
     ]
 
 
-def _assert_invisible(client, ctx) -> None:
+def _assert_invisible(client, ctx, role_forbids: tuple[str, ...] = ()) -> None:
+    """404 for every request on B's objects; or, for operations the caller's role forbids outright
+    (role_forbids: URL prefixes), 403, the same for B's object as for an id that exists nowhere."""
     for method, url, body in _cross_tenant_requests(ctx):
         headers = {"If-Match": f'"{ctx["vessel_b"]["id"]}.1"'} if method == "PATCH" else {}
         response = client.request(method, url, json=body, headers=headers)
-        assert response.status_code == 404, (method, url, response.status_code, response.text)
+        if any(url.startswith(prefix) for prefix in role_forbids) and method != "GET":
+            nowhere = client.request(method, url.rsplit("/", 1)[0] + f"/{uuid.uuid4()}", json=body, headers=headers)
+            assert response.status_code == nowhere.status_code == 403, (method, url, response.status_code, nowhere.status_code)
+        else:
+            assert response.status_code == 404, (method, url, response.status_code, response.text)
         assert response.headers["content-type"] == "application/problem+json"
 
 
@@ -72,7 +78,7 @@ def test_operator_a_lists_only_its_own(factory, two_operators):
 
 def test_a_token_of_a_cannot_reach_b(factory, two_operators):
     token_a = factory.token_client(two_operators["org_a"], "editor")
-    _assert_invisible(token_a, two_operators)
+    _assert_invisible(token_a, two_operators, role_forbids=("/api/v1/tokens/", "/api/v1/users/"))  # tokens never manage tokens
     assert token_a.get("/api/v1/vessels").json()["total"] == 0
     _assert_b_unchanged(two_operators)
 

@@ -7,9 +7,10 @@ from __future__ import annotations
 import asyncio
 import datetime as dt
 import json
+import threading
 import uuid
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Annotated, Any, Literal, TypeVar
 from urllib.parse import quote
 
@@ -106,8 +107,35 @@ def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = No
 RENDER = ThreadPoolExecutor(1, thread_name_prefix="sheet-render")
 
 
+_rendering: dict[tuple, Future] = {}
+_rendering_lock = threading.Lock()
+
+
 async def rendered(render: Callable[..., T], *args: Any) -> T:
     return await asyncio.wrap_future(RENDER.submit(render, *args))
+
+
+async def _render_once(key: tuple, render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any],
+                       lang: str) -> bytes:
+    """The sheet rendered and kept under key; requests for a sheet already being rendered wait for
+    that render instead of queueing another (a burst of one sheet costs one render)."""
+    with _rendering_lock:
+        future = _rendering.get(key)
+        if future is None:
+            future = _rendering[key] = RENDER.submit(_render_and_keep, key, render, sheet, lang)
+    return await asyncio.wrap_future(future)
+
+
+def _render_and_keep(key: tuple, render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any],
+                     lang: str) -> bytes:
+    try:
+        content = render(sheet, lang)
+        content = content.encode() if isinstance(content, str) else content
+        CACHE.put(key, content)
+        return content
+    finally:
+        with _rendering_lock:
+            _rendering.pop(key, None)
 
 
 async def _read_sheet(db, principal, settings: Settings, vessel_id: uuid.UUID, revision: int | None) -> dict[str, Any]:
@@ -128,9 +156,7 @@ async def sheet_response(etag: str, if_none_match: str | None, render: Callable[
     key = ("sheet", etag)
     content = CACHE.get(key)
     if content is None:
-        rendered_sheet = await rendered(render, sheet, lang)
-        content = rendered_sheet.encode() if isinstance(rendered_sheet, str) else rendered_sheet
-        CACHE.put(key, content)
+        content = await _render_once(key, render, sheet, lang)
     return Response(content, media_type=media_type, headers={**head, **headers})
 
 
