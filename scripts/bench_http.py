@@ -245,7 +245,7 @@ def _postgres_rows(url: str, backend: str) -> list[tuple[str, dict[str, float]]]
             pdf_script = _wrk_script(token, paths=pdf_paths if name.startswith("GET") else list(reversed(pdf_paths)))
             pdfs = _wrk_start(base + pdf_paths[0], pdf_script, SECONDS, PDF_CLIENTS)
             measured = _timed_wrk(server_cpu, target, script(), CONNECTIONS)
-            downloads = _wrk_result(pdfs, pdf_script)
+            downloads = {**_wrk_result(pdfs, pdf_script), "cpu_ms": float("nan")}  # the server's CPU is shared by both
             rows.append((f"{name}, {PDF_CLIENTS} PDF clients", measured))
             rows.append((f"  the PDF downloads meanwhile", downloads))
         # Cached PDFs: 200 from the cache, and 304 for a client that has it. The renders the burst

@@ -105,16 +105,20 @@ def make_session_factory(engine: Engine) -> sessionmaker[Session]:
 async def get_db(request: Request) -> AsyncIterator[Session]:
     """FastAPI dependency: one session per request, closed (rolled back if uncommitted) at the end.
     async, so that making the session (no I/O: it connects on first use) costs no thread-pool hop.
-    Closing it talks to the database, so it runs in a thread, as FastAPI runs a sync dependency's
-    exit: shielded from cancellation (the connection goes back to the pool even if the client left)
-    and outside the pool's capacity limit (threads all waiting for a database connection must not
-    keep the one that would return it from running)."""
+    A session that holds no connection any more (its reads ended with a commit or rollback) closes
+    without I/O, on the event loop. Otherwise closing talks to the database, so it runs in a thread,
+    as FastAPI runs a sync dependency's exit: shielded from cancellation (the connection goes back
+    to the pool even if the client left) and outside the pool's capacity limit (threads all waiting
+    for a database connection must not keep the one that would return it from running)."""
     session = request.app.state.session_factory()
     try:
         yield session
     finally:
-        with anyio.CancelScope(shield=True):
-            await anyio.to_thread.run_sync(session.close, limiter=anyio.CapacityLimiter(1))
+        if not session.in_transaction():
+            session.close()
+        else:
+            with anyio.CancelScope(shield=True):
+                await anyio.to_thread.run_sync(session.close, limiter=anyio.CapacityLimiter(1))
 
 
 def alembic_config(settings: Settings, connection=None):
