@@ -163,7 +163,8 @@ def test_a_viewer_changes_nothing_through_any_operation(factory):
                 editor.get(f"{API}/vessels/{vessel['id']}/routes").text, editor.get(f"{API}/submissions").text]
 
     before = state()
-    allowed = {f"{API}/auth/login", f"{API}/auth/logout"}  # and the stateless estimates, which store nothing
+    # Their own session and password, and the stateless estimates (which store nothing).
+    allowed = {f"{API}/auth/login", f"{API}/auth/logout", f"{API}/me/password"}
     bodies = ({"name": "viewer was here"}, {}, {"seat_rows": []}, {"name": 1, "role": "nonsense", "comment": None})
     probed = 0
     for viewer in viewers:

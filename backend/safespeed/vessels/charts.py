@@ -41,7 +41,7 @@ from sqlalchemy import select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from .. import __version__ as engine_version
+from ..engine_identity import ENGINE_VERSION as engine_version
 from ..accounts.principal import Principal
 from ..approvals.models import Approval, Submission
 from ..problems import not_found

@@ -1,17 +1,17 @@
 from __future__ import annotations
 
 import uuid
-from typing import Any
+from typing import Any, Callable
 
 from sqlalchemy import and_, delete, exists, func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from .. import __version__ as engine_version
 from ..accounts.principal import Principal
 from ..approvals.audit import record
 from ..approvals.models import Approval, Submission
 from ..db import utcnow
+from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import Problem, conflict, forbidden, invalid, not_found
 from ..voyages.models import VoyageRoute
 from . import engine
@@ -83,7 +83,8 @@ def _checked(particulars: dict[str, Any], seat_rows: list[dict[str, Any]]) -> li
     engine.hull(particulars)
     if particulars["min_speed_kn"] > particulars["service_speed_kn"]:
         raise invalid("particulars.min_speed_kn", "the minimum speed is above the service speed",
-                      f"<= {particulars['service_speed_kn']:g} kn")
+                      f"<= {particulars['service_speed_kn']:g} kn", "out_of_range",
+                      {"le": particulars["service_speed_kn"], "unit": "kn"})
     return engine.seat_rows_with_ss(seat_rows, particulars["lpp_m"])
 
 
@@ -134,14 +135,14 @@ def update_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID, body:
     patch = body.model_dump(exclude_unset=True)
     for name, value in patch.items():
         if value is None and name not in NULLABLE_FIELDS and name not in ("particulars", "seat_rows"):
-            raise invalid(name, f"{name} cannot be null", "a value")
+            raise invalid(name, f"{name} cannot be null", "a value", "required")
     for name, value in (patch.get("particulars") or {}).items():
         if value is None and name not in NULLABLE_FIELDS:
-            raise invalid(f"particulars.{name}", f"particulars.{name} cannot be null", "a value")
+            raise invalid(f"particulars.{name}", f"particulars.{name} cannot be null", "a value", "required")
     if patch.get("particulars") is None and "particulars" in patch:
-        raise invalid("particulars", "particulars cannot be null", "an object")
+        raise invalid("particulars", "particulars cannot be null", "an object", "required")
     if patch.get("seat_rows") is None and "seat_rows" in patch:
-        raise invalid("seat_rows", "seat_rows cannot be null", "one or more seat rows")
+        raise invalid("seat_rows", "seat_rows cannot be null", "one or more seat rows", "required")
 
     base = revision_of(db, vessel)
     identity = {name: patch.get(name, getattr(base, name)) for name in IDENTITY_FIELDS}
@@ -186,6 +187,16 @@ def delete_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID) -> st
             vessel.updated_at = utcnow()
             record(db, principal, "vessel.archive", "vessel", vessel.id, organisation_id=vessel.organisation_id,
                    before={"archived": False}, after={"archived": True})
+            # A vessel taken out of service is no longer asking for approval: its open submission is
+            # withdrawn (the reviewer sees why in the audit log). The vessel row is locked first, as a
+            # decision locks it (approvals.service._open_for_review), so neither can slip past the other.
+            open_submissions = db.scalars(select(Submission).where(
+                Submission.vessel_id == vessel.id, Submission.status == "submitted").with_for_update()).all()
+            for submission in open_submissions:
+                submission.status = "withdrawn"
+                record(db, principal, "submission.withdraw", "submission", submission.id,
+                       organisation_id=vessel.organisation_id, before={"status": "submitted"},
+                       after={"status": "withdrawn", "reason": "vessel archived"})
         db.commit()
         return "archived"
     snapshot = revision_snapshot(revision_of(db, vessel))
@@ -361,10 +372,13 @@ def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, op
 REISSUE_BATCH_VESSELS = 2000
 
 
-def reissue_charts(db: Session) -> int:
+def reissue_charts(db: Session, progress: Callable[[int, int], None] | None = None) -> int:
     """Computes the default chart of every vessel's current revision that has none for this engine
-    version (after an engine update), in vectorised batches of the engine; returns how many were made.
-    Charts already stored (approved ones included) are never touched."""
+    version (after an engine update: ENGINE_VERSION changes with the method's source), in vectorised
+    batches of the engine; returns how many were made. progress(done, total) is told after each chart.
+
+    Stored charts are never changed. A submitted or approved revision (locked) gets no new chart: what
+    was submitted, or approved, is the chart of record until a new revision is submitted."""
     from .. import method
 
     pending = []
@@ -372,7 +386,7 @@ def reissue_charts(db: Session) -> int:
         select(Vessel, VesselRevision).join(
             VesselRevision,
             and_(VesselRevision.vessel_id == Vessel.id, VesselRevision.number == Vessel.current_revision_number),
-        ).order_by(Vessel.id)
+        ).where(VesselRevision.locked.is_(False)).order_by(Vessel.id)
     ).all():
         particulars = particulars_of(revision)
         options = engine.resolved_options({}, particulars)
@@ -382,6 +396,8 @@ def reissue_charts(db: Session) -> int:
                                                   ChartRecord.engine_version == engine_version)) is None:
             pending.append((vessel, revision, particulars, options, options_key))
     made = 0
+    if progress is not None:
+        progress(0, len(pending))
     for lo in range(0, len(pending), REISSUE_BATCH_VESSELS):
         batch = pending[lo : lo + REISSUE_BATCH_VESSELS]
         rows_of = [seat_rows_of(revision) for _, revision, _, _, _ in batch]
@@ -395,5 +411,7 @@ def reissue_charts(db: Session) -> int:
         for (vessel, revision, _, options, options_key), rows, chart in zip(batch, rows_of, charts):
             _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict())
             made += 1
+            if progress is not None:
+                progress(made, len(pending))
         db.commit()
     return made
