@@ -49,7 +49,8 @@ def test_deeply_nested_json_is_a_400_naming_the_body(factory):
     response = client.post("/api/v1/vessels", content=b"[" * 100_000 + b"]" * 100_000, headers={"content-type": "application/json"})
     assert response.status_code == 400 and response.headers["content-type"] == "application/problem+json"
     assert response.json()["errors"] == [
-        {"field": "body", "message": "JSON nested too deeply", "allowed": "at most 32 levels of nesting"}
+        {"field": "body", "message": "JSON nested too deeply", "allowed": "at most 32 levels of nesting",
+         "code": "too_long", "params": {"max_depth": 32}}
     ]
     assert client.get("/api/v1/vessels").json()["total"] == 0
 
