@@ -47,7 +47,7 @@ from ..approvals.models import Approval, Submission
 from ..problems import not_found
 from . import engine
 from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
-from .service import chart_record, particulars_of, readable_vessels
+from .service import chart_record, particulars_of, readable_revisions, visible_vessels
 
 CACHE_BYTES = 64 * 2**20
 COMPUTE_THREADS = 2
@@ -124,15 +124,22 @@ def _open_submission(column):
 
 
 def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> Found:
-    """The revision (current by default) of a vessel this principal may read; 404 otherwise."""
-    number = Vessel.current_revision_number if revision_number is None else revision_number
-    row = db.execute(
+    """The revision of a vessel this principal may read: the one numbered, else the current one (for
+    the inspection body, the latest revision submitted to it); 404 otherwise."""
+    query = (
         select(VesselRevision.id, VesselRevision.number, _open_submission(Submission.id), _open_submission(Submission.chart_id))
         .join(Vessel, Vessel.id == VesselRevision.vessel_id)
-        .where(Vessel.id == vessel_id, VesselRevision.number == number, readable_vessels(principal))
-    ).first()
+        .where(Vessel.id == vessel_id, visible_vessels(principal), readable_revisions(principal))
+    )
+    if revision_number is not None:
+        query = query.where(VesselRevision.number == revision_number)
+    elif principal.is_inspector:
+        query = query.order_by(VesselRevision.number.desc()).limit(1)
+    else:
+        query = query.where(VesselRevision.number == Vessel.current_revision_number)
+    row = db.execute(query).first()
     if row is None:
-        if revision_number is not None and db.scalar(select(Vessel.id).where(Vessel.id == vessel_id, readable_vessels(principal))):
+        if db.scalar(select(Vessel.id).where(Vessel.id == vessel_id, visible_vessels(principal))):
             raise not_found("revision")
         raise not_found("vessel")
     return Found(vessel_id, row[0], row[1], row[2], row[3])

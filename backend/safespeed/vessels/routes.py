@@ -75,9 +75,10 @@ def delete_vessel(vessel_id: uuid.UUID, principal: VesselEditor, db: DbSession) 
 
 @router.get("/vessels/{vessel_id}/revisions", response_model=Page[RevisionSummary])
 def list_revisions(
-    vessel: VisibleVessel, db: DbSession, page: Annotated[PageParams, Depends()], include: Literal["inputs"] | None = None
+    vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()],
+    include: Literal["inputs"] | None = None,
 ) -> Page[RevisionSummary]:
-    revisions, total = service.list_revisions(db, vessel, page.limit, page.offset)
+    revisions, total = service.list_revisions(db, vessel, page.limit, page.offset, principal)
     if include == "inputs":
         items = [RevisionSummary.model_validate(service.revision_snapshot(r)) for r in revisions]
     else:
@@ -86,8 +87,9 @@ def list_revisions(
 
 
 @router.get("/vessels/{vessel_id}/revisions/{number}", response_model=RevisionOut)
-def get_revision(vessel: VisibleVessel, number: Annotated[int, Path(ge=1, le=1_000_000)], db: DbSession) -> Response:
-    revision = service.revision_of(db, vessel, number)
+def get_revision(vessel: VisibleVessel, principal: CurrentPrincipal, number: Annotated[int, Path(ge=1, le=1_000_000)],
+                 db: DbSession) -> Response:
+    revision = service.revision_of(db, vessel, number, principal)
     body = engine.canonical_json(RevisionOut.model_validate(service.revision_snapshot(revision)).model_dump(mode="json"))
     return Response(body, media_type="application/json")
 
