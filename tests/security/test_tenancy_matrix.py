@@ -17,6 +17,7 @@ PUBLIC = {("GET", "/api/v1/verify/{number}")}
 # Bodies valid enough to get past validation, so that the tenancy check is what answers.
 BODIES = {
     ("PATCH", "/api/v1/vessels/{vessel_id}"): {"name": "hijacked"},
+    ("PATCH", "/api/v1/users/{user_id}"): {"active": False},
     ("POST", "/api/v1/vessels/{vessel_id}/submissions"): {},
     ("POST", "/api/v1/submissions/{submission_id}/approve"): {},
     ("POST", "/api/v1/submissions/{submission_id}/reject"): {"comment": "hijacked"},
