@@ -73,7 +73,7 @@ def make_engine(
         return engine
     if url.drivername == "postgresql":
         url = url.set(drivername="postgresql+psycopg")
-    # pool_size covers a worker's usual concurrency off the fast lane: connections beyond it (overflow)
+    # pool_size covers a worker's usual concurrency: connections beyond it (overflow)
     # are opened and closed per request, and each PostgreSQL connect forks a backend.
     return create_engine(
         url, pool_pre_ping=True, pool_size=pool_size, max_overflow=max_overflow, connect_args={"connect_timeout": 5}
@@ -122,16 +122,20 @@ def make_session_factory(engine: Engine) -> sessionmaker[Session]:
 async def get_db(request: Request) -> AsyncIterator[Session]:
     """FastAPI dependency: one session per request, closed (rolled back if uncommitted) at the end.
     async, so that making the session (no I/O: it connects on first use) costs no thread-pool hop.
-    Closing it talks to the database, so it runs in a thread, as FastAPI runs a sync dependency's
-    exit: shielded from cancellation (the connection goes back to the pool even if the client left)
-    and outside the pool's capacity limit (threads all waiting for a database connection must not
-    keep the one that would return it from running)."""
+    A session that holds no connection any more (its reads ended with a commit or rollback) closes
+    without I/O, on the event loop. Otherwise closing talks to the database, so it runs in a thread,
+    as FastAPI runs a sync dependency's exit: shielded from cancellation (the connection goes back
+    to the pool even if the client left) and outside the pool's capacity limit (threads all waiting
+    for a database connection must not keep the one that would return it from running)."""
     session = request.app.state.session_factory()
     try:
         yield session
     finally:
-        with anyio.CancelScope(shield=True):
-            await anyio.to_thread.run_sync(close_session, session, limiter=anyio.CapacityLimiter(1))
+        if not session.in_transaction():
+            close_session(session)
+        else:
+            with anyio.CancelScope(shield=True):
+                await anyio.to_thread.run_sync(close_session, session, limiter=anyio.CapacityLimiter(1))
 
 
 def alembic_config(settings: Settings, connection=None):

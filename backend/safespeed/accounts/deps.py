@@ -3,8 +3,10 @@ or bearer token; 403 when a cookie request changes state without the CSRF header
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Annotated
 
+import anyio.to_thread
 from fastapi import Depends, Request
 from sqlalchemy.orm import Session
 
@@ -32,8 +34,8 @@ def _unauthorized(detail: str) -> Problem:
     return Problem(401, "Unauthorized", detail, headers={"WWW-Authenticate": 'Bearer realm="safespeed"'})
 
 
-def current_principal(request: Request, db: DbSession, settings: AppSettings) -> Principal:
-    authorization = request.headers.get("Authorization")
+def _principal(db: Session, settings: Settings, authorization: str | None, session_token: str | None,
+               method: str, csrf: str) -> Principal:
     if authorization is not None:
         scheme, _, token = authorization.partition(" ")
         if scheme.lower() != "bearer" or not token.strip():
@@ -42,17 +44,42 @@ def current_principal(request: Request, db: DbSession, settings: AppSettings) ->
         if principal is None:
             raise _unauthorized("The token is unknown or revoked.")
         return principal
-    session_token = request.cookies.get(settings.session_cookie_name)
     if not session_token:
         raise _unauthorized("Log in or send a bearer token.")
     principal = principal_from_session(db, settings, session_token)
     if principal is None:
         raise _unauthorized("The session has expired; log in again.")
-    if request.method not in SAFE_METHODS:
-        sent = request.headers.get(CSRF_HEADER, "")
-        if not sent or not same_secret(sent, principal.csrf_token or ""):
+    if method not in SAFE_METHODS:
+        if not csrf or not same_secret(csrf, principal.csrf_token or ""):
             raise Problem(403, "Forbidden", f"Missing or wrong {CSRF_HEADER} header.")
     return principal
 
 
+async def current_principal(request: Request, db: DbSession, settings: AppSettings) -> Principal:
+    """async, with its database work in one worker-thread hop; the first of a repeated header counts
+    (Starlette's reading, which every layer uses)."""
+    headers = request.headers
+    return await anyio.to_thread.run_sync(
+        _principal, db, settings, headers.get("Authorization"), request.cookies.get(settings.session_cookie_name),
+        request.method, headers.get(CSRF_HEADER, ""),
+    )
+
+
 CurrentPrincipal = Annotated[Principal, Depends(current_principal)]
+
+
+def _requiring(allowed: Callable[[Principal], bool], detail: str):
+    """A principal whose role allows an operation, checked in a dependency: before the body is
+    validated, so that a caller without the role gets 403 whatever it sends."""
+
+    async def role(principal: CurrentPrincipal) -> Principal:
+        if not allowed(principal):
+            raise Problem(403, "Forbidden", detail)
+        return principal
+
+    return Annotated[Principal, Depends(role)]
+
+
+VesselEditor = _requiring(lambda p: p.can_edit_vessels, "Only an editor of the operating organisation changes its vessels.")
+Reviewer = _requiring(lambda p: p.can_review, "Only a reviewer of the inspection body decides on submissions.")
+Administrator = _requiring(lambda p: p.can_manage_tokens, "Only an organisation administrator manages API tokens and users.")
