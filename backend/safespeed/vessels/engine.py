@@ -29,9 +29,11 @@ CHART_FIELDS = {
     "route_length_km": "options.criterion.route_length_km",
     "criterion": "options.criterion.kind",
     "mode": "options.mode",
+    "hs_m": "options.bands_m",  # a chart's wave heights are its bands
 }
 ESTIMATE_FIELDS = {
     **CHART_FIELDS,
+    "hs_m": "hs_m",
     "threshold_g": "criterion.threshold_g",
     "route_length_km": "criterion.route_length_km",
     "criterion": "criterion.kind",
