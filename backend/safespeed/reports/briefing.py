@@ -29,6 +29,7 @@ from .render import (
     chart_digest,
     fit_label,
     shared_stylesheet,
+    vessel_name_pt,
 )
 from .texts import BRIEFING_TEXT, LANGS, TEXT
 
@@ -234,6 +235,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "lang": lang,
         "size": size,
         "vessel": vessel,
+        "name_pt": vessel_name_pt(vessel["name"]),
         "forecast": [
             {"label": b["issued"], "value": issued_text},
             {"label": b["hs"], "value": f"{_num(sea['hs_m'], 2)} m"},

@@ -266,6 +266,12 @@ def _criterion_key(kind: str, base: str) -> str:
     return base if kind == "downward" else f"{base}_{kind}"
 
 
+def vessel_name_pt(name: str) -> float:
+    """The vessel name's type size on a sheet: full size up to NAME_FULL_SIZE_CHARS, smaller for longer
+    names (down to 9 pt), so the longest allowed name leaves the tables their page."""
+    return round(_clamp(NAME_PT * NAME_FULL_SIZE_CHARS / max(len(name), 1), 9.0, NAME_PT), 1)
+
+
 def _clamp(value: float, low: float, high: float) -> float:
     return max(low, min(high, value))
 
@@ -381,7 +387,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
                       "wave_padding_mm": round(0.8 * shrink, 2)},
         "colours": STATUS_COLOURS,
         "vessel": sheet["vessel"],
-        "name_pt": round(_clamp(NAME_PT * NAME_FULL_SIZE_CHARS / max(len(sheet["vessel"]["name"]), 1), 9.0, NAME_PT), 1),
+        "name_pt": vessel_name_pt(sheet["vessel"]["name"]),
         "particulars": [
             {"label": t["lpp"], "value": f"{_num(part['lpp_m'])} m", "marks": hull_marks.get("lpp", "")},
             {"label": t["beam"], "value": f"{_num(part['beam_m'])} m", "marks": ""},
