@@ -1,6 +1,7 @@
 """Physics and consistency properties over the applicability envelope (Hypothesis)."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -125,3 +126,102 @@ def test_chart_cells_never_rise_with_wave_band(hull, seats, service, mode, bands
             assert rank[after.status] <= rank[before.status]
             if before.speed_kn is not None:
                 assert after.speed_kn is not None and after.speed_kn <= before.speed_kn
+
+
+# --- issue 11 rules R1, R3, R4, R5 (in and out of the envelope) -------------------------------------
+
+from hypothesis import assume  # noqa: E402
+
+from safespeed.method import InvalidInput  # noqa: E402
+from safespeed.method.chart import BAND_TOLERANCE_KN  # noqa: E402
+from safespeed.method.domain import DEADRISE_DOMAIN_DEG  # noqa: E402
+from safespeed.method.forward import breaking_period_s  # noqa: E402
+from safespeed.method.impact import IMPACT_SEPARATION_MAX_M, seat_impacts  # noqa: E402
+
+RANK = {"none": 0, "caution": 1, "danger": 2}
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    hulls(lb=st.floats(2.5, 7.0), beta=st.floats(5.0, 33.0)),
+    st.lists(st.floats(3.0, 9.5), min_size=1, max_size=3),
+    st.floats(15.0, 45.0),
+    st.lists(st.floats(0.2, 3.5), min_size=1, max_size=4, unique=True),
+    st.booleans(),
+)
+def test_r1_no_height_in_a_band_undercuts_its_cell(hull, seats, service, bands, mitigation):
+    bands = sorted(bands)
+    assume(all(b - a > 0.05 for a, b in zip([0.0] + bands, bands)))
+    try:
+        chart = build_chart(hull, [SeatRow(s) for s in seats], service, bands_m=bands, mitigation=mitigation,
+                            seat_impact=False)
+    except InvalidInput as err:  # outside the method's domain (R5): nothing to check
+        assert err.parameter in {"deadrise_deg", "beam_m", "service_speed_kn", "hs_m"}
+        return
+    for row in chart.rows:
+        for j, cell in enumerate(row.cells):
+            lower = 0.0 if j == 0 else bands[j - 1]
+            heights = lower + (bands[j] - lower) * np.arange(1, 121) / 120
+            dense = limit_speed(hull, row.seat.ss, heights, service, mitigation=mitigation).speed_kn
+            if np.all(np.isnan(dense)):
+                continue
+            info = (hull, row.seat.ss, service, bands, j, mitigation, float(np.nanmin(dense)),
+                    float(heights[np.nanargmin(dense)]), cell.speed_kn, cell.worst_hs_m)
+            assert cell.speed_kn is not None, info
+            assert float(np.nanmin(dense)) >= cell.speed_kn - BAND_TOLERANCE_KN, info
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.floats(0.3, 20.0), st.floats(1.0, 10.0))
+def test_r3_risk_and_velocity_never_fall_as_acceleration_rises(omega, a_max):
+    a = np.linspace(0.0, a_max, 400)
+    result = seat_impacts(a, omega)
+    ranks = np.array([RANK[r] for r in result.risk])
+    assert np.all(np.diff(ranks) >= 0)
+    solved = result.lift_off & result.in_model_range
+    assert np.all(np.diff(result.impact_velocity_mps[solved]) >= -1e-9)
+    assert np.all(result.max_separation_m[solved] <= IMPACT_SEPARATION_MAX_M)
+    beyond = result.lift_off & ~result.in_model_range
+    assert np.all(np.isnan(result.impact_velocity_mps[beyond])) and np.all(result.risk[beyond] == "danger")
+    if beyond.any():  # once beyond, beyond for every higher acceleration
+        assert np.all(beyond[int(np.argmax(beyond)):])
+
+
+@settings(max_examples=150, deadline=None)
+@given(hulls(), station, st.floats(0.0, 45.0), st.floats(0.05, 8.0), st.floats(0.3, 12.0))
+def test_r4_breaking_seas_are_refused_and_steep_ones_flagged(hull, ss, speed_kn, hs_m, t1_s):
+    wavelength = 9.807 * t1_s**2 / (2 * np.pi)
+    try:
+        r = vertical_acceleration(hull, ss, speed_kn, hs_m, t1_s)
+    except InvalidInput as err:
+        if err.parameter == "t1_s" and err.allowed.startswith(">="):
+            assert hs_m / wavelength > (1 / 7) * (1 - 1e-9)
+            assert float(err.allowed.split()[1]) == pytest.approx(float(breaking_period_s(hs_m)), abs=0.01)
+        else:  # an unbroken sea outside the method's domain (R5), e.g. very long waves
+            assert hs_m / wavelength <= 1 / 7 and err.parameter in {"deadrise_deg", "beam_m", "t1_s"}
+        return
+    assert hs_m / wavelength <= (1 / 7) * (1 + 1e-9)
+    assert ("steep_sea" in r.flags()) == (t1_s < 3.86 * np.sqrt(hs_m) * (1 - 1e-9))
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.floats(5.0, 60.0), st.floats(1.0, 12.0), st.floats(0.0, 60.0), station, st.floats(0.0, 100.0),
+    st.floats(0.05, 6.0), st.none() | st.floats(1.0, 30.0), st.booleans(),
+)
+def test_r5_never_a_negative_or_non_finite_g(lpp_m, lpp_over_b, beta, ss, speed_kn, hs_m, t1_s, mitigation):
+    try:
+        hull = Hull(lpp_m, lpp_m / lpp_over_b, beta)
+    except InvalidInput as err:
+        low, high = DEADRISE_DOMAIN_DEG
+        assert err.parameter == "deadrise_deg" and not low <= beta <= high
+        return
+    if t1_s is not None:
+        assume(t1_s >= float(breaking_period_s(hs_m)))
+    try:
+        r = vertical_acceleration(hull, ss, speed_kn, hs_m, t1_s, mitigation=mitigation)
+    except InvalidInput as err:
+        assert err.parameter in {"deadrise_deg", "beam_m", "speed_kn", "t1_s", "hs_m"} and err.allowed
+        return
+    for value in (r.down.mean_g, r.up.mean_g, r.down.max_1000_g, r.up.max_1000_g):
+        assert np.isfinite(value) and value > 0.0

@@ -301,9 +301,10 @@ def build_charts(
 
 def _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigation, seat_impact) -> None:
     """Solves every cell of the requests in `group` (all tied seas, or all with band periods)."""
-    layouts: dict[tuple[int, int], list[int]] = {}
+    layouts: dict[tuple[int, int, int], list[int]] = {}
     for k in group:
-        layouts.setdefault((len(requests[k].seats), len(requests[k].bands_m)), []).append(k)
+        shape = (len(requests[k].seats), len(requests[k].bands_m), band_sample_count(requests[k].bands_m))
+        layouts.setdefault(shape, []).append(k)
     for members in layouts.values():
         step = max(BATCH_CELLS // (len(requests[members[0]].seats) * len(requests[members[0]].bands_m)), 1)
         for lo in range(0, len(members), step):
@@ -316,6 +317,7 @@ def _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigatio
 # vectorised pass, then refined once at the vertex of the parabola through the lowest sample and its
 # neighbours. BAND_TOLERANCE_KN is what a dense sampling of the band must not undercut (a test proves it).
 BAND_SAMPLES = 4
+BAND_SAMPLE_SPACING_M = 0.125  # wider bands get more samples (the default 0.5 m bands: BAND_SAMPLES)
 BAND_TOLERANCE_KN = 0.05
 BandRule = Literal["band_worst", "upper_edge"]
 
@@ -325,11 +327,20 @@ def band_rule_for(mode: Mode) -> BandRule:
     return "upper_edge" if mode == "jci2014" else "band_worst"
 
 
+def band_sample_count(bands) -> int:
+    """Samples per band for these band edges (a batch groups vessels alike, so each is solved as alone)."""
+    bands = np.asarray(bands, dtype=float)
+    widths = np.diff(np.concatenate([np.zeros(bands.shape[:-1] + (1,)), bands], axis=-1), axis=-1)
+    return max(BAND_SAMPLES, int(np.ceil(float(np.max(widths)) / BAND_SAMPLE_SPACING_M - 1e-9)))
+
+
 def band_sample_heights(bands: np.ndarray) -> np.ndarray:
-    """Heights (..., band, sample) in each band (previous edge, edge]: BAND_SAMPLES even steps up to the
-    edge. The previous edge itself (the infimum of the open end) is the band before's last sample."""
+    """Heights (..., band, sample) in each band (previous edge, edge]: even steps up to the edge, at least
+    BAND_SAMPLES and no wider than BAND_SAMPLE_SPACING_M in the widest band. The previous edge itself (the
+    infimum of the open end) is the band before's last sample."""
     lower = np.concatenate([np.zeros(bands.shape[:-1] + (1,)), bands[..., :-1]], axis=-1)
-    steps = np.arange(1, BAND_SAMPLES + 1) / BAND_SAMPLES
+    count = band_sample_count(bands)
+    steps = np.arange(1, count + 1) / count
     return lower[..., None] + (bands - lower)[..., None] * steps
 
 

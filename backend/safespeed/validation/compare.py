@@ -313,7 +313,8 @@ def numbers_markdown() -> str:
          f"{roots.BISECTION_STEPS} bisections; converged when the bracket is within {inverse.SPEED_REL_TOLERANCE:g} of the speed "
          f"(relative) or the residual within {roots.ROOT_TOLERANCE:g} G"),
         ("Limit speed, JCI-2014 mode: grid", f"every {inverse.JCI_GRID_STEP_KN:g} kn, linear interpolation"),
-        ("Band worst case (R1): samples per band", f"{chart.BAND_SAMPLES} evenly spaced up to the edge, plus the previous edge; "
+        ("Band worst case (R1): samples per band", f"{chart.BAND_SAMPLES} evenly spaced up to the edge (more in bands wider "
+         f"than {chart.BAND_SAMPLES * chart.BAND_SAMPLE_SPACING_M:g} m: at most {chart.BAND_SAMPLE_SPACING_M:g} m apart), plus the previous edge; "
          f"screened on a {inverse.SCREEN_SCAN_STEPS}-step speed scan, then the lowest and the parabola's vertex solved exactly"),
         ("Band worst case (R1): tolerance", f"no height in the band gives a limit more than {chart.BAND_TOLERANCE_KN:g} kn lower (test)"),
         ("Limit wave height: scan", f"{inverse.HS_SCAN_STEP_M:g} m steps up to {inverse.HS_SEARCH_MAX_M:g} m, then the same refinement "
