@@ -49,6 +49,8 @@ FLAG_FIELDS = {
     "t1_s": "options.bands_m",
     "wavelength_m": "options.bands_m",
     "limit_hs_above_3m": "limit_wave",
+    "steep_sea": "options.bands_m",
+    "impact_model_range": "options.seat_impact",
 }
 
 
