@@ -52,8 +52,15 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     expect(high).to_contain_text("危険")
     title = high.get_attribute("title")
     assert "浮き上がり：あり" in title
-    assert re.search(r"着座衝撃速度：\d+\.\d\d m/s", title), title
-    assert re.search(r"最大離間：\d+\.\d\d m", title), title
+    # 3.6 G at the service speed is beyond the lift-off model (R3): danger, said in Japanese, no velocity.
+    assert "着座衝撃速度：– m/s" in title and "最大離間：– m" in title, title
+    assert "着座衝撃が浮き上がりモデルの適用範囲外" in title, title
+    # Within the model (a lower band of the same row) the numbers are given.
+    inside = next(
+        t for t in (live.locator(f"[data-testid=cell-0-{j}]").get_attribute("title") or "" for j in range(bands))
+        if "浮き上がり：あり" in t and "適用範囲外" not in t
+    )
+    assert re.search(r"着座衝撃速度：\d+\.\d\d m/s", inside) and re.search(r"最大離間：\d+\.\d\d m", inside), inside
     high.focus()
     expect(high.locator(".risk-tip")).to_be_visible()
     _shot_of(live, "i6-01-risk-shading-ja")
