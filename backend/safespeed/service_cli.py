@@ -1,5 +1,5 @@
 """Service sub-commands of `safespeed`: serve, migrate, create-org, create-user, create-token,
-seed-demo and demo (what `make run` calls)."""
+reissue-charts, deliver-events, seed-demo and demo (what `make run` calls)."""
 
 from __future__ import annotations
 
@@ -107,6 +107,25 @@ def cmd_reissue_charts(args: argparse.Namespace) -> int:
         started = time.process_time()
         made = reissue_charts(db, _ProgressBar(sys.stdout) if sys.stdout.isatty() else None)
         print(f"charts issued: {made} ({time.process_time() - started:.1f} s CPU, engine {ENGINE_VERSION})")
+    return 0
+
+
+def cmd_deliver_events(args: argparse.Namespace) -> int:
+    import signal
+
+    from .events.delivery import DeliveryWorker
+
+    settings = _settings()
+    worker = DeliveryWorker(settings)
+    if args.until_idle:
+        worker.run(until_idle=True)
+        worker.stop()
+        return 0
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, lambda *_: worker.request_stop())
+    print("delivering webhook events; stop with SIGTERM or Ctrl-C", file=sys.stderr, flush=True)
+    worker.run()
+    worker.stop()
     return 0
 
 
@@ -228,16 +247,16 @@ def cmd_demo(args: argparse.Namespace) -> int:
     # The server processes read their settings from the environment, so set it for them too.
     os.environ["SAFESPEED_ENVIRONMENT"] = "development"
     os.environ["SAFESPEED_DATABASE_URL"] = f"sqlite:///{database}"
-    os.environ.setdefault("SAFESPEED_PUBLIC_BASE_URL", f"http://{DEMO_HOST}:{DEMO_PORT}")
+    os.environ.setdefault("SAFESPEED_PUBLIC_BASE_URL", f"http://{args.host}:{args.port}")
     settings = _settings()
     migrate(settings)
     with _session(settings) as db:
         logins = seed_demo(db, settings)
-    print(f"safespeed demo: open http://{DEMO_HOST}:{DEMO_PORT}/")
+    print(f"safespeed demo: open http://{args.host}:{args.port}/")
     print(f"  database: {settings.database_url}")
     _print_logins(logins)
     sys.stdout.flush()
-    return _serve(DEMO_HOST, DEMO_PORT, 1)
+    return _serve(args.host, args.port, 1)
 
 
 def register(subparsers) -> None:
@@ -272,9 +291,15 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("reissue-charts", help="issue the default chart of every current revision for this engine version (not submitted/approved ones)")
     p.set_defaults(func=_problem_guard(cmd_reissue_charts))
 
+    p = subparsers.add_parser("deliver-events", help="deliver webhook events from the outbox (as each app process does) until stopped")
+    p.add_argument("--until-idle", action="store_true", help="exit when nothing is due (for a cron job)")
+    p.set_defaults(func=_problem_guard(cmd_deliver_events))
+
     p = subparsers.add_parser("seed-demo", help="create the demo organisations, users and vessel (idempotent)")
     p.set_defaults(func=_problem_guard(cmd_seed_demo))
 
-    p = subparsers.add_parser("demo", help="migrate a SQLite file under ./var/, seed the demo and serve on 127.0.0.1:8000")
+    p = subparsers.add_parser("demo", help="migrate a SQLite file under ./var/, seed the demo and serve (default 127.0.0.1:8000)")
     p.add_argument("--database", default="var/safespeed-demo.db", help="SQLite file (default var/safespeed-demo.db)")
+    p.add_argument("--host", default=DEMO_HOST, help=f"address to listen on (default {DEMO_HOST})")
+    p.add_argument("--port", type=int, default=DEMO_PORT, help=f"port to listen on (default {DEMO_PORT})")
     p.set_defaults(func=_problem_guard(cmd_demo))

@@ -33,6 +33,11 @@ class Settings(BaseSettings):
     login_max_failures_per_client: int = Field(default=20, gt=0)
     login_failure_window_s: int = Field(default=15 * 60, gt=0)
 
+    verify_max_requests_per_client: int = Field(default=60, gt=0)
+    verify_window_s: int = Field(default=60, gt=0)
+    """The public /verify lookup: at most this many per client address and window (a sheet is checked
+    once by a person; sequential approval numbers must not be enumerated quickly)."""
+
     password_hash_time_cost: int = Field(default=3, ge=1)
     password_hash_memory_kib: int = Field(default=65536, ge=8)
     """argon2id cost (the RFC 9106 low-memory profile by default)."""
@@ -48,6 +53,31 @@ class Settings(BaseSettings):
     forwarded_allow_ips: str = "127.0.0.1"
     """Proxies trusted for X-Forwarded-Proto/-For (comma-separated IPs/CIDRs, "*" = any; empty = none)."""
     demo_password: str | None = None
+
+    # Events out (safespeed/events/): the delivery worker in each app process, and the webhooks.
+    events_worker_enabled: bool = True
+    """Run a delivery worker inside each app process (off: run `safespeed deliver-events` instead)."""
+    events_worker_poll_s: float = Field(default=1.0, gt=0, le=300)
+    webhook_timeout_s: float = Field(default=10.0, gt=0, le=60)
+    """The whole of one delivery attempt (connect 5 s at most within it)."""
+    webhook_batch_size: int = Field(default=50, ge=1, le=1000)
+    webhook_concurrency: int = Field(default=8, ge=1, le=64)
+    webhook_retry_base_s: float = Field(default=10.0, gt=0)
+    webhook_retry_max_s: float = Field(default=6 * 3600.0, gt=0)
+    webhook_max_attempts: int = Field(default=15, ge=1)
+    """After this many failed attempts a delivery is given up ("failed"; "send again" queues it anew)."""
+    webhook_disable_after_failures: int = Field(default=20, ge=1)
+    webhook_disable_after_s: float = Field(default=24 * 3600.0, ge=0)
+    """An endpoint is disabled when its run of consecutive failed attempts is this long in count and in time."""
+    webhook_allow_private_networks: bool = False
+    """Allow webhook URLs to localhost and non-public addresses (development, tests, a closed network)."""
+    forecast_max_age_h: float = Field(default=12.0, gt=0)
+    """A forecast issued longer ago than this is refused, never used (upload and planner alike)."""
+    forecast_grib2_dir: Path | None = None
+    """GRIB2 drop directory: an organisation's files go in <dir>/<organisation id>/. None: uploads only."""
+    forecast_open_meteo_url: str | None = None
+    """Base URL of an Open-Meteo Marine service (…/v1/marine is appended). None: no forecast is fetched."""
+    forecast_fetch_timeout_s: float = Field(default=10.0, gt=0)
 
     @model_validator(mode="after")
     def _refuse_default_secret(self) -> "Settings":

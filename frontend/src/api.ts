@@ -7,6 +7,9 @@ export interface FieldError {
   field: string;
   message: string;
   allowed?: string | null;
+  /** Stable machine code (required, out_of_range, …) and its parameters, shown in the user's language. */
+  code?: string | null;
+  params?: Record<string, unknown> | null;
 }
 
 export interface Problem {
@@ -143,6 +146,22 @@ export async function requestBlob(path: string): Promise<Blob> {
   const res = await send("GET", path, undefined, {}, "application/pdf, application/problem+json");
   if (!res.ok) throw await failure(res, path);
   return res.blob();
+}
+
+/** A multipart form (a forecast file upload), with the CSRF header and the same error handling. */
+export async function postForm<T>(path: string, form: FormData): Promise<Response<T>> {
+  const headers: Record<string, string> = { Accept: "application/json, application/problem+json", "Accept-Language": getLang() };
+  if (csrfToken) headers["X-CSRF-Token"] = csrfToken;
+  let res: globalThis.Response;
+  try {
+    res = await fetch(`/api/v1${path}`, { method: "POST", headers, body: form, credentials: "same-origin" });
+  } catch {
+    setConnection({ ...connection, lost: true });
+    throw new ApiError("network", 0, null);
+  }
+  setConnection({ lost: false, serverError: res.status >= 500 });
+  if (!res.ok) throw await failure(res, path);
+  return { data: (await res.json()) as T, etag: res.headers.get("ETag") };
 }
 
 export const api = {

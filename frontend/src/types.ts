@@ -7,7 +7,7 @@ export interface Me {
   id: string | null;
   email: string | null;
   role: Role;
-  organisation: { id: number | string; name: string; kind: "operator" | "inspector" };
+  organisation: { id: number | string; name: string; kind: "operator" | "inspector"; time_zone?: string };
   csrf_token: string;
 }
 
@@ -159,16 +159,46 @@ export interface VoyageRoute {
   name: string;
   length_km: number;
   band_periods: { band_m: number; t1_s: number }[];
+  waypoints?: { lat: number; lon: number }[];
+  timetable?: string[];
+  timezone?: string;
   created_at: string;
+}
+
+/** The chart a briefing may never exceed: the approved one, else the current default chart. */
+export interface BriefingChart {
+  source: "approved" | "default" | "computed";
+  approved: boolean;
+  approval_number: string | null;
+  digest: string | null;
+  revision: number | null;
+  band_m: number | null;
+  above_top_band: boolean;
 }
 
 export interface Briefing {
   sea: { hs_m: number; t1_s: number; tied: boolean };
   crossing_speed_kn: number;
   route_length_km: number | null;
-  rows: { label: string; ss: number; max_speed_kn: number | null; status: CellStatus; close_at_crossing: boolean; flags: string[] }[];
+  rows: {
+    label: string;
+    ss: number;
+    /** null when suspended */
+    max_speed_kn: number | null;
+    /** today's sea alone, before the chart's ceiling; null: not reached up to the service speed */
+    computed_speed_kn: number | null;
+    chart_cell: { band_m: number; status: CellStatus; speed_kn: number | null } | null;
+    status: CellStatus | "suspend";
+    close_at_crossing: boolean;
+    flags: string[];
+  }[];
   options: { closed_rows: string[]; speed_kn: number; passage_min: number | null; delay_min: number | null }[];
   flags: string[];
+  verdict: "sail" | "close_rows" | "suspend";
+  suspend_reason: "above_top_band" | "no_open_row" | null;
+  bounding_chart: BriefingChart;
+  bounding_charts: BriefingChart[];
+  messages: Record<"ja" | "en", { verdict: string; bounding_chart: string[] }>;
   vessel: { id: string; name: string; revision: number };
   service_speed_kn: number;
   min_speed_kn: number;
@@ -205,4 +235,41 @@ export interface ValidationReport {
     band_worst_differs: number;
     case_values: number;
   };
+}
+
+// --- departure planner (GET /vessels/{id}/routes/{route_id}/departures) ---
+export interface RouteForecast {
+  id: string;
+  format: "gpv_grib2" | "open_meteo" | "csv";
+  source: string;
+  issued_at: string;
+  age_h: number;
+  max_age_h: number;
+  stale: boolean;
+  valid_from: string;
+  valid_until: string;
+  points: number;
+  flags: string[];
+}
+
+export interface PlannedDeparture {
+  departure_at: string;
+  passage_window_min: number;
+  sea: { hs_m: number; t1_s: number; tied: boolean; heading: "head" | "beam" | "following" | null; heading_deg: number | null; flags: string[] };
+  verdict: "sail" | "close_rows" | "suspend" | "no_basis";
+  rows: { label: string; ss: number; max_speed_kn: number | null; status: "service" | "limit" | "below_min" | "suspend"; close_at_crossing: boolean }[];
+  options: { closed_rows: string[]; speed_kn: number; passage_min: number | null; delay_min: number | null }[];
+  messages?: Record<string, { verdict: string }>;
+  problem: { detail: string } | null;
+}
+
+export interface DeparturesPlan {
+  route: VoyageRoute;
+  forecast: RouteForecast;
+  from: string;
+  hours: number;
+  service_speed_kn: number;
+  min_speed_kn: number;
+  departures: PlannedDeparture[];
+  uncovered_departures: string[];
 }

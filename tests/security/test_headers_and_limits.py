@@ -103,7 +103,8 @@ def test_json_deeper_than_the_limit_is_400_naming_the_body(factory, path):
         problem = response.json()
         assert response.headers["content-type"] == "application/problem+json"
         assert problem["errors"] == [
-            {"field": "body", "message": "JSON nested too deeply", "allowed": f"at most {MAX_JSON_DEPTH} levels of nesting"}
+            {"field": "body", "message": "JSON nested too deeply", "allowed": f"at most {MAX_JSON_DEPTH} levels of nesting",
+             "code": "too_long", "params": {"max_depth": MAX_JSON_DEPTH}}
         ]
     # At the limit the request reaches the API, which answers with its own validation error.
     within = client.post(path, content=_nested(MAX_JSON_DEPTH), headers={"content-type": "application/json"})
@@ -127,7 +128,8 @@ def test_a_nul_character_in_the_url_is_400_naming_where(factory):
                        ("/api/v1/audit?entity_id=a%00b", "query"), ("/api/v1/vessels?archived=%00", "query")):
         response = client.request("POST" if url.endswith("revoke") else "GET", url, json={"reason": "x"})
         assert response.status_code == 400, (url, response.status_code, response.text)
-        assert response.json()["errors"] == [{"field": where, "message": "NUL characters are not allowed", "allowed": "text without U+0000"}]
+        assert response.json()["errors"] == [{"field": where, "message": "NUL characters are not allowed", "allowed": "text without U+0000",
+                                             "code": "invalid_format", "params": {"forbidden": "U+0000"}}]
         _assert_common(response)
     # The same lookups without the NUL answer normally (here: nothing found).
     assert factory.anonymous().get("/api/v1/verify/JCI-2026-000000").status_code == 404

@@ -3,7 +3,7 @@ from __future__ import annotations
 import datetime as dt
 import uuid
 
-from sqlalchemy import Boolean, ForeignKey, Index, String, Uuid
+from sqlalchemy import BigInteger, Boolean, ForeignKey, Index, Integer, String, Uuid
 from sqlalchemy.orm import Mapped, mapped_column, relationship
 
 from ..db import Base, UTCDateTime, new_id, utcnow
@@ -18,6 +18,9 @@ ROLES_BY_ORG_KIND = {
 }
 
 
+DEFAULT_TIME_ZONE = "Asia/Tokyo"
+
+
 class Organisation(Base):
     __tablename__ = "organisations"
 
@@ -25,6 +28,8 @@ class Organisation(Base):
     name: Mapped[str] = mapped_column(String(200), unique=True)
     kind: Mapped[str] = mapped_column(String(20))
     created_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
+    # IANA zone for times on screens and sheets; the ferries this serves run in Japan.
+    time_zone: Mapped[str] = mapped_column(String(64), default=DEFAULT_TIME_ZONE, server_default=DEFAULT_TIME_ZONE)
 
 
 class User(Base):
@@ -82,3 +87,14 @@ class LoginFailure(Base):
     email: Mapped[str] = mapped_column(String(320))
     client: Mapped[str] = mapped_column(String(64))
     at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
+
+
+class RequestCount(Base):
+    """Requests per client and fixed time window for the public endpoints' rate limits, in the database
+    so that the limit holds across app processes (safespeed.accounts.ratelimit)."""
+
+    __tablename__ = "request_counts"
+
+    key: Mapped[str] = mapped_column(String(80), primary_key=True)
+    window: Mapped[int] = mapped_column(BigInteger, primary_key=True)
+    count: Mapped[int] = mapped_column(Integer)

@@ -3,9 +3,10 @@ from __future__ import annotations
 import uuid
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Depends, status
+from fastapi import APIRouter, Depends, Query, Request, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession
+from ..accounts import ratelimit
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..api_types import Page, PageParams
 from . import service
 from .schemas import (
@@ -38,8 +39,9 @@ def list_submissions(
     page: Annotated[PageParams, Depends()],
     status: Literal["submitted", "approved", "rejected", "withdrawn"] | None = None,
     vessel_id: uuid.UUID | None = None,
+    organisation_id: uuid.UUID | None = None,
 ) -> Page[SubmissionOut]:
-    items, total = service.list_submissions(db, principal, page.limit, page.offset, status, vessel_id)
+    items, total = service.list_submissions(db, principal, page.limit, page.offset, status, vessel_id, organisation_id)
     views = [SubmissionOut.model_validate(view) for view in service.submission_views(db, items)]
     return Page[SubmissionOut](items=views, total=total, limit=page.limit, offset=page.offset)
 
@@ -69,15 +71,25 @@ def revoke(number: str, body: Revocation, principal: CurrentPrincipal, db: DbSes
     return ApprovalOut.model_validate(service.approval_view(db, service.revoke(db, principal, number, body.reason)))
 
 
-@router.get("/verify/{number}", response_model=VerificationOut, tags=["public"])
-def verify(number: str, db: DbSession) -> VerificationOut:
-    """Public: anyone holding a sheet checks its approval number here, without logging in."""
+@router.get("/verify/{number}", response_model=VerificationOut, tags=["public"],
+            responses={429: {"description": "Too many lookups from this client (Retry-After)"}})
+def verify(number: str, request: Request, db: DbSession, settings: AppSettings) -> VerificationOut:
+    """Public: anyone holding a sheet checks its approval number here, without logging in. Rate-limited
+    per client address across all app processes."""
+    ratelimit.hit(db, "verify", request.client.host if request.client else "unknown",
+                  settings.verify_max_requests_per_client, settings.verify_window_s)
     return VerificationOut.model_validate(service.verification(db, number))
 
 
 @router.get("/audit", response_model=Page[AuditEntryOut])
 def audit_log(
-    principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()], entity_id: str | None = None
+    principal: CurrentPrincipal,
+    db: DbSession,
+    page: Annotated[PageParams, Depends()],
+    entity_id: Annotated[str | None, Query(max_length=100)] = None,
+    entity_type: Annotated[str | None, Query(max_length=50)] = None,
+    action: Annotated[str | None, Query(max_length=100, description="an action, or its prefix ending in '.' (e.g. 'submission.')")] = None,
+    actor: Annotated[str | None, Query(max_length=320)] = None,
 ) -> Page[AuditEntryOut]:
-    entries, total = service.list_audit(db, principal, page.limit, page.offset, entity_id)
+    entries, total = service.list_audit(db, principal, page.limit, page.offset, entity_id, entity_type=entity_type, action=action, actor=actor)
     return Page[AuditEntryOut](items=[AuditEntryOut.model_validate(e) for e in entries], total=total, limit=page.limit, offset=page.offset)

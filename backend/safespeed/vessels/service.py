@@ -7,7 +7,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from sqlalchemy import and_, delete, exists, func, select
+from sqlalchemy import and_, delete, exists, func, select, true
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -16,6 +16,7 @@ from ..approvals.audit import record
 from ..approvals.models import Approval, Submission
 from ..db import utcnow
 from ..engine_identity import ENGINE_VERSION as engine_version
+from ..events import service as events
 from ..problems import Problem, conflict, forbidden, invalid, not_found
 from ..voyages.models import VoyageRoute
 from . import engine
@@ -31,11 +32,31 @@ NULLABLE_FIELDS = {"registration_number", "gross_tonnage", "hull_type_note", "lc
 # --- tenancy -------------------------------------------------------------------------------------
 
 
+# The one visibility rule. Operators read everything of their own organisation's vessels. The inspection
+# body reads a vessel only through what was submitted to it: the revisions with a submission it was asked
+# to decide (under review, approved or rejected; not one the operator withdrew), their charts and sheets,
+# and nothing of later drafts or of the operator's routes and briefings.
+SUBMITTED_FOR_REVIEW = ("submitted", "approved", "rejected")
+
+
 def visible_vessels(principal: Principal):
-    """Operators see their own organisation's vessels; the inspection body sees those submitted to it."""
+    """Operators see their own organisation's vessels; the inspection body those submitted to it."""
     if principal.is_inspector:
-        return exists().where(Submission.vessel_id == Vessel.id)
+        return exists().where(Submission.vessel_id == Vessel.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
     return Vessel.organisation_id == principal.organisation_id
+
+
+def readable_revisions(principal: Principal):
+    """The revisions of a visible vessel this principal may read (a WHERE clause on VesselRevision)."""
+    if principal.is_inspector:
+        return exists().where(Submission.revision_id == VesselRevision.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
+    return true()
+
+
+def require_operations_reader(principal: Principal) -> None:
+    """Routes and briefings are the operator's own: 404 for the inspection body (existence not disclosed)."""
+    if principal.is_inspector:
+        raise not_found("vessel")
 
 
 def vessel_for_principal(db: Session, principal: Principal, vessel_id: uuid.UUID, *, for_update: bool = False) -> Vessel:
@@ -57,9 +78,16 @@ def require_editor(principal: Principal, vessel: Vessel | None = None) -> None:
 # --- revisions -----------------------------------------------------------------------------------
 
 
-def revision_of(db: Session, vessel: Vessel, number: int | None = None) -> VesselRevision:
-    number = vessel.current_revision_number if number is None else number
-    revision = db.scalar(select(VesselRevision).where(VesselRevision.vessel_id == vessel.id, VesselRevision.number == number))
+def revision_of(db: Session, vessel: Vessel, number: int | None = None, principal: Principal | None = None) -> VesselRevision:
+    """Revision `number` (default: the current one). With a principal, only a revision it may read; the
+    inspection body's default is then the latest revision submitted to it."""
+    query = select(VesselRevision).where(VesselRevision.vessel_id == vessel.id)
+    if principal is not None and principal.is_inspector:
+        query = query.where(readable_revisions(principal))
+        query = query.where(VesselRevision.number == number) if number is not None else query.order_by(VesselRevision.number.desc()).limit(1)
+    else:
+        query = query.where(VesselRevision.number == (vessel.current_revision_number if number is None else number))
+    revision = db.scalar(query)
     if revision is None:
         raise not_found("revision")
     return revision
@@ -85,7 +113,8 @@ def _checked(particulars: dict[str, Any], seat_rows: list[dict[str, Any]]) -> li
     engine.hull(particulars)
     if particulars["min_speed_kn"] > particulars["service_speed_kn"]:
         raise invalid("particulars.min_speed_kn", "the minimum speed is above the service speed",
-                      f"<= {particulars['service_speed_kn']:g} kn")
+                      f"<= {particulars['service_speed_kn']:g} kn", "out_of_range",
+                      {"le": particulars["service_speed_kn"], "unit": "kn"})
     return engine.seat_rows_with_ss(seat_rows, particulars["lpp_m"])
 
 
@@ -136,14 +165,14 @@ def update_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID, body:
     patch = body.model_dump(exclude_unset=True)
     for name, value in patch.items():
         if value is None and name not in NULLABLE_FIELDS and name not in ("particulars", "seat_rows"):
-            raise invalid(name, f"{name} cannot be null", "a value")
+            raise invalid(name, f"{name} cannot be null", "a value", "required")
     for name, value in (patch.get("particulars") or {}).items():
         if value is None and name not in NULLABLE_FIELDS:
-            raise invalid(f"particulars.{name}", f"particulars.{name} cannot be null", "a value")
+            raise invalid(f"particulars.{name}", f"particulars.{name} cannot be null", "a value", "required")
     if patch.get("particulars") is None and "particulars" in patch:
-        raise invalid("particulars", "particulars cannot be null", "an object")
+        raise invalid("particulars", "particulars cannot be null", "an object", "required")
     if patch.get("seat_rows") is None and "seat_rows" in patch:
-        raise invalid("seat_rows", "seat_rows cannot be null", "one or more seat rows")
+        raise invalid("seat_rows", "seat_rows cannot be null", "one or more seat rows", "required")
 
     base = revision_of(db, vessel)
     identity = {name: patch.get(name, getattr(base, name)) for name in IDENTITY_FIELDS}
@@ -188,6 +217,16 @@ def delete_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID) -> st
             vessel.updated_at = utcnow()
             record(db, principal, "vessel.archive", "vessel", vessel.id, organisation_id=vessel.organisation_id,
                    before={"archived": False}, after={"archived": True})
+            # A vessel taken out of service is no longer asking for approval: its open submission is
+            # withdrawn (the reviewer sees why in the audit log). The vessel row is locked first, as a
+            # decision locks it (approvals.service._open_for_review), so neither can slip past the other.
+            open_submissions = db.scalars(select(Submission).where(
+                Submission.vessel_id == vessel.id, Submission.status == "submitted").with_for_update()).all()
+            for submission in open_submissions:
+                submission.status = "withdrawn"
+                record(db, principal, "submission.withdraw", "submission", submission.id,
+                       organisation_id=vessel.organisation_id, before={"status": "submitted"},
+                       after={"status": "withdrawn", "reason": "vessel archived"})
         db.commit()
         return "archived"
     snapshot = revision_snapshot(revision_of(db, vessel))
@@ -211,8 +250,8 @@ def list_vessels(db: Session, principal: Principal, limit: int, offset: int, inc
     return list(vessels), total
 
 
-def list_revisions(db: Session, vessel: Vessel, limit: int, offset: int) -> tuple[list[VesselRevision], int]:
-    where = VesselRevision.vessel_id == vessel.id
+def list_revisions(db: Session, vessel: Vessel, limit: int, offset: int, principal: Principal) -> tuple[list[VesselRevision], int]:
+    where = and_(VesselRevision.vessel_id == vessel.id, readable_revisions(principal))
     total = db.scalar(select(func.count()).select_from(VesselRevision).where(where))
     revisions = db.scalars(select(VesselRevision).where(where).order_by(VesselRevision.number).limit(limit).offset(offset)).all()
     return list(revisions), total
@@ -390,11 +429,17 @@ def reissue_charts(db: Session, progress: Callable[[int, int], None] | None = No
         ]
         # The default options are the same for every vessel, so one batch serves them all.
         charts = method.build_charts(requests)
+        stored = []
         for (vessel, revision, _, options, options_key), rows, chart in zip(batch, rows_of, charts):
-            _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict())
+            stored.append((vessel, revision, _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict())))
             made += 1
             if progress is not None:
                 progress(made, len(pending))
+        # The events last, just before the commit (emitting takes the event counter's lock; see events.emit).
+        for vessel, revision, record_ in stored:
+            events.emit(db, "chart.reissued", organisation_id=vessel.organisation_id, subject=vessel.id,
+                        data={"vessel_id": vessel.id, "revision": revision.number, "chart_digest": record_.digest,
+                              "engine_version": record_.engine_version})
         db.commit()
     return made
 
@@ -457,7 +502,7 @@ def chart_view(db: Session, principal: Principal, vessel_id: uuid.UUID, revision
     """The chart of a revision (current by default). Without options, a revision that was submitted
     shows the very chart that was submitted (and approved); otherwise the default options."""
     vessel = vessel_for_principal(db, principal, vessel_id)
-    revision = revision_of(db, vessel, revision_number)
+    revision = revision_of(db, vessel, revision_number, principal)
     chart = None
     approval = None
     submission = db.scalar(
