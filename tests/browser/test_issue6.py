@@ -58,6 +58,12 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
     chart_cell = context.request.get(f"{api}/vessels/{vessel_id}/chart").json()["rows"][0]["cells"][bands - 1]
     assert "impact_model_range" in chart_cell["impact"]["flags"]
     assert chart_cell["impact"]["impact_velocity_mps"] is None
+    # Within the model (a lower band of the same row) the numbers are given.
+    inside = next(
+        t for t in (live.locator(f"[data-testid=cell-0-{j}]").get_attribute("title") or "" for j in range(bands))
+        if "浮き上がり：あり" in t and "適用範囲外" not in t
+    )
+    assert re.search(r"着座衝撃速度：\d+\.\d\d m/s", inside) and re.search(r"最大離間：\d+\.\d\d m", inside), inside
     high.focus()
     expect(high.locator(".risk-tip")).to_be_visible()
     _shot_of(live, "i6-01-risk-shading-ja")
