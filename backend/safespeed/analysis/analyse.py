@@ -1,0 +1,218 @@
+"""A recording analysed: per steady-speed leg the measured statistics, the excursions beyond 1 G, the
+seat impacts they cause, and the method's prediction for the same hull, station, speed and sea."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..method.errors import InvalidInput, require
+from ..method.forward import tied_sea_period_s, vertical_acceleration
+from ..method.hull import Hull
+from ..method.impact import DANGER_IMPACT_MPS, seat_impacts
+from . import encounters as enc
+from .legs import Leg, steady_legs
+from .parse import Recording, parse_recording
+from .vertical import filters_description, vertical
+
+HEAD_SEAS_DEG = 180.0
+HEADING_TOLERANCE_DEG = 45.0
+SERIES_POINTS = 1500
+ANALYSIS_VERSION = 1
+
+
+@dataclass(frozen=True)
+class Conditions:
+    """What the file cannot say. speed_kn is used only when the file has no speed data."""
+
+    hull: Hull | None
+    ss: float
+    speed_kn: float | None = None
+    hs_m: float | None = None
+    t1_s: float | None = None
+    heading_deg: float | None = None
+
+    def __post_init__(self) -> None:
+        require("ss", self.ss, ge=0.0, le=10.0)
+        if self.speed_kn is not None:
+            require("speed_kn", self.speed_kn, ge=0.0, le=100.0)
+        if self.hs_m is not None:
+            require("hs_m", self.hs_m, gt=0.0, le=20.0)
+        if self.t1_s is not None:
+            require("t1_s", self.t1_s, gt=0.0, le=30.0)
+        if self.heading_deg is not None:
+            require("heading_deg", self.heading_deg, ge=0.0, le=360.0)
+
+
+def _round(value, digits: int = 5):
+    if value is None:
+        return None
+    if isinstance(value, list):
+        return [_round(v, digits) for v in value]
+    return round(float(value), digits)
+
+
+def _stats_out(s: dict) -> dict:
+    return {k: (v if k == "n" else _round(v)) for k, v in s.items()}
+
+
+def _impacts(down_g: np.ndarray, period_s: np.ndarray) -> dict:
+    """The lift-off model (method/impact.py) applied to each excursion beyond 1 G, as a sinusoidal
+    seat motion of that cycle's amplitude and period — the model's own assumption."""
+    lifting = down_g > 1.0
+    if not lifting.any():
+        return {"lift_offs": 0, "max_impact_velocity_mps": None, "max_separation_m": None, "dangerous": 0}
+    result = seat_impacts(down_g[lifting], 2.0 * np.pi / period_s[lifting])
+    velocity = np.nan_to_num(result.impact_velocity_mps)
+    return {
+        "lift_offs": int(lifting.sum()),
+        "max_impact_velocity_mps": _round(velocity.max(), 4),
+        "max_separation_m": _round(np.nan_to_num(result.max_separation_m).max(), 4),
+        "dangerous": int((velocity > DANGER_IMPACT_MPS).sum()),
+    }
+
+
+def _prediction(conditions: Conditions, speed_kn: float | None, down: dict) -> tuple[dict | None, str | None]:
+    if conditions.hull is None:
+        return None, "no hull particulars"
+    if speed_kn is None:
+        return None, "no speed: the file has no speed data and none was given"
+    if conditions.hs_m is None:
+        return None, "no observed H1/3 given"
+    accel = vertical_acceleration(conditions.hull, conditions.ss, speed_kn, conditions.hs_m, conditions.t1_s)
+    flags = accel.flags()
+    if conditions.heading_deg is not None and abs(((conditions.heading_deg - HEAD_SEAS_DEG) + 180) % 360 - 180) > HEADING_TOLERANCE_DEG:
+        flags = [*flags, "heading_not_head_seas"]
+    predicted = {
+        "down": {"mean_g": _round(accel.down.mean_g), "significant_g": _round(accel.down.significant_g),
+                 "max_1000_g": _round(accel.down.max_1000_g)},
+        "up": {"mean_g": _round(accel.up.mean_g), "significant_g": _round(accel.up.significant_g),
+               "max_1000_g": _round(accel.up.max_1000_g)},
+        "t1_s": _round(conditions.t1_s if conditions.t1_s is not None else tied_sea_period_s(conditions.hs_m), 4),
+        "tied_sea": conditions.t1_s is None,
+        "flags": flags,
+    }
+    ratio = None
+    p_max, p_sig = float(accel.down.max_1000_g), float(accel.down.significant_g)
+    if down["max_1000_g"] is not None and p_max > 0:
+        lo, hi = down["max_1000_interval_g"]
+        ratio = {
+            "max_1000": _round(down["max_1000_g"] / p_max, 4),
+            "max_1000_interval": [_round(lo / p_max, 4), _round(hi / p_max, 4)],
+            "significant": None if down["significant_g"] is None or p_sig <= 0 else _round(down["significant_g"] / p_sig, 4),
+        }
+    predicted["measured_over_predicted"] = ratio
+    return predicted, None
+
+
+def _leg_result(index: int, leg: Leg, speed_source: str | None, cyc: enc.Cycles, t: np.ndarray,
+                conditions: Conditions) -> dict:
+    inside = (t[cyc.start] >= leg.start_s) & (t[cyc.end] <= leg.end_s)
+    down, up, period = cyc.down_g[inside], cyc.up_g[inside], cyc.period_s[inside]
+    down_stats, up_stats = enc.amplitude_statistics(down), enc.amplitude_statistics(up)
+    minutes = leg.duration_s / 60.0
+    beyond = int((down > 1.0).sum())
+    warnings = []
+    if down.size < enc.STABLE_ENCOUNTERS:
+        warnings.append("fewer_than_200_encounters")
+    prediction, missing = (None, "fewer than two encounters") if down.size < 2 else _prediction(conditions, leg.speed_kn, down_stats)
+    return {
+        "index": index,
+        "start_s": _round(leg.start_s, 3),
+        "end_s": _round(leg.end_s, 3),
+        "duration_s": _round(leg.duration_s, 3),
+        "speed_kn": _round(leg.speed_kn, 3),
+        "speed_spread_kn": _round(leg.speed_spread_kn, 3),
+        "speed_source": speed_source,
+        "encounters": int(down.size),
+        "encounter_period_s": _round(period.mean(), 4) if period.size else None,
+        "down": _stats_out(down_stats),
+        "up": _stats_out(up_stats),
+        "beyond_1g": {"count": beyond, "per_minute": _round(beyond / minutes if minutes > 0 else 0.0, 4)},
+        "seat_impact": _impacts(down, period),
+        "prediction": prediction,
+        "prediction_missing": missing,
+        "histogram_down": enc.histogram(down, down_stats["rayleigh_sigma_g"]),
+        "warnings": warnings,
+    }
+
+
+def _series(t: np.ndarray, x: np.ndarray, points: int = SERIES_POINTS) -> dict:
+    """For drawing: per bucket its minimum and maximum, so that no peak disappears in decimation."""
+    buckets = max(1, min(points, x.size // 2))
+    edges = np.linspace(0, x.size, buckets + 1).astype(np.int64)
+    lows, highs = np.minimum.reduceat(x, edges[:-1]), np.maximum.reduceat(x, edges[:-1])
+    times = t[edges[:-1]]
+    t_out = np.repeat(times, 2)
+    v_out = np.column_stack([lows, highs]).ravel()
+    return {"t_s": [round(float(v), 3) for v in t_out], "a_g": [round(float(v), 4) for v in v_out]}
+
+
+def verdict(leg: dict, *, digits: int = 2) -> str | None:
+    """One line: '1/1000 downward measured 0.82 G, predicted 0.95 G at 24 kn, H1/3 1.1 m'."""
+    measured = leg["down"]["max_1000_g"]
+    if measured is None:
+        return None
+    text = f"1/1000 downward measured {measured:.{digits}f} G"
+    if leg["prediction"] is not None:
+        text += f", predicted {leg['prediction']['down']['max_1000_g']:.{digits}f} G"
+    if leg["speed_kn"] is not None:
+        text += f" at {leg['speed_kn']:.0f} kn"
+    return text
+
+
+def analyse(recording: Recording, conditions: Conditions) -> dict:
+    v = vertical(recording.t_s, recording.accel_g, recording.sample_rate_hz, recording.gravity_included)
+    cyc = enc.cycles(v.extremes_g, v.crossings_g, v.fs_hz)
+    start, end = float(v.t_s[0]), float(v.t_s[-1])
+    notes = list(recording.notes)
+    if recording.speed_kn is not None and recording.speed_kn.size >= 2:
+        legs = steady_legs(recording.speed_t_s, recording.speed_kn, start, end)
+        source = "file"
+        if conditions.speed_kn is not None:
+            notes.append("speed_kn was given, but the file's speed data were used")
+        if not legs:
+            notes.append("no steady-speed leg of at least 2 minutes in the speed data")
+    else:
+        legs = [Leg(start, end, conditions.speed_kn, None)]
+        source = "given" if conditions.speed_kn is not None else None
+    results = [_leg_result(i, leg, source, cyc, v.t_s, conditions) for i, leg in enumerate(legs)]
+    for leg in results:
+        line = verdict(leg)
+        if line is not None and conditions.hs_m is not None:
+            line += f", H1/3 {conditions.hs_m:g} m"
+        leg["verdict"] = line
+    all_down = cyc.down_g
+    return {
+        "analysis_version": ANALYSIS_VERSION,
+        "recording": recording.describe(),
+        "conditions": {"ss": conditions.ss, "speed_kn": conditions.speed_kn, "hs_m": conditions.hs_m,
+                       "t1_s": conditions.t1_s, "heading_deg": conditions.heading_deg,
+                       "hull": None if conditions.hull is None else {"lpp_m": conditions.hull.lpp_m,
+                                                                     "beam_m": conditions.hull.beam_m,
+                                                                     "deadrise_deg": conditions.hull.deadrise_deg}},
+        "filters": filters_description(v),
+        "gravity_magnitude_g": _round(v.gravity_magnitude_g, 4) if np.isfinite(v.gravity_magnitude_g) else None,
+        "orientation_change_deg": _round(v.orientation_change_deg, 2),
+        "encounters": int(all_down.size),
+        "beyond_1g_total": int((all_down > 1.0).sum()),
+        "legs": results,
+        "notes": notes,
+        "series": _series(v.t_s, v.extremes_g),
+        "speed_series": None if recording.speed_kn is None else _speed_series(recording),
+    }
+
+
+def _speed_series(recording: Recording, points: int = 600) -> dict:
+    step = max(1, recording.speed_kn.size // points)
+    return {"t_s": [round(float(t), 2) for t in recording.speed_t_s[::step]],
+            "speed_kn": [round(float(s), 3) for s in recording.speed_kn[::step]]}
+
+
+def analyse_file(data: bytes, filename: str, conditions: Conditions) -> dict:
+    """Parse and analyse; raises RecordingError for the file, InvalidInput for the conditions."""
+    return analyse(parse_recording(data, filename), conditions)
+
+
+__all__ = ["Conditions", "InvalidInput", "analyse", "analyse_file", "verdict"]

@@ -1,0 +1,402 @@
+"""Reading a recording: a phyphox export (one CSV, or the zip of CSVs it writes), the Physics Toolbox
+style (`time,gFx,gFy,gFz` in G) and a generic CSV (`t` in s, `az` in m/s² or G, optional `ax`, `ay`,
+`speed_kn`). What was found (format, columns, units, sampling rate, time base) is reported with the
+data; anything the analysis cannot trust is refused with the column, row and value at fault."""
+
+from __future__ import annotations
+
+import io
+import re
+import zipfile
+from dataclasses import dataclass, field
+
+import numpy as np
+
+STANDARD_G_MPS2 = 9.80665  # phones report m/s² from standard gravity
+KN_PER_MPS = 3600.0 / 1852.0
+
+MAX_FILE_BYTES = 64 * 1024 * 1024
+# A zip may not unpack to more than this (a zip bomb is refused before it is inflated).
+MAX_UNCOMPRESSED_BYTES = 4 * MAX_FILE_BYTES
+MAX_SAMPLES = 10_000_000  # e.g. 14 h at 200 Hz
+MIN_RATE_HZ = 20.0
+# A missing sample or two is interpolated; a longer hole would hide encounters, so it is refused.
+MAX_GAP_SAMPLES = 5
+MIN_DURATION_S = 60.0
+
+
+class RecordingError(ValueError):
+    """A file the analysis cannot use. `field` is the request field at fault (`file` for the file's
+    contents); the message names the column, row and value."""
+
+    def __init__(self, message: str, allowed: str | None = None, field: str = "file") -> None:
+        self.field = field
+        self.message = message
+        self.allowed = allowed
+        super().__init__(message if allowed is None else f"{message} (allowed: {allowed})")
+
+
+@dataclass(frozen=True)
+class Recording:
+    format: str
+    """phyphox-zip, phyphox-csv, physics-toolbox or generic"""
+    t_s: np.ndarray
+    """sample times [s] from the first sample"""
+    accel_g: np.ndarray
+    """(n, 3) specific force per phone axis, or (n, 1) the vertical only [G]"""
+    accel_unit: str
+    """the unit in the file: m/s^2 or G"""
+    time_base: str
+    sample_rate_hz: float
+    columns: dict[str, str]
+    """role (t, x, y, z, speed) → the column name as in the file"""
+    speed_t_s: np.ndarray | None = None
+    speed_kn: np.ndarray | None = None
+    gravity_included: bool = True
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.t_s[-1] - self.t_s[0])
+
+    def describe(self) -> dict:
+        return {
+            "format": self.format,
+            "accel_unit": self.accel_unit,
+            "axes": "xyz" if self.accel_g.shape[1] == 3 else "vertical",
+            "time_base": self.time_base,
+            "sample_rate_hz": round(self.sample_rate_hz, 3),
+            "samples": int(self.t_s.size),
+            "duration_s": round(self.duration_s, 3),
+            "columns": dict(self.columns),
+            "speed_samples": 0 if self.speed_kn is None else int(self.speed_kn.size),
+            "gravity_included": self.gravity_included,
+            "notes": list(self.notes),
+        }
+
+
+# --- CSV tables ----------------------------------------------------------------------------------
+
+
+@dataclass
+class _Table:
+    name: str
+    text: str
+    header: list[str]
+    separator: str
+    decimal_comma: bool
+    body_start: int
+    """index in `text` where the data begin"""
+    header_line: int
+    """1-based line number of the header in the file"""
+
+    def index(self, pattern: str) -> int | None:
+        regex = re.compile(pattern, re.IGNORECASE)
+        return next((i for i, name in enumerate(self.header) if regex.fullmatch(name)), None)
+
+    def columns(self, indices: list[int]) -> np.ndarray:
+        """The numeric columns, (rows, len(indices)); refused naming the first bad row and value."""
+        body = self.text[self.body_start:]
+        sep = self.separator
+        if self.decimal_comma:
+            body = body.replace(",", ".")
+        body = body.replace('"', "")
+        try:
+            values = np.loadtxt(io.StringIO(body), delimiter=sep, usecols=indices, ndmin=2, dtype=float,
+                                comments=None)
+        except (ValueError, IndexError):
+            self._refuse_bad_row(body, indices)
+            raise RecordingError(f"{self.name}: the data cannot be read as numbers") from None
+        if values.shape[0] == 0:
+            raise RecordingError(f"{self.name}: no data rows under the header")
+        return values
+
+    def _refuse_bad_row(self, body: str, indices: list[int]) -> None:
+        for offset, line in enumerate(body.splitlines()):
+            if not line.strip():
+                continue
+            cells = line.split(self.separator)
+            row = self.header_line + 1 + offset
+            for i in indices:
+                if i >= len(cells):
+                    raise RecordingError(
+                        f"{self.name}: row {row} has {len(cells)} columns; column '{self.header[i]}' is missing")
+                try:
+                    float(cells[i])
+                except ValueError:
+                    raise RecordingError(
+                        f"{self.name}: column '{self.header[i]}', row {row}: {cells[i].strip()[:40]!r} is not a number",
+                        "decimal numbers" + (" with a decimal comma" if self.decimal_comma else ""),
+                    ) from None
+
+
+def _decode(data: bytes) -> str:
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
+
+
+def _table(name: str, data: bytes) -> _Table:
+    text = _decode(data)
+    start, line_no = 0, 1
+    # The header is the first non-empty line.
+    while start < len(text) and text[start] in "\r\n":
+        line_no += text[start] == "\n"
+        start += 1
+    end = text.find("\n", start)
+    if end < 0:
+        raise RecordingError(f"{name}: a header line and data rows are needed")
+    header_line = text[start:end].rstrip("\r")
+    separator = ";" if ";" in header_line else "\t" if "\t" in header_line else ","
+    header = [h.strip().strip('"').strip() for h in header_line.split(separator)]
+    first_row_end = text.find("\n", end + 1)
+    first_row = text[end + 1:first_row_end if first_row_end >= 0 else len(text)]
+    # phyphox in a decimal-comma locale writes "1,23" and separates with ";" or a tab.
+    decimal_comma = separator != "," and "," in first_row
+    return _Table(name, text, header, separator, decimal_comma, end + 1, line_no)
+
+
+# --- the formats -----------------------------------------------------------------------------------
+
+_PHYPHOX_TIME = r"time \(s\)"
+_PHYPHOX_AXIS = r"(?:acceleration )?{axis} \(m/s(?:\^2|²)\)"
+_PHYPHOX_LINEAR = r"linear acceleration [xyz] \(m/s(?:\^2|²)\)"
+_PHYPHOX_VELOCITY = r"velocity \(m/s\)"
+_GENERIC_TIME = r"t|t_s|time|time_s|time \(s\)"
+_UNIT_SUFFIX = {
+    "g": "G", "_g": "G", " (g)": "G", " [g]": "G",
+    "_mps2": "m/s^2", " (m/s^2)": "m/s^2", " [m/s^2]": "m/s^2", " (m/s²)": "m/s^2",
+}
+
+
+def _phyphox_accel(table: _Table) -> tuple[np.ndarray, dict[str, str]] | None:
+    t = table.index(_PHYPHOX_TIME)
+    axes = [table.index(_PHYPHOX_AXIS.format(axis=a)) for a in "xyz"]
+    if t is None or any(a is None for a in axes):
+        return None
+    values = table.columns([t, *axes])  # type: ignore[list-item]
+    names = {"t": table.header[t], **{a: table.header[i] for a, i in zip("xyz", axes)}}  # type: ignore[index]
+    return values, names
+
+
+def _phyphox_speed(table: _Table) -> tuple[np.ndarray, dict[str, str]] | None:
+    t, v = table.index(_PHYPHOX_TIME), table.index(_PHYPHOX_VELOCITY)
+    if t is None or v is None:
+        return None
+    return table.columns([t, v]), {"speed": f"{table.name}: {table.header[v]}"}
+
+
+def _refuse_linear(table: _Table) -> None:
+    if table.index(_PHYPHOX_LINEAR) is not None:
+        raise RecordingError(
+            f"{table.name}: 'Linear Acceleration' has gravity removed by the phone, so the vertical cannot be found",
+            "phyphox 'Acceleration with g' (the accelerometer with gravity)")
+
+
+def _phyphox_zip(data: bytes) -> Recording:
+    try:
+        archive = zipfile.ZipFile(io.BytesIO(data))
+        members = [m for m in archive.infolist() if m.filename.lower().endswith(".csv") and not m.is_dir()]
+    except (zipfile.BadZipFile, OSError):
+        raise RecordingError("the zip archive cannot be opened") from None
+    if sum(m.file_size for m in members) > MAX_UNCOMPRESSED_BYTES:
+        raise RecordingError("the zip unpacks to more than the size limit",
+                             f"at most {MAX_UNCOMPRESSED_BYTES // 2**20} MiB of CSV")
+    accel = speed = None
+    for member in members:
+        if member.filename.lower().startswith("meta/"):
+            continue
+        try:
+            table = _table(member.filename, archive.read(member))
+        except (zipfile.BadZipFile, OSError, RuntimeError):
+            raise RecordingError(f"{member.filename}: cannot be unpacked") from None
+        except RecordingError:
+            continue
+        if accel is None and (found := _phyphox_accel(table)) is not None:
+            accel = found
+            continue
+        if speed is None and (found := _phyphox_speed(table)) is not None:
+            speed = found
+            continue
+        _refuse_linear(table)
+    if accel is None:
+        raise RecordingError("no accelerometer CSV in the zip (columns 'Time (s)', 'Acceleration x/y/z (m/s^2)')",
+                             "a phyphox 'Acceleration with g' export")
+    return _recording("phyphox-zip", accel[0][:, 0], accel[0][:, 1:] / STANDARD_G_MPS2, "m/s^2",
+                      "phyphox experiment time [s]", accel[1], speed)
+
+
+def _phyphox_csv(table: _Table) -> Recording | None:
+    accel = _phyphox_accel(table)
+    if accel is None:
+        _refuse_linear(table)
+        return None
+    values, names = accel
+    speed = _phyphox_speed(table)
+    return _recording("phyphox-csv", values[:, 0], values[:, 1:] / STANDARD_G_MPS2, "m/s^2",
+                      "phyphox experiment time [s]", names, speed)
+
+
+def _clock_seconds(table: _Table, column: int) -> np.ndarray:
+    """Physics Toolbox writes the time of day as HH:MM:SS:mmm (or HH:MM:SS.fff)."""
+    seconds = []
+    lines = table.text[table.body_start:].splitlines()
+    for offset, line in enumerate(lines):
+        if not line.strip():
+            continue
+        cell = line.split(table.separator)[column].strip().strip('"')
+        match = re.fullmatch(r"(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?", cell)
+        if match is None:
+            raise RecordingError(f"column '{table.header[column]}', row {table.header_line + 1 + offset}: "
+                                 f"{cell[:40]!r} is not a time", "seconds, or HH:MM:SS:mmm")
+        h, m, s, frac = match.groups()
+        fraction = float(f"0.{frac}") if frac and len(frac) != 3 else (int(frac) / 1000.0 if frac else 0.0)
+        seconds.append(int(h) * 3600 + int(m) * 60 + int(s) + fraction)
+    t = np.asarray(seconds)
+    # A crossing past midnight: the clock restarts at 0.
+    t += 86400.0 * np.concatenate([[0], np.cumsum(np.diff(t) < -43200.0)])
+    return t
+
+
+def _physics_toolbox(table: _Table) -> Recording | None:
+    t = table.index(r"time|time \(s\)")
+    axes = [table.index(f"gF{a}") for a in "xyz"]
+    if t is None or any(a is None for a in axes):
+        return None
+    first = table.text[table.body_start:].lstrip("\r\n").split("\n", 1)[0].split(table.separator)
+    clock = t < len(first) and ":" in first[t]
+    values = table.columns(axes)  # type: ignore[arg-type]
+    times = _clock_seconds(table, t) if clock else table.columns([t])[:, 0]
+    names = {"t": table.header[t], **{a: table.header[i] for a, i in zip("xyz", axes)}}  # type: ignore[index]
+    return _recording("physics-toolbox", times, values, "G", "time of day (HH:MM:SS:mmm)" if clock else "seconds",
+                      names, None)
+
+
+def _unit_column(table: _Table, base: str) -> tuple[int, str | None] | None:
+    for i, name in enumerate(table.header):
+        low = name.lower()
+        if low == base:
+            return i, None
+        for suffix, unit in _UNIT_SUFFIX.items():
+            if low == base + suffix:
+                return i, unit
+    return None
+
+
+def _generic(table: _Table) -> Recording | None:
+    t = table.index(_GENERIC_TIME)
+    z = _unit_column(table, "az")
+    if t is None or z is None:
+        return None
+    x, y = _unit_column(table, "ax"), _unit_column(table, "ay")
+    axis_columns = [x, y, z] if x is not None and y is not None else [z]
+    speed = table.index(r"speed_kn|speed \(kn\)")
+    indices = [t, *(c[0] for c in axis_columns)] + ([speed] if speed is not None else [])
+    values = table.columns(indices)
+    accel = values[:, 1:1 + len(axis_columns)]
+    names = {"t": table.header[t], **{role: table.header[c[0]] for role, c in zip("xyz" if len(axis_columns) == 3 else "z", axis_columns)}}
+    units = {c[1] for c in axis_columns} - {None}
+    if len(units) > 1:
+        raise RecordingError("the acceleration columns are in different units", "one unit for ax, ay, az")
+    unit = units.pop() if units else _guess_unit(accel, table.header[z[0]])
+    gravity = True
+    if unit == "m/s^2":
+        accel = accel / STANDARD_G_MPS2
+    magnitude = float(np.median(np.linalg.norm(accel, axis=1)))
+    if magnitude < 0.5:
+        if len(axis_columns) == 3:
+            raise RecordingError(
+                f"columns ax, ay, az: the acceleration has no gravity in it (median {magnitude:.3f} G), so the "
+                "vertical cannot be found", "the accelerometer signal with gravity")
+        gravity = False
+    speed_series = None
+    if speed is not None:
+        speed_series = (values[:, [0, -1]], {"speed": table.header[speed]})
+    return _recording("generic", values[:, 0], accel, unit, "seconds", names, speed_series, gravity, speed_factor=1.0)
+
+
+def _guess_unit(accel: np.ndarray, column: str) -> str:
+    level = float(np.median(np.linalg.norm(accel, axis=1)))
+    if 0.7 <= level <= 1.3:
+        return "G"
+    if 0.7 * STANDARD_G_MPS2 <= level <= 1.3 * STANDARD_G_MPS2:
+        return "m/s^2"
+    raise RecordingError(
+        f"column '{column}': the unit cannot be told from the values (median magnitude {level:.3g})",
+        "a signal with gravity (about 1 G or 9.8 m/s^2), or the unit in the name: az_g or az_mps2")
+
+
+def _check_speed(speed_kn: np.ndarray, column: str) -> None:
+    bad = np.flatnonzero((speed_kn < 0) | (speed_kn > 100))
+    if bad.size:
+        raise RecordingError(f"column '{column}': speed {speed_kn[bad[0]]:g} kn is out of range", "0 to 100 kn")
+
+
+def _recording(fmt: str, t: np.ndarray, accel: np.ndarray, unit: str, time_base: str, names: dict[str, str],
+               speed: tuple[np.ndarray, dict[str, str]] | None, gravity: bool = True,
+               speed_factor: float = KN_PER_MPS) -> Recording:
+    bad = np.flatnonzero(~np.isfinite(accel).all(axis=1) | ~np.isfinite(t))
+    if bad.size:
+        raise RecordingError(f"row {int(bad[0]) + 2}: a time or acceleration value is missing or not a number")
+    rate = _check_time(t, names["t"])
+    notes = []
+    speed_t = speed_kn = None
+    if speed is not None:
+        values, speed_names = speed
+        ok = np.isfinite(values).all(axis=1) & (values[:, 1] >= 0)
+        if (~ok).any():
+            notes.append(f"{int((~ok).sum())} location rows without a speed fix were left out")
+        speed_t, speed_kn = values[ok, 0] - t[0], values[ok, 1] * speed_factor
+        names = {**names, **speed_names}
+        _check_speed(speed_kn, speed_names["speed"])
+    return Recording(fmt, t - t[0], np.ascontiguousarray(accel), unit, time_base, rate, names, speed_t, speed_kn,
+                     gravity, notes)
+
+
+def _check_time(t: np.ndarray, column: str) -> float:
+    if t.size > MAX_SAMPLES:
+        raise RecordingError(f"{t.size} samples are more than the analysis takes", f"at most {MAX_SAMPLES} samples")
+    if t.size < 2:
+        raise RecordingError("fewer than two samples")
+    dt = np.diff(t)
+    back = np.flatnonzero(dt <= 0)
+    if back.size:
+        i = int(back[0])
+        raise RecordingError(
+            f"column '{column}', row {i + 3}: time {t[i + 1]:.6g} s does not follow {t[i]:.6g} s",
+            "strictly increasing times")
+    step = float(np.median(dt))
+    # The mean rate: the median step of jittering time stamps is biased.
+    rate = (t.size - 1) / float(t[-1] - t[0])
+    if rate < MIN_RATE_HZ:
+        raise RecordingError(f"column '{column}': sampling rate {rate:.3g} Hz is under {MIN_RATE_HZ:g} Hz",
+                             f"at least {MIN_RATE_HZ:g} Hz")
+    gaps = np.flatnonzero(dt > MAX_GAP_SAMPLES * step)
+    if gaps.size:
+        i = int(gaps[0])
+        raise RecordingError(
+            f"column '{column}', row {i + 3}: a gap of {dt[i]:.3g} s ({dt[i] / step:.0f} samples) after time {t[i]:.6g} s",
+            f"gaps of at most {MAX_GAP_SAMPLES} samples ({MAX_GAP_SAMPLES * step:.3g} s)")
+    if t[-1] - t[0] < MIN_DURATION_S:
+        raise RecordingError(f"the recording lasts {t[-1] - t[0]:.3g} s", f"at least {MIN_DURATION_S:g} s")
+    return rate
+
+
+def parse_recording(data: bytes, filename: str = "") -> Recording:
+    """The recording in `data` (the file's bytes; `filename` only names it in messages)."""
+    if len(data) > MAX_FILE_BYTES:
+        raise RecordingError(f"the file has {len(data)} bytes", f"at most {MAX_FILE_BYTES // 2**20} MiB")
+    if not data.strip():
+        raise RecordingError("the file is empty")
+    if data[:4] == b"PK\x03\x04":
+        return _phyphox_zip(data)
+    table = _table(filename or "file", data)
+    for reader in (_phyphox_csv, _physics_toolbox, _generic):
+        recording = reader(table)
+        if recording is not None:
+            return recording
+    shown = ", ".join(repr(h) for h in table.header[:8])
+    raise RecordingError(
+        f"no usable acceleration columns (header: {shown})",
+        "phyphox 'Time (s)' + 'Acceleration x/y/z (m/s^2)'; Physics Toolbox time,gFx,gFy,gFz; or t and az")
