@@ -19,7 +19,7 @@ SEATS_12 = [SeatRow(7.8 - 0.2 * i, str(i + 1)) for i in range(12)]
 BANDS_5 = (0.5, 1.0, 1.5, 2.0, 2.5)
 
 # Other benchmark modules (PDF, HTTP load) expose `run() -> list[tuple[str, float, str]]`.
-EXTRA_BENCHMARKS = ("bench_pdf", "bench_http")
+EXTRA_BENCHMARKS = ("bench_pdf", "bench_http", "bench_recordings")
 
 
 def timed(func: Callable[[], object], repeat: int, number: int) -> float:

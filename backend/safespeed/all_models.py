@@ -2,6 +2,7 @@
 
 from .accounts import models as accounts_models  # noqa: F401
 from .approvals import audit, models as approvals_models  # noqa: F401
+from .recordings import models as recordings_models  # noqa: F401
 from .vessels import models as vessels_models  # noqa: F401
 from .voyages import models as voyages_models  # noqa: F401
 from .db import Base

@@ -32,6 +32,7 @@ ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.approvals.routes",
     "safespeed.reports.routes",
     "safespeed.voyages.routes",
+    "safespeed.recordings.routes",
     "safespeed.validation.routes",
 )
 EXTENSION_MODULES: tuple[str, ...] = ("safespeed.spa",)

@@ -11,7 +11,8 @@ from .method.errors import InvalidInput
 
 # Each entry: a module path whose `register(subparsers)` adds sub-commands. A sub-command sets
 # `func(args) -> int` with set_defaults.
-COMMAND_MODULES: tuple[str, ...] = ("safespeed.method_cli", "safespeed.service_cli", "safespeed.reports.cli")
+COMMAND_MODULES: tuple[str, ...] = ("safespeed.method_cli", "safespeed.service_cli", "safespeed.reports.cli",
+                                     "safespeed.recordings.cli")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -98,7 +98,10 @@ def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
     # add_middleware wraps what is there, so the innermost goes first.
     app.add_middleware(JsonDepthLimit)
     app.add_middleware(NoNulInUrl)
-    app.add_middleware(BodySizeLimit, max_bytes=settings.max_request_body_bytes)
+    from .recordings.routes import UPLOAD_PATH
+
+    app.add_middleware(BodySizeLimit, max_bytes=settings.max_request_body_bytes,
+                       larger=((UPLOAD_PATH, settings.max_recording_body_bytes),))
     app.add_middleware(SecurityHeaders, api_prefix=api_prefix)
     if settings.forwarded_allow_ips:
         app.add_middleware(ProxyHeadersMiddleware, trusted_hosts=settings.forwarded_allow_ips)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
@@ -15,20 +16,31 @@ async def _send_problem(send: Send, status: int, title: str, detail: str) -> Non
 
 
 class BodySizeLimit:
-    """413 for a body over max_bytes, whether it says its length or streams chunked."""
+    """413 for a body over max_bytes, whether it says its length or streams chunked. `larger`: POST
+    paths (regular expressions) allowed a larger body, e.g. a recording upload."""
 
-    def __init__(self, app: ASGIApp, max_bytes: int) -> None:
+    def __init__(self, app: ASGIApp, max_bytes: int, larger: tuple[tuple[re.Pattern[str], int], ...] = ()) -> None:
         self.app = app
         self.max_bytes = max_bytes
+        self.larger = larger
+
+    def _limit(self, scope: Scope) -> int:
+        if scope.get("method") == "POST":
+            path = scope.get("path", "")
+            for pattern, limit in self.larger:
+                if pattern.match(path):
+                    return limit
+        return self.max_bytes
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        detail = f"The request body is limited to {self.max_bytes} bytes."
+        max_bytes = self._limit(scope)
+        detail = f"The request body is limited to {max_bytes} bytes."
         declared = dict(scope.get("headers", [])).get(b"content-length")
         if declared is not None:  # the server holds the body to its declared length
-            if declared.isdigit() and int(declared) > self.max_bytes:
+            if declared.isdigit() and int(declared) > max_bytes:
                 await _send_problem(send, 413, "Content Too Large", detail)
                 return
             await self.app(scope, receive, send)
@@ -42,7 +54,7 @@ class BodySizeLimit:
                 break
             chunks.append(message.get("body", b""))
             size += len(chunks[-1])
-            if size > self.max_bytes:
+            if size > max_bytes:
                 await _send_problem(send, 413, "Content Too Large", detail)
                 return
             if not message.get("more_body", False):

@@ -1,0 +1,93 @@
+"""`safespeed recording analyse FILE …`: the analysis the upload runs, on a file at hand, printed as
+text or as the same results JSON the API keeps (GET /api/v1/vessels/{id}/recordings/{id} → results)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError, analyse_file
+from ..method import Hull
+from ..method_cli import _add_hull, _finite
+
+
+def _g(value) -> str:
+    return "—" if value is None else f"{value:.2f}"
+
+
+def format_results(results: dict) -> str:
+    rec = results["recording"]
+    lines = [
+        f"{rec['format']}: {rec['samples']} samples at {rec['sample_rate_hz']:g} Hz over {rec['duration_s']:.0f} s "
+        f"({rec['accel_unit']}, {rec['axes']}, time base: {rec['time_base']}); gravity moved up to "
+        f"{results['orientation_change_deg']:.1f}°; {results['encounters']} encounters",
+    ]
+    for leg in results["legs"]:
+        down, beyond = leg["down"], leg["beyond_1g"]
+        speed = "speed unknown" if leg["speed_kn"] is None else f"{leg['speed_kn']:.1f} kn ({leg['speed_source']})"
+        interval = down["max_1000_interval_g"]
+        lines.append(
+            f"leg {leg['index'] + 1}: {leg['start_s']:.0f}–{leg['end_s']:.0f} s, {speed}, {leg['encounters']} encounters, "
+            f"period {_g(leg['encounter_period_s'])} s")
+        lines.append(
+            f"  down: mean {_g(down['mean_g'])}  significant {_g(down['significant_g'])}  1/10 {_g(down['tenth_g'])}  "
+            f"max {_g(down['max_g'])}  1/1000 {_g(down['max_1000_g'])} G"
+            + ("" if interval is None else f" (95 % {interval[0]:.2f}–{interval[1]:.2f})"))
+        lines.append(f"  up:   significant {_g(leg['up']['significant_g'])}  max {_g(leg['up']['max_g'])} G")
+        lines.append(f"  beyond 1 G: {beyond['count']} ({beyond['per_minute']:.2f}/min); seat impacts: "
+                     f"{leg['seat_impact']['lift_offs']} lift-offs, max {_g(leg['seat_impact']['max_impact_velocity_mps'])} m/s")
+        prediction = leg["prediction"]
+        if prediction is None:
+            lines.append(f"  prediction: none ({leg['prediction_missing']})")
+        else:
+            ratio = prediction["measured_over_predicted"]
+            flags = f" [outside the envelope: {', '.join(prediction['flags'])}]" if prediction["flags"] else ""
+            lines.append(f"  predicted down: significant {_g(prediction['down']['significant_g'])}  1/1000 "
+                         f"{_g(prediction['down']['max_1000_g'])} G; measured/predicted 1/1000 "
+                         + ("—" if ratio is None else f"{ratio['max_1000']:.2f} ({ratio['max_1000_interval'][0]:.2f}–"
+                            f"{ratio['max_1000_interval'][1]:.2f})") + flags)
+        for warning in leg["warnings"]:
+            lines.append(f"  warning: {warning}")
+        if leg["verdict"]:
+            lines.append(f"  {leg['verdict']}")
+    lines.extend(f"note: {note}" for note in results["notes"])
+    return "\n".join(lines)
+
+
+def _analyse(args: argparse.Namespace) -> int:
+    path = Path(args.file)
+    try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise RecordingError(f"the file has {path.stat().st_size} bytes", f"at most {MAX_FILE_BYTES // 2**20} MiB")
+        data = path.read_bytes()
+    except OSError as exc:
+        print(f"safespeed: error: {args.file}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except RecordingError as exc:
+        print(f"safespeed: error: {args.file}: {exc}", file=sys.stderr)
+        return 2
+    conditions = Conditions(Hull(args.lpp, args.beam, args.deadrise), args.ss, args.speed, args.hs, args.t1, args.heading)
+    try:
+        results = analyse_file(data, path.name, conditions)
+    except RecordingError as exc:
+        print(f"safespeed: error: {args.file}: {exc}", file=sys.stderr)
+        return 2
+    print(json.dumps(results, ensure_ascii=False) if args.json else format_results(results))
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    group = subparsers.add_parser("recording", help="recordings of crossings as evidence")
+    commands = group.add_subparsers(dest="recording_command", required=True, parser_class=type(group))
+    p = commands.add_parser("analyse", help="analyse a phyphox / Physics Toolbox / generic CSV recording")
+    p.add_argument("file", help="the recording (CSV or phyphox zip)")
+    _add_hull(p)
+    p.add_argument("--ss", type=_finite("--ss"), required=True, help="station of the seat, 0 = AP, 10 = FP")
+    p.add_argument("--speed", type=_finite("--speed"), default=None, help="speed [kn] if the file has no speed data")
+    p.add_argument("--hs", type=_finite("--hs"), default=None, help="observed H1/3 [m] (for the prediction)")
+    p.add_argument("--t1", type=_finite("--t1"), default=None, help="observed mean wave period [s]; default tied sea")
+    p.add_argument("--heading", type=_finite("--heading"), default=None, help="wave heading [deg], 180 = head seas")
+    p.add_argument("--json", action="store_true", help="the results JSON, as the API keeps them")
+    p.set_defaults(func=_analyse)

@@ -1,0 +1,103 @@
+from __future__ import annotations
+
+import json
+import re
+import uuid
+from typing import Annotated
+
+from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
+
+from ..accounts.deps import CurrentPrincipal, DbSession
+from ..analysis import MAX_FILE_BYTES
+from ..api_types import Page, PageParams
+from ..problems import invalid
+from ..vessels.deps import VisibleVessel
+from . import service
+from .schemas import AttachIn, EvidenceSummaryOut, RecordingDetailOut, RecordingOut
+
+router = APIRouter(tags=["recordings"])
+
+UPLOAD_PATH = re.compile(r"^/api/v1/vessels/[^/]+/recordings$")
+"""The one path whose body may be as large as a recording (settings.max_recording_bytes)."""
+
+FormText = Annotated[str | None, Form()]
+
+
+def _detail(db, recording) -> RecordingDetailOut:
+    (view,) = service.views(db, [recording])
+    return RecordingDetailOut.model_validate({**view, "results": json.loads(recording.results_json)})
+
+
+@router.post("/vessels/{vessel_id}/recordings", response_model=RecordingDetailOut, status_code=status.HTTP_201_CREATED)
+def upload_recording(
+    vessel: VisibleVessel,
+    principal: CurrentPrincipal,
+    db: DbSession,
+    file: Annotated[UploadFile | None, File(description="phyphox CSV or zip, Physics Toolbox CSV, or generic CSV")] = None,
+    seat_row: FormText = None,
+    ss: FormText = None,
+    speed_kn: FormText = None,
+    hs_m: FormText = None,
+    t1_s: FormText = None,
+    heading_deg: FormText = None,
+) -> RecordingDetailOut:
+    """Analyse a recording of a crossing and keep it with its results (multipart form). Give the seat
+    row (label) or its station ss; speed_kn is used when the file has no speed data; hs_m and t1_s are
+    the observed sea (without hs_m there is no prediction); heading_deg 180 = head seas.
+
+    A synchronous route: FastAPI runs it in a worker thread, so parsing and analysing a large file
+    does not hold up the event loop."""
+    service.require_editor_of(principal, vessel)
+    fields = service.parse_fields({"seat_row": seat_row, "ss": ss, "speed_kn": speed_kn, "hs_m": hs_m, "t1_s": t1_s,
+                                   "heading_deg": heading_deg})
+    if file is None:
+        raise invalid("file", "the recording file is missing", "a multipart field 'file'")
+    data = file.file.read(MAX_FILE_BYTES + 1)
+    recording = service.create_recording(db, principal, vessel, data, file.filename or "recording", fields)
+    return _detail(db, recording)
+
+
+@router.get("/vessels/{vessel_id}/recordings", response_model=Page[RecordingOut])
+def list_recordings(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession,
+                    page: Annotated[PageParams, Depends()]) -> Page[RecordingOut]:
+    recordings, total = service.list_recordings(db, principal, vessel, page.limit, page.offset)
+    return Page[RecordingOut](items=[RecordingOut.model_validate(v) for v in service.views(db, recordings)],
+                              total=total, limit=page.limit, offset=page.offset)
+
+
+@router.get("/vessels/{vessel_id}/recordings/summary", response_model=EvidenceSummaryOut)
+def evidence_summary(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> EvidenceSummaryOut:
+    """All recordings of the vessel, per station: encounters, excursions beyond 1 G, measured/predicted."""
+    return EvidenceSummaryOut.model_validate(service.evidence_summary(db, principal, vessel))
+
+
+@router.get("/vessels/{vessel_id}/recordings/{recording_id}", response_model=RecordingDetailOut)
+def get_recording(recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> RecordingDetailOut:
+    return _detail(db, service.recording_of(db, principal, vessel, recording_id))
+
+
+@router.get("/vessels/{vessel_id}/recordings/{recording_id}/file", response_class=Response,
+            responses={200: {"content": {"application/octet-stream": {}}, "description": "the file as uploaded"}})
+def get_recording_file(recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> Response:
+    recording = service.recording_of(db, principal, vessel, recording_id)
+    safe_name = re.sub(r"[^A-Za-z0-9._-]", "_", recording.filename) or "recording"
+    return Response(service.raw_file(db, recording), media_type="application/octet-stream",
+                    headers={"Content-Disposition": f'attachment; filename="{safe_name}"'})
+
+
+@router.delete("/vessels/{vessel_id}/recordings/{recording_id}", status_code=status.HTTP_204_NO_CONTENT)
+def delete_recording(recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> Response:
+    service.delete_recording(db, principal, vessel, recording_id)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+@router.post("/submissions/{submission_id}/recordings", response_model=list[RecordingOut], status_code=status.HTTP_201_CREATED)
+def attach_recording(submission_id: uuid.UUID, body: AttachIn, principal: CurrentPrincipal, db: DbSession) -> list[RecordingOut]:
+    """Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list."""
+    service.attach(db, principal, submission_id, body.recording_id)
+    return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]
+
+
+@router.get("/submissions/{submission_id}/recordings", response_model=list[RecordingOut])
+def submission_recordings(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> list[RecordingOut]:
+    return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]

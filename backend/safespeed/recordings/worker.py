@@ -1,0 +1,71 @@
+"""Parsing, analysing and compressing an upload in a worker process of its own.
+
+A worker thread is not enough: numpy's CSV reader and the filters hold the GIL for seconds on a
+50 MB file, and the event loop of the same process would wait for them. A spawned process (not a
+fork of a threaded server) does the work; the request thread waits for it, other requests go on.
+One worker per application process bounds the memory a burst of uploads can take."""
+
+from __future__ import annotations
+
+import gzip
+import hashlib
+import multiprocessing
+import threading
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from typing import Any
+
+from ..analysis import Conditions, RecordingError, analyse_file
+from ..method.errors import InvalidInput
+
+# Level 1: CSV of noisy sensor values takes ~16 s per 50 MB at level 6 for 10 % less size.
+GZIP_LEVEL = 1
+
+_lock = threading.Lock()
+_pool: ProcessPoolExecutor | None = None
+
+
+@dataclass(frozen=True)
+class Analysed:
+    results: dict[str, Any]
+    sha256: str
+    compressed: bytes
+
+
+def _run(data: bytes, filename: str, conditions: Conditions) -> tuple:
+    """In the worker. Errors come back as plain tuples: the exceptions' constructors differ from
+    their args, so they would not survive pickling intact."""
+    try:
+        results = analyse_file(data, filename, conditions)
+    except RecordingError as exc:
+        return ("recording", exc.message, exc.allowed, exc.field)
+    except InvalidInput as exc:
+        return ("invalid", exc.parameter, exc.value, exc.allowed)
+    return ("ok", results, hashlib.sha256(data).hexdigest(), gzip.compress(data, compresslevel=GZIP_LEVEL, mtime=0))
+
+
+def _executor() -> ProcessPoolExecutor:
+    global _pool
+    with _lock:
+        if _pool is None:
+            _pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+        return _pool
+
+
+def analyse_in_worker(data: bytes, filename: str, conditions: Conditions) -> Analysed:
+    """Blocks the calling thread (not the event loop) until the worker answers; raises RecordingError
+    or InvalidInput as analyse_file would."""
+    global _pool
+    try:
+        outcome = _executor().submit(_run, data, filename, conditions).result()
+    except BrokenProcessPool:  # the worker died (e.g. out of memory): a fresh one for the next upload
+        with _lock:
+            _pool = None
+        raise
+    kind = outcome[0]
+    if kind == "recording":
+        raise RecordingError(outcome[1], outcome[2], outcome[3])
+    if kind == "invalid":
+        raise InvalidInput(outcome[1], outcome[2], outcome[3])
+    return Analysed(outcome[1], outcome[2], outcome[3])
