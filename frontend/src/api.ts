@@ -145,6 +145,37 @@ export async function requestBlob(path: string): Promise<Blob> {
   return res.blob();
 }
 
+/** A multipart upload with progress (fetch cannot report upload progress): 0..1 to onProgress. */
+export function uploadForm<T>(path: string, form: FormData, onProgress: (fraction: number) => void): Promise<Response<T>> {
+  return new Promise((resolve, reject) => {
+    const xhr = new XMLHttpRequest();
+    xhr.open("POST", `/api/v1${path}`);
+    xhr.setRequestHeader("Accept", "application/json, application/problem+json");
+    xhr.setRequestHeader("Accept-Language", getLang());
+    if (csrfToken) xhr.setRequestHeader("X-CSRF-Token", csrfToken);
+    xhr.upload.onprogress = (e) => e.lengthComputable && onProgress(e.loaded / e.total);
+    xhr.onerror = () => {
+      setConnection({ ...connection, lost: true });
+      reject(new ApiError("network", 0, null));
+    };
+    xhr.onload = () => {
+      setConnection({ lost: false, serverError: xhr.status >= 500 });
+      let body: unknown = null;
+      try {
+        body = xhr.responseText ? JSON.parse(xhr.responseText) : null;
+      } catch {
+        body = { status: xhr.status, title: xhr.statusText };
+      }
+      if (xhr.status >= 200 && xhr.status < 300) resolve({ data: body as T, etag: null });
+      else {
+        if (xhr.status === 401) onUnauthorized();
+        reject(new ApiError(kindOf(xhr.status), xhr.status, body as Problem));
+      }
+    };
+    xhr.send(form);
+  });
+}
+
 export const api = {
   get: <T>(path: string, opts?: RequestOptions) => request<T>("GET", path, undefined, opts),
   post: <T>(path: string, body?: unknown, opts?: RequestOptions) => request<T>("POST", path, body ?? {}, opts),

@@ -34,7 +34,7 @@ function loadPlotly(): Promise<typeof Plotly> {
 
 const PLOT_CONFIG: Partial<Plotly.Config> = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
 
-function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial<Plotly.Layout>, onFailure: (failed: boolean) => void) {
+export function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial<Plotly.Layout>, onFailure: (failed: boolean) => void) {
   const ref = useRef<HTMLDivElement>(null);
   const alive = useRef(true);
   // Draws run one after another, and none after the graph has left the page: Plotly fails on a

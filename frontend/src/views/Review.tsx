@@ -12,6 +12,7 @@ import { t, useLang, type MsgKey } from "../i18n";
 import { linkClick } from "../router";
 import type { Chart, Me, Page, Revision, Submission } from "../types";
 import { failureText, formatDate } from "./VesselEditor";
+import { SubmissionRecordings } from "./Recordings";
 
 const STATUSES = ["submitted", "approved", "rejected", "withdrawn"] as const;
 
@@ -231,6 +232,7 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
           />
         </section>
       )}
+      <SubmissionRecordings submissionId={sub.id} />
       <section class="card" data-testid="diff">
         <h2>{t("diff_title")}</h2>
         {approved === undefined ? (

@@ -346,6 +346,11 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
               {t("briefing_open_link")}
             </a>
           )}
+          {vessel && (
+            <a class="btn" href={`/vessels/${vessel.id}/recordings`} onClick={linkClick} data-testid="recordings-link">
+              {t("rec_open_link")}
+            </a>
+          )}
           {vessel && canEdit && (
             <button class="btn" onClick={submit} disabled={busy || !canSubmit} title={dirty ? t("save_first") : undefined} data-testid="submit">
               {t("submit")}
