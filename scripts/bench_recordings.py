@@ -12,7 +12,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the tests' recor
 
 from bench import HULL  # noqa: E402
 
-from safespeed.analysis import Conditions, analyse, parse_recording  # noqa: E402
+from safespeed.analysis import Conditions, parse_recording  # noqa: E402
+from safespeed.analysis.analyse import analyse  # noqa: E402
 from tests.recordings import synth  # noqa: E402
 
 

@@ -21,7 +21,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from safespeed.analysis import Conditions, RecordingError, analyse, parse_recording
+from safespeed.analysis import Conditions, RecordingError, parse_recording
+from safespeed.analysis.analyse import analyse
 from safespeed.analysis.encounters import amplitude_statistics
 from safespeed.method import Hull, vertical_acceleration
 from safespeed.method.impact import seat_impacts

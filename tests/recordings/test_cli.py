@@ -6,7 +6,8 @@ import json
 
 import pytest
 
-from safespeed.analysis import Conditions, analyse_file
+from safespeed.analysis import Conditions
+from safespeed.analysis.analyse import analyse_file
 from safespeed.cli import main
 from safespeed.method import Hull
 

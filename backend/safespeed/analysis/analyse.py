@@ -3,15 +3,13 @@ seat impacts they cause, and the method's prediction for the same hull, station,
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from ..method.errors import InvalidInput, require
+from ..method.errors import InvalidInput
 from ..method.forward import tied_sea_period_s, vertical_acceleration
-from ..method.hull import Hull
 from ..method.impact import DANGER_IMPACT_MPS, seat_impacts
 from . import encounters as enc
+from .conditions import Conditions
 from .legs import Leg, steady_legs
 from .parse import Recording, parse_recording
 from .vertical import filters_description, vertical
@@ -20,29 +18,6 @@ HEAD_SEAS_DEG = 180.0
 HEADING_TOLERANCE_DEG = 45.0
 SERIES_POINTS = 1500
 ANALYSIS_VERSION = 1
-
-
-@dataclass(frozen=True)
-class Conditions:
-    """What the file cannot say. speed_kn is used only when the file has no speed data."""
-
-    hull: Hull | None
-    ss: float
-    speed_kn: float | None = None
-    hs_m: float | None = None
-    t1_s: float | None = None
-    heading_deg: float | None = None
-
-    def __post_init__(self) -> None:
-        require("ss", self.ss, ge=0.0, le=10.0)
-        if self.speed_kn is not None:
-            require("speed_kn", self.speed_kn, ge=0.0, le=100.0)
-        if self.hs_m is not None:
-            require("hs_m", self.hs_m, gt=0.0, le=20.0)
-        if self.t1_s is not None:
-            require("t1_s", self.t1_s, gt=0.0, le=30.0)
-        if self.heading_deg is not None:
-            require("heading_deg", self.heading_deg, ge=0.0, le=360.0)
 
 
 def _round(value, digits: int = 5):

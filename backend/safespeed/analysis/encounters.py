@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 from ..method.constants import DOWN_MAX1000_PER_MEAN
 
@@ -91,7 +91,8 @@ def amplitude_statistics(x: np.ndarray) -> dict:
     sum_sq = float(np.dot(x, x))
     sigma = np.sqrt(sum_sq / (2 * n))
     alpha = 1.0 - CONFIDENCE
-    lo, hi = (np.sqrt(sum_sq / stats.chi2.ppf(q, 2 * n)) for q in (1 - alpha / 2, alpha / 2))
+    # χ² quantile with 2n degrees of freedom: 2·P⁻¹(n, q) (scipy.special, lighter than scipy.stats)
+    lo, hi = (np.sqrt(sum_sq / (2.0 * special.gammaincinv(n, q))) for q in (1 - alpha / 2, alpha / 2))
     return {
         "n": n,
         "mean_g": float(x.mean()),
@@ -110,7 +111,7 @@ def amplitude_statistics(x: np.ndarray) -> dict:
 
 # Mean of the highest third of Rayleigh amplitudes per σ: 2.0027 (H1/3 = 4.0σ of wave heights, halved).
 _RAYLEIGH_SIGNIFICANT_PER_SIGMA = float(
-    3.0 * (np.sqrt(2 * np.log(3.0)) / 3.0 + np.sqrt(np.pi / 2) * stats.norm.sf(np.sqrt(2 * np.log(3.0))) * 2)
+    3.0 * (np.sqrt(2 * np.log(3.0)) / 3.0 + np.sqrt(np.pi / 2) * special.erfc(np.sqrt(np.log(3.0))))
 )
 
 

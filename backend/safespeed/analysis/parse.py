@@ -203,7 +203,7 @@ def _phyphox_zip(data: bytes) -> Recording:
     if sum(m.file_size for m in members) > MAX_UNCOMPRESSED_BYTES:
         raise RecordingError("the zip unpacks to more than the size limit",
                              f"at most {MAX_UNCOMPRESSED_BYTES // 2**20} MiB of CSV")
-    accel = speed = None
+    accel = speed = linear = None
     for member in members:
         if member.filename.lower().startswith("meta/"):
             continue
@@ -219,7 +219,9 @@ def _phyphox_zip(data: bytes) -> Recording:
         if speed is None and (found := _phyphox_speed(table)) is not None:
             speed = found
             continue
-        _refuse_linear(table)
+        linear = linear or table
+    if accel is None and linear is not None:
+        _refuse_linear(linear)
     if accel is None:
         raise RecordingError("no accelerometer CSV in the zip (columns 'Time (s)', 'Acceleration x/y/z (m/s^2)')",
                              "a phyphox 'Acceleration with g' export")

@@ -8,7 +8,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError, analyse_file
+from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError
 from ..method import Hull
 from ..method_cli import _add_hull, _finite
 
@@ -57,6 +57,8 @@ def format_results(results: dict) -> str:
 
 
 def _analyse(args: argparse.Namespace) -> int:
+    from ..analysis.analyse import analyse_file  # scipy's modules: only for this command
+
     path = Path(args.file)
     try:
         if path.stat().st_size > MAX_FILE_BYTES:

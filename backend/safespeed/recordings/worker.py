@@ -16,7 +16,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
-from ..analysis import Conditions, RecordingError, analyse_file
+from ..analysis import Conditions, RecordingError
 from ..method.errors import InvalidInput
 
 # Level 1: CSV of noisy sensor values takes ~16 s per 50 MB at level 6 for 10 % less size.
@@ -36,6 +36,8 @@ class Analysed:
 def _run(data: bytes, filename: str, conditions: Conditions) -> tuple:
     """In the worker. Errors come back as plain tuples: the exceptions' constructors differ from
     their args, so they would not survive pickling intact."""
+    from ..analysis.analyse import analyse_file
+
     try:
         results = analyse_file(data, filename, conditions)
     except RecordingError as exc:
