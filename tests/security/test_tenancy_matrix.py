@@ -22,7 +22,10 @@ BODIES = {
     ("POST", "/api/v1/submissions/{submission_id}/reject"): {"comment": "hijacked"},
     ("POST", "/api/v1/approvals/{number}/revoke"): {"reason": "hijacked"},
     ("POST", "/api/v1/vessels/{vessel_id}/routes"): {"name": "hijacked", "length_km": 10.0},
+    ("POST", "/api/v1/submissions/{submission_id}/recordings"): {"recording_id": str(uuid.uuid4())},
 }
+# A small recording B keeps (generic CSV, 70 s at 50 Hz).
+RECORDING_CSV = "t,az\n" + "".join(f"{i / 50:.2f},{1 + 0.3 * ((i // 30) % 2 * 2 - 1):.3f}\n" for i in range(3500))
 NOT_FOUND_NUMBER = "JCI-1999-999999"
 
 
@@ -41,6 +44,9 @@ def tenants(factory):
     route_b = b.post(f"{API}/vessels/{vessel_b1['id']}/routes", json={"name": "B's route", "length_km": 30.0})
     assert route_b.status_code == 201
     users_b = [u["id"] for u in b.get(f"{API}/users").json()["items"]]
+    recording_b = b.post(f"{API}/vessels/{vessel_b1['id']}/recordings", files={"file": ("b.csv", RECORDING_CSV.encode())},
+                         data={"seat_row": "row 1", "speed_kn": "20"})
+    assert recording_b.status_code == 201, recording_b.text
     return {
         "a_cookie": a,
         "a_token": factory.token_client(org_a, "editor"),
@@ -50,11 +56,12 @@ def tenants(factory):
             "submission_id": [approved["id"], pending.json()["id"]],
             "token_id": [token_b.json()["id"]],
             "route_id": [route_b.json()["id"]],
+            "recording_id": [recording_b.json()["id"]],
             "user_id": users_b,
             "number": [approved["approval"]["number"] if approved.get("approval") else None],
         },
         "b_ids": {vessel_b1["id"], vessel_b2["id"], approved["id"], pending.json()["id"], token_b.json()["id"],
-                  route_b.json()["id"], *users_b},
+                  route_b.json()["id"], recording_b.json()["id"], *users_b},
     }
 
 
