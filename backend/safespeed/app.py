@@ -33,6 +33,7 @@ ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.reports.routes",
     "safespeed.voyages.routes",
     "safespeed.forecasts.routes",
+    "safespeed.recordings.routes",
     "safespeed.validation.routes",
     "safespeed.events.routes",
 )

@@ -75,12 +75,24 @@ class RequestLimits:
     - 400 for a body nested deeper than max_depth, whatever its Content-Type says (a bracket bomb
       exhausts the JSON parser's recursion; no body of this API is anything but JSON), and 422 for
       one of more than MAX_JSON_MEMBERS object members.
-    The body, once read, is handed on whole."""
+    The body, once read, is handed on whole. `uploads`: POST paths (regular expressions) whose bodies are
+    files, not JSON (a recording upload): a larger limit of their own, and a body that states its length
+    within it is passed on as it streams — never buffered or scanned here, so a 50 MB upload does not
+    hold the event loop."""
 
-    def __init__(self, app: ASGIApp, max_bytes: int, max_depth: int = MAX_JSON_DEPTH) -> None:
+    def __init__(self, app: ASGIApp, max_bytes: int, max_depth: int = MAX_JSON_DEPTH,
+                 uploads: tuple[tuple[re.Pattern[str], int], ...] = ()) -> None:
         self.app = app
         self.max_bytes = max_bytes
         self.max_depth = max_depth
+        self.uploads = uploads
+
+    def _upload_limit(self, scope: Scope) -> int | None:
+        if scope.get("method") == "POST":
+            for pattern, limit in self.uploads:
+                if pattern.match(scope["path"]):
+                    return limit
+        return None
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -110,9 +122,14 @@ class RequestLimits:
         if not declared or length == b"0":  # no body
             await self.app(scope, receive, send)
             return
-        too_large = f"The request body is limited to {self.max_bytes} bytes."
-        if length is not None and (not length.isdigit() or int(length) > self.max_bytes):
+        upload_limit = self._upload_limit(scope)
+        max_bytes = self.max_bytes if upload_limit is None else upload_limit
+        too_large = f"The request body is limited to {max_bytes} bytes."
+        if length is not None and (not length.isdigit() or int(length) > max_bytes):
             await _send_plain_problem(send, 413, "Content Too Large", too_large)
+            return
+        if upload_limit is not None and length is not None:  # the server holds it to its declared length
+            await self.app(scope, receive, send)
             return
         chunks: list[bytes] = []
         size = 0
@@ -123,12 +140,15 @@ class RequestLimits:
                 return
             chunks.append(message.get("body", b""))
             size += len(chunks[-1])
-            if size > self.max_bytes:
+            if size > max_bytes:
                 await _send_plain_problem(send, 413, "Content Too Large", too_large)
                 return
             if not message.get("more_body", False):
                 break
         body = b"".join(chunks)
+        if upload_limit is not None:  # a file, not JSON
+            await self.app(scope, replaying(body, receive), send)
+            return
         depth, members = json_shape(body)
         if depth > self.max_depth:
             allowed = f"at most {self.max_depth} levels of nesting"
@@ -145,7 +165,10 @@ class RequestLimits:
 
 def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
     # add_middleware wraps what is there, so the innermost goes first.
-    app.add_middleware(RequestLimits, max_bytes=settings.max_request_body_bytes)
+    from .recordings.routes import UPLOAD_PATH
+
+    app.add_middleware(RequestLimits, max_bytes=settings.max_request_body_bytes,
+                       uploads=((UPLOAD_PATH, settings.max_recording_body_bytes),))
     app.add_middleware(SecurityHeaders, api_prefix=api_prefix)
     if settings.forwarded_allow_ips:
         app.add_middleware(ProxyHeadersMiddleware, trusted_hosts=settings.forwarded_allow_ips)
