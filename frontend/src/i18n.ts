@@ -316,7 +316,7 @@ const TABLE = {
   val_comp_m: { ja: "離間 計算 [m]", en: "Separation computed [m]" },
   val_errata: { ja: "正誤表", en: "Errata" },
   val_errata_help: {
-    ja: "報告書の記載と、この計算エンジンが採用した内容です（各項目の説明は計算エンジンの記録のとおり英語で表示します）。",
+    ja: "報告書の記載と、この計算エンジンが採用した内容です。",
     en: "What the report prints and what this engine uses instead.",
   },
   val_limit_wave: {

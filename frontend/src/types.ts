@@ -175,7 +175,7 @@ export interface Briefing {
 }
 
 export interface ValidationReport {
-  cases: { case: string; quantity: string; printed: number; expected: number; computed: number | null; relative_error: number | null; note: string }[];
+  cases: { case: string; quantity: string; printed: number; expected: number; computed: number | null; relative_error: number | null; note: string; note_ja?: string }[];
   charts: {
     vessel: string;
     seat_row: string;
@@ -190,6 +190,6 @@ export interface ValidationReport {
     exact_within_0_5_kn: boolean;
   }[];
   impact: { position: string; accel_g: number; published_mps: number | null; computed_mps: number | null; published_m: number | null; computed_m: number | null }[];
-  errata: { where: string; printed: string; used: string }[];
+  errata: { where: string; printed: string; used: string; where_ja?: string; used_ja?: string }[];
   summary: { chart_cells: number; jci2014_matches: number; exact_within_0_5_kn: number; case_values: number };
 }

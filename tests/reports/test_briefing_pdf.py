@@ -53,7 +53,7 @@ def test_the_pdf_prints_the_json_briefing_on_one_a4_portrait_page(factory, param
     assert info["CreationDate"] == "2026-12-13T05:00:00Z"
     text = pdftools.text(pdf, layout=True)
     assert "Exship One" in text and "123-4567" in text and "本渡—三角（30 km）" in text
-    assert "予報発表時刻 2026-12-13 05:00 UTC" in text
+    assert "作成日時 2026-12-13 14:00 JST" in text
 
     assert sum(r["close_at_crossing"] for r in brief["rows"]) == closed
     seat_table = pdftools.text(pdf, layout=True, crop=SEAT_TABLE)
@@ -114,7 +114,7 @@ def test_same_forecast_same_bytes_and_english(factory):
     first = operator.get(url, params={"hs": 1.0, "issued_at": ISSUED}).content
     assert operator.get(url, params={"hs": 1.0, "issued_at": "2026-12-13T14:00:00+09:00"}).content == first
     later = operator.get(url, params={"hs": 1.0, "issued_at": "2026-12-13T06:00:00Z"}).content
-    assert later != first and "2026-12-13 06:00 UTC" in pdftools.text(later)
+    assert later != first and "2026-12-13 15:00 JST" in pdftools.text(later)
 
     english = operator.get(url, params={"hs": 1.0, "issued_at": ISSUED, "lang": "en"})
     text = pdftools.text(english.content, layout=True)

@@ -263,7 +263,7 @@ def test_the_generation_time_comes_from_the_sheet():
     later = make_sheet(generated_at="2027-01-02T03:04:05Z")
     pdf = render_chart_pdf(later, "en")
     assert pdftools.info(pdf)["CreationDate"] == "2027-01-02T03:04:05Z"
-    assert "Generated: 2027-01-02 03:04 UTC" in pdftools.text(pdf)
+    assert "Generated: 2027-01-02 12:04 JST" in pdftools.text(pdf)
 
 
 # --- approval ---------------------------------------------------------------------------------------
@@ -367,3 +367,22 @@ def test_html_view_is_the_same_sheet_without_the_embedded_font(approved_sheet):
 def test_unknown_language_is_refused(approved_sheet):
     with pytest.raises(ValueError, match="lang"):
         render_chart_html(approved_sheet, "fr")
+
+
+def test_times_print_in_the_organisations_zone_with_the_zone_named():
+    """Issue 13 item 6: an evening approval in Japan (16:00 UTC = 01:00 JST next day) is dated that
+    Japanese day, and the sheet's time says JST; another zone is honoured."""
+    from safespeed.reports.render import _view
+
+    approval = {**make_sheet()["approval"]}
+    from safespeed.reports.render import sheet_from_chart
+
+    def sheet(tz: str):
+        return sheet_from_chart(exship1_chart(), name="x", generated_at="2026-12-01T16:00:00Z",
+                                approval={**approval, "date": "2026-12-01T16:00:00Z"}, time_zone=tz)
+
+    tokyo = sheet("Asia/Tokyo")
+    assert tokyo["approval"]["date"] == "2026-12-02"
+    assert _view(tokyo, "ja", 1.0)["generated"] == "2026-12-02 01:00 JST"
+    utc = sheet("UTC")
+    assert utc["approval"]["date"] == "2026-12-01" and _view(utc, "en", 1.0)["generated"] == "2026-12-01 16:00 UTC"

@@ -139,7 +139,7 @@ def test_estimate_pdf_is_a_reproducible_draft(factory):
     assert first.headers["content-type"] == PDF
     text = pdftools.text(first.content)
     assert "Estimate Maru" in text and "EST-1" in text and "DRAFT" in text
-    assert "Generated: 2026-12-01 00:00 UTC" in text
+    assert "Generated: 2026-12-01 09:00 JST" in text
     for speed in ("10.6", "12.3", "14.0"):
         assert speed in text.split()
     assert operator.post("/api/v1/estimate/chart.pdf", json=_estimate_body()).content == first.content

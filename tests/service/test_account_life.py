@@ -108,3 +108,15 @@ def test_revision_list_carries_the_inputs_on_request(factory):
     assert by_number[2]["particulars"]["service_speed_kn"] == 30 and by_number[1]["particulars"]["service_speed_kn"] == 34.5
     assert by_number[2]["seat_rows"] == admin.get(f"{url}/revisions/2").json()["seat_rows"]
     assert admin.get(f"{url}/revisions", params={"include": "everything"}).status_code == 422
+
+
+def test_validation_notes_and_errata_come_in_japanese_too(factory):
+    """Issue 13 item 6: the public /validation page has no English inside its Japanese view."""
+    import re
+
+    report = factory.anonymous().get("/api/v1/validation").json()
+    cjk = re.compile(r"[ぁ-んァ-ン一-龥]")
+    notes = [c for c in report["cases"] if c["note"]]
+    assert notes and all(cjk.search(c["note_ja"]) for c in notes), [c["note"] for c in notes if not cjk.search(c["note_ja"])]
+    assert all(cjk.search(e["where_ja"]) and cjk.search(e["used_ja"]) for e in report["errata"]), \
+        [e["where"] for e in report["errata"] if not cjk.search(e["used_ja"])]

@@ -18,6 +18,7 @@ from .. import __version__
 from ..vessels.engine import warnings_for
 from ..method.constants import TIED_SEA_T1_PER_SQRT_H
 from .render import (
+    DEFAULT_TIME_ZONE,
     InMemoryFetcher,
     _environment,
     _iso_datetime,
@@ -27,6 +28,7 @@ from .render import (
     _render_lock,
     _shared_font_config,
     chart_digest,
+    local_time,
     shared_stylesheet,
 )
 from .texts import BRIEFING_TEXT, LANGS, TEXT
@@ -91,7 +93,8 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     return out
 
 
-def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime | str) -> dict[str, Any]:
+def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime | str,
+                        time_zone: str = DEFAULT_TIME_ZONE) -> dict[str, Any]:
     """The renderer's input. briefing: the briefing API's JSON (vessel, sea, crossing speed, route, rows,
     options, flags, service and minimum speed). issued_at: the forecast's issue time, printed as the
     sheet's time, so the same forecast prints the same sheet."""
@@ -133,6 +136,7 @@ def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime |
             for c in briefing["bounding_charts"]
         ],
         "issued_at": _iso_datetime(issued_at),
+        "time_zone": str(time_zone),
     }
     sheet["digest"] = chart_digest(sheet)
     return sheet
@@ -201,9 +205,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     t1 = _num(sea["t1_s"], 1)
     route = sheet["route"]
     vessel = sheet["vessel"]
-    issued = dt.datetime.fromisoformat(sheet["issued_at"].replace("Z", "+00:00"))
     crossing = t["speed_kn"].format(v=_num(sheet["crossing_speed_kn"]))
-    issued_text = issued.strftime("%Y-%m-%d %H:%M UTC")
+    issued_text = local_time(sheet["issued_at"], sheet.get("time_zone", DEFAULT_TIME_ZONE))
     ceiling = sheet["bounding_charts"][0]
     return {
         "t": t,

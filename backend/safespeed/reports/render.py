@@ -129,10 +129,22 @@ def _iso_datetime(value: dt.datetime | str) -> str:
     return moment.astimezone(dt.timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z")
 
 
-def _iso_date(value: dt.date | str) -> str:
-    """The UTC date of a moment (like every time on the sheet), or a plain date as it is."""
+DEFAULT_TIME_ZONE = "Asia/Tokyo"
+
+
+def local_time(iso: str, time_zone: str) -> str:
+    """A stored UTC moment as the organisation reads it: '2026-12-01 18:30 JST' (the zone named)."""
+    from zoneinfo import ZoneInfo
+
+    moment = dt.datetime.fromisoformat(iso.replace("Z", "+00:00")).astimezone(ZoneInfo(time_zone))
+    return f"{moment:%Y-%m-%d %H:%M} {moment.tzname()}"
+
+
+def _iso_date(value: dt.date | str, time_zone: str = DEFAULT_TIME_ZONE) -> str:
+    """The date of a moment in the organisation's zone (an evening approval in Japan is that day), or a
+    plain date as it is."""
     if isinstance(value, dt.datetime) or (isinstance(value, str) and len(value) > 10):
-        return _iso_datetime(value)[:10]
+        return local_time(_iso_datetime(value), time_zone)[:10]
     return (dt.date.fromisoformat(value) if isinstance(value, str) else value).isoformat()
 
 
@@ -145,6 +157,7 @@ def sheet_from_chart(
     approval: Mapping[str, Any] | None = None,
     revision: int | None = None,
     digest: str | None = None,
+    time_zone: str = DEFAULT_TIME_ZONE,
 ) -> dict[str, Any]:
     """The renderer's input. chart: `build_chart(...).as_dict()`. approval: None for a draft, else
     {"number", "date", "organisation", "verify_url", "status" (valid | superseded | revoked; default
@@ -168,12 +181,13 @@ def sheet_from_chart(
         if approval is None
         else {
             "number": str(approval["number"]),
-            "date": _iso_date(approval["date"]),
+            "date": _iso_date(approval["date"], time_zone),
             "organisation": str(approval["organisation"]),
             "verify_url": str(approval["verify_url"]),
             "status": str(approval.get("status", "valid")),
         },
         "generated_at": _iso_datetime(generated_at),
+        "time_zone": str(time_zone),
     }
 
 
@@ -290,7 +304,6 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         km=_num(criterion["route_length_km"]) if over_route else "",
     )
     hull_marks = {field: notes.marks([code]) for code, field in HULL_FLAG_FIELDS.items() if code in hull_codes}
-    generated = dt.datetime.fromisoformat(sheet["generated_at"].replace("Z", "+00:00"))
     approval = sheet["approval"]
     digest = sheet["chart_digest"]
 
@@ -347,7 +360,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "approval_invalid": None if approval is None or approval["status"] == "valid" else t[f"status_{approval['status']}"],
         "watermark": "DRAFT" if approval is None else WATERMARKS.get(approval["status"]),
         "qr": None if approval is None else qr_data_uri(approval["verify_url"]),
-        "generated": generated.strftime("%Y-%m-%d %H:%M UTC"),
+        "generated": local_time(sheet["generated_at"], sheet.get("time_zone", DEFAULT_TIME_ZONE)),
         "meta": {
             "title": f"{t['title']} — {sheet['vessel']['name']}",
             "author": approval["organisation"] if approval else "safespeed",

@@ -73,6 +73,8 @@ def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
         approval=approval,
         revision=view.revision.number,
         digest=view.chart.digest,
+        # the operator's zone: the sheet is theirs, printed and read on their bridge
+        time_zone=db.get(Organisation, view.vessel.organisation_id).time_zone,
     )
 
 
@@ -80,7 +82,7 @@ def _etag(sheet: dict[str, Any], lang: str) -> str:
     """What the bytes depend on: the stored chart, the approval state, the language and the renderer."""
     approval = sheet["approval"]
     state = "draft" if approval is None else f"{approval['number']}.{approval['status']}"
-    return f'"{sheet["chart_digest"]}.{state}.{lang}.{__version__}"'
+    return f'"{sheet["chart_digest"]}.{state}.{lang}.{sheet["time_zone"]}.{__version__}"'
 
 
 def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = None) -> str:

@@ -303,6 +303,29 @@ def markdown_report(validation_dir: Path = BUNDLED_DIR) -> str:
     ])
 
 
+# The /validation page speaks Japanese too: each note and erratum in Japanese, keyed by its English text.
+NOTES_JA = {
+    "not Eq. 4-2-23; does not apply at ss 8": "式4-2-23ではなく、ss 8 には適用されない",
+    "misprint: 1.2959038 (digit 9 dropped)": "誤植：1.2959038（数字の9が脱落）",
+    "numbers were computed with T1=5.5 s and H=(T1/3.86)^2=2.030 m": "数値は T1=5.5 秒、H=(T1/3.86)²=2.030 m で計算されている",
+    "computed with H=(6.7/3.86)^2=3.0128 m (relation), not 3.0": "H=3.0 ではなく、関係式による H=(6.7/3.86)²=3.0128 m で計算されている",
+    "misprint: 16.660419 (as in case 3)": "誤植：16.660419（ケース3の記載どおり）",
+}
+ERRATA_JA = {
+    "STEP 4 deadrise formula": ("STEP 4 のデッドライズ角の式", "A'(LB) を基準とする（計算例はすべてこれを使用）"),
+    "Table 4-2-5 Lpp/B of hulls A and B": ("表4-2-5 船型A・BのLpp/B", "5.65 と 3.3（報告書の数値はこれを使用）"),
+    "case 1 inputs": ("ケース1の入力", "T1 5.5 秒、H = (5.5/3.86)² = 2.030 m、風浪の関係"),
+    "case 2 inputs": ("ケース2の入力", "H = (6.7/3.86)² = 3.0128 m、風浪の関係"),
+    "case 1 hull LI, B": ("ケース1の船型 LI・B", "16.660419（ケース3の記載どおり）"),
+    "case 1 significant value": ("ケース1の有義値", "1.2959038（数字が脱落）"),
+    "case 3 A'(LB, β)": ("ケース3の A'(LB, β)", "6.484209208（同ケースの STEP 5 の値がこれを必要とする。本エンジンが発見）"),
+    'the "ss ≤ 3.0" lines of the cases': ("各ケースの「ss ≤ 3.0」の行", "式4-2-23（ss 8 で −1.0 倍）ではなく、ss 8 には適用されない：再現しない"),
+    "method 2 (Tables 4-2-8/4-2-9)": ("方法2（表4-2-8・4-2-9）", "係数に誤植があり、166/288セルしか再現しない：使用しない"),
+    "§5.5 limit-wave-height tables": ("§5.5 の限界波高の表", "基準船型ごとの根を各基準船自身の Lpp で換算するプログラムで作られており、§5.4 や報告書自身の制限速力の表と矛盾し、デッドライズ角の効果も逆になっている。本エンジンは §3 の順計算で限界波高を求めるため、表2はそれらと異なる"),
+    "exship6 row 6 at 1.0 m": ("exship6 第6列・1.0 m", "JCI-2014 モードで 27.82 kn：座席の ss は0.1刻みで記載されており、ss 5.55–5.65 では 28.09–27.55 kn"),
+}
+
+
 def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
     """The same comparison as JSON, for the /validation page."""
     cases = compare_cases(validation_dir)
@@ -310,7 +333,7 @@ def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
     return {
         "cases": [
             {"case": c.case, "quantity": c.quantity, "printed": c.printed, "expected": c.expected,
-             "computed": c.computed, "relative_error": c.relative_error, "note": c.note}
+             "computed": c.computed, "relative_error": c.relative_error, "note": c.note, "note_ja": NOTES_JA.get(c.note, c.note)}
             for c in cases
         ],
         "charts": [
@@ -324,7 +347,9 @@ def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
              "computed_mps": r.computed_mps, "published_m": r.published_m, "computed_m": r.computed_m}
             for r in compare_impact(validation_dir)
         ],
-        "errata": [{"where": e.where, "printed": e.printed, "used": e.used} for e in ERRATA],
+        "errata": [{"where": e.where, "printed": e.printed, "used": e.used,
+                    "where_ja": ERRATA_JA.get(e.where, (e.where, e.used))[0],
+                    "used_ja": ERRATA_JA.get(e.where, (e.where, e.used))[1]} for e in ERRATA],
         "summary": {
             "chart_cells": len(cells),
             "jci2014_matches": sum(c.jci2014_matches_digit for c in cells),

@@ -132,7 +132,9 @@ def briefing_pdf(
     if len(brief["rows"]) > MAX_SEAT_ROWS:
         raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows")
     issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
-    sheet = sheet_from_briefing(brief, issued_at=issued)
+    from ..accounts.models import Organisation
+
+    sheet = sheet_from_briefing(brief, issued_at=issued, time_zone=db.get(Organisation, vessel.organisation_id).time_zone)
     filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"
     return Response(render_briefing_pdf(sheet, lang), media_type="application/pdf",
                     headers={"Content-Disposition": f'inline; filename="{filename}"'})

@@ -2,7 +2,7 @@
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError } from "../api";
 import { Banner } from "../components/fields";
-import { t, useLang } from "../i18n";
+import { getLang, t, useLang } from "../i18n";
 import { printedCell } from "../risk";
 import type { ValidationReport } from "../types";
 import { chartGrids, formatRelError } from "../validation";
@@ -86,7 +86,7 @@ export function Validation() {
                     <td>{x.expected}</td>
                     <td>{x.computed === null ? t("val_not_computed") : x.computed.toPrecision(10)}</td>
                     <td>{formatRelError(x.relative_error)}</td>
-                    <td>{x.note}</td>
+                    <td>{getLang() === "ja" ? (x.note_ja ?? x.note) : x.note}</td>
                   </tr>
                 ))}
             </tbody>
@@ -198,9 +198,9 @@ export function Validation() {
           <tbody>
             {report.errata.map((e) => (
               <tr key={e.where} data-testid="val-erratum">
-                <th scope="row">{e.where}</th>
+                <th scope="row">{getLang() === "ja" ? (e.where_ja ?? e.where) : e.where}</th>
                 <td>{e.printed}</td>
-                <td>{e.used}</td>
+                <td>{getLang() === "ja" ? (e.used_ja ?? e.used) : e.used}</td>
               </tr>
             ))}
           </tbody>
