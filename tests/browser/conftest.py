@@ -56,14 +56,27 @@ def _cli(env: dict[str, str], *args: str) -> None:
 
 @pytest.fixture(scope="session")
 def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
+    tmp = tmp_path_factory.mktemp("server")
+    yield from _serve(tmp, f"sqlite:///{tmp / 'safespeed.db'}")
+
+
+@pytest.fixture(scope="session")
+def pg_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
+    """The same server on a private PostgreSQL database (tests/conftest.py's helper)."""
+    from tests.conftest import private_postgres_database
+
+    with private_postgres_database() as url:
+        yield from _serve(tmp_path_factory.mktemp("pg-server"), url)
+
+
+def _serve(tmp: Path, database_url: str) -> Iterator[Server]:
     if not APP_INDEX.is_file():
         pytest.fail(f"{APP_INDEX} missing: build the browser app with `make install`")
-    tmp = tmp_path_factory.mktemp("server")
     port = _free_port()
     url = f"http://127.0.0.1:{port}"
     env = {
         **os.environ,
-        "SAFESPEED_DATABASE_URL": f"sqlite:///{tmp / 'safespeed.db'}",
+        "SAFESPEED_DATABASE_URL": database_url,
         "SAFESPEED_ENVIRONMENT": "test",
         "SAFESPEED_SECRET_KEY": secrets.token_hex(32),
         # plain http on loopback: the session cookie cannot be Secure here

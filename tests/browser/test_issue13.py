@@ -103,3 +103,41 @@ def test_review_loop_decisions_sheets_and_chart_diff(browser, context, page, ser
     expect(decisions.locator("tr[data-revision='3'] .badge[data-status=revoked]")).to_be_visible(timeout=25_000)
     shot(page, "13-vessel-revoked")
     rev_ctx.close()
+
+
+def test_rejection_comment_and_approved_revision_on_postgresql(browser, pg_server) -> None:
+    """1 and 3 on PostgreSQL: a reviewer rejects in the app, the operator sees the comment on the
+    vessel page and in the fleet list; after an approval the decision history keeps the sheet."""
+    ctx = browser.new_context(viewport={"width": 1280, "height": 900}, accept_downloads=True, locale="ja-JP")
+    ctx.set_default_timeout(45_000)
+    op = Api(ctx, pg_server.url, OPERATOR)
+    vessel = new_vessel(op, "PG Maru")
+    sub = op.post(f"/vessels/{vessel['id']}/submissions", {}, expect=201)
+
+    rctx = browser.new_context(viewport={"width": 1280, "height": 900}, locale="ja-JP")
+    rctx.set_default_timeout(45_000)
+    Api(rctx, pg_server.url, REVIEWER)
+    rpage = rctx.new_page()
+    rpage.goto(f"{pg_server.url}/review")
+    rpage.locator("[data-testid=queue] tr[data-vessel='PG Maru'] a").click()
+    rpage.fill("#f-comment", "最前列の座席数を確認してください。")
+    rpage.click("[data-testid=reject]")
+    expect(rpage.locator("h1 .badge")).to_have_attribute("data-status", "rejected")
+
+    page = ctx.new_page()
+    page.goto(pg_server.url)
+    expect(page.locator("[data-testid=fleet] tr[data-vessel='PG Maru'] [data-testid=fleet-comment]")).to_have_text("最前列の座席数を確認してください。")
+    page.locator("[data-testid=fleet] tr[data-vessel='PG Maru'] a").click()
+    expect(page.locator("[data-testid=rejection-comment]")).to_contain_text("最前列の座席数を確認してください。")
+    expect(page.locator(f"[data-testid=decisions] tr[data-revision='1']")).to_contain_text(REVIEWER)
+
+    op.patch(f"/vessels/{vessel['id']}", {"name": "PG Maru"} | {"seat_rows": ROWS[:2]})
+    sub2 = op.post(f"/vessels/{vessel['id']}/submissions", {}, expect=201)
+    rpage.goto(f"{pg_server.url}/review/{sub2['id']}")
+    rpage.click("[data-testid=approve]")
+    expect(rpage.locator("h1 .badge")).to_have_attribute("data-status", "approved")
+    expect(page.locator("[data-testid=decisions] tr[data-revision='2'] .badge[data-status=valid]")).to_be_visible(timeout=25_000)
+    expect(page.locator("[data-testid=rejection-comment]")).to_have_count(0)
+    assert sub["revision"] == 1
+    rctx.close()
+    ctx.close()
