@@ -1,5 +1,5 @@
 import { render } from "preact";
-import { useEffect, useState } from "preact/hooks";
+import { useEffect, useRef, useState } from "preact/hooks";
 import { api, clearServerError, onConnection, setCsrfToken, setUnauthorizedHandler, type ConnectionState } from "./api";
 import { getLang, setLang, t, useLang } from "./i18n";
 import { confirmLeave, linkClick, match, navigate, setDirty, usePath } from "./router";
@@ -86,6 +86,25 @@ function App() {
   useEffect(() => {
     if (me && path === "/login") navigate(homeFor(me), true);
   }, [me, path]);
+
+  // After in-app navigation, focus the new page's heading (not the top of the document), so keyboard
+  // and screen-reader users start where the content does.
+  const firstPath = useRef(path);
+  useEffect(() => {
+    if (path === firstPath.current) return;
+    firstPath.current = "";
+    const timer = setTimeout(() => {
+      const h1 = document.querySelector<HTMLElement>("main h1");
+      const active = document.activeElement;
+      // Never take focus from a field the user has already gone to.
+      if (active instanceof HTMLInputElement || active instanceof HTMLTextAreaElement || active instanceof HTMLSelectElement) return;
+      if (h1 && !h1.contains(active)) {
+        h1.tabIndex = -1;
+        h1.focus({ preventScroll: true });
+      }
+    }, 300);
+    return () => clearTimeout(timer);
+  }, [path]);
 
   const logout = async () => {
     if (!confirmLeave()) return;

@@ -67,6 +67,8 @@ def axe_violations(page, *, exclude: list[str] | None = None) -> list[dict]:
 
 
 def assert_accessible(page, where: str) -> None:
+    # A chart being recomputed is drawn faded on purpose; judge the page at rest.
+    page.wait_for_function("() => !document.querySelector('.chart.busy')")
     violations = axe_violations(page)
     assert not violations, f"axe-core on {where}:\n" + json.dumps(violations, ensure_ascii=False, indent=1)
 
