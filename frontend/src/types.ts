@@ -149,6 +149,8 @@ export interface CellImpact {
   impact_velocity_mps: number | null;
   max_separation_m: number | null;
   risk: Risk;
+  /** Envelope flags of what the impact used, and `impact_model_range` (then no velocity). */
+  flags?: string[];
 }
 
 export interface VoyageRoute {
@@ -160,13 +162,40 @@ export interface VoyageRoute {
   created_at: string;
 }
 
+/** The chart a briefing may never exceed: the approved one, else the current default chart. */
+export interface BriefingChart {
+  source: "approved" | "default" | "computed";
+  approved: boolean;
+  approval_number: string | null;
+  digest: string | null;
+  revision: number | null;
+  band_m: number | null;
+  above_top_band: boolean;
+}
+
 export interface Briefing {
   sea: { hs_m: number; t1_s: number; tied: boolean };
   crossing_speed_kn: number;
   route_length_km: number | null;
-  rows: { label: string; ss: number; max_speed_kn: number | null; status: CellStatus; close_at_crossing: boolean; flags: string[] }[];
+  rows: {
+    label: string;
+    ss: number;
+    /** null when suspended */
+    max_speed_kn: number | null;
+    /** today's sea alone, before the chart's ceiling; null: not reached up to the service speed */
+    computed_speed_kn: number | null;
+    chart_cell: { band_m: number; status: CellStatus; speed_kn: number | null } | null;
+    status: CellStatus | "suspend";
+    close_at_crossing: boolean;
+    flags: string[];
+  }[];
   options: { closed_rows: string[]; speed_kn: number; passage_min: number | null; delay_min: number | null }[];
   flags: string[];
+  verdict: "sail" | "close_rows" | "suspend";
+  suspend_reason: "above_top_band" | "no_open_row" | null;
+  bounding_chart: BriefingChart;
+  bounding_charts: BriefingChart[];
+  messages: Record<"ja" | "en", { verdict: string; bounding_chart: string[] }>;
   vessel: { id: string; name: string; revision: number };
   service_speed_kn: number;
   min_speed_kn: number;
@@ -186,10 +215,21 @@ export interface ValidationReport {
     exact: string;
     jci2014_kn: number | null;
     exact_kn: number | null;
+    exact_edge: string;
+    exact_edge_kn: number | null;
+    worst_hs_m: number | null;
+    band_worst_lower_by_kn: number | null;
     jci2014_matches: boolean;
-    exact_within_0_5_kn: boolean;
+    exact_within_tolerance: boolean;
   }[];
   impact: { position: string; accel_g: number; published_mps: number | null; computed_mps: number | null; published_m: number | null; computed_m: number | null }[];
   errata: { where: string; printed: string; used: string; where_ja?: string; used_ja?: string }[];
-  summary: { chart_cells: number; jci2014_matches: number; exact_within_0_5_kn: number; case_values: number };
+  summary: {
+    chart_cells: number;
+    jci2014_matches: number;
+    exact_tolerance_kn: number;
+    exact_within_tolerance: number;
+    band_worst_differs: number;
+    case_values: number;
+  };
 }
