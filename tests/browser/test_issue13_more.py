@@ -142,6 +142,11 @@ def test_account_life_in_the_app(browser, context, page, server) -> None:
     expect(user.locator("[data-testid=deactivate]")).to_be_visible()
     assert_accessible(page, "admin")
 
+    # Enough entries for a second page, whatever ran before on this server.
+    uid = next(u["id"] for u in api.get("/users?limit=200")["items"] if u["email"] == email)
+    for i in range(26):
+        r = context.request.patch(f"{server.url}/api/v1/users/{uid}", data={"role": "viewer" if i % 2 == 0 else "editor"}, headers={"X-CSRF-Token": api.csrf})
+        assert r.ok, r.text()
     page.click("[data-testid=nav-audit]")
     audit = page.locator("[data-testid=audit]")
     expect(audit.locator("tr[data-action='user.role']").first).to_be_visible()
