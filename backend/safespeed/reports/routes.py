@@ -15,6 +15,7 @@ from typing import Annotated, Any, Literal, TypeVar
 from urllib.parse import quote
 
 import anyio.to_thread
+from sqlalchemy import select
 from fastapi import APIRouter, Header, Query, Response
 from fastapi.encoders import jsonable_encoder
 from pydantic import Field
@@ -25,6 +26,7 @@ from ..accounts.models import Organisation
 from ..problems import invalid
 from ..settings import Settings
 from ..vessels import engine
+from ..vessels.models import Vessel
 from ..vessels.schemas import EstimateChartRequest
 from ..vessels.charts import CACHE, CACHE_CONTROL, ChartView, chart_view, computed, not_modified
 from .render import MAX_BANDS, MAX_SEAT_ROWS, render_chart_html, render_chart_pdf, sheet_from_chart
@@ -85,6 +87,9 @@ def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
         approval=approval,
         revision=view.inputs.number,
         digest=view.digest,
+        # the operator's zone: the sheet is theirs, printed and read on their bridge
+        time_zone=db.scalar(select(Organisation.time_zone).join(Vessel, Vessel.organisation_id == Organisation.id)
+                            .where(Vessel.id == view.inputs.vessel_id)),
     )
 
 
@@ -93,7 +98,7 @@ def _etag(sheet: dict[str, Any], lang: str, kind: str) -> str:
     the renderer."""
     approval = sheet["approval"]
     state = "draft" if approval is None else f"{approval['number']}.{approval['status']}"
-    return f'"{sheet["chart_digest"]}.{state}.{lang}.{kind}.{__version__}"'
+    return f'"{sheet["chart_digest"]}.{state}.{lang}.{kind}.{sheet["time_zone"]}.{__version__}"'
 
 
 def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = None) -> str:

@@ -140,7 +140,9 @@ async def briefing_pdf(
         raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows",
                       "too_long", {"max_length": MAX_SEAT_ROWS})
     issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
-    sheet = sheet_from_briefing(brief, issued_at=issued)
+    from ..accounts.models import Organisation
+
+    sheet = sheet_from_briefing(brief, issued_at=issued, time_zone=db.get(Organisation, vessel.organisation_id).time_zone)
     filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"
     # The sheet's digest covers everything printed on it (the issue time included).
     etag = f'"{sheet["digest"]}.{lang}.pdf.{__version__}"'
