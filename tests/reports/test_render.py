@@ -295,8 +295,13 @@ def test_envelope_flags_are_footnoted_with_the_engines_wording(lang):
     assert {"lpp_m", "lpp_over_b", "deadrise_deg", "speed_kn", "froude_extrapolated"} <= set(chart["flags"])
     pdf = render_chart_pdf(make_sheet(chart), lang)
     lines = [" ".join(line.split()) for line in pdftools.text(pdf, layout=True).splitlines()]
-    for number, code in enumerate([c for c in LIMITS if c in chart["flags"]], start=1):
-        assert any(line.endswith(f"*{number} {getattr(LIMITS[code], lang)}") for line in lines), code
+    # A long note may wrap onto a second line: compare in reading order, white space removed.
+    flowing = "".join(pdftools.text(pdf).split())
+    # The sheet does not print seat impact, so the impact model's own flag is no note of it.
+    printed = [c for c in LIMITS if c in chart["flags"] and c != "impact_model_range"]
+    for number, code in enumerate(printed, start=1):
+        assert "".join(f"*{number} {getattr(LIMITS[code], lang)}".split()) in flowing, code
+    assert "".join(getattr(LIMITS["impact_model_range"], lang).split()) not in flowing
     # Hull flags mark the particular, not every cell; the speed flags mark the service-speed cells.
     assert "Lpp30m*1" in "".join(_header_text(pdf).split())
     service = "基準速度" if lang == "ja" else "Service"

@@ -333,7 +333,11 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     g = _num(criterion["threshold_g"])
     minimum = _num(chart["min_speed_kn"])
     hull_codes = {c for c in chart["flags"] if c in HULL_FLAG_FIELDS}
-    notes = _Notes(chart["flags"], lang)
+    # Notes for the numbers this sheet prints (cells, the wave table, the particulars): the seat-impact
+    # estimate is not on the sheet, so its own flags (impact_model_range) would be a note without a mark.
+    printed = hull_codes | {f for row in chart["rows"] for cell in row["cells"] for f in cell["flags"]} | {
+        f for row in chart["limit_wave"]["flags"] for cell in row for f in cell}
+    notes = _Notes([c for c in chart["flags"] if c in printed], lang)
 
     def cell_marks(codes: Iterable[str]) -> str:
         return notes.marks(set(codes) - hull_codes)
