@@ -66,8 +66,13 @@ def axe_violations(page, *, exclude: list[str] | None = None) -> list[dict]:
     return result
 
 
+LIVE_SETTLE_MS = 600
+
+
 def assert_accessible(page, where: str) -> None:
-    # A chart being recomputed is drawn faded on purpose; judge the page at rest.
+    # A chart being recomputed is drawn faded on purpose; judge the page at rest: past the live chart's
+    # debounce (VesselEditor's LIVE_DEBOUNCE_MS), with no recompute under way.
+    page.wait_for_timeout(LIVE_SETTLE_MS)
     page.wait_for_function("() => !document.querySelector('.chart.busy')")
     violations = axe_violations(page)
     assert not violations, f"axe-core on {where}:\n" + json.dumps(violations, ensure_ascii=False, indent=1)

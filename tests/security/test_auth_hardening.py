@@ -29,6 +29,10 @@ def _unsafe_operations(client) -> list[tuple[str, str]]:
     return [(m.upper(), p) for p, item in spec["paths"].items() for m in item if m in UNSAFE]
 
 
+# A minimal generic recording (t in s, az in G): 70 s at 50 Hz of ±0.3 G square waves.
+RECORDING_CSV = "t,az\n" + "".join(f"{i / 50:.2f},{1 + 0.3 * ((i // 30) % 2 * 2 - 1):.3f}\n" for i in range(3500))
+
+
 def _a_route() -> dict:
     return {"name": "Harbour to island", "length_km": 40.0, "band_periods": []}
 
@@ -146,21 +150,29 @@ def test_a_viewer_changes_nothing_through_any_operation(factory):
     admin = factory.operator("org_admin", organisation=org)
     editor = factory.operator("editor", organisation=org)
     vessel = factory.vessel(editor)
+    webhook = admin.post(f"{API}/webhooks", json={"url": "https://sms.example.org/hook", "event_types": ["submission.submitted"]})
+    assert webhook.status_code == 201, webhook.text
     submission = editor.post(f"{API}/vessels/{vessel['id']}/submissions", json={})
     assert submission.status_code == 201
+    (delivery,) = admin.get(f"{API}/webhooks/{webhook.json()['id']}/deliveries").json()["items"]
+    recording = editor.post(f"{API}/vessels/{vessel['id']}/recordings", files={"file": ("r.csv", RECORDING_CSV.encode())},
+                            data={"seat_row": vessel["current_revision"]["seat_rows"][0]["label"], "speed_kn": "20"})
+    assert recording.status_code == 201, recording.text
     route = editor.post(f"{API}/vessels/{vessel['id']}/routes", json=_a_route())
     assert route.status_code == 201, route.text
     token = admin.post(f"{API}/tokens", json={"name": "kept"}).json()
     user = admin.post(f"{API}/users", json={"email": f"kept-{uuid.uuid4().hex[:6]}@example.test", "role": "viewer",
                                              "password": "long enough password"}).json()
     ids = {"vessel_id": vessel["id"], "submission_id": submission.json()["id"], "route_id": route.json()["id"],
-           "token_id": token["id"], "user_id": user["id"], "number": "JCI-2026-00001"}
+           "token_id": token["id"], "user_id": user["id"], "number": "JCI-2026-00001",
+           "webhook_id": webhook.json()["id"], "delivery_id": delivery["id"], "recording_id": recording.json()["id"]}
     viewers = (factory.operator("viewer", organisation=org), factory.token_client(org, "viewer"))
 
     def state() -> list:
         tokens = [{k: v for k, v in t.items() if k != "last_used_at"} for t in admin.get(f"{API}/tokens").json()["items"]]
         return [editor.get(f"{API}/vessels/{vessel['id']}").text, tokens, admin.get(f"{API}/users").text,
-                editor.get(f"{API}/vessels/{vessel['id']}/routes").text, editor.get(f"{API}/submissions").text]
+                editor.get(f"{API}/vessels/{vessel['id']}/routes").text, editor.get(f"{API}/submissions").text,
+                editor.get(f"{API}/vessels/{vessel['id']}/recordings").text, admin.get(f"{API}/webhooks").text]
 
     before = state()
     # Their own session and password, and the stateless estimates (which store nothing).

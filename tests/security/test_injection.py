@@ -123,7 +123,9 @@ def test_the_browser_app_has_no_html_sink_for_data():
 # be the app's own text (a literal or an i18n t(...)) or data passed through plotText (frontend/src/plotText.ts).
 PLOTLY_TEXT_PROPERTIES = re.compile(
     r"\b(name|text|hovertext|hovertemplate|texttemplate|ticktext|legendgrouptitle|meta|customdata)\s*:\s*(.+)")
-SAFE_PLOTLY_VALUE = re.compile(r"""^(t\(|"[^"$`]*"|'[^'$`]*'|\{|plotText\(|\w+\.map\(\(\w+\)\s*=>\s*plotText\()""")
+# A TypeScript type annotation (`{ name: string; … }`) is no value given to Plotly.
+SAFE_PLOTLY_VALUE = re.compile(
+    r"""^(t\(|"[^"$`]*"|'[^'$`]*'|\{|plotText\(|\w+\.map\(\(\w+\)\s*=>\s*plotText\(|(string|number|boolean)\s*[;,}|])""")
 
 
 def test_every_plotly_text_property_is_escaped_or_the_apps_own():

@@ -7,7 +7,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession
+from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams
 from ..problems import invalid
@@ -92,7 +92,7 @@ def delete_recording(recording_id: uuid.UUID, vessel: VisibleVessel, principal: 
 
 
 @router.post("/submissions/{submission_id}/recordings", response_model=list[RecordingOut], status_code=status.HTTP_201_CREATED)
-def attach_recording(submission_id: uuid.UUID, body: AttachIn, principal: CurrentPrincipal, db: DbSession) -> list[RecordingOut]:
+def attach_recording(submission_id: uuid.UUID, body: AttachIn, principal: VesselEditor, db: DbSession) -> list[RecordingOut]:
     """Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list."""
     service.attach(db, principal, submission_id, body.recording_id)
     return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]
