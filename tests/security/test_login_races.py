@@ -66,7 +66,7 @@ def test_forty_parallel_guesses_for_one_email_check_at_most_the_limit(postgres_a
     app, settings = postgres_app
     statuses = _parallel_logins(app, [{"email": "Target@Example.test", "password": f"guess {i}"} for i in range(PARALLEL)])
     assert password_checks["n"] <= settings.login_max_failures_per_email, (password_checks, Counter(statuses))
-    assert Counter(statuses) == {401: password_checks["n"], 429: PARALLEL - password_checks["n"]}
+    assert Counter(statuses) == Counter({401: password_checks["n"], 429: PARALLEL - password_checks["n"]})  # 0 checks is allowed
     # Parallel refusals may have cost the attacker guesses, never given extra ones: guessing on one
     # at a time reaches exactly the limit, and then the right password is refused like a wrong one.
     with TestClient(app) as client:
