@@ -22,6 +22,7 @@ from . import __version__, hardening
 from .accounts.deps import DbSession
 from .accounts.security import configure_password_hashing
 from .db import make_engine, make_session_factory
+from .reads import SessionReads, make_reads
 from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_handlers
 from .settings import Settings, get_settings
 
@@ -44,6 +45,7 @@ EXTENSION_MODULES: tuple[str, ...] = ("safespeed.api_docs", "safespeed.spa")
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     worker = _start_event_worker(app)
     yield
+    await app.state.reads.close()
     if worker is not None:
         await anyio.to_thread.run_sync(worker.stop)
 
@@ -78,6 +80,9 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
     if session_factory is None:
         app.state.engine = make_engine(settings.database_url, settings.database_pool_size, settings.database_max_overflow)
         session_factory = make_session_factory(app.state.engine)
+        app.state.reads = make_reads(settings.database_url, settings.database_pool_size)
+    else:
+        app.state.reads = SessionReads(session_factory)
     app.state.session_factory = session_factory
 
     install_handlers(app)

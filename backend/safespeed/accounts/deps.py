@@ -6,16 +6,16 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Annotated
 
-import anyio.to_thread
 from fastapi import Depends, Request
 from sqlalchemy.orm import Session
 
-from ..db import get_db
+from ..db import get_db, utcnow
 from ..problems import Problem
+from ..reads import Reads
 from ..settings import Settings
 from .principal import Principal
 from .security import same_secret
-from .service import principal_from_session, principal_from_token
+from .service import SESSION_PRINCIPAL, TOKEN_PRINCIPAL, TOKEN_TOUCH, session_principal, token_lookup_params, token_principal
 
 SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
 CSRF_HEADER = "X-CSRF-Token"
@@ -34,19 +34,23 @@ def _unauthorized(detail: str) -> Problem:
     return Problem(401, "Unauthorized", detail, headers={"WWW-Authenticate": 'Bearer realm="safespeed"'})
 
 
-def _principal(db: Session, settings: Settings, authorization: str | None, session_token: str | None,
-               method: str, csrf: str) -> Principal:
+async def _principal(reads: Reads, settings: Settings, authorization: str | None, session_token: str | None,
+                     method: str, csrf: str) -> Principal:
     if authorization is not None:
         scheme, _, token = authorization.partition(" ")
         if scheme.lower() != "bearer" or not token.strip():
             raise _unauthorized("Use 'Authorization: Bearer <token>'.")
-        principal = principal_from_token(db, token.strip())
-        if principal is None:
+        row = await reads.first(TOKEN_PRINCIPAL, **token_lookup_params(token.strip()))
+        if row is None:
             raise _unauthorized("The token is unknown or revoked.")
+        principal, touch = token_principal(row)
+        if touch:  # at most once a TOKEN_LAST_USED_RESOLUTION: the only write a read makes
+            await reads.execute(TOKEN_TOUCH, token_id=principal.token_id, now=utcnow())
         return principal
     if not session_token:
         raise _unauthorized("Log in or send a bearer token.")
-    principal = principal_from_session(db, settings, session_token)
+    row = await reads.first(SESSION_PRINCIPAL, **token_lookup_params(session_token))
+    principal = session_principal(row, settings, session_token)
     if principal is None:
         raise _unauthorized("The session has expired; log in again.")
     if method not in SAFE_METHODS:
@@ -55,12 +59,19 @@ def _principal(db: Session, settings: Settings, authorization: str | None, sessi
     return principal
 
 
-async def current_principal(request: Request, db: DbSession, settings: AppSettings) -> Principal:
-    """async, with its database work in one worker-thread hop; the first of a repeated header counts
-    (Starlette's reading, which every layer uses)."""
+async def get_reads(request: Request) -> Reads:
+    return request.app.state.reads
+
+
+AppReads = Annotated[Reads, Depends(get_reads)]
+
+
+async def current_principal(request: Request, settings: AppSettings) -> Principal:
+    """On the event loop: one read through the async driver (safespeed/reads.py), no thread hop and no
+    ORM session. The first of a repeated header counts (Starlette's reading, which every layer uses)."""
     headers = request.headers
-    return await anyio.to_thread.run_sync(
-        _principal, db, settings, headers.get("Authorization"), request.cookies.get(settings.session_cookie_name),
+    return await _principal(
+        request.app.state.reads, settings, headers.get("Authorization"), request.cookies.get(settings.session_cookie_name),
         request.method, headers.get(CSRF_HEADER, ""),
     )
 

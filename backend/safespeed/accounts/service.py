@@ -4,7 +4,7 @@ import datetime as dt
 import hashlib
 import uuid
 
-from sqlalchemy import String, Uuid, bindparam, delete, func, select, text, update
+from sqlalchemy import String, Uuid, delete, func, select, update
 from sqlalchemy.orm import Session
 
 from ..approvals.audit import record
@@ -22,6 +22,7 @@ from .security import (
     verify_password,
 )
 from ..db import UTCDateTime, utcnow
+from ..reads import Query, param
 
 # A token's last-used time is written at most this often, so that reads stay reads.
 TOKEN_LAST_USED_RESOLUTION = dt.timedelta(seconds=60)
@@ -163,25 +164,41 @@ def logout(db: Session, principal: Principal, session_token: str) -> None:
     db.commit()
 
 
-def principal_from_session(db: Session, settings: Settings, session_token: str) -> Principal | None:
-    session = db.scalar(select(UserSession).where(UserSession.token_hash == secret_hash(session_token)))
-    if session is None or session.expires_at <= utcnow() or not session.user.active:
-        return None
-    return principal_for_user(session.user, csrf_token_for(session_token, settings.secret_key))
-
-
-# Every REST request runs this: plain SQL built once, since SQLAlchemy's ORM statement building and
-# loading cost several times the query itself (see scripts/bench_http.py).
-TOKEN_LOOKUP = (
-    text(
-        "SELECT t.id AS token_id, t.role AS role, t.last_used_at AS last_used_at, o.id AS organisation_id, "
-        "o.name AS organisation_name, o.kind AS organisation_kind FROM api_tokens t "
-        "JOIN organisations o ON o.id = t.organisation_id WHERE t.token_hash = :token_hash AND t.revoked_at IS NULL"
-    )
-    .bindparams(bindparam("token_hash", type_=String()))
-    .columns(token_id=Uuid(), role=String(), last_used_at=UTCDateTime(), organisation_id=Uuid(),
-             organisation_name=String(), organisation_kind=String())
+# Who is calling: every request runs one of these two reads (safespeed/reads.py runs them on the
+# request path; the login routes through their session). Each is one statement, built once.
+SESSION_PRINCIPAL = Query(
+    select(User.id, User.email, User.role, User.active, UserSession.expires_at,
+           Organisation.id, Organisation.name, Organisation.kind)
+    .join(UserSession, UserSession.user_id == User.id)
+    .join(Organisation, Organisation.id == User.organisation_id)
+    .where(UserSession.token_hash == param("token_hash", String()))
 )
+TOKEN_PRINCIPAL = Query(
+    select(ApiToken.id, ApiToken.role, ApiToken.last_used_at, Organisation.id, Organisation.name, Organisation.kind)
+    .join(Organisation, Organisation.id == ApiToken.organisation_id)
+    .where(ApiToken.token_hash == param("token_hash", String()), ApiToken.revoked_at.is_(None))
+)
+TOKEN_TOUCH = Query(
+    update(ApiToken)
+    .where(ApiToken.id == param("token_id", Uuid()))
+    .values(last_used_at=param("now", UTCDateTime()))
+)
+
+
+def session_principal(row, settings: Settings, session_token: str) -> Principal | None:
+    """The principal of a SESSION_PRINCIPAL row; None for an expired session or a deactivated user."""
+    if row is None:
+        return None
+    user_id, email, role, active, expires_at, organisation_id, organisation_name, organisation_kind = row
+    if not active or expires_at <= utcnow():
+        return None
+    return Principal(organisation_id=organisation_id, organisation_name=organisation_name, organisation_kind=organisation_kind,
+                     role=role, user_id=user_id, email=email, csrf_token=csrf_token_for(session_token, settings.secret_key))
+
+
+def principal_from_session(db: Session, settings: Settings, session_token: str) -> Principal | None:
+    row = db.execute(SESSION_PRINCIPAL.statement, token_lookup_params(session_token)).first()
+    return session_principal(row, settings, session_token)
 
 
 def token_lookup_params(token: str) -> dict[str, str]:
@@ -189,7 +206,7 @@ def token_lookup_params(token: str) -> dict[str, str]:
 
 
 def token_principal(row) -> tuple[Principal, bool]:
-    """The principal of a TOKEN_LOOKUP row, and whether its last-used time is due to be written."""
+    """The principal of a TOKEN_PRINCIPAL row, and whether its last-used time is due to be written."""
     token_id, role, last_used_at, organisation_id, organisation_name, organisation_kind = row
     principal = Principal(
         organisation_id=organisation_id,
@@ -199,17 +216,6 @@ def token_principal(row) -> tuple[Principal, bool]:
         token_id=token_id,
     )
     return principal, last_used_at is None or utcnow() - last_used_at > TOKEN_LAST_USED_RESOLUTION
-
-
-def principal_from_token(db: Session, token: str) -> Principal | None:
-    row = db.execute(TOKEN_LOOKUP, token_lookup_params(token)).first()
-    if row is None:
-        return None
-    principal, touch = token_principal(row)
-    if touch:
-        db.execute(update(ApiToken).where(ApiToken.id == principal.token_id).values(last_used_at=utcnow()))
-        db.commit()
-    return principal
 
 
 # What a token may act as: never more than reading and, for operators, editing.

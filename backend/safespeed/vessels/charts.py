@@ -29,6 +29,7 @@ the event loop and never inside a database transaction (SQLite would hold its wr
 from __future__ import annotations
 
 import asyncio
+import functools
 import threading
 import uuid
 from collections.abc import Callable, Hashable, Mapping, Sequence
@@ -37,7 +38,7 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from cachetools import LRUCache
-from sqlalchemy import select
+from sqlalchemy import Integer, Uuid, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -45,6 +46,7 @@ from ..engine_identity import ENGINE_VERSION as engine_version
 from ..accounts.principal import Principal
 from ..approvals.models import Approval, Submission
 from ..problems import not_found
+from ..reads import Query, param, Reads
 from . import engine
 from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
 from .service import chart_record, particulars_of, readable_revisions, visible_vessels
@@ -123,26 +125,65 @@ def _open_submission(column):
     )
 
 
-def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> Found:
-    """The revision of a vessel this principal may read: the one numbered, else the current one (for
-    the inspection body, the latest revision submitted to it); 404 otherwise."""
+def _reader(inspector: bool) -> Principal:
+    """A principal standing for any caller of one kind, its organisation a bind parameter: so that the
+    tenancy rules (visible_vessels, readable_revisions) build each lookup statement once, not per request."""
+    return Principal(organisation_id=param("organisation_id", Uuid()),  # type: ignore[arg-type]
+                     organisation_name="", organisation_kind="inspector" if inspector else "operator", role="viewer")
+
+
+@functools.cache
+def _lookup_query(inspector: bool, by_number: bool) -> Query:
+    reader = _reader(inspector)
     query = (
         select(VesselRevision.id, VesselRevision.number, _open_submission(Submission.id), _open_submission(Submission.chart_id))
         .join(Vessel, Vessel.id == VesselRevision.vessel_id)
-        .where(Vessel.id == vessel_id, visible_vessels(principal), readable_revisions(principal))
+        .where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(reader), readable_revisions(reader))
     )
-    if revision_number is not None:
-        query = query.where(VesselRevision.number == revision_number)
-    elif principal.is_inspector:
+    if by_number:
+        query = query.where(VesselRevision.number == param("number", Integer()))
+    elif inspector:
         query = query.order_by(VesselRevision.number.desc()).limit(1)
     else:
         query = query.where(VesselRevision.number == Vessel.current_revision_number)
-    row = db.execute(query).first()
-    if row is None:
-        if db.scalar(select(Vessel.id).where(Vessel.id == vessel_id, visible_vessels(principal))):
-            raise not_found("revision")
-        raise not_found("vessel")
+    return Query(query)
+
+
+@functools.cache
+def _visible_query(inspector: bool) -> Query:
+    return Query(select(Vessel.id).where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(_reader(inspector))))
+
+
+def _lookup_params(principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> dict[str, Any]:
+    params: dict[str, Any] = {"organisation_id": principal.organisation_id, "vessel_id": vessel_id}
+    if revision_number is not None:
+        params["number"] = revision_number
+    return params
+
+
+def _found(vessel_id: uuid.UUID, row) -> Found:
     return Found(vessel_id, row[0], row[1], row[2], row[3])
+
+
+def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> Found:
+    """The revision of a vessel this principal may read: the one numbered, else the current one (for
+    the inspection body, the latest revision submitted to it); 404 otherwise."""
+    params = _lookup_params(principal, vessel_id, revision_number)
+    row = db.execute(_lookup_query(principal.is_inspector, revision_number is not None).statement, params).first()
+    if row is None:
+        visible = db.execute(_visible_query(principal.is_inspector).statement, params).first()
+        raise not_found("revision" if visible else "vessel")
+    return _found(vessel_id, row)
+
+
+async def lookup_async(reads: Reads, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> Found:
+    """lookup() on the request path: the same statements through the async driver."""
+    params = _lookup_params(principal, vessel_id, revision_number)
+    row = await reads.first(_lookup_query(principal.is_inspector, revision_number is not None), **params)
+    if row is None:
+        visible = await reads.first(_visible_query(principal.is_inspector), **params)
+        raise not_found("revision" if visible else "vessel")
+    return _found(vessel_id, row)
 
 
 # --- charts -------------------------------------------------------------------------------------
@@ -258,13 +299,17 @@ class Plan:
     store: bool = False
 
 
+def cached_answer(found: Found) -> tuple[str, bytes] | None:
+    """The default answer for the revision `found` read, if this process holds it: a revision with
+    an open submission shows the very chart submitted; otherwise its default-options chart."""
+    return cached_stored(found.submitted_chart_id or CACHE.get(("default", found.revision_id)))
+
+
 def plan_chart(db: Session, found: Found, options_in: dict[str, Any] | None) -> Plan:
-    """The read half of a chart request (no engine run), for the revision `found` read. Without
-    options, a revision with an open submission shows the very chart submitted; otherwise its
-    default-options chart."""
+    """The read half of a chart request (no engine run), for the revision `found` read: the answer
+    of cached_answer() when it is cached, else what to compute."""
     if options_in is None:
-        chart_id = found.submitted_chart_id or CACHE.get(("default", found.revision_id))
-        answer = cached_stored(chart_id)
+        answer = cached_answer(found)
         if answer is not None:
             return Plan(answer)
         if found.submitted_chart_id is not None:

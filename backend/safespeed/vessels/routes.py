@@ -7,7 +7,7 @@ import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
 
 from ..method.chart import DEFAULT_BANDS_M
-from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
+from ..accounts.deps import AppReads, CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams
 from ..problems import invalid
 from . import charts, engine, service
@@ -123,6 +123,7 @@ def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Res
 async def get_chart(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
+    reads: AppReads,
     db: DbSession,
     if_none_match: Annotated[str | None, Header()] = None,
     revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
@@ -138,8 +139,9 @@ async def get_chart(
 ) -> Response:
     """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
     options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-    for options is computed, not stored. async: a warm chart costs one database round in a worker
-    thread and no engine run; a cold one runs the engine in the bounded compute pool."""
+    for options is computed, not stored. A warm chart costs one read on the event loop (which
+    revision, its open submission's chart) and no engine run; otherwise the rest of the read runs
+    in a worker thread and a cold chart's engine run in the bounded compute pool."""
     given = {
         "mode": mode,
         "criterion": None if criterion is None and threshold_g is None and route_length_km is None
@@ -150,6 +152,10 @@ async def get_chart(
         "seat_impact": seat_impact,
     }
     options = {k: v for k, v in given.items() if v is not None} or None
+    found = await charts.lookup_async(reads, principal, vessel_id, revision)
+    answer = charts.cached_answer(found) if options is None and route is None else None
+    if answer is not None:
+        return _chart_response(answer, if_none_match)
 
     def read() -> charts.Plan:
         nonlocal options
@@ -158,7 +164,7 @@ async def get_chart(
 
             vessel = service.vessel_for_principal(db, principal, vessel_id)
             options = chart_options_for(route_of(db, vessel, route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
-        plan = charts.plan_chart(db, charts.lookup(db, principal, vessel_id, revision), options)
+        plan = charts.plan_chart(db, found, options)
         db.rollback()  # the read is over: no transaction is held while the engine runs
         return plan
 

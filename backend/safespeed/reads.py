@@ -1,0 +1,263 @@
+"""The request path's database reads: statements built once by the domains' statement builders,
+compiled once per backend, and run without an ORM session — on asyncpg for PostgreSQL (on the
+event loop, no worker-thread hop), in a small thread pool of sqlite3 connections for SQLite — so that
+a warm read (who is calling, which revision and chart) costs one round trip.
+
+Why not SQLAlchemy's asyncio extension: measured on this 2-core machine, one small SELECT through
+an AsyncEngine costs 0.5–0.7 ms of client CPU (greenlet bridge, pool checkout, result machinery);
+asyncpg with the statement compiled in advance costs 0.065 ms, psycopg's async connection 0.17 ms.
+The statements are still SQLAlchemy Core (one builder per rule, shared with the ORM paths); only
+their execution is ours. SQLAlchemy's own bind and result processors convert values (UUIDs and
+UTC datetimes on SQLite), so a row here is what the ORM would read.
+
+Reads run outside a transaction (each statement is its own snapshot: the statements that must be
+consistent are single statements). On PostgreSQL a connection that fails is dropped and the read
+retried once on a new one (a database restart leaves the pool stale); a second failure is an
+OperationalError, which the problem handlers turn into 503.
+
+Tests that run each request inside a transaction they roll back pass a session factory: the same
+statements then run through that session (in a worker thread), so the tests see their own data."""
+
+from __future__ import annotations
+
+import asyncio
+import sqlite3
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import anyio.to_thread
+from sqlalchemy import bindparam
+from sqlalchemy.engine import Dialect, make_url
+from sqlalchemy.exc import OperationalError
+from sqlalchemy.orm import Session, sessionmaker
+from sqlalchemy.sql import Executable
+
+Processor = Callable[[Any], Any] | None
+
+
+@dataclass(frozen=True, slots=True)
+class _Compiled:
+    sql: str
+    names: tuple[str, ...]
+    defaults: Mapping[str, Any]
+    binds: tuple[Processor, ...]
+    results: tuple[Processor, ...]
+
+    def arguments(self, params: Mapping[str, Any]) -> list[Any]:
+        values = []
+        for name, process in zip(self.names, self.binds):
+            value = params[name] if name in params else self.defaults[name]
+            values.append(value if process is None or value is None else process(value))
+        return values
+
+    def row(self, raw: Sequence[Any]) -> tuple[Any, ...]:
+        return tuple(value if process is None or value is None else process(value) for value, process in zip(raw, self.results))
+
+
+def param(name: str, type_: Any) -> Any:
+    """A runtime parameter of a Query. Not `required` at compile time: queries are compiled once,
+    before any value exists (every run passes it)."""
+    return bindparam(name, type_=type_, required=False)
+
+
+class Query:
+    """A read (or a small write) built once; its runtime parameters are named bindparams."""
+
+    def __init__(self, statement: Executable) -> None:
+        self.statement = statement
+        self._compiled: dict[str, _Compiled] = {}
+
+    def compiled(self, dialect: Dialect) -> _Compiled:
+        found = self._compiled.get(dialect.name)
+        if found is None:
+            found = self._compiled[dialect.name] = _compile(self.statement, dialect)
+        return found
+
+
+def _compile(statement: Executable, dialect: Dialect) -> _Compiled:
+    compiled = statement.compile(dialect=dialect, compile_kwargs={"render_postcompile": True})
+    names = tuple(compiled.positiontup or ())
+    # An expanded IN parameter (name_1_2) has the type of its original (name_1).
+    binds = tuple(compiled.binds[name if name in compiled.binds else name.rsplit("_", 1)[0]].type._cached_bind_processor(dialect)
+                  for name in names)
+    columns = getattr(statement, "selected_columns", ())
+    results = tuple(column.type._cached_result_processor(dialect, None) for column in columns)
+    return _Compiled(compiled.string, names, dict(compiled.params), binds, results)
+
+
+class Reads:
+    """Runs Query objects: `first` for one row (or None), `execute` for a write (autocommit)."""
+
+    async def first(self, query: Query, **params: Any) -> tuple[Any, ...] | None:
+        raise NotImplementedError
+
+    async def execute(self, query: Query, **params: Any) -> None:
+        raise NotImplementedError
+
+    async def close(self) -> None:
+        return None
+
+
+class _Pool:
+    """At most `size` connections of one event loop; idle ones are reused last-in first-out."""
+
+    def __init__(self, connect: Callable[[], Any], size: int) -> None:
+        self._connect = connect
+        self._idle: list[Any] = []
+        self._slots = asyncio.Semaphore(size)
+        self.loop = asyncio.get_running_loop()
+
+    async def run(self, use: Callable[[Any], Any]) -> Any:
+        async with self._slots:
+            connection = self._idle.pop() if self._idle else await self._connect()
+            try:
+                result = await use(connection)
+            except BaseException:
+                _terminate(connection)
+                raise
+            self._idle.append(connection)
+            return result
+
+    def close(self) -> None:
+        idle, self._idle = self._idle, []
+        for connection in idle:
+            _terminate(connection)
+
+
+def _terminate(connection: Any) -> None:
+    try:
+        connection.terminate()
+    except Exception:  # noqa: BLE001 - broken already, or its event loop is gone
+        pass
+
+
+class PostgresReads(Reads):
+    """asyncpg connections, one pool per event loop (asyncpg connections belong to the loop that made
+    them; the tests' clients each run their own loop), a retry on a new connection after a failure."""
+
+    def __init__(self, database_url: str, size: int) -> None:
+        import asyncpg
+        from sqlalchemy.dialects.postgresql.asyncpg import dialect
+
+        url = make_url(database_url)
+        self._connect_args = {"host": url.host or "127.0.0.1", "port": url.port or 5432, "user": url.username,
+                              "password": url.password, "database": url.database, "timeout": 5}
+        self._size = size
+        self._pool: _Pool | None = None
+        self.dialect = dialect()
+        self._connection_errors = (OSError, asyncio.TimeoutError, asyncpg.PostgresConnectionError, asyncpg.InterfaceError,
+                                   asyncpg.exceptions.AdminShutdownError, asyncpg.exceptions.CannotConnectNowError)
+
+    def _current_pool(self) -> _Pool:
+        loop = asyncio.get_running_loop()
+        if self._pool is None or self._pool.loop is not loop:
+            if self._pool is not None:
+                self._pool.close()
+            self._pool = _Pool(self._connect, self._size)
+        return self._pool
+
+    async def _connect(self) -> Any:
+        import asyncpg
+
+        # asyncpg prepares each statement once per connection and reuses it (statement_cache_size).
+        return await asyncpg.connect(**self._connect_args, statement_cache_size=64)
+
+    async def _run(self, query: Query, params: Mapping[str, Any]) -> Sequence[Any] | None:
+        compiled = query.compiled(self.dialect)
+        args = compiled.arguments(params)
+        for attempt in (1, 2):
+            try:
+                return await self._current_pool().run(lambda connection: connection.fetchrow(compiled.sql, *args))
+            except self._connection_errors as exc:
+                if attempt == 2:
+                    raise OperationalError(compiled.sql, args, exc) from exc
+        raise AssertionError("unreachable")
+
+    async def first(self, query: Query, **params: Any) -> tuple[Any, ...] | None:
+        raw = await self._run(query, params)
+        return None if raw is None else query.compiled(self.dialect).row(raw)
+
+    async def execute(self, query: Query, **params: Any) -> None:
+        await self._run(query, params)
+
+    async def close(self) -> None:
+        if self._pool is not None:
+            self._pool.close()
+            self._pool = None
+
+
+class SqliteReads(Reads):
+    """sqlite3 has no asynchronous interface: statements run in a small pool of threads of our own,
+    each with its own connection (a connection belongs to its thread), awaited from the event loop.
+    Connections are in autocommit (no implicit BEGIN), so a read takes no lock: in WAL mode each
+    statement reads its own snapshot, whoever is writing."""
+
+    def __init__(self, database_url: str, size: int) -> None:
+        from concurrent.futures import ThreadPoolExecutor
+        from threading import local
+
+        from sqlalchemy.dialects.sqlite.pysqlite import dialect
+
+        self._path = make_url(database_url).database or ":memory:"
+        self._threads = ThreadPoolExecutor(size, thread_name_prefix="sqlite-reads")
+        self._local = local()
+        self.dialect = dialect()
+
+    def _connection(self) -> sqlite3.Connection:
+        connection = getattr(self._local, "connection", None)
+        if connection is None:
+            connection = sqlite3.connect(self._path, timeout=15, isolation_level=None, check_same_thread=True)
+            connection.execute("PRAGMA busy_timeout=15000")
+            self._local.connection = connection
+        return connection
+
+    def _fetch(self, sql: str, args: list[Any]) -> tuple[Any, ...] | None:
+        return self._connection().execute(sql, args).fetchone()
+
+    async def _run(self, query: Query, params: Mapping[str, Any]) -> Sequence[Any] | None:
+        compiled = query.compiled(self.dialect)
+        args = compiled.arguments(params)
+        try:
+            return await asyncio.get_running_loop().run_in_executor(self._threads, self._fetch, compiled.sql, args)
+        except sqlite3.OperationalError as exc:
+            raise OperationalError(compiled.sql, args, exc) from exc
+
+    async def first(self, query: Query, **params: Any) -> tuple[Any, ...] | None:
+        raw = await self._run(query, params)
+        return None if raw is None else query.compiled(self.dialect).row(raw)
+
+    async def execute(self, query: Query, **params: Any) -> None:
+        await self._run(query, params)
+
+
+class SessionReads(Reads):
+    """The same statements through a session of the given factory, in a worker thread (tests)."""
+
+    def __init__(self, session_factory: sessionmaker[Session]) -> None:
+        self._factory = session_factory
+
+    def _first(self, query: Query, params: Mapping[str, Any]) -> tuple[Any, ...] | None:
+        with self._factory() as session:
+            row = session.execute(query.statement, dict(params)).first()
+            return None if row is None else tuple(row)
+
+    def _execute(self, query: Query, params: Mapping[str, Any]) -> None:
+        with self._factory() as session:
+            session.execute(query.statement, dict(params))
+            session.commit()
+
+    async def first(self, query: Query, **params: Any) -> tuple[Any, ...] | None:
+        return await anyio.to_thread.run_sync(self._first, query, params)
+
+    async def execute(self, query: Query, **params: Any) -> None:
+        await anyio.to_thread.run_sync(self._execute, query, params)
+
+
+def make_reads(database_url: str, size: int) -> Reads:
+    backend = make_url(database_url).get_backend_name()
+    if backend == "sqlite":
+        return SqliteReads(database_url, size)
+    if backend == "postgresql":
+        return PostgresReads(database_url, size)
+    raise ValueError(f"unsupported database {backend!r}")
