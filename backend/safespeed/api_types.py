@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Generic, TypeVar
 
-from pydantic import BaseModel, ConfigDict, Field, Strict, field_validator
+from fastapi import Request
+from fastapi.exceptions import RequestValidationError
+from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator
 from pydantic_core import PydanticCustomError
 
 # Strict: "20" is not a number here (a safety record must not guess); NaN and ±Infinity are refused.
@@ -33,6 +35,29 @@ class Page(BaseModel, Generic[T]):
     total: int
     limit: int
     offset: int
+
+
+def query_model(model: type[BaseModel]):
+    """A dependency reading a route's optional query parameters into `model` in one validation, and
+    the OpenAPI parameters that document them. For routes polled without a query string (the chart):
+    FastAPI's per-parameter handling costs about 25 µs a declared parameter on every request, present
+    or not; here an empty query string costs nothing. Errors are FastAPI's own (422, loc "query")."""
+    async def read(request: Request) -> BaseModel | None:
+        if not request.scope["query_string"]:
+            return None
+        try:
+            return model.model_validate(dict(request.query_params))
+        except ValidationError as exc:
+            raise RequestValidationError(
+                [{**error, "loc": ("query", *error["loc"])} for error in exc.errors(include_url=False)]) from None
+
+    schema = model.model_json_schema()
+    parameters = [
+        {"name": name, "in": "query", "required": False, "schema": {k: v for k, v in field.items() if k != "description"},
+         **({"description": field["description"]} if "description" in field else {})}
+        for name, field in schema["properties"].items()
+    ]
+    return read, {"parameters": parameters}
 
 
 class PageParams(BaseModel):

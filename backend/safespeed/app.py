@@ -27,9 +27,10 @@ from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_ha
 from .settings import Settings, get_settings
 
 API_PREFIX = "/api/v1"
+# Routes are matched in this order; the vessels router (with the polled chart route first) leads.
 ROUTER_MODULES: tuple[str, ...] = (
-    "safespeed.accounts.routes",
     "safespeed.vessels.routes",
+    "safespeed.accounts.routes",
     "safespeed.approvals.routes",
     "safespeed.reports.routes",
     "safespeed.voyages.routes",

@@ -7,6 +7,7 @@ import datetime as dt
 import logging
 import uuid
 from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from pathlib import Path
 
 import anyio.to_thread
@@ -119,6 +120,25 @@ def make_session_factory(engine: Engine) -> sessionmaker[Session]:
     return sessionmaker(bind=engine, expire_on_commit=False)
 
 
+@asynccontextmanager
+async def request_session(request: Request) -> AsyncIterator[Session]:
+    """A session for part of a request, closed as get_db closes its own (for routes that need one only
+    on some paths)."""
+    session = request.app.state.session_factory()
+    try:
+        yield session
+    finally:
+        await _close(session)
+
+
+async def _close(session: Session) -> None:
+    if not session.in_transaction():
+        close_session(session)
+    else:
+        with anyio.CancelScope(shield=True):
+            await anyio.to_thread.run_sync(close_session, session, limiter=anyio.CapacityLimiter(1))
+
+
 async def get_db(request: Request) -> AsyncIterator[Session]:
     """FastAPI dependency: one session per request, closed (rolled back if uncommitted) at the end.
     async, so that making the session (no I/O: it connects on first use) costs no thread-pool hop.
@@ -131,11 +151,7 @@ async def get_db(request: Request) -> AsyncIterator[Session]:
     try:
         yield session
     finally:
-        if not session.in_transaction():
-            close_session(session)
-        else:
-            with anyio.CancelScope(shield=True):
-                await anyio.to_thread.run_sync(close_session, session, limiter=anyio.CapacityLimiter(1))
+        await _close(session)
 
 
 def alembic_config(settings: Settings, connection=None):

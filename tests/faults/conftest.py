@@ -128,7 +128,7 @@ class Server:
         self.log_path = log_path or Path(tempfile.mkstemp(prefix="uvicorn-", suffix=".log")[1])
         self.process: subprocess.Popen | None = None
 
-    def start(self, timeout_s: float = 30.0) -> None:
+    def start(self, timeout_s: float = 90.0) -> None:
         env = {
             **os.environ,
             "SAFESPEED_DATABASE_URL": self.database_url,

@@ -59,16 +59,11 @@ async def _principal(reads: Reads, settings: Settings, authorization: str | None
     return principal
 
 
-async def get_reads(request: Request) -> Reads:
-    return request.app.state.reads
-
-
-AppReads = Annotated[Reads, Depends(get_reads)]
-
-
-async def current_principal(request: Request, settings: AppSettings) -> Principal:
-    """On the event loop: one read through the async driver (safespeed/reads.py), no thread hop and no
-    ORM session. The first of a repeated header counts (Starlette's reading, which every layer uses)."""
+async def current_principal(request: Request) -> Principal:
+    """On the event loop: one read (safespeed/reads.py), no ORM session, and no sub-dependencies (each
+    costs FastAPI's dependency machinery on every request). The first of a repeated header counts
+    (Starlette's reading, which every layer uses)."""
+    settings = request.app.state.settings
     headers = request.headers
     return await _principal(
         request.app.state.reads, settings, headers.get("Authorization"), request.cookies.get(settings.session_cookie_name),

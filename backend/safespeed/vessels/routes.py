@@ -4,16 +4,18 @@ import uuid
 from typing import Annotated, Literal
 
 import anyio.to_thread
-from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
+from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 
 from ..method.chart import DEFAULT_BANDS_M
-from ..accounts.deps import AppReads, CurrentPrincipal, DbSession, VesselEditor
-from ..api_types import Page, PageParams
+from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
+from ..api_types import Page, PageParams, query_model
+from ..db import request_session
 from ..problems import invalid
 from . import charts, engine, service
 from .deps import VisibleVessel
 from .schemas import (
     MAX_BANDS,
+    ChartQuery,
     EstimateAccelerationRequest,
     EstimateChartRequest,
     EstimateLimitSpeedRequest,
@@ -26,6 +28,90 @@ from .schemas import (
 
 router = APIRouter(tags=["vessels"])
 estimate_router = APIRouter(prefix="/estimate", tags=["estimate"])
+
+
+# The chart route comes first: routes are matched in order, and this is the one that is polled.
+def _bands(text: str | None) -> list[float] | None:
+    if text is None:
+        return None
+    try:
+        bands = [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise invalid("bands", "bands must be comma-separated wave heights in metres", "e.g. 0.5,1,1.5,2") from None
+    if not bands or any(not (0 < b <= 20) for b in bands):
+        raise invalid("bands", "each band must be a wave height in metres", "> 0 and <= 20")
+    if len(bands) > MAX_BANDS:  # as options.bands_m of a body
+        raise invalid("bands", f"{len(bands)} bands given", f"at most {MAX_BANDS} bands")
+    return bands
+
+
+def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Response:
+    """The digest names the chart's bytes for good, so a client may keep them (private: behind
+    authentication) and ask again with If-None-Match (no-cache: tenancy and revocation are checked
+    on every request) for a 304."""
+    digest, body = answer
+    headers = {"ETag": f'"{digest}"', "Cache-Control": charts.CACHE_CONTROL}
+    if charts.not_modified(headers["ETag"], if_none_match):
+        return Response(status_code=304, headers=headers)
+    return Response(body, media_type="application/json", headers=headers)
+
+
+_chart_query, _CHART_QUERY_DOC = query_model(ChartQuery)
+_CHART_QUERY_DOC["parameters"].append({"name": "If-None-Match", "in": "header", "required": False, "schema": {"type": "string"},
+                                       "description": "the ETag of a copy the client holds: 304 if it is still the chart"})
+
+
+@router.get("/vessels/{vessel_id}/chart", responses={200: {"content": {"application/json": {}}}}, openapi_extra=_CHART_QUERY_DOC)
+async def get_chart(
+    vessel_id: uuid.UUID,
+    principal: CurrentPrincipal,
+    request: Request,
+    query: Annotated[ChartQuery | None, Depends(_chart_query)],
+) -> Response:
+    """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
+    options and warnings. Without options, a submitted revision shows its submitted chart. A chart
+    for options is computed, not stored. A warm chart costs one read on the event loop (which
+    revision, its open submission's chart) and no engine run; otherwise the rest of the read runs
+    in a worker thread with a session of its own, and a cold chart's engine run in the bounded
+    compute pool. Parameters and headers are read by hand (If-None-Match, the query model): this is
+    the endpoint safety-management systems poll."""
+    query = query or ChartQuery()
+    given = {
+        "mode": query.mode,
+        "criterion": None if query.criterion is None and query.threshold_g is None and query.route_length_km is None
+        else {"kind": query.criterion or "downward", "threshold_g": query.threshold_g, "route_length_km": query.route_length_km},
+        "bands_m": _bands(query.bands),
+        "min_speed_kn": query.min_speed,
+        "mitigation": query.mitigation,
+        "seat_impact": query.seat_impact,
+    }
+    options = {k: v for k, v in given.items() if v is not None} or None
+    if_none_match = request.headers.get("If-None-Match")
+    found = await charts.lookup_async(request.app.state.reads, principal, vessel_id, query.revision)
+    answer = charts.cached_answer(found) if options is None and query.route is None else None
+    if answer is not None:
+        return _chart_response(answer, if_none_match)
+    async with request_session(request) as db:
+
+        def read() -> charts.Plan:
+            nonlocal options
+            if query.route is not None:
+                from ..voyages.service import chart_options_for, route_of
+
+                vessel = service.vessel_for_principal(db, principal, vessel_id)
+                options = chart_options_for(route_of(db, vessel, query.route), options,
+                                            (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
+            plan = charts.plan_chart(db, found, options)
+            db.rollback()  # the read is over: no transaction is held while the engine runs
+            return plan
+
+        plan = await anyio.to_thread.run_sync(read)
+        answer = plan.answer
+        if answer is None:
+            assert plan.inputs is not None and plan.options is not None
+            chart = await charts.computed(charts.make_chart, plan.inputs, plan.options)
+            answer = await anyio.to_thread.run_sync(charts.finish_chart, db, plan, chart)
+    return _chart_response(answer, if_none_match)
 
 
 def _vessel_response(db, vessel, response: Response) -> VesselOut:
@@ -92,89 +178,6 @@ def get_revision(vessel: VisibleVessel, principal: CurrentPrincipal, number: Ann
     revision = service.revision_of(db, vessel, number, principal)
     body = engine.canonical_json(RevisionOut.model_validate(service.revision_snapshot(revision)).model_dump(mode="json"))
     return Response(body, media_type="application/json")
-
-
-def _bands(text: str | None) -> list[float] | None:
-    if text is None:
-        return None
-    try:
-        bands = [float(part) for part in text.split(",") if part.strip()]
-    except ValueError:
-        raise invalid("bands", "bands must be comma-separated wave heights in metres", "e.g. 0.5,1,1.5,2") from None
-    if not bands or any(not (0 < b <= 20) for b in bands):
-        raise invalid("bands", "each band must be a wave height in metres", "> 0 and <= 20")
-    if len(bands) > MAX_BANDS:  # as options.bands_m of a body
-        raise invalid("bands", f"{len(bands)} bands given", f"at most {MAX_BANDS} bands")
-    return bands
-
-
-def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Response:
-    """The digest names the chart's bytes for good, so a client may keep them (private: behind
-    authentication) and ask again with If-None-Match (no-cache: tenancy and revocation are checked
-    on every request) for a 304."""
-    digest, body = answer
-    headers = {"ETag": f'"{digest}"', "Cache-Control": charts.CACHE_CONTROL}
-    if charts.not_modified(headers["ETag"], if_none_match):
-        return Response(status_code=304, headers=headers)
-    return Response(body, media_type="application/json", headers=headers)
-
-
-@router.get("/vessels/{vessel_id}/chart", responses={200: {"content": {"application/json": {}}}})
-async def get_chart(
-    vessel_id: uuid.UUID,
-    principal: CurrentPrincipal,
-    reads: AppReads,
-    db: DbSession,
-    if_none_match: Annotated[str | None, Header()] = None,
-    revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
-    mode: Literal["exact", "jci2014"] | None = None,
-    criterion: Literal["downward", "upward", "hsc"] | None = None,
-    threshold_g: Annotated[float | None, Query(gt=0, le=20, allow_inf_nan=False)] = None,
-    route_length_km: Annotated[float | None, Query(gt=0, le=2000, allow_inf_nan=False)] = None,
-    bands: Annotated[str | None, Query(max_length=200, description="comma-separated band upper edges [m]")] = None,
-    min_speed: Annotated[float | None, Query(ge=0, le=100, allow_inf_nan=False)] = None,
-    mitigation: bool | None = None,
-    seat_impact: bool | None = None,
-    route: Annotated[uuid.UUID | None, Query(description="a route of this vessel: voyage exposure over its encounters")] = None,
-) -> Response:
-    """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
-    options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-    for options is computed, not stored. A warm chart costs one read on the event loop (which
-    revision, its open submission's chart) and no engine run; otherwise the rest of the read runs
-    in a worker thread and a cold chart's engine run in the bounded compute pool."""
-    given = {
-        "mode": mode,
-        "criterion": None if criterion is None and threshold_g is None and route_length_km is None
-        else {"kind": criterion or "downward", "threshold_g": threshold_g, "route_length_km": route_length_km},
-        "bands_m": _bands(bands),
-        "min_speed_kn": min_speed,
-        "mitigation": mitigation,
-        "seat_impact": seat_impact,
-    }
-    options = {k: v for k, v in given.items() if v is not None} or None
-    found = await charts.lookup_async(reads, principal, vessel_id, revision)
-    answer = charts.cached_answer(found) if options is None and route is None else None
-    if answer is not None:
-        return _chart_response(answer, if_none_match)
-
-    def read() -> charts.Plan:
-        nonlocal options
-        if route is not None:
-            from ..voyages.service import chart_options_for, route_of
-
-            vessel = service.vessel_for_principal(db, principal, vessel_id)
-            options = chart_options_for(route_of(db, vessel, route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
-        plan = charts.plan_chart(db, found, options)
-        db.rollback()  # the read is over: no transaction is held while the engine runs
-        return plan
-
-    plan = await anyio.to_thread.run_sync(read)
-    answer = plan.answer
-    if answer is None:
-        assert plan.inputs is not None and plan.options is not None
-        chart = await charts.computed(charts.make_chart, plan.inputs, plan.options)
-        answer = await anyio.to_thread.run_sync(charts.finish_chart, db, plan, chart)
-    return _chart_response(answer, if_none_match)
 
 
 @estimate_router.post("/chart", responses={200: {"content": {"application/json": {}}}})

@@ -24,6 +24,21 @@ WaveHeightM = Annotated[FiniteFloat, Field(gt=0, le=20)]
 PeriodS = Annotated[FiniteFloat, Field(gt=0, le=60)]
 Label = Annotated[str, Field(max_length=40)]
 MAX_SEAT_ROWS = 100
+
+
+class ChartQuery(BaseModel):
+    """The optional query of GET /vessels/{id}/chart (query strings are text: numbers and booleans are parsed)."""
+
+    revision: Annotated[int | None, Field(ge=1, le=1_000_000)] = None
+    mode: Literal["exact", "jci2014"] | None = None
+    criterion: Literal["downward", "upward", "hsc"] | None = None
+    threshold_g: Annotated[float | None, Field(gt=0, le=20, allow_inf_nan=False)] = None
+    route_length_km: Annotated[float | None, Field(gt=0, le=2000, allow_inf_nan=False)] = None
+    bands: Annotated[str | None, Field(max_length=200, description="comma-separated band upper edges [m]")] = None
+    min_speed: Annotated[float | None, Field(ge=0, le=100, allow_inf_nan=False)] = None
+    mitigation: bool | None = None
+    seat_impact: bool | None = None
+    route: Annotated[uuid.UUID | None, Field(description="a route of this vessel: voyage exposure over its encounters")] = None
 MAX_BANDS = 12
 
 
