@@ -27,7 +27,6 @@ from .schemas import (
 )
 
 router = APIRouter(tags=["vessels"])
-estimate_router = APIRouter(prefix="/estimate", tags=["estimate"])
 
 
 # The chart route comes first: routes are matched in order, and this is the one that is polled.
@@ -114,6 +113,17 @@ async def get_chart(
     return _chart_response(answer, if_none_match)
 
 
+@router.post("/estimate/chart", tags=["estimate"], responses={200: {"content": {"application/json": {}}}})
+async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
+    """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
+    async: a cache hit is answered on the event loop; an engine run goes to the compute pool."""
+    inputs = charts.estimate_inputs(body)
+    cached = charts.CACHE.get(charts.estimate_key(*inputs))
+    if cached is None:
+        cached = await charts.computed(charts.estimate_body, *inputs)
+    return Response(cached, media_type="application/json")
+
+
 def _vessel_response(db, vessel, response: Response) -> VesselOut:
     response.headers["ETag"] = service.etag(vessel)
     return VesselOut.model_validate(service.vessel_view(db, vessel))
@@ -180,23 +190,12 @@ def get_revision(vessel: VisibleVessel, principal: CurrentPrincipal, number: Ann
     return Response(body, media_type="application/json")
 
 
-@estimate_router.post("/chart", responses={200: {"content": {"application/json": {}}}})
-async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
-    """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
-    async: a cache hit is answered on the event loop; an engine run goes to the compute pool."""
-    inputs = charts.estimate_inputs(body)
-    cached = charts.CACHE.get(charts.estimate_key(*inputs))
-    if cached is None:
-        cached = await charts.computed(charts.estimate_body, *inputs)
-    return Response(cached, media_type="application/json")
-
-
-@estimate_router.post("/acceleration")
+@router.post("/estimate/acceleration", tags=["estimate"])
 def estimate_acceleration(body: EstimateAccelerationRequest, principal: CurrentPrincipal) -> dict:
     return engine.acceleration(body.model_dump())
 
 
-@estimate_router.post("/limit-speed")
+@router.post("/estimate/limit-speed", tags=["estimate"])
 def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrincipal) -> dict:
     """Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
     default chart of the same inputs (suspend above its top band), with status and flags."""
@@ -204,5 +203,3 @@ def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrin
 
     return briefing_limit_speed(body.model_dump())
 
-
-router.include_router(estimate_router)

@@ -98,7 +98,7 @@ class CriterionIn(RequestModel):
 
 class ChartOptions(RequestModel):
     mode: Literal["exact", "jci2014"] = "exact"
-    criterion: CriterionIn = CriterionIn()
+    criterion: CriterionIn = Field(default_factory=CriterionIn)  # a factory: a model default is deep-copied per request
     bands_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=MAX_BANDS)] = [0.5, 1.0, 1.5, 2.0]
     min_speed_kn: MinSpeedKn | None = None
     """None: the vessel's minimum speed."""
@@ -111,7 +111,7 @@ class ChartOptions(RequestModel):
 class EstimateChartRequest(RequestModel):
     particulars: Particulars
     seat_rows: Annotated[list[SeatRowIn], Field(min_length=1, max_length=MAX_SEAT_ROWS)]
-    options: ChartOptions = ChartOptions()
+    options: ChartOptions = Field(default_factory=ChartOptions)
 
 
 class HullParticulars(RequestModel):
@@ -140,7 +140,7 @@ class EstimateLimitSpeedRequest(RequestModel):
     hs_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=50)]
     t1_s: PeriodS | None = None
     mode: Literal["exact", "jci2014"] = "exact"
-    criterion: CriterionIn = CriterionIn()
+    criterion: CriterionIn = Field(default_factory=CriterionIn)  # a factory: a model default is deep-copied per request
     mitigation: StrictBool = True
 
 
