@@ -215,6 +215,10 @@ class SqliteReads(Reads):
     def _fetch(self, sql: str, args: list[Any]) -> tuple[Any, ...] | None:
         return self._connection().execute(sql, args).fetchone()
 
+    async def close(self) -> None:
+        # The threads end, and with them their connections (closed when collected).
+        self._threads.shutdown(wait=False)
+
     async def _run(self, query: Query, params: Mapping[str, Any]) -> Sequence[Any] | None:
         compiled = query.compiled(self.dialect)
         args = compiled.arguments(params)

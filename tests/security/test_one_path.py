@@ -2,8 +2,9 @@
 answers exactly as a browser session gets it: the same bytes and headers, 304s, tenancy, revocation
 at once, and a lost database connection replaced by itself.
 
-Three set-ups: the application's sessions on SQLite and on PostgreSQL (the tests' rolled-back
-transaction), and PostgreSQL as deployed (its own engine, a private database, committed for real)."""
+Four set-ups: the application's sessions on SQLite and on PostgreSQL (the tests' rolled-back
+transaction), and PostgreSQL and SQLite as deployed (their own engine and request-path reads —
+asyncpg, the sqlite3 thread pool — on a private database, committed for real)."""
 
 from __future__ import annotations
 
@@ -31,12 +32,20 @@ def deployed_postgres_url() -> Iterator[str]:
         yield url
 
 
-@pytest.fixture
-def deployed_factory(deployed_postgres_url) -> Iterator[Factory]:
-    """The application as `safespeed serve` makes it: its own engine."""
+@pytest.fixture(scope="module")
+def deployed_sqlite_url(tmp_path_factory) -> str:
+    from safespeed.db import migrate
+
+    url = f"sqlite:///{tmp_path_factory.mktemp('deployed') / 'safespeed.db'}"
+    migrate(service_settings(url))
+    return url
+
+
+def _deployed(url: str) -> Iterator[Factory]:
+    """The application as `safespeed serve` makes it: its own engine and request-path reads."""
     from safespeed.app import create_app
 
-    app = create_app(service_settings(deployed_postgres_url))
+    app = create_app(service_settings(url))
     db = app.state.session_factory()
     made = Factory(app, db)
     yield made
@@ -45,16 +54,30 @@ def deployed_factory(deployed_postgres_url) -> Iterator[Factory]:
     app.state.engine.dispose()
 
 
-@pytest.fixture(params=["sqlite", "postgres", "deployed"])
+@pytest.fixture
+def deployed_factory(deployed_postgres_url) -> Iterator[Factory]:
+    yield from _deployed(deployed_postgres_url)
+
+
+@pytest.fixture
+def deployed_sqlite_factory(deployed_sqlite_url) -> Iterator[Factory]:
+    yield from _deployed(deployed_sqlite_url)
+
+
+@pytest.fixture(params=["sqlite", "postgres", "deployed", "deployed-sqlite"])
 def database(request):
-    """conftest's backends, and one more: PostgreSQL as deployed."""
-    return request.getfixturevalue("postgres_database" if request.param == "deployed" else f"{request.param}_database")
+    """conftest's backends, and two more: PostgreSQL and SQLite as deployed."""
+    backend = {"deployed": "postgres", "deployed-sqlite": "sqlite"}.get(request.param, request.param)
+    return request.getfixturevalue(f"{backend}_database")
 
 
 @pytest.fixture
 def lane(request, database) -> Factory:
-    if request.node.callspec.params["database"] == "deployed":
+    name = request.node.callspec.params["database"]
+    if name == "deployed":
         return request.getfixturevalue("deployed_factory")
+    if name == "deployed-sqlite":
+        return request.getfixturevalue("deployed_sqlite_factory")
     return request.getfixturevalue("factory")
 
 
