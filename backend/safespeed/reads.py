@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import asyncio
 import sqlite3
+from concurrent.futures import ThreadPoolExecutor
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -194,13 +195,13 @@ class SqliteReads(Reads):
     statement reads its own snapshot, whoever is writing."""
 
     def __init__(self, database_url: str, size: int) -> None:
-        from concurrent.futures import ThreadPoolExecutor
         from threading import local
 
         from sqlalchemy.dialects.sqlite.pysqlite import dialect
 
         self._path = make_url(database_url).database or ":memory:"
-        self._threads = ThreadPoolExecutor(size, thread_name_prefix="sqlite-reads")
+        self._size = size
+        self._threads: ThreadPoolExecutor | None = None
         self._local = local()
         self.dialect = dialect()
 
@@ -216,13 +217,18 @@ class SqliteReads(Reads):
         return self._connection().execute(sql, args).fetchone()
 
     async def close(self) -> None:
-        # The threads end, and with them their connections (closed when collected).
-        self._threads.shutdown(wait=False)
+        # The threads end, and with them their connections (closed when collected); a later read
+        # (an app served again) starts new ones.
+        threads, self._threads = self._threads, None
+        if threads is not None:
+            threads.shutdown(wait=False)
 
     async def _run(self, query: Query, params: Mapping[str, Any]) -> Sequence[Any] | None:
         compiled = query.compiled(self.dialect)
         args = compiled.arguments(params)
         try:
+            if self._threads is None:
+                self._threads = ThreadPoolExecutor(self._size, thread_name_prefix="sqlite-reads")
             return await asyncio.get_running_loop().run_in_executor(self._threads, self._fetch, compiled.sql, args)
         except sqlite3.OperationalError as exc:
             raise OperationalError(compiled.sql, args, exc) from exc
