@@ -28,6 +28,26 @@ class RequestModel(BaseModel):
         return value
 
 
+class ResponseModel(BaseModel):
+    """An engine output as the API answers it. Unknown fields are an error, so that the OpenAPI
+    document (additionalProperties: false) cannot fall behind what the engine writes: a field added or
+    renamed without its schema fails the response-model tests and the schemathesis run."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+Flags = Annotated[list[str], Field(description="envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation")]
+
+
+class WarningOut(ResponseModel):
+    """An envelope flag in words, with the input it is about."""
+
+    field: str
+    code: str
+    message: str
+    message_ja: str
+
+
 class Page(BaseModel, Generic[T]):
     items: list[T]
     total: int

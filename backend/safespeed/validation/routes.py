@@ -6,6 +6,7 @@ from typing import Any
 from fastapi import APIRouter
 
 from .compare import validation_report
+from .schemas import ValidationReportOut
 
 router = APIRouter(tags=["validation"])
 
@@ -15,7 +16,7 @@ def _report() -> dict[str, Any]:
     return validation_report()
 
 
-@router.get("/validation")
+@router.get("/validation", response_model=ValidationReportOut)
 def validation() -> dict[str, Any]:
     """Public: every published number against what this engine computes, with the errata. No login:
     it holds no operator's data, and anyone relying on a chart should be able to check the engine."""

@@ -14,9 +14,13 @@ from . import charts, engine, service
 from .deps import VisibleVessel
 from .schemas import (
     MAX_BANDS,
+    AccelerationOut,
+    ChartOut,
     EstimateAccelerationRequest,
     EstimateChartRequest,
+    EstimateChartOut,
     EstimateLimitSpeedRequest,
+    LimitSpeedOut,
     RevisionOut,
     RevisionSummary,
     VesselCreate,
@@ -119,7 +123,9 @@ def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Res
     return Response(body, media_type="application/json", headers=headers)
 
 
-@router.get("/vessels/{vessel_id}/chart", responses={200: {"content": {"application/json": {}}}})
+# The chart bodies are cached canonical bytes: ChartOut and EstimateChartOut document them (tests hold real
+# bodies to the models strictly); they are never validated or serialised again per request.
+@router.get("/vessels/{vessel_id}/chart", responses={200: {"model": ChartOut}, 304: {"description": "If-None-Match names this chart"}})
 async def get_chart(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
@@ -171,7 +177,7 @@ async def get_chart(
     return _chart_response(answer, if_none_match)
 
 
-@estimate_router.post("/chart", responses={200: {"content": {"application/json": {}}}})
+@estimate_router.post("/chart", responses={200: {"model": EstimateChartOut}})
 async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
     """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
     async: a cache hit is answered on the event loop; an engine run goes to the compute pool."""
@@ -182,12 +188,12 @@ async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal
     return Response(cached, media_type="application/json")
 
 
-@estimate_router.post("/acceleration")
+@estimate_router.post("/acceleration", response_model=AccelerationOut)
 def estimate_acceleration(body: EstimateAccelerationRequest, principal: CurrentPrincipal) -> dict:
     return engine.acceleration(body.model_dump())
 
 
-@estimate_router.post("/limit-speed")
+@estimate_router.post("/limit-speed", response_model=LimitSpeedOut)
 def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrincipal) -> dict:
     """Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
     default chart of the same inputs (suspend above its top band), with status and flags."""

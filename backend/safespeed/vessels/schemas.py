@@ -9,7 +9,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, Field, StrictBool
 
-from ..api_types import FiniteFloat, RequestModel, WholeNumber
+from ..api_types import FiniteFloat, Flags, RequestModel, ResponseModel, WarningOut, WholeNumber
 from ..method.domain import DEADRISE_DOMAIN_DEG
 
 LppM = Annotated[FiniteFloat, Field(gt=0, le=500)]
@@ -194,3 +194,230 @@ class RevisionSummary(BaseModel):
     particulars: ParticularsOut | None = None
     """With ?include=inputs only (the app's revision history shows what changed in one request)."""
     seat_rows: list[SeatRowOut] | None = None
+
+
+# --- engine outputs (the chart, the estimates): the engine's own field names, units in the names -------
+
+CellStatus = Literal["service", "limit", "below_min"]
+Mode = Literal["exact", "jci2014"]
+CriterionKind = Literal["downward", "upward", "hsc"]
+OverTopBandAdvice = Literal["suspend", "min_speed"]
+
+
+class CriterionOut(ResponseModel):
+    kind: CriterionKind
+    threshold_g: float
+    statistic: Literal["max_1000", "voyage_max"]
+    """max_1000: the 1/1000 highest; voyage_max: the expected maximum over the waves met on route_length_km."""
+    route_length_km: float | None
+    station: Literal["seat", "lcg"]
+    lcg_ss: float | None
+
+
+class HullOut(ResponseModel):
+    lpp_m: float
+    beam_m: float
+    deadrise_deg: float
+    lpp_over_b: float
+
+
+class OverTopBandOut(ResponseModel):
+    """Above the chart's top band: no speed is given (advice suspend) or the minimum speed."""
+
+    above_m: float
+    status: Literal["below_min"]
+    color: Literal["yellow"]
+    advice: OverTopBandAdvice
+
+
+class CellImpactOut(ResponseModel):
+    """A passenger in this row at the service speed in this band (a regular-wave estimate)."""
+
+    accel_g: float
+    lift_off: bool
+    impact_velocity_mps: float | None
+    """None without lift-off, and beyond the model's range (flag impact_model_range)."""
+    max_separation_m: float | None
+    risk: Literal["danger", "caution", "none"]
+    flags: Flags
+
+
+class ChartCellOut(ResponseModel):
+    band_m: float
+    worst_hs_m: float | None
+    """The wave height in the band at which the limit is reached (exact mode)."""
+    status: CellStatus
+    speed_kn: float | None
+    """The printed limit speed (0.1 kn); None for service."""
+    speed_exact_kn: float | None
+    color: Literal["green", "orange", "yellow"]
+    flags: Flags
+    impact: CellImpactOut | None
+    """None when the chart was built without seat impact."""
+    encounters: float | None
+    """With a route: the waves met on it at the cell's speed."""
+
+
+class ChartRowOut(ResponseModel):
+    label: str
+    ss: float
+    cells: list[ChartCellOut]
+
+
+class LimitWaveOut(ResponseModel):
+    """The second table: per speed (rows) and station (columns) the limit H1/3."""
+
+    speeds_kn: list[float]
+    ss: list[float]
+    limit_hs_m: list[list[float | None]]
+    """None where no limit up to the search maximum."""
+    flags: list[list[Flags]]
+
+
+class ResolvedCriterionOut(ResponseModel):
+    kind: CriterionKind
+    threshold_g: float | None
+    """None: the criterion's own threshold."""
+    route_length_km: float | None = None
+    """Present with a route criterion only."""
+
+
+class RouteRefOut(ResponseModel):
+    id: uuid.UUID
+    name: str
+
+
+class ResolvedOptionsOut(ResponseModel):
+    """The options the chart was computed with, every default filled in (they are digested)."""
+
+    mode: Mode
+    criterion: ResolvedCriterionOut
+    bands_m: list[float]
+    min_speed_kn: float
+    mitigation: bool
+    over_top_band: OverTopBandAdvice
+    seat_impact: bool
+    band_t1_s: list[float] | None = None
+    """Present with a route that gives a mean period per band."""
+    route: RouteRefOut | None = None
+    """Present for a chart of a route's exposure."""
+
+
+class EngineChartOut(ResponseModel):
+    """The engine's chart, as `safespeed chart --json` prints it."""
+
+    engine_version: str
+    mode: Mode
+    band_rule: Literal["band_worst", "upper_edge"]
+    criterion: CriterionOut
+    mitigation: bool
+    hull: HullOut
+    service_speed_kn: float
+    min_speed_kn: float
+    bands_m: list[float]
+    over_top_band: OverTopBandOut
+    rows: list[ChartRowOut]
+    limit_wave: LimitWaveOut
+    flags: Flags
+    options: ResolvedOptionsOut
+    warnings: list[WarningOut]
+
+
+class ChartVesselOut(ResponseModel):
+    id: uuid.UUID
+    name: str
+    registration_number: str | None
+    revision: int
+
+
+class ChartParticularsOut(ResponseModel):
+    lpp_m: float
+    beam_m: float
+    deadrise_deg: float
+    service_speed_kn: float
+    min_speed_kn: float
+    lcg_ss: float | None
+
+
+class ChartPositionOut(ResponseModel):
+    ref: Literal["ss", "from_fp_m", "from_ap_m"]
+    value: float
+
+
+class ChartSeatRowOut(ResponseModel):
+    label: str
+    seats: int
+    position: ChartPositionOut
+    ss: float
+
+
+class ChartInputsOut(ResponseModel):
+    vessel: ChartVesselOut
+    particulars: ChartParticularsOut
+    seat_rows: list[ChartSeatRowOut]
+
+
+class ChartOut(EngineChartOut):
+    """GET /vessels/{id}/chart: the engine's chart of a revision with what it was made of."""
+
+    digest: str
+    """SHA-256 of the canonical JSON of inputs, options and outputs; also the ETag."""
+    inputs: ChartInputsOut
+
+
+class EstimateChartOut(EngineChartOut):
+    """POST /estimate/chart: the engine's chart of the body's particulars and seat rows."""
+
+    seat_rows: list[ChartSeatRowOut]
+
+
+class AccelerationStatsOut(ResponseModel):
+    """Per station, as the request lists them."""
+
+    mean_g: list[float]
+    significant_g: list[float]
+    max_1000_g: list[float]
+
+
+class AccelerationOut(ResponseModel):
+    ss: list[float]
+    speed_kn: float
+    hs_m: float
+    down: AccelerationStatsOut
+    up: AccelerationStatsOut
+    froude: float
+    flags: list[Flags]
+    """Per station."""
+    warnings: list[WarningOut]
+
+
+class BoundingChartRefOut(ResponseModel):
+    """The chart an answer may never exceed, and what identifies it."""
+
+    source: Literal["approved", "default", "computed"]
+    approved: bool
+    approval_number: str | None
+    digest: str | None
+    revision: int | None
+    mode: Mode
+    bands_m: list[float]
+    over_top_band: OverTopBandAdvice
+
+
+class LimitSpeedOut(ResponseModel):
+    """Rows per station, columns per wave height, in the order the request lists them."""
+
+    ss: list[float]
+    hs_m: list[float]
+    service_speed_kn: float
+    min_speed_kn: float
+    mode: Mode
+    criterion: CriterionOut
+    speed_kn: list[list[float | None]]
+    """None: the service speed holds; 0: suspended, no speed is allowed at that sea."""
+    status: list[list[Literal["service", "limit", "below_min", "suspend"]]]
+    computed_speed_kn: list[list[float | None]]
+    cell_flags: list[list[Flags]]
+    bounding_chart: BoundingChartRefOut
+    flags: Flags
+    warnings: list[WarningOut]

@@ -22,7 +22,7 @@ from ..vessels import service as vessel_service
 from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
 from . import service
-from .schemas import RouteIn, RouteOut
+from .schemas import BriefingOut, RouteIn, RouteOut
 
 router = APIRouter(tags=["routes and briefing"])
 
@@ -65,7 +65,8 @@ T1Query = Annotated[float | None, Query(gt=0, le=30, allow_inf_nan=False, descri
 SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, description="crossing speed [kn]")]
 
 
-@router.get("/vessels/{vessel_id}/briefing")
+# The body is the canonical bytes its ETag names (etagged_json): the model documents it, tests hold the bytes to it.
+@router.get("/vessels/{vessel_id}/briefing", responses={200: {"model": BriefingOut}, 304: {"description": "If-None-Match names this answer"}})
 def briefing(
     vessel: OperatedVessel,
     db: DbSession,

@@ -2,14 +2,15 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Annotated
+from typing import Annotated, Literal
 
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
 from pydantic import BaseModel, Field, field_validator
 from pydantic_core import PydanticCustomError
 
-from ..api_types import FiniteFloat, RequestModel
+from ..api_types import FiniteFloat, Flags, RequestModel, ResponseModel, WarningOut
+from ..vessels.schemas import BoundingChartRefOut, CellStatus
 
 
 class BandPeriod(RequestModel):
@@ -85,3 +86,91 @@ class RouteOut(BaseModel):
     timetable: list[str] = []
     timezone: str = "Asia/Tokyo"
     created_at: dt.datetime
+
+
+# --- the briefing (GET /vessels/{id}/briefing, with or without a route) ----------------------------
+
+
+class SeaOut(ResponseModel):
+    hs_m: float
+    t1_s: float
+    tied: bool
+    """True: no period was given, so the tied sea of this H1/3."""
+
+
+class BriefingChartOut(BoundingChartRefOut):
+    band_m: float | None
+    """The band holding today's H1/3; None above the top band."""
+    above_top_band: bool
+
+
+class BriefingChartCellOut(ResponseModel):
+    """The bounding chart's cell of today's band for the row."""
+
+    band_m: float
+    status: CellStatus
+    speed_kn: float | None
+    speed_exact_kn: float | None
+
+
+class BriefingRowOut(ResponseModel):
+    label: str
+    ss: float
+    max_speed_kn: float | None
+    """The highest speed under the criterion within the chart (0.1 kn); None when suspended."""
+    max_speed_exact_kn: float | None
+    computed_speed_kn: float | None
+    """Today's sea alone, before the chart's ceiling; None: not reached up to the service speed."""
+    chart_cell: BriefingChartCellOut | None
+    """None above the chart's top band."""
+    status: Literal["service", "limit", "below_min", "suspend"]
+    close_at_crossing: bool
+    flags: Flags
+
+
+class SpeedOptionOut(ResponseModel):
+    closed_rows: list[str]
+    """Front rows left empty (labels), so that the rest stay under the criterion at speed_kn."""
+    speed_kn: float
+    passage_min: float | None
+    delay_min: float | None
+
+
+class BriefingVesselOut(ResponseModel):
+    id: uuid.UUID
+    name: str
+    registration_number: str | None
+    revision: int
+
+
+class BriefingMessageOut(ResponseModel):
+    verdict: str
+    bounding_chart: list[str]
+
+
+class BriefingMessagesOut(ResponseModel):
+    """The verdict and the bounding chart in the sheet's own words, per language."""
+
+    ja: BriefingMessageOut
+    en: BriefingMessageOut
+
+
+class BriefingOut(ResponseModel):
+    sea: SeaOut
+    crossing_speed_kn: float
+    route_length_km: float | None
+    verdict: Literal["sail", "close_rows", "suspend"]
+    suspend_reason: Literal["above_top_band", "no_open_row"] | None
+    bounding_chart: BriefingChartOut
+    """The first of bounding_charts: the chart that names the briefing."""
+    bounding_charts: list[BriefingChartOut]
+    rows: list[BriefingRowOut]
+    options: list[SpeedOptionOut]
+    flags: Flags
+    vessel: BriefingVesselOut
+    service_speed_kn: float
+    min_speed_kn: float
+    route: RouteOut | None
+    warnings: list[WarningOut]
+    model_note: str
+    messages: BriefingMessagesOut
