@@ -66,25 +66,25 @@ class RouteIn(RequestModel):
         return sorted(value, key=lambda p: p.band_m)
 
 
-class BandPeriodOut(BaseModel):
+class BandPeriodOut(ResponseModel):
     band_m: float
     t1_s: float
 
 
-class WaypointOut(BaseModel):
+class WaypointOut(ResponseModel):
     lat: float
     lon: float
 
 
-class RouteOut(BaseModel):
+class RouteOut(ResponseModel):
     id: uuid.UUID
     vessel_id: uuid.UUID
     name: str
     length_km: float
     band_periods: list[BandPeriodOut]
-    waypoints: list[WaypointOut] = []
-    timetable: list[str] = []
-    timezone: str = "Asia/Tokyo"
+    waypoints: list[WaypointOut]
+    timetable: list[str]
+    timezone: str
     created_at: dt.datetime
 
 
