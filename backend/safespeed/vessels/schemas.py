@@ -7,7 +7,7 @@ import datetime as dt
 import uuid
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, Field, StrictBool
+from pydantic import BaseModel, ConfigDict, Field, StrictBool
 
 from ..api_types import FiniteFloat, Flags, RequestModel, ResponseModel, WarningOut, WholeNumber
 from ..method.domain import DEADRISE_DOMAIN_DEG
@@ -93,7 +93,20 @@ class ChartOptions(RequestModel):
     """Per cell, the lift-off and impact of a passenger at service speed (a regular-wave estimate)."""
 
 
+# A real craft (the validation vessel exship1), as the document's examples: a client's first request,
+# and the schemathesis run's explicit cases, get a real chart back.
+EXAMPLE_PARTICULARS = {"lpp_m": 20.0, "beam_m": 4.0, "deadrise_deg": 12.5, "service_speed_kn": 34.5, "min_speed_kn": 5.0}
+EXAMPLE_SEAT_ROWS = [{"label": "row 1", "seats": 6, "position": {"ref": "ss", "value": 7.6}},
+                     {"label": "row 2", "seats": 6, "position": {"ref": "from_fp_m", "value": 6.0}}]
+
+
 class EstimateChartRequest(RequestModel):
+    model_config = ConfigDict(json_schema_extra={"examples": [
+        {"particulars": EXAMPLE_PARTICULARS, "seat_rows": EXAMPLE_SEAT_ROWS},
+        {"particulars": EXAMPLE_PARTICULARS, "seat_rows": EXAMPLE_SEAT_ROWS,
+         "options": {"mode": "jci2014", "bands_m": [0.5, 1.0, 1.5, 2.0, 2.5], "seat_impact": False}},
+    ]})
+
     particulars: Particulars
     seat_rows: Annotated[list[SeatRowIn], Field(min_length=1, max_length=MAX_SEAT_ROWS)]
     options: ChartOptions = ChartOptions()
@@ -111,6 +124,10 @@ class HullParticulars(RequestModel):
 
 
 class EstimateAccelerationRequest(RequestModel):
+    model_config = ConfigDict(json_schema_extra={"examples": [
+        {"particulars": EXAMPLE_PARTICULARS, "ss": [5.0, 7.6], "speed_kn": 30.0, "hs_m": 1.0},
+    ]})
+
     particulars: HullParticulars
     ss: Station | Annotated[list[Station], Field(min_length=1, max_length=200)]
     speed_kn: Annotated[FiniteFloat, Field(ge=0, le=100)]
@@ -120,6 +137,10 @@ class EstimateAccelerationRequest(RequestModel):
 
 
 class EstimateLimitSpeedRequest(RequestModel):
+    model_config = ConfigDict(json_schema_extra={"examples": [
+        {"particulars": EXAMPLE_PARTICULARS, "ss": [5.6, 7.6], "hs_m": [0.5, 1.0, 1.5, 2.5]},
+    ]})
+
     particulars: Particulars
     ss: Annotated[list[Station], Field(min_length=1, max_length=100)]
     hs_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=50)]
