@@ -5,7 +5,7 @@ PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: install run test bench clean docs constraints
+.PHONY: install run test bench clean docs constraints api-types
 
 # The browser app: npm ci when the lock file changes, a rebuild when its sources do.
 APP := backend/safespeed/static/app/index.html
@@ -44,6 +44,10 @@ bench: install
 
 docs: install
 	$(PY) scripts/make_method_docs.py
+
+# The browser app's API types from the OpenAPI document; commit the result (a stale file fails `make test`).
+api-types: install
+	$(PY) scripts/api_types.py
 
 clean:
 	rm -rf $(VENV) var build *.egg-info frontend/node_modules backend/safespeed/static/app

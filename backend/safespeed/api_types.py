@@ -31,9 +31,10 @@ class RequestModel(BaseModel):
 class ResponseModel(BaseModel):
     """An engine output as the API answers it. Unknown fields are an error, so that the OpenAPI
     document (additionalProperties: false) cannot fall behind what the engine writes: a field added or
-    renamed without its schema fails the response-model tests and the schemathesis run."""
+    renamed without its schema fails the response-model tests and the schemathesis run. A field's
+    docstring is its description in the document."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", use_attribute_docstrings=True)
 
 
 Flags = Annotated[list[str], Field(description="envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation")]

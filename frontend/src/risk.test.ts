@@ -3,8 +3,8 @@ import { setLang } from "./i18n";
 import { flagText, formatEncounters, formatMinutes, impactLines, printedCell, riskLabel } from "./risk";
 import type { CellImpact } from "./types";
 
-const lifted: CellImpact = { accel_g: 1.5570642, lift_off: true, impact_velocity_mps: 3.1855469, max_separation_m: 0.2309328, risk: "danger" };
-const seated: CellImpact = { accel_g: 0.5121344, lift_off: false, impact_velocity_mps: null, max_separation_m: null, risk: "none" };
+const lifted: CellImpact = { accel_g: 1.5570642, lift_off: true, impact_velocity_mps: 3.1855469, max_separation_m: 0.2309328, risk: "danger", flags: [] };
+const seated: CellImpact = { accel_g: 0.5121344, lift_off: false, impact_velocity_mps: null, max_separation_m: null, risk: "none", flags: [] };
 
 // setLang writes <html lang>; the node test environment has no document.
 function switchTo(lang: "ja" | "en") {

@@ -28,7 +28,7 @@ export function impactLines(impact: CellImpact): string[] {
     lines.push(t("impact_separation", { v: fixed(impact.max_separation_m, 2) }));
   }
   lines.push(t("impact_accel", { v: fixed(impact.accel_g, 2) }));
-  return lines.concat((impact.flags ?? []).map(flagText));
+  return lines.concat(impact.flags.map(flagText));
 }
 
 /** The route's encounter count as printed in a cell: whole waves, grouped. */

@@ -9,6 +9,10 @@ from pydantic import BaseModel, Field
 from ..api_types import RequestModel
 
 
+Role = Literal["viewer", "editor", "org_admin", "reviewer", "system_admin"]
+TokenRole = Literal["viewer", "editor"]
+
+
 class LoginRequest(RequestModel):
     email: str = Field(min_length=3, max_length=320)
     password: str = Field(min_length=1, max_length=1000)
@@ -32,14 +36,14 @@ class PasswordChange(RequestModel):
 
 
 class UserPatch(RequestModel):
-    role: Literal["viewer", "editor", "org_admin", "reviewer", "system_admin"] | None = None
+    role: Role | None = None
     active: bool | None = None
 
 
 class MeOut(BaseModel):
     id: uuid.UUID | None
     email: str | None
-    role: str
+    role: Role
     organisation: OrganisationOut
     csrf_token: str | None
     token_id: uuid.UUID | None = None
@@ -52,13 +56,13 @@ class LoginOut(BaseModel):
 
 class TokenCreate(RequestModel):
     name: str = Field(min_length=1, max_length=100)
-    role: Literal["viewer", "editor"] = "viewer"
+    role: TokenRole = "viewer"
 
 
 class TokenOut(BaseModel):
     id: uuid.UUID
     name: str
-    role: str
+    role: TokenRole
     prefix: str
     created_at: dt.datetime
     last_used_at: dt.datetime | None
@@ -72,13 +76,13 @@ class TokenCreated(TokenOut):
 class UserCreate(RequestModel):
     email: Annotated[str, Field(min_length=3, max_length=320, pattern=r"^[^@\s]+@[^@\s]+$")]
     password: Annotated[str, Field(min_length=10, max_length=1000)]
-    role: Literal["viewer", "editor", "org_admin", "reviewer", "system_admin"]
+    role: Role
 
 
 class UserOut(BaseModel):
     id: uuid.UUID
     email: str
-    role: str
+    role: Role
     active: bool
     created_at: dt.datetime
 

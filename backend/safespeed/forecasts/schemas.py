@@ -4,8 +4,15 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, Field
 
-from ..api_types import RequestModel
-from ..voyages.schemas import RouteOut
+from ..api_types import Flags, RequestModel, ResponseModel, WarningOut
+from ..voyages.schemas import (
+    BriefingChartOut,
+    BriefingMessagesOut,
+    BriefingRowOut,
+    BriefingVesselOut,
+    RouteOut,
+    SpeedOptionOut,
+)
 
 ProviderKind = Literal["upload", "gpv_grib2_directory", "open_meteo"]
 
@@ -61,22 +68,32 @@ class DepartureProblem(BaseModel):
     errors: list[dict[str, Any]]
 
 
-class DepartureOut(BaseModel):
-    model_config = {"extra": "allow"}
+class DepartureOut(ResponseModel):
+    """One departure: the briefing for the worst sea met on the passage (GET /vessels/{id}/briefing's
+    answer less what is the same for every departure), or no_basis with the problem."""
 
     departure_at: str
     passage_window_min: float
     sea: DepartureSea
-    rows: list[dict[str, Any]]
-    """The briefing's rows for this sea, exactly as GET /vessels/{id}/briefing gives them."""
-    options: list[dict[str, Any]]
-    flags: list[str]
+    verdict: Literal["sail", "close_rows", "suspend", "no_basis"]
+    rows: list[BriefingRowOut]
+    """The briefing's rows for this sea, exactly as GET /vessels/{id}/briefing gives them; none for no_basis."""
+    options: list[SpeedOptionOut]
+    flags: Flags
     problem: DepartureProblem | None
     """The briefing refused this sea (the method has no basis): no rows, verdict no_basis."""
+    # The rest of the briefing: absent for no_basis.
+    crossing_speed_kn: float | None = None
+    route_length_km: float | None = None
+    suspend_reason: Literal["above_top_band", "no_open_row"] | None = None
+    bounding_chart: BriefingChartOut | None = None
+    bounding_charts: list[BriefingChartOut] | None = None
+    warnings: list[WarningOut] | None = None
+    messages: BriefingMessagesOut | None = None
 
 
 class DeparturesOut(BaseModel):
-    vessel: dict[str, Any]
+    vessel: BriefingVesselOut
     route: RouteOut
     forecast: ForecastOut
     from_: str = Field(alias="from")

@@ -23,6 +23,7 @@ Station = Annotated[FiniteFloat, Field(ge=0, le=10)]
 WaveHeightM = Annotated[FiniteFloat, Field(gt=0, le=20)]
 PeriodS = Annotated[FiniteFloat, Field(gt=0, le=60)]
 Label = Annotated[str, Field(max_length=40)]
+PositionRef = Literal["ss", "from_fp_m", "from_ap_m"]
 MAX_SEAT_ROWS = 100
 MAX_BANDS = 12
 
@@ -46,7 +47,7 @@ class ParticularsPatch(RequestModel):
 
 
 class Position(RequestModel):
-    ref: Literal["ss", "from_fp_m", "from_ap_m"] = "ss"
+    ref: PositionRef = "ss"
     value: Annotated[FiniteFloat, Field(ge=-500, le=500)]
 
 
@@ -151,7 +152,7 @@ class EstimateLimitSpeedRequest(RequestModel):
 
 
 class PositionOut(BaseModel):
-    ref: str
+    ref: PositionRef
     value: float
 
 
@@ -361,7 +362,7 @@ class ChartParticularsOut(ResponseModel):
 
 
 class ChartPositionOut(ResponseModel):
-    ref: Literal["ss", "from_fp_m", "from_ap_m"]
+    ref: PositionRef
     value: float
 
 

@@ -83,7 +83,7 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
       )}
       {voyage && (
         <p class="criterion-note" data-testid="voyage-criterion">
-          {t("voyage_criterion", { name: chart.options?.route?.name ?? "", km: chart.criterion.route_length_km ?? "", g: chart.criterion.threshold_g })}
+          {t("voyage_criterion", { name: chart.options.route?.name ?? "", km: chart.criterion.route_length_km ?? "", g: chart.criterion.threshold_g })}
         </p>
       )}
       <table class="chart-table" data-testid="chart-table">

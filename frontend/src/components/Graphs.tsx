@@ -5,7 +5,7 @@ import { useEffect, useRef, useState } from "preact/hooks";
 import { api, ApiError } from "../api";
 import { t, useLang } from "../i18n";
 import { plotText } from "../plotText";
-import type { Particulars } from "../types";
+import type { Acceleration, LimitSpeed, Particulars } from "../types";
 import { Field, NumberInput } from "./fields";
 
 const HS_GRID = Array.from({ length: 12 }, (_, i) => Math.round((i + 1) * 0.25 * 100) / 100);
@@ -71,17 +71,6 @@ function useDebounced<T>(value: T, ms: number): T {
   return v;
 }
 
-interface LimitResponse {
-  ss: number[];
-  hs_m: number[];
-  speed_kn: (number | null)[][];
-}
-
-interface AccResponse {
-  ss: number[];
-  down: { max_1000_g: number[] };
-}
-
 export function Graphs({ particulars, rows, thresholdG }: Props) {
   useLang();
   const [speed, setSpeed] = useState<number | null>(particulars?.service_speed_kn ?? null);
@@ -91,8 +80,8 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
     if (!speedTouched.current && particulars) setSpeed(particulars.service_speed_kn);
   }, [particulars?.service_speed_kn]);
   const [hs, setHs] = useState<number | null>(1.0);
-  const [limit, setLimit] = useState<LimitResponse | null>(null);
-  const [acc, setAcc] = useState<AccResponse | null>(null);
+  const [limit, setLimit] = useState<LimitSpeed | null>(null);
+  const [acc, setAcc] = useState<Acceleration | null>(null);
   const [error, setError] = useState<string | null>(null);
   const [plotFailed, setPlotFailed] = useState(false);
   const input = useDebounced({ particulars, rows, speed, hs }, DEBOUNCE_MS);
@@ -105,14 +94,14 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
     if (input.rows.length) {
       calls.push(
         api
-          .post<LimitResponse>("/estimate/limit-speed", { particulars: p, ss: input.rows.map((r) => r.ss), hs_m: HS_GRID }, { signal: ctl.signal, quiet: true })
+          .post<LimitSpeed>("/estimate/limit-speed", { particulars: p, ss: input.rows.map((r) => r.ss), hs_m: HS_GRID }, { signal: ctl.signal, quiet: true })
           .then((r) => setLimit(r.data)),
       );
     }
     if (input.speed !== null && input.hs !== null && !Number.isNaN(input.speed) && !Number.isNaN(input.hs)) {
       calls.push(
         api
-          .post<AccResponse>(
+          .post<Acceleration>(
             "/estimate/acceleration",
             { particulars: { lpp_m: p.lpp_m, beam_m: p.beam_m, deadrise_deg: p.deadrise_deg }, ss: SS_GRID, speed_kn: input.speed, hs_m: input.hs },
             { signal: ctl.signal, quiet: true },

@@ -15,7 +15,7 @@ import { ssFromPosition } from "../geometry";
 import { getLang, t, useLang, type MsgKey } from "../i18n";
 import { linkClick, navigate, setDirty } from "../router";
 import { formatDate } from "../time";
-import type { Chart, Me, Page, Particulars, Revision, Submission, Vessel, Warning } from "../types";
+import type { Chart, Me, Page, Particulars, RevisionSummary, RevisionWithInputs, Submission, Vessel, Warning } from "../types";
 
 interface Draft {
   name: string;
@@ -34,6 +34,10 @@ const EMPTY: Draft = {
   particulars: { lpp_m: null, beam_m: null, deadrise_deg: null, service_speed_kn: null, min_speed_kn: 5, lcg_ss: null },
   rows: [],
 };
+
+function withInputs(r: RevisionSummary): r is RevisionWithInputs {
+  return r.particulars != null && r.seat_rows != null;
+}
 
 function fromVessel(v: Vessel): Draft {
   const r = v.current_revision;
@@ -137,7 +141,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
     return text ? { kind: "success", text } : null;
   });
   const [conflict, setConflict] = useState(false);
-  const [history, setHistory] = useState<Revision[]>([]);
+  const [history, setHistory] = useState<RevisionWithInputs[]>([]);
   const [submissions, setSubmissions] = useState<Submission[]>([]);
   const [touched, setTouched] = useState<Set<string>>(new Set());
   const [showAll, setShowAll] = useState(false);
@@ -163,11 +167,8 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
     if (id === null) return;
     try {
       // One request: the inputs come with the list, so the page's request count does not grow with revisions.
-      const res = await api.get<Page<Revision>>(`/vessels/${id}/revisions${qs({ limit: 100, include: "inputs" })}`);
-      const full = await Promise.all(
-        res.data.items.map(async (r) => (r.seat_rows ? r : (await api.get<Revision>(`/vessels/${id}/revisions/${r.number}`)).data)),
-      );
-      setHistory(full.sort((a, b) => b.number - a.number));
+      const res = await api.get<Page<RevisionSummary>>(`/vessels/${id}/revisions${qs({ limit: 100, include: "inputs" })}`);
+      setHistory(res.data.items.filter(withInputs).sort((a, b) => b.number - a.number));
     } catch {
       // history is secondary; the banner already says if the server is down
     }
@@ -246,7 +247,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       try {
         const res = await api.post<Chart>("/estimate/chart", { particulars: particularsBody(draft), seat_rows: rowsBody(draft) }, { signal: ctl.signal, quiet: true });
         setChart(res.data);
-        setWarnings(res.data.warnings ?? []);
+        setWarnings(res.data.warnings);
         setLiveErrors({});
       } catch (e) {
         if (e instanceof ApiError && e.kind === "invalid") setLiveErrors(errorsFrom(e));
