@@ -194,3 +194,47 @@ def test_reviewer_rejects_with_a_comment_and_the_operator_sees_it(context, page,
     badge = page.locator("[data-testid=fleet] tr[data-vessel='Reject Maru'] .badge")
     expect(badge).to_have_attribute("data-status", "rejected")
     expect(badge).to_have_text("差し戻し")
+
+
+def _vessel_page_requests(page, server, vessel_id: str, revisions: int) -> list[str]:
+    """The API requests the vessel page makes to show itself with its history of `revisions` rows."""
+    seen: list[str] = []
+
+    def record(request) -> None:
+        if "/api/v1/" in request.url:
+            seen.append(f"{request.method} {request.url.split('/api/v1', 1)[1].split('?', 1)[0]}")
+
+    page.on("request", record)
+    page.goto(f"{server.url}/vessels/{vessel_id}")
+    page.wait_for_selector("[data-testid=chart-table]")
+    expect(page.locator("[data-testid=history] tbody tr")).to_have_count(revisions)
+    page.wait_for_load_state("networkidle")
+    page.remove_listener("request", record)
+    return seen
+
+
+def test_the_vessel_page_loads_in_the_same_requests_whatever_its_history(context, page, server) -> None:
+    """No request per revision: the history's inputs come with the list (?include=inputs)."""
+    api = f"{server.url}/api/v1"
+    login(page, server, OPERATOR)
+    csrf = context.request.get(f"{api}/me").json()["csrf_token"]
+    rows = [{"label": str(i + 1), "seats": 6, "position": {"ref": "ss", "value": ss}} for i, ss in enumerate((7.6, 6.8, 6.0))]
+    particulars = {"lpp_m": 20.0, "beam_m": 4.0, "deadrise_deg": 12.5, "service_speed_kn": 34.5, "min_speed_kn": 5}
+    created = context.request.post(f"{api}/vessels", headers={"X-CSRF-Token": csrf},
+                                   data={"name": "History 12", "particulars": particulars, "seat_rows": rows})
+    assert created.status == 201, created.text()
+    vessel_id = created.json()["id"]
+    one = _vessel_page_requests(page, server, vessel_id, 1)
+
+    for speed in (33.0, 32.0, 31.0):
+        etag = context.request.get(f"{api}/vessels/{vessel_id}").headers["etag"]
+        edited = context.request.patch(f"{api}/vessels/{vessel_id}", headers={"X-CSRF-Token": csrf, "If-Match": etag},
+                                       data={"particulars": {"service_speed_kn": speed}})
+        assert edited.status == 200, edited.text()
+    four = _vessel_page_requests(page, server, vessel_id, 4)
+
+    assert sorted(set(four)) == sorted(set(one)), (one, four)
+    assert [r for r in four if "/revisions" in r] == [f"GET /vessels/{vessel_id}/revisions"]
+    # and the history still says what changed, from the list alone
+    expect(page.locator("[data-testid=history] tbody tr").first).to_contain_text("31")
+    shot(page, "i12-vessel-history-one-request")
