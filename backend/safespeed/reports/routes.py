@@ -18,7 +18,7 @@ import anyio.to_thread
 from sqlalchemy import select
 from fastapi import APIRouter, Header, Query, Response
 from fastapi.encoders import jsonable_encoder
-from pydantic import Field
+from pydantic import ConfigDict, Field
 
 from .. import __version__
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
@@ -41,6 +41,9 @@ HTML_VIEW_CSP = "default-src 'none'; style-src 'unsafe-inline'; img-src data:; f
 
 
 class EstimateChartPdfRequest(EstimateChartRequest):
+    # Not the JSON estimate's examples (they lack the name): a sheet is rendered, not checked against a schema.
+    model_config = ConfigDict(json_schema_extra=None)
+
     name: Annotated[str, Field(min_length=1, max_length=200)]
     registration_number: Annotated[str, Field(max_length=40)] | None = None
     lang: Lang = "ja"
