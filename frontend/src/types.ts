@@ -36,12 +36,19 @@ export type Submission = Schemas["SubmissionOut"];
 export type Token = Schemas["TokenOut"];
 export type User = Schemas["UserOut"];
 export type VerifyResult = Schemas["VerificationOut"];
+export type AuditEntry = Schemas["AuditEntryOut"];
+export type Webhook = Schemas["WebhookOut"];
+export type Delivery = Schemas["DeliveryOut"];
 
 export type VoyageRoute = Schemas["RouteOut"];
 export type Briefing = Schemas["BriefingOut"];
 /** The chart a briefing may never exceed: the approved one, else the current default chart. */
 export type BriefingChart = Schemas["BriefingChartOut"];
 export type ValidationReport = Schemas["ValidationReportOut"];
+
+export type RecordingSummary = Schemas["RecordingOut"];
+export type RecordingDetail = Schemas["RecordingDetailOut"];
+export type EvidenceStation = Schemas["EvidenceStationOut"];
 
 // The departure planner (GET /vessels/{id}/routes/{route_id}/departures).
 export type RouteForecast = Schemas["ForecastOut"];

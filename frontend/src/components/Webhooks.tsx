@@ -3,7 +3,7 @@
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { t, useLang, type MsgKey } from "../i18n";
-import type { Page } from "../types";
+import type { Delivery, Page, Webhook } from "../types";
 import { failureText, formatDate } from "../views/VesselEditor";
 import { Banner, Field, TextInput, problemMessage, type FieldErrors } from "./fields";
 
@@ -18,32 +18,6 @@ export const EVENT_TYPES = [
   "recording.added",
 ] as const;
 export type EventType = (typeof EVENT_TYPES)[number];
-
-export interface Webhook {
-  id: string;
-  url: string;
-  event_types: EventType[];
-  enabled: boolean;
-  disabled_at: string | null;
-  disabled_reason: string | null;
-  consecutive_failures: number;
-  created_at: string;
-  created_by: string;
-}
-
-export interface Delivery {
-  id: string;
-  event_id: string;
-  event_type: EventType;
-  event_at: string;
-  status: "pending" | "delivered" | "failed" | "cancelled";
-  attempts: number;
-  next_attempt_at: string | null;
-  last_attempt_at: string | null;
-  last_status_code: number | null;
-  last_error: string | null;
-  delivered_at: string | null;
-}
 
 const typeLabel = (type: EventType) => t(`wh_type_${type.replace(".", "_")}` as MsgKey);
 const STATUS_BADGE: Record<Delivery["status"], string> = {

@@ -6,7 +6,7 @@ import { fieldErrorsOf } from "../fieldErrors";
 import { Pager } from "../components/Pager";
 import { t, useLang, type MsgKey } from "../i18n";
 import { formatDate } from "../time";
-import type { Me, Page } from "../types";
+import type { AuditEntry, Me, Page } from "../types";
 import { failureText } from "./VesselEditor";
 
 export function Account({ me }: { me: Me }) {
@@ -73,16 +73,6 @@ export function Account({ me }: { me: Me }) {
   );
 }
 
-interface AuditEntry {
-  id: string;
-  at: string;
-  actor: string;
-  action: string;
-  entity_type: string;
-  entity_id: string;
-  before: Record<string, unknown> | null;
-  after: Record<string, unknown> | null;
-}
 
 const ENTITY_TYPES = ["submission", "approval", "vessel", "user", "token", "organisation"];
 const AUDIT_PAGE = 25;

@@ -8,7 +8,7 @@ import { usePlot } from "../components/Graphs";
 import { Banner, Field } from "../components/fields";
 import { t, useLang } from "../i18n";
 import { linkClick, navigate } from "../router";
-import type { Me, Page, Revision, Submission } from "../types";
+import type { EvidenceStation as Station, Me, Page, RecordingDetail, RecordingSummary, Submission, Vessel } from "../types";
 import { canEditVessels, failureText, formatDate } from "./VesselEditor";
 
 interface Stats {
@@ -49,37 +49,8 @@ interface Results {
   series: { t_s: number[]; a_g: number[] };
 }
 
-interface RecordingSummary {
-  id: string;
-  vessel_id: string;
-  filename: string;
-  format: string;
-  sample_rate_hz: number;
-  duration_s: number;
-  seat_row: string | null;
-  ss: number;
-  hs_m: number | null;
-  encounters: number;
-  beyond_1g_count: number;
-  legs: { index: number; speed_kn: number | null; down: Stats; predicted: { down_max_1000_g: number } | null; measured_over_predicted: { max_1000: number } | null }[];
-  submission_ids: string[];
-  created_at: string;
-}
-
-interface Recording extends RecordingSummary {
-  results: Results;
-}
-
-interface Station {
-  ss: number;
-  seat_rows: string[];
-  encounters: number;
-  beyond_1g_count: number;
-  beyond_1g_per_minute: number | null;
-  ratio_max_1000_max: number | null;
-  ratio_max_1000_mean: number | null;
-  legs_above_prediction: number;
-}
+/** The analysis' results are a free object in the document (RecordingDetailOut.results); typed here. */
+type Recording = RecordingDetail & { results: Results };
 
 /** Plotly reads pseudo-HTML in names and titles: user text (file names, seat labels) goes in escaped. */
 export function plotText(s: string): string {
@@ -195,7 +166,7 @@ export function VesselRecordings({ vesselId, me }: { vesselId: string; me: Me })
 
   useEffect(() => {
     Promise.all([
-      api.get<{ name: string; current_revision: Revision | null }>(`/vessels/${vesselId}`),
+      api.get<Vessel>(`/vessels/${vesselId}`),
       api.get<Page<RecordingSummary>>(`/vessels/${vesselId}/recordings?limit=200`),
       api.get<{ stations: Station[] }>(`/vessels/${vesselId}/recordings/summary`),
     ])
