@@ -15,10 +15,14 @@ from . import charts, engine, service
 from .deps import VisibleVessel
 from .schemas import (
     MAX_BANDS,
+    AccelerationOut,
+    ChartOut,
     ChartQuery,
     EstimateAccelerationRequest,
     EstimateChartRequest,
+    EstimateChartOut,
     EstimateLimitSpeedRequest,
+    LimitSpeedOut,
     RevisionOut,
     RevisionSummary,
     VesselCreate,
@@ -60,7 +64,10 @@ _CHART_QUERY_DOC["parameters"].append({"name": "If-None-Match", "in": "header", 
                                        "description": "the ETag of a copy the client holds: 304 if it is still the chart"})
 
 
-@router.get("/vessels/{vessel_id}/chart", responses={200: {"content": {"application/json": {}}}}, openapi_extra=_CHART_QUERY_DOC)
+# The chart bodies are cached canonical bytes: ChartOut and EstimateChartOut document them (tests hold real
+# bodies to the models strictly); they are never validated or serialised again per request.
+@router.get("/vessels/{vessel_id}/chart", responses={200: {"model": ChartOut}, 304: {"description": "If-None-Match names this chart"}},
+            openapi_extra=_CHART_QUERY_DOC)
 async def get_chart(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
@@ -113,7 +120,7 @@ async def get_chart(
     return _chart_response(answer, if_none_match)
 
 
-@router.post("/estimate/chart", tags=["estimate"], responses={200: {"content": {"application/json": {}}}})
+@router.post("/estimate/chart", tags=["estimate"], responses={200: {"model": EstimateChartOut}})
 async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
     """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
     async: a cache hit is answered on the event loop; an engine run goes to the compute pool."""
@@ -190,12 +197,12 @@ def get_revision(vessel: VisibleVessel, principal: CurrentPrincipal, number: Ann
     return Response(body, media_type="application/json")
 
 
-@router.post("/estimate/acceleration", tags=["estimate"])
+@router.post("/estimate/acceleration", tags=["estimate"], response_model=AccelerationOut)
 def estimate_acceleration(body: EstimateAccelerationRequest, principal: CurrentPrincipal) -> dict:
     return engine.acceleration(body.model_dump())
 
 
-@router.post("/estimate/limit-speed", tags=["estimate"])
+@router.post("/estimate/limit-speed", tags=["estimate"], response_model=LimitSpeedOut)
 def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrincipal) -> dict:
     """Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
     default chart of the same inputs (suspend above its top band), with status and flags."""
