@@ -202,8 +202,11 @@ export interface paths {
      * Get Chart
      * @description The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
      * options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-     * for options is computed, not stored. async: a warm chart costs one database round in a worker
-     * thread and no engine run; a cold one runs the engine in the bounded compute pool.
+     * for options is computed, not stored. A warm chart costs one read on the event loop (which
+     * revision, its open submission's chart) and no engine run; otherwise the rest of the read runs
+     * in a worker thread with a session of its own, and a cold chart's engine run in the bounded
+     * compute pool. Parameters and headers are read by hand (If-None-Match, the query model): this is
+     * the endpoint safety-management systems poll.
      */
     get: operations["get_chart_api_v1_vessels__vessel_id__chart_get"];
   };
@@ -6658,8 +6661,11 @@ export interface operations {
    * Get Chart
    * @description The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
    * options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-   * for options is computed, not stored. async: a warm chart costs one database round in a worker
-   * thread and no engine run; a cold one runs the engine in the bounded compute pool.
+   * for options is computed, not stored. A warm chart costs one read on the event loop (which
+   * revision, its open submission's chart) and no engine run; otherwise the rest of the read runs
+   * in a worker thread with a session of its own, and a cold chart's engine run in the bounded
+   * compute pool. Parameters and headers are read by hand (If-None-Match, the query model): this is
+   * the endpoint safety-management systems poll.
    */
   get_chart_api_v1_vessels__vessel_id__chart_get: {
     parameters: {
@@ -6678,7 +6684,8 @@ export interface operations {
         route?: string | null;
       };
       header?: {
-        "if-none-match"?: string | null;
+        /** @description the ETag of a copy the client holds: 304 if it is still the chart */
+        "If-None-Match"?: string;
       };
       path: {
         vessel_id: string;

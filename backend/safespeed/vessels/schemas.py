@@ -90,6 +90,8 @@ class VesselPatch(RequestModel):
     seat_rows: Annotated[list[SeatRowIn], Field(min_length=1, max_length=MAX_SEAT_ROWS)] | None = None
 
 
+# Model-valued defaults come from factories (a model instance default is deep-copied on every
+# validation), with the default written into the schema by hand (a factory's is not).
 class CriterionIn(RequestModel):
     kind: Literal["downward", "upward", "hsc"] = "downward"
     threshold_g: Annotated[FiniteFloat, Field(gt=0, le=20)] | None = None
@@ -99,7 +101,7 @@ class CriterionIn(RequestModel):
 
 class ChartOptions(RequestModel):
     mode: Literal["exact", "jci2014"] = "exact"
-    criterion: CriterionIn = Field(default_factory=CriterionIn)  # a factory: a model default is deep-copied per request
+    criterion: CriterionIn = Field(default_factory=CriterionIn, json_schema_extra=lambda s: s.update(default={"kind": "downward"}))
     bands_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=MAX_BANDS)] = [0.5, 1.0, 1.5, 2.0]
     min_speed_kn: MinSpeedKn | None = None
     """None: the vessel's minimum speed."""
@@ -125,7 +127,7 @@ class EstimateChartRequest(RequestModel):
 
     particulars: Particulars
     seat_rows: Annotated[list[SeatRowIn], Field(min_length=1, max_length=MAX_SEAT_ROWS)]
-    options: ChartOptions = Field(default_factory=ChartOptions)
+    options: ChartOptions = Field(default_factory=ChartOptions, json_schema_extra=lambda s: s.update(default=ChartOptions().model_dump(mode="json", exclude_none=True)))
 
 
 class HullParticulars(RequestModel):
@@ -162,7 +164,7 @@ class EstimateLimitSpeedRequest(RequestModel):
     hs_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=50)]
     t1_s: PeriodS | None = None
     mode: Literal["exact", "jci2014"] = "exact"
-    criterion: CriterionIn = Field(default_factory=CriterionIn)  # a factory: a model default is deep-copied per request
+    criterion: CriterionIn = Field(default_factory=CriterionIn, json_schema_extra=lambda s: s.update(default={"kind": "downward"}))
     mitigation: StrictBool = True
 
 
