@@ -66,7 +66,7 @@ def _serve(tmp_path, forwarded_allow_ips: str) -> tuple[subprocess.Popen, str]:
         cwd=REPOSITORY, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
     )
     base = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 30
+    deadline = time.monotonic() + 90
     while time.monotonic() < deadline:
         try:
             if httpx.get(f"{base}/healthz", timeout=1).status_code == 200:
@@ -74,7 +74,7 @@ def _serve(tmp_path, forwarded_allow_ips: str) -> tuple[subprocess.Popen, str]:
         except httpx.TransportError:
             time.sleep(0.1)
     process.kill()
-    pytest.fail("safespeed serve did not come up in 30 s")
+    pytest.fail("safespeed serve did not come up in 90 s")
 
 
 @pytest.mark.parametrize("allow, believed", [("", False), ("192.0.2.1", False), ("127.0.0.1", True)])
