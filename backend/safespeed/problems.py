@@ -17,6 +17,7 @@ from sqlalchemy.exc import DataError, DBAPIError, IntegrityError, OperationalErr
 from sqlalchemy.exc import TimeoutError as PoolTimeoutError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from .analysis.parse import RecordingErrorCode
 from .method.errors import InvalidInput
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
@@ -25,9 +26,10 @@ log = logging.getLogger("safespeed.problems")
 
 ErrorCode = Literal[
     "required", "out_of_range", "too_short", "too_long", "invalid_type", "invalid_format", "not_one_of",
-    "duplicate", "not_ascending", "unknown_field", "method_domain", "invalid",
+    "duplicate", "not_ascending", "unknown_field", "method_domain", "invalid", "exclusive", RecordingErrorCode,
 ]
-"""What is wrong with a field, stable for clients to translate (docs/contract.md lists each code's params);
+"""What is wrong with a field, stable for clients to translate (docs/contract.md lists each code's params;
+the `file_…` codes are a recording's, from safespeed.analysis);
 `message` and `allowed` say the same in English words."""
 ERROR_CODES: tuple[str, ...] = get_args(ErrorCode)
 MAX_FIELD_ERRORS = 50

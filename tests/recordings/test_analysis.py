@@ -115,7 +115,7 @@ def test_seat_impacts_from_the_excursions_beyond_1g():
     assert leg["seat_impact"]["max_impact_velocity_mps"] == pytest.approx(np.nanmax(want.impact_velocity_mps), rel=0.02)
     # amplitudes measured to ≈ 0.5 % may put one impact either side of the 2 m/s line
     assert abs(leg["seat_impact"]["dangerous"] - int((want.impact_velocity_mps > 2.0).sum())) <= 1
-    assert leg["prediction"] is None and "H1/3" in leg["prediction_missing"]
+    assert leg["prediction"] is None and leg["prediction_missing"] == "no_hs"
 
 
 def test_rayleigh_interval_covers_the_true_sigma_95_percent_of_the_time():

@@ -6,7 +6,9 @@ The analysis itself is `safespeed.analysis.analyse` (analyse, analyse_file); thi
 holds only what the web process needs to describe and refuse uploads, so that it does not import
 scipy's signal and statistics modules at start-up (the analysis runs in a worker process)."""
 
-from .conditions import Conditions
-from .parse import MAX_FILE_BYTES, Recording, RecordingError, parse_recording
+from .conditions import Conditions, PredictionMissing
+from .parse import (MAX_FILE_BYTES, RECORDING_ERROR_CODES, Recording, RecordingError, RecordingErrorCode, TimeBase,
+                    parse_recording, too_large)
 
-__all__ = ["Conditions", "MAX_FILE_BYTES", "Recording", "RecordingError", "parse_recording"]
+__all__ = ["Conditions", "MAX_FILE_BYTES", "PredictionMissing", "RECORDING_ERROR_CODES", "Recording", "RecordingError", "RecordingErrorCode",
+           "TimeBase", "parse_recording", "too_large"]

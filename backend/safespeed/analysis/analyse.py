@@ -9,7 +9,7 @@ from ..method.errors import InvalidInput
 from ..method.forward import tied_sea_period_s, vertical_acceleration
 from ..method.impact import DANGER_IMPACT_MPS, seat_impacts
 from . import encounters as enc
-from .conditions import Conditions
+from .conditions import Conditions, PredictionMissing
 from .legs import Leg, steady_legs
 from .parse import Recording, parse_recording
 from .vertical import filters_description, vertical
@@ -17,7 +17,7 @@ from .vertical import filters_description, vertical
 HEAD_SEAS_DEG = 180.0
 HEADING_TOLERANCE_DEG = 45.0
 SERIES_POINTS = 1500
-ANALYSIS_VERSION = 1
+ANALYSIS_VERSION = 2  # 2: time_base and prediction_missing as codes
 
 
 def _round(value, digits: int = 5):
@@ -48,13 +48,13 @@ def _impacts(down_g: np.ndarray, period_s: np.ndarray) -> dict:
     }
 
 
-def _prediction(conditions: Conditions, speed_kn: float | None, down: dict) -> tuple[dict | None, str | None]:
+def _prediction(conditions: Conditions, speed_kn: float | None, down: dict) -> tuple[dict | None, PredictionMissing | None]:
     if conditions.hull is None:
-        return None, "no hull particulars"
+        return None, "no_hull"
     if speed_kn is None:
-        return None, "no speed: the file has no speed data and none was given"
+        return None, "no_speed"
     if conditions.hs_m is None:
-        return None, "no observed H1/3 given"
+        return None, "no_hs"
     accel = vertical_acceleration(conditions.hull, conditions.ss, speed_kn, conditions.hs_m, conditions.t1_s)
     flags = accel.flags()
     if conditions.heading_deg is not None and abs(((conditions.heading_deg - HEAD_SEAS_DEG) + 180) % 360 - 180) > HEADING_TOLERANCE_DEG:
@@ -91,7 +91,7 @@ def _leg_result(index: int, leg: Leg, speed_source: str | None, cyc: enc.Cycles,
     warnings = []
     if down.size < enc.STABLE_ENCOUNTERS:
         warnings.append("fewer_than_200_encounters")
-    prediction, missing = (None, "fewer than two encounters") if down.size < 2 else _prediction(conditions, leg.speed_kn, down_stats)
+    prediction, missing = (None, "too_few_encounters") if down.size < 2 else _prediction(conditions, leg.speed_kn, down_stats)
     return {
         "index": index,
         "start_s": _round(leg.start_s, 3),

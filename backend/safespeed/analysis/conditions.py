@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from ..method.errors import require
 from ..method.hull import Hull
@@ -29,3 +30,8 @@ class Conditions:
             require("t1_s", self.t1_s, gt=0.0, le=30.0)
         if self.heading_deg is not None:
             require("heading_deg", self.heading_deg, ge=0.0, le=360.0)
+
+
+PredictionMissing = Literal["no_hull", "no_speed", "no_hs", "too_few_encounters"]
+"""Why a leg has no prediction: no hull particulars; no speed (none in the file, none given); no observed
+H1/3 given; fewer than two encounters."""

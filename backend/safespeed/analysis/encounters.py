@@ -86,7 +86,8 @@ def amplitude_statistics(x: np.ndarray) -> dict:
     n = int(x.size)
     if n < 2:
         return {"n": n, "mean_g": None, "significant_g": None, "tenth_g": None, "max_g": None,
-                "rayleigh_sigma_g": None, "max_1000_g": None, "max_1000_interval_g": None}
+                "rayleigh_sigma_g": None, "rayleigh_sigma_interval_g": None, "max_1000_g": None,
+                "max_1000_interval_g": None, "significant_over_rayleigh": None}
     ordered = np.sort(x)[::-1]
     sum_sq = float(np.dot(x, x))
     sigma = np.sqrt(sum_sq / (2 * n))

@@ -9,6 +9,7 @@ import io
 import re
 import zipfile
 from dataclasses import dataclass, field
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -25,14 +26,35 @@ MAX_GAP_SAMPLES = 5
 MIN_DURATION_S = 60.0
 
 
+RecordingErrorCode = Literal[
+    "file_empty", "file_too_large", "file_zip_unreadable", "file_zip_too_large", "file_zip_no_accelerometer",
+    "file_no_table", "file_no_rows", "file_unreadable", "file_not_a_number", "file_missing_column",
+    "file_value_missing", "file_not_a_time", "file_time_not_increasing", "file_rate_too_low", "file_gap",
+    "file_too_short", "file_too_few_samples", "file_too_many_samples", "file_no_axis", "file_linear_acceleration",
+    "file_no_gravity", "file_unit_unknown", "file_mixed_units", "file_speed_out_of_range",
+]
+"""What is wrong with a file, stable for clients to say in their own language; `params` carry the
+column, row and value (docs/contract.md lists each code's params)."""
+RECORDING_ERROR_CODES: tuple[str, ...] = get_args(RecordingErrorCode)
+
+TimeBase = Literal["experiment_time_s", "time_of_day", "seconds"]
+"""phyphox's experiment clock [s]; Physics Toolbox's time of day (HH:MM:SS:mmm); plain seconds."""
+
+
 class RecordingError(ValueError):
     """A file the analysis cannot use. `field` is the request field at fault (`file` for the file's
-    contents); the message names the column, row and value."""
+    contents); the message names the column, row and value in English, `code` and `params` say the
+    same for translation."""
 
-    def __init__(self, message: str, allowed: str | None = None, field: str = "file") -> None:
+    def __init__(self, message: str, allowed: str | None = None, field: str = "file", *,
+                 code: str, params: dict | None = None) -> None:
+        if code not in RECORDING_ERROR_CODES:
+            raise ValueError(f"unknown recording error code {code!r}")
         self.field = field
         self.message = message
         self.allowed = allowed
+        self.code = code
+        self.params = dict(params or {})
         super().__init__(message if allowed is None else f"{message} (allowed: {allowed})")
 
 
@@ -46,7 +68,7 @@ class Recording:
     """(n, 3) specific force per phone axis, or (n, 1) the vertical only [G]"""
     accel_unit: str
     """the unit in the file: m/s^2 or G"""
-    time_base: str
+    time_base: TimeBase
     sample_rate_hz: float
     columns: dict[str, str]
     """role (t, x, y, z, speed) → the column name as in the file"""
@@ -106,9 +128,11 @@ class _Table:
                                 comments=None)
         except (ValueError, IndexError):
             self._refuse_bad_row(body, indices)
-            raise RecordingError(f"{self.name}: the data cannot be read as numbers") from None
+            raise RecordingError(f"{self.name}: the data cannot be read as numbers", code="file_unreadable",
+                                 params={"file": self.name}) from None
         if values.shape[0] == 0:
-            raise RecordingError(f"{self.name}: no data rows under the header")
+            raise RecordingError(f"{self.name}: no data rows under the header", code="file_no_rows",
+                                 params={"file": self.name})
         return values
 
     def _refuse_bad_row(self, body: str, indices: list[int]) -> None:
@@ -120,13 +144,19 @@ class _Table:
             for i in indices:
                 if i >= len(cells):
                     raise RecordingError(
-                        f"{self.name}: row {row} has {len(cells)} columns; column '{self.header[i]}' is missing")
+                        f"{self.name}: row {row} has {len(cells)} columns; column '{self.header[i]}' is missing",
+                        code="file_missing_column",
+                        params={"file": self.name, "column": self.header[i], "row": row, "columns": len(cells)})
                 try:
                     float(cells[i])
                 except ValueError:
+                    value = cells[i].strip()[:40]
                     raise RecordingError(
-                        f"{self.name}: column '{self.header[i]}', row {row}: {cells[i].strip()[:40]!r} is not a number",
+                        f"{self.name}: column '{self.header[i]}', row {row}: {value!r} is not a number",
                         "decimal numbers" + (" with a decimal comma" if self.decimal_comma else ""),
+                        code="file_not_a_number",
+                        params={"file": self.name, "column": self.header[i], "row": row, "value": value,
+                                "decimal_comma": self.decimal_comma},
                     ) from None
 
 
@@ -146,7 +176,7 @@ def _table(name: str, data: bytes) -> _Table:
         start += 1
     end = text.find("\n", start)
     if end < 0:
-        raise RecordingError(f"{name}: a header line and data rows are needed")
+        raise RecordingError(f"{name}: a header line and data rows are needed", code="file_no_table", params={"file": name})
     header_line = text[start:end].rstrip("\r")
     separator = ";" if ";" in header_line else "\t" if "\t" in header_line else ","
     header = [h.strip().strip('"').strip() for h in header_line.split(separator)]
@@ -191,7 +221,8 @@ def _refuse_linear(table: _Table) -> None:
     if table.index(_PHYPHOX_LINEAR) is not None:
         raise RecordingError(
             f"{table.name}: 'Linear Acceleration' has gravity removed by the phone, so the vertical cannot be found",
-            "phyphox 'Acceleration with g' (the accelerometer with gravity)")
+            "phyphox 'Acceleration with g' (the accelerometer with gravity)", code="file_linear_acceleration",
+            params={"file": table.name})
 
 
 def _phyphox_zip(data: bytes) -> Recording:
@@ -199,10 +230,11 @@ def _phyphox_zip(data: bytes) -> Recording:
         archive = zipfile.ZipFile(io.BytesIO(data))
         members = [m for m in archive.infolist() if m.filename.lower().endswith(".csv") and not m.is_dir()]
     except (zipfile.BadZipFile, OSError):
-        raise RecordingError("the zip archive cannot be opened") from None
+        raise RecordingError("the zip archive cannot be opened", code="file_zip_unreadable") from None
     if sum(m.file_size for m in members) > MAX_UNCOMPRESSED_BYTES:
         raise RecordingError("the zip unpacks to more than the size limit",
-                             f"at most {MAX_UNCOMPRESSED_BYTES // 2**20} MiB of CSV")
+                             f"at most {MAX_UNCOMPRESSED_BYTES // 2**20} MiB of CSV", code="file_zip_too_large",
+                             params={"max_bytes": MAX_UNCOMPRESSED_BYTES})
     accel = speed = linear = None
     for member in members:
         if member.filename.lower().startswith("meta/"):
@@ -210,7 +242,8 @@ def _phyphox_zip(data: bytes) -> Recording:
         try:
             table = _table(member.filename, archive.read(member))
         except (zipfile.BadZipFile, OSError, RuntimeError):
-            raise RecordingError(f"{member.filename}: cannot be unpacked") from None
+            raise RecordingError(f"{member.filename}: cannot be unpacked", code="file_zip_unreadable",
+                                 params={"file": member.filename}) from None
         except RecordingError:
             continue
         if accel is None and (found := _phyphox_accel(table)) is not None:
@@ -224,9 +257,10 @@ def _phyphox_zip(data: bytes) -> Recording:
         _refuse_linear(linear)
     if accel is None:
         raise RecordingError("no accelerometer CSV in the zip (columns 'Time (s)', 'Acceleration x/y/z (m/s^2)')",
-                             "a phyphox 'Acceleration with g' export")
+                             "a phyphox 'Acceleration with g' export", code="file_zip_no_accelerometer",
+                             params={"files": [m.filename for m in members][:8]})
     return _recording("phyphox-zip", accel[0][:, 0], accel[0][:, 1:] / STANDARD_G_MPS2, "m/s^2",
-                      "phyphox experiment time [s]", accel[1], speed)
+                      "experiment_time_s", accel[1], speed)
 
 
 def _phyphox_csv(table: _Table) -> Recording | None:
@@ -237,7 +271,7 @@ def _phyphox_csv(table: _Table) -> Recording | None:
     values, names = accel
     speed = _phyphox_speed(table)
     return _recording("phyphox-csv", values[:, 0], values[:, 1:] / STANDARD_G_MPS2, "m/s^2",
-                      "phyphox experiment time [s]", names, speed)
+                      "experiment_time_s", names, speed)
 
 
 def _clock_seconds(table: _Table, column: int) -> np.ndarray:
@@ -250,8 +284,10 @@ def _clock_seconds(table: _Table, column: int) -> np.ndarray:
         cell = line.split(table.separator)[column].strip().strip('"')
         match = re.fullmatch(r"(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?", cell)
         if match is None:
-            raise RecordingError(f"column '{table.header[column]}', row {table.header_line + 1 + offset}: "
-                                 f"{cell[:40]!r} is not a time", "seconds, or HH:MM:SS:mmm")
+            row = table.header_line + 1 + offset
+            raise RecordingError(f"column '{table.header[column]}', row {row}: {cell[:40]!r} is not a time",
+                                 "seconds, or HH:MM:SS:mmm", code="file_not_a_time",
+                                 params={"column": table.header[column], "row": row, "value": cell[:40]})
         h, m, s, frac = match.groups()
         fraction = float(f"0.{frac}") if frac and len(frac) != 3 else (int(frac) / 1000.0 if frac else 0.0)
         seconds.append(int(h) * 3600 + int(m) * 60 + int(s) + fraction)
@@ -271,8 +307,7 @@ def _physics_toolbox(table: _Table) -> Recording | None:
     values = table.columns(axes)  # type: ignore[arg-type]
     times = _clock_seconds(table, t) if clock else table.columns([t])[:, 0]
     names = {"t": table.header[t], **{a: table.header[i] for a, i in zip("xyz", axes)}}  # type: ignore[index]
-    return _recording("physics-toolbox", times, values, "G", "time of day (HH:MM:SS:mmm)" if clock else "seconds",
-                      names, None)
+    return _recording("physics-toolbox", times, values, "G", "time_of_day" if clock else "seconds", names, None)
 
 
 def _unit_column(table: _Table, base: str) -> tuple[int, str | None] | None:
@@ -300,7 +335,8 @@ def _generic(table: _Table) -> Recording | None:
     names = {"t": table.header[t], **{role: table.header[c[0]] for role, c in zip("xyz" if len(axis_columns) == 3 else "z", axis_columns)}}
     units = {c[1] for c in axis_columns} - {None}
     if len(units) > 1:
-        raise RecordingError("the acceleration columns are in different units", "one unit for ax, ay, az")
+        raise RecordingError("the acceleration columns are in different units", "one unit for ax, ay, az",
+                             code="file_mixed_units", params={"columns": [table.header[c[0]] for c in axis_columns]})
     unit = units.pop() if units else _guess_unit(accel, table.header[z[0]])
     gravity = True
     if unit == "m/s^2":
@@ -310,7 +346,8 @@ def _generic(table: _Table) -> Recording | None:
         if len(axis_columns) == 3:
             raise RecordingError(
                 f"columns ax, ay, az: the acceleration has no gravity in it (median {magnitude:.3f} G), so the "
-                "vertical cannot be found", "the accelerometer signal with gravity")
+                "vertical cannot be found", "the accelerometer signal with gravity", code="file_no_gravity",
+                params={"columns": [table.header[c[0]] for c in axis_columns], "median_g": round(magnitude, 3)})
         gravity = False
     speed_series = None
     if speed is not None:
@@ -326,21 +363,25 @@ def _guess_unit(accel: np.ndarray, column: str) -> str:
         return "m/s^2"
     raise RecordingError(
         f"column '{column}': the unit cannot be told from the values (median magnitude {level:.3g})",
-        "a signal with gravity (about 1 G or 9.8 m/s^2), or the unit in the name: az_g or az_mps2")
+        "a signal with gravity (about 1 G or 9.8 m/s^2), or the unit in the name: az_g or az_mps2",
+        code="file_unit_unknown", params={"column": column, "median": float(f"{level:.3g}")})
 
 
 def _check_speed(speed_kn: np.ndarray, column: str) -> None:
     bad = np.flatnonzero((speed_kn < 0) | (speed_kn > 100))
     if bad.size:
-        raise RecordingError(f"column '{column}': speed {speed_kn[bad[0]]:g} kn is out of range", "0 to 100 kn")
+        value = float(f"{speed_kn[bad[0]]:g}")
+        raise RecordingError(f"column '{column}': speed {value:g} kn is out of range", "0 to 100 kn",
+                             code="file_speed_out_of_range", params={"column": column, "value": value, "min": 0, "max": 100})
 
 
-def _recording(fmt: str, t: np.ndarray, accel: np.ndarray, unit: str, time_base: str, names: dict[str, str],
+def _recording(fmt: str, t: np.ndarray, accel: np.ndarray, unit: str, time_base: TimeBase, names: dict[str, str],
                speed: tuple[np.ndarray, dict[str, str]] | None, gravity: bool = True,
                speed_factor: float = KN_PER_MPS) -> Recording:
     bad = np.flatnonzero(~np.isfinite(accel).all(axis=1) | ~np.isfinite(t))
     if bad.size:
-        raise RecordingError(f"row {int(bad[0]) + 2}: a time or acceleration value is missing or not a number")
+        raise RecordingError(f"row {int(bad[0]) + 2}: a time or acceleration value is missing or not a number",
+                             code="file_value_missing", params={"row": int(bad[0]) + 2})
     rate = _check_time(t, names["t"])
     notes = []
     speed_t = speed_kn = None
@@ -358,39 +399,52 @@ def _recording(fmt: str, t: np.ndarray, accel: np.ndarray, unit: str, time_base:
 
 def _check_time(t: np.ndarray, column: str) -> float:
     if t.size > MAX_SAMPLES:
-        raise RecordingError(f"{t.size} samples are more than the analysis takes", f"at most {MAX_SAMPLES} samples")
+        raise RecordingError(f"{t.size} samples are more than the analysis takes", f"at most {MAX_SAMPLES} samples",
+                             code="file_too_many_samples", params={"samples": int(t.size), "max_samples": MAX_SAMPLES})
     if t.size < 2:
-        raise RecordingError("fewer than two samples")
+        raise RecordingError("fewer than two samples", code="file_too_few_samples",
+                             params={"samples": int(t.size), "min_samples": 2})
     dt = np.diff(t)
     back = np.flatnonzero(dt <= 0)
     if back.size:
         i = int(back[0])
         raise RecordingError(
             f"column '{column}', row {i + 3}: time {t[i + 1]:.6g} s does not follow {t[i]:.6g} s",
-            "strictly increasing times")
+            "strictly increasing times", code="file_time_not_increasing",
+            params={"column": column, "row": i + 3, "value": float(f"{t[i + 1]:.6g}"), "previous": float(f"{t[i]:.6g}")})
     step = float(np.median(dt))
     # The mean rate: the median step of jittering time stamps is biased.
     rate = (t.size - 1) / float(t[-1] - t[0])
     if rate < MIN_RATE_HZ:
         raise RecordingError(f"column '{column}': sampling rate {rate:.3g} Hz is under {MIN_RATE_HZ:g} Hz",
-                             f"at least {MIN_RATE_HZ:g} Hz")
+                             f"at least {MIN_RATE_HZ:g} Hz", code="file_rate_too_low",
+                             params={"column": column, "rate_hz": float(f"{rate:.3g}"), "min_hz": MIN_RATE_HZ})
     gaps = np.flatnonzero(dt > MAX_GAP_SAMPLES * step)
     if gaps.size:
         i = int(gaps[0])
         raise RecordingError(
             f"column '{column}', row {i + 3}: a gap of {dt[i]:.3g} s ({dt[i] / step:.0f} samples) after time {t[i]:.6g} s",
-            f"gaps of at most {MAX_GAP_SAMPLES} samples ({MAX_GAP_SAMPLES * step:.3g} s)")
+            f"gaps of at most {MAX_GAP_SAMPLES} samples ({MAX_GAP_SAMPLES * step:.3g} s)", code="file_gap",
+            params={"column": column, "row": i + 3, "gap_s": float(f"{dt[i]:.3g}"), "samples": int(round(float(dt[i] / step))),
+                    "after": float(f"{t[i]:.6g}"), "max_samples": MAX_GAP_SAMPLES})
     if t[-1] - t[0] < MIN_DURATION_S:
-        raise RecordingError(f"the recording lasts {t[-1] - t[0]:.3g} s", f"at least {MIN_DURATION_S:g} s")
+        raise RecordingError(f"the recording lasts {t[-1] - t[0]:.3g} s", f"at least {MIN_DURATION_S:g} s",
+                             code="file_too_short",
+                             params={"duration_s": float(f"{t[-1] - t[0]:.3g}"), "min_s": MIN_DURATION_S})
     return rate
+
+
+def too_large(size_bytes: int) -> RecordingError:
+    return RecordingError(f"the file has {size_bytes} bytes", f"at most {MAX_FILE_BYTES // 2**20} MiB",
+                          code="file_too_large", params={"size_bytes": size_bytes, "max_bytes": MAX_FILE_BYTES})
 
 
 def parse_recording(data: bytes, filename: str = "") -> Recording:
     """The recording in `data` (the file's bytes; `filename` only names it in messages)."""
     if len(data) > MAX_FILE_BYTES:
-        raise RecordingError(f"the file has {len(data)} bytes", f"at most {MAX_FILE_BYTES // 2**20} MiB")
+        raise too_large(len(data))
     if not data.strip():
-        raise RecordingError("the file is empty")
+        raise RecordingError("the file is empty", code="file_empty")
     if data[:4] == b"PK\x03\x04":
         return _phyphox_zip(data)
     table = _table(filename or "file", data)
@@ -401,4 +455,5 @@ def parse_recording(data: bytes, filename: str = "") -> Recording:
     shown = ", ".join(repr(h) for h in table.header[:8])
     raise RecordingError(
         f"no usable acceleration columns (header: {shown})",
-        "phyphox 'Time (s)' + 'Acceleration x/y/z (m/s^2)'; Physics Toolbox time,gFx,gFy,gFz; or t and az")
+        "phyphox 'Time (s)' + 'Acceleration x/y/z (m/s^2)'; Physics Toolbox time,gFx,gFy,gFz; or t and az",
+        code="file_no_axis", params={"header": [h[:40] for h in table.header[:8]]})

@@ -8,9 +8,15 @@ import json
 import sys
 from pathlib import Path
 
-from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError
+from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError, too_large
 from ..method import Hull
 from ..method_cli import _add_hull, _finite
+
+
+WHY_NO_PREDICTION = {"no_hull": "no hull particulars", "no_speed": "no speed: none in the file and none given",
+                     "no_hs": "no observed H1/3 given", "too_few_encounters": "fewer than two encounters"}
+TIME_BASES = {"experiment_time_s": "phyphox experiment time [s]", "time_of_day": "time of day (HH:MM:SS:mmm)",
+              "seconds": "seconds"}
 
 
 def _g(value) -> str:
@@ -21,7 +27,7 @@ def format_results(results: dict) -> str:
     rec = results["recording"]
     lines = [
         f"{rec['format']}: {rec['samples']} samples at {rec['sample_rate_hz']:g} Hz over {rec['duration_s']:.0f} s "
-        f"({rec['accel_unit']}, {rec['axes']}, time base: {rec['time_base']}); gravity moved up to "
+        f"({rec['accel_unit']}, {rec['axes']}, time base: {TIME_BASES[rec['time_base']]}); gravity moved up to "
         f"{results['orientation_change_deg']:.1f}°; {results['encounters']} encounters",
     ]
     for leg in results["legs"]:
@@ -40,7 +46,7 @@ def format_results(results: dict) -> str:
                      f"{leg['seat_impact']['lift_offs']} lift-offs, max {_g(leg['seat_impact']['max_impact_velocity_mps'])} m/s")
         prediction = leg["prediction"]
         if prediction is None:
-            lines.append(f"  prediction: none ({leg['prediction_missing']})")
+            lines.append(f"  prediction: none ({WHY_NO_PREDICTION[leg['prediction_missing']]})")
         else:
             ratio = prediction["measured_over_predicted"]
             flags = f" [outside the envelope: {', '.join(prediction['flags'])}]" if prediction["flags"] else ""
@@ -62,7 +68,7 @@ def _analyse(args: argparse.Namespace) -> int:
     path = Path(args.file)
     try:
         if path.stat().st_size > MAX_FILE_BYTES:
-            raise RecordingError(f"the file has {path.stat().st_size} bytes", f"at most {MAX_FILE_BYTES // 2**20} MiB")
+            raise too_large(path.stat().st_size)
         data = path.read_bytes()
     except OSError as exc:
         print(f"safespeed: error: {args.file}: {exc.strerror or exc}", file=sys.stderr)

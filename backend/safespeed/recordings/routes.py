@@ -51,7 +51,7 @@ def upload_recording(
     fields = service.parse_fields({"seat_row": seat_row, "ss": ss, "speed_kn": speed_kn, "hs_m": hs_m, "t1_s": t1_s,
                                    "heading_deg": heading_deg})
     if file is None:
-        raise invalid("file", "the recording file is missing", "a multipart field 'file'")
+        raise invalid("file", "the recording file is missing", "a multipart field 'file'", "required")
     data = file.file.read(MAX_FILE_BYTES + 1)
     recording = service.create_recording(db, principal, vessel, data, file.filename or "recording", fields)
     return _detail(db, recording)
@@ -95,6 +95,15 @@ def delete_recording(recording_id: uuid.UUID, vessel: VisibleVessel, principal: 
 def attach_recording(submission_id: uuid.UUID, body: AttachIn, principal: VesselEditor, db: DbSession) -> list[RecordingOut]:
     """Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list."""
     service.attach(db, principal, submission_id, body.recording_id)
+    return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]
+
+
+@router.delete("/submissions/{submission_id}/recordings/{recording_id}", response_model=list[RecordingOut])
+def detach_recording(submission_id: uuid.UUID, recording_id: uuid.UUID, principal: VesselEditor,
+                     db: DbSession) -> list[RecordingOut]:
+    """Take a recording off a submission under review (the recording itself stays); answers the
+    attached list. The same rule as attaching: editors of the submitting organisation, while submitted."""
+    service.detach(db, principal, submission_id, recording_id)
     return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]
 
 

@@ -2,10 +2,11 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Any
+from typing import Annotated, Literal
 
-from pydantic import BaseModel
+from pydantic import BaseModel, Field
 
+from ..analysis import PredictionMissing, TimeBase
 from ..api_types import RequestModel
 
 
@@ -80,10 +81,163 @@ class RecordingOut(BaseModel):
     created_by: str
 
 
+# --- the results of the analysis (safespeed.analysis.analyse), as kept and answered -----------------
+
+Interval = Annotated[list[float], Field(min_length=2, max_length=2)]
+"""[low, high] of a 95 % interval"""
+
+
+class RecordingDescriptionOut(BaseModel):
+    format: Literal["phyphox-zip", "phyphox-csv", "physics-toolbox", "generic"]
+    accel_unit: Literal["m/s^2", "G"]
+    """the acceleration unit in the file (the results are in G)"""
+    axes: Literal["xyz", "vertical"]
+    """three phone axes, or the vertical only"""
+    time_base: TimeBase
+    """experiment_time_s: phyphox's experiment clock in s; time_of_day: HH:MM:SS:mmm; seconds"""
+    sample_rate_hz: float
+    samples: int
+    duration_s: float
+    columns: dict[str, str]
+    """role (t, x, y, z, speed) → the column as named in the file"""
+    speed_samples: int
+    gravity_included: bool
+    notes: list[str]
+
+
+class HullOut(BaseModel):
+    lpp_m: float
+    beam_m: float
+    deadrise_deg: float
+
+
+class ConditionsOut(BaseModel):
+    ss: float
+    speed_kn: float | None
+    hs_m: float | None
+    t1_s: float | None
+    heading_deg: float | None
+    hull: HullOut | None
+
+
+class FiltersOut(BaseModel):
+    gravity: str
+    extremes: str
+    crossings: str
+    """the filters and why, in words"""
+    resampled_hz: float
+
+
+class AmplitudeStatisticsOut(BaseModel):
+    """One amplitude per wave encounter (zero-down-crossing); None where there are too few for a value."""
+
+    n: int
+    mean_g: float | None
+    significant_g: float | None
+    tenth_g: float | None
+    max_g: float | None
+    rayleigh_sigma_g: float | None
+    rayleigh_sigma_interval_g: Interval | None
+    max_1000_g: float | None
+    """the expected largest of 1000 amplitudes of the fitted Rayleigh distribution (the method's 1/1000 value)"""
+    max_1000_interval_g: Interval | None
+    significant_over_rayleigh: float | None
+    """the significant value measured over the fitted one: 1 for Rayleigh amplitudes"""
+
+
+class SeatImpactOut(BaseModel):
+    lift_offs: int
+    max_impact_velocity_mps: float | None
+    max_separation_m: float | None
+    dangerous: int
+    """impacts faster than the method's danger line (2 m/s)"""
+
+
+class PredictedStatisticsOut(BaseModel):
+    mean_g: float
+    significant_g: float
+    max_1000_g: float
+
+
+class MeasuredOverPredictedOut(BaseModel):
+    max_1000: float
+    max_1000_interval: Interval
+    significant: float | None
+
+
+class PredictionOut(BaseModel):
+    """The method's prediction for the same hull, station, speed and sea."""
+
+    down: PredictedStatisticsOut
+    up: PredictedStatisticsOut
+    t1_s: float
+    tied_sea: bool
+    """no T1 given: the method's tied sea period for H1/3"""
+    flags: list[str]
+    """envelope codes (as on the chart) and heading_not_head_seas"""
+    measured_over_predicted: MeasuredOverPredictedOut | None
+
+
+class HistogramOut(BaseModel):
+    edges_g: list[float]
+    counts: list[int]
+    rayleigh_counts: list[float]
+
+
+class LegResultOut(BaseModel):
+    index: int
+    start_s: float
+    end_s: float
+    duration_s: float
+    speed_kn: float | None
+    speed_spread_kn: float | None
+    speed_source: Literal["file", "given"] | None
+    encounters: int
+    encounter_period_s: float | None
+    down: AmplitudeStatisticsOut
+    up: AmplitudeStatisticsOut
+    beyond_1g: BeyondOneGOut
+    """downward excursions beyond 1 G: the passenger floats"""
+    seat_impact: SeatImpactOut
+    prediction: PredictionOut | None
+    prediction_missing: PredictionMissing | None
+    """why there is no prediction"""
+    histogram_down: HistogramOut | None
+    warnings: list[Literal["fewer_than_200_encounters"]]
+    verdict: str | None
+    """the one-line verdict in English (clients compose their own from the numbers)"""
+
+
+class SeriesOut(BaseModel):
+    t_s: list[float]
+    a_g: list[float]
+    """vertical acceleration, up positive, decimated for drawing: min and max per bucket"""
+
+
+class SpeedSeriesOut(BaseModel):
+    t_s: list[float]
+    speed_kn: list[float]
+
+
+class RecordingResultsOut(BaseModel):
+    """The whole analysis, as `safespeed recording analyse --json` prints it."""
+
+    analysis_version: int
+    recording: RecordingDescriptionOut
+    conditions: ConditionsOut
+    filters: FiltersOut
+    gravity_magnitude_g: float | None
+    orientation_change_deg: float
+    encounters: int
+    beyond_1g_total: int
+    legs: list[LegResultOut]
+    notes: list[str]
+    series: SeriesOut
+    speed_series: SpeedSeriesOut | None
+
+
 class RecordingDetailOut(RecordingOut):
-    results: dict[str, Any]
-    """The whole analysis: recording (format, units, rate, time base), filters, per leg the statistics
-    down/up, beyond_1g, seat_impact, prediction, histogram_down and verdict; series for drawing."""
+    results: RecordingResultsOut
 
 
 class EvidenceLegOut(LegOut):

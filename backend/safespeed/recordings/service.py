@@ -17,7 +17,7 @@ from ..approvals.models import Submission
 from ..approvals.service import submission_for_principal
 from ..events import service as events
 from ..method.errors import InvalidInput
-from ..problems import FieldError, Problem, conflict, forbidden, invalid, not_found
+from ..problems import FieldError, Problem, conflict, forbidden, invalid, invalid_input_problem, not_found
 from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
 from ..vessels.models import Vessel
@@ -50,6 +50,11 @@ def _allowed(name: str) -> str:
     return f"{'>' if open_low else '>='} {low:g} and <= {high:g}"
 
 
+def _bounds(name: str) -> dict[str, float]:
+    low, high, open_low = FIELD_RANGES[name]
+    return {"gt" if open_low else "ge": low, "le": high}
+
+
 def parse_fields(raw: dict[str, str | None]) -> UploadFields:
     """The form's text fields as numbers, refused at the field (422) like any request body."""
     values: dict[str, float | None] = {}
@@ -61,17 +66,21 @@ def parse_fields(raw: dict[str, str | None]) -> UploadFields:
         try:
             value = float(text)
         except ValueError:
-            raise invalid(name, f"{name} is not a number", "a finite number") from None
+            raise invalid(name, f"{name} is not a number", "a finite number", "invalid_type", {"type": "number"}) from None
         if not math.isfinite(value) or value < low or value > high or (open_low and value == low):
-            raise invalid(name, f"{name} is out of range", _allowed(name))
+            raise invalid(name, f"{name} is out of range", _allowed(name), "out_of_range", _bounds(name))
         values[name] = value
     seat_row = raw.get("seat_row")
     seat_row = None if seat_row is None or not seat_row.strip() else seat_row.strip()
     if seat_row is not None and ("\x00" in seat_row or len(seat_row) > 200):
-        raise invalid("seat_row", "seat_row is not a seat row label", "a seat row label of the vessel")
-    if (seat_row is None) == (values["ss"] is None):
+        raise invalid("seat_row", "seat_row is not a seat row label", "a seat row label of the vessel", "too_long",
+                      {"max_length": 200})
+    if seat_row is None and values["ss"] is None:
         raise invalid("seat_row", "give the seat row or its station ss, one of the two",
-                      "seat_row: a seat row label of the vessel, or ss: 0 to 10")
+                      "seat_row: a seat row label of the vessel, or ss: 0 to 10", "required", {"or": "ss"})
+    if seat_row is not None and values["ss"] is not None:
+        raise invalid("seat_row", "give the seat row or its station ss, one of the two",
+                      "seat_row: a seat row label of the vessel, or ss: 0 to 10", "exclusive", {"with": "ss"})
     return UploadFields(seat_row, values["ss"], values["speed_kn"], values["hs_m"], values["t1_s"], values["heading_deg"])
 
 
@@ -180,7 +189,8 @@ def _station(db: Session, vessel: Vessel, fields: UploadFields) -> tuple[Any, fl
     match = next((r for r in rows if r["label"] == fields.seat_row), None)
     if match is None:
         labels = ", ".join(repr(r["label"]) for r in rows[:12])
-        raise invalid("seat_row", f"the vessel has no seat row {fields.seat_row!r}", f"one of {labels}")
+        raise invalid("seat_row", f"the vessel has no seat row {fields.seat_row!r}", f"one of {labels}", "not_one_of",
+                      {"allowed": [r["label"] for r in rows]})
     return hull, float(match["ss"]), revision.number
 
 
@@ -191,9 +201,9 @@ def analyse_upload(data: bytes, filename: str, hull, ss: float, fields: UploadFi
         return analyse_in_worker(data, filename, conditions)
     except RecordingError as exc:
         raise Problem(422, "Unprocessable Content", f"The recording cannot be used: {exc.message}",
-                      [FieldError(exc.field, exc.message, exc.allowed)]) from None
+                      [FieldError(exc.field, exc.message, exc.allowed, exc.code, exc.params)]) from None
     except InvalidInput as exc:
-        raise invalid(exc.parameter, f"{exc.parameter} is out of range", exc.allowed) from None
+        raise invalid_input_problem(exc, {"heading_deg": "heading_deg"}) from None
 
 
 def _leg_row(recording_id: uuid.UUID, leg: dict[str, Any]) -> RecordingLeg:
@@ -281,12 +291,19 @@ def delete_recording(db: Session, principal: Principal, vessel: Vessel, recordin
 # --- submissions ---------------------------------------------------------------------------------
 
 
-def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recording_id: uuid.UUID) -> Submission:
+def _submission_under_review(db: Session, principal: Principal, submission_id: uuid.UUID) -> Submission:
+    """The one rule for changing a submission's evidence: an editor of the submitting organisation,
+    while the submission is under review (once decided, the evidence stays as it was decided on)."""
     submission = submission_for_principal(db, principal, submission_id)
     if principal.is_inspector or not principal.can_edit_vessels or submission.organisation_id != principal.organisation_id:
-        raise forbidden("Only an editor of the operating organisation attaches recordings to its submission.")
+        raise forbidden("Only an editor of the operating organisation attaches or detaches recordings of its submission.")
     if submission.status != "submitted":
-        raise conflict(f"The submission is {submission.status}; recordings are attached while it is under review.")
+        raise conflict(f"The submission is {submission.status}; recordings are attached and detached while it is under review.")
+    return submission
+
+
+def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recording_id: uuid.UUID) -> Submission:
+    submission = _submission_under_review(db, principal, submission_id)
     recording = db.get(Recording, recording_id)
     if recording is None or recording.vessel_id != submission.vessel_id:
         raise invalid("recording_id", "no such recording of this submission's vessel", "a recording of the vessel")
@@ -295,6 +312,18 @@ def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recordin
         audit.record(db, principal, "recording.attach", "submission", submission.id,
                      organisation_id=submission.organisation_id, after={"recording_id": str(recording.id)})
         db.commit()
+    return submission
+
+
+def detach(db: Session, principal: Principal, submission_id: uuid.UUID, recording_id: uuid.UUID) -> Submission:
+    submission = _submission_under_review(db, principal, submission_id)
+    link = db.get(SubmissionRecording, (submission.id, recording_id))
+    if link is None:
+        raise not_found("recording attached to this submission")
+    db.delete(link)
+    audit.record(db, principal, "recording.detach", "submission", submission.id,
+                 organisation_id=submission.organisation_id, before={"recording_id": str(recording_id)})
+    db.commit()
     return submission
 
 

@@ -41,7 +41,7 @@ def _run(data: bytes, filename: str, conditions: Conditions) -> tuple:
     try:
         results = analyse_file(data, filename, conditions)
     except RecordingError as exc:
-        return ("recording", exc.message, exc.allowed, exc.field)
+        return ("recording", exc.message, exc.allowed, exc.field, exc.code, exc.params)
     except InvalidInput as exc:
         return ("invalid", exc.parameter, exc.value, exc.allowed)
     return ("ok", results, hashlib.sha256(data).hexdigest(), gzip.compress(data, compresslevel=GZIP_LEVEL, mtime=0))
@@ -67,7 +67,7 @@ def analyse_in_worker(data: bytes, filename: str, conditions: Conditions) -> Ana
         raise
     kind = outcome[0]
     if kind == "recording":
-        raise RecordingError(outcome[1], outcome[2], outcome[3])
+        raise RecordingError(outcome[1], outcome[2], outcome[3], code=outcome[4], params=outcome[5])
     if kind == "invalid":
         raise InvalidInput(outcome[1], outcome[2], outcome[3])
     return Analysed(outcome[1], outcome[2], outcome[3])
