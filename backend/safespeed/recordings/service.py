@@ -11,7 +11,7 @@ from sqlalchemy import delete, func, select
 from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
-from ..analysis import Conditions, RecordingError
+from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError, too_large
 from ..approvals import audit
 from ..approvals.models import Submission
 from ..approvals.service import submission_for_principal
@@ -197,6 +197,8 @@ def _station(db: Session, vessel: Vessel, fields: UploadFields) -> tuple[Any, fl
 def analyse_upload(data: bytes, filename: str, hull, ss: float, fields: UploadFields) -> Analysed:
     """The analysis, with the file's problems as 422 at `file` (nothing is stored before this returns)."""
     try:
+        if len(data) > MAX_FILE_BYTES:  # refused here, before a copy goes to the worker
+            raise too_large(len(data))
         conditions = Conditions(hull, ss, fields.speed_kn, fields.hs_m, fields.t1_s, fields.heading_deg)
         return analyse_in_worker(data, filename, conditions)
     except RecordingError as exc:
