@@ -78,16 +78,33 @@ def test_station_given_as_ss_and_speed_when_the_file_has_none(factory):
     assert leg["prediction"]["down"]["significant_g"] == pytest.approx(float(accel.down.significant_g), rel=1e-4)
 
 
-@pytest.mark.parametrize("data,fields,field,words", [
-    (b"t,az\n0,1\n0.01,1\n0.02,1\n", {}, "file", "lasts"),
-    (b"time,pressure\n0,1013\n1,1014\n", {}, "file", "no usable acceleration columns"),
-    (b"t,az\n" + b"".join(f"{i / 10:.1f},1.0\n".encode() for i in range(1000)), {}, "file", "under 20 Hz"),
-    (ZIP, {"hs_m": "-1"}, "hs_m", "out of range"),
-    (ZIP, {"ss": "7"}, "seat_row", "one of the two"),
-    (ZIP, {"seat_row": "row 99"}, "seat_row", "no seat row"),
-    (ZIP, {"speed_kn": "fast"}, "speed_kn", "not a number"),
+def _generic(rows: list[str], header: str = "t,az") -> bytes:
+    return (header + "\n" + "\n".join(rows) + "\n").encode()
+
+
+GOOD_ROWS = [f"{i / 50:.2f},{1.0 + 0.3 * (-1) ** (i // 25):.2f}" for i in range(50 * 70)]  # 70 s at 50 Hz
+
+
+@pytest.mark.parametrize("data,fields,field,words,code,params", [
+    (b"t,az\n0,1\n0.01,1\n0.02,1\n", {}, "file", "lasts", "file_too_short", {"duration_s": 0.02, "min_s": 60.0}),
+    (b"time,pressure\n0,1013\n1,1014\n", {}, "file", "no usable acceleration columns", "file_no_axis",
+     {"header": ["time", "pressure"]}),
+    (b"t,az\n" + b"".join(f"{i / 10:.1f},1.0\n".encode() for i in range(1000)), {}, "file", "under 20 Hz",
+     "file_rate_too_low", {"column": "t", "rate_hz": 10.0, "min_hz": 20.0}),
+    (_generic(GOOD_ROWS[:40] + ["0.80,abc"] + GOOD_ROWS[41:]), {}, "file", "row 42", "file_not_a_number",
+     {"file": "bad.csv", "column": "az", "row": 42, "value": "abc", "decimal_comma": False}),
+    (_generic(GOOD_ROWS[:500] + [GOOD_ROWS[498]] + GOOD_ROWS[501:]), {}, "file", "does not follow",
+     "file_time_not_increasing", {"column": "t", "row": 502, "value": 9.96, "previous": 9.98}),
+    (_generic(GOOD_ROWS[:1000] + GOOD_ROWS[1010:]), {}, "file", "gap", "file_gap",
+     {"column": "t", "row": 1002, "gap_s": 0.22, "samples": 11, "after": 19.98, "max_samples": 5}),
+    (b"", {}, "file", "empty", "file_empty", {}),
+    (ZIP, {"hs_m": "-1"}, "hs_m", "out of range", "out_of_range", {"gt": 0.0, "le": 20.0}),
+    (ZIP, {"ss": "7"}, "seat_row", "one of the two", "exclusive", {"with": "ss"}),
+    (ZIP, {"seat_row": None}, "seat_row", "one of the two", "required", {"or": "ss"}),
+    (ZIP, {"seat_row": "row 99"}, "seat_row", "no seat row", "not_one_of", None),
+    (ZIP, {"speed_kn": "fast"}, "speed_kn", "not a number", "invalid_type", {"type": "number"}),
 ])
-def test_bad_uploads_are_422_naming_the_problem_and_store_nothing(factory, db, data, fields, field, words):
+def test_bad_uploads_are_422_naming_the_problem_and_store_nothing(factory, db, data, fields, field, words, code, params):
     operator = factory.operator()
     vessel = factory.vessel(operator)
     before = _counts(db)
@@ -96,6 +113,12 @@ def test_bad_uploads_are_422_naming_the_problem_and_store_nothing(factory, db, d
     assert response.headers["content-type"].startswith("application/problem+json")
     (error,) = response.json()["errors"]
     assert error["field"] == field and words in error["message"] + response.json()["detail"]
+    # the stable code and its parameters, for the app to say the same in the user's language
+    assert error["code"] == code
+    if params is not None:
+        assert error["params"] == params
+    else:
+        assert "row 1" in error["params"]["allowed"]
     assert _counts(db) == before
     assert operator.get(f"/api/v1/vessels/{vessel['id']}/recordings").json()["total"] == 0
 
@@ -185,3 +208,79 @@ def test_evidence_summary_per_station(factory):
     ratios = [leg["measured_over_predicted"]["max_1000"] for leg in first["legs"]]
     assert front["ratio_max_1000_max"] == max(ratios)
     assert back["ratio_max_1000_max"] is not None
+
+
+def test_results_follow_their_schema_in_the_openapi_document(factory, db):
+    """GET one answers RecordingResultsOut: the analysis of a real recording, as stored, validates against
+    it and dumps back to the same JSON (no key the schema does not know, none it expects missing), and GET
+    answers it whole."""
+    import json
+
+    from safespeed.recordings.schemas import RecordingResultsOut
+
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    with_prediction = _upload(operator, vessel["id"]).json()
+    without = _upload(operator, vessel["id"], CSV, "toolbox.csv", hs_m=None, speed_kn="24").json()  # no H1/3: no prediction
+    for recording in (with_prediction, without):
+        body = operator.get(f"/api/v1/vessels/{vessel['id']}/recordings/{recording['id']}").json()
+        stored = json.loads(db.get(Recording, uuid.UUID(recording["id"])).results_json)
+        assert RecordingResultsOut.model_validate(stored).model_dump(mode="json") == stored
+        assert body["results"] == stored
+    legs = [leg for r in (with_prediction, without) for leg in r["results"]["legs"]]
+    assert {leg["prediction"] is None for leg in legs} == {True, False}
+    assert {leg["prediction_missing"] for leg in legs} == {None, "no_hs"}
+    assert with_prediction["results"]["recording"]["time_base"] == "experiment_time_s"
+    assert without["results"]["recording"]["time_base"] == "seconds"
+
+    schemas = operator.get("/api/v1/openapi.json").json()
+    one = schemas["paths"]["/api/v1/vessels/{vessel_id}/recordings/{recording_id}"]["get"]
+    assert one["responses"]["200"]["content"]["application/json"]["schema"]["$ref"].endswith("/RecordingDetailOut")
+    components = schemas["components"]["schemas"]
+    assert components["RecordingDetailOut"]["properties"]["results"]["$ref"].endswith("/RecordingResultsOut")
+    leg = components["LegResultOut"]["properties"]
+    assert {"down", "up", "beyond_1g", "prediction", "prediction_missing", "seat_impact"} <= set(leg)
+    down = components["AmplitudeStatisticsOut"]["properties"]
+    assert {"significant_g", "max_1000_g", "max_1000_interval_g"} <= set(down)
+    assert set(components["BeyondOneGOut"]["properties"]) == {"count", "per_minute"}
+    assert "measured_over_predicted" in components["PredictionOut"]["properties"]
+    assert components["RecordingDescriptionOut"]["properties"]["time_base"]["enum"] == [
+        "experiment_time_s", "time_of_day", "seconds"]
+    codes = components["FieldErrorOut"]["properties"]["code"]["enum"]
+    assert {"file_not_a_number", "file_gap", "file_rate_too_low", "file_too_large", "exclusive"} <= set(codes)
+
+
+def test_detach_from_a_submission_under_review(factory, db):
+    operator = factory.operator()
+    reviewer = factory.reviewer()
+    vessel = factory.vessel(operator)
+    organisation = _org_of(db, vessel)
+    recording = _upload(operator, vessel["id"]).json()
+    submission = operator.post(f"/api/v1/vessels/{vessel['id']}/submissions", json={}).json()
+    attach = f"/api/v1/submissions/{submission['id']}/recordings"
+    detach = f"{attach}/{recording['id']}"
+    assert operator.post(attach, json={"recording_id": recording["id"]}).status_code == 201
+    links = lambda: db.scalar(select(func.count()).select_from(SubmissionRecording))  # noqa: E731
+    # Only an editor of the submitting organisation: a viewer of it, the reviewer, another operator are refused.
+    viewer = factory.operator(role="viewer", organisation=organisation)
+    assert viewer.delete(detach).status_code == 403
+    assert reviewer.delete(detach).status_code == 403
+    assert factory.operator().delete(detach).status_code == 404
+    assert factory.token_client(organisation, "viewer").delete(detach).status_code == 403
+    assert links() == 1
+    response = operator.delete(detach)
+    assert response.status_code == 200, response.text
+    assert response.json() == []
+    assert links() == 0 and reviewer.get(attach).json() == []
+    # the recording stays with the vessel, no longer visible to the inspection body
+    assert operator.get(f"/api/v1/vessels/{vessel['id']}/recordings/{recording['id']}").json()["submission_ids"] == []
+    assert reviewer.get(f"/api/v1/vessels/{vessel['id']}/recordings/{recording['id']}").status_code == 404
+    audit = operator.get("/api/v1/audit", params={"entity_id": submission["id"]}).json()["items"]
+    detached = [e for e in audit if e["action"] == "recording.detach"]
+    assert len(detached) == 1 and detached[0]["before"] == {"recording_id": recording["id"]}
+    assert operator.delete(detach).status_code == 404  # not attached any more
+    # decided: the evidence stays as it was decided on (the rule attach keeps)
+    assert operator.post(attach, json={"recording_id": recording["id"]}).status_code == 201
+    assert reviewer.post(f"/api/v1/submissions/{submission['id']}/approve", json={}).status_code == 200
+    assert operator.delete(detach).status_code == 409
+    assert links() == 1
