@@ -25,4 +25,17 @@ describe("field errors from codes", () => {
     setLang("ja");
     expect(fieldErrorText({ field: "x", message: "m", allowed: "0–10", code: "out_of_range", params: null })).toBe("範囲外の値です（許容範囲: 0–10）");
   });
+
+  it("says a refused recording's problem with its column, row and value", () => {
+    const f = { field: "file", message: "bad.csv: column 'az', row 42: 'abc' is not a number", allowed: "decimal numbers", code: "file_not_a_number", params: { file: "bad.csv", column: "az", row: 42, value: "abc", decimal_comma: false } };
+    setLang("ja");
+    expect(fieldErrorText(f)).toBe("bad.csv の列「az」、42行目：「abc」は数値ではありません。");
+    setLang("en");
+    expect(fieldErrorText(f)).toBe("bad.csv, column “az”, row 42: “abc” is not a number.");
+    setLang("ja");
+    expect(fieldErrorText({ field: "file", message: "m", code: "file_too_large", params: { size_bytes: 2 ** 26 + 1, max_bytes: 2 ** 26 } })).toBe(
+      "ファイルが大きすぎます（64.1 MiB、上限 64 MiB）。",
+    );
+    expect(fieldErrorText({ field: "file", message: "m", code: "file_no_axis", params: { header: ["time", "pressure"] } })).toContain("見出し：time, pressure");
+  });
 });

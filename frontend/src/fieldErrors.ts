@@ -1,7 +1,7 @@
 // API field errors in the user's language: from the stable `code` and its `params` when the server
 // sends them, else the server's own message (with the allowed range) as before.
 import type { ApiError, FieldError } from "./api";
-import { getLang, t, type MsgKey } from "./i18n";
+import { getLang, isMsgKey, t, type MsgKey } from "./i18n";
 
 type Params = Record<string, unknown>;
 
@@ -17,7 +17,21 @@ const CODES: Record<string, MsgKey> = {
   not_ascending: "code_not_ascending",
   unknown_field: "code_unknown_field",
   method_domain: "code_method_domain",
+  exclusive: "code_exclusive",
 };
+
+/** A recording the server refused: `file_…` codes (backend safespeed.analysis.parse), their params by name. */
+function recordingKey(code: string): MsgKey | undefined {
+  const key = `code_${code}`;
+  return code.startsWith("file_") && isMsgKey(key) ? key : undefined;
+}
+
+function paramText(v: unknown): string {
+  if (Array.isArray(v)) return v.map(paramText).join(", ");
+  return num(v);
+}
+
+const MIB = 2 ** 20;
 
 function num(v: unknown): string {
   return typeof v === "number" ? v.toLocaleString(getLang() === "ja" ? "ja-JP" : "en-GB", { maximumFractionDigits: 6 }) : String(v);
@@ -34,10 +48,15 @@ function rangeText(p: Params): string | null {
 
 /** The text shown under a field for one API field error. */
 export function fieldErrorText(f: FieldError & { code?: string | null; params?: Params | null }): string {
-  const key = f.code ? CODES[f.code] : undefined;
+  const key = f.code ? (CODES[f.code] ?? recordingKey(f.code)) : undefined;
   if (!key) return f.allowed ? `${f.message}（${t("allowed")}: ${f.allowed}）` : f.message;
   const p = f.params ?? {};
   const vars: Record<string, string> = {};
+  // Every param by its own name (sizes also in MiB); the generic codes' derived texts below take precedence.
+  for (const [name, v] of Object.entries(p)) {
+    vars[name] = paramText(v);
+    if (name.endsWith("_bytes") && typeof v === "number") vars[`${name.slice(0, -6)}_mib`] = num(Math.ceil((v / MIB) * 10) / 10);
+  }
   const range = rangeText(p);
   vars.range = range ?? "";
   const length = p.min_length ?? p.max_length ?? p.limit;

@@ -1,5 +1,6 @@
 // Every user-visible string, Japanese first. The chosen language persists in localStorage.
 import { useEffect, useState } from "preact/hooks";
+import { RECORDING_MESSAGES } from "./i18n_recordings";
 import { UX_MESSAGES } from "./i18n_ux";
 
 export type Lang = "ja" | "en";
@@ -429,6 +430,7 @@ const TABLE = {
   dep_legend_below_min: { ja: "最低速力未満：使用禁止", en: "below minimum: close" },
   dep_pdf: { ja: "PDF（朝の打合せ用）", en: "PDF (morning meeting)" },
   ...UX_MESSAGES,
+  ...RECORDING_MESSAGES,
   // recordings (issue 15): measured evidence
   rec_title: { ja: "実測記録", en: "Recordings" },
   rec_open_link: { ja: "実測記録", en: "Recordings" },

@@ -284,3 +284,16 @@ def test_detach_from_a_submission_under_review(factory, db):
     assert reviewer.post(f"/api/v1/submissions/{submission['id']}/approve", json={}).status_code == 200
     assert operator.delete(detach).status_code == 409
     assert links() == 1
+
+
+def test_every_refusal_code_has_a_message_in_the_app():
+    """The app says each file_… code (and exclusive) in Japanese and English (frontend/src/i18n_recordings.ts;
+    its completeness test checks both languages and their placeholders)."""
+    import re
+    from pathlib import Path
+
+    from safespeed.analysis import RECORDING_ERROR_CODES
+
+    text = (Path(__file__).resolve().parents[2] / "frontend" / "src" / "i18n_recordings.ts").read_text()
+    keys = set(re.findall(r"^  (code_\w+): \{", text, re.MULTILINE))
+    assert {f"code_{code}" for code in (*RECORDING_ERROR_CODES, "exclusive")} <= keys

@@ -6,10 +6,12 @@ import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, uploadForm } from "../api";
 import { usePlot } from "../components/Graphs";
 import { Banner, Field } from "../components/fields";
-import { t, useLang } from "../i18n";
+import { fieldErrorText } from "../fieldErrors";
+import { isMsgKey, t, useLang, type MsgKey } from "../i18n";
+import { flagText } from "../risk";
 import { linkClick, navigate } from "../router";
 import type { Me, Page, Revision, Submission } from "../types";
-import { canEditVessels, failureText, formatDate } from "./VesselEditor";
+import { canEditVessels, formatDate } from "./VesselEditor";
 
 interface Stats {
   mean_g: number | null;
@@ -36,13 +38,21 @@ interface LegResult {
     flags: string[];
     measured_over_predicted: { max_1000: number; max_1000_interval: number[]; significant: number | null } | null;
   } | null;
-  prediction_missing: string | null;
+  prediction_missing: "no_hull" | "no_speed" | "no_hs" | "too_few_encounters" | null;
   histogram_down: { edges_g: number[]; counts: number[]; rayleigh_counts: number[] } | null;
   warnings: string[];
 }
 
 interface Results {
-  recording: { format: string; accel_unit: string; axes: string; time_base: string; sample_rate_hz: number; samples: number; duration_s: number };
+  recording: {
+    format: "phyphox-zip" | "phyphox-csv" | "physics-toolbox" | "generic";
+    accel_unit: "m/s^2" | "G";
+    axes: "xyz" | "vertical";
+    time_base: "experiment_time_s" | "time_of_day" | "seconds";
+    sample_rate_hz: number;
+    samples: number;
+    duration_s: number;
+  };
   conditions: { hs_m: number | null };
   orientation_change_deg: number;
   legs: LegResult[];
@@ -89,27 +99,51 @@ export function plotText(s: string): string {
 const g2 = (v: number | null | undefined) => (v === null || v === undefined ? "–" : v.toFixed(2));
 
 /** The one-line verdict of a leg, in the user's language (the API's verdict is the English one). */
-export function verdictText(leg: { speed_kn: number | null; down: { max_1000_g: number | null }; prediction?: LegResult["prediction"]; predicted?: { down_max_1000_g: number } | null }, hs: number | null, missing?: string | null): string {
+export function verdictText(leg: { speed_kn: number | null; down: { max_1000_g: number | null }; prediction?: LegResult["prediction"]; predicted?: { down_max_1000_g: number } | null }, hs: number | null, missing?: LegResult["prediction_missing"]): string {
   const predicted = leg.prediction?.down.max_1000_g ?? leg.predicted?.down_max_1000_g ?? null;
   const speed = leg.speed_kn === null ? "?" : leg.speed_kn.toFixed(0);
   if (predicted !== null && hs !== null)
     return t("rec_verdict", { measured: g2(leg.down.max_1000_g), predicted: g2(predicted), speed, hs: String(hs) });
-  const why = leg.speed_kn === null ? t("rec_why_speed") : hs === null ? t("rec_why_hs") : missing ? t("rec_why_few") : t("rec_why_hs");
+  const why = missing === "too_few_encounters" ? t("rec_why_few") : leg.speed_kn === null ? t("rec_why_speed") : t("rec_why_hs");
   return t("rec_verdict_measured", { measured: g2(leg.down.max_1000_g), speed, why });
 }
 
+/** A code the API sends (format, axes, time base) by its message key; the code itself if there is none. */
+function named(prefix: string, code: string): string {
+  const key = `${prefix}_${code.replace(/-/g, "_")}`;
+  return isMsgKey(key) ? t(key) : code;
+}
+
+const FILE_LIMIT_MIB = 64;
+
+/** A failure in the user's language: the server's `detail` is English words, so it is not shown here;
+ * `conflict` names what this screen's conflicts mean. */
+function recordingFailure(e: ApiError, conflict?: MsgKey): string {
+  if (e.kind === "conflict" && conflict) return t(conflict);
+  if (e.status === 413) return t("rec_body_too_large", { max_mib: FILE_LIMIT_MIB });
+  const kinds: Partial<Record<ApiError["kind"], MsgKey>> = {
+    network: "err_network", server: "err_server", forbidden: "err_forbidden", not_found: "err_not_found",
+    auth: "err_session", conflict: "err_conflict", invalid: "err_invalid",
+  };
+  const key = kinds[e.kind];
+  return t(key ?? "err_server");
+}
+
+const FORM_FIELDS = ["seat_row", "speed_kn", "hs_m", "t1_s", "heading_deg"];
+
 function RefusedFile({ error }: { error: ApiError }) {
-  const fields = error.fieldErrors;
-  if (error.kind !== "invalid" || !fields.length) return <Banner kind="error">{failureText(error)}</Banner>;
+  // Errors of the form's own fields are shown under them; the banner says what is wrong with the file.
+  const fields = error.fieldErrors.filter((f) => !FORM_FIELDS.includes(f.field));
+  if (error.kind !== "invalid" || !fields.length)
+    return <Banner kind="error">{error.kind === "invalid" ? t("err_invalid") : recordingFailure(error)}</Banner>;
   return (
     <Banner kind="error">
       <span data-testid="upload-error">
         {t("rec_file_refused")}{" "}
         {fields.map((f) => (
-          <code key={f.field}>
-            {f.field}: {f.message}
-            {f.allowed ? ` (${f.allowed})` : ""}
-          </code>
+          <span key={f.field} data-code={f.code ?? ""}>
+            {fieldErrorText(f)}
+          </span>
         ))}
       </span>
     </Banner>
@@ -126,6 +160,11 @@ function Upload({ vesselId, rows }: { vesselId: string; rows: { label: string; s
 
   const send = async () => {
     if (!file) return;
+    if (file.size > FILE_LIMIT_MIB * 2 ** 20) {
+      // not sent at all: the server would refuse it after the whole upload
+      setError(new ApiError("other", 413, null));
+      return;
+    }
     const form = new FormData();
     form.append("file", file);
     form.append("seat_row", seatRow);
@@ -141,8 +180,12 @@ function Upload({ vesselId, rows }: { vesselId: string; rows: { label: string; s
     }
   };
 
+  const fieldError = (key: string) => {
+    const found = error?.fieldErrors.find((f) => f.field === key);
+    return found ? fieldErrorText(found) : undefined;
+  };
   const number = (key: keyof typeof values, label: string) => (
-    <Field field={key} label={label} error={error?.fieldErrors.find((f) => f.field === key)?.message}>
+    <Field field={key} label={label} error={fieldError(key)}>
       <input id={`f-${key}`} inputMode="decimal" value={values[key]} onInput={(e) => setValues({ ...values, [key]: (e.currentTarget as HTMLInputElement).value })} />
     </Field>
   );
@@ -156,7 +199,7 @@ function Upload({ vesselId, rows }: { vesselId: string; rows: { label: string; s
         <Field field="file" label={t("rec_file")}>
           <input id="f-file" type="file" accept=".csv,.zip,.txt" onChange={(e) => setFile((e.currentTarget as HTMLInputElement).files?.[0] ?? null)} data-testid="recording-file" />
         </Field>
-        <Field field="seat_row" label={t("rec_seat_row")}>
+        <Field field="seat_row" label={t("rec_seat_row")} error={fieldError("seat_row")}>
           <select id="f-seat_row" value={seatRow} onChange={(e) => setSeatRow((e.currentTarget as HTMLSelectElement).value)}>
             {rows.map((r) => (
               <option key={r.label} value={r.label}>
@@ -205,7 +248,7 @@ export function VesselRecordings({ vesselId, me }: { vesselId: string; me: Me })
         setList(l.data.items);
         setStations(s.data.stations);
       })
-      .catch((e) => e instanceof ApiError && setError(failureText(e)));
+      .catch((e) => e instanceof ApiError && setError(recordingFailure(e)));
   }, [vesselId]);
 
   return (
@@ -325,7 +368,7 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
     api
       .get<Recording>(base)
       .then((r) => setRec(r.data))
-      .catch((e) => e instanceof ApiError && setError(failureText(e)));
+      .catch((e) => e instanceof ApiError && setError(recordingFailure(e)));
   useEffect(() => {
     void load();
     if (canEditVessels(me))
@@ -337,11 +380,22 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
 
   const attach = async () => {
     if (!open) return;
+    setError(null);
     try {
       await api.post(`/submissions/${open.id}/recordings`, { recording_id: recordingId });
       await load();
     } catch (e) {
-      if (e instanceof ApiError) setError(failureText(e));
+      if (e instanceof ApiError) setError(recordingFailure(e, "rec_submission_decided"));
+    }
+  };
+  const detach = async () => {
+    if (!open) return;
+    setError(null);
+    try {
+      await api.del(`/submissions/${open.id}/recordings/${recordingId}`);
+      await load();
+    } catch (e) {
+      if (e instanceof ApiError) setError(recordingFailure(e, "rec_submission_decided"));
     }
   };
   const remove = async () => {
@@ -350,7 +404,7 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
       await api.del(base);
       navigate(`/vessels/${vesselId}/recordings`);
     } catch (e) {
-      if (e instanceof ApiError) setError(failureText(e));
+      if (e instanceof ApiError) setError(recordingFailure(e, "rec_delete_in_review"));
     }
   };
 
@@ -374,6 +428,11 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
             </button>
           )}
           {rec.submission_ids.length > 0 && <span class="badge" data-testid="recording-attached">{t("rec_attached")}</span>}
+          {canEditVessels(me) && open && attached && (
+            <button class="btn" onClick={detach} data-testid="recording-detach">
+              {t("rec_detach")}
+            </button>
+          )}
           {canEditVessels(me) && (
             <button class="btn btn-danger" onClick={remove} data-testid="recording-delete">
               {t("rec_delete")}
@@ -392,8 +451,11 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
           </p>
         ))}
         <p class="muted">
-          {t("rec_format")}: {r.recording.format}, {r.recording.accel_unit}, {r.recording.axes}, {r.recording.sample_rate_hz} Hz, {r.recording.samples} ·{" "}
-          {Math.round(r.recording.duration_s)} s · {t("rec_time_base")}: {r.recording.time_base}
+          {t("rec_format")}: {named("rec_format", r.recording.format)}, {r.recording.accel_unit === "G" ? "G" : "m/s²"}, {named("rec_axes", r.recording.axes)},{" "}
+          {r.recording.sample_rate_hz} Hz, {t("rec_samples", { n: r.recording.samples })} · {Math.round(r.recording.duration_s)} s ·{" "}
+          <span data-testid="recording-time-base">
+            {t("rec_time_base")}: {named("rec_time_base", r.recording.time_base)}
+          </span>
         </p>
       </section>
       <section class="card">
@@ -451,7 +513,7 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
         {r.legs.some((leg) => leg.warnings.includes("fewer_than_200_encounters")) && <p class="muted">{t("rec_few_encounters")}</p>}
         {r.legs.some((leg) => leg.prediction?.flags.length) && (
           <p class="muted">
-            {t("rec_envelope")} {[...new Set(r.legs.flatMap((leg) => leg.prediction?.flags ?? []))].join(", ")}
+            {t("rec_envelope")} {[...new Set(r.legs.flatMap((leg) => leg.prediction?.flags ?? []))].map(flagText).join(lang === "ja" ? "、" : ", ")}
           </p>
         )}
       </section>
