@@ -25,6 +25,21 @@ def _api(page, method: str, path: str, body=None):
     return response.json()
 
 
+# Latin-script words the Japanese screens may show: units, symbols and product names.
+ALLOWED_LATIN = {"G", "Hz", "kn", "s", "m", "ss", "H1", "T1", "MiB", "phyphox", "ZIP", "CSV", "Physics", "Toolbox",
+                 "t", "az", "az_g", "az_mps2"}  # the generic CSV's column names
+
+SEAT_ROWS = [row["label"] for row in exship1_vessel_body()["seat_rows"]]  # the user's own labels ("row 1", …)
+
+
+def _assert_japanese(text: str, *own: str) -> None:
+    """No English words in `text` but ALLOWED_LATIN and the user's own strings (file and column names)."""
+    for s in own:
+        text = text.replace(s, " ")
+    words = set(re.findall(r"[A-Za-z][A-Za-z_0-9]*", text)) - ALLOWED_LATIN
+    assert not words, f"English in the Japanese screen: {sorted(words)}\n{text}"
+
+
 def test_upload_progress_recording_page_and_review(page, server, tmp_path):
     crossing = synth.crossing(100, 900, tilt_deg=40, seed=77, speed_steps=((450.0, 22.0), (900.0, 30.0)))
     path = tmp_path / "crossing <img src=x onerror=alert(1)>.zip"  # a file name with markup: shown as text, never as HTML
@@ -55,10 +70,22 @@ def test_upload_progress_recording_page_and_review(page, server, tmp_path):
     expect(page.locator("[data-testid=recording-histogram]").first.locator(".bars path")).not_to_have_count(0)
     shot(page, "rec-02-recording-page")
 
+    # The Japanese page in Japanese: the time base by its name, no English words beside the file's own
+    expect(page.locator("[data-testid=recording-time-base]")).to_have_text("時刻の基準: phyphoxの計測開始からの秒数")
+    _assert_japanese(page.locator("[data-lang=ja]").inner_text(), "crossing <img src=x onerror=alert(1)>.zip", *SEAT_ROWS)
+
     page.click("[data-testid=recording-attach]")
     expect(page.locator("[data-testid=recording-attached]")).to_be_visible()
+    # detached again (the recording stays), then attached for the reviewer
+    page.click("[data-testid=recording-detach]")
+    expect(page.locator("[data-testid=recording-attached]")).to_have_count(0)
+    assert _api(page, "GET", f"/submissions/{submission['id']}/recordings") == []
+    page.click("[data-testid=recording-attach]")
+    expect(page.locator("[data-testid=recording-attached]")).to_be_visible()
+    expect(page.locator("[data-testid=recording-detach]")).to_be_visible()
     page.click("[data-testid=lang-toggle]")
     expect(verdicts.nth(0)).to_contain_text(re.compile(r"1/1000 downward measured \d\.\d\d G, predicted \d\.\d\d G at 22 kn, H1/3 1.1 m"))
+    expect(page.locator("[data-testid=recording-time-base]")).to_have_text("Time base: phyphox experiment time [s]")
     page.click("[data-testid=lang-toggle]")
 
     page.goto(f"{server.url}/vessels/{vessel['id']}/recordings")
@@ -77,4 +104,42 @@ def test_upload_progress_recording_page_and_review(page, server, tmp_path):
     attached.locator("[data-testid=recording-link]").click()
     expect(page.locator("[data-testid=recording-verdict]")).to_have_count(2)
     expect(page.locator("[data-testid=recording-delete]")).to_have_count(0)
+    logout(page)
+
+
+def test_a_refused_file_is_explained_in_japanese(page, server, tmp_path):
+    """A file with a word where a number belongs: the server's code and params (column, row, value) shown in
+    Japanese (English after the toggle); a form field's error under its field; nothing stored."""
+    rows = [f"{i / 50:.2f},{1.0 + 0.3 * (-1) ** (i // 25):.2f}" for i in range(50 * 70)]
+    rows[40] = "0.80,abc"
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,az\n" + "\n".join(rows) + "\n")
+    slow = tmp_path / "slow.csv"
+    slow.write_text("t,az\n" + "\n".join(f"{i / 10:.1f},1.0" for i in range(1000)) + "\n")
+    login(page, server, OPERATOR)
+    vessel = _api(page, "POST", "/vessels", exship1_vessel_body(name="Refusal Maru"))
+    page.goto(f"{server.url}/vessels/{vessel['id']}/recordings")
+    page.set_input_files("[data-testid=recording-file]", str(bad))
+    page.click("[data-testid=recording-send]")
+    error = page.locator("[data-testid=upload-error]")
+    expect(error).to_have_text("この記録は使えません： bad.csv の列「az」、42行目：「abc」は数値ではありません。")
+    expect(error.locator("[data-code=file_not_a_number]")).to_have_count(1)
+    _assert_japanese(page.locator("[data-testid=recording-upload]").inner_text(), "bad.csv", "abc", *SEAT_ROWS)
+    shot(page, "rec-05-refused-ja")
+    page.click("[data-testid=lang-toggle]")
+    expect(error).to_have_text("This recording cannot be used: bad.csv, column “az”, row 42: “abc” is not a number.")
+    page.click("[data-testid=lang-toggle]")
+
+    page.set_input_files("[data-testid=recording-file]", str(slow))
+    page.click("[data-testid=recording-send]")
+    expect(error).to_have_text("この記録は使えません： 列「t」：サンプリング周波数 10 Hz は 20 Hz 未満です。")
+
+    # a form field's problem is shown under that field, in Japanese
+    page.fill("#f-hs_m", "-1")
+    page.click("[data-testid=recording-send]")
+    expect(page.locator("[data-error-for=hs_m]")).to_have_text("0〜20の範囲で入力してください")
+    expect(error).to_have_count(0)
+    _assert_japanese(page.locator("[data-testid=recording-upload]").inner_text(), "slow.csv", *SEAT_ROWS)
+    shot(page, "rec-06-field-error-ja")
+    assert _api(page, "GET", f"/vessels/{vessel['id']}/recordings")["total"] == 0
     logout(page)

@@ -170,3 +170,19 @@ def generic_csv(s: Synthetic, *, unit: str = "G", header_unit: bool = False, wit
     for i, (t, a) in enumerate(zip(s.t_s, az)):
         lines.append(f"{t:.5f},{a:.6f}" + (f",{speed[i]:.2f}" if with_speed else ""))
     return ("\n".join(lines) + "\n").encode()
+
+
+def long_phyphox_csv(min_bytes: int) -> bytes:
+    """A phyphox CSV of 200 Hz three-axis data of at least `min_bytes` (50 MB: ~75 min), a 10-minute
+    crossing repeated with the times running on: for the upload tests and benchmark."""
+    block = crossing(200, 600, tilt_deg=30, seed=50)
+    ms2 = block.accel_g * G
+    rows = [f"{x:.6f},{y:.6f},{z:.6f},{(x * x + y * y + z * z) ** 0.5:.6f}" for x, y, z in ms2]
+    lines = ['"Time (s)","Acceleration x (m/s^2)","Acceleration y (m/s^2)","Acceleration z (m/s^2)","Absolute acceleration (m/s^2)"']
+    step, n, size = 1 / 200, 0, len(lines[0])
+    while size < min_bytes:
+        more = [f"{(n + i) * step:.5f},{row}" for i, row in enumerate(rows)]
+        lines.extend(more)
+        size += sum(map(len, more)) + len(more)
+        n += len(rows)
+    return ("\n".join(lines) + "\n").encode()

@@ -22,19 +22,6 @@ from . import synth
 PASSWORD = "upload-test-" + secrets.token_hex(6)
 
 
-def _fifty_megabytes() -> bytes:
-    """A phyphox CSV of 200 Hz three-axis data, ~50 MB (a 10-minute crossing repeated, times running on)."""
-    block = synth.crossing(200, 600, tilt_deg=30, seed=50)
-    ms2 = block.accel_g * synth.G
-    rows = [f"{x:.6f},{y:.6f},{z:.6f},{(x * x + y * y + z * z) ** 0.5:.6f}" for x, y, z in ms2]
-    lines = ['"Time (s)","Acceleration x (m/s^2)","Acceleration y (m/s^2)","Acceleration z (m/s^2)","Absolute acceleration (m/s^2)"']
-    step, n = 1 / 200, 0
-    while sum(map(len, lines)) < 50_000_000:
-        lines.extend(f"{(n + i) * step:.5f},{row}" for i, row in enumerate(rows))
-        n += len(rows)
-    return ("\n".join(lines) + "\n").encode()
-
-
 @pytest.fixture(scope="module")
 def live_server(tmp_path_factory):
     with private_postgres_database() as url:
@@ -77,7 +64,7 @@ def _login(base: str) -> httpx.Client:
 
 
 def test_a_50_mb_upload_does_not_block_other_requests(live_server):
-    data = _fifty_megabytes()
+    data = synth.long_phyphox_csv(50_000_000)
     assert len(data) >= 50_000_000
     uploader, poller = _login(live_server), _login(live_server)
     vessel_id = poller.get("/api/v1/vessels").json()["items"][0]["id"]

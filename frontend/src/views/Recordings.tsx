@@ -197,7 +197,16 @@ function Upload({ vesselId, rows }: { vesselId: string; rows: { label: string; s
       {error && <RefusedFile error={error} />}
       <div class="form-grid">
         <Field field="file" label={t("rec_file")}>
-          <input id="f-file" type="file" accept=".csv,.zip,.txt" onChange={(e) => setFile((e.currentTarget as HTMLInputElement).files?.[0] ?? null)} data-testid="recording-file" />
+          {/* the browser's own button speaks the browser's language: ours speaks the user's */}
+          <div class="file-pick">
+            <input id="f-file" class="file-input" type="file" accept=".csv,.zip,.txt" onChange={(e) => setFile((e.currentTarget as HTMLInputElement).files?.[0] ?? null)} data-testid="recording-file" />
+            <label for="f-file" class="btn">
+              {t("rec_choose_file")}
+            </label>{" "}
+            <span class="muted" data-testid="recording-file-name">
+              {file ? file.name : t("rec_no_file")}
+            </span>
+          </div>
         </Field>
         <Field field="seat_row" label={t("rec_seat_row")} error={fieldError("seat_row")}>
           <select id="f-seat_row" value={seatRow} onChange={(e) => setSeatRow((e.currentTarget as HTMLSelectElement).value)}>
