@@ -4,15 +4,16 @@
   theirs), parsed and analysed in this process.
 - A 50 MB upload against the real server (uvicorn, one process: the embedded default, where a blocked
   event loop would show) on a private PostgreSQL database (SQLite if unreachable), while a second client
-  asks for the vessel list every 50 ms: how long the upload takes, and how long the list takes meanwhile
+  asks for the vessel list every 50 ms (the upload is sent by curl, another process): how long the upload takes, and how long the list takes meanwhile
   against the same list when the server is idle. Latencies depend on the shared machine's load (printed)."""
 
 from __future__ import annotations
 
 import os
 import statistics
+import subprocess
 import sys
-import threading
+import tempfile
 import time
 from pathlib import Path
 
@@ -64,29 +65,27 @@ def upload_while_listing() -> list[tuple[str, float, str]]:
         with _server(_uvicorn("safespeed.app:create_app", port, 1, "--factory"), env, "/readyz", port) as (base, _cpu):
             headers = {"Authorization": f"Bearer {token}"}
             vessel_id = _vessel(base, headers, "Upload Maru")
-            with httpx.Client(base_url=base, headers=headers, timeout=300) as uploader, \
-                    httpx.Client(base_url=base, headers=headers, timeout=60) as poller:
+            with httpx.Client(base_url=base, headers=headers, timeout=60) as poller:
                 idle_until = time.monotonic() + 3
                 idle = _list_latencies(poller, lambda: time.monotonic() < idle_until)
-                result: dict = {}
-
-                def upload() -> None:
+                # The upload from another process (curl), so that the poller's latencies are the server's
+                # and not this process's GIL while it encodes 50 MB.
+                with tempfile.TemporaryDirectory() as directory:
+                    path = Path(directory) / "long.csv"
+                    path.write_bytes(data)
                     start = time.perf_counter()
-                    result["response"] = uploader.post(
-                        f"/api/v1/vessels/{vessel_id}/recordings", files={"file": ("long.csv", data, "text/csv")},
-                        data={"seat_row": "row 1", "speed_kn": "24", "hs_m": "1.0"})
-                    result["seconds"] = time.perf_counter() - start
-
-                thread = threading.Thread(target=upload)
-                thread.start()
-                during = _list_latencies(poller, thread.is_alive)
-                thread.join()
-            response = result["response"]
-            assert response.status_code == 201, response.text[:500]
+                    upload = subprocess.Popen(
+                        ["curl", "-sS", "-o", "/dev/null", "-w", "%{http_code}", "-H", f"Authorization: Bearer {token}",
+                         "-F", f"file=@{path};type=text/csv", "-F", "seat_row=row 1", "-F", "speed_kn=24", "-F", "hs_m=1.0",
+                         f"{base}/api/v1/vessels/{vessel_id}/recordings"], stdout=subprocess.PIPE, text=True)
+                    during = _list_latencies(poller, lambda: upload.poll() is None)
+                    status = upload.communicate(timeout=300)[0]
+                    seconds = time.perf_counter() - start
+            assert status == "201", status
     load = os.getloadavg()[0]
     size = f"{len(data) / 1e6:.0f} MB"
     return [
-        (f"upload of a {size} phyphox CSV → 201, one server process ({backend}, load {load:.1f})", result["seconds"], "—"),
+        (f"upload of a {size} phyphox CSV → 201, one server process ({backend}, load {load:.1f})", seconds, "—"),
         (f"  GET /vessels during the upload, median of {len(during)}", statistics.median(during), "≈ idle"),
         ("  GET /vessels during the upload, slowest", max(during), "≤ 1 s: not blocked"),
         (f"  GET /vessels with the server idle, median of {len(idle)}", statistics.median(idle), "—"),
