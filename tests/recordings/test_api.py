@@ -4,7 +4,9 @@ delete, attach to a submission; refusals that store nothing; tenancy and roles."
 from __future__ import annotations
 
 import gzip
+import io
 import uuid
+import zipfile
 
 import pytest
 from sqlalchemy import func, select
@@ -82,6 +84,14 @@ def _generic(rows: list[str], header: str = "t,az") -> bytes:
     return (header + "\n" + "\n".join(rows) + "\n").encode()
 
 
+def _zip(members: dict[str, bytes]) -> bytes:
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as archive:
+        for name, data in members.items():
+            archive.writestr(name, data)
+    return buffer.getvalue()
+
+
 GOOD_ROWS = [f"{i / 50:.2f},{1.0 + 0.3 * (-1) ** (i // 25):.2f}" for i in range(50 * 70)]  # 70 s at 50 Hz
 
 
@@ -98,6 +108,11 @@ GOOD_ROWS = [f"{i / 50:.2f},{1.0 + 0.3 * (-1) ** (i // 25):.2f}" for i in range(
     (_generic(GOOD_ROWS[:1000] + GOOD_ROWS[1010:]), {}, "file", "gap", "file_gap",
      {"column": "t", "row": 1002, "gap_s": 0.22, "samples": 11, "after": 19.98, "max_samples": 5}),
     (b"", {}, "file", "empty", "file_empty", {}),
+    (_zip({"Linear Acceleration.csv": b'"Time (s)","Linear Acceleration x (m/s^2)","Linear Acceleration y (m/s^2)",'
+                                      b'"Linear Acceleration z (m/s^2)"\n0,0,0,0\n0.01,0,0,0\n'}),
+     {}, "file", "gravity removed", "file_linear_acceleration", {"file": "Linear Acceleration.csv"}),
+    (_zip({"meta/device.csv": b"property,value\n"}), {}, "file", "no accelerometer CSV", "file_zip_no_accelerometer",
+     {"files": ["meta/device.csv"]}),
     (ZIP, {"hs_m": "-1"}, "hs_m", "out of range", "out_of_range", {"gt": 0.0, "le": 20.0}),
     (ZIP, {"ss": "7"}, "seat_row", "one of the two", "exclusive", {"with": "ss"}),
     (ZIP, {"seat_row": None}, "seat_row", "one of the two", "required", {"or": "ss"}),
