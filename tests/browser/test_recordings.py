@@ -143,5 +143,17 @@ def test_a_refused_file_is_explained_in_japanese(page, server, tmp_path):
     expect(error).to_have_count(0)
     _assert_japanese(page.locator("[data-testid=recording-upload]").inner_text(), "slow.csv", *SEAT_ROWS)
     shot(page, "rec-06-field-error-ja")
+    page.fill("#f-hs_m", "")
+
+    # over the file limit: refused in the page, before any of it is sent (a sparse file: no disk, no RAM)
+    huge = tmp_path / "huge.csv"
+    with huge.open("wb") as out:
+        out.truncate(64 * 2**20 + 1)
+    uploads: list[str] = []
+    page.on("request", lambda request: request.method == "POST" and "/recordings" in request.url and uploads.append(request.url))
+    page.set_input_files("[data-testid=recording-file]", str(huge))
+    page.click("[data-testid=recording-send]")
+    expect(page.locator("[data-testid=recording-upload] .banner")).to_have_text("ファイルが大きすぎます（上限 64 MiB）。")
+    assert uploads == []
     assert _api(page, "GET", f"/vessels/{vessel['id']}/recordings")["total"] == 0
     logout(page)

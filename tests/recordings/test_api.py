@@ -312,3 +312,53 @@ def test_every_refusal_code_has_a_message_in_the_app():
     text = (Path(__file__).resolve().parents[2] / "frontend" / "src" / "i18n_recordings.ts").read_text()
     keys = set(re.findall(r"^  (code_\w+): \{", text, re.MULTILINE))
     assert {f"code_{code}" for code in (*RECORDING_ERROR_CODES, "exclusive")} <= keys
+
+
+def test_two_detaching_at_once_detach_once(empty_database_url):
+    """Real concurrent clients on a database of their own (5 rounds of 2 clients, joined within 60 s): one
+    detaches (200), the other finds nothing left to detach (404); one audit entry per round."""
+    import threading
+
+    from fastapi.testclient import TestClient
+
+    from safespeed.accounts.service import create_organisation, create_token
+    from safespeed.app import create_app
+    from safespeed.db import migrate
+    from tests.conftest import exship1_vessel_body, service_settings
+
+    settings = service_settings(empty_database_url)
+    migrate(settings)
+    app = create_app(settings)
+    with app.state.session_factory() as session:
+        org = create_organisation(session, "Detaching Ferry", "operator")
+        secrets = [create_token(session, None, org, f"editor {i}", "editor")[1] for i in range(2)]
+        session.commit()
+    headers = [{"Authorization": f"Bearer {secret}"} for secret in secrets]
+    rounds = 5
+    with TestClient(app) as setup:
+        vessel = setup.post("/api/v1/vessels", json=exship1_vessel_body(), headers=headers[0]).json()
+        recording = setup.post(f"/api/v1/vessels/{vessel['id']}/recordings", headers=headers[0],
+                               files={"file": ("crossing.zip", ZIP, "application/zip")},
+                               data={"seat_row": "row 1", "hs_m": "1.0"}).json()
+        submission = setup.post(f"/api/v1/vessels/{vessel['id']}/submissions", json={}, headers=headers[0])
+        assert submission.status_code == 201, submission.text
+        attach = f"/api/v1/submissions/{submission.json()['id']}/recordings"
+        for _ in range(rounds):
+            assert setup.post(attach, json={"recording_id": recording["id"]}, headers=headers[0]).status_code == 201
+            barrier = threading.Barrier(2, timeout=30)
+            statuses: list[int] = []
+
+            def detach(auth: dict[str, str]) -> None:
+                with TestClient(app) as client:
+                    barrier.wait()
+                    statuses.append(client.delete(f"{attach}/{recording['id']}", headers=auth).status_code)
+
+            threads = [threading.Thread(target=detach, args=(auth,)) for auth in headers]
+            for thread in threads:
+                thread.start()
+            for thread in threads:
+                thread.join(timeout=60)
+            assert sorted(statuses) == [200, 404], statuses
+    with app.state.session_factory() as session:
+        assert session.scalar(select(func.count()).select_from(AuditEntry).where(AuditEntry.action == "recording.detach")) == rounds
+    app.state.engine.dispose()

@@ -319,10 +319,12 @@ def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recordin
 
 def detach(db: Session, principal: Principal, submission_id: uuid.UUID, recording_id: uuid.UUID) -> Submission:
     submission = _submission_under_review(db, principal, submission_id)
-    link = db.get(SubmissionRecording, (submission.id, recording_id))
-    if link is None:
+    # One statement: of two detaching at once, the second finds nothing to delete (404, one audit entry).
+    removed = db.execute(delete(SubmissionRecording).where(SubmissionRecording.submission_id == submission.id,
+                                                           SubmissionRecording.recording_id == recording_id))
+    if removed.rowcount == 0:
+        db.rollback()
         raise not_found("recording attached to this submission")
-    db.delete(link)
     audit.record(db, principal, "recording.detach", "submission", submission.id,
                  organisation_id=submission.organisation_id, before={"recording_id": str(recording_id)})
     db.commit()
