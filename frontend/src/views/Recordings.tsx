@@ -460,8 +460,9 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
           </p>
         ))}
         <p class="muted">
-          {t("rec_format")}: {named("rec_format", r.recording.format)}, {r.recording.accel_unit === "G" ? "G" : "m/s²"}, {named("rec_axes", r.recording.axes)},{" "}
-          {r.recording.sample_rate_hz} Hz, {t("rec_samples", { n: r.recording.samples })} · {Math.round(r.recording.duration_s)} s ·{" "}
+          {t("rec_format")}:{" "}
+          {[named("rec_format", r.recording.format), r.recording.accel_unit === "G" ? "G" : "m/s²", named("rec_axes", r.recording.axes), `${r.recording.sample_rate_hz} Hz`, t("rec_samples", { n: r.recording.samples })].join(lang === "ja" ? "、" : ", ")}{" "}
+          · {Math.round(r.recording.duration_s)} s ·{" "}
           <span data-testid="recording-time-base">
             {t("rec_time_base")}: {named("rec_time_base", r.recording.time_base)}
           </span>
