@@ -113,6 +113,14 @@ export interface paths {
      */
     post: operations["attach_recording_api_v1_submissions__submission_id__recordings_post"];
   };
+  "/api/v1/submissions/{submission_id}/recordings/{recording_id}": {
+    /**
+     * Detach Recording
+     * @description Take a recording off a submission under review (the recording itself stays); answers the
+     * attached list. The same rule as attaching: editors of the submitting organisation, while submitted.
+     */
+    delete: operations["detach_recording_api_v1_submissions__submission_id__recordings__recording_id__delete"];
+  };
   "/api/v1/submissions/{submission_id}/reject": {
     /** Reject */
     post: operations["reject_api_v1_submissions__submission_id__reject_post"];
@@ -395,6 +403,32 @@ export interface components {
       mean_g: number[];
       /** Significant G */
       significant_g: number[];
+    };
+    /**
+     * AmplitudeStatisticsOut
+     * @description One amplitude per wave encounter (zero-down-crossing); None where there are too few for a value.
+     */
+    AmplitudeStatisticsOut: {
+      /** Max 1000 G */
+      max_1000_g: number | null;
+      /** Max 1000 Interval G */
+      max_1000_interval_g: number[] | null;
+      /** Max G */
+      max_g: number | null;
+      /** Mean G */
+      mean_g: number | null;
+      /** N */
+      n: number;
+      /** Rayleigh Sigma G */
+      rayleigh_sigma_g: number | null;
+      /** Rayleigh Sigma Interval G */
+      rayleigh_sigma_interval_g: number[] | null;
+      /** Significant G */
+      significant_g: number | null;
+      /** Significant Over Rayleigh */
+      significant_over_rayleigh: number | null;
+      /** Tenth G */
+      tenth_g: number | null;
     };
     /** ApprovalData */
     ApprovalData: {
@@ -980,7 +1014,7 @@ export interface components {
        * @description envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation
        */
       flags: string[];
-      hull: components["schemas"]["HullOut"];
+      hull: components["schemas"]["safespeed__vessels__schemas__HullOut"];
       inputs: components["schemas"]["ChartInputsOut"];
       limit_wave: components["schemas"]["LimitWaveOut"];
       /** Min Speed Kn */
@@ -1095,6 +1129,20 @@ export interface components {
       registration_number: string | null;
       /** Revision */
       revision: number;
+    };
+    /** ConditionsOut */
+    ConditionsOut: {
+      /** Heading Deg */
+      heading_deg: number | null;
+      /** Hs M */
+      hs_m: number | null;
+      hull: components["schemas"]["safespeed__recordings__schemas__HullOut"] | null;
+      /** Speed Kn */
+      speed_kn: number | null;
+      /** Ss */
+      ss: number;
+      /** T1 S */
+      t1_s: number | null;
     };
     /** CriterionIn */
     CriterionIn: {
@@ -1344,7 +1392,7 @@ export interface components {
        * @description envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation
        */
       flags: string[];
-      hull: components["schemas"]["HullOut"];
+      hull: components["schemas"]["safespeed__vessels__schemas__HullOut"];
       limit_wave: components["schemas"]["LimitWaveOut"];
       /** Min Speed Kn */
       min_speed_kn: number;
@@ -1540,7 +1588,7 @@ export interface components {
        * @default invalid
        * @enum {string}
        */
-      code?: "required" | "out_of_range" | "too_short" | "too_long" | "invalid_type" | "invalid_format" | "not_one_of" | "duplicate" | "not_ascending" | "unknown_field" | "method_domain" | "invalid";
+      code?: "required" | "out_of_range" | "too_short" | "too_long" | "invalid_type" | "invalid_format" | "not_one_of" | "duplicate" | "not_ascending" | "unknown_field" | "method_domain" | "invalid" | "exclusive" | "file_empty" | "file_too_large" | "file_zip_unreadable" | "file_zip_too_large" | "file_zip_no_accelerometer" | "file_no_table" | "file_no_rows" | "file_unreadable" | "file_not_a_number" | "file_missing_column" | "file_value_missing" | "file_not_a_time" | "file_time_not_increasing" | "file_rate_too_low" | "file_gap" | "file_too_short" | "file_too_few_samples" | "file_too_many_samples" | "file_no_axis" | "file_linear_acceleration" | "file_no_gravity" | "file_unit_unknown" | "file_mixed_units" | "file_speed_out_of_range";
       /** Field */
       field: string;
       /** Message */
@@ -1552,6 +1600,17 @@ export interface components {
       params?: {
         [key: string]: unknown;
       };
+    };
+    /** FiltersOut */
+    FiltersOut: {
+      /** Crossings */
+      crossings: string;
+      /** Extremes */
+      extremes: string;
+      /** Gravity */
+      gravity: string;
+      /** Resampled Hz */
+      resampled_hz: number;
     };
     /** ForecastOut */
     ForecastOut: {
@@ -1587,16 +1646,14 @@ export interface components {
       /** Valid Until */
       valid_until: string;
     };
-    /** HullOut */
-    HullOut: {
-      /** Beam M */
-      beam_m: number;
-      /** Deadrise Deg */
-      deadrise_deg: number;
-      /** Lpp M */
-      lpp_m: number;
-      /** Lpp Over B */
-      lpp_over_b: number;
+    /** HistogramOut */
+    HistogramOut: {
+      /** Counts */
+      counts: number[];
+      /** Edges G */
+      edges_g: number[];
+      /** Rayleigh Counts */
+      rayleigh_counts: number[];
     };
     /**
      * HullParticulars
@@ -1654,6 +1711,39 @@ export interface components {
       /** Start S */
       start_s: number;
       up: components["schemas"]["UpSummaryOut"];
+    };
+    /** LegResultOut */
+    LegResultOut: {
+      beyond_1g: components["schemas"]["BeyondOneGOut"];
+      down: components["schemas"]["AmplitudeStatisticsOut"];
+      /** Duration S */
+      duration_s: number;
+      /** Encounter Period S */
+      encounter_period_s: number | null;
+      /** Encounters */
+      encounters: number;
+      /** End S */
+      end_s: number;
+      histogram_down: components["schemas"]["HistogramOut"] | null;
+      /** Index */
+      index: number;
+      prediction: components["schemas"]["PredictionOut"] | null;
+      /** Prediction Missing */
+      prediction_missing: ("no_hull" | "no_speed" | "no_hs" | "too_few_encounters") | null;
+      seat_impact: components["schemas"]["SeatImpactOut"];
+      /** Speed Kn */
+      speed_kn: number | null;
+      /** Speed Source */
+      speed_source: ("file" | "given") | null;
+      /** Speed Spread Kn */
+      speed_spread_kn: number | null;
+      /** Start S */
+      start_s: number;
+      up: components["schemas"]["AmplitudeStatisticsOut"];
+      /** Verdict */
+      verdict: string | null;
+      /** Warnings */
+      warnings: "fewer_than_200_encounters"[];
     };
     /**
      * LimitSpeedOut
@@ -1740,6 +1830,15 @@ export interface components {
       role: "viewer" | "editor" | "org_admin" | "reviewer" | "system_admin";
       /** Token Id */
       token_id?: string | null;
+    };
+    /** MeasuredOverPredictedOut */
+    MeasuredOverPredictedOut: {
+      /** Max 1000 */
+      max_1000: number;
+      /** Max 1000 Interval */
+      max_1000_interval: number[];
+      /** Significant */
+      significant: number | null;
     };
     /** OrganisationOut */
     OrganisationOut: {
@@ -1994,6 +2093,30 @@ export interface components {
       /** Flags */
       flags: string[];
     };
+    /** PredictedStatisticsOut */
+    PredictedStatisticsOut: {
+      /** Max 1000 G */
+      max_1000_g: number;
+      /** Mean G */
+      mean_g: number;
+      /** Significant G */
+      significant_g: number;
+    };
+    /**
+     * PredictionOut
+     * @description The method's prediction for the same hull, station, speed and sea.
+     */
+    PredictionOut: {
+      down: components["schemas"]["PredictedStatisticsOut"];
+      /** Flags */
+      flags: string[];
+      measured_over_predicted: components["schemas"]["MeasuredOverPredictedOut"] | null;
+      /** T1 S */
+      t1_s: number;
+      /** Tied Sea */
+      tied_sea: boolean;
+      up: components["schemas"]["PredictedStatisticsOut"];
+    };
     /**
      * ProblemOut
      * @description An error as the API sends it (application/problem+json), documented so clients and the
@@ -2074,6 +2197,45 @@ export interface components {
        */
       vessel_id: string;
     };
+    /** RecordingDescriptionOut */
+    RecordingDescriptionOut: {
+      /**
+       * Accel Unit
+       * @enum {string}
+       */
+      accel_unit: "m/s^2" | "G";
+      /**
+       * Axes
+       * @enum {string}
+       */
+      axes: "xyz" | "vertical";
+      /** Columns */
+      columns: {
+        [key: string]: string;
+      };
+      /** Duration S */
+      duration_s: number;
+      /**
+       * Format
+       * @enum {string}
+       */
+      format: "phyphox-zip" | "phyphox-csv" | "physics-toolbox" | "generic";
+      /** Gravity Included */
+      gravity_included: boolean;
+      /** Notes */
+      notes: string[];
+      /** Sample Rate Hz */
+      sample_rate_hz: number;
+      /** Samples */
+      samples: number;
+      /** Speed Samples */
+      speed_samples: number;
+      /**
+       * Time Base
+       * @enum {string}
+       */
+      time_base: "experiment_time_s" | "time_of_day" | "seconds";
+    };
     /** RecordingDetailOut */
     RecordingDetailOut: {
       /** Beyond 1G Count */
@@ -2104,10 +2266,7 @@ export interface components {
       id: string;
       /** Legs */
       legs: components["schemas"]["LegOut"][];
-      /** Results */
-      results: {
-        [key: string]: unknown;
-      };
+      results: components["schemas"]["RecordingResultsOut"];
       /** Revision Number */
       revision_number: number;
       /** Sample Rate Hz */
@@ -2185,6 +2344,31 @@ export interface components {
        * Format: uuid
        */
       vessel_id: string;
+    };
+    /**
+     * RecordingResultsOut
+     * @description The whole analysis, as `safespeed recording analyse --json` prints it.
+     */
+    RecordingResultsOut: {
+      /** Analysis Version */
+      analysis_version: number;
+      /** Beyond 1G Total */
+      beyond_1g_total: number;
+      conditions: components["schemas"]["ConditionsOut"];
+      /** Encounters */
+      encounters: number;
+      filters: components["schemas"]["FiltersOut"];
+      /** Gravity Magnitude G */
+      gravity_magnitude_g: number | null;
+      /** Legs */
+      legs: components["schemas"]["LegResultOut"][];
+      /** Notes */
+      notes: string[];
+      /** Orientation Change Deg */
+      orientation_change_deg: number;
+      recording: components["schemas"]["RecordingDescriptionOut"];
+      series: components["schemas"]["SeriesOut"];
+      speed_series: components["schemas"]["SpeedSeriesOut"] | null;
     };
     /** Rejection */
     Rejection: {
@@ -2377,6 +2561,17 @@ export interface components {
        */
       tied: boolean;
     };
+    /** SeatImpactOut */
+    SeatImpactOut: {
+      /** Dangerous */
+      dangerous: number;
+      /** Lift Offs */
+      lift_offs: number;
+      /** Max Impact Velocity Mps */
+      max_impact_velocity_mps: number | null;
+      /** Max Separation M */
+      max_separation_m: number | null;
+    };
     /** SeatRowIn */
     SeatRowIn: {
       /**
@@ -2401,6 +2596,13 @@ export interface components {
       /** Ss */
       ss: number;
     };
+    /** SeriesOut */
+    SeriesOut: {
+      /** A G */
+      a_g: number[];
+      /** T S */
+      t_s: number[];
+    };
     /**
      * SessionOut
      * @description The browser's start-up question, answered 200 either way (no console error when logged out).
@@ -2421,6 +2623,13 @@ export interface components {
       passage_min: number | null;
       /** Speed Kn */
       speed_kn: number;
+    };
+    /** SpeedSeriesOut */
+    SpeedSeriesOut: {
+      /** Speed Kn */
+      speed_kn: number[];
+      /** T S */
+      t_s: number[];
     };
     /** SubmissionApproved */
     SubmissionApproved: {
@@ -2921,6 +3130,26 @@ export interface components {
       id: string;
       /** Url */
       url: string;
+    };
+    /** HullOut */
+    safespeed__recordings__schemas__HullOut: {
+      /** Beam M */
+      beam_m: number;
+      /** Deadrise Deg */
+      deadrise_deg: number;
+      /** Lpp M */
+      lpp_m: number;
+    };
+    /** HullOut */
+    safespeed__vessels__schemas__HullOut: {
+      /** Beam M */
+      beam_m: number;
+      /** Deadrise Deg */
+      deadrise_deg: number;
+      /** Lpp M */
+      lpp_m: number;
+      /** Lpp Over B */
+      lpp_over_b: number;
     };
   };
   responses: never;
@@ -4746,6 +4975,104 @@ export interface operations {
     responses: {
       /** @description Successful Response */
       201: {
+        content: {
+          "application/json": components["schemas"]["RecordingOut"][];
+        };
+      };
+      /** @description Bad request (e.g. JSON nested too deeply, NUL in the URL) */
+      400: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description Not authenticated */
+      401: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description Not allowed (role, CSRF) */
+      403: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description Not found, or not yours */
+      404: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description Conflict with the current state */
+      409: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description If-Match is stale */
+      412: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description Body too large */
+      413: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description Invalid input, at the field */
+      422: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description If-Match required */
+      428: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description Too many failed logins */
+      429: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+      /** @description Database unavailable */
+      503: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
+        };
+      };
+    };
+  };
+  /**
+   * Detach Recording
+   * @description Take a recording off a submission under review (the recording itself stays); answers the
+   * attached list. The same rule as attaching: editors of the submitting organisation, while submitted.
+   */
+  detach_recording_api_v1_submissions__submission_id__recordings__recording_id__delete: {
+    parameters: {
+      path: {
+        submission_id: string;
+        recording_id: string;
+      };
+    };
+    responses: {
+      /** @description Successful Response */
+      200: {
         content: {
           "application/json": components["schemas"]["RecordingOut"][];
         };

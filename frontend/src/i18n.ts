@@ -1,5 +1,6 @@
 // Every user-visible string, Japanese first. The chosen language persists in localStorage.
 import { useEffect, useState } from "preact/hooks";
+import { RECORDING_MESSAGES } from "./i18n_recordings";
 import { UX_MESSAGES } from "./i18n_ux";
 
 export type Lang = "ja" | "en";
@@ -429,12 +430,13 @@ const TABLE = {
   dep_legend_below_min: { ja: "最低速力未満：使用禁止", en: "below minimum: close" },
   dep_pdf: { ja: "PDF（朝の打合せ用）", en: "PDF (morning meeting)" },
   ...UX_MESSAGES,
+  ...RECORDING_MESSAGES,
   // recordings (issue 15): measured evidence
   rec_title: { ja: "実測記録", en: "Recordings" },
   rec_open_link: { ja: "実測記録", en: "Recordings" },
   rec_upload_title: { ja: "記録を取り込む", en: "Upload a recording" },
   rec_upload_help: {
-    ja: "座席の下に固定したスマートフォン等の加速度記録（phyphox の CSV または zip、Physics Toolbox、汎用 CSV：t と az）を取り込み、推定法の値と比べます。",
+    ja: "座席の下に固定したスマートフォン等の加速度記録（phyphox の CSV または ZIP、Physics Toolbox、汎用 CSV：t と az）を取り込み、推定法の値と比べます。",
     en: "A phone or IMU taped under a seat (phyphox CSV or zip, Physics Toolbox, or a generic CSV with t and az), analysed and held against the method.",
   },
   rec_file: { ja: "記録ファイル", en: "Recording file" },
