@@ -44,8 +44,12 @@ EXTENSION_MODULES: tuple[str, ...] = ("safespeed.api_docs", "safespeed.spa")
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    from .reports.routes import start_render_process, stop_render_process
+
     worker = _start_event_worker(app)
+    start_render_process()
     yield
+    stop_render_process()
     await app.state.reads.close()
     if worker is not None:
         await anyio.to_thread.run_sync(worker.stop)

@@ -10,7 +10,10 @@ import json
 import threading
 import uuid
 from collections.abc import Callable
-from concurrent.futures import Future, ThreadPoolExecutor
+import multiprocessing
+import os
+from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from typing import Annotated, Any, Literal, TypeVar
 from urllib.parse import quote
 
@@ -110,19 +113,68 @@ def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = No
     return f"safespeed-chart-{subject}{revision}-{lang}.pdf"
 
 
-# Sheets render in RENDER, one thread (the renderer is serialised anyway: Pango and fontconfig are
-# not thread-safe), so a burst of downloads queues there and never takes the worker threads the
-# JSON API's database work needs. A rendered sheet is kept in the one cache under its ETag, which
-# names everything its bytes depend on (an approved sheet's bytes are kept as they are).
-RENDER = ThreadPoolExecutor(1, thread_name_prefix="sheet-render")
-
-
+# Sheets render in a process of their own per app process (RENDER_PROCESS), at a lower CPU priority: a
+# render holds the interpreter for about 0.3 s, and in a thread of the app's process it would hold up
+# the event loop that answers the JSON API (a burst of downloads would be a burst of latency there);
+# in another process, at nice +10, the operating system hands the JSON API the CPU first. One
+# process: the renderer is serialised anyway (Pango and fontconfig), and a burst queues there. A
+# rendered sheet is kept in the one cache under its ETag, which names everything its bytes depend on
+# (an approved sheet's bytes are kept as they are). The sheet handed over is plain data.
+RENDER_NICENESS = 10
+_render_pool: ProcessPoolExecutor | None = None
+_render_pool_lock = threading.Lock()
 _rendering: dict[tuple, Future] = {}
 _rendering_lock = threading.Lock()
 
 
-async def rendered(render: Callable[..., T], *args: Any) -> T:
-    return await asyncio.wrap_future(RENDER.submit(render, *args))
+def _lower_priority() -> None:
+    os.nice(RENDER_NICENESS)
+
+
+def _render_process() -> ProcessPoolExecutor:
+    global _render_pool
+    with _render_pool_lock:
+        if _render_pool is None:
+            # spawn: a fork of a process running threads (the event loop's, the pools') may inherit held locks.
+            _render_pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"), initializer=_lower_priority)
+        return _render_pool
+
+
+def _ready() -> None:
+    from . import render  # noqa: F401 - WeasyPrint and the fonts load once, before the first download
+
+
+def start_render_process() -> None:
+    """Start the render process and load the renderer in it, so that the first download does not wait for that."""
+    _render_process().submit(_ready)
+
+
+def stop_render_process() -> None:
+    global _render_pool
+    with _render_pool_lock:
+        pool, _render_pool = _render_pool, None
+    if pool is not None:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _submit(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> Future:
+    """The render submitted to the render process; a new process if the last one died (its queue failed)."""
+    global _render_pool
+    try:
+        return _render_process().submit(_render_bytes, render, sheet, lang)
+    except BrokenProcessPool:
+        with _render_pool_lock:
+            _render_pool = None
+        return _render_process().submit(_render_bytes, render, sheet, lang)
+
+
+def _render_bytes(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> bytes:
+    content = render(sheet, lang)
+    return content.encode() if isinstance(content, str) else content
+
+
+async def rendered(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> bytes:
+    return await asyncio.wrap_future(_submit(render, sheet, lang))
 
 
 async def _render_once(key: tuple, render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any],
@@ -132,20 +184,16 @@ async def _render_once(key: tuple, render: Callable[[dict[str, Any], str], bytes
     with _rendering_lock:
         future = _rendering.get(key)
         if future is None:
-            future = _rendering[key] = RENDER.submit(_render_and_keep, key, render, sheet, lang)
+            future = _rendering[key] = _submit(render, sheet, lang)
+            future.add_done_callback(lambda done: _keep(key, done))
     return await asyncio.wrap_future(future)
 
 
-def _render_and_keep(key: tuple, render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any],
-                     lang: str) -> bytes:
-    try:
-        content = render(sheet, lang)
-        content = content.encode() if isinstance(content, str) else content
-        CACHE.put(key, content)
-        return content
-    finally:
-        with _rendering_lock:
-            _rendering.pop(key, None)
+def _keep(key: tuple, done: Future) -> None:
+    with _rendering_lock:
+        _rendering.pop(key, None)
+    if not done.cancelled() and done.exception() is None:
+        CACHE.put(key, done.result())
 
 
 async def _read_sheet(db, principal, settings: Settings, vessel_id: uuid.UUID, revision: int | None) -> dict[str, Any]:
@@ -159,7 +207,7 @@ async def _read_sheet(db, principal, settings: Settings, vessel_id: uuid.UUID, r
 
 async def sheet_response(etag: str, if_none_match: str | None, render: Callable[[dict[str, Any], str], bytes | str],
                          sheet: dict[str, Any], lang: str, media_type: str, headers: dict[str, str]) -> Response:
-    """304 if the client has this ETag; else the sheet's bytes, from the cache or rendered in RENDER."""
+    """304 if the client has this ETag; else the sheet's bytes, from the cache or rendered in the render process."""
     head = {"ETag": etag, "Cache-Control": CACHE_CONTROL}
     if not_modified(etag, if_none_match):
         return Response(status_code=304, headers=head)
