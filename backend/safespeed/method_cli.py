@@ -7,49 +7,13 @@ import json
 import math
 from typing import Any
 
-
 from .method import Criterion, Hull, SeatRow, build_chart, limit_wave_table, vertical_acceleration
 from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart
 from .method.briefing import build_briefing
 from .method.errors import InvalidInput
 from .method.impact import seat_impact
 from .method.inverse import MODES
-
-
-def _float_list(parameter: str):
-    def parse(text: str) -> list[float]:
-        try:
-            values = [float(v) for v in text.split(",") if v.strip()]
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{parameter}: comma-separated numbers expected, got {text!r}")
-        if not values:
-            raise argparse.ArgumentTypeError(f"{parameter}: at least one number expected")
-        return values
-
-    return parse
-
-
-def _finite(parameter: str):
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{parameter}: a number expected, got {text!r}")
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f"{parameter}: a finite number expected, got {text!r}")
-        return value
-
-    return parse
-
-
-def _add_hull(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--lpp", type=_finite("--lpp"), required=True, help="length between perpendiculars [m]")
-    parser.add_argument("--beam", type=_finite("--beam"), required=True, help="breadth B [m]")
-    parser.add_argument("--deadrise", type=_finite("--deadrise"), required=True, help="midship deadrise β [deg]")
-
-
-def _hull(args: argparse.Namespace) -> Hull:
-    return Hull(args.lpp, args.beam, args.deadrise)
+from .cli_args import add_hull, finite, float_list, hull_of
 
 
 def _print_json(obj: Any) -> None:
@@ -66,7 +30,7 @@ def _stats(stats) -> dict:
 
 def _accel(args: argparse.Namespace) -> int:
     result = vertical_acceleration(
-        _hull(args), args.ss, args.speed, args.hs, args.t1, mitigation=not args.no_mitigation
+        hull_of(args), args.ss, args.speed, args.hs, args.t1, mitigation=not args.no_mitigation
     )
     out = {"down": _stats(result.down), "up": _stats(result.up), "froude": float(result.froude), "flags": result.flags()}
     if args.json:
@@ -115,7 +79,7 @@ def format_chart_table(chart: dict) -> str:
 def _chart(args: argparse.Namespace) -> int:
     criterion = Criterion(args.criterion, args.threshold, args.lcg_ss)
     chart: Chart = build_chart(
-        _hull(args),
+        hull_of(args),
         [SeatRow(ss, str(i)) for i, ss in enumerate(args.seat_ss, start=1)],
         args.service_speed,
         min_speed_kn=args.min_speed,
@@ -133,7 +97,7 @@ def _chart(args: argparse.Namespace) -> int:
 
 
 def _limit_wave(args: argparse.Namespace) -> int:
-    table = limit_wave_table(_hull(args), args.ss, args.speeds, mode=args.mode, mitigation=not args.no_mitigation)
+    table = limit_wave_table(hull_of(args), args.ss, args.speeds, mode=args.mode, mitigation=not args.no_mitigation)
     data = table.as_dict()
     if args.json:
         _print_json(data)
@@ -209,13 +173,13 @@ def format_briefing(answer: dict) -> str:
 
 
 def _briefing(args: argparse.Namespace) -> int:
-    from .reports.briefing import briefing_answer
+    from .reports.briefing import briefing_answer  # WeasyPrint loads with it: only for this command
 
     seats = [SeatRow(ss, str(i)) for i, ss in enumerate(args.seat_ss, start=1)]
     try:
         # No stored, approved chart here: the ceiling is the chart of these same inputs (the answer
         # says so: bounding_chart.source "computed", approval_number null).
-        result = build_briefing(_hull(args), seats, args.service_speed, args.hs, t1_s=args.t1,
+        result = build_briefing(hull_of(args), seats, args.service_speed, args.hs, t1_s=args.t1,
                                 crossing_speed_kn=args.speed, route_length_km=args.route_km,
                                 min_speed_kn=args.min_speed, mode=args.mode).as_dict()
     except InvalidInput as exc:
@@ -230,55 +194,55 @@ def _briefing(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("accel", help="vertical acceleration at a station (forward method 1)")
-    _add_hull(p)
-    p.add_argument("--ss", type=_finite("--ss"), required=True, help="station, 0 = AP, 10 = FP")
-    p.add_argument("--speed", type=_finite("--speed"), required=True, help="speed [kn]")
-    p.add_argument("--hs", type=_finite("--hs"), required=True, help="significant wave height H1/3 [m]")
-    p.add_argument("--t1", type=_finite("--t1"), default=None, help="mean wave period [s]; default tied sea 3.86·√H")
+    add_hull(p)
+    p.add_argument("--ss", type=finite("--ss"), required=True, help="station, 0 = AP, 10 = FP")
+    p.add_argument("--speed", type=finite("--speed"), required=True, help="speed [kn]")
+    p.add_argument("--hs", type=finite("--hs"), required=True, help="significant wave height H1/3 [m]")
+    p.add_argument("--t1", type=finite("--t1"), default=None, help="mean wave period [s]; default tied sea 3.86·√H")
     p.add_argument("--no-mitigation", action="store_true", help="without the 0.9 impact mitigation")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_accel)
 
     p = subparsers.add_parser("chart", help="the bridge chart: limit speed per seat row and wave band")
-    _add_hull(p)
-    p.add_argument("--service-speed", type=_finite("--service-speed"), required=True, help="service speed [kn]")
-    p.add_argument("--seat-ss", type=_float_list("--seat-ss"), required=True, help="seat-row stations, front first")
-    p.add_argument("--bands", type=_float_list("--bands"), default=list(DEFAULT_BANDS_M), help="band upper edges [m]")
-    p.add_argument("--min-speed", type=_finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
+    add_hull(p)
+    p.add_argument("--service-speed", type=finite("--service-speed"), required=True, help="service speed [kn]")
+    p.add_argument("--seat-ss", type=float_list("--seat-ss"), required=True, help="seat-row stations, front first")
+    p.add_argument("--bands", type=float_list("--bands"), default=list(DEFAULT_BANDS_M), help="band upper edges [m]")
+    p.add_argument("--min-speed", type=finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
     p.add_argument("--mode", choices=MODES, default="exact")
     p.add_argument("--criterion", choices=("downward", "upward", "hsc"), default="downward")
-    p.add_argument("--threshold", type=_finite("--threshold"), default=None, help="criterion threshold [G]")
-    p.add_argument("--lcg-ss", type=_finite("--lcg-ss"), default=None, help="LCG station (HSC criterion)")
+    p.add_argument("--threshold", type=finite("--threshold"), default=None, help="criterion threshold [G]")
+    p.add_argument("--lcg-ss", type=finite("--lcg-ss"), default=None, help="LCG station (HSC criterion)")
     p.add_argument("--no-mitigation", action="store_true")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_chart)
 
     p = subparsers.add_parser("limit-wave", help="wave height at which −1 G occurs per station and speed")
-    _add_hull(p)
-    p.add_argument("--ss", type=_float_list("--ss"), default=[8.0, 7.0, 6.0, 5.0])
-    p.add_argument("--speeds", type=_float_list("--speeds"), default=[10.0, 15.0, 20.0, 25.0])
+    add_hull(p)
+    p.add_argument("--ss", type=float_list("--ss"), default=[8.0, 7.0, 6.0, 5.0])
+    p.add_argument("--speeds", type=float_list("--speeds"), default=[10.0, 15.0, 20.0, 25.0])
     p.add_argument("--mode", choices=MODES, default="exact")
     p.add_argument("--no-mitigation", action="store_true")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_limit_wave)
 
     p = subparsers.add_parser("briefing", help="the morning briefing for today's sea, bounded by the chart")
-    _add_hull(p)
-    p.add_argument("--service-speed", type=_finite("--service-speed"), required=True, help="service speed [kn]")
-    p.add_argument("--seat-ss", type=_float_list("--seat-ss"), required=True, help="seat-row stations, front first")
-    p.add_argument("--hs", type=_finite("--hs"), required=True, help="forecast H1/3 [m]")
-    p.add_argument("--t1", type=_finite("--t1"), default=None, help="forecast mean period [s]; default tied sea")
-    p.add_argument("--speed", type=_finite("--speed"), default=None, help="crossing speed [kn]; default service")
-    p.add_argument("--route-km", type=_finite("--route-km"), default=None, help="route length [km] (passage times)")
-    p.add_argument("--min-speed", type=_finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
+    add_hull(p)
+    p.add_argument("--service-speed", type=finite("--service-speed"), required=True, help="service speed [kn]")
+    p.add_argument("--seat-ss", type=float_list("--seat-ss"), required=True, help="seat-row stations, front first")
+    p.add_argument("--hs", type=finite("--hs"), required=True, help="forecast H1/3 [m]")
+    p.add_argument("--t1", type=finite("--t1"), default=None, help="forecast mean period [s]; default tied sea")
+    p.add_argument("--speed", type=finite("--speed"), default=None, help="crossing speed [kn]; default service")
+    p.add_argument("--route-km", type=finite("--route-km"), default=None, help="route length [km] (passage times)")
+    p.add_argument("--min-speed", type=finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
     p.add_argument("--mode", choices=MODES, default="exact")
     p.add_argument("--json", action="store_true", help="the API's briefing JSON")
     p.set_defaults(func=_briefing)
 
     p = subparsers.add_parser("impact", help="seat lift-off and impact velocity (regular head waves)")
-    p.add_argument("--accel-g", type=_finite("--accel-g"), required=True, help="downward acceleration amplitude [G]")
-    p.add_argument("--wave-period", type=_finite("--wave-period"), required=True, help="wave period [s]")
-    p.add_argument("--speed", type=_finite("--speed"), required=True, help="speed [kn]")
-    p.add_argument("--heading", type=_finite("--heading"), default=180.0, help="wave heading [deg], 180 = head seas")
+    p.add_argument("--accel-g", type=finite("--accel-g"), required=True, help="downward acceleration amplitude [G]")
+    p.add_argument("--wave-period", type=finite("--wave-period"), required=True, help="wave period [s]")
+    p.add_argument("--speed", type=finite("--speed"), required=True, help="speed [kn]")
+    p.add_argument("--heading", type=finite("--heading"), default=180.0, help="wave heading [deg], 180 = head seas")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_impact)

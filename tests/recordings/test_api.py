@@ -9,7 +9,7 @@ import uuid
 import pytest
 from sqlalchemy import func, select
 
-from safespeed.approvals.audit import AuditEntry
+from safespeed.audit.models import AuditEntry
 from safespeed.method import Hull, vertical_acceleration
 from safespeed.recordings.models import Recording, RecordingFile, RecordingLeg, SubmissionRecording
 

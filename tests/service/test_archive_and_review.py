@@ -12,8 +12,8 @@ from sqlalchemy import select
 
 from safespeed.accounts.service import create_organisation, create_token
 from safespeed.app import create_app
-from safespeed.approvals.audit import AuditEntry
-from safespeed.approvals.models import Approval, Submission
+from safespeed.audit.models import AuditEntry
+from safespeed.vessels.models import Approval, Submission
 from safespeed.db import migrate
 from tests.conftest import exship1_vessel_body, private_postgres_database, service_settings
 

@@ -7,7 +7,7 @@ import uuid
 from sqlalchemy import String, Uuid, bindparam, delete, func, select, text, update
 from sqlalchemy.orm import Session
 
-from ..approvals.audit import record
+from ..audit.service import record
 from ..problems import Problem, conflict, forbidden, invalid, not_found
 from ..settings import Settings
 from .models import ORG_KINDS, ROLES, ROLES_BY_ORG_KIND, ApiToken, LoginFailure, Organisation, User, UserSession

@@ -8,10 +8,11 @@ from fastapi import APIRouter, Depends, Query, Request, status
 from ..accounts import ratelimit
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, Reviewer, VesselEditor
 from ..api_types import Page, PageParams
+from ..audit import service as audit
+from ..audit.schemas import AuditEntryOut
 from . import service
 from .schemas import (
     ApprovalOut,
-    AuditEntryOut,
     Rejection,
     ReviewDecision,
     Revocation,
@@ -91,5 +92,5 @@ def audit_log(
     action: Annotated[str | None, Query(max_length=100, description="an action, or its prefix ending in '.' (e.g. 'submission.')")] = None,
     actor: Annotated[str | None, Query(max_length=320)] = None,
 ) -> Page[AuditEntryOut]:
-    entries, total = service.list_audit(db, principal, page.limit, page.offset, entity_id, entity_type=entity_type, action=action, actor=actor)
+    entries, total = audit.list_audit(db, principal, page.limit, page.offset, entity_id, entity_type=entity_type, action=action, actor=actor)
     return Page[AuditEntryOut](items=[AuditEntryOut.model_validate(e) for e in entries], total=total, limit=page.limit, offset=page.offset)

@@ -78,14 +78,3 @@ class VerificationOut(BaseModel):
     chart_digest: str
     superseded_by: str | None
     revoked_at: dt.datetime | None
-
-
-class AuditEntryOut(BaseModel):
-    id: uuid.UUID
-    at: dt.datetime
-    actor: str
-    action: str
-    entity_type: str
-    entity_id: str
-    before: dict | None
-    after: dict | None

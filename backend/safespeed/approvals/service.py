@@ -1,22 +1,21 @@
 from __future__ import annotations
 
-import json
 import uuid
 from typing import Any
 
-from sqlalchemy import func, or_, select
+from sqlalchemy import func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from ..accounts.models import Organisation
 from ..accounts.principal import Principal
+from ..audit.service import record
 from ..db import utcnow
 from ..events import service as events
 from ..problems import conflict, forbidden, not_found
 from ..vessels import service as vessels
-from ..vessels.models import ChartRecord, Vessel, VesselRevision
-from .audit import AuditEntry, record
-from .models import Approval, ApprovalCounter, Submission
+from ..vessels.models import Approval, ChartRecord, Submission, Vessel, VesselRevision
+from .models import ApprovalCounter
 from .schemas import SubmissionCreate
 
 APPROVAL_PREFIX = "JCI"
@@ -311,36 +310,3 @@ def verification(db: Session, number: str) -> dict[str, Any]:
         "superseded_by": view["superseded_by"],
         "revoked_at": approval.revoked_at,
     }
-
-
-def list_audit(db: Session, principal: Principal, limit: int, offset: int, entity_id: str | None, *,
-               entity_type: str | None = None, action: str | None = None, actor: str | None = None) -> tuple[list[dict], int]:
-    """Administrators see their organisation's log; the inspection body also sees every submission
-    and approval change (but not the operators' own edits)."""
-    if principal.role not in ("org_admin", "system_admin", "reviewer"):
-        raise forbidden("Only administrators and reviewers read the audit log.")
-    where = []
-    if principal.is_inspector:
-        where.append(or_(AuditEntry.organisation_id == principal.organisation_id,
-                         AuditEntry.entity_type.in_(("submission", "approval"))))
-    else:
-        where.append(AuditEntry.organisation_id == principal.organisation_id)
-    if entity_id is not None:
-        where.append(AuditEntry.entity_id == entity_id)
-    if entity_type is not None:
-        where.append(AuditEntry.entity_type == entity_type)
-    if action is not None:
-        # "submission." matches every submission action; otherwise the exact action
-        where.append(AuditEntry.action.startswith(action, autoescape=True) if action.endswith(".") else AuditEntry.action == action)
-    if actor is not None:
-        where.append(AuditEntry.actor == actor.strip().lower())
-    total = db.scalar(select(func.count()).select_from(AuditEntry).where(*where))
-    entries = db.scalars(select(AuditEntry).where(*where).order_by(AuditEntry.at.desc(), AuditEntry.id).limit(limit).offset(offset)).all()
-    return [
-        {
-            "id": e.id, "at": e.at, "actor": e.actor, "action": e.action, "entity_type": e.entity_type, "entity_id": e.entity_id,
-            "before": json.loads(e.before_json) if e.before_json else None,
-            "after": json.loads(e.after_json) if e.after_json else None,
-        }
-        for e in entries
-    ], total

@@ -32,7 +32,7 @@ from sqlalchemy.orm import Session, aliased, sessionmaker
 from standardwebhooks import Webhook
 
 from .. import __version__
-from ..approvals.audit import record
+from ..audit.service import record
 from ..db import make_engine, make_session_factory, utcnow
 from ..settings import Settings
 from .models import Event, WebhookDelivery, WebhookEndpoint

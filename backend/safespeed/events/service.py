@@ -19,7 +19,7 @@ from sqlalchemy.orm import Session
 
 from ..accounts.models import Organisation
 from ..accounts.principal import Principal
-from ..approvals.audit import record
+from ..audit.service import record
 from ..db import utcnow
 from ..problems import conflict, forbidden, invalid, not_found
 from .models import Event, EventCounter, WebhookDelivery, WebhookEndpoint

@@ -14,7 +14,8 @@ from ..method import SeatRow
 from ..method.briefing import build_briefing, computed_ceiling
 from ..method.chart import DEFAULT_MIN_SPEED_KN
 from ..method.errors import InvalidInput
-from ..method_cli import BRIEFING_OPTIONS, _add_hull, _finite, _float_list, _hull
+from ..cli_args import add_hull, finite, float_list, hull_of
+from ..method_cli import BRIEFING_OPTIONS
 from . import planner
 from .formats import detect_format, issued_from_csv, parse_forecast
 from .geo import polyline_length_km, sample_route
@@ -76,7 +77,7 @@ def _departures(args: argparse.Namespace) -> int:
                      f"--max-age-h {args.max_age_h:g}: a stale forecast is not used")
     seats = [SeatRow(ss, str(i)) for i, ss in enumerate(args.seat_ss, start=1)]
     try:
-        hull = _hull(args)
+        hull = hull_of(args)
         ceiling = computed_ceiling(hull, seats, args.service_speed, min_speed_kn=args.min_speed)
     except InvalidInput as exc:
         raise InvalidInput(BRIEFING_OPTIONS.get(exc.parameter, exc.parameter), exc.value, exc.allowed) from None
@@ -124,19 +125,19 @@ def _departures(args: argparse.Namespace) -> int:
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("departures", help="departures × seat rows from a wave forecast (GRIB2, Open-Meteo JSON, CSV)")
     p.add_argument("--forecast", required=True, help="the forecast file (format detected)")
-    _add_hull(p)
-    p.add_argument("--service-speed", type=_finite("--service-speed"), required=True, help="service speed [kn]")
-    p.add_argument("--seat-ss", type=_float_list("--seat-ss"), required=True, help="seat-row stations, front first")
-    p.add_argument("--route-km", type=_finite("--route-km"), default=None, help="route length [km]; default the waypoints' length")
+    add_hull(p)
+    p.add_argument("--service-speed", type=finite("--service-speed"), required=True, help="service speed [kn]")
+    p.add_argument("--seat-ss", type=float_list("--seat-ss"), required=True, help="seat-row stations, front first")
+    p.add_argument("--route-km", type=finite("--route-km"), default=None, help="route length [km]; default the waypoints' length")
     p.add_argument("--waypoints", type=_waypoints, default=None, help="'lat,lon;lat,lon;…' from the departure port")
     p.add_argument("--issued-at", type=_moment("--issued-at"), default=None, help="the forecast's issue time (JSON, CSV)")
     p.add_argument("--from", dest="start", type=_moment("--from"), default=None, help="first departure considered; default now")
-    p.add_argument("--hours", type=_finite("--hours"), default=planner.DEFAULT_HOURS, help="hours of departures (default 48)")
+    p.add_argument("--hours", type=finite("--hours"), default=planner.DEFAULT_HOURS, help="hours of departures (default 48)")
     p.add_argument("--timetable", type=lambda t: [v.strip() for v in t.split(",") if v.strip()], default=None,
                    help="departure times HH:MM,HH:MM in --timezone; default every hour")
     p.add_argument("--timezone", default="Asia/Tokyo", help="the timetable's time zone")
-    p.add_argument("--speed", type=_finite("--speed"), default=None, help="crossing speed [kn]; default service")
-    p.add_argument("--min-speed", type=_finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
-    p.add_argument("--max-age-h", type=_finite("--max-age-h"), default=DEFAULT_MAX_AGE_H, help="refuse forecasts older than this")
+    p.add_argument("--speed", type=finite("--speed"), default=None, help="crossing speed [kn]; default service")
+    p.add_argument("--min-speed", type=finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
+    p.add_argument("--max-age-h", type=finite("--max-age-h"), default=DEFAULT_MAX_AGE_H, help="refuse forecasts older than this")
     p.add_argument("--json", action="store_true", help="the API's departures JSON")
     p.set_defaults(func=_departures)

@@ -12,7 +12,7 @@ from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departure
 from ..vessels.deps import VisibleVessel
 from ..vessels.models import Vessel
 from ..vessels.service import require_editor
-from ..voyages import service as route_service
+from ..vessels.voyage_routes import route_of
 from . import service
 from .planner import DEFAULT_HOURS, MAX_HOURS
 from .schemas import DeparturesOut, ForecastOut, ProviderIn, ProviderOut
@@ -82,7 +82,7 @@ def fetch_forecast(route_id: uuid.UUID, vessel: EditableVessel, principal: Curre
 @router.get("/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut)
 def get_forecast(route_id: uuid.UUID, vessel: VisibleVessel, db: DbSession, settings: AppSettings) -> Any:
     """The route's newest forecast: its source, issue time and age (stale says whether it is still used)."""
-    record = service.latest_forecast(db, route_service.route_of(db, vessel, route_id))
+    record = service.latest_forecast(db, route_of(db, vessel, route_id))
     if record is None:
         raise not_found("forecast for this route")
     return service.forecast_view(record, settings, service.utcnow())

@@ -13,15 +13,15 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
-from ..approvals import audit
+from ..audit import service as audit
 from ..db import utcnow
 from ..problems import FieldError, Problem, conflict, forbidden, invalid
 from ..settings import Settings
 from ..vessels import service as vessel_service
-from ..vessels.models import Vessel
+from ..vessels.models import Vessel, VoyageRoute
 from ..vessels.service import require_editor
+from ..vessels.voyage_routes import route_of
 from ..voyages import service as route_service
-from ..voyages.models import VoyageRoute
 from ..voyages.routes import briefing_of
 from . import planner
 from .formats import issued_from_csv, parse_forecast, detect_format
@@ -87,7 +87,7 @@ def _store(db: Session, principal: Principal, vessel: Vessel, route: VoyageRoute
 def upload_forecast(db: Session, principal: Principal, vessel: Vessel, route_id: uuid.UUID, data: bytes, filename: str,
                     issued_at: dt.datetime | None, settings: Settings, now: dt.datetime | None = None) -> RouteForecastRecord:
     require_editor(principal, vessel)
-    route = route_service.route_of(db, vessel, route_id)
+    route = route_of(db, vessel, route_id)
     forecast = read_forecast(route, data, f"upload:{filename}", issued_at)
     return _store(db, principal, vessel, route, forecast, hashlib.sha256(data).hexdigest(), settings, now or utcnow())
 
@@ -96,7 +96,7 @@ def pull_forecast(db: Session, principal: Principal, vessel: Vessel, route_id: u
                   now: dt.datetime | None = None) -> RouteForecastRecord:
     """The forecast from the organisation's provider (drop directory or Open-Meteo), stored like an upload."""
     require_editor(principal, vessel)
-    route = route_service.route_of(db, vessel, route_id)
+    route = route_of(db, vessel, route_id)
     kind = provider_kind(db, vessel.organisation_id)
     now = now or utcnow()
     try:
@@ -166,7 +166,7 @@ def departures_view(db: Session, vessel: Vessel, route_id: uuid.UUID, start: dt.
     """Every departure from `start` (default now) over `hours`, each with the passage's worst sea and
     the vessel's briefing for it. 409 without a forecast, or with a stale one."""
     now = now or utcnow()
-    route = route_service.route_of(db, vessel, route_id)
+    route = route_of(db, vessel, route_id)
     record = latest_forecast(db, route)
     if record is None:
         raise conflict("No forecast for this route yet: upload one (POST …/forecast).")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError
 from ..method import Hull
-from ..method_cli import _add_hull, _finite
+from ..cli_args import add_hull, finite
 
 
 def _g(value) -> str:
@@ -85,11 +85,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     commands = group.add_subparsers(dest="recording_command", required=True, parser_class=type(group))
     p = commands.add_parser("analyse", help="analyse a phyphox / Physics Toolbox / generic CSV recording")
     p.add_argument("file", help="the recording (CSV or phyphox zip)")
-    _add_hull(p)
-    p.add_argument("--ss", type=_finite("--ss"), required=True, help="station of the seat, 0 = AP, 10 = FP")
-    p.add_argument("--speed", type=_finite("--speed"), default=None, help="speed [kn] if the file has no speed data")
-    p.add_argument("--hs", type=_finite("--hs"), default=None, help="observed H1/3 [m] (for the prediction)")
-    p.add_argument("--t1", type=_finite("--t1"), default=None, help="observed mean wave period [s]; default tied sea")
-    p.add_argument("--heading", type=_finite("--heading"), default=None, help="wave heading [deg], 180 = head seas")
+    add_hull(p)
+    p.add_argument("--ss", type=finite("--ss"), required=True, help="station of the seat, 0 = AP, 10 = FP")
+    p.add_argument("--speed", type=finite("--speed"), default=None, help="speed [kn] if the file has no speed data")
+    p.add_argument("--hs", type=finite("--hs"), default=None, help="observed H1/3 [m] (for the prediction)")
+    p.add_argument("--t1", type=finite("--t1"), default=None, help="observed mean wave period [s]; default tied sea")
+    p.add_argument("--heading", type=finite("--heading"), default=None, help="wave heading [deg], 180 = head seas")
     p.add_argument("--json", action="store_true", help="the results JSON, as the API keeps them")
     p.set_defaults(func=_analyse)

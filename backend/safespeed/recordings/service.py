@@ -12,15 +12,14 @@ from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
 from ..analysis import Conditions, RecordingError
-from ..approvals import audit
-from ..approvals.models import Submission
+from ..audit import service as audit
 from ..approvals.service import submission_for_principal
 from ..events import service as events
 from ..method.errors import InvalidInput
 from ..problems import FieldError, Problem, conflict, forbidden, invalid, not_found
 from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
-from ..vessels.models import Vessel
+from ..vessels.models import Submission, Vessel
 from .models import Recording, RecordingFile, RecordingLeg, SubmissionRecording
 from .worker import Analysed, analyse_in_worker
 

@@ -11,7 +11,7 @@ from pathlib import Path
 from ..method import Hull, SeatRow, build_chart
 from ..method.chart import DEFAULT_MIN_SPEED_KN
 from ..method.inverse import MODES
-from ..method_cli import _add_hull, _finite, _float_list
+from ..cli_args import add_hull, finite, float_list
 from .texts import LANGS
 
 
@@ -47,12 +47,12 @@ def _pdf(args: argparse.Namespace) -> int:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("pdf", help="the one-page bridge chart PDF (draft: not approved)")
-    _add_hull(p)
-    p.add_argument("--service-speed", type=_finite("--service-speed"), required=True, help="service speed [kn]")
-    p.add_argument("--seat-ss", type=_float_list("--seat-ss"), required=True, help="seat-row stations, front first")
+    add_hull(p)
+    p.add_argument("--service-speed", type=finite("--service-speed"), required=True, help="service speed [kn]")
+    p.add_argument("--seat-ss", type=float_list("--seat-ss"), required=True, help="seat-row stations, front first")
     p.add_argument("--name", required=True, help="vessel name as printed")
     p.add_argument("--registration", default=None, help="registration number as printed")
-    p.add_argument("--min-speed", type=_finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
+    p.add_argument("--min-speed", type=finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
     p.add_argument("--mode", choices=MODES, default="exact")
     p.add_argument("--lang", choices=LANGS, default="ja")
     p.add_argument("--out", required=True, help="output file; - for standard output")

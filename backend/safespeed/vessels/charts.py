@@ -43,10 +43,9 @@ from sqlalchemy.orm import Session
 
 from ..engine_identity import ENGINE_VERSION as engine_version
 from ..accounts.principal import Principal
-from ..approvals.models import Approval, Submission
 from ..problems import not_found
 from . import engine
-from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
+from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision
 from .service import chart_record, particulars_of, readable_revisions, visible_vessels
 
 CACHE_BYTES = 64 * 2**20

@@ -12,6 +12,8 @@ from ..api_types import Page, PageParams
 from ..problems import invalid
 from . import charts, engine, service
 from .deps import VisibleVessel
+from .limit_speed import estimate_limit_speed as briefing_limit_speed
+from .voyage_routes import chart_options_for, route_of
 from .schemas import (
     MAX_BANDS,
     EstimateAccelerationRequest,
@@ -154,8 +156,6 @@ async def get_chart(
     def read() -> charts.Plan:
         nonlocal options
         if route is not None:
-            from ..voyages.service import chart_options_for, route_of
-
             vessel = service.vessel_for_principal(db, principal, vessel_id)
             options = chart_options_for(route_of(db, vessel, route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
         plan = charts.plan_chart(db, charts.lookup(db, principal, vessel_id, revision), options)
@@ -191,8 +191,6 @@ def estimate_acceleration(body: EstimateAccelerationRequest, principal: CurrentP
 def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrincipal) -> dict:
     """Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
     default chart of the same inputs (suspend above its top band), with status and flags."""
-    from ..voyages.service import estimate_limit_speed as briefing_limit_speed
-
     return briefing_limit_speed(body.model_dump())
 
 

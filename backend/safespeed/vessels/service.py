@@ -8,15 +8,13 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
-from ..approvals.audit import record
-from ..approvals.models import Approval, Submission
+from ..audit.service import record
 from ..db import utcnow
 from ..engine_identity import ENGINE_VERSION as engine_version
 from ..events import service as events
 from ..problems import Problem, conflict, forbidden, invalid, not_found
-from ..voyages.models import VoyageRoute
 from . import engine
-from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
+from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision, VoyageRoute
 from .schemas import VesselCreate, VesselPatch
 
 PARTICULAR_FIELDS = ("lpp_m", "beam_m", "deadrise_deg", "service_speed_kn", "min_speed_kn", "lcg_ss")

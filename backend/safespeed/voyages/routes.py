@@ -21,6 +21,7 @@ from ..vessels import engine as vessel_engine
 from ..vessels import service as vessel_service
 from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
+from ..vessels.voyage_routes import route_of
 from . import service
 from .schemas import RouteIn, RouteOut
 
@@ -50,7 +51,7 @@ def create_route(body: RouteIn, vessel: OperatedVessel, principal: VesselEditor,
 
 @router.get("/vessels/{vessel_id}/routes/{route_id}", response_model=RouteOut)
 def get_route(route_id: uuid.UUID, vessel: OperatedVessel, db: DbSession) -> RouteOut:
-    return RouteOut.model_validate(service.route_view(service.route_of(db, vessel, route_id)))
+    return RouteOut.model_validate(service.route_view(route_of(db, vessel, route_id)))
 
 
 @router.delete("/vessels/{vessel_id}/routes/{route_id}", status_code=status.HTTP_204_NO_CONTENT)
@@ -89,7 +90,7 @@ def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed:
     revision = vessel_service.revision_of(db, vessel)
     particulars = vessel_service.particulars_of(revision)
     rows = vessel_service.seat_rows_of(revision)
-    chosen = None if route is None else service.route_of(db, vessel, route)
+    chosen = None if route is None else route_of(db, vessel, route)
     # A route changes the passage times, not the ceiling: its briefing is bounded by the same charts.
     ceilings = service.bounding_charts(db, vessel, revision)
     try:
