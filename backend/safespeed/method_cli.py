@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from typing import Any
 
-from .method import Criterion, Hull, SeatRow, build_chart, limit_wave_table, vertical_acceleration
+from .method import Criterion, SeatRow, build_chart, limit_wave_table, vertical_acceleration
 from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart
 from .method.briefing import build_briefing
 from .method.errors import InvalidInput

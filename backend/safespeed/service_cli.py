@@ -101,7 +101,7 @@ def cmd_reissue_charts(args: argparse.Namespace) -> int:
     import time
 
     from .engine_identity import ENGINE_VERSION
-    from .vessels.service import reissue_charts
+    from .vessels.stored_charts import reissue_charts
 
     with _session(_settings()) as db:
         started = time.process_time()

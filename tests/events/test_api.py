@@ -260,7 +260,7 @@ def test_the_events_are_typed_in_openapi(factory):
 
 
 def test_reissuing_charts_for_a_new_engine_version_is_an_event_per_new_chart_for_its_operator_only(factory, db):
-    from safespeed.vessels.service import reissue_charts
+    from safespeed.vessels.stored_charts import reissue_charts
 
     operator = factory.operator("org_admin")
     vessels = [factory.vessel(operator, name=f"Ferry {i}") for i in range(2)]

@@ -1,4 +1,4 @@
-"""The inspection body reads a vessel only through what was submitted to it (vessels.service: the one
+"""The inspection body reads a vessel only through what was submitted to it (vessels.access: the one
 rule): the submitted revisions and their charts, not later drafts, not the operator's routes or
 briefings, and nothing of a vessel whose only submission was withdrawn."""
 

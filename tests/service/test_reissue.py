@@ -10,7 +10,7 @@ from sqlalchemy import select
 
 from safespeed.method import Hull, SeatRow, build_chart
 from safespeed.vessels.models import ChartRecord, VesselRevision
-from safespeed.vessels.service import reissue_charts
+from safespeed.vessels.stored_charts import reissue_charts
 from tests.service.test_cli import cli  # noqa: F401  (the real-database CLI fixture)
 
 
@@ -58,11 +58,11 @@ def test_reissue_cli_on_a_real_database(cli):
 def _issue_as_an_older_engine(monkeypatch, db, make_charts) -> None:
     """Stores charts as the previous engine did: same code, an older engine_version."""
     import safespeed.method.chart as chart_module
-    import safespeed.vessels.service as service
+    import safespeed.vessels.stored_charts as stored_charts
 
     with monkeypatch.context() as m:
         m.setattr(chart_module, "ENGINE_VERSION", "0.1.0+older")
-        m.setattr(service, "engine_version", "0.1.0+older")
+        m.setattr(stored_charts, "engine_version", "0.1.0+older")
         make_charts()
         db.commit()
 

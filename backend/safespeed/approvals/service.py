@@ -13,7 +13,9 @@ from ..audit.service import record
 from ..db import utcnow
 from ..events import service as events
 from ..problems import conflict, forbidden, not_found
-from ..vessels import service as vessels
+from ..vessels.access import require_editor, vessel_for_principal
+from ..vessels.revisions import revision_of
+from ..vessels.stored_charts import chart_for_revision
 from ..vessels.models import Approval, ChartRecord, Submission, Vessel, VesselRevision
 from .models import ApprovalCounter
 from .schemas import SubmissionCreate
@@ -39,16 +41,16 @@ def submission_for_principal(db: Session, principal: Principal, submission_id: u
 
 def submit(db: Session, principal: Principal, vessel_id: uuid.UUID, body: SubmissionCreate) -> Submission:
     """Submit a revision's chart to the inspection body; the revision is locked from here on."""
-    vessel = vessels.vessel_for_principal(db, principal, vessel_id, for_update=True)
-    vessels.require_editor(principal, vessel)
+    vessel = vessel_for_principal(db, principal, vessel_id, for_update=True)
+    require_editor(principal, vessel)
     if vessel.archived:
         raise conflict("The vessel is archived.")
     open_submission = db.scalar(select(Submission.id).where(Submission.vessel_id == vessel.id, Submission.status == "submitted"))
     if open_submission is not None:
         raise conflict("This vessel already has a submission under review; withdraw it first.")
-    revision = vessels.revision_of(db, vessel, body.revision)
+    revision = revision_of(db, vessel, body.revision)
     options = body.options.model_dump() if body.options is not None else None
-    chart = vessels.chart_for_revision(db, vessel, revision, options)
+    chart = chart_for_revision(db, vessel, revision, options)
     revision.locked = True
     submission = Submission(
         organisation_id=vessel.organisation_id,

@@ -17,9 +17,9 @@ from ..audit import service as audit
 from ..db import utcnow
 from ..problems import FieldError, Problem, conflict, forbidden, invalid
 from ..settings import Settings
-from ..vessels import service as vessel_service
+from ..vessels.revisions import particulars_of, revision_of
 from ..vessels.models import Vessel, VoyageRoute
-from ..vessels.service import require_editor
+from ..vessels.access import require_editor
 from ..vessels.voyage_routes import route_of
 from ..voyages import service as route_service
 from ..voyages.routes import briefing_of
@@ -177,8 +177,8 @@ def departures_view(db: Session, vessel: Vessel, route_id: uuid.UUID, start: dt.
                       "Upload or fetch a newer one.", [FieldError("forecast.issued_at", "stale forecast",
                                                                   f"issued within the last {settings.forecast_max_age_h:g} h")])
     forecast = RouteForecast.from_dict(json.loads(record.sampled_json))
-    revision = vessel_service.revision_of(db, vessel)
-    particulars = vessel_service.particulars_of(revision)
+    revision = revision_of(db, vessel)
+    particulars = particulars_of(revision)
     crossing = particulars["service_speed_kn"] if speed is None else speed
     begin = (start or now).astimezone(dt.timezone.utc)
     times = planner.departure_times(begin, hours, json.loads(route.timetable_json or "[]"), route.timezone)

@@ -18,7 +18,8 @@ from ..events import service as events
 from ..method.errors import InvalidInput
 from ..problems import FieldError, Problem, conflict, forbidden, invalid, not_found
 from ..vessels import engine as vessel_engine
-from ..vessels import service as vessel_service
+from ..vessels.access import require_editor
+from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from ..vessels.models import Submission, Vessel
 from .models import Recording, RecordingFile, RecordingLeg, SubmissionRecording
 from .worker import Analysed, analyse_in_worker
@@ -171,11 +172,11 @@ def recording_of(db: Session, principal: Principal, vessel: Vessel, recording_id
 
 
 def _station(db: Session, vessel: Vessel, fields: UploadFields) -> tuple[Any, float, int]:
-    revision = vessel_service.revision_of(db, vessel)
-    hull = vessel_engine.hull(vessel_service.particulars_of(revision))
+    revision = revision_of(db, vessel)
+    hull = vessel_engine.hull(particulars_of(revision))
     if fields.ss is not None:
         return hull, fields.ss, revision.number
-    rows = vessel_service.seat_rows_of(revision)
+    rows = seat_rows_of(revision)
     match = next((r for r in rows if r["label"] == fields.seat_row), None)
     if match is None:
         labels = ", ".join(repr(r["label"]) for r in rows[:12])
@@ -249,7 +250,7 @@ def create_recording(db: Session, principal: Principal, vessel: Vessel, data: by
 
 
 def require_editor_of(principal: Principal, vessel: Vessel) -> None:
-    vessel_service.require_editor(principal, vessel)
+    require_editor(principal, vessel)
 
 
 def raw_file(db: Session, recording: Recording) -> bytes:

@@ -46,7 +46,9 @@ from ..accounts.principal import Principal
 from ..problems import not_found
 from . import engine
 from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision
-from .service import chart_record, particulars_of, readable_revisions, visible_vessels
+from .access import readable_revisions, visible_vessels
+from .revisions import particulars_of
+from .stored_charts import chart_record
 
 CACHE_BYTES = 64 * 2**20
 COMPUTE_THREADS = 2

@@ -10,7 +10,7 @@ from fastapi import Depends
 
 from ..accounts.deps import CurrentPrincipal, DbSession
 from .models import Vessel
-from .service import require_operations_reader, vessel_for_principal
+from .access import require_operations_reader, vessel_for_principal
 
 
 def visible_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Vessel:

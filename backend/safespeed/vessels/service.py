@@ -1,101 +1,28 @@
+"""The vessel service: creating, editing (a new revision per change), archiving or deleting a vessel,
+listing vessels and revisions, and the API's views of them. Who may see what is vessels.access; reading
+a revision, vessels.revisions; its stored charts, vessels.stored_charts."""
+
 from __future__ import annotations
 
 import uuid
-from typing import Any, Callable
+from typing import Any
 
-from sqlalchemy import and_, delete, exists, func, select, true
+from sqlalchemy import and_, delete, exists, func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
 from ..audit.service import record
 from ..db import utcnow
-from ..engine_identity import ENGINE_VERSION as engine_version
-from ..events import service as events
-from ..problems import Problem, conflict, forbidden, invalid, not_found
+from ..problems import Problem, conflict, invalid
 from . import engine
+from .access import readable_revisions, require_editor, vessel_for_principal, visible_vessels
 from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision, VoyageRoute
+from .revisions import IDENTITY_FIELDS, particulars_of, revision_of, seat_rows_of
 from .schemas import VesselCreate, VesselPatch
 
-PARTICULAR_FIELDS = ("lpp_m", "beam_m", "deadrise_deg", "service_speed_kn", "min_speed_kn", "lcg_ss")
-IDENTITY_FIELDS = ("name", "registration_number", "gross_tonnage", "hull_type_note")
 # Fields a PATCH may set to null (clearing them); the others must stay present.
 NULLABLE_FIELDS = {"registration_number", "gross_tonnage", "hull_type_note", "lcg_ss"}
-
-
-# --- tenancy -------------------------------------------------------------------------------------
-
-
-# The one visibility rule. Operators read everything of their own organisation's vessels. The inspection
-# body reads a vessel only through what was submitted to it: the revisions with a submission it was asked
-# to decide (under review, approved or rejected; not one the operator withdrew), their charts and sheets,
-# and nothing of later drafts or of the operator's routes and briefings.
-SUBMITTED_FOR_REVIEW = ("submitted", "approved", "rejected")
-
-
-def visible_vessels(principal: Principal):
-    """Operators see their own organisation's vessels; the inspection body those submitted to it."""
-    if principal.is_inspector:
-        return exists().where(Submission.vessel_id == Vessel.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
-    return Vessel.organisation_id == principal.organisation_id
-
-
-def readable_revisions(principal: Principal):
-    """The revisions of a visible vessel this principal may read (a WHERE clause on VesselRevision)."""
-    if principal.is_inspector:
-        return exists().where(Submission.revision_id == VesselRevision.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
-    return true()
-
-
-def require_operations_reader(principal: Principal) -> None:
-    """Routes and briefings are the operator's own: 404 for the inspection body (existence not disclosed)."""
-    if principal.is_inspector:
-        raise not_found("vessel")
-
-
-def vessel_for_principal(db: Session, principal: Principal, vessel_id: uuid.UUID, *, for_update: bool = False) -> Vessel:
-    """The vessel if this principal may see it, else 404 (never 403: existence is not disclosed)."""
-    query = select(Vessel).where(Vessel.id == vessel_id, visible_vessels(principal))
-    if for_update:
-        query = query.with_for_update().execution_options(populate_existing=True)
-    vessel = db.scalar(query)
-    if vessel is None:
-        raise not_found("vessel")
-    return vessel
-
-
-def require_editor(principal: Principal, vessel: Vessel | None = None) -> None:
-    if not principal.can_edit_vessels or (vessel is not None and vessel.organisation_id != principal.organisation_id):
-        raise forbidden("Only an editor of the operating organisation changes its vessels.")
-
-
-# --- revisions -----------------------------------------------------------------------------------
-
-
-def revision_of(db: Session, vessel: Vessel, number: int | None = None, principal: Principal | None = None) -> VesselRevision:
-    """Revision `number` (default: the current one). With a principal, only a revision it may read; the
-    inspection body's default is then the latest revision submitted to it."""
-    query = select(VesselRevision).where(VesselRevision.vessel_id == vessel.id)
-    if principal is not None and principal.is_inspector:
-        query = query.where(readable_revisions(principal))
-        query = query.where(VesselRevision.number == number) if number is not None else query.order_by(VesselRevision.number.desc()).limit(1)
-    else:
-        query = query.where(VesselRevision.number == (vessel.current_revision_number if number is None else number))
-    revision = db.scalar(query)
-    if revision is None:
-        raise not_found("revision")
-    return revision
-
-
-def particulars_of(revision: VesselRevision) -> dict[str, Any]:
-    return {name: getattr(revision, name) for name in PARTICULAR_FIELDS}
-
-
-def seat_rows_of(revision: VesselRevision) -> list[dict[str, Any]]:
-    return [
-        {"label": r.label, "seats": r.seats, "position": {"ref": r.position_ref, "value": r.position_value}, "ss": r.ss}
-        for r in revision.seat_rows
-    ]
 
 
 def etag(vessel: Vessel) -> str:
@@ -335,113 +262,3 @@ def vessel_view(db: Session, vessel: Vessel) -> dict[str, Any]:
     return vessel_views(db, [vessel])[0]
 
 
-# --- charts --------------------------------------------------------------------------------------
-
-
-def _chart_query(revision: VesselRevision, options_key: str):
-    return select(ChartRecord).where(
-        ChartRecord.revision_id == revision.id, ChartRecord.options_key == options_key, ChartRecord.engine_version == engine_version
-    )
-
-
-def chart_record(vessel_id: uuid.UUID, revision_id: uuid.UUID, number: int, name: str, registration_number: str | None,
-                 particulars: dict[str, Any], rows: list[dict[str, Any]], options: dict[str, Any],
-                 options_key: str, result: dict[str, Any]) -> ChartRecord:
-    """A computed chart as a record (not added to any session), its digest over inputs, options and outputs."""
-    inputs = {
-        "vessel": {"id": str(vessel_id), "name": name, "registration_number": registration_number, "revision": number},
-        "particulars": particulars,
-        "seat_rows": rows,
-    }
-    digest = engine.sha256_hex(engine.canonical_json({"inputs": inputs, "options": options, "outputs": result}))
-    return ChartRecord(
-        revision_id=revision_id,
-        options_key=options_key,
-        engine_version=result["engine_version"],
-        options_json=engine.canonical_json(options),
-        inputs_json=engine.canonical_json(inputs),
-        result_json=engine.canonical_json(result),
-        digest=digest,
-    )
-
-
-def _store_chart(db: Session, vessel: Vessel, revision: VesselRevision, rows: list[dict[str, Any]],
-                 options: dict[str, Any], options_key: str, result: dict[str, Any]) -> ChartRecord:
-    chart = chart_record(vessel.id, revision.id, revision.number, revision.name, revision.registration_number,
-                         particulars_of(revision), rows, options, options_key, result)
-    try:
-        with db.begin_nested():
-            db.add(chart)
-            db.flush()
-    except IntegrityError:  # computed concurrently by another request: theirs is the same chart
-        existing = db.scalar(_chart_query(revision, options_key))
-        if existing is None:  # not a twin: the revision went away under us
-            raise not_found("vessel") from None
-        return existing
-    return chart
-
-
-def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None) -> ChartRecord:
-    """The stored chart for these options and this engine version, computed and stored if new."""
-    particulars = particulars_of(revision)
-    options = engine.resolved_options(options_in or {}, particulars)
-    options_key = engine.sha256_hex(engine.canonical_json(options))
-    existing = db.scalar(_chart_query(revision, options_key))
-    if existing is not None:
-        return existing
-    rows = seat_rows_of(revision)
-    return _store_chart(db, vessel, revision, rows, options, options_key, engine.compute_chart(particulars, rows, options))
-
-
-REISSUE_BATCH_VESSELS = 2000
-
-
-def reissue_charts(db: Session, progress: Callable[[int, int], None] | None = None) -> int:
-    """Computes the default chart of every vessel's current revision that has none for this engine
-    version (after an engine update: ENGINE_VERSION changes with the method's source), in vectorised
-    batches of the engine; returns how many were made. progress(done, total) is told after each chart.
-
-    Stored charts are never changed. A submitted or approved revision (locked) gets no new chart: what
-    was submitted, or approved, is the chart of record until a new revision is submitted."""
-    from .. import method
-
-    pending = []
-    for vessel, revision in db.execute(
-        select(Vessel, VesselRevision).join(
-            VesselRevision,
-            and_(VesselRevision.vessel_id == Vessel.id, VesselRevision.number == Vessel.current_revision_number),
-        ).where(VesselRevision.locked.is_(False)).order_by(Vessel.id)
-    ).all():
-        particulars = particulars_of(revision)
-        options = engine.resolved_options({}, particulars)
-        options_key = engine.sha256_hex(engine.canonical_json(options))
-        if db.scalar(select(ChartRecord.id).where(ChartRecord.revision_id == revision.id,
-                                                  ChartRecord.options_key == options_key,
-                                                  ChartRecord.engine_version == engine_version)) is None:
-            pending.append((vessel, revision, particulars, options, options_key))
-    made = 0
-    if progress is not None:
-        progress(0, len(pending))
-    for lo in range(0, len(pending), REISSUE_BATCH_VESSELS):
-        batch = pending[lo : lo + REISSUE_BATCH_VESSELS]
-        rows_of = [seat_rows_of(revision) for _, revision, _, _, _ in batch]
-        requests = [
-            method.ChartRequest(engine.hull(particulars), [method.SeatRow(r["ss"], r["label"]) for r in rows],
-                                particulars["service_speed_kn"], options["min_speed_kn"], options["bands_m"])
-            for (_, _, particulars, options, _), rows in zip(batch, rows_of)
-        ]
-        # The default options are the same for every vessel, so one batch serves them all.
-        charts = method.build_charts(requests)
-        stored = []
-        for (vessel, revision, _, options, options_key), rows, chart in zip(batch, rows_of, charts):
-            stored.append((vessel, revision, _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict())))
-            made += 1
-            if progress is not None:
-                progress(made, len(pending))
-        # The events last, just before the commit (emitting takes the event counter's lock; see events.emit).
-        for vessel, revision, record_ in stored:
-            events.emit(db, "chart.reissued", organisation_id=vessel.organisation_id, subject=vessel.id,
-                        data={"vessel_id": vessel.id, "revision": revision.number, "chart_digest": record_.digest,
-                              "engine_version": record_.engine_version})
-        db.commit()
-    return made

@@ -18,7 +18,7 @@ from ..problems import invalid, invalid_input_problem
 from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_pdf, sheet_from_briefing
 from ..reports.routes import etagged_json, sheet_response
 from ..vessels import engine as vessel_engine
-from ..vessels import service as vessel_service
+from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
 from ..vessels.voyage_routes import route_of
@@ -87,9 +87,9 @@ def briefing(
 def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None,
                 route: uuid.UUID | None) -> dict[str, Any]:
     """The briefing as the JSON endpoint answers it; the briefing PDF prints exactly this."""
-    revision = vessel_service.revision_of(db, vessel)
-    particulars = vessel_service.particulars_of(revision)
-    rows = vessel_service.seat_rows_of(revision)
+    revision = revision_of(db, vessel)
+    particulars = particulars_of(revision)
+    rows = seat_rows_of(revision)
     chosen = None if route is None else route_of(db, vessel, route)
     # A route changes the passage times, not the ceiling: its briefing is bounded by the same charts.
     ceilings = service.bounding_charts(db, vessel, revision)

@@ -10,9 +10,9 @@ from sqlalchemy.orm import Session
 from ..accounts.principal import Principal
 from ..audit import service as audit
 from ..method.briefing import ChartCeiling
-from ..vessels import service as vessel_service
+from ..vessels.stored_charts import chart_for_revision
 from ..vessels.models import Approval, ChartRecord, Vessel, VesselRevision, VoyageRoute
-from ..vessels.service import require_editor
+from ..vessels.access import require_editor
 from ..vessels.voyage_routes import route_of
 from .schemas import RouteIn
 
@@ -83,7 +83,7 @@ def bounding_charts(db: Session, vessel: Vessel, revision: VesselRevision) -> li
                                            revision=number, approval_number=approval.number)
         if approval.revision_id == revision.id:
             return [approved]
-    default = vessel_service.chart_for_revision(db, vessel, revision, None)
+    default = chart_for_revision(db, vessel, revision, None)
     db.commit()
     ceilings = [ChartCeiling.from_chart(json.loads(default.result_json), "default", digest=default.digest,
                                         revision=revision.number)]
