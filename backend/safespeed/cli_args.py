@@ -13,7 +13,7 @@ def float_list(parameter: str):
         try:
             values = [float(v) for v in text.split(",") if v.strip()]
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{parameter}: comma-separated numbers expected, got {text!r}")
+            raise argparse.ArgumentTypeError(f"{parameter}: comma-separated numbers expected, got {text!r}") from None
         if not values:
             raise argparse.ArgumentTypeError(f"{parameter}: at least one number expected")
         return values
@@ -26,7 +26,7 @@ def finite(parameter: str):
         try:
             value = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{parameter}: a number expected, got {text!r}")
+            raise argparse.ArgumentTypeError(f"{parameter}: a number expected, got {text!r}") from None
         if not math.isfinite(value):
             raise argparse.ArgumentTypeError(f"{parameter}: a finite number expected, got {text!r}")
         return value

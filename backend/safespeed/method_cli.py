@@ -6,13 +6,13 @@ import argparse
 import json
 from typing import Any
 
+from .cli_args import add_hull, finite, float_list, hull_of
 from .method import Criterion, SeatRow, build_chart, limit_wave_table, vertical_acceleration
-from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart
 from .method.briefing import build_briefing
+from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart
 from .method.errors import InvalidInput
 from .method.impact import seat_impact
 from .method.inverse import MODES
-from .cli_args import add_hull, finite, float_list, hull_of
 
 
 def _print_json(obj: Any) -> None:

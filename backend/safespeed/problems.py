@@ -5,8 +5,8 @@ a message and the allowed range."""
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass, field
 from typing import Any, Literal, get_args
 
 from fastapi import FastAPI, Request
@@ -226,7 +226,7 @@ def _code_and_params(error: dict[str, Any]) -> tuple[str, dict[str, Any]]:
     if tail in ("type", "parsing", "from_float", "from_datetime", "from_date", "invalid") or kind.endswith("_parsing"):
         if head in _TYPE_NAMES:
             return "invalid_type", {"type": _TYPE_NAMES[head]}
-        if head in _FORMATS and _FORMATS[head]:
+        if _FORMATS.get(head):
             return "invalid_format", {"format": _FORMATS[head]}
     if kind.startswith(("datetime", "date_", "time_", "uuid", "url", "json")):
         return "invalid_format", {"format": _FORMATS.get(kind.split("_")[0], kind.split("_")[0])}

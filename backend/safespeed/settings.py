@@ -80,7 +80,7 @@ class Settings(BaseSettings):
     forecast_fetch_timeout_s: float = Field(default=10.0, gt=0)
 
     @model_validator(mode="after")
-    def _refuse_default_secret(self) -> "Settings":
+    def _refuse_default_secret(self) -> Settings:
         if self.environment != "development" and self.secret_key == DEVELOPMENT_SECRET_KEY:
             raise ValueError(
                 "SAFESPEED_SECRET_KEY must be set outside development (SAFESPEED_ENVIRONMENT=development)"

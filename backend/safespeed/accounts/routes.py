@@ -8,8 +8,8 @@ from fastapi import APIRouter, Depends, Request, Response, status
 from ..api_types import Page, PageParams
 from . import service
 from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession
-from .principal import Principal
 from .models import DEFAULT_TIME_ZONE, Organisation
+from .principal import Principal
 from .schemas import (
     LoginOut,
     LoginRequest,
@@ -18,12 +18,12 @@ from .schemas import (
     OrganisationPatch,
     PasswordChange,
     SessionOut,
-    UserPatch,
     TokenCreate,
     TokenCreated,
     TokenOut,
     UserCreate,
     UserOut,
+    UserPatch,
 )
 
 router = APIRouter(tags=["accounts"])
@@ -46,7 +46,7 @@ def me_out(principal: Principal, db=None) -> MeOut:
 def login(body: LoginRequest, request: Request, response: Response, db: DbSession, settings: AppSettings) -> LoginOut:
     client = request.client.host if request.client else "unknown"
     old = request.cookies.get(settings.session_cookie_name)
-    user, token = service.login(db, settings, body.email, body.password, client, old)
+    _user, token = service.login(db, settings, body.email, body.password, client, old)
     response.set_cookie(
         settings.session_cookie_name,
         token,

@@ -8,6 +8,7 @@ from sqlalchemy import String, Uuid, bindparam, delete, func, select, text, upda
 from sqlalchemy.orm import Session
 
 from ..audit.service import record
+from ..db import UTCDateTime, utcnow
 from ..problems import Problem, conflict, forbidden, invalid, not_found
 from ..settings import Settings
 from .models import ORG_KINDS, ROLES, ROLES_BY_ORG_KIND, ApiToken, LoginFailure, Organisation, User, UserSession
@@ -21,7 +22,6 @@ from .security import (
     secret_hash,
     verify_password,
 )
-from ..db import UTCDateTime, utcnow
 
 # A token's last-used time is written at most this often, so that reads stay reads.
 TOKEN_LAST_USED_RESOLUTION = dt.timedelta(seconds=60)

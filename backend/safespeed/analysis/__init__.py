@@ -9,4 +9,4 @@ scipy's signal and statistics modules at start-up (the analysis runs in a worker
 from .conditions import Conditions
 from .parse import MAX_FILE_BYTES, Recording, RecordingError, parse_recording
 
-__all__ = ["Conditions", "MAX_FILE_BYTES", "Recording", "RecordingError", "parse_recording"]
+__all__ = ["MAX_FILE_BYTES", "Conditions", "Recording", "RecordingError", "parse_recording"]

@@ -67,7 +67,7 @@ def _refine(d: np.ndarray, light: np.ndarray, reach: int) -> np.ndarray:
 
 
 def cycles(extremes_g: np.ndarray, crossings_g: np.ndarray, fs_hz: float, reach_s: float = 0.2) -> Cycles:
-    d = _refine(zero_down_crossings(crossings_g), extremes_g, int(round(reach_s * fs_hz)))
+    d = _refine(zero_down_crossings(crossings_g), extremes_g, round(reach_s * fs_hz))
     if d.size < 2:
         empty = np.empty(0)
         return Cycles(d[:0], d[:0], empty, empty, empty)

@@ -95,7 +95,7 @@ def vertical(t_s: np.ndarray, accel_g: np.ndarray, fs_hz: float, gravity_include
         change = float(np.degrees(np.arccos(np.clip(direction @ mean_direction, -1.0, 1.0)).max()))
     cutoff = min(EXTREME_CUTOFF_HZ, 0.4 * fs_hz)
     light = signal.sosfiltfilt(signal.butter(4, cutoff, fs=fs_hz, output="sos"), a_v)
-    heavy = moving_average(light, int(round(CROSSING_WINDOW_S * fs_hz)))
+    heavy = moving_average(light, round(CROSSING_WINDOW_S * fs_hz))
     return Vertical(fs_hz, t, light, heavy, magnitude, change, cutoff)
 
 

@@ -14,9 +14,9 @@ from ..db import utcnow
 from ..events import service as events
 from ..problems import conflict, forbidden, not_found
 from ..vessels.access import require_editor, vessel_for_principal
+from ..vessels.models import Approval, ChartRecord, Submission, Vessel, VesselRevision
 from ..vessels.revisions import revision_of
 from ..vessels.stored_charts import chart_for_revision
-from ..vessels.models import Approval, ChartRecord, Submission, Vessel, VesselRevision
 from .models import ApprovalCounter
 from .schemas import SubmissionCreate
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
@@ -101,7 +101,7 @@ EventType = Literal["submission.submitted", "submission.approved", "submission.r
 EVENT_TYPES: tuple[str, ...] = EventType.__args__
 DATA_MODELS: dict[str, type[_Data]] = {m.model_fields["type"].annotation.__args__[0]: m.model_fields["data"].annotation for m in EVENT_MODELS}
 
-EventOut = Annotated[Union[EVENT_MODELS], Field(discriminator="type")]  # type: ignore[valid-type]
+EventOut = Annotated[EVENT_MODELS, Field(discriminator="type")]  # type: ignore[valid-type]
 
 
 class EventPage(BaseModel):

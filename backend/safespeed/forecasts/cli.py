@@ -10,11 +10,11 @@ import json
 import sys
 from pathlib import Path
 
+from ..cli_args import add_hull, finite, float_list, hull_of
 from ..method import SeatRow
 from ..method.briefing import build_briefing, computed_ceiling
 from ..method.chart import DEFAULT_MIN_SPEED_KN
 from ..method.errors import InvalidInput
-from ..cli_args import add_hull, finite, float_list, hull_of
 from ..method_cli import BRIEFING_OPTIONS
 from . import planner
 from .formats import detect_format, issued_from_csv, parse_forecast

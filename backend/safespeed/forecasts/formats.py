@@ -10,16 +10,16 @@ from __future__ import annotations
 import csv
 import dataclasses
 import datetime as dt
-import io
 import json
 import math
 import threading
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
 from .geo import RoutePoint, bearing_deg, distance_km
-from .series import FORMATS, Format, ForecastError, PointSeries, RouteForecast, check_values
+from .series import FORMATS, ForecastError, Format, PointSeries, RouteForecast, check_values
 
 # GRIB2 code table 4.2, discipline 10 (oceanographic), category 0 (waves).
 HS_PARAMETER = 3
@@ -348,7 +348,7 @@ def parse_grib2(data: bytes, source: str, points: Sequence[RoutePoint]) -> Route
     return _sample_fields(fields, references, grids, source, points)
 
 
-def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], "_Field"], set[dt.datetime], set[tuple]]:
+def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _Field], set[dt.datetime], set[tuple]]:
     fields: dict[tuple[int, dt.datetime], _Field] = {}
     references: set[dt.datetime] = set()
     grids: set[tuple] = set()
@@ -356,7 +356,7 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], "_
         where = f"GRIB2 message {number}"
         try:
             handle = ec.codes_new_from_message(message)
-        except Exception as exc:  # noqa: BLE001 - ecCodes raises its own family; any is a bad file
+        except Exception as exc:  # ecCodes raises its own family; any is a bad file
             raise ForecastError("file", f"{where} cannot be decoded: {str(exc)[:200]}", "valid GRIB2") from None
         try:
             if (ec.codes_get(handle, "discipline"), ec.codes_get(handle, "parameterCategory")) != (10, 0):
@@ -370,7 +370,7 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], "_
             field = _Field(handle, ec, where)
         except ForecastError:
             raise
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             raise ForecastError("file", f"{where}: {str(exc)[:200]}", "valid GRIB2") from None
         finally:
             ec.codes_release(handle)
@@ -381,7 +381,7 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], "_
     return fields, references, grids
 
 
-def _sample_fields(fields: dict[tuple[int, dt.datetime], "_Field"], references: set[dt.datetime], grids: set[tuple],
+def _sample_fields(fields: dict[tuple[int, dt.datetime], _Field], references: set[dt.datetime], grids: set[tuple],
                    source: str, points: Sequence[RoutePoint]) -> RouteForecast:
     hs_times = sorted(t for p, t in fields if p == HS_PARAMETER)
     if not hs_times:

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 EARTH_RADIUS_KM = 6371.0088
 """The mean Earth radius (IUGG); a ferry route's length is good to ~0.5 % on the sphere."""

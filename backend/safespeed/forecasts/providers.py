@@ -7,8 +7,8 @@ from __future__ import annotations
 import json
 import urllib.parse
 import urllib.request
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 from .formats import MAX_FILE_BYTES
 from .series import ForecastError
@@ -50,7 +50,7 @@ def fetch_open_meteo(base_url: str, waypoints: Sequence[tuple[float, float]], ti
         url = open_meteo_url(base_url, lat, lon)
         request = urllib.request.Request(url, headers={"Accept": "application/json"})
         try:
-            with urllib.request.urlopen(request, timeout=timeout_s) as answer:  # noqa: S310 - the configured http(s) base URL
+            with urllib.request.urlopen(request, timeout=timeout_s) as answer:  # the configured http(s) base URL only
                 body = answer.read(OPEN_METEO_MAX_RESPONSE_BYTES + 1)
         except OSError as exc:  # URLError, HTTPError, timeouts: the service is unavailable
             raise ProviderUnavailable(f"the Open-Meteo service did not answer for {lat:.4f}, {lon:.4f}: {exc}") from None

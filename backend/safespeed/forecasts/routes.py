@@ -9,9 +9,9 @@ from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile,
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
+from ..vessels.access import require_editor
 from ..vessels.deps import VisibleVessel
 from ..vessels.models import Vessel
-from ..vessels.access import require_editor
 from ..vessels.voyage_routes import route_of
 from . import service
 from .planner import DEFAULT_HOURS, MAX_HOURS

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import datetime as dt
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Sequence
+from typing import Any, Literal
 
 from .geo import relative_heading_deg
 
@@ -51,7 +52,7 @@ class PointSeries:
         }
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "PointSeries":
+    def from_dict(cls, data: dict[str, Any]) -> PointSeries:
         return cls([dt.datetime.fromisoformat(t) for t in data["times"]], data["hs_m"], data["t1_s"],
                    data["dir_deg"], data["lat"], data["lon"], data["along_km"], data["course_deg"], data["flags"])
 
@@ -77,7 +78,7 @@ class RouteForecast:
                 "points": [p.as_dict() for p in self.points]}
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "RouteForecast":
+    def from_dict(cls, data: dict[str, Any]) -> RouteForecast:
         return cls(data["format"], data["source"], dt.datetime.fromisoformat(data["issued_at"]),
                    [PointSeries.from_dict(p) for p in data["points"]])
 

@@ -17,14 +17,14 @@ from ..audit import service as audit
 from ..db import utcnow
 from ..problems import FieldError, Problem, conflict, forbidden, invalid
 from ..settings import Settings
-from ..vessels.revisions import particulars_of, revision_of
-from ..vessels.models import Vessel, VoyageRoute
 from ..vessels.access import require_editor
+from ..vessels.models import Vessel, VoyageRoute
+from ..vessels.revisions import particulars_of, revision_of
 from ..vessels.voyage_routes import route_of
 from ..voyages import service as route_service
 from ..voyages.routes import briefing_of
 from . import planner
-from .formats import issued_from_csv, parse_forecast, detect_format
+from .formats import detect_format, issued_from_csv, parse_forecast
 from .geo import sample_route
 from .models import PROVIDER_KINDS, ForecastProvider, RouteForecastRecord
 from .providers import ProviderUnavailable, fetch_open_meteo, newest_grib2

@@ -12,14 +12,14 @@ from .hull import Hull
 from .inverse import MODES, limit_speed, limit_wave_height
 
 __all__ = [
+    "LIMITS",
+    "MODES",
     "Acceleration",
     "Chart",
     "ChartRequest",
     "Criterion",
     "Hull",
     "InvalidInput",
-    "LIMITS",
-    "MODES",
     "SeatRow",
     "build_chart",
     "build_charts",

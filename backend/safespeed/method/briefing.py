@@ -10,8 +10,9 @@ Above the chart's top band every row is suspended and there is nothing to sail.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Literal
 
 import numpy as np
 
@@ -57,7 +58,7 @@ class ChartCeiling:
 
     @classmethod
     def from_chart(cls, chart: Mapping[str, Any], source: CeilingSource, *, digest: str | None = None,
-                   revision: int | None = None, approval_number: str | None = None) -> "ChartCeiling":
+                   revision: int | None = None, approval_number: str | None = None) -> ChartCeiling:
         """From a chart's JSON (Chart.as_dict(), a stored chart's result)."""
         rows = [
             (float(r["ss"]), [CeilingCell(c["status"], c["speed_exact_kn"], list(c["flags"])) for c in r["cells"]])

@@ -6,8 +6,9 @@ A pure layer on the inverse problems; `Chart.as_dict()` is the JSON the CLI and 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal, Sequence
+from typing import Literal
 
 import numpy as np
 
@@ -253,7 +254,7 @@ def build_chart(
     band_t1_s: Sequence[float] | None = None,
     over_top_band: OverTopBand = "suspend",
     seat_impact: bool = True,
-    band_rule: "BandRule | None" = None,
+    band_rule: BandRule | None = None,
 ) -> Chart:
     """The chart for `seats` (front to back). seat_impact adds, per cell, the lift-off and impact of a
     passenger who stays at the service speed (SPEC §9)."""
@@ -276,7 +277,7 @@ def build_charts(
     mitigation: bool = True,
     over_top_band: OverTopBand = "suspend",
     seat_impact: bool = True,
-    band_rule: "BandRule | None" = None,
+    band_rule: BandRule | None = None,
 ) -> list[Chart]:
     """Many vessels' charts at once (e.g. re-issuing a fleet after an engine update): every cell of every
     vessel goes through the same vectorised solves, so the cost per chart is a fraction of build_chart's."""

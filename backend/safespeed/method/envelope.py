@@ -14,8 +14,8 @@ from .constants import (
     FN_DATA_MAX,
     G_MPS2,
     KN_TO_MPS,
-    TIED_SEA_T1_PER_SQRT_H,
     TIED_SEA_STEEPNESS,
+    TIED_SEA_T1_PER_SQRT_H,
     WAVELENGTH_PER_T1_SQ,
 )
 from .hull import Hull

@@ -49,7 +49,7 @@ class Hulls:
     deadrise_deg: np.ndarray
 
     @classmethod
-    def of(cls, hulls: "list[Hull]") -> "Hulls":
+    def of(cls, hulls: list[Hull]) -> Hulls:
         return cls(
             np.array([h.lpp_m for h in hulls]),
             np.array([h.beam_m for h in hulls]),
@@ -60,7 +60,7 @@ class Hulls:
     def lpp_over_b(self) -> np.ndarray:
         return self.lpp_m / self.beam_m
 
-    def __getitem__(self, index) -> "Hulls":
+    def __getitem__(self, index) -> Hulls:
         return Hulls(self.lpp_m[index], self.beam_m[index], self.deadrise_deg[index])
 
     @property
@@ -68,10 +68,10 @@ class Hulls:
         return self.lpp_m.shape
 
 
-def index_hull(hull: "Hull | Hulls", index) -> "Hull | Hulls":
+def index_hull(hull: Hull | Hulls, index) -> Hull | Hulls:
     """The hull(s) matching `index` of the cell arrays: a single hull applies to every cell."""
     return hull[index] if isinstance(hull, Hulls) else hull
 
 
-def hull_shape(hull: "Hull | Hulls") -> tuple[int, ...]:
+def hull_shape(hull: Hull | Hulls) -> tuple[int, ...]:
     return hull.shape if isinstance(hull, Hulls) else ()

@@ -9,8 +9,8 @@ import sys
 from pathlib import Path
 
 from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError
-from ..method import Hull
 from ..cli_args import add_hull, finite
+from ..method import Hull
 
 
 def _g(value) -> str:

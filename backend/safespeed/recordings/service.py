@@ -12,15 +12,15 @@ from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
 from ..analysis import Conditions, RecordingError
-from ..audit import service as audit
 from ..approvals.service import submission_for_principal
+from ..audit import service as audit
 from ..events import service as events
 from ..method.errors import InvalidInput
 from ..problems import FieldError, Problem, conflict, forbidden, invalid, not_found
 from ..vessels import engine as vessel_engine
 from ..vessels.access import require_editor
-from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from ..vessels.models import Submission, Vessel
+from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from .models import Recording, RecordingFile, RecordingLeg, SubmissionRecording
 from .worker import Analysed, analyse_in_worker
 

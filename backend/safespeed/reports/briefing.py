@@ -10,19 +10,20 @@ from the sheet, and the PDF identifier is the sheet's digest.
 from __future__ import annotations
 
 import datetime as dt
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from weasyprint import HTML
 
 from .. import __version__
-from ..vessels.engine import warnings_for
 from ..method.constants import TIED_SEA_T1_PER_SQRT_H
+from ..vessels.engine import warnings_for
 from .render import (
     DEFAULT_TIME_ZONE,
     InMemoryFetcher,
     _environment,
-    _iso_datetime,
     _height,
+    _iso_datetime,
     _Notes,
     _num,
     _render_lock,

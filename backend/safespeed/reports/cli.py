@@ -8,10 +8,10 @@ import os
 import sys
 from pathlib import Path
 
+from ..cli_args import add_hull, finite, float_list
 from ..method import Hull, SeatRow, build_chart
 from ..method.chart import DEFAULT_MIN_SPEED_KN
 from ..method.inverse import MODES
-from ..cli_args import add_hull, finite, float_list
 from .texts import LANGS
 
 
@@ -23,7 +23,7 @@ def _generated_at() -> dt.datetime:
     try:
         return dt.datetime.fromtimestamp(int(epoch), dt.timezone.utc)
     except ValueError:
-        raise SystemExit(f"safespeed: error: SOURCE_DATE_EPOCH={epoch!r} is invalid; allowed: integer seconds")
+        raise SystemExit(f"safespeed: error: SOURCE_DATE_EPOCH={epoch!r} is invalid; allowed: integer seconds") from None
 
 
 def _pdf(args: argparse.Namespace) -> int:

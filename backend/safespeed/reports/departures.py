@@ -7,7 +7,8 @@ sheet (the only times printed come from the sheet: the forecast's issue and the 
 from __future__ import annotations
 
 import datetime as dt
-from typing import Any, Final, Mapping
+from collections.abc import Mapping
+from typing import Any, Final
 from zoneinfo import ZoneInfo
 
 from weasyprint import HTML

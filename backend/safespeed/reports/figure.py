@@ -3,7 +3,7 @@ their stations and the ss scale, AP (ss 0) left, FP (ss 10) right. Returns inlin
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from markupsafe import Markup, escape
 

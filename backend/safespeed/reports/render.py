@@ -12,10 +12,11 @@ import datetime as dt
 import hashlib
 import json
 import threading
+from collections.abc import Iterable, Mapping
 from functools import lru_cache
 from importlib import resources
 from io import BytesIO
-from typing import Any, Iterable, Mapping
+from typing import Any
 
 import segno
 from jinja2 import Environment, PackageLoader, select_autoescape

@@ -15,10 +15,10 @@ from typing import Annotated, Any, Literal, TypeVar
 from urllib.parse import quote
 
 import anyio.to_thread
-from sqlalchemy import select
 from fastapi import APIRouter, Header, Query, Response
 from fastapi.encoders import jsonable_encoder
 from pydantic import Field
+from sqlalchemy import select
 
 from .. import __version__
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
@@ -26,9 +26,9 @@ from ..accounts.models import Organisation
 from ..problems import invalid
 from ..settings import Settings
 from ..vessels import engine
+from ..vessels.charts import CACHE, CACHE_CONTROL, ChartView, chart_view, computed, not_modified
 from ..vessels.models import Vessel
 from ..vessels.schemas import EstimateChartRequest
-from ..vessels.charts import CACHE, CACHE_CONTROL, ChartView, chart_view, computed, not_modified
 from .render import MAX_BANDS, MAX_SEAT_ROWS, render_chart_html, render_chart_pdf, sheet_from_chart
 
 router = APIRouter(tags=["charts"])

@@ -302,7 +302,8 @@ ERRATA: tuple[Erratum, ...] = (
 
 def numbers_markdown() -> str:
     """docs/method.md's table of the numbers the code uses, from the code's own constants (rule R8)."""
-    from ..method import chart, constants as k, domain, impact, inverse, roots
+    from ..method import chart, domain, impact, inverse, roots
+    from ..method import constants as k
     from ..method.envelope import LIMITS
 
     lim = {code: LIMITS[code] for code in LIMITS}

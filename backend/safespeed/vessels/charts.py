@@ -41,12 +41,12 @@ from sqlalchemy import select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from ..engine_identity import ENGINE_VERSION as engine_version
 from ..accounts.principal import Principal
+from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import not_found
 from . import engine
-from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision
 from .access import readable_revisions, visible_vessels
+from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision
 from .revisions import particulars_of
 from .stored_charts import chart_record
 

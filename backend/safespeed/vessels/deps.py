@@ -9,8 +9,8 @@ from typing import Annotated
 from fastapi import Depends
 
 from ..accounts.deps import CurrentPrincipal, DbSession
-from .models import Vessel
 from .access import require_operations_reader, vessel_for_principal
+from .models import Vessel
 
 
 def visible_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Vessel:

@@ -3,7 +3,8 @@ the body, nothing stored."""
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from ..method import SeatRow
 from ..method.briefing import build_briefing, computed_ceiling

@@ -6,14 +6,13 @@ from typing import Annotated, Literal
 import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
 
-from ..method.chart import DEFAULT_BANDS_M
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams
+from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
 from . import charts, engine, service
 from .deps import VisibleVessel
 from .limit_speed import estimate_limit_speed as briefing_limit_speed
-from .voyage_routes import chart_options_for, route_of
 from .schemas import (
     MAX_BANDS,
     EstimateAccelerationRequest,
@@ -25,6 +24,7 @@ from .schemas import (
     VesselOut,
     VesselPatch,
 )
+from .voyage_routes import chart_options_for, route_of
 
 router = APIRouter(tags=["vessels"])
 estimate_router = APIRouter(prefix="/estimate", tags=["estimate"])

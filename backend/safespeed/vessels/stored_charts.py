@@ -4,7 +4,8 @@ storing it once per (revision, options, engine version), and reissuing charts af
 from __future__ import annotations
 
 import uuid
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from sqlalchemy import and_, select
 from sqlalchemy.exc import IntegrityError

@@ -9,7 +9,7 @@ from fastapi import APIRouter, Depends, Header, Query, Response, status
 from sqlalchemy.orm import Session
 
 from .. import __version__
-from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
+from ..accounts.deps import DbSession, VesselEditor
 from ..api_types import Page, PageParams
 from ..method import SeatRow
 from ..method.briefing import build_briefing
@@ -18,9 +18,9 @@ from ..problems import invalid, invalid_input_problem
 from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_pdf, sheet_from_briefing
 from ..reports.routes import etagged_json, sheet_response
 from ..vessels import engine as vessel_engine
-from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
+from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from ..vessels.voyage_routes import route_of
 from . import service
 from .schemas import RouteIn, RouteOut

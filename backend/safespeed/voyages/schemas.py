@@ -3,7 +3,6 @@ from __future__ import annotations
 import datetime as dt
 import uuid
 from typing import Annotated
-
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
 from pydantic import BaseModel, Field, field_validator

@@ -10,9 +10,9 @@ from sqlalchemy.orm import Session
 from ..accounts.principal import Principal
 from ..audit import service as audit
 from ..method.briefing import ChartCeiling
-from ..vessels.stored_charts import chart_for_revision
-from ..vessels.models import Approval, ChartRecord, Vessel, VesselRevision, VoyageRoute
 from ..vessels.access import require_editor
+from ..vessels.models import Approval, ChartRecord, Vessel, VesselRevision, VoyageRoute
+from ..vessels.stored_charts import chart_for_revision
 from ..vessels.voyage_routes import route_of
 from .schemas import RouteIn
 
