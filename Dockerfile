@@ -16,11 +16,12 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 RUN useradd --system --create-home --uid 10001 safespeed
 WORKDIR /app
-COPY pyproject.toml README.md alembic.ini ./
+COPY pyproject.toml README.md alembic.ini constraints.txt ./
 COPY migrations/ migrations/
 COPY backend/ backend/
 COPY --from=app-build /src/backend/safespeed/static/app/ backend/safespeed/static/app/
-RUN pip install --no-cache-dir . && rm -rf build backend/*.egg-info
+# The versions the suite last passed with (constraints.txt, as `make install` uses them).
+RUN pip install --no-cache-dir -c constraints.txt . && rm -rf build backend/*.egg-info
 ENV SAFESPEED_ENVIRONMENT=production \
     SAFESPEED_MIGRATIONS_DIR=/app/migrations \
     PYTHONUNBUFFERED=1
