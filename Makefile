@@ -5,7 +5,7 @@ PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: install run test bench clean docs constraints
+.PHONY: install run lint test bench clean docs constraints
 
 # The browser app: npm ci when the lock file changes, a rebuild when its sources do.
 APP := backend/safespeed/static/app/index.html
@@ -36,7 +36,16 @@ constraints:
 run: install
 	$(VENV)/bin/safespeed demo
 
-test: install
+# The habits, before the tests: the backend's lint, format and types (config in pyproject.toml), the
+# browser app's lint (its types are checked by `npm run build`). The import contracts are a test
+# (tests/architecture).
+lint: install
+	$(VENV)/bin/ruff check backend
+	$(VENV)/bin/ruff format --check backend
+	$(VENV)/bin/mypy
+	cd frontend && npm run lint
+
+test: lint
 	$(PY) -m pytest
 
 bench: install

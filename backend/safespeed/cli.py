@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable, Sequence
+from typing import NoReturn
 
 from .method.errors import InvalidInput
 
@@ -16,7 +17,7 @@ COMMAND_MODULES: tuple[str, ...] = ("safespeed.method_cli", "safespeed.service_c
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # argparse prints usage + message and exits 2; keep one line
+    def error(self, message: str) -> NoReturn:  # argparse prints usage + message and exits 2; keep one line
         self.exit(2, f"safespeed: error: {message}\n")
 
 

@@ -31,7 +31,7 @@ def _accel(args: argparse.Namespace) -> int:
     result = vertical_acceleration(
         hull_of(args), args.ss, args.speed, args.hs, args.t1, mitigation=not args.no_mitigation
     )
-    out = {"down": _stats(result.down), "up": _stats(result.up), "froude": float(result.froude), "flags": result.flags()}
+    out: dict[str, Any] = {"down": _stats(result.down), "up": _stats(result.up), "froude": float(result.froude), "flags": result.flags()}
     if args.json:
         _print_json(out)
     else:

@@ -4,9 +4,10 @@ a message and the allowed range."""
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
 from fastapi import FastAPI, Request
@@ -40,7 +41,7 @@ class FieldError:
     message: str
     allowed: str | None = None
     code: str = "invalid"
-    params: dict[str, Any] = field(default_factory=dict)
+    params: dict[str, Any] = dataclasses.field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.code not in ERROR_CODES:
@@ -56,7 +57,7 @@ class Problem(Exception):
     status: int
     title: str
     detail: str | None = None
-    errors: list[FieldError] = field(default_factory=list)
+    errors: list[FieldError] = dataclasses.field(default_factory=list)
     headers: dict[str, str] | None = None
 
     def body(self) -> dict[str, Any]:

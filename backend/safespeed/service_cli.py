@@ -84,7 +84,8 @@ class _ProgressBar:
     WIDTH = 30
 
     def __init__(self, stream) -> None:
-        self.stream, self.shown = stream, None
+        self.stream = stream
+        self.shown: tuple[int, bool] | None = None
 
     def __call__(self, done: int, total: int) -> None:
         filled = self.WIDTH * done // total if total else self.WIDTH

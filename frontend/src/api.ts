@@ -123,7 +123,7 @@ async function send(method: string, path: string, body: unknown, opts: RequestOp
 }
 
 async function failure(res: globalThis.Response, path: string): Promise<ApiError> {
-  let problem: Problem | null = null;
+  let problem: Problem;
   try {
     problem = (await res.json()) as Problem;
   } catch {
@@ -179,7 +179,7 @@ export function uploadForm<T>(path: string, form: FormData, onProgress: (fractio
     };
     xhr.onload = () => {
       setConnection({ lost: false, serverError: xhr.status >= 500 });
-      let body: unknown = null;
+      let body: unknown;
       try {
         body = xhr.responseText ? JSON.parse(xhr.responseText) : null;
       } catch {

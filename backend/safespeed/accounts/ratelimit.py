@@ -21,8 +21,8 @@ def hit(db: Session, scope: str, client: str, limit: int, window_s: int) -> None
     now = time.time()
     window = int(now // window_s)
     insert = pg_insert if db.get_bind().dialect.name == "postgresql" else sqlite_insert
-    statement = insert(RequestCount).values(key=f"{scope}:{client_key(client)}"[:80], window=window, count=1)
-    statement = statement.on_conflict_do_update(
+    new_count = insert(RequestCount).values(key=f"{scope}:{client_key(client)}"[:80], window=window, count=1)
+    statement = new_count.on_conflict_do_update(
         index_elements=[RequestCount.key, RequestCount.window], set_={"count": RequestCount.count + 1}
     ).returning(RequestCount.count)
     count = db.execute(statement).scalar_one()

@@ -57,6 +57,7 @@ def login(body: LoginRequest, request: Request, response: Response, db: DbSessio
         path="/",
     )
     principal = service.principal_from_session(db, settings, token)
+    assert principal is not None  # the session was made just now
     return LoginOut(user=me_out(principal, db), csrf_token=principal.csrf_token)
 
 

@@ -116,10 +116,10 @@ def _claim_attempt(db: Session, settings: Settings, email: str, client: str) -> 
     attempt = LoginFailure(email=email, client=client, at=now)
     db.add(attempt)
     db.commit()
-    by_email = db.scalar(select(func.count()).select_from(LoginFailure).where(LoginFailure.email == email, LoginFailure.at > since))
-    by_client = db.scalar(
+    by_email = db.execute(select(func.count()).select_from(LoginFailure).where(LoginFailure.email == email, LoginFailure.at > since)).scalar_one()
+    by_client = db.execute(
         select(func.count()).select_from(LoginFailure).where(LoginFailure.client == client, LoginFailure.at > since)
-    )
+    ).scalar_one()
     db.commit()
     if by_email > settings.login_max_failures_per_email or by_client > settings.login_max_failures_per_client:
         db.execute(delete(LoginFailure).where(LoginFailure.id == attempt.id))
@@ -244,7 +244,7 @@ def require_token_admin(principal: Principal) -> None:
 def list_tokens(db: Session, principal: Principal, limit: int, offset: int) -> tuple[list[ApiToken], int]:
     require_token_admin(principal)
     where = ApiToken.organisation_id == principal.organisation_id
-    total = db.scalar(select(func.count()).select_from(ApiToken).where(where))
+    total = db.execute(select(func.count()).select_from(ApiToken).where(where)).scalar_one()
     tokens = db.scalars(select(ApiToken).where(where).order_by(ApiToken.created_at, ApiToken.id).limit(limit).offset(offset)).all()
     return list(tokens), total
 
@@ -274,7 +274,7 @@ def require_user_admin(principal: Principal) -> None:
 def list_users(db: Session, principal: Principal, limit: int, offset: int) -> tuple[list[User], int]:
     require_user_admin(principal)
     where = User.organisation_id == principal.organisation_id
-    total = db.scalar(select(func.count()).select_from(User).where(where))
+    total = db.execute(select(func.count()).select_from(User).where(where)).scalar_one()
     users = db.scalars(select(User).where(where).order_by(User.created_at, User.id).limit(limit).offset(offset)).all()
     return list(users), total
 
@@ -311,7 +311,7 @@ def deactivate_user(db: Session, principal: Principal, user_id: uuid.UUID) -> No
 
 
 def organisation_of(db: Session, principal: Principal) -> Organisation:
-    return db.get(Organisation, principal.organisation_id)
+    return db.get_one(Organisation, principal.organisation_id)
 
 
 def set_time_zone(db: Session, principal: Principal, time_zone: str) -> Organisation:
@@ -339,14 +339,16 @@ def change_password(db: Session, principal: Principal, session_token: str | None
     """A logged-in user changes their own password; their other sessions end (a stolen one with them)."""
     if principal.user_id is None:
         raise forbidden("An API token has no password.")
-    user = db.get(User, principal.user_id)
+    user = db.get_one(User, principal.user_id)
     if not verify_password(user.password_hash, current):
         raise invalid("current_password", "the current password is wrong")
     if current == new:
         raise invalid("new_password", "the new password is the current one", "a different password")
     user.password_hash = hash_password(new)
-    keep = secret_hash(session_token) if session_token else None
-    db.execute(delete(UserSession).where(UserSession.user_id == user.id, *([UserSession.token_hash != keep] if keep else [])))
+    ended = [UserSession.user_id == user.id]
+    if session_token:  # this session stays
+        ended.append(UserSession.token_hash != secret_hash(session_token))
+    db.execute(delete(UserSession).where(*ended))
     record(db, principal, "user.password", "user", user.id, organisation_id=user.organisation_id)
     db.commit()
 

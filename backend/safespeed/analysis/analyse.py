@@ -143,8 +143,8 @@ def analyse(recording: Recording, conditions: Conditions) -> dict:
     start, end = float(v.t_s[0]), float(v.t_s[-1])
     notes = list(recording.notes)
     if recording.speed_kn is not None and recording.speed_kn.size >= 2:
-        legs = steady_legs(recording.speed_t_s, recording.speed_kn, start, end)
-        source = "file"
+        legs = steady_legs(recording.speed_t_s, recording.speed_kn, start, end)  # type: ignore[arg-type]  # speed_t_s comes with speed_kn
+        source: str | None = "file"
         if conditions.speed_kn is not None:
             notes.append("speed_kn was given, but the file's speed data were used")
         if not legs:
@@ -180,6 +180,7 @@ def analyse(recording: Recording, conditions: Conditions) -> dict:
 
 
 def _speed_series(recording: Recording, points: int = 600) -> dict:
+    assert recording.speed_t_s is not None and recording.speed_kn is not None  # called for a recording with speed only
     step = max(1, recording.speed_kn.size // points)
     return {"t_s": [round(float(t), 2) for t in recording.speed_t_s[::step]],
             "speed_kn": [round(float(s), 3) for s in recording.speed_kn[::step]]}

@@ -298,7 +298,7 @@ def _generic(table: _Table) -> Recording | None:
     values = table.columns(indices)
     accel = values[:, 1:1 + len(axis_columns)]
     names = {"t": table.header[t], **{role: table.header[c[0]] for role, c in zip("xyz" if len(axis_columns) == 3 else "z", axis_columns)}}
-    units = {c[1] for c in axis_columns} - {None}
+    units = {c[1] for c in axis_columns if c[1] is not None}
     if len(units) > 1:
         raise RecordingError("the acceleration columns are in different units", "one unit for ax, ay, az")
     unit = units.pop() if units else _guess_unit(accel, table.header[z[0]])

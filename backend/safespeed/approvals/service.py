@@ -82,7 +82,7 @@ def _open_for_review(db: Session, principal: Principal, submission_id: uuid.UUID
     vessel's submission is never decided."""
     vessel_id = submission_for_principal(db, principal, submission_id).vessel_id
     _require_reviewer(principal)
-    vessel = db.scalar(select(Vessel).where(Vessel.id == vessel_id).with_for_update().execution_options(populate_existing=True))
+    vessel = db.execute(select(Vessel).where(Vessel.id == vessel_id).with_for_update().execution_options(populate_existing=True)).scalar_one()
     submission = submission_for_principal(db, principal, submission_id, for_update=True)
     if submission.status != "submitted":
         raise conflict(f"The submission is {submission.status}, not under review.")
@@ -101,7 +101,7 @@ def _next_approval_number(db: Session, year: int) -> tuple[int, str]:
                 db.flush()
         except IntegrityError:  # another approval opened the year at the same moment
             pass
-        counter = db.scalar(query)
+        counter = db.execute(query).scalar_one()
     counter.last_sequence += 1
     return counter.last_sequence, f"{APPROVAL_PREFIX}-{year}-{counter.last_sequence:06d}"
 
@@ -192,7 +192,7 @@ def list_submissions(db: Session, principal: Principal, limit: int, offset: int,
         where.append(Submission.vessel_id == vessel_id)
     if organisation_id is not None:
         where.append(Submission.organisation_id == organisation_id)
-    total = db.scalar(select(func.count()).select_from(Submission).where(*where))
+    total = db.execute(select(func.count()).select_from(Submission).where(*where)).scalar_one()
     items = db.scalars(
         select(Submission).where(*where).order_by(Submission.submitted_at.desc(), Submission.id).limit(limit).offset(offset)
     ).all()
@@ -220,7 +220,7 @@ def revoke(db: Session, principal: Principal, number: str, reason: str) -> Appro
     approval.revoked_at = utcnow()
     approval.revoked_by = principal.actor
     approval.revoke_reason = reason
-    organisation_id = db.scalar(select(Vessel.organisation_id).where(Vessel.id == approval.vessel_id))
+    organisation_id = db.execute(select(Vessel.organisation_id).where(Vessel.id == approval.vessel_id)).scalar_one()
     record(db, principal, "approval.revoke", "approval", approval.number, organisation_id=organisation_id,
            before=before, after={"status": "revoked", "reason": reason})
     events.emit(db, "approval.revoked", organisation_id=organisation_id, subject=approval.vessel_id, inspectors=True,
@@ -249,11 +249,16 @@ def _approval_dict(approval: Approval, superseded_by: str | None) -> dict[str, A
     }
 
 
+def _successor_number(db: Session, approval: Approval) -> str | None:
+    if approval.superseded_by_id is None:
+        return None
+    return db.execute(select(Approval.number).where(Approval.id == approval.superseded_by_id)).scalar_one()
+
+
 def approval_view(db: Session, approval: Approval | None) -> dict[str, Any] | None:
     if approval is None:
         return None
-    superseded_by = db.scalar(select(Approval.number).where(Approval.id == approval.superseded_by_id)) if approval.superseded_by_id else None
-    return _approval_dict(approval, superseded_by)
+    return _approval_dict(approval, _successor_number(db, approval))
 
 
 def submission_views(db: Session, submissions: list[Submission]) -> list[dict[str, Any]]:
@@ -285,7 +290,8 @@ def submission_views(db: Session, submissions: list[Submission]) -> list[dict[st
             "reviewed_by": submission.reviewed_by,
             "review_comment": submission.review_comment,
             "chart_digest": digests[submission.chart_id],
-            "approval": None if approval is None else _approval_dict(approval, successors.get(approval.superseded_by_id)),
+            "approval": None if approval is None else _approval_dict(
+                approval, successors.get(approval.superseded_by_id) if approval.superseded_by_id else None),
         })
     return views
 
@@ -296,10 +302,9 @@ def submission_view(db: Session, submission: Submission) -> dict[str, Any]:
 
 def verification(db: Session, number: str) -> dict[str, Any]:
     approval = approval_by_number(db, number)
-    revision = db.get(VesselRevision, approval.revision_id)
-    organisation = db.get(Organisation, approval.approving_organisation_id)
+    revision = db.get_one(VesselRevision, approval.revision_id)
+    organisation = db.get_one(Organisation, approval.approving_organisation_id)
     digest = db.scalar(select(ChartRecord.digest).where(ChartRecord.id == approval.chart_id))
-    view = approval_view(db, approval)
     return {
         "approval_number": approval.number,
         "status": approval.status,
@@ -309,6 +314,6 @@ def verification(db: Session, number: str) -> dict[str, Any]:
         "approved_at": approval.approved_at,
         "approving_organisation": organisation.name,
         "chart_digest": digest,
-        "superseded_by": view["superseded_by"],
+        "superseded_by": _successor_number(db, approval),
         "revoked_at": approval.revoked_at,
     }

@@ -85,7 +85,7 @@ def list_audit(db: Session, principal: Reader, limit: int, offset: int, entity_i
         where.append(AuditEntry.action.startswith(action, autoescape=True) if action.endswith(".") else AuditEntry.action == action)
     if actor is not None:
         where.append(AuditEntry.actor == actor.strip().lower())
-    total = db.scalar(select(func.count()).select_from(AuditEntry).where(*where))
+    total = db.execute(select(func.count()).select_from(AuditEntry).where(*where)).scalar_one()
     entries = db.scalars(select(AuditEntry).where(*where).order_by(AuditEntry.at.desc(), AuditEntry.id).limit(limit).offset(offset)).all()
     return [
         {

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from urllib.parse import urlsplit
 
 import httpx
-from sqlalchemy import and_, exists, select, update
+from sqlalchemy import and_, exists, select, true, update
 from sqlalchemy.exc import DBAPIError
 from sqlalchemy.exc import TimeoutError as PoolTimeoutError
 from sqlalchemy.orm import Session, aliased, sessionmaker
@@ -99,7 +99,7 @@ class Sender:
             infos = socket.getaddrinfo(parts.hostname, parts.port or (443 if parts.scheme == "https" else 80), type=socket.SOCK_STREAM)
         except OSError as exc:
             return f"cannot resolve {parts.hostname}: {exc}"
-        bad = sorted({info[4][0] for info in infos if not address_allowed(info[4][0], False)})
+        bad = sorted({str(info[4][0]) for info in infos if not address_allowed(str(info[4][0]), False)})
         return f"refused: {parts.hostname} resolves to a non-public address ({', '.join(bad)})" if bad else None
 
     def send(self, job: Job) -> Outcome:
@@ -191,7 +191,7 @@ def _count_failures(db: Session, settings: Settings, outcomes: list[Outcome]) ->
                        .values(failing_since=results[0].at))
         else:
             after = results[last_ok + 1:]
-            healthy = WebhookEndpoint.consecutive_failures != 0 if not after else True
+            healthy = WebhookEndpoint.consecutive_failures != 0 if not after else true()
             # A healthy endpoint's row is not written at all: two workers would queue on its lock for nothing.
             db.execute(update(WebhookEndpoint).where(WebhookEndpoint.id == endpoint_id, healthy)
                        .values(consecutive_failures=len(after), failing_since=after[0].at if after else None))

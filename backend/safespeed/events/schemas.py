@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Annotated, Literal
+from typing import Annotated, Literal, cast, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
@@ -98,8 +98,10 @@ EVENT_MODELS = (SubmissionSubmitted, SubmissionApproved, SubmissionRejected, Sub
                 ApprovalRevoked, ApprovalSuperseded, ChartReissued, RecordingAdded)
 EventType = Literal["submission.submitted", "submission.approved", "submission.rejected", "submission.withdrawn",
                     "approval.revoked", "approval.superseded", "chart.reissued", "recording.added"]
-EVENT_TYPES: tuple[str, ...] = EventType.__args__
-DATA_MODELS: dict[str, type[_Data]] = {m.model_fields["type"].annotation.__args__[0]: m.model_fields["data"].annotation for m in EVENT_MODELS}
+EVENT_TYPES: tuple[str, ...] = get_args(EventType)
+DATA_MODELS: dict[str, type[_Data]] = {
+    get_args(m.model_fields["type"].annotation)[0]: cast(type[_Data], m.model_fields["data"].annotation) for m in EVENT_MODELS
+}
 
 EventOut = Annotated[EVENT_MODELS, Field(discriminator="type")]  # type: ignore[valid-type]
 

@@ -11,7 +11,8 @@ import ipaddress
 import json
 import secrets
 import uuid
-from typing import Any
+from collections.abc import Sequence
+from typing import Any, get_args
 from urllib.parse import urlsplit
 
 from sqlalchemy import func, insert, or_, select, update
@@ -25,7 +26,7 @@ from ..problems import conflict, forbidden, invalid, not_found
 from .models import Event, EventCounter, WebhookDelivery, WebhookEndpoint
 from .schemas import DATA_MODELS, EVENT_MODELS, EVENT_TYPES
 
-_EVENT_MODEL = {m.model_fields["type"].annotation.__args__[0]: m for m in EVENT_MODELS}
+_EVENT_MODEL = {get_args(m.model_fields["type"].annotation)[0]: m for m in EVENT_MODELS}
 COUNTER_ID = 1
 
 
@@ -158,7 +159,7 @@ def webhook_view(endpoint: WebhookEndpoint) -> dict[str, Any]:
     }
 
 
-def create_webhook(db: Session, principal: Principal, url: str, event_types: list[str], allow_private: bool) -> tuple[WebhookEndpoint, str]:
+def create_webhook(db: Session, principal: Principal, url: str, event_types: Sequence[str], allow_private: bool) -> tuple[WebhookEndpoint, str]:
     require_webhook_admin(principal)
     url = check_url(url, allow_private)
     unknown = set(event_types) - set(EVENT_TYPES)
@@ -182,7 +183,7 @@ def _live_endpoints(principal: Principal):
 def list_webhooks(db: Session, principal: Principal, limit: int, offset: int) -> tuple[list[WebhookEndpoint], int]:
     require_webhook_admin(principal)
     where = _live_endpoints(principal)
-    total = db.scalar(select(func.count()).select_from(WebhookEndpoint).where(*where))
+    total = db.execute(select(func.count()).select_from(WebhookEndpoint).where(*where)).scalar_one()
     items = db.scalars(select(WebhookEndpoint).where(*where).order_by(WebhookEndpoint.created_at, WebhookEndpoint.id)
                        .limit(limit).offset(offset)).all()
     return list(items), total
@@ -243,7 +244,7 @@ def list_deliveries(db: Session, principal: Principal, webhook_id: uuid.UUID, li
     where = [WebhookDelivery.endpoint_id == endpoint.id]
     if status is not None:
         where.append(WebhookDelivery.status == status)
-    total = db.scalar(select(func.count()).select_from(WebhookDelivery).where(*where))
+    total = db.execute(select(func.count()).select_from(WebhookDelivery).where(*where)).scalar_one()
     rows = db.execute(
         select(WebhookDelivery, Event).join(Event, Event.position == WebhookDelivery.event_position).where(*where)
         .order_by(WebhookDelivery.event_position.desc()).limit(limit).offset(offset)
@@ -264,7 +265,7 @@ def retry_delivery(db: Session, principal: Principal, webhook_id: uuid.UUID, del
     before = {"status": delivery.status, "attempts": delivery.attempts}
     delivery.status = "pending"
     delivery.next_attempt_at = utcnow()
-    event = db.scalar(select(Event).where(Event.position == delivery.event_position))
+    event = db.execute(select(Event).where(Event.position == delivery.event_position)).scalar_one()
     record(db, principal, "webhook.redeliver", "webhook", endpoint.id, organisation_id=endpoint.organisation_id,
            before=before, after={"status": "pending", "event_id": str(event.id)})
     db.commit()

@@ -151,7 +151,10 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
             index[name] = found[0]
         elif name != "dir_deg":
             raise ForecastError("file", f"the CSV has no {name} column", f"a header naming {', '.join(spellings)}")
-    times, hs, t1, dirs = [], [], [], []
+    times: list[dt.datetime] = []
+    hs: list[float | None] = []
+    t1: list[float | None] = []
+    dirs: list[float | None] = []
     for number, row in enumerate(reader, start=2):
         if len(row) < len(header):
             raise ForecastError("file", f"CSV line {number}: {len(row)} of {len(header)} columns", "every column on every line")
@@ -194,7 +197,8 @@ def open_meteo_series(response: Any, where: str) -> PointSeries:
     for name, unit in (("wave_height", "m"), ("wave_period", "s")):
         if name in units and units[name] != unit:
             raise ForecastError("file", f"{where}: hourly.{name} is in {units[name]!r}", unit)
-    lat, lon = response.get("latitude"), response.get("longitude")
+    lat: Any = response.get("latitude")
+    lon: Any = response.get("longitude")
     if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (lat, lon)):
         raise ForecastError("file", f"{where}: no latitude/longitude", "the response's latitude and longitude")
     offset = response.get("utc_offset_seconds", 0)
@@ -239,8 +243,9 @@ def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], iss
                              [PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon)])
     placed = []
     for i, s in enumerate(series):
-        nearest = min(points, key=lambda p: distance_km(p.lat, p.lon, s.lat, s.lon))
-        off = distance_km(nearest.lat, nearest.lon, s.lat, s.lon)
+        # An Open-Meteo series always has its place (open_meteo_series).
+        nearest = min(points, key=lambda p: distance_km(p.lat, p.lon, s.lat, s.lon))  # type: ignore[arg-type]
+        off = distance_km(nearest.lat, nearest.lon, s.lat, s.lon)  # type: ignore[arg-type]
         if off > OPEN_METEO_MAX_OFFSET_KM:
             raise ForecastError("file", f"response {i + 1} at {s.lat:.4f}, {s.lon:.4f} is {off:.0f} km from the route",
                                 f"points within {OPEN_METEO_MAX_OFFSET_KM:g} km of the route")
@@ -404,7 +409,10 @@ def _sample_fields(fields: dict[tuple[int, dt.datetime], _Field], references: se
     out = []
     for n, point in enumerate(points):
         where = f"route point {n + 1}"
-        hs, t1, dirs, flags = [], [], [], set()
+        hs: list[float | None] = []
+        t1: list[float | None] = []
+        dirs: list[float | None] = []
+        flags: set[str] = set()
         for k in range(len(hs_times)):
             others = [t1_stack[k]] + ([] if dir_stack is None else [_unit(dir_stack[k], np.sin), _unit(dir_stack[k], np.cos)])
             h, rest, f = sample_grid(grid.lats, grid.lons, hs_stack[k], others, point.lat, point.lon, where)

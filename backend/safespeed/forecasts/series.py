@@ -119,7 +119,7 @@ def _at(series: PointSeries, moment: dt.datetime) -> tuple[float, float | None, 
             raise NotCovered  # a gap on the way may hide the worst sea: no answer rather than a guess
         values.append(None if a is None or b is None else a + f * (b - a))
     nearer = lo if f < 0.5 else hi
-    return values[0], values[1], series.dir_deg[nearer]
+    return values[0], values[1], series.dir_deg[nearer]  # type: ignore[return-value]  # hs_m: a gap raised NotCovered
 
 
 def _window(series: PointSeries, start: dt.datetime, end: dt.datetime) -> list[dt.datetime]:

@@ -289,14 +289,14 @@ def build_briefing(
             open_rows = rows[k:]
             if any(r.status == "below_min" for r in open_rows):
                 continue
-            speed = min([crossing] + [r.max_speed_kn for r in open_rows])
+            speed = min([crossing] + [r.max_speed_kn for r in open_rows])  # type: ignore[type-var, assignment]  # an open row not below_min has its speed
             if speed < minimum:
                 continue
             passage = _passage_min(route, speed)
             at_crossing = _passage_min(route, crossing)
             options.append(
                 SpeedOption([r.seat.label for r in rows[:k]], speed, passage,
-                            None if passage is None else passage - at_crossing)
+                            None if passage is None else passage - at_crossing)  # type: ignore[operator]  # known passage, known crossing
             )
             if speed >= crossing:
                 break

@@ -173,11 +173,11 @@ _FN_PER_KN_ROOT_M = KN_TO_MPS / math.sqrt(G_MPS2)
 
 def sea_flags(hs_m: float, t1_s: float) -> list[str]:
     flags = []
-    if hs_m > LIMITS["hs_m"].high:
+    if hs_m > LIMITS["hs_m"].high:  # type: ignore[operator]  # these limits have an upper bound
         flags.append("hs_m")
-    if t1_s > LIMITS["t1_s"].high:
+    if t1_s > LIMITS["t1_s"].high:  # type: ignore[operator]  # these limits have an upper bound
         flags.append("t1_s")
-    if WAVELENGTH_PER_T1_SQ * t1_s * t1_s > LIMITS["wavelength_m"].high:
+    if WAVELENGTH_PER_T1_SQ * t1_s * t1_s > LIMITS["wavelength_m"].high:  # type: ignore[operator]  # these limits have an upper bound
         flags.append("wavelength_m")
     if steep_sea(hs_m, t1_s):
         flags.append("steep_sea")
@@ -186,7 +186,7 @@ def sea_flags(hs_m: float, t1_s: float) -> list[str]:
 
 def speed_flags(hull: Hull, speed_kn: float) -> list[str]:
     flags = []
-    if speed_kn > LIMITS["speed_kn"].high:
+    if speed_kn > LIMITS["speed_kn"].high:  # type: ignore[operator]  # these limits have an upper bound
         flags.append("speed_kn")
     if speed_kn * _FN_PER_KN_ROOT_M / math.sqrt(hull.lpp_m) > FN_DATA_MAX:
         flags.append("froude_extrapolated")
@@ -227,7 +227,7 @@ class ChartRequest:
             periods = require("band_t1_s", list(self.band_t1_s), gt=0.0)
             if periods.shape != (len(bands),):
                 raise InvalidInput("band_t1_s", list(self.band_t1_s), f"one period per band ({len(bands)})")
-            require_unbroken_sea(bands, periods, "band_t1_s")  # the band's highest sea is its steepest
+            require_unbroken_sea(bands, periods, "band_t1_s")  # type: ignore[arg-type]  # any array-like; the band's highest sea is its steepest
             object.__setattr__(self, "band_t1_s", [float(t) for t in periods])
         object.__setattr__(self, "service_speed_kn", service)
         object.__setattr__(self, "min_speed_kn", minimum)
@@ -409,7 +409,7 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
         def solve(heights: np.ndarray, rel_tolerance: float | None):
             limits = limit_speed(hulls[cell], ss[cell], heights, service[cell], criterion=criterion,
                                  t1_s=None if t1 is None else t1[cell], mitigation=mitigation, mode=mode,
-                                 search_from_kn=start if np.ndim(start) == 0 else start[cell],
+                                 search_from_kn=start if np.ndim(start) == 0 else start[cell],  # type: ignore[index]  # start is an array unless 0-d
                                  rel_tolerance=rel_tolerance)
             return limits.speed_kn, limits.bracket_top_kn
 
@@ -426,7 +426,7 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
         # A passenger staying at the service speed: the sampled sea of the band that accelerates the seat
         # most, with that sea's own period.
         accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(
-            hulls[cell], "down", ss[cell], service[cell], samples, None if t1 is None else t1[cell],
+            hulls[cell], "down", ss[cell], service[cell], samples, None if t1 is None else t1[cell],  # type: ignore[arg-type]  # broadcasts over hulls
             mitigation=mitigation,
         )
         worst = np.argmax(accel, axis=-1)[..., None]
@@ -509,7 +509,7 @@ def _assemble(
     all_flags = sorted({f for row in rows for c in row.cells for f in c.flags + (c.impact.flags if c.impact else [])} | {
         f for row in table.flags for cell in row for f in cell
     })
-    return Chart(hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags,
+    return Chart(hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags,  # type: ignore[arg-type]  # the validated bands as given
                  band_rule)
 
 

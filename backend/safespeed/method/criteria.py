@@ -10,7 +10,7 @@ import numpy as np
 from . import constants as k
 from .errors import InvalidInput, require
 from .exposure import encounter_count, expected_max_over_significant
-from .forward import SpeedRange, mean_amplitude_g, tied_sea_period_s
+from .forward import Direction, SpeedRange, mean_amplitude_g, tied_sea_period_s
 from .hull import Hull
 
 # N = passage time / encounter period grows without bound as U → 0; below this speed the count is
@@ -54,7 +54,7 @@ class Criterion:
     def encounters(self, speed_kn: np.ndarray, hs_m: np.ndarray, t1_s: np.ndarray | None) -> np.ndarray:
         """Waves met on the route at speed_kn (tied sea unless t1_s)."""
         period = tied_sea_period_s(hs_m) if t1_s is None else t1_s
-        return encounter_count(self.route_length_km, np.maximum(speed_kn, VOYAGE_MIN_SPEED_KN), period)
+        return encounter_count(self.route_length_km, np.maximum(speed_kn, VOYAGE_MIN_SPEED_KN), period)  # type: ignore[arg-type]  # a voyage criterion has its route length
 
     def station(self, seat_ss: np.ndarray) -> np.ndarray:
         return np.full_like(seat_ss, self.lcg_ss) if self.kind == "hsc" else seat_ss
@@ -73,7 +73,7 @@ class Criterion:
         one over the route's encounters."""
         ss = self.station(np.asarray(seat_ss, dtype=float))
 
-        def peak(direction: str, factor: float) -> np.ndarray:
+        def peak(direction: Direction, factor: float) -> np.ndarray:
             return factor * mean_amplitude_g(
                 hull, direction, ss, speed_kn, hs_m, t1_s, mitigation=mitigation, speed_range=speed_range
             )

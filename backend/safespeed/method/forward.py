@@ -92,7 +92,7 @@ def _mean_amplitude_g(
     speed_range: SpeedRange,
 ) -> np.ndarray:
     tied = t1_s is None
-    period = tied_sea_period_s(hs_m) if tied else t1_s
+    period = tied_sea_period_s(hs_m) if t1_s is None else t1_s
     x = k.WAVELENGTH_PER_T1_SQ * period**2 / hull.lpp_m
     _, at_fp = hull_amplitude_at_fp(hull, _reference_amplitudes(direction, fn, x, speed_range))
     nondimensional = at_fp * station_ratio(direction, ss)
@@ -190,7 +190,7 @@ def vertical_acceleration(
         ("down", k.DOWN_SIGNIFICANT_PER_MEAN, k.DOWN_MAX1000_PER_MEAN),
         ("up", k.UP_SIGNIFICANT_PER_MEAN, k.UP_MAX1000_PER_MEAN),
     ):
-        mean = _mean_amplitude_g(hull, direction, ss_a, fn, hs, t1, mitigation, speed_range)
+        mean = _mean_amplitude_g(hull, direction, ss_a, fn, hs, t1, mitigation, speed_range)  # type: ignore[arg-type]  # the loop's directions are 'down' and 'up'
         mean = np.broadcast_to(mean, np.broadcast_shapes(mean.shape, ss_a.shape, speed.shape, hs.shape))
         stats[direction] = Statistics(mean, sig * mean, peak * mean)
     period = tied_sea_period_s(hs) if t1 is None else t1

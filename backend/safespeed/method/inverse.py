@@ -166,19 +166,19 @@ def limit_wave_height(
     speed_range = speed_range_for(mode)
     grid = np.arange(HS_SCAN_STEP_M, max_hs_m + 1e-9, HS_SCAN_STEP_M)
     values = criterion.peak_g(
-        index_hull(hull, (..., None)), ss_a[..., None], speed[..., None], grid, None, mitigation, speed_range
+        index_hull(hull, (..., None)), ss_a[..., None], speed[..., None], grid, None, mitigation, speed_range  # type: ignore[arg-type]  # peak_g broadcasts over a batch of hulls
     )
-    idx, found = first_crossing_bracket(values, criterion.threshold_g)
+    idx, found = first_crossing_bracket(values, criterion.threshold_g)  # type: ignore[arg-type]  # a built criterion has its threshold
     prev = np.maximum(idx - 1, 0)
     low = np.where(idx == 0, 0.0, grid[prev])
     f_low = np.where(
-        idx == 0, -criterion.threshold_g, np.take_along_axis(values, prev[..., None], -1)[..., 0] - criterion.threshold_g
+        idx == 0, -criterion.threshold_g, np.take_along_axis(values, prev[..., None], -1)[..., 0] - criterion.threshold_g  # type: ignore[operator]  # a built criterion has its threshold
     )
     f_high = np.take_along_axis(values, idx[..., None], -1)[..., 0] - criterion.threshold_g
 
     def excess(hs: np.ndarray) -> np.ndarray:
         # H = 0 is a calm sea (no acceleration); the forward method itself needs H > 0.
         safe = np.maximum(hs, 1e-12)
-        return criterion.peak_g(hull, ss_a, speed, safe, None, mitigation, speed_range) - criterion.threshold_g
+        return criterion.peak_g(hull, ss_a, speed, safe, None, mitigation, speed_range) - criterion.threshold_g  # type: ignore[arg-type]  # peak_g broadcasts over a batch of hulls
 
     return np.where(found, refine_root(excess, low, grid[idx], f_low, f_high, found), np.nan)

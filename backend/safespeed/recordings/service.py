@@ -158,7 +158,7 @@ def _visible(principal: Principal):
 
 def list_recordings(db: Session, principal: Principal, vessel: Vessel, limit: int, offset: int) -> tuple[list[Recording], int]:
     query = select(Recording).where(Recording.vessel_id == vessel.id, _visible(principal))
-    total = db.scalar(select(func.count()).select_from(query.subquery()))
+    total = db.execute(select(func.count()).select_from(query.subquery())).scalar_one()
     rows = db.scalars(query.order_by(Recording.created_at.desc(), Recording.id).limit(limit).offset(offset)).all()
     return list(rows), total
 
@@ -263,9 +263,9 @@ def raw_file(db: Session, recording: Recording) -> bytes:
 def delete_recording(db: Session, principal: Principal, vessel: Vessel, recording_id: uuid.UUID) -> None:
     require_editor_of(principal, vessel)
     recording = recording_of(db, principal, vessel, recording_id)
-    in_review = db.scalar(select(func.count()).select_from(SubmissionRecording).join(
+    in_review = db.execute(select(func.count()).select_from(SubmissionRecording).join(
         Submission, Submission.id == SubmissionRecording.submission_id).where(
-        SubmissionRecording.recording_id == recording.id, Submission.status != "withdrawn"))
+        SubmissionRecording.recording_id == recording.id, Submission.status != "withdrawn")).scalar_one()
     if in_review:
         raise conflict("The recording is evidence in a submission (pending or decided) and is kept with it.")
     before = {"filename": recording.filename, "sha256": recording.sha256, "ss": recording.ss}

@@ -57,7 +57,7 @@ def case_study_values(case: str) -> dict[str, float]:
     values: dict[str, float] = {}
     for i, hull in enumerate(("A", "B", "C", "LI")):
         values[f"{hull}_B"], values[f"{hull}_C"] = float(bc[2 * i]), float(bc[2 * i + 1])
-    amps = reference_amplitudes("down", fn, x)
+    amps = reference_amplitudes("down", fn, x)  # type: ignore[arg-type]  # scalars broadcast like arrays
     for hull, a in amps.items():
         values[f"Ap_{hull}"] = float(a)
     a_lb, a_lb_beta = hull_amplitude_at_fp(CASE_HULL, np.stack([amps[h] for h in ("A", "B", "C", "LI")], axis=-1))
@@ -65,7 +65,7 @@ def case_study_values(case: str) -> dict[str, float]:
     values["Ap_ss_ge3"] = float(a_lb_beta * station_ratio("down", np.asarray(CASE_SS)))
     values["step6_ge3"] = values["Ap_ss_ge3"] * (0.9 if c["mitigation"] else 1.0)
     result = vertical_acceleration(
-        CASE_HULL, CASE_SS, c["speed_kn"], c["hs_m"], None if c["tied"] else c["t1_s"], mitigation=c["mitigation"]
+        CASE_HULL, CASE_SS, c["speed_kn"], c["hs_m"], None if c["tied"] else c["t1_s"], mitigation=bool(c["mitigation"])
     )
     values["A_mean_ge3"] = float(result.down.mean_g)
     values["sig_ge3"] = float(result.down.significant_g)
@@ -223,7 +223,7 @@ def markdown_tables(validation_dir: Path = BUNDLED_DIR) -> str:
     n_limit = sum(1 for c in cells if c.published not in ("SERVICE", "LE5"))
     digit = sum(c.jci2014_matches_digit for c in cells)
     within = sum(c.exact_edge_within_tolerance for c in cells)
-    worst = max(abs(c.exact_edge_kn - float(c.published)) for c in cells if c.published not in ("SERVICE", "LE5"))
+    worst = max(abs(c.exact_edge_kn - float(c.published)) for c in cells if c.published not in ("SERVICE", "LE5"))  # type: ignore[operator]  # a published limit has an edge
     differing = [c for c in cells if c.band_worst_lower_by_kn is not None]
     lines += [
         f"Published chart cells: {len(cells)} ({n_limit} with a speed). JCI-2014 mode prints the published "
@@ -346,7 +346,7 @@ def errata_markdown() -> str:
 def _cases_markdown(validation_dir: Path) -> str:
     rows = compare_cases(validation_dir)
     checked = [r for r in rows if r.computed is not None]
-    worst = max(r.relative_error for r in checked)
+    worst = max(r.relative_error for r in checked)  # type: ignore[type-var]  # computed rows have an error
     lines = [
         f"Worked cases 1–3 (§4.2.4.8.3): {len(checked)} STEP values computed, all within {worst:.1e} relative of "
         "the printed (or corrected) value; inputs and the inapplicable \"ss ≤ 3\" lines are listed but not computed.",

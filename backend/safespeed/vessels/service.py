@@ -166,14 +166,14 @@ def list_vessels(db: Session, principal: Principal, limit: int, offset: int, inc
     where = [visible_vessels(principal)]
     if not include_archived:
         where.append(Vessel.archived.is_(False))
-    total = db.scalar(select(func.count()).select_from(Vessel).where(*where))
+    total = db.execute(select(func.count()).select_from(Vessel).where(*where)).scalar_one()
     vessels = db.scalars(select(Vessel).where(*where).order_by(Vessel.created_at, Vessel.id).limit(limit).offset(offset)).all()
     return list(vessels), total
 
 
 def list_revisions(db: Session, vessel: Vessel, limit: int, offset: int, principal: Principal) -> tuple[list[VesselRevision], int]:
     where = and_(VesselRevision.vessel_id == vessel.id, readable_revisions(principal))
-    total = db.scalar(select(func.count()).select_from(VesselRevision).where(where))
+    total = db.execute(select(func.count()).select_from(VesselRevision).where(where)).scalar_one()
     revisions = db.scalars(select(VesselRevision).where(where).order_by(VesselRevision.number).limit(limit).offset(offset)).all()
     return list(revisions), total
 
@@ -220,8 +220,8 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
     for row in db.scalars(select(SeatRowRecord).where(SeatRowRecord.revision_id.in_(revision_ids)).order_by(SeatRowRecord.position_index)):
         rows[row.revision_id].append(row)
     latest_submission: dict[uuid.UUID, Submission] = {}
-    for submission in db.scalars(select(Submission).where(Submission.revision_id.in_(revision_ids)).order_by(Submission.submitted_at)):
-        latest_submission[submission.revision_id] = submission
+    for earlier in db.scalars(select(Submission).where(Submission.revision_id.in_(revision_ids)).order_by(Submission.submitted_at)):
+        latest_submission[earlier.revision_id] = earlier
     approvals = list(db.scalars(select(Approval).where(Approval.vessel_id.in_(ids)).order_by(Approval.approved_at, Approval.sequence)))
     approval_of_submission = {a.submission_id: a for a in approvals}
     latest_approval = {a.vessel_id: a for a in approvals}

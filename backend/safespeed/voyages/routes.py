@@ -10,6 +10,7 @@ from sqlalchemy.orm import Session
 
 from .. import __version__
 from ..accounts.deps import DbSession, VesselEditor
+from ..accounts.models import Organisation
 from ..api_types import Page, PageParams
 from ..method import SeatRow
 from ..method.briefing import build_briefing
@@ -141,9 +142,7 @@ async def briefing_pdf(
         raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows",
                       "too_long", {"max_length": MAX_SEAT_ROWS})
     issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
-    from ..accounts.models import Organisation
-
-    sheet = sheet_from_briefing(brief, issued_at=issued, time_zone=db.get(Organisation, vessel.organisation_id).time_zone)
+    sheet = sheet_from_briefing(brief, issued_at=issued, time_zone=db.get_one(Organisation, vessel.organisation_id).time_zone)
     filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"
     # The sheet's digest covers everything printed on it (the issue time included).
     etag = f'"{sheet["digest"]}.{lang}.pdf.{__version__}"'

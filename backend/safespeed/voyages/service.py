@@ -33,7 +33,7 @@ def route_view(route: VoyageRoute) -> dict[str, Any]:
 
 def list_routes(db: Session, vessel: Vessel, limit: int, offset: int) -> tuple[list[VoyageRoute], int]:
     query = select(VoyageRoute).where(VoyageRoute.vessel_id == vessel.id)
-    total = db.scalar(select(func.count()).select_from(query.subquery()))
+    total = db.execute(select(func.count()).select_from(query.subquery())).scalar_one()
     routes = db.scalars(query.order_by(VoyageRoute.created_at, VoyageRoute.id).limit(limit).offset(offset)).all()
     return list(routes), total
 
@@ -77,7 +77,7 @@ def bounding_charts(db: Session, vessel: Vessel, revision: VesselRevision) -> li
     approval = db.scalar(select(Approval).where(Approval.vessel_id == vessel.id, Approval.status == "valid"))
     approved = None
     if approval is not None:
-        chart = db.get(ChartRecord, approval.chart_id)
+        chart = db.get_one(ChartRecord, approval.chart_id)
         number = db.scalar(select(VesselRevision.number).where(VesselRevision.id == approval.revision_id))
         approved = ChartCeiling.from_chart(json.loads(chart.result_json), "approved", digest=chart.digest,
                                            revision=number, approval_number=approval.number)
