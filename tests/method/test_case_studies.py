@@ -1,4 +1,4 @@
-"""JCI 2014 §4.2.4.8.3 worked cases 1–3, every STEP value, with the SPEC's errata."""
+"""JCI 2014 §4.2.4.8.3 worked cases 1–3, every STEP value, with the errata of docs/method.md."""
 
 import math
 
@@ -47,7 +47,7 @@ def test_all_applicable_step_values_are_covered():
 
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_printed_ss_le_3_lines_are_not_eq_4_2_23(case):
-    """They are −0.8 × the ss ≥ 3 lines, whereas Eq. 4-2-23 at ss 8 would give −1.0 × (SPEC §3)."""
+    """They are −0.8 × the ss ≥ 3 lines, whereas Eq. 4-2-23 at ss 8 would give −1.0 × (docs/method.md, "Errata")."""
     values = {q: v for c, q, v in published() if c == case}
     for low, high in (("Ap_ss_le3", "Ap_ss_ge3"), ("A_mean_le3", "A_mean_ge3"), ("max1000_le3", "max1000_ge3")):
         assert values[low] / values[high] == pytest.approx(-0.8, rel=1e-5)

@@ -1,4 +1,4 @@
-"""Per-cell seat impact and voyage exposure in the chart (SPEC §8, §9)."""
+"""Per-cell seat impact and voyage exposure in the chart (docs/method.md, "Voyage exposure and seat impact")."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Seat lift-off model (SPEC §9) against JTSB/NMRI Table 13 (Nankyu 10, T = 4 s, 11.6 kn, head seas)."""
+"""Seat lift-off model (docs/method.md, "Voyage exposure and seat impact") against JTSB/NMRI Table 13 (Nankyu 10, T = 4 s, 11.6 kn, head seas)."""
 
 import math
 

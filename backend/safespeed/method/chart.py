@@ -1,4 +1,4 @@
-"""The bridge chart (SPEC §7): seat rows × wave bands → service / limit speed / below minimum.
+"""The bridge chart (docs/method.md, "The chart"): seat rows × wave bands → service / limit speed / below minimum.
 
 A pure layer on the inverse problems; `Chart.as_dict()` is the JSON the CLI and the API return.
 """
@@ -50,9 +50,9 @@ class SeatRow:
 
 @dataclass(frozen=True, slots=True)
 class ServiceSpeedImpact:
-    """What happens to a passenger in this row who stays at the service speed in this band (SPEC §9,
-    a regular-wave estimate): the seat's downward 1/1000 maximum as amplitude, head-sea encounter
-    frequency of the band's mean period."""
+    """What happens to a passenger in this row who stays at the service speed in this band
+    (docs/method.md, "Voyage exposure and seat impact"; a regular-wave estimate): the seat's downward
+    1/1000 maximum as amplitude, head-sea encounter frequency of the band's mean period."""
 
     accel_g: float
     lift_off: bool
@@ -257,7 +257,7 @@ def build_chart(
     band_rule: BandRule | None = None,
 ) -> Chart:
     """The chart for `seats` (front to back). seat_impact adds, per cell, the lift-off and impact of a
-    passenger who stays at the service speed (SPEC §9)."""
+    passenger who stays at the service speed (docs/method.md, "Voyage exposure and seat impact")."""
     request = ChartRequest(hull, seats, service_speed_kn, min_speed_kn, bands_m, band_t1_s)
     return build_charts(
         [request], mode=mode, criterion=criterion, mitigation=mitigation, over_top_band=over_top_band,

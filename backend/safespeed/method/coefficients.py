@@ -1,8 +1,8 @@
 """JCI 2014 Table 4-2-7: B(Fn) and C(Fn) of A' = B·x·exp(−C·x) for the reference hulls.
 
 Each entry is the quartic D·Fn⁴ + E·Fn³ + F·Fn² + G·Fn + H (highest power first, as numpy.polyval
-wants). A printed "/" is 0. The source is shared/method/coefficients_table_4_2_7.csv; a test checks that
-these constants equal that file, so the package itself does no I/O. `coefficients` evaluates them (here
+wants). A printed "/" is 0. A test checks these constants against the published table (tests/method/test_coefficients.py), so
+the package itself does no I/O. `coefficients` evaluates them (here
 rather than in forward.py so that the hull's domain check can use them without an import cycle).
 """
 

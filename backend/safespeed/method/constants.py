@@ -1,4 +1,4 @@
-"""Physical and method constants (SPEC §1, §3, §8)."""
+"""Physical and method constants (docs/method.md: "Notation and the reference hulls", "Forward method 1", "Numbers the code uses")."""
 
 import math
 from typing import Final

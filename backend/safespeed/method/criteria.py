@@ -1,4 +1,4 @@
-"""Acceleration criteria for lumbar injury (SPEC §5)."""
+"""Acceleration criteria for lumbar injury (docs/method.md, "Criteria")."""
 
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ class Criterion:
     upward: seat's upward 1/1000 max reaches it (5, 4 or 3 G).
     hsc: up or down 1/1000 max at the LCG station reaches it (HSC Code 4.3.1, 1 G).
     With route_length_km (downward only) the statistic is the expected maximum over the N waves met on
-    that route (SPEC §8) instead of the fixed 1/1000."""
+    that route (docs/method.md, "Voyage exposure and seat impact") instead of the fixed 1/1000."""
 
     kind: CriterionKind = "downward"
     threshold_g: float | None = None

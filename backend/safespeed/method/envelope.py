@@ -1,4 +1,4 @@
-"""The applicability envelope (SPEC §4): inputs outside it are computed but flagged, element by element."""
+"""The applicability envelope (docs/method.md, "Envelope"): inputs outside it are computed but flagged, element by element."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Physically invalid input is an error that names the parameter and what is allowed (SPEC §4)."""
+"""Physically invalid input is an error that names the parameter and what is allowed (docs/method.md, "Envelope")."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Voyage exposure (SPEC §8): the expected maximum over N encounters instead of the fixed 1/1000."""
+"""Voyage exposure (docs/method.md, "Voyage exposure and seat impact"): the expected maximum over N encounters instead of the fixed 1/1000."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Forward method 1 ("その1", SPEC §3): vertical acceleration at a station for a speed and a sea.
+"""Forward method 1 ("その1"; docs/method.md, "Forward method 1"): vertical acceleration at a station for a speed and a sea.
 
 Everything broadcasts: pass arrays of stations, speeds, wave heights (and periods) of compatible shapes
 and get arrays back. Units: knots and metres at the call, G out; SI inside.
@@ -38,7 +38,7 @@ def reference_amplitudes(
 
 
 def hull_amplitude_at_fp(hull: Hull, amplitudes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A'(LB) and A'(LB, β) at the FP (STEP 3–4, with the SPEC's erratum: A'(LB) is the base).
+    """A'(LB) and A'(LB, β) at the FP (STEP 3–4, with erratum 1 of docs/method.md: A'(LB) is the base).
     `amplitudes` has the hulls A, B, C, LI on its last axis."""
     a_hull_a, a_hull_b, a_hull_c, a_li = (amplitudes[..., i] for i in range(4))
     a_lb = a_hull_b + (a_hull_a - a_hull_b) * (hull.lpp_over_b - k.LB_HULL_B) / (k.LB_HULL_A - k.LB_HULL_B)

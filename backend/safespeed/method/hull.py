@@ -1,4 +1,4 @@
-"""The three hull parameters the method needs (SPEC §1)."""
+"""The three hull parameters the method needs (docs/method.md, "Notation and the reference hulls")."""
 
 from __future__ import annotations
 

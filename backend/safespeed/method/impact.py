@@ -1,4 +1,4 @@
-"""Passenger lift-off and seat impact (SPEC §9; JTSB Nankyu-10 report, NMRI analysis).
+"""Passenger lift-off and seat impact (docs/method.md, "Voyage exposure and seat impact"; JTSB Nankyu-10 report, NMRI analysis).
 
 The seat moves z = Z·sin(ω_e·t) with acceleration amplitude a·g. For a > 1 the passenger leaves the
 seat when the seat's downward acceleration reaches 1 g (sin θ₀ = 1/a), then falls freely until the seat

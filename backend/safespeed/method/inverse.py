@@ -1,4 +1,4 @@
-"""Limit speed and limit wave height (SPEC §6): where the criterion is first reached.
+"""Limit speed and limit wave height (docs/method.md, "Limits"): where the criterion is first reached.
 
 Exact mode brackets the first crossing on a scan and refines it to machine precision, vectorised over
 all cells at once (a scalar brentq per cell would cost ~30× more in Python overhead). JCI-2014 mode

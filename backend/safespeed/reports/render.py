@@ -1,4 +1,4 @@
-"""The one-page bridge chart (SPEC §7) as PDF and as HTML, from a sheet of primitives.
+"""The one-page bridge chart (docs/method.md, "The chart") as PDF and as HTML, from a sheet of primitives.
 
 A sheet is plain data (strings, numbers, lists, dicts): the vessel, the engine's chart dict, the
 approval (None = draft) and the time the data was generated. The same sheet gives the same bytes:

@@ -30,7 +30,7 @@ def _read(path: Path) -> list[dict[str, str]]:
 
 
 # Worked cases of §4.2.4.8.3: Lpp 18.1 m, Lpp/B 4.11, β 24°, ss 8, downward. The inputs the printed
-# numbers were really computed with (SPEC §3 errata).
+# numbers were really computed with (docs/method.md, "Errata").
 CASE_HULL = Hull(18.1, 18.1 / 4.11, 24.0)
 CASE_SS = 8.0
 CASES = {
@@ -43,7 +43,7 @@ CASE_MISPRINTS = {
     ("1", "sig_ge3"): 1.2959038,  # printed 1.295038, a digit dropped
     ("3", "Ap_LB_beta"): 6.484209208,  # printed 6.484208208; its own STEP 5 value needs ...209...
 }
-# The "ss ≤ 3.0" lines are not Eq. 4-2-23 and do not apply at ss = 8 (SPEC §3); the rest are inputs.
+# The "ss ≤ 3.0" lines are not Eq. 4-2-23 and do not apply at ss = 8 (docs/method.md, "Errata"); the rest are inputs.
 CASE_NOT_APPLICABLE = {"Ap_ss_le3", "step6_le3", "A_mean_le3", "sig_le3", "max1000_le3"}
 CASE_INPUTS = {"U_kt", "T1_printed", "H_printed", "reduce"}
 
@@ -279,7 +279,7 @@ class Erratum:
     used: str
 
 
-# Where the printed report disagrees with its own numbers, and what the engine does (SPEC §3, §6).
+# Where the printed report disagrees with its own numbers, and what the engine does (docs/method.md, "Errata").
 ERRATA: tuple[Erratum, ...] = (
     Erratum("STEP 4 deadrise formula", "A'_LI as the base", "A'(LB) as the base (all worked numbers use it)"),
     Erratum("Table 4-2-5 Lpp/B of hulls A and B", "23.4/4.5, 14.95/4.5", "5.65 and 3.3 (the report's numbers use them)"),

@@ -1,2 +1,2 @@
 """Routes a vessel sails (length, typical sea periods) and what they mean: voyage exposure charts and
-the morning briefing (SPEC §8)."""
+the morning briefing (docs/method.md, "Voyage exposure and seat impact")."""
