@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Annotated, Literal, cast, get_args
+from typing import Annotated, Literal, Union, cast, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
@@ -103,7 +103,8 @@ DATA_MODELS: dict[str, type[_Data]] = {
     get_args(m.model_fields["type"].annotation)[0]: cast(type[_Data], m.model_fields["data"].annotation) for m in EVENT_MODELS
 }
 
-EventOut = Annotated[EVENT_MODELS, Field(discriminator="type")]  # type: ignore[valid-type]
+# Union of the tuple: the union of its models (the | form cannot spread a tuple, so UP007 does not apply).
+EventOut = Annotated[Union[EVENT_MODELS], Field(discriminator="type")]  # type: ignore[valid-type]  # noqa: UP007
 
 
 class EventPage(BaseModel):
