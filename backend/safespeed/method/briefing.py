@@ -295,8 +295,12 @@ def build_briefing(
             passage = _passage_min(route, speed)
             at_crossing = _passage_min(route, crossing)
             options.append(
-                SpeedOption([r.seat.label for r in rows[:k]], speed, passage,
-                            None if passage is None else passage - at_crossing)  # type: ignore[operator]  # known passage, known crossing
+                SpeedOption(
+                    [r.seat.label for r in rows[:k]],
+                    speed,
+                    passage,
+                    None if passage is None else passage - at_crossing,  # type: ignore[operator]  # known passage, known crossing
+                )
             )
             if speed >= crossing:
                 break

@@ -426,7 +426,12 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
         # A passenger staying at the service speed: the sampled sea of the band that accelerates the seat
         # most, with that sea's own period.
         accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(
-            hulls[cell], "down", ss[cell], service[cell], samples, None if t1 is None else t1[cell],  # type: ignore[arg-type]  # broadcasts over hulls
+            hulls[cell],  # type: ignore[arg-type]  # broadcasts over hulls
+            "down",
+            ss[cell],
+            service[cell],
+            samples,
+            None if t1 is None else t1[cell],
             mitigation=mitigation,
         )
         worst = np.argmax(accel, axis=-1)[..., None]
@@ -509,8 +514,20 @@ def _assemble(
     all_flags = sorted({f for row in rows for c in row.cells for f in c.flags + (c.impact.flags if c.impact else [])} | {
         f for row in table.flags for cell in row for f in cell
     })
-    return Chart(hull, service, minimum, bands, mode, criterion, mitigation, over_top_band, rows, table, all_flags,  # type: ignore[arg-type]  # the validated bands as given
-                 band_rule)
+    return Chart(
+        hull,
+        service,
+        minimum,
+        bands,  # type: ignore[arg-type]  # the validated bands as given
+        mode,
+        criterion,
+        mitigation,
+        over_top_band,
+        rows,
+        table,
+        all_flags,
+        band_rule,
+    )
 
 
 def limit_wave_table(

@@ -166,13 +166,21 @@ def limit_wave_height(
     speed_range = speed_range_for(mode)
     grid = np.arange(HS_SCAN_STEP_M, max_hs_m + 1e-9, HS_SCAN_STEP_M)
     values = criterion.peak_g(
-        index_hull(hull, (..., None)), ss_a[..., None], speed[..., None], grid, None, mitigation, speed_range  # type: ignore[arg-type]  # peak_g broadcasts over a batch of hulls
+        index_hull(hull, (..., None)),  # type: ignore[arg-type]  # peak_g broadcasts over a batch of hulls
+        ss_a[..., None],
+        speed[..., None],
+        grid,
+        None,
+        mitigation,
+        speed_range,
     )
     idx, found = first_crossing_bracket(values, criterion.threshold_g)  # type: ignore[arg-type]  # a built criterion has its threshold
     prev = np.maximum(idx - 1, 0)
     low = np.where(idx == 0, 0.0, grid[prev])
     f_low = np.where(
-        idx == 0, -criterion.threshold_g, np.take_along_axis(values, prev[..., None], -1)[..., 0] - criterion.threshold_g  # type: ignore[operator]  # a built criterion has its threshold
+        idx == 0,
+        -criterion.threshold_g,  # type: ignore[operator]  # a built criterion has its threshold
+        np.take_along_axis(values, prev[..., None], -1)[..., 0] - criterion.threshold_g,
     )
     f_high = np.take_along_axis(values, idx[..., None], -1)[..., 0] - criterion.threshold_g
 
