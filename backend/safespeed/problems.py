@@ -4,9 +4,10 @@ a message and the allowed range."""
 
 from __future__ import annotations
 
+import dataclasses
 import logging
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
 from fastapi import FastAPI, Request
@@ -42,7 +43,7 @@ class FieldError:
     message: str
     allowed: str | None = None
     code: str = "invalid"
-    params: dict[str, Any] = field(default_factory=dict)
+    params: dict[str, Any] = dataclasses.field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.code not in ERROR_CODES:
@@ -58,7 +59,7 @@ class Problem(Exception):
     status: int
     title: str
     detail: str | None = None
-    errors: list[FieldError] = field(default_factory=list)
+    errors: list[FieldError] = dataclasses.field(default_factory=list)
     headers: dict[str, str] | None = None
 
     def body(self) -> dict[str, Any]:
@@ -228,7 +229,7 @@ def _code_and_params(error: dict[str, Any]) -> tuple[str, dict[str, Any]]:
     if tail in ("type", "parsing", "from_float", "from_datetime", "from_date", "invalid") or kind.endswith("_parsing"):
         if head in _TYPE_NAMES:
             return "invalid_type", {"type": _TYPE_NAMES[head]}
-        if head in _FORMATS and _FORMATS[head]:
+        if _FORMATS.get(head):
             return "invalid_format", {"format": _FORMATS[head]}
     if kind.startswith(("datetime", "date_", "time_", "uuid", "url", "json")):
         return "invalid_format", {"format": _FORMATS.get(kind.split("_")[0], kind.split("_")[0])}

@@ -6,8 +6,8 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from pydantic import ValidationError
 
@@ -84,7 +84,8 @@ class _ProgressBar:
     WIDTH = 30
 
     def __init__(self, stream) -> None:
-        self.stream, self.shown = stream, None
+        self.stream = stream
+        self.shown: tuple[int, bool] | None = None
 
     def __call__(self, done: int, total: int) -> None:
         filled = self.WIDTH * done // total if total else self.WIDTH
@@ -101,7 +102,7 @@ def cmd_reissue_charts(args: argparse.Namespace) -> int:
     import time
 
     from .engine_identity import ENGINE_VERSION
-    from .vessels.service import reissue_charts
+    from .vessels.stored_charts import reissue_charts
 
     with _session(_settings()) as db:
         started = time.process_time()

@@ -10,5 +10,5 @@ from .conditions import Conditions, PredictionMissing
 from .parse import (MAX_FILE_BYTES, RECORDING_ERROR_CODES, Recording, RecordingError, RecordingErrorCode, TimeBase,
                     parse_recording, too_large)
 
-__all__ = ["Conditions", "MAX_FILE_BYTES", "PredictionMissing", "RECORDING_ERROR_CODES", "Recording", "RecordingError", "RecordingErrorCode",
-           "TimeBase", "parse_recording", "too_large"]
+__all__ = ["MAX_FILE_BYTES", "RECORDING_ERROR_CODES", "Conditions", "PredictionMissing", "Recording", "RecordingError",
+           "RecordingErrorCode", "TimeBase", "parse_recording", "too_large"]

@@ -1,22 +1,23 @@
 from __future__ import annotations
 
-import json
 import uuid
 from typing import Any
 
-from sqlalchemy import func, or_, select
+from sqlalchemy import func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from ..accounts.models import Organisation
 from ..accounts.principal import Principal
+from ..audit.service import record
 from ..db import utcnow
 from ..events import service as events
 from ..problems import conflict, forbidden, not_found
-from ..vessels import service as vessels
-from ..vessels.models import ChartRecord, Vessel, VesselRevision
-from .audit import AuditEntry, record
-from .models import Approval, ApprovalCounter, Submission
+from ..vessels.access import require_editor, vessel_for_principal
+from ..vessels.models import Approval, ChartRecord, Submission, Vessel, VesselRevision
+from ..vessels.revisions import revision_of
+from ..vessels.stored_charts import chart_for_revision
+from .models import ApprovalCounter
 from .schemas import SubmissionCreate
 
 APPROVAL_PREFIX = "JCI"
@@ -40,16 +41,16 @@ def submission_for_principal(db: Session, principal: Principal, submission_id: u
 
 def submit(db: Session, principal: Principal, vessel_id: uuid.UUID, body: SubmissionCreate) -> Submission:
     """Submit a revision's chart to the inspection body; the revision is locked from here on."""
-    vessel = vessels.vessel_for_principal(db, principal, vessel_id, for_update=True)
-    vessels.require_editor(principal, vessel)
+    vessel = vessel_for_principal(db, principal, vessel_id, for_update=True)
+    require_editor(principal, vessel)
     if vessel.archived:
         raise conflict("The vessel is archived.")
     open_submission = db.scalar(select(Submission.id).where(Submission.vessel_id == vessel.id, Submission.status == "submitted"))
     if open_submission is not None:
         raise conflict("This vessel already has a submission under review; withdraw it first.")
-    revision = vessels.revision_of(db, vessel, body.revision)
+    revision = revision_of(db, vessel, body.revision)
     options = body.options.model_dump() if body.options is not None else None
-    chart = vessels.chart_for_revision(db, vessel, revision, options)
+    chart = chart_for_revision(db, vessel, revision, options)
     revision.locked = True
     submission = Submission(
         organisation_id=vessel.organisation_id,
@@ -81,7 +82,7 @@ def _open_for_review(db: Session, principal: Principal, submission_id: uuid.UUID
     vessel's submission is never decided."""
     vessel_id = submission_for_principal(db, principal, submission_id).vessel_id
     _require_reviewer(principal)
-    vessel = db.scalar(select(Vessel).where(Vessel.id == vessel_id).with_for_update().execution_options(populate_existing=True))
+    vessel = db.execute(select(Vessel).where(Vessel.id == vessel_id).with_for_update().execution_options(populate_existing=True)).scalar_one()
     submission = submission_for_principal(db, principal, submission_id, for_update=True)
     if submission.status != "submitted":
         raise conflict(f"The submission is {submission.status}, not under review.")
@@ -100,7 +101,7 @@ def _next_approval_number(db: Session, year: int) -> tuple[int, str]:
                 db.flush()
         except IntegrityError:  # another approval opened the year at the same moment
             pass
-        counter = db.scalar(query)
+        counter = db.execute(query).scalar_one()
     counter.last_sequence += 1
     return counter.last_sequence, f"{APPROVAL_PREFIX}-{year}-{counter.last_sequence:06d}"
 
@@ -191,7 +192,7 @@ def list_submissions(db: Session, principal: Principal, limit: int, offset: int,
         where.append(Submission.vessel_id == vessel_id)
     if organisation_id is not None:
         where.append(Submission.organisation_id == organisation_id)
-    total = db.scalar(select(func.count()).select_from(Submission).where(*where))
+    total = db.execute(select(func.count()).select_from(Submission).where(*where)).scalar_one()
     items = db.scalars(
         select(Submission).where(*where).order_by(Submission.submitted_at.desc(), Submission.id).limit(limit).offset(offset)
     ).all()
@@ -219,7 +220,7 @@ def revoke(db: Session, principal: Principal, number: str, reason: str) -> Appro
     approval.revoked_at = utcnow()
     approval.revoked_by = principal.actor
     approval.revoke_reason = reason
-    organisation_id = db.scalar(select(Vessel.organisation_id).where(Vessel.id == approval.vessel_id))
+    organisation_id = db.execute(select(Vessel.organisation_id).where(Vessel.id == approval.vessel_id)).scalar_one()
     record(db, principal, "approval.revoke", "approval", approval.number, organisation_id=organisation_id,
            before=before, after={"status": "revoked", "reason": reason})
     events.emit(db, "approval.revoked", organisation_id=organisation_id, subject=approval.vessel_id, inspectors=True,
@@ -248,11 +249,16 @@ def _approval_dict(approval: Approval, superseded_by: str | None) -> dict[str, A
     }
 
 
+def _successor_number(db: Session, approval: Approval) -> str | None:
+    if approval.superseded_by_id is None:
+        return None
+    return db.execute(select(Approval.number).where(Approval.id == approval.superseded_by_id)).scalar_one()
+
+
 def approval_view(db: Session, approval: Approval | None) -> dict[str, Any] | None:
     if approval is None:
         return None
-    superseded_by = db.scalar(select(Approval.number).where(Approval.id == approval.superseded_by_id)) if approval.superseded_by_id else None
-    return _approval_dict(approval, superseded_by)
+    return _approval_dict(approval, _successor_number(db, approval))
 
 
 def submission_views(db: Session, submissions: list[Submission]) -> list[dict[str, Any]]:
@@ -284,7 +290,8 @@ def submission_views(db: Session, submissions: list[Submission]) -> list[dict[st
             "reviewed_by": submission.reviewed_by,
             "review_comment": submission.review_comment,
             "chart_digest": digests[submission.chart_id],
-            "approval": None if approval is None else _approval_dict(approval, successors.get(approval.superseded_by_id)),
+            "approval": None if approval is None else _approval_dict(
+                approval, successors.get(approval.superseded_by_id) if approval.superseded_by_id else None),
         })
     return views
 
@@ -295,10 +302,9 @@ def submission_view(db: Session, submission: Submission) -> dict[str, Any]:
 
 def verification(db: Session, number: str) -> dict[str, Any]:
     approval = approval_by_number(db, number)
-    revision = db.get(VesselRevision, approval.revision_id)
-    organisation = db.get(Organisation, approval.approving_organisation_id)
+    revision = db.get_one(VesselRevision, approval.revision_id)
+    organisation = db.get_one(Organisation, approval.approving_organisation_id)
     digest = db.scalar(select(ChartRecord.digest).where(ChartRecord.id == approval.chart_id))
-    view = approval_view(db, approval)
     return {
         "approval_number": approval.number,
         "status": approval.status,
@@ -308,39 +314,6 @@ def verification(db: Session, number: str) -> dict[str, Any]:
         "approved_at": approval.approved_at,
         "approving_organisation": organisation.name,
         "chart_digest": digest,
-        "superseded_by": view["superseded_by"],
+        "superseded_by": _successor_number(db, approval),
         "revoked_at": approval.revoked_at,
     }
-
-
-def list_audit(db: Session, principal: Principal, limit: int, offset: int, entity_id: str | None, *,
-               entity_type: str | None = None, action: str | None = None, actor: str | None = None) -> tuple[list[dict], int]:
-    """Administrators see their organisation's log; the inspection body also sees every submission
-    and approval change (but not the operators' own edits)."""
-    if principal.role not in ("org_admin", "system_admin", "reviewer"):
-        raise forbidden("Only administrators and reviewers read the audit log.")
-    where = []
-    if principal.is_inspector:
-        where.append(or_(AuditEntry.organisation_id == principal.organisation_id,
-                         AuditEntry.entity_type.in_(("submission", "approval"))))
-    else:
-        where.append(AuditEntry.organisation_id == principal.organisation_id)
-    if entity_id is not None:
-        where.append(AuditEntry.entity_id == entity_id)
-    if entity_type is not None:
-        where.append(AuditEntry.entity_type == entity_type)
-    if action is not None:
-        # "submission." matches every submission action; otherwise the exact action
-        where.append(AuditEntry.action.startswith(action, autoescape=True) if action.endswith(".") else AuditEntry.action == action)
-    if actor is not None:
-        where.append(AuditEntry.actor == actor.strip().lower())
-    total = db.scalar(select(func.count()).select_from(AuditEntry).where(*where))
-    entries = db.scalars(select(AuditEntry).where(*where).order_by(AuditEntry.at.desc(), AuditEntry.id).limit(limit).offset(offset)).all()
-    return [
-        {
-            "id": e.id, "at": e.at, "actor": e.actor, "action": e.action, "entity_type": e.entity_type, "entity_id": e.entity_id,
-            "before": json.loads(e.before_json) if e.before_json else None,
-            "after": json.loads(e.after_json) if e.after_json else None,
-        }
-        for e in entries
-    ], total

@@ -10,8 +10,9 @@ Above the chart's top band every row is suspended and there is nothing to sail.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Literal
 
 import numpy as np
 
@@ -57,7 +58,7 @@ class ChartCeiling:
 
     @classmethod
     def from_chart(cls, chart: Mapping[str, Any], source: CeilingSource, *, digest: str | None = None,
-                   revision: int | None = None, approval_number: str | None = None) -> "ChartCeiling":
+                   revision: int | None = None, approval_number: str | None = None) -> ChartCeiling:
         """From a chart's JSON (Chart.as_dict(), a stored chart's result)."""
         rows = [
             (float(r["ss"]), [CeilingCell(c["status"], c["speed_exact_kn"], list(c["flags"])) for c in r["cells"]])
@@ -288,14 +289,18 @@ def build_briefing(
             open_rows = rows[k:]
             if any(r.status == "below_min" for r in open_rows):
                 continue
-            speed = min([crossing] + [r.max_speed_kn for r in open_rows])
+            speed = min([crossing] + [r.max_speed_kn for r in open_rows])  # type: ignore[type-var, assignment]  # an open row not below_min has its speed
             if speed < minimum:
                 continue
             passage = _passage_min(route, speed)
             at_crossing = _passage_min(route, crossing)
             options.append(
-                SpeedOption([r.seat.label for r in rows[:k]], speed, passage,
-                            None if passage is None else passage - at_crossing)
+                SpeedOption(
+                    [r.seat.label for r in rows[:k]],
+                    speed,
+                    passage,
+                    None if passage is None else passage - at_crossing,  # type: ignore[operator]  # known passage, known crossing
+                )
             )
             if speed >= crossing:
                 break

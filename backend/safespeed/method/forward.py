@@ -1,4 +1,4 @@
-"""Forward method 1 ("その1", SPEC §3): vertical acceleration at a station for a speed and a sea.
+"""Forward method 1 ("その1"; docs/method.md, "Forward method 1"): vertical acceleration at a station for a speed and a sea.
 
 Everything broadcasts: pass arrays of stations, speeds, wave heights (and periods) of compatible shapes
 and get arrays back. Units: knots and metres at the call, G out; SI inside.
@@ -38,7 +38,7 @@ def reference_amplitudes(
 
 
 def hull_amplitude_at_fp(hull: Hull, amplitudes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A'(LB) and A'(LB, β) at the FP (STEP 3–4, with the SPEC's erratum: A'(LB) is the base).
+    """A'(LB) and A'(LB, β) at the FP (STEP 3–4, with erratum 1 of docs/method.md: A'(LB) is the base).
     `amplitudes` has the hulls A, B, C, LI on its last axis."""
     a_hull_a, a_hull_b, a_hull_c, a_li = (amplitudes[..., i] for i in range(4))
     a_lb = a_hull_b + (a_hull_a - a_hull_b) * (hull.lpp_over_b - k.LB_HULL_B) / (k.LB_HULL_A - k.LB_HULL_B)
@@ -92,7 +92,7 @@ def _mean_amplitude_g(
     speed_range: SpeedRange,
 ) -> np.ndarray:
     tied = t1_s is None
-    period = tied_sea_period_s(hs_m) if tied else t1_s
+    period = tied_sea_period_s(hs_m) if t1_s is None else t1_s
     x = k.WAVELENGTH_PER_T1_SQ * period**2 / hull.lpp_m
     _, at_fp = hull_amplitude_at_fp(hull, _reference_amplitudes(direction, fn, x, speed_range))
     nondimensional = at_fp * station_ratio(direction, ss)
@@ -190,7 +190,7 @@ def vertical_acceleration(
         ("down", k.DOWN_SIGNIFICANT_PER_MEAN, k.DOWN_MAX1000_PER_MEAN),
         ("up", k.UP_SIGNIFICANT_PER_MEAN, k.UP_MAX1000_PER_MEAN),
     ):
-        mean = _mean_amplitude_g(hull, direction, ss_a, fn, hs, t1, mitigation, speed_range)
+        mean = _mean_amplitude_g(hull, direction, ss_a, fn, hs, t1, mitigation, speed_range)  # type: ignore[arg-type]  # the loop's directions are 'down' and 'up'
         mean = np.broadcast_to(mean, np.broadcast_shapes(mean.shape, ss_a.shape, speed.shape, hs.shape))
         stats[direction] = Statistics(mean, sig * mean, peak * mean)
     period = tied_sea_period_s(hs) if t1 is None else t1

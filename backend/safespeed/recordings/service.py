@@ -12,15 +12,15 @@ from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
 from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError, too_large
-from ..approvals import audit
-from ..approvals.models import Submission
 from ..approvals.service import submission_for_principal
+from ..audit import service as audit
 from ..events import service as events
 from ..method.errors import InvalidInput
 from ..problems import FieldError, Problem, conflict, forbidden, invalid, invalid_input_problem, not_found
 from ..vessels import engine as vessel_engine
-from ..vessels import service as vessel_service
-from ..vessels.models import Vessel
+from ..vessels.access import require_editor
+from ..vessels.models import Submission, Vessel
+from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from .models import Recording, RecordingFile, RecordingLeg, SubmissionRecording
 from .worker import Analysed, analyse_in_worker
 
@@ -167,7 +167,7 @@ def _visible(principal: Principal):
 
 def list_recordings(db: Session, principal: Principal, vessel: Vessel, limit: int, offset: int) -> tuple[list[Recording], int]:
     query = select(Recording).where(Recording.vessel_id == vessel.id, _visible(principal))
-    total = db.scalar(select(func.count()).select_from(query.subquery()))
+    total = db.execute(select(func.count()).select_from(query.subquery())).scalar_one()
     rows = db.scalars(query.order_by(Recording.created_at.desc(), Recording.id).limit(limit).offset(offset)).all()
     return list(rows), total
 
@@ -181,11 +181,11 @@ def recording_of(db: Session, principal: Principal, vessel: Vessel, recording_id
 
 
 def _station(db: Session, vessel: Vessel, fields: UploadFields) -> tuple[Any, float, int]:
-    revision = vessel_service.revision_of(db, vessel)
-    hull = vessel_engine.hull(vessel_service.particulars_of(revision))
+    revision = revision_of(db, vessel)
+    hull = vessel_engine.hull(particulars_of(revision))
     if fields.ss is not None:
         return hull, fields.ss, revision.number
-    rows = vessel_service.seat_rows_of(revision)
+    rows = seat_rows_of(revision)
     match = next((r for r in rows if r["label"] == fields.seat_row), None)
     if match is None:
         labels = ", ".join(repr(r["label"]) for r in rows[:12])
@@ -262,7 +262,7 @@ def create_recording(db: Session, principal: Principal, vessel: Vessel, data: by
 
 
 def require_editor_of(principal: Principal, vessel: Vessel) -> None:
-    vessel_service.require_editor(principal, vessel)
+    require_editor(principal, vessel)
 
 
 def raw_file(db: Session, recording: Recording) -> bytes:
@@ -275,9 +275,9 @@ def raw_file(db: Session, recording: Recording) -> bytes:
 def delete_recording(db: Session, principal: Principal, vessel: Vessel, recording_id: uuid.UUID) -> None:
     require_editor_of(principal, vessel)
     recording = recording_of(db, principal, vessel, recording_id)
-    in_review = db.scalar(select(func.count()).select_from(SubmissionRecording).join(
+    in_review = db.execute(select(func.count()).select_from(SubmissionRecording).join(
         Submission, Submission.id == SubmissionRecording.submission_id).where(
-        SubmissionRecording.recording_id == recording.id, Submission.status != "withdrawn"))
+        SubmissionRecording.recording_id == recording.id, Submission.status != "withdrawn")).scalar_one()
     if in_review:
         raise conflict("The recording is evidence in a submission (pending or decided) and is kept with it.")
     before = {"filename": recording.filename, "sha256": recording.sha256, "ss": recording.ss}

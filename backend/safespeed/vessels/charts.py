@@ -42,14 +42,15 @@ from sqlalchemy import Integer, Uuid, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from ..engine_identity import ENGINE_VERSION as engine_version
 from ..accounts.principal import Principal
-from ..approvals.models import Approval, Submission
+from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import not_found
 from ..reads import Query, param, Reads
 from . import engine
-from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
-from .service import chart_record, particulars_of, readable_revisions, visible_vessels
+from .access import readable_revisions, visible_vessels
+from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision
+from .revisions import particulars_of
+from .stored_charts import chart_record
 
 CACHE_BYTES = 64 * 2**20
 COMPUTE_THREADS = 2

@@ -9,8 +9,8 @@ from typing import Annotated
 from fastapi import Depends
 
 from ..accounts.deps import CurrentPrincipal, DbSession
+from .access import require_operations_reader, vessel_for_principal
 from .models import Vessel
-from .service import require_operations_reader, vessel_for_principal
 
 
 def visible_vessel(vessel_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> Vessel:

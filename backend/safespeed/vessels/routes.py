@@ -6,13 +6,14 @@ from typing import Annotated, Literal
 import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 
-from ..method.chart import DEFAULT_BANDS_M
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams, query_model
 from ..db import request_session
+from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
-from . import charts, engine, service
+from . import access, charts, engine, service
 from .deps import VisibleVessel
+from .limit_speed import estimate_limit_speed as briefing_limit_speed
 from .schemas import (
     MAX_BANDS,
     AccelerationOut,
@@ -29,6 +30,7 @@ from .schemas import (
     VesselOut,
     VesselPatch,
 )
+from .voyage_routes import chart_options_for, route_of
 
 router = APIRouter(tags=["vessels"])
 
@@ -102,9 +104,7 @@ async def get_chart(
         def read() -> charts.Plan:
             nonlocal options
             if query.route is not None:
-                from ..voyages.service import chart_options_for, route_of
-
-                vessel = service.vessel_for_principal(db, principal, vessel_id)
+                vessel = access.vessel_for_principal(db, principal, vessel_id)
                 options = chart_options_for(route_of(db, vessel, query.route), options,
                                             (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
             plan = charts.plan_chart(db, found, options)
@@ -206,7 +206,5 @@ def estimate_acceleration(body: EstimateAccelerationRequest, principal: CurrentP
 def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrincipal) -> dict:
     """Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
     default chart of the same inputs (suspend above its top band), with status and flags."""
-    from ..voyages.service import estimate_limit_speed as briefing_limit_speed
-
     return briefing_limit_speed(body.model_dump())
 

@@ -9,7 +9,8 @@ from fastapi import APIRouter, Depends, Header, Query, Response, status
 from sqlalchemy.orm import Session
 
 from .. import __version__
-from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
+from ..accounts.deps import DbSession, VesselEditor
+from ..accounts.models import Organisation
 from ..api_types import Page, PageParams
 from ..method import SeatRow
 from ..method.briefing import build_briefing
@@ -18,9 +19,10 @@ from ..problems import invalid, invalid_input_problem
 from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_pdf, sheet_from_briefing
 from ..reports.routes import etagged_json, sheet_response
 from ..vessels import engine as vessel_engine
-from ..vessels import service as vessel_service
 from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
+from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
+from ..vessels.voyage_routes import route_of
 from . import service
 from .schemas import BriefingOut, RouteIn, RouteOut
 
@@ -50,7 +52,7 @@ def create_route(body: RouteIn, vessel: OperatedVessel, principal: VesselEditor,
 
 @router.get("/vessels/{vessel_id}/routes/{route_id}", response_model=RouteOut)
 def get_route(route_id: uuid.UUID, vessel: OperatedVessel, db: DbSession) -> RouteOut:
-    return RouteOut.model_validate(service.route_view(service.route_of(db, vessel, route_id)))
+    return RouteOut.model_validate(service.route_view(route_of(db, vessel, route_id)))
 
 
 @router.delete("/vessels/{vessel_id}/routes/{route_id}", status_code=status.HTTP_204_NO_CONTENT)
@@ -87,10 +89,10 @@ def briefing(
 def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None,
                 route: uuid.UUID | None) -> dict[str, Any]:
     """The briefing as the JSON endpoint answers it; the briefing PDF prints exactly this."""
-    revision = vessel_service.revision_of(db, vessel)
-    particulars = vessel_service.particulars_of(revision)
-    rows = vessel_service.seat_rows_of(revision)
-    chosen = None if route is None else service.route_of(db, vessel, route)
+    revision = revision_of(db, vessel)
+    particulars = particulars_of(revision)
+    rows = seat_rows_of(revision)
+    chosen = None if route is None else route_of(db, vessel, route)
     # A route changes the passage times, not the ceiling: its briefing is bounded by the same charts.
     ceilings = service.bounding_charts(db, vessel, revision)
     try:
@@ -141,9 +143,7 @@ async def briefing_pdf(
         raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows",
                       "too_long", {"max_length": MAX_SEAT_ROWS})
     issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
-    from ..accounts.models import Organisation
-
-    sheet = sheet_from_briefing(brief, issued_at=issued, time_zone=db.get(Organisation, vessel.organisation_id).time_zone)
+    sheet = sheet_from_briefing(brief, issued_at=issued, time_zone=db.get_one(Organisation, vessel.organisation_id).time_zone)
     filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"
     # The sheet's digest covers everything printed on it (the issue time included).
     etag = f'"{sheet["digest"]}.{lang}.pdf.{__version__}"'
