@@ -49,8 +49,12 @@ def install(app: FastAPI, directory: Path = BUILD_DIR / "api-docs") -> None:
     @app.get(DOCS_PATH, include_in_schema=False)
     async def docs() -> Response:
         if not (directory / "swagger-ui-bundle.js").is_file():
-            return HTMLResponse("<p>API docs not built: run <code>make install</code>. The OpenAPI document is at "
-                                f"<a href=\"{openapi_url}\">{openapi_url}</a>.</p>", status_code=503, headers=headers)
+            return HTMLResponse(
+                "<p>API docs not built: run <code>make install</code>. The OpenAPI document is at "
+                f'<a href="{openapi_url}">{openapi_url}</a>.</p>',
+                status_code=503,
+                headers=headers,
+            )
         return HTMLResponse(PAGE.format(assets=ASSETS_PATH), headers=headers)
 
     @app.get(f"{ASSETS_PATH}/init.js", include_in_schema=False)

@@ -26,7 +26,9 @@ class RequestModel(BaseModel):
     def _no_nul_characters(cls, value: Any) -> Any:
         # PostgreSQL cannot store U+0000 in text (a 500 otherwise); refuse it at the field, on every backend.
         if isinstance(value, str) and "\x00" in value:
-            raise PydanticCustomError("nul_character", "NUL characters are not allowed", {"allowed": "text without U+0000"})
+            raise PydanticCustomError(
+                "nul_character", "NUL characters are not allowed", {"allowed": "text without U+0000"}
+            )
         return value
 
 
@@ -39,7 +41,12 @@ class ResponseModel(BaseModel):
     model_config = ConfigDict(extra="forbid", use_attribute_docstrings=True)
 
 
-Flags = Annotated[list[str], Field(description="envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation")]
+Flags = Annotated[
+    list[str],
+    Field(
+        description="envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation"
+    ),
+]
 
 
 class WarningOut(ResponseModel):
@@ -63,6 +70,7 @@ def query_model(model: type[BaseModel]):
     the OpenAPI parameters that document them. For routes polled without a query string (the chart):
     FastAPI's per-parameter handling costs about 25 µs a declared parameter on every request, present
     or not; here an empty query string costs nothing. Errors are FastAPI's own (422, loc "query")."""
+
     async def read(request: Request) -> BaseModel | None:
         if not request.scope["query_string"]:
             return None
@@ -70,12 +78,18 @@ def query_model(model: type[BaseModel]):
             return model.model_validate(dict(request.query_params))
         except ValidationError as exc:
             raise RequestValidationError(
-                [{**error, "loc": ("query", *error["loc"])} for error in exc.errors(include_url=False)]) from None
+                [{**error, "loc": ("query", *error["loc"])} for error in exc.errors(include_url=False)]
+            ) from None
 
     schema = model.model_json_schema()
     parameters = [
-        {"name": name, "in": "query", "required": False, "schema": {k: v for k, v in field.items() if k != "description"},
-         **({"description": field["description"]} if "description" in field else {})}
+        {
+            "name": name,
+            "in": "query",
+            "required": False,
+            "schema": {k: v for k, v in field.items() if k != "description"},
+            **({"description": field["description"]} if "description" in field else {}),
+        }
         for name, field in schema["properties"].items()
     ]
     return read, {"parameters": parameters}

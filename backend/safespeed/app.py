@@ -22,8 +22,8 @@ from . import __version__, hardening
 from .accounts.deps import DbSession
 from .accounts.security import configure_password_hashing
 from .db import make_engine, make_session_factory
-from .reads import SessionReads, make_reads
 from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_handlers
+from .reads import SessionReads, make_reads
 from .settings import Settings, get_settings
 
 API_PREFIX = "/api/v1"
@@ -83,7 +83,9 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
     app.state.settings = settings
     configure_password_hashing(settings.password_hash_time_cost, settings.password_hash_memory_kib)
     if session_factory is None:
-        app.state.engine = make_engine(settings.database_url, settings.database_pool_size, settings.database_max_overflow)
+        app.state.engine = make_engine(
+            settings.database_url, settings.database_pool_size, settings.database_max_overflow
+        )
         session_factory = make_session_factory(app.state.engine)
         app.state.reads = make_reads(settings.database_url, settings.database_pool_size)
     else:

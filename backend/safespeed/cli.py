@@ -12,8 +12,13 @@ from .method.errors import InvalidInput
 
 # Each entry: a module path whose `register(subparsers)` adds sub-commands. A sub-command sets
 # `func(args) -> int` with set_defaults.
-COMMAND_MODULES: tuple[str, ...] = ("safespeed.method_cli", "safespeed.service_cli", "safespeed.reports.cli",
-                                     "safespeed.forecasts.cli", "safespeed.recordings.cli")
+COMMAND_MODULES: tuple[str, ...] = (
+    "safespeed.method_cli",
+    "safespeed.service_cli",
+    "safespeed.reports.cli",
+    "safespeed.forecasts.cli",
+    "safespeed.recordings.cli",
+)
 
 
 class _Parser(argparse.ArgumentParser):

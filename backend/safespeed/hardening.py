@@ -49,18 +49,48 @@ def json_depth(body: bytes) -> int:
 
 async def _send_plain_problem(send: Send, status: int, title: str, detail: str) -> None:
     encoded = json.dumps({"type": "about:blank", "title": title, "status": status, "detail": detail}).encode()
-    await send({"type": "http.response.start", "status": status, "headers": [
-        (b"content-type", b"application/problem+json"), (b"content-length", str(len(encoded)).encode())]})
+    await send(
+        {
+            "type": "http.response.start",
+            "status": status,
+            "headers": [
+                (b"content-type", b"application/problem+json"),
+                (b"content-length", str(len(encoded)).encode()),
+            ],
+        }
+    )
     await send({"type": "http.response.body", "body": encoded})
 
 
-async def _send_problem(send: Send, status: int, title: str, detail: str, field: str, message: str, allowed: str,
-                        code: str = "invalid", params: dict | None = None) -> None:
-    problem = {"type": "/problems/invalid-input", "title": title, "status": status, "detail": detail,
-               "errors": [{"field": field, "message": message, "allowed": allowed, "code": code, "params": params or {}}]}
+async def _send_problem(
+    send: Send,
+    status: int,
+    title: str,
+    detail: str,
+    field: str,
+    message: str,
+    allowed: str,
+    code: str = "invalid",
+    params: dict | None = None,
+) -> None:
+    problem = {
+        "type": "/problems/invalid-input",
+        "title": title,
+        "status": status,
+        "detail": detail,
+        "errors": [{"field": field, "message": message, "allowed": allowed, "code": code, "params": params or {}}],
+    }
     encoded = json.dumps(problem).encode()
-    await send({"type": "http.response.start", "status": status, "headers": [
-        (b"content-type", b"application/problem+json"), (b"content-length", str(len(encoded)).encode())]})
+    await send(
+        {
+            "type": "http.response.start",
+            "status": status,
+            "headers": [
+                (b"content-type", b"application/problem+json"),
+                (b"content-length", str(len(encoded)).encode()),
+            ],
+        }
+    )
     await send({"type": "http.response.body", "body": encoded})
 
 
@@ -80,8 +110,13 @@ class RequestLimits:
     within it is passed on as it streams — never buffered or scanned here, so a 50 MB upload does not
     hold the event loop."""
 
-    def __init__(self, app: ASGIApp, max_bytes: int, max_depth: int = MAX_JSON_DEPTH,
-                 uploads: tuple[tuple[re.Pattern[str], int], ...] = ()) -> None:
+    def __init__(
+        self,
+        app: ASGIApp,
+        max_bytes: int,
+        max_depth: int = MAX_JSON_DEPTH,
+        uploads: tuple[tuple[re.Pattern[str], int], ...] = (),
+    ) -> None:
         self.app = app
         self.max_bytes = max_bytes
         self.max_depth = max_depth
@@ -98,11 +133,22 @@ class RequestLimits:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        for where, raw in (("path", scope.get("raw_path") or scope["path"].encode()), ("query", scope.get("query_string", b""))):
+        for where, raw in (
+            ("path", scope.get("raw_path") or scope["path"].encode()),
+            ("query", scope.get("query_string", b"")),
+        ):
             if b"%00" in raw or b"\x00" in raw or (where == "path" and "\x00" in scope["path"]):
-                await _send_problem(send, 400, "Bad Request", f"The {where} contains a NUL character.",
-                                    where, "NUL characters are not allowed", "text without U+0000",
-                                    "invalid_format", {"forbidden": "U+0000"})
+                await _send_problem(
+                    send,
+                    400,
+                    "Bad Request",
+                    f"The {where} contains a NUL character.",
+                    where,
+                    "NUL characters are not allowed",
+                    "text without U+0000",
+                    "invalid_format",
+                    {"forbidden": "U+0000"},
+                )
                 return
         content_types = declared = 0
         length: bytes | None = None
@@ -115,9 +161,17 @@ class RequestLimits:
             elif name == b"transfer-encoding":
                 declared += 1
         if content_types > 1:
-            await _send_problem(send, 400, "Bad Request", "The request has more than one Content-Type header.",
-                                "Content-Type", "more than one Content-Type header", "one Content-Type header",
-                                "invalid", {"max_count": 1})
+            await _send_problem(
+                send,
+                400,
+                "Bad Request",
+                "The request has more than one Content-Type header.",
+                "Content-Type",
+                "more than one Content-Type header",
+                "one Content-Type header",
+                "invalid",
+                {"max_count": 1},
+            )
             return
         if not declared or length == b"0":  # no body
             await self.app(scope, receive, send)
@@ -152,13 +206,31 @@ class RequestLimits:
         depth, members = json_shape(body)
         if depth > self.max_depth:
             allowed = f"at most {self.max_depth} levels of nesting"
-            await _send_problem(send, 400, "Bad Request", f"The JSON body is nested too deeply ({allowed}).",
-                                "body", "JSON nested too deeply", allowed, "too_long", {"max_depth": self.max_depth})
+            await _send_problem(
+                send,
+                400,
+                "Bad Request",
+                f"The JSON body is nested too deeply ({allowed}).",
+                "body",
+                "JSON nested too deeply",
+                allowed,
+                "too_long",
+                {"max_depth": self.max_depth},
+            )
             return
         if members > MAX_JSON_MEMBERS:
             allowed = f"at most {MAX_JSON_MEMBERS} object members"
-            await _send_problem(send, 422, "Unprocessable Content", f"The JSON body has too many members ({allowed}).",
-                                "body", "too many object members", allowed, "too_long", {"max_members": MAX_JSON_MEMBERS})
+            await _send_problem(
+                send,
+                422,
+                "Unprocessable Content",
+                f"The JSON body has too many members ({allowed}).",
+                "body",
+                "too many object members",
+                allowed,
+                "too_long",
+                {"max_members": MAX_JSON_MEMBERS},
+            )
             return
         await self.app(scope, replaying(body, receive), send)
 
@@ -167,8 +239,11 @@ def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
     # add_middleware wraps what is there, so the innermost goes first.
     from .recordings.routes import UPLOAD_PATH
 
-    app.add_middleware(RequestLimits, max_bytes=settings.max_request_body_bytes,
-                       uploads=((UPLOAD_PATH, settings.max_recording_body_bytes),))
+    app.add_middleware(
+        RequestLimits,
+        max_bytes=settings.max_request_body_bytes,
+        uploads=((UPLOAD_PATH, settings.max_recording_body_bytes),),
+    )
     app.add_middleware(SecurityHeaders, api_prefix=api_prefix)
     if settings.forwarded_allow_ips:
         app.add_middleware(ProxyHeadersMiddleware, trusted_hosts=settings.forwarded_allow_ips)

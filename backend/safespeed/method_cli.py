@@ -31,15 +31,22 @@ def _accel(args: argparse.Namespace) -> int:
     result = vertical_acceleration(
         hull_of(args), args.ss, args.speed, args.hs, args.t1, mitigation=not args.no_mitigation
     )
-    out: dict[str, Any] = {"down": _stats(result.down), "up": _stats(result.up), "froude": float(result.froude), "flags": result.flags()}
+    out: dict[str, Any] = {
+        "down": _stats(result.down),
+        "up": _stats(result.up),
+        "froude": float(result.froude),
+        "flags": result.flags(),
+    }
     if args.json:
         _print_json(out)
     else:
         print(f"Fn {out['froude']:.4f}  (impact mitigation {'off' if args.no_mitigation else 'on'})")
         for direction in ("down", "up"):
             s = out[direction]
-            print(f"{direction:>4}: mean {s['mean_g']:.4f} G  significant {s['significant_g']:.4f} G  "
-                  f"1/1000 max {s['max_1000_g']:.4f} G")
+            print(
+                f"{direction:>4}: mean {s['mean_g']:.4f} G  significant {s['significant_g']:.4f} G  "
+                f"1/1000 max {s['max_1000_g']:.4f} G"
+            )
         if out["flags"]:
             print("outside the envelope: " + ", ".join(out["flags"]))
     return 0
@@ -62,13 +69,17 @@ def format_chart_table(chart: dict) -> str:
     over = "suspend" if chart["over_top_band"]["advice"] == "suspend" else f"<={chart['min_speed_kn']:g}kn"
     for i, row in enumerate(chart["rows"], start=1):
         label = row["label"] or str(i)
-        lines.append([label, f"{row['ss']:.1f}"] + [_cell_text(c, chart["min_speed_kn"]) for c in row["cells"]] + [over])
+        lines.append(
+            [label, f"{row['ss']:.1f}"] + [_cell_text(c, chart["min_speed_kn"]) for c in row["cells"]] + [over]
+        )
     widths = [max(len(r[j]) for r in [header] + lines) for j in range(len(header))]
     fmt = lambda r: "  ".join(v.rjust(w) for v, w in zip(r, widths))  # noqa: E731
     crit = chart["criterion"]
-    title = (f"Limit speed [kn] where the {crit['kind']} 1/1000 maximum reaches {crit['threshold_g']:g} G "
-             f"(mode {chart['mode']}, impact mitigation {'on' if chart['mitigation'] else 'off'}, "
-             f"service {chart['service_speed_kn']:g} kn)")
+    title = (
+        f"Limit speed [kn] where the {crit['kind']} 1/1000 maximum reaches {crit['threshold_g']:g} G "
+        f"(mode {chart['mode']}, impact mitigation {'on' if chart['mitigation'] else 'off'}, "
+        f"service {chart['service_speed_kn']:g} kn)"
+    )
     out = [title, fmt(header)] + [fmt(r) for r in lines]
     if chart["flags"]:
         out.append("* outside the method's envelope: " + ", ".join(chart["flags"]))
@@ -119,16 +130,27 @@ def _impact(args: argparse.Namespace) -> int:
     elif not result.in_model_range:
         print("lift-off beyond the seat-impact model's range (impact_model_range): danger, no impact velocity")
     else:
-        print(f"lift-off; seat impact {result.impact_velocity_mps:.2f} m/s, largest separation "
-              f"{result.max_separation_m:.2f} m ({result.risk})")
+        print(
+            f"lift-off; seat impact {result.impact_velocity_mps:.2f} m/s, largest separation "
+            f"{result.max_separation_m:.2f} m ({result.risk})"
+        )
     return 0
 
 
 # Engine parameter → the briefing command's option, so that an error names what the user typed.
 BRIEFING_OPTIONS = {
-    "lpp_m": "--lpp", "beam_m": "--beam", "deadrise_deg": "--deadrise", "lpp_over_b": "--lpp/--beam",
-    "service_speed_kn": "--service-speed", "seat_ss": "--seat-ss", "seat_rows": "--seat-ss", "hs_m": "--hs",
-    "t1_s": "--t1", "crossing_speed_kn": "--speed", "route_length_km": "--route-km", "min_speed_kn": "--min-speed",
+    "lpp_m": "--lpp",
+    "beam_m": "--beam",
+    "deadrise_deg": "--deadrise",
+    "lpp_over_b": "--lpp/--beam",
+    "service_speed_kn": "--service-speed",
+    "seat_ss": "--seat-ss",
+    "seat_rows": "--seat-ss",
+    "hs_m": "--hs",
+    "t1_s": "--t1",
+    "crossing_speed_kn": "--speed",
+    "route_length_km": "--route-km",
+    "min_speed_kn": "--min-speed",
     "mode": "--mode",
 }
 
@@ -146,25 +168,36 @@ def format_briefing(answer: dict) -> str:
     """The briefing as text: the verdict, what bounds it, a line per seat row, the options."""
     en = answer["messages"]["en"]
     sea = answer["sea"]
-    lines = [f"H1/3 {sea['hs_m']:g} m, T1 {sea['t1_s']:.2f} s{' (tied sea)' if sea['tied'] else ''}, "
-             f"crossing speed {answer['crossing_speed_kn']:g} kn", en["verdict"], *en["bounding_chart"]]
+    lines = [
+        f"H1/3 {sea['hs_m']:g} m, T1 {sea['t1_s']:.2f} s{' (tied sea)' if sea['tied'] else ''}, "
+        f"crossing speed {answer['crossing_speed_kn']:g} kn",
+        en["verdict"],
+        *en["bounding_chart"],
+    ]
     table = [["row", "ss", "today", "chart cell", "max speed [kn]", "at crossing"]]
     for row in answer["rows"]:
         cell = row["chart_cell"]
-        table.append([
-            row["label"], f"{row['ss']:.1f}",
-            "service" if row["computed_speed_kn"] is None else f"{row['computed_speed_kn']:.1f}",
-            "over top band" if cell is None else (cell["status"] if cell["speed_kn"] is None else
-                                                  f"{cell['speed_kn']:.1f} {cell['status']}"),
-            _briefing_row_text(row, answer) + ("*" if row["flags"] else ""),
-            "CLOSE" if row["close_at_crossing"] else "open",
-        ])
+        table.append(
+            [
+                row["label"],
+                f"{row['ss']:.1f}",
+                "service" if row["computed_speed_kn"] is None else f"{row['computed_speed_kn']:.1f}",
+                "over top band"
+                if cell is None
+                else (cell["status"] if cell["speed_kn"] is None else f"{cell['speed_kn']:.1f} {cell['status']}"),
+                _briefing_row_text(row, answer) + ("*" if row["flags"] else ""),
+                "CLOSE" if row["close_at_crossing"] else "open",
+            ]
+        )
     widths = [max(len(r[j]) for r in table) for j in range(len(table[0]))]
     lines += ["  ".join(v.rjust(w) for v, w in zip(r, widths)) for r in table]
     for option in answer["options"]:
         closed = ", ".join(option["closed_rows"]) or "none"
-        passage = "" if option["passage_min"] is None else (
-            f", passage {option['passage_min']:.0f} min (+{option['delay_min']:.0f} min)")
+        passage = (
+            ""
+            if option["passage_min"] is None
+            else (f", passage {option['passage_min']:.0f} min (+{option['delay_min']:.0f} min)")
+        )
         lines.append(f"option: close rows {closed}; sail at {option['speed_kn']:.1f} kn{passage}")
     if answer["flags"]:
         lines.append("* outside the method's envelope: " + ", ".join(answer["flags"]))
@@ -178,9 +211,17 @@ def _briefing(args: argparse.Namespace) -> int:
     try:
         # No stored, approved chart here: the ceiling is the chart of these same inputs (the answer
         # says so: bounding_chart.source "computed", approval_number null).
-        result = build_briefing(hull_of(args), seats, args.service_speed, args.hs, t1_s=args.t1,
-                                crossing_speed_kn=args.speed, route_length_km=args.route_km,
-                                min_speed_kn=args.min_speed, mode=args.mode).as_dict()
+        result = build_briefing(
+            hull_of(args),
+            seats,
+            args.service_speed,
+            args.hs,
+            t1_s=args.t1,
+            crossing_speed_kn=args.speed,
+            route_length_km=args.route_km,
+            min_speed_kn=args.min_speed,
+            mode=args.mode,
+        ).as_dict()
     except InvalidInput as exc:
         raise InvalidInput(BRIEFING_OPTIONS.get(exc.parameter, exc.parameter), exc.value, exc.allowed) from None
     answer = briefing_answer(result, service_speed_kn=args.service_speed, min_speed_kn=args.min_speed)

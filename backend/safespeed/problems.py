@@ -26,8 +26,20 @@ log = logging.getLogger("safespeed.problems")
 
 
 ErrorCode = Literal[
-    "required", "out_of_range", "too_short", "too_long", "invalid_type", "invalid_format", "not_one_of",
-    "duplicate", "not_ascending", "unknown_field", "method_domain", "invalid", "exclusive", RecordingErrorCode,
+    "required",
+    "out_of_range",
+    "too_short",
+    "too_long",
+    "invalid_type",
+    "invalid_format",
+    "not_one_of",
+    "duplicate",
+    "not_ascending",
+    "unknown_field",
+    "method_domain",
+    "invalid",
+    "exclusive",
+    RecordingErrorCode,
 ]
 """What is wrong with a field, stable for clients to translate (docs/contract.md lists each code's params;
 the `file_…` codes are a recording's, from safespeed.analysis);
@@ -50,8 +62,13 @@ class FieldError:
             raise ValueError(f"unknown field error code {self.code!r}")
 
     def as_dict(self) -> dict[str, Any]:
-        return {"field": self.field, "message": self.message, "allowed": self.allowed, "code": self.code,
-                "params": self.params}
+        return {
+            "field": self.field,
+            "message": self.message,
+            "allowed": self.allowed,
+            "code": self.code,
+            "params": self.params,
+        }
 
 
 @dataclass
@@ -98,10 +115,17 @@ _PROBLEM_CONTENT = {PROBLEM_MEDIA_TYPE: {"schema": {"$ref": "#/components/schema
 PROBLEM_RESPONSES: dict[int | str, dict[str, Any]] = {
     status: {"description": description, "model": ProblemOut, "content": _PROBLEM_CONTENT}
     for status, description in (
-        (400, "Bad request (e.g. JSON nested too deeply, NUL in the URL)"), (401, "Not authenticated"),
-        (403, "Not allowed (role, CSRF)"), (404, "Not found, or not yours"), (409, "Conflict with the current state"),
-        (412, "If-Match is stale"), (413, "Body too large"), (422, "Invalid input, at the field"),
-        (428, "If-Match required"), (429, "Too many failed logins"), (503, "Database unavailable"),
+        (400, "Bad request (e.g. JSON nested too deeply, NUL in the URL)"),
+        (401, "Not authenticated"),
+        (403, "Not allowed (role, CSRF)"),
+        (404, "Not found, or not yours"),
+        (409, "Conflict with the current state"),
+        (412, "If-Match is stale"),
+        (413, "Body too large"),
+        (422, "Invalid input, at the field"),
+        (428, "If-Match required"),
+        (429, "Too many failed logins"),
+        (503, "Database unavailable"),
     )
 }
 
@@ -118,13 +142,22 @@ def conflict(detail: str) -> Problem:
     return Problem(409, "Conflict", detail)
 
 
-def invalid(field_path: str, message: str, allowed: str | None = None, code: str = "invalid",
-            params: dict[str, Any] | None = None) -> Problem:
-    return Problem(422, "Unprocessable Content", message, [FieldError(field_path, message, allowed, code, params or {})])
+def invalid(
+    field_path: str,
+    message: str,
+    allowed: str | None = None,
+    code: str = "invalid",
+    params: dict[str, Any] | None = None,
+) -> Problem:
+    return Problem(
+        422, "Unprocessable Content", message, [FieldError(field_path, message, allowed, code, params or {})]
+    )
 
 
 def problem_response(problem: Problem) -> JSONResponse:
-    return JSONResponse(problem.body(), status_code=problem.status, media_type=PROBLEM_MEDIA_TYPE, headers=problem.headers)
+    return JSONResponse(
+        problem.body(), status_code=problem.status, media_type=PROBLEM_MEDIA_TYPE, headers=problem.headers
+    )
 
 
 # Bodies and query strings are named by their own fields: `particulars.lpp_m`, not `body.particulars.lpp_m`.
@@ -138,7 +171,11 @@ def _field_path(loc: tuple[Any, ...], error_type: str = "") -> str:
     # A union adds its member's tag (e.g. "list[constrained-float]") to the location; our field names are
     # identifiers. The last part of an unknown field is the client's own spelling, kept as sent.
     keep_last = error_type == "extra_forbidden"
-    parts = [p for i, p in enumerate(parts) if not isinstance(p, str) or p.isidentifier() or (keep_last and i == len(parts) - 1)]
+    parts = [
+        p
+        for i, p in enumerate(parts)
+        if not isinstance(p, str) or p.isidentifier() or (keep_last and i == len(parts) - 1)
+    ]
     return ".".join(str(p) for p in parts) or "body"
 
 
@@ -159,7 +196,9 @@ _ALLOWED_BY_TYPE = {
 def _allowed(error: dict[str, Any]) -> str | None:
     """The allowed range or kind of value, in the words the field errors use everywhere."""
     ctx = error.get("ctx") or {}
-    bounds = [f"{symbol} {ctx[key]}" for key, symbol in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")) if key in ctx]
+    bounds = [
+        f"{symbol} {ctx[key]}" for key, symbol in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")) if key in ctx
+    ]
     if bounds:
         return " and ".join(bounds)
     kind = error.get("type", "")
@@ -178,11 +217,30 @@ def _allowed(error: dict[str, Any]) -> str | None:
     return _ALLOWED_BY_TYPE.get(kind, ctx.get("allowed"))
 
 
-_TYPE_NAMES = {"float": "number", "finite_number": "number", "int": "integer", "string": "string", "bool": "boolean",
-               "list": "array", "tuple": "array", "set": "array", "dict": "object", "model": "object",
-               "model_attributes": "object", "bytes": "string"}
-_FORMATS = {"uuid": "uuid", "datetime": "date-time", "date": "date", "time": "time", "timedelta": "duration",
-            "url": "url", "json": "json", "value_error": None}
+_TYPE_NAMES = {
+    "float": "number",
+    "finite_number": "number",
+    "int": "integer",
+    "string": "string",
+    "bool": "boolean",
+    "list": "array",
+    "tuple": "array",
+    "set": "array",
+    "dict": "object",
+    "model": "object",
+    "model_attributes": "object",
+    "bytes": "string",
+}
+_FORMATS = {
+    "uuid": "uuid",
+    "datetime": "date-time",
+    "date": "date",
+    "time": "time",
+    "timedelta": "duration",
+    "url": "url",
+    "json": "json",
+    "value_error": None,
+}
 
 
 def _json_number(value: Any) -> Any:
@@ -251,17 +309,36 @@ def validation_problem(errors: list[dict[str, Any]]) -> Problem:
         message = e.get("msg", "invalid")
         if len(message) > 200:  # pydantic quotes long inputs in some messages
             message = message[:199] + "…"
-        field_errors.append(FieldError(_field_path(tuple(e.get("loc", ())), e.get("type", "")), message, _allowed(e), code, params))
+        field_errors.append(
+            FieldError(_field_path(tuple(e.get("loc", ())), e.get("type", "")), message, _allowed(e), code, params)
+        )
     shown, detail = _limited(field_errors, len(errors))
     return Problem(422, "Unprocessable Content", detail, shown)
 
 
 # Engine parameters that are also API field names. Any other name the engine raises about (accel_g,
 # n_encounters, search_from_kn, …) is internal: the 422 names the request as a whole instead.
-PUBLIC_ENGINE_NAMES = frozenset({
-    "ss", "speed_kn", "hs_m", "t1_s", "lpp_m", "beam_m", "deadrise_deg", "service_speed_kn", "min_speed_kn",
-    "lcg_ss", "bands_m", "threshold_g", "route_length_km", "mode", "mitigation", "crossing_speed_kn", "seat_rows",
-})
+PUBLIC_ENGINE_NAMES = frozenset(
+    {
+        "ss",
+        "speed_kn",
+        "hs_m",
+        "t1_s",
+        "lpp_m",
+        "beam_m",
+        "deadrise_deg",
+        "service_speed_kn",
+        "min_speed_kn",
+        "lcg_ss",
+        "bands_m",
+        "threshold_g",
+        "route_length_km",
+        "mode",
+        "mitigation",
+        "crossing_speed_kn",
+        "seat_rows",
+    }
+)
 
 
 def _printable_value(value: Any) -> str | None:
@@ -314,16 +391,32 @@ def install_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(_request: Request, exc: StarletteHTTPException) -> JSONResponse:
-        titles = {404: "Not Found", 405: "Method Not Allowed", 401: "Unauthorized", 403: "Forbidden", 413: "Content Too Large"}
+        titles = {
+            404: "Not Found",
+            405: "Method Not Allowed",
+            401: "Unauthorized",
+            403: "Forbidden",
+            413: "Content Too Large",
+        }
         return problem_response(
-            Problem(exc.status_code, titles.get(exc.status_code, "Error"), str(exc.detail), headers=getattr(exc, "headers", None))
+            Problem(
+                exc.status_code,
+                titles.get(exc.status_code, "Error"),
+                str(exc.detail),
+                headers=getattr(exc, "headers", None),
+            )
         )
 
     @app.exception_handler(OperationalError)
     async def _db_down(_request: Request, exc: OperationalError) -> JSONResponse:
         log.warning("database unavailable: %s", exc.orig)
         return problem_response(
-            Problem(503, "Service Unavailable", "The database is unavailable; try again shortly.", headers={"Retry-After": "5"})
+            Problem(
+                503,
+                "Service Unavailable",
+                "The database is unavailable; try again shortly.",
+                headers={"Retry-After": "5"},
+            )
         )
 
     @app.exception_handler(PoolTimeoutError)
@@ -337,19 +430,28 @@ def install_handlers(app: FastAPI) -> None:
     async def _integrity(_request: Request, exc: IntegrityError) -> JSONResponse:
         # A uniqueness race the service's own checks could not see (two requests at once).
         log.info("integrity conflict: %s", exc.orig)
-        return problem_response(Problem(409, "Conflict", "A concurrent change conflicted with this one; reload and retry."))
+        return problem_response(
+            Problem(409, "Conflict", "A concurrent change conflicted with this one; reload and retry.")
+        )
 
     @app.exception_handler(DataError)
     async def _data(_request: Request, exc: DataError) -> JSONResponse:
         # Input the schemas let through but the database cannot hold (e.g. NUL in a path parameter).
         log.info("database refused a value: %s", exc.orig)
-        return problem_response(Problem(422, "Unprocessable Content", "A value in the request cannot be stored or searched for."))
+        return problem_response(
+            Problem(422, "Unprocessable Content", "A value in the request cannot be stored or searched for.")
+        )
 
     @app.exception_handler(DBAPIError)
     async def _db_error(_request: Request, exc: DBAPIError) -> JSONResponse:
         if exc.connection_invalidated:
             return problem_response(
-                Problem(503, "Service Unavailable", "The database connection was lost; try again.", headers={"Retry-After": "5"})
+                Problem(
+                    503,
+                    "Service Unavailable",
+                    "The database connection was lost; try again.",
+                    headers={"Retry-After": "5"},
+                )
             )
         log.exception("database error")
         return problem_response(Problem(500, "Internal Server Error", "A database error occurred."))

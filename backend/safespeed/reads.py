@@ -22,19 +22,19 @@ from __future__ import annotations
 
 import asyncio
 import sqlite3
-from concurrent.futures import ThreadPoolExecutor
 from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
 import anyio.to_thread
-from sqlalchemy import bindparam
+from sqlalchemy import Select, Update, bindparam
 from sqlalchemy.engine import Dialect, make_url
 from sqlalchemy.exc import OperationalError
 from sqlalchemy.orm import Session, sessionmaker
-from sqlalchemy.sql import Executable
 
 Processor = Callable[[Any], Any] | None
+Statement = Select[*tuple[Any, ...]] | Update
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,7 +53,9 @@ class _Compiled:
         return values
 
     def row(self, raw: Sequence[Any]) -> tuple[Any, ...]:
-        return tuple(value if process is None or value is None else process(value) for value, process in zip(raw, self.results))
+        return tuple(
+            value if process is None or value is None else process(value) for value, process in zip(raw, self.results)
+        )
 
 
 def param(name: str, type_: Any) -> Any:
@@ -65,7 +67,7 @@ def param(name: str, type_: Any) -> Any:
 class Query:
     """A read (or a small write) built once; its runtime parameters are named bindparams."""
 
-    def __init__(self, statement: Executable) -> None:
+    def __init__(self, statement: Statement) -> None:
         self.statement = statement
         self._compiled: dict[str, _Compiled] = {}
 
@@ -76,12 +78,14 @@ class Query:
         return found
 
 
-def _compile(statement: Executable, dialect: Dialect) -> _Compiled:
+def _compile(statement: Statement, dialect: Dialect) -> _Compiled:
     compiled = statement.compile(dialect=dialect, compile_kwargs={"render_postcompile": True})
     names = tuple(compiled.positiontup or ())
     # An expanded IN parameter (name_1_2) has the type of its original (name_1).
-    binds = tuple(compiled.binds[name if name in compiled.binds else name.rsplit("_", 1)[0]].type._cached_bind_processor(dialect)
-                  for name in names)
+    binds = tuple(
+        compiled.binds[name if name in compiled.binds else name.rsplit("_", 1)[0]].type._cached_bind_processor(dialect)
+        for name in names
+    )
     columns = getattr(statement, "selected_columns", ())
     results = tuple(column.type._cached_result_processor(dialect, None) for column in columns)
     return _Compiled(compiled.string, names, dict(compiled.params), binds, results)
@@ -129,7 +133,7 @@ class _Pool:
 def _terminate(connection: Any) -> None:
     try:
         connection.terminate()
-    except Exception:  # noqa: BLE001 - broken already, or its event loop is gone
+    except Exception:
         pass
 
 
@@ -142,13 +146,25 @@ class PostgresReads(Reads):
         from sqlalchemy.dialects.postgresql.asyncpg import dialect
 
         url = make_url(database_url)
-        self._connect_args = {"host": url.host or "127.0.0.1", "port": url.port or 5432, "user": url.username,
-                              "password": url.password, "database": url.database, "timeout": 5}
+        self._connect_args = {
+            "host": url.host or "127.0.0.1",
+            "port": url.port or 5432,
+            "user": url.username,
+            "password": url.password,
+            "database": url.database,
+            "timeout": 5,
+        }
         self._size = size
         self._pool: _Pool | None = None
         self.dialect = dialect()
-        self._connection_errors = (OSError, asyncio.TimeoutError, asyncpg.PostgresConnectionError, asyncpg.InterfaceError,
-                                   asyncpg.exceptions.AdminShutdownError, asyncpg.exceptions.CannotConnectNowError)
+        self._connection_errors = (
+            OSError,
+            asyncio.TimeoutError,
+            asyncpg.PostgresConnectionError,
+            asyncpg.InterfaceError,
+            asyncpg.exceptions.AdminShutdownError,
+            asyncpg.exceptions.CannotConnectNowError,
+        )
 
     def _current_pool(self) -> _Pool:
         loop = asyncio.get_running_loop()

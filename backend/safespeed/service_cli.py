@@ -60,7 +60,10 @@ def _problem_guard(func: Callable[[argparse.Namespace], int]) -> Callable[[argpa
         except Problem as problem:
             detail = problem.detail or problem.title
             if problem.errors:
-                detail = "; ".join(f"{e.field}: {e.message}" + (f" (allowed: {e.allowed})" if e.allowed else "") for e in problem.errors)
+                detail = "; ".join(
+                    f"{e.field}: {e.message}" + (f" (allowed: {e.allowed})" if e.allowed else "")
+                    for e in problem.errors
+                )
             return _fail(detail)
         except FileNotFoundError as exc:
             return _fail(str(exc))
@@ -136,8 +139,15 @@ def _serve(host: str, port: int, workers: int, access_log: bool = False) -> int:
     # The app believes X-Forwarded-* from SAFESPEED_FORWARDED_ALLOW_IPS only (hardening.install); uvicorn's
     # own proxy_headers would trust loopback whatever that setting says. No access log by default: the
     # proxy in front logs requests, and a line per request is a large part of a cached read's cost.
-    uvicorn.run("safespeed.app:create_app", factory=True, host=host, port=port, workers=workers, proxy_headers=False,
-                access_log=access_log)
+    uvicorn.run(
+        "safespeed.app:create_app",
+        factory=True,
+        host=host,
+        port=port,
+        workers=workers,
+        proxy_headers=False,
+        access_log=access_log,
+    )
     return 0
 
 
@@ -191,7 +201,9 @@ def demo_password(settings) -> str:
         return settings.demo_password
     if settings.environment == "development":
         return DEMO_DEVELOPMENT_PASSWORD
-    raise Problem(400, "Bad Request", "set SAFESPEED_DEMO_PASSWORD (a default demo password exists only in development)")
+    raise Problem(
+        400, "Bad Request", "set SAFESPEED_DEMO_PASSWORD (a default demo password exists only in development)"
+    )
 
 
 def seed_demo(db, settings) -> dict[str, str]:
@@ -220,7 +232,8 @@ def seed_demo(db, settings) -> dict[str, str]:
     user(inspector, DEMO_REVIEWER_EMAIL, "reviewer")
     db.commit()
     has_vessel = db.scalar(
-        select(Vessel.id).join(VesselRevision, VesselRevision.vessel_id == Vessel.id)
+        select(Vessel.id)
+        .join(VesselRevision, VesselRevision.vessel_id == Vessel.id)
         .where(Vessel.organisation_id == operator.id, VesselRevision.name == DEMO_VESSEL_NAME)
     )
     if has_vessel is None:
@@ -267,7 +280,9 @@ def register(subparsers) -> None:
     p.add_argument("--host", default="127.0.0.1")
     p.add_argument("--port", type=int, default=8000)
     p.add_argument("--workers", type=int, default=1, help="uvicorn worker processes (the app is stateless)")
-    p.add_argument("--no-migrate", action="store_true", help="skip migrating (when a separate step runs `safespeed migrate`)")
+    p.add_argument(
+        "--no-migrate", action="store_true", help="skip migrating (when a separate step runs `safespeed migrate`)"
+    )
     p.add_argument("--access-log", action="store_true", help="log every request (off by default; the proxy logs them)")
     p.set_defaults(func=_problem_guard(cmd_serve))
 
@@ -292,17 +307,24 @@ def register(subparsers) -> None:
     p.add_argument("--role", default="viewer", choices=("viewer", "editor"))
     p.set_defaults(func=_problem_guard(cmd_create_token))
 
-    p = subparsers.add_parser("reissue-charts", help="issue the default chart of every current revision for this engine version (not submitted/approved ones)")
+    p = subparsers.add_parser(
+        "reissue-charts",
+        help="issue the default chart of every current revision for this engine version (not submitted/approved ones)",
+    )
     p.set_defaults(func=_problem_guard(cmd_reissue_charts))
 
-    p = subparsers.add_parser("deliver-events", help="deliver webhook events from the outbox (as each app process does) until stopped")
+    p = subparsers.add_parser(
+        "deliver-events", help="deliver webhook events from the outbox (as each app process does) until stopped"
+    )
     p.add_argument("--until-idle", action="store_true", help="exit when nothing is due (for a cron job)")
     p.set_defaults(func=_problem_guard(cmd_deliver_events))
 
     p = subparsers.add_parser("seed-demo", help="create the demo organisations, users and vessel (idempotent)")
     p.set_defaults(func=_problem_guard(cmd_seed_demo))
 
-    p = subparsers.add_parser("demo", help="migrate a SQLite file under ./var/, seed the demo and serve (default 127.0.0.1:8000)")
+    p = subparsers.add_parser(
+        "demo", help="migrate a SQLite file under ./var/, seed the demo and serve (default 127.0.0.1:8000)"
+    )
     p.add_argument("--database", default="var/safespeed-demo.db", help="SQLite file (default var/safespeed-demo.db)")
     p.add_argument("--host", default=DEMO_HOST, help=f"address to listen on (default {DEMO_HOST})")
     p.add_argument("--port", type=int, default=DEMO_PORT, help=f"port to listen on (default {DEMO_PORT})")

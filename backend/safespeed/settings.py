@@ -82,9 +82,7 @@ class Settings(BaseSettings):
     @model_validator(mode="after")
     def _refuse_default_secret(self) -> Settings:
         if self.environment != "development" and self.secret_key == DEVELOPMENT_SECRET_KEY:
-            raise ValueError(
-                "SAFESPEED_SECRET_KEY must be set outside development (SAFESPEED_ENVIRONMENT=development)"
-            )
+            raise ValueError("SAFESPEED_SECRET_KEY must be set outside development (SAFESPEED_ENVIRONMENT=development)")
         if self.environment != "development" and len(self.secret_key) < 32:
             raise ValueError("SAFESPEED_SECRET_KEY must be at least 32 characters")
         return self

@@ -15,7 +15,14 @@ from ..reads import Reads
 from ..settings import Settings
 from .principal import Principal
 from .security import same_secret
-from .service import SESSION_PRINCIPAL, TOKEN_PRINCIPAL, TOKEN_TOUCH, session_principal, token_lookup_params, token_principal
+from .service import (
+    SESSION_PRINCIPAL,
+    TOKEN_PRINCIPAL,
+    TOKEN_TOUCH,
+    session_principal,
+    token_lookup_params,
+    token_principal,
+)
 
 SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
 CSRF_HEADER = "X-CSRF-Token"
@@ -34,8 +41,9 @@ def _unauthorized(detail: str) -> Problem:
     return Problem(401, "Unauthorized", detail, headers={"WWW-Authenticate": 'Bearer realm="safespeed"'})
 
 
-async def _principal(reads: Reads, settings: Settings, authorization: str | None, session_token: str | None,
-                     method: str, csrf: str) -> Principal:
+async def _principal(
+    reads: Reads, settings: Settings, authorization: str | None, session_token: str | None, method: str, csrf: str
+) -> Principal:
     if authorization is not None:
         scheme, _, token = authorization.partition(" ")
         if scheme.lower() != "bearer" or not token.strip():
@@ -50,13 +58,13 @@ async def _principal(reads: Reads, settings: Settings, authorization: str | None
     if not session_token:
         raise _unauthorized("Log in or send a bearer token.")
     row = await reads.first(SESSION_PRINCIPAL, **token_lookup_params(session_token))
-    principal = session_principal(row, settings, session_token)
-    if principal is None:
+    user = session_principal(row, settings, session_token)
+    if user is None:
         raise _unauthorized("The session has expired; log in again.")
     if method not in SAFE_METHODS:
-        if not csrf or not same_secret(csrf, principal.csrf_token or ""):
+        if not csrf or not same_secret(csrf, user.csrf_token or ""):
             raise Problem(403, "Forbidden", f"Missing or wrong {CSRF_HEADER} header.")
-    return principal
+    return user
 
 
 async def current_principal(request: Request) -> Principal:
@@ -66,8 +74,12 @@ async def current_principal(request: Request) -> Principal:
     settings = request.app.state.settings
     headers = request.headers
     return await _principal(
-        request.app.state.reads, settings, headers.get("Authorization"), request.cookies.get(settings.session_cookie_name),
-        request.method, headers.get(CSRF_HEADER, ""),
+        request.app.state.reads,
+        settings,
+        headers.get("Authorization"),
+        request.cookies.get(settings.session_cookie_name),
+        request.method,
+        headers.get(CSRF_HEADER, ""),
     )
 
 
@@ -86,6 +98,10 @@ def _requiring(allowed: Callable[[Principal], bool], detail: str):
     return Annotated[Principal, Depends(role)]
 
 
-VesselEditor = _requiring(lambda p: p.can_edit_vessels, "Only an editor of the operating organisation changes its vessels.")
+VesselEditor = _requiring(
+    lambda p: p.can_edit_vessels, "Only an editor of the operating organisation changes its vessels."
+)
 Reviewer = _requiring(lambda p: p.can_review, "Only a reviewer of the inspection body decides on submissions.")
-Administrator = _requiring(lambda p: p.can_manage_tokens, "Only an organisation administrator manages API tokens and users.")
+Administrator = _requiring(
+    lambda p: p.can_manage_tokens, "Only an organisation administrator manages API tokens and users."
+)

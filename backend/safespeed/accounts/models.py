@@ -81,7 +81,10 @@ class LoginFailure(Base):
     """Failed logins, kept in the database so that the limit holds across app processes."""
 
     __tablename__ = "login_failures"
-    __table_args__ = (Index("ix_login_failures_email_at", "email", "at"), Index("ix_login_failures_client_at", "client", "at"))
+    __table_args__ = (
+        Index("ix_login_failures_email_at", "email", "at"),
+        Index("ix_login_failures_client_at", "client", "at"),
+    )
 
     id: Mapped[uuid.UUID] = mapped_column(Uuid, primary_key=True, default=new_id)
     email: Mapped[str] = mapped_column(String(320))

@@ -31,5 +31,9 @@ def hit(db: Session, scope: str, client: str, limit: int, window_s: int) -> None
     db.commit()
     if count > limit:
         retry = max(1, int((window + 1) * window_s - now) + 1)
-        raise Problem(429, "Too Many Requests", "Too many requests from this client; wait before trying again.",
-                      headers={"Retry-After": str(retry)})
+        raise Problem(
+            429,
+            "Too Many Requests",
+            "Too many requests from this client; wait before trying again.",
+            headers={"Retry-After": str(retry)},
+        )

@@ -35,8 +35,12 @@ def me_out(principal: Principal, db=None) -> MeOut:
         id=principal.user_id,
         email=principal.email,
         role=principal.role,
-        organisation=OrganisationOut(id=principal.organisation_id, name=principal.organisation_name, kind=principal.organisation_kind,
-                                     time_zone=org.time_zone if org is not None else DEFAULT_TIME_ZONE),
+        organisation=OrganisationOut(
+            id=principal.organisation_id,
+            name=principal.organisation_name,
+            kind=principal.organisation_kind,
+            time_zone=org.time_zone if org is not None else DEFAULT_TIME_ZONE,
+        ),
         csrf_token=principal.csrf_token,
         token_id=principal.token_id,
     )
@@ -67,7 +71,9 @@ def logout(request: Request, principal: CurrentPrincipal, db: DbSession, setting
     if token:
         service.logout(db, principal, token)
     response = Response(status_code=status.HTTP_204_NO_CONTENT)
-    response.delete_cookie(settings.session_cookie_name, path="/", secure=settings.cookie_secure, httponly=True, samesite="lax")
+    response.delete_cookie(
+        settings.session_cookie_name, path="/", secure=settings.cookie_secure, httponly=True, samesite="lax"
+    )
     return response
 
 
@@ -85,9 +91,13 @@ def session(request: Request, db: DbSession, settings: AppSettings) -> SessionOu
 
 
 @router.post("/me/password", status_code=status.HTTP_204_NO_CONTENT)
-def change_password(body: PasswordChange, request: Request, principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> Response:
+def change_password(
+    body: PasswordChange, request: Request, principal: CurrentPrincipal, db: DbSession, settings: AppSettings
+) -> Response:
     """Change one's own password; the user's other sessions end, this one stays."""
-    service.change_password(db, principal, request.cookies.get(settings.session_cookie_name), body.current_password, body.new_password)
+    service.change_password(
+        db, principal, request.cookies.get(settings.session_cookie_name), body.current_password, body.new_password
+    )
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
 

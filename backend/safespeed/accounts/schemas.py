@@ -8,7 +8,6 @@ from pydantic import BaseModel, Field
 
 from ..api_types import RequestModel
 
-
 Role = Literal["viewer", "editor", "org_admin", "reviewer", "system_admin"]
 TokenRole = Literal["viewer", "editor"]
 

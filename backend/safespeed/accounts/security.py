@@ -23,6 +23,7 @@ def configure_password_hashing(time_cost: int, memory_kib: int) -> None:
     _hasher = PasswordHasher(time_cost=time_cost, memory_cost=memory_kib)
     _DUMMY_HASH = _hasher.hash("no such user")
 
+
 API_TOKEN_PREFIX = "sst_"
 
 

@@ -10,6 +10,7 @@ from sqlalchemy.orm import Session
 from ..audit.service import record
 from ..db import UTCDateTime, utcnow
 from ..problems import Problem, conflict, forbidden, invalid, not_found
+from ..reads import Query, param
 from ..settings import Settings
 from .models import ORG_KINDS, ROLES, ROLES_BY_ORG_KIND, ApiToken, LoginFailure, Organisation, User, UserSession
 from .principal import Principal
@@ -22,8 +23,6 @@ from .security import (
     secret_hash,
     verify_password,
 )
-from ..db import UTCDateTime, utcnow
-from ..reads import Query, param
 
 # A token's last-used time is written at most this often, so that reads stay reads.
 TOKEN_LAST_USED_RESOLUTION = dt.timedelta(seconds=60)
@@ -35,14 +34,27 @@ def normalise_email(email: str) -> str:
 
 def create_organisation(db: Session, name: str, kind: str) -> Organisation:
     if kind not in ORG_KINDS:
-        raise invalid("kind", f"unknown organisation kind {kind!r}", " or ".join(ORG_KINDS), "not_one_of",
-                      {"allowed": list(ORG_KINDS)})
+        raise invalid(
+            "kind",
+            f"unknown organisation kind {kind!r}",
+            " or ".join(ORG_KINDS),
+            "not_one_of",
+            {"allowed": list(ORG_KINDS)},
+        )
     if db.scalar(select(Organisation).where(Organisation.name == name)) is not None:
         raise conflict(f"an organisation named {name!r} exists")
     org = Organisation(name=name, kind=kind)
     db.add(org)
     db.flush()
-    record(db, None, "organisation.create", "organisation", org.id, organisation_id=org.id, after={"name": name, "kind": kind})
+    record(
+        db,
+        None,
+        "organisation.create",
+        "organisation",
+        org.id,
+        organisation_id=org.id,
+        after={"name": name, "kind": kind},
+    )
     return org
 
 
@@ -53,13 +65,20 @@ def organisation_by_name(db: Session, name: str) -> Organisation:
     return org
 
 
-def create_user(db: Session, org: Organisation, email: str, role: str, password: str, principal: Principal | None = None) -> User:
+def create_user(
+    db: Session, org: Organisation, email: str, role: str, password: str, principal: Principal | None = None
+) -> User:
     email = normalise_email(email)
     if role not in ROLES:
         raise invalid("role", f"unknown role {role!r}", ", ".join(ROLES), "not_one_of", {"allowed": list(ROLES)})
     if role not in ROLES_BY_ORG_KIND[org.kind]:
-        raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]),
-                      "not_one_of", {"allowed": list(ROLES_BY_ORG_KIND[org.kind])})
+        raise invalid(
+            "role",
+            f"role {role!r} does not exist in an {org.kind} organisation",
+            ", ".join(ROLES_BY_ORG_KIND[org.kind]),
+            "not_one_of",
+            {"allowed": list(ROLES_BY_ORG_KIND[org.kind])},
+        )
     if len(password) < 10:
         raise invalid("password", "password too short", "at least 10 characters", "too_short", {"min_length": 10})
     if db.scalar(select(User).where(User.email == email)) is not None:
@@ -118,7 +137,9 @@ def _claim_attempt(db: Session, settings: Settings, email: str, client: str) -> 
     attempt = LoginFailure(email=email, client=client, at=now)
     db.add(attempt)
     db.commit()
-    by_email = db.execute(select(func.count()).select_from(LoginFailure).where(LoginFailure.email == email, LoginFailure.at > since)).scalar_one()
+    by_email = db.execute(
+        select(func.count()).select_from(LoginFailure).where(LoginFailure.email == email, LoginFailure.at > since)
+    ).scalar_one()
     by_client = db.execute(
         select(func.count()).select_from(LoginFailure).where(LoginFailure.client == client, LoginFailure.at > since)
     ).scalar_one()
@@ -130,7 +151,9 @@ def _claim_attempt(db: Session, settings: Settings, email: str, client: str) -> 
     return attempt.id
 
 
-def login(db: Session, settings: Settings, email: str, password: str, client: str, old_session_token: str | None) -> tuple[User, str]:
+def login(
+    db: Session, settings: Settings, email: str, password: str, client: str, old_session_token: str | None
+) -> tuple[User, str]:
     """Check the password (rate-limited per e-mail and per client) and open a new session; returns
     the user and the new session token. Any session the browser had is ended (rotation)."""
     email = normalise_email(email)
@@ -153,8 +176,15 @@ def login(db: Session, settings: Settings, email: str, password: str, client: st
             expires_at=utcnow() + dt.timedelta(seconds=settings.session_max_age_s),
         )
     )
-    record(db, principal_for_user(user), "session.login", "user", user.id, organisation_id=user.organisation_id,
-           after={"client": client_key(client)})
+    record(
+        db,
+        principal_for_user(user),
+        "session.login",
+        "user",
+        user.id,
+        organisation_id=user.organisation_id,
+        after={"client": client_key(client)},
+    )
     db.commit()
     return user, token
 
@@ -168,8 +198,16 @@ def logout(db: Session, principal: Principal, session_token: str) -> None:
 # Who is calling: every request runs one of these two reads (safespeed/reads.py runs them on the
 # request path; the login routes through their session). Each is one statement, built once.
 SESSION_PRINCIPAL = Query(
-    select(User.id, User.email, User.role, User.active, UserSession.expires_at,
-           Organisation.id, Organisation.name, Organisation.kind)
+    select(
+        User.id,
+        User.email,
+        User.role,
+        User.active,
+        UserSession.expires_at,
+        Organisation.id,
+        Organisation.name,
+        Organisation.kind,
+    )
     .join(UserSession, UserSession.user_id == User.id)
     .join(Organisation, Organisation.id == User.organisation_id)
     .where(UserSession.token_hash == param("token_hash", String()))
@@ -180,9 +218,7 @@ TOKEN_PRINCIPAL = Query(
     .where(ApiToken.token_hash == param("token_hash", String()), ApiToken.revoked_at.is_(None))
 )
 TOKEN_TOUCH = Query(
-    update(ApiToken)
-    .where(ApiToken.id == param("token_id", Uuid()))
-    .values(last_used_at=param("now", UTCDateTime()))
+    update(ApiToken).where(ApiToken.id == param("token_id", Uuid())).values(last_used_at=param("now", UTCDateTime()))
 )
 
 
@@ -193,8 +229,15 @@ def session_principal(row, settings: Settings, session_token: str) -> Principal 
     user_id, email, role, active, expires_at, organisation_id, organisation_name, organisation_kind = row
     if not active or expires_at <= utcnow():
         return None
-    return Principal(organisation_id=organisation_id, organisation_name=organisation_name, organisation_kind=organisation_kind,
-                     role=role, user_id=user_id, email=email, csrf_token=csrf_token_for(session_token, settings.secret_key))
+    return Principal(
+        organisation_id=organisation_id,
+        organisation_name=organisation_name,
+        organisation_kind=organisation_kind,
+        role=role,
+        user_id=user_id,
+        email=email,
+        csrf_token=csrf_token_for(session_token, settings.secret_key),
+    )
 
 
 def principal_from_session(db: Session, settings: Settings, session_token: str) -> Principal | None:
@@ -223,11 +266,18 @@ def token_principal(row) -> tuple[Principal, bool]:
 TOKEN_ROLES_BY_ORG_KIND = {"operator": ("viewer", "editor"), "inspector": ("viewer",)}
 
 
-def create_token(db: Session, principal: Principal | None, org: Organisation, name: str, role: str) -> tuple[ApiToken, str]:
+def create_token(
+    db: Session, principal: Principal | None, org: Organisation, name: str, role: str
+) -> tuple[ApiToken, str]:
     allowed = TOKEN_ROLES_BY_ORG_KIND[org.kind]
     if role not in allowed:
-        raise invalid("role", f"a token of an {org.kind} organisation cannot have role {role!r}", " or ".join(allowed),
-                      "not_one_of", {"allowed": list(allowed)})
+        raise invalid(
+            "role",
+            f"a token of an {org.kind} organisation cannot have role {role!r}",
+            " or ".join(allowed),
+            "not_one_of",
+            {"allowed": list(allowed)},
+        )
     secret = new_secret(API_TOKEN_PREFIX)
     token = ApiToken(
         organisation_id=org.id,
@@ -239,7 +289,9 @@ def create_token(db: Session, principal: Principal | None, org: Organisation, na
     )
     db.add(token)
     db.flush()
-    record(db, principal, "token.create", "api_token", token.id, organisation_id=org.id, after={"name": name, "role": role})
+    record(
+        db, principal, "token.create", "api_token", token.id, organisation_id=org.id, after={"name": name, "role": role}
+    )
     return token, secret
 
 
@@ -252,7 +304,9 @@ def list_tokens(db: Session, principal: Principal, limit: int, offset: int) -> t
     require_token_admin(principal)
     where = ApiToken.organisation_id == principal.organisation_id
     total = db.execute(select(func.count()).select_from(ApiToken).where(where)).scalar_one()
-    tokens = db.scalars(select(ApiToken).where(where).order_by(ApiToken.created_at, ApiToken.id).limit(limit).offset(offset)).all()
+    tokens = db.scalars(
+        select(ApiToken).where(where).order_by(ApiToken.created_at, ApiToken.id).limit(limit).offset(offset)
+    ).all()
     return list(tokens), total
 
 
@@ -268,8 +322,16 @@ def revoke_token(db: Session, principal: Principal, token_id: uuid.UUID) -> None
     require_token_admin(principal)
     if token.revoked_at is None:
         token.revoked_at = utcnow()
-        record(db, principal, "token.revoke", "api_token", token.id, organisation_id=token.organisation_id,
-               before={"revoked_at": None}, after={"revoked_at": token.revoked_at})
+        record(
+            db,
+            principal,
+            "token.revoke",
+            "api_token",
+            token.id,
+            organisation_id=token.organisation_id,
+            before={"revoked_at": None},
+            after={"revoked_at": token.revoked_at},
+        )
     db.commit()
 
 
@@ -312,8 +374,16 @@ def deactivate_user(db: Session, principal: Principal, user_id: uuid.UUID) -> No
     if user.active:
         user.active = False
         db.execute(delete(UserSession).where(UserSession.user_id == user.id))
-        record(db, principal, "user.deactivate", "user", user.id, organisation_id=user.organisation_id,
-               before={"active": True}, after={"active": False})
+        record(
+            db,
+            principal,
+            "user.deactivate",
+            "user",
+            user.id,
+            organisation_id=user.organisation_id,
+            before={"active": True},
+            after={"active": False},
+        )
     db.commit()
 
 
@@ -335,8 +405,16 @@ def set_time_zone(db: Session, principal: Principal, time_zone: str) -> Organisa
         raise invalid("time_zone", f"unknown time zone {time_zone!r}", "an IANA time zone such as Asia/Tokyo")
     org = organisation_of(db, principal)
     if org.time_zone != time_zone:
-        record(db, principal, "organisation.time_zone", "organisation", org.id, organisation_id=org.id,
-               before={"time_zone": org.time_zone}, after={"time_zone": time_zone})
+        record(
+            db,
+            principal,
+            "organisation.time_zone",
+            "organisation",
+            org.id,
+            organisation_id=org.id,
+            before={"time_zone": org.time_zone},
+            after={"time_zone": time_zone},
+        )
         org.time_zone = time_zone
     db.commit()
     return org
@@ -369,15 +447,35 @@ def update_user(db: Session, principal: Principal, user_id: uuid.UUID, role: str
     if role is not None and role != user.role:
         org = organisation_of(db, principal)
         if role not in ROLES_BY_ORG_KIND[org.kind]:
-            raise invalid("role", f"role {role!r} does not exist in an {org.kind} organisation", ", ".join(ROLES_BY_ORG_KIND[org.kind]))
+            raise invalid(
+                "role",
+                f"role {role!r} does not exist in an {org.kind} organisation",
+                ", ".join(ROLES_BY_ORG_KIND[org.kind]),
+            )
         if "system_admin" in (role, user.role) and principal.role != "system_admin":
             raise forbidden("Only a system administrator makes or changes system administrators.")
-        record(db, principal, "user.role", "user", user.id, organisation_id=user.organisation_id,
-               before={"role": user.role}, after={"role": role})
+        record(
+            db,
+            principal,
+            "user.role",
+            "user",
+            user.id,
+            organisation_id=user.organisation_id,
+            before={"role": user.role},
+            after={"role": role},
+        )
         user.role = role  # sessions read the role on every request: it holds at once
     if active is not None and active != user.active:
-        record(db, principal, "user.activate" if active else "user.deactivate", "user", user.id,
-               organisation_id=user.organisation_id, before={"active": user.active}, after={"active": active})
+        record(
+            db,
+            principal,
+            "user.activate" if active else "user.deactivate",
+            "user",
+            user.id,
+            organisation_id=user.organisation_id,
+            before={"active": user.active},
+            after={"active": active},
+        )
         user.active = active
         if not active:
             db.execute(delete(UserSession).where(UserSession.user_id == user.id))

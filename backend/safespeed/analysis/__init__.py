@@ -7,8 +7,26 @@ holds only what the web process needs to describe and refuse uploads, so that it
 scipy's signal and statistics modules at start-up (the analysis runs in a worker process)."""
 
 from .conditions import Conditions, PredictionMissing
-from .parse import (MAX_FILE_BYTES, RECORDING_ERROR_CODES, Recording, RecordingError, RecordingErrorCode, TimeBase,
-                    parse_recording, too_large)
+from .parse import (
+    MAX_FILE_BYTES,
+    RECORDING_ERROR_CODES,
+    Recording,
+    RecordingError,
+    RecordingErrorCode,
+    TimeBase,
+    parse_recording,
+    too_large,
+)
 
-__all__ = ["MAX_FILE_BYTES", "RECORDING_ERROR_CODES", "Conditions", "PredictionMissing", "Recording", "RecordingError",
-           "RecordingErrorCode", "TimeBase", "parse_recording", "too_large"]
+__all__ = [
+    "MAX_FILE_BYTES",
+    "RECORDING_ERROR_CODES",
+    "Conditions",
+    "PredictionMissing",
+    "Recording",
+    "RecordingError",
+    "RecordingErrorCode",
+    "TimeBase",
+    "parse_recording",
+    "too_large",
+]

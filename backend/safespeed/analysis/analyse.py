@@ -48,7 +48,9 @@ def _impacts(down_g: np.ndarray, period_s: np.ndarray) -> dict:
     }
 
 
-def _prediction(conditions: Conditions, speed_kn: float | None, down: dict) -> tuple[dict | None, PredictionMissing | None]:
+def _prediction(
+    conditions: Conditions, speed_kn: float | None, down: dict
+) -> tuple[dict | None, PredictionMissing | None]:
     if conditions.hull is None:
         return None, "no_hull"
     if speed_kn is None:
@@ -57,13 +59,22 @@ def _prediction(conditions: Conditions, speed_kn: float | None, down: dict) -> t
         return None, "no_hs"
     accel = vertical_acceleration(conditions.hull, conditions.ss, speed_kn, conditions.hs_m, conditions.t1_s)
     flags = accel.flags()
-    if conditions.heading_deg is not None and abs(((conditions.heading_deg - HEAD_SEAS_DEG) + 180) % 360 - 180) > HEADING_TOLERANCE_DEG:
+    if (
+        conditions.heading_deg is not None
+        and abs(((conditions.heading_deg - HEAD_SEAS_DEG) + 180) % 360 - 180) > HEADING_TOLERANCE_DEG
+    ):
         flags = [*flags, "heading_not_head_seas"]
     predicted = {
-        "down": {"mean_g": _round(accel.down.mean_g), "significant_g": _round(accel.down.significant_g),
-                 "max_1000_g": _round(accel.down.max_1000_g)},
-        "up": {"mean_g": _round(accel.up.mean_g), "significant_g": _round(accel.up.significant_g),
-               "max_1000_g": _round(accel.up.max_1000_g)},
+        "down": {
+            "mean_g": _round(accel.down.mean_g),
+            "significant_g": _round(accel.down.significant_g),
+            "max_1000_g": _round(accel.down.max_1000_g),
+        },
+        "up": {
+            "mean_g": _round(accel.up.mean_g),
+            "significant_g": _round(accel.up.significant_g),
+            "max_1000_g": _round(accel.up.max_1000_g),
+        },
         "t1_s": _round(conditions.t1_s if conditions.t1_s is not None else tied_sea_period_s(conditions.hs_m), 4),
         "tied_sea": conditions.t1_s is None,
         "flags": flags,
@@ -75,14 +86,17 @@ def _prediction(conditions: Conditions, speed_kn: float | None, down: dict) -> t
         ratio = {
             "max_1000": _round(down["max_1000_g"] / p_max, 4),
             "max_1000_interval": [_round(lo / p_max, 4), _round(hi / p_max, 4)],
-            "significant": None if down["significant_g"] is None or p_sig <= 0 else _round(down["significant_g"] / p_sig, 4),
+            "significant": None
+            if down["significant_g"] is None or p_sig <= 0
+            else _round(down["significant_g"] / p_sig, 4),
         }
     predicted["measured_over_predicted"] = ratio
     return predicted, None
 
 
-def _leg_result(index: int, leg: Leg, speed_source: str | None, cyc: enc.Cycles, t: np.ndarray,
-                conditions: Conditions) -> dict:
+def _leg_result(
+    index: int, leg: Leg, speed_source: str | None, cyc: enc.Cycles, t: np.ndarray, conditions: Conditions
+) -> dict:
     inside = (t[cyc.start] >= leg.start_s) & (t[cyc.end] <= leg.end_s)
     down, up, period = cyc.down_g[inside], cyc.up_g[inside], cyc.period_s[inside]
     down_stats, up_stats = enc.amplitude_statistics(down), enc.amplitude_statistics(up)
@@ -91,7 +105,9 @@ def _leg_result(index: int, leg: Leg, speed_source: str | None, cyc: enc.Cycles,
     warnings = []
     if down.size < enc.STABLE_ENCOUNTERS:
         warnings.append("fewer_than_200_encounters")
-    prediction, missing = (None, "too_few_encounters") if down.size < 2 else _prediction(conditions, leg.speed_kn, down_stats)
+    prediction, missing = (
+        (None, "too_few_encounters") if down.size < 2 else _prediction(conditions, leg.speed_kn, down_stats)
+    )
     return {
         "index": index,
         "start_s": _round(leg.start_s, 3),
@@ -162,11 +178,20 @@ def analyse(recording: Recording, conditions: Conditions) -> dict:
     return {
         "analysis_version": ANALYSIS_VERSION,
         "recording": recording.describe(),
-        "conditions": {"ss": conditions.ss, "speed_kn": conditions.speed_kn, "hs_m": conditions.hs_m,
-                       "t1_s": conditions.t1_s, "heading_deg": conditions.heading_deg,
-                       "hull": None if conditions.hull is None else {"lpp_m": conditions.hull.lpp_m,
-                                                                     "beam_m": conditions.hull.beam_m,
-                                                                     "deadrise_deg": conditions.hull.deadrise_deg}},
+        "conditions": {
+            "ss": conditions.ss,
+            "speed_kn": conditions.speed_kn,
+            "hs_m": conditions.hs_m,
+            "t1_s": conditions.t1_s,
+            "heading_deg": conditions.heading_deg,
+            "hull": None
+            if conditions.hull is None
+            else {
+                "lpp_m": conditions.hull.lpp_m,
+                "beam_m": conditions.hull.beam_m,
+                "deadrise_deg": conditions.hull.deadrise_deg,
+            },
+        },
         "filters": filters_description(v),
         "gravity_magnitude_g": _round(v.gravity_magnitude_g, 4) if np.isfinite(v.gravity_magnitude_g) else None,
         "orientation_change_deg": _round(v.orientation_change_deg, 2),
@@ -182,8 +207,10 @@ def analyse(recording: Recording, conditions: Conditions) -> dict:
 def _speed_series(recording: Recording, points: int = 600) -> dict:
     assert recording.speed_t_s is not None and recording.speed_kn is not None  # called for a recording with speed only
     step = max(1, recording.speed_kn.size // points)
-    return {"t_s": [round(float(t), 2) for t in recording.speed_t_s[::step]],
-            "speed_kn": [round(float(s), 3) for s in recording.speed_kn[::step]]}
+    return {
+        "t_s": [round(float(t), 2) for t in recording.speed_t_s[::step]],
+        "speed_kn": [round(float(s), 3) for s in recording.speed_kn[::step]],
+    }
 
 
 def analyse_file(data: bytes, filename: str, conditions: Conditions) -> dict:

@@ -85,9 +85,18 @@ def amplitude_statistics(x: np.ndarray) -> dict:
     """The statistics above; None values where there are too few amplitudes for them."""
     n = int(x.size)
     if n < 2:
-        return {"n": n, "mean_g": None, "significant_g": None, "tenth_g": None, "max_g": None,
-                "rayleigh_sigma_g": None, "rayleigh_sigma_interval_g": None, "max_1000_g": None,
-                "max_1000_interval_g": None, "significant_over_rayleigh": None}
+        return {
+            "n": n,
+            "mean_g": None,
+            "significant_g": None,
+            "tenth_g": None,
+            "max_g": None,
+            "rayleigh_sigma_g": None,
+            "rayleigh_sigma_interval_g": None,
+            "max_1000_g": None,
+            "max_1000_interval_g": None,
+            "significant_over_rayleigh": None,
+        }
     ordered = np.sort(x)[::-1]
     sum_sq = float(np.dot(x, x))
     sigma = np.sqrt(sum_sq / (2 * n))
@@ -105,7 +114,8 @@ def amplitude_statistics(x: np.ndarray) -> dict:
         "max_1000_g": float(MAX1000_PER_SIGMA * sigma),
         "max_1000_interval_g": [float(MAX1000_PER_SIGMA * lo), float(MAX1000_PER_SIGMA * hi)],
         # How well Rayleigh describes them: the significant value measured over the fitted one (1 = Rayleigh).
-        "significant_over_rayleigh": None if _top_mean(ordered, 1 / 3) is None
+        "significant_over_rayleigh": None
+        if _top_mean(ordered, 1 / 3) is None
         else float(_top_mean(ordered, 1 / 3) / (_RAYLEIGH_SIGNIFICANT_PER_SIGMA * sigma)),
     }
 
@@ -124,5 +134,8 @@ def histogram(x: np.ndarray, sigma: float | None, bins: int = 24) -> dict | None
     edges = np.linspace(0.0, top, bins + 1)
     counts, _ = np.histogram(x, edges)
     cdf = 1.0 - np.exp(-np.square(edges) / (2.0 * sigma**2))
-    return {"edges_g": [round(float(e), 5) for e in edges], "counts": counts.tolist(),
-            "rayleigh_counts": [round(float(c), 4) for c in x.size * np.diff(cdf)]}
+    return {
+        "edges_g": [round(float(e), 5) for e in edges],
+        "counts": counts.tolist(),
+        "rayleigh_counts": [round(float(c), 4) for c in x.size * np.diff(cdf)],
+    }

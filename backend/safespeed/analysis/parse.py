@@ -27,11 +27,30 @@ MIN_DURATION_S = 60.0
 
 
 RecordingErrorCode = Literal[
-    "file_empty", "file_too_large", "file_zip_unreadable", "file_zip_too_large", "file_zip_no_accelerometer",
-    "file_no_table", "file_no_rows", "file_unreadable", "file_not_a_number", "file_missing_column",
-    "file_value_missing", "file_not_a_time", "file_time_not_increasing", "file_rate_too_low", "file_gap",
-    "file_too_short", "file_too_few_samples", "file_too_many_samples", "file_no_axis", "file_linear_acceleration",
-    "file_no_gravity", "file_unit_unknown", "file_mixed_units", "file_speed_out_of_range",
+    "file_empty",
+    "file_too_large",
+    "file_zip_unreadable",
+    "file_zip_too_large",
+    "file_zip_no_accelerometer",
+    "file_no_table",
+    "file_no_rows",
+    "file_unreadable",
+    "file_not_a_number",
+    "file_missing_column",
+    "file_value_missing",
+    "file_not_a_time",
+    "file_time_not_increasing",
+    "file_rate_too_low",
+    "file_gap",
+    "file_too_short",
+    "file_too_few_samples",
+    "file_too_many_samples",
+    "file_no_axis",
+    "file_linear_acceleration",
+    "file_no_gravity",
+    "file_unit_unknown",
+    "file_mixed_units",
+    "file_speed_out_of_range",
 ]
 """What is wrong with a file, stable for clients to say in their own language; `params` carry the
 column, row and value (docs/contract.md lists each code's params)."""
@@ -46,8 +65,9 @@ class RecordingError(ValueError):
     contents); the message names the column, row and value in English, `code` and `params` say the
     same for translation."""
 
-    def __init__(self, message: str, allowed: str | None = None, field: str = "file", *,
-                 code: str, params: dict | None = None) -> None:
+    def __init__(
+        self, message: str, allowed: str | None = None, field: str = "file", *, code: str, params: dict | None = None
+    ) -> None:
         if code not in RECORDING_ERROR_CODES:
             raise ValueError(f"unknown recording error code {code!r}")
         self.field = field
@@ -118,21 +138,22 @@ class _Table:
 
     def columns(self, indices: list[int]) -> np.ndarray:
         """The numeric columns, (rows, len(indices)); refused naming the first bad row and value."""
-        body = self.text[self.body_start:]
+        body = self.text[self.body_start :]
         sep = self.separator
         if self.decimal_comma:
             body = body.replace(",", ".")
         body = body.replace('"', "")
         try:
-            values = np.loadtxt(io.StringIO(body), delimiter=sep, usecols=indices, ndmin=2, dtype=float,
-                                comments=None)
+            values = np.loadtxt(io.StringIO(body), delimiter=sep, usecols=indices, ndmin=2, dtype=float, comments=None)
         except (ValueError, IndexError):
             self._refuse_bad_row(body, indices)
-            raise RecordingError(f"{self.name}: the data cannot be read as numbers", code="file_unreadable",
-                                 params={"file": self.name}) from None
+            raise RecordingError(
+                f"{self.name}: the data cannot be read as numbers", code="file_unreadable", params={"file": self.name}
+            ) from None
         if values.shape[0] == 0:
-            raise RecordingError(f"{self.name}: no data rows under the header", code="file_no_rows",
-                                 params={"file": self.name})
+            raise RecordingError(
+                f"{self.name}: no data rows under the header", code="file_no_rows", params={"file": self.name}
+            )
         return values
 
     def _refuse_bad_row(self, body: str, indices: list[int]) -> None:
@@ -146,7 +167,8 @@ class _Table:
                     raise RecordingError(
                         f"{self.name}: row {row} has {len(cells)} columns; column '{self.header[i]}' is missing",
                         code="file_missing_column",
-                        params={"file": self.name, "column": self.header[i], "row": row, "columns": len(cells)})
+                        params={"file": self.name, "column": self.header[i], "row": row, "columns": len(cells)},
+                    )
                 try:
                     float(cells[i])
                 except ValueError:
@@ -155,8 +177,13 @@ class _Table:
                         f"{self.name}: column '{self.header[i]}', row {row}: {value!r} is not a number",
                         "decimal numbers" + (" with a decimal comma" if self.decimal_comma else ""),
                         code="file_not_a_number",
-                        params={"file": self.name, "column": self.header[i], "row": row, "value": value,
-                                "decimal_comma": self.decimal_comma},
+                        params={
+                            "file": self.name,
+                            "column": self.header[i],
+                            "row": row,
+                            "value": value,
+                            "decimal_comma": self.decimal_comma,
+                        },
                     ) from None
 
 
@@ -176,12 +203,14 @@ def _table(name: str, data: bytes) -> _Table:
         start += 1
     end = text.find("\n", start)
     if end < 0:
-        raise RecordingError(f"{name}: a header line and data rows are needed", code="file_no_table", params={"file": name})
+        raise RecordingError(
+            f"{name}: a header line and data rows are needed", code="file_no_table", params={"file": name}
+        )
     header_line = text[start:end].rstrip("\r")
     separator = ";" if ";" in header_line else "\t" if "\t" in header_line else ","
     header = [h.strip().strip('"').strip() for h in header_line.split(separator)]
     first_row_end = text.find("\n", end + 1)
-    first_row = text[end + 1:first_row_end if first_row_end >= 0 else len(text)]
+    first_row = text[end + 1 : first_row_end if first_row_end >= 0 else len(text)]
     # phyphox in a decimal-comma locale writes "1,23" and separates with ";" or a tab.
     decimal_comma = separator != "," and "," in first_row
     return _Table(name, text, header, separator, decimal_comma, end + 1, line_no)
@@ -195,8 +224,14 @@ _PHYPHOX_LINEAR = r"linear acceleration [xyz] \(m/s(?:\^2|²)\)"
 _PHYPHOX_VELOCITY = r"velocity \(m/s\)"
 _GENERIC_TIME = r"t|t_s|time|time_s|time \(s\)"
 _UNIT_SUFFIX = {
-    "g": "G", "_g": "G", " (g)": "G", " [g]": "G",
-    "_mps2": "m/s^2", " (m/s^2)": "m/s^2", " [m/s^2]": "m/s^2", " (m/s²)": "m/s^2",
+    "g": "G",
+    "_g": "G",
+    " (g)": "G",
+    " [g]": "G",
+    "_mps2": "m/s^2",
+    " (m/s^2)": "m/s^2",
+    " [m/s^2]": "m/s^2",
+    " (m/s²)": "m/s^2",
 }
 
 
@@ -221,8 +256,10 @@ def _refuse_linear(table: _Table) -> None:
     if table.index(_PHYPHOX_LINEAR) is not None:
         raise RecordingError(
             f"{table.name}: 'Linear Acceleration' has gravity removed by the phone, so the vertical cannot be found",
-            "phyphox 'Acceleration with g' (the accelerometer with gravity)", code="file_linear_acceleration",
-            params={"file": table.name})
+            "phyphox 'Acceleration with g' (the accelerometer with gravity)",
+            code="file_linear_acceleration",
+            params={"file": table.name},
+        )
 
 
 def _phyphox_zip(data: bytes) -> Recording:
@@ -232,9 +269,12 @@ def _phyphox_zip(data: bytes) -> Recording:
     except (zipfile.BadZipFile, OSError):
         raise RecordingError("the zip archive cannot be opened", code="file_zip_unreadable") from None
     if sum(m.file_size for m in members) > MAX_UNCOMPRESSED_BYTES:
-        raise RecordingError("the zip unpacks to more than the size limit",
-                             f"at most {MAX_UNCOMPRESSED_BYTES // 2**20} MiB of CSV", code="file_zip_too_large",
-                             params={"max_bytes": MAX_UNCOMPRESSED_BYTES})
+        raise RecordingError(
+            "the zip unpacks to more than the size limit",
+            f"at most {MAX_UNCOMPRESSED_BYTES // 2**20} MiB of CSV",
+            code="file_zip_too_large",
+            params={"max_bytes": MAX_UNCOMPRESSED_BYTES},
+        )
     accel = speed = linear = None
     for member in members:
         if member.filename.lower().startswith("meta/"):
@@ -242,8 +282,9 @@ def _phyphox_zip(data: bytes) -> Recording:
         try:
             table = _table(member.filename, archive.read(member))
         except (zipfile.BadZipFile, OSError, RuntimeError):
-            raise RecordingError(f"{member.filename}: cannot be unpacked", code="file_zip_unreadable",
-                                 params={"file": member.filename}) from None
+            raise RecordingError(
+                f"{member.filename}: cannot be unpacked", code="file_zip_unreadable", params={"file": member.filename}
+            ) from None
         except RecordingError:
             continue
         if accel is None and (found := _phyphox_accel(table)) is not None:
@@ -256,11 +297,15 @@ def _phyphox_zip(data: bytes) -> Recording:
     if accel is None and linear is not None:
         _refuse_linear(linear)
     if accel is None:
-        raise RecordingError("no accelerometer CSV in the zip (columns 'Time (s)', 'Acceleration x/y/z (m/s^2)')",
-                             "a phyphox 'Acceleration with g' export", code="file_zip_no_accelerometer",
-                             params={"files": [m.filename for m in members][:8]})
-    return _recording("phyphox-zip", accel[0][:, 0], accel[0][:, 1:] / STANDARD_G_MPS2, "m/s^2",
-                      "experiment_time_s", accel[1], speed)
+        raise RecordingError(
+            "no accelerometer CSV in the zip (columns 'Time (s)', 'Acceleration x/y/z (m/s^2)')",
+            "a phyphox 'Acceleration with g' export",
+            code="file_zip_no_accelerometer",
+            params={"files": [m.filename for m in members][:8]},
+        )
+    return _recording(
+        "phyphox-zip", accel[0][:, 0], accel[0][:, 1:] / STANDARD_G_MPS2, "m/s^2", "experiment_time_s", accel[1], speed
+    )
 
 
 def _phyphox_csv(table: _Table) -> Recording | None:
@@ -270,14 +315,15 @@ def _phyphox_csv(table: _Table) -> Recording | None:
         return None
     values, names = accel
     speed = _phyphox_speed(table)
-    return _recording("phyphox-csv", values[:, 0], values[:, 1:] / STANDARD_G_MPS2, "m/s^2",
-                      "experiment_time_s", names, speed)
+    return _recording(
+        "phyphox-csv", values[:, 0], values[:, 1:] / STANDARD_G_MPS2, "m/s^2", "experiment_time_s", names, speed
+    )
 
 
 def _clock_seconds(table: _Table, column: int) -> np.ndarray:
     """Physics Toolbox writes the time of day as HH:MM:SS:mmm (or HH:MM:SS.fff)."""
     seconds = []
-    lines = table.text[table.body_start:].splitlines()
+    lines = table.text[table.body_start :].splitlines()
     for offset, line in enumerate(lines):
         if not line.strip():
             continue
@@ -285,9 +331,12 @@ def _clock_seconds(table: _Table, column: int) -> np.ndarray:
         match = re.fullmatch(r"(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?", cell)
         if match is None:
             row = table.header_line + 1 + offset
-            raise RecordingError(f"column '{table.header[column]}', row {row}: {cell[:40]!r} is not a time",
-                                 "seconds, or HH:MM:SS:mmm", code="file_not_a_time",
-                                 params={"column": table.header[column], "row": row, "value": cell[:40]})
+            raise RecordingError(
+                f"column '{table.header[column]}', row {row}: {cell[:40]!r} is not a time",
+                "seconds, or HH:MM:SS:mmm",
+                code="file_not_a_time",
+                params={"column": table.header[column], "row": row, "value": cell[:40]},
+            )
         h, m, s, frac = match.groups()
         fraction = float(f"0.{frac}") if frac and len(frac) != 3 else (int(frac) / 1000.0 if frac else 0.0)
         seconds.append(int(h) * 3600 + int(m) * 60 + int(s) + fraction)
@@ -302,7 +351,7 @@ def _physics_toolbox(table: _Table) -> Recording | None:
     axes = [table.index(f"gF{a}") for a in "xyz"]
     if t is None or any(a is None for a in axes):
         return None
-    first = table.text[table.body_start:].lstrip("\r\n").split("\n", 1)[0].split(table.separator)
+    first = table.text[table.body_start :].lstrip("\r\n").split("\n", 1)[0].split(table.separator)
     clock = t < len(first) and ":" in first[t]
     values = table.columns(axes)  # type: ignore[arg-type]
     times = _clock_seconds(table, t) if clock else table.columns([t])[:, 0]
@@ -331,12 +380,19 @@ def _generic(table: _Table) -> Recording | None:
     speed = table.index(r"speed_kn|speed \(kn\)")
     indices = [t, *(c[0] for c in axis_columns)] + ([speed] if speed is not None else [])
     values = table.columns(indices)
-    accel = values[:, 1:1 + len(axis_columns)]
-    names = {"t": table.header[t], **{role: table.header[c[0]] for role, c in zip("xyz" if len(axis_columns) == 3 else "z", axis_columns)}}
+    accel = values[:, 1 : 1 + len(axis_columns)]
+    names = {
+        "t": table.header[t],
+        **{role: table.header[c[0]] for role, c in zip("xyz" if len(axis_columns) == 3 else "z", axis_columns)},
+    }
     units = {c[1] for c in axis_columns if c[1] is not None}
     if len(units) > 1:
-        raise RecordingError("the acceleration columns are in different units", "one unit for ax, ay, az",
-                             code="file_mixed_units", params={"columns": [table.header[c[0]] for c in axis_columns]})
+        raise RecordingError(
+            "the acceleration columns are in different units",
+            "one unit for ax, ay, az",
+            code="file_mixed_units",
+            params={"columns": [table.header[c[0]] for c in axis_columns]},
+        )
     unit = units.pop() if units else _guess_unit(accel, table.header[z[0]])
     gravity = True
     if unit == "m/s^2":
@@ -346,8 +402,11 @@ def _generic(table: _Table) -> Recording | None:
         if len(axis_columns) == 3:
             raise RecordingError(
                 f"columns ax, ay, az: the acceleration has no gravity in it (median {magnitude:.3f} G), so the "
-                "vertical cannot be found", "the accelerometer signal with gravity", code="file_no_gravity",
-                params={"columns": [table.header[c[0]] for c in axis_columns], "median_g": round(magnitude, 3)})
+                "vertical cannot be found",
+                "the accelerometer signal with gravity",
+                code="file_no_gravity",
+                params={"columns": [table.header[c[0]] for c in axis_columns], "median_g": round(magnitude, 3)},
+            )
         gravity = False
     speed_series = None
     if speed is not None:
@@ -364,24 +423,41 @@ def _guess_unit(accel: np.ndarray, column: str) -> str:
     raise RecordingError(
         f"column '{column}': the unit cannot be told from the values (median magnitude {level:.3g})",
         "a signal with gravity (about 1 G or 9.8 m/s^2), or the unit in the name: az_g or az_mps2",
-        code="file_unit_unknown", params={"column": column, "median": float(f"{level:.3g}")})
+        code="file_unit_unknown",
+        params={"column": column, "median": float(f"{level:.3g}")},
+    )
 
 
 def _check_speed(speed_kn: np.ndarray, column: str) -> None:
     bad = np.flatnonzero((speed_kn < 0) | (speed_kn > 100))
     if bad.size:
         value = float(f"{speed_kn[bad[0]]:g}")
-        raise RecordingError(f"column '{column}': speed {value:g} kn is out of range", "0 to 100 kn",
-                             code="file_speed_out_of_range", params={"column": column, "value": value, "min": 0, "max": 100})
+        raise RecordingError(
+            f"column '{column}': speed {value:g} kn is out of range",
+            "0 to 100 kn",
+            code="file_speed_out_of_range",
+            params={"column": column, "value": value, "min": 0, "max": 100},
+        )
 
 
-def _recording(fmt: str, t: np.ndarray, accel: np.ndarray, unit: str, time_base: TimeBase, names: dict[str, str],
-               speed: tuple[np.ndarray, dict[str, str]] | None, gravity: bool = True,
-               speed_factor: float = KN_PER_MPS) -> Recording:
+def _recording(
+    fmt: str,
+    t: np.ndarray,
+    accel: np.ndarray,
+    unit: str,
+    time_base: TimeBase,
+    names: dict[str, str],
+    speed: tuple[np.ndarray, dict[str, str]] | None,
+    gravity: bool = True,
+    speed_factor: float = KN_PER_MPS,
+) -> Recording:
     bad = np.flatnonzero(~np.isfinite(accel).all(axis=1) | ~np.isfinite(t))
     if bad.size:
-        raise RecordingError(f"row {int(bad[0]) + 2}: a time or acceleration value is missing or not a number",
-                             code="file_value_missing", params={"row": int(bad[0]) + 2})
+        raise RecordingError(
+            f"row {int(bad[0]) + 2}: a time or acceleration value is missing or not a number",
+            code="file_value_missing",
+            params={"row": int(bad[0]) + 2},
+        )
     rate = _check_time(t, names["t"])
     notes = []
     speed_t = speed_kn = None
@@ -393,50 +469,81 @@ def _recording(fmt: str, t: np.ndarray, accel: np.ndarray, unit: str, time_base:
         speed_t, speed_kn = values[ok, 0] - t[0], values[ok, 1] * speed_factor
         names = {**names, **speed_names}
         _check_speed(speed_kn, speed_names["speed"])
-    return Recording(fmt, t - t[0], np.ascontiguousarray(accel), unit, time_base, rate, names, speed_t, speed_kn,
-                     gravity, notes)
+    return Recording(
+        fmt, t - t[0], np.ascontiguousarray(accel), unit, time_base, rate, names, speed_t, speed_kn, gravity, notes
+    )
 
 
 def _check_time(t: np.ndarray, column: str) -> float:
     if t.size > MAX_SAMPLES:
-        raise RecordingError(f"{t.size} samples are more than the analysis takes", f"at most {MAX_SAMPLES} samples",
-                             code="file_too_many_samples", params={"samples": int(t.size), "max_samples": MAX_SAMPLES})
+        raise RecordingError(
+            f"{t.size} samples are more than the analysis takes",
+            f"at most {MAX_SAMPLES} samples",
+            code="file_too_many_samples",
+            params={"samples": int(t.size), "max_samples": MAX_SAMPLES},
+        )
     if t.size < 2:
-        raise RecordingError("fewer than two samples", code="file_too_few_samples",
-                             params={"samples": int(t.size), "min_samples": 2})
+        raise RecordingError(
+            "fewer than two samples", code="file_too_few_samples", params={"samples": int(t.size), "min_samples": 2}
+        )
     dt = np.diff(t)
     back = np.flatnonzero(dt <= 0)
     if back.size:
         i = int(back[0])
         raise RecordingError(
             f"column '{column}', row {i + 3}: time {t[i + 1]:.6g} s does not follow {t[i]:.6g} s",
-            "strictly increasing times", code="file_time_not_increasing",
-            params={"column": column, "row": i + 3, "value": float(f"{t[i + 1]:.6g}"), "previous": float(f"{t[i]:.6g}")})
+            "strictly increasing times",
+            code="file_time_not_increasing",
+            params={
+                "column": column,
+                "row": i + 3,
+                "value": float(f"{t[i + 1]:.6g}"),
+                "previous": float(f"{t[i]:.6g}"),
+            },
+        )
     step = float(np.median(dt))
     # The mean rate: the median step of jittering time stamps is biased.
     rate = (t.size - 1) / float(t[-1] - t[0])
     if rate < MIN_RATE_HZ:
-        raise RecordingError(f"column '{column}': sampling rate {rate:.3g} Hz is under {MIN_RATE_HZ:g} Hz",
-                             f"at least {MIN_RATE_HZ:g} Hz", code="file_rate_too_low",
-                             params={"column": column, "rate_hz": float(f"{rate:.3g}"), "min_hz": MIN_RATE_HZ})
+        raise RecordingError(
+            f"column '{column}': sampling rate {rate:.3g} Hz is under {MIN_RATE_HZ:g} Hz",
+            f"at least {MIN_RATE_HZ:g} Hz",
+            code="file_rate_too_low",
+            params={"column": column, "rate_hz": float(f"{rate:.3g}"), "min_hz": MIN_RATE_HZ},
+        )
     gaps = np.flatnonzero(dt > MAX_GAP_SAMPLES * step)
     if gaps.size:
         i = int(gaps[0])
         raise RecordingError(
             f"column '{column}', row {i + 3}: a gap of {dt[i]:.3g} s ({dt[i] / step:.0f} samples) after time {t[i]:.6g} s",
-            f"gaps of at most {MAX_GAP_SAMPLES} samples ({MAX_GAP_SAMPLES * step:.3g} s)", code="file_gap",
-            params={"column": column, "row": i + 3, "gap_s": float(f"{dt[i]:.3g}"), "samples": int(round(float(dt[i] / step))),
-                    "after": float(f"{t[i]:.6g}"), "max_samples": MAX_GAP_SAMPLES})
+            f"gaps of at most {MAX_GAP_SAMPLES} samples ({MAX_GAP_SAMPLES * step:.3g} s)",
+            code="file_gap",
+            params={
+                "column": column,
+                "row": i + 3,
+                "gap_s": float(f"{dt[i]:.3g}"),
+                "samples": round(float(dt[i] / step)),
+                "after": float(f"{t[i]:.6g}"),
+                "max_samples": MAX_GAP_SAMPLES,
+            },
+        )
     if t[-1] - t[0] < MIN_DURATION_S:
-        raise RecordingError(f"the recording lasts {t[-1] - t[0]:.3g} s", f"at least {MIN_DURATION_S:g} s",
-                             code="file_too_short",
-                             params={"duration_s": float(f"{t[-1] - t[0]:.3g}"), "min_s": MIN_DURATION_S})
+        raise RecordingError(
+            f"the recording lasts {t[-1] - t[0]:.3g} s",
+            f"at least {MIN_DURATION_S:g} s",
+            code="file_too_short",
+            params={"duration_s": float(f"{t[-1] - t[0]:.3g}"), "min_s": MIN_DURATION_S},
+        )
     return rate
 
 
 def too_large(size_bytes: int) -> RecordingError:
-    return RecordingError(f"the file has {size_bytes} bytes", f"at most {MAX_FILE_BYTES // 2**20} MiB",
-                          code="file_too_large", params={"size_bytes": size_bytes, "max_bytes": MAX_FILE_BYTES})
+    return RecordingError(
+        f"the file has {size_bytes} bytes",
+        f"at most {MAX_FILE_BYTES // 2**20} MiB",
+        code="file_too_large",
+        params={"size_bytes": size_bytes, "max_bytes": MAX_FILE_BYTES},
+    )
 
 
 def parse_recording(data: bytes, filename: str = "") -> Recording:
@@ -456,4 +563,6 @@ def parse_recording(data: bytes, filename: str = "") -> Recording:
     raise RecordingError(
         f"no usable acceleration columns (header: {shown})",
         "phyphox 'Time (s)' + 'Acceleration x/y/z (m/s^2)'; Physics Toolbox time,gFx,gFy,gFz; or t and az",
-        code="file_no_axis", params={"header": [h[:40] for h in table.header[:8]]})
+        code="file_no_axis",
+        params={"header": [h[:40] for h in table.header[:8]]},
+    )

@@ -102,9 +102,9 @@ def vertical(t_s: np.ndarray, accel_g: np.ndarray, fs_hz: float, gravity_include
 def filters_description(v: Vertical) -> dict:
     return {
         "gravity": f"zero-phase Butterworth low-pass, order 2, {GRAVITY_CUTOFF_HZ:g} Hz, of each axis: the gravity "
-                   "direction tracked through slow orientation changes",
+        "direction tracked through slow orientation changes",
         "extremes": f"zero-phase Butterworth low-pass, order 4, {v.extreme_cutoff_hz:g} Hz (removes 30–60 Hz engine "
-                    "vibration; the report's light smoothing)",
+        "vibration; the report's light smoothing)",
         "crossings": f"centred {CROSSING_WINDOW_S * 1000:g} ms moving average (the report's heavier smoothing)",
         "resampled_hz": round(v.fs_hz, 3),
     }

@@ -29,7 +29,9 @@ def _out(db, submission) -> SubmissionOut:
 
 
 @router.post("/vessels/{vessel_id}/submissions", response_model=SubmissionOut, status_code=status.HTTP_201_CREATED)
-def submit(vessel_id: uuid.UUID, principal: VesselEditor, db: DbSession, body: SubmissionCreate | None = None) -> SubmissionOut:
+def submit(
+    vessel_id: uuid.UUID, principal: VesselEditor, db: DbSession, body: SubmissionCreate | None = None
+) -> SubmissionOut:
     return _out(db, service.submit(db, principal, vessel_id, body or SubmissionCreate()))
 
 
@@ -53,7 +55,9 @@ def get_submission(submission_id: uuid.UUID, principal: CurrentPrincipal, db: Db
 
 
 @router.post("/submissions/{submission_id}/approve", response_model=SubmissionOut)
-def approve(submission_id: uuid.UUID, principal: Reviewer, db: DbSession, body: ReviewDecision | None = None) -> SubmissionOut:
+def approve(
+    submission_id: uuid.UUID, principal: Reviewer, db: DbSession, body: ReviewDecision | None = None
+) -> SubmissionOut:
     return _out(db, service.approve(db, principal, submission_id, body.comment if body else None))
 
 
@@ -72,13 +76,22 @@ def revoke(number: str, body: Revocation, principal: Reviewer, db: DbSession) ->
     return ApprovalOut.model_validate(service.approval_view(db, service.revoke(db, principal, number, body.reason)))
 
 
-@router.get("/verify/{number}", response_model=VerificationOut, tags=["public"],
-            responses={429: {"description": "Too many lookups from this client (Retry-After)"}})
+@router.get(
+    "/verify/{number}",
+    response_model=VerificationOut,
+    tags=["public"],
+    responses={429: {"description": "Too many lookups from this client (Retry-After)"}},
+)
 def verify(number: str, request: Request, db: DbSession, settings: AppSettings) -> VerificationOut:
     """Public: anyone holding a sheet checks its approval number here, without logging in. Rate-limited
     per client address across all app processes."""
-    ratelimit.hit(db, "verify", request.client.host if request.client else "unknown",
-                  settings.verify_max_requests_per_client, settings.verify_window_s)
+    ratelimit.hit(
+        db,
+        "verify",
+        request.client.host if request.client else "unknown",
+        settings.verify_max_requests_per_client,
+        settings.verify_window_s,
+    )
     return VerificationOut.model_validate(service.verification(db, number))
 
 
@@ -89,8 +102,14 @@ def audit_log(
     page: Annotated[PageParams, Depends()],
     entity_id: Annotated[str | None, Query(max_length=100)] = None,
     entity_type: Annotated[str | None, Query(max_length=50)] = None,
-    action: Annotated[str | None, Query(max_length=100, description="an action, or its prefix ending in '.' (e.g. 'submission.')")] = None,
+    action: Annotated[
+        str | None, Query(max_length=100, description="an action, or its prefix ending in '.' (e.g. 'submission.')")
+    ] = None,
     actor: Annotated[str | None, Query(max_length=320)] = None,
 ) -> Page[AuditEntryOut]:
-    entries, total = audit.list_audit(db, principal, page.limit, page.offset, entity_id, entity_type=entity_type, action=action, actor=actor)
-    return Page[AuditEntryOut](items=[AuditEntryOut.model_validate(e) for e in entries], total=total, limit=page.limit, offset=page.offset)
+    entries, total = audit.list_audit(
+        db, principal, page.limit, page.offset, entity_id, entity_type=entity_type, action=action, actor=actor
+    )
+    return Page[AuditEntryOut](
+        items=[AuditEntryOut.model_validate(e) for e in entries], total=total, limit=page.limit, offset=page.offset
+    )

@@ -24,10 +24,16 @@ APPROVAL_PREFIX = "JCI"
 
 
 def _snapshot(submission: Submission) -> dict[str, Any]:
-    return {"status": submission.status, "reviewed_by": submission.reviewed_by, "review_comment": submission.review_comment}
+    return {
+        "status": submission.status,
+        "reviewed_by": submission.reviewed_by,
+        "review_comment": submission.review_comment,
+    }
 
 
-def submission_for_principal(db: Session, principal: Principal, submission_id: uuid.UUID, *, for_update: bool = False) -> Submission:
+def submission_for_principal(
+    db: Session, principal: Principal, submission_id: uuid.UUID, *, for_update: bool = False
+) -> Submission:
     query = select(Submission).where(Submission.id == submission_id)
     if not principal.is_inspector:
         query = query.where(Submission.organisation_id == principal.organisation_id)
@@ -45,7 +51,9 @@ def submit(db: Session, principal: Principal, vessel_id: uuid.UUID, body: Submis
     require_editor(principal, vessel)
     if vessel.archived:
         raise conflict("The vessel is archived.")
-    open_submission = db.scalar(select(Submission.id).where(Submission.vessel_id == vessel.id, Submission.status == "submitted"))
+    open_submission = db.scalar(
+        select(Submission.id).where(Submission.vessel_id == vessel.id, Submission.status == "submitted")
+    )
     if open_submission is not None:
         raise conflict("This vessel already has a submission under review; withdraw it first.")
     revision = revision_of(db, vessel, body.revision)
@@ -63,10 +71,23 @@ def submit(db: Session, principal: Principal, vessel_id: uuid.UUID, body: Submis
     )
     db.add(submission)
     db.flush()
-    record(db, principal, "submission.create", "submission", submission.id, organisation_id=vessel.organisation_id,
-           after={"vessel_id": str(vessel.id), "revision": revision.number, "chart_digest": chart.digest})
-    events.emit(db, "submission.submitted", organisation_id=vessel.organisation_id, subject=vessel.id, inspectors=True,
-                data=_event_data(db, submission.id, submission))
+    record(
+        db,
+        principal,
+        "submission.create",
+        "submission",
+        submission.id,
+        organisation_id=vessel.organisation_id,
+        after={"vessel_id": str(vessel.id), "revision": revision.number, "chart_digest": chart.digest},
+    )
+    events.emit(
+        db,
+        "submission.submitted",
+        organisation_id=vessel.organisation_id,
+        subject=vessel.id,
+        inspectors=True,
+        data=_event_data(db, submission.id, submission),
+    )
     db.commit()
     return submission
 
@@ -82,7 +103,9 @@ def _open_for_review(db: Session, principal: Principal, submission_id: uuid.UUID
     vessel's submission is never decided."""
     vessel_id = submission_for_principal(db, principal, submission_id).vessel_id
     _require_reviewer(principal)
-    vessel = db.execute(select(Vessel).where(Vessel.id == vessel_id).with_for_update().execution_options(populate_existing=True)).scalar_one()
+    vessel = db.execute(
+        select(Vessel).where(Vessel.id == vessel_id).with_for_update().execution_options(populate_existing=True)
+    ).scalar_one()
     submission = submission_for_principal(db, principal, submission_id, for_update=True)
     if submission.status != "submitted":
         raise conflict(f"The submission is {submission.status}, not under review.")
@@ -92,7 +115,12 @@ def _open_for_review(db: Session, principal: Principal, submission_id: uuid.UUID
 
 
 def _next_approval_number(db: Session, year: int) -> tuple[int, str]:
-    query = select(ApprovalCounter).where(ApprovalCounter.year == year).with_for_update().execution_options(populate_existing=True)
+    query = (
+        select(ApprovalCounter)
+        .where(ApprovalCounter.year == year)
+        .with_for_update()
+        .execution_options(populate_existing=True)
+    )
     counter = db.scalar(query)
     if counter is None:
         try:
@@ -128,24 +156,54 @@ def approve(db: Session, principal: Principal, submission_id: uuid.UUID, comment
     db.add(approval)
     db.flush()
     earlier = db.scalars(
-        select(Approval).where(Approval.vessel_id == submission.vessel_id, Approval.status == "valid", Approval.id != approval.id)
+        select(Approval).where(
+            Approval.vessel_id == submission.vessel_id, Approval.status == "valid", Approval.id != approval.id
+        )
     ).all()
     for old in earlier:
         old.status = "superseded"
         old.superseded_at = now
         old.superseded_by_id = approval.id
-        record(db, principal, "approval.supersede", "approval", old.number, organisation_id=submission.organisation_id,
-               before={"status": "valid"}, after={"status": "superseded", "superseded_by": number})
-        events.emit(db, "approval.superseded", organisation_id=submission.organisation_id, subject=old.vessel_id, inspectors=True,
-                    data=_event_data(db, old.submission_id, old, approval_number=old.number, superseded_by=number))
+        record(
+            db,
+            principal,
+            "approval.supersede",
+            "approval",
+            old.number,
+            organisation_id=submission.organisation_id,
+            before={"status": "valid"},
+            after={"status": "superseded", "superseded_by": number},
+        )
+        events.emit(
+            db,
+            "approval.superseded",
+            organisation_id=submission.organisation_id,
+            subject=old.vessel_id,
+            inspectors=True,
+            data=_event_data(db, old.submission_id, old, approval_number=old.number, superseded_by=number),
+        )
     submission.status = "approved"
     submission.reviewed_at = now
     submission.reviewed_by = principal.actor
     submission.review_comment = comment
-    record(db, principal, "submission.approve", "submission", submission.id, organisation_id=submission.organisation_id,
-           before=before, after={**_snapshot(submission), "approval_number": number})
-    events.emit(db, "submission.approved", organisation_id=submission.organisation_id, subject=submission.vessel_id,
-                inspectors=True, data=_event_data(db, submission.id, submission, approval_number=number))
+    record(
+        db,
+        principal,
+        "submission.approve",
+        "submission",
+        submission.id,
+        organisation_id=submission.organisation_id,
+        before=before,
+        after={**_snapshot(submission), "approval_number": number},
+    )
+    events.emit(
+        db,
+        "submission.approved",
+        organisation_id=submission.organisation_id,
+        subject=submission.vessel_id,
+        inspectors=True,
+        data=_event_data(db, submission.id, submission, approval_number=number),
+    )
     db.commit()
     return submission
 
@@ -157,10 +215,24 @@ def reject(db: Session, principal: Principal, submission_id: uuid.UUID, comment:
     submission.reviewed_at = utcnow()
     submission.reviewed_by = principal.actor
     submission.review_comment = comment
-    record(db, principal, "submission.reject", "submission", submission.id, organisation_id=submission.organisation_id,
-           before=before, after=_snapshot(submission))
-    events.emit(db, "submission.rejected", organisation_id=submission.organisation_id, subject=submission.vessel_id,
-                inspectors=True, data=_event_data(db, submission.id, submission))
+    record(
+        db,
+        principal,
+        "submission.reject",
+        "submission",
+        submission.id,
+        organisation_id=submission.organisation_id,
+        before=before,
+        after=_snapshot(submission),
+    )
+    events.emit(
+        db,
+        "submission.rejected",
+        organisation_id=submission.organisation_id,
+        subject=submission.vessel_id,
+        inspectors=True,
+        data=_event_data(db, submission.id, submission),
+    )
     db.commit()
     return submission
 
@@ -173,16 +245,37 @@ def withdraw(db: Session, principal: Principal, submission_id: uuid.UUID) -> Sub
         raise conflict(f"The submission is {submission.status}; only one under review can be withdrawn.")
     before = _snapshot(submission)
     submission.status = "withdrawn"
-    record(db, principal, "submission.withdraw", "submission", submission.id, organisation_id=submission.organisation_id,
-           before=before, after=_snapshot(submission))
-    events.emit(db, "submission.withdrawn", organisation_id=submission.organisation_id, subject=submission.vessel_id,
-                inspectors=True, data=_event_data(db, submission.id, submission))
+    record(
+        db,
+        principal,
+        "submission.withdraw",
+        "submission",
+        submission.id,
+        organisation_id=submission.organisation_id,
+        before=before,
+        after=_snapshot(submission),
+    )
+    events.emit(
+        db,
+        "submission.withdrawn",
+        organisation_id=submission.organisation_id,
+        subject=submission.vessel_id,
+        inspectors=True,
+        data=_event_data(db, submission.id, submission),
+    )
     db.commit()
     return submission
 
 
-def list_submissions(db: Session, principal: Principal, limit: int, offset: int, status: str | None,
-                     vessel_id: uuid.UUID | None, organisation_id: uuid.UUID | None = None) -> tuple[list[Submission], int]:
+def list_submissions(
+    db: Session,
+    principal: Principal,
+    limit: int,
+    offset: int,
+    status: str | None,
+    vessel_id: uuid.UUID | None,
+    organisation_id: uuid.UUID | None = None,
+) -> tuple[list[Submission], int]:
     where = []
     if not principal.is_inspector:
         where.append(Submission.organisation_id == principal.organisation_id)
@@ -194,7 +287,11 @@ def list_submissions(db: Session, principal: Principal, limit: int, offset: int,
         where.append(Submission.organisation_id == organisation_id)
     total = db.execute(select(func.count()).select_from(Submission).where(*where)).scalar_one()
     items = db.scalars(
-        select(Submission).where(*where).order_by(Submission.submitted_at.desc(), Submission.id).limit(limit).offset(offset)
+        select(Submission)
+        .where(*where)
+        .order_by(Submission.submitted_at.desc(), Submission.id)
+        .limit(limit)
+        .offset(offset)
     ).all()
     return list(items), total
 
@@ -221,10 +318,24 @@ def revoke(db: Session, principal: Principal, number: str, reason: str) -> Appro
     approval.revoked_by = principal.actor
     approval.revoke_reason = reason
     organisation_id = db.execute(select(Vessel.organisation_id).where(Vessel.id == approval.vessel_id)).scalar_one()
-    record(db, principal, "approval.revoke", "approval", approval.number, organisation_id=organisation_id,
-           before=before, after={"status": "revoked", "reason": reason})
-    events.emit(db, "approval.revoked", organisation_id=organisation_id, subject=approval.vessel_id, inspectors=True,
-                data=_event_data(db, approval.submission_id, approval, approval_number=approval.number))
+    record(
+        db,
+        principal,
+        "approval.revoke",
+        "approval",
+        approval.number,
+        organisation_id=organisation_id,
+        before=before,
+        after={"status": "revoked", "reason": reason},
+    )
+    events.emit(
+        db,
+        "approval.revoked",
+        organisation_id=organisation_id,
+        subject=approval.vessel_id,
+        inspectors=True,
+        data=_event_data(db, approval.submission_id, approval, approval_number=approval.number),
+    )
     db.commit()
     return approval
 
@@ -233,7 +344,13 @@ def _event_data(db: Session, submission_id: uuid.UUID, of: Submission | Approval
     """An event's data (safespeed/events/schemas.py): ids, the revision number and the chart digest only."""
     revision = db.scalar(select(VesselRevision.number).where(VesselRevision.id == of.revision_id))
     digest = db.scalar(select(ChartRecord.digest).where(ChartRecord.id == of.chart_id))
-    return {"submission_id": submission_id, "vessel_id": of.vessel_id, "revision": revision, "chart_digest": digest, **extra}
+    return {
+        "submission_id": submission_id,
+        "vessel_id": of.vessel_id,
+        "revision": revision,
+        "chart_digest": digest,
+        **extra,
+    }
 
 
 def _approval_dict(approval: Approval, superseded_by: str | None) -> dict[str, Any]:
@@ -265,34 +382,56 @@ def submission_views(db: Session, submissions: list[Submission]) -> list[dict[st
     """The API view of many submissions in a fixed handful of queries."""
     if not submissions:
         return []
-    revisions = {r.id: r for r in db.scalars(select(VesselRevision).where(VesselRevision.id.in_({s.revision_id for s in submissions})))}
-    organisations = {o.id: o for o in db.scalars(select(Organisation).where(Organisation.id.in_({s.organisation_id for s in submissions})))}
-    digests = dict(db.execute(select(ChartRecord.id, ChartRecord.digest).where(ChartRecord.id.in_({s.chart_id for s in submissions}))).all())
-    approvals = {a.submission_id: a for a in db.scalars(select(Approval).where(Approval.submission_id.in_([s.id for s in submissions])))}
+    revisions = {
+        r.id: r
+        for r in db.scalars(select(VesselRevision).where(VesselRevision.id.in_({s.revision_id for s in submissions})))
+    }
+    organisations = {
+        o.id: o
+        for o in db.scalars(select(Organisation).where(Organisation.id.in_({s.organisation_id for s in submissions})))
+    }
+    digests = dict(
+        db.execute(
+            select(ChartRecord.id, ChartRecord.digest).where(ChartRecord.id.in_({s.chart_id for s in submissions}))
+        ).all()
+    )
+    approvals = {
+        a.submission_id: a
+        for a in db.scalars(select(Approval).where(Approval.submission_id.in_([s.id for s in submissions])))
+    }
     successor_ids = {a.superseded_by_id for a in approvals.values() if a.superseded_by_id}
-    successors = dict(db.execute(select(Approval.id, Approval.number).where(Approval.id.in_(successor_ids))).all()) if successor_ids else {}
+    successors = (
+        dict(db.execute(select(Approval.id, Approval.number).where(Approval.id.in_(successor_ids))).all())
+        if successor_ids
+        else {}
+    )
     views = []
     for submission in submissions:
         revision = revisions[submission.revision_id]
         organisation = organisations[submission.organisation_id]
         approval = approvals.get(submission.id)
-        views.append({
-            "id": submission.id,
-            "vessel_id": submission.vessel_id,
-            "vessel_name": revision.name,
-            "organisation": {"id": organisation.id, "name": organisation.name},
-            "revision": revision.number,
-            "status": submission.status,
-            "comment": submission.comment,
-            "submitted_at": submission.submitted_at,
-            "submitted_by": submission.submitted_by,
-            "reviewed_at": submission.reviewed_at,
-            "reviewed_by": submission.reviewed_by,
-            "review_comment": submission.review_comment,
-            "chart_digest": digests[submission.chart_id],
-            "approval": None if approval is None else _approval_dict(
-                approval, successors.get(approval.superseded_by_id) if approval.superseded_by_id else None),
-        })
+        views.append(
+            {
+                "id": submission.id,
+                "vessel_id": submission.vessel_id,
+                "vessel_name": revision.name,
+                "organisation": {"id": organisation.id, "name": organisation.name},
+                "revision": revision.number,
+                "status": submission.status,
+                "comment": submission.comment,
+                "submitted_at": submission.submitted_at,
+                "submitted_by": submission.submitted_by,
+                "reviewed_at": submission.reviewed_at,
+                "reviewed_by": submission.reviewed_by,
+                "review_comment": submission.review_comment,
+                "chart_digest": digests[submission.chart_id],
+                "approval": None
+                if approval is None
+                else _approval_dict(
+                    approval, successors.get(approval.superseded_by_id) if approval.superseded_by_id else None
+                ),
+            }
+        )
     return views
 
 

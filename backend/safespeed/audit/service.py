@@ -64,16 +64,29 @@ def record(
     )
 
 
-def list_audit(db: Session, principal: Reader, limit: int, offset: int, entity_id: str | None, *,
-               entity_type: str | None = None, action: str | None = None, actor: str | None = None) -> tuple[list[dict[str, Any]], int]:
+def list_audit(
+    db: Session,
+    principal: Reader,
+    limit: int,
+    offset: int,
+    entity_id: str | None,
+    *,
+    entity_type: str | None = None,
+    action: str | None = None,
+    actor: str | None = None,
+) -> tuple[list[dict[str, Any]], int]:
     """Administrators see their organisation's log; the inspection body also sees every submission
     and approval change (but not the operators' own edits)."""
     if principal.role not in ("org_admin", "system_admin", "reviewer"):
         raise forbidden("Only administrators and reviewers read the audit log.")
     where = []
     if principal.is_inspector:
-        where.append(or_(AuditEntry.organisation_id == principal.organisation_id,
-                         AuditEntry.entity_type.in_(("submission", "approval"))))
+        where.append(
+            or_(
+                AuditEntry.organisation_id == principal.organisation_id,
+                AuditEntry.entity_type.in_(("submission", "approval")),
+            )
+        )
     else:
         where.append(AuditEntry.organisation_id == principal.organisation_id)
     if entity_id is not None:
@@ -82,14 +95,25 @@ def list_audit(db: Session, principal: Reader, limit: int, offset: int, entity_i
         where.append(AuditEntry.entity_type == entity_type)
     if action is not None:
         # "submission." matches every submission action; otherwise the exact action
-        where.append(AuditEntry.action.startswith(action, autoescape=True) if action.endswith(".") else AuditEntry.action == action)
+        where.append(
+            AuditEntry.action.startswith(action, autoescape=True)
+            if action.endswith(".")
+            else AuditEntry.action == action
+        )
     if actor is not None:
         where.append(AuditEntry.actor == actor.strip().lower())
     total = db.execute(select(func.count()).select_from(AuditEntry).where(*where)).scalar_one()
-    entries = db.scalars(select(AuditEntry).where(*where).order_by(AuditEntry.at.desc(), AuditEntry.id).limit(limit).offset(offset)).all()
+    entries = db.scalars(
+        select(AuditEntry).where(*where).order_by(AuditEntry.at.desc(), AuditEntry.id).limit(limit).offset(offset)
+    ).all()
     return [
         {
-            "id": e.id, "at": e.at, "actor": e.actor, "action": e.action, "entity_type": e.entity_type, "entity_id": e.entity_id,
+            "id": e.id,
+            "at": e.at,
+            "actor": e.actor,
+            "action": e.action,
+            "entity_type": e.entity_type,
+            "entity_id": e.entity_id,
             "before": json.loads(e.before_json) if e.before_json else None,
             "after": json.loads(e.after_json) if e.after_json else None,
         }

@@ -78,9 +78,13 @@ class Sender:
         self.settings = settings
         timeout = settings.webhook_timeout_s
         self.client = httpx.Client(
-            timeout=httpx.Timeout(timeout, connect=min(timeout, 5.0)), follow_redirects=False, trust_env=False,
+            timeout=httpx.Timeout(timeout, connect=min(timeout, 5.0)),
+            follow_redirects=False,
+            trust_env=False,
             headers={"User-Agent": f"safespeed-webhooks/{__version__}"},
-            limits=httpx.Limits(max_connections=2 * settings.webhook_concurrency, max_keepalive_connections=settings.webhook_concurrency),
+            limits=httpx.Limits(
+                max_connections=2 * settings.webhook_concurrency, max_keepalive_connections=settings.webhook_concurrency
+            ),
         )
         self.pool = ThreadPoolExecutor(settings.webhook_concurrency, thread_name_prefix="safespeed-webhook")
 
@@ -96,7 +100,9 @@ class Sender:
             return None
         parts = urlsplit(url)
         try:
-            infos = socket.getaddrinfo(parts.hostname, parts.port or (443 if parts.scheme == "https" else 80), type=socket.SOCK_STREAM)
+            infos = socket.getaddrinfo(
+                parts.hostname, parts.port or (443 if parts.scheme == "https" else 80), type=socket.SOCK_STREAM
+            )
         except OSError as exc:
             return f"cannot resolve {parts.hostname}: {exc}"
         bad = sorted({str(info[4][0]) for info in infos if not address_allowed(str(info[4][0]), False)})
@@ -136,8 +142,15 @@ class Sender:
 def claim(db: Session, limit: int) -> list[Job]:
     earlier = aliased(WebhookDelivery)
     query = (
-        select(WebhookDelivery.id, WebhookDelivery.endpoint_id, WebhookDelivery.attempts, WebhookEndpoint.url,
-               WebhookEndpoint.secret, Event.id, Event.payload_json)
+        select(
+            WebhookDelivery.id,
+            WebhookDelivery.endpoint_id,
+            WebhookDelivery.attempts,
+            WebhookEndpoint.url,
+            WebhookEndpoint.secret,
+            Event.id,
+            Event.payload_json,
+        )
         .join(WebhookEndpoint, WebhookEndpoint.id == WebhookDelivery.endpoint_id)
         .join(Event, Event.position == WebhookDelivery.event_position)
         .where(
@@ -145,8 +158,14 @@ def claim(db: Session, limit: int) -> list[Job]:
             WebhookDelivery.next_attempt_at <= utcnow(),
             WebhookEndpoint.enabled.is_(True),
             WebhookEndpoint.deleted_at.is_(None),
-            ~exists().where(and_(earlier.endpoint_id == WebhookDelivery.endpoint_id, earlier.subject == WebhookDelivery.subject,
-                                 earlier.status == "pending", earlier.event_position < WebhookDelivery.event_position)),
+            ~exists().where(
+                and_(
+                    earlier.endpoint_id == WebhookDelivery.endpoint_id,
+                    earlier.subject == WebhookDelivery.subject,
+                    earlier.status == "pending",
+                    earlier.event_position < WebhookDelivery.event_position,
+                )
+            ),
         )
         .order_by(WebhookDelivery.next_attempt_at, WebhookDelivery.event_position)
         .limit(limit)
@@ -159,8 +178,13 @@ def record_outcomes(db: Session, settings: Settings, outcomes: list[Outcome]) ->
     delivered, retried, failed = [], [], []
     for o in outcomes:
         attempts = o.job.attempts + 1
-        row = {"id": o.job.delivery_id, "attempts": attempts, "last_attempt_at": o.at, "last_status_code": o.status_code,
-               "last_error": o.error}
+        row = {
+            "id": o.job.delivery_id,
+            "attempts": attempts,
+            "last_attempt_at": o.at,
+            "last_status_code": o.status_code,
+            "last_error": o.error,
+        }
         if o.ok:
             delivered.append({**row, "status": "delivered", "delivered_at": o.at})
         elif attempts >= settings.webhook_max_attempts:
@@ -185,32 +209,58 @@ def _count_failures(db: Session, settings: Settings, outcomes: list[Outcome]) ->
         results = by_endpoint[endpoint_id]
         last_ok = max((i for i, o in enumerate(results) if o.ok), default=None)
         if last_ok is None:
-            db.execute(update(WebhookEndpoint).where(WebhookEndpoint.id == endpoint_id)
-                       .values(consecutive_failures=WebhookEndpoint.consecutive_failures + len(results)))
-            db.execute(update(WebhookEndpoint).where(WebhookEndpoint.id == endpoint_id, WebhookEndpoint.failing_since.is_(None))
-                       .values(failing_since=results[0].at))
+            db.execute(
+                update(WebhookEndpoint)
+                .where(WebhookEndpoint.id == endpoint_id)
+                .values(consecutive_failures=WebhookEndpoint.consecutive_failures + len(results))
+            )
+            db.execute(
+                update(WebhookEndpoint)
+                .where(WebhookEndpoint.id == endpoint_id, WebhookEndpoint.failing_since.is_(None))
+                .values(failing_since=results[0].at)
+            )
         else:
-            after = results[last_ok + 1:]
+            after = results[last_ok + 1 :]
             healthy = WebhookEndpoint.consecutive_failures != 0 if not after else true()
             # A healthy endpoint's row is not written at all: two workers would queue on its lock for nothing.
-            db.execute(update(WebhookEndpoint).where(WebhookEndpoint.id == endpoint_id, healthy)
-                       .values(consecutive_failures=len(after), failing_since=after[0].at if after else None))
+            db.execute(
+                update(WebhookEndpoint)
+                .where(WebhookEndpoint.id == endpoint_id, healthy)
+                .values(consecutive_failures=len(after), failing_since=after[0].at if after else None)
+            )
             continue
         disabled = db.execute(
             update(WebhookEndpoint)
-            .where(WebhookEndpoint.id == endpoint_id, WebhookEndpoint.enabled.is_(True),
-                   WebhookEndpoint.consecutive_failures >= settings.webhook_disable_after_failures,
-                   WebhookEndpoint.failing_since <= now - dt.timedelta(seconds=settings.webhook_disable_after_s))
-            .values(enabled=False, disabled_at=now,
-                    disabled_reason=f"{settings.webhook_disable_after_failures} or more failed deliveries in a row; last: {results[-1].error}"[:1000])
+            .where(
+                WebhookEndpoint.id == endpoint_id,
+                WebhookEndpoint.enabled.is_(True),
+                WebhookEndpoint.consecutive_failures >= settings.webhook_disable_after_failures,
+                WebhookEndpoint.failing_since <= now - dt.timedelta(seconds=settings.webhook_disable_after_s),
+            )
+            .values(
+                enabled=False,
+                disabled_at=now,
+                disabled_reason=f"{settings.webhook_disable_after_failures} or more failed deliveries in a row; last: {results[-1].error}"[
+                    :1000
+                ],
+            )
             .returning(WebhookEndpoint.organisation_id, WebhookEndpoint.consecutive_failures, WebhookEndpoint.url)
             .execution_options(synchronize_session=False)
         ).first()
         if disabled is not None:
             organisation_id, failures, url = disabled
             log.warning("webhook %s (%s) disabled after %d failed deliveries in a row", endpoint_id, url, failures)
-            record(db, None, "webhook.disable", "webhook", endpoint_id, organisation_id=organisation_id, actor="system",
-                   before={"enabled": True}, after={"enabled": False, "consecutive_failures": failures, "last_error": results[-1].error})
+            record(
+                db,
+                None,
+                "webhook.disable",
+                "webhook",
+                endpoint_id,
+                organisation_id=organisation_id,
+                actor="system",
+                before={"enabled": True},
+                after={"enabled": False, "consecutive_failures": failures, "last_error": results[-1].error},
+            )
 
 
 def run_pass(session_factory: sessionmaker[Session], settings: Settings, sender: Sender) -> int:
@@ -277,8 +327,11 @@ class DeliveryWorker:
                 failing = False
             except (DBAPIError, PoolTimeoutError) as exc:  # the database away: keep trying, say so once per outage
                 if not failing:
-                    log.warning("event delivery paused, the database is unavailable (%s); retrying every %.1f s",
-                                str(exc).splitlines()[0][:200], self.settings.events_worker_poll_s)
+                    log.warning(
+                        "event delivery paused, the database is unavailable (%s); retrying every %.1f s",
+                        str(exc).splitlines()[0][:200],
+                        self.settings.events_worker_poll_s,
+                    )
                 failing, attempted = True, 0
             except Exception:  # a defect: said in full, and the worker lives on
                 log.exception("event delivery pass failed")

@@ -47,8 +47,12 @@ def list_webhooks(principal: WebhookAdmin, db: DbSession, page: Annotated[PagePa
 
 
 @router.post("/webhooks", response_model=WebhookCreated, status_code=status.HTTP_201_CREATED)
-def create_webhook(principal: WebhookAdmin, body: WebhookCreate, db: DbSession, settings: AppSettings) -> WebhookCreated:
-    endpoint, secret = service.create_webhook(db, principal, body.url, body.event_types, settings.webhook_allow_private_networks)
+def create_webhook(
+    principal: WebhookAdmin, body: WebhookCreate, db: DbSession, settings: AppSettings
+) -> WebhookCreated:
+    endpoint, secret = service.create_webhook(
+        db, principal, body.url, body.event_types, settings.webhook_allow_private_networks
+    )
     return WebhookCreated(**service.webhook_view(endpoint), secret=secret)
 
 
@@ -77,10 +81,14 @@ def list_deliveries(
     status: Literal["pending", "delivered", "failed", "cancelled"] | None = None,
 ) -> Page[DeliveryOut]:
     items, total = service.list_deliveries(db, principal, webhook_id, page.limit, page.offset, status)
-    return Page[DeliveryOut](items=[DeliveryOut.model_validate(d) for d in items], total=total, limit=page.limit, offset=page.offset)
+    return Page[DeliveryOut](
+        items=[DeliveryOut.model_validate(d) for d in items], total=total, limit=page.limit, offset=page.offset
+    )
 
 
 @router.post("/webhooks/{webhook_id}/deliveries/{delivery_id}/retry", response_model=DeliveryOut)
-def retry_delivery(webhook_id: uuid.UUID, delivery_id: uuid.UUID, principal: WebhookAdmin, db: DbSession) -> DeliveryOut:
+def retry_delivery(
+    webhook_id: uuid.UUID, delivery_id: uuid.UUID, principal: WebhookAdmin, db: DbSession
+) -> DeliveryOut:
     """Send again: the delivery is queued for now (same webhook-id)."""
     return DeliveryOut.model_validate(service.retry_delivery(db, principal, webhook_id, delivery_id))

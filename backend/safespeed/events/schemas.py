@@ -50,7 +50,9 @@ class RecordingAddedData(_Data):
 
 
 class _Event(BaseModel):
-    id: uuid.UUID = Field(description="Unique per event; the same in every delivery (the webhook-id header) and in the feed")
+    id: uuid.UUID = Field(
+        description="Unique per event; the same in every delivery (the webhook-id header) and in the feed"
+    )
     at: dt.datetime
 
 
@@ -94,13 +96,30 @@ class RecordingAdded(_Event):
     data: RecordingAddedData
 
 
-EVENT_MODELS = (SubmissionSubmitted, SubmissionApproved, SubmissionRejected, SubmissionWithdrawn,
-                ApprovalRevoked, ApprovalSuperseded, ChartReissued, RecordingAdded)
-EventType = Literal["submission.submitted", "submission.approved", "submission.rejected", "submission.withdrawn",
-                    "approval.revoked", "approval.superseded", "chart.reissued", "recording.added"]
+EVENT_MODELS = (
+    SubmissionSubmitted,
+    SubmissionApproved,
+    SubmissionRejected,
+    SubmissionWithdrawn,
+    ApprovalRevoked,
+    ApprovalSuperseded,
+    ChartReissued,
+    RecordingAdded,
+)
+EventType = Literal[
+    "submission.submitted",
+    "submission.approved",
+    "submission.rejected",
+    "submission.withdrawn",
+    "approval.revoked",
+    "approval.superseded",
+    "chart.reissued",
+    "recording.added",
+]
 EVENT_TYPES: tuple[str, ...] = get_args(EventType)
 DATA_MODELS: dict[str, type[_Data]] = {
-    get_args(m.model_fields["type"].annotation)[0]: cast(type[_Data], m.model_fields["data"].annotation) for m in EVENT_MODELS
+    get_args(m.model_fields["type"].annotation)[0]: cast(type[_Data], m.model_fields["data"].annotation)
+    for m in EVENT_MODELS
 }
 
 # Union of the tuple: the union of its models (the | form cannot spread a tuple, so UP007 does not apply).
@@ -109,11 +128,15 @@ EventOut = Annotated[Union[EVENT_MODELS], Field(discriminator="type")]  # type: 
 
 class EventPage(BaseModel):
     items: list[EventOut]
-    next_cursor: uuid.UUID | None = Field(description="Pass as `after` for the next page (the last item's id; `after` again when empty)")
+    next_cursor: uuid.UUID | None = Field(
+        description="Pass as `after` for the next page (the last item's id; `after` again when empty)"
+    )
 
 
 class WebhookCreate(RequestModel):
-    url: str = Field(min_length=1, max_length=2048, description="http or https; see docs/contract.md for what is refused")
+    url: str = Field(
+        min_length=1, max_length=2048, description="http or https; see docs/contract.md for what is refused"
+    )
     event_types: list[EventType] = Field(min_length=1, max_length=len(EVENT_TYPES))
 
     @field_validator("event_types")

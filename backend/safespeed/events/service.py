@@ -33,8 +33,9 @@ COUNTER_ID = 1
 # --- emitting ------------------------------------------------------------------------------------
 
 
-def emit(db: Session, type_: str, *, organisation_id: uuid.UUID, subject: Any, data: dict[str, Any],
-         inspectors: bool = False) -> uuid.UUID:
+def emit(
+    db: Session, type_: str, *, organisation_id: uuid.UUID, subject: Any, data: dict[str, Any], inspectors: bool = False
+) -> uuid.UUID:
     """Write an event (and its deliveries to every subscribed endpoint that may see it) into the
     caller's transaction: it exists if and only if the change commits. Call it last before the
     commit: it takes the event counter's row lock, which every emitting transaction waits for.
@@ -45,33 +46,59 @@ def emit(db: Session, type_: str, *, organisation_id: uuid.UUID, subject: Any, d
         raise ValueError(f"unknown event type {type_!r}")
     payload_data = DATA_MODELS[type_].model_validate(data)
     position = db.execute(
-        update(EventCounter).where(EventCounter.id == COUNTER_ID)
-        .values(last_position=EventCounter.last_position + 1).returning(EventCounter.last_position)
+        update(EventCounter)
+        .where(EventCounter.id == COUNTER_ID)
+        .values(last_position=EventCounter.last_position + 1)
+        .returning(EventCounter.last_position)
     ).scalar_one()
     event_id, at = uuid.uuid4(), utcnow()
     payload = _EVENT_MODEL[type_](type=type_, id=event_id, at=at, data=payload_data).model_dump_json()
-    db.add(Event(position=position, id=event_id, type=type_, at=at, organisation_id=organisation_id,
-                 inspectors=inspectors, subject=str(subject), payload_json=payload))
+    db.add(
+        Event(
+            position=position,
+            id=event_id,
+            type=type_,
+            at=at,
+            organisation_id=organisation_id,
+            inspectors=inspectors,
+            subject=str(subject),
+            payload_json=payload,
+        )
+    )
     db.flush()
     audience = WebhookEndpoint.organisation_id == organisation_id
     if inspectors:
-        audience = or_(audience, WebhookEndpoint.organisation_id.in_(select(Organisation.id).where(Organisation.kind == "inspector")))
+        audience = or_(
+            audience,
+            WebhookEndpoint.organisation_id.in_(select(Organisation.id).where(Organisation.kind == "inspector")),
+        )
     endpoints = db.execute(
-        select(WebhookEndpoint.id, WebhookEndpoint.event_types_json).where(WebhookEndpoint.deleted_at.is_(None), audience)
+        select(WebhookEndpoint.id, WebhookEndpoint.event_types_json).where(
+            WebhookEndpoint.deleted_at.is_(None), audience
+        )
     ).all()
-    rows = [{"endpoint_id": endpoint_id, "event_position": position, "subject": str(subject), "next_attempt_at": at}
-            for endpoint_id, types in endpoints if type_ in json.loads(types)]
+    rows = [
+        {"endpoint_id": endpoint_id, "event_position": position, "subject": str(subject), "next_attempt_at": at}
+        for endpoint_id, types in endpoints
+        if type_ in json.loads(types)
+    ]
     if rows:
         db.execute(insert(WebhookDelivery), rows)
     return event_id
 
 
-def recording_added(db: Session, *, organisation_id: uuid.UUID, vessel_id: uuid.UUID, recording_id: uuid.UUID,
-                    sha256: str) -> uuid.UUID:
+def recording_added(
+    db: Session, *, organisation_id: uuid.UUID, vessel_id: uuid.UUID, recording_id: uuid.UUID, sha256: str
+) -> uuid.UUID:
     """For the recordings feature: call in the transaction that stores a recording, before its commit.
     Visible to the operator's organisation only."""
-    return emit(db, "recording.added", organisation_id=organisation_id, subject=vessel_id,
-                data={"recording_id": recording_id, "vessel_id": vessel_id, "sha256": sha256})
+    return emit(
+        db,
+        "recording.added",
+        organisation_id=organisation_id,
+        subject=vessel_id,
+        data={"recording_id": recording_id, "vessel_id": vessel_id, "sha256": sha256},
+    )
 
 
 # --- the feed ------------------------------------------------------------------------------------
@@ -83,7 +110,9 @@ def visible_events(principal: Principal):
     return or_(own, Event.inspectors == True) if principal.is_inspector else own  # noqa: E712
 
 
-def feed(db: Session, principal: Principal, after: uuid.UUID | None, limit: int) -> tuple[list[dict[str, Any]], uuid.UUID | None]:
+def feed(
+    db: Session, principal: Principal, after: uuid.UUID | None, limit: int
+) -> tuple[list[dict[str, Any]], uuid.UUID | None]:
     """Events after the cursor (an event id from an earlier page), oldest first."""
     where = [visible_events(principal)]
     if after is not None:
@@ -153,25 +182,47 @@ def new_webhook_secret() -> str:
 
 def webhook_view(endpoint: WebhookEndpoint) -> dict[str, Any]:
     return {
-        "id": endpoint.id, "url": endpoint.url, "event_types": json.loads(endpoint.event_types_json),
-        "enabled": endpoint.enabled, "disabled_at": endpoint.disabled_at, "disabled_reason": endpoint.disabled_reason,
-        "consecutive_failures": endpoint.consecutive_failures, "created_at": endpoint.created_at, "created_by": endpoint.created_by,
+        "id": endpoint.id,
+        "url": endpoint.url,
+        "event_types": json.loads(endpoint.event_types_json),
+        "enabled": endpoint.enabled,
+        "disabled_at": endpoint.disabled_at,
+        "disabled_reason": endpoint.disabled_reason,
+        "consecutive_failures": endpoint.consecutive_failures,
+        "created_at": endpoint.created_at,
+        "created_by": endpoint.created_by,
     }
 
 
-def create_webhook(db: Session, principal: Principal, url: str, event_types: Sequence[str], allow_private: bool) -> tuple[WebhookEndpoint, str]:
+def create_webhook(
+    db: Session, principal: Principal, url: str, event_types: Sequence[str], allow_private: bool
+) -> tuple[WebhookEndpoint, str]:
     require_webhook_admin(principal)
     url = check_url(url, allow_private)
     unknown = set(event_types) - set(EVENT_TYPES)
     if unknown or not event_types:
         raise invalid("event_types", "unknown or no event types", ", ".join(EVENT_TYPES))
     secret = new_webhook_secret()
-    endpoint = WebhookEndpoint(organisation_id=principal.organisation_id, url=url, event_types_json=json.dumps(sorted(set(event_types))),
-                               secret=secret, enabled=True, consecutive_failures=0, created_by=principal.actor)
+    endpoint = WebhookEndpoint(
+        organisation_id=principal.organisation_id,
+        url=url,
+        event_types_json=json.dumps(sorted(set(event_types))),
+        secret=secret,
+        enabled=True,
+        consecutive_failures=0,
+        created_by=principal.actor,
+    )
     db.add(endpoint)
     db.flush()
-    record(db, principal, "webhook.create", "webhook", endpoint.id, organisation_id=principal.organisation_id,
-           after={"url": url, "event_types": sorted(set(event_types))})
+    record(
+        db,
+        principal,
+        "webhook.create",
+        "webhook",
+        endpoint.id,
+        organisation_id=principal.organisation_id,
+        after={"url": url, "event_types": sorted(set(event_types))},
+    )
     db.commit()
     return endpoint, secret
 
@@ -184,12 +235,19 @@ def list_webhooks(db: Session, principal: Principal, limit: int, offset: int) ->
     require_webhook_admin(principal)
     where = _live_endpoints(principal)
     total = db.execute(select(func.count()).select_from(WebhookEndpoint).where(*where)).scalar_one()
-    items = db.scalars(select(WebhookEndpoint).where(*where).order_by(WebhookEndpoint.created_at, WebhookEndpoint.id)
-                       .limit(limit).offset(offset)).all()
+    items = db.scalars(
+        select(WebhookEndpoint)
+        .where(*where)
+        .order_by(WebhookEndpoint.created_at, WebhookEndpoint.id)
+        .limit(limit)
+        .offset(offset)
+    ).all()
     return list(items), total
 
 
-def webhook_for_principal(db: Session, principal: Principal, webhook_id: uuid.UUID, *, for_update: bool = False) -> WebhookEndpoint:
+def webhook_for_principal(
+    db: Session, principal: Principal, webhook_id: uuid.UUID, *, for_update: bool = False
+) -> WebhookEndpoint:
     require_webhook_admin(principal)
     query = select(WebhookEndpoint).where(WebhookEndpoint.id == webhook_id, *_live_endpoints(principal))
     if for_update:
@@ -204,10 +262,20 @@ def delete_webhook(db: Session, principal: Principal, webhook_id: uuid.UUID) -> 
     """The endpoint stops receiving at once; its log is kept (deleted endpoints are not listed)."""
     endpoint = webhook_for_principal(db, principal, webhook_id, for_update=True)
     endpoint.deleted_at = utcnow()
-    db.execute(update(WebhookDelivery).where(WebhookDelivery.endpoint_id == endpoint.id, WebhookDelivery.status == "pending")
-               .values(status="cancelled"))
-    record(db, principal, "webhook.delete", "webhook", endpoint.id, organisation_id=endpoint.organisation_id,
-           before={"url": endpoint.url})
+    db.execute(
+        update(WebhookDelivery)
+        .where(WebhookDelivery.endpoint_id == endpoint.id, WebhookDelivery.status == "pending")
+        .values(status="cancelled")
+    )
+    record(
+        db,
+        principal,
+        "webhook.delete",
+        "webhook",
+        endpoint.id,
+        organisation_id=endpoint.organisation_id,
+        before={"url": endpoint.url},
+    )
     db.commit()
 
 
@@ -220,25 +288,44 @@ def enable_webhook(db: Session, principal: Principal, webhook_id: uuid.UUID) -> 
         endpoint.disabled_at = endpoint.disabled_reason = endpoint.failing_since = None
         endpoint.consecutive_failures = 0
         now = utcnow()
-        db.execute(update(WebhookDelivery).where(WebhookDelivery.endpoint_id == endpoint.id, WebhookDelivery.status == "pending")
-                   .values(next_attempt_at=now))
-        record(db, principal, "webhook.enable", "webhook", endpoint.id, organisation_id=endpoint.organisation_id,
-               before=before, after={"enabled": True})
+        db.execute(
+            update(WebhookDelivery)
+            .where(WebhookDelivery.endpoint_id == endpoint.id, WebhookDelivery.status == "pending")
+            .values(next_attempt_at=now)
+        )
+        record(
+            db,
+            principal,
+            "webhook.enable",
+            "webhook",
+            endpoint.id,
+            organisation_id=endpoint.organisation_id,
+            before=before,
+            after={"enabled": True},
+        )
     db.commit()
     return endpoint
 
 
 def _delivery_view(delivery: WebhookDelivery, event: Event) -> dict[str, Any]:
     return {
-        "id": delivery.id, "event_id": event.id, "event_type": event.type, "event_at": event.at, "status": delivery.status,
-        "attempts": delivery.attempts, "next_attempt_at": delivery.next_attempt_at if delivery.status == "pending" else None,
-        "last_attempt_at": delivery.last_attempt_at, "last_status_code": delivery.last_status_code,
-        "last_error": delivery.last_error, "delivered_at": delivery.delivered_at,
+        "id": delivery.id,
+        "event_id": event.id,
+        "event_type": event.type,
+        "event_at": event.at,
+        "status": delivery.status,
+        "attempts": delivery.attempts,
+        "next_attempt_at": delivery.next_attempt_at if delivery.status == "pending" else None,
+        "last_attempt_at": delivery.last_attempt_at,
+        "last_status_code": delivery.last_status_code,
+        "last_error": delivery.last_error,
+        "delivered_at": delivery.delivered_at,
     }
 
 
-def list_deliveries(db: Session, principal: Principal, webhook_id: uuid.UUID, limit: int, offset: int,
-                    status: str | None) -> tuple[list[dict[str, Any]], int]:
+def list_deliveries(
+    db: Session, principal: Principal, webhook_id: uuid.UUID, limit: int, offset: int, status: str | None
+) -> tuple[list[dict[str, Any]], int]:
     """The endpoint's delivery log, newest event first."""
     endpoint = webhook_for_principal(db, principal, webhook_id)
     where = [WebhookDelivery.endpoint_id == endpoint.id]
@@ -246,27 +333,43 @@ def list_deliveries(db: Session, principal: Principal, webhook_id: uuid.UUID, li
         where.append(WebhookDelivery.status == status)
     total = db.execute(select(func.count()).select_from(WebhookDelivery).where(*where)).scalar_one()
     rows = db.execute(
-        select(WebhookDelivery, Event).join(Event, Event.position == WebhookDelivery.event_position).where(*where)
-        .order_by(WebhookDelivery.event_position.desc()).limit(limit).offset(offset)
+        select(WebhookDelivery, Event)
+        .join(Event, Event.position == WebhookDelivery.event_position)
+        .where(*where)
+        .order_by(WebhookDelivery.event_position.desc())
+        .limit(limit)
+        .offset(offset)
     ).all()
     return [_delivery_view(d, e) for d, e in rows], total
 
 
 def retry_delivery(db: Session, principal: Principal, webhook_id: uuid.UUID, delivery_id: uuid.UUID) -> dict[str, Any]:
-    """"Send again": queue the delivery for now, whatever its state (a receiver that lost an event it
+    """ "Send again": queue the delivery for now, whatever its state (a receiver that lost an event it
     had acknowledged asks for it again; the webhook-id is the same, so an idempotent receiver is safe)."""
     endpoint = webhook_for_principal(db, principal, webhook_id)
     if not endpoint.enabled:
         raise conflict("The webhook is disabled; enable it first.")
-    delivery = db.scalar(select(WebhookDelivery).where(WebhookDelivery.id == delivery_id, WebhookDelivery.endpoint_id == endpoint.id)
-                         .with_for_update().execution_options(populate_existing=True))
+    delivery = db.scalar(
+        select(WebhookDelivery)
+        .where(WebhookDelivery.id == delivery_id, WebhookDelivery.endpoint_id == endpoint.id)
+        .with_for_update()
+        .execution_options(populate_existing=True)
+    )
     if delivery is None:
         raise not_found("delivery")
     before = {"status": delivery.status, "attempts": delivery.attempts}
     delivery.status = "pending"
     delivery.next_attempt_at = utcnow()
     event = db.execute(select(Event).where(Event.position == delivery.event_position)).scalar_one()
-    record(db, principal, "webhook.redeliver", "webhook", endpoint.id, organisation_id=endpoint.organisation_id,
-           before=before, after={"status": "pending", "event_id": str(event.id)})
+    record(
+        db,
+        principal,
+        "webhook.redeliver",
+        "webhook",
+        endpoint.id,
+        organisation_id=endpoint.organisation_id,
+        before=before,
+        after={"status": "pending", "event_id": str(event.id)},
+    )
     db.commit()
     return _delivery_view(delivery, event)

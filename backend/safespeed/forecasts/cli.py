@@ -46,6 +46,7 @@ def _moment(parameter: str):
         if moment.tzinfo is None:
             raise argparse.ArgumentTypeError(f"{parameter}: a UTC offset is needed (Z or ±hh:mm), got {text!r}")
         return moment.astimezone(dt.timezone.utc)
+
     return parse
 
 
@@ -59,7 +60,9 @@ def _departures(args: argparse.Namespace) -> int:
 
     data = Path(args.forecast).read_bytes()
     points = sample_route(args.waypoints) if args.waypoints else []
-    length_km = args.route_km if args.route_km is not None else (polyline_length_km(args.waypoints) if args.waypoints else None)
+    length_km = (
+        args.route_km if args.route_km is not None else (polyline_length_km(args.waypoints) if args.waypoints else None)
+    )
     if length_km is None:
         return _fail("--route-km or --waypoints is needed (the passage time)")
     issued = args.issued_at
@@ -73,8 +76,10 @@ def _departures(args: argparse.Namespace) -> int:
     now = dt.datetime.now(dt.timezone.utc)
     age_h = (now - forecast.issued_at).total_seconds() / 3600
     if age_h > args.max_age_h:
-        return _fail(f"--forecast: issued {age_h:.1f} h ago ({forecast.issued_at.isoformat()}), older than "
-                     f"--max-age-h {args.max_age_h:g}: a stale forecast is not used")
+        return _fail(
+            f"--forecast: issued {age_h:.1f} h ago ({forecast.issued_at.isoformat()}), older than "
+            f"--max-age-h {args.max_age_h:g}: a stale forecast is not used"
+        )
     seats = [SeatRow(ss, str(i)) for i, ss in enumerate(args.seat_ss, start=1)]
     try:
         hull = hull_of(args)
@@ -84,12 +89,23 @@ def _departures(args: argparse.Namespace) -> int:
 
     def brief(hs: float, t1: float | None) -> dict:
         try:
-            result = build_briefing(hull, seats, args.service_speed, hs, t1_s=t1, crossing_speed_kn=args.speed,
-                                    route_length_km=length_km, min_speed_kn=args.min_speed, ceilings=[ceiling]).as_dict()
+            result = build_briefing(
+                hull,
+                seats,
+                args.service_speed,
+                hs,
+                t1_s=t1,
+                crossing_speed_kn=args.speed,
+                route_length_km=length_km,
+                min_speed_kn=args.min_speed,
+                ceilings=[ceiling],
+            ).as_dict()
         except InvalidInput as exc:
             name = BRIEFING_OPTIONS.get(exc.parameter, exc.parameter)
             if name in ("--hs", "--t1"):  # the forecast's sea, not an option: the method has no basis for it
-                raise planner.NoBasis(f"{name}={exc.value!r} is invalid", [{"field": name, "allowed": exc.allowed}]) from None
+                raise planner.NoBasis(
+                    f"{name}={exc.value!r} is invalid", [{"field": name, "allowed": exc.allowed}]
+                ) from None
             raise InvalidInput(name, exc.value, exc.allowed) from None
         return briefing_answer(result, service_speed_kn=args.service_speed, min_speed_kn=args.min_speed)
 
@@ -97,10 +113,18 @@ def _departures(args: argparse.Namespace) -> int:
     times = planner.departure_times(start, args.hours, args.timetable or [], args.timezone)
     planned, uncovered = planner.plan(forecast, times, length_km, args.speed or args.service_speed, brief)
     answer = {
-        "forecast": {"format": forecast.format, "source": forecast.source, "issued_at": forecast.issued_at.isoformat(),
-                     "age_h": round(age_h, 2), "max_age_h": args.max_age_h,
-                     "valid_from": forecast.valid_from.isoformat(), "valid_until": forecast.valid_until.isoformat()},
-        "from": start.isoformat(), "hours": args.hours, "route_length_km": length_km,
+        "forecast": {
+            "format": forecast.format,
+            "source": forecast.source,
+            "issued_at": forecast.issued_at.isoformat(),
+            "age_h": round(age_h, 2),
+            "max_age_h": args.max_age_h,
+            "valid_from": forecast.valid_from.isoformat(),
+            "valid_until": forecast.valid_until.isoformat(),
+        },
+        "from": start.isoformat(),
+        "hours": args.hours,
+        "route_length_km": length_km,
         "departures": [planner.departure_dict(d) for d in planned],
         "uncovered_departures": [t.isoformat() for t in uncovered],
     }
@@ -108,36 +132,58 @@ def _departures(args: argparse.Namespace) -> int:
         print(json.dumps(answer, ensure_ascii=False))
         return 0
     f = answer["forecast"]
-    print(f"forecast {f['source']} ({f['format']}), issued {f['issued_at']}, {f['age_h']:.1f} h old; "
-          f"valid {f['valid_from']} to {f['valid_until']}")
+    print(
+        f"forecast {f['source']} ({f['format']}), issued {f['issued_at']}, {f['age_h']:.1f} h old; "
+        f"valid {f['valid_from']} to {f['valid_until']}"
+    )
     print("departure (UTC)    H1/3   T1    heading    verdict     rows (max speed kn)")
     for d in answer["departures"]:
         sea = d["sea"]
-        rows = " ".join("—" if r["max_speed_kn"] is None else ("svc" if r["status"] == "service" else f"{r['max_speed_kn']:.1f}")
-                        for r in d["rows"])
-        print(f"{d['departure_at'][:16]}  {sea['hs_m']:5.2f}  {sea['t1_s']:4.1f}  {sea['heading'] or '—':9}  "
-              f"{d['verdict']:10}  {rows}")
+        rows = " ".join(
+            "—" if r["max_speed_kn"] is None else ("svc" if r["status"] == "service" else f"{r['max_speed_kn']:.1f}")
+            for r in d["rows"]
+        )
+        print(
+            f"{d['departure_at'][:16]}  {sea['hs_m']:5.2f}  {sea['t1_s']:4.1f}  {sea['heading'] or '—':9}  "
+            f"{d['verdict']:10}  {rows}"
+        )
     if uncovered:
         print(f"not covered by the forecast: {len(uncovered)} departure(s) from {answer['uncovered_departures'][0]}")
     return 0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("departures", help="departures × seat rows from a wave forecast (GRIB2, Open-Meteo JSON, CSV)")
+    p = subparsers.add_parser(
+        "departures", help="departures × seat rows from a wave forecast (GRIB2, Open-Meteo JSON, CSV)"
+    )
     p.add_argument("--forecast", required=True, help="the forecast file (format detected)")
     add_hull(p)
     p.add_argument("--service-speed", type=finite("--service-speed"), required=True, help="service speed [kn]")
     p.add_argument("--seat-ss", type=float_list("--seat-ss"), required=True, help="seat-row stations, front first")
-    p.add_argument("--route-km", type=finite("--route-km"), default=None, help="route length [km]; default the waypoints' length")
+    p.add_argument(
+        "--route-km", type=finite("--route-km"), default=None, help="route length [km]; default the waypoints' length"
+    )
     p.add_argument("--waypoints", type=_waypoints, default=None, help="'lat,lon;lat,lon;…' from the departure port")
-    p.add_argument("--issued-at", type=_moment("--issued-at"), default=None, help="the forecast's issue time (JSON, CSV)")
-    p.add_argument("--from", dest="start", type=_moment("--from"), default=None, help="first departure considered; default now")
-    p.add_argument("--hours", type=finite("--hours"), default=planner.DEFAULT_HOURS, help="hours of departures (default 48)")
-    p.add_argument("--timetable", type=lambda t: [v.strip() for v in t.split(",") if v.strip()], default=None,
-                   help="departure times HH:MM,HH:MM in --timezone; default every hour")
+    p.add_argument(
+        "--issued-at", type=_moment("--issued-at"), default=None, help="the forecast's issue time (JSON, CSV)"
+    )
+    p.add_argument(
+        "--from", dest="start", type=_moment("--from"), default=None, help="first departure considered; default now"
+    )
+    p.add_argument(
+        "--hours", type=finite("--hours"), default=planner.DEFAULT_HOURS, help="hours of departures (default 48)"
+    )
+    p.add_argument(
+        "--timetable",
+        type=lambda t: [v.strip() for v in t.split(",") if v.strip()],
+        default=None,
+        help="departure times HH:MM,HH:MM in --timezone; default every hour",
+    )
     p.add_argument("--timezone", default="Asia/Tokyo", help="the timetable's time zone")
     p.add_argument("--speed", type=finite("--speed"), default=None, help="crossing speed [kn]; default service")
     p.add_argument("--min-speed", type=finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
-    p.add_argument("--max-age-h", type=finite("--max-age-h"), default=DEFAULT_MAX_AGE_H, help="refuse forecasts older than this")
+    p.add_argument(
+        "--max-age-h", type=finite("--max-age-h"), default=DEFAULT_MAX_AGE_H, help="refuse forecasts older than this"
+    )
     p.add_argument("--json", action="store_true", help="the API's departures JSON")
     p.set_defaults(func=_departures)

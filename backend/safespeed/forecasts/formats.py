@@ -25,9 +25,9 @@ from .series import FORMATS, ForecastError, Format, PointSeries, RouteForecast, 
 HS_PARAMETER = 3
 """Significant height of combined wind waves and swell (swh)."""
 MEAN_PERIOD_PARAMETERS: tuple[tuple[int, str], ...] = (
-    (25, "mp1"),   # mean period from the first moment, m0/m1: the method's T1 by definition
-    (15, "mwp"),   # mean wave period
-    (28, "mp2"),   # mean zero-crossing period
+    (25, "mp1"),  # mean period from the first moment, m0/m1: the method's T1 by definition
+    (15, "mwp"),  # mean wave period
+    (28, "mp2"),  # mean zero-crossing period
     (11, "perpw"),  # primary wave mean period (JMA's wave GPV period)
 )
 PEAK_PERIOD_PARAMETER = 34
@@ -55,8 +55,14 @@ def detect_format(data: bytes) -> Format:
     return "csv"
 
 
-def parse_forecast(data: bytes, source: str, points: Sequence[RoutePoint], *, issued_at: dt.datetime | None = None,
-                   fmt: Format | None = None) -> RouteForecast:
+def parse_forecast(
+    data: bytes,
+    source: str,
+    points: Sequence[RoutePoint],
+    *,
+    issued_at: dt.datetime | None = None,
+    fmt: Format | None = None,
+) -> RouteForecast:
     """The forecast in `data` (format detected unless given) along the route's sampled points (none: a
     route known only by its length, for which only a forecast for one place will do)."""
     if len(data) > MAX_FILE_BYTES:
@@ -67,12 +73,18 @@ def parse_forecast(data: bytes, source: str, points: Sequence[RoutePoint], *, is
     if fmt == "gpv_grib2":
         forecast = parse_grib2(data, source, points)
         if issued_at is not None and issued_at != forecast.issued_at:
-            raise ForecastError("issued_at", "a GRIB2 forecast carries its own reference time; issued_at differs",
-                                forecast.issued_at.isoformat())
+            raise ForecastError(
+                "issued_at",
+                "a GRIB2 forecast carries its own reference time; issued_at differs",
+                forecast.issued_at.isoformat(),
+            )
         return forecast
     if issued_at is None:
-        raise ForecastError("issued_at", f"a {fmt} forecast needs its issue time",
-                            "issued_at (ISO 8601 with offset), or '# issued_at: …' in a CSV")
+        raise ForecastError(
+            "issued_at",
+            f"a {fmt} forecast needs its issue time",
+            "issued_at (ISO 8601 with offset), or '# issued_at: …' in a CSV",
+        )
     if fmt == "open_meteo":
         return parse_open_meteo(data, source, points, issued_at)
     forecast = parse_csv(data, source, issued_at)
@@ -94,7 +106,9 @@ def _iso(text: str, field: str, where: str | None = None) -> dt.datetime:
     try:
         moment = dt.datetime.fromisoformat(text.strip())
     except ValueError:
-        raise ForecastError(field, f"{where}: {text!r} is not a date and time", "ISO 8601, e.g. 2026-12-16T06:00+09:00") from None
+        raise ForecastError(
+            field, f"{where}: {text!r} is not a date and time", "ISO 8601, e.g. 2026-12-16T06:00+09:00"
+        ) from None
     if moment.tzinfo is None:
         raise ForecastError(field, f"{where}: {text!r} has no UTC offset", "ISO 8601 with Z or ±hh:mm")
     return moment.astimezone(dt.timezone.utc)
@@ -107,7 +121,9 @@ def _increasing(times: list[dt.datetime], where: str) -> None:
         raise ForecastError("file", f"{where}: one forecast time only", "at least two forecast times")
     for a, b in zip(times, times[1:]):
         if b <= a:
-            raise ForecastError("file", f"{where}: times not increasing at {b.isoformat()}", "strictly increasing times")
+            raise ForecastError(
+                "file", f"{where}: times not increasing at {b.isoformat()}", "strictly increasing times"
+            )
 
 
 # --- CSV ---------------------------------------------------------------------------------------------
@@ -157,7 +173,9 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
     dirs: list[float | None] = []
     for number, row in enumerate(reader, start=2):
         if len(row) < len(header):
-            raise ForecastError("file", f"CSV line {number}: {len(row)} of {len(header)} columns", "every column on every line")
+            raise ForecastError(
+                "file", f"CSV line {number}: {len(row)} of {len(header)} columns", "every column on every line"
+            )
         times.append(_iso(row[index["time"]], "file", f"CSV line {number} time"))
         try:
             hs.append(float(row[index["hs_m"]]))
@@ -165,7 +183,9 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
             raw_dir = row[index["dir_deg"]].strip() if "dir_deg" in index else ""
             dirs.append(float(raw_dir) % 360.0 if raw_dir else None)
         except ValueError:
-            raise ForecastError("file", f"CSV line {number}: a value is not a number", "numbers for H1/3, T1, direction") from None
+            raise ForecastError(
+                "file", f"CSV line {number}: a value is not a number", "numbers for H1/3, T1, direction"
+            ) from None
         check_values(hs[-1:], t1[-1:], f"CSV line {number}")
     _increasing(times, "CSV")
     return RouteForecast("csv", source, aware(issued_at, "issued_at"), [PointSeries(times, hs, t1, dirs)])
@@ -209,15 +229,22 @@ def open_meteo_series(response: Any, where: str) -> PointSeries:
     if not isinstance(raw_times, list) or not all(isinstance(t, str) for t in raw_times):
         raise ForecastError("file", f"{where}: hourly.time is not a list of times", "ISO 8601 times")
     try:
-        times = [dt.datetime.fromisoformat(t).replace(tzinfo=zone).astimezone(dt.timezone.utc) if dt.datetime.fromisoformat(t).tzinfo is None
-                 else dt.datetime.fromisoformat(t).astimezone(dt.timezone.utc) for t in raw_times]
+        times = [
+            dt.datetime.fromisoformat(t).replace(tzinfo=zone).astimezone(dt.timezone.utc)
+            if dt.datetime.fromisoformat(t).tzinfo is None
+            else dt.datetime.fromisoformat(t).astimezone(dt.timezone.utc)
+            for t in raw_times
+        ]
     except ValueError:
         raise ForecastError("file", f"{where}: hourly.time holds a value that is no time", "ISO 8601 times") from None
     _increasing(times, where)
     n = len(times)
     hs = _number_list(hourly.get("wave_height"), where, "wave_height", n, True)
     t1 = _number_list(hourly.get("wave_period"), where, "wave_period", n, True)
-    dirs = [None if d is None else d % 360.0 for d in _number_list(hourly.get("wave_direction"), where, "wave_direction", n, False)]
+    dirs = [
+        None if d is None else d % 360.0
+        for d in _number_list(hourly.get("wave_direction"), where, "wave_direction", n, False)
+    ]
     check_values(hs, t1, where)
     return PointSeries(times, hs, t1, dirs, float(lat), float(lon))
 
@@ -236,20 +263,30 @@ def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], iss
     series = [open_meteo_series(r, f"response {i + 1}") for i, r in enumerate(responses)]
     if not points:
         if len(series) != 1:
-            raise ForecastError("file", f"{len(series)} points for a route without waypoints",
-                                "one point, or waypoints on the route")
+            raise ForecastError(
+                "file", f"{len(series)} points for a route without waypoints", "one point, or waypoints on the route"
+            )
         s = series[0]
-        return RouteForecast("open_meteo", source, aware(issued_at, "issued_at"),
-                             [PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon)])
+        return RouteForecast(
+            "open_meteo",
+            source,
+            aware(issued_at, "issued_at"),
+            [PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon)],
+        )
     placed = []
     for i, s in enumerate(series):
         # An Open-Meteo series always has its place (open_meteo_series).
         nearest = min(points, key=lambda p: distance_km(p.lat, p.lon, s.lat, s.lon))  # type: ignore[arg-type]
         off = distance_km(nearest.lat, nearest.lon, s.lat, s.lon)  # type: ignore[arg-type]
         if off > OPEN_METEO_MAX_OFFSET_KM:
-            raise ForecastError("file", f"response {i + 1} at {s.lat:.4f}, {s.lon:.4f} is {off:.0f} km from the route",
-                                f"points within {OPEN_METEO_MAX_OFFSET_KM:g} km of the route")
-        placed.append(PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon, nearest.along_km, nearest.course_deg))
+            raise ForecastError(
+                "file",
+                f"response {i + 1} at {s.lat:.4f}, {s.lon:.4f} is {off:.0f} km from the route",
+                f"points within {OPEN_METEO_MAX_OFFSET_KM:g} km of the route",
+            )
+        placed.append(
+            PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon, nearest.along_km, nearest.course_deg)
+        )
     return RouteForecast("open_meteo", source, aware(issued_at, "issued_at"), placed)
 
 
@@ -268,10 +305,12 @@ def _grib_messages(data: bytes) -> list[bytes]:
         edition = data[start + 7]
         if edition != 2:
             raise ForecastError("file", f"GRIB edition {edition} at byte {start}", "GRIB edition 2")
-        length = int.from_bytes(data[start + 8:start + 16], "big")
-        if length < 16 or start + length > len(data) or data[start + length - 4:start + length] != b"7777":
-            raise ForecastError("file", f"the GRIB2 message at byte {start} is cut short or damaged", "whole GRIB2 messages")
-        messages.append(data[start:start + length])
+        length = int.from_bytes(data[start + 8 : start + 16], "big")
+        if length < 16 or start + length > len(data) or data[start + length - 4 : start + length] != b"7777":
+            raise ForecastError(
+                "file", f"the GRIB2 message at byte {start} is cut short or damaged", "whole GRIB2 messages"
+            )
+        messages.append(data[start : start + length])
         at = start + length
     if not messages:
         raise ForecastError("file", "no GRIB2 message in the file", "GRIB2")
@@ -314,8 +353,9 @@ def _cell(lats: np.ndarray, lons: np.ndarray, lat: float, lon: float) -> tuple[i
     return j, i, (lat - lats[j]) / (lats[j + 1] - lats[j]), (lon - lons[i]) / (lons[i + 1] - lons[i])
 
 
-def sample_grid(lats: np.ndarray, lons: np.ndarray, hs: np.ndarray, others: Sequence[np.ndarray], lat: float,
-                lon: float, where: str) -> tuple[float, list[float], list[str]]:
+def sample_grid(
+    lats: np.ndarray, lons: np.ndarray, hs: np.ndarray, others: Sequence[np.ndarray], lat: float, lon: float, where: str
+) -> tuple[float, list[float], list[str]]:
     """H1/3 (and the other fields, paired with it) at one place. All four surrounding nodes at sea:
     bilinear. Some on land (missing): the highest H1/3 of the sea nodes, with that node's other
     values (never an average with land, which would understate the sea at the coast), flagged
@@ -323,13 +363,16 @@ def sample_grid(lats: np.ndarray, lons: np.ndarray, hs: np.ndarray, others: Sequ
     none there either: refused (the point is on land for this grid)."""
     cell = _cell(lats, lons, lat, lon)
     if cell is None:
-        raise ForecastError("waypoints", f"{where} ({lat:.4f}, {lon:.4f}) is outside the forecast grid",
-                            f"latitude {lats[0]:g}..{lats[-1]:g}, longitude {lons[0]:g}..{lons[-1]:g}")
+        raise ForecastError(
+            "waypoints",
+            f"{where} ({lat:.4f}, {lon:.4f}) is outside the forecast grid",
+            f"latitude {lats[0]:g}..{lats[-1]:g}, longitude {lons[0]:g}..{lons[-1]:g}",
+        )
     j, i, fy, fx = cell
-    block = hs[j:j + 2, i:i + 2]
+    block = hs[j : j + 2, i : i + 2]
     if not np.isnan(block).any():
         w = np.array([[(1 - fy) * (1 - fx), (1 - fy) * fx], [fy * (1 - fx), fy * fx]])
-        return float((w * block).sum()), [float((w * o[j:j + 2, i:i + 2]).sum()) for o in others], []
+        return float((w * block).sum()), [float((w * o[j : j + 2, i : i + 2]).sum()) for o in others], []
     for ring in range(COAST_SEARCH_CELLS + 1):
         j0, j1 = max(j - ring, 0), min(j + 2 + ring, len(lats))
         i0, i1 = max(i - ring, 0), min(i + 2 + ring, len(lons))
@@ -337,8 +380,11 @@ def sample_grid(lats: np.ndarray, lons: np.ndarray, hs: np.ndarray, others: Sequ
         if not np.isnan(near).all():
             jj, ii = np.unravel_index(int(np.nanargmax(near)), near.shape)
             return float(near[jj, ii]), [float(o[j0 + jj, i0 + ii]) for o in others], ["coastal_sample"]
-    raise ForecastError("waypoints", f"{where} ({lat:.4f}, {lon:.4f}) is on land for the forecast grid",
-                        "waypoints at sea, within one grid cell of a sea node")
+    raise ForecastError(
+        "waypoints",
+        f"{where} ({lat:.4f}, {lon:.4f}) is on land for the forecast grid",
+        "waypoints at sea, within one grid cell of a sea node",
+    )
 
 
 def parse_grib2(data: bytes, source: str, points: Sequence[RoutePoint]) -> RouteForecast:
@@ -347,7 +393,9 @@ def parse_grib2(data: bytes, source: str, points: Sequence[RoutePoint]) -> Route
     import eccodes as ec  # imported here: the library loads only when a GRIB2 file is read
 
     if not points:
-        raise ForecastError("waypoints", "a GRIB2 forecast needs the route's waypoints", "a route with 2 to 200 waypoints")
+        raise ForecastError(
+            "waypoints", "a GRIB2 forecast needs the route's waypoints", "a route with 2 to 200 waypoints"
+        )
     with _ECCODES_LOCK:
         fields, references, grids = _read_fields(ec, data)
     return _sample_fields(fields, references, grids, source, points)
@@ -367,8 +415,12 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
             if (ec.codes_get(handle, "discipline"), ec.codes_get(handle, "parameterCategory")) != (10, 0):
                 continue
             parameter = ec.codes_get(handle, "parameterNumber")
-            if parameter not in (HS_PARAMETER, PEAK_PERIOD_PARAMETER, *DIRECTION_PARAMETERS,
-                                 *(p for p, _ in MEAN_PERIOD_PARAMETERS)):
+            if parameter not in (
+                HS_PARAMETER,
+                PEAK_PERIOD_PARAMETER,
+                *DIRECTION_PARAMETERS,
+                *(p for p, _ in MEAN_PERIOD_PARAMETERS),
+            ):
                 continue
             references.add(_grib_time(ec.codes_get(handle, "dataDate"), ec.codes_get(handle, "dataTime")))
             valid = _grib_time(ec.codes_get(handle, "validityDate"), ec.codes_get(handle, "validityTime"))
@@ -380,17 +432,28 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
         finally:
             ec.codes_release(handle)
         if (parameter, valid) in fields:
-            raise ForecastError("file", f"{where}: a second field {parameter} for {valid.isoformat()}", "one field per parameter and time")
+            raise ForecastError(
+                "file",
+                f"{where}: a second field {parameter} for {valid.isoformat()}",
+                "one field per parameter and time",
+            )
         fields[(parameter, valid)] = field
         grids.add(field.grid_key)
     return fields, references, grids
 
 
-def _sample_fields(fields: dict[tuple[int, dt.datetime], _Field], references: set[dt.datetime], grids: set[tuple],
-                   source: str, points: Sequence[RoutePoint]) -> RouteForecast:
+def _sample_fields(
+    fields: dict[tuple[int, dt.datetime], _Field],
+    references: set[dt.datetime],
+    grids: set[tuple],
+    source: str,
+    points: Sequence[RoutePoint],
+) -> RouteForecast:
     hs_times = sorted(t for p, t in fields if p == HS_PARAMETER)
     if not hs_times:
-        raise ForecastError("file", "no significant wave height (GRIB2 10/0/3) in the file", "a GRIB2 wave forecast with swh")
+        raise ForecastError(
+            "file", "no significant wave height (GRIB2 10/0/3) in the file", "a GRIB2 wave forecast with swh"
+        )
     if len(references) > 1:
         raise ForecastError("file", "fields from more than one model run", "one reference time in a file")
     if len(grids) > 1:
@@ -398,8 +461,11 @@ def _sample_fields(fields: dict[tuple[int, dt.datetime], _Field], references: se
     period = next((p for p, _ in MEAN_PERIOD_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
     if period is None:
         peak = all((PEAK_PERIOD_PARAMETER, t) in fields for t in hs_times)
-        raise ForecastError("file", "no mean wave period at every step" + (" (a peak period is not the method's T1)" if peak else ""),
-                            "one of GRIB2 10/0/" + ", 10/0/".join(str(p) for p, _ in MEAN_PERIOD_PARAMETERS))
+        raise ForecastError(
+            "file",
+            "no mean wave period at every step" + (" (a peak period is not the method's T1)" if peak else ""),
+            "one of GRIB2 10/0/" + ", 10/0/".join(str(p) for p, _ in MEAN_PERIOD_PARAMETERS),
+        )
     direction = next((p for p in DIRECTION_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
     _increasing(hs_times, "GRIB2")
     grid = fields[(HS_PARAMETER, hs_times[0])]
@@ -414,14 +480,22 @@ def _sample_fields(fields: dict[tuple[int, dt.datetime], _Field], references: se
         dirs: list[float | None] = []
         flags: set[str] = set()
         for k in range(len(hs_times)):
-            others = [t1_stack[k]] + ([] if dir_stack is None else [_unit(dir_stack[k], np.sin), _unit(dir_stack[k], np.cos)])
+            others = [t1_stack[k]] + (
+                [] if dir_stack is None else [_unit(dir_stack[k], np.sin), _unit(dir_stack[k], np.cos)]
+            )
             h, rest, f = sample_grid(grid.lats, grid.lons, hs_stack[k], others, point.lat, point.lon, where)
             hs.append(h)
             t1.append(None if math.isnan(rest[0]) else rest[0])
-            dirs.append(None if dir_stack is None or any(math.isnan(v) for v in rest[1:]) else math.degrees(math.atan2(rest[1], rest[2])) % 360.0)
+            dirs.append(
+                None
+                if dir_stack is None or any(math.isnan(v) for v in rest[1:])
+                else math.degrees(math.atan2(rest[1], rest[2])) % 360.0
+            )
             flags.update(f)
         check_values(hs, t1, where)
-        out.append(PointSeries(hs_times, hs, t1, dirs, point.lat, point.lon, point.along_km, point.course_deg, sorted(flags)))
+        out.append(
+            PointSeries(hs_times, hs, t1, dirs, point.lat, point.lon, point.along_km, point.course_deg, sorted(flags))
+        )
     return RouteForecast("gpv_grib2", source, min(references), out)
 
 

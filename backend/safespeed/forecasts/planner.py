@@ -54,8 +54,11 @@ def departure_times(start: dt.datetime, hours: float, timetable: Sequence[str], 
         first = start.replace(minute=0, second=0, microsecond=0)
         if first < start:
             first += dt.timedelta(hours=1)
-        return [first + dt.timedelta(hours=k) for k in range(math.ceil((end - first) / dt.timedelta(hours=1)))
-                if first + dt.timedelta(hours=k) < end]
+        return [
+            first + dt.timedelta(hours=k)
+            for k in range(math.ceil((end - first) / dt.timedelta(hours=1)))
+            if first + dt.timedelta(hours=k) < end
+        ]
     zone = ZoneInfo(timezone)
     local_day = start.astimezone(zone).date() - dt.timedelta(days=1)
     out = []
@@ -89,8 +92,9 @@ def _worst(forecast: RouteForecast, departure: dt.datetime, passages: Sequence[f
     return max(seas, key=lambda s: (s.hs_m, -(s.t1_s or 0.0)))
 
 
-def plan_departure(forecast: RouteForecast, departure: dt.datetime, length_km: float, crossing_speed_kn: float,
-                   brief: Brief) -> Departure:
+def plan_departure(
+    forecast: RouteForecast, departure: dt.datetime, length_km: float, crossing_speed_kn: float, brief: Brief
+) -> Departure:
     """One departure: the sea over the passage at the crossing speed and at every slower speed the
     briefing then offers, the worst of them briefed. NotCovered if the forecast does not reach."""
     passages = [_passage_min(length_km, crossing_speed_kn)]
@@ -108,8 +112,9 @@ def plan_departure(forecast: RouteForecast, departure: dt.datetime, length_km: f
     return Departure(departure, sea, max(passages), result, None, sorted(passages))
 
 
-def plan(forecast: RouteForecast, departures: Sequence[dt.datetime], length_km: float, crossing_speed_kn: float,
-         brief: Brief) -> tuple[list[Departure], list[dt.datetime]]:
+def plan(
+    forecast: RouteForecast, departures: Sequence[dt.datetime], length_km: float, crossing_speed_kn: float, brief: Brief
+) -> tuple[list[Departure], list[dt.datetime]]:
     """Every departure the forecast covers, and those it does not (listed, never guessed)."""
     planned, uncovered = [], []
     memo: dict[tuple[float, float | None], dict[str, Any]] = {}
@@ -159,7 +164,13 @@ def departure_dict(departure: Departure) -> dict[str, Any]:
         "sea": sea_dict(departure),
     }
     if departure.problem is not None:
-        return {**out, "verdict": "no_basis", "rows": [], "options": [], "flags": [],
-                "problem": {"detail": departure.problem.detail, "errors": departure.problem.errors}}
+        return {
+            **out,
+            "verdict": "no_basis",
+            "rows": [],
+            "options": [],
+            "flags": [],
+            "problem": {"detail": departure.problem.detail, "errors": departure.problem.errors},
+        }
     body = {k: v for k, v in (departure.briefing or {}).items() if k not in BRIEFING_SHARED_KEYS and k != "sea"}
     return {**out, **body, "problem": None}

@@ -26,7 +26,9 @@ class ProviderUnavailable(Exception):
 def newest_grib2(directory: Path, organisation: str) -> tuple[bytes, str]:
     """The most recently modified GRIB2 file of the organisation's drop folder, and its name."""
     folder = directory / organisation
-    files = [p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in GRIB2_SUFFIXES] if folder.is_dir() else []
+    files = (
+        [p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in GRIB2_SUFFIXES] if folder.is_dir() else []
+    )
     if not files:
         raise ProviderUnavailable(f"no GRIB2 file in the drop directory for organisation {organisation}")
     newest = max(files, key=lambda p: (p.stat().st_mtime_ns, p.name))
@@ -36,10 +38,16 @@ def newest_grib2(directory: Path, organisation: str) -> tuple[bytes, str]:
 
 
 def open_meteo_url(base_url: str, lat: float, lon: float) -> str:
-    query = urllib.parse.urlencode({
-        "latitude": f"{lat:.5f}", "longitude": f"{lon:.5f}", "hourly": OPEN_METEO_HOURLY,
-        "timezone": "GMT", "forecast_days": FORECAST_DAYS, "cell_selection": "sea",
-    })
+    query = urllib.parse.urlencode(
+        {
+            "latitude": f"{lat:.5f}",
+            "longitude": f"{lon:.5f}",
+            "hourly": OPEN_METEO_HOURLY,
+            "timezone": "GMT",
+            "forecast_days": FORECAST_DAYS,
+            "cell_selection": "sea",
+        }
+    )
     return f"{base_url.rstrip('/')}/v1/marine?{query}"
 
 
@@ -53,7 +61,9 @@ def fetch_open_meteo(base_url: str, waypoints: Sequence[tuple[float, float]], ti
             with urllib.request.urlopen(request, timeout=timeout_s) as answer:  # the configured http(s) base URL only
                 body = answer.read(OPEN_METEO_MAX_RESPONSE_BYTES + 1)
         except OSError as exc:  # URLError, HTTPError, timeouts: the service is unavailable
-            raise ProviderUnavailable(f"the Open-Meteo service did not answer for {lat:.4f}, {lon:.4f}: {exc}") from None
+            raise ProviderUnavailable(
+                f"the Open-Meteo service did not answer for {lat:.4f}, {lon:.4f}: {exc}"
+            ) from None
         if len(body) > OPEN_METEO_MAX_RESPONSE_BYTES:
             raise ProviderUnavailable("the Open-Meteo answer is too large")
         try:

@@ -35,7 +35,9 @@ def _moment(value: str | None, field: str) -> dt.datetime | None:
     try:
         moment = dt.datetime.fromisoformat(value.strip())
     except ValueError:
-        raise invalid(field, f"{field} is not a date and time", "ISO 8601 with offset, e.g. 2026-12-16T06:00+09:00") from None
+        raise invalid(
+            field, f"{field} is not a date and time", "ISO 8601 with offset, e.g. 2026-12-16T06:00+09:00"
+        ) from None
     if moment.tzinfo is None:
         raise invalid(field, f"{field} has no UTC offset", "ISO 8601 with Z or ±hh:mm")
     if not 2000 <= moment.year <= 2100:
@@ -43,8 +45,9 @@ def _moment(value: str | None, field: str) -> dt.datetime | None:
     return moment.astimezone(dt.timezone.utc)
 
 
-@router.post("/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut,
-             status_code=status.HTTP_201_CREATED)
+@router.post(
+    "/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut, status_code=status.HTTP_201_CREATED
+)
 async def upload_forecast(
     route_id: uuid.UUID,
     vessel: EditableVessel,
@@ -52,14 +55,17 @@ async def upload_forecast(
     db: DbSession,
     settings: AppSettings,
     file: Annotated[UploadFile, File(description="GRIB2, Open-Meteo Marine JSON or CSV (format detected)")],
-    issued_at: Annotated[str | None, Form(description="the forecast's issue time (JSON and CSV; GRIB2 carries its own)")] = None,
+    issued_at: Annotated[
+        str | None, Form(description="the forecast's issue time (JSON and CSV; GRIB2 carries its own)")
+    ] = None,
 ) -> Any:
     """A forecast for the route, sampled along its waypoints and stored. Refused (422, nothing stored)
     when malformed, when it does not cover the route, or when older than the configured age."""
     data = await file.read()
     moment = _moment(issued_at, "issued_at")
-    record = await _in_thread(service.upload_forecast, db, principal, vessel, route_id, data,
-                              file.filename or "forecast", moment, settings)
+    record = await _in_thread(
+        service.upload_forecast, db, principal, vessel, route_id, data, file.filename or "forecast", moment, settings
+    )
     return service.forecast_view(record, settings, service.utcnow())
 
 
@@ -70,10 +76,14 @@ async def _in_thread(fn, *args):
     return await anyio.to_thread.run_sync(lambda: fn(*args))
 
 
-@router.post("/vessels/{vessel_id}/routes/{route_id}/forecast/fetch", response_model=ForecastOut,
-             status_code=status.HTTP_201_CREATED)
-def fetch_forecast(route_id: uuid.UUID, vessel: EditableVessel, principal: CurrentPrincipal, db: DbSession,
-                   settings: AppSettings) -> Any:
+@router.post(
+    "/vessels/{vessel_id}/routes/{route_id}/forecast/fetch",
+    response_model=ForecastOut,
+    status_code=status.HTTP_201_CREATED,
+)
+def fetch_forecast(
+    route_id: uuid.UUID, vessel: EditableVessel, principal: CurrentPrincipal, db: DbSession, settings: AppSettings
+) -> Any:
     """The route's forecast from the organisation's provider (GRIB2 drop directory, Open-Meteo), stored."""
     record = service.pull_forecast(db, principal, vessel, route_id, settings)
     return service.forecast_view(record, settings, service.utcnow())
@@ -113,8 +123,11 @@ def provider_admin(principal: CurrentPrincipal) -> None:
         raise forbidden("Only an administrator of the operating organisation chooses its forecast provider.")
 
 
-@router.get("/vessels/{vessel_id}/routes/{route_id}/departures.pdf", response_class=Response,
-            responses={200: {"content": {"application/pdf": {}}, "description": "the one-page departures sheet"}})
+@router.get(
+    "/vessels/{vessel_id}/routes/{route_id}/departures.pdf",
+    response_class=Response,
+    responses={200: {"content": {"application/pdf": {}}, "description": "the one-page departures sheet"}},
+)
 def departures_pdf(
     route_id: uuid.UUID,
     vessel: VisibleVessel,
@@ -135,8 +148,11 @@ def departures_pdf(
     if len(sheet["labels"]) > MAX_SEAT_ROWS:
         raise invalid("seat_rows", "too many seat rows for the one-page sheet", f"at most {MAX_SEAT_ROWS} seat rows")
     filename = f"safespeed-departures-{route_id}-{sheet['from'][:13].replace(':', '')}-{lang}.pdf"
-    return Response(render_departures_pdf(sheet, lang), media_type="application/pdf",
-                    headers={"Content-Disposition": f'inline; filename="{filename}"'})
+    return Response(
+        render_departures_pdf(sheet, lang),
+        media_type="application/pdf",
+        headers={"Content-Disposition": f'inline; filename="{filename}"'},
+    )
 
 
 @router.get("/forecast-provider", response_model=ProviderOut)
@@ -151,5 +167,8 @@ def put_provider(body: ProviderIn, principal: CurrentPrincipal, db: DbSession, s
 
 
 def _available(settings) -> list[str]:
-    return ["upload"] + (["gpv_grib2_directory"] if settings.forecast_grib2_dir else []) + (
-        ["open_meteo"] if settings.forecast_open_meteo_url else [])
+    return (
+        ["upload"]
+        + (["gpv_grib2_directory"] if settings.forecast_grib2_dir else [])
+        + (["open_meteo"] if settings.forecast_open_meteo_url else [])
+    )

@@ -46,15 +46,30 @@ class PointSeries:
 
     def as_dict(self) -> dict[str, Any]:
         return {
-            "lat": self.lat, "lon": self.lon, "along_km": self.along_km, "course_deg": self.course_deg,
-            "flags": list(self.flags), "times": [t.isoformat() for t in self.times],
-            "hs_m": list(self.hs_m), "t1_s": list(self.t1_s), "dir_deg": list(self.dir_deg),
+            "lat": self.lat,
+            "lon": self.lon,
+            "along_km": self.along_km,
+            "course_deg": self.course_deg,
+            "flags": list(self.flags),
+            "times": [t.isoformat() for t in self.times],
+            "hs_m": list(self.hs_m),
+            "t1_s": list(self.t1_s),
+            "dir_deg": list(self.dir_deg),
         }
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PointSeries:
-        return cls([dt.datetime.fromisoformat(t) for t in data["times"]], data["hs_m"], data["t1_s"],
-                   data["dir_deg"], data["lat"], data["lon"], data["along_km"], data["course_deg"], data["flags"])
+        return cls(
+            [dt.datetime.fromisoformat(t) for t in data["times"]],
+            data["hs_m"],
+            data["t1_s"],
+            data["dir_deg"],
+            data["lat"],
+            data["lon"],
+            data["along_km"],
+            data["course_deg"],
+            data["flags"],
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,13 +89,21 @@ class RouteForecast:
         return min(p.times[-1] for p in self.points)
 
     def as_dict(self) -> dict[str, Any]:
-        return {"format": self.format, "source": self.source, "issued_at": self.issued_at.isoformat(),
-                "points": [p.as_dict() for p in self.points]}
+        return {
+            "format": self.format,
+            "source": self.source,
+            "issued_at": self.issued_at.isoformat(),
+            "points": [p.as_dict() for p in self.points],
+        }
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> RouteForecast:
-        return cls(data["format"], data["source"], dt.datetime.fromisoformat(data["issued_at"]),
-                   [PointSeries.from_dict(p) for p in data["points"]])
+        return cls(
+            data["format"],
+            data["source"],
+            dt.datetime.fromisoformat(data["issued_at"]),
+            [PointSeries.from_dict(p) for p in data["points"]],
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -143,11 +166,19 @@ def passage_sea(forecast: RouteForecast, departure: dt.datetime, passage_min: fl
             moments = [departure + (end - departure) * (point.along_km / length)]
         for moment in moments:
             hs, t1, direction = _at(point, moment)
-            heading = None if direction is None or point.course_deg is None else relative_heading_deg(point.course_deg, direction)
+            heading = (
+                None
+                if direction is None or point.course_deg is None
+                else relative_heading_deg(point.course_deg, direction)
+            )
             key = (hs, -(t1 if t1 is not None else 0.0))
             if worst is None or key > worst[:2]:
-                worst = (*key, PassageSea(hs, t1, direction, heading, moment, point.along_km, point.lat, point.lon,
-                                          list(point.flags)))
+                worst = (
+                    *key,
+                    PassageSea(
+                        hs, t1, direction, heading, moment, point.along_km, point.lat, point.lon, list(point.flags)
+                    ),
+                )
     if worst is None:
         raise NotCovered
     return worst[2]

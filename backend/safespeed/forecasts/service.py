@@ -50,11 +50,17 @@ def check_fresh(forecast: RouteForecast, settings: Settings, now: dt.datetime) -
     """Refuse (422 at issued_at) a forecast older than the configured age, or issued in the future."""
     age = _age_h(forecast.issued_at, now)
     if age > settings.forecast_max_age_h:
-        raise invalid("issued_at", f"the forecast was issued {age:.1f} h ago ({forecast.issued_at.isoformat()}); "
-                      "a stale forecast is not used", f"issued within the last {settings.forecast_max_age_h:g} h")
+        raise invalid(
+            "issued_at",
+            f"the forecast was issued {age:.1f} h ago ({forecast.issued_at.isoformat()}); a stale forecast is not used",
+            f"issued within the last {settings.forecast_max_age_h:g} h",
+        )
     if forecast.issued_at - now > FUTURE_ISSUE_TOLERANCE:
-        raise invalid("issued_at", f"the forecast's issue time {forecast.issued_at.isoformat()} is in the future",
-                      "an issue time no later than now")
+        raise invalid(
+            "issued_at",
+            f"the forecast's issue time {forecast.issued_at.isoformat()} is in the future",
+            "an issue time no later than now",
+        )
 
 
 def read_forecast(route: VoyageRoute, data: bytes, source: str, issued_at: dt.datetime | None) -> RouteForecast:
@@ -68,32 +74,68 @@ def read_forecast(route: VoyageRoute, data: bytes, source: str, issued_at: dt.da
         raise forecast_problem(exc) from None
 
 
-def _store(db: Session, principal: Principal, vessel: Vessel, route: VoyageRoute, forecast: RouteForecast,
-           digest: str, settings: Settings, now: dt.datetime) -> RouteForecastRecord:
+def _store(
+    db: Session,
+    principal: Principal,
+    vessel: Vessel,
+    route: VoyageRoute,
+    forecast: RouteForecast,
+    digest: str,
+    settings: Settings,
+    now: dt.datetime,
+) -> RouteForecastRecord:
     check_fresh(forecast, settings, now)
     record = RouteForecastRecord(
-        route_id=route.id, format=forecast.format, source=forecast.source[:500], issued_at=forecast.issued_at,
-        valid_from=forecast.valid_from, valid_until=forecast.valid_until,
-        sampled_json=json.dumps(forecast.as_dict(), separators=(",", ":")), digest=digest, created_by=principal.actor,
+        route_id=route.id,
+        format=forecast.format,
+        source=forecast.source[:500],
+        issued_at=forecast.issued_at,
+        valid_from=forecast.valid_from,
+        valid_until=forecast.valid_until,
+        sampled_json=json.dumps(forecast.as_dict(), separators=(",", ":")),
+        digest=digest,
+        created_by=principal.actor,
     )
     db.add(record)
     db.flush()
-    audit.record(db, principal, "forecast.store", "route_forecast", record.id, organisation_id=vessel.organisation_id,
-                 after=forecast_view(record, settings, now))
+    audit.record(
+        db,
+        principal,
+        "forecast.store",
+        "route_forecast",
+        record.id,
+        organisation_id=vessel.organisation_id,
+        after=forecast_view(record, settings, now),
+    )
     db.commit()
     return record
 
 
-def upload_forecast(db: Session, principal: Principal, vessel: Vessel, route_id: uuid.UUID, data: bytes, filename: str,
-                    issued_at: dt.datetime | None, settings: Settings, now: dt.datetime | None = None) -> RouteForecastRecord:
+def upload_forecast(
+    db: Session,
+    principal: Principal,
+    vessel: Vessel,
+    route_id: uuid.UUID,
+    data: bytes,
+    filename: str,
+    issued_at: dt.datetime | None,
+    settings: Settings,
+    now: dt.datetime | None = None,
+) -> RouteForecastRecord:
     require_editor(principal, vessel)
     route = route_of(db, vessel, route_id)
     forecast = read_forecast(route, data, f"upload:{filename}", issued_at)
     return _store(db, principal, vessel, route, forecast, hashlib.sha256(data).hexdigest(), settings, now or utcnow())
 
 
-def pull_forecast(db: Session, principal: Principal, vessel: Vessel, route_id: uuid.UUID, settings: Settings,
-                  now: dt.datetime | None = None) -> RouteForecastRecord:
+def pull_forecast(
+    db: Session,
+    principal: Principal,
+    vessel: Vessel,
+    route_id: uuid.UUID,
+    settings: Settings,
+    now: dt.datetime | None = None,
+) -> RouteForecastRecord:
     """The forecast from the organisation's provider (drop directory or Open-Meteo), stored like an upload."""
     require_editor(principal, vessel)
     route = route_of(db, vessel, route_id)
@@ -110,23 +152,30 @@ def pull_forecast(db: Session, principal: Principal, vessel: Vessel, route_id: u
                 raise conflict("No Open-Meteo service is configured on this installation.")
             waypoints = waypoints_of(route)
             if not waypoints:
-                raise invalid("waypoints", "fetching a forecast needs the route's waypoints", "a route with 2 to 200 waypoints")
+                raise invalid(
+                    "waypoints", "fetching a forecast needs the route's waypoints", "a route with 2 to 200 waypoints"
+                )
             data = fetch_open_meteo(settings.forecast_open_meteo_url, waypoints, settings.forecast_fetch_timeout_s)
             # The service says nothing of its model run: the forecast is as old as this fetch.
             forecast = read_forecast(route, data, f"open_meteo:{settings.forecast_open_meteo_url}", now)
         else:
             raise conflict("This organisation's forecasts are uploaded; choose a provider to fetch them.")
     except ProviderUnavailable as exc:
-        raise Problem(503, "Service Unavailable", f"The forecast provider is unavailable: {exc}",
-                      headers={"Retry-After": "60"}) from None
+        raise Problem(
+            503, "Service Unavailable", f"The forecast provider is unavailable: {exc}", headers={"Retry-After": "60"}
+        ) from None
     except ForecastError as exc:
         raise forecast_problem(exc) from None
     return _store(db, principal, vessel, route, forecast, hashlib.sha256(data).hexdigest(), settings, now)
 
 
 def latest_forecast(db: Session, route: VoyageRoute) -> RouteForecastRecord | None:
-    return db.scalar(select(RouteForecastRecord).where(RouteForecastRecord.route_id == route.id)
-                     .order_by(RouteForecastRecord.issued_at.desc(), RouteForecastRecord.created_at.desc()).limit(1))
+    return db.scalar(
+        select(RouteForecastRecord)
+        .where(RouteForecastRecord.route_id == route.id)
+        .order_by(RouteForecastRecord.issued_at.desc(), RouteForecastRecord.created_at.desc())
+        .limit(1)
+    )
 
 
 def forecast_view(record: RouteForecastRecord, settings: Settings, now: dt.datetime) -> dict[str, Any]:
@@ -158,11 +207,20 @@ def _brief(db: Session, vessel: Vessel, route: VoyageRoute, speed: float | None)
             if problem.status != 422:
                 raise
             raise planner.NoBasis(problem.detail or problem.title, [e.as_dict() for e in problem.errors]) from None
+
     return brief
 
 
-def departures_view(db: Session, vessel: Vessel, route_id: uuid.UUID, start: dt.datetime | None, hours: float,
-                    speed: float | None, settings: Settings, now: dt.datetime | None = None) -> dict[str, Any]:
+def departures_view(
+    db: Session,
+    vessel: Vessel,
+    route_id: uuid.UUID,
+    start: dt.datetime | None,
+    hours: float,
+    speed: float | None,
+    settings: Settings,
+    now: dt.datetime | None = None,
+) -> dict[str, Any]:
     """Every departure from `start` (default now) over `hours`, each with the passage's worst sea and
     the vessel's briefing for it. 409 without a forecast, or with a stale one."""
     now = now or utcnow()
@@ -172,10 +230,18 @@ def departures_view(db: Session, vessel: Vessel, route_id: uuid.UUID, start: dt.
         raise conflict("No forecast for this route yet: upload one (POST …/forecast).")
     view = forecast_view(record, settings, now)
     if view["stale"]:
-        raise Problem(409, "Conflict", f"The route's newest forecast was issued {view['age_h']:.1f} h ago "
-                      f"({view['issued_at']}), older than {settings.forecast_max_age_h:g} h: a stale forecast is not used. "
-                      "Upload or fetch a newer one.", [FieldError("forecast.issued_at", "stale forecast",
-                                                                  f"issued within the last {settings.forecast_max_age_h:g} h")])
+        raise Problem(
+            409,
+            "Conflict",
+            f"The route's newest forecast was issued {view['age_h']:.1f} h ago "
+            f"({view['issued_at']}), older than {settings.forecast_max_age_h:g} h: a stale forecast is not used. "
+            "Upload or fetch a newer one.",
+            [
+                FieldError(
+                    "forecast.issued_at", "stale forecast", f"issued within the last {settings.forecast_max_age_h:g} h"
+                )
+            ],
+        )
     forecast = RouteForecast.from_dict(json.loads(record.sampled_json))
     revision = revision_of(db, vessel)
     particulars = particulars_of(revision)
@@ -184,8 +250,12 @@ def departures_view(db: Session, vessel: Vessel, route_id: uuid.UUID, start: dt.
     times = planner.departure_times(begin, hours, json.loads(route.timetable_json or "[]"), route.timezone)
     planned, uncovered = planner.plan(forecast, times, route.length_km, crossing, _brief(db, vessel, route, speed))
     return {
-        "vessel": {"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
-                   "revision": revision.number},
+        "vessel": {
+            "id": str(vessel.id),
+            "name": revision.name,
+            "registration_number": revision.registration_number,
+            "revision": revision.number,
+        },
         "route": route_service.route_view(route),
         "forecast": view,
         "from": begin.isoformat(),
@@ -197,7 +267,7 @@ def departures_view(db: Session, vessel: Vessel, route_id: uuid.UUID, start: dt.
         "departures": [planner.departure_dict(d) for d in planned],
         "uncovered_departures": [t.isoformat() for t in uncovered],
         "model_note": "Head seas at constant speed, no avoiding action (the severest case), whatever the heading "
-                      "to the waves; the sea is the highest forecast H1/3 on the passage.",
+        "to the waves; the sea is the highest forecast H1/3 on the passage.",
     }
 
 
@@ -217,7 +287,9 @@ def set_provider(db: Session, principal: Principal, kind: str, settings: Setting
     if kind == "gpv_grib2_directory" and settings.forecast_grib2_dir is None:
         raise invalid("kind", "no GRIB2 drop directory is configured on this installation", "upload or open_meteo")
     if kind == "open_meteo" and not settings.forecast_open_meteo_url:
-        raise invalid("kind", "no Open-Meteo service is configured on this installation", "upload or gpv_grib2_directory")
+        raise invalid(
+            "kind", "no Open-Meteo service is configured on this installation", "upload or gpv_grib2_directory"
+        )
     row = db.get(ForecastProvider, principal.organisation_id)
     before = None if row is None else row.kind
     if row is None:
@@ -225,7 +297,15 @@ def set_provider(db: Session, principal: Principal, kind: str, settings: Setting
         db.add(row)
     else:
         row.kind, row.updated_at, row.updated_by = kind, utcnow(), principal.actor
-    audit.record(db, principal, "forecast_provider.set", "organisation", principal.organisation_id,
-                 organisation_id=principal.organisation_id, before={"kind": before}, after={"kind": kind})
+    audit.record(
+        db,
+        principal,
+        "forecast_provider.set",
+        "organisation",
+        principal.organisation_id,
+        organisation_id=principal.organisation_id,
+        before={"kind": before},
+        after={"kind": kind},
+    )
     db.commit()
     return kind

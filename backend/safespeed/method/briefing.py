@@ -57,15 +57,30 @@ class ChartCeiling:
     mode: str = "exact"
 
     @classmethod
-    def from_chart(cls, chart: Mapping[str, Any], source: CeilingSource, *, digest: str | None = None,
-                   revision: int | None = None, approval_number: str | None = None) -> ChartCeiling:
+    def from_chart(
+        cls,
+        chart: Mapping[str, Any],
+        source: CeilingSource,
+        *,
+        digest: str | None = None,
+        revision: int | None = None,
+        approval_number: str | None = None,
+    ) -> ChartCeiling:
         """From a chart's JSON (Chart.as_dict(), a stored chart's result)."""
         rows = [
             (float(r["ss"]), [CeilingCell(c["status"], c["speed_exact_kn"], list(c["flags"])) for c in r["cells"]])
             for r in chart["rows"]
         ]
-        return cls([float(b) for b in chart["bands_m"]], rows, chart["over_top_band"]["advice"], source, digest,
-                   revision, approval_number, chart.get("mode", "exact"))
+        return cls(
+            [float(b) for b in chart["bands_m"]],
+            rows,
+            chart["over_top_band"]["advice"],
+            source,
+            digest,
+            revision,
+            approval_number,
+            chart.get("mode", "exact"),
+        )
 
     def band_index(self, hs_m: float) -> int | None:
         """The band (previous edge, edge] holding hs_m; None above the top band."""
@@ -200,8 +215,17 @@ def computed_ceiling(
     bands_m: Sequence[float] = DEFAULT_BANDS_M,
 ) -> ChartCeiling:
     """The chart of the same inputs as the ceiling, for callers without a stored chart (CLI, estimate API)."""
-    chart = build_chart(hull, seats, service_speed_kn, min_speed_kn=min_speed_kn, bands_m=bands_m, mode=mode,
-                        criterion=criterion, mitigation=mitigation, seat_impact=False)
+    chart = build_chart(
+        hull,
+        seats,
+        service_speed_kn,
+        min_speed_kn=min_speed_kn,
+        bands_m=bands_m,
+        mode=mode,
+        criterion=criterion,
+        mitigation=mitigation,
+        seat_impact=False,
+    )
     return ChartCeiling.from_chart(chart.as_dict(), "computed")
 
 
@@ -225,16 +249,21 @@ def build_briefing(
     if not seats:
         raise InvalidInput("seat_rows", [], "at least one seat row")
     service = float(require("service_speed_kn", service_speed_kn, gt=0.0))
-    crossing = service if crossing_speed_kn is None else float(
-        require("crossing_speed_kn", crossing_speed_kn, gt=0.0, le=service)
+    crossing = (
+        service
+        if crossing_speed_kn is None
+        else float(require("crossing_speed_kn", crossing_speed_kn, gt=0.0, le=service))
     )
     hs = float(require("hs_m", hs_m, gt=0.0))
     route = None if route_length_km is None else float(require("route_length_km", route_length_km, gt=0.0))
     minimum = float(require("min_speed_kn", min_speed_kn, ge=0.0))
     period = float(tied_sea_period_s(hs)) if t1_s is None else float(require("t1_s", t1_s, gt=0.0))
     if ceilings is None:
-        ceilings = [computed_ceiling(hull, seats, service, min_speed_kn=minimum, criterion=criterion,
-                                     mitigation=mitigation, mode=mode)]
+        ceilings = [
+            computed_ceiling(
+                hull, seats, service, min_speed_kn=minimum, criterion=criterion, mitigation=mitigation, mode=mode
+            )
+        ]
     if not ceilings:
         raise InvalidInput("ceilings", [], "at least one bounding chart")
     ceilings = list(ceilings)
@@ -243,14 +272,21 @@ def build_briefing(
 
     seat_ss = np.array([s.ss for s in seats], dtype=float)
     computed = limit_speed(
-        hull, seat_ss, hs, service, criterion=criterion, t1_s=t1_s, mitigation=mitigation, mode=mode,
+        hull,
+        seat_ss,
+        hs,
+        service,
+        criterion=criterion,
+        t1_s=t1_s,
+        mitigation=mitigation,
+        mode=mode,
     ).speed_kn
     above_top = any(c.band_index(hs) is None for c in ceilings)
     # What the chart says above its top band: every row suspended, or (over_top_band "min_speed") at
     # most the minimum speed, which no row can sail at either.
-    over_status: RowStatus = "suspend" if any(
-        c.band_index(hs) is None and c.over_top_band == "suspend" for c in ceilings
-    ) else "below_min"
+    over_status: RowStatus = (
+        "suspend" if any(c.band_index(hs) is None and c.over_top_band == "suspend" for c in ceilings) else "below_min"
+    )
     base = hull_flags(hull) + sea_flags(hs, period)
     rows = []
     for seat, raw in zip(seats, computed.tolist()):

@@ -260,8 +260,13 @@ def build_chart(
     passenger who stays at the service speed (docs/method.md, "Voyage exposure and seat impact")."""
     request = ChartRequest(hull, seats, service_speed_kn, min_speed_kn, bands_m, band_t1_s)
     return build_charts(
-        [request], mode=mode, criterion=criterion, mitigation=mitigation, over_top_band=over_top_band,
-        seat_impact=seat_impact, band_rule=band_rule,
+        [request],
+        mode=mode,
+        criterion=criterion,
+        mitigation=mitigation,
+        over_top_band=over_top_band,
+        seat_impact=seat_impact,
+        band_rule=band_rule,
     )[0]
 
 
@@ -309,8 +314,17 @@ def _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigatio
     for members in layouts.values():
         step = max(BATCH_CELLS // (len(requests[members[0]].seats) * len(requests[members[0]].bands_m)), 1)
         for lo in range(0, len(members), step):
-            _solve_layout([requests[k] for k in members[lo : lo + step]], members[lo : lo + step], tied,
-                          solved, mode, rule, criterion, mitigation, seat_impact)
+            _solve_layout(
+                [requests[k] for k in members[lo : lo + step]],
+                members[lo : lo + step],
+                tied,
+                solved,
+                mode,
+                rule,
+                criterion,
+                mitigation,
+                seat_impact,
+            )
 
 
 # R1: in exact mode a cell is the lowest limit speed over its band (previous edge, edge]. The limit is
@@ -400,17 +414,27 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
     start = np.array([r.min_speed_kn for r in batch])[:, None, None] if voyage else 0.0
     cell = (..., None)  # one more axis: the heights sampled in each band
     if rule == "upper_edge":
-        limits = limit_speed(hulls, ss, hs, service, criterion=criterion, t1_s=t1, mitigation=mitigation,
-                             mode=mode, search_from_kn=start)
+        limits = limit_speed(
+            hulls, ss, hs, service, criterion=criterion, t1_s=t1, mitigation=mitigation, mode=mode, search_from_kn=start
+        )
         speed, bracket_top = limits.speed_kn, limits.bracket_top_kn
         worst_hs = np.broadcast_to(hs, speed.shape)
         samples = hs[cell]
     else:
+
         def solve(heights: np.ndarray, rel_tolerance: float | None):
-            limits = limit_speed(hulls[cell], ss[cell], heights, service[cell], criterion=criterion,
-                                 t1_s=None if t1 is None else t1[cell], mitigation=mitigation, mode=mode,
-                                 search_from_kn=start if np.ndim(start) == 0 else start[cell],  # type: ignore[index]  # start is an array unless 0-d
-                                 rel_tolerance=rel_tolerance)
+            limits = limit_speed(
+                hulls[cell],
+                ss[cell],
+                heights,
+                service[cell],
+                criterion=criterion,
+                t1_s=None if t1 is None else t1[cell],
+                mitigation=mitigation,
+                mode=mode,
+                search_from_kn=start if np.ndim(start) == 0 else start[cell],  # type: ignore[index]  # start is an array unless 0-d
+                rel_tolerance=rel_tolerance,
+            )
             return limits.speed_kn, limits.bracket_top_kn
 
         samples = band_sample_heights(np.array([r.bands_m for r in batch]))[:, None, :, :]
@@ -437,13 +461,23 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
         worst = np.argmax(accel, axis=-1)[..., None]
         accel = np.take_along_axis(accel, worst, -1)[..., 0]
         if t1 is None:
-            impact_periods = tied_sea_period_s(np.take_along_axis(np.broadcast_to(samples, np.shape(worst)[:-1] + samples.shape[-1:]), worst, -1)[..., 0])
+            impact_periods = tied_sea_period_s(
+                np.take_along_axis(np.broadcast_to(samples, np.shape(worst)[:-1] + samples.shape[-1:]), worst, -1)[
+                    ..., 0
+                ]
+            )
         else:
             impact_periods = periods
         impacts = seat_impacts(accel, encounter_frequency_rad_s(impact_periods, service))
         accel = np.broadcast_to(accel, impacts.lift_off.shape)
-        impact = (accel, impacts.lift_off, impacts.impact_velocity_mps, impacts.max_separation_m, impacts.risk,
-                  impacts.in_model_range)
+        impact = (
+            accel,
+            impacts.lift_off,
+            impacts.impact_velocity_mps,
+            impacts.max_separation_m,
+            impacts.risk,
+            impacts.in_model_range,
+        )
     for n, k in enumerate(indices):
         solved[k] = {
             "speed": speed[n],
@@ -458,8 +492,14 @@ def _maybe(x: float) -> float | None:
 
 
 def _assemble(
-    r: ChartRequest, solved: dict, table: LimitWaveTable, mode: Mode, criterion: Criterion, mitigation: bool,
-    over_top_band: OverTopBand, band_rule: str,
+    r: ChartRequest,
+    solved: dict,
+    table: LimitWaveTable,
+    mode: Mode,
+    criterion: Criterion,
+    mitigation: bool,
+    over_top_band: OverTopBand,
+    band_rule: str,
 ) -> Chart:
     hull, service, minimum, bands = r.hull, r.service_speed_kn, r.min_speed_kn, r.bands_m
     base_flags = hull_flags(hull)
@@ -498,22 +538,34 @@ def _assemble(
             encounters = (
                 None
                 if criterion.route_length_km is None
-                else float(criterion.encounters(
-                    np.asarray(service if speed is None else speed), np.asarray(band),
-                    None if r.band_t1_s is None else np.asarray(r.band_t1_s[j]),
-                ))
+                else float(
+                    criterion.encounters(
+                        np.asarray(service if speed is None else speed),
+                        np.asarray(band),
+                        None if r.band_t1_s is None else np.asarray(r.band_t1_s[j]),
+                    )
+                )
             )
-            cell_impact = None if impact is None else ServiceSpeedImpact(
-                impact[0][i][j], impact[1][i][j], _maybe(impact[2][i][j]), _maybe(impact[3][i][j]), impact[4][i][j],
-                band_flags[j] + at_service + ([] if impact[5][i][j] else [MODEL_RANGE_FLAG]),
+            cell_impact = (
+                None
+                if impact is None
+                else ServiceSpeedImpact(
+                    impact[0][i][j],
+                    impact[1][i][j],
+                    _maybe(impact[2][i][j]),
+                    _maybe(impact[3][i][j]),
+                    impact[4][i][j],
+                    band_flags[j] + at_service + ([] if impact[5][i][j] else [MODEL_RANGE_FLAG]),
+                )
             )
             cell = Cell(band, status, speed, flags, cell_impact, encounters, worst_hs)
             cells.append(cell)
             previous = cell
         rows.append(Row(seat, cells))
-    all_flags = sorted({f for row in rows for c in row.cells for f in c.flags + (c.impact.flags if c.impact else [])} | {
-        f for row in table.flags for cell in row for f in cell
-    })
+    all_flags = sorted(
+        {f for row in rows for c in row.cells for f in c.flags + (c.impact.flags if c.impact else [])}
+        | {f for row in table.flags for cell in row for f in cell}
+    )
     return Chart(
         hull,
         service,
@@ -560,8 +612,12 @@ def _limit_wave_tables(
     for lo in range(0, len(hulls), step):
         part = Hulls.of(list(hulls[lo : lo + step]))
         heights[lo : lo + step] = limit_wave_height(
-            part[:, None, None], ss_a[None, None, :], speeds[None, :, None],
-            criterion=criterion, mitigation=mitigation, mode=mode,
+            part[:, None, None],
+            ss_a[None, None, :],
+            speeds[None, :, None],
+            criterion=criterion,
+            mitigation=mitigation,
+            mode=mode,
         )
     heights_list = heights.tolist()
     tables = []

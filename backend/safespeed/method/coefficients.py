@@ -51,8 +51,8 @@ _IS_C = np.array([name == "C" for _ in HULLS for name in ("B", "C")])
 
 
 def _secant_lines(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    at_from = (k.FN_SECANT_FROM ** _POWERS) @ matrix
-    at_max = (k.FN_DATA_MAX ** _POWERS) @ matrix
+    at_from = (k.FN_SECANT_FROM**_POWERS) @ matrix
+    at_max = (k.FN_DATA_MAX**_POWERS) @ matrix
     return at_max, (at_max - at_from) / (k.FN_DATA_MAX - k.FN_SECANT_FROM)
 
 

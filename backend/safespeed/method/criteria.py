@@ -47,9 +47,7 @@ class Criterion:
         if self.route_length_km is not None:
             if self.kind != "downward":
                 raise InvalidInput("route_length_km", self.route_length_km, "only with the downward criterion")
-            object.__setattr__(
-                self, "route_length_km", float(require("route_length_km", self.route_length_km, gt=0.0))
-            )
+            object.__setattr__(self, "route_length_km", float(require("route_length_km", self.route_length_km, gt=0.0)))
 
     def encounters(self, speed_kn: np.ndarray, hs_m: np.ndarray, t1_s: np.ndarray | None) -> np.ndarray:
         """Waves met on the route at speed_kn (tied sea unless t1_s)."""

@@ -91,7 +91,8 @@ def out_of_domain(
     if speed_range == "raw" and np.any(fn_b > k.FN_DATA_MAX):
         u_max = k.FN_DATA_MAX * math.sqrt(k.G_MPS2 * float(lpp.min())) / k.KN_TO_MPS
         return InvalidInput(
-            "speed_kn", float(np.max(fn_b * np.sqrt(k.G_MPS2 * lpp) / k.KN_TO_MPS)),
+            "speed_kn",
+            float(np.max(fn_b * np.sqrt(k.G_MPS2 * lpp) / k.KN_TO_MPS)),
             f"<= {u_max:.3g} kn for Lpp {float(lpp.min()):g} m (Fn {k.FN_DATA_MAX:g}) in JCI-2014 mode: its raw "
             "quartics past the tank data make the acceleration ≤ 0 here (exact mode extends them)",
         )
@@ -99,7 +100,8 @@ def out_of_domain(
         fn_max = _positive_fn_max(direction, speed_range)
         u_max = fn_max * math.sqrt(k.G_MPS2 * float(lpp.min())) / k.KN_TO_MPS
         return InvalidInput(
-            "speed_kn", float(np.max(fn_b * np.sqrt(k.G_MPS2 * lpp) / k.KN_TO_MPS)),
+            "speed_kn",
+            float(np.max(fn_b * np.sqrt(k.G_MPS2 * lpp) / k.KN_TO_MPS)),
             f"<= {u_max:.3g} kn for Lpp {float(lpp.min()):g} m (Fn {fn_max:.3g}: beyond it the method's "
             f"{speed_range} coefficients are not positive)",
         )
@@ -113,9 +115,11 @@ def out_of_domain(
                 limit = math.sqrt(x_ok * float(lpp.min()) / k.WAVELENGTH_PER_T1_SQ)
                 value = math.sqrt(float(x_b[worst] * lpp[worst]) / k.WAVELENGTH_PER_T1_SQ)
                 return InvalidInput("t1_s", value, f"<= {limit:.3g} s (longer waves underflow the method to 0 G)")
-            return InvalidInput("hs_m", float(x_b[worst] * lpp[worst]) / k.K0,
-                                f"<= {x_ok * float(lpp.min()) / k.K0:.3g} m (a tied sea this high underflows the "
-                                "method to 0 G)")
+            return InvalidInput(
+                "hs_m",
+                float(x_b[worst] * lpp[worst]) / k.K0,
+                f"<= {x_ok * float(lpp.min()) / k.K0:.3g} m (a tied sea this high underflows the method to 0 G)",
+            )
         return InvalidInput("hs_m", float(np.min(x_b * lpp)) / k.K0, "> 1e-100 m")
     a_a, a_b = amplitudes[..., HULLS.index("A")], amplitudes[..., HULLS.index("B")]
     a_lb = a_b + (a_a - a_b) * (lb - k.LB_HULL_B) / (k.LB_HULL_A - k.LB_HULL_B)
@@ -126,7 +130,8 @@ def out_of_domain(
         low = float(np.max(np.where(a_a > a_b, zero, -np.inf)))
         bounds = " and ".join(([f"> {low:.3g}"] if low > 0 else []) + ([f"< {high:.3g}"] if np.isfinite(high) else []))
         return InvalidInput(
-            "beam_m", float(np.min(lpp / lb)),
+            "beam_m",
+            float(np.min(lpp / lb)),
             f"Lpp/B {bounds} at these speeds and seas (beyond, the method's Lpp/B interpolation makes the "
             "acceleration ≤ 0)",
         )
@@ -137,7 +142,8 @@ def out_of_domain(
     if np.any(beta <= lower):
         allowed.append(f"> {float(np.max(lower)):.1f}°")
     return InvalidInput(
-        "deadrise_deg", float(beta[0]),
+        "deadrise_deg",
+        float(beta[0]),
         " and ".join(allowed or ["a deadrise"]) + " at these speeds and seas (beyond, the method's deadrise "
         "correction makes the acceleration ≤ 0)",
     )
@@ -147,7 +153,8 @@ def require_deadrise_in_domain(deadrise_deg: float) -> None:
     low, high = DEADRISE_DOMAIN_DEG
     if not low <= deadrise_deg <= high:
         raise InvalidInput(
-            "deadrise_deg", deadrise_deg,
+            "deadrise_deg",
+            deadrise_deg,
             f">= {low:g} and <= {high:g} (outside, the method's deadrise correction makes the acceleration "
             "≤ 0 for some speed and sea of its envelope)",
         )

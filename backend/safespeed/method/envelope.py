@@ -108,9 +108,7 @@ def froude_number(speed_kn: np.ndarray | float, lpp_m: float) -> np.ndarray:
     return np.asarray(speed_kn, dtype=float) * KN_TO_MPS / np.sqrt(G_MPS2 * lpp_m)
 
 
-def condition_masks(
-    hull: Hull, speed_kn: np.ndarray, hs_m: np.ndarray, t1_s: np.ndarray
-) -> dict[str, np.ndarray]:
+def condition_masks(hull: Hull, speed_kn: np.ndarray, hs_m: np.ndarray, t1_s: np.ndarray) -> dict[str, np.ndarray]:
     """Boolean arrays (broadcast shape) saying where each speed/sea limit is exceeded."""
     wavelength_m = WAVELENGTH_PER_T1_SQ * t1_s**2
     shape = np.broadcast_shapes(np.shape(speed_kn), np.shape(hs_m), np.shape(t1_s))

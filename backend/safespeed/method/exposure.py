@@ -10,7 +10,9 @@ from .errors import require
 RAYLEIGH_SIGNIFICANT_TO_RMS_PEAK = 0.706  # ζ_max/ζ_1/3 = 0.706·(√ln N + γ/(2√ln N))
 
 
-def encounter_frequency_rad_s(t1_s: np.ndarray | float, speed_kn: np.ndarray | float, heading_deg: float = 180.0) -> np.ndarray:
+def encounter_frequency_rad_s(
+    t1_s: np.ndarray | float, speed_kn: np.ndarray | float, heading_deg: float = 180.0
+) -> np.ndarray:
     """Deep-water encounter frequency ω_e = ω − ω²·U·cos χ/g; χ = 180° is head seas (ω + ω²U/g)."""
     t1 = require("t1_s", t1_s, gt=0.0)
     speed = require("speed_kn", speed_kn, ge=0.0)
@@ -19,7 +21,10 @@ def encounter_frequency_rad_s(t1_s: np.ndarray | float, speed_kn: np.ndarray | f
 
 
 def encounter_count(
-    route_length_km: np.ndarray | float, speed_kn: np.ndarray | float, t1_s: np.ndarray | float, heading_deg: float = 180.0
+    route_length_km: np.ndarray | float,
+    speed_kn: np.ndarray | float,
+    t1_s: np.ndarray | float,
+    heading_deg: float = 180.0,
 ) -> np.ndarray:
     """Waves met on a passage: N = (route length / U) / (2π/ω_e)."""
     length_m = require("route_length_km", route_length_km, gt=0.0) * 1000.0

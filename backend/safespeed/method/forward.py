@@ -21,9 +21,9 @@ from .hull import Hull
 
 Direction = Literal["down", "up"]
 __all__ = ["SpeedRange", "coefficients"]  # re-exported: callers of the forward method use them
-def _reference_amplitudes(
-    direction: Direction, fn: np.ndarray, x: np.ndarray, speed_range: SpeedRange
-) -> np.ndarray:
+
+
+def _reference_amplitudes(direction: Direction, fn: np.ndarray, x: np.ndarray, speed_range: SpeedRange) -> np.ndarray:
     bc = coefficients(direction, fn, speed_range)
     x = np.asarray(x, dtype=float)[..., None]
     return bc[..., 0::2] * x * np.exp(-bc[..., 1::2] * x)
@@ -44,7 +44,9 @@ def hull_amplitude_at_fp(hull: Hull, amplitudes: np.ndarray) -> tuple[np.ndarray
     a_lb = a_hull_b + (a_hull_a - a_hull_b) * (hull.lpp_over_b - k.LB_HULL_B) / (k.LB_HULL_A - k.LB_HULL_B)
     # Waves hundreds of hull lengths long underflow every A'_k to 0: no acceleration, and no deadrise
     # effect to speak of (rather than 0/0 = NaN, which would read as "criterion never reached").
-    deadrise_effect = np.divide(a_hull_c - a_li, a_li, out=np.zeros(np.broadcast(a_hull_c, a_li).shape), where=a_li != 0)
+    deadrise_effect = np.divide(
+        a_hull_c - a_li, a_li, out=np.zeros(np.broadcast(a_hull_c, a_li).shape), where=a_li != 0
+    )
     beta_fraction = (hull.deadrise_deg - k.BETA_REF_DEG) / (k.BETA_HULL_C_DEG - k.BETA_REF_DEG)
     return a_lb, a_lb * (1.0 + deadrise_effect * beta_fraction)
 
@@ -75,7 +77,8 @@ def require_unbroken_sea(hs_m: np.ndarray, t1_s: np.ndarray, parameter: str = "t
         i = np.unravel_index(np.argmax(broken), broken.shape) if broken.ndim else ()
         shortest_s = math.ceil(float(minimum[i]) * 100.0) / 100.0
         raise InvalidInput(
-            parameter, float(t1[i]),
+            parameter,
+            float(t1[i]),
             f">= {shortest_s:g} s for H1/3 {float(hs[i]):g} m (H/λ <= 1/7 with λ = g·T1²/2π; a steeper sea breaks)",
             {"ge": shortest_s},
         )

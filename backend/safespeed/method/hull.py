@@ -28,7 +28,8 @@ class Hull:
         low, high = LPP_OVER_B_SANE
         if not low <= self.lpp_m / self.beam_m <= high:
             raise InvalidInput(
-                "beam_m", self.beam_m,
+                "beam_m",
+                self.beam_m,
                 f"Lpp/B {low:g}–{high:g}: beam {self.lpp_m / high:.3g}–{self.lpp_m / low:.3g} m for Lpp {self.lpp_m:g} m",
             )
 

@@ -35,7 +35,9 @@ _SCAN_POINTS = 64
 _TOLERANCE = 1e-9
 
 
-def risk_level(lift_off: np.ndarray, impact_velocity_mps: np.ndarray, in_model_range: np.ndarray | bool = True) -> np.ndarray:
+def risk_level(
+    lift_off: np.ndarray, impact_velocity_mps: np.ndarray, in_model_range: np.ndarray | bool = True
+) -> np.ndarray:
     """JTSB's colours: danger (> 2.0 m/s, or beyond the model's range), caution (lift-off below that),
     none (no lift-off)."""
     danger = (impact_velocity_mps > DANGER_IMPACT_MPS) | ~np.asarray(in_model_range, dtype=bool)
@@ -100,8 +102,14 @@ def _first_root_after_lift_off(func, a: np.ndarray, theta0: np.ndarray, phi_end:
     prev = np.maximum(idx - 1, 0)
     pick = lambda arr, i: np.take_along_axis(arr, i[..., None], -1)[..., 0]  # noqa: E731
     root = refine_root(
-        lambda p: -func(p, a, theta0), pick(phi, prev), pick(phi, idx), pick(values, prev), pick(values, idx), usable,
-        f_tol=_TOLERANCE, x_tol=_TOLERANCE,
+        lambda p: -func(p, a, theta0),
+        pick(phi, prev),
+        pick(phi, idx),
+        pick(values, prev),
+        pick(values, idx),
+        usable,
+        f_tol=_TOLERANCE,
+        x_tol=_TOLERANCE,
     )
     return root, usable
 

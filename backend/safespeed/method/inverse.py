@@ -74,8 +74,9 @@ def limit_speed(
     screens: the scan's bracket interpolated linearly, not refined (a chart choosing where in a band to
     solve exactly)."""
     with _speed_named("service_speed_kn"):
-        return _limit_speed(hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, mode, search_from_kn,
-                            rel_tolerance)
+        return _limit_speed(
+            hull, ss, hs_m, service_speed_kn, criterion, t1_s, mitigation, mode, search_from_kn, rel_tolerance
+        )
 
 
 def _limit_speed(
@@ -89,9 +90,7 @@ def _limit_speed(
         require_unbroken_sea(hs, t1)
     # Inputs keep their own shapes and broadcast only in the arithmetic: a fleet laid out as
     # (vessel, row, band) evaluates the speed polynomials once per vessel, not once per cell.
-    shape = np.broadcast_shapes(
-        ss_a.shape, hs.shape, service.shape, hull_shape(hull), () if t1 is None else t1.shape
-    )
+    shape = np.broadcast_shapes(ss_a.shape, hs.shape, service.shape, hull_shape(hull), () if t1 is None else t1.shape)
     speed_range = speed_range_for(mode)
 
     def peak(speeds: np.ndarray, cell: tuple = (...,)) -> np.ndarray:
@@ -143,7 +142,12 @@ def _limit_speed(
             refined = low - f_low * (high - low) / (f_high - f_low)
     else:
         refined = refine_root(
-            excess, pick(grid, prev), pick(grid, idx), np.minimum(f_low, -0.0), f_high, found & (idx > 0),
+            excess,
+            pick(grid, prev),
+            pick(grid, idx),
+            np.minimum(f_low, -0.0),
+            f_high,
+            found & (idx > 0),
             x_tol=rel_tolerance,
         )
     speed = np.where(found, np.where(idx == 0, np.broadcast_to(start, shape), refined), np.nan)

@@ -12,11 +12,17 @@ from ..analysis import MAX_FILE_BYTES, Conditions, RecordingError, too_large
 from ..cli_args import add_hull, finite
 from ..method import Hull
 
-
-WHY_NO_PREDICTION = {"no_hull": "no hull particulars", "no_speed": "no speed: none in the file and none given",
-                     "no_hs": "no observed H1/3 given", "too_few_encounters": "fewer than two encounters"}
-TIME_BASES = {"experiment_time_s": "phyphox experiment time [s]", "time_of_day": "time of day (HH:MM:SS:mmm)",
-              "seconds": "seconds"}
+WHY_NO_PREDICTION = {
+    "no_hull": "no hull particulars",
+    "no_speed": "no speed: none in the file and none given",
+    "no_hs": "no observed H1/3 given",
+    "too_few_encounters": "fewer than two encounters",
+}
+TIME_BASES = {
+    "experiment_time_s": "phyphox experiment time [s]",
+    "time_of_day": "time of day (HH:MM:SS:mmm)",
+    "seconds": "seconds",
+}
 
 
 def _g(value) -> str:
@@ -36,24 +42,35 @@ def format_results(results: dict) -> str:
         interval = down["max_1000_interval_g"]
         lines.append(
             f"leg {leg['index'] + 1}: {leg['start_s']:.0f}–{leg['end_s']:.0f} s, {speed}, {leg['encounters']} encounters, "
-            f"period {_g(leg['encounter_period_s'])} s")
+            f"period {_g(leg['encounter_period_s'])} s"
+        )
         lines.append(
             f"  down: mean {_g(down['mean_g'])}  significant {_g(down['significant_g'])}  1/10 {_g(down['tenth_g'])}  "
             f"max {_g(down['max_g'])}  1/1000 {_g(down['max_1000_g'])} G"
-            + ("" if interval is None else f" (95 % {interval[0]:.2f}–{interval[1]:.2f})"))
+            + ("" if interval is None else f" (95 % {interval[0]:.2f}–{interval[1]:.2f})")
+        )
         lines.append(f"  up:   significant {_g(leg['up']['significant_g'])}  max {_g(leg['up']['max_g'])} G")
-        lines.append(f"  beyond 1 G: {beyond['count']} ({beyond['per_minute']:.2f}/min); seat impacts: "
-                     f"{leg['seat_impact']['lift_offs']} lift-offs, max {_g(leg['seat_impact']['max_impact_velocity_mps'])} m/s")
+        lines.append(
+            f"  beyond 1 G: {beyond['count']} ({beyond['per_minute']:.2f}/min); seat impacts: "
+            f"{leg['seat_impact']['lift_offs']} lift-offs, max {_g(leg['seat_impact']['max_impact_velocity_mps'])} m/s"
+        )
         prediction = leg["prediction"]
         if prediction is None:
             lines.append(f"  prediction: none ({WHY_NO_PREDICTION[leg['prediction_missing']]})")
         else:
             ratio = prediction["measured_over_predicted"]
             flags = f" [outside the envelope: {', '.join(prediction['flags'])}]" if prediction["flags"] else ""
-            lines.append(f"  predicted down: significant {_g(prediction['down']['significant_g'])}  1/1000 "
-                         f"{_g(prediction['down']['max_1000_g'])} G; measured/predicted 1/1000 "
-                         + ("—" if ratio is None else f"{ratio['max_1000']:.2f} ({ratio['max_1000_interval'][0]:.2f}–"
-                            f"{ratio['max_1000_interval'][1]:.2f})") + flags)
+            lines.append(
+                f"  predicted down: significant {_g(prediction['down']['significant_g'])}  1/1000 "
+                f"{_g(prediction['down']['max_1000_g'])} G; measured/predicted 1/1000 "
+                + (
+                    "—"
+                    if ratio is None
+                    else f"{ratio['max_1000']:.2f} ({ratio['max_1000_interval'][0]:.2f}–"
+                    f"{ratio['max_1000_interval'][1]:.2f})"
+                )
+                + flags
+            )
         for warning in leg["warnings"]:
             lines.append(f"  warning: {warning}")
         if leg["verdict"]:
@@ -76,7 +93,9 @@ def _analyse(args: argparse.Namespace) -> int:
     except RecordingError as exc:
         print(f"safespeed: error: {args.file}: {exc}", file=sys.stderr)
         return 2
-    conditions = Conditions(Hull(args.lpp, args.beam, args.deadrise), args.ss, args.speed, args.hs, args.t1, args.heading)
+    conditions = Conditions(
+        Hull(args.lpp, args.beam, args.deadrise), args.ss, args.speed, args.hs, args.t1, args.heading
+    )
     try:
         results = analyse_file(data, path.name, conditions)
     except RecordingError as exc:

@@ -33,7 +33,9 @@ def upload_recording(
     vessel: VisibleVessel,
     principal: CurrentPrincipal,
     db: DbSession,
-    file: Annotated[UploadFile | None, File(description="phyphox CSV or zip, Physics Toolbox CSV, or generic CSV")] = None,
+    file: Annotated[
+        UploadFile | None, File(description="phyphox CSV or zip, Physics Toolbox CSV, or generic CSV")
+    ] = None,
     seat_row: FormText = None,
     ss: FormText = None,
     speed_kn: FormText = None,
@@ -48,8 +50,9 @@ def upload_recording(
     A synchronous route: FastAPI runs it in a worker thread, so parsing and analysing a large file
     does not hold up the event loop."""
     service.require_editor_of(principal, vessel)
-    fields = service.parse_fields({"seat_row": seat_row, "ss": ss, "speed_kn": speed_kn, "hs_m": hs_m, "t1_s": t1_s,
-                                   "heading_deg": heading_deg})
+    fields = service.parse_fields(
+        {"seat_row": seat_row, "ss": ss, "speed_kn": speed_kn, "hs_m": hs_m, "t1_s": t1_s, "heading_deg": heading_deg}
+    )
     if file is None:
         raise invalid("file", "the recording file is missing", "a multipart field 'file'", "required")
     data = file.file.read(MAX_FILE_BYTES + 1)
@@ -58,11 +61,16 @@ def upload_recording(
 
 
 @router.get("/vessels/{vessel_id}/recordings", response_model=Page[RecordingOut])
-def list_recordings(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession,
-                    page: Annotated[PageParams, Depends()]) -> Page[RecordingOut]:
+def list_recordings(
+    vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()]
+) -> Page[RecordingOut]:
     recordings, total = service.list_recordings(db, principal, vessel, page.limit, page.offset)
-    return Page[RecordingOut](items=[RecordingOut.model_validate(v) for v in service.views(db, recordings)],
-                              total=total, limit=page.limit, offset=page.offset)
+    return Page[RecordingOut](
+        items=[RecordingOut.model_validate(v) for v in service.views(db, recordings)],
+        total=total,
+        limit=page.limit,
+        offset=page.offset,
+    )
 
 
 @router.get("/vessels/{vessel_id}/recordings/summary", response_model=EvidenceSummaryOut)
@@ -72,41 +80,67 @@ def evidence_summary(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbS
 
 
 @router.get("/vessels/{vessel_id}/recordings/{recording_id}", response_model=RecordingDetailOut)
-def get_recording(recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> RecordingDetailOut:
+def get_recording(
+    recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession
+) -> RecordingDetailOut:
     return _detail(db, service.recording_of(db, principal, vessel, recording_id))
 
 
-@router.get("/vessels/{vessel_id}/recordings/{recording_id}/file", response_class=Response,
-            responses={200: {"content": {"application/octet-stream": {}}, "description": "the file as uploaded"}})
-def get_recording_file(recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> Response:
+@router.get(
+    "/vessels/{vessel_id}/recordings/{recording_id}/file",
+    response_class=Response,
+    responses={200: {"content": {"application/octet-stream": {}}, "description": "the file as uploaded"}},
+)
+def get_recording_file(
+    recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession
+) -> Response:
     recording = service.recording_of(db, principal, vessel, recording_id)
     safe_name = re.sub(r"[^A-Za-z0-9._-]", "_", recording.filename) or "recording"
-    return Response(service.raw_file(db, recording), media_type="application/octet-stream",
-                    headers={"Content-Disposition": f'attachment; filename="{safe_name}"'})
+    return Response(
+        service.raw_file(db, recording),
+        media_type="application/octet-stream",
+        headers={"Content-Disposition": f'attachment; filename="{safe_name}"'},
+    )
 
 
 @router.delete("/vessels/{vessel_id}/recordings/{recording_id}", status_code=status.HTTP_204_NO_CONTENT)
-def delete_recording(recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> Response:
+def delete_recording(
+    recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession
+) -> Response:
     service.delete_recording(db, principal, vessel, recording_id)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
 
-@router.post("/submissions/{submission_id}/recordings", response_model=list[RecordingOut], status_code=status.HTTP_201_CREATED)
-def attach_recording(submission_id: uuid.UUID, body: AttachIn, principal: VesselEditor, db: DbSession) -> list[RecordingOut]:
+@router.post(
+    "/submissions/{submission_id}/recordings", response_model=list[RecordingOut], status_code=status.HTTP_201_CREATED
+)
+def attach_recording(
+    submission_id: uuid.UUID, body: AttachIn, principal: VesselEditor, db: DbSession
+) -> list[RecordingOut]:
     """Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list."""
     service.attach(db, principal, submission_id, body.recording_id)
-    return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]
+    return [
+        RecordingOut.model_validate(v)
+        for v in service.views(db, service.submission_recordings(db, principal, submission_id))
+    ]
 
 
 @router.delete("/submissions/{submission_id}/recordings/{recording_id}", response_model=list[RecordingOut])
-def detach_recording(submission_id: uuid.UUID, recording_id: uuid.UUID, principal: VesselEditor,
-                     db: DbSession) -> list[RecordingOut]:
+def detach_recording(
+    submission_id: uuid.UUID, recording_id: uuid.UUID, principal: VesselEditor, db: DbSession
+) -> list[RecordingOut]:
     """Take a recording off a submission under review (the recording itself stays); answers the
     attached list. The same rule as attaching: editors of the submitting organisation, while submitted."""
     service.detach(db, principal, submission_id, recording_id)
-    return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]
+    return [
+        RecordingOut.model_validate(v)
+        for v in service.views(db, service.submission_recordings(db, principal, submission_id))
+    ]
 
 
 @router.get("/submissions/{submission_id}/recordings", response_model=list[RecordingOut])
 def submission_recordings(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> list[RecordingOut]:
-    return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]
+    return [
+        RecordingOut.model_validate(v)
+        for v in service.views(db, service.submission_recordings(db, principal, submission_id))
+    ]

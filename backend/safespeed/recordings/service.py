@@ -66,22 +66,41 @@ def parse_fields(raw: dict[str, str | None]) -> UploadFields:
         try:
             value = float(text)
         except ValueError:
-            raise invalid(name, f"{name} is not a number", "a finite number", "invalid_type", {"type": "number"}) from None
+            raise invalid(
+                name, f"{name} is not a number", "a finite number", "invalid_type", {"type": "number"}
+            ) from None
         if not math.isfinite(value) or value < low or value > high or (open_low and value == low):
             raise invalid(name, f"{name} is out of range", _allowed(name), "out_of_range", _bounds(name))
         values[name] = value
     seat_row = raw.get("seat_row")
     seat_row = None if seat_row is None or not seat_row.strip() else seat_row.strip()
     if seat_row is not None and ("\x00" in seat_row or len(seat_row) > 200):
-        raise invalid("seat_row", "seat_row is not a seat row label", "a seat row label of the vessel", "too_long",
-                      {"max_length": 200})
+        raise invalid(
+            "seat_row",
+            "seat_row is not a seat row label",
+            "a seat row label of the vessel",
+            "too_long",
+            {"max_length": 200},
+        )
     if seat_row is None and values["ss"] is None:
-        raise invalid("seat_row", "give the seat row or its station ss, one of the two",
-                      "seat_row: a seat row label of the vessel, or ss: 0 to 10", "required", {"or": "ss"})
+        raise invalid(
+            "seat_row",
+            "give the seat row or its station ss, one of the two",
+            "seat_row: a seat row label of the vessel, or ss: 0 to 10",
+            "required",
+            {"or": "ss"},
+        )
     if seat_row is not None and values["ss"] is not None:
-        raise invalid("seat_row", "give the seat row or its station ss, one of the two",
-                      "seat_row: a seat row label of the vessel, or ss: 0 to 10", "exclusive", {"with": "ss"})
-    return UploadFields(seat_row, values["ss"], values["speed_kn"], values["hs_m"], values["t1_s"], values["heading_deg"])
+        raise invalid(
+            "seat_row",
+            "give the seat row or its station ss, one of the two",
+            "seat_row: a seat row label of the vessel, or ss: 0 to 10",
+            "exclusive",
+            {"with": "ss"},
+        )
+    return UploadFields(
+        seat_row, values["ss"], values["speed_kn"], values["hs_m"], values["t1_s"], values["heading_deg"]
+    )
 
 
 def recording_view(recording: Recording, legs: list[RecordingLeg], submissions: list[uuid.UUID]) -> dict[str, Any]:
@@ -112,8 +131,11 @@ def recording_view(recording: Recording, legs: list[RecordingLeg], submissions: 
 
 def leg_view(leg: RecordingLeg) -> dict[str, Any]:
     interval = None if leg.down_max_1000_low_g is None else [leg.down_max_1000_low_g, leg.down_max_1000_high_g]
-    ratio = None if leg.ratio_max_1000 is None else {
-        "max_1000": leg.ratio_max_1000, "max_1000_interval": [leg.ratio_max_1000_low, leg.ratio_max_1000_high]}
+    ratio = (
+        None
+        if leg.ratio_max_1000 is None
+        else {"max_1000": leg.ratio_max_1000, "max_1000_interval": [leg.ratio_max_1000_low, leg.ratio_max_1000_high]}
+    )
     return {
         "index": leg.leg_index,
         "start_s": leg.start_s,
@@ -121,15 +143,25 @@ def leg_view(leg: RecordingLeg) -> dict[str, Any]:
         "speed_kn": leg.speed_kn,
         "encounters": leg.encounters,
         "encounter_period_s": leg.encounter_period_s,
-        "down": {"mean_g": leg.down_mean_g, "significant_g": leg.down_significant_g, "tenth_g": leg.down_tenth_g,
-                 "max_g": leg.down_max_g, "max_1000_g": leg.down_max_1000_g, "max_1000_interval_g": interval},
+        "down": {
+            "mean_g": leg.down_mean_g,
+            "significant_g": leg.down_significant_g,
+            "tenth_g": leg.down_tenth_g,
+            "max_g": leg.down_max_g,
+            "max_1000_g": leg.down_max_1000_g,
+            "max_1000_interval_g": interval,
+        },
         "up": {"significant_g": leg.up_significant_g, "max_g": leg.up_max_g},
         "beyond_1g": {"count": leg.beyond_1g_count, "per_minute": leg.beyond_1g_per_minute},
         "lift_offs": leg.lift_offs,
         "max_impact_velocity_mps": leg.max_impact_velocity_mps,
-        "predicted": None if leg.predicted_down_max_1000_g is None else {
-            "down_significant_g": leg.predicted_down_significant_g, "down_max_1000_g": leg.predicted_down_max_1000_g,
-            "flags": json.loads(leg.prediction_flags)},
+        "predicted": None
+        if leg.predicted_down_max_1000_g is None
+        else {
+            "down_significant_g": leg.predicted_down_significant_g,
+            "down_max_1000_g": leg.predicted_down_max_1000_g,
+            "flags": json.loads(leg.prediction_flags),
+        },
         "measured_over_predicted": ratio,
     }
 
@@ -145,8 +177,11 @@ def _legs_of(db: Session, ids: list[uuid.UUID]) -> dict[uuid.UUID, list[Recordin
 def _submissions_of(db: Session, ids: list[uuid.UUID]) -> dict[uuid.UUID, list[uuid.UUID]]:
     found: dict[uuid.UUID, list[uuid.UUID]] = {i: [] for i in ids}
     if ids:
-        rows = db.execute(select(SubmissionRecording.recording_id, SubmissionRecording.submission_id)
-                          .where(SubmissionRecording.recording_id.in_(ids)).order_by(SubmissionRecording.attached_at))
+        rows = db.execute(
+            select(SubmissionRecording.recording_id, SubmissionRecording.submission_id)
+            .where(SubmissionRecording.recording_id.in_(ids))
+            .order_by(SubmissionRecording.attached_at)
+        )
         for recording_id, submission_id in rows:
             found[recording_id].append(submission_id)
     return found
@@ -165,7 +200,9 @@ def _visible(principal: Principal):
     return True
 
 
-def list_recordings(db: Session, principal: Principal, vessel: Vessel, limit: int, offset: int) -> tuple[list[Recording], int]:
+def list_recordings(
+    db: Session, principal: Principal, vessel: Vessel, limit: int, offset: int
+) -> tuple[list[Recording], int]:
     query = select(Recording).where(Recording.vessel_id == vessel.id, _visible(principal))
     total = db.execute(select(func.count()).select_from(query.subquery())).scalar_one()
     rows = db.scalars(query.order_by(Recording.created_at.desc(), Recording.id).limit(limit).offset(offset)).all()
@@ -173,8 +210,9 @@ def list_recordings(db: Session, principal: Principal, vessel: Vessel, limit: in
 
 
 def recording_of(db: Session, principal: Principal, vessel: Vessel, recording_id: uuid.UUID) -> Recording:
-    recording = db.scalar(select(Recording).where(Recording.id == recording_id, Recording.vessel_id == vessel.id,
-                                                  _visible(principal)))
+    recording = db.scalar(
+        select(Recording).where(Recording.id == recording_id, Recording.vessel_id == vessel.id, _visible(principal))
+    )
     if recording is None:
         raise not_found("recording")
     return recording
@@ -189,8 +227,13 @@ def _station(db: Session, vessel: Vessel, fields: UploadFields) -> tuple[Any, fl
     match = next((r for r in rows if r["label"] == fields.seat_row), None)
     if match is None:
         labels = ", ".join(repr(r["label"]) for r in rows[:12])
-        raise invalid("seat_row", f"the vessel has no seat row {fields.seat_row!r}", f"one of {labels}", "not_one_of",
-                      {"allowed": [r["label"] for r in rows]})
+        raise invalid(
+            "seat_row",
+            f"the vessel has no seat row {fields.seat_row!r}",
+            f"one of {labels}",
+            "not_one_of",
+            {"allowed": [r["label"] for r in rows]},
+        )
     return hull, float(match["ss"]), revision.number
 
 
@@ -202,8 +245,12 @@ def analyse_upload(data: bytes, filename: str, hull, ss: float, fields: UploadFi
         conditions = Conditions(hull, ss, fields.speed_kn, fields.hs_m, fields.t1_s, fields.heading_deg)
         return analyse_in_worker(data, filename, conditions)
     except RecordingError as exc:
-        raise Problem(422, "Unprocessable Content", f"The recording cannot be used: {exc.message}",
-                      [FieldError(exc.field, exc.message, exc.allowed, exc.code, exc.params)]) from None
+        raise Problem(
+            422,
+            "Unprocessable Content",
+            f"The recording cannot be used: {exc.message}",
+            [FieldError(exc.field, exc.message, exc.allowed, exc.code, exc.params)],
+        ) from None
     except InvalidInput as exc:
         raise invalid_input_problem(exc, {"heading_deg": "heading_deg"}) from None
 
@@ -214,22 +261,38 @@ def _leg_row(recording_id: uuid.UUID, leg: dict[str, Any]) -> RecordingLeg:
     ratio = (prediction or {}).get("measured_over_predicted") or {}
     ratio_interval = ratio.get("max_1000_interval") or [None, None]
     return RecordingLeg(
-        recording_id=recording_id, leg_index=leg["index"], start_s=leg["start_s"], end_s=leg["end_s"],
-        speed_kn=leg["speed_kn"], encounters=leg["encounters"], encounter_period_s=leg["encounter_period_s"],
-        down_mean_g=down["mean_g"], down_significant_g=down["significant_g"], down_tenth_g=down["tenth_g"],
-        down_max_g=down["max_g"], down_max_1000_g=down["max_1000_g"], down_max_1000_low_g=interval[0],
-        down_max_1000_high_g=interval[1], up_significant_g=up["significant_g"], up_max_g=up["max_g"],
-        beyond_1g_count=leg["beyond_1g"]["count"], beyond_1g_per_minute=leg["beyond_1g"]["per_minute"],
-        lift_offs=leg["seat_impact"]["lift_offs"], max_impact_velocity_mps=leg["seat_impact"]["max_impact_velocity_mps"],
+        recording_id=recording_id,
+        leg_index=leg["index"],
+        start_s=leg["start_s"],
+        end_s=leg["end_s"],
+        speed_kn=leg["speed_kn"],
+        encounters=leg["encounters"],
+        encounter_period_s=leg["encounter_period_s"],
+        down_mean_g=down["mean_g"],
+        down_significant_g=down["significant_g"],
+        down_tenth_g=down["tenth_g"],
+        down_max_g=down["max_g"],
+        down_max_1000_g=down["max_1000_g"],
+        down_max_1000_low_g=interval[0],
+        down_max_1000_high_g=interval[1],
+        up_significant_g=up["significant_g"],
+        up_max_g=up["max_g"],
+        beyond_1g_count=leg["beyond_1g"]["count"],
+        beyond_1g_per_minute=leg["beyond_1g"]["per_minute"],
+        lift_offs=leg["seat_impact"]["lift_offs"],
+        max_impact_velocity_mps=leg["seat_impact"]["max_impact_velocity_mps"],
         predicted_down_significant_g=None if prediction is None else prediction["down"]["significant_g"],
         predicted_down_max_1000_g=None if prediction is None else prediction["down"]["max_1000_g"],
-        ratio_max_1000=ratio.get("max_1000"), ratio_max_1000_low=ratio_interval[0], ratio_max_1000_high=ratio_interval[1],
+        ratio_max_1000=ratio.get("max_1000"),
+        ratio_max_1000_low=ratio_interval[0],
+        ratio_max_1000_high=ratio_interval[1],
         prediction_flags=json.dumps([] if prediction is None else prediction["flags"]),
     )
 
 
-def create_recording(db: Session, principal: Principal, vessel: Vessel, data: bytes, filename: str,
-                     fields: UploadFields) -> Recording:
+def create_recording(
+    db: Session, principal: Principal, vessel: Vessel, data: bytes, filename: str, fields: UploadFields
+) -> Recording:
     """Runs in a worker thread (the route is synchronous), the analysis in a worker process
     (worker.py): a 50 MB file takes seconds, and other requests are served meanwhile."""
     require_editor_of(principal, vessel)
@@ -238,12 +301,24 @@ def create_recording(db: Session, principal: Principal, vessel: Vessel, data: by
     results = analysed.results
     described = results["recording"]
     recording = Recording(
-        vessel_id=vessel.id, revision_number=revision_number, filename=(filename or "recording")[:255],
-        size_bytes=len(data), sha256=analysed.sha256, format=described["format"],
-        sample_rate_hz=described["sample_rate_hz"], duration_s=described["duration_s"], seat_row=fields.seat_row,
-        ss=ss, speed_kn=fields.speed_kn, hs_m=fields.hs_m, t1_s=fields.t1_s, heading_deg=fields.heading_deg,
-        encounters=results["encounters"], beyond_1g_count=results["beyond_1g_total"],
-        analysis_version=results["analysis_version"], results_json=json.dumps(results, ensure_ascii=False),
+        vessel_id=vessel.id,
+        revision_number=revision_number,
+        filename=(filename or "recording")[:255],
+        size_bytes=len(data),
+        sha256=analysed.sha256,
+        format=described["format"],
+        sample_rate_hz=described["sample_rate_hz"],
+        duration_s=described["duration_s"],
+        seat_row=fields.seat_row,
+        ss=ss,
+        speed_kn=fields.speed_kn,
+        hs_m=fields.hs_m,
+        t1_s=fields.t1_s,
+        heading_deg=fields.heading_deg,
+        encounters=results["encounters"],
+        beyond_1g_count=results["beyond_1g_total"],
+        analysis_version=results["analysis_version"],
+        results_json=json.dumps(results, ensure_ascii=False),
         created_by=principal.actor,
     )
     db.add(recording)
@@ -251,12 +326,32 @@ def create_recording(db: Session, principal: Principal, vessel: Vessel, data: by
     db.add(RecordingFile(recording_id=recording.id, compression="gzip", data=analysed.compressed))
     for leg in results["legs"]:
         db.add(_leg_row(recording.id, leg))
-    audit.record(db, principal, "recording.create", "recording", recording.id, organisation_id=vessel.organisation_id,
-                 after={"filename": recording.filename, "sha256": recording.sha256, "ss": ss, "seat_row": fields.seat_row,
-                        "speed_kn": fields.speed_kn, "hs_m": fields.hs_m, "t1_s": fields.t1_s,
-                        "heading_deg": fields.heading_deg, "legs": len(results["legs"])})
-    events.recording_added(db, organisation_id=vessel.organisation_id, vessel_id=vessel.id, recording_id=recording.id,
-                           sha256=recording.sha256)
+    audit.record(
+        db,
+        principal,
+        "recording.create",
+        "recording",
+        recording.id,
+        organisation_id=vessel.organisation_id,
+        after={
+            "filename": recording.filename,
+            "sha256": recording.sha256,
+            "ss": ss,
+            "seat_row": fields.seat_row,
+            "speed_kn": fields.speed_kn,
+            "hs_m": fields.hs_m,
+            "t1_s": fields.t1_s,
+            "heading_deg": fields.heading_deg,
+            "legs": len(results["legs"]),
+        },
+    )
+    events.recording_added(
+        db,
+        organisation_id=vessel.organisation_id,
+        vessel_id=vessel.id,
+        recording_id=recording.id,
+        sha256=recording.sha256,
+    )
     db.commit()
     return recording
 
@@ -275,9 +370,12 @@ def raw_file(db: Session, recording: Recording) -> bytes:
 def delete_recording(db: Session, principal: Principal, vessel: Vessel, recording_id: uuid.UUID) -> None:
     require_editor_of(principal, vessel)
     recording = recording_of(db, principal, vessel, recording_id)
-    in_review = db.execute(select(func.count()).select_from(SubmissionRecording).join(
-        Submission, Submission.id == SubmissionRecording.submission_id).where(
-        SubmissionRecording.recording_id == recording.id, Submission.status != "withdrawn")).scalar_one()
+    in_review = db.execute(
+        select(func.count())
+        .select_from(SubmissionRecording)
+        .join(Submission, Submission.id == SubmissionRecording.submission_id)
+        .where(SubmissionRecording.recording_id == recording.id, Submission.status != "withdrawn")
+    ).scalar_one()
     if in_review:
         raise conflict("The recording is evidence in a submission (pending or decided) and is kept with it.")
     before = {"filename": recording.filename, "sha256": recording.sha256, "ss": recording.ss}
@@ -285,8 +383,15 @@ def delete_recording(db: Session, principal: Principal, vessel: Vessel, recordin
     db.execute(delete(RecordingLeg).where(RecordingLeg.recording_id == recording.id))
     db.execute(delete(RecordingFile).where(RecordingFile.recording_id == recording.id))
     db.delete(recording)
-    audit.record(db, principal, "recording.delete", "recording", recording_id, organisation_id=vessel.organisation_id,
-                 before=before)
+    audit.record(
+        db,
+        principal,
+        "recording.delete",
+        "recording",
+        recording_id,
+        organisation_id=vessel.organisation_id,
+        before=before,
+    )
     db.commit()
 
 
@@ -297,10 +402,18 @@ def _submission_under_review(db: Session, principal: Principal, submission_id: u
     """The one rule for changing a submission's evidence: an editor of the submitting organisation,
     while the submission is under review (once decided, the evidence stays as it was decided on)."""
     submission = submission_for_principal(db, principal, submission_id)
-    if principal.is_inspector or not principal.can_edit_vessels or submission.organisation_id != principal.organisation_id:
-        raise forbidden("Only an editor of the operating organisation attaches or detaches recordings of its submission.")
+    if (
+        principal.is_inspector
+        or not principal.can_edit_vessels
+        or submission.organisation_id != principal.organisation_id
+    ):
+        raise forbidden(
+            "Only an editor of the operating organisation attaches or detaches recordings of its submission."
+        )
     if submission.status != "submitted":
-        raise conflict(f"The submission is {submission.status}; recordings are attached and detached while it is under review.")
+        raise conflict(
+            f"The submission is {submission.status}; recordings are attached and detached while it is under review."
+        )
     return submission
 
 
@@ -311,8 +424,15 @@ def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recordin
         raise invalid("recording_id", "no such recording of this submission's vessel", "a recording of the vessel")
     if db.get(SubmissionRecording, (submission.id, recording.id)) is None:
         db.add(SubmissionRecording(submission_id=submission.id, recording_id=recording.id, attached_by=principal.actor))
-        audit.record(db, principal, "recording.attach", "submission", submission.id,
-                     organisation_id=submission.organisation_id, after={"recording_id": str(recording.id)})
+        audit.record(
+            db,
+            principal,
+            "recording.attach",
+            "submission",
+            submission.id,
+            organisation_id=submission.organisation_id,
+            after={"recording_id": str(recording.id)},
+        )
         db.commit()
     return submission
 
@@ -320,30 +440,48 @@ def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recordin
 def detach(db: Session, principal: Principal, submission_id: uuid.UUID, recording_id: uuid.UUID) -> Submission:
     submission = _submission_under_review(db, principal, submission_id)
     # One statement: of two detaching at once, the second finds nothing to delete (404, one audit entry).
-    removed = db.execute(delete(SubmissionRecording).where(SubmissionRecording.submission_id == submission.id,
-                                                           SubmissionRecording.recording_id == recording_id))
-    if removed.rowcount == 0:
+    removed = db.execute(
+        delete(SubmissionRecording).where(
+            SubmissionRecording.submission_id == submission.id, SubmissionRecording.recording_id == recording_id
+        )
+    )
+    if removed.rowcount == 0:  # type: ignore[attr-defined]  # a DELETE's result is a CursorResult
         db.rollback()
         raise not_found("recording attached to this submission")
-    audit.record(db, principal, "recording.detach", "submission", submission.id,
-                 organisation_id=submission.organisation_id, before={"recording_id": str(recording_id)})
+    audit.record(
+        db,
+        principal,
+        "recording.detach",
+        "submission",
+        submission.id,
+        organisation_id=submission.organisation_id,
+        before={"recording_id": str(recording_id)},
+    )
     db.commit()
     return submission
 
 
 def submission_recordings(db: Session, principal: Principal, submission_id: uuid.UUID) -> list[Recording]:
     submission = submission_for_principal(db, principal, submission_id)
-    return list(db.scalars(select(Recording).join(SubmissionRecording, SubmissionRecording.recording_id == Recording.id)
-                           .where(SubmissionRecording.submission_id == submission.id)
-                           .order_by(SubmissionRecording.attached_at, Recording.id)))
+    return list(
+        db.scalars(
+            select(Recording)
+            .join(SubmissionRecording, SubmissionRecording.recording_id == Recording.id)
+            .where(SubmissionRecording.submission_id == submission.id)
+            .order_by(SubmissionRecording.attached_at, Recording.id)
+        )
+    )
 
 
 def evidence_summary(db: Session, principal: Principal, vessel: Vessel) -> dict[str, Any]:
     """Every visible leg of every recording, grouped by station: how the measurements stand against
     the method for this vessel."""
-    rows = db.execute(select(Recording, RecordingLeg).join(RecordingLeg, RecordingLeg.recording_id == Recording.id)
-                      .where(Recording.vessel_id == vessel.id, _visible(principal))
-                      .order_by(Recording.ss.desc(), Recording.created_at, RecordingLeg.leg_index)).all()
+    rows = db.execute(
+        select(Recording, RecordingLeg)
+        .join(RecordingLeg, RecordingLeg.recording_id == Recording.id)
+        .where(Recording.vessel_id == vessel.id, _visible(principal))
+        .order_by(Recording.ss.desc(), Recording.created_at, RecordingLeg.leg_index)
+    ).all()
     stations: dict[float, dict[str, Any]] = {}
     recordings: set[uuid.UUID] = set()
     for recording, leg in rows:
@@ -351,18 +489,28 @@ def evidence_summary(db: Session, principal: Principal, vessel: Vessel) -> dict[
         group = stations.setdefault(recording.ss, {"ss": recording.ss, "seat_rows": [], "legs": []})
         if recording.seat_row and recording.seat_row not in group["seat_rows"]:
             group["seat_rows"].append(recording.seat_row)
-        group["legs"].append({"recording_id": recording.id, "filename": recording.filename, "hs_m": recording.hs_m,
-                              **leg_view(leg)})
+        group["legs"].append(
+            {"recording_id": recording.id, "filename": recording.filename, "hs_m": recording.hs_m, **leg_view(leg)}
+        )
     out = []
     for group in stations.values():
         legs = group["legs"]
         ratios = [leg["measured_over_predicted"]["max_1000"] for leg in legs if leg["measured_over_predicted"]]
         minutes = sum(leg["end_s"] - leg["start_s"] for leg in legs) / 60.0
         beyond = sum(leg["beyond_1g"]["count"] for leg in legs)
-        out.append({**group, "encounters": sum(leg["encounters"] for leg in legs), "beyond_1g_count": beyond,
-                    "beyond_1g_per_minute": round(beyond / minutes, 4) if minutes > 0 else None,
-                    "ratio_max_1000_max": max(ratios) if ratios else None,
-                    "ratio_max_1000_mean": round(sum(ratios) / len(ratios), 4) if ratios else None,
-                    "legs_above_prediction": sum(1 for leg in legs if leg["measured_over_predicted"]
-                                                 and leg["measured_over_predicted"]["max_1000_interval"][0] > 1.0)})
+        out.append(
+            {
+                **group,
+                "encounters": sum(leg["encounters"] for leg in legs),
+                "beyond_1g_count": beyond,
+                "beyond_1g_per_minute": round(beyond / minutes, 4) if minutes > 0 else None,
+                "ratio_max_1000_max": max(ratios) if ratios else None,
+                "ratio_max_1000_mean": round(sum(ratios) / len(ratios), 4) if ratios else None,
+                "legs_above_prediction": sum(
+                    1
+                    for leg in legs
+                    if leg["measured_over_predicted"] and leg["measured_over_predicted"]["max_1000_interval"][0] > 1.0
+                ),
+            }
+        )
     return {"vessel_id": vessel.id, "recordings": len(recordings), "legs": len(rows), "stations": out}

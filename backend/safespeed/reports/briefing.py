@@ -53,8 +53,14 @@ CLOSED_ROWS_TEXT_MM = 34.0
 MODEL_NOTE = "Constant speed straight into head seas with no avoiding action (the severest case)."
 
 
-def briefing_answer(result: Mapping[str, Any], *, service_speed_kn: float, min_speed_kn: float,
-                    vessel: Mapping[str, Any] | None = None, route: Mapping[str, Any] | None = None) -> dict[str, Any]:
+def briefing_answer(
+    result: Mapping[str, Any],
+    *,
+    service_speed_kn: float,
+    min_speed_kn: float,
+    vessel: Mapping[str, Any] | None = None,
+    route: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
     """The briefing's answer as the API (GET /vessels/{id}/briefing) and `safespeed briefing --json`
     give it: the engine's briefing (Briefing.as_dict()) with the vessel, speeds, route, warnings, the
     model's assumption and the ja/en messages."""
@@ -83,25 +89,33 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         b = BRIEFING_TEXT[lang]
         if briefing["verdict"] == "suspend":
             verdict = b[f"verdict_suspend_{briefing['suspend_reason']}"].format(
-                h=_num(sea["hs_m"], 2), top=_height(min(c["bands_m"][-1] for c in charts)),
-                m=_num(briefing["min_speed_kn"]))
+                h=_num(sea["hs_m"], 2),
+                top=_height(min(c["bands_m"][-1] for c in charts)),
+                m=_num(briefing["min_speed_kn"]),
+            )
         elif briefing["verdict"] == "close_rows":
             verdict = b["verdict_close_rows"].format(
                 v=_num(briefing["crossing_speed_kn"]),
-                rows=f"{closed[0]}{' 〜 ' if lang == 'ja' else '–'}{closed[-1]}" if run
-                else ("、" if lang == "ja" else ", ").join(closed))
+                rows=f"{closed[0]}{' 〜 ' if lang == 'ja' else '–'}{closed[-1]}"
+                if run
+                else ("、" if lang == "ja" else ", ").join(closed),
+            )
         else:
             verdict = b["verdict_sail"].format(v=_num(briefing["crossing_speed_kn"]))
         first = charts[0]
-        bound = [b[f"ceiling_{first['source']}"].format(
-            n=first["approval_number"], r=first["revision"], d=(first["digest"] or "")[:16])]
+        bound = [
+            b[f"ceiling_{first['source']}"].format(
+                n=first["approval_number"], r=first["revision"], d=(first["digest"] or "")[:16]
+            )
+        ]
         bound += [b["ceiling_also"].format(n=c["approval_number"], r=c["revision"]) for c in charts[1:]]
         out[lang] = {"verdict": verdict, "bounding_chart": bound}
     return out
 
 
-def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime | str,
-                        time_zone: str = DEFAULT_TIME_ZONE) -> dict[str, Any]:
+def sheet_from_briefing(
+    briefing: Mapping[str, Any], *, issued_at: dt.datetime | str, time_zone: str = DEFAULT_TIME_ZONE
+) -> dict[str, Any]:
     """The renderer's input. briefing: the briefing API's JSON (vessel, sea, crossing speed, route, rows,
     options, flags, service and minimum speed). issued_at: the forecast's issue time, printed as the
     sheet's time, so the same forecast prints the same sheet."""
@@ -116,30 +130,44 @@ def sheet_from_briefing(briefing: Mapping[str, Any], *, issued_at: dt.datetime |
         },
         "service_speed_kn": float(briefing["service_speed_kn"]),
         "min_speed_kn": float(briefing["min_speed_kn"]),
-        "sea": {"hs_m": float(briefing["sea"]["hs_m"]), "t1_s": float(briefing["sea"]["t1_s"]),
-                "tied": bool(briefing["sea"]["tied"])},
+        "sea": {
+            "hs_m": float(briefing["sea"]["hs_m"]),
+            "t1_s": float(briefing["sea"]["t1_s"]),
+            "tied": bool(briefing["sea"]["tied"]),
+        },
         "crossing_speed_kn": float(briefing["crossing_speed_kn"]),
         "route": None if route is None else {"name": str(route["name"]), "length_km": float(route["length_km"])},
         "rows": [
-            {"label": str(r["label"]), "ss": float(r["ss"]),
-             "max_speed_kn": None if r["max_speed_kn"] is None else float(r["max_speed_kn"]),
-             "status": str(r["status"]), "close_at_crossing": bool(r["close_at_crossing"]),
-             "flags": [str(f) for f in r["flags"]]}
+            {
+                "label": str(r["label"]),
+                "ss": float(r["ss"]),
+                "max_speed_kn": None if r["max_speed_kn"] is None else float(r["max_speed_kn"]),
+                "status": str(r["status"]),
+                "close_at_crossing": bool(r["close_at_crossing"]),
+                "flags": [str(f) for f in r["flags"]],
+            }
             for r in briefing["rows"]
         ],
         "options": [
-            {"closed_rows": [str(c) for c in o["closed_rows"]], "speed_kn": float(o["speed_kn"]),
-             "passage_min": None if o["passage_min"] is None else float(o["passage_min"]),
-             "delay_min": None if o["delay_min"] is None else float(o["delay_min"])}
+            {
+                "closed_rows": [str(c) for c in o["closed_rows"]],
+                "speed_kn": float(o["speed_kn"]),
+                "passage_min": None if o["passage_min"] is None else float(o["passage_min"]),
+                "delay_min": None if o["delay_min"] is None else float(o["delay_min"]),
+            }
             for o in briefing["options"]
         ],
         "flags": [str(f) for f in briefing["flags"]],
         "verdict": str(briefing["verdict"]),
         "suspend_reason": None if briefing["suspend_reason"] is None else str(briefing["suspend_reason"]),
         "bounding_charts": [
-            {"source": str(c["source"]), "approval_number": None if c["approval_number"] is None else str(c["approval_number"]),
-             "revision": None if c["revision"] is None else int(c["revision"]),
-             "digest": None if c["digest"] is None else str(c["digest"]), "bands_m": [float(h) for h in c["bands_m"]]}
+            {
+                "source": str(c["source"]),
+                "approval_number": None if c["approval_number"] is None else str(c["approval_number"]),
+                "revision": None if c["revision"] is None else int(c["revision"]),
+                "digest": None if c["digest"] is None else str(c["digest"]),
+                "bands_m": [float(h) for h in c["bands_m"]],
+            }
             for c in briefing["bounding_charts"]
         ],
         "issued_at": _iso_datetime(issued_at),
@@ -189,18 +217,21 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     rows = []
     for number, row in enumerate(sheet["rows"], start=1):
         label = _row_label(row["label"], number, t)
-        rows.append({
-            "number": number,
-            "label": label,
-            "fit": fit_label(label, ROW_LABEL_TEXT_MM, box_mm, size["text_pt"]),
-            "ss": _num(row["ss"], 1),
-            "status": row["status"],
-            "speed": t["cell_service"] if row["status"] == "service" else (
-                b["status_suspend"] if row["status"] == "suspend" else _num(row["max_speed_kn"], 1)),
-            "below_min": b["speed_below_min"].format(m=minimum) if row["status"] == "below_min" else None,
-            "close": row["close_at_crossing"],
-            "marks": notes.marks(set(row["flags"]) - common),
-        })
+        rows.append(
+            {
+                "number": number,
+                "label": label,
+                "fit": fit_label(label, ROW_LABEL_TEXT_MM, box_mm, size["text_pt"]),
+                "ss": _num(row["ss"], 1),
+                "status": row["status"],
+                "speed": t["cell_service"]
+                if row["status"] == "service"
+                else (b["status_suspend"] if row["status"] == "suspend" else _num(row["max_speed_kn"], 1)),
+                "below_min": b["speed_below_min"].format(m=minimum) if row["status"] == "below_min" else None,
+                "close": row["close_at_crossing"],
+                "marks": notes.marks(set(row["flags"]) - common),
+            }
+        )
 
     labels = {r["label"]: _row_label(r["label"], n, t) for n, r in enumerate(sheet["rows"], start=1)}
     numbers: dict[str, int] = {}
@@ -208,8 +239,9 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         numbers.setdefault(r["label"], n)
 
     def closed(rows_closed: list[str]) -> dict[str, Any]:
-        fit = fit_label(_closed_text([labels.get(c, c) for c in rows_closed], b), CLOSED_ROWS_TEXT_MM, box_mm,
-                        size["text_pt"])
+        fit = fit_label(
+            _closed_text([labels.get(c, c) for c in rows_closed], b), CLOSED_ROWS_TEXT_MM, box_mm, size["text_pt"]
+        )
         if fit["text"].endswith("…") and all(c in numbers for c in rows_closed):
             # Long labels: name the rows by number, as the rows table beside it numbers them.
             by_number = [t["row_label"].format(n=numbers[c]) for c in rows_closed]
@@ -243,16 +275,26 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "forecast": [
             {"label": b["issued"], "value": issued_text},
             {"label": b["hs"], "value": f"{_num(sea['hs_m'], 2)} m"},
-            {"label": b["t1"], "value": b["t1_tied" if sea["tied"] else "t1_given"].format(
-                t=t1, k=_num(TIED_SEA_T1_PER_SQRT_H))},
+            {
+                "label": b["t1"],
+                "value": b["t1_tied" if sea["tied"] else "t1_given"].format(t=t1, k=_num(TIED_SEA_T1_PER_SQRT_H)),
+            },
             {"label": b["crossing"], "value": crossing},
-            {"label": b["route"], "value": b["no_route"] if route is None else b["route_value"].format(
-                name=route["name"], km=_num(route["length_km"]))},
+            {
+                "label": b["route"],
+                "value": b["no_route"]
+                if route is None
+                else b["route_value"].format(name=route["name"], km=_num(route["length_km"])),
+            },
             {"label": t["service_speed"], "value": t["speed_kn"].format(v=_num(sheet["service_speed_kn"]))},
             {"label": t["min_speed"], "value": t["speed_kn"].format(v=minimum)},
-            {"label": b["ceiling"], "value": b[f"ceiling_short_{ceiling['source']}"].format(
-                n=ceiling["approval_number"], r=ceiling["revision"]) + "".join(
-                b["ceiling_short_also"].format(n=c["approval_number"]) for c in sheet["bounding_charts"][1:])},
+            {
+                "label": b["ceiling"],
+                "value": b[f"ceiling_short_{ceiling['source']}"].format(
+                    n=ceiling["approval_number"], r=ceiling["revision"]
+                )
+                + "".join(b["ceiling_short_also"].format(n=c["approval_number"]) for c in sheet["bounding_charts"][1:]),
+            },
         ],
         "chart_digest": ceiling["digest"],
         "issued": issued_text,

@@ -23,7 +23,9 @@ def _generated_at() -> dt.datetime:
     try:
         return dt.datetime.fromtimestamp(int(epoch), dt.timezone.utc)
     except ValueError:
-        raise SystemExit(f"safespeed: error: SOURCE_DATE_EPOCH={epoch!r} is invalid; allowed: integer seconds") from None
+        raise SystemExit(
+            f"safespeed: error: SOURCE_DATE_EPOCH={epoch!r} is invalid; allowed: integer seconds"
+        ) from None
 
 
 def _pdf(args: argparse.Namespace) -> int:

@@ -42,9 +42,7 @@ def _n(value: float) -> str:
     return f"{value:.2f}".rstrip("0").rstrip(".")
 
 
-def hull_plan_svg(
-    lpp_m: float, beam_m: float, seat_ss: Sequence[float], *, bow_label: str, scale_label: str
-) -> Markup:
+def hull_plan_svg(lpp_m: float, beam_m: float, seat_ss: Sequence[float], *, bow_label: str, scale_label: str) -> Markup:
     """scale_label is a format string with {v} for the scale bar's length in metres."""
     px_per_m = min((WIDTH_PX - 2 * MARGIN_X_PX) / lpp_m, MAX_HULL_HEIGHT_PX / beam_m)
     length_px, breadth_px = lpp_m * px_per_m, beam_m * px_per_m
@@ -69,7 +67,9 @@ def hull_plan_svg(
     for number, ss in enumerate(seat_ss, start=1):
         x = x_at(ss)
         half = _half_breadth(ss / 10.0) * breadth_px / 2 * 0.86
-        parts.append(f'<line class="seat" x1="{_n(x)}" y1="{_n(centre_y - half)}" x2="{_n(x)}" y2="{_n(centre_y + half)}"/>')
+        parts.append(
+            f'<line class="seat" x1="{_n(x)}" y1="{_n(centre_y - half)}" x2="{_n(x)}" y2="{_n(centre_y + half)}"/>'
+        )
         label_y = TOP_PX - 5 if number % 2 else centre_y + breadth_px / 2 + 9
         parts.append(f'<text class="seat-label" x="{_n(x)}" y="{_n(label_y)}">{number}</text>')
 
@@ -85,7 +85,9 @@ def hull_plan_svg(
     bar_m = max((m for m in SCALE_BAR_STEPS_M if m <= lpp_m / 3), default=SCALE_BAR_STEPS_M[0])
     bar_y = scale_y + 34
     bar_x = x_at(0)
-    parts.append(f'<rect class="scale-bar" x="{_n(bar_x)}" y="{_n(bar_y - 2)}" width="{_n(bar_m * px_per_m)}" height="3"/>')
+    parts.append(
+        f'<rect class="scale-bar" x="{_n(bar_x)}" y="{_n(bar_y - 2)}" width="{_n(bar_m * px_per_m)}" height="3"/>'
+    )
     parts.append(
         f'<text class="scale-label" x="{_n(bar_x + bar_m * px_per_m + 4)}" y="{_n(bar_y + 2)}">'
         f"{escape(scale_label.format(v=f'{bar_m:g}'))}</text>"

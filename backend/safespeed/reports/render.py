@@ -336,8 +336,11 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     hull_codes = {c for c in chart["flags"] if c in HULL_FLAG_FIELDS}
     # Notes for the numbers this sheet prints (cells, the wave table, the particulars): the seat-impact
     # estimate is not on the sheet, so its own flags (impact_model_range) would be a note without a mark.
-    printed = hull_codes | {f for row in chart["rows"] for cell in row["cells"] for f in cell["flags"]} | {
-        f for row in chart["limit_wave"]["flags"] for cell in row for f in cell}
+    printed = (
+        hull_codes
+        | {f for row in chart["rows"] for cell in row["cells"] for f in cell["flags"]}
+        | {f for row in chart["limit_wave"]["flags"] for cell in row for f in cell}
+    )
     notes = _Notes([c for c in chart["flags"] if c in printed], lang)
 
     def cell_marks(codes: Iterable[str]) -> str:
@@ -355,12 +358,14 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
                 text = _num(cell["speed_kn"], 1)
             cells.append({"status": cell["status"], "text": text, "marks": cell_marks(cell["flags"])})
         label = row["label"]
-        rows.append({
-            "number": number,
-            "label": label if label and label != str(number) else t["row_label"].format(n=number),
-            "ss": _num(row["ss"], 1),
-            "cells": cells,
-        })
+        rows.append(
+            {
+                "number": number,
+                "label": label if label and label != str(number) else t["row_label"].format(n=number),
+                "ss": _num(row["ss"], 1),
+                "cells": cells,
+            }
+        )
 
     rows_size = _rows_size(len(rows), len(chart["bands_m"]), shrink)
     label_col_mm = _label_column(rows, rows_size, len(chart["bands_m"]))
@@ -401,8 +406,11 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "lang": lang,
         "rows_size": rows_size,
         "label_col_mm": label_col_mm,
-        "side_size": {"figure_pct": round(100 * shrink), "wave_pt": round(11 * shrink, 1),
-                      "wave_padding_mm": round(0.8 * shrink, 2)},
+        "side_size": {
+            "figure_pct": round(100 * shrink),
+            "wave_pt": round(11 * shrink, 1),
+            "wave_padding_mm": round(0.8 * shrink, 2),
+        },
         "colours": STATUS_COLOURS,
         "vessel": sheet["vessel"],
         "name_pt": vessel_name_pt(sheet["vessel"]["name"]),
@@ -410,7 +418,11 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             {"label": t["lpp"], "value": f"{_num(part['lpp_m'])} m", "marks": hull_marks.get("lpp", "")},
             {"label": t["beam"], "value": f"{_num(part['beam_m'])} m", "marks": ""},
             {"label": t["lpp_over_b"], "value": _num(part["lpp_over_b"], 2), "marks": hull_marks.get("lpp_over_b", "")},
-            {"label": t["deadrise"], "value": f"{_num(part['deadrise_deg'])}°", "marks": hull_marks.get("deadrise", "")},
+            {
+                "label": t["deadrise"],
+                "value": f"{_num(part['deadrise_deg'])}°",
+                "marks": hull_marks.get("deadrise", ""),
+            },
             {"label": t["service_speed"], "value": t["speed_kn"].format(v=_num(part["service_speed_kn"])), "marks": ""},
             {"label": t["min_speed"], "value": t["speed_kn"].format(v=_num(part["min_speed_kn"])), "marks": ""},
         ],
@@ -440,14 +452,24 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "wave_rows": wave_rows,
         "wave_has_gaps": any(h is None for values in wave["limit_hs_m"] for h in values),
         "figure": hull_plan_svg(
-            part["lpp_m"], part["beam_m"], [r["ss"] for r in chart["rows"]],
-            bow_label=t["figure_bow"], scale_label=t["figure_scale"],
+            part["lpp_m"],
+            part["beam_m"],
+            [r["ss"] for r in chart["rows"]],
+            bow_label=t["figure_bow"],
+            scale_label=t["figure_scale"],
         ),
         "advice": [t["advice_why"], t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],
-        "disclaimer": [t["disclaimer_method"], t["disclaimer_severest"], t["disclaimer_alone"], t["disclaimer_sources"]],
+        "disclaimer": [
+            t["disclaimer_method"],
+            t["disclaimer_severest"],
+            t["disclaimer_alone"],
+            t["disclaimer_sources"],
+        ],
         "notes": notes.items,
         "approval": approval,
-        "approval_invalid": None if approval is None or approval["status"] == "valid" else t[f"status_{approval['status']}"],
+        "approval_invalid": None
+        if approval is None or approval["status"] == "valid"
+        else t[f"status_{approval['status']}"],
         "watermark": "DRAFT" if approval is None else WATERMARKS.get(approval["status"]),
         "qr": None if approval is None else qr_data_uri(approval["verify_url"]),
         "generated": local_time(sheet["generated_at"], sheet.get("time_zone", DEFAULT_TIME_ZONE)),

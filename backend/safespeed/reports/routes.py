@@ -7,11 +7,11 @@ from __future__ import annotations
 import asyncio
 import datetime as dt
 import json
+import multiprocessing
+import os
 import threading
 import uuid
 from collections.abc import Callable
-import multiprocessing
-import os
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Annotated, Any, Literal, TypeVar
@@ -61,11 +61,21 @@ def verify_url(settings: Settings, approval_number: str) -> str:
 
 def _check_fits(chart: dict[str, Any], rows_field: str, bands_field: str) -> None:
     if len(chart["rows"]) > MAX_SEAT_ROWS:
-        raise invalid(rows_field, "too many seat rows for the one-page sheet", f"at most {MAX_SEAT_ROWS} seat rows",
-                      "too_long", {"max_length": MAX_SEAT_ROWS})
+        raise invalid(
+            rows_field,
+            "too many seat rows for the one-page sheet",
+            f"at most {MAX_SEAT_ROWS} seat rows",
+            "too_long",
+            {"max_length": MAX_SEAT_ROWS},
+        )
     if len(chart["bands_m"]) > MAX_BANDS:
-        raise invalid(bands_field, "too many wave bands for the one-page sheet", f"at most {MAX_BANDS} bands",
-                      "too_long", {"max_length": MAX_BANDS})
+        raise invalid(
+            bands_field,
+            "too many wave bands for the one-page sheet",
+            f"at most {MAX_BANDS} bands",
+            "too_long",
+            {"max_length": MAX_BANDS},
+        )
 
 
 # What the API adds to the engine's chart dict; the sheet prints the engine's dict.
@@ -94,8 +104,11 @@ def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
         revision=view.inputs.number,
         digest=view.digest,
         # the operator's zone: the sheet is theirs, printed and read on their bridge
-        time_zone=db.scalar(select(Organisation.time_zone).join(Vessel, Vessel.organisation_id == Organisation.id)
-                            .where(Vessel.id == view.inputs.vessel_id)),
+        time_zone=db.scalar(
+            select(Organisation.time_zone)
+            .join(Vessel, Vessel.organisation_id == Organisation.id)
+            .where(Vessel.id == view.inputs.vessel_id)
+        ),
     )
 
 
@@ -136,7 +149,9 @@ def _render_process() -> ProcessPoolExecutor:
     with _render_pool_lock:
         if _render_pool is None:
             # spawn: a fork of a process running threads (the event loop's, the pools') may inherit held locks.
-            _render_pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"), initializer=_lower_priority)
+            _render_pool = ProcessPoolExecutor(
+                1, mp_context=multiprocessing.get_context("spawn"), initializer=_lower_priority
+            )
         return _render_pool
 
 
@@ -177,8 +192,9 @@ async def rendered(render: Callable[[dict[str, Any], str], bytes | str], sheet: 
     return await asyncio.wrap_future(_submit(render, sheet, lang))
 
 
-async def _render_once(key: tuple, render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any],
-                       lang: str) -> bytes:
+async def _render_once(
+    key: tuple, render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str
+) -> bytes:
     """The sheet rendered and kept under key; requests for a sheet already being rendered wait for
     that render instead of queueing another (a burst of one sheet costs one render)."""
     with _rendering_lock:
@@ -205,8 +221,15 @@ async def _read_sheet(db, principal, settings: Settings, vessel_id: uuid.UUID, r
     return await anyio.to_thread.run_sync(read)
 
 
-async def sheet_response(etag: str, if_none_match: str | None, render: Callable[[dict[str, Any], str], bytes | str],
-                         sheet: dict[str, Any], lang: str, media_type: str, headers: dict[str, str]) -> Response:
+async def sheet_response(
+    etag: str,
+    if_none_match: str | None,
+    render: Callable[[dict[str, Any], str], bytes | str],
+    sheet: dict[str, Any],
+    lang: str,
+    media_type: str,
+    headers: dict[str, str],
+) -> Response:
     """304 if the client has this ETag; else the sheet's bytes, from the cache or rendered in the render process."""
     head = {"ETag": etag, "Cache-Control": CACHE_CONTROL}
     if not_modified(etag, if_none_match):
@@ -228,8 +251,11 @@ def etagged_json(document: Any, if_none_match: str | None) -> Response:
     return Response(body, media_type="application/json", headers=head)
 
 
-@router.get("/vessels/{vessel_id}/chart.pdf", response_class=Response,
-            responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "the one-page bridge chart"}})
+@router.get(
+    "/vessels/{vessel_id}/chart.pdf",
+    response_class=Response,
+    responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "the one-page bridge chart"}},
+)
 async def vessel_chart_pdf(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
@@ -243,12 +269,22 @@ async def vessel_chart_pdf(
     revision is approved, then with the approval number, date, organisation and verification QR.
     ETag and If-None-Match (304); rendered once per ETag and worker."""
     sheet = await _read_sheet(db, principal, settings, vessel_id, revision)
-    return await sheet_response(_etag(sheet, lang, "pdf"), if_none_match, render_chart_pdf, sheet, lang, PDF_MEDIA_TYPE,
-                                {"Content-Disposition": f'inline; filename="{_filename(sheet, lang, vessel_id)}"'})
+    return await sheet_response(
+        _etag(sheet, lang, "pdf"),
+        if_none_match,
+        render_chart_pdf,
+        sheet,
+        lang,
+        PDF_MEDIA_TYPE,
+        {"Content-Disposition": f'inline; filename="{_filename(sheet, lang, vessel_id)}"'},
+    )
 
 
-@router.get("/vessels/{vessel_id}/chart.html", response_class=Response,
-            responses={200: {"content": {"text/html": {}}, "description": "the sheet as a web page"}})
+@router.get(
+    "/vessels/{vessel_id}/chart.html",
+    response_class=Response,
+    responses={200: {"content": {"text/html": {}}, "description": "the sheet as a web page"}},
+)
 async def vessel_chart_html(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
@@ -260,13 +296,23 @@ async def vessel_chart_html(
 ) -> Response:
     """The same sheet as an HTML page (the PDF's template), for the browser."""
     sheet = await _read_sheet(db, principal, settings, vessel_id, revision)
-    return await sheet_response(_etag(sheet, lang, "html"), if_none_match, render_chart_html, sheet, lang,
-                                "text/html; charset=utf-8",
-                                {"Content-Security-Policy": HTML_VIEW_CSP, "X-Frame-Options": "SAMEORIGIN"})
+    return await sheet_response(
+        _etag(sheet, lang, "html"),
+        if_none_match,
+        render_chart_html,
+        sheet,
+        lang,
+        "text/html; charset=utf-8",
+        {"Content-Security-Policy": HTML_VIEW_CSP, "X-Frame-Options": "SAMEORIGIN"},
+    )
 
 
-@router.post("/estimate/chart.pdf", response_class=Response, tags=["estimate"],
-             responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "a draft bridge chart"}})
+@router.post(
+    "/estimate/chart.pdf",
+    response_class=Response,
+    tags=["estimate"],
+    responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "a draft bridge chart"}},
+)
 async def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPrincipal) -> Response:
     """A draft sheet for particulars that are not stored: the body of POST /estimate/chart plus the
     name and registration to print and the language."""
@@ -282,5 +328,8 @@ async def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPr
         generated_at=body.generated_at or dt.datetime.now(dt.timezone.utc),
     )
     content = await rendered(render_chart_pdf, sheet, body.lang)
-    return Response(content, media_type=PDF_MEDIA_TYPE,
-                    headers={"Content-Disposition": f'inline; filename="{_filename(sheet, body.lang)}"'})
+    return Response(
+        content,
+        media_type=PDF_MEDIA_TYPE,
+        headers={"Content-Disposition": f'inline; filename="{_filename(sheet, body.lang)}"'},
+    )

@@ -103,8 +103,12 @@ def compare_cases(validation_dir: Path = BUNDLED_DIR) -> list[CaseComparison]:
             note = note or "not Eq. 4-2-23; does not apply at ss 8"
         out.append(
             CaseComparison(
-                r["case"], r["quantity"], printed, CASE_MISPRINTS.get(key, printed),
-                computed[r["case"]][r["quantity"]] if applies else None, note,
+                r["case"],
+                r["quantity"],
+                printed,
+                CASE_MISPRINTS.get(key, printed),
+                computed[r["case"]][r["quantity"]] if applies else None,
+                note,
             )
         )
     return out
@@ -142,9 +146,11 @@ class ChartCellComparison:
     def exact_edge_within_tolerance(self) -> bool:
         if self.published in ("SERVICE", "LE5"):
             return self.exact_edge == self.published
-        return self.exact_edge_kn is not None and self.exact_edge not in ("SERVICE", "LE5") and abs(
-            self.exact_edge_kn - float(self.published)
-        ) <= EXACT_EDGE_TOLERANCE_KN
+        return (
+            self.exact_edge_kn is not None
+            and self.exact_edge not in ("SERVICE", "LE5")
+            and abs(self.exact_edge_kn - float(self.published)) <= EXACT_EDGE_TOLERANCE_KN
+        )
 
     @property
     def band_worst_lower_by_kn(self) -> float | None:
@@ -178,9 +184,18 @@ def compare_charts(validation_dir: Path = BUNDLED_DIR) -> list[ChartCellComparis
                 cj, cx, ce = (charts[key]["rows"][i]["cells"][j] for key in ("jci2014", "exact", "exact_edge"))
                 out.append(
                     ChartCellComparison(
-                        vessel, row["seat_row"], float(row["ss"]), band, row[f"Hw_{band}"],
-                        _printed(cj), _printed(cx), cj["speed_exact_kn"], cx["speed_exact_kn"],
-                        _printed(ce), ce["speed_exact_kn"], cx["worst_hs_m"],
+                        vessel,
+                        row["seat_row"],
+                        float(row["ss"]),
+                        band,
+                        row[f"Hw_{band}"],
+                        _printed(cj),
+                        _printed(cx),
+                        cj["speed_exact_kn"],
+                        cx["speed_exact_kn"],
+                        _printed(ce),
+                        ce["speed_exact_kn"],
+                        cx["worst_hs_m"],
                     )
                 )
     return out
@@ -282,21 +297,36 @@ class Erratum:
 # Where the printed report disagrees with its own numbers, and what the engine does (docs/method.md, "Errata").
 ERRATA: tuple[Erratum, ...] = (
     Erratum("STEP 4 deadrise formula", "A'_LI as the base", "A'(LB) as the base (all worked numbers use it)"),
-    Erratum("Table 4-2-5 Lpp/B of hulls A and B", "23.4/4.5, 14.95/4.5", "5.65 and 3.3 (the report's numbers use them)"),
+    Erratum(
+        "Table 4-2-5 Lpp/B of hulls A and B", "23.4/4.5, 14.95/4.5", "5.65 and 3.3 (the report's numbers use them)"
+    ),
     Erratum("case 1 inputs", "T1 6.7 s, H 3.0 m", "T1 5.5 s, H = (5.5/3.86)² = 2.030 m, tied sea"),
     Erratum("case 2 inputs", "H 3.0 m", "H = (6.7/3.86)² = 3.0128 m, tied sea"),
     Erratum("case 1 hull LI, B", "16.66872", "16.660419 (as case 3 prints)"),
     Erratum("case 1 significant value", "1.295038", "1.2959038 (a digit dropped)"),
     Erratum("case 3 A'(LB, β)", "6.484208208", "6.484209208 (its own STEP 5 value needs it; found by this engine)"),
-    Erratum("the \"ss ≤ 3.0\" lines of the cases", "−0.8 × the ss ≥ 3 line",
-            "not Eq. 4-2-23 (which gives −1.0 × at ss 8) and not applicable at ss 8: not reproduced"),
-    Erratum("method 2 (Tables 4-2-8/4-2-9)", "quartics in x", "misprinted coefficients; reproduces 166/288 chart cells: not used"),
-    Erratum("§5.5 limit-wave-height tables", "per-ship tables",
-            "made by a program that converted the reference hulls' roots with each reference hull's own Lpp; they "
-            "contradict §5.4 and the report's own limit-speed tables and reverse the effect of deadrise. The engine "
-            "computes limit wave heights with the forward method of §3, so its second table differs from them"),
-    Erratum("exship6 row 6 at 1.0 m", "27.9 kn",
-            "27.82 kn in JCI-2014 mode: the seat's ss is printed to 0.1, and ss 5.55–5.65 gives 28.09–27.55 kn"),
+    Erratum(
+        'the "ss ≤ 3.0" lines of the cases',
+        "−0.8 × the ss ≥ 3 line",
+        "not Eq. 4-2-23 (which gives −1.0 × at ss 8) and not applicable at ss 8: not reproduced",
+    ),
+    Erratum(
+        "method 2 (Tables 4-2-8/4-2-9)",
+        "quartics in x",
+        "misprinted coefficients; reproduces 166/288 chart cells: not used",
+    ),
+    Erratum(
+        "§5.5 limit-wave-height tables",
+        "per-ship tables",
+        "made by a program that converted the reference hulls' roots with each reference hull's own Lpp; they "
+        "contradict §5.4 and the report's own limit-speed tables and reverse the effect of deadrise. The engine "
+        "computes limit wave heights with the forward method of §3, so its second table differs from them",
+    ),
+    Erratum(
+        "exship6 row 6 at 1.0 m",
+        "27.9 kn",
+        "27.82 kn in JCI-2014 mode: the seat's ss is printed to 0.1, and ss 5.55–5.65 gives 28.09–27.55 kn",
+    ),
 )
 
 
@@ -309,29 +339,62 @@ def numbers_markdown() -> str:
     lim = {code: LIMITS[code] for code in LIMITS}
     low, high = domain.DEADRISE_DOMAIN_DEG
     rows = [
-        ("Limit speed, exact mode: scan step", f"{inverse.SPEED_SCAN_STEP_KN:g} kn (at most; the scan divides 0 – service speed evenly)"),
-        ("Limit speed, exact mode: refinement", f"Illinois false position, up to {roots.ILLINOIS_STEPS} steps, then at most "
-         f"{roots.BISECTION_STEPS} bisections; converged when the bracket is within {inverse.SPEED_REL_TOLERANCE:g} of the speed "
-         f"(relative) or the residual within {roots.ROOT_TOLERANCE:g} G"),
+        (
+            "Limit speed, exact mode: scan step",
+            f"{inverse.SPEED_SCAN_STEP_KN:g} kn (at most; the scan divides 0 – service speed evenly)",
+        ),
+        (
+            "Limit speed, exact mode: refinement",
+            f"Illinois false position, up to {roots.ILLINOIS_STEPS} steps, then at most "
+            f"{roots.BISECTION_STEPS} bisections; converged when the bracket is within {inverse.SPEED_REL_TOLERANCE:g} of the speed "
+            f"(relative) or the residual within {roots.ROOT_TOLERANCE:g} G",
+        ),
         ("Limit speed, JCI-2014 mode: grid", f"every {inverse.JCI_GRID_STEP_KN:g} kn, linear interpolation"),
-        ("Band worst case (R1): samples per band", f"{chart.BAND_SAMPLES} evenly spaced up to the edge (more in bands wider "
-         f"than {chart.BAND_SAMPLES * chart.BAND_SAMPLE_SPACING_M:g} m: at most {chart.BAND_SAMPLE_SPACING_M:g} m apart), plus the previous edge; "
-         f"screened on a {inverse.SCREEN_SCAN_STEPS}-step speed scan, then the lowest and the parabola's vertex solved exactly"),
-        ("Band worst case (R1): tolerance", f"no height in the band gives a limit more than {chart.BAND_TOLERANCE_KN:g} kn lower (test)"),
-        ("Limit wave height: scan", f"{inverse.HS_SCAN_STEP_M:g} m steps up to {inverse.HS_SEARCH_MAX_M:g} m, then the same refinement "
-         f"to {roots.ROOT_TOLERANCE:g} G / {roots.X_TOLERANCE:g} m relative"),
-        ("Seat impact: flight scan", f"{impact._SCAN_POINTS} points (quadratically spaced), roots to {impact._TOLERANCE:g}"),
+        (
+            "Band worst case (R1): samples per band",
+            f"{chart.BAND_SAMPLES} evenly spaced up to the edge (more in bands wider "
+            f"than {chart.BAND_SAMPLES * chart.BAND_SAMPLE_SPACING_M:g} m: at most {chart.BAND_SAMPLE_SPACING_M:g} m apart), plus the previous edge; "
+            f"screened on a {inverse.SCREEN_SCAN_STEPS}-step speed scan, then the lowest and the parabola's vertex solved exactly",
+        ),
+        (
+            "Band worst case (R1): tolerance",
+            f"no height in the band gives a limit more than {chart.BAND_TOLERANCE_KN:g} kn lower (test)",
+        ),
+        (
+            "Limit wave height: scan",
+            f"{inverse.HS_SCAN_STEP_M:g} m steps up to {inverse.HS_SEARCH_MAX_M:g} m, then the same refinement "
+            f"to {roots.ROOT_TOLERANCE:g} G / {roots.X_TOLERANCE:g} m relative",
+        ),
+        (
+            "Seat impact: flight scan",
+            f"{impact._SCAN_POINTS} points (quadratically spaced), roots to {impact._TOLERANCE:g}",
+        ),
         ("Seat impact: danger line", f"impact faster than {impact.DANGER_IMPACT_MPS:g} m/s"),
-        ("Seat impact: model range (R3)", f"accelerations up to {impact.IMPACT_ACCEL_MAX_G:g} G, separations up to "
-         f"{impact.IMPACT_SEPARATION_MAX_M:g} m"),
+        (
+            "Seat impact: model range (R3)",
+            f"accelerations up to {impact.IMPACT_ACCEL_MAX_G:g} G, separations up to "
+            f"{impact.IMPACT_SEPARATION_MAX_M:g} m",
+        ),
         ("Method domain (R5): deadrise", f"{low:g}–{high:g}° (the API's bound)"),
-        ("Sea physics (R4): breaking limit", f"H/λ ≤ 1/{1 / k.BREAKING_STEEPNESS:g}, λ = g·T1²/2π = {k.DEEP_WATER_WAVELENGTH_PER_T1_SQ:.4f}·T1² m"),
-        ("Sea physics (R4): steep_sea above", f"H/λ = {k.TIED_SEA_STEEPNESS:.5f} (1/{1 / k.TIED_SEA_STEEPNESS:.2f}: T1 < {k.TIED_SEA_T1_PER_SQRT_H:g}·√H)"),
-        ("Envelope (flagged)", f"Lpp {lim['lpp_m'].low:g}–{lim['lpp_m'].high:g} m, Lpp/B {lim['lpp_over_b'].low:g}–{lim['lpp_over_b'].high:g}, "
-         f"β {lim['deadrise_deg'].low:g}–{lim['deadrise_deg'].high:g}°, U ≤ {lim['speed_kn'].high:g} kn, "
-         f"H1/3 ≤ {lim['hs_m'].high:g} m, T1 ≤ {lim['t1_s'].high:g} s, λ ≤ {lim['wavelength_m'].high:g} m, "
-         f"Fn ≤ {lim['froude_extrapolated'].high:g}"),
-        ("Published charts: exact mode at the edge", f"within {EXACT_EDGE_TOLERANCE_KN:g} kn of every printed cell (test)"),
+        (
+            "Sea physics (R4): breaking limit",
+            f"H/λ ≤ 1/{1 / k.BREAKING_STEEPNESS:g}, λ = g·T1²/2π = {k.DEEP_WATER_WAVELENGTH_PER_T1_SQ:.4f}·T1² m",
+        ),
+        (
+            "Sea physics (R4): steep_sea above",
+            f"H/λ = {k.TIED_SEA_STEEPNESS:.5f} (1/{1 / k.TIED_SEA_STEEPNESS:.2f}: T1 < {k.TIED_SEA_T1_PER_SQRT_H:g}·√H)",
+        ),
+        (
+            "Envelope (flagged)",
+            f"Lpp {lim['lpp_m'].low:g}–{lim['lpp_m'].high:g} m, Lpp/B {lim['lpp_over_b'].low:g}–{lim['lpp_over_b'].high:g}, "
+            f"β {lim['deadrise_deg'].low:g}–{lim['deadrise_deg'].high:g}°, U ≤ {lim['speed_kn'].high:g} kn, "
+            f"H1/3 ≤ {lim['hs_m'].high:g} m, T1 ≤ {lim['t1_s'].high:g} s, λ ≤ {lim['wavelength_m'].high:g} m, "
+            f"Fn ≤ {lim['froude_extrapolated'].high:g}",
+        ),
+        (
+            "Published charts: exact mode at the edge",
+            f"within {EXACT_EDGE_TOLERANCE_KN:g} kn of every printed cell (test)",
+        ),
     ]
     lines = ["| what | value in the code |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows]
     return "\n".join(lines) + "\n"
@@ -349,7 +412,7 @@ def _cases_markdown(validation_dir: Path) -> str:
     worst = max(r.relative_error for r in checked)  # type: ignore[type-var]  # computed rows have an error
     lines = [
         f"Worked cases 1–3 (§4.2.4.8.3): {len(checked)} STEP values computed, all within {worst:.1e} relative of "
-        "the printed (or corrected) value; inputs and the inapplicable \"ss ≤ 3\" lines are listed but not computed.",
+        'the printed (or corrected) value; inputs and the inapplicable "ss ≤ 3" lines are listed but not computed.',
         "",
         "| case | quantity | printed | expected | computed | note |",
         "|---|---|---|---|---|---|",
@@ -362,24 +425,26 @@ def _cases_markdown(validation_dir: Path) -> str:
 
 def markdown_report(validation_dir: Path = BUNDLED_DIR) -> str:
     """docs/validation.md: every published number against the engine, with the errata explained."""
-    return "\n".join([
-        "# Validation: every published number against the engine",
-        "",
-        "Generated by `make docs` from the published numbers (bundled in `backend/safespeed/validation/data/`) by "
-        "the same code as the app's /validation page "
-        "(`backend/safespeed/validation/compare.py`). Engine: the JCI 2014 simplified method as described in "
-        "`docs/method.md`.",
-        "",
-        "## Worked cases",
-        "",
-        _cases_markdown(validation_dir),
-        "## Published charts and the seat-impact table",
-        "",
-        markdown_tables(validation_dir),
-        "## Errata",
-        "",
-        errata_markdown(),
-    ])
+    return "\n".join(
+        [
+            "# Validation: every published number against the engine",
+            "",
+            "Generated by `make docs` from the published numbers (bundled in `backend/safespeed/validation/data/`) by "
+            "the same code as the app's /validation page "
+            "(`backend/safespeed/validation/compare.py`). Engine: the JCI 2014 simplified method as described in "
+            "`docs/method.md`.",
+            "",
+            "## Worked cases",
+            "",
+            _cases_markdown(validation_dir),
+            "## Published charts and the seat-impact table",
+            "",
+            markdown_tables(validation_dir),
+            "## Errata",
+            "",
+            errata_markdown(),
+        ]
+    )
 
 
 # The /validation page speaks Japanese too: each note and erratum in Japanese, keyed by its English text.
@@ -397,11 +462,26 @@ ERRATA_JA = {
     "case 2 inputs": ("ケース2の入力", "H = (6.7/3.86)² = 3.0128 m、風浪の関係"),
     "case 1 hull LI, B": ("ケース1の船型 LI・B", "16.660419（ケース3の記載どおり）"),
     "case 1 significant value": ("ケース1の有義値", "1.2959038（数字が脱落）"),
-    "case 3 A'(LB, β)": ("ケース3の A'(LB, β)", "6.484209208（同ケースの STEP 5 の値がこれを必要とする。本エンジンが発見）"),
-    'the "ss ≤ 3.0" lines of the cases': ("各ケースの「ss ≤ 3.0」の行", "式4-2-23（ss 8 で −1.0 倍）ではなく、ss 8 には適用されない：再現しない"),
-    "method 2 (Tables 4-2-8/4-2-9)": ("方法2（表4-2-8・4-2-9）", "係数に誤植があり、166/288セルしか再現しない：使用しない"),
-    "§5.5 limit-wave-height tables": ("§5.5 の限界波高の表", "基準船型ごとの根を各基準船自身の Lpp で換算するプログラムで作られており、§5.4 や報告書自身の制限速力の表と矛盾し、デッドライズ角の効果も逆になっている。本エンジンは §3 の順計算で限界波高を求めるため、表2はそれらと異なる"),
-    "exship6 row 6 at 1.0 m": ("exship6 第6列・1.0 m", "JCI-2014 モードで 27.82 kn：座席の ss は0.1刻みで記載されており、ss 5.55–5.65 では 28.09–27.55 kn"),
+    "case 3 A'(LB, β)": (
+        "ケース3の A'(LB, β)",
+        "6.484209208（同ケースの STEP 5 の値がこれを必要とする。本エンジンが発見）",
+    ),
+    'the "ss ≤ 3.0" lines of the cases': (
+        "各ケースの「ss ≤ 3.0」の行",
+        "式4-2-23（ss 8 で −1.0 倍）ではなく、ss 8 には適用されない：再現しない",
+    ),
+    "method 2 (Tables 4-2-8/4-2-9)": (
+        "方法2（表4-2-8・4-2-9）",
+        "係数に誤植があり、166/288セルしか再現しない：使用しない",
+    ),
+    "§5.5 limit-wave-height tables": (
+        "§5.5 の限界波高の表",
+        "基準船型ごとの根を各基準船自身の Lpp で換算するプログラムで作られており、§5.4 や報告書自身の制限速力の表と矛盾し、デッドライズ角の効果も逆になっている。本エンジンは §3 の順計算で限界波高を求めるため、表2はそれらと異なる",
+    ),
+    "exship6 row 6 at 1.0 m": (
+        "exship6 第6列・1.0 m",
+        "JCI-2014 モードで 27.82 kn：座席の ss は0.1刻みで記載されており、ss 5.55–5.65 では 28.09–27.55 kn",
+    ),
 }
 
 
@@ -411,26 +491,59 @@ def validation_report(validation_dir: Path = BUNDLED_DIR) -> dict:
     cells = compare_charts(validation_dir)
     return {
         "cases": [
-            {"case": c.case, "quantity": c.quantity, "printed": c.printed, "expected": c.expected,
-             "computed": c.computed, "relative_error": c.relative_error, "note": c.note, "note_ja": NOTES_JA.get(c.note, c.note)}
+            {
+                "case": c.case,
+                "quantity": c.quantity,
+                "printed": c.printed,
+                "expected": c.expected,
+                "computed": c.computed,
+                "relative_error": c.relative_error,
+                "note": c.note,
+                "note_ja": NOTES_JA.get(c.note, c.note),
+            }
             for c in cases
         ],
         "charts": [
-            {"vessel": c.vessel, "seat_row": c.seat_row, "ss": c.ss, "band_m": c.band_m, "published": c.published,
-             "jci2014": c.jci2014, "exact": c.exact, "jci2014_kn": c.jci2014_kn, "exact_kn": c.exact_kn,
-             "exact_edge": c.exact_edge, "exact_edge_kn": c.exact_edge_kn, "worst_hs_m": c.worst_hs_m,
-             "band_worst_lower_by_kn": c.band_worst_lower_by_kn,
-             "jci2014_matches": c.jci2014_matches_digit, "exact_within_tolerance": c.exact_edge_within_tolerance}
+            {
+                "vessel": c.vessel,
+                "seat_row": c.seat_row,
+                "ss": c.ss,
+                "band_m": c.band_m,
+                "published": c.published,
+                "jci2014": c.jci2014,
+                "exact": c.exact,
+                "jci2014_kn": c.jci2014_kn,
+                "exact_kn": c.exact_kn,
+                "exact_edge": c.exact_edge,
+                "exact_edge_kn": c.exact_edge_kn,
+                "worst_hs_m": c.worst_hs_m,
+                "band_worst_lower_by_kn": c.band_worst_lower_by_kn,
+                "jci2014_matches": c.jci2014_matches_digit,
+                "exact_within_tolerance": c.exact_edge_within_tolerance,
+            }
             for c in cells
         ],
         "impact": [
-            {"position": r.position, "accel_g": r.accel_g, "published_mps": r.published_mps,
-             "computed_mps": r.computed_mps, "published_m": r.published_m, "computed_m": r.computed_m}
+            {
+                "position": r.position,
+                "accel_g": r.accel_g,
+                "published_mps": r.published_mps,
+                "computed_mps": r.computed_mps,
+                "published_m": r.published_m,
+                "computed_m": r.computed_m,
+            }
             for r in compare_impact(validation_dir)
         ],
-        "errata": [{"where": e.where, "printed": e.printed, "used": e.used,
-                    "where_ja": ERRATA_JA.get(e.where, (e.where, e.used))[0],
-                    "used_ja": ERRATA_JA.get(e.where, (e.where, e.used))[1]} for e in ERRATA],
+        "errata": [
+            {
+                "where": e.where,
+                "printed": e.printed,
+                "used": e.used,
+                "where_ja": ERRATA_JA.get(e.where, (e.where, e.used))[0],
+                "used_ja": ERRATA_JA.get(e.where, (e.where, e.used))[1],
+            }
+            for e in ERRATA
+        ],
         "summary": {
             "chart_cells": len(cells),
             "jci2014_matches": sum(c.jci2014_matches_digit for c in cells),

@@ -39,7 +39,9 @@ def require_operations_reader(principal: Principal) -> None:
         raise not_found("vessel")
 
 
-def vessel_for_principal(db: Session, principal: Principal, vessel_id: uuid.UUID, *, for_update: bool = False) -> Vessel:
+def vessel_for_principal(
+    db: Session, principal: Principal, vessel_id: uuid.UUID, *, for_update: bool = False
+) -> Vessel:
     """The vessel if this principal may see it, else 404 (never 403: existence is not disclosed)."""
     query = select(Vessel).where(Vessel.id == vessel_id, visible_vessels(principal))
     if for_update:

@@ -45,7 +45,7 @@ from sqlalchemy.orm import Session
 from ..accounts.principal import Principal
 from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import not_found
-from ..reads import Query, param, Reads
+from ..reads import Query, Reads, param
 from . import engine
 from .access import readable_revisions, visible_vessels
 from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision
@@ -129,15 +129,24 @@ def _open_submission(column):
 def _reader(inspector: bool) -> Principal:
     """A principal standing for any caller of one kind, its organisation a bind parameter: so that the
     tenancy rules (visible_vessels, readable_revisions) build each lookup statement once, not per request."""
-    return Principal(organisation_id=param("organisation_id", Uuid()),  # type: ignore[arg-type]
-                     organisation_name="", organisation_kind="inspector" if inspector else "operator", role="viewer")
+    return Principal(
+        organisation_id=param("organisation_id", Uuid()),
+        organisation_name="",
+        organisation_kind="inspector" if inspector else "operator",
+        role="viewer",
+    )
 
 
 @functools.cache
 def _lookup_query(inspector: bool, by_number: bool) -> Query:
     reader = _reader(inspector)
     query = (
-        select(VesselRevision.id, VesselRevision.number, _open_submission(Submission.id), _open_submission(Submission.chart_id))
+        select(
+            VesselRevision.id,
+            VesselRevision.number,
+            _open_submission(Submission.id),
+            _open_submission(Submission.chart_id),
+        )
         .join(Vessel, Vessel.id == VesselRevision.vessel_id)
         .where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(reader), readable_revisions(reader))
     )
@@ -217,9 +226,21 @@ def revision_inputs(db: Session, found: Found) -> Inputs:
         raise not_found("vessel")
     revision = pairs[0][0]
     return Inputs(
-        found.vessel_id, revision.id, revision.number, revision.name, revision.registration_number, particulars_of(revision),
-        [{"label": r.label, "seats": r.seats, "position": {"ref": r.position_ref, "value": r.position_value}, "ss": r.ss}
-         for _, r in pairs],
+        found.vessel_id,
+        revision.id,
+        revision.number,
+        revision.name,
+        revision.registration_number,
+        particulars_of(revision),
+        [
+            {
+                "label": r.label,
+                "seats": r.seats,
+                "position": {"ref": r.position_ref, "value": r.position_value},
+                "ss": r.ss,
+            }
+            for _, r in pairs
+        ],
         revision.created_at,
     )
 
@@ -231,13 +252,28 @@ def options_key(options: Mapping[str, Any]) -> str:
 def make_chart(inputs: Inputs, options: dict[str, Any]) -> ChartRecord:
     """The engine's chart for a revision as a (not yet stored) record; pure CPU, for the pool."""
     result = engine.compute_chart(inputs.particulars, inputs.rows, options)
-    return chart_record(inputs.vessel_id, inputs.revision_id, inputs.number, inputs.name, inputs.registration_number,
-                        inputs.particulars, inputs.rows, options, options_key(options), result)
+    return chart_record(
+        inputs.vessel_id,
+        inputs.revision_id,
+        inputs.number,
+        inputs.name,
+        inputs.registration_number,
+        inputs.particulars,
+        inputs.rows,
+        options,
+        options_key(options),
+        result,
+    )
 
 
 def stored_chart(db: Session, revision_id: uuid.UUID, key: str) -> ChartRecord | None:
-    return db.scalar(select(ChartRecord).where(
-        ChartRecord.revision_id == revision_id, ChartRecord.options_key == key, ChartRecord.engine_version == engine_version))
+    return db.scalar(
+        select(ChartRecord).where(
+            ChartRecord.revision_id == revision_id,
+            ChartRecord.options_key == key,
+            ChartRecord.engine_version == engine_version,
+        )
+    )
 
 
 def store_chart(db: Session, vessel_id: uuid.UUID, chart: ChartRecord) -> ChartRecord:
@@ -314,7 +350,7 @@ def plan_chart(db: Session, found: Found, options_in: dict[str, Any] | None) -> 
         if answer is not None:
             return Plan(answer)
         if found.submitted_chart_id is not None:
-            return Plan(remember_stored(db.get(ChartRecord, found.submitted_chart_id)))
+            return Plan(remember_stored(db.get_one(ChartRecord, found.submitted_chart_id)))
     inputs = revision_inputs(db, found)
     options = engine.resolved_options(options_in or {}, inputs.particulars)
     key = options_key(options)
@@ -365,7 +401,9 @@ class ChartView:
     approval: Approval | None
 
 
-def chart_view(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None = None) -> ChartView:
+def chart_view(
+    db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None = None
+) -> ChartView:
     """The chart of a revision (current by default) as the sheet shows it: its submitted chart if it
     has an open submission (with the approval, if any), otherwise its default-options chart."""
     found = lookup(db, principal, vessel_id, revision_number)
@@ -387,16 +425,31 @@ def estimate_inputs(request) -> tuple[dict[str, Any], list[dict], dict[str, Any]
     return particulars, rows, engine.resolved_options(request.options.model_dump(), particulars)
 
 
-def estimate_key(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> tuple:
-    return ("estimate", engine.sha256_hex(engine.canonical_json(
-        {"engine": engine_version, "particulars": particulars, "seat_rows": rows, "options": options})))
+def estimate_key(
+    particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]
+) -> tuple:
+    return (
+        "estimate",
+        engine.sha256_hex(
+            engine.canonical_json(
+                {"engine": engine_version, "particulars": particulars, "seat_rows": rows, "options": options}
+            )
+        ),
+    )
 
 
-def estimate_body(particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> bytes:
+def estimate_body(
+    particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]
+) -> bytes:
     """The estimate's response body (pure CPU, for the pool): the engine's chart dict plus seat_rows,
     options and warnings."""
     result = engine.compute_chart(particulars, rows, options)
-    document = {**result, "seat_rows": list(rows), "options": dict(options), "warnings": engine.warnings_for(result["flags"])}
+    document = {
+        **result,
+        "seat_rows": list(rows),
+        "options": dict(options),
+        "warnings": engine.warnings_for(result["flags"]),
+    }
     body = engine.canonical_json(document).encode()
     CACHE.put(estimate_key(particulars, rows, options), body)
     return body

@@ -80,8 +80,13 @@ def seat_rows_with_ss(rows: Sequence[Mapping[str, Any]], lpp_m: float, field_pre
     for index, row in enumerate(rows):
         label = row.get("label") or str(index + 1)
         if label in labels:  # two rows of one name make the chart ambiguous to the crew reading it
-            raise invalid(f"{field_prefix}.{index}.label", f"seat row {index + 1} repeats the label {label!r}",
-                          "a label used once in the layout", "duplicate", {"value": label})
+            raise invalid(
+                f"{field_prefix}.{index}.label",
+                f"seat row {index + 1} repeats the label {label!r}",
+                "a label used once in the layout",
+                "duplicate",
+                {"value": label},
+            )
         labels.add(label)
         ref, value = row["position"]["ref"], float(row["position"]["value"])
         ss = ss_from_position(ref, value, lpp_m)
@@ -131,22 +136,30 @@ def resolved_options(options: Mapping[str, Any], particulars: Mapping[str, Any])
         "mode": options.get("mode", "exact"),
         "criterion": resolved_criterion,
         "bands_m": [float(b) for b in options.get("bands_m", DEFAULT_BANDS_M)],
-        "min_speed_kn": float(options["min_speed_kn"] if options.get("min_speed_kn") is not None else particulars["min_speed_kn"]),
+        "min_speed_kn": float(
+            options["min_speed_kn"] if options.get("min_speed_kn") is not None else particulars["min_speed_kn"]
+        ),
         "mitigation": bool(options.get("mitigation", True)),
         "over_top_band": options.get("over_top_band", "suspend"),
         "seat_impact": bool(options.get("seat_impact", True)),
     }
 
 
-def compute_chart(particulars: Mapping[str, Any], seat_rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]) -> dict:
+def compute_chart(
+    particulars: Mapping[str, Any], seat_rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]
+) -> dict:
     """The engine's chart dict for rows that already carry their ss; options as resolved_options gives."""
     hull_ = hull(particulars)
     crit = criterion(options["criterion"], particulars.get("lcg_ss"), CHART_FIELDS)
     min_speed = options["min_speed_kn"]
     if min_speed > particulars["service_speed_kn"]:
-        raise invalid("options.min_speed_kn" if min_speed != particulars["min_speed_kn"] else "particulars.min_speed_kn",
-                      "the minimum speed is above the service speed", f"<= {particulars['service_speed_kn']:g} kn",
-                      "out_of_range", {"le": particulars["service_speed_kn"], "unit": "kn"})
+        raise invalid(
+            "options.min_speed_kn" if min_speed != particulars["min_speed_kn"] else "particulars.min_speed_kn",
+            "the minimum speed is above the service speed",
+            f"<= {particulars['service_speed_kn']:g} kn",
+            "out_of_range",
+            {"le": particulars["service_speed_kn"], "unit": "kn"},
+        )
     try:
         chart = method.build_chart(
             hull_,
@@ -183,7 +196,11 @@ def acceleration(request: Mapping[str, Any]) -> dict:
     ss = request["ss"] if isinstance(request["ss"], list) else [request["ss"]]
     try:
         result = method.vertical_acceleration(
-            hull_, np.asarray(ss, dtype=float), request["speed_kn"], request["hs_m"], request.get("t1_s"),
+            hull_,
+            np.asarray(ss, dtype=float),
+            request["speed_kn"],
+            request["hs_m"],
+            request.get("t1_s"),
             mitigation=request.get("mitigation", True),
         )
     except method.InvalidInput as exc:

@@ -19,22 +19,42 @@ def estimate_limit_speed(request: Mapping[str, Any]) -> dict[str, Any]:
     inputs: the cell of the band holding H, suspended above its top band; with every envelope flag."""
     particulars = request["particulars"]
     hull = vessel_engine.hull(particulars, vessel_engine.ESTIMATE_FIELDS)
-    crit = vessel_engine.criterion(request.get("criterion") or {}, particulars.get("lcg_ss"),
-                                   vessel_engine.ESTIMATE_FIELDS)
+    crit = vessel_engine.criterion(
+        request.get("criterion") or {}, particulars.get("lcg_ss"), vessel_engine.ESTIMATE_FIELDS
+    )
     seats = [SeatRow(float(ss), str(i)) for i, ss in enumerate(request["ss"], start=1)]
     service, minimum = particulars["service_speed_kn"], particulars["min_speed_kn"]
     mode, mitigation = request.get("mode", "exact"), request.get("mitigation", True)
     if minimum > service:
-        raise invalid("particulars.min_speed_kn", "the minimum speed is above the service speed", f"<= {service:g} kn",
-                      "out_of_range", {"le": service, "unit": "kn"})
+        raise invalid(
+            "particulars.min_speed_kn",
+            "the minimum speed is above the service speed",
+            f"<= {service:g} kn",
+            "out_of_range",
+            {"le": service, "unit": "kn"},
+        )
     try:
-        ceiling = computed_ceiling(hull, seats, service, min_speed_kn=minimum, criterion=crit, mitigation=mitigation,
-                                   mode=mode)
-        briefs = [build_briefing(hull, seats, service, hs, t1_s=request.get("t1_s"), min_speed_kn=minimum,
-                                 criterion=crit, mitigation=mitigation, mode=mode, ceilings=[ceiling])
-                  for hs in request["hs_m"]]
+        ceiling = computed_ceiling(
+            hull, seats, service, min_speed_kn=minimum, criterion=crit, mitigation=mitigation, mode=mode
+        )
+        briefs = [
+            build_briefing(
+                hull,
+                seats,
+                service,
+                hs,
+                t1_s=request.get("t1_s"),
+                min_speed_kn=minimum,
+                criterion=crit,
+                mitigation=mitigation,
+                mode=mode,
+                ceilings=[ceiling],
+            )
+            for hs in request["hs_m"]
+        ]
     except InvalidInput as exc:
         raise invalid_input_problem(exc, vessel_engine.ESTIMATE_FIELDS) from None
+
     # Rows are per station, columns per wave height, as the request lists them.
     def per_cell(value) -> list[list[Any]]:
         return [[value(b.rows[i]) for b in briefs] for i in range(len(seats))]
@@ -48,7 +68,9 @@ def estimate_limit_speed(request: Mapping[str, Any]) -> dict[str, Any]:
         "mode": mode,
         "criterion": crit.as_dict(),
         # null: the service speed holds (as before); 0: suspended, no speed is allowed at that sea.
-        "speed_kn": per_cell(lambda r: None if r.status == "service" else (0.0 if r.status == "suspend" else r.max_speed_kn)),
+        "speed_kn": per_cell(
+            lambda r: None if r.status == "service" else (0.0 if r.status == "suspend" else r.max_speed_kn)
+        ),
         "status": per_cell(lambda r: r.status),
         "computed_speed_kn": per_cell(lambda r: r.computed_speed_kn),
         "cell_flags": per_cell(lambda r: r.flags),

@@ -90,6 +90,7 @@ class ChartRecord(Base):
 # records of the vessel: the tenancy rule (who may read a vessel), the vessel's status and deleting a
 # vessel need them, so the tables live here, below the domains that write them.
 
+
 class Submission(Base):
     __tablename__ = "submissions"
 

@@ -16,13 +16,19 @@ PARTICULAR_FIELDS = ("lpp_m", "beam_m", "deadrise_deg", "service_speed_kn", "min
 IDENTITY_FIELDS = ("name", "registration_number", "gross_tonnage", "hull_type_note")
 
 
-def revision_of(db: Session, vessel: Vessel, number: int | None = None, principal: Principal | None = None) -> VesselRevision:
+def revision_of(
+    db: Session, vessel: Vessel, number: int | None = None, principal: Principal | None = None
+) -> VesselRevision:
     """Revision `number` (default: the current one). With a principal, only a revision it may read; the
     inspection body's default is then the latest revision submitted to it."""
     query = select(VesselRevision).where(VesselRevision.vessel_id == vessel.id)
     if principal is not None and principal.is_inspector:
         query = query.where(readable_revisions(principal))
-        query = query.where(VesselRevision.number == number) if number is not None else query.order_by(VesselRevision.number.desc()).limit(1)
+        query = (
+            query.where(VesselRevision.number == number)
+            if number is not None
+            else query.order_by(VesselRevision.number.desc()).limit(1)
+        )
     else:
         query = query.where(VesselRevision.number == (vessel.current_revision_number if number is None else number))
     revision = db.scalar(query)

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 import uuid
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
@@ -20,8 +20,8 @@ from .schemas import (
     ChartOut,
     ChartQuery,
     EstimateAccelerationRequest,
-    EstimateChartRequest,
     EstimateChartOut,
+    EstimateChartRequest,
     EstimateLimitSpeedRequest,
     LimitSpeedOut,
     RevisionOut,
@@ -62,14 +62,24 @@ def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Res
 
 
 _chart_query, _CHART_QUERY_DOC = query_model(ChartQuery)
-_CHART_QUERY_DOC["parameters"].append({"name": "If-None-Match", "in": "header", "required": False, "schema": {"type": "string"},
-                                       "description": "the ETag of a copy the client holds: 304 if it is still the chart"})
+_CHART_QUERY_DOC["parameters"].append(
+    {
+        "name": "If-None-Match",
+        "in": "header",
+        "required": False,
+        "schema": {"type": "string"},
+        "description": "the ETag of a copy the client holds: 304 if it is still the chart",
+    }
+)
 
 
 # The chart bodies are cached canonical bytes: ChartOut and EstimateChartOut document them (tests hold real
 # bodies to the models strictly); they are never validated or serialised again per request.
-@router.get("/vessels/{vessel_id}/chart", responses={200: {"model": ChartOut}, 304: {"description": "If-None-Match names this chart"}},
-            openapi_extra=_CHART_QUERY_DOC)
+@router.get(
+    "/vessels/{vessel_id}/chart",
+    responses={200: {"model": ChartOut}, 304: {"description": "If-None-Match names this chart"}},
+    openapi_extra=_CHART_QUERY_DOC,
+)
 async def get_chart(
     vessel_id: uuid.UUID,
     principal: CurrentPrincipal,
@@ -86,14 +96,19 @@ async def get_chart(
     query = query or ChartQuery()
     given = {
         "mode": query.mode,
-        "criterion": None if query.criterion is None and query.threshold_g is None and query.route_length_km is None
-        else {"kind": query.criterion or "downward", "threshold_g": query.threshold_g, "route_length_km": query.route_length_km},
+        "criterion": None
+        if query.criterion is None and query.threshold_g is None and query.route_length_km is None
+        else {
+            "kind": query.criterion or "downward",
+            "threshold_g": query.threshold_g,
+            "route_length_km": query.route_length_km,
+        },
         "bands_m": _bands(query.bands),
         "min_speed_kn": query.min_speed,
         "mitigation": query.mitigation,
         "seat_impact": query.seat_impact,
     }
-    options = {k: v for k, v in given.items() if v is not None} or None
+    options: dict[str, Any] | None = {k: v for k, v in given.items() if v is not None} or None
     if_none_match = request.headers.get("If-None-Match")
     found = await charts.lookup_async(request.app.state.reads, principal, vessel_id, query.revision)
     answer = charts.cached_answer(found) if options is None and query.route is None else None
@@ -105,8 +120,9 @@ async def get_chart(
             nonlocal options
             if query.route is not None:
                 vessel = access.vessel_for_principal(db, principal, vessel_id)
-                options = chart_options_for(route_of(db, vessel, query.route), options,
-                                            (options or {}).get("bands_m") or list(DEFAULT_BANDS_M))
+                options = chart_options_for(
+                    route_of(db, vessel, query.route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M)
+                )
             plan = charts.plan_chart(db, found, options)
             db.rollback()  # the read is over: no transaction is held while the engine runs
             return plan
@@ -178,22 +194,33 @@ def delete_vessel(vessel_id: uuid.UUID, principal: VesselEditor, db: DbSession) 
 
 @router.get("/vessels/{vessel_id}/revisions", response_model=Page[RevisionSummary])
 def list_revisions(
-    vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()],
+    vessel: VisibleVessel,
+    principal: CurrentPrincipal,
+    db: DbSession,
+    page: Annotated[PageParams, Depends()],
     include: Literal["inputs"] | None = None,
 ) -> Page[RevisionSummary]:
     revisions, total = service.list_revisions(db, vessel, page.limit, page.offset, principal)
     if include == "inputs":
         items = [RevisionSummary.model_validate(service.revision_snapshot(r)) for r in revisions]
     else:
-        items = [RevisionSummary(number=r.number, name=r.name, locked=r.locked, created_at=r.created_at, created_by=r.created_by) for r in revisions]
+        items = [
+            RevisionSummary(
+                number=r.number, name=r.name, locked=r.locked, created_at=r.created_at, created_by=r.created_by
+            )
+            for r in revisions
+        ]
     return Page[RevisionSummary](items=items, total=total, limit=page.limit, offset=page.offset)
 
 
 @router.get("/vessels/{vessel_id}/revisions/{number}", response_model=RevisionOut)
-def get_revision(vessel: VisibleVessel, principal: CurrentPrincipal, number: Annotated[int, Path(ge=1, le=1_000_000)],
-                 db: DbSession) -> Response:
+def get_revision(
+    vessel: VisibleVessel, principal: CurrentPrincipal, number: Annotated[int, Path(ge=1, le=1_000_000)], db: DbSession
+) -> Response:
     revision = service.revision_of(db, vessel, number, principal)
-    body = engine.canonical_json(RevisionOut.model_validate(service.revision_snapshot(revision)).model_dump(mode="json"))
+    body = engine.canonical_json(
+        RevisionOut.model_validate(service.revision_snapshot(revision)).model_dump(mode="json")
+    )
     return Response(body, media_type="application/json")
 
 
@@ -207,4 +234,3 @@ def estimate_limit_speed(body: EstimateLimitSpeedRequest, principal: CurrentPrin
     """Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
     default chart of the same inputs (suspend above its top band), with status and flags."""
     return briefing_limit_speed(body.model_dump())
-

@@ -8,6 +8,7 @@ import uuid
 from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool
+from pydantic.json_schema import JsonDict, JsonValue
 
 from ..api_types import FiniteFloat, Flags, RequestModel, ResponseModel, WarningOut, WholeNumber
 from ..method.domain import DEADRISE_DOMAIN_DEG
@@ -39,7 +40,11 @@ class ChartQuery(BaseModel):
     min_speed: Annotated[float | None, Field(ge=0, le=100, allow_inf_nan=False)] = None
     mitigation: bool | None = None
     seat_impact: bool | None = None
-    route: Annotated[uuid.UUID | None, Field(description="a route of this vessel: voyage exposure over its encounters")] = None
+    route: Annotated[
+        uuid.UUID | None, Field(description="a route of this vessel: voyage exposure over its encounters")
+    ] = None
+
+
 MAX_BANDS = 12
 
 
@@ -101,7 +106,9 @@ class CriterionIn(RequestModel):
 
 class ChartOptions(RequestModel):
     mode: Literal["exact", "jci2014"] = "exact"
-    criterion: CriterionIn = Field(default_factory=CriterionIn, json_schema_extra=lambda s: s.update(default={"kind": "downward"}))
+    criterion: CriterionIn = Field(
+        default_factory=CriterionIn, json_schema_extra=lambda s: s.update(default={"kind": "downward"})
+    )
     bands_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=MAX_BANDS)] = [0.5, 1.0, 1.5, 2.0]
     min_speed_kn: MinSpeedKn | None = None
     """None: the vessel's minimum speed."""
@@ -113,21 +120,39 @@ class ChartOptions(RequestModel):
 
 # A real craft (the validation vessel exship1), as the document's examples: a client's first request,
 # and the schemathesis run's explicit cases, get a real chart back.
-EXAMPLE_PARTICULARS = {"lpp_m": 20.0, "beam_m": 4.0, "deadrise_deg": 12.5, "service_speed_kn": 34.5, "min_speed_kn": 5.0}
-EXAMPLE_SEAT_ROWS = [{"label": "row 1", "seats": 6, "position": {"ref": "ss", "value": 7.6}},
-                     {"label": "row 2", "seats": 6, "position": {"ref": "from_fp_m", "value": 6.0}}]
+EXAMPLE_PARTICULARS: JsonDict = {
+    "lpp_m": 20.0,
+    "beam_m": 4.0,
+    "deadrise_deg": 12.5,
+    "service_speed_kn": 34.5,
+    "min_speed_kn": 5.0,
+}
+EXAMPLE_SEAT_ROWS: list[JsonValue] = [
+    {"label": "row 1", "seats": 6, "position": {"ref": "ss", "value": 7.6}},
+    {"label": "row 2", "seats": 6, "position": {"ref": "from_fp_m", "value": 6.0}},
+]
 
 
 class EstimateChartRequest(RequestModel):
-    model_config = ConfigDict(json_schema_extra={"examples": [
-        {"particulars": EXAMPLE_PARTICULARS, "seat_rows": EXAMPLE_SEAT_ROWS},
-        {"particulars": EXAMPLE_PARTICULARS, "seat_rows": EXAMPLE_SEAT_ROWS,
-         "options": {"mode": "jci2014", "bands_m": [0.5, 1.0, 1.5, 2.0, 2.5], "seat_impact": False}},
-    ]})
+    model_config = ConfigDict(
+        json_schema_extra={
+            "examples": [
+                {"particulars": EXAMPLE_PARTICULARS, "seat_rows": EXAMPLE_SEAT_ROWS},
+                {
+                    "particulars": EXAMPLE_PARTICULARS,
+                    "seat_rows": EXAMPLE_SEAT_ROWS,
+                    "options": {"mode": "jci2014", "bands_m": [0.5, 1.0, 1.5, 2.0, 2.5], "seat_impact": False},
+                },
+            ]
+        }
+    )
 
     particulars: Particulars
     seat_rows: Annotated[list[SeatRowIn], Field(min_length=1, max_length=MAX_SEAT_ROWS)]
-    options: ChartOptions = Field(default_factory=ChartOptions, json_schema_extra=lambda s: s.update(default=ChartOptions().model_dump(mode="json", exclude_none=True)))
+    options: ChartOptions = Field(
+        default_factory=ChartOptions,
+        json_schema_extra=lambda s: s.update(default=ChartOptions().model_dump(mode="json", exclude_none=True)),
+    )
 
 
 class HullParticulars(RequestModel):
@@ -142,9 +167,13 @@ class HullParticulars(RequestModel):
 
 
 class EstimateAccelerationRequest(RequestModel):
-    model_config = ConfigDict(json_schema_extra={"examples": [
-        {"particulars": EXAMPLE_PARTICULARS, "ss": [5.0, 7.6], "speed_kn": 30.0, "hs_m": 1.0},
-    ]})
+    model_config = ConfigDict(
+        json_schema_extra={
+            "examples": [
+                {"particulars": EXAMPLE_PARTICULARS, "ss": [5.0, 7.6], "speed_kn": 30.0, "hs_m": 1.0},
+            ]
+        }
+    )
 
     particulars: HullParticulars
     ss: Station | Annotated[list[Station], Field(min_length=1, max_length=200)]
@@ -155,16 +184,22 @@ class EstimateAccelerationRequest(RequestModel):
 
 
 class EstimateLimitSpeedRequest(RequestModel):
-    model_config = ConfigDict(json_schema_extra={"examples": [
-        {"particulars": EXAMPLE_PARTICULARS, "ss": [5.6, 7.6], "hs_m": [0.5, 1.0, 1.5, 2.5]},
-    ]})
+    model_config = ConfigDict(
+        json_schema_extra={
+            "examples": [
+                {"particulars": EXAMPLE_PARTICULARS, "ss": [5.6, 7.6], "hs_m": [0.5, 1.0, 1.5, 2.5]},
+            ]
+        }
+    )
 
     particulars: Particulars
     ss: Annotated[list[Station], Field(min_length=1, max_length=100)]
     hs_m: Annotated[list[WaveHeightM], Field(min_length=1, max_length=50)]
     t1_s: PeriodS | None = None
     mode: Literal["exact", "jci2014"] = "exact"
-    criterion: CriterionIn = Field(default_factory=CriterionIn, json_schema_extra=lambda s: s.update(default={"kind": "downward"}))
+    criterion: CriterionIn = Field(
+        default_factory=CriterionIn, json_schema_extra=lambda s: s.update(default={"kind": "downward"})
+    )
     mitigation: StrictBool = True
 
 

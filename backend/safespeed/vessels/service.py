@@ -33,18 +33,34 @@ def _checked(particulars: dict[str, Any], seat_rows: list[dict[str, Any]]) -> li
     """Validate a would-be revision like the engine will; returns the rows with their ss."""
     engine.hull(particulars)
     if particulars["min_speed_kn"] > particulars["service_speed_kn"]:
-        raise invalid("particulars.min_speed_kn", "the minimum speed is above the service speed",
-                      f"<= {particulars['service_speed_kn']:g} kn", "out_of_range",
-                      {"le": particulars["service_speed_kn"], "unit": "kn"})
+        raise invalid(
+            "particulars.min_speed_kn",
+            "the minimum speed is above the service speed",
+            f"<= {particulars['service_speed_kn']:g} kn",
+            "out_of_range",
+            {"le": particulars["service_speed_kn"], "unit": "kn"},
+        )
     return engine.seat_rows_with_ss(seat_rows, particulars["lpp_m"])
 
 
-def _new_revision(vessel: Vessel, number: int, identity: dict[str, Any], particulars: dict[str, Any],
-                  rows: list[dict[str, Any]], principal: Principal) -> VesselRevision:
+def _new_revision(
+    vessel: Vessel,
+    number: int,
+    identity: dict[str, Any],
+    particulars: dict[str, Any],
+    rows: list[dict[str, Any]],
+    principal: Principal,
+) -> VesselRevision:
     revision = VesselRevision(vessel_id=vessel.id, number=number, created_by=principal.actor, **identity, **particulars)
     revision.seat_rows = [
-        SeatRowRecord(position_index=i, label=r["label"], seats=r["seats"], position_ref=r["position"]["ref"],
-                      position_value=r["position"]["value"], ss=r["ss"])
+        SeatRowRecord(
+            position_index=i,
+            label=r["label"],
+            seats=r["seats"],
+            position_ref=r["position"]["ref"],
+            position_value=r["position"]["value"],
+            ss=r["ss"],
+        )
         for i, r in enumerate(rows)
     ]
     return revision
@@ -61,8 +77,15 @@ def create_vessel(db: Session, principal: Principal, body: VesselCreate) -> Vess
     revision = _new_revision(vessel, 1, identity, particulars, rows, principal)
     db.add(revision)
     db.flush()
-    record(db, principal, "vessel.create", "vessel", vessel.id, organisation_id=vessel.organisation_id,
-           after=revision_snapshot(revision))
+    record(
+        db,
+        principal,
+        "vessel.create",
+        "vessel",
+        vessel.id,
+        organisation_id=vessel.organisation_id,
+        after=revision_snapshot(revision),
+    )
     db.commit()
     return vessel
 
@@ -72,7 +95,9 @@ def _matches(if_match: str, current: str) -> bool:
     return current in candidates
 
 
-def update_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID, body: VesselPatch, if_match: str | None) -> Vessel:
+def update_vessel(
+    db: Session, principal: Principal, vessel_id: uuid.UUID, body: VesselPatch, if_match: str | None
+) -> Vessel:
     """A PATCH makes a new revision. The vessel row is locked (PostgreSQL) for the check-and-insert,
     and the unique (vessel, number) refuses a second writer of the same number on any backend."""
     vessel = vessel_for_principal(db, principal, vessel_id, for_update=True)
@@ -120,9 +145,19 @@ def update_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID, body:
             db.flush()
     except IntegrityError:
         db.rollback()
-        raise Problem(412, "Precondition Failed", "Another edit of this revision landed first; reload and edit again.") from None
-    record(db, principal, "vessel.update", "vessel", vessel.id, organisation_id=vessel.organisation_id,
-           before=revision_snapshot(base), after=revision_snapshot(revision))
+        raise Problem(
+            412, "Precondition Failed", "Another edit of this revision landed first; reload and edit again."
+        ) from None
+    record(
+        db,
+        principal,
+        "vessel.update",
+        "vessel",
+        vessel.id,
+        organisation_id=vessel.organisation_id,
+        before=revision_snapshot(base),
+        after=revision_snapshot(revision),
+    )
     db.commit()
     return vessel
 
@@ -136,18 +171,36 @@ def delete_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID) -> st
         if not vessel.archived:
             vessel.archived = True
             vessel.updated_at = utcnow()
-            record(db, principal, "vessel.archive", "vessel", vessel.id, organisation_id=vessel.organisation_id,
-                   before={"archived": False}, after={"archived": True})
+            record(
+                db,
+                principal,
+                "vessel.archive",
+                "vessel",
+                vessel.id,
+                organisation_id=vessel.organisation_id,
+                before={"archived": False},
+                after={"archived": True},
+            )
             # A vessel taken out of service is no longer asking for approval: its open submission is
             # withdrawn (the reviewer sees why in the audit log). The vessel row is locked first, as a
             # decision locks it (approvals.service._open_for_review), so neither can slip past the other.
-            open_submissions = db.scalars(select(Submission).where(
-                Submission.vessel_id == vessel.id, Submission.status == "submitted").with_for_update()).all()
+            open_submissions = db.scalars(
+                select(Submission)
+                .where(Submission.vessel_id == vessel.id, Submission.status == "submitted")
+                .with_for_update()
+            ).all()
             for submission in open_submissions:
                 submission.status = "withdrawn"
-                record(db, principal, "submission.withdraw", "submission", submission.id,
-                       organisation_id=vessel.organisation_id, before={"status": "submitted"},
-                       after={"status": "withdrawn", "reason": "vessel archived"})
+                record(
+                    db,
+                    principal,
+                    "submission.withdraw",
+                    "submission",
+                    submission.id,
+                    organisation_id=vessel.organisation_id,
+                    before={"status": "submitted"},
+                    after={"status": "withdrawn", "reason": "vessel archived"},
+                )
         db.commit()
         return "archived"
     snapshot = revision_snapshot(revision_of(db, vessel))
@@ -157,24 +210,34 @@ def delete_vessel(db: Session, principal: Principal, vessel_id: uuid.UUID) -> st
     db.execute(delete(VesselRevision).where(VesselRevision.vessel_id == vessel.id))
     db.execute(delete(VoyageRoute).where(VoyageRoute.vessel_id == vessel.id))
     db.delete(vessel)
-    record(db, principal, "vessel.delete", "vessel", vessel_id, organisation_id=principal.organisation_id, before=snapshot)
+    record(
+        db, principal, "vessel.delete", "vessel", vessel_id, organisation_id=principal.organisation_id, before=snapshot
+    )
     db.commit()
     return "deleted"
 
 
-def list_vessels(db: Session, principal: Principal, limit: int, offset: int, include_archived: bool) -> tuple[list[Vessel], int]:
+def list_vessels(
+    db: Session, principal: Principal, limit: int, offset: int, include_archived: bool
+) -> tuple[list[Vessel], int]:
     where = [visible_vessels(principal)]
     if not include_archived:
         where.append(Vessel.archived.is_(False))
     total = db.execute(select(func.count()).select_from(Vessel).where(*where)).scalar_one()
-    vessels = db.scalars(select(Vessel).where(*where).order_by(Vessel.created_at, Vessel.id).limit(limit).offset(offset)).all()
+    vessels = db.scalars(
+        select(Vessel).where(*where).order_by(Vessel.created_at, Vessel.id).limit(limit).offset(offset)
+    ).all()
     return list(vessels), total
 
 
-def list_revisions(db: Session, vessel: Vessel, limit: int, offset: int, principal: Principal) -> tuple[list[VesselRevision], int]:
+def list_revisions(
+    db: Session, vessel: Vessel, limit: int, offset: int, principal: Principal
+) -> tuple[list[VesselRevision], int]:
     where = and_(VesselRevision.vessel_id == vessel.id, readable_revisions(principal))
     total = db.execute(select(func.count()).select_from(VesselRevision).where(where)).scalar_one()
-    revisions = db.scalars(select(VesselRevision).where(where).order_by(VesselRevision.number).limit(limit).offset(offset)).all()
+    revisions = db.scalars(
+        select(VesselRevision).where(where).order_by(VesselRevision.number).limit(limit).offset(offset)
+    ).all()
     return list(revisions), total
 
 
@@ -190,7 +253,12 @@ def revision_snapshot(revision: VesselRevision, seat_rows: list[SeatRowRecord] |
         **{name: getattr(revision, name) for name in IDENTITY_FIELDS},
         "particulars": particulars_of(revision),
         "seat_rows": [
-            {"label": r.label, "seats": r.seats, "position": {"ref": r.position_ref, "value": r.position_value}, "ss": r.ss}
+            {
+                "label": r.label,
+                "seats": r.seats,
+                "position": {"ref": r.position_ref, "value": r.position_value},
+                "ss": r.ss,
+            }
             for r in rows
         ],
         "locked": revision.locked,
@@ -211,23 +279,42 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
         r.vessel_id: r
         for r in db.scalars(
             select(VesselRevision)
-            .join(Vessel, and_(Vessel.id == VesselRevision.vessel_id, Vessel.current_revision_number == VesselRevision.number))
+            .join(
+                Vessel,
+                and_(Vessel.id == VesselRevision.vessel_id, Vessel.current_revision_number == VesselRevision.number),
+            )
             .where(Vessel.id.in_(ids))
         )
     }
     revision_ids = [r.id for r in revisions.values()]
     rows: dict[uuid.UUID, list[SeatRowRecord]] = {rid: [] for rid in revision_ids}
-    for row in db.scalars(select(SeatRowRecord).where(SeatRowRecord.revision_id.in_(revision_ids)).order_by(SeatRowRecord.position_index)):
+    for row in db.scalars(
+        select(SeatRowRecord).where(SeatRowRecord.revision_id.in_(revision_ids)).order_by(SeatRowRecord.position_index)
+    ):
         rows[row.revision_id].append(row)
     latest_submission: dict[uuid.UUID, Submission] = {}
-    for earlier in db.scalars(select(Submission).where(Submission.revision_id.in_(revision_ids)).order_by(Submission.submitted_at)):
+    for earlier in db.scalars(
+        select(Submission).where(Submission.revision_id.in_(revision_ids)).order_by(Submission.submitted_at)
+    ):
         latest_submission[earlier.revision_id] = earlier
-    approvals = list(db.scalars(select(Approval).where(Approval.vessel_id.in_(ids)).order_by(Approval.approved_at, Approval.sequence)))
+    approvals = list(
+        db.scalars(
+            select(Approval).where(Approval.vessel_id.in_(ids)).order_by(Approval.approved_at, Approval.sequence)
+        )
+    )
     approval_of_submission = {a.submission_id: a for a in approvals}
     latest_approval = {a.vessel_id: a for a in approvals}
-    approved_numbers = dict(
-        db.execute(select(VesselRevision.id, VesselRevision.number).where(VesselRevision.id.in_([a.revision_id for a in latest_approval.values()]))).all()
-    ) if latest_approval else {}
+    approved_numbers = (
+        dict(
+            db.execute(
+                select(VesselRevision.id, VesselRevision.number).where(
+                    VesselRevision.id.in_([a.revision_id for a in latest_approval.values()])
+                )
+            ).all()
+        )
+        if latest_approval
+        else {}
+    )
 
     views = []
     for vessel in vessels:
@@ -241,24 +328,28 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
             status = submission.status
         approval = latest_approval.get(vessel.id)
         snapshot = revision_snapshot(revision, rows[revision.id])
-        views.append({
-            "id": vessel.id,
-            "organisation_id": vessel.organisation_id,
-            **{name: snapshot[name] for name in IDENTITY_FIELDS},
-            "archived": vessel.archived,
-            "status": status,
-            "current_revision": snapshot,
-            "approval": None if approval is None else {
-                "number": approval.number, "approved_at": approval.approved_at, "status": approval.status,
-                "revision": approved_numbers[approval.revision_id],
-            },
-            "created_at": vessel.created_at,
-            "updated_at": vessel.updated_at,
-        })
+        views.append(
+            {
+                "id": vessel.id,
+                "organisation_id": vessel.organisation_id,
+                **{name: snapshot[name] for name in IDENTITY_FIELDS},
+                "archived": vessel.archived,
+                "status": status,
+                "current_revision": snapshot,
+                "approval": None
+                if approval is None
+                else {
+                    "number": approval.number,
+                    "approved_at": approval.approved_at,
+                    "status": approval.status,
+                    "revision": approved_numbers[approval.revision_id],
+                },
+                "created_at": vessel.created_at,
+                "updated_at": vessel.updated_at,
+            }
+        )
     return views
 
 
 def vessel_view(db: Session, vessel: Vessel) -> dict[str, Any]:
     return vessel_views(db, [vessel])[0]
-
-

@@ -22,13 +22,24 @@ from .revisions import particulars_of, seat_rows_of
 
 def _chart_query(revision: VesselRevision, options_key: str):
     return select(ChartRecord).where(
-        ChartRecord.revision_id == revision.id, ChartRecord.options_key == options_key, ChartRecord.engine_version == engine_version
+        ChartRecord.revision_id == revision.id,
+        ChartRecord.options_key == options_key,
+        ChartRecord.engine_version == engine_version,
     )
 
 
-def chart_record(vessel_id: uuid.UUID, revision_id: uuid.UUID, number: int, name: str, registration_number: str | None,
-                 particulars: dict[str, Any], rows: list[dict[str, Any]], options: dict[str, Any],
-                 options_key: str, result: dict[str, Any]) -> ChartRecord:
+def chart_record(
+    vessel_id: uuid.UUID,
+    revision_id: uuid.UUID,
+    number: int,
+    name: str,
+    registration_number: str | None,
+    particulars: dict[str, Any],
+    rows: list[dict[str, Any]],
+    options: dict[str, Any],
+    options_key: str,
+    result: dict[str, Any],
+) -> ChartRecord:
     """A computed chart as a record (not added to any session), its digest over inputs, options and outputs."""
     inputs = {
         "vessel": {"id": str(vessel_id), "name": name, "registration_number": registration_number, "revision": number},
@@ -47,10 +58,27 @@ def chart_record(vessel_id: uuid.UUID, revision_id: uuid.UUID, number: int, name
     )
 
 
-def _store_chart(db: Session, vessel: Vessel, revision: VesselRevision, rows: list[dict[str, Any]],
-                 options: dict[str, Any], options_key: str, result: dict[str, Any]) -> ChartRecord:
-    chart = chart_record(vessel.id, revision.id, revision.number, revision.name, revision.registration_number,
-                         particulars_of(revision), rows, options, options_key, result)
+def _store_chart(
+    db: Session,
+    vessel: Vessel,
+    revision: VesselRevision,
+    rows: list[dict[str, Any]],
+    options: dict[str, Any],
+    options_key: str,
+    result: dict[str, Any],
+) -> ChartRecord:
+    chart = chart_record(
+        vessel.id,
+        revision.id,
+        revision.number,
+        revision.name,
+        revision.registration_number,
+        particulars_of(revision),
+        rows,
+        options,
+        options_key,
+        result,
+    )
     try:
         with db.begin_nested():
             db.add(chart)
@@ -63,7 +91,9 @@ def _store_chart(db: Session, vessel: Vessel, revision: VesselRevision, rows: li
     return chart
 
 
-def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None) -> ChartRecord:
+def chart_for_revision(
+    db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None
+) -> ChartRecord:
     """The stored chart for these options and this engine version, computed and stored if new."""
     particulars = particulars_of(revision)
     options = engine.resolved_options(options_in or {}, particulars)
@@ -72,7 +102,9 @@ def chart_for_revision(db: Session, vessel: Vessel, revision: VesselRevision, op
     if existing is not None:
         return existing
     rows = seat_rows_of(revision)
-    return _store_chart(db, vessel, revision, rows, options, options_key, engine.compute_chart(particulars, rows, options))
+    return _store_chart(
+        db, vessel, revision, rows, options, options_key, engine.compute_chart(particulars, rows, options)
+    )
 
 
 REISSUE_BATCH_VESSELS = 2000
@@ -87,17 +119,27 @@ def reissue_charts(db: Session, progress: Callable[[int, int], None] | None = No
     was submitted, or approved, is the chart of record until a new revision is submitted."""
     pending = []
     for vessel, revision in db.execute(
-        select(Vessel, VesselRevision).join(
+        select(Vessel, VesselRevision)
+        .join(
             VesselRevision,
             and_(VesselRevision.vessel_id == Vessel.id, VesselRevision.number == Vessel.current_revision_number),
-        ).where(VesselRevision.locked.is_(False)).order_by(Vessel.id)
+        )
+        .where(VesselRevision.locked.is_(False))
+        .order_by(Vessel.id)
     ).all():
         particulars = particulars_of(revision)
         options = engine.resolved_options({}, particulars)
         options_key = engine.sha256_hex(engine.canonical_json(options))
-        if db.scalar(select(ChartRecord.id).where(ChartRecord.revision_id == revision.id,
-                                                  ChartRecord.options_key == options_key,
-                                                  ChartRecord.engine_version == engine_version)) is None:
+        if (
+            db.scalar(
+                select(ChartRecord.id).where(
+                    ChartRecord.revision_id == revision.id,
+                    ChartRecord.options_key == options_key,
+                    ChartRecord.engine_version == engine_version,
+                )
+            )
+            is None
+        ):
             pending.append((vessel, revision, particulars, options, options_key))
     made = 0
     if progress is not None:
@@ -106,22 +148,38 @@ def reissue_charts(db: Session, progress: Callable[[int, int], None] | None = No
         batch = pending[lo : lo + REISSUE_BATCH_VESSELS]
         rows_of = [seat_rows_of(revision) for _, revision, _, _, _ in batch]
         requests = [
-            method.ChartRequest(engine.hull(particulars), [method.SeatRow(r["ss"], r["label"]) for r in rows],
-                                particulars["service_speed_kn"], options["min_speed_kn"], options["bands_m"])
+            method.ChartRequest(
+                engine.hull(particulars),
+                [method.SeatRow(r["ss"], r["label"]) for r in rows],
+                particulars["service_speed_kn"],
+                options["min_speed_kn"],
+                options["bands_m"],
+            )
             for (_, _, particulars, options, _), rows in zip(batch, rows_of)
         ]
         # The default options are the same for every vessel, so one batch serves them all.
         charts = method.build_charts(requests)
         stored = []
         for (vessel, revision, _, options, options_key), rows, chart in zip(batch, rows_of, charts):
-            stored.append((vessel, revision, _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict())))
+            stored.append(
+                (vessel, revision, _store_chart(db, vessel, revision, rows, options, options_key, chart.as_dict()))
+            )
             made += 1
             if progress is not None:
                 progress(made, len(pending))
         # The events last, just before the commit (emitting takes the event counter's lock; see events.emit).
         for vessel, revision, record_ in stored:
-            events.emit(db, "chart.reissued", organisation_id=vessel.organisation_id, subject=vessel.id,
-                        data={"vessel_id": vessel.id, "revision": revision.number, "chart_digest": record_.digest,
-                              "engine_version": record_.engine_version})
+            events.emit(
+                db,
+                "chart.reissued",
+                organisation_id=vessel.organisation_id,
+                subject=vessel.id,
+                data={
+                    "vessel_id": vessel.id,
+                    "revision": revision.number,
+                    "chart_digest": record_.digest,
+                    "engine_version": record_.engine_version,
+                },
+            )
         db.commit()
     return made

@@ -41,8 +41,12 @@ BRIEFING_FIELDS = {
 @router.get("/vessels/{vessel_id}/routes", response_model=Page[RouteOut])
 def list_routes(vessel: OperatedVessel, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[RouteOut]:
     routes, total = service.list_routes(db, vessel, page.limit, page.offset)
-    return Page[RouteOut](items=[RouteOut.model_validate(service.route_view(r)) for r in routes], total=total,
-                          limit=page.limit, offset=page.offset)
+    return Page[RouteOut](
+        items=[RouteOut.model_validate(service.route_view(r)) for r in routes],
+        total=total,
+        limit=page.limit,
+        offset=page.offset,
+    )
 
 
 @router.post("/vessels/{vessel_id}/routes", response_model=RouteOut, status_code=status.HTTP_201_CREATED)
@@ -68,7 +72,10 @@ SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, de
 
 
 # The body is the canonical bytes its ETag names (etagged_json): the model documents it, tests hold the bytes to it.
-@router.get("/vessels/{vessel_id}/briefing", responses={200: {"model": BriefingOut}, 304: {"description": "If-None-Match names this answer"}})
+@router.get(
+    "/vessels/{vessel_id}/briefing",
+    responses={200: {"model": BriefingOut}, 304: {"description": "If-None-Match names this answer"}},
+)
 def briefing(
     vessel: OperatedVessel,
     db: DbSession,
@@ -86,8 +93,9 @@ def briefing(
     return etagged_json(briefing_of(db, vessel, hs, t1, speed, route), if_none_match)
 
 
-def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None,
-                route: uuid.UUID | None) -> dict[str, Any]:
+def briefing_of(
+    db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None, route: uuid.UUID | None
+) -> dict[str, Any]:
     """The briefing as the JSON endpoint answers it; the briefing PDF prints exactly this."""
     revision = revision_of(db, vessel)
     particulars = particulars_of(revision)
@@ -111,16 +119,23 @@ def briefing_of(db: Session, vessel: Vessel, hs: float, t1: float | None, speed:
         raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
     return briefing_answer(
         result,
-        vessel={"id": str(vessel.id), "name": revision.name, "registration_number": revision.registration_number,
-                "revision": revision.number},
+        vessel={
+            "id": str(vessel.id),
+            "name": revision.name,
+            "registration_number": revision.registration_number,
+            "revision": revision.number,
+        },
         service_speed_kn=particulars["service_speed_kn"],
         min_speed_kn=particulars["min_speed_kn"],
         route=None if chosen is None else RouteOut.model_validate(service.route_view(chosen)).model_dump(mode="json"),
     )
 
 
-@router.get("/vessels/{vessel_id}/briefing.pdf", response_class=Response,
-            responses={200: {"content": {"application/pdf": {}}, "description": "the one-page A4 briefing"}})
+@router.get(
+    "/vessels/{vessel_id}/briefing.pdf",
+    response_class=Response,
+    responses={200: {"content": {"application/pdf": {}}, "description": "the one-page A4 briefing"}},
+)
 async def briefing_pdf(
     vessel: OperatedVessel,
     db: DbSession,
@@ -129,23 +144,44 @@ async def briefing_pdf(
     speed: SpeedQuery = None,
     route: uuid.UUID | None = None,
     lang: Literal["ja", "en"] = "ja",
-    issued_at: Annotated[dt.datetime | None, Query(description="the forecast's issue time; default: this UTC minute")] = None,
+    issued_at: Annotated[
+        dt.datetime | None, Query(description="the forecast's issue time; default: this UTC minute")
+    ] = None,
     if_none_match: Annotated[str | None, Header()] = None,
 ) -> Response:
     """The briefing above as the one-page A4 sheet for the morning safety meeting. The only time on it
     is issued_at, so the same forecast and issue time give the same bytes."""
     # A forecast is issued in our time; years 1 and 9999 would also overflow turning into UTC.
     if issued_at is not None and not 2000 <= issued_at.year <= 2100:
-        raise invalid("issued_at", "issued_at is out of range", "a date and time in the years 2000 to 2100",
-                      "out_of_range", {"ge": "2000-01-01T00:00:00Z", "lt": "2101-01-01T00:00:00Z"})
+        raise invalid(
+            "issued_at",
+            "issued_at is out of range",
+            "a date and time in the years 2000 to 2100",
+            "out_of_range",
+            {"ge": "2000-01-01T00:00:00Z", "lt": "2101-01-01T00:00:00Z"},
+        )
     brief = await anyio.to_thread.run_sync(briefing_of, db, vessel, hs, t1, speed, route)
     if len(brief["rows"]) > MAX_SEAT_ROWS:
-        raise invalid("seat_rows", "too many seat rows for the one-page briefing", f"at most {MAX_SEAT_ROWS} seat rows",
-                      "too_long", {"max_length": MAX_SEAT_ROWS})
+        raise invalid(
+            "seat_rows",
+            "too many seat rows for the one-page briefing",
+            f"at most {MAX_SEAT_ROWS} seat rows",
+            "too_long",
+            {"max_length": MAX_SEAT_ROWS},
+        )
     issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
-    sheet = sheet_from_briefing(brief, issued_at=issued, time_zone=db.get_one(Organisation, vessel.organisation_id).time_zone)
+    sheet = sheet_from_briefing(
+        brief, issued_at=issued, time_zone=db.get_one(Organisation, vessel.organisation_id).time_zone
+    )
     filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"
     # The sheet's digest covers everything printed on it (the issue time included).
     etag = f'"{sheet["digest"]}.{lang}.pdf.{__version__}"'
-    return await sheet_response(etag, if_none_match, render_briefing_pdf, sheet, lang, "application/pdf",
-                                {"Content-Disposition": f'inline; filename="{filename}"'})
+    return await sheet_response(
+        etag,
+        if_none_match,
+        render_briefing_pdf,
+        sheet,
+        lang,
+        "application/pdf",
+        {"Content-Disposition": f'inline; filename="{filename}"'},
+    )

@@ -5,7 +5,7 @@ import uuid
 from typing import Annotated, Literal
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
-from pydantic import BaseModel, Field, field_validator
+from pydantic import Field, field_validator
 from pydantic_core import PydanticCustomError
 
 from ..api_types import FiniteFloat, Flags, RequestModel, ResponseModel, WarningOut
@@ -30,16 +30,25 @@ class RouteIn(RequestModel):
     name: Annotated[str, Field(min_length=1, max_length=200)]
     length_km: Annotated[FiniteFloat, Field(gt=0, le=2000)]
     band_periods: Annotated[list[BandPeriod], Field(max_length=20)] = []
-    waypoints: Annotated[list[Waypoint], Field(max_length=MAX_WAYPOINTS, description="the route's polyline from the departure port")] = []
-    timetable: Annotated[list[Annotated[str, Field(pattern=TIMETABLE_TIME)]], Field(max_length=48, description="departures, HH:MM local")] = []
-    timezone: Annotated[str, Field(min_length=1, max_length=64, description="IANA time zone of the timetable")] = "Asia/Tokyo"
+    waypoints: Annotated[
+        list[Waypoint], Field(max_length=MAX_WAYPOINTS, description="the route's polyline from the departure port")
+    ] = []
+    timetable: Annotated[
+        list[Annotated[str, Field(pattern=TIMETABLE_TIME)]], Field(max_length=48, description="departures, HH:MM local")
+    ] = []
+    timezone: Annotated[str, Field(min_length=1, max_length=64, description="IANA time zone of the timetable")] = (
+        "Asia/Tokyo"
+    )
 
     @field_validator("waypoints")
     @classmethod
     def _a_line(cls, value: list[Waypoint]) -> list[Waypoint]:
         if len(value) == 1:
-            raise PydanticCustomError("waypoints", "a route needs at least two waypoints",
-                                      {"allowed": f"none, or 2 to {MAX_WAYPOINTS} points"})
+            raise PydanticCustomError(
+                "waypoints",
+                "a route needs at least two waypoints",
+                {"allowed": f"none, or 2 to {MAX_WAYPOINTS} points"},
+            )
         return value
 
     @field_validator("timetable")
@@ -53,7 +62,9 @@ class RouteIn(RequestModel):
         try:
             ZoneInfo(value)
         except (ZoneInfoNotFoundError, ValueError):
-            raise PydanticCustomError("timezone", "unknown time zone", {"allowed": "an IANA time zone, e.g. Asia/Tokyo"}) from None
+            raise PydanticCustomError(
+                "timezone", "unknown time zone", {"allowed": "an IANA time zone, e.g. Asia/Tokyo"}
+            ) from None
         return value
 
     @field_validator("band_periods")

@@ -52,8 +52,15 @@ def create_route(db: Session, principal: Principal, vessel: Vessel, body: RouteI
     )
     db.add(route)
     db.flush()
-    audit.record(db, principal, "route.create", "voyage_route", route.id, organisation_id=vessel.organisation_id,
-                 after=route_view(route))
+    audit.record(
+        db,
+        principal,
+        "route.create",
+        "voyage_route",
+        route.id,
+        organisation_id=vessel.organisation_id,
+        after=route_view(route),
+    )
     db.commit()
     return route
 
@@ -63,8 +70,9 @@ def delete_route(db: Session, principal: Principal, vessel: Vessel, route_id: uu
     route = route_of(db, vessel, route_id)
     before = route_view(route)
     db.delete(route)
-    audit.record(db, principal, "route.delete", "voyage_route", route_id, organisation_id=vessel.organisation_id,
-                 before=before)
+    audit.record(
+        db, principal, "route.delete", "voyage_route", route_id, organisation_id=vessel.organisation_id, before=before
+    )
     db.commit()
 
 
@@ -79,12 +87,20 @@ def bounding_charts(db: Session, vessel: Vessel, revision: VesselRevision) -> li
     if approval is not None:
         chart = db.get_one(ChartRecord, approval.chart_id)
         number = db.scalar(select(VesselRevision.number).where(VesselRevision.id == approval.revision_id))
-        approved = ChartCeiling.from_chart(json.loads(chart.result_json), "approved", digest=chart.digest,
-                                           revision=number, approval_number=approval.number)
+        approved = ChartCeiling.from_chart(
+            json.loads(chart.result_json),
+            "approved",
+            digest=chart.digest,
+            revision=number,
+            approval_number=approval.number,
+        )
         if approval.revision_id == revision.id:
             return [approved]
     default = chart_for_revision(db, vessel, revision, None)
     db.commit()
-    ceilings = [ChartCeiling.from_chart(json.loads(default.result_json), "default", digest=default.digest,
-                                        revision=revision.number)]
+    ceilings = [
+        ChartCeiling.from_chart(
+            json.loads(default.result_json), "default", digest=default.digest, revision=revision.number
+        )
+    ]
     return ceilings if approved is None else ceilings + [approved]
