@@ -185,3 +185,23 @@ def test_evidence_summary_per_station(factory):
     ratios = [leg["measured_over_predicted"]["max_1000"] for leg in first["legs"]]
     assert front["ratio_max_1000_max"] == max(ratios)
     assert back["ratio_max_1000_max"] is not None
+
+
+def test_evidence_of_a_withdrawn_submission_is_no_longer_the_reviewers(factory):
+    operator, reviewer = factory.operator(), factory.reviewer()
+    vessel, _ = factory.approved_vessel(operator, reviewer)  # stays visible to the reviewer through revision 1
+    vid = vessel["id"]
+    etag = operator.get(f"/api/v1/vessels/{vid}").headers["ETag"]
+    assert operator.patch(f"/api/v1/vessels/{vid}", json={"name": "Exship Two"}, headers={"If-Match": etag}).status_code == 200
+    recording = _upload(operator, vid, CSV, "toolbox.csv", speed_kn="24").json()
+    submission = operator.post(f"/api/v1/vessels/{vid}/submissions", json={}).json()
+    assert operator.post(f"/api/v1/submissions/{submission['id']}/recordings", json={"recording_id": recording["id"]}).status_code == 201
+    base = f"/api/v1/vessels/{vid}/recordings"
+    assert reviewer.get(base).json()["total"] == 1
+    assert operator.post(f"/api/v1/submissions/{submission['id']}/withdraw", json={}).status_code == 200
+    assert reviewer.get(base).json()["total"] == 0
+    assert reviewer.get(f"{base}/{recording['id']}").status_code == 404
+    assert reviewer.get(f"{base}/{recording['id']}/file").status_code == 404
+    assert reviewer.get(f"{base}/summary").json()["recordings"] == 0
+    assert reviewer.get(f"/api/v1/submissions/{submission['id']}/recordings").json() == []
+    assert operator.get(base).json()["total"] == 1

@@ -9,7 +9,7 @@ from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile,
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
-from ..vessels.deps import VisibleVessel
+from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
 from ..vessels.service import require_editor
 from ..voyages import service as route_service
@@ -20,7 +20,7 @@ from .schemas import DeparturesOut, ForecastOut, ProviderIn, ProviderOut
 router = APIRouter(tags=["forecasts and departures"])
 
 
-def editable_vessel(vessel: VisibleVessel, principal: CurrentPrincipal) -> Vessel:
+def editable_vessel(vessel: OperatedVessel, principal: CurrentPrincipal) -> Vessel:
     """The vessel, if this principal edits it: checked before the upload is read (authorisation first)."""
     require_editor(principal, vessel)
     return vessel
@@ -80,7 +80,7 @@ def fetch_forecast(route_id: uuid.UUID, vessel: EditableVessel, principal: Curre
 
 
 @router.get("/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut)
-def get_forecast(route_id: uuid.UUID, vessel: VisibleVessel, db: DbSession, settings: AppSettings) -> Any:
+def get_forecast(route_id: uuid.UUID, vessel: OperatedVessel, db: DbSession, settings: AppSettings) -> Any:
     """The route's newest forecast: its source, issue time and age (stale says whether it is still used)."""
     record = service.latest_forecast(db, route_service.route_of(db, vessel, route_id))
     if record is None:
@@ -95,7 +95,7 @@ SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, de
 @router.get("/vessels/{vessel_id}/routes/{route_id}/departures", response_model=DeparturesOut)
 def departures(
     route_id: uuid.UUID,
-    vessel: VisibleVessel,
+    vessel: OperatedVessel,
     db: DbSession,
     settings: AppSettings,
     from_: Annotated[str | None, Query(alias="from", description="ISO 8601 with offset; default now")] = None,
@@ -117,7 +117,7 @@ def provider_admin(principal: CurrentPrincipal) -> None:
             responses={200: {"content": {"application/pdf": {}}, "description": "the one-page departures sheet"}})
 def departures_pdf(
     route_id: uuid.UUID,
-    vessel: VisibleVessel,
+    vessel: OperatedVessel,
     db: DbSession,
     settings: AppSettings,
     from_: Annotated[str | None, Query(alias="from", description="ISO 8601 with offset; default this UTC hour")] = None,

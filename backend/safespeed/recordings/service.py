@@ -150,9 +150,12 @@ def views(db: Session, recordings: list[Recording]) -> list[dict[str, Any]]:
 
 
 def _visible(principal: Principal):
-    """Inspectors see a vessel's recordings only as evidence attached to its submissions."""
+    """Inspectors see a vessel's recordings only as evidence attached to a submission made to them (not
+    one the operator withdrew: vessels.service.SUBMITTED_FOR_REVIEW)."""
     if principal.is_inspector:
-        return Recording.id.in_(select(SubmissionRecording.recording_id))
+        return Recording.id.in_(select(SubmissionRecording.recording_id)
+                                .join(Submission, Submission.id == SubmissionRecording.submission_id)
+                                .where(Submission.status.in_(vessel_service.SUBMITTED_FOR_REVIEW)))
     return True
 
 
@@ -301,7 +304,7 @@ def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recordin
 def submission_recordings(db: Session, principal: Principal, submission_id: uuid.UUID) -> list[Recording]:
     submission = submission_for_principal(db, principal, submission_id)
     return list(db.scalars(select(Recording).join(SubmissionRecording, SubmissionRecording.recording_id == Recording.id)
-                           .where(SubmissionRecording.submission_id == submission.id)
+                           .where(SubmissionRecording.submission_id == submission.id, _visible(principal))
                            .order_by(SubmissionRecording.attached_at, Recording.id)))
 
 

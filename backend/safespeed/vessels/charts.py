@@ -47,7 +47,7 @@ from ..approvals.models import Approval, Submission
 from ..problems import not_found
 from . import engine
 from .models import ChartRecord, SeatRowRecord, Vessel, VesselRevision
-from .service import chart_record, particulars_of, readable_revisions, visible_vessels
+from .service import chart_record, default_revision_number, particulars_of, readable_revisions, visible_vessels
 
 CACHE_BYTES = 64 * 2**20
 COMPUTE_THREADS = 2
@@ -131,12 +131,7 @@ def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_num
         .join(Vessel, Vessel.id == VesselRevision.vessel_id)
         .where(Vessel.id == vessel_id, visible_vessels(principal), readable_revisions(principal))
     )
-    if revision_number is not None:
-        query = query.where(VesselRevision.number == revision_number)
-    elif principal.is_inspector:
-        query = query.order_by(VesselRevision.number.desc()).limit(1)
-    else:
-        query = query.where(VesselRevision.number == Vessel.current_revision_number)
+    query = query.where(VesselRevision.number == (default_revision_number(principal) if revision_number is None else revision_number))
     row = db.execute(query).first()
     if row is None:
         if db.scalar(select(Vessel.id).where(Vessel.id == vessel_id, visible_vessels(principal))):

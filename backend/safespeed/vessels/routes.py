@@ -28,9 +28,10 @@ router = APIRouter(tags=["vessels"])
 estimate_router = APIRouter(prefix="/estimate", tags=["estimate"])
 
 
-def _vessel_response(db, vessel, response: Response) -> VesselOut:
-    response.headers["ETag"] = service.etag(vessel)
-    return VesselOut.model_validate(service.vessel_view(db, vessel))
+def _vessel_response(db, principal, vessel, response: Response) -> VesselOut:
+    view = service.vessel_view(db, vessel, principal)
+    response.headers["ETag"] = service.etag(vessel, view["current_revision"]["number"])
+    return VesselOut.model_validate(view)
 
 
 @router.get("/vessels", response_model=Page[VesselOut])
@@ -38,7 +39,7 @@ def list_vessels(
     principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()], archived: bool = False
 ) -> Page[VesselOut]:
     vessels, total = service.list_vessels(db, principal, page.limit, page.offset, archived)
-    items = [VesselOut.model_validate(view) for view in service.vessel_views(db, vessels)]
+    items = [VesselOut.model_validate(view) for view in service.vessel_views(db, vessels, principal)]
     return Page[VesselOut](items=items, total=total, limit=page.limit, offset=page.offset)
 
 
@@ -46,12 +47,12 @@ def list_vessels(
 def create_vessel(body: VesselCreate, principal: VesselEditor, db: DbSession, response: Response) -> VesselOut:
     vessel = service.create_vessel(db, principal, body)
     response.headers["Location"] = f"/api/v1/vessels/{vessel.id}"
-    return _vessel_response(db, vessel, response)
+    return _vessel_response(db, principal, vessel, response)
 
 
 @router.get("/vessels/{vessel_id}", response_model=VesselOut)
-def get_vessel(vessel: VisibleVessel, db: DbSession, response: Response) -> VesselOut:
-    return _vessel_response(db, vessel, response)
+def get_vessel(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession, response: Response) -> VesselOut:
+    return _vessel_response(db, principal, vessel, response)
 
 
 @router.patch("/vessels/{vessel_id}", response_model=VesselOut)
@@ -64,7 +65,7 @@ def patch_vessel(
     if_match: Annotated[str | None, Header()] = None,
 ) -> VesselOut:
     vessel = service.update_vessel(db, principal, vessel_id, body, if_match)
-    return _vessel_response(db, vessel, response)
+    return _vessel_response(db, principal, vessel, response)
 
 
 @router.delete("/vessels/{vessel_id}", status_code=status.HTTP_204_NO_CONTENT)

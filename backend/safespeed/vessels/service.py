@@ -5,7 +5,7 @@ from typing import Any, Callable
 
 from sqlalchemy import and_, delete, exists, func, select, true
 from sqlalchemy.exc import IntegrityError
-from sqlalchemy.orm import Session
+from sqlalchemy.orm import Session, aliased
 
 from ..accounts.principal import Principal
 from ..approvals.audit import record
@@ -42,11 +42,24 @@ def visible_vessels(principal: Principal):
     return Vessel.organisation_id == principal.organisation_id
 
 
-def readable_revisions(principal: Principal):
-    """The revisions of a visible vessel this principal may read (a WHERE clause on VesselRevision)."""
+def readable_revisions(principal: Principal, revision=VesselRevision):
+    """The revisions of a visible vessel this principal may read (a WHERE clause on VesselRevision, or on
+    an alias of it given as `revision`)."""
     if principal.is_inspector:
-        return exists().where(Submission.revision_id == VesselRevision.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
+        return exists().where(Submission.revision_id == revision.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
     return true()
+
+
+def default_revision_number(principal: Principal | None):
+    """The number of the revision a principal reads of a vessel when none is named (a column expression
+    correlated on Vessel): the current one; for the inspection body the latest one it may read, so that
+    it sees nothing of a later draft, not even its number."""
+    if principal is None or not principal.is_inspector:
+        return Vessel.current_revision_number
+    readable = aliased(VesselRevision)
+    return (select(func.max(readable.number))
+            .where(readable.vessel_id == Vessel.id, readable_revisions(principal, readable))
+            .scalar_subquery())
 
 
 def require_operations_reader(principal: Principal) -> None:
@@ -75,14 +88,12 @@ def require_editor(principal: Principal, vessel: Vessel | None = None) -> None:
 
 
 def revision_of(db: Session, vessel: Vessel, number: int | None = None, principal: Principal | None = None) -> VesselRevision:
-    """Revision `number` (default: the current one). With a principal, only a revision it may read; the
-    inspection body's default is then the latest revision submitted to it."""
-    query = select(VesselRevision).where(VesselRevision.vessel_id == vessel.id)
-    if principal is not None and principal.is_inspector:
+    """Revision `number` (default: the one `default_revision_number` names). With a principal, only a
+    revision it may read."""
+    query = select(VesselRevision).join(Vessel, Vessel.id == VesselRevision.vessel_id).where(Vessel.id == vessel.id)
+    if principal is not None:
         query = query.where(readable_revisions(principal))
-        query = query.where(VesselRevision.number == number) if number is not None else query.order_by(VesselRevision.number.desc()).limit(1)
-    else:
-        query = query.where(VesselRevision.number == (vessel.current_revision_number if number is None else number))
+    query = query.where(VesselRevision.number == (default_revision_number(principal) if number is None else number))
     revision = db.scalar(query)
     if revision is None:
         raise not_found("revision")
@@ -100,8 +111,9 @@ def seat_rows_of(revision: VesselRevision) -> list[dict[str, Any]]:
     ]
 
 
-def etag(vessel: Vessel) -> str:
-    return f'"{vessel.id}.{vessel.current_revision_number}"'
+def etag(vessel: Vessel, number: int | None = None) -> str:
+    """The ETag of a vessel as read at revision `number` (default: its current one)."""
+    return f'"{vessel.id}.{vessel.current_revision_number if number is None else number}"'
 
 
 def _checked(particulars: dict[str, Any], seat_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -277,8 +289,11 @@ def revision_snapshot(revision: VesselRevision, seat_rows: list[SeatRowRecord] |
 _STATUS_OF_APPROVAL = {"valid": "approved", "superseded": "superseded", "revoked": "revoked"}
 
 
-def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
-    """The API view of many vessels in a fixed handful of queries (not a handful per vessel)."""
+def vessel_views(db: Session, vessels: list[Vessel], principal: Principal) -> list[dict[str, Any]]:
+    """The API view of many vessels as this principal reads them (the revision `default_revision_number`
+    names: for the inspection body the latest one submitted to it, and nothing of later drafts), in a
+    fixed handful of queries (not a handful per vessel). A vessel with no such revision (its submission
+    withdrawn since it was listed) is left out."""
     if not vessels:
         return []
     ids = [v.id for v in vessels]
@@ -286,8 +301,9 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
         r.vessel_id: r
         for r in db.scalars(
             select(VesselRevision)
-            .join(Vessel, and_(Vessel.id == VesselRevision.vessel_id, Vessel.current_revision_number == VesselRevision.number))
-            .where(Vessel.id.in_(ids))
+            .join(Vessel, Vessel.id == VesselRevision.vessel_id)
+            .where(Vessel.id.in_(ids), readable_revisions(principal),
+                   VesselRevision.number == default_revision_number(principal))
         )
     }
     revision_ids = [r.id for r in revisions.values()]
@@ -295,7 +311,10 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
     for row in db.scalars(select(SeatRowRecord).where(SeatRowRecord.revision_id.in_(revision_ids)).order_by(SeatRowRecord.position_index)):
         rows[row.revision_id].append(row)
     latest_submission: dict[uuid.UUID, Submission] = {}
-    for submission in db.scalars(select(Submission).where(Submission.revision_id.in_(revision_ids)).order_by(Submission.submitted_at)):
+    submissions = select(Submission).where(Submission.revision_id.in_(revision_ids))
+    if principal.is_inspector:  # its status is that of the decisions asked of it, not of a withdrawal
+        submissions = submissions.where(Submission.status.in_(SUBMITTED_FOR_REVIEW))
+    for submission in db.scalars(submissions.order_by(Submission.submitted_at)):
         latest_submission[submission.revision_id] = submission
     approvals = list(db.scalars(select(Approval).where(Approval.vessel_id.in_(ids)).order_by(Approval.approved_at, Approval.sequence)))
     approval_of_submission = {a.submission_id: a for a in approvals}
@@ -306,7 +325,9 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
 
     views = []
     for vessel in vessels:
-        revision = revisions[vessel.id]
+        revision = revisions.get(vessel.id)
+        if revision is None:
+            continue
         submission = latest_submission.get(revision.id)
         if submission is None or submission.status == "withdrawn":
             status = "draft"
@@ -328,13 +349,17 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
                 "revision": approved_numbers[approval.revision_id],
             },
             "created_at": vessel.created_at,
-            "updated_at": vessel.updated_at,
+            # The inspection body is not told when a draft was last saved.
+            "updated_at": revision.created_at if principal.is_inspector else vessel.updated_at,
         })
     return views
 
 
-def vessel_view(db: Session, vessel: Vessel) -> dict[str, Any]:
-    return vessel_views(db, [vessel])[0]
+def vessel_view(db: Session, vessel: Vessel, principal: Principal) -> dict[str, Any]:
+    views = vessel_views(db, [vessel], principal)
+    if not views:
+        raise not_found("vessel")
+    return views[0]
 
 
 # --- charts --------------------------------------------------------------------------------------
