@@ -10,10 +10,16 @@ from __future__ import annotations
 import json
 import re
 
+from typing import Any, Callable, Coroutine
+
 from fastapi import FastAPI
+from fastapi.routing import APIRoute
+from starlette.requests import Request
+from starlette.responses import Response
 from starlette.types import ASGIApp, Receive, Scope, Send
 from uvicorn.middleware.proxy_headers import ProxyHeadersMiddleware
 
+from .problems import MalformedJson
 from .settings import Settings
 from .web import SecurityHeaders, replaying
 
@@ -161,6 +167,28 @@ class RequestLimits:
                                 "body", "too many object members", allowed, "too_long", {"max_members": MAX_JSON_MEMBERS})
             return
         await self.app(scope, replaying(body, receive), send)
+
+
+class _JsonLaterRequest(Request):
+    async def json(self) -> Any:
+        try:
+            return await super().json()
+        except json.JSONDecodeError as exc:
+            return MalformedJson(exc.pos, exc.msg)
+
+
+class AuthorisedFirstRoute(APIRoute):
+    """The route class of every API router. FastAPI decodes a JSON body before it runs a route's
+    dependencies, so malformed JSON got a 422 ahead of the 401/403 of authentication and roles, even
+    with no credentials at all; here the decoding failure waits for the body's validation."""
+
+    def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+        handler = super().get_route_handler()
+
+        async def authorised_first(request: Request) -> Response:
+            return await handler(_JsonLaterRequest(request.scope, request.receive, request._send))
+
+        return authorised_first
 
 
 def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:

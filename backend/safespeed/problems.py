@@ -241,7 +241,21 @@ def _limited(field_errors: list[FieldError], total: int) -> tuple[list[FieldErro
     return shown, detail
 
 
+@dataclass(frozen=True, slots=True)
+class MalformedJson:
+    """A body that is not JSON, handed on as the body's value so that it is refused by the body's
+    validation (validation_problem), after authentication and the role checks."""
+
+    position: int
+    reason: str
+
+
 def validation_problem(errors: list[dict[str, Any]]) -> Problem:
+    malformed = next((e["input"] for e in errors if isinstance(e.get("input"), MalformedJson)), None)
+    if malformed is not None:
+        message = f"the body is not valid JSON ({malformed.reason} at character {malformed.position})"
+        error = FieldError("body", message, "a JSON document", "invalid_format", {"position": malformed.position})
+        return Problem(422, "Unprocessable Content", f"body: {message}", [error])
     field_errors = []
     for e in errors[:MAX_FIELD_ERRORS]:
         code, params = _code_and_params(e)

@@ -24,6 +24,23 @@ API = "/api/v1"
 UNSAFE = ("post", "put", "patch", "delete")
 
 
+# Not JSON at all: FastAPI decodes a JSON body before a route's dependencies run (hardening.AuthorisedFirstRoute).
+MALFORMED = b'{"name": [1, 2'
+
+
+def test_malformed_json_is_refused_after_authentication_and_roles(factory):
+    anonymous, editor = factory.anonymous(), factory.operator("editor")
+    headers = {"Content-Type": "application/json"}
+    for path in ("/vessels", "/webhooks", "/users", "/estimate/chart"):
+        assert anonymous.post(f"{API}{path}", content=MALFORMED, headers=headers).status_code == 401, path
+    refused = editor.post(f"{API}/vessels", content=MALFORMED, headers=headers)
+    assert refused.status_code == 422
+    (error,) = refused.json()["errors"]
+    assert error["field"] == "body" and error["code"] == "invalid_format" and error["params"] == {"position": len(MALFORMED)}
+    assert "not valid JSON" in error["message"]
+    assert editor.post(f"{API}/users", content=MALFORMED, headers=headers).status_code == 403  # an editor is no admin
+
+
 def _unsafe_operations(client) -> list[tuple[str, str]]:
     spec = client.get(f"{API}/openapi.json").json()
     return [(m.upper(), p) for p, item in spec["paths"].items() for m in item if m in UNSAFE]
@@ -177,7 +194,7 @@ def test_a_viewer_changes_nothing_through_any_operation(factory):
     before = state()
     # Their own session and password, and the stateless estimates (which store nothing).
     allowed = {f"{API}/auth/login", f"{API}/auth/logout", f"{API}/me/password"}
-    bodies = ({"name": "viewer was here"}, {}, {"seat_rows": []}, {"name": 1, "role": "nonsense", "comment": None})
+    bodies = ({"name": "viewer was here"}, {}, {"seat_rows": []}, {"name": 1, "role": "nonsense", "comment": None}, MALFORMED)
     probed = 0
     for viewer in viewers:
         for method, path in _unsafe_operations(viewer):
@@ -186,10 +203,11 @@ def test_a_viewer_changes_nothing_through_any_operation(factory):
             url = _concrete(path, ids)
             assert "00000000-0000-4000-8000-000000000000" not in url, f"no real object for {path}"
             for body in bodies:
-                response = viewer.request(method, url, json=body, headers={"If-Match": "*"})
+                response = (viewer.request(method, url, content=body, headers={"If-Match": "*", "Content-Type": "application/json"})
+                            if body is MALFORMED else viewer.request(method, url, json=body, headers={"If-Match": "*"}))
                 assert response.status_code == 403, (method, path, body, response.status_code, response.text[:200])
                 probed += 1
-    assert probed >= 2 * 4 * 14
+    assert probed >= 2 * 5 * 14
     assert state() == before  # the viewers' own token may have its last use recorded, nothing else
 
 

@@ -5,6 +5,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, Request, Response, status
 
+from ..hardening import AuthorisedFirstRoute
 from ..api_types import Page, PageParams
 from . import service
 from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession
@@ -26,7 +27,7 @@ from .schemas import (
     UserOut,
 )
 
-router = APIRouter(tags=["accounts"])
+router = APIRouter(tags=["accounts"], route_class=AuthorisedFirstRoute)
 
 
 def me_out(principal: Principal, db=None) -> MeOut:

@@ -5,6 +5,7 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, Query, Request, status
 
+from ..hardening import AuthorisedFirstRoute
 from ..accounts import ratelimit
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, Reviewer, VesselEditor
 from ..api_types import Page, PageParams
@@ -20,7 +21,7 @@ from .schemas import (
     VerificationOut,
 )
 
-router = APIRouter(tags=["approvals"])
+router = APIRouter(tags=["approvals"], route_class=AuthorisedFirstRoute)
 
 
 def _out(db, submission) -> SubmissionOut:

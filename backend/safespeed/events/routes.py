@@ -5,13 +5,14 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, Query, Response, status
 
+from ..hardening import AuthorisedFirstRoute
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..accounts.principal import Principal
 from ..api_types import Page, PageParams
 from . import service
 from .schemas import DeliveryOut, EventPage, WebhookCreate, WebhookCreated, WebhookOut
 
-router = APIRouter(tags=["events"])
+router = APIRouter(tags=["events"], route_class=AuthorisedFirstRoute)
 
 
 def webhook_admin(principal: CurrentPrincipal) -> Principal:

@@ -6,6 +6,7 @@ from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile, status
 
+from ..hardening import AuthorisedFirstRoute
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
@@ -17,7 +18,7 @@ from . import service
 from .planner import DEFAULT_HOURS, MAX_HOURS
 from .schemas import DeparturesOut, ForecastOut, ProviderIn, ProviderOut
 
-router = APIRouter(tags=["forecasts and departures"])
+router = APIRouter(tags=["forecasts and departures"], route_class=AuthorisedFirstRoute)
 
 
 def editable_vessel(vessel: OperatedVessel, principal: CurrentPrincipal) -> Vessel:

@@ -7,6 +7,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 
+from ..hardening import AuthorisedFirstRoute
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams
@@ -15,7 +16,7 @@ from ..vessels.deps import VisibleVessel
 from . import service
 from .schemas import AttachIn, EvidenceSummaryOut, RecordingDetailOut, RecordingOut
 
-router = APIRouter(tags=["recordings"])
+router = APIRouter(tags=["recordings"], route_class=AuthorisedFirstRoute)
 
 UPLOAD_PATH = re.compile(r"^/api/v1/vessels/[^/]+/recordings$")
 """The one path whose body may be as large as a recording (settings.max_recording_bytes)."""

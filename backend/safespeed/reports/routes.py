@@ -20,6 +20,7 @@ from fastapi import APIRouter, Header, Query, Response
 from fastapi.encoders import jsonable_encoder
 from pydantic import Field
 
+from ..hardening import AuthorisedFirstRoute
 from .. import __version__
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..accounts.models import Organisation
@@ -31,7 +32,7 @@ from ..vessels.schemas import EstimateChartRequest
 from ..vessels.charts import CACHE, CACHE_CONTROL, ChartView, chart_view, computed, not_modified
 from .render import MAX_BANDS, MAX_SEAT_ROWS, render_chart_html, render_chart_pdf, sheet_from_chart
 
-router = APIRouter(tags=["charts"])
+router = APIRouter(tags=["charts"], route_class=AuthorisedFirstRoute)
 
 Lang = Literal["ja", "en"]
 PDF_MEDIA_TYPE = "application/pdf"

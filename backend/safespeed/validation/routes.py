@@ -5,9 +5,10 @@ from typing import Any
 
 from fastapi import APIRouter
 
+from ..hardening import AuthorisedFirstRoute
 from .compare import validation_report
 
-router = APIRouter(tags=["validation"])
+router = APIRouter(tags=["validation"], route_class=AuthorisedFirstRoute)
 
 
 @lru_cache(maxsize=1)

@@ -6,6 +6,7 @@ from typing import Annotated, Literal
 import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Query, Response, status
 
+from ..hardening import AuthorisedFirstRoute
 from ..method.chart import DEFAULT_BANDS_M
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams
@@ -24,8 +25,8 @@ from .schemas import (
     VesselPatch,
 )
 
-router = APIRouter(tags=["vessels"])
-estimate_router = APIRouter(prefix="/estimate", tags=["estimate"])
+router = APIRouter(tags=["vessels"], route_class=AuthorisedFirstRoute)
+estimate_router = APIRouter(prefix="/estimate", tags=["estimate"], route_class=AuthorisedFirstRoute)
 
 
 def _vessel_response(db, principal, vessel, response: Response) -> VesselOut:

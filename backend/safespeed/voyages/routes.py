@@ -8,6 +8,7 @@ import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Query, Response, status
 from sqlalchemy.orm import Session
 
+from ..hardening import AuthorisedFirstRoute
 from .. import __version__
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams
@@ -24,7 +25,7 @@ from ..vessels.models import Vessel
 from . import service
 from .schemas import RouteIn, RouteOut
 
-router = APIRouter(tags=["routes and briefing"])
+router = APIRouter(tags=["routes and briefing"], route_class=AuthorisedFirstRoute)
 
 BRIEFING_FIELDS = {
     "hs_m": "hs",
