@@ -67,7 +67,6 @@ const TABLE = {
   saving: { ja: "保存中…", en: "Saving…" },
   saved: { ja: "保存しました（第{n}版）。", en: "Saved (revision {n})." },
   unsaved: { ja: "未保存の変更があります", en: "Unsaved changes" },
-  locked_note: { ja: "この版は申請済みのため変更できません。保存すると新しい版になります。", en: "This revision was submitted and is locked; saving makes a new revision." },
   required: { ja: "入力してください", en: "Required" },
   not_a_number: { ja: "数値を入力してください", en: "Enter a number" },
   allowed: { ja: "許容範囲", en: "allowed" },

@@ -8,6 +8,13 @@ export const UX_MESSAGES = {
   decisions_title: { ja: "申請と審査の記録", en: "Submissions and decisions" },
   no_decisions: { ja: "まだ申請していません。保存した版を「承認を申請」で審査に出せます。", en: "Nothing submitted yet. Use “Submit for approval” to send a saved revision for review." },
   reviewed_by: { ja: "審査者・日時", en: "Reviewed by" },
+  // What a submitted (locked) revision means for the operator's next edit, by its state.
+  revision_note_submitted: { ja: "第{n}版は審査中で、この内容のまま審査されます。編集して保存すると第{next}版になり、審査は第{n}版のまま続きます。", en: "Revision {n} is under review as it is. Editing and saving makes revision {next}; the review of revision {n} goes on." },
+  revision_note_approved: { ja: "第{n}版は承認済みで、そのまま残ります。編集して保存すると第{next}版になり、改めて申請が必要です。", en: "Revision {n} is approved and stays as it is. Editing and saving makes revision {next}, which needs its own approval." },
+  revision_note_rejected: { ja: "第{n}版は差し戻されました。下の内容を直して保存すると第{next}版になり、再申請できます。", en: "Revision {n} was sent back. Correct it below and save: that makes revision {next}, which you can submit again." },
+  revision_note_other: { ja: "第{n}版は一度申請されたため、そのまま残ります。編集して保存すると第{next}版になり、申請できます。", en: "Revision {n} was submitted once and stays as it is. Editing and saving makes revision {next}, which you can submit." },
+  // After a save, the first change (an edit, or an undo back past the save) replaces the "saved" notice.
+  changed_since_save: { ja: "第{n}版は保存済みのままです。その後の変更（元に戻した分を含む）はまだ保存されていません。保存すると第{next}版になります。", en: "Revision {n} is saved as it was. The changes since (undos included) are not saved yet; saving makes revision {next}." },
   rejected_note: { ja: "第{n}版は差し戻されました（{who}、{when}）。審査者のコメント：", en: "Revision {n} was rejected ({who}, {when}). The reviewer's comment: " },
   approval_of_revision: { ja: "（第{n}版の承認）", en: "(approval of revision {n})" },
   withdraw: { ja: "申請を取り下げる", en: "Withdraw" },

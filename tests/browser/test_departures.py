@@ -11,6 +11,7 @@ from playwright.sync_api import expect
 
 from ..forecasts.makers import WAYPOINTS, csv_forecast, now_hour
 from .conftest import ARTIFACTS, OPERATOR, login, shot
+from .helpers13 import assert_accessible
 
 pytestmark = pytest.mark.browser
 
@@ -37,6 +38,7 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
     page.locator("[data-testid=departures-link]").click()
     expect(page.locator("h1")).to_contain_text("出航判断表")
     expect(page.locator("[data-testid=departures-none]")).to_be_visible()
+    assert_accessible(page, "the departure planner (no forecast yet)")
 
     # A malformed file: refused with its reason, nothing shown.
     bad = tmp_path / "bad.csv"
@@ -46,6 +48,7 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
     page.locator("[data-testid=departures-send]").click()
     expect(page.locator(".banner-error, [role=alert]").first).to_contain_text("not a number")
     expect(page.locator("[data-testid=departures-grid]")).to_have_count(0)
+    assert_accessible(page, "the departure planner (a refused file)")
 
     issued = now_hour() - dt.timedelta(hours=1)
     good = tmp_path / "forecast.csv"
@@ -80,6 +83,7 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
             seen.add(briefed["status"])
     assert len(seen) >= 3 and "suspend" in seen, seen  # a rising sea: from open rows to suspension
     shot(page, "departures-01-grid-ja")
+    assert_accessible(page, "the departures grid (ja)")
 
     # English all the way.
     page.locator(".lang-toggle, [data-testid=lang-toggle]").first.click()
@@ -87,6 +91,7 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
     expect(page.locator("[data-testid=departures-grid] thead")).to_contain_text("Departure")
     expect(page.locator("[data-testid=departures]")).not_to_contain_text("予報")  # no Japanese left behind
     shot(page, "departures-02-grid-en")
+    assert_accessible(page, "the departures grid (en)")
 
     with page.expect_download() as download:
         page.locator("[data-testid=departures-pdf]").click()

@@ -13,6 +13,7 @@ from tests.conftest import exship1_vessel_body
 from tests.recordings import synth
 
 from .conftest import OPERATOR, REVIEWER, login, logout, shot
+from .helpers13 import assert_accessible
 
 pytestmark = pytest.mark.browser
 
@@ -36,6 +37,7 @@ def test_upload_progress_recording_page_and_review(page, server, tmp_path):
     page.goto(f"{server.url}/vessels/{vessel['id']}")
     page.click("[data-testid=recordings-link]")
     page.wait_for_selector("[data-testid=recording-upload]")
+    assert_accessible(page, "the recordings screen (upload form)")
     page.set_input_files("[data-testid=recording-file]", str(path))
     page.fill("#f-hs_m", "1.1")
     page.click("[data-testid=recording-send]")
@@ -54,6 +56,7 @@ def test_upload_progress_recording_page_and_review(page, server, tmp_path):
     page.wait_for_selector("[data-testid=recording-histogram] .main-svg")
     expect(page.locator("[data-testid=recording-histogram]").first.locator(".bars path")).not_to_have_count(0)
     shot(page, "rec-02-recording-page")
+    assert_accessible(page, "the recording page")
 
     page.click("[data-testid=recording-attach]")
     expect(page.locator("[data-testid=recording-attached]")).to_be_visible()
@@ -66,6 +69,7 @@ def test_upload_progress_recording_page_and_review(page, server, tmp_path):
     expect(summary).to_have_count(1)
     expect(summary.first).to_contain_text("7.60")
     shot(page, "rec-03-evidence-summary")
+    assert_accessible(page, "the recordings list and evidence summary")
     logout(page)
 
     login(page, server, REVIEWER)
@@ -74,6 +78,7 @@ def test_upload_progress_recording_page_and_review(page, server, tmp_path):
     expect(attached.locator("[data-testid=recording-verdict]")).to_have_count(2)
     expect(attached).to_contain_text("crossing <img src=x onerror=alert(1)>.zip")
     shot(page, "rec-04-review")
+    assert_accessible(page, "the review screen with attached recordings")
     attached.locator("[data-testid=recording-link]").click()
     expect(page.locator("[data-testid=recording-verdict]")).to_have_count(2)
     expect(page.locator("[data-testid=recording-delete]")).to_have_count(0)

@@ -10,6 +10,7 @@ import time
 from playwright.sync_api import expect
 
 from tests.browser.conftest import OPERATOR, login, shot
+from tests.browser.helpers13 import assert_accessible
 from tests.conftest import exship1_vessel_body
 from tests.events.receiver import Receiver
 
@@ -40,6 +41,7 @@ def test_admin_manages_a_webhook_and_its_delivery_log(page, server) -> None:
         page.fill("#f-url", "ftp://example.org/x")
         section.locator("form button[type=submit]").click()
         page.locator("[data-error-for=url]").wait_for()
+        assert_accessible(page, "Admin: the webhook form with a field error")
         page.fill("#f-url", receiver.url("/browser"))
         # Submitted, approved and withdrawn only.
         for label in ("差し戻し", "承認の取消し", "承認の失効（新版承認）", "資料の再発行（計算エンジン更新）", "計測記録の追加"):
@@ -51,6 +53,7 @@ def test_admin_manages_a_webhook_and_its_delivery_log(page, server) -> None:
         row = section.locator(f"tr[data-webhook='{receiver.url('/browser')}']")
         expect(row).to_contain_text("有効")
         expect(row).to_contain_text("審査申請")
+        assert_accessible(page, "Admin: a new webhook and its secret")
 
         vessel = _api(page, server, "POST", "/vessels", exship1_vessel_body(name="Webhook Ferry", registration_number=None))
         submission = _api(page, server, "POST", f"/vessels/{vessel['id']}/submissions", {})
@@ -63,6 +66,7 @@ def test_admin_manages_a_webhook_and_its_delivery_log(page, server) -> None:
         entry = log.locator(f"tr[data-delivery='{got[0]['id']}']")
         expect(entry).to_contain_text("配信済み")
         expect(entry).to_contain_text("応答コード 204")
+        assert_accessible(page, "Admin: the delivery log")
         entry.locator("button", has_text="再送").click()
         _wait(lambda: len(receiver.requests) == 2)
         assert receiver.requests[-1][1] == got[0]["id"] and len(receiver.processed) == 1  # the same webhook-id, once processed
@@ -79,6 +83,7 @@ def test_admin_manages_a_webhook_and_its_delivery_log(page, server) -> None:
         row.locator("button", has_text="配信履歴").click()
         expect(log.locator("tr", has_text="申請の取下げ")).to_contain_text("配信待ち")
         shot(page, "30-webhooks-stopped")
+        assert_accessible(page, "Admin: a stopped webhook")
         text = section.inner_text()
         assert not re.search(r"\b(pending|delivered|failed|Webhook|HTTP)\b", text), text
         # Fixed and resumed: the waiting event goes out.

@@ -451,7 +451,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
             const posError = errors[`${base}.position.value`] ?? errors[`${base}.position`] ?? errors[`${base}.ss`];
             return (
               <tr key={row.key} class={row.key === selected ? "selected" : ""} data-row-index={i} onClick={() => onSelect?.(row.key)}>
-                <td>
+                <td class="col-label" data-label={t("row_label")}>
                   {readOnly ? (
                     row.label
                   ) : (
@@ -468,7 +468,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
                   )}
                   <FieldMessages field={`${base}.label`} error={errors[`${base}.label`]} />
                 </td>
-                <td>
+                <td class="col-seats" data-label={t("seats")}>
                   {readOnly ? (
                     row.seats
                   ) : (
@@ -476,7 +476,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
                   )}
                   <FieldMessages field={`${base}.seats`} error={errors[`${base}.seats`]} />
                 </td>
-                <td>
+                <td class="col-ref" data-label={t("position_ref")}>
                   {readOnly ? (
                     t(`ref_${row.position.ref}` as MsgKey)
                   ) : (
@@ -492,7 +492,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
                     </select>
                   )}
                 </td>
-                <td>
+                <td class="col-position" data-label={t("position")}>
                   {readOnly ? (
                     row.position.value === null ? "–" : formatPosition(row.position as Position)
                   ) : (
@@ -506,11 +506,11 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
                   )}
                   <FieldMessages field={`${base}.position.value`} error={posError} />
                 </td>
-                <td class="num" data-testid="row-ss">
+                <td class="num col-ss" data-label={t("station_ss")} data-testid="row-ss">
                   {ss === null ? "–" : ss.toFixed(2)}
                 </td>
                 {!readOnly && (
-                  <td>
+                  <td class="col-actions">
                     <button type="button" class="btn-small btn-danger" onClick={() => removeRow(row.key)} data-testid="delete-row">
                       {t("delete_row")}
                     </button>

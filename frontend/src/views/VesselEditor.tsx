@@ -99,6 +99,12 @@ function warningText(w: Warning): string {
   return getLang() === "ja" && w.message_ja ? w.message_ja : w.message;
 }
 
+/** A submitted revision is never changed, but it is no dead end: what its state means for the next edit. */
+function revisionNote(status: Vessel["status"]): MsgKey {
+  if (status === "submitted" || status === "approved" || status === "rejected") return `revision_note_${status}`;
+  return "revision_note_other";
+}
+
 function warningsByField(ws: Warning[]): FieldErrors {
   const out: FieldErrors = {};
   for (const w of ws) out[w.field] = out[w.field] ? `${out[w.field]} / ${warningText(w)}` : warningText(w);
@@ -131,6 +137,10 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   const [chartBusy, setChartBusy] = useState(false);
   const [selected, setSelected] = useState<number | null>(null);
   const [busy, setBusy] = useState(false);
+  // The revision saved on this page. The undo history outlives a save (a mistaken save can be walked
+  // back and saved again as a new revision), so while the page differs from it, an undo included, a note
+  // says that the saved revision stays as it was.
+  const [savedHere, setSavedHere] = useState<number | null>(null);
   const [notice, setNotice] = useState<{ kind: "success" | "error" | "info"; text: string } | null>(() => {
     const text = flash;
     flash = null;
@@ -185,6 +195,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
 
   useEffect(() => {
     setDirty(false);
+    setSavedHere(null);
     void load();
     return () => setDirty(false);
   }, [id]);
@@ -294,6 +305,7 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
       setEtag(res.etag);
       setDraft(fromVessel(res.data));
       setDirty(false);
+      setSavedHere(res.data.current_revision?.number ?? null);
       const saved = t("saved", { n: res.data.current_revision?.number ?? 1 });
       if (id === null) {
         flash = saved;
@@ -434,8 +446,23 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
           </button>
         </Banner>
       )}
-      {notice && <Banner kind={notice.kind}>{notice.text}</Banner>}
-      {rev?.locked && canEdit && <Banner kind="info">{t("locked_note")}</Banner>}
+      {notice && (
+        <Banner kind={notice.kind}>
+          <span data-testid="editor-notice">{notice.text}</span>
+        </Banner>
+      )}
+      {dirty && rev && savedHere === rev.number && (
+        <Banner kind="info">
+          <span data-testid="changed-since-save">{t("changed_since_save", { n: rev.number, next: rev.number + 1 })}</span>
+        </Banner>
+      )}
+      {rev?.locked && canEdit && vessel && (
+        <Banner kind="info">
+          <span data-testid="revision-note" data-status={vessel.status}>
+            {t(revisionNote(vessel.status), { n: rev.number, next: rev.number + 1 })}
+          </span>
+        </Banner>
+      )}
       {latestRejection && (
         <Banner kind="warning">
           <span data-testid="rejection-comment">
