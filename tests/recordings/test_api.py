@@ -205,3 +205,16 @@ def test_evidence_of_a_withdrawn_submission_is_no_longer_the_reviewers(factory):
     assert reviewer.get(f"{base}/summary").json()["recordings"] == 0
     assert reviewer.get(f"/api/v1/submissions/{submission['id']}/recordings").json() == []
     assert operator.get(base).json()["total"] == 1
+
+
+def test_another_organisation_attaching_gets_404_whatever_the_body(factory):
+    """Tenancy before validation: the submission is looked up for the caller before its body is read."""
+    operator, stranger = factory.operator(), factory.operator("editor")
+    vessel = factory.vessel(operator)
+    recording = _upload(operator, vessel["id"], CSV, "toolbox.csv", speed_kn="24").json()
+    submission = operator.post(f"/api/v1/vessels/{vessel['id']}/submissions", json={}).json()
+    url = f"/api/v1/submissions/{submission['id']}/recordings"
+    for body in ({}, {"recording_id": "not a uuid"}, {"recording_id": recording["id"]}):
+        response = stranger.post(url, json=body)
+        assert response.status_code == 404, (body, response.status_code, response.text)
+    assert operator.get(url).json() == []

@@ -11,6 +11,7 @@ from ..hardening import AuthorisedFirstRoute
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams
+from ..approvals.models import Submission
 from ..problems import invalid
 from ..vessels.deps import VisibleVessel
 from . import service
@@ -92,11 +93,20 @@ def delete_recording(recording_id: uuid.UUID, vessel: VisibleVessel, principal: 
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
 
+def attachable_submission(submission_id: uuid.UUID, principal: VesselEditor, db: DbSession) -> Submission:
+    """Checked before the body is read (authorisation first): another organisation's submission is 404
+    whatever the body says."""
+    return service.attachable(db, principal, submission_id)
+
+
+AttachableSubmission = Annotated[Submission, Depends(attachable_submission)]
+
+
 @router.post("/submissions/{submission_id}/recordings", response_model=list[RecordingOut], status_code=status.HTTP_201_CREATED)
-def attach_recording(submission_id: uuid.UUID, body: AttachIn, principal: VesselEditor, db: DbSession) -> list[RecordingOut]:
+def attach_recording(submission: AttachableSubmission, body: AttachIn, principal: VesselEditor, db: DbSession) -> list[RecordingOut]:
     """Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list."""
-    service.attach(db, principal, submission_id, body.recording_id)
-    return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission_id))]
+    service.attach(db, principal, submission, body.recording_id)
+    return [RecordingOut.model_validate(v) for v in service.views(db, service.submission_recordings(db, principal, submission.id))]
 
 
 @router.get("/submissions/{submission_id}/recordings", response_model=list[RecordingOut])

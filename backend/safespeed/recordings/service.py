@@ -284,10 +284,17 @@ def delete_recording(db: Session, principal: Principal, vessel: Vessel, recordin
 # --- submissions ---------------------------------------------------------------------------------
 
 
-def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recording_id: uuid.UUID) -> Submission:
+def attachable(db: Session, principal: Principal, submission_id: uuid.UUID) -> Submission:
+    """The submission if this principal may attach evidence to it: 404 for another organisation's, 403
+    for anyone but an editor of its own."""
     submission = submission_for_principal(db, principal, submission_id)
     if principal.is_inspector or not principal.can_edit_vessels or submission.organisation_id != principal.organisation_id:
         raise forbidden("Only an editor of the operating organisation attaches recordings to its submission.")
+    return submission
+
+
+def attach(db: Session, principal: Principal, submission: Submission, recording_id: uuid.UUID) -> Submission:
+    """Attach a recording of the vessel to a submission from `attachable`."""
     if submission.status != "submitted":
         raise conflict(f"The submission is {submission.status}; recordings are attached while it is under review.")
     recording = db.get(Recording, recording_id)
