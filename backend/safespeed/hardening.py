@@ -19,7 +19,7 @@ from starlette.responses import Response
 from starlette.types import ASGIApp, Receive, Scope, Send
 from uvicorn.middleware.proxy_headers import ProxyHeadersMiddleware
 
-from .problems import MalformedJson
+from .problems import MALFORMED_JSON
 from .settings import Settings
 from .web import SecurityHeaders, replaying
 
@@ -174,7 +174,10 @@ class _JsonLaterRequest(Request):
         try:
             return await super().json()
         except json.JSONDecodeError as exc:
-            return MalformedJson(exc.pos, exc.msg)
+            self.scope[MALFORMED_JSON] = (exc.pos, exc.msg)
+            # An exact str, which no request model takes (a marker object would pass as a model of optional
+            # fields: FastAPI validates bodies with from_attributes), so the body's validation fails.
+            return "not JSON"
 
 
 class AuthorisedFirstRoute(APIRoute):

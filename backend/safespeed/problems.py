@@ -241,21 +241,18 @@ def _limited(field_errors: list[FieldError], total: int) -> tuple[list[FieldErro
     return shown, detail
 
 
-@dataclass(frozen=True, slots=True)
-class MalformedJson:
-    """A body that is not JSON, handed on as the body's value so that it is refused by the body's
-    validation (validation_problem), after authentication and the role checks."""
+# Where hardening.AuthorisedFirstRoute leaves a body's JSON decoding failure (position, reason) for the
+# handler of the body's validation error, which then names the body.
+MALFORMED_JSON = "safespeed.malformed_json"
 
-    position: int
-    reason: str
+
+def malformed_json_problem(position: int, reason: str) -> Problem:
+    message = f"the body is not valid JSON ({reason} at character {position})"
+    error = FieldError("body", message, "a JSON document", "invalid_format", {"position": position})
+    return Problem(422, "Unprocessable Content", f"body: {message}", [error])
 
 
 def validation_problem(errors: list[dict[str, Any]]) -> Problem:
-    malformed = next((e["input"] for e in errors if isinstance(e.get("input"), MalformedJson)), None)
-    if malformed is not None:
-        message = f"the body is not valid JSON ({malformed.reason} at character {malformed.position})"
-        error = FieldError("body", message, "a JSON document", "invalid_format", {"position": malformed.position})
-        return Problem(422, "Unprocessable Content", f"body: {message}", [error])
     field_errors = []
     for e in errors[:MAX_FIELD_ERRORS]:
         code, params = _code_and_params(e)
@@ -316,7 +313,10 @@ def install_handlers(app: FastAPI) -> None:
         return problem_response(exc)
 
     @app.exception_handler(RequestValidationError)
-    async def _validation(_request: Request, exc: RequestValidationError) -> JSONResponse:
+    async def _validation(request: Request, exc: RequestValidationError) -> JSONResponse:
+        malformed = request.scope.get(MALFORMED_JSON)
+        if malformed is not None:
+            return problem_response(malformed_json_problem(*malformed))
         return problem_response(validation_problem(list(exc.errors())))
 
     @app.exception_handler(InvalidInput)

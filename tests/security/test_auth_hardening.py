@@ -39,6 +39,17 @@ def test_malformed_json_is_refused_after_authentication_and_roles(factory):
     assert error["field"] == "body" and error["code"] == "invalid_format" and error["params"] == {"position": len(MALFORMED)}
     assert "not valid JSON" in error["message"]
     assert editor.post(f"{API}/users", content=MALFORMED, headers=headers).status_code == 403  # an editor is no admin
+    # A body model of optional fields only must not take a broken body for an empty one (nothing changes).
+    admin = factory.operator("org_admin")
+    vessel = factory.vessel(admin)
+    user = admin.get(f"{API}/users").json()["items"][0]
+    etag = admin.get(f"{API}/vessels/{vessel['id']}").headers["ETag"]
+    for broken in (MALFORMED, b"\xff\xfe\x00garbage", b"{", b"nul"):
+        for url, extra in ((f"/users/{user['id']}", {}), (f"/vessels/{vessel['id']}", {"If-Match": etag})):
+            response = admin.patch(f"{API}{url}", content=broken, headers={**headers, **extra})
+            assert response.status_code in (400, 422), (url, broken, response.status_code, response.text)
+            assert response.json()["errors"][0]["field"] == "body", response.text
+    assert admin.get(f"{API}/vessels/{vessel['id']}").headers["ETag"] == etag
 
 
 def _unsafe_operations(client) -> list[tuple[str, str]]:
