@@ -39,6 +39,9 @@ def test_malformed_json_is_refused_after_authentication_and_roles(factory):
     assert error["field"] == "body" and error["code"] == "invalid_format" and error["params"] == {"position": len(MALFORMED)}
     assert "not valid JSON" in error["message"]
     assert editor.post(f"{API}/users", content=MALFORMED, headers=headers).status_code == 403  # an editor is no admin
+    token = factory.token_client(factory.organisation("operator"), "editor")
+    for body in (MALFORMED, b'{"current_password": "x", "new_password": "long enough password"}'):
+        assert token.post(f"{API}/me/password", content=body, headers=headers).status_code == 403  # a token has no password
     # A body model of optional fields only must not take a broken body for an empty one (nothing changes).
     admin = factory.operator("org_admin")
     vessel = factory.vessel(admin)

@@ -83,3 +83,4 @@ def _requiring(allowed: Callable[[Principal], bool], detail: str):
 VesselEditor = _requiring(lambda p: p.can_edit_vessels, "Only an editor of the operating organisation changes its vessels.")
 Reviewer = _requiring(lambda p: p.can_review, "Only a reviewer of the inspection body decides on submissions.")
 Administrator = _requiring(lambda p: p.can_manage_tokens, "Only an organisation administrator manages API tokens and users.")
+LoggedInUser = _requiring(lambda p: p.user_id is not None, "An API token has no password.")

@@ -8,7 +8,7 @@ from fastapi import APIRouter, Depends, Request, Response, status
 from ..hardening import AuthorisedFirstRoute
 from ..api_types import Page, PageParams
 from . import service
-from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession
+from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession, LoggedInUser
 from .principal import Principal
 from .models import DEFAULT_TIME_ZONE, Organisation
 from .schemas import (
@@ -85,7 +85,7 @@ def session(request: Request, db: DbSession, settings: AppSettings) -> SessionOu
 
 
 @router.post("/me/password", status_code=status.HTTP_204_NO_CONTENT)
-def change_password(body: PasswordChange, request: Request, principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> Response:
+def change_password(body: PasswordChange, request: Request, principal: LoggedInUser, db: DbSession, settings: AppSettings) -> Response:
     """Change one's own password; the user's other sessions end, this one stays."""
     service.change_password(db, principal, request.cookies.get(settings.session_cookie_name), body.current_password, body.new_password)
     return Response(status_code=status.HTTP_204_NO_CONTENT)

@@ -336,9 +336,7 @@ def set_time_zone(db: Session, principal: Principal, time_zone: str) -> Organisa
 
 
 def change_password(db: Session, principal: Principal, session_token: str | None, current: str, new: str) -> None:
-    """A logged-in user changes their own password; their other sessions end (a stolen one with them)."""
-    if principal.user_id is None:
-        raise forbidden("An API token has no password.")
+    """A logged-in user (deps.LoggedInUser) changes their own password; their other sessions end (a stolen one with them)."""
     user = db.get(User, principal.user_id)
     if not verify_password(user.password_hash, current):
         raise invalid("current_password", "the current password is wrong")
