@@ -69,3 +69,28 @@ def test_every_sheet_route_prints_the_longest_labels_on_one_page(factory, kind):
         assert response.status_code == 200, (name, response.text[:300])
         assert response.headers["content-type"] == "application/pdf"
         assert pdftools.info(response.content)["Pages"] == "1", name
+
+
+# Seat rows from the bow to far aft: at H1/3 1.0 m the rows to close are not one run from the bow (the
+# aftmost rows close again), so the verdict once listed 20 labels in full and pushed the sheet onto a
+# second page (the second attacker pass of issue 14: a 500 on briefing.pdf).
+SS_TO_STERN = [round(9.5 - 0.35 * i, 2) for i in range(MAX_SEAT_ROWS)]
+
+
+@sqlite_only
+@pytest.mark.parametrize("kind", ["wide", "latin"])
+def test_a_briefing_closing_rows_that_are_not_one_run_fits_one_page(factory, kind):
+    operator = factory.operator()
+    rows = [{"label": LABELS[kind](i + 1), "seats": 6, "position": {"ref": "ss", "value": ss}} for i, ss in enumerate(SS_TO_STERN)]
+    vessel = factory.vessel(operator, name="長" * 200, seat_rows=rows)
+    base = f"/api/v1/vessels/{vessel['id']}"
+    brief = operator.get(f"{base}/briefing", params={"hs": 1.0}).json()
+    closed = [r["close_at_crossing"] for r in brief["rows"]]
+    assert brief["verdict"] == "close_rows" and sum(closed) > 12 and closed != sorted(closed, reverse=True)
+    # Named by number, in runs, in both languages: short enough for the verdict box.
+    assert "1列目 〜 " in brief["messages"]["ja"]["verdict"] and len(brief["messages"]["ja"]["verdict"]) < 120
+    assert "Row 1–" in brief["messages"]["en"]["verdict"]
+    for lang in ("ja", "en"):
+        response = operator.get(f"{base}/briefing.pdf", params={"hs": 1.0, "lang": lang})
+        assert response.status_code == 200, (lang, response.text[:300])
+        assert pdftools.info(response.content)["Pages"] == "1", lang

@@ -69,6 +69,22 @@ def briefing_answer(result: Mapping[str, Any], *, service_speed_kn: float, min_s
     return {**answer, "messages": briefing_messages(answer)}
 
 
+# A verdict naming more closed rows than this (long labels, rows that are not one run from the bow) names
+# them by number instead, in runs ("1〜16列目"), so that the verdict box keeps the one-page sheet on one page.
+VERDICT_ROWS_MAX_CHARS = 120
+
+
+def _numbered_runs(numbers: list[int], row_label: str, dash: str) -> list[str]:
+    runs: list[list[int]] = []
+    for n in numbers:
+        if runs and n == runs[-1][-1] + 1:
+            runs[-1].append(n)
+        else:
+            runs.append([n])
+    return [row_label.format(n=r[0]) if len(r) == 1 else f"{row_label.format(n=r[0])}{dash}{row_label.format(n=r[-1])}"
+            for r in runs]
+
+
 def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """Per language, the briefing's verdict and the chart(s) bounding it, in the sheet's own words: the
     API answers these, the screen shows them and the PDF prints them."""
@@ -77,6 +93,7 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     closed = [r["label"] for r in briefing["rows"] if r["close_at_crossing"]]
     # The front rows in a run (the usual case) by their first and last, as the options table names them.
     run = closed == labels[: len(closed)] and len(closed) > 2
+    numbers_closed = [n for n, r in enumerate(briefing["rows"], start=1) if r["close_at_crossing"]]
     out = {}
     for lang in LANGS:
         b = BRIEFING_TEXT[lang]
@@ -85,10 +102,11 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
                 h=_num(sea["hs_m"], 2), top=_height(min(c["bands_m"][-1] for c in charts)),
                 m=_num(briefing["min_speed_kn"]))
         elif briefing["verdict"] == "close_rows":
-            verdict = b["verdict_close_rows"].format(
-                v=_num(briefing["crossing_speed_kn"]),
-                rows=f"{closed[0]}{' 〜 ' if lang == 'ja' else '–'}{closed[-1]}" if run
-                else ("、" if lang == "ja" else ", ").join(closed))
+            dash, comma = (" 〜 ", "、") if lang == "ja" else ("–", ", ")
+            rows = f"{closed[0]}{dash}{closed[-1]}" if run else comma.join(closed)
+            if len(rows) > VERDICT_ROWS_MAX_CHARS:
+                rows = comma.join(_numbered_runs(numbers_closed, TEXT[lang]["row_label"], dash))
+            verdict = b["verdict_close_rows"].format(v=_num(briefing["crossing_speed_kn"]), rows=rows)
         else:
             verdict = b["verdict_sail"].format(v=_num(briefing["crossing_speed_kn"]))
         first = charts[0]
