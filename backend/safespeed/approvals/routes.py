@@ -5,10 +5,10 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, Query, Request, status
 
-from ..hardening import AuthorisedFirstRoute
 from ..accounts import ratelimit
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, Reviewer, VesselEditor
 from ..api_types import Page, PageParams
+from ..hardening import AuthorisedFirstRoute
 from . import service
 from .schemas import (
     ApprovalOut,

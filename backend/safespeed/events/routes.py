@@ -5,10 +5,10 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, Query, Response, status
 
-from ..hardening import AuthorisedFirstRoute
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..accounts.principal import Principal
 from ..api_types import Page, PageParams
+from ..hardening import AuthorisedFirstRoute
 from . import service
 from .schemas import DeliveryOut, EventPage, WebhookCreate, WebhookCreated, WebhookOut
 

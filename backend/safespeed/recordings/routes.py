@@ -7,11 +7,11 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 
-from ..hardening import AuthorisedFirstRoute
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams
 from ..approvals.models import Submission
+from ..hardening import AuthorisedFirstRoute
 from ..problems import invalid
 from ..vessels.deps import VisibleVessel
 from . import service
