@@ -5066,8 +5066,8 @@ export interface operations {
   detach_recording_api_v1_submissions__submission_id__recordings__recording_id__delete: {
     parameters: {
       path: {
-        submission_id: string;
         recording_id: string;
+        submission_id: string;
       };
     };
     responses: {

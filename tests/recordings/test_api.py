@@ -362,3 +362,36 @@ def test_two_detaching_at_once_detach_once(empty_database_url):
     with app.state.session_factory() as session:
         assert session.scalar(select(func.count()).select_from(AuditEntry).where(AuditEntry.action == "recording.detach")) == rounds
     app.state.engine.dispose()
+
+
+def test_evidence_of_a_withdrawn_submission_is_no_longer_the_reviewers(factory):
+    operator, reviewer = factory.operator(), factory.reviewer()
+    vessel, _ = factory.approved_vessel(operator, reviewer)  # stays visible to the reviewer through revision 1
+    vid = vessel["id"]
+    etag = operator.get(f"/api/v1/vessels/{vid}").headers["ETag"]
+    assert operator.patch(f"/api/v1/vessels/{vid}", json={"name": "Exship Two"}, headers={"If-Match": etag}).status_code == 200
+    recording = _upload(operator, vid, CSV, "toolbox.csv", speed_kn="24").json()
+    submission = operator.post(f"/api/v1/vessels/{vid}/submissions", json={}).json()
+    assert operator.post(f"/api/v1/submissions/{submission['id']}/recordings", json={"recording_id": recording["id"]}).status_code == 201
+    base = f"/api/v1/vessels/{vid}/recordings"
+    assert reviewer.get(base).json()["total"] == 1
+    assert operator.post(f"/api/v1/submissions/{submission['id']}/withdraw", json={}).status_code == 200
+    assert reviewer.get(base).json()["total"] == 0
+    assert reviewer.get(f"{base}/{recording['id']}").status_code == 404
+    assert reviewer.get(f"{base}/{recording['id']}/file").status_code == 404
+    assert reviewer.get(f"{base}/summary").json()["recordings"] == 0
+    assert reviewer.get(f"/api/v1/submissions/{submission['id']}/recordings").json() == []
+    assert operator.get(base).json()["total"] == 1
+
+
+def test_another_organisation_attaching_gets_404_whatever_the_body(factory):
+    """Tenancy before validation: the submission is looked up for the caller before its body is read."""
+    operator, stranger = factory.operator(), factory.operator("editor")
+    vessel = factory.vessel(operator)
+    recording = _upload(operator, vessel["id"], CSV, "toolbox.csv", speed_kn="24").json()
+    submission = operator.post(f"/api/v1/vessels/{vessel['id']}/submissions", json={}).json()
+    url = f"/api/v1/submissions/{submission['id']}/recordings"
+    for body in ({}, {"recording_id": "not a uuid"}, {"recording_id": recording["id"]}):
+        response = stranger.post(url, json=body)
+        assert response.status_code == 404, (body, response.status_code, response.text)
+    assert operator.get(url).json() == []

@@ -105,3 +105,4 @@ Reviewer = _requiring(lambda p: p.can_review, "Only a reviewer of the inspection
 Administrator = _requiring(
     lambda p: p.can_manage_tokens, "Only an organisation administrator manages API tokens and users."
 )
+LoggedInUser = _requiring(lambda p: p.user_id is not None, "An API token has no password.")

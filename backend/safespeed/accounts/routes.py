@@ -6,8 +6,9 @@ from typing import Annotated
 from fastapi import APIRouter, Depends, Request, Response, status
 
 from ..api_types import Page, PageParams
+from ..hardening import AuthorisedFirstRoute
 from . import service
-from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession
+from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession, LoggedInUser
 from .models import DEFAULT_TIME_ZONE, Organisation
 from .principal import Principal
 from .schemas import (
@@ -26,7 +27,7 @@ from .schemas import (
     UserPatch,
 )
 
-router = APIRouter(tags=["accounts"])
+router = APIRouter(tags=["accounts"], route_class=AuthorisedFirstRoute)
 
 
 def me_out(principal: Principal, db=None) -> MeOut:
@@ -92,7 +93,7 @@ def session(request: Request, db: DbSession, settings: AppSettings) -> SessionOu
 
 @router.post("/me/password", status_code=status.HTTP_204_NO_CONTENT)
 def change_password(
-    body: PasswordChange, request: Request, principal: CurrentPrincipal, db: DbSession, settings: AppSettings
+    body: PasswordChange, request: Request, principal: LoggedInUser, db: DbSession, settings: AppSettings
 ) -> Response:
     """Change one's own password; the user's other sessions end, this one stays."""
     service.change_password(

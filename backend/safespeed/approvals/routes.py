@@ -10,6 +10,7 @@ from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, Reviewer, 
 from ..api_types import Page, PageParams
 from ..audit import service as audit
 from ..audit.schemas import AuditEntryOut
+from ..hardening import AuthorisedFirstRoute
 from . import service
 from .schemas import (
     ApprovalOut,
@@ -21,7 +22,7 @@ from .schemas import (
     VerificationOut,
 )
 
-router = APIRouter(tags=["approvals"])
+router = APIRouter(tags=["approvals"], route_class=AuthorisedFirstRoute)
 
 
 def _out(db, submission) -> SubmissionOut:

@@ -8,10 +8,11 @@ from fastapi import APIRouter, Depends, Query, Response, status
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..accounts.principal import Principal
 from ..api_types import Page, PageParams
+from ..hardening import AuthorisedFirstRoute
 from . import service
 from .schemas import DeliveryOut, EventPage, WebhookCreate, WebhookCreated, WebhookOut
 
-router = APIRouter(tags=["events"])
+router = APIRouter(tags=["events"], route_class=AuthorisedFirstRoute)
 
 
 def webhook_admin(principal: CurrentPrincipal) -> Principal:

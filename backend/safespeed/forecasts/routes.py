@@ -7,20 +7,21 @@ from typing import Annotated, Any, Literal
 from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile, status
 
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
+from ..hardening import AuthorisedFirstRoute
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
 from ..vessels.access import require_editor
-from ..vessels.deps import VisibleVessel
+from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
 from ..vessels.voyage_routes import route_of
 from . import service
 from .planner import DEFAULT_HOURS, MAX_HOURS
 from .schemas import DeparturesOut, ForecastOut, ProviderIn, ProviderOut
 
-router = APIRouter(tags=["forecasts and departures"])
+router = APIRouter(tags=["forecasts and departures"], route_class=AuthorisedFirstRoute)
 
 
-def editable_vessel(vessel: VisibleVessel, principal: CurrentPrincipal) -> Vessel:
+def editable_vessel(vessel: OperatedVessel, principal: CurrentPrincipal) -> Vessel:
     """The vessel, if this principal edits it: checked before the upload is read (authorisation first)."""
     require_editor(principal, vessel)
     return vessel
@@ -90,7 +91,7 @@ def fetch_forecast(
 
 
 @router.get("/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut)
-def get_forecast(route_id: uuid.UUID, vessel: VisibleVessel, db: DbSession, settings: AppSettings) -> Any:
+def get_forecast(route_id: uuid.UUID, vessel: OperatedVessel, db: DbSession, settings: AppSettings) -> Any:
     """The route's newest forecast: its source, issue time and age (stale says whether it is still used)."""
     record = service.latest_forecast(db, route_of(db, vessel, route_id))
     if record is None:
@@ -105,7 +106,7 @@ SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, de
 @router.get("/vessels/{vessel_id}/routes/{route_id}/departures", response_model=DeparturesOut)
 def departures(
     route_id: uuid.UUID,
-    vessel: VisibleVessel,
+    vessel: OperatedVessel,
     db: DbSession,
     settings: AppSettings,
     from_: Annotated[str | None, Query(alias="from", description="ISO 8601 with offset; default now")] = None,
@@ -130,7 +131,7 @@ def provider_admin(principal: CurrentPrincipal) -> None:
 )
 def departures_pdf(
     route_id: uuid.UUID,
-    vessel: VisibleVessel,
+    vessel: OperatedVessel,
     db: DbSession,
     settings: AppSettings,
     from_: Annotated[str | None, Query(alias="from", description="ISO 8601 with offset; default this UTC hour")] = None,

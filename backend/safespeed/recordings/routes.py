@@ -10,12 +10,14 @@ from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams
+from ..hardening import AuthorisedFirstRoute
 from ..problems import invalid
 from ..vessels.deps import VisibleVessel
+from ..vessels.models import Submission
 from . import service
 from .schemas import AttachIn, EvidenceSummaryOut, RecordingDetailOut, RecordingOut
 
-router = APIRouter(tags=["recordings"])
+router = APIRouter(tags=["recordings"], route_class=AuthorisedFirstRoute)
 
 UPLOAD_PATH = re.compile(r"^/api/v1/vessels/[^/]+/recordings$")
 """The one path whose body may be as large as a recording (settings.max_recording_bytes)."""
@@ -111,30 +113,39 @@ def delete_recording(
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
 
+def attachable_submission(submission_id: uuid.UUID, principal: VesselEditor, db: DbSession) -> Submission:
+    """Checked before the body is read (authorisation first): another organisation's submission is 404
+    whatever the body says."""
+    return service.attachable(db, principal, submission_id)
+
+
+AttachableSubmission = Annotated[Submission, Depends(attachable_submission)]
+
+
 @router.post(
     "/submissions/{submission_id}/recordings", response_model=list[RecordingOut], status_code=status.HTTP_201_CREATED
 )
 def attach_recording(
-    submission_id: uuid.UUID, body: AttachIn, principal: VesselEditor, db: DbSession
+    submission: AttachableSubmission, body: AttachIn, principal: VesselEditor, db: DbSession
 ) -> list[RecordingOut]:
     """Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list."""
-    service.attach(db, principal, submission_id, body.recording_id)
+    service.attach(db, principal, submission, body.recording_id)
     return [
         RecordingOut.model_validate(v)
-        for v in service.views(db, service.submission_recordings(db, principal, submission_id))
+        for v in service.views(db, service.submission_recordings(db, principal, submission.id))
     ]
 
 
 @router.delete("/submissions/{submission_id}/recordings/{recording_id}", response_model=list[RecordingOut])
 def detach_recording(
-    submission_id: uuid.UUID, recording_id: uuid.UUID, principal: VesselEditor, db: DbSession
+    submission: AttachableSubmission, recording_id: uuid.UUID, principal: VesselEditor, db: DbSession
 ) -> list[RecordingOut]:
     """Take a recording off a submission under review (the recording itself stays); answers the
     attached list. The same rule as attaching: editors of the submitting organisation, while submitted."""
-    service.detach(db, principal, submission_id, recording_id)
+    service.detach(db, principal, submission, recording_id)
     return [
         RecordingOut.model_validate(v)
-        for v in service.views(db, service.submission_recordings(db, principal, submission_id))
+        for v in service.views(db, service.submission_recordings(db, principal, submission.id))
     ]
 
 

@@ -18,7 +18,7 @@ from ..events import service as events
 from ..method.errors import InvalidInput
 from ..problems import FieldError, Problem, conflict, forbidden, invalid, invalid_input_problem, not_found
 from ..vessels import engine as vessel_engine
-from ..vessels.access import require_editor
+from ..vessels.access import SUBMITTED_FOR_REVIEW, require_editor
 from ..vessels.models import Submission, Vessel
 from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from .models import Recording, RecordingFile, RecordingLeg, SubmissionRecording
@@ -194,9 +194,14 @@ def views(db: Session, recordings: list[Recording]) -> list[dict[str, Any]]:
 
 
 def _visible(principal: Principal):
-    """Inspectors see a vessel's recordings only as evidence attached to its submissions."""
+    """Inspectors see a vessel's recordings only as evidence attached to a submission made to them (not
+    one the operator withdrew: vessels.access.SUBMITTED_FOR_REVIEW)."""
     if principal.is_inspector:
-        return Recording.id.in_(select(SubmissionRecording.recording_id))
+        return Recording.id.in_(
+            select(SubmissionRecording.recording_id)
+            .join(Submission, Submission.id == SubmissionRecording.submission_id)
+            .where(Submission.status.in_(SUBMITTED_FOR_REVIEW))
+        )
     return True
 
 
@@ -398,9 +403,9 @@ def delete_recording(db: Session, principal: Principal, vessel: Vessel, recordin
 # --- submissions ---------------------------------------------------------------------------------
 
 
-def _submission_under_review(db: Session, principal: Principal, submission_id: uuid.UUID) -> Submission:
-    """The one rule for changing a submission's evidence: an editor of the submitting organisation,
-    while the submission is under review (once decided, the evidence stays as it was decided on)."""
+def attachable(db: Session, principal: Principal, submission_id: uuid.UUID) -> Submission:
+    """The submission if this principal may change its evidence (checked before a body is read): 404 for
+    another organisation's, 403 for anyone but an editor of its own."""
     submission = submission_for_principal(db, principal, submission_id)
     if (
         principal.is_inspector
@@ -410,15 +415,20 @@ def _submission_under_review(db: Session, principal: Principal, submission_id: u
         raise forbidden(
             "Only an editor of the operating organisation attaches or detaches recordings of its submission."
         )
+    return submission
+
+
+def _under_review(submission: Submission) -> None:
+    """Evidence changes while the submission is under review (once decided, it stays as it was decided on)."""
     if submission.status != "submitted":
         raise conflict(
             f"The submission is {submission.status}; recordings are attached and detached while it is under review."
         )
-    return submission
 
 
-def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recording_id: uuid.UUID) -> Submission:
-    submission = _submission_under_review(db, principal, submission_id)
+def attach(db: Session, principal: Principal, submission: Submission, recording_id: uuid.UUID) -> Submission:
+    """Attach a recording of the vessel to a submission from `attachable`."""
+    _under_review(submission)
     recording = db.get(Recording, recording_id)
     if recording is None or recording.vessel_id != submission.vessel_id:
         raise invalid("recording_id", "no such recording of this submission's vessel", "a recording of the vessel")
@@ -437,8 +447,9 @@ def attach(db: Session, principal: Principal, submission_id: uuid.UUID, recordin
     return submission
 
 
-def detach(db: Session, principal: Principal, submission_id: uuid.UUID, recording_id: uuid.UUID) -> Submission:
-    submission = _submission_under_review(db, principal, submission_id)
+def detach(db: Session, principal: Principal, submission: Submission, recording_id: uuid.UUID) -> Submission:
+    """Take a recording off a submission from `attachable`."""
+    _under_review(submission)
     # One statement: of two detaching at once, the second finds nothing to delete (404, one audit entry).
     removed = db.execute(
         delete(SubmissionRecording).where(
@@ -467,7 +478,7 @@ def submission_recordings(db: Session, principal: Principal, submission_id: uuid
         db.scalars(
             select(Recording)
             .join(SubmissionRecording, SubmissionRecording.recording_id == Recording.id)
-            .where(SubmissionRecording.submission_id == submission.id)
+            .where(SubmissionRecording.submission_id == submission.id, _visible(principal))
             .order_by(SubmissionRecording.attached_at, Recording.id)
         )
     )

@@ -26,6 +26,7 @@ from sqlalchemy import select
 from .. import __version__
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..accounts.models import Organisation
+from ..hardening import AuthorisedFirstRoute
 from ..problems import invalid
 from ..settings import Settings
 from ..vessels import engine
@@ -34,7 +35,7 @@ from ..vessels.models import Vessel
 from ..vessels.schemas import EstimateChartRequest
 from .render import MAX_BANDS, MAX_SEAT_ROWS, render_chart_html, render_chart_pdf, sheet_from_chart
 
-router = APIRouter(tags=["charts"])
+router = APIRouter(tags=["charts"], route_class=AuthorisedFirstRoute)
 
 Lang = Literal["ja", "en"]
 PDF_MEDIA_TYPE = "application/pdf"

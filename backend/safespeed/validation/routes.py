@@ -5,10 +5,11 @@ from typing import Any
 
 from fastapi import APIRouter
 
+from ..hardening import AuthorisedFirstRoute
 from .compare import validation_report
 from .schemas import ValidationReportOut
 
-router = APIRouter(tags=["validation"])
+router = APIRouter(tags=["validation"], route_class=AuthorisedFirstRoute)
 
 
 @lru_cache(maxsize=1)

@@ -4,9 +4,10 @@ read of a vessel or revision uses, and the checks built on them."""
 from __future__ import annotations
 
 import uuid
+from typing import Any
 
-from sqlalchemy import ColumnElement, exists, select, true
-from sqlalchemy.orm import Session
+from sqlalchemy import ColumnElement, exists, func, select, true
+from sqlalchemy.orm import Session, aliased
 
 from ..accounts.principal import Principal
 from ..problems import forbidden, not_found
@@ -26,11 +27,26 @@ def visible_vessels(principal: Principal) -> ColumnElement[bool]:
     return Vessel.organisation_id == principal.organisation_id
 
 
-def readable_revisions(principal: Principal) -> ColumnElement[bool]:
-    """The revisions of a visible vessel this principal may read (a WHERE clause on VesselRevision)."""
+def readable_revisions(principal: Principal, revision: Any = VesselRevision) -> ColumnElement[bool]:
+    """The revisions of a visible vessel this principal may read (a WHERE clause on VesselRevision, or on
+    an alias of it given as `revision`)."""
     if principal.is_inspector:
-        return exists().where(Submission.revision_id == VesselRevision.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
+        return exists().where(Submission.revision_id == revision.id, Submission.status.in_(SUBMITTED_FOR_REVIEW))
     return true()
+
+
+def default_revision_number(principal: Principal | None) -> Any:
+    """The number of the revision a principal reads of a vessel when none is named (a column expression
+    correlated on Vessel): the current one; for the inspection body the latest one it may read, so that
+    it sees nothing of a later draft, not even its number."""
+    if principal is None or not principal.is_inspector:
+        return Vessel.current_revision_number
+    readable = aliased(VesselRevision)
+    return (
+        select(func.max(readable.number))
+        .where(readable.vessel_id == Vessel.id, readable_revisions(principal, readable))
+        .scalar_subquery()
+    )
 
 
 def require_operations_reader(principal: Principal) -> None:

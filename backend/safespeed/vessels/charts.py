@@ -47,7 +47,7 @@ from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import not_found
 from ..reads import Query, Reads, param
 from . import engine
-from .access import readable_revisions, visible_vessels
+from .access import default_revision_number, readable_revisions, visible_vessels
 from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision
 from .revisions import particulars_of
 from .stored_charts import chart_record
@@ -150,13 +150,8 @@ def _lookup_query(inspector: bool, by_number: bool) -> Query:
         .join(Vessel, Vessel.id == VesselRevision.vessel_id)
         .where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(reader), readable_revisions(reader))
     )
-    if by_number:
-        query = query.where(VesselRevision.number == param("number", Integer()))
-    elif inspector:
-        query = query.order_by(VesselRevision.number.desc()).limit(1)
-    else:
-        query = query.where(VesselRevision.number == Vessel.current_revision_number)
-    return Query(query)
+    number = param("number", Integer()) if by_number else default_revision_number(reader)
+    return Query(query.where(VesselRevision.number == number))
 
 
 @functools.cache

@@ -9,7 +9,7 @@ from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
 from ..problems import not_found
-from .access import readable_revisions
+from .access import default_revision_number, readable_revisions
 from .models import Vessel, VesselRevision
 
 PARTICULAR_FIELDS = ("lpp_m", "beam_m", "deadrise_deg", "service_speed_kn", "min_speed_kn", "lcg_ss")
@@ -19,18 +19,12 @@ IDENTITY_FIELDS = ("name", "registration_number", "gross_tonnage", "hull_type_no
 def revision_of(
     db: Session, vessel: Vessel, number: int | None = None, principal: Principal | None = None
 ) -> VesselRevision:
-    """Revision `number` (default: the current one). With a principal, only a revision it may read; the
-    inspection body's default is then the latest revision submitted to it."""
-    query = select(VesselRevision).where(VesselRevision.vessel_id == vessel.id)
-    if principal is not None and principal.is_inspector:
+    """Revision `number` (default: the one `default_revision_number` names). With a principal, only a
+    revision it may read."""
+    query = select(VesselRevision).join(Vessel, Vessel.id == VesselRevision.vessel_id).where(Vessel.id == vessel.id)
+    if principal is not None:
         query = query.where(readable_revisions(principal))
-        query = (
-            query.where(VesselRevision.number == number)
-            if number is not None
-            else query.order_by(VesselRevision.number.desc()).limit(1)
-        )
-    else:
-        query = query.where(VesselRevision.number == (vessel.current_revision_number if number is None else number))
+    query = query.where(VesselRevision.number == (default_revision_number(principal) if number is None else number))
     revision = db.scalar(query)
     if revision is None:
         raise not_found("revision")

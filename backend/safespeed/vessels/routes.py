@@ -9,6 +9,7 @@ from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams, query_model
 from ..db import request_session
+from ..hardening import AuthorisedFirstRoute
 from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
 from . import access, charts, engine, service
@@ -32,7 +33,7 @@ from .schemas import (
 )
 from .voyage_routes import chart_options_for, route_of
 
-router = APIRouter(tags=["vessels"])
+router = APIRouter(tags=["vessels"], route_class=AuthorisedFirstRoute)
 
 
 # The chart route comes first: routes are matched in order, and this is the one that is polled.
@@ -147,9 +148,10 @@ async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal
     return Response(cached, media_type="application/json")
 
 
-def _vessel_response(db, vessel, response: Response) -> VesselOut:
-    response.headers["ETag"] = service.etag(vessel)
-    return VesselOut.model_validate(service.vessel_view(db, vessel))
+def _vessel_response(db, principal, vessel, response: Response) -> VesselOut:
+    view = service.vessel_view(db, vessel, principal)
+    response.headers["ETag"] = service.etag(vessel, view["current_revision"]["number"])
+    return VesselOut.model_validate(view)
 
 
 @router.get("/vessels", response_model=Page[VesselOut])
@@ -157,7 +159,7 @@ def list_vessels(
     principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()], archived: bool = False
 ) -> Page[VesselOut]:
     vessels, total = service.list_vessels(db, principal, page.limit, page.offset, archived)
-    items = [VesselOut.model_validate(view) for view in service.vessel_views(db, vessels)]
+    items = [VesselOut.model_validate(view) for view in service.vessel_views(db, vessels, principal)]
     return Page[VesselOut](items=items, total=total, limit=page.limit, offset=page.offset)
 
 
@@ -165,12 +167,12 @@ def list_vessels(
 def create_vessel(body: VesselCreate, principal: VesselEditor, db: DbSession, response: Response) -> VesselOut:
     vessel = service.create_vessel(db, principal, body)
     response.headers["Location"] = f"/api/v1/vessels/{vessel.id}"
-    return _vessel_response(db, vessel, response)
+    return _vessel_response(db, principal, vessel, response)
 
 
 @router.get("/vessels/{vessel_id}", response_model=VesselOut)
-def get_vessel(vessel: VisibleVessel, db: DbSession, response: Response) -> VesselOut:
-    return _vessel_response(db, vessel, response)
+def get_vessel(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession, response: Response) -> VesselOut:
+    return _vessel_response(db, principal, vessel, response)
 
 
 @router.patch("/vessels/{vessel_id}", response_model=VesselOut)
@@ -183,7 +185,7 @@ def patch_vessel(
     if_match: Annotated[str | None, Header()] = None,
 ) -> VesselOut:
     vessel = service.update_vessel(db, principal, vessel_id, body, if_match)
-    return _vessel_response(db, vessel, response)
+    return _vessel_response(db, principal, vessel, response)
 
 
 @router.delete("/vessels/{vessel_id}", status_code=status.HTTP_204_NO_CONTENT)

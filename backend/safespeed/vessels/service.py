@@ -14,9 +14,16 @@ from sqlalchemy.orm import Session
 from ..accounts.principal import Principal
 from ..audit.service import record
 from ..db import utcnow
-from ..problems import Problem, conflict, invalid
+from ..problems import Problem, conflict, invalid, not_found
 from . import engine
-from .access import readable_revisions, require_editor, vessel_for_principal, visible_vessels
+from .access import (
+    SUBMITTED_FOR_REVIEW,
+    default_revision_number,
+    readable_revisions,
+    require_editor,
+    vessel_for_principal,
+    visible_vessels,
+)
 from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision, VoyageRoute
 from .revisions import IDENTITY_FIELDS, particulars_of, revision_of, seat_rows_of
 from .schemas import VesselCreate, VesselPatch
@@ -25,8 +32,9 @@ from .schemas import VesselCreate, VesselPatch
 NULLABLE_FIELDS = {"registration_number", "gross_tonnage", "hull_type_note", "lcg_ss"}
 
 
-def etag(vessel: Vessel) -> str:
-    return f'"{vessel.id}.{vessel.current_revision_number}"'
+def etag(vessel: Vessel, number: int | None = None) -> str:
+    """The ETag of a vessel as read at revision `number` (default: its current one)."""
+    return f'"{vessel.id}.{vessel.current_revision_number if number is None else number}"'
 
 
 def _checked(particulars: dict[str, Any], seat_rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -270,8 +278,11 @@ def revision_snapshot(revision: VesselRevision, seat_rows: list[SeatRowRecord] |
 _STATUS_OF_APPROVAL = {"valid": "approved", "superseded": "superseded", "revoked": "revoked"}
 
 
-def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
-    """The API view of many vessels in a fixed handful of queries (not a handful per vessel)."""
+def vessel_views(db: Session, vessels: list[Vessel], principal: Principal) -> list[dict[str, Any]]:
+    """The API view of many vessels as this principal reads them (the revision `default_revision_number`
+    names: for the inspection body the latest one submitted to it, and nothing of later drafts), in a
+    fixed handful of queries (not a handful per vessel). A vessel with no such revision (its submission
+    withdrawn since it was listed) is left out."""
     if not vessels:
         return []
     ids = [v.id for v in vessels]
@@ -279,11 +290,12 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
         r.vessel_id: r
         for r in db.scalars(
             select(VesselRevision)
-            .join(
-                Vessel,
-                and_(Vessel.id == VesselRevision.vessel_id, Vessel.current_revision_number == VesselRevision.number),
+            .join(Vessel, Vessel.id == VesselRevision.vessel_id)
+            .where(
+                Vessel.id.in_(ids),
+                readable_revisions(principal),
+                VesselRevision.number == default_revision_number(principal),
             )
-            .where(Vessel.id.in_(ids))
         )
     }
     revision_ids = [r.id for r in revisions.values()]
@@ -293,9 +305,10 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
     ):
         rows[row.revision_id].append(row)
     latest_submission: dict[uuid.UUID, Submission] = {}
-    for earlier in db.scalars(
-        select(Submission).where(Submission.revision_id.in_(revision_ids)).order_by(Submission.submitted_at)
-    ):
+    submissions = select(Submission).where(Submission.revision_id.in_(revision_ids))
+    if principal.is_inspector:  # its status is that of the decisions asked of it, not of a withdrawal
+        submissions = submissions.where(Submission.status.in_(SUBMITTED_FOR_REVIEW))
+    for earlier in db.scalars(submissions.order_by(Submission.submitted_at)):
         latest_submission[earlier.revision_id] = earlier
     approvals = list(
         db.scalars(
@@ -318,7 +331,9 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
 
     views = []
     for vessel in vessels:
-        revision = revisions[vessel.id]
+        revision = revisions.get(vessel.id)
+        if revision is None:
+            continue
         submission = latest_submission.get(revision.id)
         if submission is None or submission.status == "withdrawn":
             status = "draft"
@@ -345,11 +360,15 @@ def vessel_views(db: Session, vessels: list[Vessel]) -> list[dict[str, Any]]:
                     "revision": approved_numbers[approval.revision_id],
                 },
                 "created_at": vessel.created_at,
-                "updated_at": vessel.updated_at,
+                # The inspection body is not told when a draft was last saved.
+                "updated_at": revision.created_at if principal.is_inspector else vessel.updated_at,
             }
         )
     return views
 
 
-def vessel_view(db: Session, vessel: Vessel) -> dict[str, Any]:
-    return vessel_views(db, [vessel])[0]
+def vessel_view(db: Session, vessel: Vessel, principal: Principal) -> dict[str, Any]:
+    views = vessel_views(db, [vessel], principal)
+    if not views:
+        raise not_found("vessel")
+    return views[0]

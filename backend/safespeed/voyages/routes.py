@@ -12,6 +12,7 @@ from .. import __version__
 from ..accounts.deps import DbSession, VesselEditor
 from ..accounts.models import Organisation
 from ..api_types import Page, PageParams
+from ..hardening import AuthorisedFirstRoute
 from ..method import SeatRow
 from ..method.briefing import build_briefing
 from ..method.errors import InvalidInput
@@ -26,7 +27,7 @@ from ..vessels.voyage_routes import route_of
 from . import service
 from .schemas import BriefingOut, RouteIn, RouteOut
 
-router = APIRouter(tags=["routes and briefing"])
+router = APIRouter(tags=["routes and briefing"], route_class=AuthorisedFirstRoute)
 
 BRIEFING_FIELDS = {
     "hs_m": "hs",
