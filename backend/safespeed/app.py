@@ -44,12 +44,11 @@ EXTENSION_MODULES: tuple[str, ...] = ("safespeed.api_docs", "safespeed.spa")
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
-    from .reports.routes import start_render_process, stop_render_process
+    from .reports.routes import start_render_process
 
     worker = _start_event_worker(app)
-    start_render_process()
+    start_render_process()  # once per process: it serves every app of the process, and ends with it
     yield
-    stop_render_process()
     await app.state.reads.close()
     if worker is not None:
         await anyio.to_thread.run_sync(worker.stop)

@@ -161,16 +161,12 @@ def _ready() -> None:
 
 
 def start_render_process() -> None:
-    """Start the render process and load the renderer in it, so that the first download does not wait for that."""
-    _render_process().submit(_ready)
-
-
-def stop_render_process() -> None:
-    global _render_pool
+    """Start the render process (if this process has none yet) and load the renderer in it, so that the
+    first download does not wait for that. The process lives as long as this one."""
     with _render_pool_lock:
-        pool, _render_pool = _render_pool, None
-    if pool is not None:
-        pool.shutdown(wait=False, cancel_futures=True)
+        started = _render_pool is not None
+    if not started:
+        _render_process().submit(_ready)
 
 
 def _submit(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> Future:
