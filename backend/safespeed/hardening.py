@@ -9,17 +9,11 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Callable, Coroutine
-from typing import Any
 
 from fastapi import FastAPI
-from fastapi.routing import APIRoute
-from starlette.requests import Request
-from starlette.responses import Response
 from starlette.types import ASGIApp, Receive, Scope, Send
 from uvicorn.middleware.proxy_headers import ProxyHeadersMiddleware
 
-from .problems import MALFORMED_JSON
 from .settings import Settings
 from .web import SecurityHeaders, replaying
 
@@ -239,31 +233,6 @@ class RequestLimits:
             )
             return
         await self.app(scope, replaying(body, receive), send)
-
-
-class _JsonLaterRequest(Request):
-    async def json(self) -> Any:
-        try:
-            return await super().json()
-        except json.JSONDecodeError as exc:
-            self.scope[MALFORMED_JSON] = (exc.pos, exc.msg)
-            # An exact str, which no request model takes (a marker object would pass as a model of optional
-            # fields: FastAPI validates bodies with from_attributes), so the body's validation fails.
-            return "not JSON"
-
-
-class AuthorisedFirstRoute(APIRoute):
-    """The route class of every API router. FastAPI decodes a JSON body before it runs a route's
-    dependencies, so malformed JSON got a 422 ahead of the 401/403 of authentication and roles, even
-    with no credentials at all; here the decoding failure waits for the body's validation."""
-
-    def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
-        handler = super().get_route_handler()
-
-        async def authorised_first(request: Request) -> Response:
-            return await handler(_JsonLaterRequest(request.scope, request.receive, request._send))
-
-        return authorised_first
 
 
 def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:

@@ -5,11 +5,11 @@ renders in their own worker, never in the threads the JSON API uses."""
 
 from __future__ import annotations
 
-import threading
+import os
 
 import pytest
 
-from safespeed.reports import render, routes
+from safespeed.reports import routes
 from safespeed.vessels import charts
 
 API = "/api/v1"
@@ -50,19 +50,21 @@ def test_pdf_and_html_of_one_chart_have_different_etags_and_approval_changes_the
     assert approved.content != draft_pdf.content
 
 
-def test_a_sheet_is_rendered_once_per_etag_in_the_render_worker(factory, monkeypatch):
+def test_a_sheet_is_rendered_once_per_etag_in_the_render_process(factory, monkeypatch):
+    """One render per ETag, in the render process (another process, at a lower CPU priority: a render
+    must not hold this process's event loop)."""
     org = factory.organisation()
     vessel = factory.vessel(factory.operator("editor", org))
     client = factory.token_client(org)
     url = f"{API}/vessels/{vessel['id']}/chart.pdf"
-    threads: list[str] = []
-    real = render.render_chart_pdf
+    submitted: list[str] = []
+    real = routes._submit
 
-    def counted(sheet, lang="ja"):
-        threads.append(threading.current_thread().name)
-        return real(sheet, lang)
+    def counted(render, sheet, lang):
+        submitted.append(lang)
+        return real(render, sheet, lang)
 
-    monkeypatch.setattr(routes, "render_chart_pdf", counted)
+    monkeypatch.setattr(routes, "_submit", counted)
     charts.CACHE.clear()
     first = client.get(url)
     assert first.status_code == 200 and first.content.startswith(b"%PDF")
@@ -71,8 +73,12 @@ def test_a_sheet_is_rendered_once_per_etag_in_the_render_worker(factory, monkeyp
         assert client.get(url).content == first.content
     assert charts.CACHE.hits >= hits + 3
     assert client.get(url, params={"lang": "en"}).status_code == 200
-    assert len(threads) == 2, "rendered once per ETag"
-    assert all(name.startswith("sheet-render") for name in threads), threads
+    assert submitted == ["ja", "en"], "rendered once per ETag"
+    renderers = list(routes._render_process()._processes)
+    assert renderers and os.getpid() not in renderers
+    own = os.getpriority(os.PRIO_PROCESS, 0)
+    assert all(os.getpriority(os.PRIO_PROCESS, pid) >= own + routes.RENDER_NICENESS or
+               os.getpriority(os.PRIO_PROCESS, pid) == 19 for pid in renderers)
 
 
 @pytest.mark.parametrize("suffix", ["briefing", "briefing.pdf"])

@@ -6,7 +6,7 @@ from typing import Annotated
 from fastapi import APIRouter, Depends, Request, Response, status
 
 from ..api_types import Page, PageParams
-from ..hardening import AuthorisedFirstRoute
+from ..routing import AuthorisedFirstRoute
 from . import service
 from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession, LoggedInUser
 from .models import DEFAULT_TIME_ZONE, Organisation

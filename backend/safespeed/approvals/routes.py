@@ -10,7 +10,7 @@ from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, Reviewer, 
 from ..api_types import Page, PageParams
 from ..audit import service as audit
 from ..audit.schemas import AuditEntryOut
-from ..hardening import AuthorisedFirstRoute
+from ..routing import AuthorisedFirstRoute
 from . import service
 from .schemas import (
     ApprovalOut,

@@ -8,7 +8,7 @@ from fastapi import APIRouter, Depends, Query, Response, status
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..accounts.principal import Principal
 from ..api_types import Page, PageParams
-from ..hardening import AuthorisedFirstRoute
+from ..routing import AuthorisedFirstRoute
 from . import service
 from .schemas import DeliveryOut, EventPage, WebhookCreate, WebhookCreated, WebhookOut
 

@@ -7,9 +7,9 @@ from typing import Annotated, Any, Literal
 from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile, status
 
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
-from ..hardening import AuthorisedFirstRoute
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
+from ..routing import AuthorisedFirstRoute
 from ..vessels.access import require_editor
 from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel

@@ -10,8 +10,8 @@ from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams
-from ..hardening import AuthorisedFirstRoute
 from ..problems import invalid
+from ..routing import AuthorisedFirstRoute
 from ..vessels.deps import VisibleVessel
 from ..vessels.models import Submission
 from . import service

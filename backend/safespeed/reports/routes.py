@@ -26,8 +26,8 @@ from sqlalchemy import select
 from .. import __version__
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
 from ..accounts.models import Organisation
-from ..hardening import AuthorisedFirstRoute
 from ..problems import invalid
+from ..routing import AuthorisedFirstRoute
 from ..settings import Settings
 from ..vessels import engine
 from ..vessels.charts import CACHE, CACHE_CONTROL, ChartView, chart_view, computed, not_modified

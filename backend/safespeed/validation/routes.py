@@ -5,7 +5,7 @@ from typing import Any
 
 from fastapi import APIRouter
 
-from ..hardening import AuthorisedFirstRoute
+from ..routing import AuthorisedFirstRoute
 from .compare import validation_report
 from .schemas import ValidationReportOut
 

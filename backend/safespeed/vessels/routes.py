@@ -9,9 +9,9 @@ from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
 from ..api_types import Page, PageParams, query_model
 from ..db import request_session
-from ..hardening import AuthorisedFirstRoute
 from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
+from ..routing import AuthorisedFirstRoute
 from . import access, charts, engine, service
 from .deps import VisibleVessel
 from .limit_speed import estimate_limit_speed as briefing_limit_speed

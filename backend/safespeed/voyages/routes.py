@@ -12,13 +12,13 @@ from .. import __version__
 from ..accounts.deps import DbSession, VesselEditor
 from ..accounts.models import Organisation
 from ..api_types import Page, PageParams
-from ..hardening import AuthorisedFirstRoute
 from ..method import SeatRow
 from ..method.briefing import build_briefing
 from ..method.errors import InvalidInput
 from ..problems import invalid, invalid_input_problem
 from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_pdf, sheet_from_briefing
 from ..reports.routes import etagged_json, sheet_response
+from ..routing import AuthorisedFirstRoute
 from ..vessels import engine as vessel_engine
 from ..vessels.deps import OperatedVessel
 from ..vessels.models import Vessel
