@@ -10,6 +10,7 @@ import json
 import multiprocessing
 import os
 import threading
+import time
 import uuid
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
@@ -141,8 +142,18 @@ _rendering: dict[tuple, Future] = {}
 _rendering_lock = threading.Lock()
 
 
-def _lower_priority() -> None:
+def _prepare_render_process(parent: int) -> None:
+    """In the render process: a lower CPU priority, and an end when the app process that started it
+    (`parent`, named by it: by the time this runs it may be gone already) is gone — killed with -9, say,
+    when nothing closes the render queue behind it."""
     os.nice(RENDER_NICENESS)
+
+    def end_with_parent() -> None:
+        while os.getppid() == parent:
+            time.sleep(1)
+        os._exit(0)
+
+    threading.Thread(target=end_with_parent, name="end-with-parent", daemon=True).start()
 
 
 def _render_process() -> ProcessPoolExecutor:
@@ -151,7 +162,10 @@ def _render_process() -> ProcessPoolExecutor:
         if _render_pool is None:
             # spawn: a fork of a process running threads (the event loop's, the pools') may inherit held locks.
             _render_pool = ProcessPoolExecutor(
-                1, mp_context=multiprocessing.get_context("spawn"), initializer=_lower_priority
+                1,
+                mp_context=multiprocessing.get_context("spawn"),
+                initializer=_prepare_render_process,
+                initargs=(os.getpid(),),
             )
         return _render_pool
 

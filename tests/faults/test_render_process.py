@@ -1,0 +1,51 @@
+"""The render process of an app process (reports/routes.py) ends with it, however the app process
+ends: after a SIGKILL nothing closes the render queue behind it, and an orphan would stay for good."""
+
+from __future__ import annotations
+
+import os
+import signal
+import time
+from pathlib import Path
+
+from .conftest import Server
+
+
+def _children(pid: int) -> list[int]:
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+            command = (stat.parent / "cmdline").read_bytes()
+        except OSError:
+            continue
+        if int(fields[1]) == pid and b"multiprocessing" in command:
+            found.append(int(stat.parent.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return Path(f"/proc/{pid}").exists() and "Z" not in Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+
+
+def test_the_render_process_ends_when_its_app_process_is_killed(fresh_database, servers):
+    server = Server(fresh_database, workers=1)
+    servers.append(server)
+    server.start()
+    deadline = time.monotonic() + 60
+    renderers: list[int] = []
+    while not renderers and time.monotonic() < deadline:  # started at start-up, with the renderer loading
+        renderers = _children(server.process.pid)
+        time.sleep(0.2)
+    assert renderers, "no render process was started"
+    os.kill(server.process.pid, signal.SIGKILL)  # the app process only, not its group: a crash
+    server.process.wait(timeout=10)
+    deadline = time.monotonic() + 60  # it may still be loading the renderer (seconds on a busy machine)
+    while any(_alive(pid) for pid in renderers) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    left = {pid: Path(f"/proc/{pid}/cmdline").read_bytes()[:160] for pid in renderers if _alive(pid)}
+    assert not left, f"the render process outlived its app process: {left}"
