@@ -60,7 +60,12 @@ def _asgi_post(app, client, path: str, chunks: Iterator[bytes], content_type: st
 
         await app(scope, receive, send)
 
-    anyio.run(run)
+    # In a thread of its own: an event loop left on this thread by an earlier test (the browser tests'
+    # Playwright) must not be in the way.
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(1) as thread:
+        thread.submit(anyio.run, run).result(timeout=300)
     return answered["status"], answered["headers"], answered["body"]
 
 
