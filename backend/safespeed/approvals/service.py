@@ -31,6 +31,39 @@ def _snapshot(submission: Submission) -> dict[str, Any]:
     }
 
 
+def _submission_changed(
+    db: Session,
+    principal: Principal,
+    submission: Submission,
+    action: str,
+    event: str,
+    *,
+    before: dict[str, Any] | None = None,
+    after: dict[str, Any] | None = None,
+    **event_extra: Any,
+) -> None:
+    """A submission's step in the review loop, said once: its audit entry and its event (both in the
+    caller's transaction)."""
+    record(
+        db,
+        principal,
+        f"submission.{action}",
+        "submission",
+        submission.id,
+        organisation_id=submission.organisation_id,
+        before=before,
+        after=after if after is not None else _snapshot(submission),
+    )
+    events.emit(
+        db,
+        f"submission.{event}",
+        organisation_id=submission.organisation_id,
+        subject=submission.vessel_id,
+        inspectors=True,
+        data=_event_data(db, submission.id, submission, **event_extra),
+    )
+
+
 def submission_for_principal(
     db: Session, principal: Principal, submission_id: uuid.UUID, *, for_update: bool = False
 ) -> Submission:
@@ -71,22 +104,13 @@ def submit(db: Session, principal: Principal, vessel_id: uuid.UUID, body: Submis
     )
     db.add(submission)
     db.flush()
-    record(
+    _submission_changed(
         db,
         principal,
-        "submission.create",
-        "submission",
-        submission.id,
-        organisation_id=vessel.organisation_id,
+        submission,
+        "create",
+        "submitted",
         after={"vessel_id": str(vessel.id), "revision": revision.number, "chart_digest": chart.digest},
-    )
-    events.emit(
-        db,
-        "submission.submitted",
-        organisation_id=vessel.organisation_id,
-        subject=vessel.id,
-        inspectors=True,
-        data=_event_data(db, submission.id, submission),
     )
     db.commit()
     return submission
@@ -186,23 +210,15 @@ def approve(db: Session, principal: Principal, submission_id: uuid.UUID, comment
     submission.reviewed_at = now
     submission.reviewed_by = principal.actor
     submission.review_comment = comment
-    record(
+    _submission_changed(
         db,
         principal,
-        "submission.approve",
-        "submission",
-        submission.id,
-        organisation_id=submission.organisation_id,
+        submission,
+        "approve",
+        "approved",
         before=before,
         after={**_snapshot(submission), "approval_number": number},
-    )
-    events.emit(
-        db,
-        "submission.approved",
-        organisation_id=submission.organisation_id,
-        subject=submission.vessel_id,
-        inspectors=True,
-        data=_event_data(db, submission.id, submission, approval_number=number),
+        approval_number=number,
     )
     db.commit()
     return submission
@@ -215,24 +231,7 @@ def reject(db: Session, principal: Principal, submission_id: uuid.UUID, comment:
     submission.reviewed_at = utcnow()
     submission.reviewed_by = principal.actor
     submission.review_comment = comment
-    record(
-        db,
-        principal,
-        "submission.reject",
-        "submission",
-        submission.id,
-        organisation_id=submission.organisation_id,
-        before=before,
-        after=_snapshot(submission),
-    )
-    events.emit(
-        db,
-        "submission.rejected",
-        organisation_id=submission.organisation_id,
-        subject=submission.vessel_id,
-        inspectors=True,
-        data=_event_data(db, submission.id, submission),
-    )
+    _submission_changed(db, principal, submission, "reject", "rejected", before=before)
     db.commit()
     return submission
 
@@ -245,24 +244,7 @@ def withdraw(db: Session, principal: Principal, submission_id: uuid.UUID) -> Sub
         raise conflict(f"The submission is {submission.status}; only one under review can be withdrawn.")
     before = _snapshot(submission)
     submission.status = "withdrawn"
-    record(
-        db,
-        principal,
-        "submission.withdraw",
-        "submission",
-        submission.id,
-        organisation_id=submission.organisation_id,
-        before=before,
-        after=_snapshot(submission),
-    )
-    events.emit(
-        db,
-        "submission.withdrawn",
-        organisation_id=submission.organisation_id,
-        subject=submission.vessel_id,
-        inspectors=True,
-        data=_event_data(db, submission.id, submission),
-    )
+    _submission_changed(db, principal, submission, "withdraw", "withdrawn", before=before)
     db.commit()
     return submission
 
