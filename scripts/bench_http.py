@@ -208,6 +208,12 @@ def _timed_wrk(server_cpu, url: str, script: str, connections: int) -> dict[str,
     return result
 
 
+def _warm(url: str, script: str) -> None:
+    """Two seconds of the same load, not measured: every worker's connections, pools and lazy imports
+    are made before the measured run (warm caches), as in a process that has been serving a while."""
+    _wrk_result(_wrk_start(url, script, 2, CONNECTIONS), script)
+
+
 def _vessel(base: str, headers: dict[str, str], name: str) -> str:
     response = httpx.post(f"{base}/api/v1/vessels", json={**VESSEL, "name": name}, headers=headers, timeout=60)
     assert response.status_code == 201, response.text
@@ -218,8 +224,7 @@ def _floor() -> dict[str, float]:
     port = _free_port()
     command = _uvicorn("bench_floor:app", port, WORKERS, "--app-dir", str(REPOSITORY / "scripts"))
     with _server(command, {}, "/floor", port) as (base, server_cpu):
-        for _ in range(20):
-            httpx.get(f"{base}/floor")
+        _warm(f"{base}/floor", _wrk_script(None))
         return _timed_wrk(server_cpu, f"{base}/floor", _wrk_script(None), CONNECTIONS)
 
 
@@ -235,6 +240,8 @@ def _postgres_rows(url: str, backend: str) -> list[tuple[str, dict[str, float]]]
             assert httpx.get(f"{base}{chart_path}", headers=headers, timeout=30).status_code == 200
             assert httpx.post(f"{base}/api/v1/estimate/chart", json=ESTIMATE, headers=headers, timeout=30).status_code == 200
         chart, estimate = f"{base}{chart_path}", f"{base}/api/v1/estimate/chart"
+        _warm(chart, _wrk_script(token))
+        _warm(estimate, _wrk_script(token, ESTIMATE))
         rows = [
             (f"GET /vessels/{{id}}/chart ({backend})", _timed_wrk(server_cpu, chart, _wrk_script(token), CONNECTIONS)),
             (f"POST /estimate/chart ({backend})", _timed_wrk(server_cpu, estimate, _wrk_script(token, ESTIMATE), CONNECTIONS)),
@@ -281,6 +288,7 @@ def _embedded_default() -> dict[str, float]:
             chart = f"{base}/api/v1/vessels/{_vessel(base, headers, 'Embedded')}/chart"
             for _ in range(4):
                 assert httpx.get(chart, headers=headers, timeout=30).status_code == 200
+            _warm(chart, _wrk_script(token))
             return _timed_wrk(server_cpu, chart, _wrk_script(token), CONNECTIONS)
     finally:
         shutil.rmtree(directory, ignore_errors=True)

@@ -6,7 +6,7 @@ from typing import Annotated, Any, Generic, TypeVar
 
 from fastapi import Request
 from fastapi.exceptions import RequestValidationError
-from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, Strict, TypeAdapter, ValidationError, field_validator
 from pydantic_core import PydanticCustomError
 
 # Strict: "20" is not a number here (a safety record must not guess); NaN and ±Infinity are refused.
@@ -93,6 +93,30 @@ def query_model(model: type[BaseModel]):
         for name, field in schema["properties"].items()
     ]
     return read, {"parameters": parameters}
+
+
+def path_parameter(name: str, type_: Any, description: str):
+    """A reader of one path parameter by hand, and its OpenAPI parameter: for the polled route, whose
+    declared parameters FastAPI would solve on every request. Errors are FastAPI's own (422, loc "path")."""
+    adapter = TypeAdapter(type_)
+
+    def read(request: Request) -> Any:
+        value = request.path_params[name]
+        try:
+            return adapter.validate_python(value)
+        except ValidationError as exc:
+            raise RequestValidationError(
+                [{**error, "loc": ("path", name, *error["loc"])} for error in exc.errors(include_url=False)]
+            ) from None
+
+    parameter = {
+        "name": name,
+        "in": "path",
+        "required": True,
+        "schema": adapter.json_schema(),
+        "description": description,
+    }
+    return read, parameter
 
 
 class PageParams(BaseModel):

@@ -69,6 +69,8 @@ class Query:
 
     def __init__(self, statement: Statement) -> None:
         self.statement = statement
+        self.width = len(getattr(statement, "selected_columns", ()))
+        """The number of columns of a row it reads."""
         self._compiled: dict[str, _Compiled] = {}
 
     def compiled(self, dialect: Dialect) -> _Compiled:

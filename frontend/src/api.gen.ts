@@ -7015,6 +7015,7 @@ export interface operations {
         "If-None-Match"?: string;
       };
       path: {
+        /** @description the vessel */
         vessel_id: string;
       };
     };

@@ -242,3 +242,54 @@ def test_lost_connections_are_replaced_and_the_chart_still_answers(deployed_fact
         response = sms.get(url)
         assert response.status_code == 200 and response.content == expected
     assert sms.post(f"{API}/estimate/chart", json=ESTIMATE).status_code == 200
+
+
+class _CountingReads:
+    """The app's request-path reads, counting the statements run."""
+
+    def __init__(self, reads) -> None:
+        self.reads, self.statements = reads, []
+
+    async def first(self, query, **params):
+        self.statements.append(query)
+        return await self.reads.first(query, **params)
+
+    async def execute(self, query, **params):
+        self.statements.append(query)
+        return await self.reads.execute(query, **params)
+
+    async def close(self) -> None:
+        await self.reads.close()
+
+
+def test_a_warm_chart_is_one_read_for_a_token_a_session_and_the_inspection_body(lane, monkeypatch):
+    """Who is calling and which revision and chart they read come back in one statement."""
+    org = lane.organisation()
+    browser, sms = lane.operator("editor", org), lane.token_client(org)
+    vessel = lane.vessel(browser)
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    assert sms.get(url).status_code == 200 and browser.get(url).status_code == 200  # cold, and the last use noted
+    counting = _CountingReads(lane.app.state.reads)
+    monkeypatch.setattr(lane.app.state, "reads", counting)
+    for client in (sms, browser):
+        counting.statements.clear()
+        assert client.get(url).status_code == 200
+        assert client.get(url, params={"revision": 1}).status_code == 200
+        assert len(counting.statements) == 2, counting.statements
+
+    inspector = lane.token_client(lane.organisation("inspector"))
+    assert inspector.get(url).status_code == 404
+    assert browser.post(f"{API}/vessels/{vessel['id']}/submissions", json={}).status_code == 201
+    assert inspector.get(url).status_code == 200
+    counting.statements.clear()
+    assert inspector.get(url).status_code == 200
+    assert len(counting.statements) == 1, counting.statements
+
+
+def test_a_malformed_vessel_id_or_query_is_401_without_credentials_and_422_with(lane):
+    sms = lane.token_client(lane.organisation())
+    for path, field in (("/vessels/not-a-uuid/chart", "vessel_id"), (f"/vessels/{uuid.uuid4()}/chart?revision=x", "revision")):
+        assert lane.anonymous().get(API + path).status_code == 401
+        refused = sms.get(API + path)
+        assert refused.status_code == 422 and refused.headers["content-type"] == "application/problem+json"
+        assert [error["field"] for error in refused.json()["errors"]] == [field], refused.text

@@ -93,3 +93,23 @@ def test_lost_postgres_connections_are_replaced_by_themselves(postgres_url):
         assert client.get("/readyz").status_code == 200
         assert client.get("/api/v1/verify/JCI-1999-000001").status_code == 404
     app.state.engine.dispose()
+
+
+def test_a_serving_process_freezes_what_startup_made_out_of_the_collector(tmp_path):
+    """A full collection over the loaded app held the event loop 130-290 ms (the chart route's p99);
+    a serving app's startup collects once and freezes the survivors. Run in a process of its own."""
+    import subprocess
+    import sys
+
+    script = f"""
+import gc
+from fastapi.testclient import TestClient
+from safespeed.app import GC_THRESHOLDS, create_app
+from tests.conftest import service_settings
+assert gc.get_freeze_count() == 0
+with TestClient(create_app(service_settings("sqlite:///{tmp_path}/db.sqlite"))):
+    print(gc.get_freeze_count(), gc.get_threshold() == GC_THRESHOLDS)
+"""
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=True)
+    frozen, thresholds = out.stdout.split()
+    assert int(frozen) > 100_000 and thresholds == "True", out.stdout

@@ -4,14 +4,14 @@ or bearer token; 403 when a cookie request changes state without the CSRF header
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Annotated
+from typing import Annotated, Any
 
 from fastapi import Depends, Request
 from sqlalchemy.orm import Session
 
 from ..db import get_db, utcnow
 from ..problems import Problem
-from ..reads import Reads
+from ..reads import Query, Reads
 from ..settings import Settings
 from .principal import Principal
 from .security import same_secret
@@ -41,36 +41,53 @@ def _unauthorized(detail: str) -> Problem:
     return Problem(401, "Unauthorized", detail, headers={"WWW-Authenticate": 'Bearer realm="safespeed"'})
 
 
+Joined = Callable[[Query], Query]
+"""A principal statement (TOKEN_PRINCIPAL or SESSION_PRINCIPAL) with a route's own read joined on, its
+columns after the principal's: who is calling and what they read in one round trip (the chart route)."""
+
+
 async def _principal(
-    reads: Reads, settings: Settings, authorization: str | None, session_token: str | None, method: str, csrf: str
-) -> Principal:
+    reads: Reads,
+    settings: Settings,
+    authorization: str | None,
+    session_token: str | None,
+    method: str,
+    csrf: str,
+    joined: Joined | None,
+    params: dict[str, Any],
+) -> tuple[Principal, tuple[Any, ...]]:
     if authorization is not None:
         scheme, _, token = authorization.partition(" ")
         if scheme.lower() != "bearer" or not token.strip():
             raise _unauthorized("Use 'Authorization: Bearer <token>'.")
-        row = await reads.first(TOKEN_PRINCIPAL, **token_lookup_params(token.strip()))
+        query = TOKEN_PRINCIPAL if joined is None else joined(TOKEN_PRINCIPAL)
+        row = await reads.first(query, **token_lookup_params(token.strip()), **params)
         if row is None:
             raise _unauthorized("The token is unknown or revoked.")
-        principal, touch = token_principal(row)
+        principal, touch = token_principal(row[: TOKEN_PRINCIPAL.width])
         if touch:  # at most once a TOKEN_LAST_USED_RESOLUTION: the only write a read makes
             await reads.execute(TOKEN_TOUCH, token_id=principal.token_id, now=utcnow())
-        return principal
+        return principal, row[TOKEN_PRINCIPAL.width :]
     if not session_token:
         raise _unauthorized("Log in or send a bearer token.")
-    row = await reads.first(SESSION_PRINCIPAL, **token_lookup_params(session_token))
-    user = session_principal(row, settings, session_token)
+    query = SESSION_PRINCIPAL if joined is None else joined(SESSION_PRINCIPAL)
+    row = await reads.first(query, **token_lookup_params(session_token), **params)
+    user = session_principal(None if row is None else row[: SESSION_PRINCIPAL.width], settings, session_token)
     if user is None:
         raise _unauthorized("The session has expired; log in again.")
     if method not in SAFE_METHODS:
         if not csrf or not same_secret(csrf, user.csrf_token or ""):
             raise Problem(403, "Forbidden", f"Missing or wrong {CSRF_HEADER} header.")
-    return user
+    assert row is not None
+    return user, row[SESSION_PRINCIPAL.width :]
 
 
-async def current_principal(request: Request) -> Principal:
-    """On the event loop: one read (safespeed/reads.py), no ORM session, and no sub-dependencies (each
-    costs FastAPI's dependency machinery on every request). The first of a repeated header counts
-    (Starlette's reading, which every layer uses)."""
+async def principal_with(
+    request: Request, joined: Joined | None = None, **params: Any
+) -> tuple[Principal, tuple[Any, ...]]:
+    """Who is calling (401/403 as current_principal), and the columns `joined` added to the read (empty
+    without). On the event loop: one read (safespeed/reads.py), no ORM session. The first of a repeated
+    header counts (Starlette's reading, which every layer uses)."""
     settings = request.app.state.settings
     headers = request.headers
     return await _principal(
@@ -80,7 +97,15 @@ async def current_principal(request: Request) -> Principal:
         request.cookies.get(settings.session_cookie_name),
         request.method,
         headers.get(CSRF_HEADER, ""),
+        joined,
+        params,
     )
+
+
+async def current_principal(request: Request) -> Principal:
+    """principal_with() alone, as a dependency with no sub-dependencies (each costs FastAPI's
+    dependency machinery on every request)."""
+    return (await principal_with(request))[0]
 
 
 CurrentPrincipal = Annotated[Principal, Depends(current_principal)]

@@ -38,14 +38,17 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from cachetools import LRUCache
-from sqlalchemy import Integer, Uuid, select
+from sqlalchemy import Integer, Select, Uuid, and_, join, or_, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
+from starlette.requests import Request
 
+from ..accounts.deps import principal_with
+from ..accounts.models import Organisation
 from ..accounts.principal import Principal
 from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import not_found
-from ..reads import Query, Reads, param
+from ..reads import Query, param
 from . import engine
 from .access import default_revision_number, readable_revisions, visible_vessels
 from .models import Approval, ChartRecord, SeatRowRecord, Submission, Vessel, VesselRevision
@@ -126,37 +129,51 @@ def _open_submission(column):
     )
 
 
-def _reader(inspector: bool) -> Principal:
-    """A principal standing for any caller of one kind, its organisation a bind parameter: so that the
-    tenancy rules (visible_vessels, readable_revisions) build each lookup statement once, not per request."""
+def _reader(kind: str, organisation_id: Any = None) -> Principal:
+    """A principal standing for any caller of one kind, its organisation a bind parameter (or a column of
+    the statement): so that the tenancy rules (visible_vessels, readable_revisions) build each lookup
+    statement once, not per request."""
     return Principal(
-        organisation_id=param("organisation_id", Uuid()),
+        organisation_id=param("organisation_id", Uuid()) if organisation_id is None else organisation_id,
         organisation_name="",
-        organisation_kind="inspector" if inspector else "operator",
+        organisation_kind=kind,
         role="viewer",
     )
 
 
+def _kind(inspector: bool) -> str:
+    return "inspector" if inspector else "operator"
+
+
+def _readable_revision(reader: Principal, by_number: bool) -> Any:
+    """Which revision of the vessel a reader of this kind reads: the tenancy rules and the number asked
+    for (the current one without)."""
+    number = param("number", Integer()) if by_number else default_revision_number(reader)
+    return and_(visible_vessels(reader), readable_revisions(reader), VesselRevision.number == number)
+
+
+_LOOKUP_COLUMNS = (
+    VesselRevision.id,
+    VesselRevision.number,
+    _open_submission(Submission.id),
+    _open_submission(Submission.chart_id),
+)
+
+
 @functools.cache
 def _lookup_query(inspector: bool, by_number: bool) -> Query:
-    reader = _reader(inspector)
-    query = (
-        select(
-            VesselRevision.id,
-            VesselRevision.number,
-            _open_submission(Submission.id),
-            _open_submission(Submission.chart_id),
-        )
+    return Query(
+        select(*_LOOKUP_COLUMNS)
         .join(Vessel, Vessel.id == VesselRevision.vessel_id)
-        .where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(reader), readable_revisions(reader))
+        .where(Vessel.id == param("vessel_id", Uuid()), _readable_revision(_reader(_kind(inspector)), by_number))
     )
-    number = param("number", Integer()) if by_number else default_revision_number(reader)
-    return Query(query.where(VesselRevision.number == number))
 
 
 @functools.cache
 def _visible_query(inspector: bool) -> Query:
-    return Query(select(Vessel.id).where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(_reader(inspector))))
+    return Query(
+        select(Vessel.id).where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(_reader(_kind(inspector))))
+    )
 
 
 def _lookup_params(principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> dict[str, Any]:
@@ -181,14 +198,37 @@ def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_num
     return _found(vessel_id, row)
 
 
-async def lookup_async(reads: Reads, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> Found:
-    """lookup() on the request path: the same statements through the async driver."""
-    params = _lookup_params(principal, vessel_id, revision_number)
-    row = await reads.first(_lookup_query(principal.is_inspector, revision_number is not None), **params)
-    if row is None:
-        visible = await reads.first(_visible_query(principal.is_inspector), **params)
+@functools.cache
+def _with_lookup(principal: Query, by_number: bool) -> Query:
+    """A principal statement (accounts.service) with the lookup joined on: one round trip for who is
+    calling and which revision and chart they read. The tenancy rules are built once for each kind
+    of reader, their organisation the caller's column; the caller's kind picks one."""
+    by_kind = (
+        and_(Organisation.kind == kind, _readable_revision(_reader(kind, Organisation.id), by_number))
+        for kind in ("operator", "inspector")
+    )
+    revisions = join(VesselRevision, Vessel, Vessel.id == VesselRevision.vessel_id)
+    on = and_(Vessel.id == param("vessel_id", Uuid()), or_(*by_kind))
+    assert isinstance(principal.statement, Select)
+    return Query(principal.statement.add_columns(*_LOOKUP_COLUMNS).outerjoin(revisions, on))
+
+
+async def principal_and_lookup(
+    request: Request, vessel_id: uuid.UUID, revision_number: int | None
+) -> tuple[Principal, Found]:
+    """current_principal() and lookup() in one read: the route that is polled."""
+    params = (
+        {"vessel_id": vessel_id} if revision_number is None else {"vessel_id": vessel_id, "number": revision_number}
+    )
+    joined = functools.partial(_with_lookup, by_number=revision_number is not None)
+    principal, row = await principal_with(request, joined, **params)
+    if row[0] is None:
+        reads = request.app.state.reads
+        visible = await reads.first(
+            _visible_query(principal.is_inspector), **_lookup_params(principal, vessel_id, None)
+        )
         raise not_found("revision" if visible else "vessel")
-    return _found(vessel_id, row)
+    return principal, _found(vessel_id, row)
 
 
 # --- charts -------------------------------------------------------------------------------------

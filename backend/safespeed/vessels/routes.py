@@ -5,9 +5,10 @@ from typing import Annotated, Any, Literal
 
 import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
+from fastapi.exceptions import RequestValidationError
 
-from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
-from ..api_types import Page, PageParams, query_model
+from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor, current_principal
+from ..api_types import Page, PageParams, path_parameter, query_model
 from ..db import request_session
 from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
@@ -62,7 +63,9 @@ def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Res
     return Response(body, media_type="application/json", headers=headers)
 
 
+_chart_vessel_id, _CHART_VESSEL_ID_DOC = path_parameter("vessel_id", uuid.UUID, "the vessel")
 _chart_query, _CHART_QUERY_DOC = query_model(ChartQuery)
+_CHART_QUERY_DOC["parameters"][:0] = [_CHART_VESSEL_ID_DOC]
 _CHART_QUERY_DOC["parameters"].append(
     {
         "name": "If-None-Match",
@@ -81,20 +84,22 @@ _CHART_QUERY_DOC["parameters"].append(
     responses={200: {"model": ChartOut}, 304: {"description": "If-None-Match names this chart"}},
     openapi_extra=_CHART_QUERY_DOC,
 )
-async def get_chart(
-    vessel_id: uuid.UUID,
-    principal: CurrentPrincipal,
-    request: Request,
-    query: Annotated[ChartQuery | None, Depends(_chart_query)],
-) -> Response:
+async def get_chart(request: Request) -> Response:
     """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
     options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-    for options is computed, not stored. A warm chart costs one read on the event loop (which
-    revision, its open submission's chart) and no engine run; otherwise the rest of the read runs
-    in a worker thread with a session of its own, and a cold chart's engine run in the bounded
-    compute pool. Parameters and headers are read by hand (If-None-Match, the query model): this is
-    the endpoint safety-management systems poll."""
-    query = query or ChartQuery()
+    for options is computed, not stored. A warm chart costs one read on the event loop (who is
+    calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
+    run; otherwise the rest of the read runs in a worker thread with a session of its own, and a cold
+    chart's engine run in the bounded compute pool. The path, the query and If-None-Match are read by
+    hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
+    safety-management systems poll."""
+    try:
+        vessel_id = _chart_vessel_id(request)
+        query = await _chart_query(request) or ChartQuery()
+    except RequestValidationError:
+        await current_principal(request)  # authorisation before validation
+        raise
+    principal, found = await charts.principal_and_lookup(request, vessel_id, query.revision)
     given = {
         "mode": query.mode,
         "criterion": None
@@ -111,7 +116,6 @@ async def get_chart(
     }
     options: dict[str, Any] | None = {k: v for k, v in given.items() if v is not None} or None
     if_none_match = request.headers.get("If-None-Match")
-    found = await charts.lookup_async(request.app.state.reads, principal, vessel_id, query.revision)
     answer = charts.cached_answer(found) if options is None and query.route is None else None
     if answer is not None:
         return _chart_response(answer, if_none_match)
