@@ -210,11 +210,12 @@ export interface paths {
      * Get Chart
      * @description The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
      * options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-     * for options is computed, not stored. A warm chart costs one read on the event loop (which
-     * revision, its open submission's chart) and no engine run; otherwise the rest of the read runs
-     * in a worker thread with a session of its own, and a cold chart's engine run in the bounded
-     * compute pool. Parameters and headers are read by hand (If-None-Match, the query model): this is
-     * the endpoint safety-management systems poll.
+     * for options is computed, not stored. A warm chart costs one read on the event loop (who is
+     * calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
+     * run; otherwise the rest of the read runs in a worker thread with a session of its own, and a cold
+     * chart's engine run in the bounded compute pool. The path, the query and If-None-Match are read by
+     * hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
+     * safety-management systems poll.
      */
     get: operations["get_chart_api_v1_vessels__vessel_id__chart_get"];
   };
@@ -6988,11 +6989,12 @@ export interface operations {
    * Get Chart
    * @description The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
    * options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-   * for options is computed, not stored. A warm chart costs one read on the event loop (which
-   * revision, its open submission's chart) and no engine run; otherwise the rest of the read runs
-   * in a worker thread with a session of its own, and a cold chart's engine run in the bounded
-   * compute pool. Parameters and headers are read by hand (If-None-Match, the query model): this is
-   * the endpoint safety-management systems poll.
+   * for options is computed, not stored. A warm chart costs one read on the event loop (who is
+   * calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
+   * run; otherwise the rest of the read runs in a worker thread with a session of its own, and a cold
+   * chart's engine run in the bounded compute pool. The path, the query and If-None-Match are read by
+   * hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
+   * safety-management systems poll.
    */
   get_chart_api_v1_vessels__vessel_id__chart_get: {
     parameters: {
@@ -7117,12 +7119,15 @@ export interface operations {
     parameters: {
       query?: {
         lang?: "ja" | "en";
+        /** @description the revision (default: current) */
         revision?: number | null;
       };
       header?: {
-        "if-none-match"?: string | null;
+        /** @description the ETag of a copy the client holds: 304 if it is still the sheet */
+        "If-None-Match"?: string;
       };
       path: {
+        /** @description the vessel */
         vessel_id: string;
       };
     };
@@ -7222,12 +7227,15 @@ export interface operations {
     parameters: {
       query?: {
         lang?: "ja" | "en";
+        /** @description the revision (default: current) */
         revision?: number | null;
       };
       header?: {
-        "if-none-match"?: string | null;
+        /** @description the ETag of a copy the client holds: 304 if it is still the sheet */
+        "If-None-Match"?: string;
       };
       path: {
+        /** @description the vessel */
         vessel_id: string;
       };
     };

@@ -81,6 +81,61 @@ def test_a_sheet_is_rendered_once_per_etag_in_the_render_process(factory, monkey
                os.getpriority(os.PRIO_PROCESS, pid) == 19 for pid in renderers)
 
 
+class _Counted:
+    """The app's request-path reads and session factory, counting what a request uses."""
+
+    def __init__(self, app) -> None:
+        self.reads, self.factory, self.statements, self.sessions = app.state.reads, app.state.session_factory, 0, 0
+
+    async def first(self, query, **params):
+        self.statements += 1
+        return await self.reads.first(query, **params)
+
+    async def execute(self, query, **params):
+        self.statements += 1
+        return await self.reads.execute(query, **params)
+
+    def session(self):
+        self.sessions += 1
+        return self.factory()
+
+
+def test_a_warm_sheet_learns_its_etag_from_one_read_and_builds_nothing(factory, monkeypatch):
+    """A kept sheet and its 304 cost one read (who, which revision, its chart and approval state) and
+    no session; the ETag and bytes are those of the built sheet, and approval and revocation change them."""
+    operator, reviewer = factory.operator("editor"), factory.reviewer()
+    vessel = factory.vessel(operator)
+    url = f"{API}/vessels/{vessel['id']}/chart.pdf"
+    built = operator.get(url)
+    counted = _Counted(factory.app)
+    monkeypatch.setattr(factory.app.state, "reads", counted)
+    monkeypatch.setattr(factory.app.state, "session_factory", counted.session)
+
+    def warm(**headers):
+        counted.statements = counted.sessions = 0
+        response = operator.get(url, headers=headers)
+        assert (counted.statements, counted.sessions) == (1, 0), (counted.statements, counted.sessions)
+        return response
+
+    kept = warm()
+    assert kept.status_code == 200 and kept.content == built.content
+    assert {k: v for k, v in kept.headers.items() if k != "date"} == {k: v for k, v in built.headers.items() if k != "date"}
+    assert warm(**{"If-None-Match": built.headers["etag"]}).status_code == 304
+
+    submission = operator.post(f"{API}/vessels/{vessel['id']}/submissions", json={}).json()
+    assert reviewer.post(f"{API}/submissions/{submission['id']}/approve", json={}).status_code == 200
+    approved = operator.get(url, headers={"If-None-Match": built.headers["etag"]})
+    number = reviewer.get(f"{API}/submissions/{submission['id']}").json()["approval"]["number"]
+    assert approved.status_code == 200 and f".{number}.valid." in approved.headers["etag"]
+    assert warm().content == approved.content
+    assert warm(**{"If-None-Match": approved.headers["etag"]}).status_code == 304
+
+    assert reviewer.post(f"{API}/approvals/{number}/revoke", json={"reason": "wrong seat plan"}).status_code == 200
+    revoked = operator.get(url, headers={"If-None-Match": approved.headers["etag"]})
+    assert revoked.status_code == 200 and f".{number}.revoked." in revoked.headers["etag"]
+    assert revoked.content != approved.content
+
+
 @pytest.mark.parametrize("suffix", ["briefing", "briefing.pdf"])
 def test_the_briefing_has_an_etag_and_a_304(factory, suffix):
     org = factory.organisation()

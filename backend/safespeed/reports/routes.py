@@ -19,19 +19,32 @@ from typing import Annotated, Any, Literal, TypeVar
 from urllib.parse import quote
 
 import anyio.to_thread
-from fastapi import APIRouter, Header, Query, Response
+from fastapi import APIRouter, Request, Response
 from fastapi.encoders import jsonable_encoder
-from pydantic import ConfigDict, Field
+from fastapi.exceptions import RequestValidationError
+from pydantic import BaseModel, ConfigDict, Field
 from sqlalchemy import select
 
 from .. import __version__
-from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
+from ..accounts.deps import CurrentPrincipal, current_principal
 from ..accounts.models import Organisation
+from ..api_types import path_parameter, query_model
+from ..db import request_session
 from ..problems import invalid
 from ..routing import AuthorisedFirstRoute
 from ..settings import Settings
 from ..vessels import engine
-from ..vessels.charts import CACHE, CACHE_CONTROL, ChartView, chart_view, computed, not_modified
+from ..vessels.charts import (
+    CACHE,
+    CACHE_CONTROL,
+    ChartView,
+    SheetState,
+    cached_answer,
+    chart_view,
+    computed,
+    not_modified,
+    principal_and_sheet_state,
+)
 from ..vessels.models import Vessel
 from ..vessels.schemas import EstimateChartRequest
 from .render import MAX_BANDS, MAX_SEAT_ROWS, render_chart_html, render_chart_pdf, sheet_from_chart
@@ -114,18 +127,22 @@ def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
     )
 
 
+def sheet_etag(digest: str, state: SheetState, lang: str, kind: str) -> str:
+    """What a vessel sheet's bytes depend on: the stored chart, the approval state, the language, the
+    format, the time zone and the renderer."""
+    approval = "draft" if state.approval_number is None else f"{state.approval_number}.{state.approval_status}"
+    return f'"{digest}.{approval}.{lang}.{kind}.{state.time_zone}.{__version__}"'
+
+
 def _etag(sheet: dict[str, Any], lang: str, kind: str) -> str:
-    """What the bytes depend on: the stored chart, the approval state, the language, the format and
-    the renderer."""
-    approval = sheet["approval"]
-    state = "draft" if approval is None else f"{approval['number']}.{approval['status']}"
-    return f'"{sheet["chart_digest"]}.{state}.{lang}.{kind}.{sheet["time_zone"]}.{__version__}"'
+    approval = sheet["approval"] or {}
+    state = SheetState(approval.get("number"), approval.get("status"), sheet["time_zone"])
+    return sheet_etag(sheet["chart_digest"], state, lang, kind)
 
 
-def _filename(sheet: dict[str, Any], lang: str, vessel_id: uuid.UUID | None = None) -> str:
-    revision = f"-r{sheet['revision']}" if sheet["revision"] is not None else ""
-    subject = vessel_id or sheet["chart_digest"][:12]
-    return f"safespeed-chart-{subject}{revision}-{lang}.pdf"
+def _filename(subject: uuid.UUID | str, revision: int | None, lang: str) -> str:
+    numbered = f"-r{revision}" if revision is not None else ""
+    return f"safespeed-chart-{subject}{numbered}-{lang}.pdf"
 
 
 # Sheets render in a process of their own per app process (RENDER_PROCESS), at a lower CPU priority: a
@@ -262,60 +279,99 @@ def etagged_json(document: Any, if_none_match: str | None) -> Response:
     return Response(body, media_type="application/json", headers=head)
 
 
+class SheetQuery(BaseModel):
+    lang: Lang = "ja"
+    revision: Annotated[int | None, Field(ge=1, le=1_000_000, description="the revision (default: current)")] = None
+
+
+_sheet_vessel_id, _VESSEL_ID_DOC = path_parameter("vessel_id", uuid.UUID, "the vessel")
+_sheet_query, _SHEET_QUERY_DOC = query_model(SheetQuery)
+_SHEET_PARAMETERS = {
+    "parameters": [
+        _VESSEL_ID_DOC,
+        *_SHEET_QUERY_DOC["parameters"],
+        {
+            "name": "If-None-Match",
+            "in": "header",
+            "required": False,
+            "schema": {"type": "string"},
+            "description": "the ETag of a copy the client holds: 304 if it is still the sheet",
+        },
+    ]
+}
+
+
+def _pdf_headers(vessel_id: uuid.UUID, revision: int, lang: str) -> dict[str, str]:
+    return {"Content-Disposition": f'inline; filename="{_filename(vessel_id, revision, lang)}"'}
+
+
+def _html_headers(vessel_id: uuid.UUID, revision: int, lang: str) -> dict[str, str]:
+    return {"Content-Security-Policy": HTML_VIEW_CSP, "X-Frame-Options": "SAMEORIGIN"}
+
+
+Render = Callable[[dict[str, Any], str], bytes | str]
+# kind → how it renders, its media type and its own headers
+_SHEET_KINDS: dict[str, tuple[Render, str, Callable[[uuid.UUID, int, str], dict[str, str]]]] = {
+    "pdf": (render_chart_pdf, PDF_MEDIA_TYPE, _pdf_headers),
+    "html": (render_chart_html, "text/html; charset=utf-8", _html_headers),
+}
+
+
+async def _vessel_sheet_response(request: Request, kind: str) -> Response:
+    """A vessel's sheet. Warm (its chart and its bytes in this process), one read on the event loop
+    answers: who is calling, which revision, its chart and its approval state, which name the ETag;
+    a 304 or the kept bytes follow with no session and no sheet built. Otherwise the sheet is built in
+    a worker thread and rendered in the render process. Parameters read by hand, as the chart route's."""
+    try:
+        vessel_id = _sheet_vessel_id(request)
+        query = await _sheet_query(request) or SheetQuery()
+    except RequestValidationError:
+        await current_principal(request)  # authorisation before validation
+        raise
+    render, media_type, own_headers = _SHEET_KINDS[kind]
+    if_none_match = request.headers.get("If-None-Match")
+    principal, found, state = await principal_and_sheet_state(request, vessel_id, query.revision)
+    headers = own_headers(vessel_id, found.revision_number, query.lang)
+    answer = cached_answer(found)
+    if answer is not None:
+        etag = sheet_etag(answer[0], state, query.lang, kind)
+        if not_modified(etag, if_none_match):
+            return Response(status_code=304, headers={"ETag": etag, "Cache-Control": CACHE_CONTROL})
+        content = CACHE.get(("sheet", etag))
+        if content is not None:
+            return Response(
+                content, media_type=media_type, headers={"ETag": etag, "Cache-Control": CACHE_CONTROL, **headers}
+            )
+    async with request_session(request) as db:
+        sheet = await _read_sheet(db, principal, request.app.state.settings, vessel_id, query.revision)
+    headers = own_headers(vessel_id, sheet["revision"], query.lang)
+    return await sheet_response(
+        _etag(sheet, query.lang, kind), if_none_match, render, sheet, query.lang, media_type, headers
+    )
+
+
 @router.get(
     "/vessels/{vessel_id}/chart.pdf",
     response_class=Response,
     responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "the one-page bridge chart"}},
+    openapi_extra=_SHEET_PARAMETERS,
 )
-async def vessel_chart_pdf(
-    vessel_id: uuid.UUID,
-    principal: CurrentPrincipal,
-    db: DbSession,
-    settings: AppSettings,
-    lang: Lang = "ja",
-    revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
-    if_none_match: Annotated[str | None, Header()] = None,
-) -> Response:
+async def vessel_chart_pdf(request: Request) -> Response:
     """The bridge chart of a revision (current by default) as the one-page A4 PDF: DRAFT until the
     revision is approved, then with the approval number, date, organisation and verification QR.
     ETag and If-None-Match (304); rendered once per ETag and worker."""
-    sheet = await _read_sheet(db, principal, settings, vessel_id, revision)
-    return await sheet_response(
-        _etag(sheet, lang, "pdf"),
-        if_none_match,
-        render_chart_pdf,
-        sheet,
-        lang,
-        PDF_MEDIA_TYPE,
-        {"Content-Disposition": f'inline; filename="{_filename(sheet, lang, vessel_id)}"'},
-    )
+    return await _vessel_sheet_response(request, "pdf")
 
 
 @router.get(
     "/vessels/{vessel_id}/chart.html",
     response_class=Response,
     responses={200: {"content": {"text/html": {}}, "description": "the sheet as a web page"}},
+    openapi_extra=_SHEET_PARAMETERS,
 )
-async def vessel_chart_html(
-    vessel_id: uuid.UUID,
-    principal: CurrentPrincipal,
-    db: DbSession,
-    settings: AppSettings,
-    lang: Lang = "ja",
-    revision: Annotated[int | None, Query(ge=1, le=1_000_000)] = None,
-    if_none_match: Annotated[str | None, Header()] = None,
-) -> Response:
+async def vessel_chart_html(request: Request) -> Response:
     """The same sheet as an HTML page (the PDF's template), for the browser."""
-    sheet = await _read_sheet(db, principal, settings, vessel_id, revision)
-    return await sheet_response(
-        _etag(sheet, lang, "html"),
-        if_none_match,
-        render_chart_html,
-        sheet,
-        lang,
-        "text/html; charset=utf-8",
-        {"Content-Security-Policy": HTML_VIEW_CSP, "X-Frame-Options": "SAMEORIGIN"},
-    )
+    return await _vessel_sheet_response(request, "html")
 
 
 @router.post(
@@ -342,5 +398,5 @@ async def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPr
     return Response(
         content,
         media_type=PDF_MEDIA_TYPE,
-        headers={"Content-Disposition": f'inline; filename="{_filename(sheet, body.lang)}"'},
+        headers={"Content-Disposition": f'inline; filename="{_filename(sheet["chart_digest"][:12], None, body.lang)}"'},
     )

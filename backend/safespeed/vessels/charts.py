@@ -40,7 +40,7 @@ from typing import Any, TypeVar
 from cachetools import LRUCache
 from sqlalchemy import Integer, Select, Uuid, and_, join, or_, select
 from sqlalchemy.exc import IntegrityError
-from sqlalchemy.orm import Session
+from sqlalchemy.orm import Session, aliased
 from starlette.requests import Request
 
 from ..accounts.deps import principal_with
@@ -120,9 +120,12 @@ class Found:
 
 
 def _open_submission(column):
+    """A column of the revision's open submission (the latest submitted or approved), or of its approval."""
+    submissions = select(column).select_from(Submission)
+    if column.class_ is Approval:
+        submissions = submissions.outerjoin(Approval, Approval.submission_id == Submission.id)
     return (
-        select(column)
-        .where(Submission.revision_id == VesselRevision.id, Submission.status.in_(("submitted", "approved")))
+        submissions.where(Submission.revision_id == VesselRevision.id, Submission.status.in_(("submitted", "approved")))
         .order_by(Submission.submitted_at.desc())
         .limit(1)
         .scalar_subquery()
@@ -198,11 +201,23 @@ def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_num
     return _found(vessel_id, row)
 
 
+def _sheet_state_columns() -> tuple[Any, ...]:
+    """What a sheet's bytes depend on besides its chart: the approval of the open submission (number
+    and status; none for a draft) and the time zone of the vessel's operator."""
+    owner = aliased(Organisation)
+    return (
+        _open_submission(Approval.number),
+        _open_submission(Approval.status),
+        select(owner.time_zone).where(owner.id == Vessel.organisation_id).scalar_subquery(),
+    )
+
+
 @functools.cache
-def _with_lookup(principal: Query, by_number: bool) -> Query:
+def _with_lookup(principal: Query, by_number: bool, sheet: bool) -> Query:
     """A principal statement (accounts.service) with the lookup joined on: one round trip for who is
-    calling and which revision and chart they read. The tenancy rules are built once for each kind
-    of reader, their organisation the caller's column; the caller's kind picks one."""
+    calling and which revision and chart they read (and, for a sheet, its approval state). The tenancy
+    rules are built once for each kind of reader, their organisation the caller's column; the caller's
+    kind picks one."""
     by_kind = (
         and_(Organisation.kind == kind, _readable_revision(_reader(kind, Organisation.id), by_number))
         for kind in ("operator", "inspector")
@@ -210,17 +225,17 @@ def _with_lookup(principal: Query, by_number: bool) -> Query:
     revisions = join(VesselRevision, Vessel, Vessel.id == VesselRevision.vessel_id)
     on = and_(Vessel.id == param("vessel_id", Uuid()), or_(*by_kind))
     assert isinstance(principal.statement, Select)
-    return Query(principal.statement.add_columns(*_LOOKUP_COLUMNS).outerjoin(revisions, on))
+    columns = _LOOKUP_COLUMNS + (_sheet_state_columns() if sheet else ())
+    return Query(principal.statement.add_columns(*columns).outerjoin(revisions, on))
 
 
-async def principal_and_lookup(
-    request: Request, vessel_id: uuid.UUID, revision_number: int | None
-) -> tuple[Principal, Found]:
-    """current_principal() and lookup() in one read: the route that is polled."""
+async def _principal_and_found(
+    request: Request, vessel_id: uuid.UUID, revision_number: int | None, sheet: bool
+) -> tuple[Principal, Found, tuple[Any, ...]]:
     params = (
         {"vessel_id": vessel_id} if revision_number is None else {"vessel_id": vessel_id, "number": revision_number}
     )
-    joined = functools.partial(_with_lookup, by_number=revision_number is not None)
+    joined = functools.partial(_with_lookup, by_number=revision_number is not None, sheet=sheet)
     principal, row = await principal_with(request, joined, **params)
     if row[0] is None:
         reads = request.app.state.reads
@@ -228,7 +243,33 @@ async def principal_and_lookup(
             _visible_query(principal.is_inspector), **_lookup_params(principal, vessel_id, None)
         )
         raise not_found("revision" if visible else "vessel")
-    return principal, _found(vessel_id, row)
+    return principal, _found(vessel_id, row), row[len(_LOOKUP_COLUMNS) :]
+
+
+async def principal_and_lookup(
+    request: Request, vessel_id: uuid.UUID, revision_number: int | None
+) -> tuple[Principal, Found]:
+    """current_principal() and lookup() in one read: the route that is polled."""
+    principal, found, _ = await _principal_and_found(request, vessel_id, revision_number, sheet=False)
+    return principal, found
+
+
+@dataclass(frozen=True, slots=True)
+class SheetState:
+    """A sheet's approval state (None for a draft: no approval, or not yet) and its time zone."""
+
+    approval_number: str | None
+    approval_status: str | None
+    time_zone: str
+
+
+async def principal_and_sheet_state(
+    request: Request, vessel_id: uuid.UUID, revision_number: int | None
+) -> tuple[Principal, Found, SheetState]:
+    """principal_and_lookup() and the sheet's state in the same one read: the sheet routes learn
+    their ETag without building the sheet."""
+    principal, found, state = await _principal_and_found(request, vessel_id, revision_number, sheet=True)
+    return principal, found, SheetState(*state)
 
 
 # --- charts -------------------------------------------------------------------------------------
