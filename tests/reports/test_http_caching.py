@@ -151,3 +151,58 @@ def test_the_briefing_has_an_etag_and_a_304(factory, suffix):
     other_sea = client.get(url, params={**params, "hs": 1.5}, headers={"If-None-Match": etag})
     assert other_sea.status_code == 200 and other_sea.headers["etag"] != etag
     assert client.get(url, params=params).content == first.content
+
+
+def test_cold_reads_hold_at_most_two_worker_threads_at_once():
+    """Each thread building ORM objects holds up the event loop: a burst of new sheets queues on the loop."""
+    import threading
+    import time
+
+    import anyio
+
+    from safespeed.db import COLD_READ_THREADS, in_cold_read_thread
+
+    running = peak = 0
+    lock = threading.Lock()
+
+    def build() -> None:
+        nonlocal running, peak
+        with lock:
+            running += 1
+            peak = max(peak, running)
+        time.sleep(0.05)
+        with lock:
+            running -= 1
+
+    async def burst() -> None:
+        async with anyio.create_task_group() as group:
+            for _ in range(8):
+                group.start_soon(in_cold_read_thread, build)
+
+    # A thread of its own: an earlier test (Playwright's) may leave an event loop on this one.
+    driver = threading.Thread(target=anyio.run, args=(burst,))
+    driver.start()
+    driver.join(timeout=30)
+    assert peak == COLD_READ_THREADS == 2
+
+
+def test_the_sheet_and_chart_routes_build_cold_reads_in_the_bounded_threads(factory, monkeypatch):
+    from safespeed import db as database
+    from safespeed.vessels import routes as vessel_routes
+
+    calls: list[str] = []
+    real = database.in_cold_read_thread
+
+    async def spied(function, *args):
+        calls.append(getattr(function, "__name__", "?"))
+        return await real(function, *args)
+
+    monkeypatch.setattr(routes, "in_cold_read_thread", spied)
+    monkeypatch.setattr(vessel_routes, "in_cold_read_thread", spied)
+    org = factory.organisation()
+    vessel = factory.vessel(factory.operator("editor", org))
+    client = factory.token_client(org)
+    charts.CACHE.clear()
+    assert client.get(f"{API}/vessels/{vessel['id']}/chart").status_code == 200
+    assert client.get(f"{API}/vessels/{vessel['id']}/chart.pdf").status_code == 200
+    assert calls == ["read", "finish_chart", "read"], calls  # the chart computed and stored, then the sheet

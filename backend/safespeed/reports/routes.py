@@ -18,7 +18,6 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Annotated, Any, Literal, TypeVar
 from urllib.parse import quote
 
-import anyio.to_thread
 from fastapi import APIRouter, Request, Response
 from fastapi.encoders import jsonable_encoder
 from fastapi.exceptions import RequestValidationError
@@ -29,7 +28,7 @@ from .. import __version__
 from ..accounts.deps import CurrentPrincipal, current_principal
 from ..accounts.models import Organisation
 from ..api_types import path_parameter, query_model
-from ..db import request_session
+from ..db import in_cold_read_thread, request_session
 from ..problems import invalid
 from ..routing import AuthorisedFirstRoute
 from ..settings import Settings
@@ -246,7 +245,7 @@ async def _read_sheet(db, principal, settings: Settings, vessel_id: uuid.UUID, r
         db.rollback()
         return sheet
 
-    return await anyio.to_thread.run_sync(read)
+    return await in_cold_read_thread(read)
 
 
 async def sheet_response(

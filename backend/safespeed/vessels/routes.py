@@ -3,13 +3,12 @@ from __future__ import annotations
 import uuid
 from typing import Annotated, Any, Literal
 
-import anyio.to_thread
 from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 from fastapi.exceptions import RequestValidationError
 
 from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor, current_principal
 from ..api_types import Page, PageParams, path_parameter, query_model
-from ..db import request_session
+from ..db import in_cold_read_thread, request_session
 from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
 from ..routing import AuthorisedFirstRoute
@@ -132,12 +131,12 @@ async def get_chart(request: Request) -> Response:
             db.rollback()  # the read is over: no transaction is held while the engine runs
             return plan
 
-        plan = await anyio.to_thread.run_sync(read)
+        plan = await in_cold_read_thread(read)
         answer = plan.answer
         if answer is None:
             assert plan.inputs is not None and plan.options is not None
             chart = await charts.computed(charts.make_chart, plan.inputs, plan.options)
-            answer = await anyio.to_thread.run_sync(charts.finish_chart, db, plan, chart)
+            answer = await in_cold_read_thread(charts.finish_chart, db, plan, chart)
     return _chart_response(answer, if_none_match)
 
 
