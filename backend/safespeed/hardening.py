@@ -47,6 +47,15 @@ def json_depth(body: bytes) -> int:
     return json_shape(body)[0]
 
 
+def json_shape_if_near(body: bytes, max_depth: int, max_members: int) -> tuple[int, int] | None:
+    """json_shape() of a body that might pass a limit; None for one that cannot: brackets and colons
+    counted anywhere (strings included) bound the depth and the members from above, and counting is
+    C-fast where the scan is Python (a tenth of a small POST's CPU)."""
+    if body.count(b"{") + body.count(b"[") <= max_depth and body.count(b":") <= max_members:
+        return None
+    return json_shape(body)
+
+
 async def _send_plain_problem(send: Send, status: int, title: str, detail: str) -> None:
     encoded = json.dumps({"type": "about:blank", "title": title, "status": status, "detail": detail}).encode()
     await send(
@@ -203,7 +212,7 @@ class RequestLimits:
         if upload_limit is not None:  # a file, not JSON
             await self.app(scope, replaying(body, receive), send)
             return
-        depth, members = json_shape(body)
+        depth, members = json_shape_if_near(body, self.max_depth, MAX_JSON_MEMBERS) or (0, 0)
         if depth > self.max_depth:
             allowed = f"at most {self.max_depth} levels of nesting"
             await _send_problem(

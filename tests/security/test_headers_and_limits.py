@@ -9,7 +9,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from safespeed.app import create_app
-from safespeed.hardening import MAX_JSON_DEPTH, json_depth
+from safespeed.hardening import MAX_JSON_DEPTH, MAX_JSON_MEMBERS, json_depth, json_shape_if_near
 from safespeed.spa import BUILD_DIR
 from tests.conftest import exship1_vessel_body, service_settings
 
@@ -110,6 +110,16 @@ def test_json_deeper_than_the_limit_is_400_naming_the_body(factory, path):
     within = client.post(path, content=_nested(MAX_JSON_DEPTH), headers={"content-type": "application/json"})
     assert within.status_code == 422, within.text[:200]
     assert client.get("/api/v1/vessels").json()["total"] == 0
+
+
+def test_the_exact_scan_runs_only_for_a_body_that_might_pass_a_limit():
+    assert json_shape_if_near(b'{"a": [1, {"b": 2}]}', MAX_JSON_DEPTH, MAX_JSON_MEMBERS) is None
+    in_strings = b'{"label": "' + b"[" * 40 + b'"}'
+    assert json_shape_if_near(in_strings, MAX_JSON_DEPTH, MAX_JSON_MEMBERS) == (1, 1)
+    assert json_shape_if_near(_nested(MAX_JSON_DEPTH + 1), MAX_JSON_DEPTH, MAX_JSON_MEMBERS)[0] == MAX_JSON_DEPTH + 1
+    colons = b'{"label": "' + b":" * (MAX_JSON_MEMBERS + 1) + b'"}'
+    assert json_shape_if_near(colons, MAX_JSON_DEPTH, MAX_JSON_MEMBERS) == (1, 1)
+    assert json_shape_if_near(_nested(MAX_JSON_DEPTH), MAX_JSON_DEPTH, MAX_JSON_MEMBERS) is None
 
 
 def test_json_depth_counts_brackets_outside_strings_only():
