@@ -2,7 +2,8 @@ import { afterEach, describe, expect, it } from "vitest";
 
 // setLang sets <html lang>; the unit tests run without a DOM.
 (globalThis as { document?: unknown }).document ??= { documentElement: {} };
-import { fieldErrorText } from "./fieldErrors";
+import { ApiError } from "./api";
+import { failureText, fieldErrorText } from "./fieldErrors";
 import { setLang } from "./i18n";
 
 describe("field errors from codes", () => {
@@ -37,5 +38,29 @@ describe("field errors from codes", () => {
       "ファイルが大きすぎます（64.1 MiB、上限 64 MiB）。",
     );
     expect(fieldErrorText({ field: "file", message: "m", code: "file_no_axis", params: { header: ["time", "pressure"] } })).toContain("見出し：time, pressure");
+  });
+});
+
+describe("failed requests", () => {
+  afterEach(() => setLang("ja"));
+  const tooLarge = new ApiError("invalid", 413, { status: 413, title: "Content Too Large", detail: "The request body is limited to 1048576 bytes." });
+  const coded = new ApiError("invalid", 422, {
+    status: 422,
+    title: "Unprocessable Content",
+    detail: "1 field is invalid",
+    errors: [{ field: "lpp_m", message: "must be at most 40", allowed: "5–40", code: "out_of_range", params: { min: 5, max: 40 } }],
+  });
+
+  it("never puts the server's English detail into the Japanese text", () => {
+    setLang("ja");
+    expect(failureText(tooLarge)).toBe("入力内容に誤りがあります。赤字の項目を確認してください。");
+    expect(failureText(coded)).toBe("入力内容に誤りがあります。赤字の項目を確認してください。 (5〜40の範囲で入力してください)");
+    expect(failureText(new ApiError("rate_limited", 429, { status: 429, title: "Too Many Requests", detail: "Try again in 60 s." }))).not.toMatch(/[A-Za-z]/);
+    expect(failureText(new ApiError("other", 413, null))).toBe("要求を処理できませんでした（HTTP 413）。");
+  });
+
+  it("adds the server's detail in English", () => {
+    setLang("en");
+    expect(failureText(tooLarge)).toBe("Some entries are invalid. Check the fields marked in red. (The request body is limited to 1048576 bytes.)");
   });
 });

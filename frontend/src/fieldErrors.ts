@@ -74,3 +74,25 @@ export function fieldErrorsOf(e: ApiError): Record<string, string> {
   for (const f of e.fieldErrors) errs[f.field] = fieldErrorText(f);
   return errs;
 }
+
+const FAILURE_KEYS: Record<ApiError["kind"], MsgKey> = {
+  network: "err_network",
+  server: "err_server",
+  forbidden: "err_forbidden",
+  not_found: "err_not_found",
+  auth: "err_session",
+  conflict: "err_conflict",
+  invalid: "err_invalid",
+  rate_limited: "err_rate_limited",
+  other: "err_other",
+};
+
+/** A failed request in the user's language. The server's own `detail` is English: it is added only in
+ *  English; a coded field error is added in the user's language. */
+export function failureText(e: ApiError): string {
+  const text = t(FAILURE_KEYS[e.kind], { status: e.status });
+  if (e.kind === "network" || e.kind === "server") return text;
+  const first = e.fieldErrors[0];
+  const detail = first ? fieldErrorText(first) : getLang() === "en" ? e.problem?.detail : undefined;
+  return detail ? `${text} (${detail})` : text;
+}

@@ -34,6 +34,8 @@ const TABLE = {
   err_conflict: { ja: "この船舶は他の人によって更新されています。最新の内容を読み込み直してください（あなたの変更は失われます）。", en: "Someone else has changed this vessel. Reload the latest version (your changes will be lost)." },
   reload: { ja: "最新を読み込む", en: "Reload latest" },
   err_invalid: { ja: "入力内容に誤りがあります。赤字の項目を確認してください。", en: "Some entries are invalid. Check the fields marked in red." },
+  err_rate_limited: { ja: "短い間に要求が多すぎました。しばらく待ってから、もう一度お試しください。", en: "Too many requests in a short time. Wait a moment, then try again." },
+  err_other: { ja: "要求を処理できませんでした（HTTP {status}）。", en: "The request could not be processed (HTTP {status})." },
   unsaved_confirm: { ja: "保存していない変更があります。このページを離れますか？", en: "You have unsaved changes. Leave this page?" },
   dismiss: { ja: "閉じる", en: "Dismiss" },
   // fleet
@@ -400,6 +402,8 @@ const TABLE = {
   dep_upload: { ja: "予報ファイルを取り込む", en: "Load a forecast file" },
   dep_upload_help: { ja: "GRIB2（気象庁 GPV 形式）、Open-Meteo Marine JSON、CSV（時刻, H1/3, T1[, 波向]）。形式は自動判定します。", en: "GRIB2 (JMA GPV style), Open-Meteo Marine JSON, or CSV (time, H1/3, T1[, direction]); the format is detected." },
   dep_file: { ja: "予報ファイル", en: "Forecast file" },
+  choose_file: { ja: "ファイルを選択", en: "Choose a file" },
+  no_file_chosen: { ja: "選択されていません", en: "No file chosen" },
   dep_issued_at: { ja: "発表時刻（JSON・CSV、ISO 8601）", en: "Issue time (JSON, CSV; ISO 8601)" },
   dep_send: { ja: "取り込む", en: "Load" },
   dep_fetch: { ja: "配信元から取得", en: "Fetch from the provider" },

@@ -46,8 +46,6 @@ export const RECORDING_MESSAGES = {
   },
   code_file_mixed_units: { ja: "加速度の列（{columns}）の単位がそろっていません。", en: "The acceleration columns ({columns}) are in different units." },
   code_file_speed_out_of_range: { ja: "列「{column}」：速力 {value} kn が範囲（{min}〜{max} kn）外です。", en: "Column “{column}”: speed {value} kn is outside {min}–{max} kn." },
-  rec_choose_file: { ja: "ファイルを選択", en: "Choose a file" },
-  rec_no_file: { ja: "選択されていません", en: "No file chosen" },
   rec_body_too_large: { ja: "ファイルが大きすぎます（上限 {max_mib} MiB）。", en: "The file is too large (at most {max_mib} MiB)." },
   rec_format_phyphox_zip: { ja: "phyphox（ZIP）", en: "phyphox (zip)" },
   rec_format_phyphox_csv: { ja: "phyphox（CSV）", en: "phyphox (CSV)" },

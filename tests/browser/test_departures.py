@@ -15,6 +15,25 @@ from .helpers13 import assert_accessible
 
 pytestmark = pytest.mark.browser
 
+TIMETABLE = ["07:00", "10:00", "13:00", "16:30"]
+JST = dt.timezone(dt.timedelta(hours=9))  # the operator's zone, in which the timetable is kept
+
+
+def _rising_sea(issued: dt.datetime, hours: int = 48):
+    """H1/3 by hour after `issued`: calm (0.3 m) up to the first departure within `hours` from now, rising
+    to 2.5 m at the last, so that the grid runs from open rows to suspension at whatever time of day the
+    test runs (a fixed ramp from the issue time missed both ends at some hours)."""
+    now = dt.datetime.now(dt.timezone.utc)
+    local = now.astimezone(JST)
+    moments = [
+        (local + dt.timedelta(days=day)).replace(hour=int(hhmm[:2]), minute=int(hhmm[3:]), second=0, microsecond=0)
+        for day in range(4) for hhmm in TIMETABLE
+    ]
+    within = sorted(m for m in moments if now <= m <= now + dt.timedelta(hours=hours))
+    first, last = ((m - issued).total_seconds() / 3600 for m in (within[0], within[-1]))
+    return lambda k: 0.3 + 2.2 * min(1.0, max(0.0, (k - first) / (last - first)))
+
+
 PARTICULARS = {"lpp_m": 20.0, "beam_m": 4.0, "deadrise_deg": 12.5, "service_speed_kn": 34.5, "min_speed_kn": 5}
 ROWS = [{"label": str(i + 1), "seats": 6, "position": {"ref": "ss", "value": ss}} for i, ss in enumerate((7.6, 7.2, 6.8, 6.4, 6.0, 5.6))]
 
@@ -30,7 +49,7 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
     vessel_id = vessel.json()["id"]
     route = context.request.post(f"{api}/vessels/{vessel_id}/routes", headers=headers, data={
         "name": "Satsuma offshore", "length_km": 29.0, "waypoints": [{"lat": a, "lon": b} for a, b in WAYPOINTS],
-        "timetable": ["07:00", "10:00", "13:00", "16:30"]})
+        "timetable": TIMETABLE})
     assert route.status == 201, route.text()
     route_id = route.json()["id"]
 
@@ -52,7 +71,7 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
 
     issued = now_hour() - dt.timedelta(hours=1)
     good = tmp_path / "forecast.csv"
-    good.write_bytes(csv_forecast(issued, 60, lambda k: 0.3 + 0.04 * k, lambda k: 4.0 + 0.03 * k, lambda k: 135.0,
+    good.write_bytes(csv_forecast(issued, 60, _rising_sea(issued), lambda k: 4.0 + 0.03 * k, lambda k: 135.0,
                                   issued_at=issued))
     page.locator("#f-dep-issued").fill("")
     page.locator("#f-dep-file").set_input_files(str(good))

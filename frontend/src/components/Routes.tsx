@@ -4,7 +4,7 @@ import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { t } from "../i18n";
 import type { Chart, Page, VoyageRoute } from "../types";
-import { failureText } from "../views/VesselEditor";
+import { failureText } from "../fieldErrors";
 import { ChartTable } from "./ChartTable";
 import { Banner, Field, localNumberError, NumberInput, TextInput, type FieldErrors } from "./fields";
 

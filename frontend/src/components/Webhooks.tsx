@@ -4,7 +4,8 @@ import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { t, useLang, type MsgKey } from "../i18n";
 import type { Delivery, Page, Webhook } from "../types";
-import { failureText, formatDate } from "../views/VesselEditor";
+import { formatDate } from "../views/VesselEditor";
+import { failureText } from "../fieldErrors";
 import { Banner, Field, TextInput, problemMessage, type FieldErrors } from "./fields";
 
 export const EVENT_TYPES = [

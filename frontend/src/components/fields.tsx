@@ -139,3 +139,27 @@ export function Banner({ kind, children }: { kind: "error" | "info" | "success" 
     </div>
   );
 }
+
+interface FilePickProps {
+  id: string;
+  accept: string;
+  file: File | null;
+  onFile: (file: File | null) => void;
+  testid?: string;
+}
+
+/** A file input whose button and "no file" text speak the user's language (the browser's own speak the
+ *  browser's); the input stays the focusable control, visually hidden behind its label. */
+export function FilePick({ id, accept, file, onFile, testid }: FilePickProps) {
+  return (
+    <div class="file-pick">
+      <input id={id} class="file-input" type="file" accept={accept} onChange={(e) => onFile((e.currentTarget as HTMLInputElement).files?.[0] ?? null)} data-testid={testid} />
+      <label for={id} class="btn">
+        {t("choose_file")}
+      </label>{" "}
+      <span class="muted" data-testid={testid && `${testid}-name`}>
+        {file ? file.name : t("no_file_chosen")}
+      </span>
+    </div>
+  );
+}

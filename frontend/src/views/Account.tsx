@@ -7,7 +7,7 @@ import { Pager } from "../components/Pager";
 import { t, useLang, type MsgKey } from "../i18n";
 import { formatDate } from "../time";
 import type { AuditEntry, Me, Page } from "../types";
-import { failureText } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 
 export function Account({ me }: { me: Me }) {
   useLang();

@@ -7,7 +7,8 @@ import { t, useLang, type MsgKey } from "../i18n";
 import { Webhooks } from "../components/Webhooks";
 import type { Me, Page, Role, Token, User } from "../types";
 import { setTimeZone, timeZone } from "../time";
-import { failureText, formatDate } from "./VesselEditor";
+import { formatDate } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 
 const OPERATOR_ROLES: Role[] = ["viewer", "editor", "org_admin"];
 

@@ -9,7 +9,8 @@ import { getLang, t, useLang } from "../i18n";
 import { formatMinutes } from "../risk";
 import { linkClick } from "../router";
 import type { Briefing as BriefingResult, Page, Vessel, VoyageRoute, Warning } from "../types";
-import { failureText, formatDate } from "./VesselEditor";
+import { formatDate } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 import "../risk.css";
 
 // The API names its query parameters; the form's fields carry the same names.

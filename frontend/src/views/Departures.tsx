@@ -2,11 +2,12 @@
 // the passage and the vessel's briefing for it, as a departures × seat rows grid in the chart's colours.
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, postForm, qs, requestBlob } from "../api";
-import { Banner } from "../components/fields";
+import { Banner, FilePick } from "../components/fields";
 import { getLang, t, useLang, type MsgKey } from "../i18n";
 import { linkClick } from "../router";
 import type { DeparturesPlan, Page, PlannedDeparture, RouteForecast, Vessel, VoyageRoute } from "../types";
-import { failureText, formatDate } from "./VesselEditor";
+import { formatDate } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 import "./departures.css";
 
 const CELL_CLASS: Record<string, string> = { service: "cell-green", limit: "cell-orange", below_min: "cell-yellow", suspend: "cell-suspend" };
@@ -168,10 +169,10 @@ export function Departures({ id }: { id: string }) {
                 ))}
               </select>
             </label>
-            <label>
-              {t("dep_file")}
-              <input id="f-dep-file" type="file" accept=".grib2,.grb2,.bin,.json,.csv,.txt" onChange={(e) => setFile((e.currentTarget as HTMLInputElement).files?.[0] ?? null)} />
-            </label>
+            <div>
+              <label for="f-dep-file">{t("dep_file")}</label>
+              <FilePick id="f-dep-file" accept=".grib2,.grb2,.bin,.json,.csv,.txt" file={file} onFile={setFile} testid="departures-file" />
+            </div>
             <label>
               {t("dep_issued_at")}
               <input id="f-dep-issued" type="text" value={issuedAt} placeholder="2026-12-16T05:00+09:00" onInput={(e) => setIssuedAt((e.currentTarget as HTMLInputElement).value)} />

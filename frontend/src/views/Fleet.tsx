@@ -5,7 +5,8 @@ import { StatusBadge } from "../components/StatusBadge";
 import { t, useLang } from "../i18n";
 import { linkClick } from "../router";
 import type { Me, Page, Submission, Vessel } from "../types";
-import { canEditVessels, failureText } from "./VesselEditor";
+import { canEditVessels } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 
 export function Fleet({ me }: { me: Me }) {
   useLang();

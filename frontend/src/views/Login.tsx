@@ -3,7 +3,7 @@ import { api, ApiError, setCsrfToken } from "../api";
 import { Banner, Field, TextInput } from "../components/fields";
 import { t, useLang } from "../i18n";
 import type { Me } from "../types";
-import { failureText } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 
 export function Login({ onLogin }: { onLogin: (me: Me) => void }) {
   useLang();

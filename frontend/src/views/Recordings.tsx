@@ -5,7 +5,7 @@ import type Plotly from "plotly.js-basic-dist-min";
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, uploadForm } from "../api";
 import { usePlot } from "../components/Graphs";
-import { Banner, Field } from "../components/fields";
+import { Banner, Field, FilePick } from "../components/fields";
 import { fieldErrorText } from "../fieldErrors";
 import { isMsgKey, t, useLang, type MsgKey } from "../i18n";
 import { flagText } from "../risk";
@@ -127,16 +127,7 @@ function Upload({ vesselId, rows }: { vesselId: string; rows: { label: string; s
       {error && <RefusedFile error={error} />}
       <div class="form-grid">
         <Field field="file" label={t("rec_file")}>
-          {/* the browser's own button speaks the browser's language: ours speaks the user's */}
-          <div class="file-pick">
-            <input id="f-file" class="file-input" type="file" accept=".csv,.zip,.txt" onChange={(e) => setFile((e.currentTarget as HTMLInputElement).files?.[0] ?? null)} data-testid="recording-file" />
-            <label for="f-file" class="btn">
-              {t("rec_choose_file")}
-            </label>{" "}
-            <span class="muted" data-testid="recording-file-name">
-              {file ? file.name : t("rec_no_file")}
-            </span>
-          </div>
+          <FilePick id="f-file" accept=".csv,.zip,.txt" file={file} onFile={setFile} testid="recording-file" />
         </Field>
         <Field field="seat_row" label={t("rec_seat_row")} error={fieldError("seat_row")}>
           <select id="f-seat_row" value={seatRow} onChange={(e) => setSeatRow((e.currentTarget as HTMLSelectElement).value)}>

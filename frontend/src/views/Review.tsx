@@ -14,7 +14,8 @@ import { diffRevisions, PARTICULAR_FIELDS } from "../diff";
 import { t, useLang, type MsgKey } from "../i18n";
 import { linkClick } from "../router";
 import type { Chart, Me, Page, Revision, Submission } from "../types";
-import { failureText, formatDate } from "./VesselEditor";
+import { formatDate } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 import { SubmissionRecordings } from "./Recordings";
 
 const STATUSES = ["submitted", "approved", "rejected", "withdrawn"] as const;

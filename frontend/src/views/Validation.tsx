@@ -6,7 +6,7 @@ import { getLang, t, useLang } from "../i18n";
 import { printedCell } from "../risk";
 import type { ValidationReport } from "../types";
 import { chartGrids, formatRelError } from "../validation";
-import { failureText } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 import "../risk.css";
 
 function num(x: number | null, digits = 2): string {

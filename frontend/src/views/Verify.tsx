@@ -4,7 +4,8 @@ import { Banner, Field, TextInput } from "../components/fields";
 import { t, useLang } from "../i18n";
 import { navigate } from "../router";
 import type { VerifyResult } from "../types";
-import { failureText, formatDate } from "./VesselEditor";
+import { formatDate } from "./VesselEditor";
+import { failureText } from "../fieldErrors";
 
 export function Verify({ number }: { number: string | null }) {
   useLang();

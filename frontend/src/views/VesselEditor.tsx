@@ -4,7 +4,7 @@ import { api, ApiError, qs } from "../api";
 import { ChangeList } from "../components/ChangeList";
 import { ChartTable } from "../components/ChartTable";
 import { Banner, Field, localNumberError, NumberInput, TextInput, type FieldErrors } from "../components/fields";
-import { fieldErrorsOf } from "../fieldErrors";
+import { failureText, fieldErrorsOf } from "../fieldErrors";
 import { Decisions, downloadSheet } from "../components/Decisions";
 import { Graphs } from "../components/Graphs";
 import { LayoutEditor, type EditRow } from "../components/LayoutEditor";
@@ -611,17 +611,3 @@ export function canEditVessels(me: Me): boolean {
 
 export { formatDate };
 
-export function failureText(e: ApiError): string {
-  const base: Partial<Record<ApiError["kind"], MsgKey>> = {
-    network: "err_network",
-    server: "err_server",
-    forbidden: "err_forbidden",
-    not_found: "err_not_found",
-    auth: "err_session",
-    conflict: "err_conflict",
-    invalid: "err_invalid",
-  };
-  const key = base[e.kind];
-  const detail = e.problem?.detail;
-  return key ? (detail && e.kind !== "network" && e.kind !== "server" ? `${t(key)} (${detail})` : t(key)) : e.message;
-}
