@@ -64,3 +64,18 @@ describe("failed requests", () => {
     expect(failureText(tooLarge)).toBe("Some entries are invalid. Check the fields marked in red. (The request body is limited to 1048576 bytes.)");
   });
 });
+
+describe("ranges", () => {
+  afterEach(() => setLang("ja"));
+  const range = (params: Record<string, number>) => fieldErrorText({ field: "x", message: "m", code: "out_of_range", params });
+
+  it("says an open end is open", () => {
+    setLang("ja");
+    expect(range({ gt: 0, le: 20 })).toBe("0より大きく20以下の値で入力してください");
+    expect(range({ ge: 0, lt: 20 })).toBe("0以上20未満の値で入力してください");
+    expect(range({ gt: 0, lt: 20 })).toBe("0より大きく20未満の値で入力してください");
+    expect(range({ ge: 0, le: 20 })).toBe("0〜20の範囲で入力してください");
+    setLang("en");
+    expect(range({ gt: 0, le: 20 })).toBe("Enter a value above 0 and at most 20");
+  });
+});

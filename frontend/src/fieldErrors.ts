@@ -40,7 +40,11 @@ function num(v: unknown): string {
 function rangeText(p: Params): string | null {
   const lo = p.min ?? p.ge ?? p.gt ?? p.minimum;
   const hi = p.max ?? p.le ?? p.lt ?? p.maximum;
-  if (lo !== undefined && hi !== undefined) return t("range_between", { min: num(lo), max: num(hi) });
+  if (lo !== undefined && hi !== undefined) {
+    // An open end is said so: "0〜20" for a value that must be above 0 would offer the 0 it refuses.
+    const key = p.gt !== undefined ? (p.lt !== undefined ? "range_above_below" : "range_above_at_most") : p.lt !== undefined ? "range_at_least_below" : "range_between";
+    return t(key, { min: num(lo), max: num(hi) });
+  }
   if (lo !== undefined) return t(p.gt !== undefined ? "range_above" : "range_at_least", { min: num(lo) });
   if (hi !== undefined) return t(p.lt !== undefined ? "range_below" : "range_at_most", { max: num(hi) });
   return null;

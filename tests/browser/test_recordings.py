@@ -144,7 +144,7 @@ def test_a_refused_file_is_explained_in_japanese(page, server, tmp_path):
     # a form field's problem is shown under that field, in Japanese
     page.fill("#f-hs_m", "-1")
     page.click("[data-testid=recording-send]")
-    expect(page.locator("[data-error-for=hs_m]")).to_have_text("0〜20の範囲で入力してください")
+    expect(page.locator("[data-error-for=hs_m]")).to_have_text("0より大きく20以下の値で入力してください")  # above 0: the 0 is refused
     expect(error).to_have_count(0)
     _assert_japanese(page.locator("[data-testid=recording-upload]").inner_text(), "slow.csv", *SEAT_ROWS)
     shot(page, "rec-06-field-error-ja")
