@@ -10,7 +10,7 @@ import gc
 import importlib
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
-from typing import Any
+from typing import Any, Literal
 
 import anyio.to_thread
 from fastapi import FastAPI
@@ -22,12 +22,24 @@ from sqlalchemy.orm import Session, sessionmaker
 from . import __version__, hardening
 from .accounts.deps import DbSession
 from .accounts.security import configure_password_hashing
+from .api_types import ResponseModel
 from .db import make_engine, make_session_factory
 from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_handlers
 from .reads import SessionReads, make_reads
 from .settings import Settings, get_settings
 
 API_PREFIX = "/api/v1"
+
+
+class HealthOut(ResponseModel):
+    status: Literal["ok"]
+    version: str
+
+
+class ReadyOut(ResponseModel):
+    status: Literal["ready"]
+
+
 # Routes are matched in this order; the vessels router (with the polled chart route first) leads.
 ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.vessels.routes",
@@ -117,11 +129,16 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
         app.include_router(imported.router, prefix=API_PREFIX, responses=PROBLEM_RESPONSES)
 
     @app.get("/healthz", tags=["operations"])
-    def healthz() -> dict[str, Any]:
+    async def healthz() -> HealthOut:
         """The process is up (says nothing about the database)."""
-        return {"status": "ok", "version": __version__}
+        return HealthOut(status="ok", version=__version__)
 
-    @app.get("/readyz", tags=["operations"])
+    @app.get(
+        "/readyz",
+        tags=["operations"],
+        response_model=ReadyOut,
+        responses={503: {**PROBLEM_RESPONSES[503], "description": "the database is unreachable"}},
+    )
     def readyz(db: DbSession) -> Any:
         """Ready to serve: the database answers. 503 otherwise, so a proxy takes this process out."""
         try:
@@ -129,7 +146,7 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
         except DBAPIError:
             problem = Problem(503, "Service Unavailable", "The database is unreachable.", headers={"Retry-After": "5"})
             return JSONResponse(problem.body(), status_code=503, media_type=PROBLEM_MEDIA_TYPE, headers=problem.headers)
-        return {"status": "ready"}
+        return ReadyOut(status="ready")
 
     for module in EXTENSION_MODULES:
         importlib.import_module(module).install(app)

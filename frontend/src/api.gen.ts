@@ -1647,6 +1647,16 @@ export interface components {
       /** Valid Until */
       valid_until: string;
     };
+    /** HealthOut */
+    HealthOut: {
+      /**
+       * Status
+       * @constant
+       */
+      status: "ok";
+      /** Version */
+      version: string;
+    };
     /** HistogramOut */
     HistogramOut: {
       /** Counts */
@@ -2159,6 +2169,14 @@ export interface components {
       max_1000: number;
       /** Max 1000 Interval */
       max_1000_interval: number[];
+    };
+    /** ReadyOut */
+    ReadyOut: {
+      /**
+       * Status
+       * @constant
+       */
+      status: "ready";
     };
     /** RecordingAdded */
     RecordingAdded: {
@@ -9753,9 +9771,7 @@ export interface operations {
       /** @description Successful Response */
       200: {
         content: {
-          "application/json": {
-            [key: string]: unknown;
-          };
+          "application/json": components["schemas"]["HealthOut"];
         };
       };
     };
@@ -9769,7 +9785,14 @@ export interface operations {
       /** @description Successful Response */
       200: {
         content: {
-          "application/json": unknown;
+          "application/json": components["schemas"]["ReadyOut"];
+        };
+      };
+      /** @description the database is unreachable */
+      503: {
+        content: {
+          "application/json": components["schemas"]["ProblemOut"];
+          "application/problem+json": components["schemas"]["ProblemOut"];
         };
       };
     };

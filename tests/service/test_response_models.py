@@ -156,6 +156,19 @@ def test_the_validation_report_is_exactly_its_documented_model(factory):
     assert report["charts"] and report["cases"] and report["impact"] and report["errata"]
 
 
+def test_health_and_readiness_are_exactly_their_documented_models(factory, app):
+    from safespeed.app import HealthOut, ReadyOut
+
+    assert _strict(HealthOut, factory.anonymous().get("/healthz"))["status"] == "ok"
+    assert _strict(ReadyOut, factory.anonymous().get("/readyz")) == {"status": "ready"}
+    paths = app.openapi()["paths"]
+    for path, name in (("/healthz", "HealthOut"), ("/readyz", "ReadyOut")):
+        assert paths[path]["get"]["responses"]["200"]["content"]["application/json"]["schema"] == {
+            "$ref": f"#/components/schemas/{name}"
+        }
+    assert "503" in paths["/readyz"]["get"]["responses"]
+
+
 def test_the_document_names_the_models_of_the_engine_endpoints(app):
     """Not `{}`: each engine endpoint's 200 refers to its model, and the models close their objects."""
     spec = app.openapi()
