@@ -148,6 +148,9 @@ def _kind(inspector: bool) -> str:
     return "inspector" if inspector else "operator"
 
 
+_KINDS = (_kind(True), _kind(False))
+
+
 def _readable_revision(reader: Principal, by_number: bool) -> Any:
     """Which revision of the vessel a reader of this kind reads: the tenancy rules and the number asked
     for (the current one without)."""
@@ -218,12 +221,12 @@ def _with_lookup(principal: Query, by_number: bool, sheet: bool) -> Query:
     calling and which revision and chart they read (and, for a sheet, its approval state). The tenancy
     rules are built once for each kind of reader, their organisation the caller's column; the caller's
     kind picks one."""
-    by_kind = (
-        and_(Organisation.kind == kind, _readable_revision(_reader(kind, Organisation.id), by_number))
-        for kind in ("operator", "inspector")
-    )
+    inspector, operator = (_readable_revision(_reader(kind, Organisation.id), by_number) for kind in _KINDS)
+    is_inspector = Organisation.kind == _kind(True)  # as Principal.is_inspector: every other kind reads as an operator
     revisions = join(VesselRevision, Vessel, Vessel.id == VesselRevision.vessel_id)
-    on = and_(Vessel.id == param("vessel_id", Uuid()), or_(*by_kind))
+    on = and_(
+        Vessel.id == param("vessel_id", Uuid()), or_(and_(is_inspector, inspector), and_(~is_inspector, operator))
+    )
     assert isinstance(principal.statement, Select)
     columns = _LOOKUP_COLUMNS + (_sheet_state_columns() if sheet else ())
     return Query(principal.statement.add_columns(*columns).outerjoin(revisions, on))
