@@ -14,7 +14,7 @@ The cache (CACHE) holds facts that never change, so nothing in it is ever invali
   ("chart", chart id)                     → (digest, body) of a stored chart record (never updated);
   ("default", revision id)                → the id of the revision's stored default-options chart;
   ("options", revision id, options key)   → (digest, body) of a chart computed for other options;
-  ("estimate", input digest)              → body of an estimate (the digest covers every input and
+  ("estimate", request digest)            → body of an estimate (the digest covers the validated request and
                                              the engine version);
   ("sheet", ETag)                         → a rendered sheet (PDF or HTML; reports.routes), its ETag
                                              naming chart digest, approval state, language, format
@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from cachetools import LRUCache
+from pydantic import BaseModel
 from sqlalchemy import Integer, Select, Uuid, and_, join, or_, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, aliased
@@ -504,24 +505,18 @@ def estimate_inputs(request) -> tuple[dict[str, Any], list[dict], dict[str, Any]
     return particulars, rows, engine.resolved_options(request.options.model_dump(), particulars)
 
 
-def estimate_key(
-    particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]
-) -> tuple:
-    return (
-        "estimate",
-        engine.sha256_hex(
-            engine.canonical_json(
-                {"engine": engine_version, "particulars": particulars, "seat_rows": rows, "options": options}
-            )
-        ),
-    )
+def estimate_key(request: BaseModel) -> tuple:
+    """The cache key of a validated EstimateChartRequest: the request as pydantic writes it (every field,
+    defaults included: one key is never two inputs) and the engine version. Made without the engine's
+    inputs, so that a hit costs neither them nor their canonical JSON (an eighth of the route's CPU)."""
+    return ("estimate", engine.sha256_hex(f"{engine_version}\n{request.model_dump_json()}"))
 
 
 def estimate_body(
-    particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]
+    key: tuple, particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]
 ) -> bytes:
-    """The estimate's response body (pure CPU, for the pool): the engine's chart dict plus seat_rows,
-    options and warnings."""
+    """The estimate's response body (pure CPU, for the pool), kept under `key`: the engine's chart dict
+    plus seat_rows, options and warnings."""
     result = engine.compute_chart(particulars, rows, options)
     document = {
         **result,
@@ -530,7 +525,7 @@ def estimate_body(
         "warnings": engine.warnings_for(result["flags"]),
     }
     body = engine.canonical_json(document).encode()
-    CACHE.put(estimate_key(particulars, rows, options), body)
+    CACHE.put(key, body)
     return body
 
 

@@ -144,10 +144,10 @@ async def get_chart(request: Request) -> Response:
 async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
     """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
     async: a cache hit is answered on the event loop; an engine run goes to the compute pool."""
-    inputs = charts.estimate_inputs(body)
-    cached = charts.CACHE.get(charts.estimate_key(*inputs))
+    key = charts.estimate_key(body)
+    cached = charts.CACHE.get(key)
     if cached is None:
-        cached = await charts.computed(charts.estimate_body, *inputs)
+        cached = await charts.computed(charts.estimate_body, key, *charts.estimate_inputs(body))
     return Response(cached, media_type="application/json")
 
 
