@@ -31,6 +31,8 @@ class AuthorisedFirstRoute(APIRoute):
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
+        if self.body_field is None:  # nothing to decode (the polled GETs): no second Request per call
+            return handler
 
         async def authorised_first(request: Request) -> Response:
             return await handler(_JsonLaterRequest(request.scope, request.receive, request._send))
