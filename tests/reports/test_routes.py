@@ -3,9 +3,12 @@ Runs on SQLite and PostgreSQL through the service's fixtures (tests/conftest.py)
 
 from __future__ import annotations
 
+import datetime as dt
+from zoneinfo import ZoneInfo
+
 import pytest
 
-from safespeed.reports.render import MAX_SEAT_ROWS
+from safespeed.reports.render import DEFAULT_TIME_ZONE, MAX_SEAT_ROWS
 
 from . import pdftools
 
@@ -46,7 +49,9 @@ def test_approved_pdf_has_number_organisation_qr_link_and_never_changes(factory,
     text = pdftools.text(first.content)
     assert number in text and organisation in text and "DRAFT" not in text
     assert f"{settings.public_base_url}/verify/{number}" in text
-    assert approved["approval"]["approved_at"][:10] in text
+    # The date as the sheet prints it: in the operator's zone (from 15:00 UTC it is already the next day there).
+    approved_at = dt.datetime.fromisoformat(approved["approval"]["approved_at"].replace("Z", "+00:00"))
+    assert approved_at.astimezone(ZoneInfo(DEFAULT_TIME_ZONE)).date().isoformat() in text
 
     again = operator.get(f"/api/v1/vessels/{vessel['id']}/chart.pdf", params={"lang": "en"})
     by_reviewer = reviewer.get(f"/api/v1/vessels/{vessel['id']}/chart.pdf", params={"lang": "en"})
