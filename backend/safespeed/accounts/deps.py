@@ -3,10 +3,11 @@ or bearer token; 403 when a cookie request changes state without the CSRF header
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Annotated, Any
+from collections.abc import Awaitable, Callable
+from typing import Annotated, Any, TypeVar
 
 from fastapi import Depends, Request
+from fastapi.exceptions import RequestValidationError
 from sqlalchemy.orm import Session
 
 from ..db import get_db, utcnow
@@ -24,6 +25,7 @@ from .service import (
     token_principal,
 )
 
+T = TypeVar("T")
 SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
 CSRF_HEADER = "X-CSRF-Token"
 
@@ -109,6 +111,16 @@ async def current_principal(request: Request) -> Principal:
 
 
 CurrentPrincipal = Annotated[Principal, Depends(current_principal)]
+
+
+async def read_by_hand(request: Request, read: Callable[[Request], Awaitable[T]]) -> T:
+    """A route's inputs read by `read` rather than declared (the polled routes). Refused inputs are 422
+    only for a caller who is let in: authorisation before validation, as with declared parameters."""
+    try:
+        return await read(request)
+    except RequestValidationError:
+        await current_principal(request)
+        raise
 
 
 def _requiring(allowed: Callable[[Principal], bool], detail: str):

@@ -20,12 +20,11 @@ from urllib.parse import quote
 
 from fastapi import APIRouter, Request, Response
 from fastapi.encoders import jsonable_encoder
-from fastapi.exceptions import RequestValidationError
 from pydantic import BaseModel, ConfigDict, Field
 from sqlalchemy import select
 
 from .. import __version__
-from ..accounts.deps import CurrentPrincipal, current_principal
+from ..accounts.deps import CurrentPrincipal, read_by_hand
 from ..accounts.models import Organisation
 from ..api_types import path_parameter, query_model
 from ..db import in_cold_read_thread, request_session
@@ -316,17 +315,16 @@ _SHEET_KINDS: dict[str, tuple[Render, str, Callable[[uuid.UUID, int, str], dict[
 }
 
 
+async def _sheet_inputs(request: Request) -> tuple[uuid.UUID, SheetQuery]:
+    return _sheet_vessel_id(request), await _sheet_query(request) or SheetQuery()
+
+
 async def _vessel_sheet_response(request: Request, kind: str) -> Response:
     """A vessel's sheet. Warm (its chart and its bytes in this process), one read on the event loop
     answers: who is calling, which revision, its chart and its approval state, which name the ETag;
     a 304 or the kept bytes follow with no session and no sheet built. Otherwise the sheet is built in
     a worker thread and rendered in the render process. Parameters read by hand, as the chart route's."""
-    try:
-        vessel_id = _sheet_vessel_id(request)
-        query = await _sheet_query(request) or SheetQuery()
-    except RequestValidationError:
-        await current_principal(request)  # authorisation before validation
-        raise
+    vessel_id, query = await read_by_hand(request, _sheet_inputs)
     render, media_type, own_headers = _SHEET_KINDS[kind]
     if_none_match = request.headers.get("If-None-Match")
     principal, found, state = await principal_and_sheet_state(request, vessel_id, query.revision)

@@ -48,7 +48,7 @@ from ..accounts.deps import principal_with
 from ..accounts.models import Organisation
 from ..accounts.principal import Principal
 from ..engine_identity import ENGINE_VERSION as engine_version
-from ..problems import not_found
+from ..problems import Problem, not_found
 from ..reads import Query, param
 from . import engine
 from .access import default_revision_number, readable_revisions, visible_vessels
@@ -194,14 +194,18 @@ def _found(vessel_id: uuid.UUID, row) -> Found:
     return Found(vessel_id, row[0], row[1], row[2], row[3])
 
 
+def _unreadable(visible_vessel: object) -> Problem:
+    """404 for a revision not read: of the revision when the vessel is visible, else of the vessel."""
+    return not_found("revision" if visible_vessel else "vessel")
+
+
 def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> Found:
     """The revision of a vessel this principal may read: the one numbered, else the current one (for
     the inspection body, the latest revision submitted to it); 404 otherwise."""
     params = _lookup_params(principal, vessel_id, revision_number)
     row = db.execute(_lookup_query(principal.is_inspector, revision_number is not None).statement, params).first()
     if row is None:
-        visible = db.execute(_visible_query(principal.is_inspector).statement, params).first()
-        raise not_found("revision" if visible else "vessel")
+        raise _unreadable(db.execute(_visible_query(principal.is_inspector).statement, params).first())
     return _found(vessel_id, row)
 
 
@@ -242,11 +246,8 @@ async def _principal_and_found(
     joined = functools.partial(_with_lookup, by_number=revision_number is not None, sheet=sheet)
     principal, row = await principal_with(request, joined, **params)
     if row[0] is None:
-        reads = request.app.state.reads
-        visible = await reads.first(
-            _visible_query(principal.is_inspector), **_lookup_params(principal, vessel_id, None)
-        )
-        raise not_found("revision" if visible else "vessel")
+        params = _lookup_params(principal, vessel_id, None)
+        raise _unreadable(await request.app.state.reads.first(_visible_query(principal.is_inspector), **params))
     return principal, _found(vessel_id, row), row[len(_LOOKUP_COLUMNS) :]
 
 

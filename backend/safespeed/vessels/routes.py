@@ -4,9 +4,8 @@ import uuid
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
-from fastapi.exceptions import RequestValidationError
 
-from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor, current_principal
+from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor, read_by_hand
 from ..api_types import Page, PageParams, path_parameter, query_model
 from ..db import in_cold_read_thread, request_session
 from ..method.chart import DEFAULT_BANDS_M
@@ -76,6 +75,10 @@ _CHART_QUERY_DOC["parameters"].append(
 )
 
 
+async def _chart_inputs(request: Request) -> tuple[uuid.UUID, ChartQuery]:
+    return _chart_vessel_id(request), await _chart_query(request) or ChartQuery()
+
+
 # The chart bodies are cached canonical bytes: ChartOut and EstimateChartOut document them (tests hold real
 # bodies to the models strictly); they are never validated or serialised again per request.
 @router.get(
@@ -92,12 +95,7 @@ async def get_chart(request: Request) -> Response:
     chart's engine run in the bounded compute pool. The path, the query and If-None-Match are read by
     hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
     safety-management systems poll."""
-    try:
-        vessel_id = _chart_vessel_id(request)
-        query = await _chart_query(request) or ChartQuery()
-    except RequestValidationError:
-        await current_principal(request)  # authorisation before validation
-        raise
+    vessel_id, query = await read_by_hand(request, _chart_inputs)
     principal, found = await charts.principal_and_lookup(request, vessel_id, query.revision)
     given = {
         "mode": query.mode,
