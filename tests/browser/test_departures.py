@@ -58,6 +58,9 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
     expect(page.locator("h1")).to_contain_text("出航判断表")
     expect(page.locator("[data-testid=departures-none]")).to_be_visible()
     assert_accessible(page, "the departure planner (no forecast yet)")
+    # The file picker speaks Japanese (the browser's own button would say "Choose File").
+    expect(page.locator("[data-testid=departures-upload]")).to_contain_text("ファイルを選択")
+    expect(page.locator("[data-testid=departures-file-name]")).to_have_text("選択されていません")
 
     # A malformed file: refused with its reason, nothing shown.
     bad = tmp_path / "bad.csv"
