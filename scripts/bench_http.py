@@ -134,9 +134,15 @@ def _server(command: list[str], env: dict[str, str], ready_path: str, port: int)
             process.wait()
 
 
+def _safespeed() -> str:
+    return str(Path(sys.executable).with_name("safespeed"))
+
+
 def _uvicorn(app: str, port: int, workers: int, *extra: str) -> list[str]:
+    """The floor's uvicorn, as `safespeed serve` runs the application's: no access log, and no proxy
+    headers of uvicorn's own (the application reads X-Forwarded-* itself)."""
     return [sys.executable, "-m", "uvicorn", app, "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers),
-            "--log-level", "warning", "--no-access-log", *extra]
+            "--log-level", "warning", "--no-access-log", "--no-proxy-headers", *extra]
 
 
 def _group_cpu_seconds(group: int) -> float:
@@ -232,7 +238,8 @@ def _postgres_rows(url: str, backend: str) -> list[tuple[str, dict[str, float]]]
     token = _seed(url)
     port = _free_port()
     env = {"SAFESPEED_DATABASE_URL": url, "SAFESPEED_ENVIRONMENT": "test", "SAFESPEED_SECRET_KEY": SECRET_KEY}
-    with _server(_uvicorn("safespeed.app:create_app", port, WORKERS, "--factory"), env, "/readyz", port) as (base, server_cpu):
+    command = [_safespeed(), "serve", "--no-migrate", "--workers", str(WORKERS), "--port", str(port)]
+    with _server(command, env, "/readyz", port) as (base, server_cpu):
         headers = {"Authorization": f"Bearer {token}"}
         chart_path = f"/api/v1/vessels/{_vessel(base, headers, 'Exship One')}/chart"
         pdf_paths = [f"/api/v1/vessels/{_vessel(base, headers, f'Exship {i}')}/chart.pdf" for i in range(PDF_VESSELS)]
@@ -281,7 +288,7 @@ def _embedded_default() -> dict[str, float]:
         url = f"sqlite:///{directory}/safespeed.db"
         port = _free_port()
         env = {"SAFESPEED_DATABASE_URL": url, "SAFESPEED_ENVIRONMENT": "test", "SAFESPEED_SECRET_KEY": SECRET_KEY}
-        command = [str(Path(sys.executable).with_name("safespeed")), "serve", "--port", str(port)]
+        command = [_safespeed(), "serve", "--port", str(port)]
         with _server(command, env, "/readyz", port) as (base, server_cpu):
             token = _seed(url)
             headers = {"Authorization": f"Bearer {token}"}

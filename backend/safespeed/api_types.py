@@ -2,18 +2,24 @@
 
 from __future__ import annotations
 
+import email.message
+import json
+from collections.abc import Callable
 from typing import Annotated, Any, Generic, TypeVar
 
-from fastapi import Request
+from fastapi import HTTPException, Request
 from fastapi.exceptions import RequestValidationError
 from pydantic import BaseModel, ConfigDict, Field, Strict, TypeAdapter, ValidationError, field_validator
 from pydantic_core import PydanticCustomError
+
+from .problems import MALFORMED_JSON
 
 # Strict: "20" is not a number here (a safety record must not guess); NaN and ±Infinity are refused.
 FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
 WholeNumber = Annotated[int, Strict()]
 
 T = TypeVar("T")
+M = TypeVar("M", bound=BaseModel)
 
 
 class RequestModel(BaseModel):
@@ -117,6 +123,60 @@ def path_parameter(name: str, type_: Any, description: str):
         "description": description,
     }
     return read, parameter
+
+
+HAND_READ_BODIES: dict[str, type[BaseModel]] = {}
+"""The request models of bodies read by json_body(): the OpenAPI document's components hold their
+schemas as if the routes had declared them (app.openapi_document)."""
+
+
+def is_json(request: Request) -> bool:
+    """The body is JSON by its Content-Type (application/json or */*+json), as FastAPI reads it; no
+    Content-Type is not JSON (FastAPI's strict content type)."""
+    content_type = request.headers.get("content-type")
+    if content_type == "application/json":
+        return True
+    if not content_type:
+        return False
+    message = email.message.Message()
+    message["content-type"] = content_type
+    subtype = message.get_content_subtype()
+    return message.get_content_maintype() == "application" and (subtype == "json" or subtype.endswith("+json"))
+
+
+def json_body(model: type[M]) -> tuple[Callable[[Request, bytes], M], dict[str, Any]]:
+    """A validator of a route's JSON body read by hand into `model`, and the OpenAPI requestBody that
+    documents it: for a route that answers from a cache keyed by the raw body, so that a hit costs no
+    decoding and no validation (FastAPI validates a declared body on every request). Errors are
+    FastAPI's own: a missing body, a body that is not JSON by its Content-Type, malformed JSON (the
+    handler names the position, as for declared bodies), bytes that are not text (400) and field
+    errors at ("body", ...)."""
+    adapter = TypeAdapter(model)
+    HAND_READ_BODIES[model.__name__] = model
+
+    def validate(request: Request, raw: bytes) -> M:
+        if not raw:
+            raise RequestValidationError(
+                [{"type": "missing", "loc": ("body",), "msg": "Field required", "input": None}]
+            )
+        value: Any = raw
+        if is_json(request):
+            try:
+                value = json.loads(raw)
+            except json.JSONDecodeError as exc:
+                request.scope[MALFORMED_JSON] = (exc.pos, exc.msg)
+                raise RequestValidationError([]) from None
+            except UnicodeDecodeError:
+                raise HTTPException(400, "There was an error parsing the body") from None
+        try:
+            return adapter.validate_python(value, from_attributes=True)
+        except ValidationError as exc:
+            raise RequestValidationError(
+                [{**error, "loc": ("body", *error["loc"])} for error in exc.errors(include_url=False)]
+            ) from None
+
+    schema = {"$ref": f"#/components/schemas/{model.__name__}"}
+    return validate, {"requestBody": {"content": {"application/json": {"schema": schema}}, "required": True}}
 
 
 class PageParams(BaseModel):

@@ -36,8 +36,8 @@ export interface paths {
   "/api/v1/estimate/chart": {
     /**
      * Estimate Chart
-     * @description The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
-     * async: a cache hit is answered on the event loop; an engine run goes to the compute pool.
+     * @description The engine's chart for particulars + seat rows in the body (nothing stored). Answers are kept
+     * per process by the body's exact bytes: the same body again is answered without another engine run.
      */
     post: operations["estimate_chart_api_v1_estimate_chart_post"];
   };
@@ -3746,8 +3746,8 @@ export interface operations {
   };
   /**
    * Estimate Chart
-   * @description The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
-   * async: a cache hit is answered on the event loop; an engine run goes to the compute pool.
+   * @description The engine's chart for particulars + seat rows in the body (nothing stored). Answers are kept
+   * per process by the body's exact bytes: the same body again is answered without another engine run.
    */
   estimate_chart_api_v1_estimate_chart_post: {
     requestBody: {

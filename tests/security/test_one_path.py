@@ -9,6 +9,7 @@ asyncpg, the sqlite3 thread pool — on a private database, committed for real).
 from __future__ import annotations
 
 import datetime as dt
+import json
 import uuid
 from collections.abc import Iterator
 
@@ -144,6 +145,35 @@ def test_bodies_the_route_refuses_get_a_problem_even_with_the_estimate_cached(la
     assert response.json()["errors"], response.text
     broken = sms.post(f"{API}/estimate/chart", content=b'{"particulars": ', headers={"Content-Type": "application/json"})
     assert broken.status_code == 422 and broken.headers["content-type"] == "application/problem+json"
+
+
+def test_a_cached_estimate_is_neither_decoded_nor_validated_but_its_caller_is_known(lane, monkeypatch):
+    from safespeed.vessels import routes
+
+    validated: list[bytes] = []
+    validate = routes._estimate_request
+
+    def counted(request, raw):
+        validated.append(raw)
+        return validate(request, raw)
+
+    monkeypatch.setattr(routes, "_estimate_request", counted)
+    sms = lane.token_client(lane.organisation())
+    body = json.dumps({**ESTIMATE, "particulars": {**ESTIMATE["particulars"], "lpp_m": 19.0 + uuid.uuid4().int % 1000 / 1e4}})
+    json_headers = {"Content-Type": "application/json"}
+    first = sms.post(f"{API}/estimate/chart", content=body, headers=json_headers)
+    again = sms.post(f"{API}/estimate/chart", content=body, headers=json_headers)
+    assert first.status_code == again.status_code == 200 and again.content == first.content
+    assert len(validated) == 1, "the second came from the cache, by the body's bytes"
+
+    # The same bytes: without credentials 401, as text/plain 422 (not JSON by its Content-Type).
+    assert lane.anonymous().post(f"{API}/estimate/chart", content=body, headers=json_headers).status_code == 401
+    as_text = sms.post(f"{API}/estimate/chart", content=body, headers={"Content-Type": "text/plain"})
+    assert as_text.status_code == 422 and as_text.headers["content-type"] == "application/problem+json"
+    assert len(validated) == 2
+    # Another spelling of the same input is another entry, with the same chart.
+    spaced = sms.post(f"{API}/estimate/chart", content=body.replace(", ", ",  "), headers=json_headers)
+    assert spaced.status_code == 200 and spaced.content == first.content and len(validated) == 3
 
 
 def test_other_tenants_revoked_tokens_and_inspectors_before_submission_see_nothing_cached(lane):

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import asyncio
 import functools
+import hashlib
 import threading
 import uuid
 from collections.abc import Callable, Hashable, Mapping, Sequence
@@ -38,7 +39,6 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from cachetools import LRUCache
-from pydantic import BaseModel
 from sqlalchemy import Integer, Select, Uuid, and_, join, or_, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, aliased
@@ -506,11 +506,11 @@ def estimate_inputs(request) -> tuple[dict[str, Any], list[dict], dict[str, Any]
     return particulars, rows, engine.resolved_options(request.options.model_dump(), particulars)
 
 
-def estimate_key(request: BaseModel) -> tuple:
-    """The cache key of a validated EstimateChartRequest: the request as pydantic writes it (every field,
-    defaults included: one key is never two inputs) and the engine version. Made without the engine's
-    inputs, so that a hit costs neither them nor their canonical JSON (an eighth of the route's CPU)."""
-    return ("estimate", engine.sha256_hex(f"{engine_version}\n{request.model_dump_json()}"))
+def estimate_key(body: bytes) -> tuple:
+    """The cache key of an estimate: the request body's bytes and the engine version. A hit costs
+    neither decoding nor validation; a body that does not validate is never kept. Two spellings of one
+    input are two entries, each computed once."""
+    return ("estimate", hashlib.sha256(engine_version.encode() + b"\n" + body).hexdigest())
 
 
 def estimate_body(

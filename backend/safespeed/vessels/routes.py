@@ -5,8 +5,8 @@ from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor, read_by_hand
-from ..api_types import Page, PageParams, path_parameter, query_model
+from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor, current_principal, read_by_hand
+from ..api_types import Page, PageParams, is_json, json_body, path_parameter, query_model
 from ..db import in_cold_read_thread, request_session
 from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
@@ -138,13 +138,24 @@ async def get_chart(request: Request) -> Response:
     return _chart_response(answer, if_none_match)
 
 
-@router.post("/estimate/chart", tags=["estimate"], responses={200: {"model": EstimateChartOut}})
-async def estimate_chart(body: EstimateChartRequest, principal: CurrentPrincipal) -> Response:
-    """The engine's chart for particulars + seat rows in the body (nothing stored); cached per process.
-    async: a cache hit is answered on the event loop; an engine run goes to the compute pool."""
-    key = charts.estimate_key(body)
-    cached = charts.CACHE.get(key)
+_estimate_request, _ESTIMATE_BODY_DOC = json_body(EstimateChartRequest)
+
+
+@router.post(
+    "/estimate/chart", tags=["estimate"], responses={200: {"model": EstimateChartOut}}, openapi_extra=_ESTIMATE_BODY_DOC
+)
+async def estimate_chart(request: Request) -> Response:
+    """The engine's chart for particulars + seat rows in the body (nothing stored). Answers are kept
+    per process by the body's exact bytes: the same body again is answered without another engine run."""
+    # The body is read by hand, after the caller is known (authorisation before validation), not
+    # declared: FastAPI would decode and validate it on every request, and a hit needs neither. A miss
+    # is validated as a declared body is (api_types.json_body) and computed in the compute pool.
+    await current_principal(request)
+    raw = await request.body()
+    key = charts.estimate_key(raw)
+    cached = charts.CACHE.get(key) if is_json(request) else None
     if cached is None:
+        body = _estimate_request(request, raw)
         cached = await charts.computed(charts.estimate_body, key, *charts.estimate_inputs(body))
     return Response(cached, media_type="application/json")
 
