@@ -19,6 +19,7 @@ from sqlalchemy.exc import TimeoutError as PoolTimeoutError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from .analysis.parse import RecordingErrorCode
+from .forecast_codes import ForecastErrorCode
 from .method.errors import InvalidInput
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
@@ -40,9 +41,11 @@ ErrorCode = Literal[
     "invalid",
     "exclusive",
     RecordingErrorCode,
+    ForecastErrorCode,
 ]
 """What is wrong with a field, stable for clients to translate (docs/contract.md lists each code's params;
-the `file_…` codes are a recording's, from safespeed.analysis);
+the `file_…` codes are a recording's, from safespeed.analysis; the `forecast_…` and `provider_…` codes a
+forecast's, from safespeed.forecast_codes);
 `message` and `allowed` say the same in English words."""
 ERROR_CODES: tuple[str, ...] = get_args(ErrorCode)
 MAX_FIELD_ERRORS = 50

@@ -51,7 +51,9 @@ def detect_format(data: bytes) -> Format:
     if head in (b"{", b"["):
         return "open_meteo"
     if not data.strip():
-        raise ForecastError("file", "the file is empty", "a GRIB2, Open-Meteo JSON or CSV forecast")
+        raise ForecastError(
+            "file", "the file is empty", "a GRIB2, Open-Meteo JSON or CSV forecast", code="forecast_file_empty"
+        )
     return "csv"
 
 
@@ -66,10 +68,22 @@ def parse_forecast(
     """The forecast in `data` (format detected unless given) along the route's sampled points (none: a
     route known only by its length, for which only a forecast for one place will do)."""
     if len(data) > MAX_FILE_BYTES:
-        raise ForecastError("file", "the forecast file is too large", f"at most {MAX_FILE_BYTES} bytes")
+        raise ForecastError(
+            "file",
+            "the forecast file is too large",
+            f"at most {MAX_FILE_BYTES} bytes",
+            code="forecast_file_too_large",
+            params={"size_bytes": len(data), "max_bytes": MAX_FILE_BYTES},
+        )
     fmt = fmt or detect_format(data)
     if fmt not in FORMATS:
-        raise ForecastError("format", f"unknown forecast format {fmt!r}", ", ".join(FORMATS))
+        raise ForecastError(
+            "format",
+            f"unknown forecast format {fmt!r}",
+            ", ".join(FORMATS),
+            code="forecast_format_unknown",
+            params={"format": str(fmt)[:40], "formats": list(FORMATS)},
+        )
     if fmt == "gpv_grib2":
         forecast = parse_grib2(data, source, points)
         if issued_at is not None and issued_at != forecast.issued_at:
@@ -77,6 +91,8 @@ def parse_forecast(
                 "issued_at",
                 "a GRIB2 forecast carries its own reference time; issued_at differs",
                 forecast.issued_at.isoformat(),
+                code="forecast_issued_at_differs",
+                params={"issued_at": issued_at.isoformat(), "reference_time": forecast.issued_at.isoformat()},
             )
         return forecast
     if issued_at is None:
@@ -84,6 +100,8 @@ def parse_forecast(
             "issued_at",
             f"a {fmt} forecast needs its issue time",
             "issued_at (ISO 8601 with offset), or '# issued_at: …' in a CSV",
+            code="forecast_issued_at_missing",
+            params={"format": fmt},
         )
     if fmt == "open_meteo":
         return parse_open_meteo(data, source, points, issued_at)
@@ -97,32 +115,63 @@ def parse_forecast(
 
 def aware(moment: dt.datetime, field: str) -> dt.datetime:
     if moment.tzinfo is None:
-        raise ForecastError(field, f"{field} {moment.isoformat()} has no UTC offset", "ISO 8601 with Z or ±hh:mm")
+        raise ForecastError(
+            field,
+            f"{field} {moment.isoformat()} has no UTC offset",
+            "ISO 8601 with Z or ±hh:mm",
+            code="forecast_time_no_offset",
+            params={"value": moment.isoformat()},
+        )
     return moment.astimezone(dt.timezone.utc)
 
 
-def _iso(text: str, field: str, where: str | None = None) -> dt.datetime:
+def _iso(text: str, field: str, where: str | None = None, at: dict[str, Any] | None = None) -> dt.datetime:
+    """`where` names the place in English (`CSV line 3 time`), `at` the same as params (`{"line": 3}`)."""
     where = where or field
+    params = {**(at or {}), "value": text.strip()[:40]}
     try:
         moment = dt.datetime.fromisoformat(text.strip())
     except ValueError:
         raise ForecastError(
-            field, f"{where}: {text!r} is not a date and time", "ISO 8601, e.g. 2026-12-16T06:00+09:00"
+            field,
+            f"{where}: {text!r} is not a date and time",
+            "ISO 8601, e.g. 2026-12-16T06:00+09:00",
+            code="forecast_not_a_time",
+            params=params,
         ) from None
     if moment.tzinfo is None:
-        raise ForecastError(field, f"{where}: {text!r} has no UTC offset", "ISO 8601 with Z or ±hh:mm")
+        raise ForecastError(
+            field,
+            f"{where}: {text!r} has no UTC offset",
+            "ISO 8601 with Z or ±hh:mm",
+            code="forecast_time_no_offset",
+            params=params,
+        )
     return moment.astimezone(dt.timezone.utc)
 
 
-def _increasing(times: list[dt.datetime], where: str) -> None:
+def _increasing(times: list[dt.datetime], where: str, at: dict[str, Any]) -> None:
+    """`at`: where, as params (`{"format": "csv"}`, `{"response": 2}`)."""
     if not times:
-        raise ForecastError("file", f"{where}: no forecast times", "at least two forecast times")
+        raise ForecastError(
+            "file", f"{where}: no forecast times", "at least two forecast times", code="forecast_no_times", params=at
+        )
     if len(times) < 2:
-        raise ForecastError("file", f"{where}: one forecast time only", "at least two forecast times")
+        raise ForecastError(
+            "file",
+            f"{where}: one forecast time only",
+            "at least two forecast times",
+            code="forecast_one_time",
+            params=at,
+        )
     for a, b in zip(times, times[1:]):
         if b <= a:
             raise ForecastError(
-                "file", f"{where}: times not increasing at {b.isoformat()}", "strictly increasing times"
+                "file",
+                f"{where}: times not increasing at {b.isoformat()}",
+                "strictly increasing times",
+                code="forecast_time_not_increasing",
+                params={**at, "time": b.isoformat(), "previous": a.isoformat()},
             )
 
 
@@ -152,21 +201,30 @@ def _text(data: bytes) -> str:
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError:
-        raise ForecastError("file", "the CSV is not UTF-8 text", "UTF-8 CSV with a header row") from None
+        raise ForecastError(
+            "file", "the CSV is not UTF-8 text", "UTF-8 CSV with a header row", code="forecast_csv_not_utf8"
+        ) from None
 
 
 def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast:
     """time, H1/3 [m], T1 [s][, direction from, degrees]: one place's forecast, taken for the whole route."""
     lines = [line for line in _text(data).splitlines() if line.strip() and not line.lstrip().startswith("#")]
     reader = csv.reader(lines)
-    header = [h.strip().lower() for h in next(reader, [])]
+    names = [h.strip() for h in next(reader, [])]
+    header = [h.lower() for h in names]
     index: dict[str, int] = {}
     for name, spellings in CSV_COLUMNS.items():
         found = [i for i, h in enumerate(header) if h in spellings]
         if found:
             index[name] = found[0]
         elif name != "dir_deg":
-            raise ForecastError("file", f"the CSV has no {name} column", f"a header naming {', '.join(spellings)}")
+            raise ForecastError(
+                "file",
+                f"the CSV has no {name} column",
+                f"a header naming {', '.join(spellings)}",
+                code="forecast_csv_missing_column",
+                params={"column": name, "spellings": list(spellings)},
+            )
     times: list[dt.datetime] = []
     hs: list[float | None] = []
     t1: list[float | None] = []
@@ -174,78 +232,153 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
     for number, row in enumerate(reader, start=2):
         if len(row) < len(header):
             raise ForecastError(
-                "file", f"CSV line {number}: {len(row)} of {len(header)} columns", "every column on every line"
+                "file",
+                f"CSV line {number}: {len(row)} of {len(header)} columns",
+                "every column on every line",
+                code="forecast_csv_short_line",
+                params={"line": number, "columns": len(row), "expected": len(header)},
             )
-        times.append(_iso(row[index["time"]], "file", f"CSV line {number} time"))
-        try:
-            hs.append(float(row[index["hs_m"]]))
-            t1.append(float(row[index["t1_s"]]))
-            raw_dir = row[index["dir_deg"]].strip() if "dir_deg" in index else ""
-            dirs.append(float(raw_dir) % 360.0 if raw_dir else None)
-        except ValueError:
-            raise ForecastError(
-                "file", f"CSV line {number}: a value is not a number", "numbers for H1/3, T1, direction"
-            ) from None
-        check_values(hs[-1:], t1[-1:], f"CSV line {number}")
-    _increasing(times, "CSV")
+        times.append(
+            _iso(
+                row[index["time"]], "file", f"CSV line {number} time", {"line": number, "column": names[index["time"]]}
+            )
+        )
+        values: dict[str, float | None] = {}
+        for name in ("hs_m", "t1_s", "dir_deg"):
+            raw = row[index[name]].strip() if name in index else ""
+            try:
+                values[name] = float(raw) if raw or name != "dir_deg" else None
+            except ValueError:
+                raise ForecastError(
+                    "file",
+                    f"CSV line {number}: a value is not a number",
+                    "numbers for H1/3, T1, direction",
+                    code="forecast_not_a_number",
+                    params={"line": number, "column": names[index[name]], "value": raw[:40]},
+                ) from None
+        hs.append(values["hs_m"])
+        t1.append(values["t1_s"])
+        dirs.append(None if values["dir_deg"] is None else values["dir_deg"] % 360.0)
+        check_values(hs[-1:], t1[-1:], f"CSV line {number}", {"line": number})
+    _increasing(times, "CSV", {"format": "csv"})
     return RouteForecast("csv", source, aware(issued_at, "issued_at"), [PointSeries(times, hs, t1, dirs)])
 
 
 # --- Open-Meteo Marine JSON --------------------------------------------------------------------------
 
 
-def _number_list(values: Any, where: str, name: str, length: int, required: bool) -> list[float | None]:
+def _number_list(
+    values: Any, where: str, at: dict[str, Any], name: str, length: int, required: bool
+) -> list[float | None]:
     if values is None and not required:
         return [None] * length
     if not isinstance(values, list) or len(values) != length:
-        raise ForecastError("file", f"{where}: hourly.{name} is not a list as long as hourly.time", "parallel arrays")
+        raise ForecastError(
+            "file",
+            f"{where}: hourly.{name} is not a list as long as hourly.time",
+            "parallel arrays",
+            code="forecast_json_not_parallel",
+            params={**at, "variable": f"hourly.{name}"},
+        )
     out: list[float | None] = []
     for v in values:
         if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
-            raise ForecastError("file", f"{where}: hourly.{name} holds {v!r}", "numbers or null")
+            raise ForecastError(
+                "file",
+                f"{where}: hourly.{name} holds {v!r}",
+                "numbers or null",
+                code="forecast_json_not_a_number",
+                params={**at, "variable": f"hourly.{name}", "value": repr(v)[:40]},
+            )
         out.append(None if v is None else float(v))
     return out
 
 
-def open_meteo_series(response: Any, where: str) -> PointSeries:
-    """One Open-Meteo Marine response (one point): hourly.time in the response's utc_offset_seconds."""
+def _time(text: str, zone: dt.timezone) -> dt.datetime:
+    moment = dt.datetime.fromisoformat(text)
+    return (moment.replace(tzinfo=zone) if moment.tzinfo is None else moment).astimezone(dt.timezone.utc)
+
+
+def open_meteo_series(response: Any, where: str, at: dict[str, Any] | None = None) -> PointSeries:
+    """One Open-Meteo Marine response (one point): hourly.time in the response's utc_offset_seconds.
+    `where` names it in English (`response 2`), `at` the same as params (`{"response": 2}`)."""
+    at = at or {}
     if not isinstance(response, dict) or not isinstance(response.get("hourly"), dict):
-        raise ForecastError("file", f"{where}: no hourly block", "an Open-Meteo Marine response with hourly arrays")
+        raise ForecastError(
+            "file",
+            f"{where}: no hourly block",
+            "an Open-Meteo Marine response with hourly arrays",
+            code="forecast_json_no_hourly",
+            params=at,
+        )
     if response.get("error"):
-        raise ForecastError("file", f"{where}: the provider answered an error: {str(response.get('reason'))[:200]}")
+        reason = str(response.get("reason"))[:200]
+        raise ForecastError(
+            "file",
+            f"{where}: the provider answered an error: {reason}",
+            code="forecast_json_provider_error",
+            params={**at, "reason": reason},
+        )
     hourly, units = response["hourly"], response.get("hourly_units") or {}
     for name, unit in (("wave_height", "m"), ("wave_period", "s")):
         if name in units and units[name] != unit:
-            raise ForecastError("file", f"{where}: hourly.{name} is in {units[name]!r}", unit)
+            raise ForecastError(
+                "file",
+                f"{where}: hourly.{name} is in {units[name]!r}",
+                unit,
+                code="forecast_json_wrong_unit",
+                params={**at, "variable": f"hourly.{name}", "unit": str(units[name])[:40], "expected": unit},
+            )
     lat: Any = response.get("latitude")
     lon: Any = response.get("longitude")
     if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (lat, lon)):
-        raise ForecastError("file", f"{where}: no latitude/longitude", "the response's latitude and longitude")
+        raise ForecastError(
+            "file",
+            f"{where}: no latitude/longitude",
+            "the response's latitude and longitude",
+            code="forecast_json_no_position",
+            params=at,
+        )
     offset = response.get("utc_offset_seconds", 0)
     if not isinstance(offset, int) or abs(offset) > 14 * 3600:
-        raise ForecastError("file", f"{where}: utc_offset_seconds {offset!r}", "whole seconds within ±14 h")
+        raise ForecastError(
+            "file",
+            f"{where}: utc_offset_seconds {offset!r}",
+            "whole seconds within ±14 h",
+            code="forecast_json_bad_utc_offset",
+            params={**at, "value": repr(offset)[:40]},
+        )
     zone = dt.timezone(dt.timedelta(seconds=offset))
     raw_times = hourly.get("time")
     if not isinstance(raw_times, list) or not all(isinstance(t, str) for t in raw_times):
-        raise ForecastError("file", f"{where}: hourly.time is not a list of times", "ISO 8601 times")
-    try:
-        times = [
-            dt.datetime.fromisoformat(t).replace(tzinfo=zone).astimezone(dt.timezone.utc)
-            if dt.datetime.fromisoformat(t).tzinfo is None
-            else dt.datetime.fromisoformat(t).astimezone(dt.timezone.utc)
-            for t in raw_times
-        ]
-    except ValueError:
-        raise ForecastError("file", f"{where}: hourly.time holds a value that is no time", "ISO 8601 times") from None
-    _increasing(times, where)
+        raise ForecastError(
+            "file",
+            f"{where}: hourly.time is not a list of times",
+            "ISO 8601 times",
+            code="forecast_json_no_time_list",
+            params=at,
+        )
+    times = []
+    for text in raw_times:
+        try:
+            times.append(_time(text, zone))
+        except ValueError:
+            raise ForecastError(
+                "file",
+                f"{where}: hourly.time holds a value that is no time",
+                "ISO 8601 times",
+                code="forecast_not_a_time",
+                params={**at, "value": text[:40]},
+            ) from None
+    _increasing(times, where, at)
     n = len(times)
-    hs = _number_list(hourly.get("wave_height"), where, "wave_height", n, True)
-    t1 = _number_list(hourly.get("wave_period"), where, "wave_period", n, True)
+    hs = _number_list(hourly.get("wave_height"), where, at, "wave_height", n, True)
+    t1 = _number_list(hourly.get("wave_period"), where, at, "wave_period", n, True)
     dirs = [
         None if d is None else d % 360.0
-        for d in _number_list(hourly.get("wave_direction"), where, "wave_direction", n, False)
+        for d in _number_list(hourly.get("wave_direction"), where, at, "wave_direction", n, False)
     ]
-    check_values(hs, t1, where)
+    check_values(hs, t1, where, at)
     return PointSeries(times, hs, t1, dirs, float(lat), float(lon))
 
 
@@ -256,15 +389,26 @@ def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], iss
     try:
         document = json.loads(data)
     except (ValueError, UnicodeDecodeError):
-        raise ForecastError("file", "the file is not valid JSON", "Open-Meteo Marine JSON") from None
+        raise ForecastError(
+            "file", "the file is not valid JSON", "Open-Meteo Marine JSON", code="forecast_json_invalid"
+        ) from None
     responses = document if isinstance(document, list) else [document]
     if not responses:
-        raise ForecastError("file", "an empty list of responses", "at least one Open-Meteo response")
-    series = [open_meteo_series(r, f"response {i + 1}") for i, r in enumerate(responses)]
+        raise ForecastError(
+            "file",
+            "an empty list of responses",
+            "at least one Open-Meteo response",
+            code="forecast_json_empty_list",
+        )
+    series = [open_meteo_series(r, f"response {i + 1}", {"response": i + 1}) for i, r in enumerate(responses)]
     if not points:
         if len(series) != 1:
             raise ForecastError(
-                "file", f"{len(series)} points for a route without waypoints", "one point, or waypoints on the route"
+                "file",
+                f"{len(series)} points for a route without waypoints",
+                "one point, or waypoints on the route",
+                code="forecast_json_points_without_waypoints",
+                params={"points": len(series)},
             )
         s = series[0]
         return RouteForecast(
@@ -283,6 +427,14 @@ def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], iss
                 "file",
                 f"response {i + 1} at {s.lat:.4f}, {s.lon:.4f} is {off:.0f} km from the route",
                 f"points within {OPEN_METEO_MAX_OFFSET_KM:g} km of the route",
+                code="forecast_json_off_route",
+                params={
+                    "response": i + 1,
+                    "lat": round(s.lat, 4),  # type: ignore[arg-type]
+                    "lon": round(s.lon, 4),  # type: ignore[arg-type]
+                    "distance_km": round(off),
+                    "max_km": OPEN_METEO_MAX_OFFSET_KM,
+                },
             )
         placed.append(
             PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon, nearest.along_km, nearest.course_deg)
@@ -301,35 +453,69 @@ def _grib_messages(data: bytes) -> list[bytes]:
         if start < 0:
             break
         if len(data) < start + 16:
-            raise ForecastError("file", "the GRIB file is cut short", "whole GRIB2 messages")
+            raise ForecastError(
+                "file",
+                "the GRIB file is cut short",
+                "whole GRIB2 messages",
+                code="forecast_grib_cut_short",
+                params={"byte": start},
+            )
         edition = data[start + 7]
         if edition != 2:
-            raise ForecastError("file", f"GRIB edition {edition} at byte {start}", "GRIB edition 2")
+            raise ForecastError(
+                "file",
+                f"GRIB edition {edition} at byte {start}",
+                "GRIB edition 2",
+                code="forecast_grib_edition",
+                params={"edition": edition, "byte": start},
+            )
         length = int.from_bytes(data[start + 8 : start + 16], "big")
         if length < 16 or start + length > len(data) or data[start + length - 4 : start + length] != b"7777":
             raise ForecastError(
-                "file", f"the GRIB2 message at byte {start} is cut short or damaged", "whole GRIB2 messages"
+                "file",
+                f"the GRIB2 message at byte {start} is cut short or damaged",
+                "whole GRIB2 messages",
+                code="forecast_grib_damaged",
+                params={"byte": start},
             )
         messages.append(data[start : start + length])
         at = start + length
     if not messages:
-        raise ForecastError("file", "no GRIB2 message in the file", "GRIB2")
+        raise ForecastError("file", "no GRIB2 message in the file", "GRIB2", code="forecast_grib_no_message")
     return messages
 
 
 class _Field:
     """One GRIB2 field on a regular lat/lon grid, in ascending latitude and longitude."""
 
-    def __init__(self, handle: Any, ec: Any, where: str) -> None:
+    def __init__(self, handle: Any, ec: Any, where: str, at: dict[str, Any]) -> None:
         get = ec.codes_get
         grid = get(handle, "gridType")
         if grid != "regular_ll":
-            raise ForecastError("file", f"{where}: grid {grid!r}", "a regular latitude/longitude grid (regular_ll)")
+            raise ForecastError(
+                "file",
+                f"{where}: grid {grid!r}",
+                "a regular latitude/longitude grid (regular_ll)",
+                code="forecast_grib_grid_type",
+                params={**at, "grid": str(grid)[:40]},
+            )
         if get(handle, "jPointsAreConsecutive") or get(handle, "iScansNegatively"):
-            raise ForecastError("file", f"{where}: an unsupported scanning mode", "rows of increasing longitude")
+            raise ForecastError(
+                "file",
+                f"{where}: an unsupported scanning mode",
+                "rows of increasing longitude",
+                code="forecast_grib_scanning_mode",
+                params=at,
+            )
         ni, nj = get(handle, "Ni"), get(handle, "Nj")
         if ni < 2 or nj < 2:
-            raise ForecastError("file", f"{where}: a {ni}×{nj} grid", "at least 2×2 grid points")
+            raise ForecastError(
+                "file",
+                f"{where}: a {ni}×{nj} grid",
+                "at least 2×2 grid points",
+                code="forecast_grib_grid_too_small",
+                params={**at, "ni": ni, "nj": nj},
+            )
         values = np.asarray(ec.codes_get_values(handle), dtype=float).reshape(nj, ni)
         if get(handle, "bitmapPresent"):
             values[values == get(handle, "missingValue")] = np.nan
@@ -354,7 +540,14 @@ def _cell(lats: np.ndarray, lons: np.ndarray, lat: float, lon: float) -> tuple[i
 
 
 def sample_grid(
-    lats: np.ndarray, lons: np.ndarray, hs: np.ndarray, others: Sequence[np.ndarray], lat: float, lon: float, where: str
+    lats: np.ndarray,
+    lons: np.ndarray,
+    hs: np.ndarray,
+    others: Sequence[np.ndarray],
+    lat: float,
+    lon: float,
+    where: str,
+    at: dict[str, Any] | None = None,
 ) -> tuple[float, list[float], list[str]]:
     """H1/3 (and the other fields, paired with it) at one place. All four surrounding nodes at sea:
     bilinear. Some on land (missing): the highest H1/3 of the sea nodes, with that node's other
@@ -367,6 +560,16 @@ def sample_grid(
             "waypoints",
             f"{where} ({lat:.4f}, {lon:.4f}) is outside the forecast grid",
             f"latitude {lats[0]:g}..{lats[-1]:g}, longitude {lons[0]:g}..{lons[-1]:g}",
+            code="forecast_point_outside_grid",
+            params={
+                **(at or {}),
+                "lat": round(lat, 4),
+                "lon": round(lon, 4),
+                "lat_min": float(lats[0]),
+                "lat_max": float(lats[-1]),
+                "lon_min": float(lons[0]),
+                "lon_max": float(lons[-1]),
+            },
         )
     j, i, fy, fx = cell
     block = hs[j : j + 2, i : i + 2]
@@ -384,6 +587,8 @@ def sample_grid(
         "waypoints",
         f"{where} ({lat:.4f}, {lon:.4f}) is on land for the forecast grid",
         "waypoints at sea, within one grid cell of a sea node",
+        code="forecast_point_on_land",
+        params={**(at or {}), "lat": round(lat, 4), "lon": round(lon, 4)},
     )
 
 
@@ -394,7 +599,10 @@ def parse_grib2(data: bytes, source: str, points: Sequence[RoutePoint]) -> Route
 
     if not points:
         raise ForecastError(
-            "waypoints", "a GRIB2 forecast needs the route's waypoints", "a route with 2 to 200 waypoints"
+            "waypoints",
+            "a GRIB2 forecast needs the route's waypoints",
+            "a route with 2 to 200 waypoints",
+            code="forecast_grib_needs_waypoints",
         )
     with _ECCODES_LOCK:
         fields, references, grids = _read_fields(ec, data)
@@ -406,11 +614,17 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
     references: set[dt.datetime] = set()
     grids: set[tuple] = set()
     for number, message in enumerate(_grib_messages(data), start=1):
-        where = f"GRIB2 message {number}"
+        where, at = f"GRIB2 message {number}", {"message": number}
         try:
             handle = ec.codes_new_from_message(message)
         except Exception as exc:  # ecCodes raises its own family; any is a bad file
-            raise ForecastError("file", f"{where} cannot be decoded: {str(exc)[:200]}", "valid GRIB2") from None
+            raise ForecastError(
+                "file",
+                f"{where} cannot be decoded: {str(exc)[:200]}",
+                "valid GRIB2",
+                code="forecast_grib_undecodable",
+                params={**at, "reason": str(exc)[:200]},
+            ) from None
         try:
             if (ec.codes_get(handle, "discipline"), ec.codes_get(handle, "parameterCategory")) != (10, 0):
                 continue
@@ -424,11 +638,17 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
                 continue
             references.add(_grib_time(ec.codes_get(handle, "dataDate"), ec.codes_get(handle, "dataTime")))
             valid = _grib_time(ec.codes_get(handle, "validityDate"), ec.codes_get(handle, "validityTime"))
-            field = _Field(handle, ec, where)
+            field = _Field(handle, ec, where, at)
         except ForecastError:
             raise
         except Exception as exc:
-            raise ForecastError("file", f"{where}: {str(exc)[:200]}", "valid GRIB2") from None
+            raise ForecastError(
+                "file",
+                f"{where}: {str(exc)[:200]}",
+                "valid GRIB2",
+                code="forecast_grib_undecodable",
+                params={**at, "reason": str(exc)[:200]},
+            ) from None
         finally:
             ec.codes_release(handle)
         if (parameter, valid) in fields:
@@ -436,6 +656,8 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
                 "file",
                 f"{where}: a second field {parameter} for {valid.isoformat()}",
                 "one field per parameter and time",
+                code="forecast_grib_duplicate_field",
+                params={**at, "parameter": parameter, "time": valid.isoformat()},
             )
         fields[(parameter, valid)] = field
         grids.add(field.grid_key)
@@ -452,12 +674,23 @@ def _sample_fields(
     hs_times = sorted(t for p, t in fields if p == HS_PARAMETER)
     if not hs_times:
         raise ForecastError(
-            "file", "no significant wave height (GRIB2 10/0/3) in the file", "a GRIB2 wave forecast with swh"
+            "file",
+            "no significant wave height (GRIB2 10/0/3) in the file",
+            "a GRIB2 wave forecast with swh",
+            code="forecast_grib_no_wave_height",
         )
     if len(references) > 1:
-        raise ForecastError("file", "fields from more than one model run", "one reference time in a file")
+        raise ForecastError(
+            "file",
+            "fields from more than one model run",
+            "one reference time in a file",
+            code="forecast_grib_several_runs",
+            params={"reference_times": sorted(t.isoformat() for t in references)},
+        )
     if len(grids) > 1:
-        raise ForecastError("file", "fields on different grids", "one grid for every field")
+        raise ForecastError(
+            "file", "fields on different grids", "one grid for every field", code="forecast_grib_several_grids"
+        )
     period = next((p for p, _ in MEAN_PERIOD_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
     if period is None:
         peak = all((PEAK_PERIOD_PARAMETER, t) in fields for t in hs_times)
@@ -465,16 +698,18 @@ def _sample_fields(
             "file",
             "no mean wave period at every step" + (" (a peak period is not the method's T1)" if peak else ""),
             "one of GRIB2 10/0/" + ", 10/0/".join(str(p) for p, _ in MEAN_PERIOD_PARAMETERS),
+            code="forecast_grib_no_mean_period",
+            params={"peak_only": peak},
         )
     direction = next((p for p in DIRECTION_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
-    _increasing(hs_times, "GRIB2")
+    _increasing(hs_times, "GRIB2", {"format": "gpv_grib2"})
     grid = fields[(HS_PARAMETER, hs_times[0])]
     hs_stack = np.stack([fields[(HS_PARAMETER, t)].values for t in hs_times])
     t1_stack = np.stack([fields[(period, t)].values for t in hs_times])
     dir_stack = None if direction is None else np.stack([fields[(direction, t)].values for t in hs_times])
     out = []
     for n, point in enumerate(points):
-        where = f"route point {n + 1}"
+        where, at = f"route point {n + 1}", {"point": n + 1}
         hs: list[float | None] = []
         t1: list[float | None] = []
         dirs: list[float | None] = []
@@ -483,7 +718,7 @@ def _sample_fields(
             others = [t1_stack[k]] + (
                 [] if dir_stack is None else [_unit(dir_stack[k], np.sin), _unit(dir_stack[k], np.cos)]
             )
-            h, rest, f = sample_grid(grid.lats, grid.lons, hs_stack[k], others, point.lat, point.lon, where)
+            h, rest, f = sample_grid(grid.lats, grid.lons, hs_stack[k], others, point.lat, point.lon, where, at)
             hs.append(h)
             t1.append(None if math.isnan(rest[0]) else rest[0])
             dirs.append(
@@ -492,7 +727,7 @@ def _sample_fields(
                 else math.degrees(math.atan2(rest[1], rest[2])) % 360.0
             )
             flags.update(f)
-        check_values(hs, t1, where)
+        check_values(hs, t1, where, at)
         out.append(
             PointSeries(hs_times, hs, t1, dirs, point.lat, point.lon, point.along_km, point.course_deg, sorted(flags))
         )

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .formats import MAX_FILE_BYTES
-from .series import ForecastError
+from .series import FORECAST_ERROR_CODES, ForecastError
 
 GRIB2_SUFFIXES = (".grib2", ".grb2", ".bin")
 OPEN_METEO_HOURLY = "wave_height,wave_period,wave_direction"
@@ -20,7 +20,17 @@ FORECAST_DAYS = 3
 
 
 class ProviderUnavailable(Exception):
-    """The provider has nothing to give (no file, the service is down or answers an error)."""
+    """The provider has nothing to give (no file, the service is down or answers an error). The message
+    is English; `code` (a `provider_…` one of FORECAST_ERROR_CODES) and `params` say the same for
+    translation."""
+
+    def __init__(self, message: str, *, code: str, params: dict | None = None) -> None:
+        if code not in FORECAST_ERROR_CODES:
+            raise ValueError(f"unknown forecast error code {code!r}")
+        super().__init__(message)
+        self.message = message
+        self.code = code
+        self.params = dict(params or {})
 
 
 def newest_grib2(directory: Path, organisation: str) -> tuple[bytes, str]:
@@ -30,10 +40,19 @@ def newest_grib2(directory: Path, organisation: str) -> tuple[bytes, str]:
         [p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in GRIB2_SUFFIXES] if folder.is_dir() else []
     )
     if not files:
-        raise ProviderUnavailable(f"no GRIB2 file in the drop directory for organisation {organisation}")
+        raise ProviderUnavailable(
+            f"no GRIB2 file in the drop directory for organisation {organisation}", code="provider_no_file"
+        )
     newest = max(files, key=lambda p: (p.stat().st_mtime_ns, p.name))
-    if newest.stat().st_size > MAX_FILE_BYTES:
-        raise ForecastError("file", f"{newest.name} is too large", f"at most {MAX_FILE_BYTES} bytes")
+    size = newest.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise ForecastError(
+            "file",
+            f"{newest.name} is too large",
+            f"at most {MAX_FILE_BYTES} bytes",
+            code="provider_file_too_large",
+            params={"file": newest.name, "size_bytes": size, "max_bytes": MAX_FILE_BYTES},
+        )
     return newest.read_bytes(), newest.name
 
 
@@ -62,12 +81,20 @@ def fetch_open_meteo(base_url: str, waypoints: Sequence[tuple[float, float]], ti
                 body = answer.read(OPEN_METEO_MAX_RESPONSE_BYTES + 1)
         except OSError as exc:  # URLError, HTTPError, timeouts: the service is unavailable
             raise ProviderUnavailable(
-                f"the Open-Meteo service did not answer for {lat:.4f}, {lon:.4f}: {exc}"
+                f"the Open-Meteo service did not answer for {lat:.4f}, {lon:.4f}: {exc}",
+                code="provider_unreachable",
+                params={"lat": round(lat, 4), "lon": round(lon, 4)},
             ) from None
         if len(body) > OPEN_METEO_MAX_RESPONSE_BYTES:
-            raise ProviderUnavailable("the Open-Meteo answer is too large")
+            raise ProviderUnavailable(
+                "the Open-Meteo answer is too large",
+                code="provider_answer_too_large",
+                params={"max_bytes": OPEN_METEO_MAX_RESPONSE_BYTES},
+            )
         try:
             responses.append(json.loads(body))
         except ValueError:
-            raise ProviderUnavailable("the Open-Meteo service answered something that is not JSON") from None
+            raise ProviderUnavailable(
+                "the Open-Meteo service answered something that is not JSON", code="provider_answer_not_json"
+            ) from None
     return json.dumps(responses).encode()

@@ -33,16 +33,27 @@ EditableVessel = Annotated[Vessel, Depends(editable_vessel)]
 def _moment(value: str | None, field: str) -> dt.datetime | None:
     if value is None or not value.strip():
         return None
+    text = {"value": value.strip()[:40]}
     try:
         moment = dt.datetime.fromisoformat(value.strip())
     except ValueError:
         raise invalid(
-            field, f"{field} is not a date and time", "ISO 8601 with offset, e.g. 2026-12-16T06:00+09:00"
+            field,
+            f"{field} is not a date and time",
+            "ISO 8601 with offset, e.g. 2026-12-16T06:00+09:00",
+            "forecast_not_a_time",
+            text,
         ) from None
     if moment.tzinfo is None:
-        raise invalid(field, f"{field} has no UTC offset", "ISO 8601 with Z or ±hh:mm")
+        raise invalid(field, f"{field} has no UTC offset", "ISO 8601 with Z or ±hh:mm", "forecast_time_no_offset", text)
     if not 2000 <= moment.year <= 2100:
-        raise invalid(field, f"{field} is out of range", "a date and time in the years 2000 to 2100")
+        raise invalid(
+            field,
+            f"{field} is out of range",
+            "a date and time in the years 2000 to 2100",
+            "forecast_time_out_of_range",
+            {**text, "min_year": 2000, "max_year": 2100},
+        )
     return moment.astimezone(dt.timezone.utc)
 
 

@@ -9,7 +9,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from ..forecast_codes import FORECAST_ERROR_CODES, ForecastErrorCode
 from .geo import relative_heading_deg
+
+__all__ = ["FORECAST_ERROR_CODES", "ForecastError", "ForecastErrorCode"]
 
 Format = Literal["gpv_grib2", "open_meteo", "csv"]
 FORMATS: tuple[Format, ...] = ("gpv_grib2", "open_meteo", "csv")
@@ -20,13 +23,27 @@ file carrying them is refused, not used."""
 
 
 class ForecastError(ValueError):
-    """A forecast that cannot be used, naming the public field at fault (`file`, `issued_at`, …)."""
+    """A forecast that cannot be used, naming the public field at fault (`file`, `issued_at`, …). The
+    message says what is wrong in English (the API's `message`, the CLI's words); `code` (one of
+    FORECAST_ERROR_CODES) and `params` (the line, column, value, response, message or route point) say the
+    same for translation."""
 
-    def __init__(self, field: str, message: str, allowed: str | None = None) -> None:
+    def __init__(
+        self, field: str, message: str, allowed: str | None = None, *, code: str, params: dict | None = None
+    ) -> None:
+        if code not in FORECAST_ERROR_CODES:
+            raise ValueError(f"unknown forecast error code {code!r}")
         super().__init__(message)
         self.field = field
         self.message = message
         self.allowed = allowed
+        self.code = code
+        self.params = dict(params or {})
+
+
+def number_or_text(value: float) -> float | str:
+    """A value for `params`: the number, or its text when it is not finite (JSON has no NaN or Infinity)."""
+    return value if math.isfinite(value) else repr(value)
 
 
 @dataclass(frozen=True, slots=True)
@@ -184,10 +201,25 @@ def passage_sea(forecast: RouteForecast, departure: dt.datetime, passage_min: fl
     return worst[2]
 
 
-def check_values(hs: Sequence[float | None], t1: Sequence[float | None], where: str) -> None:
+def check_values(
+    hs: Sequence[float | None], t1: Sequence[float | None], where: str, at: dict[str, Any] | None = None
+) -> None:
+    """`where` names the place in English (`CSV line 3`), `at` the same as params (`{"line": 3}`)."""
     for h in hs:
         if h is not None and not (math.isfinite(h) and 0.0 <= h <= HS_MAX_M):
-            raise ForecastError("file", f"{where}: wave height {h!r} m is not a sea", f"0 to {HS_MAX_M:g} m")
+            raise ForecastError(
+                "file",
+                f"{where}: wave height {h!r} m is not a sea",
+                f"0 to {HS_MAX_M:g} m",
+                code="forecast_wave_height_out_of_range",
+                params={**(at or {}), "value": number_or_text(h), "min_m": 0.0, "max_m": HS_MAX_M},
+            )
     for t in t1:
         if t is not None and not (math.isfinite(t) and 0.0 < t <= T1_MAX_S):
-            raise ForecastError("file", f"{where}: wave period {t!r} s is not a sea", f"above 0 up to {T1_MAX_S:g} s")
+            raise ForecastError(
+                "file",
+                f"{where}: wave period {t!r} s is not a sea",
+                f"above 0 up to {T1_MAX_S:g} s",
+                code="forecast_wave_period_out_of_range",
+                params={**(at or {}), "value": number_or_text(t), "max_s": T1_MAX_S},
+            )

@@ -15,7 +15,7 @@ from sqlalchemy.orm import Session
 from ..accounts.principal import Principal
 from ..audit import service as audit
 from ..db import utcnow
-from ..problems import FieldError, Problem, conflict, forbidden, invalid
+from ..problems import FieldError, Problem, forbidden, invalid
 from ..settings import Settings
 from ..vessels.access import require_editor
 from ..vessels.models import Vessel, VoyageRoute
@@ -35,7 +35,27 @@ FUTURE_ISSUE_TOLERANCE = dt.timedelta(hours=1)
 
 
 def forecast_problem(exc: ForecastError) -> Problem:
-    return invalid(exc.field, exc.message, exc.allowed)
+    """422 at the field, with the refusal's code and params (like a recording's)."""
+    return invalid(exc.field, exc.message, exc.allowed, exc.code, exc.params)
+
+
+def provider_problem(exc: ProviderUnavailable) -> Problem:
+    """503: the provider has nothing to give; `errors[0]` (field `provider`) carries its code and params."""
+    message = f"The forecast provider is unavailable: {exc.message}"
+    return Problem(
+        503,
+        "Service Unavailable",
+        message,
+        [FieldError("provider", exc.message, None, exc.code, exc.params)],
+        headers={"Retry-After": "60"},
+    )
+
+
+def _provider_conflict(message: str, code: str, kind: str | None = None) -> Problem:
+    """409: the organisation's provider cannot be fetched from here (field `kind`, its provider kind)."""
+    return Problem(
+        409, "Conflict", message, [FieldError("kind", message, None, code, {} if kind is None else {"kind": kind})]
+    )
 
 
 def waypoints_of(route: VoyageRoute) -> list[tuple[float, float]]:
@@ -54,12 +74,20 @@ def check_fresh(forecast: RouteForecast, settings: Settings, now: dt.datetime) -
             "issued_at",
             f"the forecast was issued {age:.1f} h ago ({forecast.issued_at.isoformat()}); a stale forecast is not used",
             f"issued within the last {settings.forecast_max_age_h:g} h",
+            "forecast_stale",
+            {
+                "issued_at": forecast.issued_at.isoformat(),
+                "age_h": round(age, 1),
+                "max_age_h": settings.forecast_max_age_h,
+            },
         )
     if forecast.issued_at - now > FUTURE_ISSUE_TOLERANCE:
         raise invalid(
             "issued_at",
             f"the forecast's issue time {forecast.issued_at.isoformat()} is in the future",
             "an issue time no later than now",
+            "forecast_issued_in_future",
+            {"issued_at": forecast.issued_at.isoformat()},
         )
 
 
@@ -144,26 +172,33 @@ def pull_forecast(
     try:
         if kind == "gpv_grib2_directory":
             if settings.forecast_grib2_dir is None:
-                raise conflict("No GRIB2 drop directory is configured on this installation.")
+                raise _provider_conflict(
+                    "No GRIB2 drop directory is configured on this installation.", "provider_not_configured", kind
+                )
             data, name = newest_grib2(settings.forecast_grib2_dir, str(vessel.organisation_id))
             forecast = read_forecast(route, data, f"gpv_grib2_directory:{name}", None)
         elif kind == "open_meteo":
             if not settings.forecast_open_meteo_url:
-                raise conflict("No Open-Meteo service is configured on this installation.")
+                raise _provider_conflict(
+                    "No Open-Meteo service is configured on this installation.", "provider_not_configured", kind
+                )
             waypoints = waypoints_of(route)
             if not waypoints:
                 raise invalid(
-                    "waypoints", "fetching a forecast needs the route's waypoints", "a route with 2 to 200 waypoints"
+                    "waypoints",
+                    "fetching a forecast needs the route's waypoints",
+                    "a route with 2 to 200 waypoints",
+                    "provider_needs_waypoints",
                 )
             data = fetch_open_meteo(settings.forecast_open_meteo_url, waypoints, settings.forecast_fetch_timeout_s)
             # The service says nothing of its model run: the forecast is as old as this fetch.
             forecast = read_forecast(route, data, f"open_meteo:{settings.forecast_open_meteo_url}", now)
         else:
-            raise conflict("This organisation's forecasts are uploaded; choose a provider to fetch them.")
+            raise _provider_conflict(
+                "This organisation's forecasts are uploaded; choose a provider to fetch them.", "provider_upload_only"
+            )
     except ProviderUnavailable as exc:
-        raise Problem(
-            503, "Service Unavailable", f"The forecast provider is unavailable: {exc}", headers={"Retry-After": "60"}
-        ) from None
+        raise provider_problem(exc) from None
     except ForecastError as exc:
         raise forecast_problem(exc) from None
     return _store(db, principal, vessel, route, forecast, hashlib.sha256(data).hexdigest(), settings, now)
@@ -227,7 +262,8 @@ def departures_view(
     route = route_of(db, vessel, route_id)
     record = latest_forecast(db, route)
     if record is None:
-        raise conflict("No forecast for this route yet: upload one (POST …/forecast).")
+        message = "No forecast for this route yet: upload one (POST …/forecast)."
+        raise Problem(409, "Conflict", message, [FieldError("forecast", message, None, "forecast_none")])
     view = forecast_view(record, settings, now)
     if view["stale"]:
         raise Problem(
@@ -238,7 +274,11 @@ def departures_view(
             "Upload or fetch a newer one.",
             [
                 FieldError(
-                    "forecast.issued_at", "stale forecast", f"issued within the last {settings.forecast_max_age_h:g} h"
+                    "forecast.issued_at",
+                    "stale forecast",
+                    f"issued within the last {settings.forecast_max_age_h:g} h",
+                    "forecast_stale",
+                    {"issued_at": view["issued_at"], "age_h": round(view["age_h"], 1), "max_age_h": view["max_age_h"]},
                 )
             ],
         )
@@ -285,10 +325,20 @@ def set_provider(db: Session, principal: Principal, kind: str, settings: Setting
     if kind not in PROVIDER_KINDS:
         raise invalid("kind", f"unknown provider {kind!r}", ", ".join(PROVIDER_KINDS))
     if kind == "gpv_grib2_directory" and settings.forecast_grib2_dir is None:
-        raise invalid("kind", "no GRIB2 drop directory is configured on this installation", "upload or open_meteo")
+        raise invalid(
+            "kind",
+            "no GRIB2 drop directory is configured on this installation",
+            "upload or open_meteo",
+            "provider_not_configured",
+            {"kind": kind},
+        )
     if kind == "open_meteo" and not settings.forecast_open_meteo_url:
         raise invalid(
-            "kind", "no Open-Meteo service is configured on this installation", "upload or gpv_grib2_directory"
+            "kind",
+            "no Open-Meteo service is configured on this installation",
+            "upload or gpv_grib2_directory",
+            "provider_not_configured",
+            {"kind": kind},
         )
     row = db.get(ForecastProvider, principal.organisation_id)
     before = None if row is None else row.kind
