@@ -41,6 +41,41 @@ describe("field errors from codes", () => {
   });
 });
 
+describe("a refused forecast", () => {
+  afterEach(() => setLang("ja"));
+  // Latin letters left once the file's own words (in 「」) are taken out: only units may remain.
+  const latinWords = (s: string) => (s.replace(/「[^」]*」/g, "").match(/[A-Za-z]+/g) ?? []).filter((w) => !["m", "s", "km", "MiB"].includes(w));
+
+  it("says a CSV value that is not a number with its line, column and value, in Japanese only", () => {
+    const f = { field: "file", message: "CSV line 2: a value is not a number", allowed: "numbers for H1/3, T1, direction", code: "forecast_not_a_number", params: { line: 2, column: "H1/3", value: "high" } };
+    setLang("ja");
+    const ja = fieldErrorText(f);
+    expect(ja).toBe("ファイルの2行目：列「H1/3」の「high」は数値ではありません。");
+    expect(latinWords(ja)).toEqual([]);
+    expect(ja).not.toContain("not a number");
+    setLang("en");
+    expect(fieldErrorText(f)).toBe("CSV line 2: column “H1/3”: “high” is not a number.");
+  });
+
+  it("says a sea beyond any forecast at its route point, and a stale forecast with its age", () => {
+    setLang("ja");
+    const sea = fieldErrorText({ field: "file", message: "route point 3: wave height 45.0 m is not a sea", allowed: "0 to 30 m", code: "forecast_wave_height_out_of_range", params: { point: 3, value: 45, min_m: 0, max_m: 30 } });
+    expect(sea).toBe("3番目の航路点：有義波高 45 m は海の波としてありえない値です（0〜30 m）。");
+    expect(latinWords(sea)).toEqual([]);
+    const stale = fieldErrorText({ field: "issued_at", message: "the forecast was issued 13.5 h ago", code: "forecast_stale", params: { issued_at: "2026-12-16T00:00:00+00:00", age_h: 13.5, max_age_h: 12 } });
+    expect(stale).toContain("予報は 13.5 時間前（2026/12/16 09:00");
+    expect(stale).toContain("12 時間以内の予報が必要です");
+    expect(stale).not.toContain("2026-12-16T");
+    expect(fieldErrorText({ field: "provider", message: "m", code: "provider_unreachable", params: { lat: 31.2, lon: 130.5 } })).toBe(
+      "配信元が応答しません（地点 31.2, 130.5）。しばらくしてから再度お試しください。",
+    );
+    setLang("en");
+    expect(fieldErrorText({ field: "issued_at", message: "m", code: "forecast_time_no_offset", params: { value: "2026-12-16T06:00" } })).toBe(
+      "The time “2026-12-16T06:00” has no UTC offset (+09:00 or Z).",
+    );
+  });
+});
+
 describe("failed requests", () => {
   afterEach(() => setLang("ja"));
   const tooLarge = new ApiError("invalid", 413, { status: 413, title: "Content Too Large", detail: "The request body is limited to 1048576 bytes." });

@@ -2,6 +2,7 @@
 // sends them, else the server's own message (with the allowed range) as before.
 import type { ApiError, FieldError } from "./api";
 import { getLang, isMsgKey, t, type MsgKey } from "./i18n";
+import { formatDate } from "./time";
 
 type Params = Record<string, unknown>;
 
@@ -24,6 +25,31 @@ const CODES: Record<string, MsgKey> = {
 function recordingKey(code: string): MsgKey | undefined {
   const key = `code_${code}`;
   return code.startsWith("file_") && isMsgKey(key) ? key : undefined;
+}
+
+/** A refused forecast: `forecast_…` and `provider_…` codes (backend safespeed.forecast_codes). */
+function forecastKey(code: string): MsgKey | undefined {
+  const key = `code_${code}`;
+  return (code.startsWith("forecast_") || code.startsWith("provider_")) && isMsgKey(key) ? key : undefined;
+}
+
+const FORECAST_WHERE: [string, MsgKey][] = [["line", "fc_at_line"], ["response", "fc_at_response"], ["message", "fc_at_message"], ["point", "fc_at_point"]];
+const ISO_TIME = /^\d{4}-\d{2}-\d{2}T\d{2}:\d{2}/;
+
+/** A forecast's params in words: `{at}` (where in the file), names for the variable, format and provider
+ *  kind, times in the organisation's zone, years as written. */
+function forecastVars(p: Params, vars: Record<string, string>): void {
+  const where = FORECAST_WHERE.find(([name]) => p[name] !== undefined && p[name] !== null);
+  vars.at = where ? t(where[1], { [where[0]]: num(p[where[0]]) }) : "";
+  for (const [name, prefix] of [["variable", "fc_var_"], ["format", "fc_format_"], ["kind", "fc_kind_"]] as const) {
+    const v = p[name];
+    const key = typeof v === "string" ? `${prefix}${v.replace(/^hourly\./, "")}` : "";
+    if (isMsgKey(key)) vars[name] = t(key);
+  }
+  for (const [name, v] of Object.entries(p)) {
+    if (typeof v === "string" && ISO_TIME.test(v) && name !== "value") vars[name] = formatDate(v);
+    if (name.endsWith("_year")) vars[name] = String(v);
+  }
 }
 
 function paramText(v: unknown): string {
@@ -52,7 +78,7 @@ function rangeText(p: Params): string | null {
 
 /** The text shown under a field for one API field error. */
 export function fieldErrorText(f: FieldError & { code?: string | null; params?: Params | null }): string {
-  const key = f.code ? (CODES[f.code] ?? recordingKey(f.code)) : undefined;
+  const key = f.code ? (CODES[f.code] ?? recordingKey(f.code) ?? forecastKey(f.code)) : undefined;
   if (!key) return f.allowed ? `${f.message}（${t("allowed")}: ${f.allowed}）` : f.message;
   const p = f.params ?? {};
   const vars: Record<string, string> = {};
@@ -67,7 +93,11 @@ export function fieldErrorText(f: FieldError & { code?: string | null; params?: 
   if (length !== undefined) vars.n = num(length);
   const options = p.allowed ?? p.options ?? p.choices;
   vars.options = Array.isArray(options) ? options.join(", ") : options !== undefined ? String(options) : (f.allowed ?? "");
+  const forecast = forecastKey(f.code ?? "") !== undefined;
+  if (forecast) forecastVars(p, vars);
   let text = t(key, vars);
+  // A forecast's text may begin with its place or not: the English sentence begins with a capital either way.
+  if (forecast && getLang() === "en") text = text.charAt(0).toUpperCase() + text.slice(1);
   // A range the code did not carry comes from the older `allowed` text.
   if (f.code === "out_of_range" && !range && f.allowed) text = `${t("code_out_of_range_plain")}（${t("allowed")}: ${f.allowed}）`;
   return text.replace(/（）|\(\)/g, "").trim();

@@ -1,5 +1,6 @@
 // Every user-visible string, Japanese first. The chosen language persists in localStorage.
 import { useEffect, useState } from "preact/hooks";
+import { FORECAST_MESSAGES } from "./i18n_forecasts";
 import { RECORDING_MESSAGES } from "./i18n_recordings";
 import { UX_MESSAGES } from "./i18n_ux";
 
@@ -434,6 +435,7 @@ const TABLE = {
   dep_pdf: { ja: "PDF（朝の打合せ用）", en: "PDF (morning meeting)" },
   ...UX_MESSAGES,
   ...RECORDING_MESSAGES,
+  ...FORECAST_MESSAGES,
   // recordings (issue 15): measured evidence
   rec_title: { ja: "実測記録", en: "Recordings" },
   rec_open_link: { ja: "実測記録", en: "Recordings" },

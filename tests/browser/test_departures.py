@@ -5,6 +5,7 @@ checked against the API's own answer; a malformed file refused on screen; Englis
 from __future__ import annotations
 
 import datetime as dt
+import re
 
 import pytest
 from playwright.sync_api import expect
@@ -62,15 +63,25 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
     expect(page.locator("[data-testid=departures-upload]")).to_contain_text("ファイルを選択")
     expect(page.locator("[data-testid=departures-file-name]")).to_have_text("選択されていません")
 
-    # A malformed file: refused with its reason, nothing shown.
+    # A malformed file: refused with its reason in Japanese (the server's code and params: line, column,
+    # value), nothing shown; the file's own words are the only Latin letters. English after the toggle.
     bad = tmp_path / "bad.csv"
     bad.write_text("time,H1/3,T1\n2026-12-16T00:00Z,high,5\n")
     page.locator("#f-dep-file").set_input_files(str(bad))
     page.locator("#f-dep-issued").fill(now_hour().isoformat())
     page.locator("[data-testid=departures-send]").click()
-    expect(page.locator(".banner-error, [role=alert]").first).to_contain_text("not a number")
+    error = page.locator("[data-testid=departures-error]")
+    expect(error).to_have_text("この予報は使えません： ファイルの2行目：列「H1/3」の「high」は数値ではありません。")
+    expect(error).to_have_attribute("data-code", "forecast_not_a_number")
+    expect(page.locator("[role=alert]").first).not_to_contain_text("not a number")
+    assert not re.findall(r"[A-Za-z]+", re.sub(r"「[^」]*」", "", error.inner_text()))
     expect(page.locator("[data-testid=departures-grid]")).to_have_count(0)
     assert_accessible(page, "the departure planner (a refused file)")
+    shot(page, "departures-00-refused-ja")
+    page.locator("[data-testid=lang-toggle]").click()
+    expect(error).to_have_text("This forecast cannot be used: CSV line 2: column “H1/3”: “high” is not a number.")
+    page.locator("[data-testid=lang-toggle]").click()
+    expect(error).to_contain_text("数値ではありません")
 
     issued = now_hour() - dt.timedelta(hours=1)
     good = tmp_path / "forecast.csv"

@@ -7,16 +7,21 @@ import { getLang, t, useLang, type MsgKey } from "../i18n";
 import { linkClick } from "../router";
 import type { DeparturesPlan, Page, PlannedDeparture, RouteForecast, Vessel, VoyageRoute } from "../types";
 import { formatDate } from "./VesselEditor";
-import { failureText } from "../fieldErrors";
+import { failureText, fieldErrorText } from "../fieldErrors";
 import "./departures.css";
 
 const CELL_CLASS: Record<string, string> = { service: "cell-green", limit: "cell-orange", below_min: "cell-yellow", suspend: "cell-suspend" };
 
 function problemText(e: ApiError): string {
-  // Our refusals (stale, malformed, no forecast) explain themselves; the generic text would mislead.
-  const field = e.fieldErrors[0];
-  if (field) return `${field.field}: ${field.message}${field.allowed ? ` (${field.allowed})` : ""}`;
-  return e.problem?.detail && e.status < 500 ? e.problem.detail : failureText(e);
+  // Our refusals (malformed, stale, no forecast, the provider's) say what is wrong from their code and params,
+  // in the user's language; the generic text would mislead. The server's English detail only in English.
+  if (e.status === 413) return t("dep_body_too_large");
+  const fields = e.fieldErrors;
+  if (fields.length) {
+    const text = fields.map((f) => fieldErrorText(f)).join(" ");
+    return e.status === 422 ? `${t("dep_refused")} ${text}` : text;
+  }
+  return getLang() === "en" && e.problem?.detail && e.status < 500 ? e.problem.detail : failureText(e);
 }
 
 function localTime(iso: string, zone: string): string {
@@ -41,7 +46,8 @@ export function Departures({ id }: { id: string }) {
   const [hours, setHours] = useState(48);
   const [file, setFile] = useState<File | null>(null);
   const [issuedAt, setIssuedAt] = useState("");
-  const [error, setError] = useState<string | null>(null);
+  // The failure itself, said at render time: the language toggle re-says it.
+  const [error, setError] = useState<{ failure: ApiError; say: (e: ApiError) => string } | null>(null);
   const [notice, setNotice] = useState<MsgKey | null>(null);
   const [busy, setBusy] = useState(false);
 
@@ -53,7 +59,7 @@ export function Departures({ id }: { id: string }) {
         setRoutes(items);
         if (items.length) setRouteId(items[0].id);
       } catch (e) {
-        if (e instanceof ApiError) setError(failureText(e));
+        if (e instanceof ApiError) setError({ failure: e, say: failureText });
       }
     })();
   }, [id]);
@@ -66,14 +72,14 @@ export function Departures({ id }: { id: string }) {
       setForecast((await api.get<RouteForecast>(`/vessels/${id}/routes/${route}/forecast`, { quiet: true })).data);
     } catch (e) {
       if (e instanceof ApiError && e.status === 404) return;
-      if (e instanceof ApiError) setError(problemText(e));
+      if (e instanceof ApiError) setError({ failure: e, say: problemText });
       return;
     }
     try {
       setPlan((await api.get<DeparturesPlan>(`/vessels/${id}/routes/${route}/departures${qs({ hours: h })}`)).data);
       setError(null);
     } catch (e) {
-      if (e instanceof ApiError) setError(problemText(e));
+      if (e instanceof ApiError) setError({ failure: e, say: problemText });
     }
   };
 
@@ -93,7 +99,7 @@ export function Departures({ id }: { id: string }) {
       setNotice("dep_loaded");
       await load(routeId, hours);
     } catch (err) {
-      if (err instanceof ApiError) setError(problemText(err));
+      if (err instanceof ApiError) setError({ failure: err, say: problemText });
     } finally {
       setBusy(false);
     }
@@ -107,7 +113,7 @@ export function Departures({ id }: { id: string }) {
       setNotice("dep_loaded");
       await load(routeId, hours);
     } catch (err) {
-      if (err instanceof ApiError) setError(problemText(err));
+      if (err instanceof ApiError) setError({ failure: err, say: problemText });
     } finally {
       setBusy(false);
     }
@@ -127,11 +133,11 @@ export function Departures({ id }: { id: string }) {
       a.remove();
       setTimeout(() => URL.revokeObjectURL(url), 10_000);
     } catch (e) {
-      if (e instanceof ApiError) setError(problemText(e));
+      if (e instanceof ApiError) setError({ failure: e, say: problemText });
     }
   };
 
-  if (error && !vessel) return <Banner kind="error">{error}</Banner>;
+  if (error && !vessel) return <Banner kind="error">{error.say(error.failure)}</Banner>;
   if (!vessel) return <p class="muted">{t("loading")}</p>;
   const zone = plan?.route.timezone ?? "Asia/Tokyo";
   const labels = plan?.departures.find((d) => d.rows.length)?.rows.map((r) => r.label) ?? [];
@@ -198,7 +204,13 @@ export function Departures({ id }: { id: string }) {
         </form>
       )}
       {notice && <Banner kind="success">{t(notice)}</Banner>}
-      {error && <Banner kind="error">{error}</Banner>}
+      {error && (
+        <Banner kind="error">
+          <span data-testid="departures-error" data-code={error.failure.fieldErrors[0]?.code ?? ""}>
+            {error.say(error.failure)}
+          </span>
+        </Banner>
+      )}
 
       {routeId && !forecast && !error && <p class="muted" data-testid="departures-none">{t("dep_none")}</p>}
       {forecast && (

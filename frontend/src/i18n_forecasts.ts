@@ -1,0 +1,107 @@
+// Messages of a refused forecast (the departure planner, the provider's settings): the server's `code` and
+// `params` (backend safespeed.forecast_codes, raised in safespeed.forecasts) in the user's language. Kept
+// apart from i18n.ts like the recordings' messages. Placeholders are the params' names, plus `{at}`: where in
+// the file (a CSV line, an Open-Meteo response, a GRIB2 message, a route point), from the fc_at_… texts
+// below (fieldErrors.ts); `{variable}`, `{format}`, `{kind}` are named by the fc_var_/fc_format_/fc_kind_
+// texts when there is one; `{size_mib}`/`{max_mib}` come from the `_bytes` params.
+export const FORECAST_MESSAGES = {
+  fc_at_line: { ja: "ファイルの{line}行目：", en: "CSV line {line}: " },
+  fc_at_response: { ja: "{response}番目の応答：", en: "Response {response}: " },
+  fc_at_message: { ja: "GRIB2の{message}番目のメッセージ：", en: "GRIB2 message {message}: " },
+  fc_at_point: { ja: "{point}番目の航路点：", en: "Route point {point}: " },
+  fc_var_wave_height: { ja: "有義波高", en: "the wave height" },
+  fc_var_wave_period: { ja: "平均周期", en: "the wave period" },
+  fc_var_wave_direction: { ja: "波向", en: "the wave direction" },
+  fc_format_csv: { ja: "CSV", en: "CSV" },
+  fc_format_open_meteo: { ja: "Open-Meteo JSON", en: "Open-Meteo JSON" },
+  fc_format_gpv_grib2: { ja: "GRIB2", en: "GRIB2" },
+  fc_kind_gpv_grib2_directory: { ja: "GRIB2配信フォルダ", en: "GRIB2 drop directory" },
+  fc_kind_open_meteo: { ja: "Open-Meteo", en: "Open-Meteo" },
+  fc_kind_upload: { ja: "ファイルの取り込み", en: "uploads" },
+  dep_refused: { ja: "この予報は使えません：", en: "This forecast cannot be used:" },
+  dep_body_too_large: { ja: "ファイルが大きすぎて送信できません。大きなGRIB2ファイルは配信フォルダから取得してください。", en: "The file is too large to send. Large GRIB2 files go through the drop directory." },
+
+  // the file
+  code_forecast_file_empty: { ja: "ファイルが空です。", en: "The file is empty." },
+  code_forecast_file_too_large: { ja: "予報ファイルが大きすぎます（{size_mib} MiB、上限 {max_mib} MiB）。", en: "The forecast file is too large ({size_mib} MiB; at most {max_mib} MiB)." },
+  code_forecast_csv_not_utf8: { ja: "CSVの文字コードがUTF-8ではありません。UTF-8で保存してください。", en: "The CSV is not UTF-8 text. Save it as UTF-8." },
+  code_forecast_csv_missing_column: {
+    ja: "CSVの見出し行に列 {column} がありません。見出しには {spellings} のいずれかを書いてください。",
+    en: "The CSV header has no {column} column. Name it one of {spellings}.",
+  },
+  code_forecast_csv_short_line: { ja: "{at}{columns}列しかありません（{expected}列必要です）。", en: "{at}{columns} of {expected} columns." },
+  code_forecast_not_a_number: { ja: "{at}列「{column}」の「{value}」は数値ではありません。", en: "{at}column “{column}”: “{value}” is not a number." },
+  code_forecast_not_a_time: { ja: "{at}「{value}」は日時として読めません（例：2026-12-16T06:00+09:00）。", en: "{at}“{value}” is not a date and time (e.g. 2026-12-16T06:00+09:00)." },
+  code_forecast_time_no_offset: { ja: "{at}日時「{value}」に時差（+09:00 や Z）がありません。", en: "{at}the time “{value}” has no UTC offset (+09:00 or Z)." },
+  code_forecast_time_out_of_range: { ja: "日時「{value}」が範囲外です（{min_year}年〜{max_year}年）。", en: "The time “{value}” is out of range (the years {min_year} to {max_year})." },
+  code_forecast_no_times: { ja: "{at}予報の時刻がありません。", en: "{at}no forecast times." },
+  code_forecast_one_time: { ja: "{at}予報の時刻が1つしかありません（2つ以上必要です）。", en: "{at}one forecast time only (at least two are needed)." },
+  code_forecast_time_not_increasing: {
+    ja: "{at}予報の時刻 {time} が前の時刻 {previous} より後になっていません。時刻は順に増えている必要があります。",
+    en: "{at}the forecast time {time} does not follow {previous}. Times must increase.",
+  },
+  code_forecast_wave_height_out_of_range: { ja: "{at}有義波高 {value} m は海の波としてありえない値です（{min_m}〜{max_m} m）。", en: "{at}a wave height of {value} m is no sea ({min_m} to {max_m} m)." },
+  code_forecast_wave_period_out_of_range: { ja: "{at}平均周期 {value} s は海の波としてありえない値です（0 s より大きく {max_s} s 以下）。", en: "{at}a wave period of {value} s is no sea (above 0 s, at most {max_s} s)." },
+  code_forecast_json_invalid: { ja: "ファイルが正しいJSONではありません（Open-Meteo MarineのJSONが必要です）。", en: "The file is not valid JSON (Open-Meteo Marine JSON is needed)." },
+  code_forecast_json_empty_list: { ja: "応答の一覧が空です。", en: "The list of responses is empty." },
+  code_forecast_json_no_hourly: { ja: "{at}時間ごとの予報値がありません。", en: "{at}no hourly values." },
+  code_forecast_json_provider_error: { ja: "{at}配信元がエラーを返しています。", en: "{at}the provider answered an error." },
+  code_forecast_json_wrong_unit: { ja: "{at}{variable}の単位が「{unit}」です（{expected} が必要です）。", en: "{at}{variable} is in “{unit}” ({expected} is needed)." },
+  code_forecast_json_no_position: { ja: "{at}緯度・経度がありません。", en: "{at}no latitude and longitude." },
+  code_forecast_json_bad_utc_offset: { ja: "{at}時差の値 {value} が正しくありません（±14時間以内の秒数）。", en: "{at}the UTC offset {value} is wrong (whole seconds within ±14 h)." },
+  code_forecast_json_no_time_list: { ja: "{at}予報の時刻の一覧がありません。", en: "{at}no list of forecast times." },
+  code_forecast_json_not_parallel: { ja: "{at}{variable}の値の数が時刻の数と合いません。", en: "{at}{variable} does not have one value per forecast time." },
+  code_forecast_json_not_a_number: { ja: "{at}{variable}に数値でない値「{value}」があります。", en: "{at}{variable} holds “{value}”, which is not a number." },
+  code_forecast_json_points_without_waypoints: {
+    ja: "経由点のない航路に{points}地点分の予報があります。1地点の予報にするか、航路に経由点を登録してください。",
+    en: "{points} points for a route without waypoints. Use a forecast for one point, or add waypoints to the route.",
+  },
+  code_forecast_json_off_route: { ja: "{at}地点（{lat}, {lon}）が航路から {distance_km} km 離れています（{max_km} km 以内が必要です）。", en: "{at}the point ({lat}, {lon}) is {distance_km} km from the route (at most {max_km} km)." },
+  code_forecast_grib_cut_short: { ja: "GRIB2ファイルが途中で切れています（{byte}バイト目）。", en: "The GRIB2 file is cut short (at byte {byte})." },
+  code_forecast_grib_damaged: { ja: "{byte}バイト目のGRIB2メッセージが途中で切れているか、壊れています。", en: "The GRIB2 message at byte {byte} is cut short or damaged." },
+  code_forecast_grib_edition: { ja: "{byte}バイト目のGRIBは第{edition}版です。第2版（GRIB2）のみ読めます。", en: "The GRIB at byte {byte} is edition {edition}; only edition 2 (GRIB2) is read." },
+  code_forecast_grib_no_message: { ja: "ファイルにGRIB2メッセージがありません。", en: "No GRIB2 message in the file." },
+  code_forecast_grib_undecodable: { ja: "{at}解読できません。", en: "{at}cannot be decoded." },
+  code_forecast_grib_grid_type: { ja: "{at}格子の種類「{grid}」は読めません（等緯度経度格子のみ）。", en: "{at}the grid “{grid}” is not read (a regular latitude/longitude grid only)." },
+  code_forecast_grib_scanning_mode: { ja: "{at}対応していない格子点の並び順です（経度の増える行の順のみ）。", en: "{at}an unsupported scanning mode (rows of increasing longitude only)." },
+  code_forecast_grib_grid_too_small: { ja: "{at}格子が {ni}×{nj} 点しかありません（2×2 点以上必要です）。", en: "{at}a {ni}×{nj} grid (at least 2×2 points are needed)." },
+  code_forecast_grib_duplicate_field: { ja: "{at}パラメータ {parameter} の {time} の値が2つあります。", en: "{at}a second field {parameter} for {time}." },
+  code_forecast_grib_no_wave_height: { ja: "ファイルに有義波高（GRIB2 10/0/3）がありません。", en: "No significant wave height (GRIB2 10/0/3) in the file." },
+  code_forecast_grib_several_runs: { ja: "初期時刻の異なる予報が混ざっています。1つのファイルには1回分の予報だけを入れてください。", en: "Fields from more than one model run: one run per file." },
+  code_forecast_grib_several_grids: { ja: "格子の異なる値が混ざっています。すべての値を同じ格子にしてください。", en: "Fields on different grids: one grid for every field." },
+  code_forecast_grib_no_mean_period: { ja: "すべての予報時刻の平均周期がありません（ピーク周期は推定法の周期として使えません）。", en: "No mean wave period at every step (a peak period is not the method's period)." },
+  // the format, the issue time, the route
+  code_forecast_format_unknown: { ja: "予報の形式「{format}」は扱えません（{formats}）。", en: "Unknown forecast format “{format}” ({formats})." },
+  code_forecast_issued_at_missing: {
+    ja: "{format}の予報には発表時刻が必要です。発表時刻の欄に入力するか、CSVでは見出しの前に「# issued_at: …」の行を書いてください。",
+    en: "A {format} forecast needs its issue time: fill in the issue time, or put a line “# issued_at: …” before a CSV's header.",
+  },
+  code_forecast_issued_at_differs: {
+    ja: "GRIB2の予報は自身の初期時刻（{reference_time}）を持っており、入力された発表時刻（{issued_at}）と異なります。発表時刻の欄は空にしてください。",
+    en: "A GRIB2 forecast carries its own reference time ({reference_time}), not the issue time given ({issued_at}). Leave the issue time empty.",
+  },
+  code_forecast_stale: {
+    ja: "予報は {age_h} 時間前（{issued_at}）の発表で古いため使えません（{max_age_h} 時間以内の予報が必要です）。新しい予報を取り込んでください。",
+    en: "The forecast was issued {age_h} h ago ({issued_at}): a stale forecast is not used (at most {max_age_h} h). Load a newer one.",
+  },
+  code_forecast_issued_in_future: { ja: "予報の発表時刻（{issued_at}）が未来になっています。", en: "The forecast's issue time ({issued_at}) is in the future." },
+  code_forecast_grib_needs_waypoints: { ja: "GRIB2の予報には航路の経由点が必要です。航路に経由点を登録してください。", en: "A GRIB2 forecast needs the route's waypoints. Add waypoints to the route." },
+  code_forecast_point_outside_grid: {
+    ja: "{at}（{lat}, {lon}）が予報の格子の範囲外です（緯度 {lat_min}〜{lat_max}、経度 {lon_min}〜{lon_max}）。",
+    en: "{at}({lat}, {lon}) is outside the forecast grid (latitude {lat_min} to {lat_max}, longitude {lon_min} to {lon_max}).",
+  },
+  code_forecast_point_on_land: { ja: "{at}（{lat}, {lon}）は予報の格子では陸上です。", en: "{at}({lat}, {lon}) is on land for the forecast grid." },
+  code_forecast_none: { ja: "この航路の予報はまだありません。予報を取り込んでください。", en: "No forecast for this route yet. Load one." },
+  // the organisation's provider
+  code_provider_file_too_large: { ja: "配信フォルダのファイル {file} が大きすぎます（{size_mib} MiB、上限 {max_mib} MiB）。", en: "{file} in the drop directory is too large ({size_mib} MiB; at most {max_mib} MiB)." },
+  code_provider_needs_waypoints: { ja: "配信元から予報を取得するには、航路の経由点が必要です。", en: "Fetching a forecast needs the route's waypoints." },
+  code_provider_no_file: { ja: "配信フォルダにGRIB2ファイルがありません。", en: "No GRIB2 file in the drop directory." },
+  code_provider_unreachable: { ja: "配信元が応答しません（地点 {lat}, {lon}）。しばらくしてから再度お試しください。", en: "The provider did not answer (for {lat}, {lon}). Try again in a while." },
+  code_provider_answer_too_large: { ja: "配信元の応答が大きすぎます（上限 {max_mib} MiB）。", en: "The provider's answer is too large (at most {max_mib} MiB)." },
+  code_provider_answer_not_json: { ja: "配信元の応答がJSONではありません。", en: "The provider answered something that is not JSON." },
+  code_provider_not_configured: { ja: "この設置環境には配信元「{kind}」が設定されていません。", en: "No {kind} is configured on this installation." },
+  code_provider_upload_only: {
+    ja: "この組織の予報はファイルで取り込みます。配信元から取得するには、組織の管理で配信元を選んでください。",
+    en: "This organisation's forecasts are uploaded; choose a provider to fetch them.",
+  },
+} as const;
