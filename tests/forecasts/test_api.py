@@ -357,3 +357,160 @@ def test_grib2_drop_directory(factory, app, tmp_path):
     fetched = admin.post(f"{base}/forecast/fetch")
     assert fetched.status_code == 201, fetched.text
     assert fetched.json()["source"] == "gpv_grib2_directory:new.grib2"
+
+
+# --- refusal codes: what the app says in the user's language ---------------------------------------------
+
+
+def test_every_forecast_refusal_code_has_a_message_in_the_app():
+    """The app says each forecast_…/provider_… code in Japanese and English (frontend/src/i18n_forecasts.ts;
+    its completeness test checks both languages and their placeholders), and has no text for a code the
+    server no longer sends; the OpenAPI document types `errors[].code` with every one of them."""
+    import re
+    from pathlib import Path
+
+    from safespeed.app import create_app
+    from safespeed.forecasts.series import FORECAST_ERROR_CODES
+    from safespeed.settings import Settings
+
+    text = (Path(__file__).resolve().parents[2] / "frontend" / "src" / "i18n_forecasts.ts").read_text()
+    keys = set(re.findall(r"^  (code_\w+): \{", text, re.MULTILINE))
+    assert {f"code_{code}" for code in FORECAST_ERROR_CODES} == keys
+    assert all(code.startswith(("forecast_", "provider_")) for code in FORECAST_ERROR_CODES)  # never a recording's file_…
+    document = create_app(Settings(environment="development", database_url="sqlite://")).openapi()
+    assert set(FORECAST_ERROR_CODES) <= set(document["components"]["schemas"]["FieldErrorOut"]["properties"]["code"]["enum"])
+
+
+def test_a_forecast_error_needs_a_known_code():
+    from safespeed.forecasts.providers import ProviderUnavailable
+    from safespeed.forecasts.series import ForecastError
+
+    with pytest.raises(ValueError, match="unknown forecast error code"):
+        ForecastError("file", "bad", code="file_not_a_number")  # a recording's code, not a forecast's
+    with pytest.raises(ValueError, match="unknown forecast error code"):
+        ProviderUnavailable("down", code="provider_down")
+    assert ForecastError("file", "m", code="forecast_file_empty", params={"a": 1}).params == {"a": 1}
+
+
+def _far_grib2():
+    # A grid whose southern edge (30.85 N) leaves the route's south-east end outside (sampled point 14 of 16 first).
+    return grib2_forecast(now_hour() - dt.timedelta(hours=1), [0, 3, 6], {
+        3: lambda la, lo, s: 1.0 + 0 * la, 25: lambda la, lo, s: 5.0 + 0 * la}, lat_range=(30.85, 32.0))
+
+
+def _far_open_meteo():
+    return json.dumps(open_meteo_response(33.5, 130.1, now_hour(), 12, lambda k: 1.0, lambda k: 5.0)).encode()
+
+
+def _wild_open_meteo():
+    return json.dumps([open_meteo_response(lat, lon, now_hour(), 12, lambda k: 45.0 if k == 4 else 1.0,
+                                           lambda k: 5.0) for lat, lon in WAYPOINTS]).encode()
+
+
+REFUSED = [
+    # (file, name, issued_at given, field, code, params expected (a subset))
+    (b"time,H1/3,T1\n2026-12-16T00:00Z,1,5\n2026-12-16T01:00Z,high,5\n", "f.csv", True, "file",
+     "forecast_not_a_number", {"line": 3, "column": "H1/3", "value": "high"}),
+    (b"time,H1/3,T1\n2026-12-16T01:00Z,1,5\n2026-12-16T01:00Z,1,5\n", "f.csv", True, "file",
+     "forecast_time_not_increasing", {"format": "csv", "time": "2026-12-16T01:00:00+00:00",
+                                      "previous": "2026-12-16T01:00:00+00:00"}),
+    (b"time,H1/3,T1\nmorning,1,5\n", "f.csv", True, "file",
+     "forecast_not_a_time", {"line": 2, "column": "time", "value": "morning"}),
+    (b"time,T1\n2026-12-16T00:00Z,5\n", "f.csv", True, "file",
+     "forecast_csv_missing_column", {"column": "hs_m"}),
+    (b"time,H1/3,T1\n2026-12-16T00:00Z,1,5\n", "f.csv", False, "issued_at",
+     "forecast_issued_at_missing", {"format": "csv"}),
+    (_far_open_meteo, "f.json", True, "file",
+     "forecast_json_off_route", {"response": 1, "lat": 33.5, "lon": 130.1, "max_km": 30.0}),
+    (_wild_open_meteo, "f.json", True, "file",
+     "forecast_wave_height_out_of_range", {"response": 1, "value": 45.0, "min_m": 0.0, "max_m": 30.0}),
+    (b"{\"hourly\": 3}", "f.json", True, "file", "forecast_json_no_hourly", {"response": 1}),
+    (b"GRIB\x00\x00\x00\x02" + b"\x00" * 8, "f.grib2", False, "file", "forecast_grib_damaged", {"byte": 0}),
+    (_far_grib2, "f.grib2", False, "waypoints",
+     "forecast_point_outside_grid", {"point": 14, "lat": 30.8375, "lon": 130.1625, "lat_min": 30.85}),
+    (b"", "f.csv", True, "file", "forecast_file_empty", {}),
+]
+
+
+@pytest.mark.parametrize("data, name, issued, field, code, params", REFUSED, ids=[r[4] for r in REFUSED])
+def test_a_refused_forecast_says_what_and_where_in_its_code_and_params(factory, data, name, issued, field, code,
+                                                                        params):
+    """422 problem+json at the field with the refusal's code and params (the line, column, value, response or
+    route point); the English message stays; the route's stored forecast (and the audit) unchanged."""
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = _route(operator, vessel["id"])
+    base = f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}"
+    stored = _upload(operator, vessel["id"], route["id"], _rising_csv(now_hour() - dt.timedelta(hours=1)))
+    assert stored.status_code == 201, stored.text
+    audit = operator.get("/api/v1/audit", params={"action": "forecast.store"}).json()["items"]
+    form = {"issued_at": now_hour().isoformat()} if issued else {}
+    response = _upload(operator, vessel["id"], route["id"], data() if callable(data) else data, name, **form)
+    assert response.status_code == 422, response.text
+    assert response.headers["content-type"].startswith("application/problem+json")
+    error = response.json()["errors"][0]
+    assert (error["field"], error["code"]) == (field, code), error
+    assert params.items() <= error["params"].items(), error
+    assert error["message"] and error["message"] == response.json()["detail"]  # the English words as before
+    after = operator.get(f"{base}/forecast").json()
+    assert (after["id"], after["digest"], after["issued_at"]) == tuple(stored.json()[k] for k in ("id", "digest", "issued_at"))
+    assert operator.get("/api/v1/audit", params={"action": "forecast.store"}).json()["items"] == audit
+
+
+def test_issue_time_and_planning_refusals_carry_codes(factory, app):
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = _route(operator, vessel["id"])
+    base = f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}"
+    none = operator.get(f"{base}/departures")
+    assert none.status_code == 409 and none.json()["errors"][0] | {"message": None} == {
+        "field": "forecast", "code": "forecast_none", "params": {}, "message": None, "allowed": None}
+    data = csv_forecast(now_hour(), 6, lambda k: 1.0)
+    for bad, code, params in (("yesterday", "forecast_not_a_time", {"value": "yesterday"}),
+                              ("2026-12-16T06:00", "forecast_time_no_offset", {"value": "2026-12-16T06:00"}),
+                              ("1999-12-16T06:00Z", "forecast_time_out_of_range",
+                               {"value": "1999-12-16T06:00Z", "min_year": 2000, "max_year": 2100})):
+        error = _upload(operator, vessel["id"], route["id"], data, issued_at=bad).json()["errors"][0]
+        assert (error["field"], error["code"], error["params"]) == ("issued_at", code, params)
+    old = now_hour() - dt.timedelta(hours=13)
+    stale = _upload(operator, vessel["id"], route["id"], _rising_csv(old)).json()["errors"][0]
+    assert (stale["field"], stale["code"]) == ("issued_at", "forecast_stale")
+    assert stale["params"] == {"issued_at": old.isoformat(), "age_h": stale["params"]["age_h"], "max_age_h": 12.0}
+    assert 13.0 <= stale["params"]["age_h"] <= 14.0  # 13 h before this whole hour
+    future = _upload(operator, vessel["id"], route["id"], _rising_csv(now_hour() + dt.timedelta(hours=3)))
+    assert future.json()["errors"][0]["code"] == "forecast_issued_in_future"
+
+    assert _upload(operator, vessel["id"], route["id"], _rising_csv(now_hour() - dt.timedelta(hours=2))).status_code == 201
+    app.state.settings = app.state.settings.model_copy(update={"forecast_max_age_h": 1.0})
+    error = operator.get(f"{base}/departures").json()["errors"][0]
+    assert (error["field"], error["code"]) == ("forecast.issued_at", "forecast_stale")
+    assert error["params"]["max_age_h"] == 1.0 and error["params"]["age_h"] >= 2.0
+
+
+def test_provider_refusals_carry_codes(factory, app, tmp_path):
+    admin = factory.operator("org_admin")
+    vessel = factory.vessel(admin)
+    route = _route(admin, vessel["id"])
+    fetch = f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}/forecast/fetch"
+    upload_only = admin.post(fetch)
+    assert upload_only.status_code == 409
+    assert upload_only.json()["errors"][0] | {"message": None} == {
+        "field": "kind", "code": "provider_upload_only", "params": {}, "message": None, "allowed": None}
+    refused = admin.put("/api/v1/forecast-provider", json={"kind": "open_meteo"}).json()["errors"][0]
+    assert (refused["field"], refused["code"], refused["params"]) == ("kind", "provider_not_configured",
+                                                                      {"kind": "open_meteo"})
+
+    app.state.settings = app.state.settings.model_copy(update={"forecast_open_meteo_url": "http://127.0.0.1:9"})
+    assert admin.put("/api/v1/forecast-provider", json={"kind": "open_meteo"}).status_code == 200
+    down = admin.post(fetch)
+    assert down.status_code == 503 and down.headers["retry-after"] == "60"
+    error = down.json()["errors"][0]
+    assert (error["field"], error["code"]) == ("provider", "provider_unreachable")
+    assert error["params"] == {"lat": 31.0, "lon": 130.0}  # the first waypoint asked
+    assert "did not answer" in error["message"] and "unavailable" in down.json()["detail"]
+
+    app.state.settings = app.state.settings.model_copy(update={"forecast_grib2_dir": tmp_path})
+    assert admin.put("/api/v1/forecast-provider", json={"kind": "gpv_grib2_directory"}).status_code == 200
+    empty = admin.post(fetch)
+    assert empty.status_code == 503 and empty.json()["errors"][0]["code"] == "provider_no_file"
+    assert admin.get(f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}/forecast").status_code == 404
