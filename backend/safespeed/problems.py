@@ -84,7 +84,8 @@ class Problem(Exception):
 
     def body(self) -> dict[str, Any]:
         body: dict[str, Any] = {
-            "type": "about:blank" if not self.errors else "/problems/invalid-input",
+            # A server-side failure that names its cause in errors[] (the forecast provider's 503) is no invalid input.
+            "type": "/problems/invalid-input" if self.errors and self.status < 500 else "about:blank",
             "title": self.title,
             "status": self.status,
             "detail": self.detail,

@@ -504,6 +504,7 @@ def test_provider_refusals_carry_codes(factory, app, tmp_path):
     assert admin.put("/api/v1/forecast-provider", json={"kind": "open_meteo"}).status_code == 200
     down = admin.post(fetch)
     assert down.status_code == 503 and down.headers["retry-after"] == "60"
+    assert down.json()["type"] == "about:blank"  # the provider failed, not the input
     error = down.json()["errors"][0]
     assert (error["field"], error["code"]) == ("provider", "provider_unreachable")
     assert error["params"] == {"lat": 31.0, "lon": 130.0}  # the first waypoint asked
