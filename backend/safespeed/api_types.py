@@ -127,7 +127,7 @@ def path_parameter(name: str, type_: Any, description: str):
 
 HAND_READ_BODIES: dict[str, type[BaseModel]] = {}
 """The request models of bodies read by json_body(): the OpenAPI document's components hold their
-schemas as if the routes had declared them (app.openapi_document)."""
+schemas as if the routes had declared them (app._App.openapi)."""
 
 
 def is_json(request: Request) -> bool:
