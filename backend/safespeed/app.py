@@ -14,22 +14,21 @@ from contextlib import asynccontextmanager
 from typing import Any, Literal
 
 import anyio.to_thread
-from fastapi import FastAPI
+from fastapi import FastAPI, Request
 from fastapi.openapi.utils import get_openapi
 from fastapi.responses import JSONResponse
 from fastapi.routing import APIRoute
 from pydantic import BaseModel
-from sqlalchemy import text
+from sqlalchemy import literal_column, select
 from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import Session, sessionmaker
 
 from . import __version__, hardening
-from .accounts.deps import DbSession
 from .accounts.security import configure_password_hashing
 from .api_types import HAND_READ_BODIES, ResponseModel
 from .db import make_engine, make_session_factory
 from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_handlers
-from .reads import SessionReads, make_reads
+from .reads import Query, SessionReads, make_reads
 from .settings import Settings, get_settings
 
 API_PREFIX = "/api/v1"
@@ -57,6 +56,9 @@ ROUTER_MODULES: tuple[str, ...] = (
     "safespeed.events.routes",
 )
 EXTENSION_MODULES: tuple[str, ...] = ("safespeed.api_docs", "safespeed.spa")
+
+
+_READY = Query(select(literal_column("1")))
 
 
 @asynccontextmanager
@@ -179,10 +181,10 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
         response_model=ReadyOut,
         responses={503: {**PROBLEM_RESPONSES[503], "description": "the database is unreachable"}},
     )
-    def readyz(db: DbSession) -> Any:
+    async def readyz(request: Request) -> Any:
         """Ready to serve: the database answers. 503 otherwise, so a proxy takes this process out."""
         try:
-            db.execute(text("SELECT 1"))
+            await request.app.state.reads.first(_READY)
         except DBAPIError:
             problem = Problem(503, "Service Unavailable", "The database is unreachable.", headers={"Retry-After": "5"})
             return JSONResponse(problem.body(), status_code=503, media_type=PROBLEM_MEDIA_TYPE, headers=problem.headers)

@@ -20,6 +20,7 @@ from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import DeclarativeBase, Session, sessionmaker
 from sqlalchemy.types import TypeDecorator
 
+from .reads import ReadSession
 from .settings import Settings
 
 T = TypeVar("T")
@@ -174,6 +175,16 @@ async def get_db(request: Request) -> AsyncIterator[Session]:
         yield session
     finally:
         await _close(session)
+
+
+async def get_read_db(request: Request) -> AsyncIterator[ReadSession]:
+    """FastAPI dependency of the read routes: an ORM session of the asynchronous read layer
+    (safespeed/reads.py), closed at the end of the request without committing anything."""
+    session = request.app.state.reads.session()
+    try:
+        yield session
+    finally:
+        await session.close()
 
 
 def alembic_config(settings: Settings, connection=None):

@@ -1,7 +1,15 @@
-"""The request path's database reads: statements built once by the domains' statement builders,
-compiled once per backend, and run without an ORM session — on asyncpg for PostgreSQL (on the
-event loop, no worker-thread hop), in a small thread pool of sqlite3 connections for SQLite — so that
-a warm read (who is calling, which revision and chart) costs one round trip.
+"""The request path's database reads, the one asynchronous database layer of a process. Two ways in:
+
+- `first` / `execute`: statements built once by the domains' statement builders, compiled once per
+  backend, and run without an ORM session — on asyncpg for PostgreSQL (on the event loop, no
+  worker-thread hop), in a small thread pool of sqlite3 connections for SQLite — so that a warm read
+  of the polled routes (who is calling, which revision and chart) costs one round trip.
+- `session()`: an ORM session for every other read route, on SQLAlchemy's asyncio extension
+  (asyncpg for PostgreSQL, aiosqlite for SQLite). `await session.run(read, *args)` calls the domain's
+  read function read(orm_session, *args) on the event loop (SQLAlchemy's greenlet bridge): the same
+  ORM reads as the writes use, no worker thread, and nothing is committed (the session is closed, so
+  rolled back, at the end of the request). A read function returns response models, not ORM objects
+  whose lazy attributes would be loaded outside it.
 
 Why not SQLAlchemy's asyncio extension: measured on this 2-core machine, one small SELECT through
 an AsyncEngine costs 0.5–0.7 ms of client CPU (greenlet bridge, pool checkout, result machinery);
@@ -16,25 +24,33 @@ retried once on a new one (a database restart leaves the pool stale); a second f
 OperationalError, which the problem handlers turn into 503.
 
 Tests that run each request inside a transaction they roll back pass a session factory: the same
-statements then run through that session (in a worker thread), so the tests see their own data."""
+statements and read functions then run through a session of it (in a worker thread), so the tests
+see their own data; tests of the service as deployed use the real layer."""
 
 from __future__ import annotations
 
 import asyncio
+import logging
 import sqlite3
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from typing import Any
+from functools import partial
+from typing import Any, Concatenate, ParamSpec, TypeVar
 
+import anyio
 import anyio.to_thread
-from sqlalchemy import Select, Update, bindparam
-from sqlalchemy.engine import Dialect, make_url
-from sqlalchemy.exc import OperationalError
+from sqlalchemy import Select, Update, bindparam, event
+from sqlalchemy.engine import URL, Dialect, make_url
+from sqlalchemy.exc import DBAPIError, OperationalError
+from sqlalchemy.ext.asyncio import AsyncEngine, AsyncSession, create_async_engine
 from sqlalchemy.orm import Session, sessionmaker
 
 Processor = Callable[[Any], Any] | None
 Statement = Select[*tuple[Any, ...]] | Update
+P = ParamSpec("P")
+T = TypeVar("T")
+log = logging.getLogger("safespeed.db")
 
 
 @dataclass(frozen=True, slots=True)
@@ -93,8 +109,39 @@ def _compile(statement: Statement, dialect: Dialect) -> _Compiled:
     return _Compiled(compiled.string, names, dict(compiled.params), binds, results)
 
 
+class ReadSession:
+    """A read route's ORM session: `run(read, *args)` is read(session, *args), awaited."""
+
+    async def run(self, read: Callable[Concatenate[Session, P], T], *args: P.args, **kwargs: P.kwargs) -> T:
+        raise NotImplementedError
+
+    async def close(self) -> None:
+        raise NotImplementedError
+
+
+class _AsyncReadSession(ReadSession):
+    def __init__(self, session: AsyncSession) -> None:
+        self._session = session
+
+    async def run(self, read: Callable[Concatenate[Session, P], T], *args: P.args, **kwargs: P.kwargs) -> T:
+        return await self._session.run_sync(read, *args, **kwargs)
+
+    async def close(self) -> None:
+        """By now the route has answered: a connection lost since its last query (a database restart, a
+        proxy's timeout) must not break that answer, so the failure is logged and the connection dropped
+        from the pool (the server rolls back a dead connection's transaction itself). Shielded: the
+        connection goes back to the pool even if the client left meanwhile."""
+        with anyio.CancelScope(shield=True):
+            try:
+                await self._session.close()
+            except DBAPIError as exc:
+                log.warning("database connection lost before the read session closed: %s", exc.orig)
+                await self._session.invalidate()
+
+
 class Reads:
-    """Runs Query objects: `first` for one row (or None), `execute` for a write (autocommit)."""
+    """Runs Query objects (`first` for one row or None, `execute` for a write in autocommit) and makes
+    the ORM sessions of the read routes (`session`)."""
 
     async def first(self, query: Query, **params: Any) -> tuple[Any, ...] | None:
         raise NotImplementedError
@@ -102,8 +149,70 @@ class Reads:
     async def execute(self, query: Query, **params: Any) -> None:
         raise NotImplementedError
 
+    def session(self) -> ReadSession:
+        raise NotImplementedError
+
     async def close(self) -> None:
         return None
+
+
+class _AsyncEngines:
+    """An AsyncEngine per event loop, made on first use: its pooled connections belong to the loop that
+    made them (one loop per process in production; the tests' clients each run their own). When the loop
+    changes, the last loop's connections are ended at once, without that loop (asyncpg's terminate,
+    aiosqlite's stop): they cannot be closed through it, and left to the collector they would stay open."""
+
+    def __init__(self, make: Callable[[], AsyncEngine]) -> None:
+        self._make = make
+        self._engine: AsyncEngine | None = None
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self._connections: dict[int, Any] = {}
+        """The open driver connections of the current engine (pool events keep it)."""
+
+    def current(self) -> AsyncEngine:
+        loop = asyncio.get_running_loop()
+        if self._engine is None or self._loop is not loop:
+            self._forget()
+            self._engine, self._loop = self._make(), loop
+            pool = self._engine.sync_engine.pool
+            event.listen(pool, "connect", self._opened)
+            event.listen(pool, "close", self._closed)
+            event.listen(pool, "close_detached", self._closed_detached)
+        return self._engine
+
+    def _opened(self, dbapi_connection: Any, _record: Any) -> None:
+        self._connections[id(dbapi_connection)] = dbapi_connection.driver_connection
+
+    def _closed(self, dbapi_connection: Any, _record: Any) -> None:
+        self._connections.pop(id(dbapi_connection), None)
+
+    def _closed_detached(self, dbapi_connection: Any) -> None:
+        self._connections.pop(id(dbapi_connection), None)
+
+    def _forget(self) -> None:
+        engine, self._engine = self._engine, None
+        if engine is None:
+            return
+        connections, self._connections = self._connections, {}
+        for driver in connections.values():
+            end = getattr(driver, "terminate", None) or getattr(driver, "stop", None)
+            try:
+                if end is not None:
+                    end()
+            except Exception:
+                pass
+        engine.sync_engine.dispose(close=False)
+
+    def session(self) -> ReadSession:
+        return _AsyncReadSession(AsyncSession(self.current(), expire_on_commit=False))
+
+    async def close(self) -> None:
+        if self._engine is not None and self._loop is asyncio.get_running_loop():
+            engine, self._engine = self._engine, None
+            self._connections = {}
+            await engine.dispose()
+        else:
+            self._forget()
 
 
 class _Pool:
@@ -159,6 +268,11 @@ class PostgresReads(Reads):
         self._size = size
         self._pool: _Pool | None = None
         self.dialect = dialect()
+        orm_url = url.set(drivername="postgresql+asyncpg")
+        # pool_pre_ping: a connection the database dropped (a restart) is replaced, not handed out.
+        self._engines = _AsyncEngines(
+            partial(create_async_engine, orm_url, pool_size=size, pool_pre_ping=True, connect_args={"timeout": 5})
+        )
         self._connection_errors = (
             OSError,
             asyncio.TimeoutError,
@@ -200,10 +314,14 @@ class PostgresReads(Reads):
     async def execute(self, query: Query, **params: Any) -> None:
         await self._run(query, params)
 
+    def session(self) -> ReadSession:
+        return self._engines.session()
+
     async def close(self) -> None:
         if self._pool is not None:
             self._pool.close()
             self._pool = None
+        await self._engines.close()
 
 
 class SqliteReads(Reads):
@@ -217,11 +335,13 @@ class SqliteReads(Reads):
 
         from sqlalchemy.dialects.sqlite.pysqlite import dialect
 
-        self._path = make_url(database_url).database or ":memory:"
+        url = make_url(database_url)
+        self._path = url.database or ":memory:"
         self._size = size
         self._threads: ThreadPoolExecutor | None = None
         self._local = local()
         self.dialect = dialect()
+        self._engines = _AsyncEngines(partial(_sqlite_async_engine, url.set(drivername="sqlite+aiosqlite")))
 
     def _connection(self) -> sqlite3.Connection:
         connection = getattr(self._local, "connection", None)
@@ -234,12 +354,16 @@ class SqliteReads(Reads):
     def _fetch(self, sql: str, args: list[Any]) -> tuple[Any, ...] | None:
         return self._connection().execute(sql, args).fetchone()
 
+    def session(self) -> ReadSession:
+        return self._engines.session()
+
     async def close(self) -> None:
         # The threads end, and with them their connections (closed when collected); a later read
         # (an app served again) starts new ones.
         threads, self._threads = self._threads, None
         if threads is not None:
             threads.shutdown(wait=False)
+        await self._engines.close()
 
     async def _run(self, query: Query, params: Mapping[str, Any]) -> Sequence[Any] | None:
         compiled = query.compiled(self.dialect)
@@ -257,6 +381,33 @@ class SqliteReads(Reads):
 
     async def execute(self, query: Query, **params: Any) -> None:
         await self._run(query, params)
+
+
+def _sqlite_async_engine(url: URL) -> AsyncEngine:
+    """aiosqlite, as the sync engine connects (foreign keys, a wait for a writer's lock) but without its
+    BEGIN IMMEDIATE: a read takes no write lock, and in WAL mode each statement reads a snapshot."""
+    engine = create_async_engine(url, connect_args={"timeout": 15})
+
+    @event.listens_for(engine.sync_engine, "connect")
+    def _connect(dbapi_connection: Any, _record: Any) -> None:
+        cursor = dbapi_connection.cursor()
+        cursor.execute("PRAGMA foreign_keys=ON")
+        cursor.execute("PRAGMA busy_timeout=15000")
+        cursor.close()
+
+    return engine
+
+
+class _ThreadReadSession(ReadSession):
+    def __init__(self, session: Session) -> None:
+        self._session = session
+
+    async def run(self, read: Callable[Concatenate[Session, P], T], *args: P.args, **kwargs: P.kwargs) -> T:
+        return await anyio.to_thread.run_sync(partial(read, self._session, *args, **kwargs))
+
+    async def close(self) -> None:
+        with anyio.CancelScope(shield=True):
+            await anyio.to_thread.run_sync(self._session.close)
 
 
 class SessionReads(Reads):
@@ -280,6 +431,9 @@ class SessionReads(Reads):
 
     async def execute(self, query: Query, **params: Any) -> None:
         await anyio.to_thread.run_sync(self._execute, query, params)
+
+    def session(self) -> ReadSession:
+        return _ThreadReadSession(self._factory())
 
 
 def make_reads(database_url: str, size: int) -> Reads:

@@ -16,32 +16,36 @@ API = "/api/v1"
 
 
 def test_a_connection_killed_before_the_closing_rollback_breaks_no_response():
+    """The read routes' sessions (the async read layer, safespeed/reads.py) end with a rollback."""
     with private_postgres_database() as url:
         settings = service_settings(url)
         migrate(settings)
         app = create_app(settings)
         admin = create_engine(url, isolation_level="AUTOCOMMIT")
         killed: list[int] = []
-        real_factory = app.state.session_factory
+        reads = app.state.reads
+        real_session = reads.session
 
-        def killing_factory():
-            session = real_factory()
-            real_close = session.close
+        def killing_session():
+            read_session = real_session()
+            orm = read_session._session
+            real_close = read_session.close
 
-            def close() -> None:
-                if session.in_transaction() and getattr(app.state, "kill_before_close", False):
-                    pid = session.connection().exec_driver_sql("SELECT pg_backend_pid()").scalar()
-                    with admin.connect() as connection:
-                        connection.execute(text("SELECT pg_terminate_backend(:pid)"), {"pid": pid})
+            async def close() -> None:
+                if orm.in_transaction() and getattr(app.state, "kill_before_close", False):
+                    connection = await orm.connection()
+                    pid = (await connection.exec_driver_sql("SELECT pg_backend_pid()")).scalar()
+                    with admin.connect() as terminate:
+                        terminate.execute(text("SELECT pg_terminate_backend(:pid)"), {"pid": pid})
                     killed.append(pid)
-                real_close()
+                await real_close()
 
-            session.close = close
-            return session
+            read_session.close = close
+            return read_session
 
-        app.state.session_factory = killing_factory
+        reads.session = killing_session
         try:
-            with real_factory() as db:
+            with app.state.session_factory() as db:
                 org = create_organisation(db, "Late Ferry", "operator")
                 _, secret = create_token(db, None, org, "late", "editor")
                 db.commit()
@@ -55,8 +59,9 @@ def test_a_connection_killed_before_the_closing_rollback_breaks_no_response():
                     response.json()  # complete and well-formed
                 app.state.kill_before_close = False
                 assert len(killed) >= 4
-                again = client.get(f"{API}/vessels/{vessel['id']}", headers=headers)
-                assert again.status_code == 200 and again.json()["id"] == vessel["id"]
+                for _ in range(3):  # the pool hands out no dead connection
+                    again = client.get(f"{API}/vessels/{vessel['id']}", headers=headers)
+                    assert again.status_code == 200 and again.json()["id"] == vessel["id"]
         finally:
             app.state.engine.dispose()
             admin.dispose()

@@ -82,7 +82,8 @@ def test_a_sheet_is_rendered_once_per_etag_in_the_render_process(factory, monkey
 
 
 class _Counted:
-    """The app's request-path reads and session factory, counting what a request uses."""
+    """The app's request-path reads (statements and read sessions) and its writes' session factory,
+    counting what a request uses."""
 
     def __init__(self, app) -> None:
         self.reads, self.factory, self.statements, self.sessions = app.state.reads, app.state.session_factory, 0, 0
@@ -97,6 +98,10 @@ class _Counted:
 
     def session(self):
         self.sessions += 1
+        return self.reads.session()
+
+    def write_session(self):
+        self.sessions += 1
         return self.factory()
 
 
@@ -109,7 +114,7 @@ def test_a_warm_sheet_learns_its_etag_from_one_read_and_builds_nothing(factory, 
     built = operator.get(url)
     counted = _Counted(factory.app)
     monkeypatch.setattr(factory.app.state, "reads", counted)
-    monkeypatch.setattr(factory.app.state, "session_factory", counted.session)
+    monkeypatch.setattr(factory.app.state, "session_factory", counted.write_session)
 
     def warm(**headers):
         counted.statements = counted.sessions = 0

@@ -10,9 +10,9 @@ from fastapi import Depends, Request
 from fastapi.exceptions import RequestValidationError
 from sqlalchemy.orm import Session
 
-from ..db import get_db, utcnow
+from ..db import get_db, get_read_db, utcnow
 from ..problems import Problem
-from ..reads import Query, Reads
+from ..reads import Query, Reads, ReadSession
 from ..settings import Settings
 from .principal import Principal
 from .security import same_secret
@@ -36,6 +36,9 @@ async def get_app_settings(request: Request) -> Settings:
 
 
 DbSession = Annotated[Session, Depends(get_db)]
+"""The writes' session (sync routes, in a worker thread)."""
+ReadDb = Annotated[ReadSession, Depends(get_read_db)]
+"""The read routes' session (async, safespeed/reads.py): `await db.run(read, *args)`."""
 AppSettings = Annotated[Settings, Depends(get_app_settings)]
 
 

@@ -8,7 +8,7 @@ from fastapi import APIRouter, Depends, Request, Response, status
 from ..api_types import Page, PageParams
 from ..routing import AuthorisedFirstRoute
 from . import service
-from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession, LoggedInUser
+from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession, LoggedInUser, ReadDb
 from .models import DEFAULT_TIME_ZONE, Organisation
 from .principal import Principal
 from .schemas import (
@@ -79,16 +79,19 @@ def logout(request: Request, principal: CurrentPrincipal, db: DbSession, setting
 
 
 @router.get("/me", response_model=MeOut)
-def me(principal: CurrentPrincipal, db: DbSession) -> MeOut:
-    return me_out(principal, db)
+async def me(principal: CurrentPrincipal, db: ReadDb) -> MeOut:
+    return await db.run(lambda session: me_out(principal, session))
+
+
+def _session_out(db, settings, token: str | None) -> SessionOut:
+    principal = service.principal_from_session(db, settings, token) if token else None
+    return SessionOut(user=me_out(principal, db) if principal is not None else None)
 
 
 @router.get("/auth/session", response_model=SessionOut)
-def session(request: Request, db: DbSession, settings: AppSettings) -> SessionOut:
+async def session(request: Request, db: ReadDb, settings: AppSettings) -> SessionOut:
     """The browser app's start-up check: the logged-in user, or null — 200 either way."""
-    token = request.cookies.get(settings.session_cookie_name)
-    principal = service.principal_from_session(db, settings, token) if token else None
-    return SessionOut(user=me_out(principal, db) if principal is not None else None)
+    return await db.run(_session_out, settings, request.cookies.get(settings.session_cookie_name))
 
 
 @router.post("/me/password", status_code=status.HTTP_204_NO_CONTENT)
@@ -113,10 +116,16 @@ def _token_out(token) -> TokenOut:
     return TokenOut.model_validate(token, from_attributes=True)
 
 
-@router.get("/tokens", response_model=Page[TokenOut])
-def list_tokens(principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[TokenOut]:
+def _tokens_page(db, principal, page: PageParams) -> Page[TokenOut]:
     tokens, total = service.list_tokens(db, principal, page.limit, page.offset)
     return Page[TokenOut](items=[_token_out(t) for t in tokens], total=total, limit=page.limit, offset=page.offset)
+
+
+@router.get("/tokens", response_model=Page[TokenOut])
+async def list_tokens(
+    principal: CurrentPrincipal, db: ReadDb, page: Annotated[PageParams, Depends()]
+) -> Page[TokenOut]:
+    return await db.run(_tokens_page, principal, page)
 
 
 @router.post("/tokens", response_model=TokenCreated, status_code=status.HTTP_201_CREATED)
@@ -128,11 +137,15 @@ def create_token(body: TokenCreate, principal: Administrator, db: DbSession) -> 
     return TokenCreated(**_token_out(token).model_dump(), token=secret)
 
 
-@router.get("/tokens/{token_id}", response_model=TokenOut)
-def get_token(token_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> TokenOut:
+def _token_of(db, principal, token_id: uuid.UUID) -> TokenOut:
     token = service.token_for_principal(db, principal, token_id)
     service.require_token_admin(principal)
     return _token_out(token)
+
+
+@router.get("/tokens/{token_id}", response_model=TokenOut)
+async def get_token(token_id: uuid.UUID, principal: CurrentPrincipal, db: ReadDb) -> TokenOut:
+    return await db.run(_token_of, principal, token_id)
 
 
 @router.delete("/tokens/{token_id}", status_code=status.HTTP_204_NO_CONTENT)
@@ -141,11 +154,15 @@ def revoke_token(token_id: uuid.UUID, principal: Administrator, db: DbSession) -
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
 
-@router.get("/users", response_model=Page[UserOut])
-def list_users(principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[UserOut]:
+def _users_page(db, principal, page: PageParams) -> Page[UserOut]:
     users, total = service.list_users(db, principal, page.limit, page.offset)
     items = [UserOut.model_validate(u, from_attributes=True) for u in users]
     return Page[UserOut](items=items, total=total, limit=page.limit, offset=page.offset)
+
+
+@router.get("/users", response_model=Page[UserOut])
+async def list_users(principal: CurrentPrincipal, db: ReadDb, page: Annotated[PageParams, Depends()]) -> Page[UserOut]:
+    return await db.run(_users_page, principal, page)
 
 
 @router.post("/users", response_model=UserOut, status_code=status.HTTP_201_CREATED)

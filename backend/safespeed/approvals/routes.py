@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Depends, Query, Request, status
 
 from ..accounts import ratelimit
-from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, Reviewer, VesselEditor
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb, Reviewer, VesselEditor
 from ..api_types import Page, PageParams
 from ..audit import service as audit
 from ..audit.schemas import AuditEntryOut
@@ -36,23 +36,33 @@ def submit(
     return _out(db, service.submit(db, principal, vessel_id, body or SubmissionCreate()))
 
 
-@router.get("/submissions", response_model=Page[SubmissionOut])
-def list_submissions(
-    principal: CurrentPrincipal,
-    db: DbSession,
-    page: Annotated[PageParams, Depends()],
-    status: Literal["submitted", "approved", "rejected", "withdrawn"] | None = None,
-    vessel_id: uuid.UUID | None = None,
-    organisation_id: uuid.UUID | None = None,
+def _submissions_page(
+    db, principal, page: PageParams, status: str | None, vessel_id: uuid.UUID | None, organisation_id: uuid.UUID | None
 ) -> Page[SubmissionOut]:
     items, total = service.list_submissions(db, principal, page.limit, page.offset, status, vessel_id, organisation_id)
     views = [SubmissionOut.model_validate(view) for view in service.submission_views(db, items)]
     return Page[SubmissionOut](items=views, total=total, limit=page.limit, offset=page.offset)
 
 
-@router.get("/submissions/{submission_id}", response_model=SubmissionOut)
-def get_submission(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> SubmissionOut:
+@router.get("/submissions", response_model=Page[SubmissionOut])
+async def list_submissions(
+    principal: CurrentPrincipal,
+    db: ReadDb,
+    page: Annotated[PageParams, Depends()],
+    status: Literal["submitted", "approved", "rejected", "withdrawn"] | None = None,
+    vessel_id: uuid.UUID | None = None,
+    organisation_id: uuid.UUID | None = None,
+) -> Page[SubmissionOut]:
+    return await db.run(_submissions_page, principal, page, status, vessel_id, organisation_id)
+
+
+def _submission_out(db, principal, submission_id: uuid.UUID) -> SubmissionOut:
     return _out(db, service.submission_for_principal(db, principal, submission_id))
+
+
+@router.get("/submissions/{submission_id}", response_model=SubmissionOut)
+async def get_submission(submission_id: uuid.UUID, principal: CurrentPrincipal, db: ReadDb) -> SubmissionOut:
+    return await db.run(_submission_out, principal, submission_id)
 
 
 @router.post("/submissions/{submission_id}/approve", response_model=SubmissionOut)
@@ -96,10 +106,19 @@ def verify(number: str, request: Request, db: DbSession, settings: AppSettings) 
     return VerificationOut.model_validate(service.verification(db, number))
 
 
+def _audit_page(db, principal, page: PageParams, entity_id, entity_type, action, actor) -> Page[AuditEntryOut]:
+    entries, total = audit.list_audit(
+        db, principal, page.limit, page.offset, entity_id, entity_type=entity_type, action=action, actor=actor
+    )
+    return Page[AuditEntryOut](
+        items=[AuditEntryOut.model_validate(e) for e in entries], total=total, limit=page.limit, offset=page.offset
+    )
+
+
 @router.get("/audit", response_model=Page[AuditEntryOut])
-def audit_log(
+async def audit_log(
     principal: CurrentPrincipal,
-    db: DbSession,
+    db: ReadDb,
     page: Annotated[PageParams, Depends()],
     entity_id: Annotated[str | None, Query(max_length=100)] = None,
     entity_type: Annotated[str | None, Query(max_length=50)] = None,
@@ -108,9 +127,4 @@ def audit_log(
     ] = None,
     actor: Annotated[str | None, Query(max_length=320)] = None,
 ) -> Page[AuditEntryOut]:
-    entries, total = audit.list_audit(
-        db, principal, page.limit, page.offset, entity_id, entity_type=entity_type, action=action, actor=actor
-    )
-    return Page[AuditEntryOut](
-        items=[AuditEntryOut.model_validate(e) for e in entries], total=total, limit=page.limit, offset=page.offset
-    )
+    return await db.run(_audit_page, principal, page, entity_id, entity_type, action, actor)

@@ -6,12 +6,13 @@ from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile, status
 
-from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
+from ..reports.routes import rendered
 from ..routing import AuthorisedFirstRoute
 from ..vessels.access import require_editor
-from ..vessels.deps import OperatedVessel
+from ..vessels.deps import OperatedVessel, OperatedVesselRead
 from ..vessels.models import Vessel
 from ..vessels.voyage_routes import route_of
 from . import service
@@ -101,13 +102,17 @@ def fetch_forecast(
     return service.forecast_view(record, settings, service.utcnow())
 
 
-@router.get("/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut)
-def get_forecast(route_id: uuid.UUID, vessel: OperatedVessel, db: DbSession, settings: AppSettings) -> Any:
-    """The route's newest forecast: its source, issue time and age (stale says whether it is still used)."""
+def _latest_forecast(db, vessel: Vessel, route_id: uuid.UUID, settings) -> dict[str, Any]:
     record = service.latest_forecast(db, route_of(db, vessel, route_id))
     if record is None:
         raise not_found("forecast for this route")
     return service.forecast_view(record, settings, service.utcnow())
+
+
+@router.get("/vessels/{vessel_id}/routes/{route_id}/forecast", response_model=ForecastOut)
+async def get_forecast(route_id: uuid.UUID, vessel: OperatedVesselRead, db: ReadDb, settings: AppSettings) -> Any:
+    """The route's newest forecast: its source, issue time and age (stale says whether it is still used)."""
+    return await db.run(_latest_forecast, vessel, route_id, settings)
 
 
 HoursQuery = Annotated[float, Query(gt=0, le=MAX_HOURS, allow_inf_nan=False, description="hours from `from`")]
@@ -140,7 +145,7 @@ def provider_admin(principal: CurrentPrincipal) -> None:
     response_class=Response,
     responses={200: {"content": {"application/pdf": {}}, "description": "the one-page departures sheet"}},
 )
-def departures_pdf(
+async def departures_pdf(
     route_id: uuid.UUID,
     vessel: OperatedVessel,
     db: DbSession,
@@ -153,23 +158,25 @@ def departures_pdf(
     """The departures above on one A4 page for the morning meeting. The times printed are the forecast's
     issue and `from`, so the same forecast and `from` give the same bytes."""
     start = _moment(from_, "from") or service.utcnow().replace(minute=0, second=0, microsecond=0)
-    plan = service.departures_view(db, vessel, route_id, start, hours, speed, settings)
+    plan = await _in_thread(service.departures_view, db, vessel, route_id, start, hours, speed, settings)
     sheet = sheet_from_departures(plan)
     if len(sheet["departures"]) > MAX_DEPARTURES:
         raise invalid("hours", "too many departures for the one-page sheet", f"at most {MAX_DEPARTURES} departures")
     if len(sheet["labels"]) > MAX_SEAT_ROWS:
         raise invalid("seat_rows", "too many seat rows for the one-page sheet", f"at most {MAX_SEAT_ROWS} seat rows")
     filename = f"safespeed-departures-{route_id}-{sheet['from'][:13].replace(':', '')}-{lang}.pdf"
+    # In the render process, as every sheet: a burst of downloads holds no thread the JSON API needs.
     return Response(
-        render_departures_pdf(sheet, lang),
+        await rendered(render_departures_pdf, sheet, lang),
         media_type="application/pdf",
         headers={"Content-Disposition": f'inline; filename="{filename}"'},
     )
 
 
 @router.get("/forecast-provider", response_model=ProviderOut)
-def get_provider(principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> ProviderOut:
-    return ProviderOut(kind=service.provider_kind(db, principal.organisation_id), available=_available(settings))
+async def get_provider(principal: CurrentPrincipal, db: ReadDb, settings: AppSettings) -> ProviderOut:
+    kind = await db.run(service.provider_kind, principal.organisation_id)
+    return ProviderOut(kind=kind, available=_available(settings))
 
 
 @router.put("/forecast-provider", response_model=ProviderOut, dependencies=[Depends(provider_admin)])

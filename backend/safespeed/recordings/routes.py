@@ -7,12 +7,12 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor
+from ..accounts.deps import CurrentPrincipal, DbSession, ReadDb, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams
 from ..problems import invalid
 from ..routing import AuthorisedFirstRoute
-from ..vessels.deps import VisibleVessel
+from ..vessels.deps import VisibleVessel, VisibleVesselRead
 from ..vessels.models import Submission
 from . import service
 from .schemas import AttachIn, EvidenceSummaryOut, RecordingDetailOut, RecordingOut
@@ -62,10 +62,7 @@ def upload_recording(
     return _detail(db, recording)
 
 
-@router.get("/vessels/{vessel_id}/recordings", response_model=Page[RecordingOut])
-def list_recordings(
-    vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()]
-) -> Page[RecordingOut]:
+def _recordings_page(db, principal, vessel, page: PageParams) -> Page[RecordingOut]:
     recordings, total = service.list_recordings(db, principal, vessel, page.limit, page.offset)
     return Page[RecordingOut](
         items=[RecordingOut.model_validate(v) for v in service.views(db, recordings)],
@@ -75,17 +72,32 @@ def list_recordings(
     )
 
 
-@router.get("/vessels/{vessel_id}/recordings/summary", response_model=EvidenceSummaryOut)
-def evidence_summary(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession) -> EvidenceSummaryOut:
-    """All recordings of the vessel, per station: encounters, excursions beyond 1 G, measured/predicted."""
+@router.get("/vessels/{vessel_id}/recordings", response_model=Page[RecordingOut])
+async def list_recordings(
+    vessel: VisibleVesselRead, principal: CurrentPrincipal, db: ReadDb, page: Annotated[PageParams, Depends()]
+) -> Page[RecordingOut]:
+    return await db.run(_recordings_page, principal, vessel, page)
+
+
+def _summary(db, principal, vessel) -> EvidenceSummaryOut:
     return EvidenceSummaryOut.model_validate(service.evidence_summary(db, principal, vessel))
 
 
-@router.get("/vessels/{vessel_id}/recordings/{recording_id}", response_model=RecordingDetailOut)
-def get_recording(
-    recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession
-) -> RecordingDetailOut:
+@router.get("/vessels/{vessel_id}/recordings/summary", response_model=EvidenceSummaryOut)
+async def evidence_summary(vessel: VisibleVesselRead, principal: CurrentPrincipal, db: ReadDb) -> EvidenceSummaryOut:
+    """All recordings of the vessel, per station: encounters, excursions beyond 1 G, measured/predicted."""
+    return await db.run(_summary, principal, vessel)
+
+
+def _recording_detail(db, principal, vessel, recording_id: uuid.UUID) -> RecordingDetailOut:
     return _detail(db, service.recording_of(db, principal, vessel, recording_id))
+
+
+@router.get("/vessels/{vessel_id}/recordings/{recording_id}", response_model=RecordingDetailOut)
+async def get_recording(
+    recording_id: uuid.UUID, vessel: VisibleVesselRead, principal: CurrentPrincipal, db: ReadDb
+) -> RecordingDetailOut:
+    return await db.run(_recording_detail, principal, vessel, recording_id)
 
 
 @router.get(
@@ -96,6 +108,7 @@ def get_recording(
 def get_recording_file(
     recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession
 ) -> Response:
+    # A synchronous route: decompressing a large file runs in a worker thread, not on the event loop.
     recording = service.recording_of(db, principal, vessel, recording_id)
     safe_name = re.sub(r"[^A-Za-z0-9._-]", "_", recording.filename) or "recording"
     return Response(
@@ -130,10 +143,7 @@ def attach_recording(
 ) -> list[RecordingOut]:
     """Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list."""
     service.attach(db, principal, submission, body.recording_id)
-    return [
-        RecordingOut.model_validate(v)
-        for v in service.views(db, service.submission_recordings(db, principal, submission.id))
-    ]
+    return _attached(db, principal, submission.id)
 
 
 @router.delete("/submissions/{submission_id}/recordings/{recording_id}", response_model=list[RecordingOut])
@@ -143,15 +153,18 @@ def detach_recording(
     """Take a recording off a submission under review (the recording itself stays); answers the
     attached list. The same rule as attaching: editors of the submitting organisation, while submitted."""
     service.detach(db, principal, submission, recording_id)
-    return [
-        RecordingOut.model_validate(v)
-        for v in service.views(db, service.submission_recordings(db, principal, submission.id))
-    ]
+    return _attached(db, principal, submission.id)
 
 
-@router.get("/submissions/{submission_id}/recordings", response_model=list[RecordingOut])
-def submission_recordings(submission_id: uuid.UUID, principal: CurrentPrincipal, db: DbSession) -> list[RecordingOut]:
+def _attached(db, principal, submission_id: uuid.UUID) -> list[RecordingOut]:
     return [
         RecordingOut.model_validate(v)
         for v in service.views(db, service.submission_recordings(db, principal, submission_id))
     ]
+
+
+@router.get("/submissions/{submission_id}/recordings", response_model=list[RecordingOut])
+async def submission_recordings(
+    submission_id: uuid.UUID, principal: CurrentPrincipal, db: ReadDb
+) -> list[RecordingOut]:
+    return await db.run(_attached, principal, submission_id)

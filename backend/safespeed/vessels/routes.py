@@ -5,14 +5,14 @@ from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession, VesselEditor, current_principal, read_by_hand
+from ..accounts.deps import CurrentPrincipal, DbSession, ReadDb, VesselEditor, current_principal, read_by_hand
 from ..api_types import Page, PageParams, is_json, json_body, path_parameter, query_model
 from ..db import in_cold_read_thread, request_session
 from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
 from ..routing import AuthorisedFirstRoute
 from . import access, charts, engine, service
-from .deps import VisibleVessel
+from .deps import VisibleVesselRead
 from .limit_speed import estimate_limit_speed as briefing_limit_speed
 from .schemas import (
     MAX_BANDS,
@@ -160,19 +160,27 @@ async def estimate_chart(request: Request) -> Response:
     return Response(cached, media_type="application/json")
 
 
-def _vessel_response(db, principal, vessel, response: Response) -> VesselOut:
+def _vessel_out(db, principal, vessel) -> tuple[VesselOut, str]:
     view = service.vessel_view(db, vessel, principal)
-    response.headers["ETag"] = service.etag(vessel, view["current_revision"]["number"])
-    return VesselOut.model_validate(view)
+    return VesselOut.model_validate(view), service.etag(vessel, view["current_revision"]["number"])
 
 
-@router.get("/vessels", response_model=Page[VesselOut])
-def list_vessels(
-    principal: CurrentPrincipal, db: DbSession, page: Annotated[PageParams, Depends()], archived: bool = False
-) -> Page[VesselOut]:
+def _vessel_response(db, principal, vessel, response: Response) -> VesselOut:
+    out, response.headers["ETag"] = _vessel_out(db, principal, vessel)
+    return out
+
+
+def _vessels_page(db, principal, page: PageParams, archived: bool) -> Page[VesselOut]:
     vessels, total = service.list_vessels(db, principal, page.limit, page.offset, archived)
     items = [VesselOut.model_validate(view) for view in service.vessel_views(db, vessels, principal)]
     return Page[VesselOut](items=items, total=total, limit=page.limit, offset=page.offset)
+
+
+@router.get("/vessels", response_model=Page[VesselOut])
+async def list_vessels(
+    principal: CurrentPrincipal, db: ReadDb, page: Annotated[PageParams, Depends()], archived: bool = False
+) -> Page[VesselOut]:
+    return await db.run(_vessels_page, principal, page, archived)
 
 
 @router.post("/vessels", response_model=VesselOut, status_code=status.HTTP_201_CREATED)
@@ -183,8 +191,11 @@ def create_vessel(body: VesselCreate, principal: VesselEditor, db: DbSession, re
 
 
 @router.get("/vessels/{vessel_id}", response_model=VesselOut)
-def get_vessel(vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession, response: Response) -> VesselOut:
-    return _vessel_response(db, principal, vessel, response)
+async def get_vessel(
+    vessel: VisibleVesselRead, principal: CurrentPrincipal, db: ReadDb, response: Response
+) -> VesselOut:
+    out, response.headers["ETag"] = await db.run(_vessel_out, principal, vessel)
+    return out
 
 
 @router.patch("/vessels/{vessel_id}", response_model=VesselOut)
@@ -206,14 +217,7 @@ def delete_vessel(vessel_id: uuid.UUID, principal: VesselEditor, db: DbSession) 
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
 
-@router.get("/vessels/{vessel_id}/revisions", response_model=Page[RevisionSummary])
-def list_revisions(
-    vessel: VisibleVessel,
-    principal: CurrentPrincipal,
-    db: DbSession,
-    page: Annotated[PageParams, Depends()],
-    include: Literal["inputs"] | None = None,
-) -> Page[RevisionSummary]:
+def _revisions_page(db, vessel, principal, page: PageParams, include: str | None) -> Page[RevisionSummary]:
     revisions, total = service.list_revisions(db, vessel, page.limit, page.offset, principal)
     if include == "inputs":
         items = [RevisionSummary.model_validate(service.revision_snapshot(r)) for r in revisions]
@@ -227,15 +231,29 @@ def list_revisions(
     return Page[RevisionSummary](items=items, total=total, limit=page.limit, offset=page.offset)
 
 
-@router.get("/vessels/{vessel_id}/revisions/{number}", response_model=RevisionOut)
-def get_revision(
-    vessel: VisibleVessel, principal: CurrentPrincipal, number: Annotated[int, Path(ge=1, le=1_000_000)], db: DbSession
-) -> Response:
+@router.get("/vessels/{vessel_id}/revisions", response_model=Page[RevisionSummary])
+async def list_revisions(
+    vessel: VisibleVesselRead,
+    principal: CurrentPrincipal,
+    db: ReadDb,
+    page: Annotated[PageParams, Depends()],
+    include: Literal["inputs"] | None = None,
+) -> Page[RevisionSummary]:
+    return await db.run(_revisions_page, vessel, principal, page, include)
+
+
+def _revision_body(db, vessel, number: int, principal) -> str:
     revision = service.revision_of(db, vessel, number, principal)
-    body = engine.canonical_json(
+    return engine.canonical_json(
         RevisionOut.model_validate(service.revision_snapshot(revision)).model_dump(mode="json")
     )
-    return Response(body, media_type="application/json")
+
+
+@router.get("/vessels/{vessel_id}/revisions/{number}", response_model=RevisionOut)
+async def get_revision(
+    vessel: VisibleVesselRead, principal: CurrentPrincipal, number: Annotated[int, Path(ge=1, le=1_000_000)], db: ReadDb
+) -> Response:
+    return Response(await db.run(_revision_body, vessel, number, principal), media_type="application/json")
 
 
 @router.post("/estimate/acceleration", tags=["estimate"], response_model=AccelerationOut)

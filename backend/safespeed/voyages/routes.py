@@ -9,7 +9,7 @@ from fastapi import APIRouter, Depends, Header, Query, Response, status
 from sqlalchemy.orm import Session
 
 from .. import __version__
-from ..accounts.deps import DbSession, VesselEditor
+from ..accounts.deps import DbSession, ReadDb, VesselEditor
 from ..accounts.models import Organisation
 from ..api_types import Page, PageParams
 from ..method import SeatRow
@@ -20,7 +20,7 @@ from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_p
 from ..reports.routes import etagged_json, sheet_response
 from ..routing import AuthorisedFirstRoute
 from ..vessels import engine as vessel_engine
-from ..vessels.deps import OperatedVessel
+from ..vessels.deps import OperatedVessel, OperatedVesselRead
 from ..vessels.models import Vessel
 from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from ..vessels.voyage_routes import route_of
@@ -39,8 +39,7 @@ BRIEFING_FIELDS = {
 }
 
 
-@router.get("/vessels/{vessel_id}/routes", response_model=Page[RouteOut])
-def list_routes(vessel: OperatedVessel, db: DbSession, page: Annotated[PageParams, Depends()]) -> Page[RouteOut]:
+def _routes_page(db: Session, vessel: Vessel, page: PageParams) -> Page[RouteOut]:
     routes, total = service.list_routes(db, vessel, page.limit, page.offset)
     return Page[RouteOut](
         items=[RouteOut.model_validate(service.route_view(r)) for r in routes],
@@ -50,14 +49,23 @@ def list_routes(vessel: OperatedVessel, db: DbSession, page: Annotated[PageParam
     )
 
 
+@router.get("/vessels/{vessel_id}/routes", response_model=Page[RouteOut])
+async def list_routes(vessel: OperatedVesselRead, db: ReadDb, page: Annotated[PageParams, Depends()]) -> Page[RouteOut]:
+    return await db.run(_routes_page, vessel, page)
+
+
 @router.post("/vessels/{vessel_id}/routes", response_model=RouteOut, status_code=status.HTTP_201_CREATED)
 def create_route(body: RouteIn, vessel: OperatedVessel, principal: VesselEditor, db: DbSession) -> RouteOut:
     return RouteOut.model_validate(service.route_view(service.create_route(db, principal, vessel, body)))
 
 
-@router.get("/vessels/{vessel_id}/routes/{route_id}", response_model=RouteOut)
-def get_route(route_id: uuid.UUID, vessel: OperatedVessel, db: DbSession) -> RouteOut:
+def _route_out(db: Session, vessel: Vessel, route_id: uuid.UUID) -> RouteOut:
     return RouteOut.model_validate(service.route_view(route_of(db, vessel, route_id)))
+
+
+@router.get("/vessels/{vessel_id}/routes/{route_id}", response_model=RouteOut)
+async def get_route(route_id: uuid.UUID, vessel: OperatedVesselRead, db: ReadDb) -> RouteOut:
+    return await db.run(_route_out, vessel, route_id)
 
 
 @router.delete("/vessels/{vessel_id}/routes/{route_id}", status_code=status.HTTP_204_NO_CONTENT)
@@ -161,7 +169,12 @@ async def briefing_pdf(
             "out_of_range",
             {"ge": "2000-01-01T00:00:00Z", "lt": "2101-01-01T00:00:00Z"},
         )
-    brief = await anyio.to_thread.run_sync(briefing_of, db, vessel, hs, t1, speed, route)
+
+    def read() -> tuple[dict[str, Any], str]:
+        brief = briefing_of(db, vessel, hs, t1, speed, route)
+        return brief, db.get_one(Organisation, vessel.organisation_id).time_zone
+
+    brief, time_zone = await anyio.to_thread.run_sync(read)
     if len(brief["rows"]) > MAX_SEAT_ROWS:
         raise invalid(
             "seat_rows",
@@ -171,9 +184,7 @@ async def briefing_pdf(
             {"max_length": MAX_SEAT_ROWS},
         )
     issued = issued_at or dt.datetime.now(dt.timezone.utc).replace(second=0, microsecond=0)
-    sheet = sheet_from_briefing(
-        brief, issued_at=issued, time_zone=db.get_one(Organisation, vessel.organisation_id).time_zone
-    )
+    sheet = sheet_from_briefing(brief, issued_at=issued, time_zone=time_zone)
     filename = f"safespeed-briefing-{vessel.id}-{sheet['issued_at'][:16].replace(':', '')}-{lang}.pdf"
     # The sheet's digest covers everything printed on it (the issue time included).
     etag = f'"{sheet["digest"]}.{lang}.pdf.{__version__}"'
