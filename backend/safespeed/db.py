@@ -6,13 +6,10 @@ from __future__ import annotations
 import datetime as dt
 import logging
 import uuid
-from collections.abc import AsyncIterator, Callable
-from contextlib import asynccontextmanager
+from collections.abc import AsyncIterator
 from pathlib import Path
-from typing import TypeVar
 
 import anyio.to_thread
-from anyio.lowlevel import RunVar
 from fastapi import Request
 from sqlalchemy import DateTime, Engine, MetaData, create_engine, event
 from sqlalchemy.engine import make_url
@@ -22,8 +19,6 @@ from sqlalchemy.types import TypeDecorator
 
 from .reads import ReadSession
 from .settings import Settings
-
-T = TypeVar("T")
 
 # Stable constraint names so that Alembic migrations are the same on SQLite and PostgreSQL.
 NAMING_CONVENTION = {
@@ -123,35 +118,6 @@ def close_session(session: Session) -> None:
 
 def make_session_factory(engine: Engine) -> sessionmaker[Session]:
     return sessionmaker(bind=engine, expire_on_commit=False)
-
-
-@asynccontextmanager
-async def request_session(request: Request) -> AsyncIterator[Session]:
-    """A session for part of a request, closed as get_db closes its own (for routes that need one only
-    on some paths)."""
-    session = request.app.state.session_factory()
-    try:
-        yield session
-    finally:
-        await _close(session)
-
-
-# Cold reads (a chart or sheet not yet in this process) build ORM objects in a worker thread, and
-# every such thread contends with the event loop for the interpreter: measured with 32 clients
-# downloading 32 new sheets at once, the polled chart's p99 went from 10 ms to 140-370 ms. At most
-# this many run at once per process; the rest wait on the event loop, holding no thread.
-COLD_READ_THREADS = 2
-_cold_reads: RunVar[anyio.CapacityLimiter] = RunVar("cold_reads")
-
-
-async def in_cold_read_thread(function: Callable[..., T], *args: object) -> T:
-    """function(*args) in a worker thread, at most COLD_READ_THREADS at once (per event loop)."""
-    try:
-        limiter = _cold_reads.get()
-    except LookupError:
-        limiter = anyio.CapacityLimiter(COLD_READ_THREADS)
-        _cold_reads.set(limiter)
-    return await anyio.to_thread.run_sync(function, *args, limiter=limiter)
 
 
 async def _close(session: Session) -> None:

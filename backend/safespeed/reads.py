@@ -110,7 +110,14 @@ def _compile(statement: Statement, dialect: Dialect) -> _Compiled:
 
 
 class ReadSession:
-    """A read route's ORM session: `run(read, *args)` is read(session, *args), awaited."""
+    """A read route's ORM session: `run(read, *args)` is read(session, *args), awaited. As a context
+    manager (`async with reads.session() as db`) it is closed at the end of the block."""
+
+    async def __aenter__(self) -> ReadSession:
+        return self
+
+    async def __aexit__(self, *_exc: object) -> None:
+        await self.close()
 
     async def run(self, read: Callable[Concatenate[Session, P], T], *args: P.args, **kwargs: P.kwargs) -> T:
         raise NotImplementedError
@@ -269,9 +276,18 @@ class PostgresReads(Reads):
         self._pool: _Pool | None = None
         self.dialect = dialect()
         orm_url = url.set(drivername="postgresql+asyncpg")
-        # pool_pre_ping: a connection the database dropped (a restart) is replaced, not handed out.
+        # At most `size` connections, as the statements' pool: a read waits for one rather than open more
+        # (each PostgreSQL connection is a backend process). pool_pre_ping: a connection the database
+        # dropped (a restart) is replaced, not handed out.
         self._engines = _AsyncEngines(
-            partial(create_async_engine, orm_url, pool_size=size, pool_pre_ping=True, connect_args={"timeout": 5})
+            partial(
+                create_async_engine,
+                orm_url,
+                pool_size=size,
+                max_overflow=0,
+                pool_pre_ping=True,
+                connect_args={"timeout": 5},
+            )
         )
         self._connection_errors = (
             OSError,
@@ -280,6 +296,9 @@ class PostgresReads(Reads):
             asyncpg.InterfaceError,
             asyncpg.exceptions.AdminShutdownError,
             asyncpg.exceptions.CannotConnectNowError,
+            # Seen on a connection the server terminated while it sat idle in the pool (its protocol
+            # state is off): a connection fault like the others, the read is retried on a new one.
+            asyncpg.exceptions.InternalClientError,
         )
 
     def _current_pool(self) -> _Pool:

@@ -87,6 +87,7 @@ class _Counted:
 
     def __init__(self, app) -> None:
         self.reads, self.factory, self.statements, self.sessions = app.state.reads, app.state.session_factory, 0, 0
+        self.write_sessions = 0
 
     async def first(self, query, **params):
         self.statements += 1
@@ -102,6 +103,7 @@ class _Counted:
 
     def write_session(self):
         self.sessions += 1
+        self.write_sessions += 1
         return self.factory()
 
 
@@ -158,56 +160,29 @@ def test_the_briefing_has_an_etag_and_a_304(factory, suffix):
     assert client.get(url, params=params).content == first.content
 
 
-def test_cold_reads_hold_at_most_two_worker_threads_at_once():
-    """Each thread building ORM objects holds up the event loop: a burst of new sheets queues on the loop."""
-    import threading
-    import time
-
-    import anyio
-
-    from safespeed.db import COLD_READ_THREADS, in_cold_read_thread
-
-    running = peak = 0
-    lock = threading.Lock()
-
-    def build() -> None:
-        nonlocal running, peak
-        with lock:
-            running += 1
-            peak = max(peak, running)
-        time.sleep(0.05)
-        with lock:
-            running -= 1
-
-    async def burst() -> None:
-        async with anyio.create_task_group() as group:
-            for _ in range(8):
-                group.start_soon(in_cold_read_thread, build)
-
-    # A thread of its own: an earlier test (Playwright's) may leave an event loop on this one.
-    driver = threading.Thread(target=anyio.run, args=(burst,))
-    driver.start()
-    driver.join(timeout=30)
-    assert peak == COLD_READ_THREADS == 2
-
-
-def test_the_sheet_and_chart_routes_build_cold_reads_in_the_bounded_threads(factory, monkeypatch):
-    from safespeed import db as database
-    from safespeed.vessels import routes as vessel_routes
-
-    calls: list[str] = []
-    real = database.in_cold_read_thread
-
-    async def spied(function, *args):
-        calls.append(getattr(function, "__name__", "?"))
-        return await real(function, *args)
-
-    monkeypatch.setattr(routes, "in_cold_read_thread", spied)
-    monkeypatch.setattr(vessel_routes, "in_cold_read_thread", spied)
+def test_cold_chart_and_sheet_read_on_read_sessions_and_compute_in_the_pool(factory, monkeypatch):
+    """A chart and a sheet this process has not got: each read on one session of the read layer (none of
+    the writes' sessions), the engine run once in the compute pool, nothing stored; then warm, no session."""
     org = factory.organisation()
     vessel = factory.vessel(factory.operator("editor", org))
     client = factory.token_client(org)
+    counted = _Counted(factory.app)
+    monkeypatch.setattr(factory.app.state, "reads", counted)
+    monkeypatch.setattr(factory.app.state, "session_factory", counted.write_session)
+    computed: list[str] = []
+    real = charts.computed
+
+    async def spied(function, *args):
+        computed.append(function.__name__)
+        return await real(function, *args)
+
+    monkeypatch.setattr(charts, "computed", spied)
     charts.CACHE.clear()
     assert client.get(f"{API}/vessels/{vessel['id']}/chart").status_code == 200
+    assert (counted.sessions, counted.write_sessions, computed) == (1, 0, ["make_chart"])
     assert client.get(f"{API}/vessels/{vessel['id']}/chart.pdf").status_code == 200
-    assert calls == ["read", "finish_chart", "read"], calls  # the chart computed and stored, then the sheet
+    # The sheet's read found the chart the chart route computed: no second engine run.
+    assert (counted.sessions, counted.write_sessions, computed) == (2, 0, ["make_chart"])
+    for path in ("chart", "chart.pdf"):
+        assert client.get(f"{API}/vessels/{vessel['id']}/{path}").status_code == 200
+    assert (counted.sessions, counted.write_sessions, computed) == (2, 0, ["make_chart"])

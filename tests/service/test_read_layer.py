@@ -29,10 +29,10 @@ API = "/api/v1"
 # GET routes that are not reads of the read layer, and why.
 NOT_READS = {
     "/verify/{number}": "counts the caller's lookups (the rate limit is a write)",
-    "/vessels/{vessel_id}/briefing": "stores the revision's default chart the first time (a write), numpy in a thread",
-    "/vessels/{vessel_id}/briefing.pdf": "the briefing's read and write in a thread; the render in the render process",
-    "/vessels/{vessel_id}/routes/{route_id}/departures": "as the briefing: stores default charts, numpy per departure",
-    "/vessels/{vessel_id}/routes/{route_id}/departures.pdf": "the departures' read and write in a thread, then rendered",
+    "/vessels/{vessel_id}/briefing": "the briefing engine (numpy) runs with its reads in a worker thread",
+    "/vessels/{vessel_id}/briefing.pdf": "the briefing above in a worker thread, then the render process",
+    "/vessels/{vessel_id}/routes/{route_id}/departures": "a briefing per departure (numpy), in a worker thread",
+    "/vessels/{vessel_id}/routes/{route_id}/departures.pdf": "the departures above in a worker thread, then rendered",
     "/vessels/{vessel_id}/recordings/{recording_id}/file": "decompresses a file of up to many MB: in a worker thread",
     "/validation": "no database; the first call computes the whole report (CPU): in a worker thread",
 }
@@ -151,3 +151,85 @@ def test_read_routes_as_deployed_run_on_the_async_engine_only(deployed):
     assert statements["async engine"] >= len(reads[admin]), statements
     # On the event loop's thread, not in the pool of worker threads where sync routes run.
     assert threads and not any(name.startswith("AnyIO worker thread") for name in threads), threads
+
+
+def test_reads_store_nothing_cold_charts_sheets_and_briefings_included(deployed):
+    """A GET writes nothing (the token's throttled last-used time aside): a cold chart, sheet or briefing of
+    a revision with no stored chart is computed and kept in the process, and reads the same again."""
+    factory = deployed
+    operator = factory.operator("editor")
+    vessel = factory.vessel(operator)
+    route = operator.post(f"{API}/vessels/{vessel['id']}/routes", json={
+        "name": "Satsuma offshore", "length_km": 29.0, "waypoints": [{"lat": a, "lon": o} for a, o in WAYPOINTS]}).json()
+    forecast = csv_forecast(now_hour(), 12, lambda k: 0.6 + 0.1 * k, lambda k: 4.5, issued_at=now_hour())
+    assert operator.post(f"{API}/vessels/{vessel['id']}/routes/{route['id']}/forecast",
+                         files={"file": ("forecast.csv", forecast, "text/csv")}).status_code == 201
+    base = f"{API}/vessels/{vessel['id']}"
+    paths = [f"{base}/chart", f"{base}/chart.pdf", f"{base}/chart.html", f"{base}/briefing?hs=1.2",
+             f"{base}/briefing.pdf?hs=1.2&issued_at=2026-12-16T05:00:00Z",
+             f"{base}/routes/{route['id']}/departures?hours=6",
+             f"{base}/routes/{route['id']}/departures.pdf?hours=6"]
+    writes: list[str] = []
+
+    def count(_conn, _cursor, statement, _parameters, _context, _executemany) -> None:
+        if statement.lstrip().split(None, 1)[0].upper() in {"INSERT", "UPDATE", "DELETE"}:
+            writes.append(statement[:80])
+
+    event.listen(Engine, "before_cursor_execute", count)
+    try:
+        first = [operator.get(path) for path in paths]
+        again = [operator.get(path) for path in paths]
+    finally:
+        event.remove(Engine, "before_cursor_execute", count)
+    assert [r.status_code for r in first + again] == [200] * (2 * len(paths)), [r.text[:200] for r in first]
+    assert writes == []
+    assert [r.headers.get("etag") for r in first[:5]] == [r.headers.get("etag") for r in again[:5]]
+    assert first[0].content == again[0].content and first[1].content == again[1].content
+    # The briefing is bounded by the very chart the chart route answers.
+    assert first[3].json()["bounding_chart"]["digest"] == first[0].json()["digest"]
+
+
+@pytest.mark.parametrize("fault", ["connection does not exist", "protocol state"])
+def test_a_statement_on_a_dead_pooled_connection_is_retried_on_a_new_one(postgres_url, fault):
+    """The server terminated an idle pooled connection (a restart, pg_terminate_backend): asyncpg then
+    fails the next statement on it, as ConnectionDoesNotExistError or, seen under load, as an
+    InternalClientError about its protocol state. The read is retried once on a new connection."""
+    import anyio
+    import asyncpg
+
+    from safespeed.app import _READY
+    from safespeed.reads import PostgresReads
+
+    errors = {"connection does not exist": asyncpg.exceptions.ConnectionDoesNotExistError("gone"),
+              "protocol state": asyncpg.exceptions.InternalClientError(
+                  "cannot switch to state 12; another operation (2) is in progress")}
+    reads = PostgresReads(postgres_url, 2)
+    real_connect = reads._connect
+    connections: list[str] = []
+
+    class Dead:
+        async def fetchrow(self, *_args):
+            raise errors[fault]
+
+        def terminate(self) -> None:
+            connections.append("terminated")
+
+    async def connect():
+        connections.append("connected")
+        return Dead() if len(connections) == 1 else await real_connect()
+
+    reads._connect = connect
+
+    async def main() -> tuple | None:
+        try:
+            return await reads.first(_READY)
+        finally:
+            await reads.close()
+
+    results: list = []
+    # A thread of its own: an earlier test (Playwright's) may leave an event loop on this one.
+    driver = threading.Thread(target=lambda: results.append(anyio.run(main)))
+    driver.start()
+    driver.join(timeout=30)
+    assert results == [(1,)]
+    assert connections == ["connected", "terminated", "connected"]

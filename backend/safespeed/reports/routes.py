@@ -21,13 +21,10 @@ from urllib.parse import quote
 from fastapi import APIRouter, Request, Response
 from fastapi.encoders import jsonable_encoder
 from pydantic import BaseModel, ConfigDict, Field
-from sqlalchemy import select
 
 from .. import __version__
 from ..accounts.deps import CurrentPrincipal, read_by_hand
-from ..accounts.models import Organisation
 from ..api_types import path_parameter, query_model
-from ..db import in_cold_read_thread, request_session
 from ..problems import invalid
 from ..routing import AuthorisedFirstRoute
 from ..settings import Settings
@@ -35,15 +32,15 @@ from ..vessels import engine
 from ..vessels.charts import (
     CACHE,
     CACHE_CONTROL,
-    ChartView,
+    SheetRead,
     SheetState,
+    answer_of,
     cached_answer,
-    chart_view,
     computed,
     not_modified,
     principal_and_sheet_state,
+    sheet_read,
 )
-from ..vessels.models import Vessel
 from ..vessels.schemas import EstimateChartRequest
 from .render import MAX_BANDS, MAX_SEAT_ROWS, render_chart_html, render_chart_pdf, sheet_from_chart
 
@@ -95,33 +92,23 @@ def _check_fits(chart: dict[str, Any], rows_field: str, bands_field: str) -> Non
 _DOCUMENT_EXTRAS = ("digest", "inputs", "options", "warnings")
 
 
-def _vessel_sheet(db, settings: Settings, view: ChartView) -> dict[str, Any]:
-    chart = {k: v for k, v in json.loads(view.body).items() if k not in _DOCUMENT_EXTRAS}
+def _vessel_sheet(settings: Settings, view: SheetRead, answer: tuple[str, bytes]) -> dict[str, Any]:
+    digest, body = answer
+    chart = {k: v for k, v in json.loads(body).items() if k not in _DOCUMENT_EXTRAS}
     _check_fits(chart, "seat_rows", "options.bands_m")
     approval = None
     if view.approval is not None:
-        organisation = db.get(Organisation, view.approval.approving_organisation_id)
-        approval = {
-            "number": view.approval.number,
-            "date": view.approval.approved_at,
-            "organisation": organisation.name,
-            "verify_url": verify_url(settings, view.approval.number),
-            "status": view.approval.status,
-        }
+        approval = {**view.approval, "verify_url": verify_url(settings, view.approval["number"])}
     return sheet_from_chart(
         chart,
         name=view.inputs.name,
         registration=view.inputs.registration_number,
-        generated_at=view.approval.approved_at if view.approval is not None else view.inputs.created_at,
+        generated_at=view.approval["date"] if view.approval is not None else view.inputs.created_at,
         approval=approval,
         revision=view.inputs.number,
-        digest=view.digest,
+        digest=digest,
         # the operator's zone: the sheet is theirs, printed and read on their bridge
-        time_zone=db.scalar(
-            select(Organisation.time_zone)
-            .join(Vessel, Vessel.organisation_id == Organisation.id)
-            .where(Vessel.id == view.inputs.vessel_id)
-        ),
+        time_zone=view.time_zone,
     )
 
 
@@ -238,13 +225,14 @@ def _keep(key: tuple, done: Future) -> None:
         CACHE.put(key, done.result())
 
 
-async def _read_sheet(db, principal, settings: Settings, vessel_id: uuid.UUID, revision: int | None) -> dict[str, Any]:
-    def read() -> dict[str, Any]:
-        sheet = _vessel_sheet(db, settings, chart_view(db, principal, vessel_id, revision))
-        db.rollback()
-        return sheet
-
-    return await in_cold_read_thread(read)
+async def _read_sheet(
+    request: Request, principal, settings: Settings, vessel_id: uuid.UUID, revision: int | None
+) -> dict[str, Any]:
+    """The sheet read on a read session (nothing stored), its chart computed in the compute pool if
+    this process has not got it."""
+    async with request.app.state.reads.session() as db:
+        view = await db.run(sheet_read, principal, vessel_id, revision)
+    return _vessel_sheet(settings, view, await answer_of(view.plan))
 
 
 async def sheet_response(
@@ -322,8 +310,8 @@ async def _sheet_inputs(request: Request) -> tuple[uuid.UUID, SheetQuery]:
 async def _vessel_sheet_response(request: Request, kind: str) -> Response:
     """A vessel's sheet. Warm (its chart and its bytes in this process), one read on the event loop
     answers: who is calling, which revision, its chart and its approval state, which name the ETag;
-    a 304 or the kept bytes follow with no session and no sheet built. Otherwise the sheet is built in
-    a worker thread and rendered in the render process. Parameters read by hand, as the chart route's."""
+    a 304 or the kept bytes follow with no session and no sheet built. Otherwise the sheet is read on
+    a read session and rendered in the render process. Parameters read by hand, as the chart route's."""
     vessel_id, query = await read_by_hand(request, _sheet_inputs)
     render, media_type, own_headers = _SHEET_KINDS[kind]
     if_none_match = request.headers.get("If-None-Match")
@@ -339,8 +327,7 @@ async def _vessel_sheet_response(request: Request, kind: str) -> Response:
             return Response(
                 content, media_type=media_type, headers={"ETag": etag, "Cache-Control": CACHE_CONTROL, **headers}
             )
-    async with request_session(request) as db:
-        sheet = await _read_sheet(db, principal, request.app.state.settings, vessel_id, query.revision)
+    sheet = await _read_sheet(request, principal, request.app.state.settings, vessel_id, query.revision)
     headers = own_headers(vessel_id, sheet["revision"], query.lang)
     return await sheet_response(
         _etag(sheet, query.lang, kind), if_none_match, render, sheet, query.lang, media_type, headers

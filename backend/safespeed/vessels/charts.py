@@ -6,13 +6,15 @@ one) and its open submission's chart; everything after keys off the revision id 
 returned, so an edit committing meanwhile can neither mix two revisions in one answer nor file one
 revision's chart under another.
 
-Storage: only a revision's chart under the default options is stored (one row per revision, made
-once); a chart for other options is computed and kept in memory only, so a read-only token cannot
-grow the database. Submissions store the chart they submit (approvals.service).
+Storage: reads store nothing. A revision's default-options chart is read from the database when it
+is stored (submissions store the chart they submit, approvals.service; `safespeed reissue-charts`
+stores every current draft's after an engine update, stored_charts); otherwise it is computed and
+kept in this process's memory, as a chart for other options always is.
 
 The cache (CACHE) holds facts that never change, so nothing in it is ever invalidated:
   ("chart", chart id)                     → (digest, body) of a stored chart record (never updated);
-  ("default", revision id)                → the id of the revision's stored default-options chart;
+  ("default", revision id)                → (digest, body) of the revision's default-options chart, stored or
+                                             computed (the same bytes: the chart is a function of the revision);
   ("options", revision id, options key)   → (digest, body) of a chart computed for other options;
   ("estimate", request digest)            → body of an estimate (the digest covers the validated request and
                                              the engine version);
@@ -23,8 +25,9 @@ What does change (the current revision, an open submission, who may see the vess
 is revoked) is read from the database on every request. Eviction: least recently used, bounded by
 the bytes held (CACHE_BYTES per worker process); workers keep their own copies.
 
-Cold charts: the engine's numpy work runs in COMPUTE (a pool of COMPUTE_THREADS threads), never on
-the event loop and never inside a database transaction (SQLite would hold its write lock)."""
+Cold charts: the read half runs on the read layer's session (plan_chart), the engine's numpy work in
+COMPUTE (a pool of COMPUTE_THREADS threads), never on the event loop and never inside a database
+transaction."""
 
 from __future__ import annotations
 
@@ -40,7 +43,6 @@ from typing import Any, TypeVar
 
 from cachetools import LRUCache
 from sqlalchemy import Integer, Select, Uuid, and_, join, or_, select
-from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, aliased
 from starlette.requests import Request
 
@@ -357,27 +359,6 @@ def stored_chart(db: Session, revision_id: uuid.UUID, key: str) -> ChartRecord |
     )
 
 
-def store_chart(db: Session, vessel_id: uuid.UUID, chart: ChartRecord) -> ChartRecord:
-    """Store a computed chart and commit; the one already stored if another request was first.
-    The vessel row is share-locked first (PostgreSQL), so a delete of the vessel either happens
-    before (404 here) or waits for this commit and deletes the chart with the rest."""
-    if db.scalar(select(Vessel.id).where(Vessel.id == vessel_id).with_for_update(read=True)) is None:
-        db.rollback()
-        raise not_found("vessel")
-    try:
-        with db.begin_nested():
-            db.add(chart)
-            db.flush()
-    except IntegrityError:  # computed concurrently by another request: theirs is the same chart
-        existing = stored_chart(db, chart.revision_id, chart.options_key)
-        db.rollback()
-        if existing is None:
-            raise not_found("vessel") from None
-        return existing
-    db.commit()
-    return chart
-
-
 def chart_document(chart: ChartRecord) -> dict[str, Any]:
     """The chart as the API returns it: the engine's dict (as `safespeed chart --json`) plus its
     digest, inputs, options and warnings."""
@@ -409,23 +390,26 @@ def remember_stored(chart: ChartRecord) -> tuple[str, bytes]:
 
 @dataclass(frozen=True, slots=True)
 class Plan:
-    """What the read found: the answer, or what is needed to compute it outside the transaction."""
+    """What the read found: the answer, or what is needed to compute it outside the transaction (and
+    the cache key its answer is kept under)."""
 
     answer: tuple[str, bytes] | None
     inputs: Inputs | None = None
     options: dict[str, Any] | None = None
-    store: bool = False
+    key: tuple | None = None
 
 
 def cached_answer(found: Found) -> tuple[str, bytes] | None:
     """The default answer for the revision `found` read, if this process holds it: a revision with
     an open submission shows the very chart submitted; otherwise its default-options chart."""
-    return cached_stored(found.submitted_chart_id or CACHE.get(("default", found.revision_id)))
+    if found.submitted_chart_id is not None:
+        return cached_stored(found.submitted_chart_id)
+    return CACHE.get(("default", found.revision_id))
 
 
 def plan_chart(db: Session, found: Found, options_in: dict[str, Any] | None) -> Plan:
-    """The read half of a chart request (no engine run), for the revision `found` read: the answer
-    of cached_answer() when it is cached, else what to compute."""
+    """The read half of a chart request (no engine run, no write), for the revision `found` read: the
+    answer of cached_answer() when it is cached, the stored chart when there is one, else what to compute."""
     if options_in is None:
         answer = cached_answer(found)
         if answer is not None:
@@ -439,61 +423,69 @@ def plan_chart(db: Session, found: Found, options_in: dict[str, Any] | None) -> 
         answer = CACHE.get(("options", found.revision_id, key))
         if answer is not None:
             return Plan(answer)
-        return Plan(None, inputs, options, store=False)
+        return Plan(None, inputs, options, ("options", found.revision_id, key))
     existing = stored_chart(db, found.revision_id, key)
     if existing is not None:
-        CACHE.put(("default", found.revision_id), existing.id)
-        return Plan(remember_stored(existing))
-    return Plan(None, inputs, options, store=True)
+        answer = body_of(existing)
+        CACHE.put(("default", found.revision_id), answer)
+        return Plan(answer)
+    return Plan(None, inputs, options, ("default", found.revision_id))
 
 
-def finish_chart(db: Session, plan: Plan, chart: ChartRecord) -> tuple[str, bytes]:
-    """The write half after a cold computation: store the default chart, or keep an option chart in memory."""
-    assert plan.inputs is not None
-    if not plan.store:
-        answer = body_of(chart)
-        CACHE.put(("options", plan.inputs.revision_id, chart.options_key), answer)
-        return answer
-    stored = store_chart(db, plan.inputs.vessel_id, chart)
-    CACHE.put(("default", plan.inputs.revision_id), stored.id)
-    return remember_stored(stored)
+def finish_chart(plan: Plan, chart: ChartRecord) -> tuple[str, bytes]:
+    """After a cold computation: the answer, kept in this process (never stored: a read writes nothing)."""
+    assert plan.key is not None
+    answer = body_of(chart)
+    CACHE.put(plan.key, answer)
+    return answer
 
 
-def chart_sync(db: Session, found: Found, options: dict[str, Any] | None = None) -> tuple[str, bytes]:
-    """The same answer for callers already in a worker thread (the sheet routes)."""
-    plan = plan_chart(db, found, options)
+async def answer_of(plan: Plan) -> tuple[str, bytes]:
+    """The plan's answer: as read, or computed in the compute pool."""
     if plan.answer is not None:
         return plan.answer
-    db.rollback()  # no transaction held during the engine run
     assert plan.inputs is not None and plan.options is not None
-    return finish_chart(db, plan, COMPUTE.submit(make_chart, plan.inputs, plan.options).result())
+    return finish_chart(plan, await computed(make_chart, plan.inputs, plan.options))
 
 
 # --- the sheet's view ---------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class ChartView:
-    """What a chart page or PDF needs: the revision's inputs, the chart and its approval."""
+class SheetRead:
+    """What a chart page or PDF needs, as read: the revision's inputs, its chart (or the plan to compute
+    it), its approval (number, date, status, approving organisation) and the operator's time zone."""
 
     inputs: Inputs
-    digest: str
-    body: bytes
-    approval: Approval | None
+    plan: Plan
+    approval: dict[str, Any] | None
+    time_zone: str
 
 
-def chart_view(
+def sheet_read(
     db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None = None
-) -> ChartView:
-    """The chart of a revision (current by default) as the sheet shows it: its submitted chart if it
-    has an open submission (with the approval, if any), otherwise its default-options chart."""
+) -> SheetRead:
+    """The read half of a sheet of a revision (current by default): its submitted chart if it has an
+    open submission (with the approval, if any), otherwise its default-options chart."""
     found = lookup(db, principal, vessel_id, revision_number)
     inputs = revision_inputs(db, found)
     approval = None
     if found.submission_id is not None:
-        approval = db.scalar(select(Approval).where(Approval.submission_id == found.submission_id))
-    digest, body = chart_sync(db, found)
-    return ChartView(inputs, digest, body, approval)
+        row = db.execute(
+            select(Approval.number, Approval.approved_at, Approval.status, Organisation.name)
+            .join(Organisation, Organisation.id == Approval.approving_organisation_id)
+            .where(Approval.submission_id == found.submission_id)
+        ).first()
+        if row is not None:
+            approval = {"number": row[0], "date": row[1], "status": row[2], "organisation": row[3]}
+    time_zone = db.scalar(
+        select(Organisation.time_zone)
+        .join(Vessel, Vessel.organisation_id == Organisation.id)
+        .where(Vessel.id == found.vessel_id)
+    )
+    if time_zone is None:  # deleted since the lookup
+        raise not_found("vessel")
+    return SheetRead(inputs, plan_chart(db, found, None), approval, time_zone)
 
 
 # --- estimates ----------------------------------------------------------------------------------

@@ -7,7 +7,6 @@ from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 
 from ..accounts.deps import CurrentPrincipal, DbSession, ReadDb, VesselEditor, current_principal, read_by_hand
 from ..api_types import Page, PageParams, is_json, json_body, path_parameter, query_model
-from ..db import in_cold_read_thread, request_session
 from ..method.chart import DEFAULT_BANDS_M
 from ..problems import invalid
 from ..routing import AuthorisedFirstRoute
@@ -116,25 +115,19 @@ async def get_chart(request: Request) -> Response:
     answer = charts.cached_answer(found) if options is None and query.route is None else None
     if answer is not None:
         return _chart_response(answer, if_none_match)
-    async with request_session(request) as db:
 
-        def read() -> charts.Plan:
-            nonlocal options
-            if query.route is not None:
-                vessel = access.vessel_for_principal(db, principal, vessel_id)
-                options = chart_options_for(
-                    route_of(db, vessel, query.route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M)
-                )
-            plan = charts.plan_chart(db, found, options)
-            db.rollback()  # the read is over: no transaction is held while the engine runs
-            return plan
+    def read(db) -> charts.Plan:
+        nonlocal options
+        if query.route is not None:
+            vessel = access.vessel_for_principal(db, principal, vessel_id)
+            options = chart_options_for(
+                route_of(db, vessel, query.route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M)
+            )
+        return charts.plan_chart(db, found, options)
 
-        plan = await in_cold_read_thread(read)
-        answer = plan.answer
-        if answer is None:
-            assert plan.inputs is not None and plan.options is not None
-            chart = await charts.computed(charts.make_chart, plan.inputs, plan.options)
-            answer = await in_cold_read_thread(charts.finish_chart, db, plan, chart)
+    async with request.app.state.reads.session() as db:
+        plan = await db.run(read)
+    answer = await charts.answer_of(plan)
     return _chart_response(answer, if_none_match)
 
 

@@ -92,9 +92,10 @@ def _store_chart(
 
 
 def chart_for_revision(
-    db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None
+    db: Session, vessel: Vessel, revision: VesselRevision, options_in: dict[str, Any] | None, *, store: bool = True
 ) -> ChartRecord:
-    """The stored chart for these options and this engine version, computed and stored if new."""
+    """The stored chart for these options and this engine version; if there is none, computed and
+    stored (a write: a submission), or with store=False computed and not added to the session (a read)."""
     particulars = particulars_of(revision)
     options = engine.resolved_options(options_in or {}, particulars)
     options_key = engine.sha256_hex(engine.canonical_json(options))
@@ -102,9 +103,21 @@ def chart_for_revision(
     if existing is not None:
         return existing
     rows = seat_rows_of(revision)
-    return _store_chart(
-        db, vessel, revision, rows, options, options_key, engine.compute_chart(particulars, rows, options)
-    )
+    result = engine.compute_chart(particulars, rows, options)
+    if not store:
+        return chart_record(
+            vessel.id,
+            revision.id,
+            revision.number,
+            revision.name,
+            revision.registration_number,
+            particulars,
+            rows,
+            options,
+            options_key,
+            result,
+        )
+    return _store_chart(db, vessel, revision, rows, options, options_key, result)
 
 
 REISSUE_BATCH_VESSELS = 2000

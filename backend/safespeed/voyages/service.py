@@ -10,6 +10,7 @@ from sqlalchemy.orm import Session
 from ..accounts.principal import Principal
 from ..audit import service as audit
 from ..method.briefing import ChartCeiling
+from ..vessels import charts
 from ..vessels.access import require_editor
 from ..vessels.models import Approval, ChartRecord, Vessel, VesselRevision, VoyageRoute
 from ..vessels.stored_charts import chart_for_revision
@@ -76,10 +77,21 @@ def delete_route(db: Session, principal: Principal, vessel: Vessel, route_id: uu
     db.commit()
 
 
+def default_chart(db: Session, vessel: Vessel, revision: VesselRevision) -> tuple[str, dict[str, Any]]:
+    """The revision's default-options chart (digest, document) as the chart route answers it: this
+    process's copy, else the stored chart, else computed (and kept in this process, not stored)."""
+    answer = charts.CACHE.get(("default", revision.id))
+    if answer is None:
+        answer = charts.body_of(chart_for_revision(db, vessel, revision, None, store=False))
+        charts.CACHE.put(("default", revision.id), answer)
+    return answer[0], json.loads(answer[1])
+
+
 def bounding_charts(db: Session, vessel: Vessel, revision: VesselRevision) -> list[ChartCeiling]:
     """The charts a briefing of this revision may never exceed (docs/contract.md, "The chart is the
     ceiling"), the first naming it. The vessel's valid approval of this very revision: its approved
-    chart alone. Otherwise the revision's default chart (stored like any chart) — and, when an earlier
+    chart alone. Otherwise the revision's default chart (the charts' own: stored, or computed and kept in
+    this process; a briefing stores nothing) — and, when an earlier
     revision is approved, that approved chart too, for every seat row it has at the same station: an
     edit since the approval never loosens what the master holds on paper."""
     approval = db.scalar(select(Approval).where(Approval.vessel_id == vessel.id, Approval.status == "valid"))
@@ -96,11 +108,6 @@ def bounding_charts(db: Session, vessel: Vessel, revision: VesselRevision) -> li
         )
         if approval.revision_id == revision.id:
             return [approved]
-    default = chart_for_revision(db, vessel, revision, None)
-    db.commit()
-    ceilings = [
-        ChartCeiling.from_chart(
-            json.loads(default.result_json), "default", digest=default.digest, revision=revision.number
-        )
-    ]
+    digest, default = default_chart(db, vessel, revision)
+    ceilings = [ChartCeiling.from_chart(default, "default", digest=digest, revision=revision.number)]
     return ceilings if approved is None else ceilings + [approved]
