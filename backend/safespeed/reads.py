@@ -32,6 +32,7 @@ from __future__ import annotations
 import asyncio
 import logging
 import sqlite3
+import threading
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -163,29 +164,16 @@ class Reads:
         return None
 
 
-class _AsyncEngines:
-    """An AsyncEngine per event loop, made on first use: its pooled connections belong to the loop that
-    made them (one loop per process in production; the tests' clients each run their own). When the loop
-    changes, the last loop's connections are ended at once, without that loop (asyncpg's terminate,
-    aiosqlite's stop): they cannot be closed through it, and left to the collector they would stay open."""
+class _LoopEngine:
+    """One event loop's AsyncEngine and the driver connections it has open (its pool's events keep them)."""
 
-    def __init__(self, make: Callable[[], AsyncEngine]) -> None:
-        self._make = make
-        self._engine: AsyncEngine | None = None
-        self._loop: asyncio.AbstractEventLoop | None = None
+    def __init__(self, engine: AsyncEngine) -> None:
+        self.engine = engine
         self._connections: dict[int, Any] = {}
-        """The open driver connections of the current engine (pool events keep it)."""
-
-    def current(self) -> AsyncEngine:
-        loop = asyncio.get_running_loop()
-        if self._engine is None or self._loop is not loop:
-            self._forget()
-            self._engine, self._loop = self._make(), loop
-            pool = self._engine.sync_engine.pool
-            event.listen(pool, "connect", self._opened)
-            event.listen(pool, "close", self._closed)
-            event.listen(pool, "close_detached", self._closed_detached)
-        return self._engine
+        pool = engine.sync_engine.pool
+        event.listen(pool, "connect", self._opened)
+        event.listen(pool, "close", self._closed)
+        event.listen(pool, "close_detached", self._closed_detached)
 
     def _opened(self, dbapi_connection: Any, _record: Any) -> None:
         self._connections[id(dbapi_connection)] = dbapi_connection.driver_connection
@@ -196,10 +184,9 @@ class _AsyncEngines:
     def _closed_detached(self, dbapi_connection: Any) -> None:
         self._connections.pop(id(dbapi_connection), None)
 
-    def _forget(self) -> None:
-        engine, self._engine = self._engine, None
-        if engine is None:
-            return
+    def end(self) -> None:
+        """Without the engine's loop (closed, or another one): each driver connection ended at once
+        (asyncpg's terminate, aiosqlite's stop), as they cannot be closed through a loop that is gone."""
         connections, self._connections = self._connections, {}
         for driver in connections.values():
             end = getattr(driver, "terminate", None) or getattr(driver, "stop", None)
@@ -208,18 +195,41 @@ class _AsyncEngines:
                     end()
             except Exception:
                 pass
-        engine.sync_engine.dispose(close=False)
+        self.engine.sync_engine.dispose(close=False)
+
+
+class _AsyncEngines:
+    """An AsyncEngine per event loop, made on first use: pooled connections belong to the loop that made
+    them (one loop per process in production; the tests' clients each run their own, several at once).
+    The engines of loops that have closed are ended when the next loop starts reading."""
+
+    def __init__(self, make: Callable[[], AsyncEngine]) -> None:
+        self._make = make
+        self._by_loop: dict[asyncio.AbstractEventLoop, _LoopEngine] = {}
+        self._lock = threading.Lock()  # loops of several threads (the tests') share this object
+
+    def current(self) -> AsyncEngine:
+        loop = asyncio.get_running_loop()
+        found = self._by_loop.get(loop)
+        if found is None:
+            with self._lock:
+                for closed in [other for other in self._by_loop if other.is_closed()]:
+                    self._by_loop.pop(closed).end()
+                found = self._by_loop[loop] = _LoopEngine(self._make())
+        return found.engine
 
     def session(self) -> ReadSession:
         return _AsyncReadSession(AsyncSession(self.current(), expire_on_commit=False))
 
     async def close(self) -> None:
-        if self._engine is not None and self._loop is asyncio.get_running_loop():
-            engine, self._engine = self._engine, None
-            self._connections = {}
-            await engine.dispose()
-        else:
-            self._forget()
+        loop = asyncio.get_running_loop()
+        with self._lock:
+            engines, self._by_loop = self._by_loop, {}
+        for owner, engine in engines.items():
+            if owner is loop:
+                await engine.engine.dispose()
+            else:
+                engine.end()
 
 
 class _Pool:
