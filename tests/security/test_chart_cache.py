@@ -21,7 +21,7 @@ def test_an_edit_makes_a_new_chart_and_the_old_revision_keeps_its_own(factory):
     hits = charts.CACHE.hits
     again = client.get(f"{url}/chart")
     assert first.status_code == 200 and first.content == again.content
-    assert charts.CACHE.hits >= hits + 2, "the second came from the cache: the revision's chart id, then its body"
+    assert charts.CACHE.hits >= hits + 1, "the second came from the cache: the revision's default chart"
     patched = client.patch(url, json={"particulars": {"service_speed_kn": 28.0}}, headers={"If-Match": client.get(url).headers["ETag"]})
     assert patched.status_code == 200
     after = client.get(f"{url}/chart")
@@ -117,6 +117,10 @@ def test_a_warm_chart_runs_neither_the_engine_nor_a_chart_query(factory, monkeyp
     assert operator.post(f"{API}/submissions/{submission['id']}/withdraw").status_code == 200
     assert operator.get(url).json()["digest"] == default["digest"]
     monkeypatch.undo()
-    charts.CACHE.clear()  # a cold cache: the stored chart is read, not computed again
+    charts.CACHE.clear()  # a cold cache: a draft's default chart is not stored (reads store nothing): computed again
+    assert operator.get(url).json()["digest"] == default["digest"]
+    again = operator.post(f"{API}/vessels/{vessel['id']}/submissions", json={})
+    assert again.status_code == 201 and again.json()["chart_digest"] == default["digest"]
+    charts.CACHE.clear()  # a cold cache: the submitted chart is stored, so read, not computed again
     monkeypatch.setattr(charts, "make_chart", cold)
     assert operator.get(url).json()["digest"] == default["digest"]

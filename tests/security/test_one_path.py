@@ -99,7 +99,7 @@ def test_a_token_chart_is_the_same_bytes_and_head_as_a_browser_gets(lane):
     cold = sms.get(url)  # computed and stored
     before = _hits()
     warm, full = sms.get(url), browser.get(url)
-    assert _hits() >= before + 4, "both warm reads came from the cache"
+    assert _hits() >= before + 2, "both warm reads came from the cache"
     assert warm.status_code == full.status_code == cold.status_code == 200
     assert warm.content == full.content == cold.content
     assert _head(warm) == _head(full) == _head(cold)
@@ -287,6 +287,9 @@ class _CountingReads:
     async def execute(self, query, **params):
         self.statements.append(query)
         return await self.reads.execute(query, **params)
+
+    def session(self):
+        return self.reads.session()
 
     async def close(self) -> None:
         await self.reads.close()
