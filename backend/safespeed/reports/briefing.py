@@ -33,6 +33,7 @@ from .render import (
     local_time,
     shared_stylesheet,
     vessel_name_pt,
+    write_pdf,
 )
 from .texts import BRIEFING_TEXT, LANGS, TEXT
 
@@ -358,4 +359,4 @@ def render_briefing_pdf(sheet: Mapping[str, Any], lang: str = "ja", *, fetcher: 
                 break
         else:
             raise ValueError(f"the briefing does not fit on one page ({len(sheet['rows'])} seat rows)")
-        return document.write_pdf(pdf_identifier=sheet["digest"][:32].encode(), custom_metadata=True)
+        return write_pdf(document, sheet["digest"])

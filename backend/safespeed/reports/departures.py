@@ -23,6 +23,7 @@ from .render import (
     _shared_font_config,
     chart_digest,
     shared_stylesheet,
+    write_pdf,
 )
 from .texts import LANGS
 
@@ -269,4 +270,4 @@ def render_departures_pdf(
         )
         if len(document.pages) != 1:
             raise ValueError("the departures sheet does not fit on one page")
-        return document.write_pdf(pdf_identifier=sheet["digest"][:32].encode(), custom_metadata=True)
+        return write_pdf(document, sheet["digest"])
