@@ -11,6 +11,7 @@ import base64
 import datetime as dt
 import hashlib
 import json
+import re
 import threading
 from collections.abc import Iterable, Iterator, Mapping
 from contextlib import contextmanager
@@ -21,6 +22,7 @@ from typing import Any
 
 import pydyf  # type: ignore[import-untyped]  # (no stubs; WeasyPrint's own PDF writer)
 import segno
+import tinyhtml5.inputstream  # type: ignore[import-untyped]  # (no stubs; WeasyPrint's HTML parser)
 from jinja2 import Environment, PackageLoader, select_autoescape
 from weasyprint import CSS, HTML, Document
 from weasyprint.text.fonts import FontConfiguration
@@ -198,6 +200,27 @@ def _pdf_streams_serialised_once() -> Iterator[None]:
         yield
     finally:
         pydyf.Stream.data = plain
+
+
+class _RegexesByCharacters(dict[tuple[Any, bool], "re.Pattern[str]"]):
+    """tinyhtml5 2.1's HTMLInputStream.chars_until caches its regex per (characters, opposite) in the
+    module's characters_until_regex, but its chained assignment `characters = cache[(characters,
+    opposite)] = regex` rebinds `characters` first and files the regex under (regex, opposite): the
+    cache never hits, and every call (~1,200 per chart) rebuilds the pattern from the characters and
+    looks it up in re's cache. This dict makes the pattern on its first miss, exactly as chars_until
+    would, and files it under the key chars_until looks up. The same tree; the 12-row chart's HTML
+    parse takes ~12 ms less CPU (16 instead of 28 ms, paired median of 60; 27 k fewer Python calls)."""
+
+    def __missing__(self, key: tuple[Any, bool]) -> re.Pattern[str]:
+        characters, opposite = key
+        regex = "".join([f"\\x{ord(character):02x}" for character in characters])
+        if not opposite:
+            regex = f"^{regex}"
+        pattern = self[key] = re.compile(f"[{regex}]+")
+        return pattern
+
+
+tinyhtml5.inputstream.characters_until_regex = _RegexesByCharacters()
 
 
 def write_pdf(document: Document, digest: str) -> bytes:
