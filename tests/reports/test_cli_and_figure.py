@@ -6,6 +6,7 @@ import re
 
 from safespeed.cli import main
 from safespeed.reports.figure import hull_plan_svg
+from safespeed.reports.render import _advances
 
 from . import pdftools
 
@@ -59,7 +60,7 @@ def _lines(svg: str, cls: str) -> list[dict[str, float]]:
 
 
 def test_figure_is_to_scale_with_seat_rows_on_the_ss_scale():
-    svg = str(hull_plan_svg(20.0, 4.0, [7.6, 5.0, 1.0], bow_label="Bow", scale_label="{v} m"))
+    svg = str(hull_plan_svg(20.0, 4.0, [7.6, 5.0, 1.0], bow_label="Bow", scale_label="{v} m", advances=_advances()))
     ticks = _lines(svg, "tick")
     assert len(ticks) == 11
     ap, fp = ticks[0]["x1"], ticks[10]["x1"]
@@ -74,5 +75,21 @@ def test_figure_is_to_scale_with_seat_rows_on_the_ss_scale():
 
 
 def test_figure_escapes_its_labels():
-    svg = str(hull_plan_svg(20.0, 4.0, [5.0], bow_label="<b>", scale_label="{v} m"))
+    svg = str(hull_plan_svg(20.0, 4.0, [5.0], bow_label="<b>", scale_label="{v} m", advances=_advances()))
     assert "<b>" not in svg and "&lt;b&gt;" in svg
+
+
+def test_figure_centres_its_labels_itself_without_text_anchor():
+    """WeasyPrint draws each text-anchored <text> into a form XObject of its own; the figure places
+    its labels where the anchor would, from the bundled font's advance widths."""
+    advances = _advances()
+    svg = str(hull_plan_svg(20.0, 4.0, [7.6, 5.0, 1.0], bow_label="Bow", scale_label="{v} m", advances=advances))
+    assert "text-anchor" not in svg
+    ticks = [t["x1"] for t in _lines(svg, "tick")]
+    labels = re.findall(r'<text class="tick-label" x="([\d.]+)" y="[\d.]+">(\d+)</text>', svg)
+    assert [int(text) for _, text in labels] == list(range(11))
+    for tick, (x, text) in zip(ticks, labels):
+        width = sum(advances[ord(c)] for c in text) * 9
+        assert abs(float(x) + width / 2 - tick) < 0.002, (text, x, tick)
+    bow = re.search(r'<text class="bow-label" x="([\d.]+)"', svg)
+    assert abs(float(bow[1]) + sum(advances[ord(c)] for c in "Bow →") * 9 - ticks[10]) < 0.002

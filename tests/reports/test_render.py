@@ -391,3 +391,10 @@ def test_times_print_in_the_organisations_zone_with_the_zone_named():
     assert _view(tokyo, "ja", 1.0)["generated"] == "2026-12-02 01:00 JST"
     utc = sheet("UTC")
     assert utc["approval"]["date"] == "2026-12-01" and _view(utc, "en", 1.0)["generated"] == "2026-12-01 16:00 UTC"
+
+
+def test_the_figure_labels_draw_into_the_page_not_a_form_each(approved_pdf, draft_pdf):
+    """A text-anchored SVG label costs WeasyPrint a form XObject (a stream of its own) each: the
+    figure's 20-odd labels once made 27 of them. The two left are the page's own."""
+    for pdf in (approved_pdf, draft_pdf):
+        assert pdf.count(b"/Subtype /Form") <= 2

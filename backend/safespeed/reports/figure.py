@@ -3,7 +3,7 @@ their stations and the ss scale, AP (ss 0) left, FP (ss 10) right. Returns inlin
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from markupsafe import Markup, escape
 
@@ -14,19 +14,22 @@ MARGIN_X_PX = 22.0
 TOP_PX = 18.0
 SCALE_GAP_PX = 12.0
 OUTLINE_POINTS = 48
+FONT_SIZE_PX = 9.0
 SCALE_BAR_STEPS_M = (1.0, 2.0, 5.0, 10.0)
 # Inside the SVG: WeasyPrint styles inline SVG from its own <style>, not from the page's stylesheet.
+# No text-anchor: the labels are centred (or end-aligned) here, from the font's advance widths, at the
+# x WeasyPrint would shift them to. WeasyPrint 70 draws each anchored <text> into a PDF form XObject of
+# its own to measure and shift it: 27 extra streams, which made the figure a third of the cost of the
+# whole bridge chart's PDF writing.
 SVG_STYLE = (
-    "text{font-family:SafespeedIPAexGothic,sans-serif;font-size:9px;fill:#000}"
+    f"text{{font-family:SafespeedIPAexGothic,sans-serif;font-size:{FONT_SIZE_PX:g}px;fill:#000}}"
     ".hull{fill:#eef2f6;stroke:#1f2d3d;stroke-width:1.4}"
     ".centreline{stroke:#8a97a6;stroke-width:0.6;stroke-dasharray:4 3}"
     ".seat{stroke:#b3261e;stroke-width:1.6}"
-    ".seat-label{font-size:9px;font-weight:bold;text-anchor:middle;fill:#b3261e}"
+    f".seat-label{{font-size:{FONT_SIZE_PX:g}px;font-weight:bold;fill:#b3261e}}"
     ".axis,.tick{stroke:#000;stroke-width:0.8}"
-    ".tick-label,.end-label,.axis-label{text-anchor:middle}"
     ".end-label{font-weight:bold}"
     ".scale-bar{fill:#000}"
-    ".bow-label{text-anchor:end}"
 )
 
 
@@ -42,8 +45,25 @@ def _n(value: float) -> str:
     return f"{value:.2f}".rstrip("0").rstrip(".")
 
 
-def hull_plan_svg(lpp_m: float, beam_m: float, seat_ss: Sequence[float], *, bow_label: str, scale_label: str) -> Markup:
-    """scale_label is a format string with {v} for the scale bar's length in metres."""
+def hull_plan_svg(
+    lpp_m: float,
+    beam_m: float,
+    seat_ss: Sequence[float],
+    *,
+    bow_label: str,
+    scale_label: str,
+    advances: Mapping[int, float],
+) -> Markup:
+    """scale_label is a format string with {v} for the scale bar's length in metres. advances: the
+    advance width in em of each character of the figure's font (render._advances), to centre labels."""
+
+    def text(cls: str, x: float, y: float, label: str, anchor: str = "start") -> str:
+        """A <text> at x as text-anchor `anchor` would place it: the label's width is the sum of its
+        characters' advances, as WeasyPrint lays SVG text out letter by letter."""
+        width = sum(advances.get(ord(char), 1.0) for char in label) * FONT_SIZE_PX
+        start = x - {"start": 0.0, "middle": width / 2, "end": width}[anchor]
+        return f'<text class="{cls}" x="{start:.3f}" y="{_n(y)}">{escape(label)}</text>'
+
     px_per_m = min((WIDTH_PX - 2 * MARGIN_X_PX) / lpp_m, MAX_HULL_HEIGHT_PX / beam_m)
     length_px, breadth_px = lpp_m * px_per_m, beam_m * px_per_m
     x0 = (WIDTH_PX - length_px) / 2
@@ -71,28 +91,25 @@ def hull_plan_svg(lpp_m: float, beam_m: float, seat_ss: Sequence[float], *, bow_
             f'<line class="seat" x1="{_n(x)}" y1="{_n(centre_y - half)}" x2="{_n(x)}" y2="{_n(centre_y + half)}"/>'
         )
         label_y = TOP_PX - 5 if number % 2 else centre_y + breadth_px / 2 + 9
-        parts.append(f'<text class="seat-label" x="{_n(x)}" y="{_n(label_y)}">{number}</text>')
+        parts.append(text("seat-label", x, label_y, str(number), "middle"))
 
     scale_y = TOP_PX + breadth_px + SCALE_GAP_PX
     parts.append(f'<line class="axis" x1="{_n(x_at(0))}" y1="{_n(scale_y)}" x2="{_n(x_at(10))}" y2="{_n(scale_y)}"/>')
     for ss in range(11):
         x = x_at(ss)
         parts.append(f'<line class="tick" x1="{_n(x)}" y1="{_n(scale_y - 3)}" x2="{_n(x)}" y2="{_n(scale_y + 3)}"/>')
-        parts.append(f'<text class="tick-label" x="{_n(x)}" y="{_n(scale_y + 12)}">{ss}</text>')
-    parts.append(f'<text class="end-label" x="{_n(x_at(0))}" y="{_n(scale_y + 23)}">AP</text>')
-    parts.append(f'<text class="end-label" x="{_n(x_at(10))}" y="{_n(scale_y + 23)}">FP</text>')
-    parts.append(f'<text class="axis-label" x="{_n(x_at(5))}" y="{_n(scale_y + 23)}">ss</text>')
+        parts.append(text("tick-label", x, scale_y + 12, str(ss), "middle"))
+    parts.append(text("end-label", x_at(0), scale_y + 23, "AP", "middle"))
+    parts.append(text("end-label", x_at(10), scale_y + 23, "FP", "middle"))
+    parts.append(text("axis-label", x_at(5), scale_y + 23, "ss", "middle"))
     bar_m = max((m for m in SCALE_BAR_STEPS_M if m <= lpp_m / 3), default=SCALE_BAR_STEPS_M[0])
     bar_y = scale_y + 34
     bar_x = x_at(0)
     parts.append(
         f'<rect class="scale-bar" x="{_n(bar_x)}" y="{_n(bar_y - 2)}" width="{_n(bar_m * px_per_m)}" height="3"/>'
     )
-    parts.append(
-        f'<text class="scale-label" x="{_n(bar_x + bar_m * px_per_m + 4)}" y="{_n(bar_y + 2)}">'
-        f"{escape(scale_label.format(v=f'{bar_m:g}'))}</text>"
-    )
-    parts.append(f'<text class="bow-label" x="{_n(x_at(10))}" y="{_n(bar_y + 2)}">{escape(bow_label)} →</text>')
+    parts.append(text("scale-label", bar_x + bar_m * px_per_m + 4, bar_y + 2, scale_label.format(v=f"{bar_m:g}")))
+    parts.append(text("bow-label", x_at(10), bar_y + 2, f"{bow_label} →", "end"))
     height = bar_y + 8
     body = f"<style>{SVG_STYLE}</style>" + "".join(parts)
     return Markup(

@@ -519,6 +519,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             [r["ss"] for r in chart["rows"]],
             bow_label=t["figure_bow"],
             scale_label=t["figure_scale"],
+            advances=_advances(),
         ),
         "advice": [t["advice_why"], t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],
         "disclaimer": [
