@@ -19,6 +19,7 @@ from safespeed.reports.render import (
     STATUS_COLOURS,
     InMemoryFetcher,
     RefusedURL,
+    _view,
     qr_data_uri,
     render_chart_html,
     render_chart_pdf,
@@ -233,7 +234,9 @@ def test_a_cold_render_fetches_the_font_from_memory_only(approved_sheet):
     )
     out = subprocess.run([sys.executable, "-c", code], input=json.dumps(approved_sheet),
                          check=True, capture_output=True, text=True)
-    assert out.stdout.strip() == repr([FONT_URL, qr_data_uri(approved_sheet["approval"]["verify_url"])])
+    figure = _view(approved_sheet, "ja", 1.0)["figure_uri"]
+    assert figure.startswith("data:image/svg+xml;base64,")
+    assert out.stdout.strip() == repr([FONT_URL, qr_data_uri(approved_sheet["approval"]["verify_url"]), figure])
 
 
 # --- reproducibility --------------------------------------------------------------------------------
@@ -328,7 +331,8 @@ def test_hostile_text_is_printed_literally_and_fetches_nothing(lang):
     text = "".join(_header_text(render_chart_pdf(sheet, lang, fetcher=fetcher)).split())
     assert "".join(HOSTILE_NAME.split()) in text
     assert "".join(HOSTILE_REGISTRATION.split()) in text
-    assert set(fetcher.requested) <= {FONT_URL, qr_data_uri(APPROVAL["verify_url"])}
+    figure = _view(sheet, lang, 1.0)["figure_uri"]
+    assert set(fetcher.requested) <= {FONT_URL, qr_data_uri(APPROVAL["verify_url"]), figure}
 
     html = render_chart_html(sheet, lang)
     assert "<script>" not in html and '<img src="file:' not in html
@@ -398,3 +402,29 @@ def test_the_figure_labels_draw_into_the_page_not_a_form_each(approved_pdf, draf
     figure's 20-odd labels once made 27 of them. The two left are the page's own."""
     for pdf in (approved_pdf, draft_pdf):
         assert pdf.count(b"/Subtype /Form") <= 2
+
+
+def test_the_pdf_draws_the_figure_as_an_svg_image_exactly_as_the_inline_svg():
+    """The PDF's template has the figure as an SVG data: URI image (cheaper for WeasyPrint: no HTML
+    tokenising or cascading of its elements); the page must come out the same as with the inline
+    <svg> the browser view keeps (a flagged chart: its notes follow the figure)."""
+    from safespeed.reports import render
+
+    approved_sheet = make_sheet(_flagged_chart())
+    html = render._html(approved_sheet, "ja", 1.0, for_pdf=True)
+    (img,) = re.findall(r'<img src="data:image/svg\+xml;base64,[^"]+" alt="[^"]*">', html)
+    assert "<svg" not in html and '<svg class="hull-plan"' in render_chart_html(approved_sheet, "ja")
+    inline = html.replace(img, str(_view(approved_sheet, "ja", 1.0)["figure"]))
+
+    def pdf(page: str) -> bytes:
+        fetcher = InMemoryFetcher()
+        with render._render_lock:
+            document = HTML(string=page, url_fetcher=fetcher).render(
+                stylesheets=[render.shared_stylesheet("chart.css", fetcher)], font_config=render._shared_font_config()
+            )
+            return render.write_pdf(document, approved_sheet["chart_digest"])
+
+    as_image, as_inline = pdf(html), pdf(inline)
+    assert as_image == render_chart_pdf(approved_sheet, "ja")
+    assert pdftools.raster(as_image, dpi=150).pixels == pdftools.raster(as_inline, dpi=150).pixels
+    assert pdftools.text(as_image) == pdftools.text(as_inline)

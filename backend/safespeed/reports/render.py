@@ -462,6 +462,14 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     hull_marks = {field: notes.marks([code]) for code, field in HULL_FLAG_FIELDS.items() if code in hull_codes}
     approval = sheet["approval"]
     digest = sheet["chart_digest"]
+    figure = hull_plan_svg(
+        part["lpp_m"],
+        part["beam_m"],
+        [r["ss"] for r in chart["rows"]],
+        bow_label=t["figure_bow"],
+        scale_label=t["figure_scale"],
+        advances=_advances(),
+    )
 
     return {
         "t": t,
@@ -513,14 +521,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "wave_ss": [f"ss{_num(s)}" for s in wave["ss"]],
         "wave_rows": wave_rows,
         "wave_has_gaps": any(h is None for values in wave["limit_hs_m"] for h in values),
-        "figure": hull_plan_svg(
-            part["lpp_m"],
-            part["beam_m"],
-            [r["ss"] for r in chart["rows"]],
-            bow_label=t["figure_bow"],
-            scale_label=t["figure_scale"],
-            advances=_advances(),
-        ),
+        "figure": figure,
+        "figure_uri": svg_data_uri(figure),
         "advice": [t["advice_why"], t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],
         "disclaimer": [
             t["disclaimer_method"],
@@ -546,6 +548,13 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             "approval_status": approval["status"] if approval else "draft",
         },
     }
+
+
+def svg_data_uri(svg: str) -> str:
+    """The figure as an SVG data: URI for the PDF's <img>: drawn exactly as the inline <svg> (the same
+    SVG renderer), but its 57 elements are neither tokenised by the HTML parser nor cascaded with the
+    page's stylesheets; only the SVG's own <style> applies to it either way."""
+    return "data:image/svg+xml;base64," + base64.b64encode(svg.encode()).decode("ascii")
 
 
 def qr_data_uri(url: str) -> str:
