@@ -80,16 +80,24 @@ def test_figure_escapes_its_labels():
 
 
 def test_figure_centres_its_labels_itself_without_text_anchor():
-    """WeasyPrint draws each text-anchored <text> into a form XObject of its own; the figure places
-    its labels where the anchor would, from the bundled font's advance widths."""
+    """WeasyPrint draws each text-anchored <text> into a form XObject of its own, and its cost is per
+    <text> as well as per letter: the figure places each character where the anchor would, and sets
+    the labels of one baseline (seat-row and station numbers) in one <text>."""
     advances = _advances()
     svg = str(hull_plan_svg(20.0, 4.0, [7.6, 5.0, 1.0], bow_label="Bow", scale_label="{v} m", advances=advances))
     assert "text-anchor" not in svg
     ticks = [t["x1"] for t in _lines(svg, "tick")]
-    labels = re.findall(r'<text class="tick-label" x="([\d.]+)" y="[\d.]+">(\d+)</text>', svg)
-    assert [int(text) for _, text in labels] == list(range(11))
-    for tick, (x, text) in zip(ticks, labels):
-        width = sum(advances[ord(c)] for c in text) * 9
-        assert abs(float(x) + width / 2 - tick) < 0.002, (text, x, tick)
-    bow = re.search(r'<text class="bow-label" x="([\d.]+)"', svg)
+    ((xs, text),) = re.findall(r'<text class="tick-label" x="([\d. ]+)" y="[\d.]+">(\d+)</text>', svg)
+    xs = [float(x) for x in xs.split()]
+    assert text == "012345678910" and len(xs) == len(text)
+    for tick, label in zip(ticks, map(str, range(11))):
+        widths = [advances[ord(c)] * 9 for c in label]
+        start, xs = xs[: len(label)], xs[len(label) :]
+        assert abs(start[0] + sum(widths) / 2 - tick) < 0.002, (label, start, tick)
+        assert all(abs(b - a - w) < 0.002 for a, b, w in zip(start, start[1:], widths)), (label, start)
+    seats = re.findall(r'<text class="seat-label" x="([\d. ]+)" y="[\d.]+">(\d+)</text>', svg)
+    assert [text for _, text in seats] == ["13", "2"]  # odd rows above the hull, even rows below
+    bow = re.search(r'<text class="bow-label" x="([\d.]+)[\d. ]*"', svg)
     assert abs(float(bow[1]) + sum(advances[ord(c)] for c in "Bow →") * 9 - ticks[10]) < 0.002
+    one_row = str(hull_plan_svg(20.0, 4.0, [7.6], bow_label="Bow", scale_label="{v} m", advances=advances))
+    assert len(re.findall(r'<text class="seat-label"', one_row)) == 1  # no empty <text> below

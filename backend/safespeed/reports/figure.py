@@ -57,12 +57,25 @@ def hull_plan_svg(
     """scale_label is a format string with {v} for the scale bar's length in metres. advances: the
     advance width in em of each character of the figure's font (render._advances), to centre labels."""
 
+    def labels(cls: str, y: float, placed: Sequence[tuple[float, str]], anchor: str = "start") -> str:
+        """One <text> for labels on one baseline, each at its x as text-anchor `anchor` would place it
+        (a label's width is the sum of its characters' advances: WeasyPrint sets SVG text letter by
+        letter), every character at an x of its own. WeasyPrint's cost is per <text> as well as per
+        letter, so the 23 seat-row and station numbers are three <text>s, not 23."""
+        if not placed:
+            return ""
+        xs, chars = [], []
+        for x, label in placed:
+            widths = [advances.get(ord(char), 1.0) * FONT_SIZE_PX for char in label]
+            cursor = x - {"start": 0.0, "middle": sum(widths) / 2, "end": sum(widths)}[anchor]
+            for char, width in zip(label, widths):
+                xs.append(f"{cursor:.3f}")
+                chars.append(char)
+                cursor += width
+        return f'<text class="{cls}" x="{" ".join(xs)}" y="{_n(y)}">{escape("".join(chars))}</text>'
+
     def text(cls: str, x: float, y: float, label: str, anchor: str = "start") -> str:
-        """A <text> at x as text-anchor `anchor` would place it: the label's width is the sum of its
-        characters' advances, as WeasyPrint lays SVG text out letter by letter."""
-        width = sum(advances.get(ord(char), 1.0) for char in label) * FONT_SIZE_PX
-        start = x - {"start": 0.0, "middle": width / 2, "end": width}[anchor]
-        return f'<text class="{cls}" x="{start:.3f}" y="{_n(y)}">{escape(label)}</text>'
+        return labels(cls, y, [(x, label)], anchor)
 
     px_per_m = min((WIDTH_PX - 2 * MARGIN_X_PX) / lpp_m, MAX_HULL_HEIGHT_PX / beam_m)
     length_px, breadth_px = lpp_m * px_per_m, beam_m * px_per_m
@@ -84,21 +97,26 @@ def hull_plan_svg(
         f'<polygon class="hull" points="{outline}"/>',
         f'<line class="centreline" x1="{_n(x0)}" y1="{_n(centre_y)}" x2="{_n(x0 + length_px)}" y2="{_n(centre_y)}"/>',
     ]
+    above: list[tuple[float, str]] = []
+    below: list[tuple[float, str]] = []
     for number, ss in enumerate(seat_ss, start=1):
         x = x_at(ss)
         half = _half_breadth(ss / 10.0) * breadth_px / 2 * 0.86
         parts.append(
             f'<line class="seat" x1="{_n(x)}" y1="{_n(centre_y - half)}" x2="{_n(x)}" y2="{_n(centre_y + half)}"/>'
         )
-        label_y = TOP_PX - 5 if number % 2 else centre_y + breadth_px / 2 + 9
-        parts.append(text("seat-label", x, label_y, str(number), "middle"))
+        (above if number % 2 else below).append((x, str(number)))
+    # Odd rows' numbers above the hull, even rows' below (clear of the seat lines: the order of painting
+    # does not matter).
+    parts.append(labels("seat-label", TOP_PX - 5, above, "middle"))
+    parts.append(labels("seat-label", centre_y + breadth_px / 2 + 9, below, "middle"))
 
     scale_y = TOP_PX + breadth_px + SCALE_GAP_PX
     parts.append(f'<line class="axis" x1="{_n(x_at(0))}" y1="{_n(scale_y)}" x2="{_n(x_at(10))}" y2="{_n(scale_y)}"/>')
     for ss in range(11):
         x = x_at(ss)
         parts.append(f'<line class="tick" x1="{_n(x)}" y1="{_n(scale_y - 3)}" x2="{_n(x)}" y2="{_n(scale_y + 3)}"/>')
-        parts.append(text("tick-label", x, scale_y + 12, str(ss), "middle"))
+    parts.append(labels("tick-label", scale_y + 12, [(x_at(ss), str(ss)) for ss in range(11)], "middle"))
     parts.append(text("end-label", x_at(0), scale_y + 23, "AP", "middle"))
     parts.append(text("end-label", x_at(10), scale_y + 23, "FP", "middle"))
     parts.append(text("axis-label", x_at(5), scale_y + 23, "ss", "middle"))
