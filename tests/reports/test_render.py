@@ -428,3 +428,15 @@ def test_the_pdf_draws_the_figure_as_an_svg_image_exactly_as_the_inline_svg():
     assert as_image == render_chart_pdf(approved_sheet, "ja")
     assert pdftools.raster(as_image, dpi=150).pixels == pdftools.raster(as_inline, dpi=150).pixels
     assert pdftools.text(as_image) == pdftools.text(as_inline)
+
+
+def test_no_white_space_between_the_tables_parts():
+    """White space between table rows and cells prints nothing, but WeasyPrint makes (and then drops)
+    a box of each piece: the template leaves none (~130 fewer boxes per 12-row chart)."""
+    from safespeed.reports.render import _html
+
+    html = _html(make_sheet(_flagged_chart(12)), "ja", 1.0, for_pdf=True)
+    tables = re.findall(r"<table.*?</table>", html, re.S)
+    assert len(tables) == 2
+    for table in tables:
+        assert not re.search(r">\s+<", table), re.search(r".{40}>\s+<.{40}", table, re.S)
