@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 
 from safespeed.cli import main
@@ -91,13 +92,16 @@ def test_figure_centres_its_labels_itself_without_text_anchor():
     xs = [float(x) for x in xs.split()]
     assert text == "012345678910" and len(xs) == len(text)
     for tick, label in zip(ticks, map(str, range(11))):
-        widths = [advances[ord(c)] * 9 for c in label]
+        # Exactly where WeasyPrint put them with text-anchor: the centre as written (2 decimals) less
+        # half the label's width in Pango's advances (1/1024 px), then advance by advance.
+        widths = [math.floor(advances[ord(c)] * 9 * 1024 + 0.5) / 1024 for c in label]
         start, xs = xs[: len(label)], xs[len(label) :]
-        assert abs(start[0] + sum(widths) / 2 - tick) < 0.002, (label, start, tick)
-        assert all(abs(b - a - w) < 0.002 for a, b, w in zip(start, start[1:], widths)), (label, start)
+        assert start[0] == tick - sum(widths) / 2, (label, start, tick)
+        assert all(b == a + w for a, b, w in zip(start, start[1:], widths)), (label, start)
     seats = re.findall(r'<text class="seat-label" x="([\d. ]+)" y="[\d.]+">(\d+)</text>', svg)
     assert [text for _, text in seats] == ["13", "2"]  # odd rows above the hull, even rows below
     bow = re.search(r'<text class="bow-label" x="([\d.]+)[\d. ]*"', svg)
-    assert abs(float(bow[1]) + sum(advances[ord(c)] for c in "Bow →") * 9 - ticks[10]) < 0.002
+    bow_width = sum(math.floor(advances[ord(c)] * 9 * 1024 + 0.5) / 1024 for c in "Bow →")
+    assert float(bow[1]) == ticks[10] - bow_width
     one_row = str(hull_plan_svg(20.0, 4.0, [7.6], bow_label="Bow", scale_label="{v} m", advances=advances))
     assert len(re.findall(r'<text class="seat-label"', one_row)) == 1  # no empty <text> below

@@ -4,6 +4,7 @@ their stations and the ss scale, AP (ss 0) left, FP (ss 10) right. Returns inlin
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from math import floor
 
 from markupsafe import Markup, escape
 
@@ -66,10 +67,11 @@ def hull_plan_svg(
             return ""
         xs, chars = [], []
         for x, label in placed:
-            widths = [advances.get(ord(char), 1.0) * FONT_SIZE_PX for char in label]
-            cursor = x - {"start": 0.0, "middle": sum(widths) / 2, "end": sum(widths)}[anchor]
+            # Pango's advances, in its units of 1/1024 px, and the x WeasyPrint would start the label at
+            widths = [floor(advances.get(ord(char), 1.0) * FONT_SIZE_PX * 1024 + 0.5) / 1024 for char in label]
+            cursor = float(_n(x)) - {"start": 0.0, "middle": sum(widths) / 2, "end": sum(widths)}[anchor]
             for char, width in zip(label, widths):
-                xs.append(f"{cursor:.3f}")
+                xs.append(repr(cursor))
                 chars.append(char)
                 cursor += width
         return f'<text class="{cls}" x="{" ".join(xs)}" y="{_n(y)}">{escape("".join(chars))}</text>'
