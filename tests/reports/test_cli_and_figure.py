@@ -54,10 +54,15 @@ def test_cli_bad_input_exits_2_with_one_line(tmp_path, capsys):
 
 
 def _lines(svg: str, cls: str) -> list[dict[str, float]]:
-    return [
+    """The vertical lines of a class, whether <line>s or the "M x y V y2" segments of <path>s."""
+    lines = [
         {k: float(v) for k, v in re.findall(r'(x1|y1|x2|y2)="([\d.]+)"', m)}
         for m in re.findall(rf'<line class="{cls}"([^>]*)/>', svg)
     ]
+    for d in re.findall(rf'<path class="{cls}" d="([^"]*)"/>', svg):
+        for x, y1, y2 in re.findall(r"M([\d.]+) ([\d.]+)V([\d.]+)", d):
+            lines.append({"x1": float(x), "y1": float(y1), "x2": float(x), "y2": float(y2)})
+    return lines
 
 
 def test_figure_is_to_scale_with_seat_rows_on_the_ss_scale():
@@ -105,3 +110,15 @@ def test_figure_centres_its_labels_itself_without_text_anchor():
     assert float(bow[1]) == ticks[10] - bow_width
     one_row = str(hull_plan_svg(20.0, 4.0, [7.6], bow_label="Bow", scale_label="{v} m", advances=advances))
     assert len(re.findall(r'<text class="seat-label"', one_row)) == 1  # no empty <text> below
+
+
+def test_seat_lines_and_ticks_are_one_path_each_unless_seat_lines_would_overlap():
+    """WeasyPrint's cost is per SVG element: the 11 ticks are one <path>, and so are the seat lines
+    when no two share a pixel; rows at (almost) one station keep a path each, since one path would
+    paint their overlap once where separate lines paint it twice."""
+    advances = _advances()
+    apart = str(hull_plan_svg(20.0, 4.0, [7.8, 7.6, 7.4, 6.0], bow_label="Bow", scale_label="{v} m", advances=advances))
+    assert apart.count('<path class="tick"') == 1 and len(_lines(apart, "tick")) == 11
+    assert apart.count('<path class="seat"') == 1 and len(_lines(apart, "seat")) == 4
+    close = str(hull_plan_svg(20.0, 4.0, [7.6, 7.56, 6.0], bow_label="Bow", scale_label="{v} m", advances=advances))
+    assert close.count('<path class="seat"') == 3 and len(_lines(close, "seat")) == 3

@@ -16,6 +16,8 @@ TOP_PX = 18.0
 SCALE_GAP_PX = 12.0
 OUTLINE_POINTS = 48
 FONT_SIZE_PX = 9.0
+SEAT_LINES_APART_PX = 4.0
+"""Seat lines (1.6 px strokes) this far apart share no pixel down to 72 dpi and are drawn as one path."""
 SCALE_BAR_STEPS_M = (1.0, 2.0, 5.0, 10.0)
 # Inside the SVG: WeasyPrint styles inline SVG from its own <style>, not from the page's stylesheet.
 # No text-anchor: the labels are centred (or end-aligned) here, from the font's advance widths, at the
@@ -101,13 +103,19 @@ def hull_plan_svg(
     ]
     above: list[tuple[float, str]] = []
     below: list[tuple[float, str]] = []
+    seats = []
     for number, ss in enumerate(seat_ss, start=1):
         x = x_at(ss)
         half = _half_breadth(ss / 10.0) * breadth_px / 2 * 0.86
-        parts.append(
-            f'<line class="seat" x1="{_n(x)}" y1="{_n(centre_y - half)}" x2="{_n(x)}" y2="{_n(centre_y + half)}"/>'
-        )
+        seats.append((x, f"M{_n(x)} {_n(centre_y - half)}V{_n(centre_y + half)}"))
         (above if number % 2 else below).append((x, str(number)))
+    # One <path> of all the seat lines (WeasyPrint's cost is per element), when no two come near enough
+    # to share a pixel: where strokes overlap, one path paints the overlap once and lines paint it twice.
+    apart = sorted(x for x, _ in seats)
+    if all(b - a > SEAT_LINES_APART_PX for a, b in zip(apart, apart[1:])):
+        parts.append(f'<path class="seat" d="{"".join(d for _, d in seats)}"/>')
+    else:
+        parts.extend(f'<path class="seat" d="{d}"/>' for _, d in seats)
     # Odd rows' numbers above the hull, even rows' below (clear of the seat lines: the order of painting
     # does not matter).
     parts.append(labels("seat-label", TOP_PX - 5, above, "middle"))
@@ -115,9 +123,8 @@ def hull_plan_svg(
 
     scale_y = TOP_PX + breadth_px + SCALE_GAP_PX
     parts.append(f'<line class="axis" x1="{_n(x_at(0))}" y1="{_n(scale_y)}" x2="{_n(x_at(10))}" y2="{_n(scale_y)}"/>')
-    for ss in range(11):
-        x = x_at(ss)
-        parts.append(f'<line class="tick" x1="{_n(x)}" y1="{_n(scale_y - 3)}" x2="{_n(x)}" y2="{_n(scale_y + 3)}"/>')
+    ticks = "".join(f"M{_n(x_at(ss))} {_n(scale_y - 3)}V{_n(scale_y + 3)}" for ss in range(11))
+    parts.append(f'<path class="tick" d="{ticks}"/>')  # the 11 ticks, one element
     parts.append(labels("tick-label", scale_y + 12, [(x_at(ss), str(ss)) for ss in range(11)], "middle"))
     parts.append(text("end-label", x_at(0), scale_y + 23, "AP", "middle"))
     parts.append(text("end-label", x_at(10), scale_y + 23, "FP", "middle"))
