@@ -22,8 +22,9 @@ SCALE_BAR_STEPS_M = (1.0, 2.0, 5.0, 10.0)
 # Inside the SVG: WeasyPrint styles inline SVG from its own <style>, not from the page's stylesheet.
 # No text-anchor: the labels are centred (or end-aligned) here, from the font's advance widths, at the
 # x WeasyPrint would shift them to. WeasyPrint 70 draws each anchored <text> into a PDF form XObject of
-# its own to measure and shift it: 27 extra streams, which made the figure a third of the cost of the
-# whole bridge chart's PDF writing.
+# its own to measure and shift it: 27 of the 12-row bridge chart's 40 PDF streams, each written and
+# compressed (twice, before render._pdf_streams_serialised_once). The browser view gets the same SVG:
+# there it is drawn in the browser's sans-serif, with the characters at the bundled font's advances.
 SVG_STYLE = (
     f"text{{font-family:SafespeedIPAexGothic,sans-serif;font-size:{FONT_SIZE_PX:g}px;fill:#000}}"
     ".hull{fill:#eef2f6;stroke:#1f2d3d;stroke-width:1.4}"
