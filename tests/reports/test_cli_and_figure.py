@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import math
 import re
 
 from safespeed.cli import main
 from safespeed.reports.figure import hull_plan_svg
+from safespeed.reports.render import _advances
 
 from . import pdftools
 
@@ -52,14 +54,19 @@ def test_cli_bad_input_exits_2_with_one_line(tmp_path, capsys):
 
 
 def _lines(svg: str, cls: str) -> list[dict[str, float]]:
-    return [
+    """The vertical lines of a class, whether <line>s or the "M x y V y2" segments of <path>s."""
+    lines = [
         {k: float(v) for k, v in re.findall(r'(x1|y1|x2|y2)="([\d.]+)"', m)}
         for m in re.findall(rf'<line class="{cls}"([^>]*)/>', svg)
     ]
+    for d in re.findall(rf'<path class="{cls}" d="([^"]*)"/>', svg):
+        for x, y1, y2 in re.findall(r"M([\d.]+) ([\d.]+)V([\d.]+)", d):
+            lines.append({"x1": float(x), "y1": float(y1), "x2": float(x), "y2": float(y2)})
+    return lines
 
 
 def test_figure_is_to_scale_with_seat_rows_on_the_ss_scale():
-    svg = str(hull_plan_svg(20.0, 4.0, [7.6, 5.0, 1.0], bow_label="Bow", scale_label="{v} m"))
+    svg = str(hull_plan_svg(20.0, 4.0, [7.6, 5.0, 1.0], bow_label="Bow", scale_label="{v} m", advances=_advances()))
     ticks = _lines(svg, "tick")
     assert len(ticks) == 11
     ap, fp = ticks[0]["x1"], ticks[10]["x1"]
@@ -74,5 +81,44 @@ def test_figure_is_to_scale_with_seat_rows_on_the_ss_scale():
 
 
 def test_figure_escapes_its_labels():
-    svg = str(hull_plan_svg(20.0, 4.0, [5.0], bow_label="<b>", scale_label="{v} m"))
+    svg = str(hull_plan_svg(20.0, 4.0, [5.0], bow_label="<b>", scale_label="{v} m", advances=_advances()))
     assert "<b>" not in svg and "&lt;b&gt;" in svg
+
+
+def test_figure_centres_its_labels_itself_without_text_anchor():
+    """WeasyPrint draws each text-anchored <text> into a form XObject of its own, and its cost is per
+    <text> as well as per letter: the figure places each character where the anchor would, and sets
+    the labels of one baseline (seat-row and station numbers) in one <text>."""
+    advances = _advances()
+    svg = str(hull_plan_svg(20.0, 4.0, [7.6, 5.0, 1.0], bow_label="Bow", scale_label="{v} m", advances=advances))
+    assert "text-anchor" not in svg
+    ticks = [t["x1"] for t in _lines(svg, "tick")]
+    ((xs, text),) = re.findall(r'<text class="tick-label" x="([\d. ]+)" y="[\d.]+">(\d+)</text>', svg)
+    xs = [float(x) for x in xs.split()]
+    assert text == "012345678910" and len(xs) == len(text)
+    for tick, label in zip(ticks, map(str, range(11))):
+        # Exactly where WeasyPrint put them with text-anchor: the centre as written (2 decimals) less
+        # half the label's width in Pango's advances (1/1024 px), then advance by advance.
+        widths = [math.floor(advances[ord(c)] * 9 * 1024 + 0.5) / 1024 for c in label]
+        start, xs = xs[: len(label)], xs[len(label) :]
+        assert start[0] == tick - sum(widths) / 2, (label, start, tick)
+        assert all(b == a + w for a, b, w in zip(start, start[1:], widths)), (label, start)
+    seats = re.findall(r'<text class="seat-label" x="([\d. ]+)" y="[\d.]+">(\d+)</text>', svg)
+    assert [text for _, text in seats] == ["13", "2"]  # odd rows above the hull, even rows below
+    bow = re.search(r'<text class="bow-label" x="([\d.]+)[\d. ]*"', svg)
+    bow_width = sum(math.floor(advances[ord(c)] * 9 * 1024 + 0.5) / 1024 for c in "Bow →")
+    assert float(bow[1]) == ticks[10] - bow_width
+    one_row = str(hull_plan_svg(20.0, 4.0, [7.6], bow_label="Bow", scale_label="{v} m", advances=advances))
+    assert len(re.findall(r'<text class="seat-label"', one_row)) == 1  # no empty <text> below
+
+
+def test_seat_lines_and_ticks_are_one_path_each_unless_seat_lines_would_overlap():
+    """WeasyPrint's cost is per SVG element: the 11 ticks are one <path>, and so are the seat lines
+    when no two share a pixel; rows at (almost) one station keep a path each, since one path would
+    paint their overlap once where separate lines paint it twice."""
+    advances = _advances()
+    apart = str(hull_plan_svg(20.0, 4.0, [7.8, 7.6, 7.4, 6.0], bow_label="Bow", scale_label="{v} m", advances=advances))
+    assert apart.count('<path class="tick"') == 1 and len(_lines(apart, "tick")) == 11
+    assert apart.count('<path class="seat"') == 1 and len(_lines(apart, "seat")) == 4
+    close = str(hull_plan_svg(20.0, 4.0, [7.6, 7.56, 6.0], bow_label="Bow", scale_label="{v} m", advances=advances))
+    assert close.count('<path class="seat"') == 3 and len(_lines(close, "seat")) == 3
