@@ -6,7 +6,6 @@ EXTENSION_MODULES (its `install(app)` runs last, e.g. to serve the browser app w
 
 from __future__ import annotations
 
-import gc
 import importlib
 import inspect
 from collections.abc import AsyncIterator, Awaitable, Callable
@@ -28,6 +27,7 @@ from .accounts.security import configure_password_hashing
 from .api_types import HAND_READ_BODIES, ResponseModel
 from .db import make_engine, make_session_factory
 from .problems import PROBLEM_MEDIA_TYPE, PROBLEM_RESPONSES, Problem, install_handlers
+from .processes import settle_memory
 from .reads import Query, SessionReads, make_reads
 from .settings import Settings, get_settings
 
@@ -68,26 +68,11 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     worker = _start_event_worker(app)
     start_render_process()  # once per process: it serves every app of the process, and ends with it
     if getattr(app.state, "engine", None) is not None:
-        _settle_memory()
+        settle_memory()
     yield
     await app.state.reads.close()
     if worker is not None:
         await anyio.to_thread.run_sync(worker.stop)
-
-
-# Measured on the polled chart route (2 workers, 16 connections): with Python's defaults (gen0 at 700),
-# a full collection traversed every object of the loaded app every few seconds, 130-290 ms each with
-# the event loop held: p99 80-135 ms against 12 ms. Objects alive after startup (modules, schemas,
-# routes, compiled statements) are frozen out of collection, and gen0 runs less often, which also
-# costs less CPU per request (0.42 -> 0.38 ms).
-GC_THRESHOLDS = (20_000, 10, 10)
-
-
-def _settle_memory() -> None:
-    """After startup, for a serving process (not each test client): collect once, freeze the survivors."""
-    gc.collect()
-    gc.freeze()
-    gc.set_threshold(*GC_THRESHOLDS)
 
 
 def _start_event_worker(app: FastAPI):

@@ -49,3 +49,34 @@ def test_the_render_process_ends_when_its_app_process_is_killed(fresh_database, 
         time.sleep(0.2)
     left = {pid: Path(f"/proc/{pid}/cmdline").read_bytes()[:160] for pid in renderers if _alive(pid)}
     assert not left, f"the render process outlived its app process: {left}"
+
+
+def test_the_recordings_worker_ends_too_when_its_app_process_is_killed(fresh_database, servers):
+    """The recordings worker (recordings/worker.py) is spawned at the first upload; killed with its app
+    process, it used to stay for good (seen: idle orphans of killed servers, ppid 1)."""
+    import httpx
+
+    from tests.conftest import exship1_vessel_body
+    from tests.recordings import synth
+
+    from .conftest import seed_token
+
+    headers = {"Authorization": f"Bearer {seed_token(fresh_database)}"}
+    server = Server(fresh_database, workers=1)
+    servers.append(server)
+    server.start()
+    with httpx.Client(base_url=server.base_url, headers=headers, timeout=60) as client:
+        vessel = client.post("/api/v1/vessels", json=exship1_vessel_body()).json()
+        data = synth.physics_toolbox_csv(synth.crossing(100, 90, seed=3))
+        uploaded = client.post(f"/api/v1/vessels/{vessel['id']}/recordings",
+                               files={"file": ("crossing.csv", data, "text/csv")}, data={"seat_row": "row 1"})
+        assert uploaded.status_code == 201, uploaded.text
+    children = _children(server.process.pid)
+    assert len(children) >= 2, children  # the renderer and the recordings worker (and spawn's resource tracker)
+    os.kill(server.process.pid, signal.SIGKILL)
+    server.process.wait(timeout=10)
+    deadline = time.monotonic() + 30
+    while any(_alive(pid) for pid in children) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    left = {pid: Path(f"/proc/{pid}/cmdline").read_bytes()[:160] for pid in children if _alive(pid)}
+    assert not left, f"a child process outlived its app process: {left}"

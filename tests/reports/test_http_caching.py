@@ -186,3 +186,16 @@ def test_cold_chart_and_sheet_read_on_read_sessions_and_compute_in_the_pool(fact
     for path in ("chart", "chart.pdf"):
         assert client.get(f"{API}/vessels/{vessel['id']}/{path}").status_code == 200
     assert (counted.sessions, counted.write_sessions, computed) == (2, 0, ["make_chart"])
+
+
+def test_the_render_process_settles_its_collector_as_a_serving_process():
+    """Python's default collector cost the renderer 33-46 ms per chart render (a full collection of the
+    loaded WeasyPrint every other render); it starts like a serving process: collected, frozen, gen0 rare."""
+    import gc
+
+    from safespeed.processes import GC_THRESHOLDS
+
+    routes.start_render_process()
+    renderer = routes._render_process()
+    assert renderer.submit(gc.get_threshold).result(timeout=120) == GC_THRESHOLDS
+    assert renderer.submit(gc.get_freeze_count).result(timeout=120) > 50_000

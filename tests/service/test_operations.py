@@ -104,7 +104,8 @@ def test_a_serving_process_freezes_what_startup_made_out_of_the_collector(tmp_pa
     script = f"""
 import gc
 from fastapi.testclient import TestClient
-from safespeed.app import GC_THRESHOLDS, create_app
+from safespeed.app import create_app
+from safespeed.processes import GC_THRESHOLDS
 from tests.conftest import service_settings
 assert gc.get_freeze_count() == 0
 with TestClient(create_app(service_settings("sqlite:///{tmp_path}/db.sqlite"))):

@@ -10,6 +10,7 @@ from __future__ import annotations
 import gzip
 import hashlib
 import multiprocessing
+import os
 import threading
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -18,6 +19,7 @@ from typing import Any
 
 from ..analysis import Conditions, RecordingError
 from ..method.errors import InvalidInput
+from ..processes import end_with_parent
 
 # Level 1: CSV of noisy sensor values takes ~16 s per 50 MB at level 6 for 10 % less size.
 GZIP_LEVEL = 1
@@ -51,7 +53,12 @@ def _executor() -> ProcessPoolExecutor:
     global _pool
     with _lock:
         if _pool is None:
-            _pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+            _pool = ProcessPoolExecutor(
+                max_workers=1,
+                mp_context=multiprocessing.get_context("spawn"),
+                initializer=end_with_parent,
+                initargs=(os.getpid(),),
+            )
         return _pool
 
 

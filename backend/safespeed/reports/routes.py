@@ -10,7 +10,6 @@ import json
 import multiprocessing
 import os
 import threading
-import time
 import uuid
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
@@ -26,6 +25,7 @@ from .. import __version__
 from ..accounts.deps import CurrentPrincipal, read_by_hand
 from ..api_types import path_parameter, query_model
 from ..problems import invalid
+from ..processes import end_with_parent, settle_memory
 from ..routing import AuthorisedFirstRoute
 from ..settings import Settings
 from ..vessels import engine
@@ -149,13 +149,7 @@ def _prepare_render_process(parent: int) -> None:
     (`parent`, named by it: by the time this runs it may be gone already) is gone — killed with -9, say,
     when nothing closes the render queue behind it."""
     os.nice(RENDER_NICENESS)
-
-    def end_with_parent() -> None:
-        while os.getppid() == parent:
-            time.sleep(1)
-        os._exit(0)
-
-    threading.Thread(target=end_with_parent, name="end-with-parent", daemon=True).start()
+    end_with_parent(parent)
 
 
 def _render_process() -> ProcessPoolExecutor:
@@ -173,7 +167,11 @@ def _render_process() -> ProcessPoolExecutor:
 
 
 def _ready() -> None:
-    from . import render  # noqa: F401 - WeasyPrint and the fonts load once, before the first download
+    """In the render process: WeasyPrint and the fonts load once, before the first download; then the
+    collector is settled as in a serving process (processes.settle_memory)."""
+    from . import render  # noqa: F401
+
+    settle_memory()
 
 
 def start_render_process() -> None:
