@@ -246,6 +246,16 @@ def _postgres_rows(url: str, backend: str) -> list[tuple[str, dict[str, float]]]
         for _ in range(4 * WORKERS):  # warm every worker (connections land on workers unevenly)
             assert httpx.get(f"{base}{chart_path}", headers=headers, timeout=30).status_code == 200
             assert httpx.post(f"{base}/api/v1/estimate/chart", json=ESTIMATE, headers=headers, timeout=30).status_code == 200
+        # A new vessel's first download (chart computed, sheet rendered), measured while the renderers are
+        # idle: after the PDF bursts below their queues hold tens of renders for minutes.
+        cold_s = []
+        for i in range(5):
+            path = f"/api/v1/vessels/{_vessel(base, headers, f'Cold {i}')}/chart.pdf"
+            started = time.perf_counter()
+            assert httpx.get(base + path, headers=headers, timeout=60).status_code == 200
+            cold_s.append(time.perf_counter() - started)
+        cold_s.sort()
+        cold = {"rps": float("nan"), "p50": cold_s[2], "p99": cold_s[-1], "errors": 0, "cpu_ms": float("nan")}
         chart, estimate = f"{base}{chart_path}", f"{base}/api/v1/estimate/chart"
         _warm(chart, _wrk_script(token))
         _warm(estimate, _wrk_script(token, ESTIMATE))
@@ -269,15 +279,7 @@ def _postgres_rows(url: str, backend: str) -> list[tuple[str, dict[str, float]]]
         rows.append(("GET chart.pdf, cached, 200", _timed_wrk(server_cpu, base + pdf_paths[0], _wrk_script(token), CONNECTIONS)))
         not_modified = _wrk_script(token, headers={"If-None-Match": pdf.headers["etag"]})
         rows.append(("GET chart.pdf, cached, 304", _timed_wrk(server_cpu, base + pdf_paths[0], not_modified, CONNECTIONS)))
-        cold = []
-        for i in range(5):  # a new vessel's first download: chart computed, sheet rendered
-            path = f"/api/v1/vessels/{_vessel(base, headers, f'Cold {i}')}/chart.pdf"
-            started = time.perf_counter()
-            assert httpx.get(base + path, headers=headers, timeout=60).status_code == 200
-            cold.append(time.perf_counter() - started)
-        cold.sort()
-        rows.append(("GET chart.pdf, cold (median of 5)", {"rps": float("nan"), "p50": cold[2], "p99": cold[-1],
-                                                          "errors": 0, "cpu_ms": float("nan")}))
+        rows.append(("GET chart.pdf, cold (median of 5)", cold))
     return rows
 
 

@@ -188,14 +188,23 @@ def test_cold_chart_and_sheet_read_on_read_sessions_and_compute_in_the_pool(fact
     assert (counted.sessions, counted.write_sessions, computed) == (2, 0, ["make_chart"])
 
 
-def test_the_render_process_settles_its_collector_as_a_serving_process():
-    """Python's default collector cost the renderer 33-46 ms per chart render (a full collection of the
-    loaded WeasyPrint every other render); it starts like a serving process: collected, frozen, gen0 rare."""
+def _renderer_state() -> tuple:
     import gc
 
+    from safespeed.reports import render
+
+    return (gc.get_threshold(), gc.get_freeze_count(), render._environment.cache_info().currsize,
+            render._advances.cache_info().currsize, len(render._environment().cache or {}))
+
+
+def test_the_render_process_is_warm_and_settles_its_collector_as_a_serving_process():
+    """Before the first download the renderer has rendered once (fonts, templates and stylesheets loaded:
+    the first render in a new process was 0.3-0.6 s slower), and its collector is a serving process's:
+    Python's defaults cost it 33-46 ms per chart render (a full collection every other render)."""
     from safespeed.processes import GC_THRESHOLDS
 
     routes.start_render_process()
-    renderer = routes._render_process()
-    assert renderer.submit(gc.get_threshold).result(timeout=120) == GC_THRESHOLDS
-    assert renderer.submit(gc.get_freeze_count).result(timeout=120) > 50_000
+    thresholds, frozen, environments, advances, templates = (
+        routes._render_process().submit(_renderer_state).result(timeout=120))
+    assert thresholds == GC_THRESHOLDS and frozen > 50_000
+    assert environments == advances == 1 and templates >= 1

@@ -166,11 +166,19 @@ def _render_process() -> ProcessPoolExecutor:
         return _render_pool
 
 
-def _ready() -> None:
-    """In the render process: WeasyPrint and the fonts load once, before the first download; then the
-    collector is settled as in a serving process (processes.settle_memory)."""
-    from . import render  # noqa: F401
+WARM_UP_SHEET_NAME = "warm-up"
 
+
+def _ready() -> None:
+    """In the render process, before the first download: one small sheet rendered, so that WeasyPrint,
+    the fonts (a 6 MB face shaped by HarfBuzz), the templates and the stylesheets are loaded (the first
+    render in a new process took 0.3-0.6 s more than the next); then the collector settled as in a
+    serving process (processes.settle_memory)."""
+    from ..method import Hull, SeatRow, build_chart
+    from .render import render_chart_pdf, sheet_from_chart
+
+    chart = build_chart(Hull(20.0, 4.0, 12.5), [SeatRow(7.0, "1")], 30.0).as_dict()
+    render_chart_pdf(sheet_from_chart(chart, name=WARM_UP_SHEET_NAME, generated_at="2026-01-01T00:00:00Z"))
     settle_memory()
 
 
