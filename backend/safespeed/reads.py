@@ -11,15 +11,16 @@
   rolled back, at the end of the request). A read function returns response models, not ORM objects
   whose lazy attributes would be loaded outside it.
 
-Why not SQLAlchemy's asyncio extension: measured on this 2-core machine, one small SELECT through
-an AsyncEngine costs 0.5–0.7 ms of client CPU (greenlet bridge, pool checkout, result machinery);
-asyncpg with the statement compiled in advance costs 0.065 ms, psycopg's async connection 0.17 ms.
+Why the polled statements do not go through the asyncio extension too: measured on this 2-core
+machine, one small SELECT through an AsyncEngine costs 0.5–0.7 ms of client CPU (greenlet bridge,
+pool checkout, result machinery); asyncpg with the statement compiled in advance costs 0.065 ms,
+psycopg's async connection 0.17 ms.
 The statements are still SQLAlchemy Core (one builder per rule, shared with the ORM paths); only
 their execution is ours. SQLAlchemy's own bind and result processors convert values (UUIDs and
 UTC datetimes on SQLite), so a row here is what the ORM would read.
 
-Reads run outside a transaction (each statement is its own snapshot: the statements that must be
-consistent are single statements). On PostgreSQL a connection that fails is dropped and the read
+The statements run outside a transaction (each statement is its own snapshot: the statements that
+must be consistent are single statements). On PostgreSQL a connection that fails is dropped and the read
 retried once on a new one (a database restart leaves the pool stale); a second failure is an
 OperationalError, which the problem handlers turn into 503.
 
