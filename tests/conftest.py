@@ -252,6 +252,20 @@ class Factory:
             client.close()
 
 
+def deployed_app(database_url: str, **settings: Any) -> Iterator[Factory]:
+    """The application as `safespeed serve` makes it, over a migrated database: its own engines and
+    request-path reads, not the tests' rolled-back transaction."""
+    from safespeed.app import create_app
+
+    app = create_app(service_settings(database_url, **settings))
+    db = app.state.session_factory()
+    made = Factory(app, db)
+    yield made
+    made.close()
+    db.close()
+    app.state.engine.dispose()
+
+
 @pytest.fixture
 def factory(app, db) -> Iterator[Factory]:
     made = Factory(app, db)

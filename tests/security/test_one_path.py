@@ -18,7 +18,7 @@ from sqlalchemy import create_engine, text, update
 from sqlalchemy.engine import make_url
 
 from safespeed.vessels import charts
-from tests.conftest import Factory, exship1_vessel_body, private_postgres_database, service_settings
+from tests.conftest import Factory, deployed_app, exship1_vessel_body, private_postgres_database, service_settings
 
 API = "/api/v1"
 ESTIMATE = {k: v for k, v in exship1_vessel_body().items() if k in ("particulars", "seat_rows")}
@@ -42,27 +42,14 @@ def deployed_sqlite_url(tmp_path_factory) -> str:
     return url
 
 
-def _deployed(url: str) -> Iterator[Factory]:
-    """The application as `safespeed serve` makes it: its own engine and request-path reads."""
-    from safespeed.app import create_app
-
-    app = create_app(service_settings(url))
-    db = app.state.session_factory()
-    made = Factory(app, db)
-    yield made
-    made.close()
-    db.close()
-    app.state.engine.dispose()
-
-
 @pytest.fixture
 def deployed_factory(deployed_postgres_url) -> Iterator[Factory]:
-    yield from _deployed(deployed_postgres_url)
+    yield from deployed_app(deployed_postgres_url)
 
 
 @pytest.fixture
 def deployed_sqlite_factory(deployed_sqlite_url) -> Iterator[Factory]:
-    yield from _deployed(deployed_sqlite_url)
+    yield from deployed_app(deployed_sqlite_url)
 
 
 @pytest.fixture(params=["sqlite", "postgres", "deployed", "deployed-sqlite"])

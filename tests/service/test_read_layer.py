@@ -18,9 +18,9 @@ from sqlalchemy import event
 from sqlalchemy.engine import Engine
 
 from safespeed.accounts.deps import DbSession
-from safespeed.app import ROUTER_MODULES, create_app
+from safespeed.app import ROUTER_MODULES
 from safespeed.db import get_db, migrate
-from tests.conftest import Factory, service_settings
+from tests.conftest import Factory, deployed_app, service_settings
 from tests.forecasts.makers import WAYPOINTS, csv_forecast, now_hour
 from tests.recordings import synth
 
@@ -78,15 +78,8 @@ def test_the_check_finds_a_sync_read_and_one_on_the_writes_session():
 
 @pytest.fixture
 def deployed(empty_database_url) -> Iterator[Factory]:
-    settings = service_settings(empty_database_url, events_worker_enabled=False)
-    migrate(settings)
-    app = create_app(settings)
-    db = app.state.session_factory()
-    made = Factory(app, db)
-    yield made
-    made.close()
-    db.close()
-    app.state.engine.dispose()
+    migrate(service_settings(empty_database_url))
+    yield from deployed_app(empty_database_url, events_worker_enabled=False)
 
 
 def test_read_routes_as_deployed_run_on_the_async_engine_only(deployed):
