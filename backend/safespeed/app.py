@@ -63,10 +63,14 @@ _READY = Query(select(literal_column("1")))
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
-    from .reports.routes import start_render_process
+    from .reports.routes import RENDER_PROCESS
+    from .vessels.charts import COMPUTE
 
     worker = _start_event_worker(app)
-    start_render_process()  # once per process: it serves every app of the process, and ends with it
+    # Once per process (they serve every app of the process, and end with it), loaded before the first
+    # request needs them.
+    COMPUTE.start()
+    RENDER_PROCESS.start()
     if getattr(app.state, "engine", None) is not None:
         settle_memory()
     yield

@@ -1,12 +1,18 @@
-"""What every long-lived process of the service does about the garbage collector, and what its child
-processes (the sheet renderer, the recordings worker) do to end with the process that started them."""
+"""What every long-lived process of the service does about the garbage collector, and the child
+processes an app process starts (the chart engine, the sheet renderer, the recordings worker): how
+they start, at which CPU priority, and that they end with the process that started them."""
 
 from __future__ import annotations
 
 import gc
+import multiprocessing
 import os
 import threading
 import time
+from collections.abc import Callable
+from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
 
 # Measured on the polled chart route (2 workers, 16 connections): with Python's defaults (gen0 at 700),
 # a full collection traversed every object of the loaded app every few seconds, 130-290 ms each with
@@ -34,3 +40,61 @@ def end_with_parent(parent: int) -> None:
         os._exit(0)
 
     threading.Thread(target=watch, name="end-with-parent", daemon=True).start()
+
+
+def _prepare_child(parent: int, niceness: int) -> None:
+    """In a child process: its CPU priority, and an end when `parent` (named by it: by the time this runs
+    it may be gone already) is gone."""
+    if niceness:
+        os.nice(niceness)
+    end_with_parent(parent)
+
+
+class ChildProcess:
+    """One spawned process of this process for one kind of work, started at first use (or by start()),
+    `niceness` below this process's CPU priority, ending with this process, and started afresh when it
+    died (the queue of a dead process fails every submission). `ready` runs in each new process first
+    (loading what the work needs), before any submitted work.
+
+    A process, not a thread: the work is Python-heavy (numpy called from Python loops, WeasyPrint) and in
+    a thread it would take the interpreter from the event loop that answers the JSON API; in another
+    process the operating system shares the CPU, and a higher niceness gives the API the CPU first.
+    spawn, not fork: a fork of a process running threads (the event loop's, the pools') may inherit
+    held locks."""
+
+    def __init__(self, niceness: int, ready: Callable[[], None] | None = None) -> None:
+        self.niceness = niceness
+        self._ready = ready
+        self._pool: ProcessPoolExecutor | None = None
+        self._lock = threading.Lock()
+
+    def _executor(self) -> ProcessPoolExecutor:
+        with self._lock:
+            if self._pool is None:
+                self._pool = ProcessPoolExecutor(
+                    1,
+                    mp_context=multiprocessing.get_context("spawn"),
+                    initializer=_prepare_child,
+                    initargs=(os.getpid(), self.niceness),
+                )
+                if self._ready is not None:
+                    self._pool.submit(self._ready)
+            return self._pool
+
+    def start(self) -> None:
+        """Start the process now (if there is none), so that the first piece of work does not wait for it."""
+        self._executor()
+
+    def submit(self, function: Callable[..., Any], *args: Any) -> Future:
+        pool = self._executor()
+        try:
+            return pool.submit(function, *args)
+        except BrokenProcessPool:
+            with self._lock:
+                if self._pool is pool:
+                    self._pool = None
+            return self._executor().submit(function, *args)
+
+    def pids(self) -> list[int]:
+        """The process's id, once it runs (for tests)."""
+        return list(self._executor()._processes)

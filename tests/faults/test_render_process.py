@@ -80,3 +80,26 @@ def test_the_recordings_worker_ends_too_when_its_app_process_is_killed(fresh_dat
         time.sleep(0.2)
     left = {pid: Path(f"/proc/{pid}/cmdline").read_bytes()[:160] for pid in children if _alive(pid)}
     assert not left, f"a child process outlived its app process: {left}"
+
+
+def test_a_child_process_that_died_is_started_afresh_for_the_next_piece_of_work():
+    """The chart engine's process (the same class runs the renderer and the recordings worker) killed
+    meanwhile: the work in its queue fails, the next submission gets a new process at the same priority."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    import pytest
+
+    from safespeed.processes import ChildProcess
+
+    child = ChildProcess(niceness=3)
+    try:
+        first = child.submit(os.getpid).result(timeout=60)
+        assert first != os.getpid() and os.getpriority(os.PRIO_PROCESS, first) >= 3
+        doomed = child.submit(time.sleep, 30)
+        os.kill(first, signal.SIGKILL)
+        with pytest.raises(BrokenProcessPool):
+            doomed.result(timeout=60)
+        second = child.submit(os.getpid).result(timeout=60)
+        assert second not in (first, os.getpid()) and os.getpriority(os.PRIO_PROCESS, second) >= 3
+    finally:
+        child._executor().shutdown(wait=True, cancel_futures=True)

@@ -74,7 +74,7 @@ def test_a_sheet_is_rendered_once_per_etag_in_the_render_process(factory, monkey
     assert charts.CACHE.hits >= hits + 3
     assert client.get(url, params={"lang": "en"}).status_code == 200
     assert submitted == ["ja", "en"], "rendered once per ETag"
-    renderers = list(routes._render_process()._processes)
+    renderers = routes.RENDER_PROCESS.pids()
     assert renderers and os.getpid() not in renderers
     own = os.getpriority(os.PRIO_PROCESS, 0)
     assert all(os.getpriority(os.PRIO_PROCESS, pid) >= own + routes.RENDER_NICENESS or
@@ -160,9 +160,10 @@ def test_the_briefing_has_an_etag_and_a_304(factory, suffix):
     assert client.get(url, params=params).content == first.content
 
 
-def test_cold_chart_and_sheet_read_on_read_sessions_and_compute_in_the_pool(factory, monkeypatch):
+def test_cold_chart_and_sheet_read_on_read_sessions_and_compute_in_the_engine_process(factory, monkeypatch):
     """A chart and a sheet this process has not got: each read on one session of the read layer (none of
-    the writes' sessions), the engine run once in the compute pool, nothing stored; then warm, no session."""
+    the writes' sessions), the engine run once in the chart engine's process (not in this one: its engine
+    is broken here), nothing stored; then warm, no session."""
     org = factory.organisation()
     vessel = factory.vessel(factory.operator("editor", org))
     client = factory.token_client(org)
@@ -176,16 +177,20 @@ def test_cold_chart_and_sheet_read_on_read_sessions_and_compute_in_the_pool(fact
         computed.append(function.__name__)
         return await real(function, *args)
 
+    def not_here(*args, **kwargs):
+        raise AssertionError("the engine ran in the app process")
+
     monkeypatch.setattr(charts, "computed", spied)
+    monkeypatch.setattr(charts.engine, "compute_chart", not_here)
     charts.CACHE.clear()
     assert client.get(f"{API}/vessels/{vessel['id']}/chart").status_code == 200
-    assert (counted.sessions, counted.write_sessions, computed) == (1, 0, ["make_chart"])
+    assert (counted.sessions, counted.write_sessions, computed) == (1, 0, ["chart_answer"])
     assert client.get(f"{API}/vessels/{vessel['id']}/chart.pdf").status_code == 200
     # The sheet's read found the chart the chart route computed: no second engine run.
-    assert (counted.sessions, counted.write_sessions, computed) == (2, 0, ["make_chart"])
+    assert (counted.sessions, counted.write_sessions, computed) == (2, 0, ["chart_answer"])
     for path in ("chart", "chart.pdf"):
         assert client.get(f"{API}/vessels/{vessel['id']}/{path}").status_code == 200
-    assert (counted.sessions, counted.write_sessions, computed) == (2, 0, ["make_chart"])
+    assert (counted.sessions, counted.write_sessions, computed) == (2, 0, ["chart_answer"])
 
 
 def _renderer_state() -> tuple:
@@ -203,8 +208,32 @@ def test_the_render_process_is_warm_and_settles_its_collector_as_a_serving_proce
     Python's defaults cost it 33-46 ms per chart render (a full collection every other render)."""
     from safespeed.processes import GC_THRESHOLDS
 
-    routes.start_render_process()
+    routes.RENDER_PROCESS.start()
     thresholds, frozen, environments, advances, templates = (
-        routes._render_process().submit(_renderer_state).result(timeout=120))
+        routes.RENDER_PROCESS.submit(_renderer_state).result(timeout=120))
     assert thresholds == GC_THRESHOLDS and frozen > 50_000
     assert environments == advances == 1 and templates >= 1
+
+
+def _engine_process_state() -> tuple:
+    import gc
+    import sys
+
+    return gc.get_threshold(), gc.get_freeze_count(), "safespeed.method.chart" in sys.modules
+
+
+def test_the_chart_engine_runs_in_its_own_process_warm_settled_and_below_the_app():
+    """Cold charts and estimates run in the chart engine's process: another process (in a thread of
+    this one, the engine's Python-level loops took the interpreter from the event loop), at a lower CPU
+    priority than this one and a higher one than the renderer, with the engine loaded and the collector
+    settled before the first chart."""
+    from safespeed.processes import GC_THRESHOLDS
+
+    charts.COMPUTE.start()
+    thresholds, frozen, loaded = charts.COMPUTE.submit(_engine_process_state).result(timeout=120)
+    assert thresholds == GC_THRESHOLDS and frozen > 10_000 and loaded
+    [pid] = charts.COMPUTE.pids()
+    assert pid != os.getpid()
+    own = os.getpriority(os.PRIO_PROCESS, 0)
+    assert os.getpriority(os.PRIO_PROCESS, pid) == min(19, own + charts.COMPUTE_NICENESS)
+    assert charts.COMPUTE_NICENESS < routes.RENDER_NICENESS

@@ -9,23 +9,17 @@ from __future__ import annotations
 
 import gzip
 import hashlib
-import multiprocessing
-import os
-import threading
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
 from ..analysis import Conditions, RecordingError
 from ..method.errors import InvalidInput
-from ..processes import end_with_parent
+from ..processes import ChildProcess
 
 # Level 1: CSV of noisy sensor values takes ~16 s per 50 MB at level 6 for 10 % less size.
 GZIP_LEVEL = 1
 
-_lock = threading.Lock()
-_pool: ProcessPoolExecutor | None = None
+WORKER = ChildProcess(niceness=0)
 
 
 @dataclass(frozen=True)
@@ -49,29 +43,10 @@ def _run(data: bytes, filename: str, conditions: Conditions) -> tuple:
     return ("ok", results, hashlib.sha256(data).hexdigest(), gzip.compress(data, compresslevel=GZIP_LEVEL, mtime=0))
 
 
-def _executor() -> ProcessPoolExecutor:
-    global _pool
-    with _lock:
-        if _pool is None:
-            _pool = ProcessPoolExecutor(
-                max_workers=1,
-                mp_context=multiprocessing.get_context("spawn"),
-                initializer=end_with_parent,
-                initargs=(os.getpid(),),
-            )
-        return _pool
-
-
 def analyse_in_worker(data: bytes, filename: str, conditions: Conditions) -> Analysed:
     """Blocks the calling thread (not the event loop) until the worker answers; raises RecordingError
     or InvalidInput as analyse_file would."""
-    global _pool
-    try:
-        outcome = _executor().submit(_run, data, filename, conditions).result()
-    except BrokenProcessPool:  # the worker died (e.g. out of memory): a fresh one for the next upload
-        with _lock:
-            _pool = None
-        raise
+    outcome = WORKER.submit(_run, data, filename, conditions).result()  # a dead worker: a fresh one next time
     kind = outcome[0]
     if kind == "recording":
         raise RecordingError(outcome[1], outcome[2], outcome[3], code=outcome[4], params=outcome[5])

@@ -7,13 +7,10 @@ from __future__ import annotations
 import asyncio
 import datetime as dt
 import json
-import multiprocessing
-import os
 import threading
 import uuid
 from collections.abc import Callable
-from concurrent.futures import Future, ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
+from concurrent.futures import Future
 from typing import Annotated, Any, Literal, TypeVar
 from urllib.parse import quote
 
@@ -25,7 +22,7 @@ from .. import __version__
 from ..accounts.deps import CurrentPrincipal, read_by_hand
 from ..api_types import path_parameter, query_model
 from ..problems import invalid
-from ..processes import end_with_parent, settle_memory
+from ..processes import ChildProcess, settle_memory
 from ..routing import AuthorisedFirstRoute
 from ..settings import Settings
 from ..vessels import engine
@@ -130,42 +127,13 @@ def _filename(subject: uuid.UUID | str, revision: int | None, lang: str) -> str:
     return f"safespeed-chart-{subject}{numbered}-{lang}.pdf"
 
 
-# Sheets render in a process of their own per app process (RENDER_PROCESS), at a lower CPU priority: a
-# render holds the interpreter for about 0.3 s, and in a thread of the app's process it would hold up
-# the event loop that answers the JSON API (a burst of downloads would be a burst of latency there);
-# in another process, at nice +10, the operating system hands the JSON API the CPU first. One
-# process: the renderer is serialised anyway (Pango and fontconfig), and a burst queues there. A
-# rendered sheet is kept in the one cache under its ETag, which names everything its bytes depend on
-# (an approved sheet's bytes are kept as they are). The sheet handed over is plain data.
+# Sheets render in a process of their own per app process (RENDER_PROCESS, processes.ChildProcess), at
+# a lower CPU priority than the app's and the chart engine's: a render takes about 0.25 s of CPU, and the
+# JSON API must not wait for a burst of downloads. One process: the renderer is serialised anyway
+# (Pango and fontconfig), and a burst queues there. A rendered sheet is kept in the one cache under its
+# ETag, which names everything its bytes depend on (an approved sheet's bytes are kept as they are). The
+# sheet handed over is plain data.
 RENDER_NICENESS = 10
-_render_pool: ProcessPoolExecutor | None = None
-_render_pool_lock = threading.Lock()
-_rendering: dict[tuple, Future] = {}
-_rendering_lock = threading.Lock()
-
-
-def _prepare_render_process(parent: int) -> None:
-    """In the render process: a lower CPU priority, and an end when the app process that started it
-    (`parent`, named by it: by the time this runs it may be gone already) is gone — killed with -9, say,
-    when nothing closes the render queue behind it."""
-    os.nice(RENDER_NICENESS)
-    end_with_parent(parent)
-
-
-def _render_process() -> ProcessPoolExecutor:
-    global _render_pool
-    with _render_pool_lock:
-        if _render_pool is None:
-            # spawn: a fork of a process running threads (the event loop's, the pools') may inherit held locks.
-            _render_pool = ProcessPoolExecutor(
-                1,
-                mp_context=multiprocessing.get_context("spawn"),
-                initializer=_prepare_render_process,
-                initargs=(os.getpid(),),
-            )
-        return _render_pool
-
-
 WARM_UP_SHEET_NAME = "warm-up"
 
 
@@ -182,24 +150,13 @@ def _ready() -> None:
     settle_memory()
 
 
-def start_render_process() -> None:
-    """Start the render process (if this process has none yet) and load the renderer in it, so that the
-    first download does not wait for that. The process lives as long as this one."""
-    with _render_pool_lock:
-        started = _render_pool is not None
-    if not started:
-        _render_process().submit(_ready)
+RENDER_PROCESS = ChildProcess(RENDER_NICENESS, ready=_ready)
+_rendering: dict[tuple, Future] = {}
+_rendering_lock = threading.Lock()
 
 
 def _submit(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> Future:
-    """The render submitted to the render process; a new process if the last one died (its queue failed)."""
-    global _render_pool
-    try:
-        return _render_process().submit(_render_bytes, render, sheet, lang)
-    except BrokenProcessPool:
-        with _render_pool_lock:
-            _render_pool = None
-        return _render_process().submit(_render_bytes, render, sheet, lang)
+    return RENDER_PROCESS.submit(_render_bytes, render, sheet, lang)
 
 
 def _render_bytes(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> bytes:
@@ -234,7 +191,7 @@ def _keep(key: tuple, done: Future) -> None:
 async def _read_sheet(
     request: Request, principal, settings: Settings, vessel_id: uuid.UUID, revision: int | None
 ) -> dict[str, Any]:
-    """The sheet read on a read session (nothing stored), its chart computed in the compute pool if
+    """The sheet read on a read session (nothing stored), its chart computed in the chart engine's process if
     this process has not got it."""
     async with request.app.state.reads.session() as db:
         view = await db.run(sheet_read, principal, vessel_id, revision)

@@ -25,9 +25,12 @@ What does change (the current revision, an open submission, who may see the vess
 is revoked) is read from the database on every request. Eviction: least recently used, bounded by
 the bytes held (CACHE_BYTES per worker process); workers keep their own copies.
 
-Cold charts: the read half runs on the read layer's session (plan_chart), the engine's numpy work in
-COMPUTE (a pool of COMPUTE_THREADS threads), never on the event loop and never inside a database
-transaction."""
+Cold charts: the read half runs on the read layer's session (plan_chart); the engine's work and the
+answer's bytes in COMPUTE, the chart engine's process of this app process (processes.ChildProcess),
+never on the event loop, in none of its threads and never inside a database transaction. In threads
+(as before) the engine's Python-level loops took the interpreter from the event loop: during a burst
+of 32 cold sheets, 15-30 % of an app process's samples were there, and the warm JSON API's p99 grew
+from 7 to 41-125 ms. The process answers one chart at a time: a burst queues there, bounded."""
 
 from __future__ import annotations
 
@@ -37,7 +40,6 @@ import hashlib
 import threading
 import uuid
 from collections.abc import Callable, Hashable, Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any, TypeVar
 
@@ -51,6 +53,7 @@ from ..accounts.models import Organisation
 from ..accounts.principal import Principal
 from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import Problem, not_found
+from ..processes import ChildProcess, settle_memory
 from ..reads import Query, param
 from . import engine
 from .access import default_revision_number, readable_revisions, visible_vessels
@@ -59,7 +62,8 @@ from .revisions import particulars_of
 from .stored_charts import chart_record
 
 CACHE_BYTES = 64 * 2**20
-COMPUTE_THREADS = 2
+COMPUTE_NICENESS = 5
+"""Below the app (the JSON API first), above the renderer (a sheet's chart before the sheets' renders)."""
 CACHE_CONTROL = "private, no-cache"
 """For a client's own copy of a chart or sheet: kept (behind authentication), revalidated every time."""
 T = TypeVar("T")
@@ -100,11 +104,23 @@ class _Cache:
 
 
 CACHE = _Cache(CACHE_BYTES)
-COMPUTE = ThreadPoolExecutor(COMPUTE_THREADS, thread_name_prefix="chart-compute")
+
+
+def _ready() -> None:
+    """In the chart engine's process, before the first chart: the engine loaded and run once (numpy's
+    and scipy's first calls), then the collector settled as in a serving process."""
+    from ..method import Hull, SeatRow, build_chart
+
+    build_chart(Hull(20.0, 4.0, 12.5), [SeatRow(7.0, "1")], 30.0)
+    settle_memory()
+
+
+COMPUTE = ChildProcess(COMPUTE_NICENESS, ready=_ready)
 
 
 async def computed(function: Callable[..., T], *args: Any) -> T:
-    """function(*args) in the compute pool, awaited from the event loop."""
+    """function(*args) in the chart engine's process, awaited from the event loop: a function of this
+    package (it is named, not sent) of plain, picklable arguments and result."""
     return await asyncio.wrap_future(COMPUTE.submit(function, *args))
 
 
@@ -349,6 +365,12 @@ def make_chart(inputs: Inputs, options: dict[str, Any]) -> ChartRecord:
     )
 
 
+def chart_answer(inputs: Inputs, options: dict[str, Any]) -> tuple[str, bytes]:
+    """(digest, body) of the engine's chart for a revision: the bytes body_of() gives for the same
+    chart stored (for the chart engine's process)."""
+    return body_of(make_chart(inputs, options))
+
+
 def stored_chart(db: Session, revision_id: uuid.UUID, key: str) -> ChartRecord | None:
     return db.scalar(
         select(ChartRecord).where(
@@ -432,20 +454,15 @@ def plan_chart(db: Session, found: Found, options_in: dict[str, Any] | None) -> 
     return Plan(None, inputs, options, ("default", found.revision_id))
 
 
-def finish_chart(plan: Plan, chart: ChartRecord) -> tuple[str, bytes]:
-    """After a cold computation: the answer, kept in this process (never stored: a read writes nothing)."""
-    assert plan.key is not None
-    answer = body_of(chart)
-    CACHE.put(plan.key, answer)
-    return answer
-
-
 async def answer_of(plan: Plan) -> tuple[str, bytes]:
-    """The plan's answer: as read, or computed in the compute pool."""
+    """The plan's answer: as read, or computed in the chart engine's process and kept in this process
+    (never stored: a read writes nothing)."""
     if plan.answer is not None:
         return plan.answer
-    assert plan.inputs is not None and plan.options is not None
-    return finish_chart(plan, await computed(make_chart, plan.inputs, plan.options))
+    assert plan.inputs is not None and plan.options is not None and plan.key is not None
+    answer = await computed(chart_answer, plan.inputs, plan.options)
+    CACHE.put(plan.key, answer)
+    return answer
 
 
 # --- the sheet's view ---------------------------------------------------------------------------
@@ -506,10 +523,10 @@ def estimate_key(body: bytes) -> tuple:
 
 
 def estimate_body(
-    key: tuple, particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]
+    particulars: Mapping[str, Any], rows: Sequence[Mapping[str, Any]], options: Mapping[str, Any]
 ) -> bytes:
-    """The estimate's response body (pure CPU, for the pool), kept under `key`: the engine's chart dict
-    plus seat_rows, options and warnings."""
+    """The estimate's response body (for the chart engine's process): the engine's chart dict plus
+    seat_rows, options and warnings."""
     result = engine.compute_chart(particulars, rows, options)
     document = {
         **result,
@@ -517,9 +534,7 @@ def estimate_body(
         "options": dict(options),
         "warnings": engine.warnings_for(result["flags"]),
     }
-    body = engine.canonical_json(document).encode()
-    CACHE.put(key, body)
-    return body
+    return engine.canonical_json(document).encode()
 
 
 def not_modified(etag: str, if_none_match: str | None) -> bool:

@@ -90,8 +90,8 @@ async def get_chart(request: Request) -> Response:
     options and warnings. Without options, a submitted revision shows its submitted chart. A chart
     for options is computed, not stored. A warm chart costs one read on the event loop (who is
     calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
-    run; otherwise the rest of the read runs in a worker thread with a session of its own, and a cold
-    chart's engine run in the bounded compute pool. The path, the query and If-None-Match are read by
+    run; otherwise the rest of the read runs on a read session (nothing stored), and a cold chart's
+    engine run in the chart engine's process. The path, the query and If-None-Match are read by
     hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
     safety-management systems poll."""
     vessel_id, query = await read_by_hand(request, _chart_inputs)
@@ -142,14 +142,15 @@ async def estimate_chart(request: Request) -> Response:
     per process by the body's exact bytes: the same body again is answered without another engine run."""
     # The body is read by hand, after the caller is known (authorisation before validation), not
     # declared: FastAPI would decode and validate it on every request, and a hit needs neither. A miss
-    # is validated as a declared body is (api_types.json_body) and computed in the compute pool.
+    # is validated as a declared body is (api_types.json_body) and computed in the chart engine's process.
     await current_principal(request)
     raw = await request.body()
     key = charts.estimate_key(raw)
     cached = charts.CACHE.get(key) if is_json(request) else None
     if cached is None:
         body = _estimate_request(request, raw)
-        cached = await charts.computed(charts.estimate_body, key, *charts.estimate_inputs(body))
+        cached = await charts.computed(charts.estimate_body, *charts.estimate_inputs(body))
+        charts.CACHE.put(key, cached)
     return Response(cached, media_type="application/json")
 
 
