@@ -247,13 +247,16 @@ def _postgres_rows(url: str, backend: str) -> list[tuple[str, dict[str, float]]]
             assert httpx.get(f"{base}{chart_path}", headers=headers, timeout=30).status_code == 200
             assert httpx.post(f"{base}/api/v1/estimate/chart", json=ESTIMATE, headers=headers, timeout=30).status_code == 200
         # A new vessel's first download (chart computed, sheet rendered), measured while the renderers are
-        # idle: after the PDF bursts below their queues hold tens of renders for minutes.
+        # idle: after the PDF bursts below their queues hold tens of renders for minutes. On one kept-alive
+        # connection, as a browser's: httpx.get() makes a client per call, whose SSL context alone costs
+        # this client about 30 ms.
         cold_s = []
-        for i in range(5):
-            path = f"/api/v1/vessels/{_vessel(base, headers, f'Cold {i}')}/chart.pdf"
-            started = time.perf_counter()
-            assert httpx.get(base + path, headers=headers, timeout=60).status_code == 200
-            cold_s.append(time.perf_counter() - started)
+        with httpx.Client(base_url=base, headers=headers, timeout=60) as client:
+            for i in range(5):
+                path = f"/api/v1/vessels/{_vessel(base, headers, f'Cold {i}')}/chart.pdf"
+                started = time.perf_counter()
+                assert client.get(path).status_code == 200
+                cold_s.append(time.perf_counter() - started)
         cold_s.sort()
         cold = {"rps": float("nan"), "p50": cold_s[2], "p99": cold_s[-1], "errors": 0, "cpu_ms": float("nan")}
         chart, estimate = f"{base}{chart_path}", f"{base}/api/v1/estimate/chart"

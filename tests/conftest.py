@@ -8,6 +8,7 @@ meet. It is never skipped: unreachable PostgreSQL fails the tests that need it."
 from __future__ import annotations
 
 import os
+import time
 import uuid
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -138,8 +139,23 @@ def settings(database: Engine):
     return service_settings(database.url.render_as_string(hide_password=False))
 
 
+@pytest.fixture(scope="session")
+def child_processes_ready() -> None:
+    """The chart engine's and the renderer's processes of this test process started and loaded, as a
+    server's are before its /readyz says ready (they serve every app of the process)."""
+    from safespeed.reports.routes import RENDER_PROCESS
+    from safespeed.vessels.charts import COMPUTE
+
+    COMPUTE.start()
+    RENDER_PROCESS.start()
+    deadline = time.monotonic() + 120
+    while not (COMPUTE.is_ready() and RENDER_PROCESS.is_ready()):
+        assert time.monotonic() < deadline, "the chart engine's or the renderer's process did not get ready"
+        time.sleep(0.05)
+
+
 @pytest.fixture
-def app(settings, session_factory):
+def app(settings, session_factory, child_processes_ready):
     from safespeed.app import create_app
 
     return create_app(settings, session_factory=session_factory)

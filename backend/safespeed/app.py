@@ -79,6 +79,11 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
         await anyio.to_thread.run_sync(worker.stop)
 
 
+def _unavailable(detail: str, retry_after_s: int) -> JSONResponse:
+    problem = Problem(503, "Service Unavailable", detail, headers={"Retry-After": str(retry_after_s)})
+    return JSONResponse(problem.body(), status_code=503, media_type=PROBLEM_MEDIA_TYPE, headers=problem.headers)
+
+
 def _start_event_worker(app: FastAPI):
     """The webhook delivery worker of this process (safespeed/events/delivery.py); not with the tests'
     session factory (a transaction of their own), nor when disabled in the settings."""
@@ -168,15 +173,23 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
         "/readyz",
         tags=["operations"],
         response_model=ReadyOut,
-        responses={503: {**PROBLEM_RESPONSES[503], "description": "the database is unreachable"}},
+        responses={
+            503: {**PROBLEM_RESPONSES[503], "description": "the database is unreachable, or the engine is starting"}
+        },
     )
     async def readyz(request: Request) -> Any:
-        """Ready to serve: the database answers. 503 otherwise, so a proxy takes this process out."""
+        """Ready to serve: the database answers, and the chart engine's and the renderer's processes have
+        loaded (a new process's first chart and first sheet waited a second or more for that). 503
+        otherwise, so a proxy sends nothing to this process yet, or takes it out."""
+        from .reports.routes import RENDER_PROCESS
+        from .vessels.charts import COMPUTE
+
         try:
             await request.app.state.reads.first(_READY)
         except DBAPIError:
-            problem = Problem(503, "Service Unavailable", "The database is unreachable.", headers={"Retry-After": "5"})
-            return JSONResponse(problem.body(), status_code=503, media_type=PROBLEM_MEDIA_TYPE, headers=problem.headers)
+            return _unavailable("The database is unreachable.", retry_after_s=5)
+        if not (COMPUTE.is_ready() and RENDER_PROCESS.is_ready()):
+            return _unavailable("The chart engine and the sheet renderer are starting.", retry_after_s=1)
         return ReadyOut(status="ready")
 
     for module in EXTENSION_MODULES:

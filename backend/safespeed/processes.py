@@ -5,6 +5,7 @@ they start, at which CPU priority, and that they end with the process that start
 from __future__ import annotations
 
 import gc
+import logging
 import multiprocessing
 import os
 import threading
@@ -21,6 +22,7 @@ from typing import Any
 # costs less CPU per request (0.42 -> 0.38 ms). In the render process the defaults cost 33-46 ms of
 # collection per chart render on average (a full collection of ~65 ms every other render).
 GC_THRESHOLDS = (20_000, 10, 10)
+logger = logging.getLogger(__name__)
 
 
 def settle_memory() -> None:
@@ -40,6 +42,11 @@ def end_with_parent(parent: int) -> None:
         os._exit(0)
 
     threading.Thread(target=watch, name="end-with-parent", daemon=True).start()
+
+
+def _log_failed_ready(readied: Future) -> None:
+    if not readied.cancelled() and readied.exception() is not None:
+        logger.error("a child process failed to get ready", exc_info=readied.exception())
 
 
 def _prepare_child(parent: int, niceness: int) -> None:
@@ -66,6 +73,7 @@ class ChildProcess:
         self.niceness = niceness
         self._ready = ready
         self._pool: ProcessPoolExecutor | None = None
+        self._readied: Future | None = None
         self._lock = threading.Lock()
 
     def _executor(self) -> ProcessPoolExecutor:
@@ -78,12 +86,19 @@ class ChildProcess:
                     initargs=(os.getpid(), self.niceness),
                 )
                 if self._ready is not None:
-                    self._pool.submit(self._ready)
+                    self._readied = self._pool.submit(self._ready)
+                    self._readied.add_done_callback(_log_failed_ready)
             return self._pool
 
     def start(self) -> None:
         """Start the process now (if there is none), so that the first piece of work does not wait for it."""
         self._executor()
+
+    def is_ready(self) -> bool:
+        """Started, and its ready function has returned (or failed: the work will then fail on its own,
+        and say why, rather than keep the whole process out of service)."""
+        with self._lock:
+            return self._pool is not None and (self._readied is None or self._readied.done())
 
     def submit(self, function: Callable[..., Any], *args: Any) -> Future:
         pool = self._executor()

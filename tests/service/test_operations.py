@@ -20,6 +20,34 @@ def test_healthz_and_readyz(factory):
     assert client.get("/readyz").json() == {"status": "ready"}
 
 
+@pytest.mark.parametrize("starting", ["COMPUTE", "RENDER_PROCESS"])
+def test_readyz_is_503_until_the_engine_and_the_renderer_processes_have_loaded(factory, monkeypatch, starting):
+    """A proxy sends a new process nothing before its chart engine and renderer are loaded: the first
+    chart and the first sheet of a new process waited a second or more for that."""
+    import functools
+    import time
+
+    from safespeed.processes import ChildProcess
+    from safespeed.reports import routes
+    from safespeed.vessels import charts
+
+    loading = ChildProcess(0, ready=functools.partial(time.sleep, 2))
+    monkeypatch.setattr(charts if starting == "COMPUTE" else routes, starting, loading)
+    client = factory.anonymous()
+    loading.start()
+    try:
+        ready = client.get("/readyz")
+        assert ready.status_code == 503 and ready.headers["content-type"] == "application/problem+json"
+        assert ready.headers["Retry-After"] == "1" and "starting" in ready.json()["detail"]
+        deadline = time.monotonic() + 60
+        while not loading.is_ready():
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+        assert client.get("/readyz").json() == {"status": "ready"}
+    finally:
+        loading._executor().shutdown(wait=True)
+
+
 @pytest.mark.parametrize("database_url", UNREACHABLE_DATABASES, ids=["postgres", "sqlite"])
 def test_an_unreachable_database_is_503_not_500(database_url):
     with TestClient(create_app(service_settings(database_url))) as client:
