@@ -8,6 +8,7 @@ import gc
 import logging
 import multiprocessing
 import os
+import pickle
 import threading
 import time
 from collections.abc import Callable
@@ -42,6 +43,20 @@ def end_with_parent(parent: int) -> None:
         os._exit(0)
 
     threading.Thread(target=watch, name="end-with-parent", daemon=True).start()
+
+
+def _call(function: Callable[..., Any], args: tuple) -> Any:
+    """In a child process: function(*args), its exception sent back as it is if it survives pickling,
+    else as a RuntimeError naming it (one whose constructor differs from its args, say): the executor
+    cannot read such an exception back, and counts the process as dead."""
+    try:
+        return function(*args)
+    except Exception as exc:
+        try:
+            pickle.loads(pickle.dumps(exc))
+        except Exception:
+            raise RuntimeError(f"{type(exc).__name__}: {exc}") from None
+        raise
 
 
 def _log_failed_ready(readied: Future) -> None:
@@ -103,12 +118,12 @@ class ChildProcess:
     def submit(self, function: Callable[..., Any], *args: Any) -> Future:
         pool = self._executor()
         try:
-            return pool.submit(function, *args)
+            return pool.submit(_call, function, args)
         except BrokenProcessPool:
             with self._lock:
                 if self._pool is pool:
                     self._pool = None
-            return self._executor().submit(function, *args)
+            return self._executor().submit(_call, function, args)
 
     def pids(self) -> list[int]:
         """The process's id, once it runs (for tests)."""

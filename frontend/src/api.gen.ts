@@ -212,8 +212,8 @@ export interface paths {
      * options and warnings. Without options, a submitted revision shows its submitted chart. A chart
      * for options is computed, not stored. A warm chart costs one read on the event loop (who is
      * calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
-     * run; otherwise the rest of the read runs in a worker thread with a session of its own, and a cold
-     * chart's engine run in the bounded compute pool. The path, the query and If-None-Match are read by
+     * run; otherwise the rest of the read runs on a read session (nothing stored), and a cold chart's
+     * engine run in the chart engine's process. The path, the query and If-None-Match are read by
      * hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
      * safety-management systems poll.
      */
@@ -363,7 +363,9 @@ export interface paths {
   "/readyz": {
     /**
      * Readyz
-     * @description Ready to serve: the database answers. 503 otherwise, so a proxy takes this process out.
+     * @description Ready to serve: the database answers, and the chart engine's and the renderer's processes have
+     * loaded (a new process's first chart and first sheet waited a second or more for that). 503
+     * otherwise, so a proxy sends nothing to this process yet, or takes it out.
      */
     get: operations["readyz_readyz_get"];
   };
@@ -7009,8 +7011,8 @@ export interface operations {
    * options and warnings. Without options, a submitted revision shows its submitted chart. A chart
    * for options is computed, not stored. A warm chart costs one read on the event loop (who is
    * calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
-   * run; otherwise the rest of the read runs in a worker thread with a session of its own, and a cold
-   * chart's engine run in the bounded compute pool. The path, the query and If-None-Match are read by
+   * run; otherwise the rest of the read runs on a read session (nothing stored), and a cold chart's
+   * engine run in the chart engine's process. The path, the query and If-None-Match are read by
    * hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
    * safety-management systems poll.
    */
@@ -9778,7 +9780,9 @@ export interface operations {
   };
   /**
    * Readyz
-   * @description Ready to serve: the database answers. 503 otherwise, so a proxy takes this process out.
+   * @description Ready to serve: the database answers, and the chart engine's and the renderer's processes have
+   * loaded (a new process's first chart and first sheet waited a second or more for that). 503
+   * otherwise, so a proxy sends nothing to this process yet, or takes it out.
    */
   readyz_readyz_get: {
     responses: {
@@ -9788,7 +9792,7 @@ export interface operations {
           "application/json": components["schemas"]["ReadyOut"];
         };
       };
-      /** @description the database is unreachable */
+      /** @description the database is unreachable, or the engine is starting */
       503: {
         content: {
           "application/json": components["schemas"]["ProblemOut"];

@@ -84,11 +84,13 @@ def test_the_recordings_worker_ends_too_when_its_app_process_is_killed(fresh_dat
 
 def test_a_child_process_that_died_is_started_afresh_for_the_next_piece_of_work():
     """The chart engine's process (the same class runs the renderer and the recordings worker) killed
-    meanwhile: the work in its queue fails, the next submission gets a new process at the same priority."""
+    meanwhile: the work in its queue fails, the next submission gets a new process at the same priority;
+    an exception raised there comes back without breaking it."""
     from concurrent.futures.process import BrokenProcessPool
 
     import pytest
 
+    from safespeed.method.errors import require
     from safespeed.processes import ChildProcess
 
     child = ChildProcess(niceness=3)
@@ -101,5 +103,12 @@ def test_a_child_process_that_died_is_started_afresh_for_the_next_piece_of_work(
             doomed.result(timeout=60)
         second = child.submit(os.getpid).result(timeout=60)
         assert second not in (first, os.getpid()) and os.getpriority(os.PRIO_PROCESS, second) >= 3
+        # An exception that does not survive pickling (InvalidInput's constructor differs from its args)
+        # comes back named, and the process stays: read back as it is, it broke the executor.
+        with pytest.raises(RuntimeError, match="InvalidInput: lpp_m=nan is invalid"):
+            child.submit(require, "lpp_m", float("nan")).result(timeout=60)
+        with pytest.raises(ZeroDivisionError):  # one that does, as it is
+            child.submit(divmod, 1, 0).result(timeout=60)
+        assert child.submit(os.getpid).result(timeout=60) == second
     finally:
         child._executor().shutdown(wait=True, cancel_futures=True)

@@ -20,10 +20,6 @@ class InvalidInput(ValueError):
         self.bounds = bounds
         super().__init__(f"{parameter}={value!r} is invalid: allowed {allowed}")
 
-    def __reduce__(self):
-        # As it was made, not from its message: the chart engine runs in a process of its own.
-        return type(self), (self.parameter, self.value, self.allowed, self.bounds)
-
 
 def _as_float_array(parameter: str, value: Any) -> np.ndarray:
     try:
