@@ -29,6 +29,7 @@ from ..vessels import engine
 from ..vessels.charts import (
     CACHE,
     CACHE_CONTROL,
+    Found,
     SheetRead,
     SheetState,
     answer_of,
@@ -188,13 +189,11 @@ def _keep(key: tuple, done: Future) -> None:
         CACHE.put(key, done.result())
 
 
-async def _read_sheet(
-    request: Request, principal, settings: Settings, vessel_id: uuid.UUID, revision: int | None
-) -> dict[str, Any]:
-    """The sheet read on a read session (nothing stored), its chart computed in the chart engine's process if
-    this process has not got it."""
+async def _read_sheet(request: Request, settings: Settings, found: Found) -> dict[str, Any]:
+    """The sheet of the revision `found` read, on a read session (nothing stored), its chart computed in
+    the chart engine's process if this process has not got it."""
     async with request.app.state.reads.session() as db:
-        view = await db.run(sheet_read, principal, vessel_id, revision)
+        view = await db.run(sheet_read, found)
     return _vessel_sheet(settings, view, await answer_of(view.plan))
 
 
@@ -278,7 +277,7 @@ async def _vessel_sheet_response(request: Request, kind: str) -> Response:
     vessel_id, query = await read_by_hand(request, _sheet_inputs)
     render, media_type, own_headers = _SHEET_KINDS[kind]
     if_none_match = request.headers.get("If-None-Match")
-    principal, found, state = await principal_and_sheet_state(request, vessel_id, query.revision)
+    _, found, state = await principal_and_sheet_state(request, vessel_id, query.revision)
     headers = own_headers(vessel_id, found.revision_number, query.lang)
     answer = cached_answer(found)
     if answer is not None:
@@ -290,7 +289,7 @@ async def _vessel_sheet_response(request: Request, kind: str) -> Response:
             return Response(
                 content, media_type=media_type, headers={"ETag": etag, "Cache-Control": CACHE_CONTROL, **headers}
             )
-    sheet = await _read_sheet(request, principal, request.app.state.settings, vessel_id, query.revision)
+    sheet = await _read_sheet(request, request.app.state.settings, found)
     headers = own_headers(vessel_id, sheet["revision"], query.lang)
     return await sheet_response(
         _etag(sheet, query.lang, kind), if_none_match, render, sheet, query.lang, media_type, headers

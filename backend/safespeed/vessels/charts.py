@@ -186,15 +186,6 @@ _LOOKUP_COLUMNS = (
 
 
 @functools.cache
-def _lookup_query(inspector: bool, by_number: bool) -> Query:
-    return Query(
-        select(*_LOOKUP_COLUMNS)
-        .join(Vessel, Vessel.id == VesselRevision.vessel_id)
-        .where(Vessel.id == param("vessel_id", Uuid()), _readable_revision(_reader(_kind(inspector)), by_number))
-    )
-
-
-@functools.cache
 def _visible_query(inspector: bool) -> Query:
     return Query(
         select(Vessel.id).where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(_reader(_kind(inspector))))
@@ -215,16 +206,6 @@ def _found(vessel_id: uuid.UUID, row) -> Found:
 def _unreadable(visible_vessel: object) -> Problem:
     """404 for a revision not read: of the revision when the vessel is visible, else of the vessel."""
     return not_found("revision" if visible_vessel else "vessel")
-
-
-def lookup(db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> Found:
-    """The revision of a vessel this principal may read: the one numbered, else the current one (for
-    the inspection body, the latest revision submitted to it); 404 otherwise."""
-    params = _lookup_params(principal, vessel_id, revision_number)
-    row = db.execute(_lookup_query(principal.is_inspector, revision_number is not None).statement, params).first()
-    if row is None:
-        raise _unreadable(db.execute(_visible_query(principal.is_inspector).statement, params).first())
-    return _found(vessel_id, row)
 
 
 def _sheet_state_columns() -> tuple[Any, ...]:
@@ -479,12 +460,10 @@ class SheetRead:
     time_zone: str
 
 
-def sheet_read(
-    db: Session, principal: Principal, vessel_id: uuid.UUID, revision_number: int | None = None
-) -> SheetRead:
-    """The read half of a sheet of a revision (current by default): its submitted chart if it has an
-    open submission (with the approval, if any), otherwise its default-options chart."""
-    found = lookup(db, principal, vessel_id, revision_number)
+def sheet_read(db: Session, found: Found) -> SheetRead:
+    """The read half of the sheet of the revision `found` read (principal_and_sheet_state): its
+    submitted chart if it has an open submission (with the approval, if any), otherwise its
+    default-options chart."""
     inputs = revision_inputs(db, found)
     approval = None
     if found.submission_id is not None:
