@@ -4,6 +4,7 @@ they start, at which CPU priority, and that they end with the process that start
 
 from __future__ import annotations
 
+import functools
 import gc
 import logging
 import multiprocessing
@@ -11,7 +12,7 @@ import os
 import pickle
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
@@ -128,3 +129,31 @@ class ChildProcess:
     def pids(self) -> list[int]:
         """The process's id, once it runs (for tests)."""
         return list(self._executor()._processes)
+
+
+class InFlight:
+    """Work in a child process by key, each key's at most once at a time: a request for work already
+    under way waits for that (a burst of requests for one new sheet or chart costs one render or one
+    engine run), and `keep` gets the result when it succeeded."""
+
+    def __init__(self) -> None:
+        self._futures: dict[Hashable, Future] = {}
+        self._lock = threading.Lock()
+
+    def future(self, key: Hashable, start: Callable[[], Future], keep: Callable[[Any], None]) -> Future:
+        with self._lock:
+            future = self._futures.get(key)
+            started = future is None
+            if future is None:
+                future = self._futures[key] = start()
+        if started:
+            # Outside the lock: a future already done (its process died at once) calls back right here.
+            future.add_done_callback(functools.partial(self._landed, key, keep))
+        return future
+
+    def _landed(self, key: Hashable, keep: Callable[[Any], None], done: Future) -> None:
+        with self._lock:
+            if self._futures.get(key) is done:
+                del self._futures[key]
+        if not done.cancelled() and done.exception() is None:
+            keep(done.result())

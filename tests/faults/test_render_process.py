@@ -112,3 +112,29 @@ def test_a_child_process_that_died_is_started_afresh_for_the_next_piece_of_work(
         assert child.submit(os.getpid).result(timeout=60) == second
     finally:
         child._executor().shutdown(wait=True, cancel_futures=True)
+
+
+def test_work_in_flight_whose_process_died_at_once_neither_hangs_nor_is_kept():
+    """InFlight (one render per sheet, one engine run per chart, however many ask meanwhile): a future
+    that is already done when it is registered (its process died at once) calls back in the caller's
+    thread; under the registry's lock that was a deadlock of the event loop's thread."""
+    import threading
+    from concurrent.futures import Future
+
+    from safespeed.processes import InFlight
+
+    flights, kept = InFlight(), []
+    failed: Future = Future()
+    failed.set_exception(RuntimeError("the process died"))
+    outcome: list = []
+    caller = threading.Thread(target=lambda: outcome.append(flights.future("sheet", lambda: failed, kept.append)),
+                              daemon=True)
+    caller.start()
+    caller.join(5)
+    assert not caller.is_alive(), "registering a finished future hung"
+    assert outcome == [failed] and kept == []
+    done: Future = Future()
+    assert flights.future("sheet", lambda: done, kept.append) is done  # the failed one was not kept in flight
+    assert flights.future("sheet", lambda: Future(), kept.append) is done  # in flight: the same future
+    done.set_result(b"%PDF")
+    assert kept == [b"%PDF"] and flights.future("sheet", lambda: failed, kept.append) is failed

@@ -6,6 +6,8 @@ renders in their own worker, never in the threads the JSON API uses."""
 from __future__ import annotations
 
 import os
+import threading
+import time
 
 import pytest
 
@@ -171,16 +173,16 @@ def test_cold_chart_and_sheet_read_on_read_sessions_and_compute_in_the_engine_pr
     monkeypatch.setattr(factory.app.state, "reads", counted)
     monkeypatch.setattr(factory.app.state, "session_factory", counted.write_session)
     computed: list[str] = []
-    real = charts.computed
+    real = charts.COMPUTE.submit
 
-    async def spied(function, *args):
+    def spied(function, *args):
         computed.append(function.__name__)
-        return await real(function, *args)
+        return real(function, *args)
 
     def not_here(*args, **kwargs):
         raise AssertionError("the engine ran in the app process")
 
-    monkeypatch.setattr(charts, "computed", spied)
+    monkeypatch.setattr(charts.COMPUTE, "submit", spied)
     monkeypatch.setattr(charts.engine, "compute_chart", not_here)
     charts.CACHE.clear()
     assert client.get(f"{API}/vessels/{vessel['id']}/chart").status_code == 200
@@ -237,3 +239,66 @@ def test_the_chart_engine_runs_in_its_own_process_warm_settled_and_below_the_app
     own = os.getpriority(os.PRIO_PROCESS, 0)
     assert os.getpriority(os.PRIO_PROCESS, pid) == min(19, own + charts.COMPUTE_NICENESS)
     assert charts.COMPUTE_NICENESS < routes.RENDER_NICENESS
+
+
+@pytest.fixture
+def deployed(empty_database_url, child_processes_ready):
+    """The application as deployed (its own engines: requests at once, each on its own connection)."""
+    from safespeed.db import migrate
+    from tests.conftest import deployed_app, service_settings
+
+    migrate(service_settings(empty_database_url))
+    yield from deployed_app(empty_database_url, events_worker_enabled=False)
+
+
+def test_a_burst_of_one_cold_chart_runs_the_engine_once(deployed, monkeypatch):
+    """Eight clients asking at once for a chart this process has not got: one engine run, one answer."""
+    factory = deployed
+    org = factory.organisation()
+    vessel = factory.vessel(factory.operator("editor", org))
+    url = f"{API}/vessels/{vessel['id']}/chart"
+    clients = [factory.token_client(org) for _ in range(8)]
+    submitted: list[str] = []
+    real = charts.COMPUTE.submit
+    release = threading.Event()
+
+    def held(function, *args):  # the engine's answer held until every client has asked
+        submitted.append(function.__name__)
+        return _after(release, real(function, *args))
+
+    monkeypatch.setattr(charts.COMPUTE, "submit", held)
+    charts.CACHE.clear()
+    answers: list = [None] * len(clients)
+
+    def ask(i: int) -> None:
+        answers[i] = clients[i].get(url)
+
+    threads = [threading.Thread(target=ask, args=(i,)) for i in range(len(clients))]
+    for thread in threads:
+        thread.start()
+    deadline = time.monotonic() + 30
+    while len(charts._COMPUTING._futures) == 0 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    time.sleep(0.5)  # the other clients' requests reach the route meanwhile
+    release.set()
+    for thread in threads:
+        thread.join(60)
+    assert submitted == ["chart_answer"]
+    assert {a.status_code for a in answers} == {200} and len({a.content for a in answers}) == 1
+
+
+def _after(event, future):
+    """A future that completes as `future` does, but not before `event` is set."""
+    from concurrent.futures import Future
+
+    held: Future = Future()
+
+    def land(done):
+        event.wait(30)
+        if done.exception() is not None:
+            held.set_exception(done.exception())
+        else:
+            held.set_result(done.result())
+
+    future.add_done_callback(lambda done: threading.Thread(target=land, args=(done,), daemon=True).start())
+    return held

@@ -111,7 +111,8 @@ def test_a_warm_chart_runs_neither_the_engine_nor_a_chart_query(factory, monkeyp
     def cold(*args, **kwargs):
         raise AssertionError("a warm chart was computed or read again")
 
-    for name in ("computed", "stored_chart", "revision_inputs"):
+    monkeypatch.setattr(charts.COMPUTE, "submit", cold)
+    for name in ("stored_chart", "revision_inputs"):
         monkeypatch.setattr(charts, name, cold)
     assert operator.get(url).json()["digest"] == submitted["digest"] == submission["chart_digest"]
     assert operator.post(f"{API}/submissions/{submission['id']}/withdraw").status_code == 200
@@ -122,5 +123,5 @@ def test_a_warm_chart_runs_neither_the_engine_nor_a_chart_query(factory, monkeyp
     again = operator.post(f"{API}/vessels/{vessel['id']}/submissions", json={})
     assert again.status_code == 201 and again.json()["chart_digest"] == default["digest"]
     charts.CACHE.clear()  # a cold cache: the submitted chart is stored, so read, not computed again
-    monkeypatch.setattr(charts, "computed", cold)
+    monkeypatch.setattr(charts.COMPUTE, "submit", cold)
     assert operator.get(url).json()["digest"] == default["digest"]

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import asyncio
 import datetime as dt
+import functools
 import json
-import threading
 import uuid
 from collections.abc import Callable
 from concurrent.futures import Future
@@ -22,7 +22,7 @@ from .. import __version__
 from ..accounts.deps import CurrentPrincipal, read_by_hand
 from ..api_types import path_parameter, query_model
 from ..problems import invalid
-from ..processes import ChildProcess, settle_memory
+from ..processes import ChildProcess, InFlight, settle_memory
 from ..routing import AuthorisedFirstRoute
 from ..settings import Settings
 from ..vessels import engine
@@ -152,8 +152,7 @@ def _ready() -> None:
 
 
 RENDER_PROCESS = ChildProcess(RENDER_NICENESS, ready=_ready)
-_rendering: dict[tuple, Future] = {}
-_rendering_lock = threading.Lock()
+_RENDERING = InFlight()
 
 
 def _submit(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> Future:
@@ -174,19 +173,8 @@ async def _render_once(
 ) -> bytes:
     """The sheet rendered and kept under key; requests for a sheet already being rendered wait for
     that render instead of queueing another (a burst of one sheet costs one render)."""
-    with _rendering_lock:
-        future = _rendering.get(key)
-        if future is None:
-            future = _rendering[key] = _submit(render, sheet, lang)
-            future.add_done_callback(lambda done: _keep(key, done))
+    future = _RENDERING.future(key, lambda: _submit(render, sheet, lang), functools.partial(CACHE.put, key))
     return await asyncio.wrap_future(future)
-
-
-def _keep(key: tuple, done: Future) -> None:
-    with _rendering_lock:
-        _rendering.pop(key, None)
-    if not done.cancelled() and done.exception() is None:
-        CACHE.put(key, done.result())
 
 
 async def _read_sheet(request: Request, settings: Settings, found: Found) -> dict[str, Any]:

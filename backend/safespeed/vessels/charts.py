@@ -53,7 +53,7 @@ from ..accounts.models import Organisation
 from ..accounts.principal import Principal
 from ..engine_identity import ENGINE_VERSION as engine_version
 from ..problems import Problem, not_found
-from ..processes import ChildProcess, settle_memory
+from ..processes import ChildProcess, InFlight, settle_memory
 from ..reads import Query, param
 from . import engine
 from .access import default_revision_number, readable_revisions, visible_vessels
@@ -116,6 +116,7 @@ def _ready() -> None:
 
 
 COMPUTE = ChildProcess(COMPUTE_NICENESS, ready=_ready)
+_COMPUTING = InFlight()
 
 
 async def computed(function: Callable[..., T], *args: Any) -> T:
@@ -436,14 +437,14 @@ def plan_chart(db: Session, found: Found, options_in: dict[str, Any] | None) -> 
 
 
 async def answer_of(plan: Plan) -> tuple[str, bytes]:
-    """The plan's answer: as read, or computed in the chart engine's process and kept in this process
-    (never stored: a read writes nothing)."""
+    """The plan's answer: as read, or computed in the chart engine's process (once, however many ask
+    meanwhile) and kept in this process (never stored: a read writes nothing)."""
     if plan.answer is not None:
         return plan.answer
-    assert plan.inputs is not None and plan.options is not None and plan.key is not None
-    answer = await computed(chart_answer, plan.inputs, plan.options)
-    CACHE.put(plan.key, answer)
-    return answer
+    key, inputs, options = plan.key, plan.inputs, plan.options
+    assert key is not None and inputs is not None and options is not None
+    start = functools.partial(COMPUTE.submit, chart_answer, inputs, options)
+    return await asyncio.wrap_future(_COMPUTING.future(key, start, functools.partial(CACHE.put, key)))
 
 
 # --- the sheet's view ---------------------------------------------------------------------------
