@@ -177,11 +177,11 @@ async def _render_once(
     return await asyncio.wrap_future(future)
 
 
-async def _read_sheet(request: Request, settings: Settings, found: Found) -> dict[str, Any]:
+async def _read_sheet(request: Request, settings: Settings, found: Found, state: SheetState) -> dict[str, Any]:
     """The sheet of the revision `found` read, on a read session (nothing stored), its chart computed in
     the chart engine's process if this process has not got it."""
     async with request.app.state.reads.session() as db:
-        view = await db.run(sheet_read, found)
+        view = await db.run(sheet_read, found, state.time_zone)
     return _vessel_sheet(settings, view, await answer_of(view.plan))
 
 
@@ -277,8 +277,7 @@ async def _vessel_sheet_response(request: Request, kind: str) -> Response:
             return Response(
                 content, media_type=media_type, headers={"ETag": etag, "Cache-Control": CACHE_CONTROL, **headers}
             )
-    sheet = await _read_sheet(request, request.app.state.settings, found)
-    headers = own_headers(vessel_id, sheet["revision"], query.lang)
+    sheet = await _read_sheet(request, request.app.state.settings, found, state)
     return await sheet_response(
         _etag(sheet, query.lang, kind), if_none_match, render, sheet, query.lang, media_type, headers
     )

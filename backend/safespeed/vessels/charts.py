@@ -30,7 +30,7 @@ answer's bytes in COMPUTE, the chart engine's process of this app process (proce
 never on the event loop, in none of its threads and never inside a database transaction. In threads
 (as before) the engine's Python-level loops took the interpreter from the event loop: during a burst
 of 32 cold sheets, 15-30 % of an app process's samples were there, and the warm JSON API's p99 grew
-from 7 to 41-125 ms. The process answers one chart at a time: a burst queues there, bounded."""
+from 7 to 41-125 ms. The process answers one chart at a time: a burst queues there."""
 
 from __future__ import annotations
 
@@ -461,10 +461,10 @@ class SheetRead:
     time_zone: str
 
 
-def sheet_read(db: Session, found: Found) -> SheetRead:
-    """The read half of the sheet of the revision `found` read (principal_and_sheet_state): its
-    submitted chart if it has an open submission (with the approval, if any), otherwise its
-    default-options chart."""
+def sheet_read(db: Session, found: Found, time_zone: str) -> SheetRead:
+    """The read half of the sheet of the revision `found` read, in the operator's `time_zone` (both
+    from principal_and_sheet_state's one statement, which also named the ETag): its submitted chart
+    if it has an open submission (with the approval, if any), otherwise its default-options chart."""
     inputs = revision_inputs(db, found)
     approval = None
     if found.submission_id is not None:
@@ -475,13 +475,6 @@ def sheet_read(db: Session, found: Found) -> SheetRead:
         ).first()
         if row is not None:
             approval = {"number": row[0], "date": row[1], "status": row[2], "organisation": row[3]}
-    time_zone = db.scalar(
-        select(Organisation.time_zone)
-        .join(Vessel, Vessel.organisation_id == Organisation.id)
-        .where(Vessel.id == found.vessel_id)
-    )
-    if time_zone is None:  # deleted since the lookup
-        raise not_found("vessel")
     return SheetRead(inputs, plan_chart(db, found, None), approval, time_zone)
 
 
