@@ -3,7 +3,7 @@ from __future__ import annotations
 import datetime as dt
 import uuid
 
-from sqlalchemy import BigInteger, Boolean, ForeignKey, Index, Integer, String, Uuid
+from sqlalchemy import Boolean, Float, ForeignKey, Index, String, Uuid
 from sqlalchemy.orm import Mapped, mapped_column, relationship
 
 from ..db import Base, UTCDateTime, new_id, utcnow
@@ -92,12 +92,12 @@ class LoginFailure(Base):
     at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
 
 
-class RequestCount(Base):
-    """Requests per client and fixed time window for the public endpoints' rate limits, in the database
-    so that the limit holds across app processes (safespeed.accounts.ratelimit)."""
+class RateBucket(Base):
+    """A client's allowance for one rate-limited endpoint, as the time at which its bucket would be full
+    again (the generic cell rate algorithm's theoretical arrival time), in the database so that the limit
+    holds across app processes (safespeed.accounts.ratelimit)."""
 
-    __tablename__ = "request_counts"
+    __tablename__ = "rate_buckets"
 
     key: Mapped[str] = mapped_column(String(80), primary_key=True)
-    window: Mapped[int] = mapped_column(BigInteger, primary_key=True)
-    count: Mapped[int] = mapped_column(Integer)
+    full_at_s: Mapped[float] = mapped_column(Float)
