@@ -33,6 +33,23 @@ def test_change_own_password_ends_other_sessions_and_keeps_this_one(factory):
     assert client.post("/api/v1/auth/login", json={"email": account.email, "password": "a-new-password-1"}).status_code == 200
 
 
+def test_wrong_current_passwords_are_limited_like_failed_logins(factory, settings):
+    """A stolen session must not make the password change an unlimited oracle: wrong current passwords
+    count with failed logins for the e-mail, and past the limit even the right one is refused (429)."""
+    account = factory.user(factory.organisation(), "editor")
+    session = factory.login(account)
+    guesses = [
+        session.post("/api/v1/me/password", json={"current_password": f"guess-{i}-wrong", "new_password": "a-new-password-1"})
+        for i in range(settings.login_max_failures_per_email)
+    ]
+    assert [g.status_code for g in guesses] == [422] * settings.login_max_failures_per_email
+    right = session.post("/api/v1/me/password", json={"current_password": TEST_PASSWORD, "new_password": "a-new-password-1"})
+    assert right.status_code == 429 and int(right.headers["Retry-After"]) > 0
+    assert right.headers["content-type"] == "application/problem+json"
+    login = factory.anonymous().post("/api/v1/auth/login", json={"email": account.email, "password": TEST_PASSWORD})
+    assert login.status_code == 429
+
+
 def test_admin_changes_a_role_and_deactivates_and_reactivates(factory):
     org = factory.organisation()
     admin = factory.operator("org_admin", organisation=org)

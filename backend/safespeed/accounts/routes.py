@@ -98,9 +98,16 @@ async def session(request: Request, db: ReadDb, settings: AppSettings) -> Sessio
 def change_password(
     body: PasswordChange, request: Request, principal: LoggedInUser, db: DbSession, settings: AppSettings
 ) -> Response:
-    """Change one's own password; the user's other sessions end, this one stays."""
+    """Change one's own password; the user's other sessions end, this one stays. Wrong current passwords
+    count with failed logins (429 with Retry-After past the limit)."""
     service.change_password(
-        db, principal, request.cookies.get(settings.session_cookie_name), body.current_password, body.new_password
+        db,
+        settings,
+        principal,
+        request.cookies.get(settings.session_cookie_name),
+        body.current_password,
+        body.new_password,
+        request.client.host if request.client else "unknown",
     )
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 

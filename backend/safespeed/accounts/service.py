@@ -420,14 +420,26 @@ def set_time_zone(db: Session, principal: Principal, time_zone: str) -> Organisa
     return org
 
 
-def change_password(db: Session, principal: Principal, session_token: str | None, current: str, new: str) -> None:
-    """A logged-in user (deps.LoggedInUser) changes their own password; their other sessions end (a stolen one with them)."""
+def change_password(
+    db: Session,
+    settings: Settings,
+    principal: Principal,
+    session_token: str | None,
+    current: str,
+    new: str,
+    client: str,
+) -> None:
+    """A logged-in user (deps.LoggedInUser) changes their own password; their other sessions end (a stolen one with them).
+    The current password is checked under the login's limit (the same failures per e-mail and client): a
+    stolen session must not make it an unlimited oracle."""
     user = db.get_one(User, principal.user_id)
+    _claim_attempt(db, settings, user.email, client_key(client))
     if not verify_password(user.password_hash, current):
         raise invalid("current_password", "the current password is wrong")
     if current == new:
         raise invalid("new_password", "the new password is the current one", "a different password")
     user.password_hash = hash_password(new)
+    db.execute(delete(LoginFailure).where(LoginFailure.email == user.email))
     ended = [UserSession.user_id == user.id]
     if session_token:  # this session stays
         ended.append(UserSession.token_hash != secret_hash(session_token))
