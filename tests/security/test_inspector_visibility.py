@@ -121,5 +121,10 @@ def test_an_inspector_reaches_no_route_forecast_or_departures(factory):
         assert reviewer.get(f"{base}{path}").status_code == 404, path
         assert operator.get(f"{base}{path}").status_code != 500, path
     assert reviewer.post(f"{base}/forecast/fetch").status_code == 404
+    # Nor through the chart's exposure option: the same 404 for the route and for no route at all.
+    for route_id in (route["id"], "00000000-0000-4000-8000-000000000000"):
+        through_chart = reviewer.get(f"{API}/vessels/{vid}/chart", params={"route": route_id})
+        assert through_chart.status_code == 404 and "Harbour" not in through_chart.text, route_id
+    assert operator.get(f"{API}/vessels/{vid}/chart", params={"route": route["id"]}).json()["options"]["route"]["name"] == "Harbour run"
     upload = reviewer.post(f"{base}/forecast", files={"file": ("f.csv", b"x", "text/csv")})
     assert upload.status_code == 404

@@ -119,6 +119,7 @@ async def get_chart(request: Request) -> Response:
     def read(db) -> charts.Plan:
         nonlocal options
         if query.route is not None:
+            access.require_operations_reader(principal)  # routes are the operator's own
             vessel = access.vessel_for_principal(db, principal, vessel_id)
             options = chart_options_for(
                 route_of(db, vessel, query.route), options, (options or {}).get("bands_m") or list(DEFAULT_BANDS_M)
