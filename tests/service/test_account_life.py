@@ -137,3 +137,37 @@ def test_validation_notes_and_errata_come_in_japanese_too(factory):
     assert notes and all(cjk.search(c["note_ja"]) for c in notes), [c["note"] for c in notes if not cjk.search(c["note_ja"])]
     assert all(cjk.search(e["where_ja"]) and cjk.search(e["used_ja"]) for e in report["errata"]), \
         [e["where"] for e in report["errata"] if not cjk.search(e["used_ja"])]
+
+
+def test_deactivating_an_admin_revokes_the_tokens_they_made_audited(factory):
+    """They have seen those tokens' secrets: a deactivation ends them with the sessions, for good, and the
+    audit log says why. Other admins' tokens keep working."""
+    org = factory.organisation()
+    admin = factory.operator("org_admin", organisation=org)
+    leaver_account = factory.user(org, "org_admin")
+    leaver = factory.login(leaver_account)
+    made = leaver.post("/api/v1/tokens", json={"name": "sms", "role": "editor"})
+    assert made.status_code == 201, made.text
+    kept = admin.post("/api/v1/tokens", json={"name": "kept", "role": "editor"}).json()["token"]
+    leavers_token, others_token = factory.anonymous(), factory.anonymous()
+    leavers_token.headers["Authorization"] = f"Bearer {made.json()['token']}"
+    others_token.headers["Authorization"] = f"Bearer {kept}"
+    assert leavers_token.post("/api/v1/vessels", json=exship1_vessel_body()).status_code == 201
+
+    uid = next(u["id"] for u in admin.get("/api/v1/users").json()["items"] if u["email"] == leaver_account.email)
+    assert admin.patch(f"/api/v1/users/{uid}", json={"active": False}).status_code == 200
+    assert leavers_token.post("/api/v1/vessels", json=exship1_vessel_body()).status_code == 401
+    second = factory.user(org, "org_admin")
+    seconds_token = factory.anonymous()
+    seconds_token.headers["Authorization"] = "Bearer " + factory.login(second).post(
+        "/api/v1/tokens", json={"name": "sms 2", "role": "editor"}
+    ).json()["token"]
+    second_id = next(u["id"] for u in admin.get("/api/v1/users").json()["items"] if u["email"] == second.email)
+    assert admin.delete(f"/api/v1/users/{second_id}").status_code == 204  # the other way to deactivate
+    assert seconds_token.get("/api/v1/vessels").status_code == 401
+    assert others_token.post("/api/v1/vessels", json=exship1_vessel_body()).status_code == 201
+    assert admin.patch(f"/api/v1/users/{uid}", json={"active": True}).status_code == 200
+    assert leavers_token.get("/api/v1/vessels").status_code == 401  # not brought back
+    revocations = admin.get("/api/v1/audit", params={"action": "token.revoke"}).json()["items"]
+    assert {e["after"]["reason"] for e in revocations} == {"its maker was deactivated"} and len(revocations) == 2
+    assert made.json()["id"] in {e["entity_id"] for e in revocations}

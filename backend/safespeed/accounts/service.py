@@ -3,6 +3,7 @@ from __future__ import annotations
 import datetime as dt
 import hashlib
 import uuid
+from typing import Any
 
 from sqlalchemy import String, Uuid, delete, func, select, update
 from sqlalchemy.orm import Session
@@ -320,8 +321,16 @@ def token_for_principal(db: Session, principal: Principal, token_id: uuid.UUID) 
 def revoke_token(db: Session, principal: Principal, token_id: uuid.UUID) -> None:
     token = token_for_principal(db, principal, token_id)
     require_token_admin(principal)
+    _revoke(db, principal, token)
+    db.commit()
+
+
+def _revoke(db: Session, principal: Principal, token: ApiToken, reason: str | None = None) -> None:
     if token.revoked_at is None:
         token.revoked_at = utcnow()
+        after: dict[str, Any] = {"revoked_at": token.revoked_at}
+        if reason:
+            after["reason"] = reason
         record(
             db,
             principal,
@@ -330,9 +339,8 @@ def revoke_token(db: Session, principal: Principal, token_id: uuid.UUID) -> None
             token.id,
             organisation_id=token.organisation_id,
             before={"revoked_at": None},
-            after={"revoked_at": token.revoked_at},
+            after=after,
         )
-    db.commit()
 
 
 def require_user_admin(principal: Principal) -> None:
@@ -372,8 +380,6 @@ def deactivate_user(db: Session, principal: Principal, user_id: uuid.UUID) -> No
     if user.id == principal.user_id:
         raise conflict("You cannot deactivate yourself.")
     if user.active:
-        user.active = False
-        db.execute(delete(UserSession).where(UserSession.user_id == user.id))
         record(
             db,
             principal,
@@ -384,7 +390,19 @@ def deactivate_user(db: Session, principal: Principal, user_id: uuid.UUID) -> No
             before={"active": True},
             after={"active": False},
         )
+        _deactivate(db, principal, user)
     db.commit()
+
+
+def _deactivate(db: Session, principal: Principal, user: User) -> None:
+    """What a deactivation ends: the user's sessions, and the API tokens they made, whose secrets they have
+    seen (revoked for good: reactivation does not bring them back). Webhook endpoints stay: they belong
+    to the organisation and act for nobody."""
+    user.active = False
+    db.execute(delete(UserSession).where(UserSession.user_id == user.id))
+    made = db.scalars(select(ApiToken).where(ApiToken.created_by_id == user.id, ApiToken.revoked_at.is_(None)))
+    for token in made:
+        _revoke(db, principal, token, "its maker was deactivated")
 
 
 def organisation_of(db: Session, principal: Principal) -> Organisation:
@@ -486,8 +504,9 @@ def update_user(db: Session, principal: Principal, user_id: uuid.UUID, role: str
             before={"active": user.active},
             after={"active": active},
         )
-        user.active = active
-        if not active:
-            db.execute(delete(UserSession).where(UserSession.user_id == user.id))
+        if active:
+            user.active = True
+        else:
+            _deactivate(db, principal, user)
     db.commit()
     return user
