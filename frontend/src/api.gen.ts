@@ -81,7 +81,8 @@ export interface paths {
   "/api/v1/me/password": {
     /**
      * Change Password
-     * @description Change one's own password; the user's other sessions end, this one stays.
+     * @description Change one's own password; the user's other sessions end, this one stays. Wrong current passwords
+     * count with failed logins (429 with Retry-After past the limit).
      */
     post: operations["change_password_api_v1_me_password_post"];
   };
@@ -4409,7 +4410,8 @@ export interface operations {
   };
   /**
    * Change Password
-   * @description Change one's own password; the user's other sessions end, this one stays.
+   * @description Change one's own password; the user's other sessions end, this one stays. Wrong current passwords
+   * count with failed logins (429 with Retry-After past the limit).
    */
   change_password_api_v1_me_password_post: {
     requestBody: {

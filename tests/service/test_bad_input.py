@@ -125,6 +125,25 @@ def test_bad_chart_options_are_a_422(factory):
     _assert_problem(client.get(f"/api/v1/vessels/{vessel['id']}/chart", params={"mode": "fast"}), "mode", "one of")
 
 
+def test_chart_query_errors_name_the_query_parameter_and_tiny_seas_name_the_sea(factory):
+    """An error about a queried option names the parameter sent (`bands`, `min_speed`), not the body field
+    the engine knows it by; a wave height of 1e-300 m is refused as a wave height, not blamed on the hull's
+    deadrise (where the method's terms underflow)."""
+    client = factory.operator()
+    vid = factory.vessel(client)["id"]
+    _assert_problem(client.get(f"/api/v1/vessels/{vid}/chart", params={"bands": "0.5,0.4"}), "bands", "ascending")
+    _assert_problem(client.get(f"/api/v1/vessels/{vid}/chart", params={"min_speed": "99"}), "min_speed", "34.5")
+    for bands in ("1e-300", "0.5,1e-300"):
+        _assert_problem(client.get(f"/api/v1/vessels/{vid}/chart", params={"bands": bands}), "bands", ">= 0.01")
+    _assert_problem(client.get(f"/api/v1/vessels/{vid}/briefing", params={"hs": "1e-300"}), "hs", "0.01")
+    tiny = client.post(
+        "/api/v1/estimate/chart",
+        json={"particulars": exship1_vessel_body()["particulars"], "seat_rows": exship1_vessel_body()["seat_rows"],
+              "options": {"bands_m": [1e-300]}},
+    )
+    _assert_problem(tiny, "options.bands_m.0", "0.01")
+
+
 def test_envelope_inputs_are_computed_and_flagged_not_refused(factory):
     client = factory.operator()
     body = exship1_vessel_body()

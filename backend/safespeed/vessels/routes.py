@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import dataclasses
 import uuid
 from typing import Annotated, Any, Literal
 
@@ -8,13 +9,14 @@ from fastapi import APIRouter, Depends, Header, Path, Request, Response, status
 from ..accounts.deps import CurrentPrincipal, DbSession, ReadDb, VesselEditor, current_principal, read_by_hand
 from ..api_types import Page, PageParams, is_json, json_body, path_parameter, query_model
 from ..method.chart import DEFAULT_BANDS_M
-from ..problems import invalid
+from ..problems import Problem, invalid
 from ..routing import AuthorisedFirstRoute
 from . import access, charts, engine, service
 from .deps import VisibleVesselRead
 from .limit_speed import estimate_limit_speed as briefing_limit_speed
 from .schemas import (
     MAX_BANDS,
+    WAVE_HEIGHT_MIN_M,
     AccelerationOut,
     ChartOut,
     ChartQuery,
@@ -42,11 +44,37 @@ def _bands(text: str | None) -> list[float] | None:
         bands = [float(part) for part in text.split(",") if part.strip()]
     except ValueError:
         raise invalid("bands", "bands must be comma-separated wave heights in metres", "e.g. 0.5,1,1.5,2") from None
-    if not bands or any(not (0 < b <= 20) for b in bands):
-        raise invalid("bands", "each band must be a wave height in metres", "> 0 and <= 20")
+    if not bands or any(not (WAVE_HEIGHT_MIN_M <= b <= 20) for b in bands):
+        raise invalid("bands", "each band must be a wave height in metres", f">= {WAVE_HEIGHT_MIN_M:g} and <= 20")
     if len(bands) > MAX_BANDS:  # as options.bands_m of a body
         raise invalid("bands", f"{len(bands)} bands given", f"at most {MAX_BANDS} bands")
     return bands
+
+
+# The chart's options as the query names them: an error about an option names the parameter the client
+# sent, not the body field the engine knows it by.
+_QUERY_PARAMETERS = {
+    "options.bands_m": "bands",
+    "options.min_speed_kn": "min_speed",
+    "options.criterion.threshold_g": "threshold_g",
+    "options.criterion.route_length_km": "route_length_km",
+    "options.criterion.kind": "criterion",
+    "options.mode": "mode",
+    "options.seat_impact": "seat_impact",
+}
+
+
+def _named_as_queried(problem: Problem) -> Problem:
+    def rename(text: str) -> str:
+        for field, parameter in _QUERY_PARAMETERS.items():
+            text = text.replace(field, parameter)
+        return text
+
+    return dataclasses.replace(
+        problem,
+        detail=rename(problem.detail) if problem.detail else problem.detail,
+        errors=[dataclasses.replace(e, field=rename(e.field), message=rename(e.message)) for e in problem.errors],
+    )
 
 
 def _chart_response(answer: tuple[str, bytes], if_none_match: str | None) -> Response:
@@ -128,7 +156,10 @@ async def get_chart(request: Request) -> Response:
 
     async with request.app.state.reads.session() as db:
         plan = await db.run(read)
-    answer = await charts.answer_of(plan)
+    try:
+        answer = await charts.answer_of(plan)
+    except Problem as refused:
+        raise _named_as_queried(refused) from None
     return _chart_response(answer, if_none_match)
 
 

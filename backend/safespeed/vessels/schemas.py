@@ -21,7 +21,9 @@ DeadriseDeg = Annotated[FiniteFloat, Field(ge=DEADRISE_DOMAIN_DEG[0], le=DEADRIS
 SpeedKn = Annotated[FiniteFloat, Field(gt=0, le=100)]
 MinSpeedKn = Annotated[FiniteFloat, Field(ge=0, le=100)]
 Station = Annotated[FiniteFloat, Field(ge=0, le=10)]
-WaveHeightM = Annotated[FiniteFloat, Field(gt=0, le=20)]
+WAVE_HEIGHT_MIN_M = 0.01
+"""Below a centimetre there is no sea to speak of, and far below it the method's terms underflow."""
+WaveHeightM = Annotated[FiniteFloat, Field(ge=WAVE_HEIGHT_MIN_M, le=20)]
 PeriodS = Annotated[FiniteFloat, Field(gt=0, le=60)]
 Label = Annotated[str, Field(max_length=40)]
 PositionRef = Literal["ss", "from_fp_m", "from_ap_m"]

@@ -23,6 +23,7 @@ from ..vessels import engine as vessel_engine
 from ..vessels.deps import OperatedVessel, OperatedVesselRead
 from ..vessels.models import Vessel
 from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
+from ..vessels.schemas import WAVE_HEIGHT_MIN_M
 from ..vessels.voyage_routes import route_of
 from . import service
 from .schemas import BriefingOut, RouteIn, RouteOut
@@ -75,7 +76,7 @@ def delete_route(route_id: uuid.UUID, vessel: OperatedVessel, principal: VesselE
 
 
 # The briefing's query, shared by the JSON and the PDF so that both refuse the same input the same way.
-HsQuery = Annotated[float, Query(gt=0, le=20, allow_inf_nan=False, description="forecast H1/3 [m]")]
+HsQuery = Annotated[float, Query(ge=WAVE_HEIGHT_MIN_M, le=20, allow_inf_nan=False, description="forecast H1/3 [m]")]
 T1Query = Annotated[float | None, Query(gt=0, le=30, allow_inf_nan=False, description="forecast mean period [s]")]
 SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, description="crossing speed [kn]")]
 
