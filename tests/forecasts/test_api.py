@@ -515,3 +515,20 @@ def test_provider_refusals_carry_codes(factory, app, tmp_path):
     empty = admin.post(fetch)
     assert empty.status_code == 503 and empty.json()["errors"][0]["code"] == "provider_no_file"
     assert admin.get(f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}/forecast").status_code == 404
+
+
+@pytest.mark.parametrize("path", ["departures", "departures.pdf"])
+def test_a_crossing_speed_too_slow_to_mean_anything_is_a_422_not_a_500(factory, path):
+    """`speed` down to 1e-320 kn made the passage overflow (500); below 1 kn there is no crossing to plan."""
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = _route(operator, vessel["id"])
+    start = now_hour()
+    assert _upload(operator, vessel["id"], route["id"], _rising_csv(start, hours=12)).status_code == 201
+    url = f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}/{path}"
+    for speed in ("1e-10", "1e-320", "0.5"):
+        refused = operator.get(url, params={"from": start.isoformat(), "hours": 6, "speed": speed})
+        assert refused.status_code == 422, (speed, refused.text)
+        assert refused.json()["errors"][0]["field"] == "speed"
+    slow = operator.get(url, params={"from": start.isoformat(), "hours": 6, "speed": "1"})
+    assert slow.status_code == 200, slow.text

@@ -116,7 +116,12 @@ async def get_forecast(route_id: uuid.UUID, vessel: OperatedVesselRead, db: Read
 
 
 HoursQuery = Annotated[float, Query(gt=0, le=MAX_HOURS, allow_inf_nan=False, description="hours from `from`")]
-SpeedQuery = Annotated[float | None, Query(gt=0, le=100, allow_inf_nan=False, description="crossing speed [kn]")]
+CROSSING_SPEED_MIN_KN = 1.0
+"""Slower than this a passage is no crossing (and at 1e-10 kn its length in time overflows)."""
+SpeedQuery = Annotated[
+    float | None,
+    Query(ge=CROSSING_SPEED_MIN_KN, le=100, allow_inf_nan=False, description="crossing speed [kn]"),
+]
 
 
 @router.get("/vessels/{vessel_id}/routes/{route_id}/departures", response_model=DeparturesOut)
