@@ -38,6 +38,11 @@ class Settings(BaseSettings):
     """The public /verify lookup: at most this many per client address and window (a sheet is checked
     once by a person; sequential approval numbers must not be enumerated quickly)."""
 
+    render_max_requests_per_principal: int = Field(default=30, gt=0)
+    render_window_s: int = Field(default=60, gt=0)
+    """Sheets rendered for one request (estimate/chart.pdf, briefing.pdf, departures.pdf; 0.25-2 s of CPU
+    each): at most this many per user or token and window, across app processes."""
+
     password_hash_time_cost: int = Field(default=3, ge=1)
     password_hash_memory_kib: int = Field(default=65536, ge=8)
     """argon2id cost (the RFC 9106 low-memory profile by default)."""

@@ -169,3 +169,16 @@ def test_estimate_pdf_bad_input_names_the_field(factory, overrides, field):
 
 def test_estimate_pdf_needs_a_caller(factory):
     assert factory.anonymous().post("/api/v1/estimate/chart.pdf", json=_estimate_body()).status_code == 401
+
+
+def test_sheets_rendered_per_request_are_limited_per_user_or_token(factory, app, monkeypatch):
+    """A stateless sheet costs 0.25-2 s of CPU: past the limit a user gets 429 with Retry-After, while
+    another user of the same organisation is not held to the first one's count."""
+    monkeypatch.setattr(app.state, "settings", app.state.settings.model_copy(update={"render_max_requests_per_principal": 2}))
+    org = factory.organisation()
+    first, second = factory.operator("editor", organisation=org), factory.operator("editor", organisation=org)
+    statuses = [first.post("/api/v1/estimate/chart.pdf", json=_estimate_body()).status_code for _ in range(3)]
+    assert statuses == [200, 200, 429]
+    refused = first.post("/api/v1/estimate/chart.pdf", json=_estimate_body())
+    assert refused.headers["content-type"] == "application/problem+json" and int(refused.headers["Retry-After"]) >= 1
+    assert second.post("/api/v1/estimate/chart.pdf", json=_estimate_body()).status_code == 200

@@ -14,6 +14,7 @@ from ..db import get_db, get_read_db, utcnow
 from ..problems import Problem
 from ..reads import Query, Reads, ReadSession
 from ..settings import Settings
+from . import ratelimit
 from .principal import Principal
 from .security import same_secret
 from .service import (
@@ -146,3 +147,19 @@ Administrator = _requiring(
     lambda p: p.can_manage_tokens, "Only an organisation administrator manages API tokens and users."
 )
 LoggedInUser = _requiring(lambda p: p.user_id is not None, "An API token has no password.")
+
+
+def _rendering(principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> Principal:
+    """A principal allowed one more sheet rendered for its request alone (ratelimit: per user or token,
+    across processes; 429 with Retry-After past the limit)."""
+    ratelimit.hit(
+        db,
+        "render",
+        f"{principal.token_id or principal.user_id}",
+        settings.render_max_requests_per_principal,
+        settings.render_window_s,
+    )
+    return principal
+
+
+RenderingPrincipal = Annotated[Principal, Depends(_rendering)]

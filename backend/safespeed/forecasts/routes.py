@@ -6,7 +6,7 @@ from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile, status
 
-from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb, RenderingPrincipal
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
 from ..reports.routes import rendered
@@ -148,11 +148,15 @@ def provider_admin(principal: CurrentPrincipal) -> None:
 @router.get(
     "/vessels/{vessel_id}/routes/{route_id}/departures.pdf",
     response_class=Response,
-    responses={200: {"content": {"application/pdf": {}}, "description": "the one-page departures sheet"}},
+    responses={
+        200: {"content": {"application/pdf": {}}, "description": "the one-page departures sheet"},
+        429: {"description": "Too many sheets rendered for this user or token (Retry-After)"},
+    },
 )
 async def departures_pdf(
     route_id: uuid.UUID,
     vessel: OperatedVessel,
+    principal: RenderingPrincipal,
     db: DbSession,
     settings: AppSettings,
     from_: Annotated[str | None, Query(alias="from", description="ISO 8601 with offset; default this UTC hour")] = None,
@@ -172,7 +176,7 @@ async def departures_pdf(
     filename = f"safespeed-departures-{route_id}-{sheet['from'][:13].replace(':', '')}-{lang}.pdf"
     # In the render process, as every sheet: a burst of downloads holds no thread the JSON API needs.
     return Response(
-        await rendered(render_departures_pdf, sheet, lang),
+        await rendered(render_departures_pdf, sheet, lang, principal.organisation_id),
         media_type="application/pdf",
         headers={"Content-Disposition": f'inline; filename="{filename}"'},
     )

@@ -9,6 +9,7 @@ import datetime as dt
 import functools
 import json
 import uuid
+import weakref
 from collections.abc import Callable
 from concurrent.futures import Future
 from typing import Annotated, Any, Literal, TypeVar
@@ -19,7 +20,7 @@ from fastapi.encoders import jsonable_encoder
 from pydantic import BaseModel, ConfigDict, Field
 
 from .. import __version__
-from ..accounts.deps import CurrentPrincipal, read_by_hand
+from ..accounts.deps import RenderingPrincipal, read_by_hand
 from ..api_types import path_parameter, query_model
 from ..problems import invalid
 from ..processes import ChildProcess, InFlight, settle_memory
@@ -153,6 +154,28 @@ def _ready() -> None:
 
 RENDER_PROCESS = ChildProcess(RENDER_NICENESS, ready=_ready)
 _RENDERING = InFlight()
+RENDERS_IN_FLIGHT_PER_ORGANISATION = 2
+"""An organisation's renders in the render process's queue at once; its others wait in the app, so that
+one organisation's burst delays another's sheet by this many renders (per organisation) at most."""
+
+
+class _Shares:
+    """Each organisation's share of the renderer: a semaphore per organisation and event loop (asyncio's
+    primitives belong to one loop; the tests' clients run several)."""
+
+    def __init__(self) -> None:
+        self._by_loop: weakref.WeakKeyDictionary[asyncio.AbstractEventLoop, dict[uuid.UUID, asyncio.Semaphore]]
+        self._by_loop = weakref.WeakKeyDictionary()
+
+    def of(self, organisation_id: uuid.UUID) -> asyncio.Semaphore:
+        shares = self._by_loop.setdefault(asyncio.get_running_loop(), {})
+        share = shares.get(organisation_id)
+        if share is None:
+            share = shares[organisation_id] = asyncio.Semaphore(RENDERS_IN_FLIGHT_PER_ORGANISATION)
+        return share
+
+
+_SHARES = _Shares()
 
 
 def _submit(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> Future:
@@ -164,17 +187,26 @@ def _render_bytes(render: Callable[[dict[str, Any], str], bytes | str], sheet: d
     return content.encode() if isinstance(content, str) else content
 
 
-async def rendered(render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str) -> bytes:
-    return await asyncio.wrap_future(_submit(render, sheet, lang))
+async def rendered(
+    render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str, organisation_id: uuid.UUID
+) -> bytes:
+    """The sheet rendered in the render process, within the organisation's share of it."""
+    async with _SHARES.of(organisation_id):
+        return await asyncio.wrap_future(_submit(render, sheet, lang))
 
 
 async def _render_once(
-    key: tuple, render: Callable[[dict[str, Any], str], bytes | str], sheet: dict[str, Any], lang: str
+    key: tuple,
+    render: Callable[[dict[str, Any], str], bytes | str],
+    sheet: dict[str, Any],
+    lang: str,
+    organisation_id: uuid.UUID,
 ) -> bytes:
     """The sheet rendered and kept under key; requests for a sheet already being rendered wait for
     that render instead of queueing another (a burst of one sheet costs one render)."""
-    future = _RENDERING.future(key, lambda: _submit(render, sheet, lang), functools.partial(CACHE.put, key))
-    return await asyncio.wrap_future(future)
+    async with _SHARES.of(organisation_id):
+        future = _RENDERING.future(key, lambda: _submit(render, sheet, lang), functools.partial(CACHE.put, key))
+        return await asyncio.wrap_future(future)
 
 
 async def _read_sheet(request: Request, settings: Settings, found: Found, state: SheetState) -> dict[str, Any]:
@@ -193,15 +225,17 @@ async def sheet_response(
     lang: str,
     media_type: str,
     headers: dict[str, str],
+    organisation_id: uuid.UUID,
 ) -> Response:
-    """304 if the client has this ETag; else the sheet's bytes, from the cache or rendered in the render process."""
+    """304 if the client has this ETag; else the sheet's bytes, from the cache or rendered in the render
+    process (within the calling organisation's share of it)."""
     head = {"ETag": etag, "Cache-Control": CACHE_CONTROL}
     if not_modified(etag, if_none_match):
         return Response(status_code=304, headers=head)
     key = ("sheet", etag)
     content = CACHE.get(key)
     if content is None:
-        content = await _render_once(key, render, sheet, lang)
+        content = await _render_once(key, render, sheet, lang, organisation_id)
     return Response(content, media_type=media_type, headers={**head, **headers})
 
 
@@ -265,7 +299,7 @@ async def _vessel_sheet_response(request: Request, kind: str) -> Response:
     vessel_id, query = await read_by_hand(request, _sheet_inputs)
     render, media_type, own_headers = _SHEET_KINDS[kind]
     if_none_match = request.headers.get("If-None-Match")
-    _, found, state = await principal_and_sheet_state(request, vessel_id, query.revision)
+    principal, found, state = await principal_and_sheet_state(request, vessel_id, query.revision)
     headers = own_headers(vessel_id, found.revision_number, query.lang)
     answer = cached_answer(found)
     if answer is not None:
@@ -279,7 +313,14 @@ async def _vessel_sheet_response(request: Request, kind: str) -> Response:
             )
     sheet = await _read_sheet(request, request.app.state.settings, found, state)
     return await sheet_response(
-        _etag(sheet, query.lang, kind), if_none_match, render, sheet, query.lang, media_type, headers
+        _etag(sheet, query.lang, kind),
+        if_none_match,
+        render,
+        sheet,
+        query.lang,
+        media_type,
+        headers,
+        principal.organisation_id,
     )
 
 
@@ -311,11 +352,15 @@ async def vessel_chart_html(request: Request) -> Response:
     "/estimate/chart.pdf",
     response_class=Response,
     tags=["estimate"],
-    responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "a draft bridge chart"}},
+    responses={
+        200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "a draft bridge chart"},
+        429: {"description": "Too many sheets rendered for this user or token (Retry-After)"},
+    },
 )
-async def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPrincipal) -> Response:
+async def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: RenderingPrincipal) -> Response:
     """A draft sheet for particulars that are not stored: the body of POST /estimate/chart plus the
-    name and registration to print and the language."""
+    name and registration to print and the language. Rendered for each request: limited per user or
+    token (429 with Retry-After)."""
     particulars = body.particulars.model_dump()
     rows = engine.seat_rows_with_ss([r.model_dump() for r in body.seat_rows], particulars["lpp_m"])
     options = engine.resolved_options(body.options.model_dump(), particulars)
@@ -327,7 +372,7 @@ async def estimate_chart_pdf(body: EstimateChartPdfRequest, principal: CurrentPr
         registration=body.registration_number,
         generated_at=body.generated_at or dt.datetime.now(dt.timezone.utc),
     )
-    content = await rendered(render_chart_pdf, sheet, body.lang)
+    content = await rendered(render_chart_pdf, sheet, body.lang, principal.organisation_id)
     return Response(
         content,
         media_type=PDF_MEDIA_TYPE,

@@ -9,7 +9,7 @@ from fastapi import APIRouter, Depends, Header, Query, Response, status
 from sqlalchemy.orm import Session
 
 from .. import __version__
-from ..accounts.deps import DbSession, ReadDb, VesselEditor
+from ..accounts.deps import DbSession, ReadDb, RenderingPrincipal, VesselEditor
 from ..accounts.models import Organisation
 from ..api_types import Page, PageParams
 from ..method import SeatRow
@@ -144,10 +144,14 @@ def briefing_of(
 @router.get(
     "/vessels/{vessel_id}/briefing.pdf",
     response_class=Response,
-    responses={200: {"content": {"application/pdf": {}}, "description": "the one-page A4 briefing"}},
+    responses={
+        200: {"content": {"application/pdf": {}}, "description": "the one-page A4 briefing"},
+        429: {"description": "Too many sheets rendered for this user or token (Retry-After)"},
+    },
 )
 async def briefing_pdf(
     vessel: OperatedVessel,
+    principal: RenderingPrincipal,
     db: DbSession,
     hs: HsQuery,
     t1: T1Query = None,
@@ -197,4 +201,5 @@ async def briefing_pdf(
         lang,
         "application/pdf",
         {"Content-Disposition": f'inline; filename="{filename}"'},
+        principal.organisation_id,
     )
