@@ -45,7 +45,8 @@ export interface paths {
     /**
      * Estimate Chart Pdf
      * @description A draft sheet for particulars that are not stored: the body of POST /estimate/chart plus the
-     * name and registration to print and the language.
+     * name and registration to print and the language. Rendered for each request: limited per user or
+     * token (429 with Retry-After).
      */
     post: operations["estimate_chart_pdf_api_v1_estimate_chart_pdf_post"];
   };
@@ -264,7 +265,12 @@ export interface paths {
     delete: operations["delete_recording_api_v1_vessels__vessel_id__recordings__recording_id__delete"];
   };
   "/api/v1/vessels/{vessel_id}/recordings/{recording_id}/file": {
-    /** Get Recording File */
+    /**
+     * Get Recording File
+     * @description The evidence as uploaded. Its bytes may hold anything (a cell `=HYPERLINK(…)`): a name a spreadsheet
+     * opens by default (.csv, .tsv, .txt) gets `.evidence` appended, so that a double click never hands it to
+     * a spreadsheet that would run such a cell; the bytes and their hash are the upload's.
+     */
     get: operations["get_recording_file_api_v1_vessels__vessel_id__recordings__recording_id__file_get"];
   };
   "/api/v1/vessels/{vessel_id}/revisions": {
@@ -3847,7 +3853,8 @@ export interface operations {
   /**
    * Estimate Chart Pdf
    * @description A draft sheet for particulars that are not stored: the body of POST /estimate/chart plus the
-   * name and registration to print and the language.
+   * name and registration to print and the language. Rendered for each request: limited per user or
+   * token (429 with Retry-After).
    */
   estimate_chart_pdf_api_v1_estimate_chart_pdf_post: {
     requestBody: {
@@ -3925,12 +3932,9 @@ export interface operations {
           "application/problem+json": components["schemas"]["ProblemOut"];
         };
       };
-      /** @description Too many failed logins */
+      /** @description Too many sheets rendered for this user or token (Retry-After) */
       429: {
-        content: {
-          "application/json": components["schemas"]["ProblemOut"];
-          "application/problem+json": components["schemas"]["ProblemOut"];
-        };
+        content: never;
       };
       /** @description Database unavailable */
       503: {
@@ -6991,12 +6995,9 @@ export interface operations {
           "application/problem+json": components["schemas"]["ProblemOut"];
         };
       };
-      /** @description Too many failed logins */
+      /** @description Too many sheets rendered for this user or token (Retry-After) */
       429: {
-        content: {
-          "application/json": components["schemas"]["ProblemOut"];
-          "application/problem+json": components["schemas"]["ProblemOut"];
-        };
+        content: never;
       };
       /** @description Database unavailable */
       503: {
@@ -7832,7 +7833,12 @@ export interface operations {
       };
     };
   };
-  /** Get Recording File */
+  /**
+   * Get Recording File
+   * @description The evidence as uploaded. Its bytes may hold anything (a cell `=HYPERLINK(…)`): a name a spreadsheet
+   * opens by default (.csv, .tsv, .txt) gets `.evidence` appended, so that a double click never hands it to
+   * a spreadsheet that would run such a cell; the bytes and their hash are the upload's.
+   */
   get_recording_file_api_v1_vessels__vessel_id__recordings__recording_id__file_get: {
     parameters: {
       path: {
@@ -7841,7 +7847,7 @@ export interface operations {
       };
     };
     responses: {
-      /** @description the file as uploaded */
+      /** @description the file as uploaded, byte for byte (Repr-Digest: its SHA-256, as the recording's sha256) */
       200: {
         content: {
           "application/octet-stream": unknown;
@@ -8696,12 +8702,9 @@ export interface operations {
           "application/problem+json": components["schemas"]["ProblemOut"];
         };
       };
-      /** @description Too many failed logins */
+      /** @description Too many sheets rendered for this user or token (Retry-After) */
       429: {
-        content: {
-          "application/json": components["schemas"]["ProblemOut"];
-          "application/problem+json": components["schemas"]["ProblemOut"];
-        };
+        content: never;
       };
       /** @description Database unavailable */
       503: {

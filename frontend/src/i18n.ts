@@ -500,6 +500,7 @@ const TABLE = {
   rec_delete: { ja: "削除", en: "Delete" },
   rec_delete_confirm: { ja: "この記録と解析結果を削除しますか？", en: "Delete this recording and its results?" },
   rec_download: { ja: "元のファイル", en: "Original file" },
+  rec_sha256: { ja: "ハッシュ値（SHA-256）", en: "SHA-256" },
   rec_in_review: { ja: "添付された実測記録", en: "Attached recordings" },
   rec_in_review_none: { ja: "実測記録の添付はありません。", en: "No recordings attached." },
   rec_envelope: { ja: "推定法の適用範囲外：", en: "Outside the method's envelope:" },

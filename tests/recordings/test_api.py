@@ -395,3 +395,28 @@ def test_another_organisation_attaching_gets_404_whatever_the_body(factory):
         response = stranger.post(url, json=body)
         assert response.status_code == 404, (body, response.status_code, response.text)
     assert operator.get(url).json() == []
+
+
+def test_evidence_with_formulas_is_served_byte_identical_but_never_as_a_spreadsheet(factory):
+    """A cell like =HYPERLINK(...) in an unused column is kept (the evidence is the upload, byte for byte)
+    but the download's name does not open in a spreadsheet by default, and the hash comes with it."""
+    import base64
+    import hashlib
+
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    lines = CSV.decode().splitlines()
+    lines[0] += ",note"
+    lines[1:] = [line + ',"=HYPERLINK(""http://127.0.0.1/x"",""open"")"' for line in lines[1:]]
+    data = ("\n".join(lines) + "\n").encode()
+    made = _upload(operator, vessel["id"], data=data, name="evidence.csv")
+    assert made.status_code == 201, made.text
+    raw = operator.get(f"/api/v1/vessels/{vessel['id']}/recordings/{made.json()['id']}/file")
+    assert raw.status_code == 200 and raw.content == data
+    assert raw.headers["content-type"] == "application/octet-stream"
+    assert raw.headers["content-disposition"] == 'attachment; filename="evidence.csv.evidence"'
+    digest = hashlib.sha256(data).digest()
+    assert raw.headers["repr-digest"] == f"sha-256=:{base64.b64encode(digest).decode()}:"
+    assert made.json()["sha256"] == digest.hex()
+    zipped = operator.get(f"/api/v1/vessels/{vessel['id']}/recordings/{_upload(operator, vessel['id']).json()['id']}/file")
+    assert zipped.headers["content-disposition"] == 'attachment; filename="crossing.zip"'

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import base64
 import json
 import re
 import uuid
@@ -103,19 +104,37 @@ async def get_recording(
 @router.get(
     "/vessels/{vessel_id}/recordings/{recording_id}/file",
     response_class=Response,
-    responses={200: {"content": {"application/octet-stream": {}}, "description": "the file as uploaded"}},
+    responses={
+        200: {
+            "content": {"application/octet-stream": {}},
+            "description": "the file as uploaded, byte for byte (Repr-Digest: its SHA-256, as the recording's sha256)",
+        }
+    },
 )
 def get_recording_file(
     recording_id: uuid.UUID, vessel: VisibleVessel, principal: CurrentPrincipal, db: DbSession
 ) -> Response:
+    """The evidence as uploaded. Its bytes may hold anything (a cell `=HYPERLINK(…)`): a name a spreadsheet
+    opens by default (.csv, .tsv, .txt) gets `.evidence` appended, so that a double click never hands it to
+    a spreadsheet that would run such a cell; the bytes and their hash are the upload's."""
     # A synchronous route: decompressing a large file runs in a worker thread, not on the event loop.
     recording = service.recording_of(db, principal, vessel, recording_id)
-    safe_name = re.sub(r"[^A-Za-z0-9._-]", "_", recording.filename) or "recording"
     return Response(
         service.raw_file(db, recording),
         media_type="application/octet-stream",
-        headers={"Content-Disposition": f'attachment; filename="{safe_name}"'},
+        headers={
+            "Content-Disposition": f'attachment; filename="{evidence_filename(recording.filename)}"',
+            "Repr-Digest": f"sha-256=:{base64.b64encode(bytes.fromhex(recording.sha256)).decode()}:",
+        },
     )
+
+
+SPREADSHEET_SUFFIXES = (".csv", ".tsv", ".txt", ".tab", ".prn", ".dif", ".slk")
+
+
+def evidence_filename(uploaded: str) -> str:
+    safe = re.sub(r"[^A-Za-z0-9._-]", "_", uploaded) or "recording"
+    return f"{safe}.evidence" if safe.lower().endswith(SPREADSHEET_SUFFIXES) else safe
 
 
 @router.delete("/vessels/{vessel_id}/recordings/{recording_id}", status_code=status.HTTP_204_NO_CONTENT)

@@ -352,6 +352,9 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
           <a class="btn" href={`/api/v1${base}/file`} download>
             {t("rec_download")}
           </a>
+          <span class="muted" title={rec.sha256} data-testid="recording-sha256">
+            {t("rec_sha256")} {rec.sha256.slice(0, 16)}…
+          </span>
           {canEditVessels(me) && open && !attached && (
             <button class="btn" onClick={attach} data-testid="recording-attach">
               {t("rec_attach")}
