@@ -22,6 +22,13 @@ T = TypeVar("T")
 M = TypeVar("M", bound=BaseModel)
 
 
+def file_response(media_type: str, description: str) -> dict[str, Any]:
+    """A response whose body is a file (a PDF, an upload as it was; a page as text), typed so that
+    generated clients read it as bytes (or text) instead of dropping the response."""
+    schema = {"type": "string"} if media_type.startswith("text/") else {"type": "string", "format": "binary"}
+    return {"content": {media_type: {"schema": schema}}, "description": description}
+
+
 class RequestModel(BaseModel):
     """Request bodies: unknown fields are an error (a typo must not silently fall back to a default)."""
 

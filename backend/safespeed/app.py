@@ -144,6 +144,9 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
         openapi_url=f"{API_PREFIX}/openapi.json",
         docs_url=None,  # served by safespeed.api_docs from the pinned package, not a CDN
         redoc_url=None,
+        # The endpoint's function name: unique (tests/frontend/test_generated_clients.py), and what a
+        # generated client names its method, where FastAPI's default would spell out path and verb.
+        generate_unique_id_function=lambda route: route.name,
     )
     app.state.settings = settings
     configure_password_hashing(settings.password_hash_time_cost, settings.password_hash_memory_kib)

@@ -8,30 +8,30 @@
 export interface paths {
   "/api/v1/approvals/{number}/revoke": {
     /** Revoke */
-    post: operations["revoke_api_v1_approvals__number__revoke_post"];
+    post: operations["revoke"];
   };
   "/api/v1/audit": {
     /** Audit Log */
-    get: operations["audit_log_api_v1_audit_get"];
+    get: operations["audit_log"];
   };
   "/api/v1/auth/login": {
     /** Login */
-    post: operations["login_api_v1_auth_login_post"];
+    post: operations["login"];
   };
   "/api/v1/auth/logout": {
     /** Logout */
-    post: operations["logout_api_v1_auth_logout_post"];
+    post: operations["logout"];
   };
   "/api/v1/auth/session": {
     /**
      * Session
      * @description The browser app's start-up check: the logged-in user, or null — 200 either way.
      */
-    get: operations["session_api_v1_auth_session_get"];
+    get: operations["session"];
   };
   "/api/v1/estimate/acceleration": {
     /** Estimate Acceleration */
-    post: operations["estimate_acceleration_api_v1_estimate_acceleration_post"];
+    post: operations["estimate_acceleration"];
   };
   "/api/v1/estimate/chart": {
     /**
@@ -39,7 +39,7 @@ export interface paths {
      * @description The engine's chart for particulars + seat rows in the body (nothing stored). Answers are kept
      * per process by the body's exact bytes: the same body again is answered without another engine run.
      */
-    post: operations["estimate_chart_api_v1_estimate_chart_post"];
+    post: operations["estimate_chart"];
   };
   "/api/v1/estimate/chart.pdf": {
     /**
@@ -48,7 +48,7 @@ export interface paths {
      * name and registration to print and the language. Rendered for each request: limited per user or
      * token (429 with Retry-After).
      */
-    post: operations["estimate_chart_pdf_api_v1_estimate_chart_pdf_post"];
+    post: operations["estimate_chart_pdf"];
   };
   "/api/v1/estimate/limit-speed": {
     /**
@@ -56,7 +56,7 @@ export interface paths {
      * @description Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
      * default chart of the same inputs (suspend above its top band), with status and flags.
      */
-    post: operations["estimate_limit_speed_api_v1_estimate_limit_speed_post"];
+    post: operations["estimate_limit_speed"];
   };
   "/api/v1/events": {
     /**
@@ -64,20 +64,20 @@ export interface paths {
      * @description The events this organisation may see, oldest first, after the cursor (for systems that cannot
      * receive webhooks). Poll with the previous page's next_cursor; the same payloads as the webhooks.
      */
-    get: operations["events_feed_api_v1_events_get"];
+    get: operations["events_feed"];
   };
   "/api/v1/forecast-provider": {
     /** Get Provider */
-    get: operations["get_provider_api_v1_forecast_provider_get"];
+    get: operations["get_provider"];
     /**
      * Put Provider
      * @description The organisation's forecast provider (org admins); only kinds this installation is configured for.
      */
-    put: operations["put_provider_api_v1_forecast_provider_put"];
+    put: operations["put_provider"];
   };
   "/api/v1/me": {
     /** Me */
-    get: operations["me_api_v1_me_get"];
+    get: operations["me"];
   };
   "/api/v1/me/password": {
     /**
@@ -85,35 +85,35 @@ export interface paths {
      * @description Change one's own password; the user's other sessions end, this one stays. Wrong current passwords
      * count with failed logins (429 with Retry-After past the limit).
      */
-    post: operations["change_password_api_v1_me_password_post"];
+    post: operations["change_password"];
   };
   "/api/v1/organisation": {
     /**
      * Patch Organisation
      * @description An organisation administrator sets the time zone of its screens and sheets.
      */
-    patch: operations["patch_organisation_api_v1_organisation_patch"];
+    patch: operations["patch_organisation"];
   };
   "/api/v1/submissions": {
     /** List Submissions */
-    get: operations["list_submissions_api_v1_submissions_get"];
+    get: operations["list_submissions"];
   };
   "/api/v1/submissions/{submission_id}": {
     /** Get Submission */
-    get: operations["get_submission_api_v1_submissions__submission_id__get"];
+    get: operations["get_submission"];
   };
   "/api/v1/submissions/{submission_id}/approve": {
     /** Approve */
-    post: operations["approve_api_v1_submissions__submission_id__approve_post"];
+    post: operations["approve"];
   };
   "/api/v1/submissions/{submission_id}/recordings": {
     /** Submission Recordings */
-    get: operations["submission_recordings_api_v1_submissions__submission_id__recordings_get"];
+    get: operations["submission_recordings"];
     /**
      * Attach Recording
      * @description Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list.
      */
-    post: operations["attach_recording_api_v1_submissions__submission_id__recordings_post"];
+    post: operations["attach_recording"];
   };
   "/api/v1/submissions/{submission_id}/recordings/{recording_id}": {
     /**
@@ -121,42 +121,42 @@ export interface paths {
      * @description Take a recording off a submission under review (the recording itself stays); answers the
      * attached list. The same rule as attaching: editors of the submitting organisation, while submitted.
      */
-    delete: operations["detach_recording_api_v1_submissions__submission_id__recordings__recording_id__delete"];
+    delete: operations["detach_recording"];
   };
   "/api/v1/submissions/{submission_id}/reject": {
     /** Reject */
-    post: operations["reject_api_v1_submissions__submission_id__reject_post"];
+    post: operations["reject"];
   };
   "/api/v1/submissions/{submission_id}/withdraw": {
     /** Withdraw */
-    post: operations["withdraw_api_v1_submissions__submission_id__withdraw_post"];
+    post: operations["withdraw"];
   };
   "/api/v1/tokens": {
     /** List Tokens */
-    get: operations["list_tokens_api_v1_tokens_get"];
+    get: operations["list_tokens"];
     /** Create Token */
-    post: operations["create_token_api_v1_tokens_post"];
+    post: operations["create_token"];
   };
   "/api/v1/tokens/{token_id}": {
     /** Get Token */
-    get: operations["get_token_api_v1_tokens__token_id__get"];
+    get: operations["get_token"];
     /** Revoke Token */
-    delete: operations["revoke_token_api_v1_tokens__token_id__delete"];
+    delete: operations["revoke_token"];
   };
   "/api/v1/users": {
     /** List Users */
-    get: operations["list_users_api_v1_users_get"];
+    get: operations["list_users"];
     /** Add User */
-    post: operations["add_user_api_v1_users_post"];
+    post: operations["add_user"];
   };
   "/api/v1/users/{user_id}": {
     /** Deactivate User */
-    delete: operations["deactivate_user_api_v1_users__user_id__delete"];
+    delete: operations["deactivate_user"];
     /**
      * Patch User
      * @description An organisation administrator changes a user's role or deactivates / reactivates them.
      */
-    patch: operations["patch_user_api_v1_users__user_id__patch"];
+    patch: operations["patch_user"];
   };
   "/api/v1/validation": {
     /**
@@ -164,7 +164,7 @@ export interface paths {
      * @description Public: every published number against what this engine computes, with the errata. No login:
      * it holds no operator's data, and anyone relying on a chart should be able to check the engine.
      */
-    get: operations["validation_api_v1_validation_get"];
+    get: operations["validation"];
   };
   "/api/v1/verify/{number}": {
     /**
@@ -172,21 +172,21 @@ export interface paths {
      * @description Public: anyone holding a sheet checks its approval number here, without logging in. Rate-limited
      * per client address across all app processes.
      */
-    get: operations["verify_api_v1_verify__number__get"];
+    get: operations["verify"];
   };
   "/api/v1/vessels": {
     /** List Vessels */
-    get: operations["list_vessels_api_v1_vessels_get"];
+    get: operations["list_vessels"];
     /** Create Vessel */
-    post: operations["create_vessel_api_v1_vessels_post"];
+    post: operations["create_vessel"];
   };
   "/api/v1/vessels/{vessel_id}": {
     /** Get Vessel */
-    get: operations["get_vessel_api_v1_vessels__vessel_id__get"];
+    get: operations["get_vessel"];
     /** Delete Vessel */
-    delete: operations["delete_vessel_api_v1_vessels__vessel_id__delete"];
+    delete: operations["delete_vessel"];
     /** Patch Vessel */
-    patch: operations["patch_vessel_api_v1_vessels__vessel_id__patch"];
+    patch: operations["patch_vessel"];
   };
   "/api/v1/vessels/{vessel_id}/briefing": {
     /**
@@ -197,7 +197,7 @@ export interface paths {
      * the verdict: sail, close rows, or suspend (above the chart's top band, or no row open).
      * ETag of the answer's bytes; If-None-Match → 304.
      */
-    get: operations["briefing_api_v1_vessels__vessel_id__briefing_get"];
+    get: operations["briefing"];
   };
   "/api/v1/vessels/{vessel_id}/briefing.pdf": {
     /**
@@ -205,7 +205,7 @@ export interface paths {
      * @description The briefing above as the one-page A4 sheet for the morning safety meeting. The only time on it
      * is issued_at, so the same forecast and issue time give the same bytes.
      */
-    get: operations["briefing_pdf_api_v1_vessels__vessel_id__briefing_pdf_get"];
+    get: operations["briefing_pdf"];
   };
   "/api/v1/vessels/{vessel_id}/chart": {
     /**
@@ -219,14 +219,14 @@ export interface paths {
      * hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
      * safety-management systems poll.
      */
-    get: operations["get_chart_api_v1_vessels__vessel_id__chart_get"];
+    get: operations["get_chart"];
   };
   "/api/v1/vessels/{vessel_id}/chart.html": {
     /**
      * Vessel Chart Html
      * @description The same sheet as an HTML page (the PDF's template), for the browser.
      */
-    get: operations["vessel_chart_html_api_v1_vessels__vessel_id__chart_html_get"];
+    get: operations["vessel_chart_html"];
   };
   "/api/v1/vessels/{vessel_id}/chart.pdf": {
     /**
@@ -235,11 +235,11 @@ export interface paths {
      * revision is approved, then with the approval number, date, organisation and verification QR.
      * ETag and If-None-Match (304); rendered once per ETag and worker.
      */
-    get: operations["vessel_chart_pdf_api_v1_vessels__vessel_id__chart_pdf_get"];
+    get: operations["vessel_chart_pdf"];
   };
   "/api/v1/vessels/{vessel_id}/recordings": {
     /** List Recordings */
-    get: operations["list_recordings_api_v1_vessels__vessel_id__recordings_get"];
+    get: operations["list_recordings"];
     /**
      * Upload Recording
      * @description Analyse a recording of a crossing and keep it with its results (multipart form). Give the seat
@@ -249,20 +249,20 @@ export interface paths {
      * A synchronous route: FastAPI runs it in a worker thread, so parsing and analysing a large file
      * does not hold up the event loop.
      */
-    post: operations["upload_recording_api_v1_vessels__vessel_id__recordings_post"];
+    post: operations["upload_recording"];
   };
   "/api/v1/vessels/{vessel_id}/recordings/summary": {
     /**
      * Evidence Summary
      * @description All recordings of the vessel, per station: encounters, excursions beyond 1 G, measured/predicted.
      */
-    get: operations["evidence_summary_api_v1_vessels__vessel_id__recordings_summary_get"];
+    get: operations["evidence_summary"];
   };
   "/api/v1/vessels/{vessel_id}/recordings/{recording_id}": {
     /** Get Recording */
-    get: operations["get_recording_api_v1_vessels__vessel_id__recordings__recording_id__get"];
+    get: operations["get_recording"];
     /** Delete Recording */
-    delete: operations["delete_recording_api_v1_vessels__vessel_id__recordings__recording_id__delete"];
+    delete: operations["delete_recording"];
   };
   "/api/v1/vessels/{vessel_id}/recordings/{recording_id}/file": {
     /**
@@ -271,27 +271,27 @@ export interface paths {
      * opens by default (.csv, .tsv, .txt) gets `.evidence` appended, so that a double click never hands it to
      * a spreadsheet that would run such a cell; the bytes and their hash are the upload's.
      */
-    get: operations["get_recording_file_api_v1_vessels__vessel_id__recordings__recording_id__file_get"];
+    get: operations["get_recording_file"];
   };
   "/api/v1/vessels/{vessel_id}/revisions": {
     /** List Revisions */
-    get: operations["list_revisions_api_v1_vessels__vessel_id__revisions_get"];
+    get: operations["list_revisions"];
   };
   "/api/v1/vessels/{vessel_id}/revisions/{number}": {
     /** Get Revision */
-    get: operations["get_revision_api_v1_vessels__vessel_id__revisions__number__get"];
+    get: operations["get_revision"];
   };
   "/api/v1/vessels/{vessel_id}/routes": {
     /** List Routes */
-    get: operations["list_routes_api_v1_vessels__vessel_id__routes_get"];
+    get: operations["list_routes"];
     /** Create Route */
-    post: operations["create_route_api_v1_vessels__vessel_id__routes_post"];
+    post: operations["create_route"];
   };
   "/api/v1/vessels/{vessel_id}/routes/{route_id}": {
     /** Get Route */
-    get: operations["get_route_api_v1_vessels__vessel_id__routes__route_id__get"];
+    get: operations["get_route"];
     /** Delete Route */
-    delete: operations["delete_route_api_v1_vessels__vessel_id__routes__route_id__delete"];
+    delete: operations["delete_route"];
   };
   "/api/v1/vessels/{vessel_id}/routes/{route_id}/departures": {
     /**
@@ -299,7 +299,7 @@ export interface paths {
      * @description Every departure (the route's timetable, else every hour) with the worst forecast sea on its
      * passage and the vessel's briefing for that sea — the approved chart its ceiling, like the briefing.
      */
-    get: operations["departures_api_v1_vessels__vessel_id__routes__route_id__departures_get"];
+    get: operations["departures"];
   };
   "/api/v1/vessels/{vessel_id}/routes/{route_id}/departures.pdf": {
     /**
@@ -307,65 +307,65 @@ export interface paths {
      * @description The departures above on one A4 page for the morning meeting. The times printed are the forecast's
      * issue and `from`, so the same forecast and `from` give the same bytes.
      */
-    get: operations["departures_pdf_api_v1_vessels__vessel_id__routes__route_id__departures_pdf_get"];
+    get: operations["departures_pdf"];
   };
   "/api/v1/vessels/{vessel_id}/routes/{route_id}/forecast": {
     /**
      * Get Forecast
      * @description The route's newest forecast: its source, issue time and age (stale says whether it is still used).
      */
-    get: operations["get_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_get"];
+    get: operations["get_forecast"];
     /**
      * Upload Forecast
      * @description A forecast for the route, sampled along its waypoints and stored. Refused (422, nothing stored)
      * when malformed, when it does not cover the route, or when older than the configured age.
      */
-    post: operations["upload_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_post"];
+    post: operations["upload_forecast"];
   };
   "/api/v1/vessels/{vessel_id}/routes/{route_id}/forecast/fetch": {
     /**
      * Fetch Forecast
      * @description The route's forecast from the organisation's provider (GRIB2 drop directory, Open-Meteo), stored.
      */
-    post: operations["fetch_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_fetch_post"];
+    post: operations["fetch_forecast"];
   };
   "/api/v1/vessels/{vessel_id}/submissions": {
     /** Submit */
-    post: operations["submit_api_v1_vessels__vessel_id__submissions_post"];
+    post: operations["submit"];
   };
   "/api/v1/webhooks": {
     /** List Webhooks */
-    get: operations["list_webhooks_api_v1_webhooks_get"];
+    get: operations["list_webhooks"];
     /** Create Webhook */
-    post: operations["create_webhook_api_v1_webhooks_post"];
+    post: operations["create_webhook"];
   };
   "/api/v1/webhooks/{webhook_id}": {
     /** Get Webhook */
-    get: operations["get_webhook_api_v1_webhooks__webhook_id__get"];
+    get: operations["get_webhook"];
     /** Delete Webhook */
-    delete: operations["delete_webhook_api_v1_webhooks__webhook_id__delete"];
+    delete: operations["delete_webhook"];
   };
   "/api/v1/webhooks/{webhook_id}/deliveries": {
     /** List Deliveries */
-    get: operations["list_deliveries_api_v1_webhooks__webhook_id__deliveries_get"];
+    get: operations["list_deliveries"];
   };
   "/api/v1/webhooks/{webhook_id}/deliveries/{delivery_id}/retry": {
     /**
      * Retry Delivery
      * @description Send again: the delivery is queued for now (same webhook-id).
      */
-    post: operations["retry_delivery_api_v1_webhooks__webhook_id__deliveries__delivery_id__retry_post"];
+    post: operations["retry_delivery"];
   };
   "/api/v1/webhooks/{webhook_id}/enable": {
     /** Enable Webhook */
-    post: operations["enable_webhook_api_v1_webhooks__webhook_id__enable_post"];
+    post: operations["enable_webhook"];
   };
   "/healthz": {
     /**
      * Healthz
      * @description The process is up (says nothing about the database).
      */
-    get: operations["healthz_healthz_get"];
+    get: operations["healthz"];
   };
   "/readyz": {
     /**
@@ -374,7 +374,7 @@ export interface paths {
      * loaded (a new process's first chart and first sheet waited a second or more for that). 503
      * otherwise, so a proxy sends nothing to this process yet, or takes it out.
      */
-    get: operations["readyz_readyz_get"];
+    get: operations["readyz"];
   };
 }
 
@@ -613,8 +613,8 @@ export interface components {
       /** Per Minute */
       per_minute: number;
     };
-    /** Body_upload_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_post */
-    Body_upload_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_post: {
+    /** Body_upload_forecast */
+    Body_upload_forecast: {
       /**
        * File
        * Format: binary
@@ -627,8 +627,8 @@ export interface components {
        */
       issued_at?: string | null;
     };
-    /** Body_upload_recording_api_v1_vessels__vessel_id__recordings_post */
-    Body_upload_recording_api_v1_vessels__vessel_id__recordings_post: {
+    /** Body_upload_recording */
+    Body_upload_recording: {
       /**
        * File
        * @description phyphox CSV or zip, Physics Toolbox CSV, or generic CSV
@@ -1024,7 +1024,7 @@ export interface components {
        * @description envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation
        */
       flags: string[];
-      hull: components["schemas"]["safespeed__vessels__schemas__HullOut"];
+      hull: components["schemas"]["HullOut"];
       inputs: components["schemas"]["ChartInputsOut"];
       limit_wave: components["schemas"]["LimitWaveOut"];
       /** Min Speed Kn */
@@ -1146,7 +1146,7 @@ export interface components {
       heading_deg: number | null;
       /** Hs M */
       hs_m: number | null;
-      hull: components["schemas"]["safespeed__recordings__schemas__HullOut"] | null;
+      hull: components["schemas"]["RecordingHullOut"] | null;
       /** Speed Kn */
       speed_kn: number | null;
       /** Ss */
@@ -1402,7 +1402,7 @@ export interface components {
        * @description envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation
        */
       flags: string[];
-      hull: components["schemas"]["safespeed__vessels__schemas__HullOut"];
+      hull: components["schemas"]["HullOut"];
       limit_wave: components["schemas"]["LimitWaveOut"];
       /** Min Speed Kn */
       min_speed_kn: number;
@@ -1674,6 +1674,17 @@ export interface components {
       edges_g: number[];
       /** Rayleigh Counts */
       rayleigh_counts: number[];
+    };
+    /** HullOut */
+    HullOut: {
+      /** Beam M */
+      beam_m: number;
+      /** Deadrise Deg */
+      deadrise_deg: number;
+      /** Lpp M */
+      lpp_m: number;
+      /** Lpp Over B */
+      lpp_over_b: number;
     };
     /**
      * HullParticulars
@@ -2318,6 +2329,15 @@ export interface components {
        * Format: uuid
        */
       vessel_id: string;
+    };
+    /** RecordingHullOut */
+    RecordingHullOut: {
+      /** Beam M */
+      beam_m: number;
+      /** Deadrise Deg */
+      deadrise_deg: number;
+      /** Lpp M */
+      lpp_m: number;
     };
     /** RecordingOut */
     RecordingOut: {
@@ -3159,26 +3179,6 @@ export interface components {
       /** Url */
       url: string;
     };
-    /** HullOut */
-    safespeed__recordings__schemas__HullOut: {
-      /** Beam M */
-      beam_m: number;
-      /** Deadrise Deg */
-      deadrise_deg: number;
-      /** Lpp M */
-      lpp_m: number;
-    };
-    /** HullOut */
-    safespeed__vessels__schemas__HullOut: {
-      /** Beam M */
-      beam_m: number;
-      /** Deadrise Deg */
-      deadrise_deg: number;
-      /** Lpp M */
-      lpp_m: number;
-      /** Lpp Over B */
-      lpp_over_b: number;
-    };
   };
   responses: never;
   parameters: never;
@@ -3194,7 +3194,7 @@ export type external = Record<string, never>;
 export interface operations {
 
   /** Revoke */
-  revoke_api_v1_approvals__number__revoke_post: {
+  revoke: {
     parameters: {
       path: {
         number: string;
@@ -3292,7 +3292,7 @@ export interface operations {
     };
   };
   /** Audit Log */
-  audit_log_api_v1_audit_get: {
+  audit_log: {
     parameters: {
       query?: {
         entity_id?: string | null;
@@ -3391,7 +3391,7 @@ export interface operations {
     };
   };
   /** Login */
-  login_api_v1_auth_login_post: {
+  login: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["LoginRequest"];
@@ -3484,7 +3484,7 @@ export interface operations {
     };
   };
   /** Logout */
-  logout_api_v1_auth_logout_post: {
+  logout: {
     responses: {
       /** @description Successful Response */
       204: {
@@ -3573,7 +3573,7 @@ export interface operations {
    * Session
    * @description The browser app's start-up check: the logged-in user, or null — 200 either way.
    */
-  session_api_v1_auth_session_get: {
+  session: {
     responses: {
       /** @description Successful Response */
       200: {
@@ -3661,7 +3661,7 @@ export interface operations {
     };
   };
   /** Estimate Acceleration */
-  estimate_acceleration_api_v1_estimate_acceleration_post: {
+  estimate_acceleration: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["EstimateAccelerationRequest"];
@@ -3758,7 +3758,7 @@ export interface operations {
    * @description The engine's chart for particulars + seat rows in the body (nothing stored). Answers are kept
    * per process by the body's exact bytes: the same body again is answered without another engine run.
    */
-  estimate_chart_api_v1_estimate_chart_post: {
+  estimate_chart: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["EstimateChartRequest"];
@@ -3856,7 +3856,7 @@ export interface operations {
    * name and registration to print and the language. Rendered for each request: limited per user or
    * token (429 with Retry-After).
    */
-  estimate_chart_pdf_api_v1_estimate_chart_pdf_post: {
+  estimate_chart_pdf: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["EstimateChartPdfRequest"];
@@ -3866,7 +3866,7 @@ export interface operations {
       /** @description a draft bridge chart */
       200: {
         content: {
-          "application/pdf": unknown;
+          "application/pdf": string;
         };
       };
       /** @description Bad request (e.g. JSON nested too deeply, NUL in the URL) */
@@ -3950,7 +3950,7 @@ export interface operations {
    * @description Per (ss, H1/3) the speed a briefing gives: the lower of the limit for that sea and the cell of the
    * default chart of the same inputs (suspend above its top band), with status and flags.
    */
-  estimate_limit_speed_api_v1_estimate_limit_speed_post: {
+  estimate_limit_speed: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["EstimateLimitSpeedRequest"];
@@ -4047,7 +4047,7 @@ export interface operations {
    * @description The events this organisation may see, oldest first, after the cursor (for systems that cannot
    * receive webhooks). Poll with the previous page's next_cursor; the same payloads as the webhooks.
    */
-  events_feed_api_v1_events_get: {
+  events_feed: {
     parameters: {
       query?: {
         after?: string | null;
@@ -4141,7 +4141,7 @@ export interface operations {
     };
   };
   /** Get Provider */
-  get_provider_api_v1_forecast_provider_get: {
+  get_provider: {
     responses: {
       /** @description Successful Response */
       200: {
@@ -4232,7 +4232,7 @@ export interface operations {
    * Put Provider
    * @description The organisation's forecast provider (org admins); only kinds this installation is configured for.
    */
-  put_provider_api_v1_forecast_provider_put: {
+  put_provider: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["ProviderIn"];
@@ -4325,7 +4325,7 @@ export interface operations {
     };
   };
   /** Me */
-  me_api_v1_me_get: {
+  me: {
     responses: {
       /** @description Successful Response */
       200: {
@@ -4417,7 +4417,7 @@ export interface operations {
    * @description Change one's own password; the user's other sessions end, this one stays. Wrong current passwords
    * count with failed logins (429 with Retry-After past the limit).
    */
-  change_password_api_v1_me_password_post: {
+  change_password: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["PasswordChange"];
@@ -4511,7 +4511,7 @@ export interface operations {
    * Patch Organisation
    * @description An organisation administrator sets the time zone of its screens and sheets.
    */
-  patch_organisation_api_v1_organisation_patch: {
+  patch_organisation: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["OrganisationPatch"];
@@ -4604,7 +4604,7 @@ export interface operations {
     };
   };
   /** List Submissions */
-  list_submissions_api_v1_submissions_get: {
+  list_submissions: {
     parameters: {
       query?: {
         status?: ("submitted" | "approved" | "rejected" | "withdrawn") | null;
@@ -4701,7 +4701,7 @@ export interface operations {
     };
   };
   /** Get Submission */
-  get_submission_api_v1_submissions__submission_id__get: {
+  get_submission: {
     parameters: {
       path: {
         submission_id: string;
@@ -4794,7 +4794,7 @@ export interface operations {
     };
   };
   /** Approve */
-  approve_api_v1_submissions__submission_id__approve_post: {
+  approve: {
     parameters: {
       path: {
         submission_id: string;
@@ -4892,7 +4892,7 @@ export interface operations {
     };
   };
   /** Submission Recordings */
-  submission_recordings_api_v1_submissions__submission_id__recordings_get: {
+  submission_recordings: {
     parameters: {
       path: {
         submission_id: string;
@@ -4988,7 +4988,7 @@ export interface operations {
    * Attach Recording
    * @description Attach a recording of the submitted vessel as evidence for the reviewer; answers the attached list.
    */
-  attach_recording_api_v1_submissions__submission_id__recordings_post: {
+  attach_recording: {
     parameters: {
       path: {
         submission_id: string;
@@ -5090,7 +5090,7 @@ export interface operations {
    * @description Take a recording off a submission under review (the recording itself stays); answers the
    * attached list. The same rule as attaching: editors of the submitting organisation, while submitted.
    */
-  detach_recording_api_v1_submissions__submission_id__recordings__recording_id__delete: {
+  detach_recording: {
     parameters: {
       path: {
         recording_id: string;
@@ -5184,7 +5184,7 @@ export interface operations {
     };
   };
   /** Reject */
-  reject_api_v1_submissions__submission_id__reject_post: {
+  reject: {
     parameters: {
       path: {
         submission_id: string;
@@ -5282,7 +5282,7 @@ export interface operations {
     };
   };
   /** Withdraw */
-  withdraw_api_v1_submissions__submission_id__withdraw_post: {
+  withdraw: {
     parameters: {
       path: {
         submission_id: string;
@@ -5375,7 +5375,7 @@ export interface operations {
     };
   };
   /** List Tokens */
-  list_tokens_api_v1_tokens_get: {
+  list_tokens: {
     parameters: {
       query?: {
         limit?: number;
@@ -5469,7 +5469,7 @@ export interface operations {
     };
   };
   /** Create Token */
-  create_token_api_v1_tokens_post: {
+  create_token: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["TokenCreate"];
@@ -5562,7 +5562,7 @@ export interface operations {
     };
   };
   /** Get Token */
-  get_token_api_v1_tokens__token_id__get: {
+  get_token: {
     parameters: {
       path: {
         token_id: string;
@@ -5655,7 +5655,7 @@ export interface operations {
     };
   };
   /** Revoke Token */
-  revoke_token_api_v1_tokens__token_id__delete: {
+  revoke_token: {
     parameters: {
       path: {
         token_id: string;
@@ -5746,7 +5746,7 @@ export interface operations {
     };
   };
   /** List Users */
-  list_users_api_v1_users_get: {
+  list_users: {
     parameters: {
       query?: {
         limit?: number;
@@ -5840,7 +5840,7 @@ export interface operations {
     };
   };
   /** Add User */
-  add_user_api_v1_users_post: {
+  add_user: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["UserCreate"];
@@ -5933,7 +5933,7 @@ export interface operations {
     };
   };
   /** Deactivate User */
-  deactivate_user_api_v1_users__user_id__delete: {
+  deactivate_user: {
     parameters: {
       path: {
         user_id: string;
@@ -6027,7 +6027,7 @@ export interface operations {
    * Patch User
    * @description An organisation administrator changes a user's role or deactivates / reactivates them.
    */
-  patch_user_api_v1_users__user_id__patch: {
+  patch_user: {
     parameters: {
       path: {
         user_id: string;
@@ -6129,7 +6129,7 @@ export interface operations {
    * @description Public: every published number against what this engine computes, with the errata. No login:
    * it holds no operator's data, and anyone relying on a chart should be able to check the engine.
    */
-  validation_api_v1_validation_get: {
+  validation: {
     responses: {
       /** @description Successful Response */
       200: {
@@ -6221,7 +6221,7 @@ export interface operations {
    * @description Public: anyone holding a sheet checks its approval number here, without logging in. Rate-limited
    * per client address across all app processes.
    */
-  verify_api_v1_verify__number__get: {
+  verify: {
     parameters: {
       path: {
         number: string;
@@ -6311,7 +6311,7 @@ export interface operations {
     };
   };
   /** List Vessels */
-  list_vessels_api_v1_vessels_get: {
+  list_vessels: {
     parameters: {
       query?: {
         archived?: boolean;
@@ -6406,7 +6406,7 @@ export interface operations {
     };
   };
   /** Create Vessel */
-  create_vessel_api_v1_vessels_post: {
+  create_vessel: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["VesselCreate"];
@@ -6499,7 +6499,7 @@ export interface operations {
     };
   };
   /** Get Vessel */
-  get_vessel_api_v1_vessels__vessel_id__get: {
+  get_vessel: {
     parameters: {
       path: {
         vessel_id: string;
@@ -6592,7 +6592,7 @@ export interface operations {
     };
   };
   /** Delete Vessel */
-  delete_vessel_api_v1_vessels__vessel_id__delete: {
+  delete_vessel: {
     parameters: {
       path: {
         vessel_id: string;
@@ -6683,7 +6683,7 @@ export interface operations {
     };
   };
   /** Patch Vessel */
-  patch_vessel_api_v1_vessels__vessel_id__patch: {
+  patch_vessel: {
     parameters: {
       header?: {
         "if-match"?: string | null;
@@ -6791,7 +6791,7 @@ export interface operations {
    * the verdict: sail, close rows, or suspend (above the chart's top band, or no row open).
    * ETag of the answer's bytes; If-None-Match → 304.
    */
-  briefing_api_v1_vessels__vessel_id__briefing_get: {
+  briefing: {
     parameters: {
       query: {
         /** @description forecast H1/3 [m] */
@@ -6904,7 +6904,7 @@ export interface operations {
    * @description The briefing above as the one-page A4 sheet for the morning safety meeting. The only time on it
    * is issued_at, so the same forecast and issue time give the same bytes.
    */
-  briefing_pdf_api_v1_vessels__vessel_id__briefing_pdf_get: {
+  briefing_pdf: {
     parameters: {
       query: {
         /** @description forecast H1/3 [m] */
@@ -6929,7 +6929,7 @@ export interface operations {
       /** @description the one-page A4 briefing */
       200: {
         content: {
-          "application/pdf": unknown;
+          "application/pdf": string;
         };
       };
       /** @description Bad request (e.g. JSON nested too deeply, NUL in the URL) */
@@ -7019,7 +7019,7 @@ export interface operations {
    * hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
    * safety-management systems poll.
    */
-  get_chart_api_v1_vessels__vessel_id__chart_get: {
+  get_chart: {
     parameters: {
       query?: {
         revision?: number | null;
@@ -7138,7 +7138,7 @@ export interface operations {
    * Vessel Chart Html
    * @description The same sheet as an HTML page (the PDF's template), for the browser.
    */
-  vessel_chart_html_api_v1_vessels__vessel_id__chart_html_get: {
+  vessel_chart_html: {
     parameters: {
       query?: {
         lang?: "ja" | "en";
@@ -7158,7 +7158,7 @@ export interface operations {
       /** @description the sheet as a web page */
       200: {
         content: {
-          "text/html": unknown;
+          "text/html": string;
         };
       };
       /** @description Bad request (e.g. JSON nested too deeply, NUL in the URL) */
@@ -7246,7 +7246,7 @@ export interface operations {
    * revision is approved, then with the approval number, date, organisation and verification QR.
    * ETag and If-None-Match (304); rendered once per ETag and worker.
    */
-  vessel_chart_pdf_api_v1_vessels__vessel_id__chart_pdf_get: {
+  vessel_chart_pdf: {
     parameters: {
       query?: {
         lang?: "ja" | "en";
@@ -7266,7 +7266,7 @@ export interface operations {
       /** @description the one-page bridge chart */
       200: {
         content: {
-          "application/pdf": unknown;
+          "application/pdf": string;
         };
       };
       /** @description Bad request (e.g. JSON nested too deeply, NUL in the URL) */
@@ -7349,7 +7349,7 @@ export interface operations {
     };
   };
   /** List Recordings */
-  list_recordings_api_v1_vessels__vessel_id__recordings_get: {
+  list_recordings: {
     parameters: {
       query?: {
         limit?: number;
@@ -7454,7 +7454,7 @@ export interface operations {
    * A synchronous route: FastAPI runs it in a worker thread, so parsing and analysing a large file
    * does not hold up the event loop.
    */
-  upload_recording_api_v1_vessels__vessel_id__recordings_post: {
+  upload_recording: {
     parameters: {
       path: {
         vessel_id: string;
@@ -7462,7 +7462,7 @@ export interface operations {
     };
     requestBody?: {
       content: {
-        "multipart/form-data": components["schemas"]["Body_upload_recording_api_v1_vessels__vessel_id__recordings_post"];
+        "multipart/form-data": components["schemas"]["Body_upload_recording"];
       };
     };
     responses: {
@@ -7555,7 +7555,7 @@ export interface operations {
    * Evidence Summary
    * @description All recordings of the vessel, per station: encounters, excursions beyond 1 G, measured/predicted.
    */
-  evidence_summary_api_v1_vessels__vessel_id__recordings_summary_get: {
+  evidence_summary: {
     parameters: {
       path: {
         vessel_id: string;
@@ -7648,7 +7648,7 @@ export interface operations {
     };
   };
   /** Get Recording */
-  get_recording_api_v1_vessels__vessel_id__recordings__recording_id__get: {
+  get_recording: {
     parameters: {
       path: {
         recording_id: string;
@@ -7742,7 +7742,7 @@ export interface operations {
     };
   };
   /** Delete Recording */
-  delete_recording_api_v1_vessels__vessel_id__recordings__recording_id__delete: {
+  delete_recording: {
     parameters: {
       path: {
         recording_id: string;
@@ -7839,7 +7839,7 @@ export interface operations {
    * opens by default (.csv, .tsv, .txt) gets `.evidence` appended, so that a double click never hands it to
    * a spreadsheet that would run such a cell; the bytes and their hash are the upload's.
    */
-  get_recording_file_api_v1_vessels__vessel_id__recordings__recording_id__file_get: {
+  get_recording_file: {
     parameters: {
       path: {
         recording_id: string;
@@ -7850,7 +7850,7 @@ export interface operations {
       /** @description the file as uploaded, byte for byte (Repr-Digest: its SHA-256, as the recording's sha256) */
       200: {
         content: {
-          "application/octet-stream": unknown;
+          "application/octet-stream": string;
         };
       };
       /** @description Bad request (e.g. JSON nested too deeply, NUL in the URL) */
@@ -7933,7 +7933,7 @@ export interface operations {
     };
   };
   /** List Revisions */
-  list_revisions_api_v1_vessels__vessel_id__revisions_get: {
+  list_revisions: {
     parameters: {
       query?: {
         include?: "inputs" | null;
@@ -8031,7 +8031,7 @@ export interface operations {
     };
   };
   /** Get Revision */
-  get_revision_api_v1_vessels__vessel_id__revisions__number__get: {
+  get_revision: {
     parameters: {
       path: {
         number: number;
@@ -8125,7 +8125,7 @@ export interface operations {
     };
   };
   /** List Routes */
-  list_routes_api_v1_vessels__vessel_id__routes_get: {
+  list_routes: {
     parameters: {
       query?: {
         limit?: number;
@@ -8222,7 +8222,7 @@ export interface operations {
     };
   };
   /** Create Route */
-  create_route_api_v1_vessels__vessel_id__routes_post: {
+  create_route: {
     parameters: {
       path: {
         vessel_id: string;
@@ -8320,7 +8320,7 @@ export interface operations {
     };
   };
   /** Get Route */
-  get_route_api_v1_vessels__vessel_id__routes__route_id__get: {
+  get_route: {
     parameters: {
       path: {
         route_id: string;
@@ -8414,7 +8414,7 @@ export interface operations {
     };
   };
   /** Delete Route */
-  delete_route_api_v1_vessels__vessel_id__routes__route_id__delete: {
+  delete_route: {
     parameters: {
       path: {
         route_id: string;
@@ -8510,7 +8510,7 @@ export interface operations {
    * @description Every departure (the route's timetable, else every hour) with the worst forecast sea on its
    * passage and the vessel's briefing for that sea — the approved chart its ceiling, like the briefing.
    */
-  departures_api_v1_vessels__vessel_id__routes__route_id__departures_get: {
+  departures: {
     parameters: {
       query?: {
         /** @description ISO 8601 with offset; default now */
@@ -8616,7 +8616,7 @@ export interface operations {
    * @description The departures above on one A4 page for the morning meeting. The times printed are the forecast's
    * issue and `from`, so the same forecast and `from` give the same bytes.
    */
-  departures_pdf_api_v1_vessels__vessel_id__routes__route_id__departures_pdf_get: {
+  departures_pdf: {
     parameters: {
       query?: {
         /** @description ISO 8601 with offset; default this UTC hour */
@@ -8636,7 +8636,7 @@ export interface operations {
       /** @description the one-page departures sheet */
       200: {
         content: {
-          "application/pdf": unknown;
+          "application/pdf": string;
         };
       };
       /** @description Bad request (e.g. JSON nested too deeply, NUL in the URL) */
@@ -8719,7 +8719,7 @@ export interface operations {
    * Get Forecast
    * @description The route's newest forecast: its source, issue time and age (stale says whether it is still used).
    */
-  get_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_get: {
+  get_forecast: {
     parameters: {
       path: {
         route_id: string;
@@ -8817,7 +8817,7 @@ export interface operations {
    * @description A forecast for the route, sampled along its waypoints and stored. Refused (422, nothing stored)
    * when malformed, when it does not cover the route, or when older than the configured age.
    */
-  upload_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_post: {
+  upload_forecast: {
     parameters: {
       path: {
         route_id: string;
@@ -8826,7 +8826,7 @@ export interface operations {
     };
     requestBody: {
       content: {
-        "multipart/form-data": components["schemas"]["Body_upload_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_post"];
+        "multipart/form-data": components["schemas"]["Body_upload_forecast"];
       };
     };
     responses: {
@@ -8919,7 +8919,7 @@ export interface operations {
    * Fetch Forecast
    * @description The route's forecast from the organisation's provider (GRIB2 drop directory, Open-Meteo), stored.
    */
-  fetch_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_fetch_post: {
+  fetch_forecast: {
     parameters: {
       path: {
         route_id: string;
@@ -9013,7 +9013,7 @@ export interface operations {
     };
   };
   /** Submit */
-  submit_api_v1_vessels__vessel_id__submissions_post: {
+  submit: {
     parameters: {
       path: {
         vessel_id: string;
@@ -9111,7 +9111,7 @@ export interface operations {
     };
   };
   /** List Webhooks */
-  list_webhooks_api_v1_webhooks_get: {
+  list_webhooks: {
     parameters: {
       query?: {
         limit?: number;
@@ -9205,7 +9205,7 @@ export interface operations {
     };
   };
   /** Create Webhook */
-  create_webhook_api_v1_webhooks_post: {
+  create_webhook: {
     requestBody: {
       content: {
         "application/json": components["schemas"]["WebhookCreate"];
@@ -9298,7 +9298,7 @@ export interface operations {
     };
   };
   /** Get Webhook */
-  get_webhook_api_v1_webhooks__webhook_id__get: {
+  get_webhook: {
     parameters: {
       path: {
         webhook_id: string;
@@ -9391,7 +9391,7 @@ export interface operations {
     };
   };
   /** Delete Webhook */
-  delete_webhook_api_v1_webhooks__webhook_id__delete: {
+  delete_webhook: {
     parameters: {
       path: {
         webhook_id: string;
@@ -9482,7 +9482,7 @@ export interface operations {
     };
   };
   /** List Deliveries */
-  list_deliveries_api_v1_webhooks__webhook_id__deliveries_get: {
+  list_deliveries: {
     parameters: {
       query?: {
         status?: ("pending" | "delivered" | "failed" | "cancelled") | null;
@@ -9583,7 +9583,7 @@ export interface operations {
    * Retry Delivery
    * @description Send again: the delivery is queued for now (same webhook-id).
    */
-  retry_delivery_api_v1_webhooks__webhook_id__deliveries__delivery_id__retry_post: {
+  retry_delivery: {
     parameters: {
       path: {
         webhook_id: string;
@@ -9677,7 +9677,7 @@ export interface operations {
     };
   };
   /** Enable Webhook */
-  enable_webhook_api_v1_webhooks__webhook_id__enable_post: {
+  enable_webhook: {
     parameters: {
       path: {
         webhook_id: string;
@@ -9773,7 +9773,7 @@ export interface operations {
    * Healthz
    * @description The process is up (says nothing about the database).
    */
-  healthz_healthz_get: {
+  healthz: {
     responses: {
       /** @description Successful Response */
       200: {
@@ -9789,7 +9789,7 @@ export interface operations {
    * loaded (a new process's first chart and first sheet waited a second or more for that). 503
    * otherwise, so a proxy sends nothing to this process yet, or takes it out.
    */
-  readyz_readyz_get: {
+  readyz: {
     responses: {
       /** @description Successful Response */
       200: {

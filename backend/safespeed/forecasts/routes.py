@@ -7,6 +7,7 @@ from typing import Annotated, Any, Literal
 from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile, status
 
 from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb, RenderingPrincipal
+from ..api_types import file_response
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
 from ..reports.routes import rendered
@@ -149,7 +150,7 @@ def provider_admin(principal: CurrentPrincipal) -> None:
     "/vessels/{vessel_id}/routes/{route_id}/departures.pdf",
     response_class=Response,
     responses={
-        200: {"content": {"application/pdf": {}}, "description": "the one-page departures sheet"},
+        200: file_response("application/pdf", "the one-page departures sheet"),
         429: {"description": "Too many sheets rendered for this user or token (Retry-After)"},
     },
 )

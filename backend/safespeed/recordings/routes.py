@@ -10,7 +10,7 @@ from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 
 from ..accounts.deps import CurrentPrincipal, DbSession, ReadDb, VesselEditor
 from ..analysis import MAX_FILE_BYTES
-from ..api_types import Page, PageParams
+from ..api_types import Page, PageParams, file_response
 from ..problems import invalid
 from ..routing import AuthorisedFirstRoute
 from ..vessels.deps import VisibleVessel, VisibleVesselRead
@@ -105,10 +105,10 @@ async def get_recording(
     "/vessels/{vessel_id}/recordings/{recording_id}/file",
     response_class=Response,
     responses={
-        200: {
-            "content": {"application/octet-stream": {}},
-            "description": "the file as uploaded, byte for byte (Repr-Digest: its SHA-256, as the recording's sha256)",
-        }
+        200: file_response(
+            "application/octet-stream",
+            "the file as uploaded, byte for byte (Repr-Digest: its SHA-256, as the recording's sha256)",
+        )
     },
 )
 def get_recording_file(

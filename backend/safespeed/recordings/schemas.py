@@ -105,7 +105,7 @@ class RecordingDescriptionOut(BaseModel):
     notes: list[str]
 
 
-class HullOut(BaseModel):
+class RecordingHullOut(BaseModel):
     lpp_m: float
     beam_m: float
     deadrise_deg: float
@@ -117,7 +117,7 @@ class ConditionsOut(BaseModel):
     hs_m: float | None
     t1_s: float | None
     heading_deg: float | None
-    hull: HullOut | None
+    hull: RecordingHullOut | None
 
 
 class FiltersOut(BaseModel):

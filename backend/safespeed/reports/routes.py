@@ -21,7 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from .. import __version__
 from ..accounts.deps import RenderingPrincipal, read_by_hand
-from ..api_types import path_parameter, query_model
+from ..api_types import file_response, path_parameter, query_model
 from ..problems import invalid
 from ..processes import ChildProcess, InFlight, settle_memory
 from ..routing import AuthorisedFirstRoute
@@ -327,7 +327,7 @@ async def _vessel_sheet_response(request: Request, kind: str) -> Response:
 @router.get(
     "/vessels/{vessel_id}/chart.pdf",
     response_class=Response,
-    responses={200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "the one-page bridge chart"}},
+    responses={200: file_response(PDF_MEDIA_TYPE, "the one-page bridge chart")},
     openapi_extra=_SHEET_PARAMETERS,
 )
 async def vessel_chart_pdf(request: Request) -> Response:
@@ -340,7 +340,7 @@ async def vessel_chart_pdf(request: Request) -> Response:
 @router.get(
     "/vessels/{vessel_id}/chart.html",
     response_class=Response,
-    responses={200: {"content": {"text/html": {}}, "description": "the sheet as a web page"}},
+    responses={200: file_response("text/html", "the sheet as a web page")},
     openapi_extra=_SHEET_PARAMETERS,
 )
 async def vessel_chart_html(request: Request) -> Response:
@@ -353,7 +353,7 @@ async def vessel_chart_html(request: Request) -> Response:
     response_class=Response,
     tags=["estimate"],
     responses={
-        200: {"content": {PDF_MEDIA_TYPE: {}}, "description": "a draft bridge chart"},
+        200: file_response(PDF_MEDIA_TYPE, "a draft bridge chart"),
         429: {"description": "Too many sheets rendered for this user or token (Retry-After)"},
     },
 )

@@ -11,7 +11,7 @@ from sqlalchemy.orm import Session
 from .. import __version__
 from ..accounts.deps import DbSession, ReadDb, RenderingPrincipal, VesselEditor
 from ..accounts.models import Organisation
-from ..api_types import Page, PageParams
+from ..api_types import Page, PageParams, file_response
 from ..method import SeatRow
 from ..method.briefing import build_briefing
 from ..method.errors import InvalidInput
@@ -145,7 +145,7 @@ def briefing_of(
     "/vessels/{vessel_id}/briefing.pdf",
     response_class=Response,
     responses={
-        200: {"content": {"application/pdf": {}}, "description": "the one-page A4 briefing"},
+        200: file_response("application/pdf", "the one-page A4 briefing"),
         429: {"description": "Too many sheets rendered for this user or token (Retry-After)"},
     },
 )
