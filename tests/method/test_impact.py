@@ -76,7 +76,7 @@ def test_case_3_risk_and_velocity_never_fall_as_acceleration_rises():
     assert np.all(np.diff(velocity[solved]) >= 0) and np.all(np.diff(result.max_separation_m[solved]) >= 0)
     beyond = result.lift_off & ~result.in_model_range
     assert np.all(np.isnan(velocity[beyond])) and np.all(result.risk[beyond] == "danger")
-    # Once beyond, beyond for every higher acceleration; the bound is where the table stops (1.865 G).
+    # Once beyond, beyond for every higher acceleration; the bound is where the tables stop (2.325 G).
     first = int(np.argmax(beyond))
     assert np.all(beyond[first:]) and a[first] == pytest.approx(IMPACT_ACCEL_MAX_G, abs=1.5e-3)
     assert np.all(result.max_separation_m[solved] <= IMPACT_SEPARATION_MAX_M)
@@ -85,11 +85,31 @@ def test_case_3_risk_and_velocity_never_fall_as_acceleration_rises():
         assert single.risk == "danger" and single.impact_velocity_mps is None and single.flags == ["impact_model_range"]
 
 
+TABLE_13_OMEGA_E = float(encounter_frequency_rad_s(4.0, 11.6))
+
+
+def test_the_range_spans_the_jtsb_tables_up_to_2_32_g():
+    """Issue 24 item 7: the tables reach 2.32 G (Table 15: 2.32 G, 15.5 m/s; 1.88 G, 10.67 m/s). Both get a
+    velocity; 2.32 G at Table 13's encounter gives the printed 15.5 m/s; past the tables' last printed
+    digit (2.325 G) the lift-off is danger, flagged, with no velocity."""
+    for accel_g in (1.88, 2.32):
+        result = seat_impact(accel_g, 4.0, 11.6)
+        assert result.flags == [] and result.impact_velocity_mps is not None, accel_g
+        assert result.risk == "danger"
+    assert seat_impact(1.88, 4.0, 11.6).impact_velocity_mps == pytest.approx(10.67, rel=0.03)
+    low, high = (seat_impact(a, 4.0, 11.6).impact_velocity_mps for a in (2.32 - ROUNDING_G, 2.32 + ROUNDING_G))
+    assert low - 0.05 <= 15.5 <= high + 0.05
+    assert IMPACT_ACCEL_MAX_G == pytest.approx(2.32 + ROUNDING_G)
+    beyond = seat_impact(2.33, 4.0, 11.6)
+    assert beyond.risk == "danger" and beyond.impact_velocity_mps is None and beyond.flags == ["impact_model_range"]
+
+
 def test_separation_bound_at_long_encounter_periods():
-    # Slow encounters (ω_e 1.5 rad/s): 1.5 G separates the passenger 3.5 m from the seat in the model,
-    # more than a cabin's height: beyond the model's range, though inside its accelerations.
-    result = seat_impacts(np.array([1.2, 1.5]), 1.5)
-    assert list(result.in_model_range) == [True, False] and list(result.risk) == ["danger", "danger"]
+    # Slow encounters (ω_e 1.5 rad/s): 1.6 G separates the passenger 4.8 m from the seat in the model,
+    # more than the tables' span reaches: beyond the model's range, though inside its accelerations.
+    result = seat_impacts(np.array([1.2, 1.5, 1.6]), 1.5)
+    assert list(result.in_model_range) == [True, True, False] and list(result.risk) == ["danger"] * 3
+    assert result.max_separation_m[1] <= IMPACT_SEPARATION_MAX_M < 4.8
 
 
 def test_case_3_exship6_seat_between_two_dangerous_seats_is_dangerous():

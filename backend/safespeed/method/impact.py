@@ -20,14 +20,13 @@ from .exposure import encounter_frequency_rad_s
 from .roots import first_crossing_bracket, refine_root
 
 DANGER_IMPACT_MPS = 2.0  # JTSB: above this the impact is dangerous (red)
-# The model's range (R3). Accelerations: JTSB/NMRI Table 13 spans 0.72–1.86 G (printed to 0.01 G), so the
-# model is validated up to 1.865 G; past it the free flight lasts longer than the seat's downstroke and
-# the first re-contact becomes a grazing root that numerics (and the idealised sinusoidal seat) cannot
-# place. Separations: the body cannot rise further above the seat than the cabin lets it; a small
-# craft's cabin is about 2 m high, and the table's largest computed separation is 2.07 m (at the FP).
+# The model's range (R3): as far as the JTSB/NMRI tables go. Accelerations: the tables span 0.72–2.32 G
+# (Table 15's highest, printed to 0.01 G), so up to 2.325 G; the flight stays a clean first root far beyond
+# (a grazing re-contact first appears near 4.6 G). Separations: the largest the tables' span reaches, 2.325 G
+# at Table 13's encounter (T 4 s, 11.6 kn), where the model separates 4.05 m and gives Table 15's 15.5 m/s.
 # Beyond either bound the passenger is taken as in danger and no velocity is given.
-IMPACT_ACCEL_MAX_G = 1.865
-IMPACT_SEPARATION_MAX_M = 2.1
+IMPACT_ACCEL_MAX_G = 2.325
+IMPACT_SEPARATION_MAX_M = 4.1
 MODEL_RANGE_FLAG = "impact_model_range"
 _SCAN_POINTS = 64
 # Metres and metres per second to well below the model's own accuracy; tighter costs iterations
