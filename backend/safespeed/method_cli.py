@@ -9,10 +9,10 @@ from typing import Any
 from .cli_args import add_hull, finite, float_list, hull_of
 from .method import Criterion, SeatRow, build_chart, limit_wave_table, vertical_acceleration
 from .method.briefing import build_briefing
-from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart
+from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart, shown_speed_kn
 from .method.errors import InvalidInput
 from .method.impact import seat_impact
-from .method.inverse import MODES
+from .method.inverse import MODES, Mode
 
 
 def _print_json(obj: Any) -> None:
@@ -164,7 +164,7 @@ def _briefing_row_text(row: dict, answer: dict) -> str:
     return text + (f" (<{answer['min_speed_kn']:g} min)" if row["status"] == "below_min" else "")
 
 
-def format_briefing(answer: dict) -> str:
+def format_briefing(answer: dict, mode: Mode) -> str:
     """The briefing as text: the verdict, what bounds it, a line per seat row, the options."""
     en = answer["messages"]["en"]
     sea = answer["sea"]
@@ -181,7 +181,9 @@ def format_briefing(answer: dict) -> str:
             [
                 row["label"],
                 f"{row['ss']:.1f}",
-                "service" if row["computed_speed_kn"] is None else f"{row['computed_speed_kn']:.1f}",
+                "service"
+                if row["computed_speed_kn"] is None
+                else f"{shown_speed_kn(row['computed_speed_kn'], mode):.1f}",
                 "over top band"
                 if cell is None
                 else (cell["status"] if cell["speed_kn"] is None else f"{cell['speed_kn']:.1f} {cell['status']}"),
@@ -228,7 +230,7 @@ def _briefing(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(answer)
     else:
-        print(format_briefing(answer))
+        print(format_briefing(answer, args.mode))
     return 0
 
 

@@ -1785,9 +1785,12 @@ export interface components {
       mode: "exact" | "jci2014";
       /** Service Speed Kn */
       service_speed_kn: number;
+      /** Speed Exact Kn */
+      speed_exact_kn: ((number | null)[])[];
       /**
        * Speed Kn
-       * @description None: the service speed holds; 0: suspended, no speed is allowed at that sea.
+       * @description As printed (0.1 kn; exact mode rounds down). None: the service speed holds; 0: suspended, no speed
+       * is allowed at that sea.
        */
       speed_kn: ((number | null)[])[];
       /** Ss */

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from safespeed.method import Hull, InvalidInput, SeatRow, build_chart
 from safespeed.method.briefing import ChartCeiling, build_briefing
+from safespeed.method.chart import shown_speed_kn
 from safespeed.method.forward import breaking_period_s
 
 from ..validation_data import particulars, published_chart
@@ -38,7 +39,7 @@ def test_case1_briefing_at_1_2_m_is_bounded_by_the_1_5_m_cell():
     row1, row6 = brief["rows"][0], brief["rows"][5]
     assert row1["computed_speed_kn"] == pytest.approx(5.13, abs=0.01)  # today's sea alone: the old answer
     assert row1["status"] == "below_min" and row1["max_speed_kn"] <= 5.0 and row1["close_at_crossing"]
-    assert row6["max_speed_kn"] == 7.1 and row6["computed_speed_kn"] == pytest.approx(12.23, abs=0.01)
+    assert row6["max_speed_kn"] == 7.0 and row6["computed_speed_kn"] == pytest.approx(12.23, abs=0.01)
     for chart_row, row in zip(chart["rows"], brief["rows"]):
         cell = chart_row["cells"][2]
         assert row["chart_cell"] == {k: cell[k] for k in ("band_m", "status", "speed_kn", "speed_exact_kn")}
@@ -47,7 +48,7 @@ def test_case1_briefing_at_1_2_m_is_bounded_by_the_1_5_m_cell():
     # Rows 1–4 are below the minimum in the 1.5 m band: every option keeps them closed and sails at most
     # the open rows' cells.
     assert [o["closed_rows"] for o in brief["options"]] == [["1", "2", "3", "4"], ["1", "2", "3", "4", "5"]]
-    assert [o["speed_kn"] for o in brief["options"]] == [5.8, 7.1]
+    assert [o["speed_kn"] for o in brief["options"]] == [5.8, 7.0]  # 7.06 kn, rounded down
     assert brief["verdict"] == "close_rows"
 
 
@@ -135,10 +136,11 @@ def test_rows_to_close_and_the_time_cost_by_hand():
     assert [r["close_at_crossing"] for r in brief["rows"]] == [u < 20.0 for u in limits]
     assert brief["rows"][0]["close_at_crossing"] and not brief["rows"][5]["close_at_crossing"]
     first = brief["options"][0]
-    assert first["closed_rows"] == [] and first["speed_kn"] == round(min(limits), 1)
+    assert first["closed_rows"] == [] and first["speed_kn"] == shown_speed_kn(min(limits), "exact") == 10.5
     passage = lambda kn: 30_000 / (kn * 1852 / 3600) / 60  # noqa: E731
-    assert first["passage_min"] == pytest.approx(passage(min(limits)), rel=1e-12)
-    assert first["delay_min"] == pytest.approx(passage(min(limits)) - passage(20.0), rel=1e-12)
+    # Timed at the speed as printed (10.5 kn), the speed sailed.
+    assert first["passage_min"] == pytest.approx(passage(10.5), rel=1e-12)
+    assert first["delay_min"] == pytest.approx(passage(10.5) - passage(20.0), rel=1e-12)
     last = brief["options"][-1]
     assert last["speed_kn"] == 20.0 and last["delay_min"] == 0.0
     assert last["closed_rows"] == [r["label"] for r in brief["rows"] if r["close_at_crossing"]]

@@ -63,6 +63,19 @@ def test_text_shows_vessel_approval_and_every_speed_of_table_1(request, pdf_fixt
         assert speed in words
 
 
+def test_exact_sheet_prints_every_limit_rounded_down():
+    """Issue 24 item 8: exact mode's 10.59 and 18.38 kn print as 10.5 and 18.3, never above the limit."""
+    seats = [SeatRow(ss, str(i)) for i, ss in enumerate((7.6, 7.2, 6.8, 6.4, 6.0, 5.6), start=1)]
+    chart = build_chart(Hull(20.0, 4.0, 12.5), seats, 34.5).as_dict()
+    words = pdftools.text(render_chart_pdf(make_sheet(chart), "ja")).split()
+    exact = [c["speed_exact_kn"] for row in chart["rows"] for c in row["cells"] if c["status"] == "limit"]
+    assert round(exact[0], 2) == 10.59 and round(exact[4], 2) == 18.38
+    for speed in exact:
+        printed = f"{int(speed * 10) / 10:.1f}"
+        assert printed in words, (speed, printed)
+    assert "10.6" not in words and "18.4" not in words
+
+
 def test_japanese_sheet_has_title_headings_advice_and_disclaimer(approved_pdf):
     text = pdftools.text(approved_pdf).replace("\n", "")
     for phrase in (

@@ -27,6 +27,18 @@ def test_limit_speed_of_exship1_row_1_at_1_m_is_10_6_kn(factory):
     assert round(speeds[0][1], 1) == 10.6
 
 
+def test_exact_limit_speed_is_printed_rounded_down(factory):
+    """Issue 24 item 8: 10.59 kn is a 10.5 kn limit in exact mode (JCI-2014 mode prints 10.6, as published)."""
+    client = factory.operator()
+    response = client.post(
+        "/api/v1/estimate/limit-speed", json={"particulars": _exship1_particulars(), "ss": [7.6], "hs_m": [1.0]}
+    )
+    assert response.status_code == 200, response.text
+    got = response.json()
+    assert got["mode"] == "exact" and 10.55 < got["speed_exact_kn"][0][0] < 10.6
+    assert got["speed_kn"][0][0] == 10.5
+
+
 def test_estimate_chart_reproduces_the_published_exship1_guide(factory):
     client = factory.token_client(factory.organisation("operator"))
     published = published_chart("exship1")

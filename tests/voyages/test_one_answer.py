@@ -98,7 +98,9 @@ def test_chart_briefing_pdf_estimate_and_cli_give_one_answer(factory, name):
                 assert row["max_speed_exact_kn"] <= cell["speed_exact_kn"]
                 if cell["status"] == "below_min":
                     assert row["status"] == "below_min"
-            assert speed == (None if row["status"] == "service" else row["max_speed_exact_kn"])
+            assert speed == (None if row["status"] == "service" else row["max_speed_kn"])
+            exact = estimate["speed_exact_kn"][i][k]
+            assert exact == (None if row["status"] == "service" else row["max_speed_exact_kn"])
         if hs in chart["bands_m"]:  # at a band's edge the briefing is the chart cell itself
             for i, row in enumerate(brief["rows"]):
                 cell = _cell_of(chart, i, hs)
@@ -135,7 +137,8 @@ def test_case6_limit_speed_carries_the_charts_capping_and_flags(factory):
     chart = build_chart(Hull(exship5["lpp_m"], exship5["beam_m"], exship5["deadrise_deg"]), [SeatRow(7.0, "1")],
                         exship5["service_speed_kn"], seat_impact=False).as_dict()
     cells = chart["rows"][0]["cells"]
-    assert speeds[:3] == [min(c, cell["speed_exact_kn"]) for c, cell in zip(got["computed_speed_kn"][0], cells[1:])]
+    exact = got["speed_exact_kn"][0]
+    assert exact[:3] == [min(c, cell["speed_exact_kn"]) for c, cell in zip(got["computed_speed_kn"][0], cells[1:])]
     assert got["bounding_chart"]["source"] == "computed" and got["bounding_chart"]["approval_number"] is None
     assert got["bounding_chart"]["bands_m"] == [0.5, 1.0, 1.5, 2.0]
     assert [len(f) for f in got["cell_flags"][0]] == [len(f) for f in got["cell_flags"][0]]
@@ -225,6 +228,6 @@ def test_cli_briefing_text_says_what_bounds_it_and_suspends_above_the_top_band()
     assert "NOT approved: the chart computed for the same inputs" in text
     assert "option: close rows 1, 2, 3, 4; sail at 5.8 kn" in text and "12.2" in text  # today's own value, shown
     (row6,) = [line for line in text.splitlines() if line.split()[:2] == ["6", "5.6"]]
-    assert row6.split()[-2:] == ["7.1", "CLOSE"]
+    assert row6.split()[-2:] == ["7.0", "CLOSE"]
     above = subprocess.run([*argv, "--hs", "3.5"], capture_output=True, text=True, timeout=120, check=True).stdout
     assert "SUSPEND" in above and "stay in port" in above and "option:" not in above

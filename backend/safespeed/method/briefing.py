@@ -16,7 +16,16 @@ from typing import Any, Literal
 
 import numpy as np
 
-from .chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, OverTopBand, SeatRow, build_chart, sea_flags, speed_flags
+from .chart import (
+    DEFAULT_BANDS_M,
+    DEFAULT_MIN_SPEED_KN,
+    OverTopBand,
+    SeatRow,
+    build_chart,
+    sea_flags,
+    shown_speed_kn,
+    speed_flags,
+)
 from .constants import KN_TO_MPS
 from .criteria import Criterion
 from .envelope import hull_flags
@@ -54,7 +63,7 @@ class ChartCeiling:
     digest: str | None = None
     revision: int | None = None
     approval_number: str | None = None
-    mode: str = "exact"
+    mode: Mode = "exact"
 
     @classmethod
     def from_chart(
@@ -148,6 +157,7 @@ class Briefing:
     verdict: Verdict
     suspend_reason: SuspendReason | None
     ceilings: list[ChartCeiling] = field(default_factory=list)
+    mode: Mode = "exact"
 
     def as_dict(self) -> dict:
         return {
@@ -162,7 +172,7 @@ class Briefing:
                 {
                     "label": r.seat.label,
                     "ss": r.seat.ss,
-                    "max_speed_kn": None if r.max_speed_kn is None else round(r.max_speed_kn, 1),
+                    "max_speed_kn": None if r.max_speed_kn is None else shown_speed_kn(r.max_speed_kn, self.mode),
                     "max_speed_exact_kn": r.max_speed_kn,
                     "computed_speed_kn": r.computed_speed_kn,
                     "chart_cell": _cell_dict(r.chart_cells[0], self.ceilings[0], self.hs_m),
@@ -175,7 +185,7 @@ class Briefing:
             "options": [
                 {
                     "closed_rows": o.closed_rows,
-                    "speed_kn": round(o.speed_kn, 1),
+                    "speed_kn": shown_speed_kn(o.speed_kn, self.mode),
                     "passage_min": o.passage_min,
                     "delay_min": o.delay_min,
                 }
@@ -192,7 +202,7 @@ def _cell_dict(cell: CeilingCell | None, ceiling: ChartCeiling, hs_m: float) -> 
     return {
         "band_m": ceiling.bands_m[j],
         "status": cell.status,
-        "speed_kn": None if cell.speed_kn is None else round(cell.speed_kn, 1),
+        "speed_kn": None if cell.speed_kn is None else shown_speed_kn(cell.speed_kn, ceiling.mode),
         "speed_exact_kn": cell.speed_kn,
     }
 
@@ -328,7 +338,8 @@ def build_briefing(
             speed = min([crossing] + [r.max_speed_kn for r in open_rows])  # type: ignore[type-var, assignment]  # an open row not below_min has its speed
             if speed < minimum:
                 continue
-            passage = _passage_min(route, speed)
+            # The master sails the speed as printed: the passage is timed at it.
+            passage = _passage_min(route, shown_speed_kn(speed, mode))
             at_crossing = _passage_min(route, crossing)
             options.append(
                 SpeedOption(
@@ -349,4 +360,4 @@ def build_briefing(
         verdict = "close_rows" if any(r.close_at_crossing for r in rows) else "sail"
         reason = None
     all_flags = sorted({f for r in rows for f in r.flags})
-    return Briefing(hs, period, t1_s is None, crossing, route, rows, options, all_flags, verdict, reason, ceilings)
+    return Briefing(hs, period, t1_s is None, crossing, route, rows, options, all_flags, verdict, reason, ceilings, mode)

@@ -42,6 +42,16 @@ COLOR: dict[str, str] = {"service": "green", "limit": "orange", "below_min": "ye
 OverTopBand = Literal["suspend", "min_speed"]
 
 
+def shown_speed_kn(speed_kn: float, mode: Mode) -> float:
+    """A limit speed as every output prints it, to 0.1 kn. Exact mode rounds down: a limit shown above
+    itself would let the master sail faster than the method allows. JCI-2014 mode rounds to the nearest,
+    as the publication prints."""
+    if mode == "jci2014":
+        return round(speed_kn, 1)
+    # The margin keeps a limit that is a whole digit in binary (14.3 as 14.299999999999999) at that digit.
+    return math.floor(speed_kn * 10.0 + 1e-9) / 10.0
+
+
 @dataclass(frozen=True, slots=True)
 class SeatRow:
     ss: float
@@ -88,12 +98,12 @@ class Cell:
     worst_hs_m: float | None = None
     """The wave height in the band at which the cell's limit is reached (exact mode: the band's worst)."""
 
-    def as_dict(self) -> dict:
+    def as_dict(self, mode: Mode) -> dict:
         return {
             "band_m": self.band_m,
             "worst_hs_m": self.worst_hs_m,
             "status": self.status,
-            "speed_kn": None if self.speed_kn is None else round(self.speed_kn, 1),
+            "speed_kn": None if self.speed_kn is None else shown_speed_kn(self.speed_kn, mode),
             "speed_exact_kn": self.speed_kn,
             "color": COLOR[self.status],
             "flags": self.flags,
@@ -107,8 +117,8 @@ class Row:
     seat: SeatRow
     cells: list[Cell]
 
-    def as_dict(self) -> dict:
-        return {"label": self.seat.label, "ss": self.seat.ss, "cells": [c.as_dict() for c in self.cells]}
+    def as_dict(self, mode: Mode) -> dict:
+        return {"label": self.seat.label, "ss": self.seat.ss, "cells": [c.as_dict(mode) for c in self.cells]}
 
 
 @dataclass(frozen=True, slots=True)
@@ -161,7 +171,7 @@ class Chart:
                 "color": COLOR["below_min"],
                 "advice": self.over_top_band,
             },
-            "rows": [r.as_dict() for r in self.rows],
+            "rows": [r.as_dict(self.mode) for r in self.rows],
             "limit_wave": self.limit_wave.as_dict(),
             "flags": self.flags,
         }

@@ -8,6 +8,7 @@ from typing import Any
 
 from ..method import SeatRow
 from ..method.briefing import build_briefing, computed_ceiling
+from ..method.chart import shown_speed_kn
 from ..method.errors import InvalidInput
 from ..problems import invalid, invalid_input_problem
 from . import engine as vessel_engine
@@ -69,6 +70,11 @@ def estimate_limit_speed(request: Mapping[str, Any]) -> dict[str, Any]:
         "criterion": crit.as_dict(),
         # null: the service speed holds (as before); 0: suspended, no speed is allowed at that sea.
         "speed_kn": per_cell(
+            lambda r: None
+            if r.status == "service"
+            else (0.0 if r.status == "suspend" else shown_speed_kn(r.max_speed_kn, mode))
+        ),
+        "speed_exact_kn": per_cell(
             lambda r: None if r.status == "service" else (0.0 if r.status == "suspend" else r.max_speed_kn)
         ),
         "status": per_cell(lambda r: r.status),

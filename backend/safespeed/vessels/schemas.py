@@ -488,7 +488,9 @@ class LimitSpeedOut(ResponseModel):
     mode: Mode
     criterion: CriterionOut
     speed_kn: list[list[float | None]]
-    """None: the service speed holds; 0: suspended, no speed is allowed at that sea."""
+    """As printed (0.1 kn; exact mode rounds down). None: the service speed holds; 0: suspended, no speed
+    is allowed at that sea."""
+    speed_exact_kn: list[list[float | None]]
     status: list[list[Literal["service", "limit", "below_min", "suspend"]]]
     computed_speed_kn: list[list[float | None]]
     cell_flags: list[list[Flags]]
