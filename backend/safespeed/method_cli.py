@@ -9,7 +9,14 @@ from typing import Any
 from .cli_args import add_hull, finite, float_list, hull_of
 from .method import Criterion, SeatRow, build_chart, limit_wave_table, vertical_acceleration
 from .method.briefing import build_briefing
-from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart, shown_speed_kn
+from .method.chart import (
+    DEFAULT_BANDS_M,
+    DEFAULT_MIN_SPEED_KN,
+    DEFAULT_YELLOW_RULE,
+    YELLOW_RULES,
+    Chart,
+    shown_speed_kn,
+)
 from .method.errors import InvalidInput
 from .method.impact import seat_impact
 from .method.inverse import MODES, Mode
@@ -200,7 +207,10 @@ def format_briefing(answer: dict, mode: Mode) -> str:
             if option["passage_min"] is None
             else (f", passage {option['passage_min']:.0f} min (+{option['delay_min']:.0f} min)")
         )
-        lines.append(f"option: close rows {closed}; sail at {option['speed_kn']:.1f} kn{passage}")
+        other = ""
+        if option["opens_yellow_rows"]:
+            other = " or less, yellow rows open" + (" (the other rule)" if answer["yellow_rule"] == "close" else "")
+        lines.append(f"option: close rows {closed}; sail at {option['speed_kn']:.1f} kn{other}{passage}")
     if answer["flags"]:
         lines.append("* outside the method's envelope: " + ", ".join(answer["flags"]))
     return "\n".join(lines)
@@ -223,6 +233,7 @@ def _briefing(args: argparse.Namespace) -> int:
             route_length_km=args.route_km,
             min_speed_kn=args.min_speed,
             mode=args.mode,
+            yellow_rule=args.yellow_rule,
         ).as_dict()
     except InvalidInput as exc:
         raise InvalidInput(BRIEFING_OPTIONS.get(exc.parameter, exc.parameter), exc.value, exc.allowed) from None
@@ -278,6 +289,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--route-km", type=finite("--route-km"), default=None, help="route length [km] (passage times)")
     p.add_argument("--min-speed", type=finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
     p.add_argument("--mode", choices=MODES, default="exact")
+    p.add_argument(
+        "--yellow-rule",
+        choices=YELLOW_RULES,
+        default=DEFAULT_YELLOW_RULE,
+        help="a yellow row: close (closed) or min_speed (sailed at the minimum speed or less)",
+    )
     p.add_argument("--json", action="store_true", help="the API's briefing JSON")
     p.set_defaults(func=_briefing)
 

@@ -88,7 +88,8 @@ export interface paths {
   "/api/v1/organisation": {
     /**
      * Patch Organisation
-     * @description An organisation administrator sets the time zone of its screens and sheets.
+     * @description An organisation administrator sets the time zone of its screens and sheets, and what a yellow
+     * chart cell means (yellow_rule); the settings left out stay as they are.
      */
     patch: operations["patch_organisation_api_v1_organisation_patch"];
   };
@@ -776,6 +777,13 @@ export interface components {
       vessel: components["schemas"]["BriefingVesselOut"];
       /** Warnings */
       warnings: components["schemas"]["WarningOut"][];
+      /**
+       * Yellow Rule
+       * @description The organisation's meaning of a yellow row: close (closed) or min_speed (sailed at the minimum
+       * speed or less). The verdict and the rows follow it; options follow it except the other rule's one.
+       * @enum {string}
+       */
+      yellow_rule: "close" | "min_speed";
     };
     /** BriefingRowOut */
     BriefingRowOut: {
@@ -1267,6 +1275,8 @@ export interface components {
       verdict: "sail" | "close_rows" | "suspend" | "no_basis";
       /** Warnings */
       warnings?: components["schemas"]["WarningOut"][] | null;
+      /** Yellow Rule */
+      yellow_rule?: ("close" | "min_speed") | null;
     };
     /** DepartureProblem */
     DepartureProblem: {
@@ -1875,11 +1885,22 @@ export interface components {
        * @default Asia/Tokyo
        */
       time_zone?: string;
+      /**
+       * Yellow Rule
+       * @default close
+       * @enum {string}
+       */
+      yellow_rule?: "close" | "min_speed";
     };
-    /** OrganisationPatch */
+    /**
+     * OrganisationPatch
+     * @description The settings to change; those left out stay as they are.
+     */
     OrganisationPatch: {
       /** Time Zone */
-      time_zone: string;
+      time_zone?: string | null;
+      /** Yellow Rule */
+      yellow_rule?: ("close" | "min_speed") | null;
     };
     /** OrganisationRef */
     OrganisationRef: {
@@ -2643,6 +2664,12 @@ export interface components {
       closed_rows: string[];
       /** Delay Min */
       delay_min: number | null;
+      /**
+       * Opens Yellow Rows
+       * @description Yellow (below_min) rows stay open, sailed at the minimum speed or less: the min_speed rule's
+       * option (under the close rule it is the other rule's, shown last).
+       */
+      opens_yellow_rows: boolean;
       /** Passage Min */
       passage_min: number | null;
       /** Speed Kn */
@@ -4506,7 +4533,8 @@ export interface operations {
   };
   /**
    * Patch Organisation
-   * @description An organisation administrator sets the time zone of its screens and sheets.
+   * @description An organisation administrator sets the time zone of its screens and sheets, and what a yellow
+   * chart cell means (yellow_rule); the settings left out stay as they are.
    */
   patch_organisation_api_v1_organisation_patch: {
     requestBody: {

@@ -110,7 +110,8 @@ def test_csv_forecast_gives_hourly_departures_equal_to_the_briefing(factory):
     for a, b in zip(departures, departures[1:]):
         assert severity[b["verdict"]] >= severity[a["verdict"]]
     slowed = next(d for d in departures if d["verdict"] == "close_rows" and d["options"][0]["speed_kn"] < 10)
-    assert slowed["passage_window_min"] == pytest.approx(slowed["options"][0]["passage_min"])
+    # The window is the longest passage any option gives, the other yellow rule's shown option included.
+    assert slowed["passage_window_min"] == pytest.approx(max(o["passage_min"] for o in slowed["options"]))
 
 
 def test_timetable_departures_in_the_route_time_zone(factory):

@@ -47,8 +47,10 @@ def test_case1_briefing_at_1_2_m_is_bounded_by_the_1_5_m_cell():
         assert row["max_speed_exact_kn"] <= cell["speed_exact_kn"]
     # Rows 1–4 are below the minimum in the 1.5 m band: every option keeps them closed and sails at most
     # the open rows' cells.
-    assert [o["closed_rows"] for o in brief["options"]] == [["1", "2", "3", "4"], ["1", "2", "3", "4", "5"]]
-    assert [o["speed_kn"] for o in brief["options"]] == [5.8, 7.0]  # 7.06 kn, rounded down
+    assert [o["closed_rows"] for o in brief["options"]] == [["1", "2", "3", "4"], ["1", "2", "3", "4", "5"], []]
+    assert [o["speed_kn"] for o in brief["options"]] == [5.8, 7.0, 5.0]  # 7.06 kn, rounded down
+    # The last is the other rule's, always shown: every row open at the minimum speed or less.
+    assert [o["opens_yellow_rows"] for o in brief["options"]] == [False, False, True]
     assert brief["verdict"] == "close_rows"
 
 
@@ -69,7 +71,7 @@ def test_case1_above_the_top_band_every_row_is_suspended_with_no_option(hs):
 def test_over_top_band_min_speed_chart_closes_every_row_too():
     chart = build_chart(HULL, SEATS, 34.5, seat_impact=False, over_top_band="min_speed").as_dict()
     brief = build_briefing(HULL, SEATS, 34.5, 2.5, ceilings=[ChartCeiling.from_chart(chart, "default")]).as_dict()
-    assert brief["verdict"] == "suspend" and brief["options"] == []
+    assert brief["verdict"] == "suspend" and [o for o in brief["options"] if not o["opens_yellow_rows"]] == []
     assert {r["status"] for r in brief["rows"]} == {"below_min"}
 
 
@@ -155,14 +157,16 @@ def test_calm_day_nothing_to_close():
     assert brief["verdict"] == "sail" and brief["suspend_reason"] is None
     assert brief["options"] == [
         {"closed_rows": [], "speed_kn": 34.5, "passage_min": pytest.approx(30_000 / (34.5 * 1852 / 3600) / 60),
-         "delay_min": 0.0}
+         "delay_min": 0.0, "opens_yellow_rows": False}
     ]
 
 
 def test_every_row_below_minimum_is_a_suspension_without_options():
     brief = build_briefing(HULL, SEATS[:4], 34.5, 1.5).as_dict()
     assert {r["status"] for r in brief["rows"]} == {"below_min"}
-    assert brief["options"] == [] and brief["verdict"] == "suspend" and brief["suspend_reason"] == "no_open_row"
+    assert brief["verdict"] == "suspend" and brief["suspend_reason"] == "no_open_row"
+    # Only the other rule's option: every row open at the minimum speed or less.
+    assert [(o["closed_rows"], o["speed_kn"], o["opens_yellow_rows"]) for o in brief["options"]] == [([], 5.0, True)]
 
 
 def test_independent_period_and_flags():
@@ -212,6 +216,10 @@ def test_a_briefing_never_allows_more_than_its_bounding_chart(hull, seats, servi
             assert row.max_speed_kn <= row.computed_speed_kn
     for option in brief.options:
         open_rows = [r for r in brief.rows if r.seat.label not in option.closed_rows]
+        if option.opens_yellow_rows:  # the other rule's option: at the minimum speed or less
+            assert option.speed_kn <= 5.0 and any(r.status == "below_min" for r in open_rows)
+            assert all(r.status == "below_min" or option.speed_kn <= r.max_speed_kn for r in open_rows)
+            continue
         assert all(r.status != "below_min" and option.speed_kn <= r.max_speed_kn for r in open_rows)
     if j is None:
         assert brief.options == [] and brief.verdict == "suspend"

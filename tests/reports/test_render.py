@@ -88,7 +88,7 @@ def test_japanese_sheet_has_title_headings_advice_and_disclaimer(approved_pdf):
         "後方の座席",
         "見張り",
         "この資料だけに頼って運航してはならない",
-        "5ノット以下",
+        "閉鎖",
         "基準速度",
         "運航中止",
         # why 1 G injures, and whose data the method rests on (issue 13)
@@ -106,9 +106,32 @@ def test_english_sheet_is_fully_translated():
     assert "Operating guide to prevent lumbar spine fractures" in text
     assert not CJK.findall(text), sorted(set(CJK.findall(text)))
     flat = " ".join(text.split())
-    for phrase in ("5 kn or less", "Service", "Suspend", "seat belt", "never operate by this sheet alone", "lookout",
+    for phrase in ("Closed", "Service", "Suspend", "seat belt", "never operate by this sheet alone", "lookout",
                    "dropping away faster than 1 G", "JCI's 2014 study with Osaka Prefecture University's tank tests", "NMRI and the JTSB"):
         assert phrase in flat, phrase
+
+
+YELLOW_LEGENDS = {
+    ("close", "ja"): ("黄「閉鎖」：座席列を閉鎖し、旅客を座らせない範囲（最低速度5ノットでも基準を超える）", "閉鎖"),
+    ("min_speed", "ja"): ("黄「5ノット以下」：最低速度（5ノット）以下で航行すべき範囲", "5ノット以下"),
+    ("close", "en"): ("Yellow “Closed”: close the row, no passenger sits there", "Closed"),
+    ("min_speed", "en"): ("Yellow “5 kn or less”: proceed at the minimum speed (5 kn) or less", "5 kn or less"),
+}
+
+
+@pytest.mark.parametrize(("rule", "lang"), list(YELLOW_LEGENDS))
+def test_the_yellow_legend_and_cells_say_the_operators_rule(rule, lang):
+    """Issue 24 item 9: the legend prints the organisation's one rule in its words, the yellow cells too."""
+    text = pdftools.text(render_chart_pdf(make_sheet(yellow_rule=rule), lang))
+    flat = "".join(text.split()) if lang == "ja" else " ".join(text.split())
+    legend, cell = YELLOW_LEGENDS[(rule, lang)]
+    assert ("".join(legend.split()) if lang == "ja" else legend) in flat
+    other_rule, _ = YELLOW_LEGENDS[("min_speed" if rule == "close" else "close", lang)]
+    assert ("".join(other_rule.split()) if lang == "ja" else other_rule) not in flat
+    assert flat.count(cell) > legend.count(cell)  # in the yellow cells too
+    if lang == "ja":  # the legend line is Japanese only
+        (line,) = [ln for ln in text.splitlines() if ln.startswith("黄「")]
+        assert not re.search(r"[A-Za-z]", line), line
 
 
 def test_table_2_prints_the_limit_wave_heights_per_speed(approved_pdf):
@@ -201,8 +224,8 @@ def test_cells_are_green_orange_yellow_as_the_chart_says(approved_pdf):
         w for w in words
         if ss_header.x_max < w.x_min and w.x_max < table2_title.x_min and over_header.y_max < w.y_min < legend.y_min
     ]
-    # "suspend" is black and hatched, never the yellow of "minimum speed or less" (issue 13)
-    expected_colour = {"基準速度": "green", "5ノット以下": "yellow", "運航中止": "suspend"}
+    # "suspend" is black and hatched, never the yellow of a closed row (issue 13)
+    expected_colour = {"基準速度": "green", "閉鎖": "yellow", "運航中止": "suspend"}
     expected_colour.update({speed: "orange" for speed in _limit_speeds(chart)})
     assert {w.text for w in cells} <= set(expected_colour), {w.text for w in cells} - set(expected_colour)
 

@@ -7,6 +7,7 @@ from sqlalchemy import BigInteger, Boolean, ForeignKey, Index, Integer, String, 
 from sqlalchemy.orm import Mapped, mapped_column, relationship
 
 from ..db import Base, UTCDateTime, new_id, utcnow
+from ..method.chart import DEFAULT_YELLOW_RULE
 
 ORG_KINDS = ("operator", "inspector")
 # Operator roles rise viewer < editor < org_admin; reviewer belongs to the inspection body;
@@ -30,6 +31,10 @@ class Organisation(Base):
     created_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
     # IANA zone for times on screens and sheets; the ferries this serves run in Japan.
     time_zone: Mapped[str] = mapped_column(String(64), default=DEFAULT_TIME_ZONE, server_default=DEFAULT_TIME_ZONE)
+    # What a yellow chart cell means here (method.chart.YELLOW_RULES); "close", the protective one, by default.
+    yellow_rule: Mapped[str] = mapped_column(
+        String(16), default=DEFAULT_YELLOW_RULE, server_default=DEFAULT_YELLOW_RULE
+    )
 
 
 class User(Base):

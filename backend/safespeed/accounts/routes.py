@@ -6,6 +6,7 @@ from typing import Annotated
 from fastapi import APIRouter, Depends, Request, Response, status
 
 from ..api_types import Page, PageParams
+from ..method.chart import DEFAULT_YELLOW_RULE
 from ..routing import AuthorisedFirstRoute
 from . import service
 from .deps import Administrator, AppSettings, CurrentPrincipal, DbSession, LoggedInUser, ReadDb
@@ -41,6 +42,7 @@ def me_out(principal: Principal, db=None) -> MeOut:
             name=principal.organisation_name,
             kind=principal.organisation_kind,
             time_zone=org.time_zone if org is not None else DEFAULT_TIME_ZONE,
+            yellow_rule=org.yellow_rule if org is not None else DEFAULT_YELLOW_RULE,
         ),
         csrf_token=principal.csrf_token,
         token_id=principal.token_id,
@@ -107,9 +109,12 @@ def change_password(
 
 @router.patch("/organisation", response_model=OrganisationOut)
 def patch_organisation(body: OrganisationPatch, principal: Administrator, db: DbSession) -> OrganisationOut:
-    """An organisation administrator sets the time zone of its screens and sheets."""
-    org = service.set_time_zone(db, principal, body.time_zone)
-    return OrganisationOut(id=org.id, name=org.name, kind=org.kind, time_zone=org.time_zone)
+    """An organisation administrator sets the time zone of its screens and sheets, and what a yellow
+    chart cell means (yellow_rule); the settings left out stay as they are."""
+    org = service.update_organisation(db, principal, time_zone=body.time_zone, yellow_rule=body.yellow_rule)
+    return OrganisationOut(
+        id=org.id, name=org.name, kind=org.kind, time_zone=org.time_zone, yellow_rule=org.yellow_rule
+    )
 
 
 def _token_out(token) -> TokenOut:

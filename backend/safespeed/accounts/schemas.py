@@ -7,6 +7,7 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, Field
 
 from ..api_types import RequestModel
+from ..method.chart import DEFAULT_YELLOW_RULE, YellowRule
 
 Role = Literal["viewer", "editor", "org_admin", "reviewer", "system_admin"]
 TokenRole = Literal["viewer", "editor"]
@@ -23,10 +24,17 @@ class OrganisationOut(BaseModel):
     kind: Literal["operator", "inspector"]
     time_zone: str = "Asia/Tokyo"
     """IANA time zone the app and the sheets show times in."""
+    yellow_rule: YellowRule = DEFAULT_YELLOW_RULE
+    """What a yellow chart cell means in this organisation: close (the row is closed; the default) or
+    min_speed (the row is sailed at the minimum speed or less). The chart's legend, the briefing and
+    the departure planner follow it."""
 
 
 class OrganisationPatch(RequestModel):
-    time_zone: str = Field(min_length=1, max_length=64)
+    """The settings to change; those left out stay as they are."""
+
+    time_zone: str | None = Field(default=None, min_length=1, max_length=64)
+    yellow_rule: YellowRule | None = None
 
 
 class PasswordChange(RequestModel):

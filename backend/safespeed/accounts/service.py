@@ -391,31 +391,36 @@ def organisation_of(db: Session, principal: Principal) -> Organisation:
     return db.get_one(Organisation, principal.organisation_id)
 
 
-def set_time_zone(db: Session, principal: Principal, time_zone: str) -> Organisation:
-    """An organisation administrator sets the zone its screens and sheets show times in."""
+def update_organisation(
+    db: Session, principal: Principal, *, time_zone: str | None = None, yellow_rule: str | None = None
+) -> Organisation:
+    """An organisation administrator sets the zone its screens and sheets show times in, and what a
+    yellow chart cell means there (method.chart.YELLOW_RULES); a setting left None stays."""
     from zoneinfo import ZoneInfo, ZoneInfoNotFoundError, available_timezones
 
     require_user_admin(principal)
-    try:
-        ZoneInfo(time_zone)
-        known = time_zone in available_timezones()
-    except (ZoneInfoNotFoundError, ValueError):
-        known = False
-    if not known:
-        raise invalid("time_zone", f"unknown time zone {time_zone!r}", "an IANA time zone such as Asia/Tokyo")
+    if time_zone is not None:
+        try:
+            ZoneInfo(time_zone)
+            known = time_zone in available_timezones()
+        except (ZoneInfoNotFoundError, ValueError):
+            known = False
+        if not known:
+            raise invalid("time_zone", f"unknown time zone {time_zone!r}", "an IANA time zone such as Asia/Tokyo")
     org = organisation_of(db, principal)
-    if org.time_zone != time_zone:
-        record(
-            db,
-            principal,
-            "organisation.time_zone",
-            "organisation",
-            org.id,
-            organisation_id=org.id,
-            before={"time_zone": org.time_zone},
-            after={"time_zone": time_zone},
-        )
-        org.time_zone = time_zone
+    for field, value in (("time_zone", time_zone), ("yellow_rule", yellow_rule)):
+        if value is not None and getattr(org, field) != value:
+            record(
+                db,
+                principal,
+                f"organisation.{field}",
+                "organisation",
+                org.id,
+                organisation_id=org.id,
+                before={field: getattr(org, field)},
+                after={field: value},
+            )
+            setattr(org, field, value)
     db.commit()
     return org
 

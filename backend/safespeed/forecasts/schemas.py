@@ -5,6 +5,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, Field
 
 from ..api_types import Flags, RequestModel, ResponseModel, WarningOut
+from ..method.chart import YellowRule
 from ..voyages.schemas import (
     BriefingChartOut,
     BriefingMessagesOut,
@@ -86,6 +87,7 @@ class DepartureOut(ResponseModel):
     crossing_speed_kn: float | None = None
     route_length_km: float | None = None
     suspend_reason: Literal["above_top_band", "no_open_row"] | None = None
+    yellow_rule: YellowRule | None = None
     bounding_chart: BriefingChartOut | None = None
     bounding_charts: list[BriefingChartOut] | None = None
     warnings: list[WarningOut] | None = None

@@ -19,8 +19,11 @@ import numpy as np
 from .chart import (
     DEFAULT_BANDS_M,
     DEFAULT_MIN_SPEED_KN,
+    DEFAULT_YELLOW_RULE,
+    YELLOW_RULES,
     OverTopBand,
     SeatRow,
+    YellowRule,
     build_chart,
     sea_flags,
     shown_speed_kn,
@@ -142,6 +145,9 @@ class SpeedOption:
     speed_kn: float
     passage_min: float | None
     delay_min: float | None
+    opens_yellow_rows: bool = False
+    """A yellow (below_min) row stays open, sailed at the minimum speed or less: an option of the
+    min_speed rule only."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -158,6 +164,7 @@ class Briefing:
     suspend_reason: SuspendReason | None
     ceilings: list[ChartCeiling] = field(default_factory=list)
     mode: Mode = "exact"
+    yellow_rule: YellowRule = DEFAULT_YELLOW_RULE
 
     def as_dict(self) -> dict:
         return {
@@ -166,6 +173,7 @@ class Briefing:
             "route_length_km": self.route_length_km,
             "verdict": self.verdict,
             "suspend_reason": self.suspend_reason,
+            "yellow_rule": self.yellow_rule,
             "bounding_chart": self.ceilings[0].as_dict(self.hs_m),
             "bounding_charts": [c.as_dict(self.hs_m) for c in self.ceilings],
             "rows": [
@@ -188,6 +196,7 @@ class Briefing:
                     "speed_kn": shown_speed_kn(o.speed_kn, self.mode),
                     "passage_min": o.passage_min,
                     "delay_min": o.delay_min,
+                    "opens_yellow_rows": o.opens_yellow_rows,
                 }
                 for o in self.options
             ],
@@ -253,11 +262,16 @@ def build_briefing(
     mitigation: bool = True,
     mode: Mode = "exact",
     ceilings: Sequence[ChartCeiling] | None = None,
+    yellow_rule: YellowRule = DEFAULT_YELLOW_RULE,
 ) -> Briefing:
     """ceilings: the charts bounding the briefing, the first naming it (approved, else default); None
-    builds the chart of these same inputs. Every row of the first must be a seat of `seats`."""
+    builds the chart of these same inputs. Every row of the first must be a seat of `seats`.
+    yellow_rule: what a yellow (below_min) row means, the organisation's choice (chart.YELLOW_RULES);
+    the options of the other rule that this one does not give are listed after its own, marked."""
     if not seats:
         raise InvalidInput("seat_rows", [], "at least one seat row")
+    if yellow_rule not in YELLOW_RULES:
+        raise InvalidInput("yellow_rule", yellow_rule, " or ".join(YELLOW_RULES))
     service = float(require("service_speed_kn", service_speed_kn, gt=0.0))
     crossing = (
         service
@@ -310,7 +324,9 @@ def build_briefing(
         for cell in cells:
             flags += [f for f in (cell.flags if cell is not None else []) if f not in flags]
         if above_top:
-            rows.append(BriefingRow(seat, None, today, cells, over_status, True, flags))
+            # The chart's advice above its top band ("min_speed") is a yellow column like any other.
+            at = minimum if over_status == "below_min" and yellow_rule == "min_speed" else None
+            rows.append(BriefingRow(seat, at, today, cells, over_status, True, flags))
             continue
         speed = service if today is None else today
         limited = today is not None
@@ -323,41 +339,72 @@ def build_briefing(
             if cell.speed_kn is not None:
                 speed = min(speed, float(cell.speed_kn))
         status: RowStatus = "below_min" if below or speed < minimum else ("limit" if limited else "service")
+        if status == "below_min" and yellow_rule == "min_speed":
+            speed = minimum
         flags += [f for f in speed_flags(hull, speed) if f not in flags]
-        rows.append(BriefingRow(seat, speed, today, cells, status, status == "below_min" or speed < crossing, flags))
+        closed = status == "below_min" and yellow_rule == "close"
+        rows.append(BriefingRow(seat, speed, today, cells, status, closed or speed < crossing, flags))
 
-    # Closing the k front rows: every open row must be open (within the chart, at or above the minimum)
-    # and stay under the criterion, so the speed is the lowest of their limits (never above the crossing
-    # speed); an option needing less than the minimum speed is no option.
-    options = []
-    if not above_top:
+    def sail_speed(row: BriefingRow, rule: YellowRule) -> float | None:
+        """The highest speed the row may be used at under `rule`; None: it cannot be used."""
+        if row.status == "below_min":
+            return minimum if rule == "min_speed" else None
+        return None if row.status == "suspend" else row.max_speed_kn
+
+    def options_of(rule: YellowRule) -> list[SpeedOption]:
+        # Closing the k front rows: every open row must be usable under the rule and stay under the
+        # criterion, so the speed is the lowest of theirs (never above the crossing speed); an option
+        # needing less than the minimum speed is no option.
+        found: list[SpeedOption] = []
         for k in range(len(rows)):
-            open_rows = rows[k:]
-            if any(r.status == "below_min" for r in open_rows):
+            usable = [sail_speed(r, rule) for r in rows[k:]]
+            speeds = [v for v in usable if v is not None]
+            if len(speeds) < len(usable):
                 continue
-            speed = min([crossing] + [r.max_speed_kn for r in open_rows])  # type: ignore[type-var, assignment]  # an open row not below_min has its speed
-            if speed < minimum:
+            speed = min([crossing, *speeds])
+            # Closing a row that buys no speed is no option (the fewer rows closed, the better).
+            if speed < minimum or speed <= 0.0 or (found and speed <= found[-1].speed_kn):
                 continue
             # The master sails the speed as printed: the passage is timed at it.
             passage = _passage_min(route, shown_speed_kn(speed, mode))
             at_crossing = _passage_min(route, crossing)
-            options.append(
+            found.append(
                 SpeedOption(
                     [r.seat.label for r in rows[:k]],
                     speed,
                     passage,
                     None if passage is None else passage - at_crossing,  # type: ignore[operator]  # known passage, known crossing
+                    any(r.status == "below_min" for r in rows[k:]),
                 )
             )
             if speed >= crossing:
                 break
-    if above_top:
+        return found
+
+    options = options_of(yellow_rule)
+    # The other rule, always shown: under "close", the first option that keeps yellow rows open at the
+    # minimum speed ("all rows open at ≤ 5 kn"); under "min_speed" its own list already holds the
+    # options that close them.
+    other = [o for o in options_of("min_speed") if o.opens_yellow_rows] if yellow_rule == "close" else []
+    if not options:
         verdict: Verdict = "suspend"
-        reason: SuspendReason | None = "above_top_band"
-    elif not options:
-        verdict, reason = "suspend", "no_open_row"
+        reason: SuspendReason | None = "above_top_band" if above_top else "no_open_row"
     else:
         verdict = "close_rows" if any(r.close_at_crossing for r in rows) else "sail"
         reason = None
     all_flags = sorted({f for r in rows for f in r.flags})
-    return Briefing(hs, period, t1_s is None, crossing, route, rows, options, all_flags, verdict, reason, ceilings, mode)
+    return Briefing(
+        hs,
+        period,
+        t1_s is None,
+        crossing,
+        route,
+        rows,
+        options + other[:1],
+        all_flags,
+        verdict,
+        reason,
+        ceilings,
+        mode,
+        yellow_rule,
+    )

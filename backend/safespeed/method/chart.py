@@ -40,6 +40,12 @@ LIMIT_HS_FLAG_ABOVE_M = 3.0
 Status = Literal["service", "limit", "below_min"]
 COLOR: dict[str, str] = {"service": "green", "limit": "orange", "below_min": "yellow"}
 OverTopBand = Literal["suspend", "min_speed"]
+YellowRule = Literal["close", "min_speed"]
+YELLOW_RULES: tuple[YellowRule, ...] = ("close", "min_speed")
+"""What a yellow (below_min) cell means, one rule per organisation: close, the row is closed (no passenger
+sits there; the default, the protective one); min_speed, the row is sailed at the minimum speed or less
+(JCI's own sheet: 黄：10ノット以下で航行すべき範囲)."""
+DEFAULT_YELLOW_RULE: YellowRule = "close"
 
 
 def shown_speed_kn(speed_kn: float, mode: Mode) -> float:

@@ -173,9 +173,11 @@ def sheet_from_briefing(
                 "speed_kn": float(o["speed_kn"]),
                 "passage_min": None if o["passage_min"] is None else float(o["passage_min"]),
                 "delay_min": None if o["delay_min"] is None else float(o["delay_min"]),
+                "opens_yellow_rows": bool(o["opens_yellow_rows"]),
             }
             for o in briefing["options"]
         ],
+        "yellow_rule": str(briefing["yellow_rule"]),
         "flags": [str(f) for f in briefing["flags"]],
         "verdict": str(briefing["verdict"]),
         "suspend_reason": None if briefing["suspend_reason"] is None else str(briefing["suspend_reason"]),
@@ -267,10 +269,17 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             fit = fit_label(_closed_text(by_number, b), CLOSED_ROWS_TEXT_MM, box_mm, size["text_pt"])
         return fit
 
+    def speed_text(o: Mapping[str, Any]) -> str:
+        if not o["opens_yellow_rows"]:
+            return _num(o["speed_kn"], 1)
+        # Yellow rows open at the minimum speed or less; under the close rule, the other rule's option.
+        other = b["other_rule"] if sheet["yellow_rule"] == "close" else ""
+        return b["speed_or_less"].format(v=_num(o["speed_kn"], 1)) + other
+
     options = [
         {
             "closed": closed(o["closed_rows"]),
-            "speed": _num(o["speed_kn"], 1),
+            "speed": speed_text(o),
             "passage": _minutes(o["passage_min"], b["minutes"]),
             "delay": _minutes(o["delay_min"], b["delay"]),
         }
@@ -307,6 +316,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             },
             {"label": t["service_speed"], "value": t["speed_kn"].format(v=_num(sheet["service_speed_kn"]))},
             {"label": t["min_speed"], "value": t["speed_kn"].format(v=minimum)},
+            {"label": b["yellow_rule"], "value": b[f"yellow_rule_{sheet['yellow_rule']}"].format(v=minimum)},
             {
                 "label": b["ceiling"],
                 "value": b[f"ceiling_short_{ceiling['source']}"].format(

@@ -72,6 +72,7 @@ DEPARTURES_TEXT: Final[dict[str, dict[str, str]]] = {
         "legend_service": "常用速力で可",
         "legend_limit": "数字の速力（ノット）以下に減速",
         "legend_below_min": "最低速力未満：使用禁止",
+        "legend_below_min_min_speed": "最低速力未満：最低速力以下で航行",
         "legend_suspend": "運航中止",
         "legend_no_basis": "推定の根拠なし（予報値が手法の範囲外）",
         "note_sea": "各出航の海象は、航行中に出会う予報の最大有義波高（減速時はその航行時間で再評価）。",
@@ -113,6 +114,7 @@ DEPARTURES_TEXT: Final[dict[str, dict[str, str]]] = {
         "legend_service": "service speed fine",
         "legend_limit": "slow to the number (kn)",
         "legend_below_min": "below minimum speed: close",
+        "legend_below_min_min_speed": "below minimum speed: at the minimum speed or less",
         "legend_suspend": "suspend",
         "legend_no_basis": "no basis (forecast outside the method)",
         "note_sea": "Each departure's sea is the highest forecast H1/3 met on the passage (re-sought over the longer passage when slowing).",
@@ -129,6 +131,8 @@ def sheet_from_departures(plan: Mapping[str, Any]) -> dict[str, Any]:
     """The renderer's input: primitives from the departures answer."""
     forecast = plan["forecast"]
     first_chart = next((d.get("bounding_chart") for d in plan["departures"] if d.get("bounding_chart")), None)
+    # Every departure is briefed under the operator's one yellow rule.
+    yellow_rule = next((d["yellow_rule"] for d in plan["departures"] if d.get("yellow_rule")), "close")
     sheet = {
         "vessel": {
             "name": str(plan["vessel"]["name"]),
@@ -168,6 +172,7 @@ def sheet_from_departures(plan: Mapping[str, Any]) -> dict[str, Any]:
             for d in plan["departures"]
         ],
         "uncovered": len(plan["uncovered_departures"]),
+        "yellow_rule": str(yellow_rule),
     }
     sheet["digest"] = chart_digest(sheet)
     return sheet
@@ -242,7 +247,10 @@ def _view(sheet: Mapping[str, Any], lang: str) -> dict[str, Any]:
         ],
         "rows": rows,
         "uncovered": d["uncovered"].format(n=sheet["uncovered"]) if sheet["uncovered"] else None,
-        "legend": [(s, d[f"legend_{s}"]) for s in ("service", "limit", "below_min", "suspend", "no_basis")],
+        "legend": [
+            (s, d[f"legend_{s}" + ("_min_speed" if s == "below_min" and sheet["yellow_rule"] == "min_speed" else "")])
+            for s in ("service", "limit", "below_min", "suspend", "no_basis")
+        ],
         "meta": {
             "title": f"{d['title']} — {sheet['vessel']['name']}",
             "generator": f"safespeed {__version__}",

@@ -29,6 +29,7 @@ from weasyprint.text.fonts import FontConfiguration
 from weasyprint.urls import FatalURLFetchingError, URLFetcher, URLFetcherResponse
 
 from .. import __version__
+from ..method.chart import DEFAULT_YELLOW_RULE, YellowRule
 from ..method.envelope import LIMITS
 from .figure import hull_plan_svg
 from .texts import HULL_FLAG_FIELDS, LANGS, TEXT
@@ -276,8 +277,10 @@ def sheet_from_chart(
     revision: int | None = None,
     digest: str | None = None,
     time_zone: str = DEFAULT_TIME_ZONE,
+    yellow_rule: YellowRule = DEFAULT_YELLOW_RULE,
 ) -> dict[str, Any]:
-    """The renderer's input. chart: `build_chart(...).as_dict()`. approval: None for a draft, else
+    """The renderer's input. chart: `build_chart(...).as_dict()`. yellow_rule: the operator's meaning of a
+    yellow cell (method.chart.YELLOW_RULES), which the cells and the legend print. approval: None for a draft, else
     {"number", "date", "organisation", "verify_url", "status" (valid | superseded | revoked; default
     valid)}. generated_at: when the data was made (a revision's or an approval's time), so a
     re-download prints the same time. digest: the stored chart's own digest, if it has one."""
@@ -306,6 +309,7 @@ def sheet_from_chart(
         },
         "generated_at": _iso_datetime(generated_at),
         "time_zone": str(time_zone),
+        "yellow_rule": str(yellow_rule),
     }
 
 
@@ -395,6 +399,9 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     criterion = chart["criterion"]
     g = _num(criterion["threshold_g"])
     minimum = _num(chart["min_speed_kn"])
+    # The yellow cell's words, and the legend's, are the operator's rule.
+    closed = sheet["yellow_rule"] == "close"
+    yellow_key = "_close" if closed else ""
     hull_codes = {c for c in chart["flags"] if c in HULL_FLAG_FIELDS}
     # Notes for the numbers this sheet prints (cells, the wave table, the particulars): the seat-impact
     # estimate is not on the sheet, so its own flags (impact_model_range) would be a note without a mark.
@@ -415,7 +422,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             if cell["status"] == "service":
                 text = t["cell_service"]
             elif cell["status"] == "below_min":
-                text = t["cell_below_min"].format(v=minimum)
+                text = t["cell_below_min" + yellow_key].format(v=minimum)
             else:
                 text = _num(cell["speed_kn"], 1)
             cells.append({"status": cell["status"], "text": text, "marks": cell_marks(cell["flags"])})
@@ -437,8 +444,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     if over["advice"] == "suspend":
         over_text, over_legend = t["over_suspend"], t["legend_over_suspend"].format(h=top)
     else:
-        over_text = t["over_min_speed"].format(v=minimum)
-        over_legend = t["legend_over_min_speed"].format(h=top, v=minimum)
+        over_text = t["cell_below_min_close"] if closed else t["over_min_speed"].format(v=minimum)
+        over_legend = t["legend_over_min_speed" + yellow_key].format(h=top, v=minimum)
 
     wave = chart["limit_wave"]
     wave_rows = [
@@ -514,7 +521,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "legend": [
             {"color": "green", "text": t["legend_service"].format(v=_num(chart["service_speed_kn"]))},
             {"color": "orange", "text": t["legend_limit"]},
-            {"color": "yellow", "text": t["legend_below_min"].format(v=minimum)},
+            {"color": "yellow", "text": t["legend_below_min" + yellow_key].format(v=minimum)},
         ],
         "over_legend": over_legend,
         "table2_title": t[_criterion_key(kind, "table2_title")].format(g=g),

@@ -105,21 +105,22 @@ def _vessel_sheet(settings: Settings, view: SheetRead, answer: tuple[str, bytes]
         approval=approval,
         revision=view.inputs.number,
         digest=digest,
-        # the operator's zone: the sheet is theirs, printed and read on their bridge
+        # the operator's zone and yellow rule: the sheet is theirs, printed and read on their bridge
         time_zone=view.time_zone,
+        yellow_rule=view.yellow_rule,  # type: ignore[arg-type]  # stored from YELLOW_RULES only
     )
 
 
 def sheet_etag(digest: str, state: SheetState, lang: str, kind: str) -> str:
     """What a vessel sheet's bytes depend on: the stored chart, the approval state, the language, the
-    format, the time zone and the renderer."""
+    format, the time zone, the yellow rule and the renderer."""
     approval = "draft" if state.approval_number is None else f"{state.approval_number}.{state.approval_status}"
-    return f'"{digest}.{approval}.{lang}.{kind}.{state.time_zone}.{__version__}"'
+    return f'"{digest}.{approval}.{lang}.{kind}.{state.time_zone}.{state.yellow_rule}.{__version__}"'
 
 
 def _etag(sheet: dict[str, Any], lang: str, kind: str) -> str:
     approval = sheet["approval"] or {}
-    state = SheetState(approval.get("number"), approval.get("status"), sheet["time_zone"])
+    state = SheetState(approval.get("number"), approval.get("status"), sheet["time_zone"], sheet["yellow_rule"])
     return sheet_etag(sheet["chart_digest"], state, lang, kind)
 
 
@@ -181,7 +182,7 @@ async def _read_sheet(request: Request, settings: Settings, found: Found, state:
     """The sheet of the revision `found` read, on a read session (nothing stored), its chart computed in
     the chart engine's process if this process has not got it."""
     async with request.app.state.reads.session() as db:
-        view = await db.run(sheet_read, found, state.time_zone)
+        view = await db.run(sheet_read, found, state.time_zone, state.yellow_rule)
     return _vessel_sheet(settings, view, await answer_of(view.plan))
 
 

@@ -211,12 +211,13 @@ def _unreadable(visible_vessel: object) -> Problem:
 
 def _sheet_state_columns() -> tuple[Any, ...]:
     """What a sheet's bytes depend on besides its chart: the approval of the open submission (number
-    and status; none for a draft) and the time zone of the vessel's operator."""
+    and status; none for a draft), the time zone and the yellow rule of the vessel's operator."""
     owner = aliased(Organisation)
     return (
         _open_submission(Approval.number),
         _open_submission(Approval.status),
         select(owner.time_zone).where(owner.id == Vessel.organisation_id).scalar_subquery(),
+        select(owner.yellow_rule).where(owner.id == Vessel.organisation_id).scalar_subquery(),
     )
 
 
@@ -261,11 +262,13 @@ async def principal_and_lookup(
 
 @dataclass(frozen=True, slots=True)
 class SheetState:
-    """A sheet's approval state (None for a draft: no approval, or not yet) and its time zone."""
+    """A sheet's approval state (None for a draft: no approval, or not yet), its time zone and what its
+    yellow cells mean (the operator's yellow rule)."""
 
     approval_number: str | None
     approval_status: str | None
     time_zone: str
+    yellow_rule: str
 
 
 async def principal_and_sheet_state(
@@ -453,17 +456,19 @@ async def answer_of(plan: Plan) -> tuple[str, bytes]:
 @dataclass(frozen=True)
 class SheetRead:
     """What a chart page or PDF needs, as read: the revision's inputs, its chart (or the plan to compute
-    it), its approval (number, date, status, approving organisation) and the operator's time zone."""
+    it), its approval (number, date, status, approving organisation), the operator's time zone and
+    yellow rule."""
 
     inputs: Inputs
     plan: Plan
     approval: dict[str, Any] | None
     time_zone: str
+    yellow_rule: str
 
 
-def sheet_read(db: Session, found: Found, time_zone: str) -> SheetRead:
-    """The read half of the sheet of the revision `found` read, in the operator's `time_zone` (both
-    from principal_and_sheet_state's one statement, which also named the ETag): its submitted chart
+def sheet_read(db: Session, found: Found, time_zone: str, yellow_rule: str) -> SheetRead:
+    """The read half of the sheet of the revision `found` read, in the operator's `time_zone` and
+    `yellow_rule` (from principal_and_sheet_state's one statement, which also named the ETag): its submitted chart
     if it has an open submission (with the approval, if any), otherwise its default-options chart."""
     inputs = revision_inputs(db, found)
     approval = None
@@ -475,7 +480,7 @@ def sheet_read(db: Session, found: Found, time_zone: str) -> SheetRead:
         ).first()
         if row is not None:
             approval = {"number": row[0], "date": row[1], "status": row[2], "organisation": row[3]}
-    return SheetRead(inputs, plan_chart(db, found, None), approval, time_zone)
+    return SheetRead(inputs, plan_chart(db, found, None), approval, time_zone, yellow_rule)
 
 
 # --- estimates ----------------------------------------------------------------------------------

@@ -70,9 +70,11 @@ def estimate_limit_speed(request: Mapping[str, Any]) -> dict[str, Any]:
         "criterion": crit.as_dict(),
         # null: the service speed holds (as before); 0: suspended, no speed is allowed at that sea.
         "speed_kn": per_cell(
-            lambda r: None
-            if r.status == "service"
-            else (0.0 if r.status == "suspend" else shown_speed_kn(r.max_speed_kn, mode))
+            lambda r: (
+                None
+                if r.status == "service"
+                else (0.0 if r.status == "suspend" else shown_speed_kn(r.max_speed_kn, mode))
+            )
         ),
         "speed_exact_kn": per_cell(
             lambda r: None if r.status == "service" else (0.0 if r.status == "suspend" else r.max_speed_kn)

@@ -112,6 +112,8 @@ def briefing_of(
     chosen = None if route is None else route_of(db, vessel, route)
     # A route changes the passage times, not the ceiling: its briefing is bounded by the same charts.
     ceilings = service.bounding_charts(db, vessel, revision)
+    # What a yellow row means is the operator's rule (the departure planner briefs through here too).
+    yellow_rule = db.get_one(Organisation, vessel.organisation_id).yellow_rule
     try:
         result = build_briefing(
             vessel_engine.hull(particulars),
@@ -123,6 +125,7 @@ def briefing_of(
             route_length_km=None if chosen is None else chosen.length_km,
             min_speed_kn=particulars["min_speed_kn"],
             ceilings=ceilings,
+            yellow_rule=yellow_rule,  # type: ignore[arg-type]  # stored from YELLOW_RULES only
         ).as_dict()
     except InvalidInput as exc:
         raise invalid_input_problem(exc, BRIEFING_FIELDS) from None

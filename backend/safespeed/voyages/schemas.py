@@ -9,6 +9,7 @@ from pydantic import Field, field_validator
 from pydantic_core import PydanticCustomError
 
 from ..api_types import FiniteFloat, Flags, RequestModel, ResponseModel, WarningOut
+from ..method.chart import YellowRule
 from ..vessels.schemas import BoundingChartRefOut, CellStatus
 
 
@@ -144,6 +145,9 @@ class SpeedOptionOut(ResponseModel):
     speed_kn: float
     passage_min: float | None
     delay_min: float | None
+    opens_yellow_rows: bool
+    """Yellow (below_min) rows stay open, sailed at the minimum speed or less: the min_speed rule's
+    option (under the close rule it is the other rule's, shown last)."""
 
 
 class BriefingVesselOut(ResponseModel):
@@ -171,6 +175,9 @@ class BriefingOut(ResponseModel):
     route_length_km: float | None
     verdict: Literal["sail", "close_rows", "suspend"]
     suspend_reason: Literal["above_top_band", "no_open_row"] | None
+    yellow_rule: YellowRule
+    """The organisation's meaning of a yellow row: close (closed) or min_speed (sailed at the minimum
+    speed or less). The verdict and the rows follow it; options follow it except the other rule's one."""
     bounding_chart: BriefingChartOut
     """The first of bounding_charts: the chart that names the briefing."""
     bounding_charts: list[BriefingChartOut]
