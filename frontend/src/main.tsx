@@ -4,6 +4,7 @@ import { api, clearServerError, onConnection, setCsrfToken, setUnauthorizedHandl
 import { getLang, setLang, t, useLang } from "./i18n";
 import { confirmLeave, linkClick, match, navigate, setDirty, usePath } from "./router";
 import { setTimeZone, timeZone } from "./time";
+import { setYellowRule } from "./yellowRule";
 import { Account, AuditLog } from "./views/Account";
 import type { Me } from "./types";
 import { Admin } from "./views/Admin";
@@ -79,6 +80,7 @@ function App() {
       .then((r) => {
         setCsrfToken(r.data.user?.csrf_token ?? null);
         setTimeZone(r.data.user?.organisation.time_zone);
+        setYellowRule(r.data.user?.organisation.yellow_rule);
         setMe(r.data.user);
       })
       // The server unreachable (the banner says so): show the login form.
@@ -131,6 +133,7 @@ function App() {
       <Login
         onLogin={(m) => {
           setTimeZone(m.organisation.time_zone);
+          setYellowRule(m.organisation.yellow_rule);
           setMe(m);
           // After a lapsed session, carry on where the user was; from /login, go home.
           if (location.pathname === "/login" || location.pathname === "/") navigate(homeFor(m), true);

@@ -32,14 +32,18 @@ def test_briefing_is_bounded_by_the_chart_and_suspends_above_it(context, page, s
     row1 = page.locator("[data-testid=briefing-row][data-label='1']")
     row6 = page.locator("[data-testid=briefing-row][data-label='6']")
     expect(row1).to_have_attribute("data-status", "below_min")
-    expect(row1.locator("[data-testid=briefing-max-speed]")).to_contain_text("5ノット以下")
-    expect(row6.locator("[data-testid=briefing-max-speed]")).to_have_text("7.1 kn")
+    expect(row1.locator("[data-testid=briefing-max-speed]")).to_contain_text("閉鎖")  # the default yellow rule
+    expect(row6.locator("[data-testid=briefing-max-speed]")).to_have_text("7.0 kn")  # 7.06, rounded down
     expect(row6.locator("[data-testid=briefing-today]")).to_have_text("12.2 kn")  # shown, not used
-    expect(row6.locator("[data-testid=briefing-chart-cell]")).to_have_text("7.1 kn")
+    expect(row6.locator("[data-testid=briefing-chart-cell]")).to_have_text("7.0 kn")
     expect(page.locator("[data-testid=briefing-ceiling]").first).to_contain_text("未承認")
     expect(page.locator("[data-testid=briefing-ceiling]").first).to_have_attribute("data-approved", "false")
-    speeds = [float(s) for s in page.locator("[data-testid=briefing-option] td:nth-child(2)").all_inner_texts()]
-    assert speeds == [5.8, 7.1]
+    speeds = page.locator("[data-testid=briefing-option] td:nth-child(2)").all_inner_texts()
+    assert speeds == ["5.8", "7.0", "5.0 以下"]
+    # The other yellow rule, always shown last: every row open at the minimum speed or less.
+    other = page.locator("[data-testid=briefing-option]").last
+    expect(other).to_have_attribute("data-yellow-open", "true")
+    expect(other).to_contain_text("別の運用：黄色の列も最低速度以下で使用")
     shot(page, "i11-01-briefing-ceiling-ja")
 
     page.fill("#f-hs", "2.5")

@@ -138,7 +138,8 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
         expect(row).to_contain_text("使用禁止" if r["close_at_crossing"] else "使用可")
     expect(page.locator("[data-testid=briefing-verdict]")).to_contain_text(", ".join(to_close))
     slowest = min(o["speed_kn"] for o in expected["options"])
-    speeds = [float(s) for s in page.locator("[data-testid=briefing-option] td:nth-child(2)").all_inner_texts()]
+    options = page.locator("[data-testid=briefing-option]")
+    speeds = [float(options.nth(i).get_attribute("data-speed")) for i in range(options.count())]
     assert min(speeds) == pytest.approx(slowest, abs=0.05)
     assert len(speeds) == len(expected["options"])
 

@@ -26,11 +26,11 @@ def test_language_toggle_shows_japanese_and_english_and_persists(page, server) -
     page.locator("[data-testid=fleet] a").first.click()
     page.wait_for_selector("[data-testid=chart-table]")
     assert "Service" in page.locator("[data-testid=chart-table]").inner_text()
-    assert "kn or less" in page.locator("[data-testid=chart-table]").inner_text()
+    assert "Closed" in page.locator("[data-testid=chart-table]").inner_text()  # the default yellow rule
     shot(page, "11-editor-en")
     page.click("[data-testid=lang-toggle]")
     assert "基準速度" in page.locator("[data-testid=chart-table]").inner_text()
-    assert "ノット以下" in page.locator("[data-testid=chart-table]").inner_text()
+    assert "閉鎖" in page.locator("[data-testid=chart-table]").inner_text()
 
 
 def _open_demo_vessel(page, server) -> None:
@@ -125,6 +125,35 @@ def test_admin_adds_and_deactivates_a_user(page, server) -> None:
     expect(row).to_contain_text("無効")
     # The admin cannot lock themselves out from here.
     expect(page.locator("[data-testid=users] tr[data-user='operator@demo.example'] button")).to_have_count(0)
+
+
+def _save_yellow_rule(page, rule: str) -> None:
+    page.click(".topbar nav a[href='/admin']")
+    card = page.locator("[data-testid=yellow-rule-card]")
+    card.locator(f"[data-testid=yellow-rule-{rule}]").check()
+    card.locator("[data-testid=save-yellow-rule]").click()
+    expect(card).to_contain_text("黄色の欄の運用を保存しました。")
+
+
+def test_admin_chooses_what_yellow_means_and_the_chart_legend_says_it(page, server) -> None:
+    """Issue 24 item 9: one rule per organisation, default close, in the chart's legend in its words."""
+    login(page, server, OPERATOR)
+    page.click(".topbar nav a[href='/admin']")
+    card = page.locator("[data-testid=yellow-rule-card]")
+    expect(card.locator("[data-testid=yellow-rule-close]")).to_be_checked()
+    page.click(".topbar nav a[href='/']")
+    page.locator("[data-testid=fleet] a").first.click()
+    legend = page.locator("[data-testid=legend-yellow]")
+    expect(legend).to_have_text("黄「閉鎖」：座席列を閉鎖し、旅客を座らせない範囲（最低速度5ノットでも基準を超える）")
+    try:
+        _save_yellow_rule(page, "min_speed")
+        page.reload()  # the rule comes with the session, as the time zone does
+        page.click(".topbar nav a[href='/']")
+        page.locator("[data-testid=fleet] a").first.click()
+        expect(legend).to_have_text("黄「5ノット以下」：最低速度（5ノット）以下で航行すべき範囲")
+        expect(page.locator("[data-testid=chart-table]")).to_contain_text("5ノット以下")
+    finally:
+        _save_yellow_rule(page, "close")
 
 
 def test_admin_creates_an_api_token_shown_once(page, server) -> None:

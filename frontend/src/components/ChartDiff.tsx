@@ -2,12 +2,13 @@
 // per seat row and band, a changed one highlighted with old → new; rows added or removed marked.
 import { diffCharts, type CellValue } from "../diff";
 import { t } from "../i18n";
+import { yellowCellText } from "../yellowRule";
 import type { Chart } from "../types";
 import { bandLabel } from "./ChartTable";
 
 function cellText(c: CellValue | null, minSpeed: number): string {
   if (!c) return "–";
-  return c.status === "service" ? t("cell_service") : c.status === "limit" ? `${c.speed_kn?.toFixed(1)} kn` : t("cell_below_min", { v: minSpeed });
+  return c.status === "service" ? t("cell_service") : c.status === "limit" ? `${c.speed_kn?.toFixed(1)} kn` : yellowCellText(minSpeed);
 }
 
 export function ChartDiff({ before, after }: { before: Chart; after: Chart }) {

@@ -2,6 +2,7 @@
 // service speed, orange = limit speed in kn, yellow = minimum speed or less, each with a text label.
 import { useEffect, useState } from "preact/hooks";
 import { t } from "../i18n";
+import { yellowCellText, yellowLegendText } from "../yellowRule";
 import { flagText, formatEncounters, impactLines, riskLabel } from "../risk";
 import type { Chart, ChartCell, Risk } from "../types";
 import "../risk.css";
@@ -18,7 +19,7 @@ export function bandLabel(bands: number[], i: number): string {
 
 function Cell({ cell, rowIndex, bandIndex, minSpeed, showRisk }: { cell: ChartCell; rowIndex: number; bandIndex: number; minSpeed: number; showRisk: boolean }) {
   const text =
-    cell.status === "service" ? t("cell_service") : cell.status === "limit" ? `${cell.speed_kn?.toFixed(1)} kn` : t("cell_below_min", { v: minSpeed });
+    cell.status === "service" ? t("cell_service") : cell.status === "limit" ? `${cell.speed_kn?.toFixed(1)} kn` : yellowCellText(minSpeed);
   const impact = showRisk ? cell.impact : null;
   const tip = impact ? impactLines(impact).join("\n") : null;
   const flags = cell.flags.length ? cell.flags.map(flagText).join("\n") : null;
@@ -145,7 +146,7 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
           <span class="swatch cell-orange" /> {t("legend_limit")}
         </li>
         <li>
-          <span class="swatch cell-yellow" /> {t("legend_below_min", { v: chart.min_speed_kn })}
+          <span class="swatch cell-yellow" /> <span data-testid="legend-yellow">{yellowLegendText(chart.min_speed_kn)}</span>
         </li>
         {chart.over_top_band?.advice === "suspend" && (
           <li data-testid="legend-suspend">

@@ -7,6 +7,7 @@ import { t, useLang, type MsgKey } from "../i18n";
 import { Webhooks } from "../components/Webhooks";
 import type { Me, Page, Role, Token, User } from "../types";
 import { setTimeZone, timeZone } from "../time";
+import { setYellowRule, yellowRule, type YellowRule } from "../yellowRule";
 import { formatDate } from "./VesselEditor";
 import { failureText } from "../fieldErrors";
 
@@ -79,6 +80,19 @@ export function Admin({ me }: { me: Me }) {
       setZoneNotice({ kind: "success", text: t("time_zone_saved") });
     } catch (err) {
       if (err instanceof ApiError) setZoneNotice({ kind: "error", text: Object.values(fieldErrorsOf(err))[0] ?? failureText(err) });
+    }
+  };
+
+  const [rule, setRule] = useState<YellowRule>(me.organisation.yellow_rule ?? yellowRule());
+  const [ruleNotice, setRuleNotice] = useState<{ kind: "success" | "error"; text: string } | null>(null);
+  const saveRule = async (e: Event) => {
+    e.preventDefault();
+    try {
+      const res = await api.patch<{ yellow_rule: YellowRule }>("/organisation", { yellow_rule: rule });
+      setYellowRule(res.data.yellow_rule);
+      setRuleNotice({ kind: "success", text: t("yellow_rule_saved") });
+    } catch (err) {
+      if (err instanceof ApiError) setRuleNotice({ kind: "error", text: Object.values(fieldErrorsOf(err))[0] ?? failureText(err) });
     }
   };
 
@@ -210,6 +224,25 @@ export function Admin({ me }: { me: Me }) {
           </Field>
           <button class="btn btn-primary" type="submit" data-testid="save-time-zone">
             {t("save_time_zone")}
+          </button>
+        </form>
+      </section>
+      <section class="card" data-testid="yellow-rule-card">
+        <h2>{t("yellow_rule")}</h2>
+        <p class="muted">{t("yellow_rule_lead")}</p>
+        {ruleNotice && <Banner kind={ruleNotice.kind}>{ruleNotice.text}</Banner>}
+        <form onSubmit={saveRule}>
+          <fieldset>
+            <legend class="sr-only">{t("yellow_rule")}</legend>
+            {(["close", "min_speed"] as const).map((r) => (
+              <label key={r} class="radio">
+                <input type="radio" name="yellow_rule" value={r} checked={rule === r} onChange={() => setRule(r)} data-testid={`yellow-rule-${r}`} />{" "}
+                {t(r === "close" ? "yellow_rule_close" : "yellow_rule_min_speed")}
+              </label>
+            ))}
+          </fieldset>
+          <button class="btn btn-primary" type="submit" data-testid="save-yellow-rule">
+            {t("save_yellow_rule")}
           </button>
         </form>
       </section>

@@ -6,6 +6,7 @@ import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs, requestBlob } from "../api";
 import { Banner, Field, localNumberError, NumberInput, type FieldErrors } from "../components/fields";
 import { getLang, t, useLang } from "../i18n";
+import { yellowCellText } from "../yellowRule";
 import { formatMinutes } from "../risk";
 import { linkClick } from "../router";
 import type { Briefing as BriefingResult, Page, Vessel, VoyageRoute, Warning } from "../types";
@@ -239,7 +240,7 @@ export function Briefing({ id }: { id: string }) {
                     ) : row.status === "service" ? (
                       t("briefing_up_to_service", { v: r.service_speed_kn })
                     ) : row.status === "below_min" ? (
-                      t("cell_below_min", { v: r.min_speed_kn })
+                      yellowCellText(r.min_speed_kn, r.yellow_rule)
                     ) : (
                       `${row.max_speed_kn?.toFixed(1)} kn`
                     )}
@@ -251,9 +252,8 @@ export function Briefing({ id }: { id: string }) {
           </table>
 
           <h2>{t("briefing_options_title")}</h2>
-          {r.verdict === "suspend" ? (
-            <p data-testid="briefing-no-options">{t("briefing_no_options_suspend")}</p>
-          ) : (
+          {r.verdict === "suspend" && <p data-testid="briefing-no-options">{t("briefing_no_options_suspend")}</p>}
+          {r.options.length > 0 && (
             <>
               {!r.route && <p class="muted">{t("briefing_options_no_route")}</p>}
               <table class="list briefing-options" data-testid="briefing-options">
@@ -267,9 +267,17 @@ export function Briefing({ id }: { id: string }) {
                 </thead>
                 <tbody>
                   {r.options.map((o, i) => (
-                    <tr key={i} data-testid="briefing-option" data-speed={o.speed_kn}>
-                      <td>{o.closed_rows.length ? o.closed_rows.join(", ") : t("briefing_none_closed")}</td>
-                      <td>{o.speed_kn.toFixed(1)}</td>
+                    <tr key={i} data-testid="briefing-option" data-speed={o.speed_kn} data-yellow-open={o.opens_yellow_rows ? "true" : undefined}>
+                      <td>
+                        {o.closed_rows.length ? o.closed_rows.join(", ") : t("briefing_none_closed")}
+                        {o.opens_yellow_rows && (
+                          <span class="muted" data-testid="briefing-option-yellow">
+                            {" "}
+                            ({t(r.yellow_rule === "close" ? "briefing_other_rule" : "briefing_yellow_open")})
+                          </span>
+                        )}
+                      </td>
+                      <td>{o.opens_yellow_rows ? t("briefing_speed_or_less", { v: o.speed_kn.toFixed(1) }) : o.speed_kn.toFixed(1)}</td>
                       <td>{formatMinutes(o.passage_min)}</td>
                       <td>{formatMinutes(o.delay_min)}</td>
                     </tr>

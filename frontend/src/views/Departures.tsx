@@ -4,6 +4,7 @@ import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, postForm, qs, requestBlob } from "../api";
 import { Banner, FilePick } from "../components/fields";
 import { getLang, t, useLang, type MsgKey } from "../i18n";
+import { yellowRule } from "../yellowRule";
 import { linkClick } from "../router";
 import type { DeparturesPlan, Page, PlannedDeparture, RouteForecast, Vessel, VoyageRoute } from "../types";
 import { formatDate } from "./VesselEditor";
@@ -269,7 +270,7 @@ export function Departures({ id }: { id: string }) {
           <div class="dep-legend">
             <span><span class="swatch cell-green" />{t("dep_cell_service")}</span>
             <span><span class="swatch cell-orange" />{t("dep_legend_limit")}</span>
-            <span><span class="swatch cell-yellow" />{t("dep_legend_below_min")}</span>
+            <span><span class="swatch cell-yellow" />{t(yellowRule() === "min_speed" ? "dep_legend_below_min_min_speed" : "dep_legend_below_min")}</span>
             <span><span class="swatch" style={{ background: "#9e9e9e" }} />{t("dep_suspend")}</span>
           </div>
           {plan.uncovered_departures.length > 0 && <p data-testid="departures-uncovered">{t("dep_uncovered", { n: plan.uncovered_departures.length })}</p>}
