@@ -90,7 +90,8 @@ export interface paths {
   "/api/v1/organisation": {
     /**
      * Patch Organisation
-     * @description An organisation administrator sets the time zone of its screens and sheets.
+     * @description An organisation administrator sets the time zone of its screens and sheets, and what a yellow
+     * chart cell means (yellow_rule); the settings left out stay as they are.
      */
     patch: operations["patch_organisation"];
   };
@@ -783,6 +784,13 @@ export interface components {
       vessel: components["schemas"]["BriefingVesselOut"];
       /** Warnings */
       warnings: components["schemas"]["WarningOut"][];
+      /**
+       * Yellow Rule
+       * @description The organisation's meaning of a yellow row: close (closed) or min_speed (sailed at the minimum
+       * speed or less). The verdict and the rows follow it; options follow it except the other rule's one.
+       * @enum {string}
+       */
+      yellow_rule: "close" | "min_speed";
     };
     /** BriefingRowOut */
     BriefingRowOut: {
@@ -1274,6 +1282,8 @@ export interface components {
       verdict: "sail" | "close_rows" | "suspend" | "no_basis";
       /** Warnings */
       warnings?: components["schemas"]["WarningOut"][] | null;
+      /** Yellow Rule */
+      yellow_rule?: ("close" | "min_speed") | null;
     };
     /** DepartureProblem */
     DepartureProblem: {
@@ -1803,9 +1813,12 @@ export interface components {
       mode: "exact" | "jci2014";
       /** Service Speed Kn */
       service_speed_kn: number;
+      /** Speed Exact Kn */
+      speed_exact_kn: ((number | null)[])[];
       /**
        * Speed Kn
-       * @description None: the service speed holds; 0: suspended, no speed is allowed at that sea.
+       * @description As printed (0.1 kn; exact mode rounds down). None: the service speed holds; 0: suspended, no speed
+       * is allowed at that sea.
        */
       speed_kn: ((number | null)[])[];
       /** Ss */
@@ -1890,11 +1903,22 @@ export interface components {
        * @default Asia/Tokyo
        */
       time_zone?: string;
+      /**
+       * Yellow Rule
+       * @default close
+       * @enum {string}
+       */
+      yellow_rule?: "close" | "min_speed";
     };
-    /** OrganisationPatch */
+    /**
+     * OrganisationPatch
+     * @description The settings to change; those left out stay as they are.
+     */
     OrganisationPatch: {
       /** Time Zone */
-      time_zone: string;
+      time_zone?: string | null;
+      /** Yellow Rule */
+      yellow_rule?: ("close" | "min_speed") | null;
     };
     /** OrganisationRef */
     OrganisationRef: {
@@ -2667,6 +2691,12 @@ export interface components {
       closed_rows: string[];
       /** Delay Min */
       delay_min: number | null;
+      /**
+       * Opens Yellow Rows
+       * @description Yellow (below_min) rows stay open, sailed at the minimum speed or less: the min_speed rule's
+       * option (under the close rule it is the other rule's, shown last).
+       */
+      opens_yellow_rows: boolean;
       /** Passage Min */
       passage_min: number | null;
       /** Speed Kn */
@@ -4509,7 +4539,8 @@ export interface operations {
   };
   /**
    * Patch Organisation
-   * @description An organisation administrator sets the time zone of its screens and sheets.
+   * @description An organisation administrator sets the time zone of its screens and sheets, and what a yellow
+   * chart cell means (yellow_rule); the settings left out stay as they are.
    */
   patch_organisation: {
     requestBody: {
