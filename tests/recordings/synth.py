@@ -28,6 +28,12 @@ class Synthetic:
     cycle_start_s: np.ndarray
     speed_t_s: np.ndarray | None = None
     speed_kn: np.ndarray | None = None
+    slam_t_s: np.ndarray | None = None
+    """when each slam starts"""
+    slam_peak_g: np.ndarray | None = None
+    """the true largest vertical acceleration during each slam (wave and pulse) [G]"""
+    up_axis: np.ndarray | None = None
+    """(n, 3) the upward unit vector on the phone's axes (gravity as the phone sees it, in G)"""
 
 
 def rayleigh(rng: np.random.Generator, sigma: float, n: int, floor: float = 0.06, avoid=(1.0, 0.03)) -> np.ndarray:
@@ -51,14 +57,20 @@ def rotation(axis: np.ndarray, angle_rad: np.ndarray) -> np.ndarray:
 def crossing(fs_hz: float, duration_s: float, *, sigma_g: float = 0.35, period_s: float = 1.2, jitter: float = 0.15,
              seed: int = 1, noise_g: float = 0.0, vibration: tuple[tuple[float, float], ...] = (),
              tilt_deg: float = 0.0, turn_deg: float = 0.0, time_jitter_s: float = 0.0,
-             speed_steps: tuple[tuple[float, float], ...] = ()) -> Synthetic:
+             speed_steps: tuple[tuple[float, float], ...] = (), max_down_g: float | None = None,
+             slams: tuple[int, float, float] | None = None,
+             ringing: tuple[float, float, float] | None = None) -> Synthetic:
     """`tilt_deg`: a fixed orientation (rotated this much about an oblique axis); `turn_deg`: turned
     this much more, evenly, over the recording. speed_steps: (until_s, speed_kn) pieces, with a 30 s ramp
-    between them, as a location track at 1 Hz."""
+    between them, as a location track at 1 Hz. max_down_g: no downward amplitude above it.
+    slams: (count, height_g, duration_s): a half-sine pulse that high and long where that many evenly
+    spread cycles turn upwards (the bow re-entering); ringing: (hz, amplitude_g, decay_s) after each."""
     rng = np.random.default_rng(seed)
     n_cycles = int(duration_s / period_s * 1.3) + 10
     periods = period_s * (1.0 + jitter * rng.uniform(-1, 1, n_cycles))
     down = rayleigh(rng, sigma_g, n_cycles)
+    if max_down_g is not None:
+        down = np.minimum(down, max_down_g)
     up = UP_PER_DOWN * down
     starts = np.concatenate([[0.0], np.cumsum(periods)])
     # The record ends in the trough of a cycle, so that the crossing before it is unambiguous; that
@@ -80,6 +92,23 @@ def crossing(fs_hz: float, duration_s: float, *, sigma_g: float = 0.35, period_s
     a = np.where(tau < t_down, -down[k] * np.sin(np.pi * tau / t_down),
                  up[k] * np.sin(np.pi * (tau - t_down) / t_up))
     complete = np.arange(1, last)
+    slam_t = slam_peak = None
+    if slams is not None:
+        count, height, width = slams
+        chosen = np.linspace(2, last - 2, count).astype(int)
+        slam_t = starts[chosen] + periods[chosen] * up[chosen] / (up[chosen] + down[chosen])
+        fine = np.linspace(0.0, width, 2001)
+        slam_peak = np.empty(count)
+        for j, (c, t0) in enumerate(zip(chosen, slam_t)):
+            here = (t >= t0) & (t < t0 + width)
+            a[here] += height * np.sin(np.pi * (t[here] - t0) / width)
+            wave_up = up[c] * np.sin(np.pi * fine / (periods[c] - periods[c] * up[c] / (up[c] + down[c])))
+            slam_peak[j] = float((wave_up + height * np.sin(np.pi * fine / width)).max())
+            if ringing is not None:
+                hz, amplitude, decay = ringing
+                after = t >= t0 + width
+                tau = t[after] - t0 - width
+                a[after] += amplitude * np.exp(-tau / decay) * np.sin(2 * np.pi * hz * tau)
     measured = a.copy()
     if noise_g:
         measured = measured + rng.normal(0.0, noise_g, t.size)
@@ -91,6 +120,7 @@ def crossing(fs_hz: float, duration_s: float, *, sigma_g: float = 0.35, period_s
     # phone axes = Rᵀ·world for the phone's rotation R
     phone = np.einsum("ji,nj->ni", fixed, world)
     phone = np.einsum("nji,nj->ni", turning, phone)
+    up_axis = np.einsum("nji,nj->ni", turning, np.einsum("ji,nj->ni", fixed, np.tile([0.0, 0.0, 1.0], (t.size, 1))))
     speed_t = speed_kn = None
     if speed_steps:
         speed_t = np.arange(0.0, duration_s, 1.0)
@@ -102,7 +132,8 @@ def crossing(fs_hz: float, duration_s: float, *, sigma_g: float = 0.35, period_s
             speed_kn[here] = (previous + (value - previous) * ramp)[here] if begin > 0 else value
             previous, begin = value, until
         speed_kn = speed_kn + rng.normal(0.0, 0.3, speed_kn.size)
-    return Synthetic(t, a, phone, down[complete], up[complete], periods[complete], starts[complete], speed_t, speed_kn)
+    return Synthetic(t, a, phone, down[complete], up[complete], periods[complete], starts[complete], speed_t, speed_kn,
+                     slam_t, slam_peak, up_axis)
 
 
 def _num(values: np.ndarray, decimal_comma: bool, digits: int = 6) -> list[str]:
@@ -110,13 +141,20 @@ def _num(values: np.ndarray, decimal_comma: bool, digits: int = 6) -> list[str]:
     return [s.replace(".", ",") for s in text] if decimal_comma else text
 
 
-def phyphox_csv(s: Synthetic, *, locale: str = "en") -> bytes:
+def without_gravity(s: Synthetic) -> Synthetic:
+    """What a phone's gravity-removed accelerometer records of the same crossing."""
+    return Synthetic(**{**s.__dict__, "accel_g": s.accel_g - s.up_axis})
+
+
+def phyphox_csv(s: Synthetic, *, locale: str = "en", plain_axes: bool = False) -> bytes:
     """phyphox 'Acceleration with g' export: comma-separated with decimal point, or (locale 'de')
-    semicolon-separated with decimal comma; header quoted."""
+    semicolon-separated with decimal comma; header quoted. plain_axes: the headers "X (m/s^2)" … of
+    phyphox's accelerometer export."""
     comma = locale != "en"
     sep = ";" if comma else ","
-    header = sep.join(f'"{h}"' for h in ("Time (s)", "Acceleration x (m/s^2)", "Acceleration y (m/s^2)",
-                                         "Acceleration z (m/s^2)", "Absolute acceleration (m/s^2)"))
+    axes = ("X (m/s^2)", "Y (m/s^2)", "Z (m/s^2)") if plain_axes else (
+        "Acceleration x (m/s^2)", "Acceleration y (m/s^2)", "Acceleration z (m/s^2)")
+    header = sep.join(f'"{h}"' for h in ("Time (s)", *axes, "Absolute acceleration (m/s^2)"))
     ms2 = s.accel_g * G
     columns = [_num(s.t_s, comma, 9)] + [_num(ms2[:, j], comma) for j in range(3)] + [_num(np.linalg.norm(ms2, axis=1), comma)]
     rows = (sep.join(cells) for cells in zip(*columns))
@@ -161,9 +199,11 @@ def physics_toolbox_csv(s: Synthetic, *, clock: bool = False) -> bytes:
     return ("time,gFx,gFy,gFz,TgF\n" + "\n".join(rows) + "\n").encode()
 
 
-def generic_csv(s: Synthetic, *, unit: str = "G", header_unit: bool = False, with_speed: bool = False) -> bytes:
-    """t, az (the vertical specific force: 1 G at rest) and optionally speed_kn per sample."""
-    az = (1.0 + s.vertical_g) * (G if unit == "m/s^2" else 1.0)
+def generic_csv(s: Synthetic, *, unit: str = "G", header_unit: bool = False, with_speed: bool = False,
+                gravity: bool = True) -> bytes:
+    """t, az (the vertical specific force: 1 G at rest; 0 with gravity removed) and optionally speed_kn
+    per sample."""
+    az = (float(gravity) + s.vertical_g) * (G if unit == "m/s^2" else 1.0)
     name = "az" if not header_unit else ("az_g" if unit == "G" else "az_mps2")
     lines = [f"t,{name}" + (",speed_kn" if with_speed else "")]
     speed = np.interp(s.t_s, s.speed_t_s, s.speed_kn) if with_speed else None

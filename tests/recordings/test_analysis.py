@@ -76,11 +76,11 @@ def test_noise_vibration_and_a_turning_phone(fs):
 
 
 def test_without_the_filter_vibration_would_show(monkeypatch):
-    """The test above can fail: with the extreme filter opened up to Nyquist, the vibration adds to the peaks."""
+    """The test above can fail: with the wave filter opened up to Nyquist, the vibration adds to the peaks."""
     from safespeed.analysis import vertical as vertical_module
 
     s = synth.crossing(200, 300, vibration=((45.0, 0.3),), seed=3)
-    monkeypatch.setattr(vertical_module, "EXTREME_CUTOFF_HZ", 95.0)
+    monkeypatch.setattr(vertical_module, "WAVE_CUTOFF_HZ", 95.0)
     leg = _analyse(synth.phyphox_csv(s))["legs"][0]
     assert leg["down"]["significant_g"] > 1.2 * _truth(s.down_g)["significant_g"]
 
@@ -203,11 +203,3 @@ def test_refusals_of_files_without_a_usable_axis():
         parse_recording(b"t,az\n" + b"0" * (64 * 2**20))
     with pytest.raises(RecordingError, match="zip"):
         parse_recording(b"PK\x03\x04 not really a zip")
-
-
-def test_a_vertical_without_gravity_with_its_unit_named():
-    s = synth.crossing(100, 240, seed=4)
-    rows = [f"{t:.4f},{a * synth.G:.5f}" for t, a in zip(s.t_s, s.vertical_g)]
-    result = _analyse(_csv(rows, header="t,az_mps2"), speed_kn=20.0)
-    assert result["recording"]["gravity_included"] is False
-    assert result["legs"][0]["down"]["significant_g"] == pytest.approx(_truth(s.down_g)["significant_g"], rel=0.01)

@@ -106,7 +106,9 @@ GOOD_ROWS = [f"{i / 50:.2f},{1.0 + 0.3 * (-1) ** (i // 25):.2f}" for i in range(
     (_generic(GOOD_ROWS[:500] + [GOOD_ROWS[498]] + GOOD_ROWS[501:]), {}, "file", "does not follow",
      "file_time_not_increasing", {"column": "t", "row": 502, "value": 9.96, "previous": 9.98}),
     (_generic(GOOD_ROWS[:1000] + GOOD_ROWS[1010:]), {}, "file", "gap", "file_gap",
-     {"column": "t", "row": 1002, "gap_s": 0.22, "samples": 11, "after": 19.98, "max_samples": 5}),
+     {"column": "t", "row": 1002, "gap_s": 0.22, "after": 19.98, "max_gap_s": 0.1, "min_s": 60.0}),
+    (_generic([f"{i / 50:.2f},{0.3 * (-1) ** (i // 25):.2f}" for i in range(50 * 70)]), {}, "file", "not about 1 G",
+     "file_no_gravity", {"columns": ["az"], "gravity_g": 0.0, "min_g": 0.8, "max_g": 1.2}),
     (b"", {}, "file", "empty", "file_empty", {}),
     (_zip({"Linear Acceleration.csv": b'"Time (s)","Linear Acceleration x (m/s^2)","Linear Acceleration y (m/s^2)",'
                                       b'"Linear Acceleration z (m/s^2)"\n0,0,0,0\n0.01,0,0,0\n'}),

@@ -57,3 +57,11 @@ def test_bad_file_exits_2_naming_the_problem(tmp_path, capsys):
     assert "under 20 Hz" in err and err.count("\n") == 1
     assert main(["recording", "analyse", str(tmp_path / "missing.csv"), *HULL_ARGS, "--ss", "7"]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_gravity_free_file_exits_2_with_its_code(tmp_path, capsys):
+    free = tmp_path / "Accelerometer.csv"
+    free.write_bytes(synth.phyphox_csv(synth.without_gravity(synth.crossing(100, 90, tilt_deg=30, seed=2)), plain_axes=True))
+    assert main(["recording", "analyse", str(free), *HULL_ARGS, "--ss", "7"]) == 2
+    err = capsys.readouterr().err
+    assert "not about 1 G" in err and err.count("\n") == 1

@@ -1,5 +1,6 @@
 """A recording analysed: per steady-speed leg the measured statistics, the excursions beyond 1 G, the
-seat impacts they cause, and the method's prediction for the same hull, station, speed and sea."""
+seat impacts they cause, the slams, and the method's prediction for the same hull, station, speed and
+sea. A recording with long gaps is analysed stretch by stretch (parse.Repairs); no leg spans a gap."""
 
 from __future__ import annotations
 
@@ -7,17 +8,17 @@ import numpy as np
 
 from ..method.errors import InvalidInput
 from ..method.forward import tied_sea_period_s, vertical_acceleration
-from ..method.impact import DANGER_IMPACT_MPS, seat_impacts
+from ..method.impact import MODEL_RANGE_FLAG, seat_impacts
 from . import encounters as enc
 from .conditions import Conditions, PredictionMissing
 from .legs import Leg, steady_legs
 from .parse import Recording, parse_recording
-from .vertical import filters_description, vertical
+from .vertical import Vertical, filters_description, vertical
 
 HEAD_SEAS_DEG = 180.0
 HEADING_TOLERANCE_DEG = 45.0
 SERIES_POINTS = 1500
-ANALYSIS_VERSION = 2  # 2: time_base and prediction_missing as codes
+ANALYSIS_VERSION = 3  # 2: time_base and prediction_missing as codes; 3: slams, repairs, wave scale
 
 
 def _round(value, digits: int = 5):
@@ -34,17 +35,38 @@ def _stats_out(s: dict) -> dict:
 
 def _impacts(down_g: np.ndarray, period_s: np.ndarray) -> dict:
     """The lift-off model (method/impact.py) applied to each excursion beyond 1 G, as a sinusoidal
-    seat motion of that cycle's amplitude and period — the model's own assumption."""
+    seat motion of that cycle's amplitude and period — the model's own assumption. Beyond the model's
+    range an impact is dangerous and has no velocity, as on the chart; so the largest velocity and
+    separation are given only when every impact is within it."""
     lifting = down_g > 1.0
     if not lifting.any():
-        return {"lift_offs": 0, "max_impact_velocity_mps": None, "max_separation_m": None, "dangerous": 0}
+        return {
+            "lift_offs": 0,
+            "max_impact_velocity_mps": None,
+            "max_separation_m": None,
+            "dangerous": 0,
+            "beyond_model_range": 0,
+            "flags": [],
+        }
     result = seat_impacts(down_g[lifting], 2.0 * np.pi / period_s[lifting])
-    velocity = np.nan_to_num(result.impact_velocity_mps)
+    beyond = int((~result.in_model_range).sum())
     return {
         "lift_offs": int(lifting.sum()),
-        "max_impact_velocity_mps": _round(velocity.max(), 4),
-        "max_separation_m": _round(np.nan_to_num(result.max_separation_m).max(), 4),
-        "dangerous": int((velocity > DANGER_IMPACT_MPS).sum()),
+        "max_impact_velocity_mps": None if beyond else _round(result.impact_velocity_mps.max(), 4),
+        "max_separation_m": None if beyond else _round(result.max_separation_m.max(), 4),
+        "dangerous": int((result.risk == "danger").sum()),
+        "beyond_model_range": beyond,
+        "flags": [MODEL_RANGE_FLAG] if beyond else [],
+    }
+
+
+def _slams(v: Vertical, inside: np.ndarray, minutes: float) -> dict:
+    peaks = v.slams.peak_g[inside]
+    return {
+        "count": int(peaks.size),
+        "per_minute": _round(peaks.size / minutes if minutes > 0 else 0.0, 4),
+        "max_peak_g": _round(peaks.max(), 4) if peaks.size else None,
+        "mean_peak_g": _round(peaks.mean(), 4) if peaks.size else None,
     }
 
 
@@ -95,13 +117,16 @@ def _prediction(
 
 
 def _leg_result(
-    index: int, leg: Leg, speed_source: str | None, cyc: enc.Cycles, t: np.ndarray, conditions: Conditions
+    index: int, leg: Leg, speed_source: str | None, v: Vertical, cyc: enc.Cycles, conditions: Conditions
 ) -> dict:
+    t = v.t_s
     inside = (t[cyc.start] >= leg.start_s) & (t[cyc.end] <= leg.end_s)
     down, up, period = cyc.down_g[inside], cyc.up_g[inside], cyc.period_s[inside]
-    down_stats, up_stats = enc.amplitude_statistics(down), enc.amplitude_statistics(up)
+    double = down + up
+    down_stats, up_stats = enc.amplitude_statistics(down, double), enc.amplitude_statistics(up, double)
     minutes = leg.duration_s / 60.0
     beyond = int((down > 1.0).sum())
+    slam_times = t[v.slams.peak_index] if v.slams.peak_index.size else np.empty(0)
     warnings = []
     if down.size < enc.STABLE_ENCOUNTERS:
         warnings.append("fewer_than_200_encounters")
@@ -122,6 +147,7 @@ def _leg_result(
         "up": _stats_out(up_stats),
         "beyond_1g": {"count": beyond, "per_minute": _round(beyond / minutes if minutes > 0 else 0.0, 4)},
         "seat_impact": _impacts(down, period),
+        "slams": _slams(v, (slam_times >= leg.start_s) & (slam_times <= leg.end_s), minutes),
         "prediction": prediction,
         "prediction_missing": missing,
         "histogram_down": enc.histogram(down, down_stats["rayleigh_sigma_g"]),
@@ -153,28 +179,43 @@ def verdict(leg: dict, *, digits: int = 2) -> str | None:
     return text
 
 
-def analyse(recording: Recording, conditions: Conditions) -> dict:
-    v = vertical(recording.t_s, recording.accel_g, recording.sample_rate_hz, recording.gravity_included)
-    cyc = enc.cycles(v.extremes_g, v.crossings_g, v.fs_hz)
-    start, end = float(v.t_s[0]), float(v.t_s[-1])
-    notes = list(recording.notes)
+def _legs(recording: Recording, conditions: Conditions, start: float, end: float, notes: list[str]):
     if recording.speed_kn is not None and recording.speed_kn.size >= 2:
-        legs = steady_legs(recording.speed_t_s, recording.speed_kn, start, end)  # type: ignore[arg-type]  # speed_t_s comes with speed_kn
-        source: str | None = "file"
-        if conditions.speed_kn is not None:
-            notes.append("speed_kn was given, but the file's speed data were used")
-        if not legs:
-            notes.append("no steady-speed leg of at least 2 minutes in the speed data")
-    else:
-        legs = [Leg(start, end, conditions.speed_kn, None)]
-        source = "given" if conditions.speed_kn is not None else None
-    results = [_leg_result(i, leg, source, cyc, v.t_s, conditions) for i, leg in enumerate(legs)]
+        assert recording.speed_t_s is not None  # speed_t_s comes with speed_kn
+        return steady_legs(recording.speed_t_s, recording.speed_kn, start, end), "file"
+    return [Leg(start, end, conditions.speed_kn, None)], ("given" if conditions.speed_kn is not None else None)
+
+
+def analyse(recording: Recording, conditions: Conditions) -> dict:
+    notes = list(recording.notes)
+    with_speed = recording.speed_kn is not None and recording.speed_kn.size >= 2
+    if with_speed and conditions.speed_kn is not None:
+        notes.append("speed_kn was given, but the file's speed data were used")
+    results: list[dict] = []
+    series_t, series_a, gravity, change = [], [], [], 0.0
+    all_down, slam_count = [], 0
+    for start, end in recording.repairs.stretches_s:
+        part = (recording.t_s >= start) & (recording.t_s <= end)
+        v = vertical(recording.t_s[part], recording.accel_g[part], recording.sample_rate_hz)
+        cyc = enc.cycles(v)
+        legs, source = _legs(recording, conditions, float(v.t_s[0]), float(v.t_s[-1]), notes)
+        results += [_leg_result(len(results) + i, leg, source, v, cyc, conditions) for i, leg in enumerate(legs)]
+        points = max(2, round(SERIES_POINTS * (end - start) / max(recording.duration_s, 1e-9)))
+        drawn = _series(v.t_s, v.extremes_g, points)
+        series_t += drawn["t_s"]
+        series_a += drawn["a_g"]
+        gravity.append(v.gravity_magnitude_g)
+        change = max(change, v.orientation_change_deg)
+        all_down.append(cyc.down_g)
+        slam_count += int(v.slams.peak_g.size)
+    if with_speed and not results:
+        notes.append("no steady-speed leg of at least 2 minutes in the speed data")
     for leg in results:
         line = verdict(leg)
         if line is not None and conditions.hs_m is not None:
             line += f", H1/3 {conditions.hs_m:g} m"
         leg["verdict"] = line
-    all_down = cyc.down_g
+    down_g = np.concatenate(all_down)
     return {
         "analysis_version": ANALYSIS_VERSION,
         "recording": recording.describe(),
@@ -193,13 +234,14 @@ def analyse(recording: Recording, conditions: Conditions) -> dict:
             },
         },
         "filters": filters_description(v),
-        "gravity_magnitude_g": _round(v.gravity_magnitude_g, 4) if np.isfinite(v.gravity_magnitude_g) else None,
-        "orientation_change_deg": _round(v.orientation_change_deg, 2),
-        "encounters": int(all_down.size),
-        "beyond_1g_total": int((all_down > 1.0).sum()),
+        "gravity_magnitude_g": _round(float(np.median(gravity)), 4),
+        "orientation_change_deg": _round(change, 2),
+        "encounters": int(down_g.size),
+        "beyond_1g_total": int((down_g > 1.0).sum()),
+        "slams_total": slam_count,
         "legs": results,
         "notes": notes,
-        "series": _series(v.t_s, v.extremes_g),
+        "series": {"t_s": series_t, "a_g": series_a},
         "speed_series": None if recording.speed_kn is None else _speed_series(recording),
     }
 

@@ -1,9 +1,13 @@
 """One extreme per wave encounter, and their statistics (JCI 2014 §3.4.2, §4.2).
 
 Cycles run from one zero-down-crossing of the heavier-smoothed signal to the next (each located
-on the lightly smoothed signal, see _refine); each gives one downward amplitude (minus its minimum)
-and one upward amplitude (its maximum), read from the lightly smoothed signal. A crossing is counted only once the signal has gone past ±HYSTERESIS_G, so that
-ripple around zero does not split one encounter into several.
+on the wave-scale signal, see _refine); a crossing is counted only once the signal has gone past
+±HYSTERESIS_G, so that ripple around zero does not split one encounter into several. Each cycle gives
+one downward amplitude, minus its minimum at wave scale — of the wave signal where the light one lies
+below it, which takes out hull ringing, and of the light one where the wave filter would dip below the
+signal it filters, which takes out any undershoot a filter could make — and one upward amplitude, its
+maximum, slams included (JCI 2014 §4.2 reads the upward extreme of a slamming cycle at the slam's peak).
+Lift-offs are therefore counted at wave scale too.
 
 Statistics of n amplitudes x: mean, significant (mean of the highest third), 1/10 (mean of the
 highest tenth), maximum, and a Rayleigh fit p(x) = x/σ²·exp(−x²/2σ²) by maximum likelihood
@@ -11,6 +15,10 @@ highest tenth), maximum, and a Rayleigh fit p(x) = x/σ²·exp(−x²/2σ²) by 
 freedom, which gives the exact confidence interval of σ and of everything proportional to it. The
 1/1000 value is the method's own: DOWN_MAX1000_PER_MEAN (3.096) times the fitted mean σ·√(π/2), the
 expected largest of 1000 Rayleigh amplitudes, so that measured and predicted mean the same thing.
+The highest third and tenth are the cycles with the highest double amplitudes (down + up), and their
+downward and upward amplitudes are averaged, as JCI 2014 §4.2 ranks them ("加速度両振幅を基準に 1/n
+最大振幅を決定し、これらに対応する極大値と極小値を用いた"): the method's significant values come from
+data ranked that way.
 """
 
 from __future__ import annotations
@@ -21,6 +29,7 @@ import numpy as np
 from scipy import special
 
 from ..method.constants import DOWN_MAX1000_PER_MEAN
+from .vertical import Vertical
 
 HYSTERESIS_G = 0.02
 CONFIDENCE = 0.95
@@ -66,14 +75,18 @@ def _refine(d: np.ndarray, light: np.ndarray, reach: int) -> np.ndarray:
     return np.unique(refined)
 
 
-def cycles(extremes_g: np.ndarray, crossings_g: np.ndarray, fs_hz: float, reach_s: float = 0.2) -> Cycles:
-    d = _refine(zero_down_crossings(crossings_g), extremes_g, round(reach_s * fs_hz))
+def cycles(v: Vertical, reach_s: float = 0.2) -> Cycles:
+    d = _refine(zero_down_crossings(v.crossings_g), v.wave_g, round(reach_s * v.fs_hz))
     if d.size < 2:
         empty = np.empty(0)
         return Cycles(d[:0], d[:0], empty, empty, empty)
-    lows = np.minimum.reduceat(extremes_g, d)[:-1]
-    highs = np.maximum.reduceat(extremes_g, d)[:-1]
-    return Cycles(d[:-1], d[1:], np.maximum(-lows, 0.0), np.maximum(highs, 0.0), np.diff(d) / fs_hz)
+    lows = np.minimum.reduceat(np.maximum(v.wave_g, v.light_g), d)[:-1]
+    highs = np.maximum.reduceat(v.extremes_g, d)[:-1]
+    # A slam's crest between samples (Vertical.slams.peak_g) raises its cycle's upward amplitude.
+    inside = np.searchsorted(d, v.slams.peak_index, side="right") - 1
+    ok = (inside >= 0) & (inside < d.size - 1)
+    np.maximum.at(highs, inside[ok], v.slams.peak_g[ok])
+    return Cycles(d[:-1], d[1:], np.maximum(-lows, 0.0), np.maximum(highs, 0.0), np.diff(d) / v.fs_hz)
 
 
 def _top_mean(sorted_desc: np.ndarray, fraction: float) -> float | None:
@@ -81,8 +94,9 @@ def _top_mean(sorted_desc: np.ndarray, fraction: float) -> float | None:
     return float(sorted_desc[:k].mean()) if k >= 1 else None
 
 
-def amplitude_statistics(x: np.ndarray) -> dict:
-    """The statistics above; None values where there are too few amplitudes for them."""
+def amplitude_statistics(x: np.ndarray, rank_by: np.ndarray | None = None) -> dict:
+    """The statistics above; None values where there are too few amplitudes for them. `rank_by` (the
+    double amplitudes) orders the cycles for the highest third and tenth; by default x itself."""
     n = int(x.size)
     if n < 2:
         return {
@@ -97,7 +111,7 @@ def amplitude_statistics(x: np.ndarray) -> dict:
             "max_1000_interval_g": None,
             "significant_over_rayleigh": None,
         }
-    ordered = np.sort(x)[::-1]
+    ordered = x[np.argsort(-(x if rank_by is None else rank_by), kind="stable")]
     sum_sq = float(np.dot(x, x))
     sigma = np.sqrt(sum_sq / (2 * n))
     alpha = 1.0 - CONFIDENCE
@@ -108,7 +122,7 @@ def amplitude_statistics(x: np.ndarray) -> dict:
         "mean_g": float(x.mean()),
         "significant_g": _top_mean(ordered, 1 / 3),
         "tenth_g": _top_mean(ordered, 1 / 10),
-        "max_g": float(ordered[0]),
+        "max_g": float(x.max()),
         "rayleigh_sigma_g": float(sigma),
         "rayleigh_sigma_interval_g": [float(lo), float(hi)],
         "max_1000_g": float(MAX1000_PER_SIGMA * sigma),

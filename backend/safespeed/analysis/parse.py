@@ -21,9 +21,19 @@ MAX_FILE_BYTES = 64 * 1024 * 1024
 MAX_UNCOMPRESSED_BYTES = 4 * MAX_FILE_BYTES
 MAX_SAMPLES = 10_000_000  # e.g. 14 h at 200 Hz
 MIN_RATE_HZ = 20.0
-# A missing sample or two is interpolated; a longer hole would hide encounters, so it is refused.
-MAX_GAP_SAMPLES = 5
+# A hole of up to MAX_FILLED_GAP_S is bridged by the straight line of the resampling (the wave-scale
+# filter passes nothing shorter than 0.2 s); at a longer one the recording is analysed as separate
+# stretches. A step longer than GAP_STEPS median steps is a hole (one or more samples missing).
+MAX_FILLED_GAP_S = 0.1
+GAP_STEPS = 1.5
 MIN_DURATION_S = 60.0
+# Gravity, the mean of the specific force over 20 s blocks (median over the blocks, so that a phone
+# turned over mid-crossing does not cancel it), must be about 1 G: phone accelerometers are within a few
+# per cent of scale and a craft's own mean accelerations (speeding up, turning) move it by a few per cent
+# more; data with gravity removed give about 0, a wrong unit 9.8 or 0.1.
+GRAVITY_BLOCK_S = 20.0
+GRAVITY_MIN_G = 0.8
+GRAVITY_MAX_G = 1.2
 
 
 RecordingErrorCode = Literal[
@@ -79,6 +89,38 @@ class RecordingError(ValueError):
 
 
 @dataclass(frozen=True)
+class Gap:
+    after_s: float
+    gap_s: float
+
+
+@dataclass(frozen=True)
+class Repairs:
+    """What was done to the time stamps before the analysis."""
+
+    duplicate_times_removed: int
+    gaps_filled: int
+    """holes of up to MAX_FILLED_GAP_S, bridged by interpolation"""
+    longest_gap_filled_s: float | None
+    gaps_split: list[Gap]
+    """longer gaps: the recording is analysed as separate stretches either side"""
+    stretches_s: list[tuple[float, float]]
+    """[start, end] of each stretch analysed"""
+    left_out_s: list[tuple[float, float]]
+    """stretches between long gaps shorter than MIN_DURATION_S, not analysed"""
+
+    def describe(self) -> dict:
+        return {
+            "duplicate_times_removed": self.duplicate_times_removed,
+            "gaps_filled": self.gaps_filled,
+            "longest_gap_filled_s": self.longest_gap_filled_s,
+            "gaps_split": [{"after_s": g.after_s, "gap_s": g.gap_s} for g in self.gaps_split],
+            "stretches_s": [list(s) for s in self.stretches_s],
+            "left_out_s": [list(s) for s in self.left_out_s],
+        }
+
+
+@dataclass(frozen=True)
 class Recording:
     format: str
     """phyphox-zip, phyphox-csv, physics-toolbox or generic"""
@@ -92,9 +134,11 @@ class Recording:
     sample_rate_hz: float
     columns: dict[str, str]
     """role (t, x, y, z, speed) → the column name as in the file"""
+    gravity_g: float
+    """the mean specific force's magnitude (GRAVITY_BLOCK_S blocks, their median) [G]"""
+    repairs: Repairs
     speed_t_s: np.ndarray | None = None
     speed_kn: np.ndarray | None = None
-    gravity_included: bool = True
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -112,7 +156,8 @@ class Recording:
             "duration_s": round(self.duration_s, 3),
             "columns": dict(self.columns),
             "speed_samples": 0 if self.speed_kn is None else int(self.speed_kn.size),
-            "gravity_included": self.gravity_included,
+            "gravity_g": round(self.gravity_g, 4),
+            "repairs": self.repairs.describe(),
             "notes": list(self.notes),
         }
 
@@ -394,37 +439,27 @@ def _generic(table: _Table) -> Recording | None:
             params={"columns": [table.header[c[0]] for c in axis_columns]},
         )
     unit = units.pop() if units else _guess_unit(accel, table.header[z[0]])
-    gravity = True
     if unit == "m/s^2":
         accel = accel / STANDARD_G_MPS2
-    magnitude = float(np.median(np.linalg.norm(accel, axis=1)))
-    if magnitude < 0.5:
-        if len(axis_columns) == 3:
-            raise RecordingError(
-                f"columns ax, ay, az: the acceleration has no gravity in it (median {magnitude:.3f} G), so the "
-                "vertical cannot be found",
-                "the accelerometer signal with gravity",
-                code="file_no_gravity",
-                params={"columns": [table.header[c[0]] for c in axis_columns], "median_g": round(magnitude, 3)},
-            )
-        gravity = False
     speed_series = None
     if speed is not None:
         speed_series = (values[:, [0, -1]], {"speed": table.header[speed]})
-    return _recording("generic", values[:, 0], accel, unit, "seconds", names, speed_series, gravity, speed_factor=1.0)
+    return _recording("generic", values[:, 0], accel, unit, "seconds", names, speed_series, speed_factor=1.0)
 
 
 def _guess_unit(accel: np.ndarray, column: str) -> str:
-    level = float(np.median(np.linalg.norm(accel, axis=1)))
-    if 0.7 <= level <= 1.3:
+    """Told by gravity. A mean under 0.7 in either unit has none: read as G, the gravity check
+    (file_no_gravity) refuses it as it refuses any gravity-free file."""
+    level = float(np.linalg.norm(np.nanmean(accel, axis=0)))
+    if level <= 1.3:
         return "G"
     if 0.7 * STANDARD_G_MPS2 <= level <= 1.3 * STANDARD_G_MPS2:
         return "m/s^2"
     raise RecordingError(
-        f"column '{column}': the unit cannot be told from the values (median magnitude {level:.3g})",
+        f"column '{column}': the unit cannot be told from the values (mean {level:.3g})",
         "a signal with gravity (about 1 G or 9.8 m/s^2), or the unit in the name: az_g or az_mps2",
         code="file_unit_unknown",
-        params={"column": column, "median": float(f"{level:.3g}")},
+        params={"column": column, "mean": float(f"{level:.3g}")},
     )
 
 
@@ -448,7 +483,6 @@ def _recording(
     time_base: TimeBase,
     names: dict[str, str],
     speed: tuple[np.ndarray, dict[str, str]] | None,
-    gravity: bool = True,
     speed_factor: float = KN_PER_MPS,
 ) -> Recording:
     bad = np.flatnonzero(~np.isfinite(accel).all(axis=1) | ~np.isfinite(t))
@@ -458,7 +492,22 @@ def _recording(
             code="file_value_missing",
             params={"row": int(bad[0]) + 2},
         )
-    rate = _check_time(t, names["t"])
+    t, accel, rate, repairs = _repair_time(t, accel, names["t"])
+    gravity = _gravity_g(t, accel)
+    if not GRAVITY_MIN_G <= gravity <= GRAVITY_MAX_G:
+        columns = [names[a] for a in "xyz" if a in names]
+        raise RecordingError(
+            f"the acceleration's gravity is {gravity:.3f} G, not about 1 G: gravity was removed from the data, "
+            "or the unit is not the one the file says",
+            f"the accelerometer with gravity: {GRAVITY_MIN_G:g} to {GRAVITY_MAX_G:g} G",
+            code="file_no_gravity",
+            params={
+                "columns": columns,
+                "gravity_g": round(gravity, 3),
+                "min_g": GRAVITY_MIN_G,
+                "max_g": GRAVITY_MAX_G,
+            },
+        )
     notes = []
     speed_t = speed_kn = None
     if speed is not None:
@@ -470,11 +519,28 @@ def _recording(
         names = {**names, **speed_names}
         _check_speed(speed_kn, speed_names["speed"])
     return Recording(
-        fmt, t - t[0], np.ascontiguousarray(accel), unit, time_base, rate, names, speed_t, speed_kn, gravity, notes
+        fmt, t - t[0], np.ascontiguousarray(accel), unit, time_base, rate, names, gravity, repairs, speed_t, speed_kn,
+        notes,
     )
 
 
-def _check_time(t: np.ndarray, column: str) -> float:
+def _gravity_g(t: np.ndarray, accel: np.ndarray) -> float:
+    block = np.floor((t - t[0]) / GRAVITY_BLOCK_S).astype(np.int64)
+    counts = np.bincount(block)
+    used = counts > 0
+    means = np.column_stack([np.bincount(block, weights=accel[:, j])[used] for j in range(accel.shape[1])])
+    return float(np.median(np.linalg.norm(means / counts[used, None], axis=1)))
+
+
+def _first_row(i: int) -> int:
+    """The file's row of sample i (the header is row 1)."""
+    return i + 2
+
+
+def _repair_time(t: np.ndarray, accel: np.ndarray, column: str) -> tuple[np.ndarray, np.ndarray, float, Repairs]:
+    """The samples with repeated time stamps left out; the rate; the gaps and the stretches between
+    the long ones. Refused: fewer than two samples, too many, times that go back, too low a rate, and
+    no stretch of MIN_DURATION_S without a long gap."""
     if t.size > MAX_SAMPLES:
         raise RecordingError(
             f"{t.size} samples are more than the analysis takes",
@@ -487,23 +553,34 @@ def _check_time(t: np.ndarray, column: str) -> float:
             "fewer than two samples", code="file_too_few_samples", params={"samples": int(t.size), "min_samples": 2}
         )
     dt = np.diff(t)
-    back = np.flatnonzero(dt <= 0)
+    back = np.flatnonzero(dt < 0)
     if back.size:
         i = int(back[0])
         raise RecordingError(
-            f"column '{column}', row {i + 3}: time {t[i + 1]:.6g} s does not follow {t[i]:.6g} s",
-            "strictly increasing times",
+            f"column '{column}', row {_first_row(i + 1)}: time {t[i + 1]:.6g} s does not follow {t[i]:.6g} s",
+            "times that do not go back",
             code="file_time_not_increasing",
             params={
                 "column": column,
-                "row": i + 3,
+                "row": _first_row(i + 1),
                 "value": float(f"{t[i + 1]:.6g}"),
                 "previous": float(f"{t[i]:.6g}"),
             },
         )
+    # A repeated time stamp (a phone logging one reading twice) says nothing new: the first is kept.
+    keep = np.concatenate([[True], dt > 0])
+    duplicates = int(t.size - keep.sum())
+    rows = np.flatnonzero(keep)
+    t, accel = t[keep], accel[keep]
+    if t.size < 2:
+        raise RecordingError(
+            "fewer than two samples", code="file_too_few_samples", params={"samples": int(t.size), "min_samples": 2}
+        )
+    dt = np.diff(t)
     step = float(np.median(dt))
-    # The mean rate: the median step of jittering time stamps is biased.
-    rate = (t.size - 1) / float(t[-1] - t[0])
+    hole = dt > GAP_STEPS * step
+    # The mean rate over the steps that are not holes: the median step of jittering stamps is biased.
+    rate = 1.0 / float(dt[~hole].mean())
     if rate < MIN_RATE_HZ:
         raise RecordingError(
             f"column '{column}': sampling rate {rate:.3g} Hz is under {MIN_RATE_HZ:g} Hz",
@@ -511,30 +588,44 @@ def _check_time(t: np.ndarray, column: str) -> float:
             code="file_rate_too_low",
             params={"column": column, "rate_hz": float(f"{rate:.3g}"), "min_hz": MIN_RATE_HZ},
         )
-    gaps = np.flatnonzero(dt > MAX_GAP_SAMPLES * step)
-    if gaps.size:
-        i = int(gaps[0])
-        raise RecordingError(
-            f"column '{column}', row {i + 3}: a gap of {dt[i]:.3g} s ({dt[i] / step:.0f} samples) after time {t[i]:.6g} s",
-            f"gaps of at most {MAX_GAP_SAMPLES} samples ({MAX_GAP_SAMPLES * step:.3g} s)",
-            code="file_gap",
-            params={
-                "column": column,
-                "row": i + 3,
-                "gap_s": float(f"{dt[i]:.3g}"),
-                "samples": round(float(dt[i] / step)),
-                "after": float(f"{t[i]:.6g}"),
-                "max_samples": MAX_GAP_SAMPLES,
-            },
-        )
-    if t[-1] - t[0] < MIN_DURATION_S:
+    long = np.flatnonzero(dt > MAX_FILLED_GAP_S)
+    filled = hole & (dt <= MAX_FILLED_GAP_S)
+    bounds = np.concatenate([[0], long + 1, [t.size]])
+    stretches = [(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:])]
+    kept = [(a, b) for a, b in stretches if t[b - 1] - t[a] >= MIN_DURATION_S]
+    if not kept:
+        if long.size:
+            i = int(long[0])
+            raise RecordingError(
+                f"column '{column}': no stretch of {MIN_DURATION_S:g} s without a gap longer than "
+                f"{MAX_FILLED_GAP_S:g} s (the first: {dt[i]:.3g} s after time {t[i]:.6g} s, row {_first_row(rows[i + 1])})",
+                f"at least {MIN_DURATION_S:g} s between gaps longer than {MAX_FILLED_GAP_S:g} s",
+                code="file_gap",
+                params={
+                    "column": column,
+                    "row": _first_row(int(rows[i + 1])),
+                    "gap_s": float(f"{dt[i]:.3g}"),
+                    "after": float(f"{t[i]:.6g}"),
+                    "max_gap_s": MAX_FILLED_GAP_S,
+                    "min_s": MIN_DURATION_S,
+                },
+            )
         raise RecordingError(
             f"the recording lasts {t[-1] - t[0]:.3g} s",
             f"at least {MIN_DURATION_S:g} s",
             code="file_too_short",
             params={"duration_s": float(f"{t[-1] - t[0]:.3g}"), "min_s": MIN_DURATION_S},
         )
-    return rate
+    t0 = t[0]
+    repairs = Repairs(
+        duplicate_times_removed=duplicates,
+        gaps_filled=int(filled.sum()),
+        longest_gap_filled_s=round(float(dt[filled].max()), 4) if filled.any() else None,
+        gaps_split=[Gap(round(float(t[i] - t0), 3), round(float(dt[i]), 3)) for i in long],
+        stretches_s=[(round(float(t[a] - t0), 3), round(float(t[b - 1] - t0), 3)) for a, b in kept],
+        left_out_s=[(round(float(t[a] - t0), 3), round(float(t[b - 1] - t0), 3)) for a, b in stretches if (a, b) not in kept],
+    )
+    return t, accel, rate, repairs
 
 
 def too_large(size_bytes: int) -> RecordingError:

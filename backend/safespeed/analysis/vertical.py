@@ -1,4 +1,4 @@
-"""From the phone's three axes to the seat's vertical acceleration, and the report's two smoothings.
+"""From the phone's three axes to the seat's vertical acceleration, at two scales: the waves and the slams.
 
 Gravity: a phone taped under a seat lies in any orientation and may be turned during the crossing.
 The specific force averaged over tens of seconds is gravity (the craft's vertical acceleration averages
@@ -7,15 +7,20 @@ slow orientation changes. The vertical is the projection on its direction, in un
 magnitude (which also takes out the sensor's scale error), minus 1, less what drifts slower than
 DRIFT_CUTOFF_HZ: positive up, in G.
 
-Smoothing (JCI 2014 §4.2: extremes from lightly smoothed data — a 2-point moving average, 40 ms at
-50 Hz — and the zero crossings that delimit each cycle from heavier smoothing — a 10-point moving
-average, 200 ms):
-- extremes: a zero-phase 4th-order Butterworth low-pass at 15 Hz (8th order after filtfilt). A 40 ms
-  moving average keeps 30–60 Hz engine vibration at up to −13 dB, which would add straight to every
-  peak; the Butterworth takes it down by ≥ 48 dB from 30 Hz while leaving the slam pulses, whose shortest
-  full-scale width is about 120 ms (§4.2), within 1 % of their height. Defined in Hz, not in samples, so
-  50, 100 and 200 Hz recordings give the same extremes.
-- crossings: the report's 200 ms moving average of that signal, defined in time for the same reason.
+Three signals are read from it (JCI 2014 §4.2 reads extremes from lightly smoothed data and the zero
+crossings that delimit each cycle from heavier smoothing; defined here in time, not in samples, so that
+50, 100 and 200 Hz recordings give the same numbers):
+- light: a Gaussian smoothing of PEAK_SIGMA_S. Its kernel is positive, so it can neither ring nor
+  create an undershoot, and a 40 ms half-sine pulse keeps its peak within 2 %: the slams' peaks.
+- slams: upward pulses standing more than SLAM_MIN_G above the wave-scale motion, found on a
+  FIND_SIGMA_S smoothing (which takes 30–60 Hz engine vibration down by ≥ 18 dB), no longer than
+  SLAM_MAX_S; pulses within SLAM_MERGE_S of one another are one slam (the highest) and its ringing.
+- wave: the wave-scale motion. The slams are cut out of the light signal (drawn straight across) and
+  what is left goes through a zero-phase 4th-order Butterworth low-pass at WAVE_CUTOFF_HZ (8th order
+  after filtfilt): a wave's half-cycle of 0.2 s or longer keeps its height within 0.4 %, 12 Hz hull
+  ringing is 61 dB down and engine vibration more. A slam left in would ring through this filter and
+  deepen the troughs beside it, which is why it is cut out first.
+- crossings: the report's 200 ms moving average of the wave signal.
 """
 
 from __future__ import annotations
@@ -23,31 +28,56 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
+from scipy import ndimage, signal
 
 GRAVITY_CUTOFF_HZ = 0.05
 DRIFT_CUTOFF_HZ = 0.01
-EXTREME_CUTOFF_HZ = 15.0
+WAVE_CUTOFF_HZ = 5.0
+PEAK_SIGMA_S = 0.0025
+FIND_SIGMA_S = 0.01
+SLAM_MIN_G = 0.15
+SLAM_FLOOR_G = 0.05
+"""a slam runs on either side of its core while it stands this much above the wave"""
+SLAM_REACH_S = 0.05
+SLAM_MERGE_S = 0.25
+SLAM_MAX_S = 0.5
+SLAM_PASSES = 3
 CROSSING_WINDOW_S = 0.2
+
+
+@dataclass(frozen=True)
+class Slams:
+    start: np.ndarray
+    """first sample of each slam (with its ringing)"""
+    end: np.ndarray
+    """one past its last sample"""
+    peak_index: np.ndarray
+    peak_g: np.ndarray
+    """the largest upward vertical acceleration during the slam, from the light signal [G]"""
 
 
 @dataclass(frozen=True)
 class Vertical:
     fs_hz: float
     t_s: np.ndarray
+    wave_g: np.ndarray
+    """the wave-scale vertical acceleration [G, up positive]: cycles, their amplitudes and lift-offs"""
+    light_g: np.ndarray
+    """lightly smoothed, slams and all: never deeper than the true signal's troughs for want of a filter"""
     extremes_g: np.ndarray
-    """the vertical acceleration lightly smoothed: the extremes are read from this [G, up positive]"""
+    """the wave signal with the slams put back from the light one: each cycle's upward extreme"""
     crossings_g: np.ndarray
     """the heavier-smoothed signal whose zero crossings delimit the cycles"""
+    slams: Slams
     gravity_magnitude_g: float
-    """the median measured gravity in the file's unit converted to G (sensor scale check)"""
+    """the median measured gravity in G (sensor scale check)"""
     orientation_change_deg: float
     """the largest angle the gravity direction moved from its median during the recording"""
-    extreme_cutoff_hz: float
+    wave_cutoff_hz: float
 
 
 def resample_uniform(t_s: np.ndarray, values: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
-    """Phone sensors time-stamp with jitter: linear interpolation onto an even grid at the median rate."""
+    """Phone sensors time-stamp with jitter: linear interpolation onto an even grid at the mean rate."""
     n = int(np.floor((t_s[-1] - t_s[0]) * fs_hz)) + 1
     grid = t_s[0] + np.arange(n) / fs_hz
     out = np.empty((n, values.shape[1]))
@@ -68,43 +98,130 @@ def moving_average(x: np.ndarray, window: int) -> np.ndarray:
     return (csum[hi] - csum[lo]) / (hi - lo)
 
 
-def vertical(t_s: np.ndarray, accel_g: np.ndarray, fs_hz: float, gravity_included: bool = True) -> Vertical:
+def _gaussian(x: np.ndarray, sigma_s: float, fs_hz: float) -> np.ndarray:
+    sigma = sigma_s * fs_hz
+    return x.copy() if sigma < 0.3 else ndimage.gaussian_filter1d(x, sigma, mode="nearest")
+
+
+def _slam_spans(standing_g: np.ndarray, fs_hz: float) -> list[tuple[int, int]]:
+    """[start, end) of each slam: the highest of the cores above SLAM_MIN_G that follow one another
+    within SLAM_MERGE_S, widened while above SLAM_FLOOR_G (by at most SLAM_REACH_S or the core's own
+    width). The other cores of the group are its hull ringing: no slams of their own, and left in, for
+    the wave filter to take out whole (cutting out only their upper halves would leave the lower ones to
+    pull the wave down)."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], (standing_g > SLAM_MIN_G).astype(np.int8), [0]])))
+    cores = list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+    groups: list[list[tuple[int, int]]] = []
+    for core in cores:
+        if groups and core[0] - groups[-1][-1][1] < SLAM_MERGE_S * fs_hz:
+            groups[-1].append(core)
+        else:
+            groups.append([core])
+    spans = []
+    for group in groups:
+        s0, e0 = max(group, key=lambda c: float(standing_g[c[0] : c[1]].max()))
+        reach = max(int(np.ceil(SLAM_REACH_S * fs_hz)), e0 - s0)
+        s, e = s0, e0
+        while s > max(s0 - reach, 0) and standing_g[s - 1] > SLAM_FLOOR_G:
+            s -= 1
+        while e < min(e0 + reach, standing_g.size) and standing_g[e] > SLAM_FLOOR_G:
+            e += 1
+        if e - s <= SLAM_MAX_S * fs_hz:
+            spans.append((s, e))
+    return spans
+
+
+def _settled(spans: list[tuple[int, int]], off_g: np.ndarray, reach: int) -> list[tuple[int, int]]:
+    """Each span's ends moved out (by at most `reach`) to the samples nearest the wave: a straight
+    line from or to a lobe of hull ringing would shift the wave across the whole span."""
+    out = []
+    for s, e in spans:
+        lo = max(s - 1 - reach, 0)
+        a = lo + int(np.argmin(off_g[lo : max(s, 1)]))
+        hi = min(e + reach, off_g.size - 1)
+        b = e + int(np.argmin(off_g[e : hi + 1])) if e < off_g.size else off_g.size - 1
+        out.append((a + 1, b))
+    return out
+
+
+def _cut(x: np.ndarray, spans: list[tuple[int, int]]) -> np.ndarray:
+    """x drawn straight across each span (from the sample before it to the sample after)."""
+    y = x.copy()
+    for s, e in spans:
+        a, b = max(s - 1, 0), min(e, x.size - 1)
+        y[a : b + 1] = np.linspace(x[a], x[b], b - a + 1)
+    return y
+
+
+def _peak(x: np.ndarray, i: int) -> float:
+    """The crest through the sample i and its neighbours (a parabola): a short pulse's top falls
+    between samples."""
+    if i == 0 or i == x.size - 1:
+        return float(x[i])
+    lo, mid, hi = x[i - 1], x[i], x[i + 1]
+    curvature = lo - 2.0 * mid + hi
+    return float(mid) if curvature >= 0 else float(mid - 0.125 * (hi - lo) ** 2 / curvature)
+
+
+def wave_and_slams(a_v: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, Slams]:
+    """The light, wave and extremes signals and the slams of a vertical acceleration a_v [G]."""
+    sos = signal.butter(4, min(WAVE_CUTOFF_HZ, 0.4 * fs_hz), fs=fs_hz, output="sos")
+    find = _gaussian(a_v, FIND_SIGMA_S, fs_hz)
+    spans: list[tuple[int, int]] = []
+    # Each pass finds the slams above the wave of the previous one, which has fewer slams in it.
+    for _ in range(SLAM_PASSES):
+        previous = signal.sosfiltfilt(sos, _cut(find, spans))
+        spans = _slam_spans(find - previous, fs_hz)
+    light = _gaussian(a_v, PEAK_SIGMA_S, fs_hz)
+    spans = _settled(spans, np.abs(light - previous), int(np.ceil(SLAM_REACH_S * fs_hz)))
+    wave = signal.sosfiltfilt(sos, _cut(light, spans))
+    extremes = wave.copy()
+    start, end, where, peak = [], [], [], []
+    for s, e in spans:
+        extremes[s:e] = light[s:e]
+        i = s + int(np.argmax(light[s:e]))
+        start.append(s), end.append(e), where.append(i), peak.append(_peak(light, i))
+    slams = Slams(
+        np.asarray(start, dtype=np.int64), np.asarray(end, dtype=np.int64), np.asarray(where, dtype=np.int64),
+        np.asarray(peak, dtype=float),
+    )
+    return light, wave, extremes, slams
+
+
+def vertical(t_s: np.ndarray, accel_g: np.ndarray, fs_hz: float) -> Vertical:
     t, accel = resample_uniform(t_s, accel_g, fs_hz)
     gravity_sos = signal.butter(2, GRAVITY_CUTOFF_HZ, fs=fs_hz, output="sos")
     # A long even extension: the filter settles (time constant ≈ 3 s) before it reaches the data,
     # instead of starting from the first sample, waves and all.
     pad = min(accel.shape[0] - 1, int(3.0 / GRAVITY_CUTOFF_HZ * fs_hz))
     gravity = signal.sosfiltfilt(gravity_sos, accel, axis=0, padtype="even", padlen=pad)
-    if not gravity_included:  # a generic vertical already without gravity: only its slow drift goes
-        a_v = accel[:, 0] - gravity[:, 0]
-        magnitude, change = float("nan"), 0.0
-    else:
-        norm = np.linalg.norm(gravity, axis=1)
-        direction = gravity / norm[:, None]
-        # The direction comes from the low-pass, the magnitude is the recording's median: the local
-        # low-pass also holds the few hundredths of a G that the waves leave in a 20 s window, along the
-        # vertical — harmless to the direction, but not to the level of every peak.
-        magnitude = float(np.median(norm))
-        a_v = np.einsum("ij,ij->i", accel, direction) / magnitude - 1.0
-        # What is left of slow offsets (a phone's per-axis bias projected differently as it turns).
-        drift_sos = signal.butter(2, DRIFT_CUTOFF_HZ, fs=fs_hz, output="sos")
-        drift_pad = min(a_v.size - 1, int(3.0 / DRIFT_CUTOFF_HZ * fs_hz))
-        a_v = a_v - signal.sosfiltfilt(drift_sos, a_v, padtype="even", padlen=drift_pad)
-        mean_direction = np.median(direction, axis=0)
-        mean_direction /= np.linalg.norm(mean_direction)
-        change = float(np.degrees(np.arccos(np.clip(direction @ mean_direction, -1.0, 1.0)).max()))
-    cutoff = min(EXTREME_CUTOFF_HZ, 0.4 * fs_hz)
-    light = signal.sosfiltfilt(signal.butter(4, cutoff, fs=fs_hz, output="sos"), a_v)
-    heavy = moving_average(light, round(CROSSING_WINDOW_S * fs_hz))
-    return Vertical(fs_hz, t, light, heavy, magnitude, change, cutoff)
+    norm = np.linalg.norm(gravity, axis=1)
+    direction = gravity / norm[:, None]
+    # The direction comes from the low-pass, the magnitude is the recording's median: the local
+    # low-pass also holds the few hundredths of a G that the waves leave in a 20 s window, along the
+    # vertical — harmless to the direction, but not to the level of every peak.
+    magnitude = float(np.median(norm))
+    a_v = np.einsum("ij,ij->i", accel, direction) / magnitude - 1.0
+    # What is left of slow offsets (a phone's per-axis bias projected differently as it turns).
+    drift_sos = signal.butter(2, DRIFT_CUTOFF_HZ, fs=fs_hz, output="sos")
+    drift_pad = min(a_v.size - 1, int(3.0 / DRIFT_CUTOFF_HZ * fs_hz))
+    a_v = a_v - signal.sosfiltfilt(drift_sos, a_v, padtype="even", padlen=drift_pad)
+    mean_direction = np.median(direction, axis=0)
+    mean_direction /= np.linalg.norm(mean_direction)
+    change = float(np.degrees(np.arccos(np.clip(direction @ mean_direction, -1.0, 1.0)).max()))
+    light, wave, extremes, slams = wave_and_slams(a_v, fs_hz)
+    heavy = moving_average(wave, round(CROSSING_WINDOW_S * fs_hz))
+    return Vertical(fs_hz, t, wave, light, extremes, heavy, slams, magnitude, change, min(WAVE_CUTOFF_HZ, 0.4 * fs_hz))
 
 
 def filters_description(v: Vertical) -> dict:
     return {
         "gravity": f"zero-phase Butterworth low-pass, order 2, {GRAVITY_CUTOFF_HZ:g} Hz, of each axis: the gravity "
         "direction tracked through slow orientation changes",
-        "extremes": f"zero-phase Butterworth low-pass, order 4, {v.extreme_cutoff_hz:g} Hz (removes 30–60 Hz engine "
-        "vibration; the report's light smoothing)",
-        "crossings": f"centred {CROSSING_WINDOW_S * 1000:g} ms moving average (the report's heavier smoothing)",
+        "extremes": f"Gaussian smoothing, σ {PEAK_SIGMA_S * 1000:g} ms (no ringing, no undershoot): the slams' peaks; "
+        f"the waves: with the slams cut out, zero-phase Butterworth low-pass, order 4, {v.wave_cutoff_hz:g} Hz "
+        "(removes hull ringing and engine vibration)",
+        "crossings": f"centred {CROSSING_WINDOW_S * 1000:g} ms moving average of the wave signal (the report's "
+        "heavier smoothing)",
         "resampled_hz": round(v.fs_hz, 3),
     }

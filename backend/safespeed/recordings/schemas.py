@@ -87,6 +87,27 @@ Interval = Annotated[list[float], Field(min_length=2, max_length=2)]
 """[low, high] of a 95 % interval"""
 
 
+class GapOut(BaseModel):
+    after_s: float
+    gap_s: float
+
+
+class RepairsOut(BaseModel):
+    """What was done to the time stamps before the analysis."""
+
+    duplicate_times_removed: int
+    """samples whose time stamp repeated the one before (the first was kept)"""
+    gaps_filled: int
+    """holes of up to 0.1 s, bridged by linear interpolation"""
+    longest_gap_filled_s: float | None
+    gaps_split: list[GapOut]
+    """gaps longer than 0.1 s: the stretches either side are analysed apart, no leg spans one"""
+    stretches_s: list[Interval]
+    """[start, end] of each stretch analysed [s]"""
+    left_out_s: list[Interval]
+    """stretches between long gaps shorter than 60 s: not analysed"""
+
+
 class RecordingDescriptionOut(BaseModel):
     format: Literal["phyphox-zip", "phyphox-csv", "physics-toolbox", "generic"]
     accel_unit: Literal["m/s^2", "G"]
@@ -101,7 +122,11 @@ class RecordingDescriptionOut(BaseModel):
     columns: dict[str, str]
     """role (t, x, y, z, speed) → the column as named in the file"""
     speed_samples: int
-    gravity_included: bool
+    gravity_g: float | None = None
+    """the magnitude of the mean specific force [G]: about 1, or the file is refused (file_no_gravity);
+    null in results of analysis_version < 3"""
+    repairs: RepairsOut | None = None
+    """null in results of analysis_version < 3"""
     notes: list[str]
 
 
@@ -148,9 +173,23 @@ class AmplitudeStatisticsOut(BaseModel):
 class SeatImpactOut(BaseModel):
     lift_offs: int
     max_impact_velocity_mps: float | None
+    """null when there is no lift-off, or when any impact is beyond the model's range"""
     max_separation_m: float | None
     dangerous: int
-    """impacts faster than the method's danger line (2 m/s)"""
+    """impacts faster than the method's danger line (2 m/s), and every impact beyond the model's range"""
+    beyond_model_range: int = 0
+    """lift-offs beyond the impact model's range (R3): dangerous, with no velocity"""
+    flags: list[Literal["impact_model_range"]] = []
+
+
+class SlamsOut(BaseModel):
+    """Upward pulses standing more than 0.3 G above the wave-scale motion, each with its hull ringing."""
+
+    count: int
+    per_minute: float
+    max_peak_g: float | None
+    """the largest upward vertical acceleration of a slam [G]"""
+    mean_peak_g: float | None
 
 
 class PredictedStatisticsOut(BaseModel):
@@ -199,6 +238,8 @@ class LegResultOut(BaseModel):
     beyond_1g: BeyondOneGOut
     """downward excursions beyond 1 G: the passenger floats"""
     seat_impact: SeatImpactOut
+    slams: SlamsOut | None = None
+    """null in results of analysis_version < 3"""
     prediction: PredictionOut | None
     prediction_missing: PredictionMissing | None
     """why there is no prediction"""
@@ -230,6 +271,8 @@ class RecordingResultsOut(BaseModel):
     orientation_change_deg: float
     encounters: int
     beyond_1g_total: int
+    slams_total: int | None = None
+    """null in results of analysis_version < 3"""
     legs: list[LegResultOut]
     notes: list[str]
     series: SeriesOut
