@@ -58,13 +58,14 @@ def crossing(fs_hz: float, duration_s: float, *, sigma_g: float = 0.35, period_s
              seed: int = 1, noise_g: float = 0.0, vibration: tuple[tuple[float, float], ...] = (),
              tilt_deg: float = 0.0, turn_deg: float = 0.0, time_jitter_s: float = 0.0,
              speed_steps: tuple[tuple[float, float], ...] = (), max_down_g: float | None = None,
-             slams: tuple[int, float, float] | None = None,
+             slams: tuple[int, float, float] | None = None, slam_phase: float = 1.0,
              ringing: tuple[float, float, float] | None = None) -> Synthetic:
     """`tilt_deg`: a fixed orientation (rotated this much about an oblique axis); `turn_deg`: turned
     this much more, evenly, over the recording. speed_steps: (until_s, speed_kn) pieces, with a 30 s ramp
     between them, as a location track at 1 Hz. max_down_g: no downward amplitude above it.
-    slams: (count, height_g, duration_s): a half-sine pulse that high and long where that many evenly
-    spread cycles turn upwards (the bow re-entering); ringing: (hz, amplitude_g, decay_s) after each."""
+    slams: (count, height_g, duration_s): a half-sine pulse that high and long in that many evenly spread
+    cycles of at least 0.3 G downwards, starting at slam_phase of the downward half (1: as it turns upwards; 0.6: just past the
+    trough, the bow meeting the water while still falling); ringing: (hz, amplitude_g, decay_s) after each."""
     rng = np.random.default_rng(seed)
     n_cycles = int(duration_s / period_s * 1.3) + 10
     periods = period_s * (1.0 + jitter * rng.uniform(-1, 1, n_cycles))
@@ -83,27 +84,31 @@ def crossing(fs_hz: float, duration_s: float, *, sigma_g: float = 0.35, period_s
     if time_jitter_s:
         t = t + rng.uniform(-time_jitter_s, time_jitter_s, t.size)
         t[0] = 0.0
-    k = np.searchsorted(starts, t, side="right") - 1
-    tau = t - starts[k]
-    # Down then up, each half a sine; the halves last in inverse proportion to their amplitudes, so that
-    # every cycle has zero mean acceleration, as the motion of a craft that stays afloat does.
-    t_down = periods[k] * up[k] / (up[k] + down[k])
-    t_up = periods[k] - t_down
-    a = np.where(tau < t_down, -down[k] * np.sin(np.pi * tau / t_down),
-                 up[k] * np.sin(np.pi * (tau - t_down) / t_up))
+
+    def wave(times: np.ndarray) -> np.ndarray:
+        k = np.searchsorted(starts, times, side="right") - 1
+        tau = times - starts[k]
+        # Down then up, each half a sine; the halves last in inverse proportion to their amplitudes, so
+        # that every cycle has zero mean acceleration, as the motion of a craft that stays afloat does.
+        t_down = periods[k] * up[k] / (up[k] + down[k])
+        t_up = periods[k] - t_down
+        return np.where(tau < t_down, -down[k] * np.sin(np.pi * tau / t_down),
+                        up[k] * np.sin(np.pi * (tau - t_down) / t_up))
+
+    a = wave(t)
     complete = np.arange(1, last)
     slam_t = slam_peak = None
     if slams is not None:
         count, height, width = slams
-        chosen = np.linspace(2, last - 2, count).astype(int)
-        slam_t = starts[chosen] + periods[chosen] * up[chosen] / (up[chosen] + down[chosen])
+        # slams come with the larger waves: cycles of at least 0.3 G downwards
+        big = np.flatnonzero(down[:last] >= 0.3)
+        chosen = big[np.linspace(1, big.size - 2, count).astype(int)]
+        slam_t = starts[chosen] + slam_phase * periods[chosen] * up[chosen] / (up[chosen] + down[chosen])
         fine = np.linspace(0.0, width, 2001)
-        slam_peak = np.empty(count)
-        for j, (c, t0) in enumerate(zip(chosen, slam_t)):
+        slam_peak = np.array([float((wave(t0 + fine) + height * np.sin(np.pi * fine / width)).max()) for t0 in slam_t])
+        for t0 in slam_t:
             here = (t >= t0) & (t < t0 + width)
             a[here] += height * np.sin(np.pi * (t[here] - t0) / width)
-            wave_up = up[c] * np.sin(np.pi * fine / (periods[c] - periods[c] * up[c] / (up[c] + down[c])))
-            slam_peak[j] = float((wave_up + height * np.sin(np.pi * fine / width)).max())
             if ringing is not None:
                 hz, amplitude, decay = ringing
                 after = t >= t0 + width

@@ -3,10 +3,8 @@
 Cycles run from one zero-down-crossing of the heavier-smoothed signal to the next (each located
 on the wave-scale signal, see _refine); a crossing is counted only once the signal has gone past
 ±HYSTERESIS_G, so that ripple around zero does not split one encounter into several. Each cycle gives
-one downward amplitude, minus its minimum at wave scale — of the wave signal where the light one lies
-below it, which takes out hull ringing, and of the light one where the wave filter would dip below the
-signal it filters, which takes out any undershoot a filter could make — and one upward amplitude, its
-maximum, slams included (JCI 2014 §4.2 reads the upward extreme of a slamming cycle at the slam's peak).
+one downward amplitude, minus its minimum at wave scale (Vertical.troughs_g: no hull ringing in it,
+and no undershoot of a filter), and one upward amplitude, its maximum, slams included (JCI 2014 §4.2 reads the upward extreme of a slamming cycle at the slam's peak).
 Lift-offs are therefore counted at wave scale too.
 
 Statistics of n amplitudes x: mean, significant (mean of the highest third), 1/10 (mean of the
@@ -80,7 +78,7 @@ def cycles(v: Vertical, reach_s: float = 0.2) -> Cycles:
     if d.size < 2:
         empty = np.empty(0)
         return Cycles(d[:0], d[:0], empty, empty, empty)
-    lows = np.minimum.reduceat(np.maximum(v.wave_g, v.light_g), d)[:-1]
+    lows = np.minimum.reduceat(v.troughs_g, d)[:-1]
     highs = np.maximum.reduceat(v.extremes_g, d)[:-1]
     # A slam's crest between samples (Vertical.slams.peak_g) raises its cycle's upward amplitude.
     inside = np.searchsorted(d, v.slams.peak_index, side="right") - 1

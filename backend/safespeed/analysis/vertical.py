@@ -39,6 +39,7 @@ SLAM_MIN_G = 0.15
 SLAM_FLOOR_G = 0.05
 """a slam runs on either side of its core while it stands this much above the wave"""
 SLAM_REACH_S = 0.05
+SLAM_SETTLE_G = 0.02
 SLAM_MERGE_S = 0.25
 SLAM_MAX_S = 0.5
 SLAM_PASSES = 3
@@ -63,7 +64,9 @@ class Vertical:
     wave_g: np.ndarray
     """the wave-scale vertical acceleration [G, up positive]: cycles, their amplitudes and lift-offs"""
     light_g: np.ndarray
-    """lightly smoothed, slams and all: never deeper than the true signal's troughs for want of a filter"""
+    """lightly smoothed, slams and all"""
+    troughs_g: np.ndarray
+    """each cycle's downward extreme is read from this: see wave_and_slams"""
     extremes_g: np.ndarray
     """the wave signal with the slams put back from the light one: each cycle's upward extreme"""
     crossings_g: np.ndarray
@@ -132,14 +135,18 @@ def _slam_spans(standing_g: np.ndarray, fs_hz: float) -> list[tuple[int, int]]:
 
 
 def _settled(spans: list[tuple[int, int]], off_g: np.ndarray, reach: int) -> list[tuple[int, int]]:
-    """Each span's ends moved out (by at most `reach`) to the samples nearest the wave: a straight
-    line from or to a lobe of hull ringing would shift the wave across the whole span."""
+    """Each span's ends moved out to the first sample within SLAM_SETTLE_G of the wave (at most `reach`
+    out; else the nearest there): a straight line from or to a lobe of hull ringing would shift the
+    wave across the whole span."""
+
+    def first_near(candidates: np.ndarray) -> int:
+        near = np.flatnonzero(off_g[candidates] <= SLAM_SETTLE_G)
+        return int(candidates[near[0]] if near.size else candidates[np.argmin(off_g[candidates])])
+
     out = []
     for s, e in spans:
-        lo = max(s - 1 - reach, 0)
-        a = lo + int(np.argmin(off_g[lo : max(s, 1)]))
-        hi = min(e + reach, off_g.size - 1)
-        b = e + int(np.argmin(off_g[e : hi + 1])) if e < off_g.size else off_g.size - 1
+        a = first_near(np.arange(max(s - 1, 0), max(s - 1 - reach, 0) - 1, -1))
+        b = first_near(np.arange(min(e, off_g.size - 1), min(e + reach, off_g.size - 1) + 1))
         out.append((a + 1, b))
     return out
 
@@ -163,8 +170,8 @@ def _peak(x: np.ndarray, i: int) -> float:
     return float(mid) if curvature >= 0 else float(mid - 0.125 * (hi - lo) ** 2 / curvature)
 
 
-def wave_and_slams(a_v: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, Slams]:
-    """The light, wave and extremes signals and the slams of a vertical acceleration a_v [G]."""
+def wave_and_slams(a_v: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Slams]:
+    """The light, wave, troughs and extremes signals and the slams of a vertical acceleration a_v [G]."""
     sos = signal.butter(4, min(WAVE_CUTOFF_HZ, 0.4 * fs_hz), fs=fs_hz, output="sos")
     find = _gaussian(a_v, FIND_SIGMA_S, fs_hz)
     spans: list[tuple[int, int]] = []
@@ -176,16 +183,21 @@ def wave_and_slams(a_v: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarra
     spans = _settled(spans, np.abs(light - previous), int(np.ceil(SLAM_REACH_S * fs_hz)))
     wave = signal.sosfiltfilt(sos, _cut(light, spans))
     extremes = wave.copy()
+    # Troughs: of the wave where the light signal lies below it (hull ringing), of the light one where
+    # the wave filter would dip below what it filters; before a slam strikes, the light signal is the
+    # wave's own motion (the wave there is only the straight line drawn across the slam).
+    troughs = np.maximum(wave, light)
     start, end, where, peak = [], [], [], []
     for s, e in spans:
         extremes[s:e] = light[s:e]
         i = s + int(np.argmax(light[s:e]))
+        troughs[s:i] = light[s:i]
         start.append(s), end.append(e), where.append(i), peak.append(_peak(light, i))
     slams = Slams(
         np.asarray(start, dtype=np.int64), np.asarray(end, dtype=np.int64), np.asarray(where, dtype=np.int64),
         np.asarray(peak, dtype=float),
     )
-    return light, wave, extremes, slams
+    return light, wave, troughs, extremes, slams
 
 
 def vertical(t_s: np.ndarray, accel_g: np.ndarray, fs_hz: float) -> Vertical:
@@ -209,9 +221,11 @@ def vertical(t_s: np.ndarray, accel_g: np.ndarray, fs_hz: float) -> Vertical:
     mean_direction = np.median(direction, axis=0)
     mean_direction /= np.linalg.norm(mean_direction)
     change = float(np.degrees(np.arccos(np.clip(direction @ mean_direction, -1.0, 1.0)).max()))
-    light, wave, extremes, slams = wave_and_slams(a_v, fs_hz)
+    light, wave, troughs, extremes, slams = wave_and_slams(a_v, fs_hz)
     heavy = moving_average(wave, round(CROSSING_WINDOW_S * fs_hz))
-    return Vertical(fs_hz, t, wave, light, extremes, heavy, slams, magnitude, change, min(WAVE_CUTOFF_HZ, 0.4 * fs_hz))
+    return Vertical(
+        fs_hz, t, wave, light, troughs, extremes, heavy, slams, magnitude, change, min(WAVE_CUTOFF_HZ, 0.4 * fs_hz)
+    )
 
 
 def filters_description(v: Vertical) -> dict:
