@@ -1649,6 +1649,13 @@ export interface components {
       /** Valid Until */
       valid_until: string;
     };
+    /** GapOut */
+    GapOut: {
+      /** After S */
+      after_s: number;
+      /** Gap S */
+      gap_s: number;
+    };
     /** HealthOut */
     HealthOut: {
       /**
@@ -1744,6 +1751,7 @@ export interface components {
       /** Prediction Missing */
       prediction_missing: ("no_hull" | "no_speed" | "no_hs" | "too_few_encounters") | null;
       seat_impact: components["schemas"]["SeatImpactOut"];
+      slams?: components["schemas"]["SlamsOut"] | null;
       /** Speed Kn */
       speed_kn: number | null;
       /** Speed Source */
@@ -2241,10 +2249,11 @@ export interface components {
        * @enum {string}
        */
       format: "phyphox-zip" | "phyphox-csv" | "physics-toolbox" | "generic";
-      /** Gravity Included */
-      gravity_included: boolean;
+      /** Gravity G */
+      gravity_g?: number | null;
       /** Notes */
       notes: string[];
+      repairs?: components["schemas"]["RepairsOut"] | null;
       /** Sample Rate Hz */
       sample_rate_hz: number;
       /** Samples */
@@ -2389,12 +2398,32 @@ export interface components {
       orientation_change_deg: number;
       recording: components["schemas"]["RecordingDescriptionOut"];
       series: components["schemas"]["SeriesOut"];
+      /** Slams Total */
+      slams_total?: number | null;
       speed_series: components["schemas"]["SpeedSeriesOut"] | null;
     };
     /** Rejection */
     Rejection: {
       /** Comment */
       comment: string;
+    };
+    /**
+     * RepairsOut
+     * @description What was done to the time stamps before the analysis.
+     */
+    RepairsOut: {
+      /** Duplicate Times Removed */
+      duplicate_times_removed: number;
+      /** Gaps Filled */
+      gaps_filled: number;
+      /** Gaps Split */
+      gaps_split: components["schemas"]["GapOut"][];
+      /** Left Out S */
+      left_out_s: number[][];
+      /** Longest Gap Filled S */
+      longest_gap_filled_s: number | null;
+      /** Stretches S */
+      stretches_s: number[][];
     };
     /** ResolvedCriterionOut */
     ResolvedCriterionOut: {
@@ -2584,8 +2613,18 @@ export interface components {
     };
     /** SeatImpactOut */
     SeatImpactOut: {
+      /**
+       * Beyond Model Range
+       * @default 0
+       */
+      beyond_model_range?: number;
       /** Dangerous */
       dangerous: number;
+      /**
+       * Flags
+       * @default []
+       */
+      flags?: "impact_model_range"[];
       /** Lift Offs */
       lift_offs: number;
       /** Max Impact Velocity Mps */
@@ -2630,6 +2669,20 @@ export interface components {
      */
     SessionOut: {
       user: components["schemas"]["MeOut"] | null;
+    };
+    /**
+     * SlamsOut
+     * @description Upward pulses standing more than 0.3 G above the wave-scale motion, each with its hull ringing.
+     */
+    SlamsOut: {
+      /** Count */
+      count: number;
+      /** Max Peak G */
+      max_peak_g: number | null;
+      /** Mean Peak G */
+      mean_peak_g: number | null;
+      /** Per Minute */
+      per_minute: number;
     };
     /** SpeedOptionOut */
     SpeedOptionOut: {

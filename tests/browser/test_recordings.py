@@ -28,7 +28,8 @@ def _api(page, method: str, path: str, body=None):
 
 # Latin-script words the Japanese screens may show: units, symbols and product names.
 ALLOWED_LATIN = {"G", "Hz", "kn", "s", "m", "ss", "H1", "T1", "MiB", "phyphox", "ZIP", "CSV", "Physics", "Toolbox",
-                 "t", "az", "az_g", "az_mps2"}  # the generic CSV's column names
+                 "t", "az", "az_g", "az_mps2",  # the generic CSV's column names
+                 "JCI"}  # the report cited by name (JCI 2014 §4.2.4.2)
 
 SEAT_ROWS = [row["label"] for row in exship1_vessel_body()["seat_rows"]]  # the user's own labels ("row 1", …)
 
@@ -161,4 +162,49 @@ def test_a_refused_file_is_explained_in_japanese(page, server, tmp_path):
     expect(page.locator("[data-testid=recording-upload] .banner")).to_have_text("ファイルが大きすぎます（上限 64 MiB）。")
     assert uploads == []
     assert _api(page, "GET", f"/vessels/{vessel['id']}/recordings")["total"] == 0
+    logout(page)
+
+
+def test_slams_repairs_and_a_gravity_free_file_in_japanese_and_english(page, server, tmp_path):
+    """Issue 24: a crossing with slams, a repeated time stamp, a filled hole and a long gap shows its
+    slams per leg and what was done to its time stamps; a gravity-free export is refused in words."""
+    crossing = synth.crossing(100, 300, sigma_g=0.3, max_down_g=0.94, seed=8, slams=(20, 4.0, 0.05), slam_phase=0.6)
+    header, *rows = synth.phyphox_csv(crossing).decode().splitlines()
+    rows = rows[:5000] + [rows[5000]] + rows[5000:9000] + rows[9006:20_000] + rows[20_300:]
+    path = tmp_path / "slams.csv"
+    path.write_text("\n".join([header, *rows]) + "\n")
+    free = tmp_path / "Accelerometer.csv"
+    free.write_bytes(synth.phyphox_csv(synth.without_gravity(synth.crossing(100, 90, tilt_deg=30, seed=2)), plain_axes=True))
+    login(page, server, OPERATOR)
+    vessel = _api(page, "POST", "/vessels", exship1_vessel_body(name="Slam Maru"))
+    page.goto(f"{server.url}/vessels/{vessel['id']}/recordings")
+    page.set_input_files("[data-testid=recording-file]", str(free))
+    page.fill("#f-speed_kn", "24")
+    page.click("[data-testid=recording-send]")
+    error = page.locator("[data-testid=upload-error]")
+    expect(error.locator("[data-code=file_no_gravity]")).to_have_count(1)
+    expect(error).to_contain_text(re.compile(r"重力成分が 0\.0\d+ G で、1 G 前後（0\.8〜1\.2 G）ではありません"))
+    _assert_japanese(page.locator("[data-testid=recording-upload]").inner_text(), "Accelerometer.csv", *SEAT_ROWS)
+
+    page.set_input_files("[data-testid=recording-file]", str(path))
+    page.click("[data-testid=recording-send]")
+    page.wait_for_url(re.compile(r"/vessels/[^/]+/recordings/[^/]+$"))
+    legs = page.locator("[data-testid=recording-legs] tbody tr")
+    expect(legs).to_have_count(2)  # the 3 s gap at 200 s: two stretches, a leg each
+    slams = page.locator("[data-testid=recording-slams]")
+    counts = [int(slams.nth(i).inner_text().split(" ")[0]) for i in range(2)]
+    cut = (crossing.slam_t_s > 199.9) & (crossing.slam_t_s < 203.1)  # slams in the 3 s cut out are gone
+    assert sum(counts) == int((~cut).sum()) >= 18
+    expect(slams.first).to_contain_text("回/分")
+    repairs = page.locator("[data-testid=recording-repairs]")
+    expect(repairs).to_contain_text("重複した時刻 1 件を除外")
+    expect(repairs).to_contain_text("欠落 1 か所（最長 0.07 s）を補間")
+    expect(repairs).to_contain_text("時刻 199.99 s の後に 3.01 s の欠落：前後を別区間として解析")
+    _assert_japanese(page.locator("[data-lang=ja]").inner_text(), "slams.csv", *SEAT_ROWS)
+    shot(page, "rec-07-slams-repairs-ja")
+    page.click("[data-testid=lang-toggle]")
+    expect(repairs).to_contain_text("1 repeated time stamps left out")
+    expect(repairs).to_contain_text("a gap of 3.01 s after 199.99 s: analysed apart either side")
+    expect(slams.first).to_contain_text("/min")
+    page.click("[data-testid=lang-toggle]")
     logout(page)

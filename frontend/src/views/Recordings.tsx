@@ -7,7 +7,7 @@ import { api, ApiError, uploadForm } from "../api";
 import { usePlot } from "../components/Graphs";
 import { Banner, Field, FilePick } from "../components/fields";
 import { fieldErrorText } from "../fieldErrors";
-import { isMsgKey, t, useLang, type MsgKey } from "../i18n";
+import { getLang, isMsgKey, t, useLang, type MsgKey } from "../i18n";
 import { flagText } from "../risk";
 import { linkClick, navigate } from "../router";
 import type { components } from "../api.gen";
@@ -27,6 +27,7 @@ export function plotText(s: string): string {
 }
 
 const g2 = (v: number | null | undefined) => (v === null || v === undefined ? "–" : v.toFixed(2));
+const getLangSeparator = () => (getLang() === "ja" ? "、" : ", ");
 
 /** The one-line verdict of a leg, in the user's language (the API's verdict is the English one). */
 export function verdictText(leg: { speed_kn: number | null; down: { max_1000_g: number | null }; prediction?: LegResult["prediction"]; predicted?: { down_max_1000_g: number } | null }, hs: number | null, missing?: LegResult["prediction_missing"]): string {
@@ -264,6 +265,23 @@ function RecordingList({ items }: { items: RecordingSummary[] }) {
 const BLUE = "#1f77b4";
 const RED = "#d62728";
 
+/** What was done to the file's time stamps before the analysis, in the user's language. */
+function Repairs({ results }: { results: Results }) {
+  const repairs = results.recording.repairs;
+  if (!repairs) return null;
+  const lines: string[] = [];
+  if (repairs.duplicate_times_removed) lines.push(t("rec_repair_duplicates", { n: repairs.duplicate_times_removed }));
+  if (repairs.gaps_filled) lines.push(t("rec_repair_filled", { n: repairs.gaps_filled, s: String(repairs.longest_gap_filled_s ?? "") }));
+  for (const gap of repairs.gaps_split) lines.push(t("rec_repair_split", { gap: String(gap.gap_s), after: String(gap.after_s) }));
+  for (const [start, end] of repairs.left_out_s) lines.push(t("rec_repair_left_out", { start: String(Math.round(start)), end: String(Math.round(end)) }));
+  if (!lines.length) return null;
+  return (
+    <p class="muted" data-testid="recording-repairs">
+      {t("rec_repairs")}: {lines.join(getLangSeparator())}
+    </p>
+  );
+}
+
 function Series({ results }: { results: Results }) {
   const [failed, setFailed] = useState(false);
   const data: Partial<Plotly.PlotData>[] = [
@@ -382,7 +400,14 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
         ))}
         <p class="muted">
           {t("rec_format")}:{" "}
-          {[named("rec_format", r.recording.format), r.recording.accel_unit === "G" ? "G" : "m/s²", named("rec_axes", r.recording.axes), `${r.recording.sample_rate_hz} Hz`, t("rec_samples", { n: r.recording.samples })].join(lang === "ja" ? "、" : ", ")}{" "}
+          {[
+            named("rec_format", r.recording.format),
+            r.recording.accel_unit === "G" ? "G" : "m/s²",
+            named("rec_axes", r.recording.axes),
+            `${r.recording.sample_rate_hz} Hz`,
+            t("rec_samples", { n: r.recording.samples }),
+            ...(r.recording.gravity_g != null ? [t("rec_gravity", { g: r.recording.gravity_g.toFixed(3) })] : []),
+          ].join(getLangSeparator())}{" "}
           · {Math.round(r.recording.duration_s)} s ·{" "}
           <span data-testid="recording-time-base">
             {t("rec_time_base")}: {named("rec_time_base", r.recording.time_base)}
@@ -406,6 +431,7 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
               <th>{t("rec_ratio")}</th>
               <th>{t("rec_beyond_1g")}</th>
               <th>{t("rec_impacts")}</th>
+              <th>{t("rec_slams")}</th>
             </tr>
           </thead>
           <tbody>
@@ -433,8 +459,13 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
                   <td class="num">
                     {leg.beyond_1g.count} ({g2(leg.beyond_1g.per_minute)} {t("rec_per_minute")})
                   </td>
-                  <td class="num">
+                  <td class="num" data-testid="recording-impacts">
                     {leg.seat_impact.lift_offs} ({g2(leg.seat_impact.max_impact_velocity_mps)})
+                    {leg.seat_impact.dangerous > 0 && <> · {t("rec_dangerous", { n: leg.seat_impact.dangerous })}</>}
+                    {(leg.seat_impact.beyond_model_range ?? 0) > 0 && <> · {t("rec_beyond_model", { n: leg.seat_impact.beyond_model_range ?? 0 })}</>}
+                  </td>
+                  <td class="num" data-testid="recording-slams">
+                    {leg.slams ? `${leg.slams.count} (${g2(leg.slams.per_minute)} ${t("rec_per_minute")}, ${g2(leg.slams.max_peak_g)} G)` : "–"}
                   </td>
                 </tr>
               );
@@ -442,6 +473,9 @@ export function RecordingView({ vesselId, recordingId, me }: { vesselId: string;
           </tbody>
         </table>
         {r.legs.some((leg) => leg.warnings.includes("fewer_than_200_encounters")) && <p class="muted">{t("rec_few_encounters")}</p>}
+        {r.legs.some((leg) => (leg.seat_impact.beyond_model_range ?? 0) > 0) && <p class="muted">{t("rec_beyond_model_note")}</p>}
+        {r.legs.some((leg) => leg.slams) && <p class="muted">{t("rec_slams_note")}</p>}
+        <Repairs results={r} />
         {r.legs.some((leg) => leg.prediction?.flags.length) && (
           <p class="muted">
             {t("rec_envelope")} {[...new Set(r.legs.flatMap((leg) => leg.prediction?.flags ?? []))].map(flagText).join(lang === "ja" ? "、" : ", ")}
