@@ -37,6 +37,7 @@ def test_text(crossing, capsys):
     assert main(["recording", "analyse", str(crossing), *HULL_ARGS, "--ss", "7.6", "--hs", "1.0"]) == 0
     out = capsys.readouterr().out
     assert "phyphox-zip" in out and "leg 2:" in out and "1/1000 downward measured" in out and "beyond 1 G:" in out
+    assert "slams: 0 (0.00/min)" in out and "0 dangerous" in out
 
 
 @pytest.mark.parametrize("args,words", [

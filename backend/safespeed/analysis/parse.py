@@ -519,7 +519,17 @@ def _recording(
         names = {**names, **speed_names}
         _check_speed(speed_kn, speed_names["speed"])
     return Recording(
-        fmt, t - t[0], np.ascontiguousarray(accel), unit, time_base, rate, names, gravity, repairs, speed_t, speed_kn,
+        fmt,
+        t - t[0],
+        np.ascontiguousarray(accel),
+        unit,
+        time_base,
+        rate,
+        names,
+        gravity,
+        repairs,
+        speed_t,
+        speed_kn,
         notes,
     )
 
@@ -623,7 +633,9 @@ def _repair_time(t: np.ndarray, accel: np.ndarray, column: str) -> tuple[np.ndar
         longest_gap_filled_s=round(float(dt[filled].max()), 4) if filled.any() else None,
         gaps_split=[Gap(round(float(t[i] - t0), 3), round(float(dt[i]), 3)) for i in long],
         stretches_s=[(round(float(t[a] - t0), 3), round(float(t[b - 1] - t0), 3)) for a, b in kept],
-        left_out_s=[(round(float(t[a] - t0), 3), round(float(t[b - 1] - t0), 3)) for a, b in stretches if (a, b) not in kept],
+        left_out_s=[
+            (round(float(t[a] - t0), 3), round(float(t[b - 1] - t0), 3)) for a, b in stretches if (a, b) not in kept
+        ],
     )
     return t, accel, rate, repairs
 

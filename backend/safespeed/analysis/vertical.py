@@ -187,15 +187,17 @@ def wave_and_slams(a_v: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarra
     # the wave filter would dip below what it filters; before a slam strikes, the light signal is the
     # wave's own motion (the wave there is only the straight line drawn across the slam).
     troughs = np.maximum(wave, light)
-    start, end, where, peak = [], [], [], []
+    where = []
     for s, e in spans:
         extremes[s:e] = light[s:e]
         i = s + int(np.argmax(light[s:e]))
         troughs[s:i] = light[s:i]
-        start.append(s), end.append(e), where.append(i), peak.append(_peak(light, i))
+        where.append(i)
     slams = Slams(
-        np.asarray(start, dtype=np.int64), np.asarray(end, dtype=np.int64), np.asarray(where, dtype=np.int64),
-        np.asarray(peak, dtype=float),
+        np.asarray([s for s, _ in spans], dtype=np.int64),
+        np.asarray([e for _, e in spans], dtype=np.int64),
+        np.asarray(where, dtype=np.int64),
+        np.asarray([_peak(light, i) for i in where], dtype=float),
     )
     return light, wave, troughs, extremes, slams
 

@@ -34,8 +34,19 @@ def format_results(results: dict) -> str:
     lines = [
         f"{rec['format']}: {rec['samples']} samples at {rec['sample_rate_hz']:g} Hz over {rec['duration_s']:.0f} s "
         f"({rec['accel_unit']}, {rec['axes']}, time base: {TIME_BASES[rec['time_base']]}); gravity moved up to "
-        f"{results['orientation_change_deg']:.1f}°; {results['encounters']} encounters",
+        f"{results['orientation_change_deg']:.1f}°; {results['encounters']} encounters, {results['slams_total']} slams",
     ]
+    repairs = rec["repairs"]
+    if repairs["duplicate_times_removed"] or repairs["gaps_filled"] or repairs["gaps_split"]:
+        lines.append(
+            f"repaired: {repairs['duplicate_times_removed']} repeated time stamps left out, {repairs['gaps_filled']} "
+            f"holes interpolated (longest {_g(repairs['longest_gap_filled_s'])} s), "
+            + (
+                ", ".join(f"gap of {g['gap_s']:g} s after {g['after_s']:g} s" for g in repairs["gaps_split"])
+                or "no long gap"
+            )
+            + "".join(f"; {a:.0f}–{b:.0f} s under 60 s, not analysed" for a, b in repairs["left_out_s"])
+        )
     for leg in results["legs"]:
         down, beyond = leg["down"], leg["beyond_1g"]
         speed = "speed unknown" if leg["speed_kn"] is None else f"{leg['speed_kn']:.1f} kn ({leg['speed_source']})"
@@ -50,9 +61,20 @@ def format_results(results: dict) -> str:
             + ("" if interval is None else f" (95 % {interval[0]:.2f}–{interval[1]:.2f})")
         )
         lines.append(f"  up:   significant {_g(leg['up']['significant_g'])}  max {_g(leg['up']['max_g'])} G")
+        impact, slams = leg["seat_impact"], leg["slams"]
         lines.append(
             f"  beyond 1 G: {beyond['count']} ({beyond['per_minute']:.2f}/min); seat impacts: "
-            f"{leg['seat_impact']['lift_offs']} lift-offs, max {_g(leg['seat_impact']['max_impact_velocity_mps'])} m/s"
+            f"{impact['lift_offs']} lift-offs, {impact['dangerous']} dangerous, max "
+            f"{_g(impact['max_impact_velocity_mps'])} m/s"
+            + (
+                f", {impact['beyond_model_range']} beyond the impact model's range (dangerous, no velocity)"
+                if impact["beyond_model_range"]
+                else ""
+            )
+        )
+        lines.append(
+            f"  slams: {slams['count']} ({slams['per_minute']:.2f}/min), highest {_g(slams['max_peak_g'])} G, "
+            f"mean {_g(slams['mean_peak_g'])} G"
         )
         prediction = leg["prediction"]
         if prediction is None:
