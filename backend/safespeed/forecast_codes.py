@@ -54,6 +54,11 @@ ForecastErrorCode = Literal[
     "forecast_grib_several_runs",
     "forecast_grib_several_grids",
     "forecast_grib_no_mean_period",
+    "forecast_grib_too_many_messages",
+    "forecast_grib_grid_too_large",
+    "forecast_grib_too_many_values",
+    "forecast_grib_too_many_steps",
+    "forecast_file_too_costly",
     # the format (field `format`)
     "forecast_format_unknown",
     # the issue time (field `issued_at`; a stored forecast's at `forecast.issued_at`)

@@ -115,7 +115,7 @@ class RequestLimits:
       exhausts the JSON parser's recursion; no body of this API is anything but JSON), and 422 for
       one of more than MAX_JSON_MEMBERS object members.
     The body, once read, is handed on whole. `uploads`: POST paths (regular expressions) whose bodies are
-    files, not JSON (a recording upload): a larger limit of their own, and a body that states its length
+    files, not JSON (a recording or forecast upload): a limit of their own, and a body that states its length
     within it is passed on as it streams — never buffered or scanned here, so a 50 MB upload does not
     hold the event loop."""
 
@@ -246,12 +246,16 @@ class RequestLimits:
 
 def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
     # add_middleware wraps what is there, so the innermost goes first.
-    from .recordings.routes import UPLOAD_PATH
+    from .forecasts.routes import UPLOAD_PATH as FORECAST_UPLOAD_PATH
+    from .recordings.routes import UPLOAD_PATH as RECORDING_UPLOAD_PATH
 
     app.add_middleware(
         RequestLimits,
         max_bytes=settings.max_request_body_bytes,
-        uploads=((UPLOAD_PATH, settings.max_recording_body_bytes),),
+        uploads=(
+            (RECORDING_UPLOAD_PATH, settings.max_recording_body_bytes),
+            (FORECAST_UPLOAD_PATH, settings.max_request_body_bytes),
+        ),
     )
     app.add_middleware(SecurityHeaders, api_prefix=api_prefix)
     if settings.forwarded_allow_ips:

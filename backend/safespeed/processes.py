@@ -1,6 +1,7 @@
 """What every long-lived process of the service does about the garbage collector, and the child
-processes an app process starts (the chart engine, the sheet renderer, the recordings worker): how
-they start, at which CPU priority, and that they end with the process that started them."""
+processes an app process starts (the chart engine, the sheet renderer, the parsers of uploaded files):
+how they start, at which CPU priority, within which memory and CPU limits, and that they end with the
+process that started them."""
 
 from __future__ import annotations
 
@@ -10,11 +11,14 @@ import logging
 import multiprocessing
 import os
 import pickle
+import re
+import resource
 import threading
 import time
 from collections.abc import Callable, Hashable
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
 from typing import Any
 
 # Measured on the polled chart route (2 workers, 16 connections): with Python's defaults (gen0 at 700),
@@ -60,16 +64,66 @@ def _call(function: Callable[..., Any], args: tuple) -> Any:
         raise
 
 
+@dataclass(frozen=True)
+class Limits:
+    """What one piece of work in a child process may take: `memory_bytes` of address space beyond what
+    the process holds once ready (its libraries loaded), `cpu_s` seconds of CPU per call. Beyond the
+    memory, an allocation fails (MemoryError, or the process dies in C code); beyond the CPU, the kernel
+    ends the process (SIGXCPU). Either way the caller gets LimitExceeded and a fresh process follows."""
+
+    memory_bytes: int
+    cpu_s: int
+
+
+class LimitExceeded(Exception):
+    """The work took more than its child process's Limits (the process ran out of memory, or was
+    ended by its CPU limit)."""
+
+    def __init__(self, limits: Limits) -> None:
+        super().__init__(f"more than {limits.memory_bytes // 2**20} MiB or {limits.cpu_s} s of CPU")
+        self.limits = limits
+
+
+def _address_space_bytes() -> int:
+    status = open("/proc/self/status").read()
+    match = re.search(r"^VmSize:\s+(\d+) kB", status, re.MULTILINE)
+    return int(match.group(1)) * 1024 if match else 0
+
+
+def _ready_within(ready: Callable[[], None] | None, memory_bytes: int) -> None:
+    """In a child process: load what the work needs, then hold its address space to that plus
+    `memory_bytes` (the loaded libraries reserve hundreds of MB of address space they never touch, so
+    the budget is counted from there, not from zero)."""
+    if ready is not None:
+        ready()
+    limit = _address_space_bytes() + memory_bytes
+    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+
+def _call_within(cpu_s: int, function: Callable[..., Any], args: tuple) -> Any:
+    """In a child process: _call() with `cpu_s` more seconds of CPU than the process has used so far
+    (the limit counts the process's whole life)."""
+    used = resource.getrusage(resource.RUSAGE_SELF)
+    spent = used.ru_utime + used.ru_stime
+    resource.setrlimit(resource.RLIMIT_CPU, (int(spent) + 1 + cpu_s, resource.RLIM_INFINITY))
+    try:
+        return _call(function, args)
+    finally:
+        resource.setrlimit(resource.RLIMIT_CPU, (resource.RLIM_INFINITY, resource.RLIM_INFINITY))
+
+
 def _log_failed_ready(readied: Future) -> None:
     if not readied.cancelled() and readied.exception() is not None:
         logger.error("a child process failed to get ready", exc_info=readied.exception())
 
 
-def _prepare_child(parent: int, niceness: int) -> None:
+def _prepare_child(parent: int, niceness: int, limited: bool = False) -> None:
     """In a child process: its CPU priority, and an end when `parent` (named by it: by the time this runs
-    it may be gone already) is gone."""
+    it may be gone already) is gone. A limited one leaves no core file when its limit ends it."""
     if niceness:
         os.nice(niceness)
+    if limited:
+        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
     end_with_parent(parent)
 
 
@@ -83,11 +137,17 @@ class ChildProcess:
     a thread it would take the interpreter from the event loop that answers the JSON API; in another
     process the operating system shares the CPU, and a higher niceness gives the API the CPU first.
     spawn, not fork: a fork of a process running threads (the event loop's, the pools') may inherit
-    held locks."""
+    held locks.
 
-    def __init__(self, niceness: int, ready: Callable[[], None] | None = None) -> None:
+    With `limits`, each call may take that much memory and CPU (Limits); call() then turns the process
+    running out of either into LimitExceeded."""
+
+    def __init__(self, niceness: int, ready: Callable[[], None] | None = None, limits: Limits | None = None) -> None:
         self.niceness = niceness
-        self._ready = ready
+        self.limits = limits
+        self._ready: Callable[[], None] | None = ready
+        if limits is not None:
+            self._ready = functools.partial(_ready_within, ready, limits.memory_bytes)
         self._pool: ProcessPoolExecutor | None = None
         self._readied: Future | None = None
         self._lock = threading.Lock()
@@ -99,7 +159,7 @@ class ChildProcess:
                     1,
                     mp_context=multiprocessing.get_context("spawn"),
                     initializer=_prepare_child,
-                    initargs=(os.getpid(), self.niceness),
+                    initargs=(os.getpid(), self.niceness, self.limits is not None),
                 )
                 if self._ready is not None:
                     self._readied = self._pool.submit(self._ready)
@@ -117,14 +177,45 @@ class ChildProcess:
             return self._pool is not None and (self._readied is None or self._readied.done())
 
     def submit(self, function: Callable[..., Any], *args: Any) -> Future:
+        if self.limits is not None:
+            return self._submit(_call_within, self.limits.cpu_s, function, args)
+        return self._submit(_call, function, args)
+
+    def _submit(self, *work: Any) -> Future:
         pool = self._executor()
         try:
-            return pool.submit(_call, function, args)
+            return pool.submit(*work)
         except BrokenProcessPool:
-            with self._lock:
-                if self._pool is pool:
-                    self._pool = None
-            return self._executor().submit(_call, function, args)
+            self._forget(pool)
+            return self._executor().submit(*work)
+
+    def _forget(self, pool: ProcessPoolExecutor) -> None:
+        with self._lock:
+            if self._pool is pool:
+                self._pool = None
+
+    def call(self, function: Callable[..., Any], *args: Any) -> Any:
+        """function(*args) in the process, waited for (in the caller's thread). With limits: LimitExceeded
+        when it ran out of memory or CPU. A process that died under a call is replaced at once, and the
+        call tried once more in the new one: the death may have been another call's, queued before it
+        (every call waiting in a dead process's queue fails with it)."""
+        retried = False
+        while True:
+            pool = self._executor()
+            try:
+                return self.submit(function, *args).result()
+            except MemoryError:  # in the work, or sending its answer back
+                if self.limits is None:
+                    raise
+                raise LimitExceeded(self.limits) from None
+            except BrokenProcessPool:
+                self._forget(pool)
+                self.start()
+                if retried:
+                    if self.limits is None:
+                        raise
+                    raise LimitExceeded(self.limits) from None
+                retried = True
 
     def pids(self) -> list[int]:
         """The process's id, once it runs (for tests)."""

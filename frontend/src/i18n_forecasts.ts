@@ -70,6 +70,14 @@ export const FORECAST_MESSAGES = {
   code_forecast_grib_several_runs: { ja: "初期時刻の異なる予報が混ざっています。1つのファイルには1回分の予報だけを入れてください。", en: "Fields from more than one model run: one run per file." },
   code_forecast_grib_several_grids: { ja: "格子の異なる値が混ざっています。すべての値を同じ格子にしてください。", en: "Fields on different grids: one grid for every field." },
   code_forecast_grib_no_mean_period: { ja: "すべての予報時刻の平均周期がありません（ピーク周期は推定法の周期として使えません）。", en: "No mean wave period at every step (a peak period is not the method's period)." },
+  code_forecast_grib_too_many_messages: { ja: "GRIB2のメッセージが多すぎます（上限 {max_messages} 件）。", en: "Too many GRIB2 messages (at most {max_messages})." },
+  code_forecast_grib_grid_too_large: { ja: "{at}格子点が多すぎます（{points} 点、上限 {max_points} 点）。", en: "{at}a grid of {points} points (at most {max_points} points per field)." },
+  code_forecast_grib_too_many_values: { ja: "波浪の値の格子点が合計で多すぎます（上限 {max_values} 点）。", en: "The wave fields have too many grid points in all (at most {max_values})." },
+  code_forecast_grib_too_many_steps: { ja: "有義波高の予報時刻が多すぎます（{steps} 時刻、上限 {max_steps} 時刻）。", en: "Too many forecast times of the wave height ({steps}; at most {max_steps})." },
+  code_forecast_file_too_costly: {
+    ja: "ファイルの読み取りに必要なメモリまたは計算時間が上限（{max_memory_mib} MiB、{max_cpu_s} 秒）を超えました。",
+    en: "Reading the file needed more than its limits ({max_memory_mib} MiB of memory, {max_cpu_s} s of CPU).",
+  },
   // the format, the issue time, the route
   code_forecast_format_unknown: { ja: "予報の形式「{format}」は扱えません（{formats}）。", en: "Unknown forecast format “{format}” ({formats})." },
   code_forecast_issued_at_missing: {

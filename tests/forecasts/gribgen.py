@@ -55,3 +55,21 @@ def grib2_forecast(
             finally:
                 ec.codes_release(handle)
     return bytes(out)
+
+
+def grid_bomb(message: bytes, ni: int, nj: int) -> bytes:
+    """`message` (one GRIB2 message of a regular_ll grid, simple packing) rewritten to claim an ni × nj grid at
+    0 bits per value: a message of the same few hundred bytes that decodes to ni × nj values."""
+    out, at = bytearray(message), 16
+    while out[at : at + 4] != b"7777":
+        size = int.from_bytes(out[at : at + 4], "big")
+        number = out[at + 4]
+        if number == 3:
+            out[at + 6 : at + 10] = (ni * nj).to_bytes(4, "big")
+            out[at + 30 : at + 34] = ni.to_bytes(4, "big")
+            out[at + 34 : at + 38] = nj.to_bytes(4, "big")
+        elif number == 5:
+            out[at + 5 : at + 9] = (ni * nj).to_bytes(4, "big")
+            out[at + 19] = 0  # bits per value (template 5.0)
+        at += size
+    return bytes(out)

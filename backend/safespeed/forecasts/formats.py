@@ -39,6 +39,17 @@ OPEN_METEO_MAX_OFFSET_KM = 30.0
 """An Open-Meteo point answers for the model cell nearest the asked place (~0.25° at worst), so its
 position may lie this far from the route, no farther."""
 MAX_FILE_BYTES = 50_000_000
+# What a GRIB2 file may declare, checked on its raw sections before ecCodes decodes anything: a message
+# claiming 10000×10000 points at 0 bits per value is 179 bytes that decode to 800 MB, and 5,200 tiny
+# messages cost 6.5 s. Real wave GPV grids are 151² to 281² points, one to a few hundred messages; the
+# values cap (96 MB as float64) is 281² points × 3 fields × 50 steps.
+MAX_GRIB_MESSAGES = 500
+MAX_GRID_POINTS = 1_000_000
+"""Points of one field (numberOfDataPoints, Ni × Nj, the values declared in section 5)."""
+MAX_GRID_VALUES = 12_000_000
+"""Points of every wave field (discipline 10) of the file together."""
+MAX_STEPS = 121
+"""Forecast times of H1/3: hourly for 5 days (the planner looks 72 h ahead, a forecast may be 12 h old)."""
 _ECCODES_LOCK = threading.Lock()
 """Uploads are parsed in the server's thread pool; ecCodes' handles and its definitions cache are not
 promised to be safe across threads, so decoding is serialised (a coastal GPV file decodes in milliseconds)."""
@@ -388,7 +399,7 @@ def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], iss
     its length takes a single response for the whole route."""
     try:
         document = json.loads(data)
-    except (ValueError, UnicodeDecodeError):
+    except (ValueError, UnicodeDecodeError, RecursionError):  # RecursionError: brackets nested too deep
         raise ForecastError(
             "file", "the file is not valid JSON", "Open-Meteo Marine JSON", code="forecast_json_invalid"
         ) from None
@@ -446,12 +457,22 @@ def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], iss
 
 
 def _grib_messages(data: bytes) -> list[bytes]:
-    """The file's GRIB messages (section 0 carries each one's length); edition 2 only."""
-    messages, at = [], 0
+    """The file's GRIB messages (section 0 carries each one's length); edition 2 only, within the caps
+    on messages and declared grid points."""
+    messages: list[bytes] = []
+    at = values = 0
     while True:
         start = data.find(b"GRIB", at)
         if start < 0:
             break
+        if len(messages) == MAX_GRIB_MESSAGES:
+            raise ForecastError(
+                "file",
+                f"more than {MAX_GRIB_MESSAGES} GRIB2 messages",
+                f"at most {MAX_GRIB_MESSAGES} messages",
+                code="forecast_grib_too_many_messages",
+                params={"max_messages": MAX_GRIB_MESSAGES},
+            )
         if len(data) < start + 16:
             raise ForecastError(
                 "file",
@@ -478,11 +499,60 @@ def _grib_messages(data: bytes) -> list[bytes]:
                 code="forecast_grib_damaged",
                 params={"byte": start},
             )
-        messages.append(data[start : start + length])
+        message = data[start : start + length]
+        messages.append(message)
+        points = _declared_points(message, start, len(messages))
+        if message[6] == 10:  # discipline 10 (oceanographic): the fields that may be decoded
+            values += sum(points)
+        if values > MAX_GRID_VALUES:
+            raise ForecastError(
+                "file",
+                f"the wave fields declare more than {MAX_GRID_VALUES} grid points",
+                f"at most {MAX_GRID_VALUES} grid points over all fields",
+                code="forecast_grib_too_many_values",
+                params={"max_values": MAX_GRID_VALUES},
+            )
         at = start + length
     if not messages:
         raise ForecastError("file", "no GRIB2 message in the file", "GRIB2", code="forecast_grib_no_message")
     return messages
+
+
+def _declared_points(message: bytes, byte: int, number: int) -> list[int]:
+    """The points each field of a message declares (one per data representation section), read from its
+    sections: the grid's numberOfDataPoints, Ni × Nj for a latitude/longitude grid (template 3.0), the
+    values of section 5; the largest of them."""
+    fields, grid, at = [], 0, 16
+    while at < len(message) - 4:
+        size = int.from_bytes(message[at : at + 4], "big")
+        if size < 5 or at + size > len(message) - 4:
+            raise ForecastError(
+                "file",
+                f"the GRIB2 message at byte {byte} is cut short or damaged",
+                "whole GRIB2 messages",
+                code="forecast_grib_damaged",
+                params={"byte": byte + at},
+            )
+        section = message[at : at + size]
+        declared = 0
+        if section[4] == 3 and size >= 14:
+            grid = int.from_bytes(section[6:10], "big")
+            if int.from_bytes(section[12:14], "big") == 0 and size >= 38:
+                grid = max(grid, int.from_bytes(section[30:34], "big") * int.from_bytes(section[34:38], "big"))
+            declared = grid
+        elif section[4] == 5 and size >= 9:
+            declared = max(grid, int.from_bytes(section[5:9], "big"))
+            fields.append(declared)
+        if declared > MAX_GRID_POINTS:
+            raise ForecastError(
+                "file",
+                f"GRIB2 message {number} declares a grid of {declared} points",
+                f"at most {MAX_GRID_POINTS} grid points per field",
+                code="forecast_grib_grid_too_large",
+                params={"message": number, "points": declared, "max_points": MAX_GRID_POINTS},
+            )
+        at += size
+    return fields
 
 
 class _Field:
@@ -678,6 +748,14 @@ def _sample_fields(
             "no significant wave height (GRIB2 10/0/3) in the file",
             "a GRIB2 wave forecast with swh",
             code="forecast_grib_no_wave_height",
+        )
+    if len(hs_times) > MAX_STEPS:
+        raise ForecastError(
+            "file",
+            f"{len(hs_times)} forecast times of H1/3",
+            f"at most {MAX_STEPS} forecast times",
+            code="forecast_grib_too_many_steps",
+            params={"steps": len(hs_times), "max_steps": MAX_STEPS},
         )
     if len(references) > 1:
         raise ForecastError(

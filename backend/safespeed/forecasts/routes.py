@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import datetime as dt
+import re
 import uuid
 from typing import Annotated, Any, Literal
 
@@ -20,6 +21,9 @@ from .planner import DEFAULT_HOURS, MAX_HOURS
 from .schemas import DeparturesOut, ForecastOut, ProviderIn, ProviderOut
 
 router = APIRouter(tags=["forecasts and departures"], route_class=AuthorisedFirstRoute)
+
+UPLOAD_PATH = re.compile(r"^/api/v1/vessels/[^/]+/routes/[^/]+/forecast$")
+"""The forecast upload's body is a file (GRIB2 is binary): limited in size, never scanned as JSON."""
 
 
 def editable_vessel(vessel: OperatedVessel, principal: CurrentPrincipal) -> Vessel:

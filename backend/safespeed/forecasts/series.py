@@ -40,6 +40,14 @@ class ForecastError(ValueError):
         self.code = code
         self.params = dict(params or {})
 
+    def __reduce__(self) -> tuple:
+        # Sent back whole from the parse's child process (the default would call it with the message alone).
+        return (_forecast_error, (self.field, self.message, self.allowed, self.code, self.params))
+
+
+def _forecast_error(field: str, message: str, allowed: str | None, code: str, params: dict) -> ForecastError:
+    return ForecastError(field, message, allowed, code=code, params=params)
+
 
 def number_or_text(value: float) -> float | str:
     """A value for `params`: the number, or its text when it is not finite (JSON has no NaN or Infinity)."""

@@ -16,6 +16,7 @@ from ..accounts.principal import Principal
 from ..audit import service as audit
 from ..db import utcnow
 from ..problems import FieldError, Problem, forbidden, invalid
+from ..processes import ChildProcess, LimitExceeded, Limits
 from ..settings import Settings
 from ..vessels.access import require_editor
 from ..vessels.models import Vessel, VoyageRoute
@@ -25,7 +26,7 @@ from ..voyages import service as route_service
 from ..voyages.routes import briefing_of
 from . import planner
 from .formats import detect_format, issued_from_csv, parse_forecast
-from .geo import sample_route
+from .geo import RoutePoint, sample_route
 from .models import PROVIDER_KINDS, ForecastProvider, RouteForecastRecord
 from .providers import ProviderUnavailable, fetch_open_meteo, newest_grib2
 from .series import ForecastError, RouteForecast
@@ -91,15 +92,52 @@ def check_fresh(forecast: RouteForecast, settings: Settings, now: dt.datetime) -
         )
 
 
+PARSE_LIMITS = Limits(memory_bytes=384 * 2**20, cpu_s=10)
+"""What parsing one forecast file may take (beyond the parser's loaded libraries, ~130 MB resident): a
+real GRIB2 file takes milliseconds and a few MB; the caps of formats (MAX_GRID_VALUES…) keep every file
+they admit well inside."""
+
+
+def _ready_parser() -> None:
+    """In the parser's process: ecCodes loaded, with its definitions (read at the first message)."""
+    import eccodes as ec
+
+    ec.codes_release(ec.codes_grib_new_from_samples("regular_ll_sfc_grib2"))
+
+
+PARSER = ChildProcess(niceness=5, ready=_ready_parser, limits=PARSE_LIMITS)
+"""Every forecast file is parsed here, not in the app process: a file that costs more than
+PARSE_LIMITS ends in a refusal, and the app's memory and threads stay the API's."""
+
+
+def _parse(data: bytes, source: str, points: list[RoutePoint], issued_at: dt.datetime | None) -> RouteForecast:
+    """In the parser's process."""
+    if issued_at is None and detect_format(data) == "csv":
+        issued_at = issued_from_csv(data)
+    return parse_forecast(data, source, points, issued_at=issued_at)
+
+
+def too_costly(limits: Limits) -> ForecastError:
+    memory_mib = limits.memory_bytes // 2**20
+    return ForecastError(
+        "file",
+        f"parsing the file took more than {memory_mib} MiB of memory or {limits.cpu_s} s of CPU",
+        f"a forecast file that parses within {memory_mib} MiB and {limits.cpu_s} s of CPU",
+        code="forecast_file_too_costly",
+        params={"max_memory_mib": memory_mib, "max_cpu_s": limits.cpu_s},
+    )
+
+
 def read_forecast(route: VoyageRoute, data: bytes, source: str, issued_at: dt.datetime | None) -> RouteForecast:
+    """Blocks the calling thread (never the event loop's) while the parser's process reads the file."""
     waypoints = waypoints_of(route)
     points = sample_route(waypoints) if waypoints else []
     try:
-        if issued_at is None and detect_format(data) == "csv":
-            issued_at = issued_from_csv(data)
-        return parse_forecast(data, source, points, issued_at=issued_at)
+        return PARSER.call(_parse, data, source, points, issued_at)
     except ForecastError as exc:
         raise forecast_problem(exc) from None
+    except LimitExceeded as exc:
+        raise forecast_problem(too_costly(exc.limits)) from None
 
 
 def _store(
