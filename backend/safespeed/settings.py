@@ -50,6 +50,8 @@ class Settings(BaseSettings):
     max_request_body_bytes: int = Field(default=1_000_000, gt=0)
     max_recording_body_bytes: int = Field(default=65 * 2**20, gt=0)
     """A recording upload (POST /api/v1/vessels/{id}/recordings): the 64 MiB file and its form fields."""
+    recording_quota_bytes: int = Field(default=10 * 2**30, gt=0)
+    """What an organisation's recordings may take in all, counted as uploaded (10 GiB: ~170 of the largest)."""
     forwarded_allow_ips: str = "127.0.0.1"
     """Proxies trusted for X-Forwarded-Proto/-For (comma-separated IPs/CIDRs, "*" = any; empty = none)."""
     demo_password: str | None = None

@@ -12,6 +12,15 @@ export const RECORDING_MESSAGES = {
     ja: "ZIPファイルに加速度のCSVがありません。phyphoxで重力を含む加速度を記録したファイルを使ってください。",
     en: "The zip archive has no accelerometer CSV. Use a phyphox recording of the acceleration with gravity.",
   },
+  code_file_zip_too_many_members: { ja: "ZIPファイルの中のファイルが多すぎます（上限 {max_members} 個）。", en: "The zip archive holds too many files (at most {max_members})." },
+  code_file_too_costly: {
+    ja: "ファイルの解析に必要なメモリまたは計算時間が上限（{max_memory_mib} MiB、{max_cpu_s} 秒）を超えました。",
+    en: "Analysing the file needed more than its limits ({max_memory_mib} MiB of memory, {max_cpu_s} s of CPU).",
+  },
+  code_file_quota_exceeded: {
+    ja: "組織の記録の保存容量の上限（{quota_mib} MiB）を超えます（保存済み {stored_mib} MiB、このファイル {size_mib} MiB）。不要な記録を削除してください。",
+    en: "This would pass the organisation's storage quota for recordings ({quota_mib} MiB; {stored_mib} MiB kept, this file {size_mib} MiB). Delete recordings to make room.",
+  },
   code_file_no_table: { ja: "{file}：見出し行とデータ行が必要です。", en: "{file}: a header line and data rows are needed." },
   code_file_no_rows: { ja: "{file}：見出し行の下にデータがありません。", en: "{file}: no data rows under the header." },
   code_file_unreadable: { ja: "{file}：データを数値として読み取れません。", en: "{file}: the data cannot be read as numbers." },

@@ -17,8 +17,13 @@ STANDARD_G_MPS2 = 9.80665  # phones report m/s² from standard gravity
 KN_PER_MPS = 3600.0 / 1852.0
 
 MAX_FILE_BYTES = 64 * 1024 * 1024
-# A zip may not unpack to more than this (a zip bomb is refused before it is inflated).
-MAX_UNCOMPRESSED_BYTES = 4 * MAX_FILE_BYTES
+# A zip may not unpack to more CSV than a CSV upload may be, nor hold more members than a phyphox export
+# (a few CSVs and meta/): both read from its directory, before anything is inflated. A 637 KB zip of
+# 250 MiB took 15 s and 2 GB; one of 200,000 members 11 s to list.
+MAX_UNCOMPRESSED_BYTES = MAX_FILE_BYTES
+MAX_ZIP_MEMBERS = 100
+_ZIP_DIRECTORY_ENTRY_BYTES = 1024
+"""What one member's entry in the zip's central directory may take (46 bytes, its name, extra and comment)."""
 MAX_SAMPLES = 10_000_000  # e.g. 14 h at 200 Hz
 MIN_RATE_HZ = 20.0
 # A missing sample or two is interpolated; a longer hole would hide encounters, so it is refused.
@@ -32,6 +37,9 @@ RecordingErrorCode = Literal[
     "file_zip_unreadable",
     "file_zip_too_large",
     "file_zip_no_accelerometer",
+    "file_zip_too_many_members",
+    "file_too_costly",
+    "file_quota_exceeded",
     "file_no_table",
     "file_no_rows",
     "file_unreadable",
@@ -262,12 +270,38 @@ def _refuse_linear(table: _Table) -> None:
         )
 
 
+def _too_many_members() -> RecordingError:
+    return RecordingError(
+        "the zip has more members than a phyphox export",
+        f"at most {MAX_ZIP_MEMBERS} files in the zip",
+        code="file_zip_too_many_members",
+        params={"max_members": MAX_ZIP_MEMBERS},
+    )
+
+
+def _check_zip_directory(data: bytes) -> None:
+    """The member count and directory size the zip's end record states, before zipfile lists the directory
+    (it reads every entry within the stated size, whatever count is stated). No end record: zipfile says
+    the zip cannot be opened."""
+    end = data.rfind(b"PK\x05\x06", max(0, len(data) - 22 - 0xFFFF))
+    if end < 0 or len(data) < end + 22:
+        return
+    members = int.from_bytes(data[end + 10 : end + 12], "little")
+    directory_bytes = int.from_bytes(data[end + 12 : end + 16], "little")
+    if members > MAX_ZIP_MEMBERS or directory_bytes > MAX_ZIP_MEMBERS * _ZIP_DIRECTORY_ENTRY_BYTES:
+        raise _too_many_members()
+
+
 def _phyphox_zip(data: bytes) -> Recording:
+    _check_zip_directory(data)
     try:
         archive = zipfile.ZipFile(io.BytesIO(data))
-        members = [m for m in archive.infolist() if m.filename.lower().endswith(".csv") and not m.is_dir()]
+        listed = archive.infolist()
+        members = [m for m in listed if m.filename.lower().endswith(".csv") and not m.is_dir()]
     except (zipfile.BadZipFile, OSError):
         raise RecordingError("the zip archive cannot be opened", code="file_zip_unreadable") from None
+    if len(listed) > MAX_ZIP_MEMBERS:
+        raise _too_many_members()
     if sum(m.file_size for m in members) > MAX_UNCOMPRESSED_BYTES:
         raise RecordingError(
             "the zip unpacks to more than the size limit",

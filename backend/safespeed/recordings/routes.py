@@ -7,7 +7,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession, ReadDb, VesselEditor
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams
 from ..problems import invalid
@@ -35,6 +35,7 @@ def upload_recording(
     vessel: VisibleVessel,
     principal: CurrentPrincipal,
     db: DbSession,
+    settings: AppSettings,
     file: Annotated[
         UploadFile | None, File(description="phyphox CSV or zip, Physics Toolbox CSV, or generic CSV")
     ] = None,
@@ -58,7 +59,9 @@ def upload_recording(
     if file is None:
         raise invalid("file", "the recording file is missing", "a multipart field 'file'", "required")
     data = file.file.read(MAX_FILE_BYTES + 1)
-    recording = service.create_recording(db, principal, vessel, data, file.filename or "recording", fields)
+    recording = service.create_recording(
+        db, principal, vessel, data, file.filename or "recording", fields, settings.recording_quota_bytes
+    )
     return _detail(db, recording)
 
 

@@ -22,7 +22,7 @@ from ..vessels.access import SUBMITTED_FOR_REVIEW, require_editor
 from ..vessels.models import Submission, Vessel
 from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from .models import Recording, RecordingFile, RecordingLeg, SubmissionRecording
-from .worker import Analysed, analyse_in_worker
+from .worker import WAITING_PER_ORGANISATION, Analysed, Busy, analyse_in_worker
 
 # Request fields and their ranges (the same as the analysis' Conditions refuse).
 FIELD_RANGES: dict[str, tuple[float, float, bool]] = {
@@ -242,13 +242,50 @@ def _station(db: Session, vessel: Vessel, fields: UploadFields) -> tuple[Any, fl
     return hull, float(match["ss"]), revision.number
 
 
-def analyse_upload(data: bytes, filename: str, hull, ss: float, fields: UploadFields) -> Analysed:
-    """The analysis, with the file's problems as 422 at `file` (nothing is stored before this returns)."""
+BUSY_RETRY_AFTER_S = 10
+
+
+def stored_bytes(db: Session, organisation_id: uuid.UUID) -> int:
+    """The bytes of the recordings the organisation keeps, as uploaded (what its quota counts)."""
+    total = db.scalar(
+        select(func.coalesce(func.sum(Recording.size_bytes), 0))
+        .join(Vessel, Vessel.id == Recording.vessel_id)
+        .where(Vessel.organisation_id == organisation_id)
+    )
+    return int(total or 0)
+
+
+def _check_quota(db: Session, organisation_id: uuid.UUID, size_bytes: int, quota_bytes: int) -> None:
+    stored = stored_bytes(db, organisation_id)
+    if stored + size_bytes > quota_bytes:
+        raise invalid(
+            "file",
+            f"the organisation keeps {stored} bytes of recordings; this file of {size_bytes} bytes would pass "
+            f"its quota of {quota_bytes} bytes",
+            f"at most {quota_bytes} bytes of recordings per organisation (delete recordings to make room)",
+            "file_quota_exceeded",
+            {"stored_bytes": stored, "size_bytes": size_bytes, "quota_bytes": quota_bytes},
+        )
+
+
+def analyse_upload(
+    data: bytes, filename: str, hull, ss: float, fields: UploadFields, organisation_id: uuid.UUID
+) -> Analysed:
+    """The analysis, with the file's problems as 422 at `file` (nothing is stored before this returns),
+    and 429 when the organisation has too many uploads waiting in this process."""
     try:
         if len(data) > MAX_FILE_BYTES:  # refused here, before a copy goes to the worker
             raise too_large(len(data))
         conditions = Conditions(hull, ss, fields.speed_kn, fields.hs_m, fields.t1_s, fields.heading_deg)
-        return analyse_in_worker(data, filename, conditions)
+        return analyse_in_worker(data, filename, conditions, organisation_id)
+    except Busy:
+        raise Problem(
+            429,
+            "Too Many Requests",
+            f"The organisation has {WAITING_PER_ORGANISATION + 1} recordings being analysed or waiting; "
+            "send this one when they are done.",
+            headers={"Retry-After": str(BUSY_RETRY_AFTER_S)},
+        ) from None
     except RecordingError as exc:
         raise Problem(
             422,
@@ -296,13 +333,22 @@ def _leg_row(recording_id: uuid.UUID, leg: dict[str, Any]) -> RecordingLeg:
 
 
 def create_recording(
-    db: Session, principal: Principal, vessel: Vessel, data: bytes, filename: str, fields: UploadFields
+    db: Session,
+    principal: Principal,
+    vessel: Vessel,
+    data: bytes,
+    filename: str,
+    fields: UploadFields,
+    quota_bytes: int,
 ) -> Recording:
     """Runs in a worker thread (the route is synchronous), the analysis in a worker process
-    (worker.py): a 50 MB file takes seconds, and other requests are served meanwhile."""
+    (worker.py): a 50 MB file takes seconds, and other requests are served meanwhile. `quota_bytes`:
+    what the organisation's recordings may take in all (settings.recording_quota_bytes), checked before
+    the analysis (two uploads at once may each pass it by one file)."""
     require_editor_of(principal, vessel)
     hull, ss, revision_number = _station(db, vessel, fields)
-    analysed = analyse_upload(data, filename, hull, ss, fields)
+    _check_quota(db, vessel.organisation_id, len(data), quota_bytes)
+    analysed = analyse_upload(data, filename, hull, ss, fields, vessel.organisation_id)
     results = analysed.results
     described = results["recording"]
     recording = Recording(

@@ -1,25 +1,75 @@
-"""Parsing, analysing and compressing an upload in a worker process of its own.
+"""Parsing, analysing and compressing an upload in a worker process of its own, within its limits.
 
 A worker thread is not enough: numpy's CSV reader and the filters hold the GIL for seconds on a
 50 MB file, and the event loop of the same process would wait for them. A spawned process (not a
 fork of a threaded server) does the work; the request thread waits for it, other requests go on.
-One worker per application process bounds the memory a burst of uploads can take."""
+One worker per application process bounds the memory a burst of uploads can take, and its Limits
+bound what one upload can take: beyond them the upload is refused (file_too_costly)."""
 
 from __future__ import annotations
 
 import gzip
 import hashlib
+import threading
+import uuid
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
 from ..analysis import Conditions, RecordingError
 from ..method.errors import InvalidInput
-from ..processes import ChildProcess
+from ..processes import ChildProcess, LimitExceeded, Limits
 
 # Level 1: CSV of noisy sensor values takes ~16 s per 50 MB at level 6 for 10 % less size.
 GZIP_LEVEL = 1
+LIMITS = Limits(memory_bytes=640 * 2**20, cpu_s=30)
 
-WORKER = ChildProcess(niceness=0)
+
+def _ready() -> None:
+    """In the worker: the analysis (numpy, scipy) loaded before the first upload."""
+    from ..analysis import analyse  # noqa: F401
+
+
+WORKER = ChildProcess(niceness=0, ready=_ready, limits=LIMITS)
+WAITING_PER_ORGANISATION = 2
+"""An organisation's uploads waiting for their turn in an app process, beyond the one in the worker."""
+
+
+class Busy(Exception):
+    """The organisation has as many uploads in this process as it may (one analysed, the rest waiting)."""
+
+
+class _Turns:
+    """Each organisation's uploads in a queue of their own: one of them at a time in the worker, so the
+    worker's queue holds at most one upload of each organisation and another organisation's upload waits
+    for at most one of theirs, however many they send. Beyond WAITING_PER_ORGANISATION waiting, Busy:
+    a waiting upload holds one of the threads every synchronous request needs."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._turns: dict[uuid.UUID, threading.Lock] = {}
+        self._admitted: dict[uuid.UUID, int] = {}
+
+    @contextmanager
+    def turn(self, organisation_id: uuid.UUID) -> Iterator[None]:
+        with self._lock:
+            admitted = self._admitted.get(organisation_id, 0)
+            if admitted > WAITING_PER_ORGANISATION:
+                raise Busy
+            self._admitted[organisation_id] = admitted + 1
+            turn = self._turns.setdefault(organisation_id, threading.Lock())
+        try:
+            with turn:
+                yield
+        finally:
+            with self._lock:
+                self._admitted[organisation_id] -= 1
+                if not self._admitted[organisation_id]:  # nobody holds or waits for its turn any more
+                    del self._admitted[organisation_id], self._turns[organisation_id]
+
+
+TURNS = _Turns()
 
 
 @dataclass(frozen=True)
@@ -43,10 +93,25 @@ def _run(data: bytes, filename: str, conditions: Conditions) -> tuple:
     return ("ok", results, hashlib.sha256(data).hexdigest(), gzip.compress(data, compresslevel=GZIP_LEVEL, mtime=0))
 
 
-def analyse_in_worker(data: bytes, filename: str, conditions: Conditions) -> Analysed:
-    """Blocks the calling thread (not the event loop) until the worker answers; raises RecordingError
-    or InvalidInput as analyse_file would."""
-    outcome = WORKER.submit(_run, data, filename, conditions).result()  # a dead worker: a fresh one next time
+def too_costly(limits: Limits) -> RecordingError:
+    memory_mib = limits.memory_bytes // 2**20
+    return RecordingError(
+        f"analysing the file took more than {memory_mib} MiB of memory or {limits.cpu_s} s of CPU",
+        f"a recording that is analysed within {memory_mib} MiB and {limits.cpu_s} s of CPU",
+        code="file_too_costly",
+        params={"max_memory_mib": memory_mib, "max_cpu_s": limits.cpu_s},
+    )
+
+
+def analyse_in_worker(data: bytes, filename: str, conditions: Conditions, organisation_id: uuid.UUID) -> Analysed:
+    """Blocks the calling thread (not the event loop) until the organisation's turn and the worker's
+    answer; raises RecordingError or InvalidInput as analyse_file would, RecordingError file_too_costly
+    beyond the LIMITS, and Busy when the organisation has too many uploads waiting already."""
+    try:
+        with TURNS.turn(organisation_id):
+            outcome = WORKER.call(_run, data, filename, conditions)
+    except LimitExceeded as exc:
+        raise too_costly(exc.limits) from None
     kind = outcome[0]
     if kind == "recording":
         raise RecordingError(outcome[1], outcome[2], outcome[3], code=outcome[4], params=outcome[5])
