@@ -8,7 +8,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, File, Form, Response, UploadFile, status
 
-from ..accounts.deps import CurrentPrincipal, DbSession, ReadDb, VesselEditor
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb, VesselEditor
 from ..analysis import MAX_FILE_BYTES
 from ..api_types import Page, PageParams, file_response
 from ..problems import invalid
@@ -36,6 +36,7 @@ def upload_recording(
     vessel: VisibleVessel,
     principal: CurrentPrincipal,
     db: DbSession,
+    settings: AppSettings,
     file: Annotated[
         UploadFile | None, File(description="phyphox CSV or zip, Physics Toolbox CSV, or generic CSV")
     ] = None,
@@ -59,7 +60,9 @@ def upload_recording(
     if file is None:
         raise invalid("file", "the recording file is missing", "a multipart field 'file'", "required")
     data = file.file.read(MAX_FILE_BYTES + 1)
-    recording = service.create_recording(db, principal, vessel, data, file.filename or "recording", fields)
+    recording = service.create_recording(
+        db, principal, vessel, data, file.filename or "recording", fields, settings.recording_quota_bytes
+    )
     return _detail(db, recording)
 
 
