@@ -11,13 +11,19 @@ import pytest
 
 from safespeed.forecasts.formats import detect_format, parse_forecast, sample_grid
 from safespeed.forecasts.geo import distance_km, relative_heading_deg, sample_route
-from safespeed.forecasts.series import ForecastError, NotCovered, passage_sea
+from safespeed.forecasts.periods import PERIOD_KINDS
+from safespeed.forecasts.series import ForecastError, NotCovered, passage_seas
 
 from .gribgen import grib2_forecast
 from .makers import UTC, WAYPOINTS, csv_forecast, open_meteo_file, open_meteo_response
 
 REFERENCE = dt.datetime(2026, 12, 16, 0, 0, tzinfo=UTC)
 POINTS = sample_route(WAYPOINTS)
+
+
+def passage_sea(forecast, departure, passage_min):
+    """The highest sea of those met on one passage."""
+    return max(passage_seas(forecast, departure, [passage_min]), key=lambda s: s.hs_m)
 
 
 def test_route_sampling_keeps_waypoints_and_spacing():
@@ -52,9 +58,9 @@ def test_grib2_known_fields_sampled_bilinearly_along_the_route():
         for k, step in enumerate((0, 3, 6)):
             # A linear field is reproduced exactly by bilinear interpolation (to the 16-bit packing).
             assert series.hs_m[k] == pytest.approx(0.5 + (point.lat - 30) + 0.5 * (point.lon - 129.5) + 0.1 * step, abs=2e-3)
-            assert series.t1_s[k] == pytest.approx(4.0 + point.lon - 129.5, abs=2e-3)  # mp1, not the peak period
+            assert series.period_s[k] == pytest.approx(4.0 + point.lon - 129.5, abs=2e-3)  # mp1, not the peak period
             assert series.dir_deg[k] == pytest.approx(100.0, abs=0.05)
-        assert series.flags == []
+        assert series.flags == [] and series.period == "grib2_mp1"
 
 
 def test_grib2_direction_averaged_as_vectors():
@@ -109,12 +115,35 @@ def test_malformed_grib2_refused(breakage, message):
         parse_forecast(breakage(data), "bad.grib2", POINTS)
 
 
-def test_grib2_without_mean_period_refused_even_with_a_peak_period():
+@pytest.mark.parametrize("parameters, kind", [
+    ((25, 28, 15, 34, 11), "grib2_mp1"), ((28, 15, 34, 11), "grib2_mp2"), ((15, 34, 11), "grib2_mwp"),
+    ((34, 11), "grib2_pp1d"), ((11,), "grib2_perpw"),
+])
+def test_grib2_period_kept_with_what_it_is(parameters, kind):
+    # 11.17 s in every period field: which one is read, and as what (WMO table 4.2.10.0 via ecCodes).
+    fields = {3: lambda la, lo, s: 1.0 + 0 * la, 14: lambda la, lo, s: 100.0 + 0 * la}
+    fields.update({p: (lambda la, lo, s: 11.17 + 0 * la) for p in parameters})
+    forecast = parse_forecast(grib2_forecast(REFERENCE, [0, 1], fields), "ww3.grib2", POINTS)
+    assert {p.period for p in forecast.points} == {kind}
+    assert forecast.points[0].period_s[0] == pytest.approx(11.17, abs=2e-3)  # the forecast's own value, not T1
+
+
+def test_grib2_partition_periods_alone_refused():
     fields = _linear_fields()
-    del fields[25]
+    del fields[25], fields[34]
+    fields[6] = lambda la, lo, s: 4.0 + 0 * la  # mean period of wind waves: not the total sea's
     data = grib2_forecast(REFERENCE, [0, 1], fields)
-    with pytest.raises(ForecastError, match="peak period is not the method's T1"):
-        parse_forecast(data, "peak.grib2", POINTS)
+    with pytest.raises(ForecastError, match="no wave period of the total sea"):
+        parse_forecast(data, "partitions.grib2", POINTS)
+
+
+@pytest.mark.parametrize("column, kind", [
+    ("T1", "csv_t1"), ("tp_s", "csv_tp"), ("Tz", "csv_tz"), ("te_s", "csv_te"), ("T1/3", "csv_t13"),
+    ("wave_period", "csv_mean"),
+])
+def test_csv_period_column_says_which_period(column, kind):
+    data = f"time,H1/3,{column}\n2026-12-16T00:00Z,1.0,5\n2026-12-16T01:00Z,1.0,5\n".encode()
+    assert parse_forecast(data, "f.csv", [], issued_at=REFERENCE).points[0].period == kind
 
 
 def test_grib2_waypoints_outside_grid_refused():
@@ -142,7 +171,7 @@ def test_csv_one_place_for_the_whole_route():
 
 
 @pytest.mark.parametrize("text, message", [
-    (b"time,H1/3\n2026-12-16T00:00Z,1.0\n", "no t1_s column"),
+    (b"time,H1/3\n2026-12-16T00:00Z,1.0\n", "no period column"),
     (b"time,H1/3,T1\n2026-12-16T00:00,1.0,5\n2026-12-16T01:00,1.0,5\n", "no UTC offset"),
     (b"time,H1/3,T1\n2026-12-16T00:00Z,abc,5\n2026-12-16T01:00Z,1.0,5\n", "not a number"),
     (b"time,H1/3,T1\n2026-12-16T00:00Z,-1,5\n2026-12-16T01:00Z,1.0,5\n", "not a sea"),

@@ -19,7 +19,7 @@ from ..method_cli import BRIEFING_OPTIONS
 from . import planner
 from .formats import detect_format, issued_from_csv, parse_forecast
 from .geo import polyline_length_km, sample_route
-from .series import ForecastError
+from .series import ForecastError, check_fresh
 
 DEFAULT_MAX_AGE_H = 12.0
 
@@ -75,11 +75,10 @@ def _departures(args: argparse.Namespace) -> int:
         return _fail(f"{option}: {exc.message}" + (f"; allowed: {exc.allowed}" if exc.allowed else ""))
     now = dt.datetime.now(dt.timezone.utc)
     age_h = (now - forecast.issued_at).total_seconds() / 3600
-    if age_h > args.max_age_h:
-        return _fail(
-            f"--forecast: issued {age_h:.1f} h ago ({forecast.issued_at.isoformat()}), older than "
-            f"--max-age-h {args.max_age_h:g}: a stale forecast is not used"
-        )
+    try:
+        check_fresh(forecast.issued_at, now, args.max_age_h)
+    except ForecastError as exc:
+        return _fail(f"--forecast: {exc.message}; allowed: {exc.allowed} (--max-age-h {args.max_age_h:g})")
     seats = [SeatRow(ss, str(i)) for i, ss in enumerate(args.seat_ss, start=1)]
     try:
         hull = hull_of(args)

@@ -1,9 +1,10 @@
 """Reading forecasts: JMA-style GPV GRIB2 (decoded with ecCodes), Open-Meteo Marine JSON and plain CSV,
 each sampled along a route's points into a RouteForecast. Nothing here touches the web or a database.
 
-Which period is the method's T1 (docs/method.md, "Forecasts"): the forecast's mean period. GRIB2 gives
-several; the first present of MEAN_PERIOD_PARAMETERS is taken, the m0/m1 mean period first because that
-is the definition of the tank tests' T1. A peak period alone is refused."""
+Which period each source gives (docs/method.md, "Forecasts"): each series keeps the forecast's own
+period with its kind (periods.PERIOD_KINDS); the planner turns it into the method's T1. GRIB2 may give
+several; the first present of PERIOD_PARAMETERS is taken, the m0/m1 mean period first because that is
+the definition of the tank tests' T1, then the one nearest it."""
 
 from __future__ import annotations
 
@@ -24,13 +25,15 @@ from .series import FORMATS, ForecastError, Format, PointSeries, RouteForecast, 
 # GRIB2 code table 4.2, discipline 10 (oceanographic), category 0 (waves).
 HS_PARAMETER = 3
 """Significant height of combined wind waves and swell (swh)."""
-MEAN_PERIOD_PARAMETERS: tuple[tuple[int, str], ...] = (
-    (25, "mp1"),  # mean period from the first moment, m0/m1: the method's T1 by definition
-    (15, "mwp"),  # mean wave period
-    (28, "mp2"),  # mean zero-crossing period
-    (11, "perpw"),  # primary wave mean period (JMA's wave GPV period)
+PERIOD_PARAMETERS: tuple[tuple[int, str], ...] = (
+    (25, "grib2_mp1"),  # mean period from the first moment, m0/m1: the method's T1 by definition
+    (28, "grib2_mp2"),  # mean zero-crossing period, √(m0/m2)
+    (15, "grib2_mwp"),  # mean wave period (ECMWF: m−1/m0)
+    (34, "grib2_pp1d"),  # peak wave period
+    (11, "grib2_perpw"),  # primary wave mean period (NCEP's peak period, JMA's dominant wave period)
 )
-PEAK_PERIOD_PARAMETER = 34
+"""Periods of the total sea only: the wind-sea and swell partitions' (10/0/6 mpww, 10/0/9 mpts, …) are
+not the period of the sea the method takes and are not read."""
 DIRECTION_PARAMETERS: tuple[int, ...] = (14, 10)
 """Direction of combined wind waves and swell, else the primary wave direction (both: coming from)."""
 COAST_SEARCH_CELLS = 1
@@ -180,9 +183,18 @@ def _increasing(times: list[dt.datetime], where: str, at: dict[str, Any]) -> Non
 CSV_COLUMNS = {
     "time": ("time", "datetime", "valid_time"),
     "hs_m": ("hs_m", "h1/3", "h13", "hs", "h1/3_m", "wave_height"),
-    "t1_s": ("t1_s", "t1", "wave_period", "mean_period_s"),
     "dir_deg": ("dir_deg", "direction", "wave_direction", "direction_deg"),
 }
+CSV_PERIOD_COLUMNS: dict[str, tuple[str, ...]] = {
+    "csv_t1": ("t1_s", "t1", "tm01", "tm01_s"),
+    "csv_tz": ("tz_s", "tz", "tm02", "tm02_s"),
+    "csv_te": ("te_s", "te", "tm-10", "tm-10_s", "tm10_s"),
+    "csv_tp": ("tp_s", "tp", "peak_period", "peak_period_s"),
+    "csv_t13": ("t1/3", "t13", "t1/3_s", "t13_s", "significant_period_s"),
+    "csv_mean": ("wave_period", "mean_period_s"),
+}
+"""The period column's name says which period it is (the first present in this order is read); a
+"wave_period" or "mean_period_s" does not, and is briefed at both ends of what it may be."""
 
 
 def issued_from_csv(data: bytes) -> dt.datetime | None:
@@ -225,6 +237,17 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
                 code="forecast_csv_missing_column",
                 params={"column": name, "spellings": list(spellings)},
             )
+    period = next((k for k, spellings in CSV_PERIOD_COLUMNS.items() if any(h in spellings for h in header)), None)
+    if period is None:
+        every = [s for names in CSV_PERIOD_COLUMNS.values() for s in names]
+        raise ForecastError(
+            "file",
+            "the CSV has no period column",
+            f"a header naming {', '.join(every)}",
+            code="forecast_csv_missing_column",
+            params={"column": "period", "spellings": every},
+        )
+    index["period_s"] = next(i for i, h in enumerate(header) if h in CSV_PERIOD_COLUMNS[period])
     times: list[dt.datetime] = []
     hs: list[float | None] = []
     t1: list[float | None] = []
@@ -244,7 +267,7 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
             )
         )
         values: dict[str, float | None] = {}
-        for name in ("hs_m", "t1_s", "dir_deg"):
+        for name in ("hs_m", "period_s", "dir_deg"):
             raw = row[index[name]].strip() if name in index else ""
             try:
                 values[name] = float(raw) if raw or name != "dir_deg" else None
@@ -252,16 +275,18 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
                 raise ForecastError(
                     "file",
                     f"CSV line {number}: a value is not a number",
-                    "numbers for H1/3, T1, direction",
+                    "numbers for H1/3, the period, direction",
                     code="forecast_not_a_number",
                     params={"line": number, "column": names[index[name]], "value": raw[:40]},
                 ) from None
         hs.append(values["hs_m"])
-        t1.append(values["t1_s"])
+        t1.append(values["period_s"])
         dirs.append(None if values["dir_deg"] is None else values["dir_deg"] % 360.0)
         check_values(hs[-1:], t1[-1:], f"CSV line {number}", {"line": number})
     _increasing(times, "CSV", {"format": "csv"})
-    return RouteForecast("csv", source, aware(issued_at, "issued_at"), [PointSeries(times, hs, t1, dirs)])
+    return RouteForecast(
+        "csv", source, aware(issued_at, "issued_at"), [PointSeries(times, hs, t1, dirs, period=period)]
+    )
 
 
 # --- Open-Meteo Marine JSON --------------------------------------------------------------------------
@@ -379,7 +404,7 @@ def open_meteo_series(response: Any, where: str, at: dict[str, Any] | None = Non
         for d in _number_list(hourly.get("wave_direction"), where, at, "wave_direction", n, False)
     ]
     check_values(hs, t1, where, at)
-    return PointSeries(times, hs, t1, dirs, float(lat), float(lon))
+    return PointSeries(times, hs, t1, dirs, float(lat), float(lon), period="open_meteo_wave_period")
 
 
 def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], issued_at: dt.datetime) -> RouteForecast:
@@ -415,7 +440,7 @@ def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], iss
             "open_meteo",
             source,
             aware(issued_at, "issued_at"),
-            [PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon)],
+            [PointSeries(s.times, s.hs_m, s.period_s, s.dir_deg, s.lat, s.lon, period=s.period)],
         )
     placed = []
     for i, s in enumerate(series):
@@ -437,9 +462,19 @@ def parse_open_meteo(data: bytes, source: str, points: Sequence[RoutePoint], iss
                 },
             )
         placed.append(
-            PointSeries(s.times, s.hs_m, s.t1_s, s.dir_deg, s.lat, s.lon, nearest.along_km, nearest.course_deg)
+            PointSeries(
+                s.times,
+                s.hs_m,
+                s.period_s,
+                s.dir_deg,
+                s.lat,
+                s.lon,
+                nearest.along_km,
+                nearest.course_deg,
+                period=s.period,
+            )
         )
-    return RouteForecast("open_meteo", source, aware(issued_at, "issued_at"), placed)
+    return RouteForecast("open_meteo", source, aware(issued_at, "issued_at"), placed, points[-1].along_km)
 
 
 # --- GRIB2 -------------------------------------------------------------------------------------------
@@ -629,12 +664,7 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
             if (ec.codes_get(handle, "discipline"), ec.codes_get(handle, "parameterCategory")) != (10, 0):
                 continue
             parameter = ec.codes_get(handle, "parameterNumber")
-            if parameter not in (
-                HS_PARAMETER,
-                PEAK_PERIOD_PARAMETER,
-                *DIRECTION_PARAMETERS,
-                *(p for p, _ in MEAN_PERIOD_PARAMETERS),
-            ):
+            if parameter not in (HS_PARAMETER, *DIRECTION_PARAMETERS, *(p for p, _ in PERIOD_PARAMETERS)):
                 continue
             references.add(_grib_time(ec.codes_get(handle, "dataDate"), ec.codes_get(handle, "dataTime")))
             valid = _grib_time(ec.codes_get(handle, "validityDate"), ec.codes_get(handle, "validityTime"))
@@ -691,16 +721,15 @@ def _sample_fields(
         raise ForecastError(
             "file", "fields on different grids", "one grid for every field", code="forecast_grib_several_grids"
         )
-    period = next((p for p, _ in MEAN_PERIOD_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
-    if period is None:
-        peak = all((PEAK_PERIOD_PARAMETER, t) in fields for t in hs_times)
+    found = next(((p, k) for p, k in PERIOD_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
+    if found is None:
         raise ForecastError(
             "file",
-            "no mean wave period at every step" + (" (a peak period is not the method's T1)" if peak else ""),
-            "one of GRIB2 10/0/" + ", 10/0/".join(str(p) for p, _ in MEAN_PERIOD_PARAMETERS),
+            "no wave period of the total sea at every step",
+            "one of GRIB2 10/0/" + ", 10/0/".join(str(p) for p, _ in PERIOD_PARAMETERS),
             code="forecast_grib_no_mean_period",
-            params={"peak_only": peak},
         )
+    period, kind = found
     direction = next((p for p in DIRECTION_PARAMETERS if all((p, t) in fields for t in hs_times)), None)
     _increasing(hs_times, "GRIB2", {"format": "gpv_grib2"})
     grid = fields[(HS_PARAMETER, hs_times[0])]
@@ -729,9 +758,11 @@ def _sample_fields(
             flags.update(f)
         check_values(hs, t1, where, at)
         out.append(
-            PointSeries(hs_times, hs, t1, dirs, point.lat, point.lon, point.along_km, point.course_deg, sorted(flags))
+            PointSeries(
+                hs_times, hs, t1, dirs, point.lat, point.lon, point.along_km, point.course_deg, sorted(flags), kind
+            )
         )
-    return RouteForecast("gpv_grib2", source, min(references), out)
+    return RouteForecast("gpv_grib2", source, min(references), out, points[-1].along_km)
 
 
 def _unit(directions_deg: np.ndarray, fn: Any) -> np.ndarray:

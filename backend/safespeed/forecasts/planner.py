@@ -1,8 +1,11 @@
-"""The departure planner: for each departure, the worst sea the passage meets and the briefing for it.
+"""The departure planner: for each departure, every sea state the passage meets, each briefed, and per
+seat row the most restrictive of them.
 
 The briefing is not computed here: the caller hands in the very function that answers the vessel's
-briefing (the API's, with the approved chart as its ceiling; the CLI's), so a departure's rows are the
-briefing's rows for that sea, never a second opinion."""
+briefing (the API's, with the approved chart as its ceiling; the CLI's). A sea state is one place at one
+time at one end of the forecast period's T1 range (periods.py); a departure's row is the row of the
+briefing, among them all, that allows the least, and an option (front rows closed, a slower speed) is
+offered only if every sea met on its passage allows it, at the lowest of their speeds."""
 
 from __future__ import annotations
 
@@ -13,7 +16,11 @@ from dataclasses import dataclass, field
 from typing import Any
 from zoneinfo import ZoneInfo
 
-from .series import NotCovered, PassageSea, RouteForecast, passage_sea
+from ..method.forward import tied_sea_period_s
+from ..reports.briefing import briefing_messages
+from ..vessels.engine import warnings_for
+from .periods import PERIOD_KINDS, Reading
+from .series import NotCovered, RouteForecast, SeaState, passage_seas
 
 KN_TO_KMH = 1.852
 HS_FLOOR_M = 0.1
@@ -72,13 +79,29 @@ def departure_times(start: dt.datetime, hours: float, timetable: Sequence[str], 
     return sorted(set(out))
 
 
+@dataclass(frozen=True, slots=True)
+class Briefed:
+    """One sea state as briefed: the forecast's sea, the T1 reading taken, and the briefing for it."""
+
+    sea: SeaState
+    reading: Reading | None
+    """None: the forecast gives no period there, the tied sea is briefed."""
+    hs_m: float
+    t1_s: float | None
+    briefing: dict[str, Any]
+
+
 @dataclass(slots=True)
 class Departure:
     departure_at: dt.datetime
-    sea: PassageSea
     passage_min: float
-    """The longest passage the briefing's options give (the window in which the sea was sought)."""
-    briefing: dict[str, Any] | None
+    """The longest passage the options give (the window in which the seas were sought)."""
+    seas: list[Briefed]
+    """Every sea state met, briefed (empty for no_basis)."""
+    answer: dict[str, Any] | None
+    """The most restrictive of their briefings, row by row (combine); None for no_basis."""
+    headline: Briefed
+    """The sea whose own briefing is the most severe; for no_basis, the sea the briefing refused."""
     problem: NoBasis | None = None
     passages_min: list[float] = field(default_factory=list)
 
@@ -87,29 +110,176 @@ def _passage_min(length_km: float, speed_kn: float) -> float:
     return length_km / (speed_kn * KN_TO_KMH) * 60.0
 
 
-def _worst(forecast: RouteForecast, departure: dt.datetime, passages: Sequence[float]) -> PassageSea:
-    seas = [passage_sea(forecast, departure, p) for p in passages]
-    return max(seas, key=lambda s: (s.hs_m, -(s.t1_s or 0.0)))
+def _readings(sea: SeaState) -> list[tuple[Reading | None, float, float | None]]:
+    """(reading, briefed H1/3, T1) for each end of the sea's T1 range."""
+    hs = max(sea.hs_m, HS_FLOOR_M)
+    if sea.period_s is None:
+        return [(None, hs, None)]
+    return [(r, hs, r.factor * sea.period_s) for r in PERIOD_KINDS[sea.period].readings]
+
+
+ROW_SEVERITY = {"service": 0, "limit": 1, "below_min": 2, "suspend": 3}
+VERDICT_SEVERITY = {"sail": 0, "close_rows": 1, "suspend": 2}
+
+
+def _row_key(row: dict[str, Any]) -> tuple[int, float]:
+    speed = row["max_speed_exact_kn"]
+    return ROW_SEVERITY.get(row["status"], len(ROW_SEVERITY)), -(math.inf if speed is None else speed)
+
+
+def _lowest(values: Sequence[float | None]) -> float | None:
+    """The lowest speed; None (suspended, or no limit for computed_speed_kn) when `values` say so."""
+    known = [v for v in values if v is not None]
+    return min(known) if known else None
+
+
+def binding_dict(b: Briefed) -> dict[str, Any]:
+    """Where and in which sea a row (or an option, or the verdict) binds."""
+    sea = b.sea
+    return {
+        "at": sea.at.isoformat(),
+        "along_km": sea.along_km,
+        "lat": sea.lat,
+        "lon": sea.lon,
+        "hs_m": b.hs_m,
+        "t1_s": b.briefing["sea"]["t1_s"],
+        "forecast_hs_m": sea.hs_m,
+        "t1_from": period_dict(b),
+        "heading": heading_name(sea.heading_deg),
+        "flags": sea.flags,
+    }
+
+
+def period_dict(b: Briefed) -> dict[str, Any]:
+    """Which period the forecast gave and how T1 came from it, in the sheet's words."""
+    r, kind = b.reading, PERIOD_KINDS[b.sea.period]
+    if r is None:
+        return {
+            "field": kind.field,
+            "quantity": "tied",
+            "forecast_period_s": None,
+            "factor": None,
+            "gamma": None,
+            "text": {
+                "ja": "周期の予報なし：H1/3 に対応する周期（3.86√H1/3）",
+                "en": "no forecast period: the tied sea's T1 (3.86·√H1/3)",
+            },
+        }
+    return {
+        "field": kind.field,
+        "quantity": r.quantity,
+        "forecast_period_s": b.sea.period_s,
+        "factor": r.factor,
+        "gamma": r.gamma,
+        "text": {"ja": r.text("ja"), "en": r.text("en")},
+    }
+
+
+def _severity(b: Briefed) -> tuple[int, int, float]:
+    rows = b.briefing["rows"]
+    return (
+        VERDICT_SEVERITY[b.briefing["verdict"]],
+        sum(r["close_at_crossing"] for r in rows),
+        -sum(r["max_speed_exact_kn"] or 0.0 for r in rows),
+    )
+
+
+def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
+    """The departure's answer from the briefings of every sea met: per row the most severe status and the
+    lowest speeds, with the sea that binds it; the options every sea allows, at the lowest of their speeds;
+    the verdict at least as severe as the most severe briefing's. Returns the answer and that sea."""
+    worst = max(seas, key=_severity)
+    base = worst.briefing
+    labels = [r["label"] for r in base["rows"]]
+    rows = []
+    for i in range(len(labels)):
+        per_sea = [(b.briefing["rows"][i], b) for b in seas]
+        row, binding = max(per_sea, key=lambda rb: _row_key(rb[0]))
+        flags = sorted({f for r, _ in per_sea for f in r["flags"]})
+        rows.append(
+            {
+                **row,
+                "max_speed_kn": _lowest([r["max_speed_kn"] for r, _ in per_sea])
+                if row["max_speed_kn"] is not None
+                else None,
+                "max_speed_exact_kn": _lowest([r["max_speed_exact_kn"] for r, _ in per_sea])
+                if row["max_speed_exact_kn"] is not None
+                else None,
+                "computed_speed_kn": _lowest([r["computed_speed_kn"] for r, _ in per_sea]),
+                "close_at_crossing": any(r["close_at_crossing"] for r, _ in per_sea),
+                "flags": flags,
+                "binding": binding_dict(binding),
+            }
+        )
+    crossing = round(base["crossing_speed_kn"], 1)
+    options = []
+    for k in range(len(labels)):
+        offered: list[tuple[dict[str, Any], Briefed]] = []
+        for b in seas:
+            own = b.briefing["options"]
+            # Closing more rows than an option already at the crossing speed leaves that speed.
+            found = next((o for o in own if len(o["closed_rows"]) == k), None) or next(
+                (o for o in own if len(o["closed_rows"]) < k and o["speed_kn"] >= crossing), None
+            )
+            if found is None:
+                break
+            offered.append((found, b))
+        if len(offered) < len(seas):
+            continue
+        option, binding = min(offered, key=lambda ob: ob[0]["speed_kn"])
+        options.append({**option, "closed_rows": labels[:k], "binding": binding_dict(binding)})
+        if all(o["speed_kn"] >= crossing for o, _ in offered):
+            break
+    verdict, reason = base["verdict"], base["suspend_reason"]
+    if verdict != "suspend" and not options:
+        verdict, reason = "suspend", "no_open_row"
+    elif verdict == "sail" and any(r["close_at_crossing"] for r in rows):
+        verdict = "close_rows"
+    flags = sorted({f for b in seas for f in b.briefing["flags"]})
+    answer = {
+        **base,
+        "rows": rows,
+        "options": options,
+        "verdict": verdict,
+        "suspend_reason": reason,
+        "flags": flags,
+        "warnings": warnings_for(flags),
+    }
+    answer["messages"] = briefing_messages(answer)
+    return answer, worst
 
 
 def plan_departure(
-    forecast: RouteForecast, departure: dt.datetime, length_km: float, crossing_speed_kn: float, brief: Brief
+    forecast: RouteForecast,
+    departure: dt.datetime,
+    length_km: float,
+    crossing_speed_kn: float,
+    brief: Brief,
 ) -> Departure:
-    """One departure: the sea over the passage at the crossing speed and at every slower speed the
-    briefing then offers, the worst of them briefed. NotCovered if the forecast does not reach."""
+    """One departure: every sea met over the passage at the crossing speed and at every slower speed the
+    briefing then offers, each briefed, combined row by row. NotCovered if the forecast does not reach."""
     passages = [_passage_min(length_km, crossing_speed_kn)]
     for _ in range(MAX_PASSAGE_ROUNDS):
-        sea = _worst(forecast, departure, passages)
-        try:
-            result = brief(max(sea.hs_m, HS_FLOOR_M), sea.t1_s)
-        except NoBasis as refused:
-            return Departure(departure, sea, max(passages), None, refused, sorted(passages))
-        slower = [o["passage_min"] for o in result.get("options", []) if o.get("passage_min") is not None]
+        briefed = []
+        for sea in passage_seas(forecast, departure, passages):
+            for reading, hs, t1 in _readings(sea):
+                try:
+                    briefed.append(Briefed(sea, reading, hs, t1, brief(hs, t1)))
+                except NoBasis as refused:
+                    sea_briefed = {
+                        "hs_m": hs,
+                        "t1_s": float(tied_sea_period_s(hs)) if t1 is None else t1,
+                        "tied": t1 is None,
+                    }
+                    headline = Briefed(sea, reading, hs, t1, {"sea": sea_briefed})
+                    return Departure(departure, max(passages), [], None, headline, refused, sorted(passages))
+        answer, worst = combine(briefed)
+        slower = [o["passage_min"] for o in answer["options"] if o.get("passage_min") is not None]
         new = [p for p in slower if all(abs(p - q) > 0.5 for q in passages)]
         if not new:
             break
         passages += new
-    return Departure(departure, sea, max(passages), result, None, sorted(passages))
+    return Departure(departure, max(passages), briefed, answer, worst, None, sorted(passages))
 
 
 def plan(
@@ -134,14 +304,16 @@ def plan(
 
 
 def sea_dict(departure: Departure) -> dict[str, Any]:
-    sea = departure.sea
-    briefed = (departure.briefing or {}).get("sea", {})
+    """The departure's headline sea: the one whose own briefing is the most severe (or the refused one)."""
+    headline = departure.headline
+    sea, briefed = headline.sea, headline.briefing["sea"]
     return {
-        "hs_m": briefed.get("hs_m", max(sea.hs_m, HS_FLOOR_M)),
-        "t1_s": briefed.get("t1_s", sea.t1_s),
-        "tied": briefed.get("tied", sea.t1_s is None),
+        "hs_m": briefed["hs_m"],
+        "t1_s": briefed["t1_s"],
+        "tied": briefed["tied"],
         "forecast_hs_m": sea.hs_m,
-        "forecast_t1_s": sea.t1_s,
+        "forecast_period_s": sea.period_s,
+        "t1_from": period_dict(headline),
         "direction_deg": sea.dir_deg,
         "heading_deg": sea.heading_deg,
         "heading": heading_name(sea.heading_deg),
@@ -161,6 +333,7 @@ def departure_dict(departure: Departure) -> dict[str, Any]:
     out: dict[str, Any] = {
         "departure_at": departure.departure_at.isoformat(),
         "passage_window_min": departure.passage_min,
+        "seas_briefed": len(departure.seas),
         "sea": sea_dict(departure),
     }
     if departure.problem is not None:
@@ -172,5 +345,5 @@ def departure_dict(departure: Departure) -> dict[str, Any]:
             "flags": [],
             "problem": {"detail": departure.problem.detail, "errors": departure.problem.errors},
         }
-    body = {k: v for k, v in (departure.briefing or {}).items() if k not in BRIEFING_SHARED_KEYS and k != "sea"}
+    body = {k: v for k, v in (departure.answer or {}).items() if k not in BRIEFING_SHARED_KEYS and k != "sea"}
     return {**out, **body, "problem": None}

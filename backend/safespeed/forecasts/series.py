@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from ..forecast_codes import FORECAST_ERROR_CODES, ForecastErrorCode
-from .geo import relative_heading_deg
+from .geo import SAMPLE_SPACING_KM, relative_heading_deg
 
 __all__ = ["FORECAST_ERROR_CODES", "ForecastError", "ForecastErrorCode"]
 
@@ -49,17 +49,19 @@ def number_or_text(value: float) -> float | str:
 @dataclass(frozen=True, slots=True)
 class PointSeries:
     """The forecast sea at one place in time. along_km None: the whole route (a forecast for one
-    unnamed place, like a CSV); lists are parallel to times, None where the forecast has no value."""
+    unnamed place, like a CSV); lists are parallel to times, None where the forecast has no value.
+    period_s is the forecast's own period, of the kind `period` names (periods.PERIOD_KINDS), not T1."""
 
     times: list[dt.datetime]
     hs_m: list[float | None]
-    t1_s: list[float | None]
+    period_s: list[float | None]
     dir_deg: list[float | None]
     lat: float | None = None
     lon: float | None = None
     along_km: float | None = None
     course_deg: float | None = None
     flags: list[str] = field(default_factory=list)
+    period: str = "csv_t1"
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -70,7 +72,8 @@ class PointSeries:
             "flags": list(self.flags),
             "times": [t.isoformat() for t in self.times],
             "hs_m": list(self.hs_m),
-            "t1_s": list(self.t1_s),
+            "period": self.period,
+            "period_s": list(self.period_s),
             "dir_deg": list(self.dir_deg),
         }
 
@@ -79,13 +82,15 @@ class PointSeries:
         return cls(
             [dt.datetime.fromisoformat(t) for t in data["times"]],
             data["hs_m"],
-            data["t1_s"],
+            data["period_s"] if "period_s" in data else data["t1_s"],
             data["dir_deg"],
             data["lat"],
             data["lon"],
             data["along_km"],
             data["course_deg"],
             data["flags"],
+            # Stored before the period's kind was kept: a mean period of unstated definition.
+            data.get("period", "csv_mean"),
         )
 
 
@@ -96,6 +101,8 @@ class RouteForecast:
     issued_at: dt.datetime
     """The forecast's own issue (model reference) time: its age is counted from here."""
     points: list[PointSeries]
+    route_km: float | None = None
+    """The sampled route's length (its last point's along_km); None: a route known only by its length."""
 
     @property
     def valid_from(self) -> dt.datetime:
@@ -105,11 +112,25 @@ class RouteForecast:
     def valid_until(self) -> dt.datetime:
         return min(p.times[-1] for p in self.points)
 
+    def uncovered_km(self) -> list[tuple[float, float, str]]:
+        """The stretches of the route before the first or after the last point the forecast gives
+        ((from_km, to_km, flag)); a point nearer than SAMPLE_SPACING_KM to the end covers it."""
+        placed = sorted(p.along_km for p in self.points if p.along_km is not None)
+        if not placed or not self.route_km:
+            return []
+        out = []
+        if placed[0] > SAMPLE_SPACING_KM:
+            out.append((0.0, placed[0], "route_start_uncovered"))
+        if self.route_km - placed[-1] > SAMPLE_SPACING_KM:
+            out.append((placed[-1], self.route_km, "route_end_uncovered"))
+        return out
+
     def as_dict(self) -> dict[str, Any]:
         return {
             "format": self.format,
             "source": self.source,
             "issued_at": self.issued_at.isoformat(),
+            "route_km": self.route_km,
             "points": [p.as_dict() for p in self.points],
         }
 
@@ -120,16 +141,18 @@ class RouteForecast:
             data["source"],
             dt.datetime.fromisoformat(data["issued_at"]),
             [PointSeries.from_dict(p) for p in data["points"]],
+            data.get("route_km"),
         )
 
 
 @dataclass(frozen=True, slots=True)
-class PassageSea:
-    """The worst sea a passage meets: the highest H1/3 on the way, with its period and direction."""
+class SeaState:
+    """One forecast sea a passage meets: at one place at one time, with the forecast's own period."""
 
     hs_m: float
-    t1_s: float | None
-    """None: the forecast gives no period there (the briefing then takes the tied sea)."""
+    period_s: float | None
+    """The forecast's period (of the kind `period` names); None: none there (the tied sea is briefed)."""
+    period: str
     dir_deg: float | None
     heading_deg: float | None
     """Waves relative to the bow there (0 head, 180 following); None without direction or course."""
@@ -153,7 +176,7 @@ def _at(series: PointSeries, moment: dt.datetime) -> tuple[float, float | None, 
     lo = hi if times[hi] == moment else hi - 1
     f = 0.0 if lo == hi else (moment - times[lo]) / (times[hi] - times[lo])
     values = []
-    for name in ("hs_m", "t1_s"):
+    for name in ("hs_m", "period_s"):
         a, b = getattr(series, name)[lo], getattr(series, name)[hi]
         if name == "hs_m" and (a is None or b is None):
             raise NotCovered  # a gap on the way may hide the worst sea: no answer rather than a guess
@@ -163,42 +186,63 @@ def _at(series: PointSeries, moment: dt.datetime) -> tuple[float, float | None, 
 
 
 def _window(series: PointSeries, start: dt.datetime, end: dt.datetime) -> list[dt.datetime]:
+    """The ends and every forecast step between: where the sea, linear between steps, turns."""
     return [start] + [t for t in series.times if start < t < end] + [end]
 
 
-def passage_sea(forecast: RouteForecast, departure: dt.datetime, passage_min: float) -> PassageSea:
-    """The highest H1/3 met departing at `departure` and taking passage_min minutes at a steady speed:
-    each route point at the time the vessel passes it (a point for the whole route: at every forecast
-    step of the passage and at its ends). Ties go to the shorter period. NotCovered if any value the
-    passage needs is missing."""
-    if not math.isfinite(passage_min) or passage_min <= 0:
-        raise ValueError("passage_min must be positive")
-    end = departure + dt.timedelta(minutes=passage_min)
-    length = max((p.along_km for p in forecast.points if p.along_km is not None), default=None)
-    worst: tuple[float, float, PassageSea] | None = None
-    for point in forecast.points:
-        if point.along_km is None or not length:
-            moments = _window(point, departure, end)
-        else:
-            moments = [departure + (end - departure) * (point.along_km / length)]
+def passage_seas(forecast: RouteForecast, departure: dt.datetime, passages_min: Sequence[float]) -> list[SeaState]:
+    """Every sea met departing at `departure` at a steady speed taking any of passages_min minutes: each
+    route point at the times the vessel passes it on those passages, and at every forecast step between
+    them (a point for the whole route: over the longest passage). A stretch of the route the forecast's
+    points do not reach (uncovered_km) takes every known point's sea while the vessel is on it, flagged.
+    NotCovered if any value these need is missing."""
+    if not passages_min or not all(math.isfinite(p) and p > 0 for p in passages_min):
+        raise ValueError("passages_min must be positive")
+    shortest, longest = min(passages_min), max(passages_min)
+
+    def at(fraction: float, passage: float) -> dt.datetime:
+        return departure + dt.timedelta(minutes=passage * min(max(fraction, 0.0), 1.0))
+
+    length = forecast.route_km or max((p.along_km for p in forecast.points if p.along_km is not None), default=None)
+    seas: list[SeaState] = []
+
+    def add(point: PointSeries, moments: list[dt.datetime], flags: list[str]) -> None:
         for moment in moments:
-            hs, t1, direction = _at(point, moment)
+            hs, period, direction = _at(point, moment)
             heading = (
                 None
                 if direction is None or point.course_deg is None
                 else relative_heading_deg(point.course_deg, direction)
             )
-            key = (hs, -(t1 if t1 is not None else 0.0))
-            if worst is None or key > worst[:2]:
-                worst = (
-                    *key,
-                    PassageSea(
-                        hs, t1, direction, heading, moment, point.along_km, point.lat, point.lon, list(point.flags)
-                    ),
+            seas.append(
+                SeaState(
+                    hs,
+                    period,
+                    point.period,
+                    direction,
+                    heading,
+                    moment,
+                    point.along_km,
+                    point.lat,
+                    point.lon,
+                    sorted({*point.flags, *flags}),
                 )
-    if worst is None:
+            )
+
+    for point in forecast.points:
+        if point.along_km is None or not length:
+            add(point, _window(point, departure, at(1.0, longest)), [])
+            continue
+        f = point.along_km / length
+        passing = sorted({at(f, p) for p in passages_min})
+        add(point, sorted(set(passing) | set(_window(point, passing[0], passing[-1]))), [])
+    for lo_km, hi_km, flag in forecast.uncovered_km():
+        start, end = at(lo_km / length, shortest), at(hi_km / length, longest)  # type: ignore[operator]  # a length: uncovered_km has one
+        for point in forecast.points:
+            add(point, _window(point, start, end), [flag])
+    if not seas:
         raise NotCovered
-    return worst[2]
+    return seas
 
 
 def check_values(
@@ -223,3 +267,28 @@ def check_values(
                 code="forecast_wave_period_out_of_range",
                 params={**(at or {}), "value": number_or_text(t), "max_s": T1_MAX_S},
             )
+
+
+FUTURE_ISSUE_TOLERANCE = dt.timedelta(hours=1)
+"""A forecast "issued" later than now by more than this is a wrong clock or a wrong file."""
+
+
+def check_fresh(issued_at: dt.datetime, now: dt.datetime, max_age_h: float) -> None:
+    """The one rule for the API and the CLI: refuse a forecast older than max_age_h, or issued in the future."""
+    age = (now - issued_at).total_seconds() / 3600.0
+    if age > max_age_h:
+        raise ForecastError(
+            "issued_at",
+            f"the forecast was issued {age:.1f} h ago ({issued_at.isoformat()}); a stale forecast is not used",
+            f"issued within the last {max_age_h:g} h",
+            code="forecast_stale",
+            params={"issued_at": issued_at.isoformat(), "age_h": round(age, 1), "max_age_h": max_age_h},
+        )
+    if issued_at - now > FUTURE_ISSUE_TOLERANCE:
+        raise ForecastError(
+            "issued_at",
+            f"the forecast's issue time {issued_at.isoformat()} is in the future",
+            "an issue time no later than now",
+            code="forecast_issued_in_future",
+            params={"issued_at": issued_at.isoformat()},
+        )

@@ -22,16 +22,14 @@ from ..vessels.models import Vessel, VoyageRoute
 from ..vessels.revisions import particulars_of, revision_of
 from ..vessels.voyage_routes import route_of
 from ..voyages import service as route_service
-from ..voyages.routes import briefing_of
-from . import planner
+from ..voyages.routes import briefer
+from . import planner, series
 from .formats import detect_format, issued_from_csv, parse_forecast
 from .geo import sample_route
 from .models import PROVIDER_KINDS, ForecastProvider, RouteForecastRecord
+from .periods import PERIOD_KINDS
 from .providers import ProviderUnavailable, fetch_open_meteo, newest_grib2
 from .series import ForecastError, RouteForecast
-
-FUTURE_ISSUE_TOLERANCE = dt.timedelta(hours=1)
-"""A forecast "issued" later than now by more than this is a wrong clock or a wrong file."""
 
 
 def forecast_problem(exc: ForecastError) -> Problem:
@@ -68,27 +66,10 @@ def _age_h(issued_at: dt.datetime, now: dt.datetime) -> float:
 
 def check_fresh(forecast: RouteForecast, settings: Settings, now: dt.datetime) -> None:
     """Refuse (422 at issued_at) a forecast older than the configured age, or issued in the future."""
-    age = _age_h(forecast.issued_at, now)
-    if age > settings.forecast_max_age_h:
-        raise invalid(
-            "issued_at",
-            f"the forecast was issued {age:.1f} h ago ({forecast.issued_at.isoformat()}); a stale forecast is not used",
-            f"issued within the last {settings.forecast_max_age_h:g} h",
-            "forecast_stale",
-            {
-                "issued_at": forecast.issued_at.isoformat(),
-                "age_h": round(age, 1),
-                "max_age_h": settings.forecast_max_age_h,
-            },
-        )
-    if forecast.issued_at - now > FUTURE_ISSUE_TOLERANCE:
-        raise invalid(
-            "issued_at",
-            f"the forecast's issue time {forecast.issued_at.isoformat()} is in the future",
-            "an issue time no later than now",
-            "forecast_issued_in_future",
-            {"issued_at": forecast.issued_at.isoformat()},
-        )
+    try:
+        series.check_fresh(forecast.issued_at, now, settings.forecast_max_age_h)
+    except ForecastError as exc:
+        raise forecast_problem(exc) from None
 
 
 def read_forecast(route: VoyageRoute, data: bytes, source: str, issued_at: dt.datetime | None) -> RouteForecast:
@@ -215,6 +196,8 @@ def latest_forecast(db: Session, route: VoyageRoute) -> RouteForecastRecord | No
 
 def forecast_view(record: RouteForecastRecord, settings: Settings, now: dt.datetime) -> dict[str, Any]:
     sampled = json.loads(record.sampled_json)
+    forecast = RouteForecast.from_dict(sampled)
+    periods = sorted({p.period for p in forecast.points})
     age = _age_h(record.issued_at, now)
     return {
         "id": str(record.id),
@@ -228,16 +211,19 @@ def forecast_view(record: RouteForecastRecord, settings: Settings, now: dt.datet
         "valid_from": record.valid_from.isoformat(),
         "valid_until": record.valid_until.isoformat(),
         "points": len(sampled["points"]),
-        "flags": sorted({f for p in sampled["points"] for f in p["flags"]}),
+        "flags": sorted({f for p in sampled["points"] for f in p["flags"]} | {f for *_, f in forecast.uncovered_km()}),
+        "periods": [{"key": k, "field": PERIOD_KINDS[k].field} for k in periods],
         "digest": record.digest,
         "received_at": record.created_at.isoformat(),
     }
 
 
 def _brief(db: Session, vessel: Vessel, route: VoyageRoute, speed: float | None):
+    briefing = briefer(db, vessel, speed, route.id)
+
     def brief(hs: float, t1: float | None) -> dict[str, Any]:
         try:
-            return briefing_of(db, vessel, hs, t1, speed, route.id)
+            return briefing(hs, t1)
         except Problem as problem:
             if problem.status != 422:
                 raise
@@ -307,7 +293,8 @@ def departures_view(
         "departures": [planner.departure_dict(d) for d in planned],
         "uncovered_departures": [t.isoformat() for t in uncovered],
         "model_note": "Head seas at constant speed, no avoiding action (the severest case), whatever the heading "
-        "to the waves; the sea is the highest forecast H1/3 on the passage.",
+        "to the waves; every sea state met on the passage is briefed, at both ends of its T1 range, and each row "
+        "takes the most restrictive.",
     }
 
 

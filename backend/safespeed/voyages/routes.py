@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
+from collections.abc import Callable
 from typing import Annotated, Any, Literal
 
 import anyio.to_thread
@@ -106,38 +107,54 @@ def briefing_of(
     db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None, route: uuid.UUID | None
 ) -> dict[str, Any]:
     """The briefing as the JSON endpoint answers it; the briefing PDF prints exactly this."""
+    return briefer(db, vessel, speed, route)(hs, t1)
+
+
+def briefer(
+    db: Session, vessel: Vessel, speed: float | None, route: uuid.UUID | None
+) -> Callable[[float, float | None], dict[str, Any]]:
+    """The vessel's briefing for any sea (hs, t1), the revision, its charts and the route read once: the
+    departure planner briefs many seas with it. A refused sea raises the 422 Problem."""
     revision = revision_of(db, vessel)
     particulars = particulars_of(revision)
     rows = seat_rows_of(revision)
     chosen = None if route is None else route_of(db, vessel, route)
     # A route changes the passage times, not the ceiling: its briefing is bounded by the same charts.
     ceilings = service.bounding_charts(db, vessel, revision)
-    try:
-        result = build_briefing(
-            vessel_engine.hull(particulars),
-            [SeatRow(r["ss"], r["label"]) for r in rows],
-            particulars["service_speed_kn"],
-            hs,
-            t1_s=t1,
-            crossing_speed_kn=speed,
-            route_length_km=None if chosen is None else chosen.length_km,
+    hull = vessel_engine.hull(particulars)
+    seats = [SeatRow(r["ss"], r["label"]) for r in rows]
+    vessel_view = {
+        "id": str(vessel.id),
+        "name": revision.name,
+        "registration_number": revision.registration_number,
+        "revision": revision.number,
+    }
+    route_view = None if chosen is None else RouteOut.model_validate(service.route_view(chosen)).model_dump(mode="json")
+
+    def brief(hs: float, t1: float | None) -> dict[str, Any]:
+        try:
+            result = build_briefing(
+                hull,
+                seats,
+                particulars["service_speed_kn"],
+                hs,
+                t1_s=t1,
+                crossing_speed_kn=speed,
+                route_length_km=None if chosen is None else chosen.length_km,
+                min_speed_kn=particulars["min_speed_kn"],
+                ceilings=ceilings,
+            ).as_dict()
+        except InvalidInput as exc:
+            raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
+        return briefing_answer(
+            result,
+            vessel=vessel_view,
+            service_speed_kn=particulars["service_speed_kn"],
             min_speed_kn=particulars["min_speed_kn"],
-            ceilings=ceilings,
-        ).as_dict()
-    except InvalidInput as exc:
-        raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
-    return briefing_answer(
-        result,
-        vessel={
-            "id": str(vessel.id),
-            "name": revision.name,
-            "registration_number": revision.registration_number,
-            "revision": revision.number,
-        },
-        service_speed_kn=particulars["service_speed_kn"],
-        min_speed_kn=particulars["min_speed_kn"],
-        route=None if chosen is None else RouteOut.model_validate(service.route_view(chosen)).model_dump(mode="json"),
-    )
+            route=route_view,
+        )
+
+    return brief
 
 
 @router.get(
