@@ -1,5 +1,6 @@
-"""The planner's rows are the briefing's rows for the same sea (property test over hulls, seats and
-forecasts, Hypothesis derandomised), its sea the worst of the passage, and the CLI prints the same."""
+"""The planner's rows are never above the briefing of any sea the passage meets (property test over hulls,
+seats and forecasts, Hypothesis derandomised), each forecast period turned into T1 at both ends of its
+range, and the CLI prints the same."""
 
 from __future__ import annotations
 
@@ -14,12 +15,14 @@ from safespeed.cli import main
 from safespeed.forecasts import planner
 from safespeed.forecasts.formats import parse_forecast
 from safespeed.forecasts.geo import sample_route
-from safespeed.forecasts.series import passage_sea
+from safespeed.forecasts.periods import PERIOD_KINDS, RATIOS
+from safespeed.forecasts.series import passage_seas
 from safespeed.method import Hull, SeatRow
 from safespeed.method.briefing import build_briefing, computed_ceiling
 from safespeed.method.errors import InvalidInput
 from safespeed.reports.briefing import briefing_answer
 
+from .gribgen import grib2_forecast
 from .makers import UTC, WAYPOINTS, csv_forecast, now_hour, open_meteo_file, open_meteo_response
 
 START = dt.datetime(2026, 12, 16, 0, 0, tzinfo=UTC)
@@ -39,46 +42,154 @@ def _briefer(hull, seats, service, length_km, min_speed=5.0):
     return brief
 
 
+def _met(forecast, d):
+    """Every (H1/3, T1) the passage meets, as the planner briefs it: each sea at each end of its T1 range."""
+    out = set()
+    for sea in passage_seas(forecast, d.departure_at, d.passages_min):
+        kind = PERIOD_KINDS[sea.period]
+        hs = max(sea.hs_m, planner.HS_FLOOR_M)
+        out |= {(hs, None)} if sea.period_s is None else {(hs, r.factor * sea.period_s) for r in kind.readings}
+    return out
+
+
+SEVERITY = {"service": 0, "limit": 1, "below_min": 2, "suspend": 3}
+
+
 @settings(derandomize=True, max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     lpp=st.floats(15.0, 35.0), lpp_over_b=st.floats(3.5, 5.5), deadrise=st.floats(8.0, 25.0),
     service=st.floats(20.0, 40.0),
     seats=st.lists(st.floats(4.0, 8.5), min_size=1, max_size=4, unique=True),
-    heights=st.lists(st.floats(0.05, 2.8), min_size=3, max_size=3),
-    t1=st.floats(3.5, 7.5), rise=st.floats(-0.05, 0.05),
+    heights=st.lists(st.lists(st.floats(0.05, 2.8), min_size=7, max_size=7), min_size=3, max_size=3),
+    periods=st.lists(st.floats(3.5, 8.0), min_size=7, max_size=7),
 )
-def test_planner_rows_are_the_briefings_for_the_same_sea(lpp, lpp_over_b, deadrise, service, seats, heights, t1, rise):
+def test_every_planner_row_is_at_most_the_briefing_of_each_sea_met(lpp, lpp_over_b, deadrise, service, seats, heights,
+                                                                 periods):
     hull = Hull(lpp, lpp / lpp_over_b, deadrise)
     rows = [SeatRow(ss, str(i)) for i, ss in enumerate(sorted(seats, reverse=True), start=1)]
-    responses = [open_meteo_response(lat, lon, START, 30, lambda k, h=h: max(0.0, h + rise * k), lambda k: t1)
+    # Random seas every 4 h at three points along the route, an Open-Meteo mean period of unstated definition.
+    responses = [open_meteo_response(lat, lon, START, 24, lambda k, h=h: h[k // 4], lambda k: periods[k // 4])
                  for (lat, lon), h in zip(WAYPOINTS, heights)]
     forecast = parse_forecast(open_meteo_file(responses), "om", POINTS, issued_at=START)
     brief = _briefer(hull, rows, service, 29.0)
-    departures, _ = planner.plan(forecast, [START + dt.timedelta(hours=k) for k in range(0, 24, 3)], 29.0, service, brief)
+    departures, _ = planner.plan(forecast, [START + dt.timedelta(hours=k) for k in range(0, 20, 3)], 29.0, service, brief)
     assert departures
     for d in departures:
         out = planner.departure_dict(d)
-        try:
-            briefed = brief(max(d.sea.hs_m, planner.HS_FLOOR_M), d.sea.t1_s)
-        except planner.NoBasis:
-            assert out["verdict"] == "no_basis" and out["rows"] == [] and out["problem"]["errors"] == [{"field": "t1_s"}]
+        if out["verdict"] == "no_basis":
+            with pytest.raises(planner.NoBasis):
+                for hs, t1 in _met(forecast, d):
+                    brief(hs, t1)
             continue
-        assert out["rows"] == briefed["rows"] and out["options"] == briefed["options"]
-        assert out["verdict"] == briefed["verdict"]
-        # The sea is the highest on every passage the planner considered, at the crossing speed first.
-        for p in d.passages_min:
-            assert passage_sea(forecast, d.departure_at, p).hs_m <= d.sea.hs_m + 1e-12
+        met = [brief(hs, t1) for hs, t1 in _met(forecast, d)]
+        assert out["seas_briefed"] >= len(met)
         assert d.passages_min[0] == pytest.approx(29.0 / (service * 1.852) * 60)
-        # Every slower option's passage was searched too.
-        for option in briefed["options"]:
+        for i, row in enumerate(out["rows"]):
+            for b in met:
+                single = b["rows"][i]
+                assert SEVERITY[row["status"]] >= SEVERITY[single["status"]]
+                if single["max_speed_exact_kn"] is None:
+                    assert row["max_speed_exact_kn"] is None
+                elif row["max_speed_exact_kn"] is not None:
+                    assert row["max_speed_exact_kn"] <= single["max_speed_exact_kn"]
+                    assert row["max_speed_kn"] <= single["max_speed_kn"]
+                assert not single["close_at_crossing"] or row["close_at_crossing"]
+            # The binding sea is one met, and its briefing gives the row's status.
+            binding = row["binding"]
+            bound = brief(binding["hs_m"], None if binding["t1_from"]["quantity"] == "tied" else binding["t1_s"])
+            assert bound["rows"][i]["status"] == row["status"]
+        # Every option is one each sea met allows, at no more than its speed.
+        for option in out["options"]:
+            k = len(option["closed_rows"])
+            for b in met:
+                own = [o for o in b["options"] if len(o["closed_rows"]) <= k]
+                assert own and option["speed_kn"] <= max(o["speed_kn"] for o in own)
             assert any(abs(option["passage_min"] - p) <= 0.5 for p in d.passages_min)
+        assert VERDICTS[out["verdict"]] >= max(VERDICTS[b["verdict"]] for b in met)
+
+
+VERDICTS = {"sail": 0, "close_rows": 1, "suspend": 2}
+
+
+def test_a_lower_steeper_sea_binds_not_the_highest():
+    # Lpp 15 m: 1.9 m / 4.8 s at departure is steeper than 2.0 m / 7.0 s half an hour later, and needs
+    # less speed: the briefing of the highest sea alone would leave rows open that the steeper one closes.
+    hull = Hull(15.0, 15.0 / 4.0, 15.0)
+    rows = [SeatRow(ss, str(i)) for i, ss in enumerate([7.6, 7.2, 6.8, 6.4, 6.0, 5.6], start=1)]
+    data = (f"# issued_at: {START.isoformat()}\ntime,H1/3,T1\n{START.isoformat()},1.9,4.8\n"
+            f"{(START + dt.timedelta(minutes=30)).isoformat()},2.0,7.0\n"
+            f"{(START + dt.timedelta(hours=12)).isoformat()},2.0,7.0\n").encode()
+    forecast = parse_forecast(data, "c", [], issued_at=START)
+    brief = _briefer(hull, rows, 30.0, 29.0)
+    steep, high = brief(1.9, 4.8), brief(2.0, 7.0)
+    assert high["verdict"] == "close_rows" and steep["verdict"] == "suspend"  # the premise
+    (d,), _ = planner.plan(forecast, [START], 29.0, 30.0, brief)
+    out = planner.departure_dict(d)
+    assert out["verdict"] == "suspend" and out["options"] == []
+    for row, s_row in zip(out["rows"], steep["rows"]):
+        assert (row["status"], row["max_speed_exact_kn"]) == (s_row["status"], s_row["max_speed_exact_kn"])
+        assert row["binding"]["at"] == START.isoformat() and row["binding"]["hs_m"] == 1.9
+        assert row["binding"]["t1_s"] == 4.8 and row["binding"]["t1_from"]["quantity"] == "tm01"
+    assert out["sea"]["hs_m"] == 1.9 and out["sea"]["t1_s"] == 4.8  # the headline is the most severe sea
+
+
+def test_peak_period_briefed_at_both_ends_of_its_t1_range():
+    # A GRIB2 file with the peak period alone (NOAA WAVEWATCH III's PERPW, 10/0/11): T1 is 0.77–0.83 Tp.
+    hull = Hull(20.0, 4.0, 12.5)
+    rows = [SeatRow(ss, str(i)) for i, ss in enumerate([7.6, 6.8, 6.0], start=1)]
+    fields = {3: lambda la, lo, s: 1.2 + 0 * la, 11: lambda la, lo, s: 6.0 + 0 * la, 10: lambda la, lo, s: 140 + 0 * la}
+    forecast = parse_forecast(grib2_forecast(START, [0, 6], fields), "ww3.grib2", POINTS)
+    brief = _briefer(hull, rows, 34.5, 29.0)
+    (d,), _ = planner.plan(forecast, [START], 29.0, 34.5, brief)
+    out = planner.departure_dict(d)
+    ends = sorted({round(b.t1_s, 3) for b in d.seas})
+    assert ends == pytest.approx([0.7718 * 6.0, 0.8343 * 6.0], abs=2e-3)  # never 6.0 s unconverted
+    for i, row in enumerate(out["rows"]):
+        assert row["max_speed_exact_kn"] <= min(brief(1.2, t1)["rows"][i]["max_speed_exact_kn"] for t1 in ends)
+    assert out["sea"]["t1_from"]["text"]["en"] in ("T1 from Tp × 0.77 (peak period)", "T1 from Tp × 0.83 (peak period)")
+    assert out["sea"]["t1_from"]["field"] == "GRIB2 10/0/11 perpw"
+    assert out["sea"]["t1_from"]["text"]["ja"].endswith("（ピーク周期）")
+
+
+def test_period_ratios_are_the_jonswap_spectrum_s():
+    # DNV-RP-C205 §3.5.5's fits: T1/Tp and Tz/Tp at γ = 1 and 3.3; Pierson–Moskowitz Tm−1,0/Tp = 0.857.
+    for gamma in (1.0, 3.3):
+        r = RATIOS[gamma]
+        assert r["tm01"] == pytest.approx(0.7303 + 0.04936 * gamma - 0.006556 * gamma**2 + 0.000361 * gamma**3, rel=3e-3)
+        assert r["tm02"] == pytest.approx(0.6673 + 0.05037 * gamma - 0.00623 * gamma**2 + 0.0003341 * gamma**3, rel=3e-3)
+    assert RATIOS[1.0]["tm10"] == pytest.approx(0.857, abs=1e-3)
+    kinds = {k: sorted(r.factor for r in v.readings) for k, v in PERIOD_KINDS.items()}
+    assert kinds["grib2_perpw"] == pytest.approx([0.772, 0.834], abs=1e-3)
+    assert kinds["grib2_mwp"] == pytest.approx([0.900, 0.924], abs=1e-3)  # ECMWF mwp, m−1/m0
+    assert kinds["grib2_mp1"] == [1.0]
+    # A mean period of unstated definition: from an energy period's T1 to a zero-crossing period's.
+    assert kinds["open_meteo_wave_period"] == pytest.approx([0.900, 1.086], abs=1e-3)
+
+
+def test_open_meteo_points_short_of_the_route_end_flagged_and_worst_known_sea_taken():
+    # Responses for the first two waypoints only: the last ~15 km of the route has no point of its own.
+    calm = open_meteo_response(*WAYPOINTS[0], START, 12, lambda k: 0.6, lambda k: 5.0)
+    rough = open_meteo_response(*WAYPOINTS[1], START, 12, lambda k: 0.6 if k < 1 else 1.8, lambda k: 5.0)
+    forecast = parse_forecast(open_meteo_file([calm, rough]), "om", POINTS, issued_at=START)
+    assert forecast.uncovered_km() == [(pytest.approx(POINTS[-1].along_km / 2, abs=1.2),
+                                        pytest.approx(POINTS[-1].along_km), "route_end_uncovered")]
+    # 29 km at 29 kn: ~32 min. The mid-route point is passed at ~16 min (0.6 m), not at arrival.
+    departure = START + dt.timedelta(minutes=30)
+    seas = passage_seas(forecast, departure, [29.0 / (29.0 * 1.852) * 60])
+    mid = [s for s in seas if s.along_km and not s.flags]
+    assert max(s.at for s in mid) < departure + dt.timedelta(minutes=20)
+    # The uncovered stretch (the last half, met from ~16 to ~32 min) takes every known point's sea then.
+    stand_ins = [s for s in seas if "route_end_uncovered" in s.flags]
+    assert stand_ins and max(s.hs_m for s in stand_ins) > max(s.hs_m for s in mid)
+    assert max(s.at for s in stand_ins) == departure + dt.timedelta(minutes=29.0 / (29.0 * 1.852) * 60)
 
 
 def test_calm_forecast_briefed_at_the_floor():
     forecast = parse_forecast(csv_forecast(START, 6, lambda k: 0.0), "c", [], issued_at=START)
     seen = []
-    planner.plan(forecast, [START], 20.0, 30.0, lambda hs, t1: seen.append((hs, t1)) or {"options": []})
-    assert seen == [(planner.HS_FLOOR_M, 5.0)]
+    real = _briefer(Hull(20.0, 4.0, 12.5), [SeatRow(7.0, "1")], 30.0, 20.0)
+    planner.plan(forecast, [START], 20.0, 30.0, lambda hs, t1: seen.append((hs, t1)) or real(hs, t1))
+    assert set(seen) == {(planner.HS_FLOOR_M, 5.0)}
 
 
 def test_refused_sea_is_no_basis_not_a_guess():
@@ -117,10 +228,26 @@ def test_cli_prints_the_briefing_of_each_departure(tmp_path, capsys):
                  "--seat-ss", "7.6,7.2,6.8,6.4,6.0,5.6", "--hs", repr(sea["hs_m"]), "--t1", repr(sea["t1_s"]),
                  "--route-km", "29", "--json"]) == 0
     briefing = json.loads(capsys.readouterr().out)
-    assert departure["rows"] == briefing["rows"] and departure["verdict"] == briefing["verdict"]
+    # A rising sea: every row binds at the passage's end, and is that sea's briefing row.
+    assert {r["binding"]["at"] for r in departure["rows"]} == {sea["at"]}
+    assert [{k: v for k, v in r.items() if k != "binding"} for r in departure["rows"]] == briefing["rows"]
+    assert departure["verdict"] == briefing["verdict"]
     assert main(_cli_args(path, "--route-km", "29", "--hours", "3", "--from", start.isoformat())) == 0
     text = capsys.readouterr().out
     assert "issued" in text and text.count("\n") == 2 + 3
+    assert "T1 = the forecast's mean period (m0/m1)" in text
+
+
+def test_cli_refuses_a_forecast_issued_in_the_future_as_the_api_does(tmp_path, capsys):
+    ahead = now_hour() + dt.timedelta(hours=30)
+    path = tmp_path / "ahead.csv"
+    path.write_bytes(csv_forecast(ahead, 40, lambda k: 1.0, issued_at=ahead))
+    assert main(_cli_args(path, "--route-km", "29")) == 2
+    assert "--forecast: the forecast's issue time" in capsys.readouterr().err
+    # Within the tolerance (a clock a little fast) it is used, as by the API.
+    near = now_hour() + dt.timedelta(minutes=30)
+    path.write_bytes(csv_forecast(near, 40, lambda k: 1.0, issued_at=near))
+    assert main(_cli_args(path, "--route-km", "29", "--hours", "1", "--from", (near + dt.timedelta(hours=1)).isoformat())) == 0
 
 
 def test_cli_refuses_stale_and_malformed_forecasts(tmp_path, capsys):

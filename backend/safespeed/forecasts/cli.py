@@ -135,7 +135,7 @@ def _departures(args: argparse.Namespace) -> int:
         f"forecast {f['source']} ({f['format']}), issued {f['issued_at']}, {f['age_h']:.1f} h old; "
         f"valid {f['valid_from']} to {f['valid_until']}"
     )
-    print("departure (UTC)    H1/3   T1    heading    verdict     rows (max speed kn)")
+    print("departure (UTC)    H1/3   T1    heading    verdict     rows (max speed kn); T1 from")
     for d in answer["departures"]:
         sea = d["sea"]
         rows = " ".join(
@@ -144,7 +144,7 @@ def _departures(args: argparse.Namespace) -> int:
         )
         print(
             f"{d['departure_at'][:16]}  {sea['hs_m']:5.2f}  {sea['t1_s']:4.1f}  {sea['heading'] or '—':9}  "
-            f"{d['verdict']:10}  {rows}"
+            f"{d['verdict']:10}  {rows}; {sea['t1_from']['text']['en']}"
         )
     if uncovered:
         print(f"not covered by the forecast: {len(uncovered)} departure(s) from {answer['uncovered_departures'][0]}")

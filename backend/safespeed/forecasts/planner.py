@@ -122,9 +122,14 @@ ROW_SEVERITY = {"service": 0, "limit": 1, "below_min": 2, "suspend": 3}
 VERDICT_SEVERITY = {"sail": 0, "close_rows": 1, "suspend": 2}
 
 
-def _row_key(row: dict[str, Any]) -> tuple[int, float]:
-    speed = row["max_speed_exact_kn"]
-    return ROW_SEVERITY.get(row["status"], len(ROW_SEVERITY)), -(math.inf if speed is None else speed)
+def _row_key(row: dict[str, Any]) -> tuple[int, float, float]:
+    """The more restrictive row is the greater: status, then the lower speed, then today's sea's own limit."""
+    speed, computed = row["max_speed_exact_kn"], row["computed_speed_kn"]
+    return (
+        ROW_SEVERITY.get(row["status"], len(ROW_SEVERITY)),
+        -(math.inf if speed is None else speed),
+        -(math.inf if computed is None else computed),
+    )
 
 
 def _lowest(values: Sequence[float | None]) -> float | None:
@@ -175,12 +180,13 @@ def period_dict(b: Briefed) -> dict[str, Any]:
     }
 
 
-def _severity(b: Briefed) -> tuple[int, int, float]:
+def _severity(b: Briefed) -> tuple[float, ...]:
     rows = b.briefing["rows"]
+    keys = [_row_key(r) for r in rows]
     return (
         VERDICT_SEVERITY[b.briefing["verdict"]],
         sum(r["close_at_crossing"] for r in rows),
-        -sum(r["max_speed_exact_kn"] or 0.0 for r in rows),
+        *(sum(k[i] for k in keys) for i in range(3)),
     )
 
 
