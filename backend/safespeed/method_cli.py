@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from typing import Any
 
 from .cli_args import add_hull, finite, float_list, hull_of
 from .method import Criterion, SeatRow, build_chart, limit_wave_table, vertical_acceleration
 from .method.briefing import build_briefing
 from .method.chart import DEFAULT_BANDS_M, DEFAULT_MIN_SPEED_KN, Chart
+from .method.constants import G_MPS2, KN_TO_MPS
 from .method.errors import InvalidInput
 from .method.impact import seat_impact
 from .method.inverse import MODES
@@ -121,7 +123,21 @@ def _limit_wave(args: argparse.Namespace) -> int:
 
 
 def _impact(args: argparse.Namespace) -> int:
-    result = seat_impact(args.accel_g, args.wave_period, args.speed, args.heading)
+    try:
+        result = seat_impact(args.accel_g, args.wave_period, args.speed, args.heading)
+    except InvalidInput as exc:
+        if exc.parameter != "encounter_frequency_rad_s":
+            raise
+        # Following seas the vessel outruns: no encounter frequency, so no lift-off model. Name the heading
+        # and the headings at which the waves do meet the vessel: cos χ < g/(ωU).
+        omega = 2.0 * math.pi / args.wave_period
+        bound = math.degrees(math.acos(min(1.0, G_MPS2 / (omega * args.speed * KN_TO_MPS))))
+        raise InvalidInput(
+            "--heading",
+            args.heading,
+            f"headings the waves meet the vessel from at --speed {args.speed:g} kn and --wave-period "
+            f"{args.wave_period:g} s: more than {bound:.1f} and less than {360.0 - bound:.1f} degrees (180 = head seas)",
+        ) from None
     data = {k: v for k, v in result.as_dict().items() if k != "risk"}
     if args.json:
         _print_json(data)

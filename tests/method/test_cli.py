@@ -102,3 +102,13 @@ def test_bad_input_exits_2_with_one_line_naming_the_parameter(args, needle):
     assert "Traceback" not in out.stderr
     assert len(out.stderr.strip().splitlines()) == 1
     assert needle in out.stderr
+
+
+def test_impact_in_following_seas_the_vessel_outruns_names_the_heading():
+    # 4 s waves at 25 kn from astern: the vessel overtakes them (ω_e < 0); refused naming --heading and
+    # the headings that do meet the vessel, cos χ < g/(ωU): 61.0° to 299.0°.
+    refused = run("impact", "--accel-g", "1.41", "--wave-period", "4", "--speed", "25", "--heading", "0")
+    assert refused.returncode == 2
+    assert "--heading=0.0 is invalid" in refused.stderr and "more than 61.0 and less than 299.0 degrees" in refused.stderr
+    assert "encounter_frequency" not in refused.stderr
+    assert run("impact", "--accel-g", "1.41", "--wave-period", "4", "--speed", "25", "--heading", "90").returncode == 0
