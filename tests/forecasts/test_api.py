@@ -37,17 +37,29 @@ def _rising_csv(start, hours=60, issued=None):
 
 
 def _same_as_briefing(client, vessel_id, route_id, departure):
-    sea = departure["sea"]
-    params = {"hs": sea["hs_m"], "route": route_id}
-    if not sea["tied"]:
-        params["t1"] = sea["t1_s"]
-    brief = client.get(f"/api/v1/vessels/{vessel_id}/briefing", params=params)
-    assert brief.status_code == 200, brief.text
-    brief = brief.json()
-    assert departure["rows"] == brief["rows"]
-    assert departure["options"] == brief["options"]
-    assert departure["verdict"] == brief["verdict"] and departure["bounding_chart"] == brief["bounding_chart"]
-    return brief
+    """Each row is the vessel's briefing row for the sea that binds it (never above the headline sea's),
+    and the headline sea's briefing is the departure's when every row binds there."""
+    def brief(sea):
+        params = {"hs": sea["hs_m"], "route": route_id}
+        if sea["t1_from"]["quantity"] != "tied":
+            params["t1"] = sea["t1_s"]
+        answer = client.get(f"/api/v1/vessels/{vessel_id}/briefing", params=params)
+        assert answer.status_code == 200, answer.text
+        return answer.json()
+
+    headline = brief(departure["sea"])
+    for i, row in enumerate(departure["rows"]):
+        bound = brief(row["binding"])["rows"][i]
+        assert (row["status"], row["max_speed_kn"]) == (bound["status"], bound["max_speed_kn"])
+        assert row["chart_cell"] == bound["chart_cell"]
+        top = headline["rows"][i]["max_speed_exact_kn"]
+        assert row["max_speed_exact_kn"] is None or (top is not None and row["max_speed_exact_kn"] <= top)
+    if all(r["binding"]["at"] == departure["sea"]["at"] for r in departure["rows"]):
+        assert [{k: v for k, v in r.items() if k != "binding"} for r in departure["rows"]] == headline["rows"]
+        assert [{k: v for k, v in o.items() if k != "binding"} for o in departure["options"]] == headline["options"]
+        assert departure["verdict"] == headline["verdict"]
+    assert departure["bounding_chart"] == headline["bounding_chart"]
+    return headline
 
 
 def test_waypoints_validated_and_round_tripped(factory):
@@ -99,11 +111,15 @@ def test_csv_forecast_gives_hourly_departures_equal_to_the_briefing(factory):
     assert {"sail", "suspend"} <= verdicts, verdicts
     for departure in departures[::6] + [d for d in departures if d["verdict"] == "close_rows"][:2]:
         _same_as_briefing(operator, vessel["id"], route["id"], departure)
-    # The worst sea of a rising forecast is met at the end of the passage window.
+    # Every row binds at a sea met within the passage window (_same_as_briefing: its briefing gives the row).
     first = departures[0]
-    window = first["passage_window_min"]
-    assert first["sea"]["forecast_hs_m"] == pytest.approx(0.4 + 0.04 * window / 60, abs=1e-6)
     assert first["sea"]["heading"] == "head"  # waves from 135° on a ~140° course
+    limited = next(d for d in departures if d["verdict"] == "close_rows")
+    start_at = dt.datetime.fromisoformat(limited["departure_at"])
+    for row in limited["rows"]:
+        at = dt.datetime.fromisoformat(row["binding"]["at"])
+        assert start_at <= at <= start_at + dt.timedelta(minutes=limited["passage_window_min"])
+        assert row["binding"]["t1_from"]["text"]["en"] == "T1 = the forecast's mean period (m0/m1)"
     # A rising sea: a later departure is never briefed more leniently. (Its worst sea may be lower than an
     # earlier one's: a departure that must slow down is sought over its longer passage.)
     severity = {"sail": 0, "close_rows": 1, "suspend": 2}
