@@ -606,6 +606,31 @@ export interface components {
       /** Per Minute */
       per_minute: number;
     };
+    /**
+     * BindingSeaOut
+     * @description The sea state that binds a row or an option: where and when it is met, and its T1.
+     */
+    BindingSeaOut: {
+      /** Along Km */
+      along_km: number | null;
+      /** At */
+      at: string;
+      /** Flags */
+      flags: string[];
+      /** Forecast Hs M */
+      forecast_hs_m: number;
+      /** Heading */
+      heading: ("head" | "beam" | "following") | null;
+      /** Hs M */
+      hs_m: number;
+      /** Lat */
+      lat: number | null;
+      /** Lon */
+      lon: number | null;
+      t1_from: components["schemas"]["T1FromOut"];
+      /** T1 S */
+      t1_s: number;
+    };
     /** Body_upload_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_post */
     Body_upload_forecast_api_v1_vessels__vessel_id__routes__route_id__forecast_post: {
       /**
@@ -1226,9 +1251,28 @@ export interface components {
       status: "pending" | "delivered" | "failed" | "cancelled";
     };
     /**
+     * DepartureOptionOut
+     * @description An option every sea met allows, at the lowest of their speeds.
+     */
+    DepartureOptionOut: {
+      binding: components["schemas"]["BindingSeaOut"];
+      /**
+       * Closed Rows
+       * @description Front rows left empty (labels), so that the rest stay under the criterion at speed_kn.
+       */
+      closed_rows: string[];
+      /** Delay Min */
+      delay_min: number | null;
+      /** Passage Min */
+      passage_min: number | null;
+      /** Speed Kn */
+      speed_kn: number;
+    };
+    /**
      * DepartureOut
-     * @description One departure: the briefing for the worst sea met on the passage (GET /vessels/{id}/briefing's
-     * answer less what is the same for every departure), or no_basis with the problem.
+     * @description One departure: every sea state met on the passage briefed (GET /vessels/{id}/briefing's answer for
+     * each), per row the most restrictive, less what is the same for every departure; or no_basis with the
+     * problem.
      */
     DepartureOut: {
       bounding_chart?: components["schemas"]["BriefingChartOut"] | null;
@@ -1245,7 +1289,7 @@ export interface components {
       flags: string[];
       messages?: components["schemas"]["BriefingMessagesOut"] | null;
       /** Options */
-      options: components["schemas"]["SpeedOptionOut"][];
+      options: components["schemas"]["DepartureOptionOut"][];
       /** Passage Window Min */
       passage_window_min: number;
       /** @description The briefing refused this sea (the method has no basis): no rows, verdict no_basis. */
@@ -1254,10 +1298,15 @@ export interface components {
       route_length_km?: number | null;
       /**
        * Rows
-       * @description The briefing's rows for this sea, exactly as GET /vessels/{id}/briefing gives them; none for no_basis.
+       * @description Per seat row the briefing row that allows the least, with the sea that binds it; none for no_basis.
        */
-      rows: components["schemas"]["BriefingRowOut"][];
+      rows: components["schemas"]["DepartureRowOut"][];
       sea: components["schemas"]["DepartureSea"];
+      /**
+       * Seas Briefed
+       * @description Sea states briefed: each place and time met, at each end of its T1 range.
+       */
+      seas_briefed: number;
       /** Suspend Reason */
       suspend_reason?: ("above_top_band" | "no_open_row") | null;
       /**
@@ -1277,7 +1326,49 @@ export interface components {
           [key: string]: unknown;
         }[];
     };
-    /** DepartureSea */
+    /**
+     * DepartureRowOut
+     * @description The row of the briefing, among those of every sea met, that allows the least: the most severe
+     * status, the lowest speeds, close_at_crossing if any closes it, every flag.
+     */
+    DepartureRowOut: {
+      binding: components["schemas"]["BindingSeaOut"];
+      /** @description None above the chart's top band. */
+      chart_cell: components["schemas"]["BriefingChartCellOut"] | null;
+      /** Close At Crossing */
+      close_at_crossing: boolean;
+      /**
+       * Computed Speed Kn
+       * @description Today's sea alone, before the chart's ceiling; None: not reached up to the service speed.
+       */
+      computed_speed_kn: number | null;
+      /**
+       * Flags
+       * @description envelope flag codes (docs/method.md): the method has no data here, the number is an extrapolation
+       */
+      flags: string[];
+      /** Label */
+      label: string;
+      /** Max Speed Exact Kn */
+      max_speed_exact_kn: number | null;
+      /**
+       * Max Speed Kn
+       * @description The highest speed under the criterion within the chart (0.1 kn); None when suspended.
+       */
+      max_speed_kn: number | null;
+      /** Ss */
+      ss: number;
+      /**
+       * Status
+       * @enum {string}
+       */
+      status: "service" | "limit" | "below_min" | "suspend";
+    };
+    /**
+     * DepartureSea
+     * @description The departure's headline sea: the one whose own briefing is the most severe (for no_basis, the
+     * sea the briefing refused).
+     */
     DepartureSea: {
       /** Along Km */
       along_km: number | null;
@@ -1289,8 +1380,8 @@ export interface components {
       flags: string[];
       /** Forecast Hs M */
       forecast_hs_m: number;
-      /** Forecast T1 S */
-      forecast_t1_s: number | null;
+      /** Forecast Period S */
+      forecast_period_s: number | null;
       /** Heading */
       heading: ("head" | "beam" | "following") | null;
       /** Heading Deg */
@@ -1301,6 +1392,7 @@ export interface components {
       lat: number | null;
       /** Lon */
       lon: number | null;
+      t1_from: components["schemas"]["T1FromOut"];
       /** T1 S */
       t1_s: number;
       /** Tied */
@@ -1634,6 +1726,8 @@ export interface components {
       issued_at: string;
       /** Max Age H */
       max_age_h: number;
+      /** Periods */
+      periods: components["schemas"]["ForecastPeriodOut"][];
       /** Points */
       points: number;
       /** Received At */
@@ -1648,6 +1742,13 @@ export interface components {
       valid_from: string;
       /** Valid Until */
       valid_until: string;
+    };
+    /** ForecastPeriodOut */
+    ForecastPeriodOut: {
+      /** Field */
+      field: string;
+      /** Key */
+      key: string;
     };
     /** HealthOut */
     HealthOut: {
@@ -2075,6 +2176,13 @@ export interface components {
       current_password: string;
       /** New Password */
       new_password: string;
+    };
+    /** PeriodTextOut */
+    PeriodTextOut: {
+      /** En */
+      en: string;
+      /** Ja */
+      ja: string;
     };
     /** Position */
     Position: {
@@ -2805,6 +2913,26 @@ export interface components {
        * @constant
        */
       type: "submission.withdrawn";
+    };
+    /**
+     * T1FromOut
+     * @description Which period the forecast gave and how the briefed T1 came from it (docs/method.md, "Forecasts").
+     */
+    T1FromOut: {
+      /** Factor */
+      factor: number | null;
+      /** Field */
+      field: string;
+      /** Forecast Period S */
+      forecast_period_s: number | null;
+      /** Gamma */
+      gamma: number | null;
+      /**
+       * Quantity
+       * @enum {string}
+       */
+      quantity: "tm01" | "tm02" | "tm10" | "tp" | "t13" | "tied";
+      text: components["schemas"]["PeriodTextOut"];
     };
     /** TokenCreate */
     TokenCreate: {

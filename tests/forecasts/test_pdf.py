@@ -46,3 +46,29 @@ def test_departures_pdf_read_back(factory):
     for name in ("green", "orange", "yellow"):
         hex_colour = STATUS_COLOURS[name].lstrip("#")
         assert tuple(int(hex_colour[i:i + 2], 16) for i in (0, 2, 4)) in colours
+
+
+def test_departures_pdf_says_how_t1_came_from_the_forecast_period(factory):
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = _route(operator, vessel["id"], timetable=["07:00", "16:30"])
+    issued = now_hour() - dt.timedelta(hours=1)
+    # A forecast giving the peak period: T1 is 0.77–0.83 Tp, and the sheet says which.
+    lines = [f"# issued_at: {issued.isoformat()}", "time,H1/3,tp_s"]
+    lines += [f"{(issued + dt.timedelta(hours=k)).isoformat()},{0.6 + 0.02 * k:.2f},6.5" for k in range(60)]
+    assert _upload(operator, vessel["id"], route["id"], ("\n".join(lines) + "\n").encode()).status_code == 201
+    url = f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}/departures"
+    params = {"from": now_hour().isoformat(), "hours": 48}
+    plan = operator.get(url, params=params).json()
+    texts = {d["sea"]["t1_from"]["text"]["en"] for d in plan["departures"]}
+    assert texts <= {"T1 from Tp × 0.77 (peak period)", "T1 from Tp × 0.83 (peak period)"} and texts
+    for d in plan["departures"]:
+        assert d["sea"]["t1_s"] == round(d["sea"]["t1_from"]["factor"] * 6.5, 12) or abs(
+            d["sea"]["t1_s"] - d["sea"]["t1_from"]["factor"] * 6.5) < 1e-9
+    pdf = operator.get(url + ".pdf", params=params).content
+    assert pdftools.info(pdf)["Pages"] == "1"
+    plain = "".join(pdftools.text(pdf).split())
+    assert "平均周期の求め方" in plain and "（ピーク周期）—CSVTp" in plain
+    assert any("".join(t.split()) in plain for t in ("T1=Tp×0.77（ピーク周期）", "T1=Tp×0.83（ピーク周期）"))
+    english = "".join(pdftools.text(operator.get(url + ".pdf", params={**params, "lang": "en"}).content).split())
+    assert "T1from" in english and any(t in english for t in ("T1fromTp×0.77(peakperiod)", "T1fromTp×0.83(peakperiod)"))

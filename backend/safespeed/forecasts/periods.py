@@ -120,11 +120,11 @@ PERIOD_KINDS: dict[str, PeriodKind] = {
         # Open-Meteo Marine's wave_period is the models' mean period (ECMWF WAM's mwp, m−1/m0; other
         # models' definitions are not stated per point): read as an energy period or a zero-crossing one.
         _kind("open_meteo_wave_period", "Open-Meteo wave_period", "tm10", "tm02"),
-        _kind("csv_t1", "CSV T1 (m0/m1)", "tm01"),
-        _kind("csv_tz", "CSV Tz (m0/m2)", "tm02"),
+        _kind("csv_t1", "CSV T1", "tm01"),
+        _kind("csv_tz", "CSV Tz", "tm02"),
         _kind("csv_te", "CSV Tm−1,0", "tm10"),
         _kind("csv_tp", "CSV Tp", "tp"),
         _kind("csv_t13", "CSV T1/3", "t13"),
-        _kind("csv_mean", "CSV mean period (definition not stated)", "tm10", "tm02"),
+        _kind("csv_mean", "CSV wave_period", "tm10", "tm02"),
     )
 }

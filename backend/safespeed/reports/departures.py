@@ -74,7 +74,8 @@ DEPARTURES_TEXT: Final[dict[str, dict[str, str]]] = {
         "legend_below_min": "最低速力未満：使用禁止",
         "legend_suspend": "運航中止",
         "legend_no_basis": "推定の根拠なし（予報値が手法の範囲外）",
-        "note_sea": "各出航の海象は、航行中に出会う予報の最大有義波高（減速時はその航行時間で再評価）。",
+        "t1_from": "平均周期の求め方",
+        "note_sea": "航行中に出会う予報の海象をすべて評価し、座席列ごとに最も厳しいものを採る（減速時はその航行時間で再評価）。表の波高・周期は最も厳しい海象。",
         "note_model": "速力は向波・一定速力・回避操船なし（最も厳しい条件）。承認済み操船資料を上限とする。",
         "uncovered": "予報期間外の出航 {n} 便：判断なし",
         "bounding": "上限とする資料",
@@ -115,7 +116,8 @@ DEPARTURES_TEXT: Final[dict[str, dict[str, str]]] = {
         "legend_below_min": "below minimum speed: close",
         "legend_suspend": "suspend",
         "legend_no_basis": "no basis (forecast outside the method)",
-        "note_sea": "Each departure's sea is the highest forecast H1/3 met on the passage (re-sought over the longer passage when slowing).",
+        "t1_from": "T1 from",
+        "note_sea": "Every forecast sea met on the passage is briefed and each row takes the most restrictive (re-sought over the longer passage when slowing); the sea shown is the most severe.",
         "note_model": "Speeds assume head seas, constant speed, no avoiding action (the severest case); the approved chart is the ceiling.",
         "uncovered": "{n} departure(s) beyond the forecast: no verdict",
         "bounding": "Bounded by",
@@ -155,6 +157,10 @@ def sheet_from_departures(plan: Mapping[str, Any]) -> dict[str, Any]:
                 "at": str(d["departure_at"]),
                 "hs_m": float(d["sea"]["hs_m"]),
                 "t1_s": float(d["sea"]["t1_s"]),
+                "t1_from": {
+                    "field": str(d["sea"]["t1_from"]["field"]),
+                    **{lang: str(d["sea"]["t1_from"]["text"][lang]) for lang in LANGS},
+                },
                 "heading": d["sea"]["heading"],
                 "verdict": str(d.get("verdict", "no_basis")),
                 "cells": [
@@ -187,6 +193,8 @@ def _view(sheet: Mapping[str, Any], lang: str) -> dict[str, Any]:
     issued = _local(fc["issued_at"], zone)
     age_h = (start - issued).total_seconds() / 3600
     fmt = "%m-%d %H:%M"
+    # How each departure's T1 came from the forecast's period, listed once and numbered when several.
+    sources = list(dict.fromkeys((dep["t1_from"][lang], dep["t1_from"]["field"]) for dep in sheet["departures"]))
     rows = []
     for dep in sheet["departures"]:
         cells = []
@@ -202,7 +210,12 @@ def _view(sheet: Mapping[str, Any], lang: str) -> dict[str, Any]:
             {
                 "at": _local(dep["at"], zone).strftime(fmt),
                 "hs": _num(dep["hs_m"], 2),
-                "t1": _num(dep["t1_s"], 1),
+                "t1": _num(dep["t1_s"], 1)
+                + (
+                    f" ({sources.index((dep['t1_from'][lang], dep['t1_from']['field'])) + 1})"
+                    if len(sources) > 1
+                    else ""
+                ),
                 "heading": d.get(dep["heading"] or "", d["no_heading"]),
                 "verdict": dep["verdict"],
                 "verdict_text": d[dep["verdict"]],
@@ -229,6 +242,13 @@ def _view(sheet: Mapping[str, Any], lang: str) -> dict[str, Any]:
                 "value": f"{_local(fc['valid_from'], zone).strftime(fmt)} – {_local(fc['valid_until'], zone).strftime(fmt)}",
             },
             {"label": d["from"], "value": start.strftime("%Y-%m-%d %H:%M")},
+            {
+                "label": d["t1_from"],
+                "value": "; ".join(
+                    (f"({n}) " if len(sources) > 1 else "") + f"{text} — {field}"
+                    for n, (text, field) in enumerate(sources, start=1)
+                ),
+            },
             {
                 "label": d["bounding"],
                 "value": d["default"]
