@@ -429,7 +429,7 @@ const TABLE = {
   dep_cell_service: { ja: "常用", en: "svc" },
   dep_cell_suspend: { ja: "中止", en: "stop" },
   dep_uncovered: { ja: "予報期間外の出航 {n} 便は判断しません。", en: "{n} departure(s) beyond the forecast: no verdict." },
-  dep_note: { ja: "各出航の海象は航行中に出会う予報の最大有義波高。速力は向波・一定速力（最も厳しい条件）で、承認済み操船資料を上限とします。", en: "Each departure's sea is the highest forecast H1/3 met on the passage; speeds assume head seas at constant speed (the severest case), the approved chart the ceiling." },
+  dep_note: { ja: "航行中に出会う予報の海象をすべて評価し、座席列ごとに最も厳しいものを採ります（欄にカーソルを置くと、その列を決めた海象の時刻・位置・波高・周期）。速力は向波・一定速力（最も厳しい条件）で、承認済み操船資料を上限とします。", en: "Every forecast sea met on the passage is briefed and each row takes the most restrictive (hover a cell for the sea that binds it: time, place, H1/3, T1); speeds assume head seas at constant speed (the severest case), the approved chart the ceiling." },
   dep_legend_limit: { ja: "数字の速力（kn）以下", en: "at most the speed shown (kn)" },
   dep_legend_below_min: { ja: "最低速力未満：使用禁止", en: "below minimum: close" },
   dep_pdf: { ja: "PDF（朝の打合せ用）", en: "PDF (morning meeting)" },

@@ -113,7 +113,10 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
             if briefed["status"] == "limit":
                 assert cell.inner_text() == f"{briefed['max_speed_kn']:.1f}"
             assert cell.evaluate("e => getComputedStyle(e).backgroundColor") == colours[briefed["status"]]
+            # The cell names the sea that binds the row, and how its T1 came from the forecast.
+            assert cell.get_attribute("title").endswith(f"— {briefed['binding']['t1_from']['text']['ja']}")
             seen.add(briefed["status"])
+        expect(row.locator("[data-testid=departure-t1]")).to_contain_text(departure["sea"]["t1_from"]["text"]["ja"])
     assert len(seen) >= 3 and "suspend" in seen, seen  # a rising sea: from open rows to suspension
     shot(page, "departures-01-grid-ja")
     assert_accessible(page, "the departures grid (ja)")
@@ -122,6 +125,7 @@ def test_departure_planner_journey(context, page, server, tmp_path) -> None:
     page.locator(".lang-toggle, [data-testid=lang-toggle]").first.click()
     expect(page.locator("h1")).to_contain_text("Departure planner")
     expect(page.locator("[data-testid=departures-grid] thead")).to_contain_text("Departure")
+    expect(rows.nth(0).locator("[data-testid=departure-t1]")).to_contain_text("T1 = the forecast's mean period (m0/m1)")
     expect(page.locator("[data-testid=departures]")).not_to_contain_text("予報")  # no Japanese left behind
     shot(page, "departures-02-grid-en")
     assert_accessible(page, "the departures grid (en)")

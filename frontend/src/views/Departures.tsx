@@ -1,5 +1,5 @@
-// Departure planner: a route's wave forecast (uploaded or fetched) → for every departure, the worst sea on
-// the passage and the vessel's briefing for it, as a departures × seat rows grid in the chart's colours.
+// Departure planner: a route's wave forecast (uploaded or fetched) → for every departure, every sea on the
+// passage briefed and per seat row the most restrictive, as a departures × seat rows grid in the chart's colours.
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, postForm, qs, requestBlob } from "../api";
 import { Banner, FilePick } from "../components/fields";
@@ -28,6 +28,12 @@ function localTime(iso: string, zone: string): string {
   return new Date(iso).toLocaleString(getLang() === "ja" ? "ja-JP" : "en-GB", {
     timeZone: zone, month: "2-digit", day: "2-digit", hour: "2-digit", minute: "2-digit",
   });
+}
+
+function bindingText(b: PlannedDeparture["rows"][number]["binding"], zone: string): string {
+  // Where and in which sea the row binds: time, distance along the route, H1/3, T1 and where T1 came from.
+  const along = b.along_km === null ? "" : ` ${b.along_km.toFixed(1)} km`;
+  return `${localTime(b.at, zone)}${along} H1/3 ${b.hs_m.toFixed(2)} m T1 ${b.t1_s.toFixed(1)} s — ${b.t1_from.text[getLang()]}`;
 }
 
 function cellText(row: PlannedDeparture["rows"][number]): string {
@@ -245,7 +251,11 @@ export function Departures({ id }: { id: string }) {
                   <tr key={d.departure_at} data-testid="departure" data-verdict={d.verdict} data-at={d.departure_at}>
                     <th scope="row">{localTime(d.departure_at, zone)}</th>
                     <td>{d.sea.hs_m.toFixed(2)}</td>
-                    <td>{d.sea.t1_s.toFixed(1)}</td>
+                    <td title={d.sea.t1_from.field} data-testid="departure-t1">
+                      {d.sea.t1_s.toFixed(1)}
+                      <br />
+                      <small class="muted">{d.sea.t1_from.text[getLang()]}</small>
+                    </td>
                     <td>{d.sea.heading ? t(`dep_${d.sea.heading}` as MsgKey) : "—"}</td>
                     <td class={`verdict-${d.verdict}`} title={d.problem?.detail ?? d.messages?.[getLang()]?.verdict ?? ""}>
                       {t(`dep_${d.verdict}` as MsgKey)}
@@ -257,7 +267,13 @@ export function Departures({ id }: { id: string }) {
                           </td>
                         ))
                       : d.rows.map((row) => (
-                          <td key={row.label} class={CELL_CLASS[row.status]} data-testid="departure-cell" data-status={row.status}>
+                          <td
+                            key={row.label}
+                            class={CELL_CLASS[row.status]}
+                            data-testid="departure-cell"
+                            data-status={row.status}
+                            title={bindingText(row.binding, zone)}
+                          >
                             {cellText(row)}
                           </td>
                         ))}
