@@ -289,8 +289,9 @@ export interface paths {
   "/api/v1/vessels/{vessel_id}/routes/{route_id}/departures": {
     /**
      * Departures
-     * @description Every departure (the route's timetable, else every hour) with the worst forecast sea on its
-     * passage and the vessel's briefing for that sea — the approved chart its ceiling, like the briefing.
+     * @description Every departure (the route's timetable, else every hour): every forecast sea on its passage briefed
+     * by the vessel's briefing (the approved chart its ceiling), per seat row the most restrictive, with the
+     * sea that binds it and how its T1 came from the forecast's period.
      */
     get: operations["departures_api_v1_vessels__vessel_id__routes__route_id__departures_get"];
   };
@@ -8627,8 +8628,9 @@ export interface operations {
   };
   /**
    * Departures
-   * @description Every departure (the route's timetable, else every hour) with the worst forecast sea on its
-   * passage and the vessel's briefing for that sea — the approved chart its ceiling, like the briefing.
+   * @description Every departure (the route's timetable, else every hour): every forecast sea on its passage briefed
+   * by the vessel's briefing (the approved chart its ceiling), per seat row the most restrictive, with the
+   * sea that binds it and how its T1 came from the forecast's period.
    */
   departures_api_v1_vessels__vessel_id__routes__route_id__departures_get: {
     parameters: {

@@ -11,7 +11,6 @@ import pytest
 
 from safespeed.forecasts.formats import detect_format, parse_forecast, sample_grid
 from safespeed.forecasts.geo import distance_km, relative_heading_deg, sample_route
-from safespeed.forecasts.periods import PERIOD_KINDS
 from safespeed.forecasts.series import ForecastError, NotCovered, passage_seas
 
 from .gribgen import grib2_forecast

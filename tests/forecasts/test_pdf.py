@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import datetime as dt
 
+import pytest
+
 from safespeed.reports.render import STATUS_COLOURS
 
 from ..reports import pdftools
@@ -63,8 +65,7 @@ def test_departures_pdf_says_how_t1_came_from_the_forecast_period(factory):
     texts = {d["sea"]["t1_from"]["text"]["en"] for d in plan["departures"]}
     assert texts <= {"T1 from Tp × 0.77 (peak period)", "T1 from Tp × 0.83 (peak period)"} and texts
     for d in plan["departures"]:
-        assert d["sea"]["t1_s"] == round(d["sea"]["t1_from"]["factor"] * 6.5, 12) or abs(
-            d["sea"]["t1_s"] - d["sea"]["t1_from"]["factor"] * 6.5) < 1e-9
+        assert d["sea"]["t1_s"] == pytest.approx(d["sea"]["t1_from"]["factor"] * 6.5, abs=1e-9)
     pdf = operator.get(url + ".pdf", params=params).content
     assert pdftools.info(pdf)["Pages"] == "1"
     plain = "".join(pdftools.text(pdf).split())

@@ -129,8 +129,9 @@ def departures(
     hours: HoursQuery = DEFAULT_HOURS,
     speed: SpeedQuery = None,
 ) -> Any:
-    """Every departure (the route's timetable, else every hour) with the worst forecast sea on its
-    passage and the vessel's briefing for that sea — the approved chart its ceiling, like the briefing."""
+    """Every departure (the route's timetable, else every hour): every forecast sea on its passage briefed
+    by the vessel's briefing (the approved chart its ceiling), per seat row the most restrictive, with the
+    sea that binds it and how its T1 came from the forecast's period."""
     return service.departures_view(db, vessel, route_id, _moment(from_, "from"), hours, speed, settings)
 
 

@@ -120,7 +120,7 @@ class DepartureSea(BaseModel):
     t1_from: T1FromOut
     direction_deg: float | None
     heading_deg: float | None
-    """Waves relative to the bow where the worst sea is met: 0 head, 90 starboard beam, 180 following."""
+    """Waves relative to the bow where this sea is met: 0 head, 90 starboard beam, 180 following."""
     heading: Literal["head", "beam", "following"] | None
     at: str
     along_km: float | None

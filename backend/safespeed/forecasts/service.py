@@ -242,8 +242,8 @@ def departures_view(
     settings: Settings,
     now: dt.datetime | None = None,
 ) -> dict[str, Any]:
-    """Every departure from `start` (default now) over `hours`, each with the passage's worst sea and
-    the vessel's briefing for it. 409 without a forecast, or with a stale one."""
+    """Every departure from `start` (default now) over `hours`, each with every sea the passage meets
+    briefed by the vessel's briefing, the most restrictive per row. 409 without a forecast, or with a stale one."""
     now = now or utcnow()
     route = route_of(db, vessel, route_id)
     record = latest_forecast(db, route)
