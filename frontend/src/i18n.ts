@@ -401,7 +401,7 @@ const TABLE = {
   dep_route: { ja: "航路", en: "Route" },
   dep_no_routes: { ja: "この船舶には航路がありません。航路（航路長・経由点）を登録してください。", en: "This vessel has no routes. Add a route (length, waypoints) first." },
   dep_upload: { ja: "予報ファイルを取り込む", en: "Load a forecast file" },
-  dep_upload_help: { ja: "GRIB2（気象庁 GPV 形式）、Open-Meteo Marine JSON、CSV（時刻, H1/3, T1[, 波向]）。形式は自動判定します。", en: "GRIB2 (JMA GPV style), Open-Meteo Marine JSON, or CSV (time, H1/3, T1[, direction]); the format is detected." },
+  dep_upload_help: { ja: "GRIB2（気象庁 GPV 形式）、Open-Meteo Marine JSON、CSV（時刻, H1/3, 周期[, 波向]。周期の列名で種類を示す：T1・Tz・Te・Tp・T1/3）。形式は自動判定します。", en: "GRIB2 (JMA GPV style), Open-Meteo Marine JSON, or CSV (time, H1/3, period[, direction]; the period column's name says which: T1, Tz, Te, Tp, T1/3); the format is detected." },
   dep_file: { ja: "予報ファイル", en: "Forecast file" },
   choose_file: { ja: "ファイルを選択", en: "Choose a file" },
   no_file_chosen: { ja: "選択されていません", en: "No file chosen" },

@@ -69,7 +69,7 @@ export const FORECAST_MESSAGES = {
   code_forecast_grib_no_wave_height: { ja: "ファイルに有義波高（GRIB2 10/0/3）がありません。", en: "No significant wave height (GRIB2 10/0/3) in the file." },
   code_forecast_grib_several_runs: { ja: "初期時刻の異なる予報が混ざっています。1つのファイルには1回分の予報だけを入れてください。", en: "Fields from more than one model run: one run per file." },
   code_forecast_grib_several_grids: { ja: "格子の異なる値が混ざっています。すべての値を同じ格子にしてください。", en: "Fields on different grids: one grid for every field." },
-  code_forecast_grib_no_mean_period: { ja: "すべての予報時刻の平均周期がありません（ピーク周期は推定法の周期として使えません）。", en: "No mean wave period at every step (a peak period is not the method's period)." },
+  code_forecast_grib_no_mean_period: { ja: "すべての予報時刻に合成波の周期がありません（風浪・うねり成分の周期は海象全体の周期ではありません）。", en: "No wave period of the total sea at every step (the wind-sea and swell partitions' periods are not the sea's)." },
   // the format, the issue time, the route
   code_forecast_format_unknown: { ja: "予報の形式「{format}」は扱えません（{formats}）。", en: "Unknown forecast format “{format}” ({formats})." },
   code_forecast_issued_at_missing: {

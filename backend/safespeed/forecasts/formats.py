@@ -245,7 +245,7 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
             "the CSV has no period column",
             f"a header naming {', '.join(every)}",
             code="forecast_csv_missing_column",
-            params={"column": "period", "spellings": every},
+            params={"column": "period_s", "spellings": every},
         )
     index["period_s"] = next(i for i, h in enumerate(header) if h in CSV_PERIOD_COLUMNS[period])
     times: list[dt.datetime] = []
