@@ -241,6 +241,8 @@ def test_grib2_upload_sampled_along_the_waypoints(factory):
     uploaded = _upload(operator, vessel["id"], route["id"], data, "CWM_GPV.grib2")
     assert uploaded.status_code == 201, uploaded.text
     assert uploaded.json()["format"] == "gpv_grib2" and uploaded.json()["issued_at"] == reference.isoformat()
+    assert uploaded.json()["periods"] == [{"key": "grib2_mp1", "field": "GRIB2 10/0/25 mp1"}]
+    assert uploaded.json()["flags"] == []  # the grid covers the route from end to end
     plan = operator.get(f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}/departures",
                         params={"from": now_hour().isoformat(), "hours": 12}).json()
     first = plan["departures"][0]

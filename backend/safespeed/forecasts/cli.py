@@ -19,6 +19,7 @@ from ..method_cli import BRIEFING_OPTIONS
 from . import planner
 from .formats import detect_format, issued_from_csv, parse_forecast
 from .geo import polyline_length_km, sample_route
+from .periods import PERIOD_KINDS
 from .series import ForecastError, check_fresh
 
 DEFAULT_MAX_AGE_H = 12.0
@@ -120,6 +121,10 @@ def _departures(args: argparse.Namespace) -> int:
             "max_age_h": args.max_age_h,
             "valid_from": forecast.valid_from.isoformat(),
             "valid_until": forecast.valid_until.isoformat(),
+            "flags": sorted({f for p in forecast.points for f in p.flags} | {f for *_, f in forecast.uncovered_km()}),
+            "periods": [
+                {"key": k, "field": PERIOD_KINDS[k].field} for k in sorted({p.period for p in forecast.points})
+            ],
         },
         "from": start.isoformat(),
         "hours": args.hours,

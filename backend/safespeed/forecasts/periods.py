@@ -126,5 +126,7 @@ PERIOD_KINDS: dict[str, PeriodKind] = {
         _kind("csv_tp", "CSV Tp", "tp"),
         _kind("csv_t13", "CSV T1/3", "t13"),
         _kind("csv_mean", "CSV wave_period", "tm10", "tm02"),
+        # A forecast stored before its period's kind was kept: a mean period of unstated definition.
+        _kind("stored_mean", "wave_period", "tm10", "tm02"),
     )
 }

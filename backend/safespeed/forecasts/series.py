@@ -89,8 +89,7 @@ class PointSeries:
             data["along_km"],
             data["course_deg"],
             data["flags"],
-            # Stored before the period's kind was kept: a mean period of unstated definition.
-            data.get("period", "csv_mean"),
+            data.get("period", "stored_mean"),
         )
 
 
@@ -124,6 +123,14 @@ class RouteForecast:
         if self.route_km - placed[-1] > SAMPLE_SPACING_KM:
             out.append((placed[-1], self.route_km, "route_end_uncovered"))
         return out
+
+    def flags(self) -> list[str]:
+        """The points' flags and the uncovered stretches' (route_start_uncovered, route_end_uncovered)."""
+        return sorted({f for p in self.points for f in p.flags} | {f for *_, f in self.uncovered_km()})
+
+    def periods(self) -> list[str]:
+        """The kinds of period the points give (periods.PERIOD_KINDS keys)."""
+        return sorted({p.period for p in self.points})
 
     def as_dict(self) -> dict[str, Any]:
         return {

@@ -195,9 +195,7 @@ def latest_forecast(db: Session, route: VoyageRoute) -> RouteForecastRecord | No
 
 
 def forecast_view(record: RouteForecastRecord, settings: Settings, now: dt.datetime) -> dict[str, Any]:
-    sampled = json.loads(record.sampled_json)
-    forecast = RouteForecast.from_dict(sampled)
-    periods = sorted({p.period for p in forecast.points})
+    forecast = RouteForecast.from_dict(json.loads(record.sampled_json))
     age = _age_h(record.issued_at, now)
     return {
         "id": str(record.id),
@@ -210,9 +208,9 @@ def forecast_view(record: RouteForecastRecord, settings: Settings, now: dt.datet
         "stale": age > settings.forecast_max_age_h,
         "valid_from": record.valid_from.isoformat(),
         "valid_until": record.valid_until.isoformat(),
-        "points": len(sampled["points"]),
-        "flags": sorted({f for p in sampled["points"] for f in p["flags"]} | {f for *_, f in forecast.uncovered_km()}),
-        "periods": [{"key": k, "field": PERIOD_KINDS[k].field} for k in periods],
+        "points": len(forecast.points),
+        "flags": forecast.flags(),
+        "periods": [{"key": k, "field": PERIOD_KINDS[k].field} for k in forecast.periods()],
         "digest": record.digest,
         "received_at": record.created_at.isoformat(),
     }
