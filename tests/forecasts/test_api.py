@@ -54,7 +54,8 @@ def _same_as_briefing(client, vessel_id, route_id, departure):
         assert row["chart_cell"] == bound["chart_cell"]
         top = headline["rows"][i]["max_speed_exact_kn"]
         assert row["max_speed_exact_kn"] is None or (top is not None and row["max_speed_exact_kn"] <= top)
-    if all(r["binding"]["at"] == departure["sea"]["at"] for r in departure["rows"]):
+    sea = departure["sea"]
+    if all((r["binding"]["at"], r["binding"]["t1_s"]) == (sea["at"], sea["t1_s"]) for r in departure["rows"]):
         assert [{k: v for k, v in r.items() if k != "binding"} for r in departure["rows"]] == headline["rows"]
         assert [{k: v for k, v in o.items() if k != "binding"} for o in departure["options"]] == headline["options"]
         assert departure["verdict"] == headline["verdict"]

@@ -162,8 +162,9 @@ def test_period_ratios_are_the_jonswap_spectrum_s():
     assert kinds["grib2_perpw"] == pytest.approx([0.772, 0.834], abs=1e-3)
     assert kinds["grib2_mwp"] == pytest.approx([0.900, 0.924], abs=1e-3)  # ECMWF mwp, m−1/m0
     assert kinds["grib2_mp1"] == [1.0]
-    # A mean period of unstated definition: from an energy period's T1 to a zero-crossing period's.
-    assert kinds["open_meteo_wave_period"] == pytest.approx([0.900, 1.086], abs=1e-3)
+    # A period of unstated definition (Open-Meteo's is ECMWF's m−1/m0 or GFS Wave's peak period): from a peak
+    # period's T1 to a zero-crossing period's.
+    assert kinds["open_meteo_wave_period"] == pytest.approx([0.772, 1.086], abs=1e-3)
 
 
 def test_open_meteo_points_short_of_the_route_end_flagged_and_worst_known_sea_taken():

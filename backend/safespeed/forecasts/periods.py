@@ -117,16 +117,16 @@ PERIOD_KINDS: dict[str, PeriodKind] = {
         # "Primary wave mean period" by WMO's name; NCEP WAVEWATCH III writes its peak period here and
         # JMA's wave GPV the period of the dominant waves: read as a peak period.
         _kind("grib2_perpw", "GRIB2 10/0/11 perpw", "tp"),
-        # Open-Meteo Marine's wave_period is the models' mean period (ECMWF WAM's mwp, m−1/m0; other
-        # models' definitions are not stated per point): read as an energy period or a zero-crossing one.
-        _kind("open_meteo_wave_period", "Open-Meteo wave_period", "tm10", "tm02"),
+        # Open-Meteo Marine's wave_period is each model's own period of the total sea, not said per point:
+        # ECMWF WAM's mwp (m−1/m0), NCEP GFS Wave's PERPW (a peak period), others' mean periods.
+        _kind("open_meteo_wave_period", "Open-Meteo wave_period", "tm10", "tm02", "tp"),
         _kind("csv_t1", "CSV T1", "tm01"),
         _kind("csv_tz", "CSV Tz", "tm02"),
         _kind("csv_te", "CSV Tm−1,0", "tm10"),
         _kind("csv_tp", "CSV Tp", "tp"),
         _kind("csv_t13", "CSV T1/3", "t13"),
-        _kind("csv_mean", "CSV wave_period", "tm10", "tm02"),
+        _kind("csv_mean", "CSV wave_period", "tm10", "tm02", "tp"),
         # A forecast stored before its period's kind was kept: a mean period of unstated definition.
-        _kind("stored_mean", "wave_period", "tm10", "tm02"),
+        _kind("stored_mean", "wave_period", "tm10", "tm02", "tp"),
     )
 }
