@@ -263,3 +263,15 @@ def test_cli_refuses_stale_and_malformed_forecasts(tmp_path, capsys):
     assert "--forecast: CSV line 2: a value is not a number" in capsys.readouterr().err
     assert main(_cli_args(bad, "--issued-at", now_hour().isoformat())) == 2
     assert "--route-km or --waypoints" in capsys.readouterr().err
+
+
+def test_no_forecast_period_briefs_the_tied_sea_and_says_so():
+    response = open_meteo_response(*WAYPOINTS[0], START, 6, lambda k: 1.0, lambda k: 5.0)
+    response["hourly"]["wave_period"] = [None] * 7
+    forecast = parse_forecast(open_meteo_file([response]), "om", [], issued_at=START)
+    brief = _briefer(Hull(20.0, 4.0, 12.5), [SeatRow(7.6, "1"), SeatRow(6.0, "2")], 34.5, 29.0)
+    (d,), _ = planner.plan(forecast, [START], 29.0, 34.5, brief)
+    out = planner.departure_dict(d)
+    assert out["sea"]["tied"] and out["sea"]["t1_from"]["quantity"] == "tied"
+    assert out["sea"]["t1_from"]["text"]["en"] == "no forecast period: the tied sea's T1 (3.86·√H1/3)"
+    assert out["rows"][0]["max_speed_exact_kn"] == brief(1.0, None)["rows"][0]["max_speed_exact_kn"]

@@ -81,6 +81,13 @@ class Reading:
         return f"T1 from {name['symbol']} × {self.factor:.2f} ({name['en']})"
 
 
+TIED_TEXT = {
+    "ja": "周期の予報なし：H1/3 に対応する周期（3.86√H1/3）",
+    "en": "no forecast period: the tied sea's T1 (3.86·√H1/3)",
+}
+"""What the sheet and the screen print where the forecast gives no period (the briefing's tied sea)."""
+
+
 def _ends(quantity: Quantity) -> tuple[Reading, ...]:
     if quantity == "tm01":
         return (Reading("tm01", 1.0, None),)

@@ -19,7 +19,7 @@ from zoneinfo import ZoneInfo
 from ..method.forward import tied_sea_period_s
 from ..reports.briefing import briefing_messages
 from ..vessels.engine import warnings_for
-from .periods import PERIOD_KINDS, Reading
+from .periods import PERIOD_KINDS, TIED_TEXT, Reading
 from .series import NotCovered, RouteForecast, SeaState, passage_seas
 
 KN_TO_KMH = 1.852
@@ -165,10 +165,7 @@ def period_dict(b: Briefed) -> dict[str, Any]:
             "forecast_period_s": None,
             "factor": None,
             "gamma": None,
-            "text": {
-                "ja": "周期の予報なし：H1/3 に対応する周期（3.86√H1/3）",
-                "en": "no forecast period: the tied sea's T1 (3.86·√H1/3)",
-            },
+            "text": dict(TIED_TEXT),
         }
     return {
         "field": kind.field,
