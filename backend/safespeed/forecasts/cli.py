@@ -19,7 +19,8 @@ from ..method_cli import BRIEFING_OPTIONS
 from . import planner
 from .formats import detect_format, issued_from_csv, parse_forecast
 from .geo import polyline_length_km, sample_route
-from .series import ForecastError
+from .periods import PERIOD_KINDS
+from .series import ForecastError, check_fresh
 
 DEFAULT_MAX_AGE_H = 12.0
 
@@ -75,11 +76,10 @@ def _departures(args: argparse.Namespace) -> int:
         return _fail(f"{option}: {exc.message}" + (f"; allowed: {exc.allowed}" if exc.allowed else ""))
     now = dt.datetime.now(dt.timezone.utc)
     age_h = (now - forecast.issued_at).total_seconds() / 3600
-    if age_h > args.max_age_h:
-        return _fail(
-            f"--forecast: issued {age_h:.1f} h ago ({forecast.issued_at.isoformat()}), older than "
-            f"--max-age-h {args.max_age_h:g}: a stale forecast is not used"
-        )
+    try:
+        check_fresh(forecast.issued_at, now, args.max_age_h)
+    except ForecastError as exc:
+        return _fail(f"--forecast: {exc.message}; allowed: {exc.allowed} (--max-age-h {args.max_age_h:g})")
     seats = [SeatRow(ss, str(i)) for i, ss in enumerate(args.seat_ss, start=1)]
     try:
         hull = hull_of(args)
@@ -121,6 +121,10 @@ def _departures(args: argparse.Namespace) -> int:
             "max_age_h": args.max_age_h,
             "valid_from": forecast.valid_from.isoformat(),
             "valid_until": forecast.valid_until.isoformat(),
+            "flags": sorted({f for p in forecast.points for f in p.flags} | {f for *_, f in forecast.uncovered_km()}),
+            "periods": [
+                {"key": k, "field": PERIOD_KINDS[k].field} for k in sorted({p.period for p in forecast.points})
+            ],
         },
         "from": start.isoformat(),
         "hours": args.hours,
@@ -136,7 +140,7 @@ def _departures(args: argparse.Namespace) -> int:
         f"forecast {f['source']} ({f['format']}), issued {f['issued_at']}, {f['age_h']:.1f} h old; "
         f"valid {f['valid_from']} to {f['valid_until']}"
     )
-    print("departure (UTC)    H1/3   T1    heading    verdict     rows (max speed kn)")
+    print("departure (UTC)    H1/3   T1    heading    verdict     rows (max speed kn); T1 from")
     for d in answer["departures"]:
         sea = d["sea"]
         rows = " ".join(
@@ -145,7 +149,7 @@ def _departures(args: argparse.Namespace) -> int:
         )
         print(
             f"{d['departure_at'][:16]}  {sea['hs_m']:5.2f}  {sea['t1_s']:4.1f}  {sea['heading'] or '—':9}  "
-            f"{d['verdict']:10}  {rows}"
+            f"{d['verdict']:10}  {rows}; {sea['t1_from']['text']['en']}"
         )
     if uncovered:
         print(f"not covered by the forecast: {len(uncovered)} departure(s) from {answer['uncovered_departures'][0]}")
