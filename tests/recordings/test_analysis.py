@@ -76,13 +76,13 @@ def test_noise_vibration_and_a_turning_phone(fs):
 
 
 def test_without_the_filter_vibration_would_show(monkeypatch):
-    """The test above can fail: with the wave filter opened up to Nyquist, the vibration adds to the peaks."""
+    """The test above can fail: with the extreme filter opened up to Nyquist, the vibration adds to the peaks."""
     from safespeed.analysis import vertical as vertical_module
 
     s = synth.crossing(200, 300, vibration=((45.0, 0.3),), seed=3)
-    monkeypatch.setattr(vertical_module, "WAVE_CUTOFF_HZ", 95.0)
+    monkeypatch.setattr(vertical_module, "EXTREME_CUTOFF_HZ", 95.0)
     leg = _analyse(synth.phyphox_csv(s))["legs"][0]
-    assert leg["down"]["significant_g"] > 1.2 * _truth(s.down_g)["significant_g"]
+    assert leg["up"]["significant_g"] > 1.2 * _truth(s.up_g)["significant_g"]
 
 
 def test_speed_steps_make_legs_each_with_its_prediction():

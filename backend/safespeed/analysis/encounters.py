@@ -1,11 +1,10 @@
 """One extreme per wave encounter, and their statistics (JCI 2014 §3.4.2, §4.2).
 
 Cycles run from one zero-down-crossing of the heavier-smoothed signal to the next (each located
-on the wave-scale signal, see _refine); a crossing is counted only once the signal has gone past
+on the wave signal, see _refine); a crossing is counted only once the signal has gone past
 ±HYSTERESIS_G, so that ripple around zero does not split one encounter into several. Each cycle gives
-one downward amplitude, minus its minimum at wave scale (Vertical.troughs_g: no hull ringing in it,
-and no undershoot of a filter), and one upward amplitude, its maximum, slams included (JCI 2014 §4.2 reads the upward extreme of a slamming cycle at the slam's peak).
-Lift-offs are therefore counted at wave scale too.
+one downward amplitude, minus its minimum (Vertical.troughs_g: at wave scale, so lift-offs are counted
+at wave scale too), and one upward amplitude, its maximum, slams included (Vertical.extremes_g).
 
 Statistics of n amplitudes x: mean, significant (mean of the highest third), 1/10 (mean of the
 highest tenth), maximum, and a Rayleigh fit p(x) = x/σ²·exp(−x²/2σ²) by maximum likelihood

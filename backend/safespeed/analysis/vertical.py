@@ -1,4 +1,4 @@
-"""From the phone's three axes to the seat's vertical acceleration, at two scales: the waves and the slams.
+"""From the phone's three axes to the seat's vertical acceleration, its waves and its slams.
 
 Gravity: a phone taped under a seat lies in any orientation and may be turned during the crossing.
 The specific force averaged over tens of seconds is gravity (the craft's vertical acceleration averages
@@ -7,20 +7,26 @@ slow orientation changes. The vertical is the projection on its direction, in un
 magnitude (which also takes out the sensor's scale error), minus 1, less what drifts slower than
 DRIFT_CUTOFF_HZ: positive up, in G.
 
-Three signals are read from it (JCI 2014 §4.2 reads extremes from lightly smoothed data and the zero
-crossings that delimit each cycle from heavier smoothing; defined here in time, not in samples, so that
-50, 100 and 200 Hz recordings give the same numbers):
+What is read from it (JCI 2014 §4.2 reads extremes from lightly smoothed data and the zero crossings
+that delimit each cycle from heavier smoothing; defined here in time, not in samples, so that 50, 100
+and 200 Hz recordings give the same numbers):
 - light: a Gaussian smoothing of PEAK_SIGMA_S. Its kernel is positive, so it can neither ring nor
   create an undershoot, and a 40 ms half-sine pulse keeps its peak within 2 %: the slams' peaks.
 - slams: upward pulses standing more than SLAM_MIN_G above the wave-scale motion, found on a
   FIND_SIGMA_S smoothing (which takes 30–60 Hz engine vibration down by ≥ 18 dB), no longer than
   SLAM_MAX_S; pulses within SLAM_MERGE_S of one another are one slam (the highest) and its ringing.
-- wave: the wave-scale motion. The slams are cut out of the light signal (drawn straight across) and
-  what is left goes through a zero-phase 4th-order Butterworth low-pass at WAVE_CUTOFF_HZ (8th order
-  after filtfilt): a wave's half-cycle of 0.2 s or longer keeps its height within 0.4 %, 12 Hz hull
-  ringing is 61 dB down and engine vibration more. A slam left in would ring through this filter and
-  deepen the troughs beside it, which is why it is cut out first.
-- crossings: the report's 200 ms moving average of the wave signal.
+  Each is cut out of the light signal (drawn straight across) before any filter below: left in, it
+  would ring through them and deepen the troughs beside it.
+- wave: the cut signal through a zero-phase 4th-order Butterworth low-pass at WAVE_CUTOFF_HZ (8th
+  order after filtfilt): 12 Hz hull ringing 61 dB down, engine vibration more. Its zero crossings
+  (after the report's 200 ms moving average) delimit the cycles: at wave scale.
+- smooth: the cut signal through the same filter at EXTREME_CUTOFF_HZ: 30–60 Hz engine vibration
+  ≥ 48 dB down, a wave's half-cycle within 0.5 % of its height. The upward extremes are read from it,
+  the slams put back from the light signal (JCI 2014 §4.2 reads a slamming cycle's maximum at the
+  slam's peak).
+- troughs: the smooth signal where it keeps within TROUGH_TOLERANCE_G of the wave; where they part
+  (hull ringing, which the smooth filter passes) the higher of the two, so that ringing deepens no
+  trough by more than that tolerance and what the wave filter lets through of it.
 """
 
 from __future__ import annotations
@@ -33,6 +39,7 @@ from scipy import ndimage, signal
 GRAVITY_CUTOFF_HZ = 0.05
 DRIFT_CUTOFF_HZ = 0.01
 WAVE_CUTOFF_HZ = 5.0
+EXTREME_CUTOFF_HZ = 15.0
 PEAK_SIGMA_S = 0.0025
 FIND_SIGMA_S = 0.01
 SLAM_MIN_G = 0.15
@@ -44,6 +51,7 @@ SLAM_MERGE_S = 0.25
 SLAM_MAX_S = 0.5
 SLAM_PASSES = 3
 CROSSING_WINDOW_S = 0.2
+TROUGH_TOLERANCE_G = 0.02
 
 
 @dataclass(frozen=True)
@@ -68,7 +76,7 @@ class Vertical:
     troughs_g: np.ndarray
     """each cycle's downward extreme is read from this: see wave_and_slams"""
     extremes_g: np.ndarray
-    """the wave signal with the slams put back from the light one: each cycle's upward extreme"""
+    """the smooth signal with the slams put back from the light one: each cycle's upward extreme"""
     crossings_g: np.ndarray
     """the heavier-smoothed signal whose zero crossings delimit the cycles"""
     slams: Slams
@@ -77,6 +85,7 @@ class Vertical:
     orientation_change_deg: float
     """the largest angle the gravity direction moved from its median during the recording"""
     wave_cutoff_hz: float
+    extreme_cutoff_hz: float
 
 
 def resample_uniform(t_s: np.ndarray, values: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
@@ -151,12 +160,14 @@ def _settled(spans: list[tuple[int, int]], off_g: np.ndarray, reach: int) -> lis
     return out
 
 
-def _cut(x: np.ndarray, spans: list[tuple[int, int]]) -> np.ndarray:
-    """x drawn straight across each span (from the sample before it to the sample after)."""
+def _cut(x: np.ndarray, spans: list[tuple[int, int]], ends: np.ndarray | None = None) -> np.ndarray:
+    """x drawn straight across each span, from the sample before it to the sample after, at the values
+    `ends` has there (x's own by default)."""
+    ends = x if ends is None else ends
     y = x.copy()
     for s, e in spans:
         a, b = max(s - 1, 0), min(e, x.size - 1)
-        y[a : b + 1] = np.linspace(x[a], x[b], b - a + 1)
+        y[a : b + 1] = np.linspace(ends[a], ends[b], b - a + 1)
     return y
 
 
@@ -181,17 +192,21 @@ def wave_and_slams(a_v: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarra
         spans = _slam_spans(find - previous, fs_hz)
     light = _gaussian(a_v, PEAK_SIGMA_S, fs_hz)
     spans = _settled(spans, np.abs(light - previous), int(np.ceil(SLAM_REACH_S * fs_hz)))
-    wave = signal.sosfiltfilt(sos, _cut(light, spans))
-    extremes = wave.copy()
-    # Troughs: of the wave where the light signal lies below it (hull ringing), of the light one where
-    # the wave filter would dip below what it filters; before a slam strikes, the light signal is the
-    # wave's own motion (the wave there is only the straight line drawn across the slam).
-    troughs = np.maximum(wave, light)
+    # The line runs between the previous pass's wave values: the light signal's own there may be on a
+    # lobe of hull ringing, which would shift the wave across the whole span.
+    cut = _cut(light, spans, previous)
+    wave = signal.sosfiltfilt(sos, cut)
+    smooth = signal.sosfiltfilt(signal.butter(4, min(EXTREME_CUTOFF_HZ, 0.4 * fs_hz), fs=fs_hz, output="sos"), cut)
+    extremes = smooth.copy()
+    # Troughs: the smooth signal's where it keeps within TROUGH_TOLERANCE_G of the wave; elsewhere (hull
+    # ringing) the higher of the two. Before a slam strikes, the motion is the wave's own: there both are
+    # the straight line drawn across the slam, and the find signal (no ringing, little vibration) is used.
+    troughs = np.where(np.abs(smooth - wave) <= TROUGH_TOLERANCE_G, smooth, np.maximum(wave, smooth))
     where = []
     for s, e in spans:
         extremes[s:e] = light[s:e]
         i = s + int(np.argmax(light[s:e]))
-        troughs[s:i] = light[s:i]
+        troughs[s:i] = find[s:i]
         where.append(i)
     slams = Slams(
         np.asarray([s for s, _ in spans], dtype=np.int64),
@@ -226,7 +241,18 @@ def vertical(t_s: np.ndarray, accel_g: np.ndarray, fs_hz: float) -> Vertical:
     light, wave, troughs, extremes, slams = wave_and_slams(a_v, fs_hz)
     heavy = moving_average(wave, round(CROSSING_WINDOW_S * fs_hz))
     return Vertical(
-        fs_hz, t, wave, light, troughs, extremes, heavy, slams, magnitude, change, min(WAVE_CUTOFF_HZ, 0.4 * fs_hz)
+        fs_hz,
+        t,
+        wave,
+        light,
+        troughs,
+        extremes,
+        heavy,
+        slams,
+        magnitude,
+        change,
+        min(WAVE_CUTOFF_HZ, 0.4 * fs_hz),
+        min(EXTREME_CUTOFF_HZ, 0.4 * fs_hz),
     )
 
 
@@ -234,9 +260,11 @@ def filters_description(v: Vertical) -> dict:
     return {
         "gravity": f"zero-phase Butterworth low-pass, order 2, {GRAVITY_CUTOFF_HZ:g} Hz, of each axis: the gravity "
         "direction tracked through slow orientation changes",
-        "extremes": f"Gaussian smoothing, σ {PEAK_SIGMA_S * 1000:g} ms (no ringing, no undershoot): the slams' peaks; "
-        f"the waves: with the slams cut out, zero-phase Butterworth low-pass, order 4, {v.wave_cutoff_hz:g} Hz "
-        "(removes hull ringing and engine vibration)",
+        "extremes": f"slams (pulses more than {SLAM_MIN_G:g} G above the waves) from a Gaussian smoothing of σ "
+        f"{PEAK_SIGMA_S * 1000:g} ms (no ringing, no undershoot), then cut out; the rest through a zero-phase "
+        f"Butterworth low-pass, order 4, {v.extreme_cutoff_hz:g} Hz (removes 30–60 Hz engine vibration), its "
+        f"troughs held to within {TROUGH_TOLERANCE_G:g} G of the wave signal ({v.wave_cutoff_hz:g} Hz: removes "
+        "hull ringing)",
         "crossings": f"centred {CROSSING_WINDOW_S * 1000:g} ms moving average of the wave signal (the report's "
         "heavier smoothing)",
         "resampled_hz": round(v.fs_hz, 3),
