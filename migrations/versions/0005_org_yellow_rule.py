@@ -1,14 +1,14 @@
 """organisation yellow rule: what a yellow chart cell means (close the row, default; or min_speed)
 
 Revision ID: 0004_yellow
-Revises: 0003_recordings
+Revises: 0004_rate_buckets
 """
 from alembic import op
 import sqlalchemy as sa
 
 
 revision = '0004_yellow'
-down_revision = '0003_recordings'
+down_revision = '0004_rate_buckets'
 branch_labels = None
 depends_on = None
 
