@@ -125,7 +125,11 @@ def test_a_lower_steeper_sea_binds_not_the_highest():
     assert high["verdict"] == "close_rows" and steep["verdict"] == "suspend"  # the premise
     (d,), _ = planner.plan(forecast, [START], 29.0, 30.0, brief)
     out = planner.departure_dict(d)
-    assert out["verdict"] == "suspend" and out["options"] == []
+    assert out["verdict"] == "suspend"
+    # No option under the organisation's rule; the other yellow rule's ("all rows open at <= 5 kn") as
+    # the steep sea's own briefing offers it.
+    assert [o for o in out["options"] if not o["opens_yellow_rows"]] == []
+    assert [o["speed_kn"] for o in out["options"]] == [o["speed_kn"] for o in steep["options"]]
     for row, s_row in zip(out["rows"], steep["rows"]):
         assert (row["status"], row["max_speed_exact_kn"]) == (s_row["status"], s_row["max_speed_exact_kn"])
         assert row["binding"]["at"] == START.isoformat() and row["binding"]["hs_m"] == 1.9

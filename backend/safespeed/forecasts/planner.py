@@ -10,6 +10,7 @@ offered only if every sea met on its passage allows it, at the lowest of their s
 from __future__ import annotations
 
 import datetime as dt
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -187,6 +188,25 @@ def _severity(b: Briefed) -> tuple[float, ...]:
     )
 
 
+def _best_closing(own: Sequence[dict[str, Any]], k: int) -> dict[str, Any] | None:
+    """A briefing's fastest option under its own yellow rule that closes at most the k front rows."""
+    fitting = [o for o in own if len(o["closed_rows"]) <= k and not o.get("opens_yellow_rows")]
+    return max(fitting, key=lambda o: o["speed_kn"], default=None)
+
+
+def _each_sea_offers(
+    seas: Sequence[Briefed], pick: Callable[[list[dict[str, Any]]], dict[str, Any] | None]
+) -> list[tuple[dict[str, Any], Briefed]] | None:
+    """The option `pick` finds in each sea's briefing, with its sea; None if some sea offers none."""
+    found = []
+    for b in seas:
+        option = pick(b.briefing["options"])
+        if option is None:
+            return None
+        found.append((option, b))
+    return found
+
+
 def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
     """The departure's answer from the briefings of every sea met: per row the most severe status and the
     lowest speeds, with the sea that binds it; the options every sea allows, at the lowest of their speeds;
@@ -214,27 +234,29 @@ def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
                 "binding": binding_dict(binding),
             }
         )
-    crossing = round(base["crossing_speed_kn"], 1)
-    options = []
+    options: list[dict[str, Any]] = []
     for k in range(len(labels)):
-        offered: list[tuple[dict[str, Any], Briefed]] = []
-        for b in seas:
-            own = b.briefing["options"]
-            # Closing more rows than an option already at the crossing speed leaves that speed.
-            found = next((o for o in own if len(o["closed_rows"]) == k), None) or next(
-                (o for o in own if len(o["closed_rows"]) < k and o["speed_kn"] >= crossing), None
-            )
-            if found is None:
-                break
-            offered.append((found, b))
-        if len(offered) < len(seas):
+        # With the k front rows closed a sea allows its best option closing at most k (closing more never
+        # lowers a speed); the departure, the lowest of those over every sea met, if every sea has one.
+        offered = _each_sea_offers(seas, functools.partial(_best_closing, k=k))
+        if offered is None:
             continue
         option, binding = min(offered, key=lambda ob: ob[0]["speed_kn"])
+        if options and option["speed_kn"] <= options[-1]["speed_kn"]:
+            continue  # closing another row buys no speed: no option, as in the briefing
         options.append({**option, "closed_rows": labels[:k], "binding": binding_dict(binding)})
-        if all(o["speed_kn"] >= crossing for o, _ in offered):
+        if option["speed_kn"] >= base["crossing_speed_kn"]:
             break
+    own_rule_options = len(options)
+    # The organisation's other yellow rule, always shown last, if every sea offers it: as many front rows
+    # closed as any sea's needs (closing more never lowers a speed), at the lowest of their speeds.
+    others = _each_sea_offers(seas, lambda own: next((o for o in own if o.get("opens_yellow_rows")), None))
+    if others is not None:
+        other, binding = min(others, key=lambda ob: ob[0]["speed_kn"])
+        closed = max(len(o["closed_rows"]) for o, _ in others)
+        options.append({**other, "closed_rows": labels[:closed], "binding": binding_dict(binding)})
     verdict, reason = base["verdict"], base["suspend_reason"]
-    if verdict != "suspend" and not options:
+    if verdict != "suspend" and not own_rule_options:
         verdict, reason = "suspend", "no_open_row"
     elif verdict == "sail" and any(r["close_at_crossing"] for r in rows):
         verdict = "close_rows"
