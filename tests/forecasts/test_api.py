@@ -12,6 +12,8 @@ from urllib.parse import parse_qs, urlparse
 
 import pytest
 
+from tests.reports import pdftools
+
 from .gribgen import grib2_forecast
 from .makers import WAYPOINTS, csv_forecast, now_hour, open_meteo_response
 
@@ -516,3 +518,38 @@ def test_provider_refusals_carry_codes(factory, app, tmp_path):
     empty = admin.post(fetch)
     assert empty.status_code == 503 and empty.json()["errors"][0]["code"] == "provider_no_file"
     assert admin.get(f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}/forecast").status_code == 404
+
+
+def test_departures_follow_the_organisations_yellow_rule(factory):
+    """Issue 24 item 9: the planner briefs every departure under the operator's one yellow rule."""
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = _route(operator, vessel["id"])
+    start = now_hour() - dt.timedelta(hours=1)
+    assert _upload(operator, vessel["id"], route["id"], _rising_csv(start)).status_code == 201
+    url = f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}/departures"
+
+    def plan() -> list[dict]:
+        response = operator.get(url, params={"from": start.isoformat(), "hours": 36})
+        assert response.status_code == 200, response.text
+        return [d for d in response.json()["departures"] if any(r["status"] == "below_min" for r in d["rows"])]
+
+    def sheet_text() -> str:
+        response = operator.get(f"{url}.pdf", params={"from": start.isoformat(), "hours": 36})
+        assert response.status_code == 200, response.text
+        return "".join(pdftools.text(response.content).split())
+
+    closed = plan()
+    assert closed and all(d["yellow_rule"] == "close" for d in closed)
+    assert "最低速力未満：使用禁止" in sheet_text()
+    for d in closed:
+        assert all(r["close_at_crossing"] for r in d["rows"] if r["status"] == "below_min")
+        assert d["options"][-1]["opens_yellow_rows"]  # the other rule, shown
+    assert operator.patch("/api/v1/organisation", json={"yellow_rule": "min_speed"}).status_code == 200
+    sailed = plan()
+    assert sailed and all(d["yellow_rule"] == "min_speed" for d in sailed)
+    text = sheet_text()
+    assert "最低速力未満：最低速力以下で航行" in text and "使用禁止" not in text
+    for d in sailed:
+        assert all(r["max_speed_kn"] == 5.0 for r in d["rows"] if r["status"] == "below_min")
+        _same_as_briefing(operator, vessel["id"], route["id"], d)

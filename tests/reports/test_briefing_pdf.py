@@ -216,3 +216,24 @@ def test_more_seat_rows_than_the_page_holds_is_422(factory):
     response = operator.get(f"/api/v1/vessels/{vessel['id']}/briefing.pdf", params={"hs": 1.0})
     assert response.status_code == 422 and response.headers["content-type"] == "application/problem+json"
     assert [e["field"] for e in response.json()["errors"]] == ["seat_rows"]
+
+
+@pytest.mark.parametrize("rule", ["close", "min_speed"])
+def test_the_sheet_says_the_yellow_rule_and_shows_the_other_as_an_option(rule):
+    """Issue 24 item 9: the briefing sheet names the organisation's yellow rule; under "close" its last
+    option is the other rule's (every row open at 5 kn or less), marked so, in Japanese only."""
+    seats = [SeatRow(ss, str(i)) for i, ss in enumerate((7.6, 7.2, 6.8, 6.4, 6.0, 5.6), start=1)]
+    brief = build_briefing(Hull(20.0, 4.0, 12.5), seats, 34.5, 1.2, route_length_km=30.0, yellow_rule=rule).as_dict()
+    brief.update(vessel={"name": "高速艇 みさき", "registration_number": None, "revision": 1}, service_speed_kn=34.5,
+                 min_speed_kn=5.0, route=ROUTE)
+    sheet = sheet_from_briefing(brief, issued_at=ISSUED)
+    flat = "".join(pdftools.text(render_briefing_pdf(sheet, "ja")).split())
+    said = {"close": "黄の座席列閉鎖する（旅客を座らせない）", "min_speed": "黄の座席列最低速度（5ノット）以下で航行"}
+    assert said[rule] in flat and said["min_speed" if rule == "close" else "close"] not in flat
+    assert "≤5.0" in flat
+    assert ("なし（黄の列も使用・別の運用）" in flat) == (rule == "close")
+    assert ("なし（黄の列も使用）" in flat) == (rule == "min_speed")
+    (line,) = [ln for ln in pdftools.text(render_briefing_pdf(sheet, "ja"), layout=True).splitlines() if "≤5.0" in ln]
+    assert not re.search(r"[A-Za-z]", line), line
+    english = " ".join(pdftools.text(render_briefing_pdf(sheet, "en")).split())
+    assert ("none (yellow rows open too; the other rule)" in english) == (rule == "close")

@@ -259,27 +259,24 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     for n, r in enumerate(sheet["rows"], start=1):
         numbers.setdefault(r["label"], n)
 
-    def closed(rows_closed: list[str]) -> dict[str, Any]:
-        fit = fit_label(
-            _closed_text([labels.get(c, c) for c in rows_closed], b), CLOSED_ROWS_TEXT_MM, box_mm, size["text_pt"]
-        )
+    def closed(rows_closed: list[str], yellow_open: bool) -> dict[str, Any]:
+        text = _closed_text([labels.get(c, c) for c in rows_closed], b)
+        if yellow_open and not rows_closed:
+            # Yellow rows open at the minimum speed or less; under the close rule, the other rule's option.
+            text = b["closed_yellow_open_other" if sheet["yellow_rule"] == "close" else "closed_yellow_open"]
+        fit = fit_label(text, CLOSED_ROWS_TEXT_MM, box_mm, size["text_pt"])
         if fit["text"].endswith("…") and all(c in numbers for c in rows_closed):
             # Long labels: name the rows by number, as the rows table beside it numbers them.
             by_number = [t["row_label"].format(n=numbers[c]) for c in rows_closed]
             fit = fit_label(_closed_text(by_number, b), CLOSED_ROWS_TEXT_MM, box_mm, size["text_pt"])
         return fit
 
-    def speed_text(o: Mapping[str, Any]) -> str:
-        if not o["opens_yellow_rows"]:
-            return _num(o["speed_kn"], 1)
-        # Yellow rows open at the minimum speed or less; under the close rule, the other rule's option.
-        other = b["other_rule"] if sheet["yellow_rule"] == "close" else ""
-        return b["speed_or_less"].format(v=_num(o["speed_kn"], 1)) + other
-
     options = [
         {
-            "closed": closed(o["closed_rows"]),
-            "speed": speed_text(o),
+            "closed": closed(o["closed_rows"], o["opens_yellow_rows"]),
+            "speed": b["speed_or_less"].format(v=_num(o["speed_kn"], 1))
+            if o["opens_yellow_rows"]
+            else _num(o["speed_kn"], 1),
             "passage": _minutes(o["passage_min"], b["minutes"]),
             "delay": _minutes(o["delay_min"], b["delay"]),
         }
