@@ -75,7 +75,8 @@ def test_seed_demo_is_idempotent(cli):
         assert [r["ss"] for r in vessel["current_revision"]["seat_rows"]] == [7.6, 7.2, 6.8, 6.4, 6.0, 5.6]
         reviewer = client.post("/api/v1/auth/login", json={"email": "reviewer@jci.example", "password": "a demo password"})
         organisation = reviewer.json()["user"]["organisation"]
-        assert organisation == {"id": organisation["id"], "name": "JCI", "kind": "inspector", "time_zone": "Asia/Tokyo"}
+        assert organisation == {"id": organisation["id"], "name": "JCI", "kind": "inspector", "time_zone": "Asia/Tokyo",
+                                    "yellow_rule": "close"}
 
 
 def test_seed_demo_needs_a_password_outside_development(cli, monkeypatch):
