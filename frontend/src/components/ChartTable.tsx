@@ -121,7 +121,7 @@ export function ChartTable({ chart, busy }: { chart: Chart; busy?: boolean }) {
                   {chart.over_top_band.advice === "suspend" ? (
                     <span class="cell-main">{t("advice_suspend")}</span>
                   ) : (
-                    t("cell_below_min", { v: chart.min_speed_kn })
+                    yellowCellText(chart.min_speed_kn)
                   )}
                 </td>
               )}

@@ -231,7 +231,7 @@ export function Briefing({ id }: { id: string }) {
                       : row.chart_cell.status === "service"
                         ? t("cell_service")
                         : row.chart_cell.status === "below_min"
-                          ? t("cell_below_min", { v: r.min_speed_kn })
+                          ? yellowCellText(r.min_speed_kn, r.yellow_rule)
                           : `${row.chart_cell.speed_kn?.toFixed(1)} kn`}
                   </td>
                   <td data-testid="briefing-max-speed">
