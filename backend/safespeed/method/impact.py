@@ -23,7 +23,8 @@ DANGER_IMPACT_MPS = 2.0  # JTSB: above this the impact is dangerous (red)
 # The model's range (R3): as far as the JTSB/NMRI tables go. Accelerations: the tables span 0.72–2.32 G
 # (Table 15's highest, printed to 0.01 G), so up to 2.325 G; the flight stays a clean first root far beyond
 # (a grazing re-contact first appears near 4.6 G). Separations: the largest the tables' span reaches, 2.325 G
-# at Table 13's encounter (T 4 s, 11.6 kn), where the model separates 4.05 m and gives Table 15's 15.5 m/s.
+# at Table 13's encounter (T 4 s, 11.6 kn), where the model separates 4.05 m (and 2.32 G gives 15.47 m/s,
+# Table 15's printed 15.5).
 # Beyond either bound the passenger is taken as in danger and no velocity is given.
 IMPACT_ACCEL_MAX_G = 2.325
 IMPACT_SEPARATION_MAX_M = 4.1
