@@ -93,11 +93,13 @@ def _address_space_bytes() -> int:
 def _ready_within(ready: Callable[[], None] | None, memory_bytes: int) -> None:
     """In a child process: load what the work needs, then hold its address space to that plus
     `memory_bytes` (the loaded libraries reserve hundreds of MB of address space they never touch, so
-    the budget is counted from there, not from zero)."""
-    if ready is not None:
-        ready()
-    limit = _address_space_bytes() + memory_bytes
-    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    the budget is counted from there, not from zero). Held even when `ready` failed."""
+    try:
+        if ready is not None:
+            ready()
+    finally:
+        limit = _address_space_bytes() + memory_bytes
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
 
 def _call_within(cpu_s: int, function: Callable[..., Any], args: tuple) -> Any:
@@ -151,6 +153,7 @@ class ChildProcess:
         self._pool: ProcessPoolExecutor | None = None
         self._readied: Future | None = None
         self._lock = threading.Lock()
+        self._retrying = threading.Lock()
 
     def _executor(self) -> ProcessPoolExecutor:
         with self._lock:
@@ -198,24 +201,32 @@ class ChildProcess:
         """function(*args) in the process, waited for (in the caller's thread). With limits: LimitExceeded
         when it ran out of memory or CPU. A process that died under a call is replaced at once, and the
         call tried once more in the new one: the death may have been another call's, queued before it
-        (every call waiting in a dead process's queue fails with it)."""
-        retried = False
-        while True:
-            pool = self._executor()
+        (every call waiting in a dead process's queue fails with it). Retried calls go one at a time, so
+        the call that killed the process dies alone the second time."""
+        try:
+            return self._wait(function, args)
+        except BrokenProcessPool:
+            pass
+        with self._retrying:
             try:
-                return self.submit(function, *args).result()
-            except MemoryError:  # in the work, or sending its answer back
+                return self._wait(function, args)
+            except BrokenProcessPool:
                 if self.limits is None:
                     raise
                 raise LimitExceeded(self.limits) from None
-            except BrokenProcessPool:
-                self._forget(pool)
-                self.start()
-                if retried:
-                    if self.limits is None:
-                        raise
-                    raise LimitExceeded(self.limits) from None
-                retried = True
+
+    def _wait(self, function: Callable[..., Any], args: tuple) -> Any:
+        pool = self._executor()
+        try:
+            return self.submit(function, *args).result()
+        except MemoryError:  # in the work, or sending its answer back
+            if self.limits is None:
+                raise
+            raise LimitExceeded(self.limits) from None
+        except BrokenProcessPool:
+            self._forget(pool)
+            self.start()
+            raise
 
     def pids(self) -> list[int]:
         """The process's id, once it runs (for tests)."""

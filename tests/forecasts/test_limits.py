@@ -80,7 +80,9 @@ def test_grid_bombs_within_the_field_cap_are_refused_by_the_cap_on_all_values(fa
     side = int(MAX_GRID_POINTS**0.5)  # 1000×1000 per message: each field within its cap
     count = MAX_GRID_VALUES // side**2 + 1
     bombs = b"".join(grid_bomb(_one_message(3), side, side) for _ in range(count))
-    error = _refused(_upload(operator, vessel["id"], route["id"], bombs, "bombs.grib2"), "forecast_grib_too_many_values")
+    error = _refused(
+        _upload(operator, vessel["id"], route["id"], bombs, "bombs.grib2"), "forecast_grib_too_many_values"
+    )
     assert error["params"] == {"max_values": MAX_GRID_VALUES}
     _nothing_stored(operator, vessel, route)
 
@@ -91,13 +93,19 @@ def test_many_tiny_messages_are_refused_before_they_are_decoded(factory):
     operator = factory.operator()
     vessel = factory.vessel(operator)
     route = _route(operator, vessel["id"])
-    data = grib2_forecast(now_hour() - dt.timedelta(hours=1), list(range(2600)),
-                          {3: lambda la, lo, s: 1.0 + 0 * la, 25: lambda la, lo, s: 5.0 + 0 * la}, **TINY)
+    data = grib2_forecast(
+        now_hour() - dt.timedelta(hours=1),
+        list(range(2600)),
+        {3: lambda la, lo, s: 1.0 + 0 * la, 25: lambda la, lo, s: 5.0 + 0 * la},
+        **TINY,
+    )
     assert len(data) < 1_000_000
     _upload(operator, vessel["id"], route["id"], _one_message(3), "warm.grib2")
     (child,) = service.PARSER.pids()
     cpu_before = _cpu_s(child)
-    error = _refused(_upload(operator, vessel["id"], route["id"], data, "many.grib2"), "forecast_grib_too_many_messages")
+    error = _refused(
+        _upload(operator, vessel["id"], route["id"], data, "many.grib2"), "forecast_grib_too_many_messages"
+    )
     assert error["params"] == {"max_messages": MAX_GRIB_MESSAGES} and str(MAX_GRIB_MESSAGES) in error["allowed"]
     assert _cpu_s(child) - cpu_before < 0.5
     _nothing_stored(operator, vessel, route)
@@ -109,13 +117,25 @@ def test_steps_of_the_wave_height_are_capped(factory):
     route = _route(operator, vessel["id"])
     fields = {3: lambda la, lo, s: 1.0 + 0 * la, 25: lambda la, lo, s: 5.0 + 0 * la}
     reference = now_hour() - dt.timedelta(hours=1)
-    error = _refused(_upload(operator, vessel["id"], route["id"],
-                             grib2_forecast(reference, list(range(MAX_STEPS + 1)), fields, **TINY), "long.grib2"),
-                     "forecast_grib_too_many_steps")
+    error = _refused(
+        _upload(
+            operator,
+            vessel["id"],
+            route["id"],
+            grib2_forecast(reference, list(range(MAX_STEPS + 1)), fields, **TINY),
+            "long.grib2",
+        ),
+        "forecast_grib_too_many_steps",
+    )
     assert error["params"] == {"steps": MAX_STEPS + 1, "max_steps": MAX_STEPS}
     _nothing_stored(operator, vessel, route)
-    stored = _upload(operator, vessel["id"], route["id"], grib2_forecast(reference, list(range(MAX_STEPS)), fields, **TINY),
-                     "five_days.grib2")
+    stored = _upload(
+        operator,
+        vessel["id"],
+        route["id"],
+        grib2_forecast(reference, list(range(MAX_STEPS)), fields, **TINY),
+        "five_days.grib2",
+    )
     assert stored.status_code == 201, stored.text
     assert dt.datetime.fromisoformat(stored.json()["valid_until"]) - reference == dt.timedelta(hours=MAX_STEPS - 1)
 
@@ -127,10 +147,17 @@ def test_a_noisy_281_by_281_grib2_goes_through_the_api(factory):
     vessel = factory.vessel(operator)
     route = _route(operator, vessel["id"])
     rng = np.random.default_rng(25)
-    data = grib2_forecast(now_hour() - dt.timedelta(hours=1), [0, 3], {
-        3: lambda la, lo, s: 1.5 + rng.uniform(-0.5, 0.5, la.shape),
-        25: lambda la, lo, s: 5.0 + rng.uniform(-1.0, 1.0, la.shape),
-    }, lat_range=(29.9, 32.7), lon_range=(129.4, 132.2), step_deg=0.01)
+    data = grib2_forecast(
+        now_hour() - dt.timedelta(hours=1),
+        [0, 3],
+        {
+            3: lambda la, lo, s: 1.5 + rng.uniform(-0.5, 0.5, la.shape),
+            25: lambda la, lo, s: 5.0 + rng.uniform(-1.0, 1.0, la.shape),
+        },
+        lat_range=(29.9, 32.7),
+        lon_range=(129.4, 132.2),
+        step_deg=0.01,
+    )
     assert len(data) < 1_000_000 and data.count(b"[") > 1000
     response = _upload(operator, vessel["id"], route["id"], data, "ww3.grib2")
     assert response.status_code == 201, response.text
@@ -152,11 +179,18 @@ def _wasteful_json() -> bytes:
     """A valid Open-Meteo answer that takes the parser some MB (its lists of times and values)."""
     hours = 25_000
     start = now_hour()
-    return json.dumps({
-        "latitude": 30.9, "longitude": 130.1, "utc_offset_seconds": 0,
-        "hourly": {"time": [(start + dt.timedelta(hours=k)).strftime("%Y-%m-%dT%H:%M") for k in range(hours)],
-                   "wave_height": [1.0] * hours, "wave_period": [5.0] * hours},
-    }).encode()
+    return json.dumps(
+        {
+            "latitude": 30.9,
+            "longitude": 130.1,
+            "utc_offset_seconds": 0,
+            "hourly": {
+                "time": [(start + dt.timedelta(hours=k)).strftime("%Y-%m-%dT%H:%M") for k in range(hours)],
+                "wave_height": [1.0] * hours,
+                "wave_period": [5.0] * hours,
+            },
+        }
+    ).encode()
 
 
 def test_a_parse_beyond_the_parsers_limits_is_a_refusal_and_the_process_is_replaced(factory, monkeypatch):
@@ -169,8 +203,9 @@ def test_a_parse_beyond_the_parsers_limits_is_a_refusal_and_the_process_is_repla
     small = ChildProcess(niceness=5, ready=service._ready_parser, limits=Limits(memory_bytes=4 * 2**20, cpu_s=10))
     monkeypatch.setattr(service, "PARSER", small)
     try:
-        response = _upload(operator, vessel["id"], route["id"], _wasteful_json(), "big.json",
-                           issued_at=now_hour().isoformat())
+        response = _upload(
+            operator, vessel["id"], route["id"], _wasteful_json(), "big.json", issued_at=now_hour().isoformat()
+        )
         error = _refused(response, "forecast_file_too_costly")
         assert error["params"] == {"max_memory_mib": 4, "max_cpu_s": 10}
         _nothing_stored(operator, vessel, route)
@@ -187,5 +222,11 @@ def test_the_parsers_process_has_the_limits():
     soft, hard = service.PARSER.call(resource.getrlimit, resource.RLIMIT_AS)
     (child,) = service.PARSER.pids()
     loaded = _status_kb(child, "VmSize") * 1024
-    assert soft == hard and 0 < soft - loaded <= service.PARSE_LIMITS.memory_bytes
+    # From what the process had when the limit was set (it may have given some back since).
+    assert (
+        soft == hard
+        and service.PARSE_LIMITS.memory_bytes - 32 * 2**20
+        < soft - loaded
+        <= service.PARSE_LIMITS.memory_bytes + 32 * 2**20
+    )
     assert service.PARSER.call(resource.getrlimit, resource.RLIMIT_CORE) == (0, 0)

@@ -101,7 +101,9 @@ def test_a_zip_whose_end_record_understates_its_members_is_refused_too(factory, 
     end = data.rfind(b"PK\x05\x06")
     lying = data[: end + 8] + struct.pack("<2H", 1, 1) + data[end + 12 :]
     _refused(_upload(operator, vessel["id"], lying, "lying.zip"), "file_zip_too_many_members")
-    _refused(_upload(operator, vessel["id"], _many_members(MAX_ZIP_MEMBERS), "hundred.zip"), "file_zip_no_accelerometer")
+    _refused(
+        _upload(operator, vessel["id"], _many_members(MAX_ZIP_MEMBERS), "hundred.zip"), "file_zip_no_accelerometer"
+    )
 
 
 def test_the_workers_process_has_the_limits():
@@ -110,7 +112,11 @@ def test_the_workers_process_has_the_limits():
     soft, hard = worker.WORKER.call(resource.getrlimit, resource.RLIMIT_AS)
     (pid,) = worker.WORKER.pids()
     loaded = int(re.search(r"VmSize:\s+(\d+)", open(f"/proc/{pid}/status").read()).group(1)) * 1024
-    assert soft == hard and 0 < soft - loaded <= worker.LIMITS.memory_bytes
+    # From what the process had when the limit was set (it may have given some back since).
+    assert (
+        soft == hard
+        and worker.LIMITS.memory_bytes - 32 * 2**20 < soft - loaded <= worker.LIMITS.memory_bytes + 32 * 2**20
+    )
 
 
 def _analyse(organisation: uuid.UUID, data: bytes, finished: list, name: str) -> None:
@@ -190,3 +196,23 @@ def test_an_organisations_recordings_have_a_quota(factory, db, small_quota):
     deleted = operator.delete(f"/api/v1/vessels/{vessel['id']}/recordings/{first.json()['id']}")
     assert deleted.status_code == 204, deleted.text
     assert _upload(operator, vessel["id"], CSV, "three.csv").status_code == 201
+
+
+def test_an_analysis_beyond_the_workers_limits_is_a_refusal_and_the_worker_is_replaced(factory, db, monkeypatch):
+    """The limits themselves, with a worker of 8 MiB: the analysis runs out of memory in the worker, 422
+    naming the limits, nothing stored; the worker works again afterwards."""
+    from safespeed.processes import ChildProcess, Limits
+
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    small = ChildProcess(niceness=0, ready=worker._ready, limits=Limits(memory_bytes=8 * 2**20, cpu_s=30))
+    monkeypatch.setattr(worker, "WORKER", small)
+    try:
+        before = _counts(db)
+        error = _refused(_upload(operator, vessel["id"], CSV, "crossing.csv"), "file_too_costly")
+        assert error["params"] == {"max_memory_mib": 8, "max_cpu_s": 30}
+        assert _counts(db) == before
+    finally:
+        small._executor().shutdown(wait=True, cancel_futures=True)
+    monkeypatch.undo()
+    assert _upload(operator, vessel["id"], CSV, "crossing.csv").status_code == 201

@@ -272,7 +272,7 @@ def _refuse_linear(table: _Table) -> None:
 
 def _too_many_members() -> RecordingError:
     return RecordingError(
-        "the zip has more members than a phyphox export",
+        f"the zip has more members than a phyphox export (at most {MAX_ZIP_MEMBERS})",
         f"at most {MAX_ZIP_MEMBERS} files in the zip",
         code="file_zip_too_many_members",
         params={"max_members": MAX_ZIP_MEMBERS},
@@ -304,7 +304,7 @@ def _phyphox_zip(data: bytes) -> Recording:
         raise _too_many_members()
     if sum(m.file_size for m in members) > MAX_UNCOMPRESSED_BYTES:
         raise RecordingError(
-            "the zip unpacks to more than the size limit",
+            f"the zip unpacks to more than {MAX_UNCOMPRESSED_BYTES // 2**20} MiB of CSV",
             f"at most {MAX_UNCOMPRESSED_BYTES // 2**20} MiB of CSV",
             code="file_zip_too_large",
             params={"max_bytes": MAX_UNCOMPRESSED_BYTES},

@@ -546,7 +546,7 @@ def _declared_points(message: bytes, byte: int, number: int) -> list[int]:
         if declared > MAX_GRID_POINTS:
             raise ForecastError(
                 "file",
-                f"GRIB2 message {number} declares a grid of {declared} points",
+                f"GRIB2 message {number} declares a grid of {declared} points (at most {MAX_GRID_POINTS})",
                 f"at most {MAX_GRID_POINTS} grid points per field",
                 code="forecast_grib_grid_too_large",
                 params={"message": number, "points": declared, "max_points": MAX_GRID_POINTS},
@@ -752,7 +752,7 @@ def _sample_fields(
     if len(hs_times) > MAX_STEPS:
         raise ForecastError(
             "file",
-            f"{len(hs_times)} forecast times of H1/3",
+            f"{len(hs_times)} forecast times of H1/3 (at most {MAX_STEPS})",
             f"at most {MAX_STEPS} forecast times",
             code="forecast_grib_too_many_steps",
             params={"steps": len(hs_times), "max_steps": MAX_STEPS},
