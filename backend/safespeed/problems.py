@@ -146,6 +146,11 @@ def conflict(detail: str) -> Problem:
     return Problem(409, "Conflict", detail)
 
 
+def busy(detail: str, retry_after_s: int) -> Problem:
+    """429: come back later (this principal's organisation has as much work queued as it may)."""
+    return Problem(429, "Too Many Requests", detail, headers={"Retry-After": str(retry_after_s)})
+
+
 def invalid(
     field_path: str,
     message: str,

@@ -15,9 +15,10 @@ import re
 import resource
 import threading
 import time
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -259,3 +260,37 @@ class InFlight:
                 del self._futures[key]
         if not done.cancelled() and done.exception() is None:
             keep(done.result())
+
+
+class Busy(Exception):
+    """A key has as many pieces of work in Turns as it may (one in the child process, the rest waiting)."""
+
+
+class Turns:
+    """Work for a child process in a queue of its own per key (an organisation): one of a key's at a time
+    in the process, so the process's queue holds at most one piece of each key's work, and another key's
+    waits for at most one of theirs however many they send. Beyond `waiting` more of a key's waiting:
+    Busy (each waits in a thread that every synchronous request needs)."""
+
+    def __init__(self, waiting: int) -> None:
+        self.waiting = waiting
+        self._lock = threading.Lock()
+        self._turns: dict[Hashable, threading.Lock] = {}
+        self._admitted: dict[Hashable, int] = {}
+
+    @contextmanager
+    def turn(self, key: Hashable) -> Iterator[None]:
+        with self._lock:
+            admitted = self._admitted.get(key, 0)
+            if admitted > self.waiting:
+                raise Busy
+            self._admitted[key] = admitted + 1
+            turn = self._turns.setdefault(key, threading.Lock())
+        try:
+            with turn:
+                yield
+        finally:
+            with self._lock:
+                self._admitted[key] -= 1
+                if not self._admitted[key]:  # nobody holds or waits for this key's turn any more
+                    del self._admitted[key], self._turns[key]

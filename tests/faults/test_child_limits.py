@@ -6,7 +6,7 @@ one and succeeds; the limits are per call (a long-lived process is not ended by 
 from __future__ import annotations
 
 import os
-import resource
+import re
 import time
 from concurrent.futures import ThreadPoolExecutor
 
@@ -43,7 +43,9 @@ def test_memory_beyond_the_limit_is_refused_and_the_process_stays(child):
     with pytest.raises(LimitExceeded):
         child.call(bytearray, 48 * 2**20)  # an answer that cannot be sent within the limit
     assert child.pids() == first
-    peak_kb = child.call(resource.getrusage, resource.RUSAGE_SELF).ru_maxrss
+    # VmHWM, not getrusage's ru_maxrss: a spawned process starts from its parent's at the fork.
+    (pid,) = first
+    peak_kb = int(re.search(r"VmHWM:\s+(\d+)", open(f"/proc/{pid}/status").read()).group(1))
     assert peak_kb < 512 * 1024
 
 

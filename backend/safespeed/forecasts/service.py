@@ -15,8 +15,8 @@ from sqlalchemy.orm import Session
 from ..accounts.principal import Principal
 from ..audit import service as audit
 from ..db import utcnow
-from ..problems import FieldError, Problem, forbidden, invalid
-from ..processes import ChildProcess, LimitExceeded, Limits
+from ..problems import FieldError, Problem, busy, forbidden, invalid
+from ..processes import Busy, ChildProcess, LimitExceeded, Limits, Turns
 from ..settings import Settings
 from ..vessels.access import require_editor
 from ..vessels.models import Vessel, VoyageRoute
@@ -108,6 +108,11 @@ def _ready_parser() -> None:
 PARSER = ChildProcess(niceness=5, ready=_ready_parser, limits=PARSE_LIMITS)
 """Every forecast file is parsed here, not in the app process: a file that costs more than
 PARSE_LIMITS ends in a refusal, and the app's memory and threads stay the API's."""
+WAITING_PER_ORGANISATION = 2
+TURNS = Turns(WAITING_PER_ORGANISATION)
+"""Each organisation's forecast files take turns in the parser (processes.Turns): another organisation's
+waits for at most one of theirs."""
+BUSY_RETRY_AFTER_S = 5
 
 
 def _parse(data: bytes, source: str, points: list[RoutePoint], issued_at: dt.datetime | None) -> RouteForecast:
@@ -128,12 +133,22 @@ def too_costly(limits: Limits) -> ForecastError:
     )
 
 
-def read_forecast(route: VoyageRoute, data: bytes, source: str, issued_at: dt.datetime | None) -> RouteForecast:
-    """Blocks the calling thread (never the event loop's) while the parser's process reads the file."""
+def read_forecast(
+    organisation_id: uuid.UUID, route: VoyageRoute, data: bytes, source: str, issued_at: dt.datetime | None
+) -> RouteForecast:
+    """Blocks the calling thread (never the event loop's) for the organisation's turn and while the
+    parser's process reads the file."""
     waypoints = waypoints_of(route)
     points = sample_route(waypoints) if waypoints else []
     try:
-        return PARSER.call(_parse, data, source, points, issued_at)
+        with TURNS.turn(organisation_id):
+            return PARSER.call(_parse, data, source, points, issued_at)
+    except Busy:
+        raise busy(
+            f"The organisation has {WAITING_PER_ORGANISATION + 1} forecast files being read or waiting; "
+            "send this one when they are done.",
+            BUSY_RETRY_AFTER_S,
+        ) from None
     except ForecastError as exc:
         raise forecast_problem(exc) from None
     except LimitExceeded as exc:
@@ -190,7 +205,7 @@ def upload_forecast(
 ) -> RouteForecastRecord:
     require_editor(principal, vessel)
     route = route_of(db, vessel, route_id)
-    forecast = read_forecast(route, data, f"upload:{filename}", issued_at)
+    forecast = read_forecast(vessel.organisation_id, route, data, f"upload:{filename}", issued_at)
     return _store(db, principal, vessel, route, forecast, hashlib.sha256(data).hexdigest(), settings, now or utcnow())
 
 
@@ -214,7 +229,7 @@ def pull_forecast(
                     "No GRIB2 drop directory is configured on this installation.", "provider_not_configured", kind
                 )
             data, name = newest_grib2(settings.forecast_grib2_dir, str(vessel.organisation_id))
-            forecast = read_forecast(route, data, f"gpv_grib2_directory:{name}", None)
+            forecast = read_forecast(vessel.organisation_id, route, data, f"gpv_grib2_directory:{name}", None)
         elif kind == "open_meteo":
             if not settings.forecast_open_meteo_url:
                 raise _provider_conflict(
@@ -230,7 +245,9 @@ def pull_forecast(
                 )
             data = fetch_open_meteo(settings.forecast_open_meteo_url, waypoints, settings.forecast_fetch_timeout_s)
             # The service says nothing of its model run: the forecast is as old as this fetch.
-            forecast = read_forecast(route, data, f"open_meteo:{settings.forecast_open_meteo_url}", now)
+            forecast = read_forecast(
+                vessel.organisation_id, route, data, f"open_meteo:{settings.forecast_open_meteo_url}", now
+            )
         else:
             raise _provider_conflict(
                 "This organisation's forecasts are uploaded; choose a provider to fetch them.", "provider_upload_only"

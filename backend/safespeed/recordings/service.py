@@ -16,13 +16,14 @@ from ..approvals.service import submission_for_principal
 from ..audit import service as audit
 from ..events import service as events
 from ..method.errors import InvalidInput
-from ..problems import FieldError, Problem, conflict, forbidden, invalid, invalid_input_problem, not_found
+from ..problems import FieldError, Problem, busy, conflict, forbidden, invalid, invalid_input_problem, not_found
+from ..processes import Busy
 from ..vessels import engine as vessel_engine
 from ..vessels.access import SUBMITTED_FOR_REVIEW, require_editor
 from ..vessels.models import Submission, Vessel
 from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from .models import Recording, RecordingFile, RecordingLeg, SubmissionRecording
-from .worker import WAITING_PER_ORGANISATION, Analysed, Busy, analyse_in_worker
+from .worker import WAITING_PER_ORGANISATION, Analysed, analyse_in_worker
 
 # Request fields and their ranges (the same as the analysis' Conditions refuse).
 FIELD_RANGES: dict[str, tuple[float, float, bool]] = {
@@ -279,12 +280,10 @@ def analyse_upload(
         conditions = Conditions(hull, ss, fields.speed_kn, fields.hs_m, fields.t1_s, fields.heading_deg)
         return analyse_in_worker(data, filename, conditions, organisation_id)
     except Busy:
-        raise Problem(
-            429,
-            "Too Many Requests",
+        raise busy(
             f"The organisation has {WAITING_PER_ORGANISATION + 1} recordings being analysed or waiting; "
             "send this one when they are done.",
-            headers={"Retry-After": str(BUSY_RETRY_AFTER_S)},
+            BUSY_RETRY_AFTER_S,
         ) from None
     except RecordingError as exc:
         raise Problem(

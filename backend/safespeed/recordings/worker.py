@@ -10,16 +10,13 @@ from __future__ import annotations
 
 import gzip
 import hashlib
-import threading
 import uuid
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
 from ..analysis import Conditions, RecordingError
 from ..method.errors import InvalidInput
-from ..processes import ChildProcess, LimitExceeded, Limits
+from ..processes import ChildProcess, LimitExceeded, Limits, Turns
 
 # Level 1: CSV of noisy sensor values takes ~16 s per 50 MB at level 6 for 10 % less size.
 GZIP_LEVEL = 1
@@ -34,42 +31,8 @@ def _ready() -> None:
 WORKER = ChildProcess(niceness=0, ready=_ready, limits=LIMITS)
 WAITING_PER_ORGANISATION = 2
 """An organisation's uploads waiting for their turn in an app process, beyond the one in the worker."""
-
-
-class Busy(Exception):
-    """The organisation has as many uploads in this process as it may (one analysed, the rest waiting)."""
-
-
-class _Turns:
-    """Each organisation's uploads in a queue of their own: one of them at a time in the worker, so the
-    worker's queue holds at most one upload of each organisation and another organisation's upload waits
-    for at most one of theirs, however many they send. Beyond WAITING_PER_ORGANISATION waiting, Busy:
-    a waiting upload holds one of the threads every synchronous request needs."""
-
-    def __init__(self) -> None:
-        self._lock = threading.Lock()
-        self._turns: dict[uuid.UUID, threading.Lock] = {}
-        self._admitted: dict[uuid.UUID, int] = {}
-
-    @contextmanager
-    def turn(self, organisation_id: uuid.UUID) -> Iterator[None]:
-        with self._lock:
-            admitted = self._admitted.get(organisation_id, 0)
-            if admitted > WAITING_PER_ORGANISATION:
-                raise Busy
-            self._admitted[organisation_id] = admitted + 1
-            turn = self._turns.setdefault(organisation_id, threading.Lock())
-        try:
-            with turn:
-                yield
-        finally:
-            with self._lock:
-                self._admitted[organisation_id] -= 1
-                if not self._admitted[organisation_id]:  # nobody holds or waits for its turn any more
-                    del self._admitted[organisation_id], self._turns[organisation_id]
-
-
-TURNS = _Turns()
+TURNS = Turns(WAITING_PER_ORGANISATION)
+"""Each organisation's uploads take turns in the worker (processes.Turns)."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +69,7 @@ def too_costly(limits: Limits) -> RecordingError:
 def analyse_in_worker(data: bytes, filename: str, conditions: Conditions, organisation_id: uuid.UUID) -> Analysed:
     """Blocks the calling thread (not the event loop) until the organisation's turn and the worker's
     answer; raises RecordingError or InvalidInput as analyse_file would, RecordingError file_too_costly
-    beyond the LIMITS, and Busy when the organisation has too many uploads waiting already."""
+    beyond the LIMITS, and processes.Busy when the organisation has too many uploads waiting already."""
     try:
         with TURNS.turn(organisation_id):
             outcome = WORKER.call(_run, data, filename, conditions)
