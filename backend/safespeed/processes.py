@@ -15,9 +15,10 @@ import re
 import resource
 import threading
 import time
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -93,11 +94,13 @@ def _address_space_bytes() -> int:
 def _ready_within(ready: Callable[[], None] | None, memory_bytes: int) -> None:
     """In a child process: load what the work needs, then hold its address space to that plus
     `memory_bytes` (the loaded libraries reserve hundreds of MB of address space they never touch, so
-    the budget is counted from there, not from zero)."""
-    if ready is not None:
-        ready()
-    limit = _address_space_bytes() + memory_bytes
-    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    the budget is counted from there, not from zero). Held even when `ready` failed."""
+    try:
+        if ready is not None:
+            ready()
+    finally:
+        limit = _address_space_bytes() + memory_bytes
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
 
 def _call_within(cpu_s: int, function: Callable[..., Any], args: tuple) -> Any:
@@ -151,6 +154,7 @@ class ChildProcess:
         self._pool: ProcessPoolExecutor | None = None
         self._readied: Future | None = None
         self._lock = threading.Lock()
+        self._retrying = threading.Lock()
 
     def _executor(self) -> ProcessPoolExecutor:
         with self._lock:
@@ -198,24 +202,32 @@ class ChildProcess:
         """function(*args) in the process, waited for (in the caller's thread). With limits: LimitExceeded
         when it ran out of memory or CPU. A process that died under a call is replaced at once, and the
         call tried once more in the new one: the death may have been another call's, queued before it
-        (every call waiting in a dead process's queue fails with it)."""
-        retried = False
-        while True:
-            pool = self._executor()
+        (every call waiting in a dead process's queue fails with it). Retried calls go one at a time, so
+        the call that killed the process dies alone the second time."""
+        try:
+            return self._wait(function, args)
+        except BrokenProcessPool:
+            pass
+        with self._retrying:
             try:
-                return self.submit(function, *args).result()
-            except MemoryError:  # in the work, or sending its answer back
+                return self._wait(function, args)
+            except BrokenProcessPool:
                 if self.limits is None:
                     raise
                 raise LimitExceeded(self.limits) from None
-            except BrokenProcessPool:
-                self._forget(pool)
-                self.start()
-                if retried:
-                    if self.limits is None:
-                        raise
-                    raise LimitExceeded(self.limits) from None
-                retried = True
+
+    def _wait(self, function: Callable[..., Any], args: tuple) -> Any:
+        pool = self._executor()
+        try:
+            return self.submit(function, *args).result()
+        except MemoryError:  # in the work, or sending its answer back
+            if self.limits is None:
+                raise
+            raise LimitExceeded(self.limits) from None
+        except BrokenProcessPool:
+            self._forget(pool)
+            self.start()
+            raise
 
     def pids(self) -> list[int]:
         """The process's id, once it runs (for tests)."""
@@ -248,3 +260,37 @@ class InFlight:
                 del self._futures[key]
         if not done.cancelled() and done.exception() is None:
             keep(done.result())
+
+
+class Busy(Exception):
+    """A key has as many pieces of work in Turns as it may (one in the child process, the rest waiting)."""
+
+
+class Turns:
+    """Work for a child process in a queue of its own per key (an organisation): one of a key's at a time
+    in the process, so the process's queue holds at most one piece of each key's work, and another key's
+    waits for at most one of theirs however many they send. Beyond `waiting` more of a key's waiting:
+    Busy (each waits in a thread that every synchronous request needs)."""
+
+    def __init__(self, waiting: int) -> None:
+        self.waiting = waiting
+        self._lock = threading.Lock()
+        self._turns: dict[Hashable, threading.Lock] = {}
+        self._admitted: dict[Hashable, int] = {}
+
+    @contextmanager
+    def turn(self, key: Hashable) -> Iterator[None]:
+        with self._lock:
+            admitted = self._admitted.get(key, 0)
+            if admitted > self.waiting:
+                raise Busy
+            self._admitted[key] = admitted + 1
+            turn = self._turns.setdefault(key, threading.Lock())
+        try:
+            with turn:
+                yield
+        finally:
+            with self._lock:
+                self._admitted[key] -= 1
+                if not self._admitted[key]:  # nobody holds or waits for this key's turn any more
+                    del self._admitted[key], self._turns[key]
