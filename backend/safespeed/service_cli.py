@@ -316,7 +316,11 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "deliver-events", help="deliver webhook events from the outbox (as each app process does) until stopped"
     )
-    p.add_argument("--until-idle", action="store_true", help="exit when nothing is due (for a cron job)")
+    p.add_argument(
+        "--until-idle",
+        action="store_true",
+        help="exit when nothing is due or in flight (for a cron job; a dead worker's leases are waited out)",
+    )
     p.set_defaults(func=_problem_guard(cmd_deliver_events))
 
     p = subparsers.add_parser("seed-demo", help="create the demo organisations, users and vessel (idempotent)")

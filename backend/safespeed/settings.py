@@ -59,9 +59,14 @@ class Settings(BaseSettings):
     """Run a delivery worker inside each app process (off: run `safespeed deliver-events` instead)."""
     events_worker_poll_s: float = Field(default=1.0, gt=0, le=300)
     webhook_timeout_s: float = Field(default=10.0, gt=0, le=60)
-    """The whole of one delivery attempt (connect 5 s at most within it)."""
-    webhook_batch_size: int = Field(default=50, ge=1, le=1000)
-    webhook_concurrency: int = Field(default=8, ge=1, le=64)
+    """The hard deadline of one delivery attempt, over all of it: resolving the host, connecting (5 s at
+    most), TLS, sending, the answer's headers and the bit of its body read."""
+    webhook_concurrency: int = Field(default=32, ge=1, le=256)
+    """Attempts in flight at once in one delivery worker."""
+    webhook_concurrency_per_endpoint: int = Field(default=4, ge=1, le=64)
+    webhook_concurrency_per_organisation: int = Field(default=8, ge=1, le=256)
+    """Attempts in flight at once to one endpoint, and to one organisation's endpoints, over all workers:
+    a slow receiver holds no more slots than these, whatever its backlog."""
     webhook_retry_base_s: float = Field(default=10.0, gt=0)
     webhook_retry_max_s: float = Field(default=6 * 3600.0, gt=0)
     webhook_max_attempts: int = Field(default=15, ge=1)

@@ -4,8 +4,9 @@ other processes) must see what was written."""
 
 from __future__ import annotations
 
+import time
 import uuid
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import pytest
 
@@ -41,6 +42,35 @@ def committed_postgres() -> Iterator[str]:
     with private_postgres_database() as url:
         migrate(service_settings(url))
         yield url
+
+
+@pytest.fixture(params=["sqlite", "postgres"])
+def committed_database(request, tmp_path) -> Iterator[str]:
+    """A new migrated database on each backend whose rows are really committed (workers read them on
+    connections of their own)."""
+    from safespeed.db import migrate
+
+    if request.param == "postgres":
+        yield request.getfixturevalue("committed_postgres")
+        return
+    url = f"sqlite:///{tmp_path / 'safespeed.db'}"
+    migrate(service_settings(url))
+    yield url
+
+
+def session_on(url: str):
+    """An engine of its own on the database and a session on it: (engine, session)."""
+    from safespeed.db import make_engine, make_session_factory
+
+    engine = make_engine(url)
+    return engine, make_session_factory(engine)()
+
+
+def wait_until(condition: Callable[[], object], timeout_s: float, what: str) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        assert time.monotonic() < deadline, what
+        time.sleep(0.02)
 
 
 def seed(db, kind: str = "operator"):

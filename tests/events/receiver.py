@@ -4,17 +4,25 @@ processed again). It can fail its first requests, or be slow, to test retries an
 
 from __future__ import annotations
 
+import select
+import socket
 import threading
-from collections import Counter
 import time
+from collections import Counter
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 from standardwebhooks import Webhook, WebhookVerificationError
 
 
 class Receiver:
-    def __init__(self, fail_first: int = 0, delay_s: float = 0.0, status: int = 204) -> None:
+    def __init__(self, fail_first: int = 0, delay_s: float = 0.0, status: int = 204, trickle: tuple[str, ...] = ()) -> None:
         self.secrets: dict[str, str] = {}
+        self.trickle = trickle
+        self.trickling: dict[int, float] = {}  # a trickled request in progress → when it came (monotonic)
+        self.trickled: list[tuple[str, float]] = []  # (path, seconds until the client hung up), once it did
+        self.most_trickling = 0  # the most trickled requests in progress at once
+        self.arrived_s: dict[tuple[str, str], float] = {}  # (path, webhook-id) → when first processed (monotonic)
+        self.closed = threading.Event()
         self.fail_first = fail_first
         self.delay_s = delay_s
         self.status = status
@@ -33,6 +41,9 @@ class Receiver:
 
             def do_POST(self) -> None:
                 body = self.rfile.read(int(self.headers.get("Content-Length", "0")))
+                if self.path in receiver.trickle:
+                    receiver._trickle(self.path, self.connection, self.wfile)
+                    return
                 self.send_response(receiver._handle(self.path, dict(self.headers.items()), body))
                 self.send_header("Content-Length", "0")
                 self.end_headers()
@@ -66,8 +77,32 @@ class Receiver:
                 assert payload["id"] == msg_id
                 self._seen.add((path, msg_id))
                 self.processed.append((path, payload))
+                self.arrived_s[(path, msg_id)] = time.monotonic()
             self.acknowledged[(path, msg_id)] += 1
         return self.status
+
+    def _trickle(self, path: str, connection: socket.socket, out) -> None:
+        """One byte of a status line and endless headers a second, until the client hangs up (seen at once:
+        the connection turns readable with nothing to read)."""
+        started = time.monotonic()
+        key = id(out)
+        with self.lock:
+            self.trickling[key] = started
+            self.most_trickling = max(self.most_trickling, len(self.trickling))
+        answer = b"HTTP/1.1 200 OK\r\n" + b"X-Slow: " + b"." * 10_000
+        try:
+            for byte in answer:
+                out.write(bytes([byte]))
+                out.flush()
+                readable, _, _ = select.select([connection], [], [], 1.0)
+                if self.closed.is_set() or (readable and not connection.recv(1, socket.MSG_PEEK)):
+                    return
+        except OSError:  # the client hung up while a byte went out
+            pass
+        finally:
+            with self.lock:
+                del self.trickling[key]
+                self.trickled.append((path, time.monotonic() - started))
 
     def processed_ids(self, path: str) -> list[str]:
         with self.lock:
@@ -84,5 +119,6 @@ class Receiver:
         raise AssertionError(f"{path}: {len(got)} of {count} events after {timeout_s} s; requests: {len(self.requests)}")
 
     def close(self) -> None:
+        self.closed.set()
         self.server.shutdown()
         self.server.server_close()

@@ -36,17 +36,14 @@ def all_events(client) -> list[dict]:
 
 
 def run_passes(session_factory, settings, until, timeout_s: float = 20.0) -> None:
-    from safespeed.events.delivery import Sender, run_pass
+    """A delivery worker on the test's transaction, run until idle again and again until `until()`."""
+    from safespeed.events.delivery import DeliveryWorker
 
-    sender = Sender(settings)
-    try:
-        deadline = time.monotonic() + timeout_s
-        while not until():
-            assert time.monotonic() < deadline, "delivery did not reach the expected state in time"
-            if run_pass(session_factory, settings, sender) == 0:
-                time.sleep(0.05)
-    finally:
-        sender.close()
+    worker = DeliveryWorker(settings, session_factory)
+    deadline = time.monotonic() + timeout_s
+    while not until():
+        assert time.monotonic() < deadline, "delivery did not reach the expected state in time"
+        worker.run(until_idle=True)
 
 
 def test_every_step_of_a_submission_is_an_event_in_order_for_the_operator_and_the_inspectors(factory):
@@ -296,3 +293,40 @@ def test_recording_added_is_the_operators_event_only(factory, db):
     assert str(event_id) not in {e["id"] for e in all_events(factory.reviewer())}
     with pytest.raises(ValueError):  # the data is checked against the type's model
         recording_added(db, organisation_id=organisation.id, vessel_id=uuid.UUID(vessel["id"]), recording_id=recording_id, sha256="x")
+
+
+def test_send_again_during_an_attempt_is_kept_and_a_deletion_during_one_is_not_undone(factory, receiver, session_factory, settings):
+    """The attempt in flight holds a lease, not a lock: "send again" and deleting the endpoint answer at
+    once, and the attempt's outcome, recorded afterwards, does not overwrite what they asked for."""
+    from safespeed.db import utcnow
+    from safespeed.events.delivery import Outcome, claim, record_outcomes
+    from safespeed.events.models import WebhookDelivery
+
+    def lease():
+        with session_factory() as worker:
+            jobs = claim(worker, settings, 10)
+            worker.commit()
+            return jobs
+
+    def record(job):
+        with session_factory() as worker:
+            record_outcomes(worker, settings, [Outcome(job, utcnow(), True, 204, None)])
+            worker.commit()
+
+    admin = factory.operator("org_admin")
+    hook = admin.post(f"{API}/webhooks", json={"url": receiver.url("/sms"),
+                                               "event_types": ["submission.submitted", "submission.approved"]}).json()
+    factory.approved_vessel(admin, factory.reviewer())
+    [job] = lease()  # the submission; its approval waits behind it (one vessel, in order)
+    assert lease() == []  # leased: no one else's
+    again = admin.post(f"{API}/webhooks/{hook['id']}/deliveries/{job.delivery_id}/retry")
+    assert again.status_code == 200 and again.json()["status"] == "pending", again.text
+    record(job)
+    shown = {d["id"]: d for d in admin.get(f"{API}/webhooks/{hook['id']}/deliveries").json()["items"]}[str(job.delivery_id)]
+    assert (shown["status"], shown["attempts"], shown["last_status_code"]) == ("pending", 1, 204)
+    [second] = lease()  # sent again, before the approval
+    assert (second.delivery_id, second.attempts) == (job.delivery_id, 1)
+    assert admin.delete(f"{API}/webhooks/{hook['id']}").status_code == 204
+    record(second)
+    factory.db.expire_all()
+    assert factory.db.get(WebhookDelivery, job.delivery_id).status == "cancelled"

@@ -11,15 +11,8 @@ from collections import Counter
 from sqlalchemy import func, select
 
 from tests.conftest import service_settings
-from tests.events.conftest import FAST, add_endpoint, emit_charts, seed
+from tests.events.conftest import FAST, add_endpoint, emit_charts, seed, session_on
 from tests.events.receiver import Receiver
-
-
-def _session(url):
-    from safespeed.db import make_engine, make_session_factory
-
-    engine = make_engine(url)
-    return engine, make_session_factory(engine)()
 
 
 def _workers(url, count, **overrides):
@@ -40,7 +33,7 @@ def _statuses(db) -> dict[str, int]:
 
 def test_a_receiver_that_fails_then_recovers_gets_each_event_once_and_each_vessels_in_order(committed_postgres):
     receiver = Receiver(fail_first=40)
-    engine, db = _session(committed_postgres)
+    engine, db = session_on(committed_postgres)
     workers = []
     try:
         organisation = seed(db)
@@ -48,7 +41,7 @@ def test_a_receiver_that_fails_then_recovers_gets_each_event_once_and_each_vesse
         receiver.secrets["/sms"] = secret
         subjects = [uuid.uuid4() for _ in range(8)]
         emitted = emit_charts(db, organisation, subjects, per_subject=5)
-        workers = _workers(committed_postgres, 2, webhook_batch_size=7, webhook_concurrency=4)
+        workers = _workers(committed_postgres, 2, webhook_concurrency=4)
         got = receiver.wait_for("/sms", len(emitted), timeout_s=60)
         time.sleep(0.3)  # anything still to come would be a duplicate
         assert all(valid for _p, _i, valid in receiver.requests)
@@ -71,7 +64,7 @@ def test_a_receiver_that_fails_then_recovers_gets_each_event_once_and_each_vesse
 
 def test_two_workers_on_separate_connections_never_deliver_the_same_row_twice(committed_postgres):
     receiver = Receiver(delay_s=0.002)
-    engine, db = _session(committed_postgres)
+    engine, db = session_on(committed_postgres)
     workers = []
     try:
         organisation = seed(db)
@@ -79,7 +72,7 @@ def test_two_workers_on_separate_connections_never_deliver_the_same_row_twice(co
         for path in paths:
             _, receiver.secrets[path] = add_endpoint(db, organisation, receiver.url(path))
         emitted = emit_charts(db, organisation, [uuid.uuid4() for _ in range(60)], per_subject=3)
-        workers = _workers(committed_postgres, 2, webhook_batch_size=20)
+        workers = _workers(committed_postgres, 2)
         for path in paths:
             receiver.wait_for(path, len(emitted), timeout_s=90)
         time.sleep(0.3)

@@ -17,7 +17,7 @@ import pytest
 from sqlalchemy import func, select
 
 from tests.conftest import TEST_SECRET_KEY
-from tests.events.conftest import add_endpoint, emit_charts, seed
+from tests.events.conftest import add_endpoint, emit_charts, seed, session_on, wait_until
 from tests.events.receiver import Receiver
 from tests.faults.conftest import REPOSITORY, Server, servers  # noqa: F401 - the fixture
 
@@ -26,15 +26,8 @@ from tests.faults.conftest import REPOSITORY, Server, servers  # noqa: F401 - th
 def fast_env(monkeypatch):
     for name, value in {"SAFESPEED_WEBHOOK_ALLOW_PRIVATE_NETWORKS": "true", "SAFESPEED_EVENTS_WORKER_POLL_S": "0.05",
                         "SAFESPEED_WEBHOOK_RETRY_BASE_S": "0.05", "SAFESPEED_WEBHOOK_RETRY_MAX_S": "0.2",
-                        "SAFESPEED_WEBHOOK_BATCH_SIZE": "10", "SAFESPEED_WEBHOOK_CONCURRENCY": "4"}.items():
+                        "SAFESPEED_WEBHOOK_CONCURRENCY": "4"}.items():
         monkeypatch.setenv(name, value)
-
-
-def _db(url):
-    from safespeed.db import make_engine, make_session_factory
-
-    engine = make_engine(url)
-    return engine, make_session_factory(engine)()
 
 
 def _delivered(db) -> int:
@@ -44,16 +37,9 @@ def _delivered(db) -> int:
     return db.scalar(select(func.count()).select_from(WebhookDelivery).where(WebhookDelivery.status == "delivered"))
 
 
-def _wait(condition, timeout_s: float, what: str) -> None:
-    deadline = time.monotonic() + timeout_s
-    while not condition():
-        assert time.monotonic() < deadline, what
-        time.sleep(0.05)
-
-
 def test_two_app_processes_share_the_outbox_and_never_deliver_a_row_twice(committed_postgres, fast_env, servers):
     receiver = Receiver(delay_s=0.002)
-    engine, db = _db(committed_postgres)
+    engine, db = session_on(committed_postgres)
     try:
         organisation = seed(db)
         _, receiver.secrets["/sms"] = add_endpoint(db, organisation, receiver.url("/sms"))
@@ -62,7 +48,7 @@ def test_two_app_processes_share_the_outbox_and_never_deliver_a_row_twice(commit
         servers.append(server)
         server.start()
         receiver.wait_for("/sms", len(emitted), timeout_s=90)
-        _wait(lambda: _delivered(db) == len(emitted), 30, "deliveries not all recorded")
+        wait_until(lambda: _delivered(db) == len(emitted), 30, "deliveries not all recorded")
         time.sleep(0.3)
         requests = Counter(msg_id for _path, msg_id, _valid in receiver.requests)
         assert set(requests) == {i for _s, i in emitted}
@@ -85,14 +71,14 @@ def _deliver_events(url: str, *args: str) -> subprocess.Popen:
 
 def test_a_delivery_worker_killed_mid_delivery_loses_nothing(committed_postgres, fast_env):
     receiver = Receiver(delay_s=0.25)  # slow, so that deliveries are in flight when the worker dies
-    engine, db = _db(committed_postgres)
+    engine, db = session_on(committed_postgres)
     worker = None
     try:
         organisation = seed(db)
         _, receiver.secrets["/sms"] = add_endpoint(db, organisation, receiver.url("/sms"))
         emitted = emit_charts(db, organisation, [uuid.uuid4() for _ in range(12)], per_subject=3)
         worker = _deliver_events(committed_postgres)
-        _wait(lambda: len(receiver.requests) >= 6, 30, "the worker sent nothing")
+        wait_until(lambda: len(receiver.requests) >= 6, 30, "the worker sent nothing")
         os.killpg(worker.pid, signal.SIGKILL)
         worker.wait(timeout=10)
         in_flight = len(receiver.requests)

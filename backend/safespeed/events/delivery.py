@@ -1,31 +1,42 @@
 """Webhook delivery from the outbox, at least once, with exponential backoff.
 
-A pass claims due deliveries, sends them (signed per the Standard Webhooks specification) and records
-the outcome. On PostgreSQL the claim is `SELECT … FOR UPDATE SKIP LOCKED` and the transaction stays
-open across the HTTP calls: a row is locked by exactly one worker until its outcome is committed, so
-any number of worker processes share the work and none sends a row another is sending; a worker that
-dies loses its connection, the lock goes with it, and the row is sent again by the next (at least once:
-the receiver deduplicates by webhook-id). On SQLite (one process, no row locks) the claim is a short
-transaction and a process-wide lock keeps to one pass at a time; run one delivering process only.
+A worker leases what is due: one short transaction marks each row with a claim token and a lease end
+(the attempt's deadline and LEASE_MARGIN_S to record its outcome) and commits. The attempts then run
+with no transaction open and no row locked, and their outcomes are recorded by another short
+transaction, on rows that still carry their token. So no request ("send again", deleting an endpoint)
+ever waits for an HTTP call, and no database connection is held across one. A worker that dies leaves
+its rows leased; they are due again when the lease ends (at least once: the receiver deduplicates by
+webhook-id). Any number of workers in any number of processes share the outbox: a leased row is
+claimed by no one else (PostgreSQL: the claim locks with SKIP LOCKED, so claims never wait for each
+other; SQLite: the claim's few statements hold the database's write lock).
+
+Every attempt has one hard deadline over all of it (webhook_timeout_s): resolving the host,
+connecting, TLS, sending, the answer's headers and the bit of its body read. Attempts run side by side
+as tasks of the worker's own event loop, and a slot is refilled as soon as an attempt ends, so a slow
+receiver holds its own slots only; and it holds few: at most webhook_concurrency_per_endpoint attempts
+to one endpoint and webhook_concurrency_per_organisation to one organisation's endpoints are in flight,
+counted over every worker (the leases), whatever their backlog.
 
 Order: a delivery is claimed only when no earlier delivery of the same endpoint and subject (vessel)
 is still pending, so each receiver gets a vessel's events in order even across retries."""
 
 from __future__ import annotations
 
+import asyncio
 import datetime as dt
 import logging
 import random
 import socket
 import threading
-import time
 import uuid
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import TypeVar, cast
 from urllib.parse import urlsplit
 
 import httpx
-from sqlalchemy import and_, exists, select, true, update
+from sqlalchemy import Table, and_, bindparam, case, exists, func, or_, select, true, update
 from sqlalchemy.exc import DBAPIError
 from sqlalchemy.exc import TimeoutError as PoolTimeoutError
 from sqlalchemy.orm import Session, aliased, sessionmaker
@@ -33,7 +44,7 @@ from standardwebhooks import Webhook
 
 from .. import __version__
 from ..audit.service import record
-from ..db import make_engine, make_session_factory, utcnow
+from ..db import UTCDateTime, make_engine, make_session_factory, utcnow
 from ..settings import Settings
 from .models import Event, WebhookDelivery, WebhookEndpoint
 from .service import address_allowed
@@ -41,7 +52,8 @@ from .service import address_allowed
 log = logging.getLogger("safespeed.events")
 RESPONSE_BYTES_READ = 4096
 ERROR_CHARS = 300
-_SQLITE_PASS = threading.Lock()
+LEASE_MARGIN_S = 15.0
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -53,6 +65,7 @@ class Job:
     secret: str
     event_id: uuid.UUID
     payload: str
+    token: uuid.UUID
 
 
 @dataclass(frozen=True)
@@ -72,35 +85,43 @@ def backoff_s(settings: Settings, attempts: int) -> float:
 
 
 class Sender:
-    """Signs and posts. One HTTP client (connection pool, keep-alive) and a few threads per worker."""
+    """Signs and posts, each attempt within its deadline. Made in the worker's event loop, whose HTTP
+    client (connection pool, keep-alive) it holds."""
 
     def __init__(self, settings: Settings) -> None:
         self.settings = settings
         timeout = settings.webhook_timeout_s
-        self.client = httpx.Client(
+        self.client = httpx.AsyncClient(
             timeout=httpx.Timeout(timeout, connect=min(timeout, 5.0)),
             follow_redirects=False,
             trust_env=False,
             headers={"User-Agent": f"safespeed-webhooks/{__version__}"},
             limits=httpx.Limits(
-                max_connections=2 * settings.webhook_concurrency, max_keepalive_connections=settings.webhook_concurrency
+                max_connections=settings.webhook_concurrency, max_keepalive_connections=settings.webhook_concurrency
             ),
         )
-        self.pool = ThreadPoolExecutor(settings.webhook_concurrency, thread_name_prefix="safespeed-webhook")
 
-    def close(self) -> None:
-        self.pool.shutdown(wait=True)
-        self.client.close()
+    async def aclose(self) -> None:
+        await self.client.aclose()
 
-    def send_all(self, jobs: list[Job]) -> list[Outcome]:
-        return list(self.pool.map(self.send, jobs)) if len(jobs) > 1 else [self.send(j) for j in jobs]
+    async def attempt(self, job: Job) -> Outcome:
+        deadline_s = self.settings.webhook_timeout_s
+        try:
+            async with asyncio.timeout(deadline_s):
+                ok, code, error = await self._post(job)
+        except TimeoutError:
+            ok, code, error = False, None, f"timeout: no answer within {deadline_s:g} s (connect, headers and body)"
+        except Exception as exc:  # a defect: said in full, and the attempt a failure (retried as any other)
+            log.exception("webhook attempt %s failed", job.delivery_id)
+            ok, code, error = False, None, f"internal error: {type(exc).__name__}"
+        return Outcome(job, utcnow(), ok, code, error)
 
-    def _refused(self, url: str) -> str | None:
+    async def _refused(self, url: str) -> str | None:
         if self.settings.webhook_allow_private_networks:
             return None
         parts = urlsplit(url)
         try:
-            infos = socket.getaddrinfo(
+            infos = await asyncio.get_running_loop().getaddrinfo(
                 parts.hostname, parts.port or (443 if parts.scheme == "https" else 80), type=socket.SOCK_STREAM
             )
         except OSError as exc:
@@ -108,10 +129,10 @@ class Sender:
         bad = sorted({str(info[4][0]) for info in infos if not address_allowed(str(info[4][0]), False)})
         return f"refused: {parts.hostname} resolves to a non-public address ({', '.join(bad)})" if bad else None
 
-    def send(self, job: Job) -> Outcome:
-        refused = self._refused(job.url)
+    async def _post(self, job: Job) -> tuple[bool, int | None, str | None]:
+        refused = await self._refused(job.url)
         if refused:
-            return Outcome(job, utcnow(), False, None, refused)
+            return False, None, refused
         body = job.payload.encode()
         now = utcnow()
         msg_id = str(job.event_id)
@@ -121,27 +142,112 @@ class Sender:
             "webhook-timestamp": str(int(now.timestamp())),
             "webhook-signature": Webhook(job.secret).sign(msg_id, now, body),
         }
-        deadline = time.monotonic() + self.settings.webhook_timeout_s
         try:
-            with self.client.stream("POST", job.url, content=body, headers=headers) as response:
-                # Read a little of the body (keeps the connection reusable), never more, never past the deadline.
+            async with self.client.stream("POST", job.url, content=body, headers=headers) as response:
+                # A little of the body (keeps the connection reusable), never more.
                 read = 0
-                for chunk in response.iter_raw():
+                async for chunk in response.aiter_raw():
                     read += len(chunk)
-                    if read > RESPONSE_BYTES_READ or time.monotonic() > deadline:
+                    if read > RESPONSE_BYTES_READ:
                         break
                 code = response.status_code
         except httpx.HTTPError as exc:
-            return Outcome(job, utcnow(), False, None, f"{type(exc).__name__}: {exc}"[:ERROR_CHARS])
+            return False, None, f"{type(exc).__name__}: {exc}"[:ERROR_CHARS]
         if 200 <= code < 300:
-            return Outcome(job, utcnow(), True, code, None)
+            return True, code, None
         reason = "redirects are not followed" if 300 <= code < 400 else "not a 2xx answer"
-        return Outcome(job, utcnow(), False, code, f"HTTP {code}: {reason}")
+        return False, code, f"HTTP {code}: {reason}"
 
 
-def claim(db: Session, limit: int) -> list[Job]:
+def _leased(now: dt.datetime):
+    return and_(WebhookDelivery.claimed_until.is_not(None), WebhookDelivery.claimed_until > now)
+
+
+def _live_endpoint():
+    return and_(WebhookEndpoint.enabled.is_(True), WebhookEndpoint.deleted_at.is_(None))
+
+
+def claim(db: Session, settings: Settings, limit: int) -> list[Job]:
+    """Lease up to `limit` due deliveries, within each endpoint's and organisation's share of the
+    attempts in flight (the caller commits). In each endpoint's and organisation's ranking the leased
+    rows come first, so those in flight use up the share before anything due is counted."""
+    now = utcnow()
+    leased = _leased(now)
     earlier = aliased(WebhookDelivery)
-    query = (
+    blocked = exists().where(
+        and_(
+            earlier.endpoint_id == WebhookDelivery.endpoint_id,
+            earlier.subject == WebhookDelivery.subject,
+            earlier.status == "pending",
+            earlier.event_position < WebhookDelivery.event_position,
+        )
+    )
+    live = (
+        select(
+            WebhookDelivery.id,
+            WebhookDelivery.next_attempt_at,
+            WebhookDelivery.event_position,
+            WebhookEndpoint.organisation_id,
+            leased.label("leased"),
+            func.row_number()
+            .over(
+                partition_by=WebhookDelivery.endpoint_id,
+                order_by=(case((leased, 0), else_=1), WebhookDelivery.next_attempt_at, WebhookDelivery.event_position),
+            )
+            .label("endpoint_rank"),
+        )
+        .join(WebhookEndpoint, WebhookEndpoint.id == WebhookDelivery.endpoint_id)
+        .where(
+            WebhookDelivery.status == "pending",
+            _live_endpoint(),
+            or_(leased, and_(WebhookDelivery.next_attempt_at <= now, ~blocked)),
+        )
+        .subquery()
+    )
+    shared = (
+        select(
+            live.c.id,
+            live.c.leased,
+            live.c.next_attempt_at,
+            live.c.event_position,
+            func.row_number()
+            .over(
+                partition_by=live.c.organisation_id,
+                order_by=(case((live.c.leased, 0), else_=1), live.c.next_attempt_at, live.c.event_position),
+            )
+            .label("organisation_rank"),
+        )
+        .where(live.c.endpoint_rank <= settings.webhook_concurrency_per_endpoint)
+        .subquery()
+    )
+    due = db.scalars(
+        select(shared.c.id)
+        .where(shared.c.organisation_rank <= settings.webhook_concurrency_per_organisation, ~shared.c.leased)
+        .order_by(shared.c.next_attempt_at, shared.c.event_position)
+        .limit(limit)
+    ).all()
+    if not due:
+        return []
+    # Rows another worker leased meanwhile are no longer pending-and-unleased; rows it is leasing now are skipped.
+    ids = db.scalars(
+        select(WebhookDelivery.id)
+        .where(WebhookDelivery.id.in_(due), WebhookDelivery.status == "pending", ~leased)
+        .with_for_update(skip_locked=True)  # SQLite: no such clause, and none needed (see above)
+    ).all()
+    if not ids:
+        return []
+    token = uuid.uuid4()
+    db.execute(
+        update(WebhookDelivery)
+        .where(WebhookDelivery.id.in_(ids))
+        .values(
+            claim_token=token,
+            claimed_until=now + dt.timedelta(seconds=settings.webhook_timeout_s + LEASE_MARGIN_S),
+            send_again=False,
+        )
+        .execution_options(synchronize_session=False)
+    )
+    rows = db.execute(
         select(
             WebhookDelivery.id,
             WebhookDelivery.endpoint_id,
@@ -153,47 +259,74 @@ def claim(db: Session, limit: int) -> list[Job]:
         )
         .join(WebhookEndpoint, WebhookEndpoint.id == WebhookDelivery.endpoint_id)
         .join(Event, Event.position == WebhookDelivery.event_position)
-        .where(
-            WebhookDelivery.status == "pending",
-            WebhookDelivery.next_attempt_at <= utcnow(),
-            WebhookEndpoint.enabled.is_(True),
-            WebhookEndpoint.deleted_at.is_(None),
-            ~exists().where(
-                and_(
-                    earlier.endpoint_id == WebhookDelivery.endpoint_id,
-                    earlier.subject == WebhookDelivery.subject,
-                    earlier.status == "pending",
-                    earlier.event_position < WebhookDelivery.event_position,
-                )
-            ),
-        )
+        .where(WebhookDelivery.id.in_(ids))
         .order_by(WebhookDelivery.next_attempt_at, WebhookDelivery.event_position)
-        .limit(limit)
-        .with_for_update(of=WebhookDelivery, skip_locked=True)  # SQLite: no such clause, and none needed (see above)
+    ).all()
+    return [Job(*row, token=token) for row in rows]
+
+
+def in_flight(db: Session) -> bool:
+    """Whether any delivery of a live endpoint is leased (by a worker, or by one that died)."""
+    return bool(
+        db.scalar(
+            select(
+                exists().where(
+                    WebhookDelivery.status == "pending",
+                    _leased(utcnow()),
+                    WebhookEndpoint.id == WebhookDelivery.endpoint_id,
+                    _live_endpoint(),
+                )
+            )
+        )
     )
-    return [Job(*row) for row in db.execute(query).all()]
 
 
 def record_outcomes(db: Session, settings: Settings, outcomes: list[Outcome]) -> None:
-    delivered, retried, failed = [], [], []
+    """The attempts' outcomes, each on its row if the row still carries the attempt's lease (a row whose
+    endpoint was deleted meanwhile does not). A row asked to be sent again during the attempt stays
+    pending, due now."""
+    rows = []
     for o in outcomes:
         attempts = o.job.attempts + 1
-        row = {
-            "id": o.job.delivery_id,
-            "attempts": attempts,
-            "last_attempt_at": o.at,
-            "last_status_code": o.status_code,
-            "last_error": o.error,
-        }
         if o.ok:
-            delivered.append({**row, "status": "delivered", "delivered_at": o.at})
+            status, next_at = "delivered", o.at
         elif attempts >= settings.webhook_max_attempts:
-            failed.append({**row, "status": "failed"})
+            status, next_at = "failed", o.at
         else:
-            retried.append({**row, "next_attempt_at": o.at + dt.timedelta(seconds=backoff_s(settings, attempts))})
-    for rows in (delivered, retried, failed):
-        if rows:
-            db.execute(update(WebhookDelivery), rows)
+            status, next_at = "pending", o.at + dt.timedelta(seconds=backoff_s(settings, attempts))
+        rows.append(
+            {
+                "b_id": o.job.delivery_id,
+                "b_token": o.job.token,
+                "b_attempts": attempts,
+                "b_at": o.at,
+                "b_code": o.status_code,
+                "b_error": o.error,
+                "b_status": status,
+                "b_next": next_at,
+                "b_delivered": o.at if o.ok else None,
+            }
+        )
+    table = cast(Table, WebhookDelivery.__table__)  # Core: one UPDATE per row, each with its own WHERE
+    again = table.c.send_again.is_(True)
+    at = bindparam("b_at", type_=UTCDateTime())
+    db.execute(
+        update(table)
+        .where(table.c.id == bindparam("b_id"), table.c.claim_token == bindparam("b_token"))
+        .values(
+            attempts=bindparam("b_attempts"),
+            last_attempt_at=at,
+            last_status_code=bindparam("b_code"),
+            last_error=bindparam("b_error"),
+            status=case((again, "pending"), else_=bindparam("b_status")),
+            next_attempt_at=case((again, at), else_=bindparam("b_next", type_=UTCDateTime())),
+            delivered_at=func.coalesce(bindparam("b_delivered", type_=UTCDateTime()), table.c.delivered_at),
+            claim_token=None,
+            claimed_until=None,
+            send_again=False,
+        ),
+        rows,
+    )
     _count_failures(db, settings, outcomes)
 
 
@@ -263,33 +396,11 @@ def _count_failures(db: Session, settings: Settings, outcomes: list[Outcome]) ->
             )
 
 
-def run_pass(session_factory: sessionmaker[Session], settings: Settings, sender: Sender) -> int:
-    """Claim, send and record one batch; returns how many deliveries were attempted."""
-    with session_factory() as db:
-        if db.get_bind().dialect.name == "postgresql":
-            jobs = claim(db, settings.webhook_batch_size)
-            if not jobs:
-                db.rollback()
-                return 0
-            outcomes = sender.send_all(jobs)  # the rows stay locked by this transaction meanwhile
-            record_outcomes(db, settings, outcomes)
-            db.commit()
-            return len(jobs)
-        with _SQLITE_PASS:
-            jobs = claim(db, settings.webhook_batch_size)
-            db.commit()  # SQLite's write lock is the whole database's: never hold it across HTTP calls
-            if not jobs:
-                return 0
-            outcomes = sender.send_all(jobs)
-            record_outcomes(db, settings, outcomes)
-            db.commit()
-            return len(jobs)
-
-
 class DeliveryWorker:
-    """A thread that runs passes until stopped: in each app process (started with its lifespan) and
-    in `safespeed deliver-events`. Its own engine and pool (one connection, two at most), so that it
-    never takes a connection a request is waiting for."""
+    """Delivers until stopped, in a thread (each app process starts one with its lifespan) or in the
+    caller's (`safespeed deliver-events`). Its own engine and pool (one connection, two at most), used
+    by one thread of its own, so that it never takes a connection a request is waiting for and its
+    event loop keeps timing the attempts while the database answers."""
 
     def __init__(self, settings: Settings, session_factory: sessionmaker[Session] | None = None) -> None:
         self.settings = settings
@@ -298,8 +409,8 @@ class DeliveryWorker:
             self.engine = make_engine(settings.database_url, 1, 1)
             session_factory = make_session_factory(self.engine)
         self.session_factory = session_factory
-        self.sender = Sender(settings)
         self._stop = threading.Event()
+        self._wake: tuple[asyncio.AbstractEventLoop, asyncio.Event] | None = None
         self._thread: threading.Thread | None = None
 
     def start(self) -> None:
@@ -307,36 +418,97 @@ class DeliveryWorker:
         self._thread.start()
 
     def request_stop(self) -> None:
-        """Ask the loop to end after the batch in hand (safe from a signal handler)."""
+        """Stop taking new deliveries, end when those in flight have (safe from a signal handler)."""
         self._stop.set()
+        wake = self._wake
+        if wake is not None:
+            try:
+                wake[0].call_soon_threadsafe(wake[1].set)
+            except RuntimeError:  # the loop has just ended
+                pass
 
     def stop(self, timeout_s: float | None = None) -> None:
-        """End the loop after the batch in hand (bounded by the HTTP timeout), then clean up."""
-        self._stop.set()
+        """Stop, wait for the attempts in flight (each ends by its deadline), then clean up."""
+        self.request_stop()
         if self._thread is not None:
             self._thread.join(timeout_s if timeout_s is not None else self.settings.webhook_timeout_s + 5)
-        self.sender.close()
         if self.engine is not None:
             self.engine.dispose()
 
     def run(self, *, until_idle: bool = False) -> None:
+        """Deliver until stopped; until_idle: until nothing is due and nothing is in flight anywhere
+        (a dead worker's leases are waited out)."""
+        asyncio.run(self._deliver(until_idle))
+
+    def _step(self, outcomes: list[Outcome], limit: int) -> list[Job]:
+        """Record what ended and lease up to `limit` more: one transaction."""
+        with self.session_factory() as db:
+            if outcomes:
+                record_outcomes(db, self.settings, outcomes)
+            jobs = claim(db, self.settings, limit) if limit > 0 else []
+            db.commit()
+            return jobs
+
+    def _in_flight(self) -> bool:
+        with self.session_factory() as db:
+            return in_flight(db)
+
+    async def _deliver(self, until_idle: bool) -> None:
+        loop = asyncio.get_running_loop()
+        woken = asyncio.Event()
+        self._wake = (loop, woken)
+        if self._stop.is_set():
+            woken.set()
+        database = ThreadPoolExecutor(1, thread_name_prefix="safespeed-events-db")
+
+        async def in_database(work: Callable[..., T], *args: object) -> T:
+            return await loop.run_in_executor(database, work, *args)
+
+        sender = Sender(self.settings)
+        attempts: set[asyncio.Task[Outcome]] = set()
+        finished: list[Outcome] = []
         failing = False
-        while not self._stop.is_set():
-            try:
-                attempted = run_pass(self.session_factory, self.settings, self.sender)
-                failing = False
-            except (DBAPIError, PoolTimeoutError) as exc:  # the database away: keep trying, say so once per outage
-                if not failing:
-                    log.warning(
-                        "event delivery paused, the database is unavailable (%s); retrying every %.1f s",
-                        str(exc).splitlines()[0][:200],
-                        self.settings.events_worker_poll_s,
-                    )
-                failing, attempted = True, 0
-            except Exception:  # a defect: said in full, and the worker lives on
-                log.exception("event delivery pass failed")
-                attempted = 0
-            if attempted == 0:
-                if until_idle:
+        try:
+            while True:
+                stopping = self._stop.is_set()
+                claimed = 0
+                idle = False
+                try:
+                    free = 0 if stopping else self.settings.webhook_concurrency - len(attempts)
+                    if finished or free > 0:
+                        for job in await in_database(self._step, finished, free):
+                            attempts.add(asyncio.create_task(sender.attempt(job)))
+                            claimed += 1
+                        finished = []
+                    idle = until_idle and not attempts and not claimed and not await in_database(self._in_flight)
+                    failing = False
+                except (DBAPIError, PoolTimeoutError) as exc:  # the database away: keep trying, say so once per outage
+                    if not failing:
+                        log.warning(
+                            "event delivery paused, the database is unavailable (%s); retrying every %.1f s",
+                            str(exc).splitlines()[0][:200],
+                            self.settings.events_worker_poll_s,
+                        )
+                    failing = True
+                except Exception:  # a defect: said in full, and the worker lives on
+                    log.exception("event delivery failed")
+                # Stopping with outcomes unrecorded (the database away): their leases run out, they go again.
+                if (stopping or idle) and not attempts:
                     return
-                self._stop.wait(self.settings.events_worker_poll_s)
+                if attempts:
+                    done, _ = await asyncio.wait(
+                        attempts, timeout=self.settings.events_worker_poll_s, return_when=asyncio.FIRST_COMPLETED
+                    )
+                    attempts -= done
+                    finished += [task.result() for task in done]
+                else:
+                    try:
+                        await asyncio.wait_for(woken.wait(), self.settings.events_worker_poll_s)
+                    except TimeoutError:
+                        pass
+        finally:
+            for task in attempts:
+                task.cancel()
+            await sender.aclose()
+            database.shutdown(wait=True)
+            self._wake = None

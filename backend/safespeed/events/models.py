@@ -3,7 +3,7 @@ from __future__ import annotations
 import datetime as dt
 import uuid
 
-from sqlalchemy import BigInteger, Boolean, ForeignKey, Index, Integer, String, Text, UniqueConstraint, Uuid
+from sqlalchemy import BigInteger, Boolean, ForeignKey, Index, Integer, String, Text, UniqueConstraint, Uuid, false
 from sqlalchemy.orm import Mapped, mapped_column
 
 from ..db import Base, UTCDateTime, new_id, utcnow
@@ -64,7 +64,7 @@ class WebhookEndpoint(Base):
 
 
 class WebhookDelivery(Base):
-    """One event queued for one endpoint: the delivery log's row, and the unit workers claim."""
+    """One event queued for one endpoint: the delivery log's row, and the unit workers lease (delivery.py)."""
 
     __tablename__ = "webhook_deliveries"
     __table_args__ = (
@@ -85,3 +85,9 @@ class WebhookDelivery(Base):
     last_error: Mapped[str | None] = mapped_column(Text, nullable=True)
     delivered_at: Mapped[dt.datetime | None] = mapped_column(UTCDateTime, nullable=True)
     created_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
+    claim_token: Mapped[uuid.UUID | None] = mapped_column(Uuid, nullable=True)
+    """The lease of the attempt in flight: its outcome is recorded only while the row carries its token."""
+    claimed_until: Mapped[dt.datetime | None] = mapped_column(UTCDateTime, nullable=True)
+    """The lease's end: not claimed again before it (a worker that died leaves it to run out)."""
+    send_again: Mapped[bool] = mapped_column(Boolean, default=False, server_default=false())
+    """"Send again" was asked for during an attempt: whatever its outcome, the row stays pending, due at once."""

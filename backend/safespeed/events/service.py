@@ -265,7 +265,7 @@ def delete_webhook(db: Session, principal: Principal, webhook_id: uuid.UUID) -> 
     db.execute(
         update(WebhookDelivery)
         .where(WebhookDelivery.endpoint_id == endpoint.id, WebhookDelivery.status == "pending")
-        .values(status="cancelled")
+        .values(status="cancelled", claim_token=None)  # an attempt in flight records nothing on a cancelled row
     )
     record(
         db,
@@ -345,21 +345,24 @@ def list_deliveries(
 
 def retry_delivery(db: Session, principal: Principal, webhook_id: uuid.UUID, delivery_id: uuid.UUID) -> dict[str, Any]:
     """ "Send again": queue the delivery for now, whatever its state (a receiver that lost an event it
-    had acknowledged asks for it again; the webhook-id is the same, so an idempotent receiver is safe)."""
+    had acknowledged asks for it again; the webhook-id is the same, so an idempotent receiver is safe).
+    An attempt in flight is not waited for: the row is marked, and stays pending when that attempt's
+    outcome is recorded (delivery.py). The row is locked only by a worker's claim or record, never
+    across an HTTP call."""
     endpoint = webhook_for_principal(db, principal, webhook_id)
     if not endpoint.enabled:
         raise conflict("The webhook is disabled; enable it first.")
-    delivery = db.scalar(
-        select(WebhookDelivery)
-        .where(WebhookDelivery.id == delivery_id, WebhookDelivery.endpoint_id == endpoint.id)
-        .with_for_update()
-        .execution_options(populate_existing=True)
-    )
-    if delivery is None:
+    this = (WebhookDelivery.id == delivery_id, WebhookDelivery.endpoint_id == endpoint.id)
+    before = db.execute(select(WebhookDelivery.status, WebhookDelivery.attempts).where(*this)).first()
+    if before is None:
         raise not_found("delivery")
-    before = {"status": delivery.status, "attempts": delivery.attempts}
-    delivery.status = "pending"
-    delivery.next_attempt_at = utcnow()
+    delivery = db.scalars(
+        update(WebhookDelivery)
+        .where(*this)
+        .values(status="pending", next_attempt_at=utcnow(), send_again=True)
+        .returning(WebhookDelivery)
+        .execution_options(populate_existing=True)
+    ).one()
     event = db.execute(select(Event).where(Event.position == delivery.event_position)).scalar_one()
     record(
         db,
@@ -368,7 +371,7 @@ def retry_delivery(db: Session, principal: Principal, webhook_id: uuid.UUID, del
         "webhook",
         endpoint.id,
         organisation_id=endpoint.organisation_id,
-        before=before,
+        before={"status": before.status, "attempts": before.attempts},
         after={"status": "pending", "event_id": str(event.id)},
     )
     db.commit()
