@@ -74,6 +74,8 @@ class Settings(BaseSettings):
     webhook_disable_after_failures: int = Field(default=20, ge=1)
     webhook_disable_after_s: float = Field(default=24 * 3600.0, ge=0)
     """An endpoint is disabled when its run of consecutive failed attempts is this long in count and in time."""
+    webhook_max_endpoints_per_organisation: int = Field(default=25, ge=1, le=1000)
+    """Live webhook endpoints an organisation may have (each event is a delivery to each of them)."""
     webhook_allow_private_networks: bool = False
     """Allow webhook URLs to localhost and non-public addresses (development, tests, a closed network)."""
     forecast_max_age_h: float = Field(default=12.0, gt=0)

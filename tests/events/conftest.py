@@ -87,7 +87,7 @@ def add_endpoint(db, organisation, url: str, event_types=("chart.reissued",)):
     from safespeed.events.service import create_webhook
 
     user = create_user(db, organisation, f"admin-{uuid.uuid4().hex[:8]}@example.test", "org_admin", TEST_PASSWORD)
-    return create_webhook(db, principal_for_user(user), url, list(event_types), allow_private=True)
+    return create_webhook(db, principal_for_user(user), url, list(event_types), allow_private=True, max_endpoints=25)
 
 
 def emit_charts(db, organisation, subjects: list[uuid.UUID], per_subject: int) -> list[tuple[uuid.UUID, str]]:

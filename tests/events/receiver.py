@@ -15,8 +15,10 @@ from standardwebhooks import Webhook, WebhookVerificationError
 
 
 class Receiver:
-    def __init__(self, fail_first: int = 0, delay_s: float = 0.0, status: int = 204, trickle: tuple[str, ...] = ()) -> None:
+    def __init__(self, fail_first: int = 0, delay_s: float = 0.0, status: int = 204, trickle: tuple[str, ...] = (),
+                 address: str = "127.0.0.1", port: int = 0) -> None:
         self.secrets: dict[str, str] = {}
+        self.hosts: list[str] = []  # each request's Host header
         self.trickle = trickle
         self.trickling: dict[int, float] = {}  # a trickled request in progress → when it came (monotonic)
         self.trickled: list[tuple[str, float]] = []  # (path, seconds until the client hung up), once it did
@@ -41,6 +43,7 @@ class Receiver:
 
             def do_POST(self) -> None:
                 body = self.rfile.read(int(self.headers.get("Content-Length", "0")))
+                receiver.hosts.append(self.headers.get("Host", ""))
                 if self.path in receiver.trickle:
                     receiver._trickle(self.path, self.connection, self.wfile)
                     return
@@ -48,7 +51,7 @@ class Receiver:
                 self.send_header("Content-Length", "0")
                 self.end_headers()
 
-        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.server = ThreadingHTTPServer((address, port), Handler)
         self.server.daemon_threads = True
         self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
         self.thread.start()

@@ -6,6 +6,7 @@ library, with the delivery log, "send again", disabling and re-enabling."""
 from __future__ import annotations
 
 import json
+import socket
 import time
 import uuid
 
@@ -164,6 +165,10 @@ def test_only_organisation_administrators_manage_webhooks_and_are_refused_before
     "http://127.0.0.1:8000/x", "http://localhost/x", "http://api.localhost/x", "http://10.1.2.3/x", "http://192.168.0.5/x",
     "http://169.254.169.254/latest/meta-data", "http://[::1]/x", "http://[::ffff:127.0.0.1]/x", "http://100.64.0.1/x",
     "http://0.0.0.0/x", "http://224.0.0.1/x",
+    # 127.0.0.1 (and 0.0.0.0) as a resolver also reads it, the machine's own name, and IPv6 forms carrying it
+    "http://2130706433/x", "http://0x7f000001/x", "http://017700000001/x", "http://127.1/x", "http://0/x",
+    "http://１２７．０．０．１/x", f"http://{socket.gethostname()}/x", "http://localhost./x", "http://LocalHost/x",
+    "http://[::127.0.0.1]/x", "http://[64:ff9b::7f00:1]/x", "http://[2002:7f00:1::]/x",
 ])
 def test_webhook_urls_to_private_networks_are_refused_unless_allowed(url):
     from safespeed.events.service import check_url

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import asyncio
 import datetime as dt
+import ipaddress
 import logging
 import random
 import socket
@@ -47,7 +48,7 @@ from ..audit.service import record
 from ..db import UTCDateTime, make_engine, make_session_factory, utcnow
 from ..settings import Settings
 from .models import Event, WebhookDelivery, WebhookEndpoint
-from .service import address_allowed
+from .service import public_address, webhook_host
 
 log = logging.getLogger("safespeed.events")
 RESPONSE_BYTES_READ = 4096
@@ -86,7 +87,7 @@ def backoff_s(settings: Settings, attempts: int) -> float:
 
 class Sender:
     """Signs and posts, each attempt within its deadline. Made in the worker's event loop, whose HTTP
-    client (connection pool, keep-alive) it holds."""
+    client it holds."""
 
     def __init__(self, settings: Settings) -> None:
         self.settings = settings
@@ -96,9 +97,9 @@ class Sender:
             follow_redirects=False,
             trust_env=False,
             headers={"User-Agent": f"safespeed-webhooks/{__version__}"},
-            limits=httpx.Limits(
-                max_connections=settings.webhook_concurrency, max_keepalive_connections=settings.webhook_concurrency
-            ),
+            # No keep-alive: connections are to addresses (pinned), and one made under one host's TLS name
+            # must not carry another host's request to the same address.
+            limits=httpx.Limits(max_connections=settings.webhook_concurrency, max_keepalive_connections=0),
         )
 
     async def aclose(self) -> None:
@@ -116,43 +117,76 @@ class Sender:
             ok, code, error = False, None, f"internal error: {type(exc).__name__}"
         return Outcome(job, utcnow(), ok, code, error)
 
-    async def _refused(self, url: str) -> str | None:
-        if self.settings.webhook_allow_private_networks:
-            return None
+    async def _addresses(self, url: str) -> list[ipaddress.IPv4Address | ipaddress.IPv6Address] | str:
+        """The addresses to connect to, resolved once here and each checked; a string: why none. The
+        refusal names no address (the delivery log is the organisation's, the addresses are ours)."""
         parts = urlsplit(url)
         try:
-            infos = await asyncio.get_running_loop().getaddrinfo(
-                parts.hostname, parts.port or (443 if parts.scheme == "https" else 80), type=socket.SOCK_STREAM
+            host, literal = webhook_host(parts.hostname or "")
+        except ValueError:
+            return "refused: not a valid host name"
+        if literal is not None:
+            addresses = [literal]
+        else:
+            try:
+                infos = await asyncio.get_running_loop().getaddrinfo(
+                    host, parts.port or (443 if parts.scheme == "https" else 80), type=socket.SOCK_STREAM
+                )
+            except OSError as exc:
+                return f"cannot resolve {host}: {exc.strerror or type(exc).__name__}"
+            addresses = list(dict.fromkeys(ipaddress.ip_address(str(i[4][0]).split("%", 1)[0]) for i in infos))
+        if not self.settings.webhook_allow_private_networks and not all(public_address(a) for a in addresses):
+            return (
+                f"refused: {host} is not a public address"
+                if literal
+                else f"refused: {host} resolves to a non-public address"
             )
-        except OSError as exc:
-            return f"cannot resolve {parts.hostname}: {exc}"
-        bad = sorted({str(info[4][0]) for info in infos if not address_allowed(str(info[4][0]), False)})
-        return f"refused: {parts.hostname} resolves to a non-public address ({', '.join(bad)})" if bad else None
+        return addresses
 
     async def _post(self, job: Job) -> tuple[bool, int | None, str | None]:
-        refused = await self._refused(job.url)
-        if refused:
-            return False, None, refused
+        addresses = await self._addresses(job.url)
+        if isinstance(addresses, str):
+            return False, None, addresses
         body = job.payload.encode()
         now = utcnow()
         msg_id = str(job.event_id)
+        parts = urlsplit(job.url)
+        host, literal = webhook_host(parts.hostname or "")
+        named = f"[{host}]" if ":" in host else host
         headers = {
+            "host": named if parts.port is None else f"{named}:{parts.port}",
             "content-type": "application/json",
             "webhook-id": msg_id,
             "webhook-timestamp": str(int(now.timestamp())),
             "webhook-signature": Webhook(job.secret).sign(msg_id, now, body),
         }
-        try:
-            async with self.client.stream("POST", job.url, content=body, headers=headers) as response:
-                # A little of the body (keeps the connection reusable), never more.
-                read = 0
-                async for chunk in response.aiter_raw():
-                    read += len(chunk)
-                    if read > RESPONSE_BYTES_READ:
-                        break
-                code = response.status_code
-        except httpx.HTTPError as exc:
-            return False, None, f"{type(exc).__name__}: {exc}"[:ERROR_CHARS]
+        # TLS names (SNI) and verifies the host; the connection goes to a checked address, never to what a
+        # second lookup (DNS rebinding) would say.
+        extensions = {"sni_hostname": host} if parts.scheme == "https" and literal is None else {}
+        failure = "no address"
+        for address in addresses:
+            try:
+                async with self.client.stream(
+                    "POST",
+                    httpx.URL(job.url).copy_with(host=str(address)),
+                    content=body,
+                    headers=headers,
+                    extensions=extensions,
+                ) as response:
+                    # A little of the body, never more.
+                    read = 0
+                    async for chunk in response.aiter_raw():
+                        read += len(chunk)
+                        if read > RESPONSE_BYTES_READ:
+                            break
+                    code = response.status_code
+                break
+            except httpx.ConnectError as exc:  # the next checked address, if there is one
+                failure = f"{type(exc).__name__}: {exc}"
+            except httpx.HTTPError as exc:
+                return False, None, f"{type(exc).__name__}: {exc}"[:ERROR_CHARS]
+        else:
+            return False, None, failure[:ERROR_CHARS]
         if 200 <= code < 300:
             return True, code, None
         reason = "redirects are not followed" if 300 <= code < 400 else "not a 2xx answer"

@@ -10,11 +10,13 @@ import base64
 import ipaddress
 import json
 import secrets
+import socket
 import uuid
 from collections.abc import Sequence
 from typing import Any, get_args
 from urllib.parse import urlsplit
 
+import idna
 from sqlalchemy import func, insert, or_, select, update
 from sqlalchemy.orm import Session
 
@@ -133,17 +135,46 @@ def require_webhook_admin(principal: Principal) -> None:
         raise forbidden("Only an organisation administrator (logged in) manages webhooks.")
 
 
-def address_allowed(address: str, allow_private: bool) -> bool:
-    ip = ipaddress.ip_address(address.split("%", 1)[0])
-    if isinstance(ip, ipaddress.IPv6Address) and ip.ipv4_mapped is not None:
-        ip = ip.ipv4_mapped
-    return allow_private or (ip.is_global and not ip.is_multicast)
+IPAddress = ipaddress.IPv4Address | ipaddress.IPv6Address
+# Names that never lead to a public receiver: localhost, mDNS, and the suffixes kept for private use.
+LOCAL_NAME_SUFFIXES = ("localhost", "local", "localdomain", "internal", "home.arpa", "invalid")
+
+
+def webhook_host(hostname: str) -> tuple[str, IPAddress | None]:
+    """The host as a resolver reads it, and the address it is if it is one: IDNA (UTS 46 maps full-width
+    forms and case), no trailing dot, and an IPv4 address in any form inet_aton reads (2130706433,
+    0x7f000001, 017700000001, 127.1, 0) taken as the address it means. ValueError: not a host."""
+    host = hostname.lower() if hostname.isascii() else idna.encode(hostname, uts46=True).decode()
+    if ":" in host:  # an IPv6 literal (urlsplit took off the brackets)
+        if "%" in host:
+            raise ValueError("a zone index is not a host")
+        return host, ipaddress.IPv6Address(host)
+    host = host.removesuffix(".")
+    if host and all(c in "0123456789abcdefx." for c in host):
+        try:
+            return host, ipaddress.IPv4Address(socket.inet_aton(host))
+        except OSError:
+            pass
+    return host, None
+
+
+def public_address(ip: IPAddress) -> bool:
+    """Globally routable unicast, and so is every IPv4 address it carries (IPv4-mapped, 6to4, Teredo;
+    IPv4-compatible and NAT64 addresses are in ::/8, reserved)."""
+    if isinstance(ip, ipaddress.IPv6Address):
+        if ip.ipv4_mapped is not None:
+            return public_address(ip.ipv4_mapped)
+        carried = [a for a in (ip.sixtofour, *(ip.teredo or ())) if a is not None]
+        if not all(public_address(a) for a in carried):
+            return False
+    return ip.is_global and not ip.is_multicast and not ip.is_reserved
 
 
 def check_url(url: str, allow_private: bool) -> str:
     """http(s) URLs of a host, without credentials or fragment; unless private networks are allowed
-    (SAFESPEED_WEBHOOK_ALLOW_PRIVATE_NETWORKS), not to localhost or a non-public IP address. Delivery
-    checks the resolved addresses again (delivery.py)."""
+    (SAFESPEED_WEBHOOK_ALLOW_PRIVATE_NETWORKS), the host read as a resolver reads it (webhook_host) must
+    be a public address written as such, or a name with a domain that is not local nor this machine's.
+    Delivery resolves the name, checks every address and connects to a checked one (delivery.py)."""
     allowed = "an http:// or https:// URL of a public host, without user:password@ or #fragment"
     url = url.strip()
     if any(ord(c) < 33 or ord(c) == 127 for c in url):
@@ -163,16 +194,25 @@ def check_url(url: str, allow_private: bool) -> str:
         raise invalid("url", "a fragment (#…) is not allowed", allowed)
     if port == 0:
         raise invalid("url", "port 0 is not allowed", allowed)
-    host = parts.hostname
-    if not allow_private:
-        if host == "localhost" or host.endswith(".localhost"):
-            raise invalid("url", "localhost is not allowed", allowed)
-        try:
-            literal = ipaddress.ip_address(host)
-        except ValueError:
-            literal = None
-        if literal is not None and not address_allowed(host, False):
-            raise invalid("url", f"address {host} is not public", allowed)
+    try:
+        host, literal = webhook_host(parts.hostname)
+    except ValueError:
+        raise invalid("url", "not a valid host name", allowed) from None
+    if allow_private:
+        return url
+    if literal is not None:
+        if not public_address(literal):
+            said = (
+                f"address {literal}" if host == str(literal) else f"{parts.hostname} means the address {literal}, which"
+            )
+            raise invalid("url", f"{said} is not public", allowed)
+        if isinstance(literal, ipaddress.IPv4Address) and host != str(literal):
+            raise invalid("url", f"write the address {parts.hostname} as {literal}", allowed)
+        return url
+    if any(host == suffix or host.endswith("." + suffix) for suffix in LOCAL_NAME_SUFFIXES):
+        raise invalid("url", f"{host} is a local name", allowed)
+    if "." not in host or host == socket.gethostname().lower():
+        raise invalid("url", f"{host} is not a public host name (a name with its domain: sms.example.org)", allowed)
     return url
 
 
@@ -195,13 +235,19 @@ def webhook_view(endpoint: WebhookEndpoint) -> dict[str, Any]:
 
 
 def create_webhook(
-    db: Session, principal: Principal, url: str, event_types: Sequence[str], allow_private: bool
+    db: Session, principal: Principal, url: str, event_types: Sequence[str], allow_private: bool, max_endpoints: int
 ) -> tuple[WebhookEndpoint, str]:
+    """A new endpoint, at most max_endpoints live ones per organisation (counted under the organisation's
+    row lock, so that two creations at once cannot both take the last place)."""
     require_webhook_admin(principal)
     url = check_url(url, allow_private)
     unknown = set(event_types) - set(EVENT_TYPES)
     if unknown or not event_types:
         raise invalid("event_types", "unknown or no event types", ", ".join(EVENT_TYPES))
+    db.execute(select(Organisation.id).where(Organisation.id == principal.organisation_id).with_for_update())
+    live = db.execute(select(func.count()).select_from(WebhookEndpoint).where(*_live_endpoints(principal))).scalar_one()
+    if live >= max_endpoints:
+        raise conflict(f"The organisation has {live} webhooks, the most allowed ({max_endpoints}); delete one first.")
     secret = new_webhook_secret()
     endpoint = WebhookEndpoint(
         organisation_id=principal.organisation_id,
