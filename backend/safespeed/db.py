@@ -159,6 +159,7 @@ def alembic_config(settings: Settings, connection=None):
     config = Config()
     config.set_main_option("script_location", str(settings.migrations_dir))
     config.set_main_option("sqlalchemy.url", settings.database_url.replace("%", "%%"))
+    config.attributes["settings"] = settings  # for migrations that need more than the URL (keys)
     if connection is not None:
         config.attributes["connection"] = connection
     return config

@@ -1,5 +1,5 @@
 """Service sub-commands of `safespeed`: serve, migrate, create-org, create-user, create-token,
-reissue-charts, deliver-events, seed-demo and demo (what `make run` calls)."""
+reissue-charts, reseal-webhook-secrets, deliver-events, seed-demo and demo (what `make run` calls)."""
 
 from __future__ import annotations
 
@@ -111,6 +111,17 @@ def cmd_reissue_charts(args: argparse.Namespace) -> int:
         started = time.process_time()
         made = reissue_charts(db, _ProgressBar(sys.stdout) if sys.stdout.isatty() else None)
         print(f"charts issued: {made} ({time.process_time() - started:.1f} s CPU, engine {ENGINE_VERSION})")
+    return 0
+
+
+def cmd_reseal_webhook_secrets(args: argparse.Namespace) -> int:
+    from .events.sealing import reseal_all
+
+    settings = _settings()
+    with _session(settings) as db:
+        count = reseal_all(db, settings)
+        db.commit()
+    print(f"webhook secrets sealed under the first key: {count}")
     return 0
 
 
@@ -312,6 +323,12 @@ def register(subparsers) -> None:
         help="issue the default chart of every current revision for this engine version (not submitted/approved ones)",
     )
     p.set_defaults(func=_problem_guard(cmd_reissue_charts))
+
+    p = subparsers.add_parser(
+        "reseal-webhook-secrets",
+        help="seal every webhook signing secret again under the first of SAFESPEED_WEBHOOK_SECRET_KEYS (key rotation)",
+    )
+    p.set_defaults(func=_problem_guard(cmd_reseal_webhook_secrets))
 
     p = subparsers.add_parser(
         "deliver-events", help="deliver webhook events from the outbox (as each app process does) until stopped"

@@ -76,6 +76,9 @@ class Settings(BaseSettings):
     """An endpoint is disabled when its run of consecutive failed attempts is this long in count and in time."""
     webhook_max_endpoints_per_organisation: int = Field(default=25, ge=1, le=1000)
     """Live webhook endpoints an organisation may have (each event is a delivery to each of them)."""
+    webhook_secret_keys: str = ""
+    """Fernet keys (comma-separated) sealing the webhook signing secrets at rest: the first seals, all
+    unseal, and one derived from secret_key is always the last (events/sealing.py; rotation: docs/deploy.md)."""
     webhook_allow_private_networks: bool = False
     """Allow webhook URLs to localhost and non-public addresses (development, tests, a closed network)."""
     forecast_max_age_h: float = Field(default=12.0, gt=0)
@@ -92,6 +95,19 @@ class Settings(BaseSettings):
             raise ValueError("SAFESPEED_SECRET_KEY must be set outside development (SAFESPEED_ENVIRONMENT=development)")
         if self.environment != "development" and len(self.secret_key) < 32:
             raise ValueError("SAFESPEED_SECRET_KEY must be at least 32 characters")
+        return self
+
+    @model_validator(mode="after")
+    def _check_webhook_secret_keys(self) -> Settings:
+        from cryptography.fernet import Fernet
+
+        for key in filter(None, (k.strip() for k in self.webhook_secret_keys.split(","))):
+            try:
+                Fernet(key)
+            except ValueError:
+                raise ValueError(
+                    "SAFESPEED_WEBHOOK_SECRET_KEYS: each key must be a Fernet key (32 url-safe base64-encoded bytes)"
+                ) from None
         return self
 
     @property

@@ -87,7 +87,8 @@ def add_endpoint(db, organisation, url: str, event_types=("chart.reissued",)):
     from safespeed.events.service import create_webhook
 
     user = create_user(db, organisation, f"admin-{uuid.uuid4().hex[:8]}@example.test", "org_admin", TEST_PASSWORD)
-    return create_webhook(db, principal_for_user(user), url, list(event_types), allow_private=True, max_endpoints=25)
+    settings = service_settings(db.get_bind().url.render_as_string(hide_password=False), **FAST)
+    return create_webhook(db, principal_for_user(user), url, list(event_types), settings)
 
 
 def emit_charts(db, organisation, subjects: list[uuid.UUID], per_subject: int) -> list[tuple[uuid.UUID, str]]:

@@ -48,6 +48,7 @@ from ..audit.service import record
 from ..db import UTCDateTime, make_engine, make_session_factory, utcnow
 from ..settings import Settings
 from .models import Event, WebhookDelivery, WebhookEndpoint
+from .sealing import InvalidToken, unseal
 from .service import public_address, webhook_host
 
 log = logging.getLogger("safespeed.events")
@@ -63,7 +64,8 @@ class Job:
     endpoint_id: uuid.UUID
     attempts: int
     url: str
-    secret: str
+    secret: str | None
+    """None: it cannot be unsealed with the keys the settings list."""
     event_id: uuid.UUID
     payload: str
     token: uuid.UUID
@@ -144,6 +146,8 @@ class Sender:
         return addresses
 
     async def _post(self, job: Job) -> tuple[bool, int | None, str | None]:
+        if job.secret is None:
+            return False, None, "the signing secret cannot be unsealed with the keys in SAFESPEED_WEBHOOK_SECRET_KEYS"
         addresses = await self._addresses(job.url)
         if isinstance(addresses, str):
             return False, None, addresses
@@ -296,7 +300,14 @@ def claim(db: Session, settings: Settings, limit: int) -> list[Job]:
         .where(WebhookDelivery.id.in_(ids))
         .order_by(WebhookDelivery.next_attempt_at, WebhookDelivery.event_position)
     ).all()
-    return [Job(*row, token=token) for row in rows]
+    return [Job(*row[:4], _unsealed(settings, row[4]), *row[5:], token=token) for row in rows]
+
+
+def _unsealed(settings: Settings, sealed: str) -> str | None:
+    try:
+        return unseal(settings, sealed)
+    except InvalidToken:  # sealed under a key no longer listed: this endpoint's attempts fail, no one else's
+        return None
 
 
 def in_flight(db: Session) -> bool:

@@ -51,8 +51,8 @@ class WebhookEndpoint(Base):
     organisation_id: Mapped[uuid.UUID] = mapped_column(ForeignKey("organisations.id"), index=True)
     url: Mapped[str] = mapped_column(String(2048))
     event_types_json: Mapped[str] = mapped_column(Text)
-    secret: Mapped[str] = mapped_column(String(100))
-    """The signing secret (whsec_…). Kept as is: the sender must be able to sign with it."""
+    secret: Mapped[str] = mapped_column(Text)
+    """The signing secret (whsec_…), sealed (sealing.py): the sender unseals it to sign."""
     enabled: Mapped[bool] = mapped_column(Boolean, default=True)
     disabled_at: Mapped[dt.datetime | None] = mapped_column(UTCDateTime, nullable=True)
     disabled_reason: Mapped[str | None] = mapped_column(Text, nullable=True)

@@ -61,14 +61,7 @@ async def list_webhooks(
 def create_webhook(
     principal: WebhookAdmin, body: WebhookCreate, db: DbSession, settings: AppSettings
 ) -> WebhookCreated:
-    endpoint, secret = service.create_webhook(
-        db,
-        principal,
-        body.url,
-        body.event_types,
-        settings.webhook_allow_private_networks,
-        settings.webhook_max_endpoints_per_organisation,
-    )
+    endpoint, secret = service.create_webhook(db, principal, body.url, body.event_types, settings)
     return WebhookCreated(**service.webhook_view(endpoint), secret=secret)
 
 

@@ -25,8 +25,10 @@ from ..accounts.principal import Principal
 from ..audit.service import record
 from ..db import utcnow
 from ..problems import conflict, forbidden, invalid, not_found
+from ..settings import Settings
 from .models import Event, EventCounter, WebhookDelivery, WebhookEndpoint
 from .schemas import DATA_MODELS, EVENT_MODELS, EVENT_TYPES
+from .sealing import seal
 
 _EVENT_MODEL = {get_args(m.model_fields["type"].annotation)[0]: m for m in EVENT_MODELS}
 COUNTER_ID = 1
@@ -235,12 +237,14 @@ def webhook_view(endpoint: WebhookEndpoint) -> dict[str, Any]:
 
 
 def create_webhook(
-    db: Session, principal: Principal, url: str, event_types: Sequence[str], allow_private: bool, max_endpoints: int
+    db: Session, principal: Principal, url: str, event_types: Sequence[str], settings: Settings
 ) -> tuple[WebhookEndpoint, str]:
-    """A new endpoint, at most max_endpoints live ones per organisation (counted under the organisation's
-    row lock, so that two creations at once cannot both take the last place)."""
+    """A new endpoint and its signing secret (returned once, stored sealed: sealing.py); at most
+    webhook_max_endpoints_per_organisation live ones per organisation, counted under the organisation's
+    row lock, so that two creations at once cannot both take the last place."""
     require_webhook_admin(principal)
-    url = check_url(url, allow_private)
+    url = check_url(url, settings.webhook_allow_private_networks)
+    max_endpoints = settings.webhook_max_endpoints_per_organisation
     unknown = set(event_types) - set(EVENT_TYPES)
     if unknown or not event_types:
         raise invalid("event_types", "unknown or no event types", ", ".join(EVENT_TYPES))
@@ -253,7 +257,7 @@ def create_webhook(
         organisation_id=principal.organisation_id,
         url=url,
         event_types_json=json.dumps(sorted(set(event_types))),
-        secret=secret,
+        secret=seal(settings, secret),
         enabled=True,
         consecutive_failures=0,
         created_by=principal.actor,
