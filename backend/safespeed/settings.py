@@ -66,9 +66,14 @@ class Settings(BaseSettings):
     """Run a delivery worker inside each app process (off: run `safespeed deliver-events` instead)."""
     events_worker_poll_s: float = Field(default=1.0, gt=0, le=300)
     webhook_timeout_s: float = Field(default=10.0, gt=0, le=60)
-    """The whole of one delivery attempt (connect 5 s at most within it)."""
-    webhook_batch_size: int = Field(default=50, ge=1, le=1000)
-    webhook_concurrency: int = Field(default=8, ge=1, le=64)
+    """The hard deadline of one delivery attempt, over all of it: resolving the host, connecting (5 s at
+    most), TLS, sending, the answer's headers and the bit of its body read."""
+    webhook_concurrency: int = Field(default=32, ge=1, le=256)
+    """Attempts in flight at once in one delivery worker."""
+    webhook_concurrency_per_endpoint: int = Field(default=4, ge=1, le=64)
+    webhook_concurrency_per_organisation: int = Field(default=8, ge=1, le=256)
+    """Attempts in flight at once to one endpoint, and to one organisation's endpoints, over all workers:
+    a slow receiver holds no more slots than these, whatever its backlog."""
     webhook_retry_base_s: float = Field(default=10.0, gt=0)
     webhook_retry_max_s: float = Field(default=6 * 3600.0, gt=0)
     webhook_max_attempts: int = Field(default=15, ge=1)
@@ -76,6 +81,11 @@ class Settings(BaseSettings):
     webhook_disable_after_failures: int = Field(default=20, ge=1)
     webhook_disable_after_s: float = Field(default=24 * 3600.0, ge=0)
     """An endpoint is disabled when its run of consecutive failed attempts is this long in count and in time."""
+    webhook_max_endpoints_per_organisation: int = Field(default=25, ge=1, le=1000)
+    """Live webhook endpoints an organisation may have (each event is a delivery to each of them)."""
+    webhook_secret_keys: str = ""
+    """Fernet keys (comma-separated) sealing the webhook signing secrets at rest: the first seals, all
+    unseal, and one derived from secret_key is always the last (events/sealing.py; rotation: docs/deploy.md)."""
     webhook_allow_private_networks: bool = False
     """Allow webhook URLs to localhost and non-public addresses (development, tests, a closed network)."""
     forecast_max_age_h: float = Field(default=12.0, gt=0)
@@ -92,6 +102,19 @@ class Settings(BaseSettings):
             raise ValueError("SAFESPEED_SECRET_KEY must be set outside development (SAFESPEED_ENVIRONMENT=development)")
         if self.environment != "development" and len(self.secret_key) < 32:
             raise ValueError("SAFESPEED_SECRET_KEY must be at least 32 characters")
+        return self
+
+    @model_validator(mode="after")
+    def _check_webhook_secret_keys(self) -> Settings:
+        from cryptography.fernet import Fernet
+
+        for key in filter(None, (k.strip() for k in self.webhook_secret_keys.split(","))):
+            try:
+                Fernet(key)
+            except ValueError:
+                raise ValueError(
+                    "SAFESPEED_WEBHOOK_SECRET_KEYS: each key must be a Fernet key (32 url-safe base64-encoded bytes)"
+                ) from None
         return self
 
     @property

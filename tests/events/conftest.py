@@ -4,8 +4,9 @@ other processes) must see what was written."""
 
 from __future__ import annotations
 
+import time
 import uuid
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import pytest
 
@@ -43,6 +44,35 @@ def committed_postgres() -> Iterator[str]:
         yield url
 
 
+@pytest.fixture(params=["sqlite", "postgres"])
+def committed_database(request, tmp_path) -> Iterator[str]:
+    """A new migrated database on each backend whose rows are really committed (workers read them on
+    connections of their own)."""
+    from safespeed.db import migrate
+
+    if request.param == "postgres":
+        yield request.getfixturevalue("committed_postgres")
+        return
+    url = f"sqlite:///{tmp_path / 'safespeed.db'}"
+    migrate(service_settings(url))
+    yield url
+
+
+def session_on(url: str):
+    """An engine of its own on the database and a session on it: (engine, session)."""
+    from safespeed.db import make_engine, make_session_factory
+
+    engine = make_engine(url)
+    return engine, make_session_factory(engine)()
+
+
+def wait_until(condition: Callable[[], object], timeout_s: float, what: str) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        assert time.monotonic() < deadline, what
+        time.sleep(0.02)
+
+
 def seed(db, kind: str = "operator"):
     from safespeed.accounts.service import create_organisation
 
@@ -57,7 +87,8 @@ def add_endpoint(db, organisation, url: str, event_types=("chart.reissued",)):
     from safespeed.events.service import create_webhook
 
     user = create_user(db, organisation, f"admin-{uuid.uuid4().hex[:8]}@example.test", "org_admin", TEST_PASSWORD)
-    return create_webhook(db, principal_for_user(user), url, list(event_types), allow_private=True)
+    settings = service_settings(db.get_bind().url.render_as_string(hide_password=False), **FAST)
+    return create_webhook(db, principal_for_user(user), url, list(event_types), settings)
 
 
 def emit_charts(db, organisation, subjects: list[uuid.UUID], per_subject: int) -> list[tuple[uuid.UUID, str]]:
