@@ -197,7 +197,10 @@ class _Table:
             body = body.replace(",", ".")
         body = body.replace('"', "")
         try:
-            values = np.loadtxt(io.StringIO(body), delimiter=sep, usecols=indices, ndmin=2, dtype=float, comments=None)
+            # Bytes, not a StringIO: that holds the text at 4 bytes a character (~250 MB for a 64 MiB file).
+            values = np.loadtxt(
+                io.BytesIO(body.encode()), delimiter=sep, usecols=indices, ndmin=2, dtype=float, comments=None
+            )
         except (ValueError, IndexError):
             self._refuse_bad_row(body, indices)
             raise RecordingError(

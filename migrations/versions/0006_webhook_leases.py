@@ -1,14 +1,14 @@
 """webhook leases: a delivery attempt in flight is a lease on its row (token and end), not a row lock held across the HTTP call; "send again" during one is remembered
 
 Revision ID: 0005_webhook_leases
-Revises: 0004_rate_buckets
+Revises: 0004_yellow
 """
 from alembic import op
 import sqlalchemy as sa
 
 
 revision = '0005_webhook_leases'
-down_revision = '0004_rate_buckets'
+down_revision = '0004_yellow'
 branch_labels = None
 depends_on = None
 
