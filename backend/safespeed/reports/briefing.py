@@ -20,6 +20,8 @@ from ..method.constants import TIED_SEA_T1_PER_SQRT_H
 from ..vessels.engine import warnings_for
 from .render import (
     DEFAULT_TIME_ZONE,
+    LABEL_LINE_HEIGHT,
+    PT_MM,
     InMemoryFetcher,
     _environment,
     _height,
@@ -36,6 +38,21 @@ from .render import (
     write_pdf,
 )
 from .texts import BRIEFING_TEXT, LANGS, TEXT
+
+# A 200-character route name, or a verdict naming 24 rows of 40 characters, would push the tables off
+# the page: each is printed in at most two lines (the verdict three), shortened with "…" beyond.
+ROUTE_NAME_MM = (72.0, 2)
+VERDICT_MM = (180.0, 3)
+VERDICT_PT = {False: 10.0, True: 13.0}
+"""The verdict's type size (briefing.css), and for a suspension."""
+VALUE_PT = 10.5
+
+
+def _shortened(text: str, box: tuple[float, int], pt: float = VALUE_PT) -> str:
+    """`text` as it fits `box` (width in mm, lines) at `pt`, shortened with "…" where it does not."""
+    width_mm, lines = box
+    return str(fit_label(text, width_mm, lines * pt * PT_MM * LABEL_LINE_HEIGHT + 0.01, pt, min_pt=pt)["text"])
+
 
 CRITERION_G = 1.0
 """The briefing's criterion: build_briefing's default, the seat's downward 1 G."""
@@ -283,6 +300,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         for o in sheet["options"]
     ]
 
+    messages = briefing_messages(sheet)[lang]
     sea = sheet["sea"]
     t1 = _num(sea["t1_s"], 1)
     route = sheet["route"]
@@ -309,7 +327,9 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
                 "label": b["route"],
                 "value": b["no_route"]
                 if route is None
-                else b["route_value"].format(name=route["name"], km=_num(route["length_km"])),
+                else b["route_value"].format(
+                    name=_shortened(route["name"], ROUTE_NAME_MM), km=_num(route["length_km"])
+                ),
             },
             {"label": t["service_speed"], "value": t["speed_kn"].format(v=_num(sheet["service_speed_kn"]))},
             {"label": t["min_speed"], "value": t["speed_kn"].format(v=minimum)},
@@ -331,7 +351,8 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "options": options,
         "no_options": b["no_options_suspend" if sheet["verdict"] == "suspend" else "no_options"].format(g=g),
         "verdict": sheet["verdict"],
-        "messages": briefing_messages(sheet)[lang],
+        "messages": messages,
+        "verdict_text": _shortened(messages["verdict"], VERDICT_MM, VERDICT_PT[sheet["verdict"] == "suspend"]),
         "has_route": route is not None,
         "notes": notes.items,
         "advice": [t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],

@@ -118,9 +118,9 @@ def _lines_needed(text: str, line_em: float) -> int:
     return lines
 
 
-def fit_label(text: str, width_mm: float, height_mm: float, pt: float) -> dict[str, Any]:
+def fit_label(text: str, width_mm: float, height_mm: float, pt: float, min_pt: float = LABEL_MIN_PT) -> dict[str, Any]:
     """The label and the type size that fit a width × height box: the largest size from pt down to
-    LABEL_MIN_PT at which the wrapped text fits, else the text shortened with "…" at the smallest."""
+    min_pt at which the wrapped text fits, else the text shortened with "…" at the smallest."""
     size = pt
     while True:
         line_mm = size * PT_MM * LABEL_LINE_HEIGHT
@@ -128,9 +128,9 @@ def fit_label(text: str, width_mm: float, height_mm: float, pt: float) -> dict[s
         line_em = width_mm / (size * PT_MM)
         if _lines_needed(text, line_em) <= max_lines:
             return {"text": text, "pt": round(size, 2), "max_mm": round(max_lines * line_mm, 2)}
-        if size <= LABEL_MIN_PT:
+        if size <= min_pt:
             break
-        size = max(LABEL_MIN_PT, size - 0.5)
+        size = max(min_pt, size - 0.5)
     cut = text
     while cut and _lines_needed(cut.rstrip() + "…", line_em) > max_lines:
         cut = cut[:-1]
