@@ -5,7 +5,7 @@ PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: install run lint test bench clean docs constraints api-types
+.PHONY: install run lint test bench fuzz clean docs constraints api-types
 
 # The browser app: npm ci when the lock file changes, a rebuild when its sources do.
 APP := backend/safespeed/static/app/index.html
@@ -50,6 +50,11 @@ test: lint
 
 bench: install
 	$(PY) scripts/bench.py
+
+# The upload parsers fuzzed longer than the suite does (tests/fuzz/test_parsers.py), with fresh randomness.
+FUZZ_EXAMPLES ?= 5000
+fuzz: install
+	SAFESPEED_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest tests/fuzz/test_parsers.py -p no:warnings
 
 docs: install
 	$(PY) scripts/make_method_docs.py

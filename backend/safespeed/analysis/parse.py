@@ -8,6 +8,7 @@ from __future__ import annotations
 import io
 import re
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from typing import Literal, get_args
 
@@ -340,13 +341,18 @@ def _check_zip_directory(data: bytes) -> None:
         raise _too_many_members()
 
 
+# What zipfile and zlib raise for a damaged archive or member (a bad length, a stored block cut short, a
+# negative seek, an unknown compression method): the file's fault, never the service's.
+_ZIP_DAMAGE = (zipfile.BadZipFile, zlib.error, OSError, EOFError, ValueError, RuntimeError, NotImplementedError)
+
+
 def _phyphox_zip(data: bytes) -> Recording:
     _check_zip_directory(data)
     try:
         archive = zipfile.ZipFile(io.BytesIO(data))
         listed = archive.infolist()
         members = [m for m in listed if m.filename.lower().endswith(".csv") and not m.is_dir()]
-    except (zipfile.BadZipFile, OSError):
+    except _ZIP_DAMAGE:
         raise RecordingError("the zip archive cannot be opened", code="file_zip_unreadable") from None
     if len(listed) > MAX_ZIP_MEMBERS:
         raise _too_many_members()
@@ -362,11 +368,13 @@ def _phyphox_zip(data: bytes) -> Recording:
         if member.filename.lower().startswith("meta/"):
             continue
         try:
-            table = _table(member.filename, archive.read(member))
-        except (zipfile.BadZipFile, OSError, RuntimeError):
+            content = archive.read(member)
+        except _ZIP_DAMAGE:
             raise RecordingError(
                 f"{member.filename}: cannot be unpacked", code="file_zip_unreadable", params={"file": member.filename}
             ) from None
+        try:
+            table = _table(member.filename, content)
         except RecordingError:
             continue
         if accel is None and (found := _phyphox_accel(table)) is not None:
