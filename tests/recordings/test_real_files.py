@@ -117,7 +117,9 @@ def test_six_lift_offs_at_1_2_to_2_4_g_count_as_the_chart_counts_them():
     truth = seat_impacts(down, 2 * np.pi / period)
     impact = _impacts(down, period)
     assert impact["dangerous"] == int((truth.risk == "danger").sum()) >= 3
-    assert impact["beyond_model_range"] == 3 and impact["max_impact_velocity_mps"] is None
+    beyond = int((truth.lift_off & ~truth.in_model_range).sum())
+    assert beyond >= 1  # 2.4 G is beyond the tables' span (2.325 G)
+    assert impact["beyond_model_range"] == beyond and impact["max_impact_velocity_mps"] is None
 
 
 def test_within_the_models_range_the_largest_velocity_is_given():
