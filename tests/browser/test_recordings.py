@@ -29,7 +29,8 @@ def _api(page, method: str, path: str, body=None):
 # Latin-script words the Japanese screens may show: units, symbols and product names.
 ALLOWED_LATIN = {"G", "Hz", "kn", "s", "m", "ss", "H1", "T1", "MiB", "phyphox", "ZIP", "CSV", "Physics", "Toolbox",
                  "t", "az", "az_g", "az_mps2",  # the generic CSV's column names
-                 "JCI"}  # the report cited by name (JCI 2014 §4.2.4.2)
+                 "JCI",  # the report cited by name (JCI 2014 §4.2.4.2)
+                 "SHA"}  # the evidence's hash named by its algorithm (SHA-256), as CSV and ZIP are
 
 SEAT_ROWS = [row["label"] for row in exship1_vessel_body()["seat_rows"]]  # the user's own labels ("row 1", …)
 
@@ -38,6 +39,7 @@ def _assert_japanese(text: str, *own: str) -> None:
     """No English words in `text` but ALLOWED_LATIN and the user's own strings (file and column names)."""
     for s in own:
         text = text.replace(s, " ")
+    text = re.sub(r"\b[0-9a-f]{16}…", " ", text)  # the evidence's hash (its first 16 hex digits): data
     words = set(re.findall(r"[A-Za-z][A-Za-z_0-9]*", text)) - ALLOWED_LATIN
     assert not words, f"English in the Japanese screen: {sorted(words)}\n{text}"
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 import time
 import uuid
 from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
 
 import pytest
 
@@ -64,6 +66,14 @@ def session_on(url: str):
 
     engine = make_engine(url)
     return engine, make_session_factory(engine)()
+
+
+def in_own_thread(function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """function(*args) in a thread of its own. One that starts an event loop (asyncio.run) cannot run in a
+    thread that has one running already, and Playwright's sync API keeps one running in the main thread
+    for the rest of the session once a browser test has run."""
+    with ThreadPoolExecutor(1) as pool:
+        return pool.submit(function, *args, **kwargs).result()
 
 
 def wait_until(condition: Callable[[], object], timeout_s: float, what: str) -> None:

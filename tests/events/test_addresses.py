@@ -9,7 +9,7 @@ import socket
 import uuid
 
 from tests.conftest import service_settings
-from tests.events.conftest import FAST
+from tests.events.conftest import FAST, in_own_thread
 from tests.events.receiver import Receiver
 
 
@@ -42,7 +42,7 @@ def _attempt(url: str, secret: str = "whsec_" + "A" * 44, **settings):
         finally:
             await sender.aclose()
 
-    return asyncio.run(attempt())
+    return in_own_thread(asyncio.run, attempt())
 
 
 def test_an_attempt_connects_to_the_address_it_looked_up_not_to_a_second_answer(monkeypatch):

@@ -13,7 +13,7 @@ import uuid
 import pytest
 
 from tests.conftest import exship1_vessel_body, service_settings
-from tests.events.conftest import FAST
+from tests.events.conftest import FAST, in_own_thread
 
 API = "/api/v1"
 SUBMISSION_KEYS = {"submission_id", "vessel_id", "revision", "chart_digest", "approval_number"}
@@ -44,7 +44,7 @@ def run_passes(session_factory, settings, until, timeout_s: float = 20.0) -> Non
     deadline = time.monotonic() + timeout_s
     while not until():
         assert time.monotonic() < deadline, "delivery did not reach the expected state in time"
-        worker.run(until_idle=True)
+        in_own_thread(worker.run, until_idle=True)
 
 
 def test_every_step_of_a_submission_is_an_event_in_order_for_the_operator_and_the_inspectors(factory):

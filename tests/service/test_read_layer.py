@@ -147,8 +147,9 @@ def test_read_routes_as_deployed_run_on_the_async_engine_only(deployed):
 
 
 def test_reads_store_nothing_cold_charts_sheets_and_briefings_included(deployed):
-    """A GET writes nothing (the token's throttled last-used time aside): a cold chart, sheet or briefing of
-    a revision with no stored chart is computed and kept in the process, and reads the same again."""
+    """A GET writes nothing (the token's throttled last-used time and a rendered sheet's take from the
+    caller's rate bucket aside): a cold chart, sheet or briefing of a revision with no stored chart is
+    computed and kept in the process, and reads the same again."""
     factory = deployed
     operator = factory.operator("editor")
     vessel = factory.vessel(operator)
@@ -165,7 +166,8 @@ def test_reads_store_nothing_cold_charts_sheets_and_briefings_included(deployed)
     writes: list[str] = []
 
     def count(_conn, _cursor, statement, _parameters, _context, _executemany) -> None:
-        if statement.lstrip().split(None, 1)[0].upper() in {"INSERT", "UPDATE", "DELETE"}:
+        words = statement.split(None, 3)
+        if words[0].upper() in {"INSERT", "UPDATE", "DELETE"} and "rate_buckets" not in words[2:3]:
             writes.append(statement[:80])
 
     event.listen(Engine, "before_cursor_execute", count)
