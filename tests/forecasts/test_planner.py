@@ -29,13 +29,13 @@ START = dt.datetime(2026, 12, 16, 0, 0, tzinfo=UTC)
 POINTS = sample_route(WAYPOINTS)
 
 
-def _briefer(hull, seats, service, length_km, min_speed=5.0):
+def _briefer(hull, seats, service, length_km, min_speed=5.0, yellow_rule="close"):
     ceiling = computed_ceiling(hull, seats, service, min_speed_kn=min_speed)
 
     def brief(hs, t1):
         try:
             result = build_briefing(hull, seats, service, hs, t1_s=t1, route_length_km=length_km, min_speed_kn=min_speed,
-                                    ceilings=[ceiling]).as_dict()
+                                    ceilings=[ceiling], yellow_rule=yellow_rule).as_dict()
         except InvalidInput as exc:  # the sea is refused (a breaking sea): as the API's 422 becomes no_basis
             raise planner.NoBasis(str(exc), [{"field": exc.parameter}]) from None
         return briefing_answer(result, service_speed_kn=service, min_speed_kn=min_speed)
@@ -135,6 +135,34 @@ def test_a_lower_steeper_sea_binds_not_the_highest():
         assert row["binding"]["at"] == START.isoformat() and row["binding"]["hs_m"] == 1.9
         assert row["binding"]["t1_s"] == 4.8 and row["binding"]["t1_from"]["quantity"] == "tm01"
     assert out["sea"]["hs_m"] == 1.9 and out["sea"]["t1_s"] == 4.8  # the headline is the most severe sea
+
+
+@pytest.mark.parametrize("yellow_rule", ["close", "min_speed"])
+def test_a_passage_from_a_calm_sea_into_a_steep_one_keeps_both_yellow_rules(yellow_rule):
+    # Departing in a calm sea (no yellow row) into the steep 1.9 m / 4.8 s one: the calm sea's briefing
+    # offers no "open yellow rows" option because it has none to open, yet the passage has them.
+    hull = Hull(15.0, 15.0 / 4.0, 15.0)
+    rows = [SeatRow(ss, str(i)) for i, ss in enumerate([7.6, 7.2, 6.8, 6.4, 6.0, 5.6], start=1)]
+    data = (f"# issued_at: {START.isoformat()}\ntime,H1/3,T1\n{START.isoformat()},0.3,4.0\n"
+            f"{(START + dt.timedelta(minutes=30)).isoformat()},1.9,4.8\n"
+            f"{(START + dt.timedelta(hours=12)).isoformat()},1.9,4.8\n").encode()
+    forecast = parse_forecast(data, "c", [], issued_at=START)
+    brief = _briefer(hull, rows, 30.0, 29.0, yellow_rule=yellow_rule)
+    calm, steep = brief(0.3, 4.0), brief(1.9, 4.8)
+    assert not any(r["status"] == "below_min" for r in calm["rows"])  # the premise
+    assert any(r["status"] == "below_min" for r in steep["rows"])
+    (d,), _ = planner.plan(forecast, [START], 29.0, 30.0, brief)
+    out = planner.departure_dict(d)
+    opening = [o for o in out["options"] if o["opens_yellow_rows"]]
+    assert opening, out["options"]
+    # At the steep sea's own speed (the calm sea allows more), closing no more rows than it does.
+    assert [(o["speed_kn"], o["closed_rows"]) for o in opening] == [
+        (o["speed_kn"], o["closed_rows"]) for o in steep["options"] if o["opens_yellow_rows"]
+    ]
+    if yellow_rule == "min_speed":  # the rule's own options: the passage can be sailed, as the steep sea's
+        assert out["verdict"] == steep["verdict"] != "suspend"
+    else:  # the other rule's option, shown last
+        assert out["options"][-1] == opening[0] and out["verdict"] == "suspend"
 
 
 def test_peak_period_briefed_at_both_ends_of_its_t1_range():

@@ -188,23 +188,50 @@ def _severity(b: Briefed) -> tuple[float, ...]:
     )
 
 
-def _best_closing(own: Sequence[dict[str, Any]], k: int) -> dict[str, Any] | None:
-    """A briefing's fastest option under its own yellow rule that closes at most the k front rows."""
-    fitting = [o for o in own if len(o["closed_rows"]) <= k and not o.get("opens_yellow_rows")]
+def _best_closing(briefing: dict[str, Any], k: int, rule: str) -> dict[str, Any] | None:
+    """A briefing's fastest option under `rule` that closes at most the k front rows. Under "close" an
+    option that opens yellow rows is the other rule's; under "min_speed" every option is the rule's own."""
+    fitting = [
+        o
+        for o in briefing["options"]
+        if len(o["closed_rows"]) <= k and (rule == "min_speed" or not o.get("opens_yellow_rows"))
+    ]
     return max(fitting, key=lambda o: o["speed_kn"], default=None)
 
 
 def _each_sea_offers(
-    seas: Sequence[Briefed], pick: Callable[[list[dict[str, Any]]], dict[str, Any] | None]
+    seas: Sequence[Briefed], pick: Callable[[dict[str, Any]], dict[str, Any] | None]
 ) -> list[tuple[dict[str, Any], Briefed]] | None:
     """The option `pick` finds in each sea's briefing, with its sea; None if some sea offers none."""
     found = []
     for b in seas:
-        option = pick(b.briefing["options"])
+        option = pick(b.briefing)
         if option is None:
             return None
         found.append((option, b))
     return found
+
+
+def _other_rule_option(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed, int] | None:
+    """Under "close", the "min_speed" option shown last: the seas with yellow rows offer it in their
+    briefings; a sea without yellow rows offers its best option closing no more front rows (under it both
+    rules are one). As many front rows closed as any sea's needs, at the lowest of their speeds; the
+    option, its sea and how many rows it closes, or None if some sea offers none."""
+    opening = [o for b in seas for o in b.briefing["options"] if o.get("opens_yellow_rows")]
+    if not opening:
+        return None
+    closed = max(len(o["closed_rows"]) for o in opening)
+
+    def offer(briefing: dict[str, Any]) -> dict[str, Any] | None:
+        if any(r["status"] == "below_min" for r in briefing["rows"]):
+            return next((o for o in briefing["options"] if o.get("opens_yellow_rows")), None)
+        return _best_closing(briefing, closed, "close")
+
+    offered = _each_sea_offers(seas, offer)
+    if offered is None:
+        return None
+    option, binding = min(offered, key=lambda ob: ob[0]["speed_kn"])
+    return {**option, "opens_yellow_rows": True}, binding, closed
 
 
 def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
@@ -238,7 +265,7 @@ def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
     for k in range(len(labels)):
         # With the k front rows closed a sea allows its best option closing at most k (closing more never
         # lowers a speed); the departure, the lowest of those over every sea met, if every sea has one.
-        offered = _each_sea_offers(seas, functools.partial(_best_closing, k=k))
+        offered = _each_sea_offers(seas, functools.partial(_best_closing, k=k, rule=base["yellow_rule"]))
         if offered is None:
             continue
         option, binding = min(offered, key=lambda ob: ob[0]["speed_kn"])
@@ -248,13 +275,10 @@ def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
         if option["speed_kn"] >= base["crossing_speed_kn"]:
             break
     own_rule_options = len(options)
-    # The organisation's other yellow rule, always shown last, if every sea offers it: as many front rows
-    # closed as any sea's needs (closing more never lowers a speed), at the lowest of their speeds.
-    others = _each_sea_offers(seas, lambda own: next((o for o in own if o.get("opens_yellow_rows")), None))
-    if others is not None:
-        other, binding = min(others, key=lambda ob: ob[0]["speed_kn"])
-        closed = max(len(o["closed_rows"]) for o, _ in others)
-        options.append({**other, "closed_rows": labels[:closed], "binding": binding_dict(binding)})
+    other = _other_rule_option(seas) if base["yellow_rule"] == "close" else None
+    if other is not None:
+        option, binding, closed = other
+        options.append({**option, "closed_rows": labels[:closed], "binding": binding_dict(binding)})
     verdict, reason = base["verdict"], base["suspend_reason"]
     if verdict != "suspend" and not own_rule_options:
         verdict, reason = "suspend", "no_open_row"
