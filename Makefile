@@ -4,6 +4,10 @@ PY := $(VENV)/bin/python
 PIP := $(VENV)/bin/pip
 STAMP := $(VENV)/.installed
 PYTHON ?= python3
+# openapi-python-client, the client generator the suite checks the OpenAPI document with, pins an httpx
+# older than the project's: it gets a venv of its own.
+GENERATORS := .venv-generators
+GENERATORS_STAMP := $(GENERATORS)/.installed
 
 .PHONY: install run lint test bench fuzz clean docs constraints api-types
 
@@ -12,7 +16,7 @@ APP := backend/safespeed/static/app/index.html
 NODE_STAMP := frontend/node_modules/.package-lock.json
 FRONTEND_SRC := $(shell find frontend/src -type f) frontend/index.html frontend/vite.config.ts frontend/tsconfig.json
 
-install: $(STAMP) $(APP)
+install: $(STAMP) $(APP) $(GENERATORS_STAMP)
 
 $(NODE_STAMP): frontend/package.json frontend/package-lock.json
 	cd frontend && npm ci --no-audit --no-fund
@@ -29,6 +33,11 @@ $(STAMP): pyproject.toml constraints.txt scripts/install-system-deps.sh
 	$(PIP) install -q --upgrade pip
 	$(PIP) install -q -c constraints.txt -e '.[test]'
 	touch $(STAMP)
+
+$(GENERATORS_STAMP): scripts/generators-constraints.txt
+	test -x $(GENERATORS)/bin/python || $(PYTHON) -m venv $(GENERATORS)
+	$(GENERATORS)/bin/pip install -q -r scripts/generators-constraints.txt
+	touch $(GENERATORS_STAMP)
 
 constraints:
 	$(PIP) freeze --exclude-editable | grep -v '^safespeed' > constraints.txt
@@ -64,4 +73,4 @@ api-types: install
 	$(PY) scripts/api_types.py
 
 clean:
-	rm -rf $(VENV) var build *.egg-info frontend/node_modules backend/safespeed/static/app
+	rm -rf $(VENV) $(GENERATORS) var build *.egg-info frontend/node_modules backend/safespeed/static/app
