@@ -234,7 +234,7 @@ def seed_demo(db, settings) -> dict[str, str]:
         return db.scalar(select(Organisation).where(Organisation.name == name)) or create_organisation(db, name, kind)
 
     def user(org: Organisation, email: str, role: str) -> None:
-        if db.scalar(select(User).where(User.email == email)) is None:
+        if db.scalar(select(User).where(User.organisation_id == org.id, User.email == email)) is None:
             create_user(db, org, email, role, password)
 
     operator = organisation(DEMO_OPERATOR, "operator")

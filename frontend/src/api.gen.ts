@@ -1971,6 +1971,11 @@ export interface components {
     LoginRequest: {
       /** Email */
       email: string;
+      /**
+       * Organisation
+       * @description The organisation's name: needed only when the e-mail and password open accounts in several.
+       */
+      organisation?: string | null;
       /** Password */
       password: string;
     };

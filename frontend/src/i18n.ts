@@ -19,6 +19,11 @@ const TABLE = {
   login: { ja: "ログイン", en: "Log in" },
   logout: { ja: "ログアウト", en: "Log out" },
   login_failed: { ja: "メールアドレスまたはパスワードが違います。", en: "The email or password is wrong." },
+  login_organisation: { ja: "所属組織名", en: "Organisation" },
+  login_which_organisation: {
+    ja: "このメールアドレスとパスワードは複数の組織のアカウントに一致します。所属組織名を入力してください。",
+    en: "This email and password open accounts in several organisations. Enter your organisation's name.",
+  },
   login_rate_limited: { ja: "ログインの試行が多すぎます。しばらく待ってからやり直してください。", en: "Too many login attempts. Wait a while and try again." },
   signed_in_as: { ja: "ログイン中", en: "Signed in as" },
   // nav

@@ -130,6 +130,42 @@ def test_an_administrator_manages_the_users_of_its_own_organisation(factory):
     assert deckhand.post("/api/v1/auth/login", json={"email": "deckhand@ferry.example", "password": TEST_PASSWORD}).status_code == 401
 
 
+def test_another_organisations_address_is_no_oracle(factory):
+    """Issue 26 item 11: adding a user whose address has an account elsewhere answers as for a new
+    address (201); the two accounts are apart, each opened by its own password, and an address whose one
+    password opens both asks for the organisation (422 naming the field) rather than pick one."""
+    first, second = factory.organisation("operator"), factory.organisation("operator")
+    elsewhere = factory.user(first, "editor", email="master@ferry.example")
+    admin = factory.operator("org_admin", organisation=second)
+    body = {"email": "Master@Ferry.example", "password": "another password 1", "role": "viewer"}
+    new = admin.post("/api/v1/users", json=body)
+    assert new.status_code == 201, new.text
+    fresh = admin.post("/api/v1/users", json={**body, "email": "nobody@ferry.example"})
+    assert fresh.status_code == 201
+    assert set(new.json()) == set(fresh.json()) and new.json()["email"] == "master@ferry.example"
+    assert admin.post("/api/v1/users", json=body).status_code == 409  # in its own organisation it exists
+
+    def me(password: str, **extra: str):
+        client = factory.anonymous()
+        answer = client.post("/api/v1/auth/login", json={"email": "master@ferry.example", "password": password, **extra})
+        return answer, (client.get("/api/v1/me").json() if answer.status_code == 200 else None)
+
+    (opened, who) = me(TEST_PASSWORD)
+    assert opened.status_code == 200 and who["organisation"]["id"] == str(first.id) and who["role"] == "editor"
+    (opened, who) = me("another password 1")
+    assert opened.status_code == 200 and who["organisation"]["id"] == str(second.id) and who["role"] == "viewer"
+    assert me("wrong password 1")[0].status_code == 401
+
+    # The same password in both: name the organisation.
+    factory.login(elsewhere).post("/api/v1/me/password", json={"current_password": TEST_PASSWORD,
+                                                                "new_password": "another password 1"})
+    (ambiguous, _) = me("another password 1")
+    assert ambiguous.status_code == 422 and ambiguous.json()["errors"][0]["field"] == "organisation"
+    (opened, who) = me("another password 1", organisation=first.name)
+    assert opened.status_code == 200 and who["organisation"]["id"] == str(first.id)
+    assert me("another password 1", organisation="no such organisation")[0].status_code == 401
+
+
 def test_logins_and_logouts_are_in_the_audit_log(factory):
     account = factory.user(factory.organisation("operator"), "org_admin")
     client = factory.login(account)

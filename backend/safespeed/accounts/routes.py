@@ -53,7 +53,7 @@ def me_out(principal: Principal, db=None) -> MeOut:
 def login(body: LoginRequest, request: Request, response: Response, db: DbSession, settings: AppSettings) -> LoginOut:
     client = request.client.host if request.client else "unknown"
     old = request.cookies.get(settings.session_cookie_name)
-    _user, token = service.login(db, settings, body.email, body.password, client, old)
+    _user, token = service.login(db, settings, body.email, body.password, client, old, body.organisation)
     response.set_cookie(
         settings.session_cookie_name,
         token,

@@ -16,6 +16,12 @@ TokenRole = Literal["viewer", "editor"]
 class LoginRequest(RequestModel):
     email: str = Field(min_length=3, max_length=320)
     password: str = Field(min_length=1, max_length=1000)
+    organisation: str | None = Field(
+        default=None,
+        min_length=1,
+        max_length=200,
+        description="The organisation's name: needed only when the e-mail and password open accounts in several.",
+    )
 
 
 class OrganisationOut(BaseModel):

@@ -82,8 +82,8 @@ def create_user(
         )
     if len(password) < 10:
         raise invalid("password", "password too short", "at least 10 characters", "too_short", {"min_length": 10})
-    if db.scalar(select(User).where(User.email == email)) is not None:
-        raise conflict(f"a user {email!r} exists")
+    if db.scalar(select(User).where(User.organisation_id == org.id, User.email == email)) is not None:
+        raise conflict(f"a user {email!r} exists in this organisation")
     user = User(organisation_id=org.id, email=email, role=role, password_hash=hash_password(password))
     db.add(user)
     db.flush()
@@ -152,17 +152,44 @@ def _claim_attempt(db: Session, settings: Settings, email: str, client: str) -> 
     return attempt.id
 
 
+def _account(db: Session, email: str, password: str, organisation: str | None) -> User:
+    """The active account the e-mail and password open. An address may have an account in several
+    organisations; only when the password opens more than one must the organisation be named."""
+    query = select(User).join(User.organisation).where(User.email == email, User.active)
+    if organisation is not None:
+        query = query.where(Organisation.name == organisation)
+    # The password is checked against each account, and against none at the cost of one: wrong e-mail
+    # and wrong password take the same time.
+    accounts = db.scalars(query.order_by(User.id)).all()
+    opened = [u for u in accounts if verify_password(u.password_hash, password)]
+    if not accounts:
+        verify_password(None, password)
+    if not opened:
+        raise Problem(401, "Unauthorized", "Wrong e-mail or password.")
+    if len(opened) > 1:
+        raise invalid(
+            "organisation",
+            "this e-mail and password open accounts in several organisations: name yours",
+            "the name of your organisation",
+            "required",
+        )
+    return opened[0]
+
+
 def login(
-    db: Session, settings: Settings, email: str, password: str, client: str, old_session_token: str | None
+    db: Session,
+    settings: Settings,
+    email: str,
+    password: str,
+    client: str,
+    old_session_token: str | None,
+    organisation: str | None = None,
 ) -> tuple[User, str]:
     """Check the password (rate-limited per e-mail and per client) and open a new session; returns
     the user and the new session token. Any session the browser had is ended (rotation)."""
     email = normalise_email(email)
     _claim_attempt(db, settings, email, client_key(client))
-    user = db.scalar(select(User).where(User.email == email))
-    password_ok = verify_password(user.password_hash if user else None, password)
-    if user is None or not user.active or not password_ok:
-        raise Problem(401, "Unauthorized", "Wrong e-mail or password.")
+    user = _account(db, email, password, organisation)
     if needs_rehash(user.password_hash):
         user.password_hash = hash_password(password)
     db.execute(delete(LoginFailure).where(LoginFailure.email == email))

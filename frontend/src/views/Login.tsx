@@ -9,6 +9,8 @@ export function Login({ onLogin }: { onLogin: (me: Me) => void }) {
   useLang();
   const [email, setEmail] = useState("");
   const [password, setPassword] = useState("");
+  // Asked for only when the address and password open accounts in several organisations.
+  const [organisation, setOrganisation] = useState<string | null>(null);
   const [error, setError] = useState<string | null>(null);
   const [busy, setBusy] = useState(false);
 
@@ -17,13 +19,19 @@ export function Login({ onLogin }: { onLogin: (me: Me) => void }) {
     setBusy(true);
     setError(null);
     try {
-      const res = await api.post<{ csrf_token: string }>("/auth/login", { email, password });
+      const body = organisation ? { email, password, organisation } : { email, password };
+      const res = await api.post<{ csrf_token: string }>("/auth/login", body);
       setCsrfToken(res.data.csrf_token);
       const me = await api.get<Me>("/me");
       setCsrfToken(me.data.csrf_token ?? res.data.csrf_token);
       onLogin(me.data);
     } catch (err) {
       if (!(err instanceof ApiError)) throw err;
+      if (err.kind === "invalid" && err.fieldErrors.some((f) => f.field === "organisation")) {
+        setOrganisation(organisation ?? "");
+        setError(t("login_which_organisation"));
+        return;
+      }
       setError(err.status === 401 || err.kind === "invalid" ? t("login_failed") : err.kind === "rate_limited" ? t("login_rate_limited") : failureText(err));
     } finally {
       setBusy(false);
@@ -40,6 +48,11 @@ export function Login({ onLogin }: { onLogin: (me: Me) => void }) {
       <Field field="password" label={t("password")}>
         <TextInput field="password" type="password" value={password} onValue={setPassword} autocomplete="current-password" required />
       </Field>
+      {organisation !== null && (
+        <Field field="organisation" label={t("login_organisation")}>
+          <TextInput field="organisation" value={organisation} onValue={setOrganisation} autocomplete="organization" required />
+        </Field>
+      )}
       <button class="btn btn-primary" type="submit" disabled={busy} data-testid="login">
         {t("login")}
       </button>
