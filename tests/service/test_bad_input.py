@@ -144,6 +144,35 @@ def test_chart_query_errors_name_the_query_parameter_and_tiny_seas_name_the_sea(
     _assert_problem(tiny, "options.bands_m.0", "0.01")
 
 
+def test_warnings_name_the_input_the_caller_gave(factory):
+    """Issue 26 item 13: a warning beside the number it touches names what the caller sent: the query's
+    `bands` on a queried chart, `hs`/`t1` on a briefing, the body's fields on the vessel's own chart and
+    on estimates, the forecast on departures (tests/forecasts)."""
+    client = factory.operator()
+    vessel = factory.vessel(client)
+    url = f"/api/v1/vessels/{vessel['id']}"
+
+    def fields(response) -> dict[str, str]:
+        assert response.status_code == 200, response.text
+        return {w["code"]: w["field"] for w in response.json()["warnings"]}
+
+    queried = fields(client.get(f"{url}/chart", params={"bands": "0.5,1,4.5"}))
+    assert queried["hs_m"] == queried["t1_s"] == queried["wavelength_m"] == "bands"
+    assert queried["impact_model_range"] == "seat_impact"
+    high = fields(client.get(f"{url}/briefing", params={"hs": 3.9}))
+    assert high["hs_m"] == "hs" and high["t1_s"] == "t1"
+    assert fields(client.get(f"{url}/briefing", params={"hs": 1.0, "t1": 12}))["t1_s"] == "t1"
+    body = exship1_vessel_body()
+    chart = client.post("/api/v1/estimate/chart", json={**{k: body[k] for k in ("particulars", "seat_rows")},
+                                                        "options": {"bands_m": [0.5, 1.0, 4.5]}})
+    assert fields(chart)["hs_m"] == "options.bands_m"
+    long = factory.vessel(client, particulars={**body["particulars"], "lpp_m": 30.0})
+    assert fields(client.get(f"/api/v1/vessels/{long['id']}/chart"))["lpp_m"] == "particulars.lpp_m"
+    estimate = client.post("/api/v1/estimate/acceleration",
+                           json={"particulars": body["particulars"], "ss": [7.6], "speed_kn": 30.0, "hs_m": 4.5})
+    assert fields(estimate)["hs_m"] == "hs_m"
+
+
 def test_envelope_inputs_are_computed_and_flagged_not_refused(factory):
     client = factory.operator()
     body = exship1_vessel_body()

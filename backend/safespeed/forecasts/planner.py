@@ -19,7 +19,7 @@ from zoneinfo import ZoneInfo
 
 from ..method.forward import tied_sea_period_s
 from ..reports.briefing import briefing_messages
-from ..vessels.engine import warnings_for
+from ..vessels.engine import DEPARTURE_FLAG_FIELDS, warnings_for
 from .periods import PERIOD_KINDS, TIED_TEXT, Reading
 from .series import NotCovered, RouteForecast, SeaState, passage_seas
 
@@ -292,7 +292,7 @@ def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
         "verdict": verdict,
         "suspend_reason": reason,
         "flags": flags,
-        "warnings": warnings_for(flags),
+        "warnings": warnings_for(flags, DEPARTURE_FLAG_FIELDS),
     }
     answer["messages"] = briefing_messages(answer)
     return answer, worst

@@ -17,7 +17,7 @@ from weasyprint import HTML
 
 from .. import __version__
 from ..method.constants import TIED_SEA_T1_PER_SQRT_H
-from ..vessels.engine import warnings_for
+from ..vessels.engine import BRIEFING_FLAG_FIELDS, warnings_for
 from .render import (
     DEFAULT_TIME_ZONE,
     LABEL_LINE_HEIGHT,
@@ -88,7 +88,7 @@ def briefing_answer(
         "service_speed_kn": service_speed_kn,
         "min_speed_kn": min_speed_kn,
         "route": None if route is None else dict(route),
-        "warnings": warnings_for(result["flags"]),
+        "warnings": warnings_for(result["flags"], BRIEFING_FLAG_FIELDS),
         "model_note": MODEL_NOTE,
     }
     return {**answer, "messages": briefing_messages(answer)}

@@ -350,10 +350,12 @@ def make_chart(inputs: Inputs, options: dict[str, Any]) -> ChartRecord:
     )
 
 
-def chart_answer(inputs: Inputs, options: dict[str, Any]) -> tuple[str, bytes]:
+def chart_answer(
+    inputs: Inputs, options: dict[str, Any], warning_fields: Mapping[str, str] = engine.FLAG_FIELDS
+) -> tuple[str, bytes]:
     """(digest, body) of the engine's chart for a revision: the bytes body_of() gives for the same
     chart stored (for the chart engine's process)."""
-    return body_of(make_chart(inputs, options))
+    return body_of(make_chart(inputs, options), warning_fields)
 
 
 def stored_chart(db: Session, revision_id: uuid.UUID, key: str) -> ChartRecord | None:
@@ -366,7 +368,7 @@ def stored_chart(db: Session, revision_id: uuid.UUID, key: str) -> ChartRecord |
     )
 
 
-def chart_document(chart: ChartRecord) -> dict[str, Any]:
+def chart_document(chart: ChartRecord, warning_fields: Mapping[str, str] = engine.FLAG_FIELDS) -> dict[str, Any]:
     """The chart as the API returns it: the engine's dict (as `safespeed chart --json`) plus its
     digest, inputs, options and warnings."""
     import json
@@ -377,12 +379,12 @@ def chart_document(chart: ChartRecord) -> dict[str, Any]:
         "digest": chart.digest,
         "inputs": json.loads(chart.inputs_json),
         "options": json.loads(chart.options_json),
-        "warnings": engine.warnings_for(result["flags"]),
+        "warnings": engine.warnings_for(result["flags"], warning_fields),
     }
 
 
-def body_of(chart: ChartRecord) -> tuple[str, bytes]:
-    return chart.digest, engine.canonical_json(chart_document(chart)).encode()
+def body_of(chart: ChartRecord, warning_fields: Mapping[str, str] = engine.FLAG_FIELDS) -> tuple[str, bytes]:
+    return chart.digest, engine.canonical_json(chart_document(chart, warning_fields)).encode()
 
 
 def cached_stored(chart_id: uuid.UUID | None) -> tuple[str, bytes] | None:
@@ -446,7 +448,9 @@ async def answer_of(plan: Plan) -> tuple[str, bytes]:
         return plan.answer
     key, inputs, options = plan.key, plan.inputs, plan.options
     assert key is not None and inputs is not None and options is not None
-    start = functools.partial(COMPUTE.submit, chart_answer, inputs, options)
+    # A chart of a GET's query names its warnings by the query's parameters.
+    fields = engine.QUERIED_CHART_FLAG_FIELDS if key[0] == "options" else engine.FLAG_FIELDS
+    start = functools.partial(COMPUTE.submit, chart_answer, inputs, options, fields)
     return await asyncio.wrap_future(_COMPUTING.future(key, start, functools.partial(CACHE.put, key)))
 
 

@@ -54,6 +54,28 @@ FLAG_FIELDS = {
     "steep_sea": "options.bands_m",
     "impact_model_range": "options.seat_impact",
 }
+# A warning names the input the caller gave: the body field where the chart's options are the vessel's
+# or an estimate's body, the query parameter where a GET gave them, the forecast where it gave the sea.
+CHART_QUERY_PARAMETERS = {
+    "options.bands_m": "bands",
+    "options.min_speed_kn": "min_speed",
+    "options.criterion.threshold_g": "threshold_g",
+    "options.criterion.route_length_km": "route_length_km",
+    "options.criterion.kind": "criterion",
+    "options.mode": "mode",
+    "options.seat_impact": "seat_impact",
+}
+QUERIED_CHART_FLAG_FIELDS = {code: CHART_QUERY_PARAMETERS.get(field, field) for code, field in FLAG_FIELDS.items()}
+_SEA_FLAGS = ("hs_m", "t1_s", "wavelength_m", "steep_sea")
+BRIEFING_FLAG_FIELDS = {**FLAG_FIELDS, "hs_m": "hs", **{code: "t1" for code in _SEA_FLAGS[1:]}}
+DEPARTURE_FLAG_FIELDS = {**FLAG_FIELDS, **{code: "forecast" for code in _SEA_FLAGS}}
+ESTIMATE_FLAG_FIELDS = {
+    **FLAG_FIELDS,
+    "hs_m": "hs_m",
+    **{code: "t1_s" for code in _SEA_FLAGS[1:]},
+    "speed_kn": "speed_kn",
+    "froude_extrapolated": "speed_kn",
+}
 
 
 def canonical_json(value: Any) -> str:
@@ -179,9 +201,9 @@ def compute_chart(
     return chart.as_dict()
 
 
-def warnings_for(flags: Sequence[str]) -> list[dict[str, str]]:
+def warnings_for(flags: Sequence[str], fields: Mapping[str, str] = FLAG_FIELDS) -> list[dict[str, str]]:
     return [
-        {"field": FLAG_FIELDS.get(code, code), "code": code, "message": LIMITS[code].en, "message_ja": LIMITS[code].ja}
+        {"field": fields.get(code, code), "code": code, "message": LIMITS[code].en, "message_ja": LIMITS[code].ja}
         for code in flags
         if code in LIMITS
     ]
@@ -219,5 +241,5 @@ def acceleration(request: Mapping[str, Any]) -> dict:
         "up": stats(result.up),
         "froude": float(np.asarray(result.froude).flat[0]),
         "flags": flags,
-        "warnings": warnings_for(all_flags),
+        "warnings": warnings_for(all_flags, ESTIMATE_FLAG_FIELDS),
     }

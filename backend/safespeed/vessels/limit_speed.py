@@ -84,5 +84,5 @@ def estimate_limit_speed(request: Mapping[str, Any]) -> dict[str, Any]:
         "cell_flags": per_cell(lambda r: r.flags),
         "bounding_chart": {k: v for k, v in ceiling.as_dict(0.0).items() if k not in ("band_m", "above_top_band")},
         "flags": flags,
-        "warnings": vessel_engine.warnings_for(flags),
+        "warnings": vessel_engine.warnings_for(flags, vessel_engine.ESTIMATE_FLAG_FIELDS),
     }

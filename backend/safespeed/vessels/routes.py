@@ -51,22 +51,9 @@ def _bands(text: str | None) -> list[float] | None:
     return bands
 
 
-# The chart's options as the query names them: an error about an option names the parameter the client
-# sent, not the body field the engine knows it by.
-_QUERY_PARAMETERS = {
-    "options.bands_m": "bands",
-    "options.min_speed_kn": "min_speed",
-    "options.criterion.threshold_g": "threshold_g",
-    "options.criterion.route_length_km": "route_length_km",
-    "options.criterion.kind": "criterion",
-    "options.mode": "mode",
-    "options.seat_impact": "seat_impact",
-}
-
-
 def _named_as_queried(problem: Problem) -> Problem:
     def rename(text: str) -> str:
-        for field, parameter in _QUERY_PARAMETERS.items():
+        for field, parameter in engine.CHART_QUERY_PARAMETERS.items():
             text = text.replace(field, parameter)
         return text
 
