@@ -9,8 +9,8 @@ export const RECORDING_MESSAGES = {
   code_file_zip_unreadable: { ja: "ZIPファイルを開けないか、展開できません。", en: "The zip archive cannot be opened or unpacked." },
   code_file_zip_too_large: { ja: "ZIPファイルの展開後の大きさが上限（{max_mib} MiB）を超えています。", en: "The zip archive unpacks to more than {max_mib} MiB." },
   code_file_zip_no_accelerometer: {
-    ja: "ZIPファイルに加速度のCSVがありません。phyphoxで重力を含む加速度を記録したファイルを使ってください。",
-    en: "The zip archive has no accelerometer CSV. Use a phyphox recording of the acceleration with gravity.",
+    ja: "ZIPファイルに加速度のCSVがありません。phyphoxで重力を含む加速度を記録したファイル、またはSensor Loggerで重力を含む加速度（または加速度と重力）を記録したファイルを使ってください。",
+    en: "The zip archive has no accelerometer CSV. Use a phyphox recording of the acceleration with gravity, or a Sensor Logger one with TotalAcceleration (or Accelerometer and Gravity).",
   },
   code_file_zip_too_many_members: { ja: "ZIPファイルの中のファイルが多すぎます（上限 {max_members} 個）。", en: "The zip archive holds too many files (at most {max_members})." },
   code_file_too_costly: {
@@ -27,7 +27,7 @@ export const RECORDING_MESSAGES = {
   code_file_not_a_number: { ja: "{file} の列「{column}」、{row}行目：「{value}」は数値ではありません。", en: "{file}, column “{column}”, row {row}: “{value}” is not a number." },
   code_file_missing_column: { ja: "{file} の{row}行目は{columns}列しかなく、列「{column}」がありません。", en: "{file}, row {row} has {columns} columns: column “{column}” is missing." },
   code_file_value_missing: { ja: "{row}行目：時刻か加速度の値が欠けているか、数値ではありません。", en: "Row {row}: a time or acceleration value is missing or not a number." },
-  code_file_not_a_time: { ja: "列「{column}」、{row}行目：「{value}」は時刻として読めません（秒、または 時:分:秒:ミリ秒）。", en: "Column “{column}”, row {row}: “{value}” is not a time (seconds, or HH:MM:SS:mmm)." },
+  code_file_not_a_time: { ja: "列「{column}」、{row}行目：「{value}」は時刻として読めません（秒、時:分:秒:ミリ秒、または 年-月-日 時:分:秒）。", en: "Column “{column}”, row {row}: “{value}” is not a time (seconds, HH:MM:SS:mmm, or YYYY-MM-DD HH:MM:SS.ffff)." },
   code_file_time_not_increasing: {
     ja: "列「{column}」、{row}行目：時刻 {value} s が前の行の {previous} s より後になっていません。時刻は行ごとに増えている必要があります。",
     en: "Column “{column}”, row {row}: time {value} s does not follow {previous} s. Times must increase from row to row.",
@@ -61,6 +61,8 @@ export const RECORDING_MESSAGES = {
   rec_body_too_large: { ja: "ファイルが大きすぎます（上限 {max_mib} MiB）。", en: "The file is too large (at most {max_mib} MiB)." },
   rec_format_phyphox_zip: { ja: "phyphox（ZIP）", en: "phyphox (zip)" },
   rec_format_phyphox_csv: { ja: "phyphox（CSV）", en: "phyphox (CSV)" },
+  rec_format_sensor_logger_zip: { ja: "Sensor Logger（ZIP）", en: "Sensor Logger (zip)" },
+  rec_format_sensor_logger_csv: { ja: "Sensor Logger（CSV）", en: "Sensor Logger (CSV)" },
   rec_format_physics_toolbox: { ja: "Physics Toolbox", en: "Physics Toolbox" },
   rec_format_generic: { ja: "汎用CSV", en: "generic CSV" },
   rec_axes_xyz: { ja: "3軸", en: "3 axes" },
@@ -68,6 +70,8 @@ export const RECORDING_MESSAGES = {
   rec_samples: { ja: "{n}サンプル", en: "{n} samples" },
   rec_time_base_experiment_time_s: { ja: "phyphoxの計測開始からの秒数", en: "phyphox experiment time [s]" },
   rec_time_base_time_of_day: { ja: "時刻（時:分:秒:ミリ秒）", en: "time of day (HH:MM:SS:mmm)" },
+  rec_time_base_date_time: { ja: "日時（年-月-日 時:分:秒）", en: "date and time (YYYY-MM-DD HH:MM:SS.ffff)" },
+  rec_time_base_epoch_ns: { ja: "1970年1月1日からの時刻（ナノ秒）", en: "UNIX time [ns]" },
   rec_time_base_seconds: { ja: "秒", en: "seconds" },
   rec_detach: { ja: "申請から外す", en: "Detach from the submission" },
   rec_detached: { ja: "申請から外しました。", en: "Detached from the submission." },

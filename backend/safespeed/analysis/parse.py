@@ -1,6 +1,7 @@
-"""Reading a recording: a phyphox export (one CSV, or the zip of CSVs it writes), the Physics Toolbox
-style (`time,gFx,gFy,gFz` in G) and a generic CSV (`t` in s, `az` in m/s² or G, optional `ax`, `ay`,
-`speed_kn`). What was found (format, columns, units, sampling rate, time base) is reported with the
+"""Reading a recording: a phyphox export (one CSV, or the zip of CSVs it writes), a Sensor Logger export
+(the zip of `TotalAcceleration.csv`, or `Accelerometer.csv` + `Gravity.csv`, and `Location.csv`; or one
+of those CSVs), the Physics Toolbox style (`time,gFx,gFy,gFz` in G) and a generic CSV (`t` in s, `az` in
+m/s² or G, optional `ax`, `ay`, `speed_kn`). What was found (format, columns, units, sampling rate, time base) is reported with the
 data; anything the analysis cannot trust is refused with the column, row and value at fault."""
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import re
 import zipfile
 import zlib
 from dataclasses import dataclass, field
+from datetime import date
 from typing import Literal, get_args
 
 import numpy as np
@@ -75,8 +77,9 @@ RecordingErrorCode = Literal[
 column, row and value (docs/contract.md lists each code's params)."""
 RECORDING_ERROR_CODES: tuple[str, ...] = get_args(RecordingErrorCode)
 
-TimeBase = Literal["experiment_time_s", "time_of_day", "seconds"]
-"""phyphox's experiment clock [s]; Physics Toolbox's time of day (HH:MM:SS:mmm); plain seconds."""
+TimeBase = Literal["experiment_time_s", "time_of_day", "date_time", "epoch_ns", "seconds"]
+"""phyphox's experiment clock [s]; Physics Toolbox's time of day (HH:MM:SS:mmm, Android) or date and time
+(YYYY-MM-DD HH:MM:SS.ffff, iOS); Sensor Logger's UNIX time [ns]; plain seconds."""
 
 
 class RecordingError(ValueError):
@@ -132,7 +135,7 @@ class Repairs:
 @dataclass(frozen=True)
 class Recording:
     format: str
-    """phyphox-zip, phyphox-csv, physics-toolbox or generic"""
+    """phyphox-zip, phyphox-csv, sensor-logger-zip, sensor-logger-csv, physics-toolbox or generic"""
     t_s: np.ndarray
     """sample times [s] from the first sample"""
     accel_g: np.ndarray
@@ -346,7 +349,7 @@ def _check_zip_directory(data: bytes) -> None:
 _ZIP_DAMAGE = (zipfile.BadZipFile, zlib.error, OSError, EOFError, ValueError, RuntimeError, NotImplementedError)
 
 
-def _phyphox_zip(data: bytes) -> Recording:
+def _zip(data: bytes) -> Recording:
     _check_zip_directory(data)
     try:
         archive = zipfile.ZipFile(io.BytesIO(data))
@@ -363,7 +366,7 @@ def _phyphox_zip(data: bytes) -> Recording:
             code="file_zip_too_large",
             params={"max_bytes": MAX_UNCOMPRESSED_BYTES},
         )
-    accel = speed = linear = None
+    tables = []
     for member in members:
         if member.filename.lower().startswith("meta/"):
             continue
@@ -374,9 +377,13 @@ def _phyphox_zip(data: bytes) -> Recording:
                 f"{member.filename}: cannot be unpacked", code="file_zip_unreadable", params={"file": member.filename}
             ) from None
         try:
-            table = _table(member.filename, content)
+            tables.append(_table(member.filename, content))
         except RecordingError:
             continue
+    if any(_is_sensor_logger(table) for table in tables):
+        return _sensor_logger_zip(tables)
+    accel = speed = linear = None
+    for table in tables:
         if accel is None and (found := _phyphox_accel(table)) is not None:
             accel = found
             continue
@@ -389,7 +396,7 @@ def _phyphox_zip(data: bytes) -> Recording:
     if accel is None:
         raise RecordingError(
             "no accelerometer CSV in the zip (columns 'Time (s)', 'Acceleration x/y/z (m/s^2)')",
-            "a phyphox 'Acceleration with g' export",
+            "a phyphox 'Acceleration with g' export, or Sensor Logger's with TotalAcceleration or Accelerometer and Gravity",
             code="file_zip_no_accelerometer",
             params={"files": [m.filename for m in members][:8]},
         )
@@ -410,30 +417,130 @@ def _phyphox_csv(table: _Table) -> Recording | None:
     )
 
 
-def _clock_seconds(table: _Table, column: int) -> np.ndarray:
-    """Physics Toolbox writes the time of day as HH:MM:SS:mmm (or HH:MM:SS.fff)."""
+# Sensor Logger (docs: github.com/tszheichoi/awesome-sensor-logger, UNITS.md): `time` in ns since 1970
+# shared by every sensor's CSV, axes in m/s². Accelerometer.csv has gravity removed (user acceleration),
+# TotalAcceleration.csv (Android) has it; iOS writes Accelerometer.csv and Gravity.csv, whose sum is the
+# accelerometer with gravity (iOS flips the sign of every axis, which the vertical does not depend on).
+# Older versions name the axes `ACCELEROMETER X (m/s²)`, `GRAVITY X (m/s²)`.
+_SENSOR_LOGGER_AXIS = r"(?:[a-z ]+ )?{axis}(?: \(m/s(?:\^2|²)\))?"
+NS_PER_S = 1e9
+
+
+def _is_sensor_logger(table: _Table) -> bool:
+    return table.index("time") is not None and table.index("seconds_elapsed") is not None
+
+
+def _sensor_logger_axes(table: _Table) -> tuple[np.ndarray, dict[str, str]] | None:
+    """(time [ns], x, y, z [m/s²]) rows and the columns' names, or None if the table is not a sensor's."""
+    t, elapsed = table.index("time"), table.index("seconds_elapsed")
+    found = [table.index(_SENSOR_LOGGER_AXIS.format(axis=a)) for a in "xyz"]
+    axes = [i for i in found if i is not None]
+    if t is None or elapsed is None or len(axes) != 3:
+        return None
+    values = table.columns([t, *axes])
+    names = {"t": f"{table.name}: {table.header[t]}"}
+    names.update({a: f"{table.name}: {table.header[i]}" for a, i in zip("xyz", axes)})
+    return values, names
+
+
+def _sensor_logger_recording(fmt: str, values: np.ndarray, names: dict[str, str], location: _Table | None) -> Recording:
+    start_ns = values[0, 0]
+    speed = None
+    if location is not None:
+        t, v = location.index("time"), location.index("speed")
+        if t is not None and v is not None:
+            fixes = location.columns([t, v])
+            fixes[:, 0] = (fixes[:, 0] - start_ns) / NS_PER_S
+            speed = fixes, {"speed": f"{location.name}: {location.header[v]}"}
+    t_s = (values[:, 0] - start_ns) / NS_PER_S
+    return _recording(fmt, t_s, values[:, 1:] / STANDARD_G_MPS2, "m/s^2", "epoch_ns", names, speed)
+
+
+def _sensor_logger_zip(tables: list[_Table]) -> Recording:
+    by_name = {table.name.rsplit("/", 1)[-1].lower(): table for table in tables}
+    location = by_name.get("location.csv")
+    total = by_name.get("totalacceleration.csv")
+    if total is not None and (found := _sensor_logger_axes(total)) is not None:
+        return _sensor_logger_recording("sensor-logger-zip", *found, location)
+    accel = by_name.get("accelerometer.csv")
+    found = None if accel is None else _sensor_logger_axes(accel)
+    if found is None:
+        raise RecordingError(
+            "no accelerometer CSV in the Sensor Logger zip (TotalAcceleration.csv, or Accelerometer.csv and Gravity.csv)",
+            "a Sensor Logger export with TotalAcceleration, or Accelerometer and Gravity",
+            code="file_zip_no_accelerometer",
+            params={"files": [table.name for table in tables][:8]},
+        )
+    values, names = found
+    gravity_table = by_name.get("gravity.csv")
+    gravity = None if gravity_table is None else _sensor_logger_axes(gravity_table)
+    if gravity is not None:
+        # The sum at the accelerometer's times; gravity moves slowly, so between its own samples it is
+        # interpolated. Accelerometer samples outside gravity's time span are left out.
+        g_values = gravity[0]
+        if g_values.shape == values.shape and np.array_equal(g_values[:, 0], values[:, 0]):
+            values = np.column_stack([values[:, 0], values[:, 1:] + g_values[:, 1:]])
+        else:
+            inside = (values[:, 0] >= g_values[0, 0]) & (values[:, 0] <= g_values[-1, 0])
+            values = values[inside]
+            summed = [values[:, 1 + j] + np.interp(values[:, 0], g_values[:, 0], g_values[:, 1 + j]) for j in range(3)]
+            values = np.column_stack([values[:, 0], *summed])
+        names = {role: f"{name} + {gravity[1][role]}" if role != "t" else name for role, name in names.items()}
+    if values.shape[0] < 2:
+        raise RecordingError(
+            "fewer than two samples",
+            code="file_too_few_samples",
+            params={"samples": int(values.shape[0]), "min_samples": 2},
+        )
+    # Without Gravity.csv, Accelerometer.csv alone has no gravity: the gravity check refuses it.
+    return _sensor_logger_recording("sensor-logger-zip", values, names, location)
+
+
+def _sensor_logger_csv(table: _Table) -> Recording | None:
+    found = _sensor_logger_axes(table)
+    if found is None:
+        return None
+    return _sensor_logger_recording("sensor-logger-csv", *found, None)
+
+
+_CLOCK = re.compile(r"(?:(\d{4})-(\d{2})-(\d{2})[ T])?(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?")
+
+
+def _clock_seconds(table: _Table, column: int) -> tuple[np.ndarray, bool]:
+    """Physics Toolbox writes the time of day as HH:MM:SS:mmm (or HH:MM:SS.fff) on Android and the date
+    and time, YYYY-MM-DD HH:MM:SS.ffff, on iOS. The seconds, and whether the stamps carry the date."""
     seconds = []
+    first_day = None
     lines = table.text[table.body_start :].splitlines()
     for offset, line in enumerate(lines):
         if not line.strip():
             continue
         cell = line.split(table.separator)[column].strip().strip('"')
-        match = re.fullmatch(r"(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?", cell)
+        match = _CLOCK.fullmatch(cell)
+        day = 0
+        if match is not None and match.group(1) is not None:
+            try:
+                day = date(*(int(g) for g in match.groups()[:3])).toordinal()
+            except ValueError:
+                match = None
         if match is None:
             row = table.header_line + 1 + offset
             raise RecordingError(
                 f"column '{table.header[column]}', row {row}: {cell[:40]!r} is not a time",
-                "seconds, or HH:MM:SS:mmm",
+                "seconds, HH:MM:SS:mmm, or YYYY-MM-DD HH:MM:SS.ffff",
                 code="file_not_a_time",
                 params={"column": table.header[column], "row": row, "value": cell[:40]},
             )
-        h, m, s, frac = match.groups()
-        fraction = float(f"0.{frac}") if frac and len(frac) != 3 else (int(frac) / 1000.0 if frac else 0.0)
-        seconds.append(int(h) * 3600 + int(m) * 60 + int(s) + fraction)
+        first_day = day if first_day is None else first_day
+        h, m, s, frac = match.groups()[3:]
+        fraction = float(f"0.{frac}") if frac else 0.0
+        seconds.append((day - first_day) * 86400 + int(h) * 3600 + int(m) * 60 + int(s) + fraction)
     t = np.asarray(seconds)
-    # A crossing past midnight: the clock restarts at 0.
-    t += 86400.0 * np.concatenate([[0], np.cumsum(np.diff(t) < -43200.0)])
-    return t
+    dated = bool(first_day)
+    if not dated:
+        # A crossing past midnight: the clock restarts at 0.
+        t += 86400.0 * np.concatenate([[0], np.cumsum(np.diff(t) < -43200.0)])
+    return t, dated
 
 
 def _physics_toolbox(table: _Table) -> Recording | None:
@@ -444,9 +551,14 @@ def _physics_toolbox(table: _Table) -> Recording | None:
     first = table.text[table.body_start :].lstrip("\r\n").split("\n", 1)[0].split(table.separator)
     clock = t < len(first) and ":" in first[t]
     values = table.columns(axes)  # type: ignore[arg-type]
-    times = _clock_seconds(table, t) if clock else table.columns([t])[:, 0]
+    time_base: TimeBase = "seconds"
+    if clock:
+        times, dated = _clock_seconds(table, t)
+        time_base = "date_time" if dated else "time_of_day"
+    else:
+        times = table.columns([t])[:, 0]
     names = {"t": table.header[t], **{a: table.header[i] for a, i in zip("xyz", axes)}}  # type: ignore[index]
-    return _recording("physics-toolbox", times, values, "G", "time_of_day" if clock else "seconds", names, None)
+    return _recording("physics-toolbox", times, values, "G", time_base, names, None)
 
 
 def _unit_column(table: _Table, base: str) -> tuple[int, str | None] | None:
@@ -634,8 +746,11 @@ def _repair_time(t: np.ndarray, accel: np.ndarray, column: str) -> tuple[np.ndar
     dt = np.diff(t)
     step = float(np.median(dt))
     hole = dt > GAP_STEPS * step
-    # The mean rate over the steps that are not holes: the median step of jittering stamps is biased.
-    rate = 1.0 / float(dt[~hole].mean())
+    # The rate the samples came at within the stretches (holes bridged count, gaps split off do not): the
+    # median step of jittering stamps is biased, and a phone that stamps at 1 ms with 2-7 ms between
+    # samples (Physics Toolbox, Android) would otherwise be said to sample at the rate of its short steps.
+    within = dt <= MAX_FILLED_GAP_S
+    rate = 1.0 / float((dt[within] if within.any() else dt).mean())
     if rate < MIN_RATE_HZ:
         raise RecordingError(
             f"column '{column}': sampling rate {rate:.3g} Hz is under {MIN_RATE_HZ:g} Hz",
@@ -701,16 +816,17 @@ def parse_recording(data: bytes, filename: str = "") -> Recording:
     if not data.strip():
         raise RecordingError("the file is empty", code="file_empty")
     if data[:4] == b"PK\x03\x04":
-        return _phyphox_zip(data)
+        return _zip(data)
     table = _table(filename or "file", data)
-    for reader in (_phyphox_csv, _physics_toolbox, _generic):
+    for reader in (_phyphox_csv, _sensor_logger_csv, _physics_toolbox, _generic):
         recording = reader(table)
         if recording is not None:
             return recording
     shown = ", ".join(repr(h) for h in table.header[:8])
     raise RecordingError(
         f"no usable acceleration columns (header: {shown})",
-        "phyphox 'Time (s)' + 'Acceleration x/y/z (m/s^2)'; Physics Toolbox time,gFx,gFy,gFz; or t and az",
+        "phyphox 'Time (s)' + 'Acceleration x/y/z (m/s^2)'; Sensor Logger time,seconds_elapsed,z,y,x; "
+        "Physics Toolbox time,gFx,gFy,gFz; or t and az",
         code="file_no_axis",
         params={"header": [h[:40] for h in table.header[:8]]},
     )

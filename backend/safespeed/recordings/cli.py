@@ -21,6 +21,8 @@ WHY_NO_PREDICTION = {
 TIME_BASES = {
     "experiment_time_s": "phyphox experiment time [s]",
     "time_of_day": "time of day (HH:MM:SS:mmm)",
+    "date_time": "date and time (YYYY-MM-DD HH:MM:SS.ffff)",
+    "epoch_ns": "Sensor Logger UNIX time [ns]",
     "seconds": "seconds",
 }
 
