@@ -2405,7 +2405,7 @@ export interface components {
        * Format
        * @enum {string}
        */
-      format: "phyphox-zip" | "phyphox-csv" | "sensor-logger-zip" | "sensor-logger-csv" | "physics-toolbox" | "generic";
+      format: "phyphox-zip" | "phyphox-csv" | "sensor-logger-zip" | "sensor-logger-csv" | "androsensor" | "physics-toolbox" | "generic";
       /** Gravity G */
       gravity_g?: number | null;
       /** Notes */
@@ -2421,7 +2421,7 @@ export interface components {
        * Time Base
        * @enum {string}
        */
-      time_base: "experiment_time_s" | "time_of_day" | "date_time" | "epoch_ns" | "seconds";
+      time_base: "experiment_time_s" | "time_of_day" | "date_time" | "epoch_ns" | "elapsed_ms" | "seconds";
     };
     /** RecordingDetailOut */
     RecordingDetailOut: {

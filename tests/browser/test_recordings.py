@@ -27,7 +27,7 @@ def _api(page, method: str, path: str, body=None):
 
 
 # Latin-script words the Japanese screens may show: units, symbols and product names.
-ALLOWED_LATIN = {"G", "Hz", "kn", "s", "m", "ss", "H1", "T1", "MiB", "phyphox", "ZIP", "CSV", "Physics", "Toolbox", "Sensor", "Logger",
+ALLOWED_LATIN = {"G", "Hz", "kn", "s", "m", "ss", "H1", "T1", "MiB", "phyphox", "ZIP", "CSV", "Physics", "Toolbox", "Sensor", "Logger", "AndroSensor",
                  "t", "az", "az_g", "az_mps2",  # the generic CSV's column names
                  "JCI",  # the report cited by name (JCI 2014 §4.2.4.2)
                  "SHA"}  # the evidence's hash named by its algorithm (SHA-256), as CSV and ZIP are

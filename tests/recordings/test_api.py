@@ -262,7 +262,7 @@ def test_results_follow_their_schema_in_the_openapi_document(factory, db):
     assert set(components["BeyondOneGOut"]["properties"]) == {"count", "per_minute"}
     assert "measured_over_predicted" in components["PredictionOut"]["properties"]
     assert components["RecordingDescriptionOut"]["properties"]["time_base"]["enum"] == [
-        "experiment_time_s", "time_of_day", "seconds"]
+        "experiment_time_s", "time_of_day", "date_time", "epoch_ns", "elapsed_ms", "seconds"]
     codes = components["FieldErrorOut"]["properties"]["code"]["enum"]
     assert {"file_not_a_number", "file_gap", "file_rate_too_low", "file_too_large", "exclusive"} <= set(codes)
 

@@ -233,6 +233,43 @@ def test_sensor_logger_ios_zip_sums_accelerometer_and_gravity():
     assert recording.accel_g[:, ::-1].ravel().tolist() == pytest.approx([c / G for v in total for c in v], abs=1e-9)
 
 
+def test_sensor_logger_gravity_at_another_rate_is_interpolated_onto_the_accelerometer():
+    """Android writes Gravity.csv on its own clock: here the iPhone file with every second gravity row,
+    so gravity comes at 50 Hz beside a 100 Hz accelerometer. The sum at the accelerometer's times within
+    gravity's span: gravity moves slowly, so the result is the full-rate file's within 0.01 G."""
+    with zipfile.ZipFile(DATA / "sensorlogger_ios_squats.zip") as z:
+        acc, grav = z.read("Accelerometer.csv").decode(), z.read("Gravity.csv").decode()
+    header, *lines = grav.splitlines()
+    half = "\n".join([header, *lines[::2]]) + "\n"
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w") as z:
+        z.writestr("Accelerometer.csv", acc)
+        z.writestr("Gravity.csv", half)
+    full = parse_recording(_bytes("sensorlogger_ios_squats.zip"), "squats.zip")
+    thinned = parse_recording(buf.getvalue(), "squats.zip")
+    last = int(lines[::2][-1].split(",")[0])
+    inside = [int(r.split(",")[0]) <= last for r in acc.splitlines()[1:]]
+    assert thinned.t_s.size == sum(inside) < full.t_s.size
+    assert abs(thinned.accel_g - full.accel_g[: thinned.t_s.size]).max() < 0.01
+    assert thinned.gravity_g == pytest.approx(full.gravity_g, abs=0.005)
+
+
+# --- a data logger -----------------------------------------------------------------------------------
+
+
+def test_androsensor_log_at_2_hz_is_read_and_refused_for_its_rate():
+    """AndroSensor writes every sensor in one `;` row, the accelerometer with gravity beside the linear
+    one: it is the accelerometer's, read, and too slow for waves (2 Hz), not a gravity-free file."""
+    header, rows = _rows(_bytes("androsensor_2hz.csv").decode(), delimiter=";")
+    assert header[:3] == [f"ACCELEROMETER {a} (m/s²)" for a in "XYZ"] and "LINEAR ACCELERATION X (m/s²)" in header
+    column = header.index("Time since start in ms ")
+    t = [float(r[column]) / 1000 for r in rows]
+    error = _refused("androsensor_2hz.csv")
+    assert error.code == "file_rate_too_low"
+    rate = (len(t) - 1) / (t[-1] - t[0])
+    assert error.params == {"column": "Time since start in ms", "rate_hz": float(f"{rate:.3g}"), "min_hz": 20.0}
+
+
 # --- through the API ---------------------------------------------------------------------------------
 
 

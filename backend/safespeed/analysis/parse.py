@@ -77,9 +77,10 @@ RecordingErrorCode = Literal[
 column, row and value (docs/contract.md lists each code's params)."""
 RECORDING_ERROR_CODES: tuple[str, ...] = get_args(RecordingErrorCode)
 
-TimeBase = Literal["experiment_time_s", "time_of_day", "date_time", "epoch_ns", "seconds"]
+TimeBase = Literal["experiment_time_s", "time_of_day", "date_time", "epoch_ns", "elapsed_ms", "seconds"]
 """phyphox's experiment clock [s]; Physics Toolbox's time of day (HH:MM:SS:mmm, Android) or date and time
-(YYYY-MM-DD HH:MM:SS.ffff, iOS); Sensor Logger's UNIX time [ns]; plain seconds."""
+(YYYY-MM-DD HH:MM:SS.ffff, iOS); Sensor Logger's UNIX time [ns]; AndroSensor's time since the start [ms];
+plain seconds."""
 
 
 class RecordingError(ValueError):
@@ -135,7 +136,7 @@ class Repairs:
 @dataclass(frozen=True)
 class Recording:
     format: str
-    """phyphox-zip, phyphox-csv, sensor-logger-zip, sensor-logger-csv, physics-toolbox or generic"""
+    """phyphox-zip, phyphox-csv, sensor-logger-zip, sensor-logger-csv, androsensor, physics-toolbox or generic"""
     t_s: np.ndarray
     """sample times [s] from the first sample"""
     accel_g: np.ndarray
@@ -506,6 +507,29 @@ def _sensor_logger_csv(table: _Table) -> Recording | None:
 _CLOCK = re.compile(r"(?:(\d{4})-(\d{2})-(\d{2})[ T])?(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?")
 
 
+# AndroSensor (Android data logger): `;`-separated, every sensor in one row, `ACCELEROMETER X (m/s²)` with
+# gravity beside `LINEAR ACCELERATION X (m/s²)`, `LOCATION Speed ( Kmh)`, `Time since start in ms`.
+KN_PER_KMH = 1.0 / 1.852
+
+
+def _androsensor(table: _Table) -> Recording | None:
+    t = table.index(r"time since start in ms")
+    found = [table.index(rf"accelerometer {a} \(m/s(?:\^2|²)\)") for a in "xyz"]
+    axes = [i for i in found if i is not None]
+    if t is None or len(axes) != 3:
+        return None
+    speed = table.index(r"location speed \( ?km/?h\)")
+    values = table.columns([t, *axes] + ([speed] if speed is not None else []))
+    t_s = values[:, 0] / 1000.0
+    names = {"t": table.header[t], **{a: table.header[i] for a, i in zip("xyz", axes)}}
+    speed_series = None
+    if speed is not None:
+        speed_series = np.column_stack([t_s, values[:, -1]]), {"speed": table.header[speed]}
+    return _recording(
+        "androsensor", t_s, values[:, 1:4] / STANDARD_G_MPS2, "m/s^2", "elapsed_ms", names, speed_series, KN_PER_KMH
+    )
+
+
 def _clock_seconds(table: _Table, column: int) -> tuple[np.ndarray, bool]:
     """Physics Toolbox writes the time of day as HH:MM:SS:mmm (or HH:MM:SS.fff) on Android and the date
     and time, YYYY-MM-DD HH:MM:SS.ffff, on iOS. The seconds, and whether the stamps carry the date."""
@@ -818,7 +842,7 @@ def parse_recording(data: bytes, filename: str = "") -> Recording:
     if data[:4] == b"PK\x03\x04":
         return _zip(data)
     table = _table(filename or "file", data)
-    for reader in (_phyphox_csv, _sensor_logger_csv, _physics_toolbox, _generic):
+    for reader in (_androsensor, _phyphox_csv, _sensor_logger_csv, _physics_toolbox, _generic):
         recording = reader(table)
         if recording is not None:
             return recording

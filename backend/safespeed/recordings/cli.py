@@ -23,6 +23,7 @@ TIME_BASES = {
     "time_of_day": "time of day (HH:MM:SS:mmm)",
     "date_time": "date and time (YYYY-MM-DD HH:MM:SS.ffff)",
     "epoch_ns": "Sensor Logger UNIX time [ns]",
+    "elapsed_ms": "time since the start [ms]",
     "seconds": "seconds",
 }
 

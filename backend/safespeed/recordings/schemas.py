@@ -110,7 +110,13 @@ class RepairsOut(BaseModel):
 
 class RecordingDescriptionOut(BaseModel):
     format: Literal[
-        "phyphox-zip", "phyphox-csv", "sensor-logger-zip", "sensor-logger-csv", "physics-toolbox", "generic"
+        "phyphox-zip",
+        "phyphox-csv",
+        "sensor-logger-zip",
+        "sensor-logger-csv",
+        "androsensor",
+        "physics-toolbox",
+        "generic",
     ]
     accel_unit: Literal["m/s^2", "G"]
     """the acceleration unit in the file (the results are in G)"""
@@ -118,7 +124,8 @@ class RecordingDescriptionOut(BaseModel):
     """three phone axes, or the vertical only"""
     time_base: TimeBase
     """experiment_time_s: phyphox's experiment clock in s; time_of_day: HH:MM:SS:mmm; date_time: YYYY-MM-DD
-    HH:MM:SS.ffff; epoch_ns: Sensor Logger's UNIX time in ns; seconds"""
+    HH:MM:SS.ffff; epoch_ns: Sensor Logger's UNIX time in ns;
+    elapsed_ms: AndroSensor's time since the start in ms; seconds"""
     sample_rate_hz: float
     samples: int
     duration_s: float
