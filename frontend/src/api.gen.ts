@@ -658,7 +658,7 @@ export interface components {
     Body_upload_recording: {
       /**
        * File
-       * @description phyphox CSV or zip, Physics Toolbox CSV, or generic CSV
+       * @description phyphox CSV or zip, Sensor Logger zip or CSV, AndroSensor CSV, Physics Toolbox CSV, or generic CSV
        */
       file?: string | null;
       /** Heading Deg */

@@ -444,8 +444,8 @@ const TABLE = {
   rec_open_link: { ja: "実測記録", en: "Recordings" },
   rec_upload_title: { ja: "記録を取り込む", en: "Upload a recording" },
   rec_upload_help: {
-    ja: "座席の下に固定したスマートフォン等の加速度記録（phyphox の CSV または ZIP、Physics Toolbox、汎用 CSV：t と az）を取り込み、推定法の値と比べます。",
-    en: "A phone or IMU taped under a seat (phyphox CSV or zip, Physics Toolbox, or a generic CSV with t and az), analysed and held against the method.",
+    ja: "座席の下に固定したスマートフォン等の加速度記録（phyphox の CSV または ZIP、Sensor Logger の ZIP、Physics Toolbox、AndroSensor、汎用 CSV：t と az）を取り込み、推定法の値と比べます。",
+    en: "A phone or IMU taped under a seat (phyphox CSV or zip, Sensor Logger zip, Physics Toolbox, AndroSensor, or a generic CSV with t and az), analysed and held against the method.",
   },
   rec_file: { ja: "記録ファイル", en: "Recording file" },
   rec_seat_row: { ja: "座席列", en: "Seat row" },

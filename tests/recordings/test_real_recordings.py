@@ -233,6 +233,20 @@ def test_sensor_logger_ios_zip_sums_accelerometer_and_gravity():
     assert recording.accel_g[:, ::-1].ravel().tolist() == pytest.approx([c / G for v in total for c in v], abs=1e-9)
 
 
+def test_sensor_logger_zip_without_a_gps_fix_is_read_with_the_speed_given():
+    """Indoors Sensor Logger writes Location.csv's header only: the recording is read, the speed is the
+    one given. (The real walk with its Location.csv cut to the header.)"""
+    buf = io.BytesIO()
+    with zipfile.ZipFile(DATA / "sensorlogger_android_walk.zip") as source, zipfile.ZipFile(buf, "w") as z:
+        for name in source.namelist():
+            content = source.read(name)
+            z.writestr(name, content.split(b"\n", 1)[0] + b"\n" if name == "Location.csv" else content)
+    recording = parse_recording(buf.getvalue(), "walk.zip")
+    assert recording.speed_kn is None and recording.format == "sensor-logger-zip"
+    (leg,) = analyse(recording, Conditions(HULL, 7.6, speed_kn=20.0))["legs"]
+    assert leg["speed_source"] == "given" and leg["speed_kn"] == 20.0
+
+
 def test_sensor_logger_gravity_at_another_rate_is_interpolated_onto_the_accelerometer():
     """Android writes Gravity.csv on its own clock: here the iPhone file with every second gravity row,
     so gravity comes at 50 Hz beside a 100 Hz accelerometer. The sum at the accelerometer's times within

@@ -1,8 +1,9 @@
 """Reading a recording: a phyphox export (one CSV, or the zip of CSVs it writes), a Sensor Logger export
 (the zip of `TotalAcceleration.csv`, or `Accelerometer.csv` + `Gravity.csv`, and `Location.csv`; or one
-of those CSVs), the Physics Toolbox style (`time,gFx,gFy,gFz` in G) and a generic CSV (`t` in s, `az` in
-m/s² or G, optional `ax`, `ay`, `speed_kn`). What was found (format, columns, units, sampling rate, time base) is reported with the
-data; anything the analysis cannot trust is refused with the column, row and value at fault."""
+of those CSVs), an AndroSensor log, the Physics Toolbox style (`time,gFx,gFy,gFz` in G) and a generic CSV
+(`t` in s, `az` in m/s² or G, optional `ax`, `ay`, `speed_kn`). What was found (format, columns, units,
+sampling rate, time base) is reported with the data; anything the analysis cannot trust is refused with
+the column, row and value at fault."""
 
 from __future__ import annotations
 
@@ -438,10 +439,23 @@ def _sensor_logger_axes(table: _Table) -> tuple[np.ndarray, dict[str, str]] | No
     axes = [i for i in found if i is not None]
     if t is None or elapsed is None or len(axes) != 3:
         return None
-    values = table.columns([t, *axes])
+    values = _sensor_rows(table, [t, *axes])
+    if values is None:
+        return None
     names = {"t": f"{table.name}: {table.header[t]}"}
     names.update({a: f"{table.name}: {table.header[i]}" for a, i in zip("xyz", axes)})
     return values, names
+
+
+def _sensor_rows(table: _Table, indices: list[int]) -> np.ndarray | None:
+    """The columns, or None for a sensor Sensor Logger wrote its header only for (no GPS fix indoors, a
+    sensor the phone lacks)."""
+    try:
+        return table.columns(indices)
+    except RecordingError as error:
+        if error.code == "file_no_rows":
+            return None
+        raise
 
 
 def _sensor_logger_recording(fmt: str, values: np.ndarray, names: dict[str, str], location: _Table | None) -> Recording:
@@ -449,8 +463,8 @@ def _sensor_logger_recording(fmt: str, values: np.ndarray, names: dict[str, str]
     speed = None
     if location is not None:
         t, v = location.index("time"), location.index("speed")
-        if t is not None and v is not None:
-            fixes = location.columns([t, v])
+        fixes = None if t is None or v is None else _sensor_rows(location, [t, v])
+        if fixes is not None and v is not None:
             fixes[:, 0] = (fixes[:, 0] - start_ns) / NS_PER_S
             speed = fixes, {"speed": f"{location.name}: {location.header[v]}"}
     t_s = (values[:, 0] - start_ns) / NS_PER_S
@@ -504,9 +518,6 @@ def _sensor_logger_csv(table: _Table) -> Recording | None:
     return _sensor_logger_recording("sensor-logger-csv", *found, None)
 
 
-_CLOCK = re.compile(r"(?:(\d{4})-(\d{2})-(\d{2})[ T])?(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?")
-
-
 # AndroSensor (Android data logger): `;`-separated, every sensor in one row, `ACCELEROMETER X (m/s²)` with
 # gravity beside `LINEAR ACCELERATION X (m/s²)`, `LOCATION Speed ( Kmh)`, `Time since start in ms`.
 KN_PER_KMH = 1.0 / 1.852
@@ -528,6 +539,9 @@ def _androsensor(table: _Table) -> Recording | None:
     return _recording(
         "androsensor", t_s, values[:, 1:4] / STANDARD_G_MPS2, "m/s^2", "elapsed_ms", names, speed_series, KN_PER_KMH
     )
+
+
+_CLOCK = re.compile(r"(?:(\d{4})-(\d{2})-(\d{2})[ T])?(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?")
 
 
 def _clock_seconds(table: _Table, column: int) -> tuple[np.ndarray, bool]:

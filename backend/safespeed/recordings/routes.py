@@ -38,7 +38,10 @@ def upload_recording(
     db: DbSession,
     settings: AppSettings,
     file: Annotated[
-        UploadFile | None, File(description="phyphox CSV or zip, Physics Toolbox CSV, or generic CSV")
+        UploadFile | None,
+        File(
+            description="phyphox CSV or zip, Sensor Logger zip or CSV, AndroSensor CSV, Physics Toolbox CSV, or generic CSV"
+        ),
     ] = None,
     seat_row: FormText = None,
     ss: FormText = None,
