@@ -142,6 +142,12 @@ def test_physics_toolbox_ios_date_time_stamps_and_repeated_stamps_are_read(monke
     assert recording.repairs.duplicate_times_removed == repeats
     assert recording.t_s.size == len(rows) - repeats
     assert recording.duration_s == pytest.approx(duration, abs=1e-6)
+    # of the rows with one stamp the last, the new reading: 10:18:10.1020 is written 3 times, the
+    # reading of the first two being 10:18:10.1010's
+    latest = {stamp: tuple(float(c) for c in r[1:4]) for stamp, r in zip(stamps, rows)}
+    kept = [latest[stamp] for stamp in sorted(latest)]
+    assert recording.accel_g.ravel().tolist() == pytest.approx([c for v in kept for c in v], abs=1e-12)
+    assert kept[1] == (0.316, -0.523, -0.838)
 
 
 def test_physics_toolbox_ios_stamps_across_midnight_follow_the_date():

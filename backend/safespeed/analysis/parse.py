@@ -772,8 +772,9 @@ def _repair_time(t: np.ndarray, accel: np.ndarray, column: str) -> tuple[np.ndar
                 "previous": float(f"{t[i]:.6g}"),
             },
         )
-    # A repeated time stamp (a phone logging one reading twice) says nothing new: the first is kept.
-    keep = np.concatenate([[True], dt > 0])
+    # Of the rows with one time stamp the last is kept: a phone logging one reading twice says nothing new,
+    # and Physics Toolbox on iOS writes a stamp up to three times with the new reading last.
+    keep = np.concatenate([dt > 0, [True]])
     duplicates = int(t.size - keep.sum())
     rows = np.flatnonzero(keep)
     t, accel = t[keep], accel[keep]
