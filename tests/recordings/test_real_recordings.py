@@ -189,6 +189,16 @@ def test_sensor_logger_android_zip_of_a_walk_gives_a_leg_at_the_location_speed()
     assert leg["speed_kn"] == pytest.approx(sum(walked) / len(walked), abs=0.3)
 
 
+def test_sensor_logger_total_acceleration_csv_alone_is_read_as_in_its_zip():
+    with zipfile.ZipFile(DATA / "sensorlogger_android_walk.zip") as z:
+        csv_bytes = z.read("TotalAcceleration.csv")
+    alone = parse_recording(csv_bytes, "TotalAcceleration.csv")
+    zipped = parse_recording(_bytes("sensorlogger_android_walk.zip"), "walk.zip")
+    assert alone.format == "sensor-logger-csv" and alone.speed_kn is None
+    assert alone.columns["z"] == "TotalAcceleration.csv: z"
+    assert alone.t_s.tolist() == zipped.t_s.tolist() and alone.accel_g.tolist() == zipped.accel_g.tolist()
+
+
 def test_sensor_logger_android_zip_of_a_drive_reads_the_total_acceleration_and_the_speed():
     """TotalAcceleration at 60 Hz beside Accelerometer and Gravity at 100 Hz: the total is read, and the
     speed (0.5 to 20 kn) has no steady two minutes."""
