@@ -658,7 +658,7 @@ export interface components {
     Body_upload_recording: {
       /**
        * File
-       * @description phyphox CSV or zip, Physics Toolbox CSV, or generic CSV
+       * @description phyphox CSV or zip, Sensor Logger zip or CSV, AndroSensor CSV, Physics Toolbox CSV, or generic CSV
        */
       file?: string | null;
       /** Heading Deg */
@@ -2410,7 +2410,7 @@ export interface components {
        * Format
        * @enum {string}
        */
-      format: "phyphox-zip" | "phyphox-csv" | "physics-toolbox" | "generic";
+      format: "phyphox-zip" | "phyphox-csv" | "sensor-logger-zip" | "sensor-logger-csv" | "androsensor" | "physics-toolbox" | "generic";
       /** Gravity G */
       gravity_g?: number | null;
       /** Notes */
@@ -2426,7 +2426,7 @@ export interface components {
        * Time Base
        * @enum {string}
        */
-      time_base: "experiment_time_s" | "time_of_day" | "seconds";
+      time_base: "experiment_time_s" | "time_of_day" | "date_time" | "epoch_ns" | "elapsed_ms" | "seconds";
     };
     /** RecordingDetailOut */
     RecordingDetailOut: {
