@@ -650,7 +650,7 @@ export interface components {
       file: string;
       /**
        * Issued At
-       * @description the forecast's issue time (JSON and CSV; GRIB2 carries its own)
+       * @description the forecast's issue time (JSON and CSV; GRIB2 carries its own), ISO 8601; without a UTC offset in the route's time zone. Given, it is used over a CSV's `# issued_at:` line
        */
       issued_at?: string | null;
     };
@@ -1748,6 +1748,8 @@ export interface components {
       id: string;
       /** Issued At */
       issued_at: string;
+      /** Local Time Zone */
+      local_time_zone?: string | null;
       /** Max Age H */
       max_age_h: number;
       /** Periods */

@@ -24,14 +24,17 @@ export const FORECAST_MESSAGES = {
   // the file
   code_forecast_file_empty: { ja: "ファイルが空です。", en: "The file is empty." },
   code_forecast_file_too_large: { ja: "予報ファイルが大きすぎます（{size_mib} MiB、上限 {max_mib} MiB）。", en: "The forecast file is too large ({size_mib} MiB; at most {max_mib} MiB)." },
-  code_forecast_csv_not_utf8: { ja: "CSVの文字コードがUTF-8ではありません。UTF-8で保存してください。", en: "The CSV is not UTF-8 text. Save it as UTF-8." },
+  code_forecast_csv_not_utf8: { ja: "CSVの文字コードがUTF-8でもShift_JISでもありません。UTF-8で保存してください。", en: "The CSV is neither UTF-8 nor Shift_JIS text. Save it as UTF-8." },
   code_forecast_csv_missing_column: {
     ja: "CSVの見出し行に列 {column} がありません。見出しには {spellings} のいずれかを書いてください。",
     en: "The CSV header has no {column} column. Name it one of {spellings}.",
   },
   code_forecast_csv_short_line: { ja: "{at}{columns}列しかありません（{expected}列必要です）。", en: "{at}{columns} of {expected} columns." },
   code_forecast_not_a_number: { ja: "{at}列「{column}」の「{value}」は数値ではありません。", en: "{at}column “{column}”: “{value}” is not a number." },
-  code_forecast_not_a_time: { ja: "{at}「{value}」は日時として読めません（例：2026-12-16T06:00+09:00）。", en: "{at}“{value}” is not a date and time (e.g. 2026-12-16T06:00+09:00)." },
+  code_forecast_not_a_time: {
+    ja: "{at}「{value}」は日時として読めません（読める形：2026-12-16T06:00+09:00、2026-12-16 06:00、Excel の 2026/12/16 6:00。時差のない時刻は航路の時刻帯）。",
+    en: "{at}“{value}” is not a date and time (read: 2026-12-16T06:00+09:00, 2026-12-16 06:00, Excel's 2026/12/16 6:00; without an offset in the route's time zone).",
+  },
   code_forecast_time_no_offset: { ja: "{at}日時「{value}」に時差（+09:00 や Z）がありません。", en: "{at}the time “{value}” has no UTC offset (+09:00 or Z)." },
   code_forecast_time_out_of_range: { ja: "日時「{value}」が範囲外です（{min_year}年〜{max_year}年）。", en: "The time “{value}” is out of range (the years {min_year} to {max_year})." },
   code_forecast_no_times: { ja: "{at}予報の時刻がありません。", en: "{at}no forecast times." },

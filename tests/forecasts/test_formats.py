@@ -177,12 +177,91 @@ def test_csv_one_place_for_the_whole_route():
     (b"time,H1/3,T1\n2026-12-16T00:00Z,1,0\n2026-12-16T01:00Z,1.0,5\n", "not a sea"),
     (b"time,H1/3,T1\n2026-12-16T01:00Z,1,5\n2026-12-16T00:00Z,1.0,5\n", "not increasing"),
     (b"time,H1/3,T1\n2026-12-16T01:00Z,1,5\n", "one forecast time"),
-    (b"\xff\xfe\x00", "not UTF-8"),
+    (b"\xff\xfe\x00", "neither UTF-8 nor Shift_JIS"),
 ])
 def test_malformed_csv_refused(text, message):
     with pytest.raises(ForecastError, match=message) as refused:
         parse_forecast(text, "bad.csv", [], issued_at=REFERENCE)
     assert refused.value.field == "file"
+
+
+TOKYO = dt.timezone(dt.timedelta(hours=9))
+HELP_CSV = "時刻,有義波高,平均周期,波向\n2026/12/16 9:00,1.0,5.0,45\n2026/12/16 12:00:00,1.2,5.5,50\n2027/1/5 6:00,1.4,6,55\n"
+"""As the screen's help describes it, with Excel's times (single-digit month, day and hour in the third)."""
+
+
+def test_csv_as_the_help_describes_it_read_in_the_route_zone():
+    help_csv = HELP_CSV.replace("2027/1/5 6:00", "2026/12/16 15:00:30.5")
+    forecast = parse_forecast(help_csv.encode(), "f.csv", [], issued_at=dt.datetime(2026, 12, 15, 23, 0, tzinfo=UTC),
+                              time_zone="Asia/Tokyo")
+    (series,) = forecast.points
+    assert series.times == [dt.datetime(2026, 12, 16, h, m, s, us, tzinfo=TOKYO).astimezone(UTC)
+                            for h, m, s, us in ((9, 0, 0, 0), (12, 0, 0, 0), (15, 0, 30, 500_000))]
+    assert forecast.issued_at == dt.datetime(2026, 12, 15, 23, 0, tzinfo=UTC)
+    assert (series.hs_m, series.period_s, series.dir_deg) == ([1.0, 1.2, 1.4], [5.0, 5.5, 6.0], [45.0, 50.0, 55.0])
+    assert series.period == "csv_t1" and forecast.local_time_zone == "Asia/Tokyo"
+    assert forecast.as_dict()["local_time_zone"] == "Asia/Tokyo"
+    # The same times with their offset: no zone was needed, none is said.
+    aware = "time,H1/3,T1\n2026-12-16T09:00+09:00,1,5\n2026-12-16T12:00+09:00,1,5\n"
+    assert parse_forecast(aware.encode(), "f.csv", [], issued_at=REFERENCE, time_zone="Asia/Tokyo").local_time_zone is None
+
+
+@pytest.mark.parametrize("header", ["時刻,H1/3,T1,波向", "時刻,有義波高(m),平均周期（秒）,波向[°]", "time,hs_m,t1_s,dir_deg",
+                                    "Time,H1/3 [m],T1 (s),Direction"])
+def test_csv_headers_japanese_english_and_with_units(header):
+    data = f"{header}\n2026-12-16 09:00,1.0,5.0,45\n2026-12-16 10:00,1.1,5.0,45\n".encode()
+    forecast = parse_forecast(data, "f.csv", [], issued_at=REFERENCE, time_zone="Asia/Tokyo")
+    assert forecast.points[0].times[0] == dt.datetime(2026, 12, 16, 0, 0, tzinfo=UTC)
+    assert forecast.points[0].period == "csv_t1" and forecast.points[0].dir_deg == [45.0, 45.0]
+
+
+@pytest.mark.parametrize("japanese, english", [
+    ("平均周期", "T1"), ("ゼロクロス周期", "Tz"), ("エネルギー周期", "Te"), ("ピーク周期", "Tp"), ("有義波周期", "T1/3")])
+def test_japanese_period_names_the_same_kind_as_english(japanese, english):
+    def kind(name):
+        data = f"時刻,有義波高,{name}\n2026-12-16T00:00Z,1,5\n2026-12-16T01:00Z,1,5\n".encode()
+        return parse_forecast(data, "f.csv", [], issued_at=REFERENCE).points[0].period
+
+    assert kind(japanese) == kind(english) != "csv_mean"
+
+
+def test_csv_saved_by_excel_in_shift_jis():
+    forecast = parse_forecast(HELP_CSV.encode("cp932"), "f.csv", [], issued_at=REFERENCE, time_zone="Asia/Tokyo")
+    assert forecast.points[0].hs_m == [1.0, 1.2, 1.4]
+
+
+def test_times_without_an_offset_need_the_route_zone():
+    with pytest.raises(ForecastError) as refused:
+        parse_forecast(HELP_CSV.encode(), "f.csv", [], issued_at=REFERENCE)
+    assert (refused.value.code, refused.value.params) == (
+        "forecast_time_no_offset", {"line": 2, "column": "時刻", "value": "2026-12-16T09:00:00"})
+    with pytest.raises(ForecastError) as refused:
+        parse_forecast(HELP_CSV.encode(), "f.csv", [], issued_at=dt.datetime(2026, 12, 16, 8, 0))
+    assert refused.value.field == "issued_at" and refused.value.code == "forecast_time_no_offset"
+
+
+@pytest.mark.parametrize("value", ["2026/13/40 9:00", "16.12.2026 09:00", "2026/12/16", "12/16/2026 9:00"])
+def test_unreadable_time_names_line_column_and_the_formats(value):
+    data = f"時刻,有義波高,平均周期\n2026/12/16 8:00,1,5\n{value},1,5\n".encode()
+    with pytest.raises(ForecastError) as refused:
+        parse_forecast(data, "f.csv", [], issued_at=REFERENCE, time_zone="Asia/Tokyo")
+    error = refused.value
+    assert (error.field, error.code) == ("file", "forecast_not_a_time")
+    assert error.params["line"] == 3 and error.params["column"] == "時刻" and error.params["value"] == value
+    assert "yyyy/mm/dd hh:mm" in error.allowed and any("ISO 8601" in f for f in error.params["formats"])
+
+
+def test_in_file_issue_time_without_offset_in_the_route_zone():
+    from safespeed.forecasts.formats import issued_from_csv
+
+    data = ("# issued_at: 2026/12/16 8:00\n" + HELP_CSV).encode()
+    issued = issued_from_csv(data)
+    assert issued == dt.datetime(2026, 12, 16, 8, 0)
+    forecast = parse_forecast(data, "f.csv", [], issued_at=issued, time_zone="Asia/Tokyo")
+    assert forecast.issued_at == dt.datetime(2026, 12, 15, 23, 0, tzinfo=UTC)
+    assert forecast.local_time_zone == "Asia/Tokyo"
+    aware = "time,H1/3,T1\n2026-12-16T09:00+09:00,1,5\n2026-12-16T12:00+09:00,1,5\n".encode()
+    assert parse_forecast(aware, "f.csv", [], issued_at=issued, time_zone="Asia/Tokyo").local_time_zone == "Asia/Tokyo"
 
 
 def test_csv_and_json_need_an_issue_time():

@@ -13,9 +13,11 @@ import dataclasses
 import datetime as dt
 import json
 import math
+import re
 import threading
 from collections.abc import Sequence
 from typing import Any
+from zoneinfo import ZoneInfo
 
 import numpy as np
 
@@ -78,9 +80,11 @@ def parse_forecast(
     *,
     issued_at: dt.datetime | None = None,
     fmt: Format | None = None,
+    time_zone: str | None = None,
 ) -> RouteForecast:
     """The forecast in `data` (format detected unless given) along the route's sampled points (none: a
-    route known only by its length, for which only a forecast for one place will do)."""
+    route known only by its length, for which only a forecast for one place will do). `time_zone` (the
+    route's, IANA) is where a CSV's times and an issued_at without a UTC offset are read; None refuses them."""
     if len(data) > MAX_FILE_BYTES:
         raise ForecastError(
             "file",
@@ -90,6 +94,9 @@ def parse_forecast(
             params={"size_bytes": len(data), "max_bytes": MAX_FILE_BYTES},
         )
     fmt = fmt or detect_format(data)
+    local_zone = None
+    if issued_at is not None and issued_at.tzinfo is None:
+        issued_at, local_zone = in_zone(issued_at, time_zone, "issued_at", "issued_at", {}), time_zone
     if fmt not in FORMATS:
         raise ForecastError(
             "format",
@@ -118,12 +125,15 @@ def parse_forecast(
             params={"format": fmt},
         )
     if fmt == "open_meteo":
-        return parse_open_meteo(data, source, points, issued_at)
-    forecast = parse_csv(data, source, issued_at)
-    if points:
-        # One place for the whole route: the heading to its waves is taken on the route's overall course.
-        course = bearing_deg(points[0].lat, points[0].lon, points[-1].lat, points[-1].lon)
-        forecast.points[0] = dataclasses.replace(forecast.points[0], course_deg=course)
+        forecast = parse_open_meteo(data, source, points, issued_at)
+    else:
+        forecast = parse_csv(data, source, issued_at, time_zone)
+        if points:
+            # One place for the whole route: the heading to its waves is taken on the route's overall course.
+            course = bearing_deg(points[0].lat, points[0].lon, points[-1].lat, points[-1].lon)
+            forecast.points[0] = dataclasses.replace(forecast.points[0], course_deg=course)
+    if local_zone is not None and forecast.local_time_zone is None:
+        forecast = dataclasses.replace(forecast, local_time_zone=local_zone)
     return forecast
 
 
@@ -139,29 +149,54 @@ def aware(moment: dt.datetime, field: str) -> dt.datetime:
     return moment.astimezone(dt.timezone.utc)
 
 
-def _iso(text: str, field: str, where: str | None = None, at: dict[str, Any] | None = None) -> dt.datetime:
-    """`where` names the place in English (`CSV line 3 time`), `at` the same as params (`{"line": 3}`)."""
-    where = where or field
-    params = {**(at or {}), "value": text.strip()[:40]}
+CSV_TIME_FORMATS: tuple[str, ...] = (
+    "ISO 8601 (2026-12-22T14:00+09:00, 2026-12-22 14:00)",
+    "yyyy/mm/dd hh:mm[:ss] as Excel writes it (2026/12/22 14:00, 2026/1/5 6:00)",
+)
+"""The times a CSV may carry; one without a UTC offset is in the route's time zone."""
+_SLASHED_TIME = re.compile(r"(\d{4})[/-](\d{1,2})[/-](\d{1,2})[ T]+(\d{1,2}):(\d{2})(?::(\d{2})(?:\.(\d{1,6}))?)?")
+
+
+def csv_time(text: str, field: str, where: str, at: dict[str, Any]) -> dt.datetime:
+    """A CSV's time, naive when written without an offset (in_zone places it). `where` names the place in
+    English (`CSV line 3 time`), `at` the same as params (`{"line": 3}`)."""
+    value = text.strip()
     try:
-        moment = dt.datetime.fromisoformat(text.strip())
+        return dt.datetime.fromisoformat(value)
     except ValueError:
+        pass
+    match = _SLASHED_TIME.fullmatch(value)
+    if match:
+        year, month, day, hour, minute, second, fraction = match.groups()
+        try:
+            return dt.datetime(
+                int(year), int(month), int(day), int(hour), int(minute), int(second or 0),
+                int((fraction or "").ljust(6, "0")),
+            )
+        except ValueError:
+            pass  # 2026/13/40: no such day
+    raise ForecastError(
+        field,
+        f"{where}: {text!r} is not a date and time",
+        " or ".join(CSV_TIME_FORMATS),
+        code="forecast_not_a_time",
+        params={**at, "value": value[:40], "formats": list(CSV_TIME_FORMATS)},
+    )
+
+
+def in_zone(moment: dt.datetime, time_zone: str | None, field: str, where: str, at: dict[str, Any]) -> dt.datetime:
+    """In UTC; a time without an offset is read in `time_zone` (the route's), refused without one."""
+    if moment.tzinfo is not None:
+        return moment.astimezone(dt.timezone.utc)
+    if time_zone is None:
         raise ForecastError(
             field,
-            f"{where}: {text!r} is not a date and time",
-            "ISO 8601, e.g. 2026-12-16T06:00+09:00",
-            code="forecast_not_a_time",
-            params=params,
-        ) from None
-    if moment.tzinfo is None:
-        raise ForecastError(
-            field,
-            f"{where}: {text!r} has no UTC offset",
+            f"{where}: {moment.isoformat()} has no UTC offset",
             "ISO 8601 with Z or ±hh:mm",
             code="forecast_time_no_offset",
-            params=params,
+            params={**at, "value": moment.isoformat()},
         )
-    return moment.astimezone(dt.timezone.utc)
+    return moment.replace(tzinfo=ZoneInfo(time_zone)).astimezone(dt.timezone.utc)
 
 
 def _increasing(times: list[dt.datetime], where: str, at: dict[str, Any]) -> None:
@@ -192,49 +227,74 @@ def _increasing(times: list[dt.datetime], where: str, at: dict[str, Any]) -> Non
 # --- CSV ---------------------------------------------------------------------------------------------
 
 CSV_COLUMNS = {
-    "time": ("time", "datetime", "valid_time"),
-    "hs_m": ("hs_m", "h1/3", "h13", "hs", "h1/3_m", "wave_height"),
-    "dir_deg": ("dir_deg", "direction", "wave_direction", "direction_deg"),
+    "time": ("time", "datetime", "valid_time", "時刻", "日時"),
+    "hs_m": ("hs_m", "h1/3", "h13", "hs", "h1/3_m", "wave_height", "有義波高"),
+    "dir_deg": ("dir_deg", "direction", "wave_direction", "direction_deg", "波向"),
 }
 CSV_PERIOD_COLUMNS: dict[str, tuple[str, ...]] = {
-    "csv_t1": ("t1_s", "t1", "tm01", "tm01_s"),
-    "csv_tz": ("tz_s", "tz", "tm02", "tm02_s"),
-    "csv_te": ("te_s", "te", "tm-10", "tm-10_s", "tm10_s"),
-    "csv_tp": ("tp_s", "tp", "peak_period", "peak_period_s"),
-    "csv_t13": ("t1/3", "t13", "t1/3_s", "t13_s", "significant_period_s"),
+    # 平均周期 is the product's own Japanese name of T1 (periods.NAMES: 平均周期 T1（m0/m1）), as the
+    # other Japanese names below are of their periods.
+    "csv_t1": ("t1_s", "t1", "tm01", "tm01_s", "平均周期"),
+    "csv_tz": ("tz_s", "tz", "tm02", "tm02_s", "ゼロクロス周期"),
+    "csv_te": ("te_s", "te", "tm-10", "tm-10_s", "tm10_s", "エネルギー周期"),
+    "csv_tp": ("tp_s", "tp", "peak_period", "peak_period_s", "ピーク周期"),
+    "csv_t13": ("t1/3", "t13", "t1/3_s", "t13_s", "significant_period_s", "有義波周期"),
     "csv_mean": ("wave_period", "mean_period_s"),
 }
 """The period column's name says which period it is (the first present in this order is read); a
 "wave_period" or "mean_period_s" does not, and is briefed at both ends of what it may be."""
+_HEADER_UNIT = re.compile(r"\s*[(\[（［][^)\]）］]*[)\]）］]$")
+"""A unit after a column's name, as spreadsheets carry it: 有義波高(m), 平均周期（秒）, T1 [s]."""
+
+
+def _column(name: str) -> str:
+    return _HEADER_UNIT.sub("", name.strip()).strip().lower()
 
 
 def issued_from_csv(data: bytes) -> dt.datetime | None:
-    """`# issued_at: 2026-12-16T06:00+09:00` on a comment line before the header, if there is one."""
+    """`# issued_at: 2026-12-16T06:00+09:00` on a comment line before the header, if there is one (naive
+    when written without an offset: parse_forecast reads it in the route's time zone)."""
     for line in _text(data).splitlines():
         stripped = line.strip()
         if not stripped.startswith("#"):
             break
         key, _, value = stripped.lstrip("#").partition(":")
         if key.strip().lower() == "issued_at" and value.strip():
-            return _iso(value, "issued_at")
+            return csv_time(value, "issued_at", "issued_at", {})
     return None
+
+
+_NOT_TEXT = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\x7f\ue000-\uf8ff]")
+"""Controls and cp932's private-use area: what binary decoded as Shift_JIS shows."""
 
 
 def _text(data: bytes) -> str:
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError:
+        pass
+    try:
+        # Excel on a Japanese Windows saves "CSV (comma delimited)" in Shift_JIS.
+        text = data.decode("cp932")
+    except UnicodeDecodeError:
+        text = ""
+    if not text or _NOT_TEXT.search(text):
         raise ForecastError(
-            "file", "the CSV is not UTF-8 text", "UTF-8 CSV with a header row", code="forecast_csv_not_utf8"
-        ) from None
+            "file",
+            "the CSV is neither UTF-8 nor Shift_JIS text",
+            "UTF-8 or Shift_JIS (cp932) CSV with a header row",
+            code="forecast_csv_not_utf8",
+        )
+    return text
 
 
-def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast:
-    """time, H1/3 [m], T1 [s][, direction from, degrees]: one place's forecast, taken for the whole route."""
+def parse_csv(data: bytes, source: str, issued_at: dt.datetime, time_zone: str | None = None) -> RouteForecast:
+    """time, H1/3 [m], T1 [s][, direction from, degrees]: one place's forecast, taken for the whole route.
+    The header in English or Japanese (時刻,有義波高,平均周期,波向); times without an offset in `time_zone`."""
     lines = [line for line in _text(data).splitlines() if line.strip() and not line.lstrip().startswith("#")]
     reader = csv.reader(lines)
     names = [h.strip() for h in next(reader, [])]
-    header = [h.lower() for h in names]
+    header = [_column(h) for h in names]
     index: dict[str, int] = {}
     for name, spellings in CSV_COLUMNS.items():
         found = [i for i, h in enumerate(header) if h in spellings]
@@ -260,6 +320,7 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
         )
     index["period_s"] = next(i for i, h in enumerate(header) if h in CSV_PERIOD_COLUMNS[period])
     times: list[dt.datetime] = []
+    naive = issued_at.tzinfo is None
     hs: list[float | None] = []
     t1: list[float | None] = []
     dirs: list[float | None] = []
@@ -272,11 +333,10 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
                 code="forecast_csv_short_line",
                 params={"line": number, "columns": len(row), "expected": len(header)},
             )
-        times.append(
-            _iso(
-                row[index["time"]], "file", f"CSV line {number} time", {"line": number, "column": names[index["time"]]}
-            )
-        )
+        where, at = f"CSV line {number} time", {"line": number, "column": names[index["time"]]}
+        moment = csv_time(row[index["time"]], "file", where, at)
+        naive = naive or moment.tzinfo is None
+        times.append(in_zone(moment, time_zone, "file", where, at))
         values: dict[str, float | None] = {}
         for name in ("hs_m", "period_s", "dir_deg"):
             raw = row[index[name]].strip() if name in index else ""
@@ -296,7 +356,11 @@ def parse_csv(data: bytes, source: str, issued_at: dt.datetime) -> RouteForecast
         check_values(hs[-1:], t1[-1:], f"CSV line {number}", {"line": number})
     _increasing(times, "CSV", {"format": "csv"})
     return RouteForecast(
-        "csv", source, aware(issued_at, "issued_at"), [PointSeries(times, hs, t1, dirs, period=period)]
+        "csv",
+        source,
+        in_zone(issued_at, time_zone, "issued_at", "issued_at", {}),
+        [PointSeries(times, hs, t1, dirs, period=period)],
+        local_time_zone=time_zone if naive else None,
     )
 
 

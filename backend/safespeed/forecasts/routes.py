@@ -36,7 +36,8 @@ def editable_vessel(vessel: OperatedVessel, principal: CurrentPrincipal) -> Vess
 EditableVessel = Annotated[Vessel, Depends(editable_vessel)]
 
 
-def _moment(value: str | None, field: str) -> dt.datetime | None:
+def _moment(value: str | None, field: str, *, local: bool = False) -> dt.datetime | None:
+    """`local`: a time without a UTC offset is kept naive, for the route's time zone to place."""
     if value is None or not value.strip():
         return None
     text = {"value": value.strip()[:40]}
@@ -50,7 +51,7 @@ def _moment(value: str | None, field: str) -> dt.datetime | None:
             "forecast_not_a_time",
             text,
         ) from None
-    if moment.tzinfo is None:
+    if moment.tzinfo is None and not local:
         raise invalid(field, f"{field} has no UTC offset", "ISO 8601 with Z or ±hh:mm", "forecast_time_no_offset", text)
     if not 2000 <= moment.year <= 2100:
         raise invalid(
@@ -60,7 +61,7 @@ def _moment(value: str | None, field: str) -> dt.datetime | None:
             "forecast_time_out_of_range",
             {**text, "min_year": 2000, "max_year": 2100},
         )
-    return moment.astimezone(dt.timezone.utc)
+    return moment if moment.tzinfo is None else moment.astimezone(dt.timezone.utc)
 
 
 @router.post(
@@ -74,13 +75,17 @@ async def upload_forecast(
     settings: AppSettings,
     file: Annotated[UploadFile, File(description="GRIB2, Open-Meteo Marine JSON or CSV (format detected)")],
     issued_at: Annotated[
-        str | None, Form(description="the forecast's issue time (JSON and CSV; GRIB2 carries its own)")
+        str | None,
+        Form(
+            description="the forecast's issue time (JSON and CSV; GRIB2 carries its own), ISO 8601; without a "
+            "UTC offset in the route's time zone. Given, it is used over a CSV's `# issued_at:` line"
+        ),
     ] = None,
 ) -> Any:
     """A forecast for the route, sampled along its waypoints and stored. Refused (422, nothing stored)
     when malformed, when it does not cover the route, or when older than the configured age."""
     data = await file.read()
-    moment = _moment(issued_at, "issued_at")
+    moment = _moment(issued_at, "issued_at", local=True)
     record = await _in_thread(
         service.upload_forecast, db, principal, vessel, route_id, data, file.filename or "forecast", moment, settings
     )

@@ -110,6 +110,9 @@ class RouteForecast:
     points: list[PointSeries]
     route_km: float | None = None
     """The sampled route's length (its last point's along_km); None: a route known only by its length."""
+    local_time_zone: str | None = None
+    """The time zone (the route's, IANA) the file's times or issue time without a UTC offset were read in;
+    None when every time carried its offset."""
 
     @property
     def valid_from(self) -> dt.datetime:
@@ -146,6 +149,7 @@ class RouteForecast:
             "source": self.source,
             "issued_at": self.issued_at.isoformat(),
             "route_km": self.route_km,
+            "local_time_zone": self.local_time_zone,
             "points": [p.as_dict() for p in self.points],
         }
 
@@ -157,6 +161,7 @@ class RouteForecast:
             dt.datetime.fromisoformat(data["issued_at"]),
             [PointSeries.from_dict(p) for p in data["points"]],
             data.get("route_km"),
+            data.get("local_time_zone"),
         )
 
 

@@ -96,11 +96,13 @@ waits for at most one of theirs."""
 BUSY_RETRY_AFTER_S = 5
 
 
-def _parse(data: bytes, source: str, points: list[RoutePoint], issued_at: dt.datetime | None) -> RouteForecast:
-    """In the parser's process."""
+def _parse(
+    data: bytes, source: str, points: list[RoutePoint], issued_at: dt.datetime | None, time_zone: str
+) -> RouteForecast:
+    """In the parser's process. Times without a UTC offset (a CSV's, issued_at's) are in `time_zone`."""
     if issued_at is None and detect_format(data) == "csv":
         issued_at = issued_from_csv(data)
-    return parse_forecast(data, source, points, issued_at=issued_at)
+    return parse_forecast(data, source, points, issued_at=issued_at, time_zone=time_zone)
 
 
 def too_costly(limits: Limits) -> ForecastError:
@@ -123,7 +125,7 @@ def read_forecast(
     points = sample_route(waypoints) if waypoints else []
     try:
         with TURNS.turn(organisation_id):
-            return PARSER.call(_parse, data, source, points, issued_at)
+            return PARSER.call(_parse, data, source, points, issued_at, route.timezone or "Asia/Tokyo")
     except Busy:
         raise busy(
             f"The organisation has {WAITING_PER_ORGANISATION + 1} forecast files being read or waiting; "
@@ -266,6 +268,7 @@ def forecast_view(record: RouteForecastRecord, settings: Settings, now: dt.datet
         "points": len(forecast.points),
         "flags": forecast.flags(),
         "periods": [{"key": k, "field": PERIOD_KINDS[k].field} for k in forecast.periods()],
+        "local_time_zone": forecast.local_time_zone,
         "digest": record.digest,
         "received_at": record.created_at.isoformat(),
     }

@@ -9,6 +9,7 @@ import { linkClick } from "../router";
 import type { DeparturesPlan, Page, PlannedDeparture, RouteForecast, Vessel, VoyageRoute } from "../types";
 import { formatDate } from "./VesselEditor";
 import { failureText, fieldErrorText } from "../fieldErrors";
+import { downloadText, fileIssueTime, forecastSampleCsv, localInput, zoneName, type FileIssueTime } from "../samples";
 import "./departures.css";
 
 const CELL_CLASS: Record<string, string> = { service: "cell-green", limit: "cell-orange", below_min: "cell-yellow", suspend: "cell-suspend" };
@@ -53,6 +54,8 @@ export function Departures({ id }: { id: string }) {
   const [hours, setHours] = useState(48);
   const [file, setFile] = useState<File | null>(null);
   const [issuedAt, setIssuedAt] = useState("");
+  // A file that carries its own issue time (GRIB2, a CSV's `# issued_at:`) is not given the form's.
+  const [ownIssue, setOwnIssue] = useState<FileIssueTime>(null);
   // The failure itself, said at render time: the language toggle re-says it.
   const [error, setError] = useState<{ failure: ApiError; say: (e: ApiError) => string } | null>(null);
   const [notice, setNotice] = useState<MsgKey | null>(null);
@@ -91,6 +94,14 @@ export function Departures({ id }: { id: string }) {
   };
 
   useEffect(() => void load(routeId, hours), [routeId, hours]);
+  const routeZone = routes.find((r) => r.id === routeId)?.timezone ?? "Asia/Tokyo";
+  // The issue time starts at "now" on the route's clock; the operator corrects it to the forecast's.
+  useEffect(() => setIssuedAt(localInput(new Date(), routeZone)), [routeZone]);
+
+  const pickFile = async (picked: File | null) => {
+    setFile(picked);
+    setOwnIssue(picked ? fileIssueTime(await picked.slice(0, 4096).text()) : null);
+  };
 
   const upload = async (e: Event) => {
     e.preventDefault();
@@ -101,7 +112,7 @@ export function Departures({ id }: { id: string }) {
     try {
       const form = new FormData();
       form.append("file", file);
-      if (issuedAt.trim()) form.append("issued_at", issuedAt.trim());
+      if (issuedAt.trim() && !ownIssue) form.append("issued_at", issuedAt.trim());
       await postForm<RouteForecast>(`/vessels/${id}/routes/${routeId}/forecast`, form);
       setNotice("dep_loaded");
       await load(routeId, hours);
@@ -184,12 +195,18 @@ export function Departures({ id }: { id: string }) {
             </label>
             <div>
               <label for="f-dep-file">{t("dep_file")}</label>
-              <FilePick id="f-dep-file" accept=".grib2,.grb2,.bin,.json,.csv,.txt" file={file} onFile={setFile} testid="departures-file" />
+              <FilePick id="f-dep-file" accept=".grib2,.grb2,.bin,.json,.csv,.txt" file={file} onFile={(f) => void pickFile(f)} testid="departures-file" />
             </div>
-            <label>
-              {t("dep_issued_at")}
-              <input id="f-dep-issued" type="text" value={issuedAt} placeholder="2026-12-16T05:00+09:00" onInput={(e) => setIssuedAt((e.currentTarget as HTMLInputElement).value)} />
-            </label>
+            {ownIssue ? (
+              <p class="muted" data-testid="departures-own-issue">
+                {t(ownIssue === "grib2" ? "dep_issued_grib2" : "dep_issued_in_file")}
+              </p>
+            ) : (
+              <label>
+                {t("dep_issued_at", { zone: zoneName(routeZone, getLang()) })}
+                <input id="f-dep-issued" type="text" value={issuedAt} data-zone={routeZone} onInput={(e) => setIssuedAt((e.currentTarget as HTMLInputElement).value)} />
+              </label>
+            )}
             <label>
               {t("dep_hours")}
               <select id="f-dep-hours" value={String(hours)} onChange={(e) => setHours(Number((e.currentTarget as HTMLSelectElement).value))}>
@@ -201,7 +218,12 @@ export function Departures({ id }: { id: string }) {
               </select>
             </label>
           </div>
-          <p class="muted">{t("dep_upload_help")}</p>
+          <p class="muted">
+            {t("dep_upload_help", { zone: zoneName(routeZone, getLang()) })}{" "}
+            <button class="btn" type="button" onClick={() => downloadText("forecast-sample.csv", forecastSampleCsv(new Date(), routeZone))} data-testid="departures-sample">
+              {t("dep_sample")}
+            </button>
+          </p>
           <button class="btn btn-primary" type="submit" disabled={busy || !file} data-testid="departures-send">
             {busy ? t("loading") : t("dep_send")}
           </button>{" "}
@@ -227,6 +249,11 @@ export function Departures({ id }: { id: string }) {
             <br />
             {t("dep_valid", { from: formatDate(forecast.valid_from), until: formatDate(forecast.valid_until) })}
           </p>
+          {forecast.local_time_zone && (
+            <p data-testid="departures-local-zone" data-zone={forecast.local_time_zone}>
+              {t("dep_local_zone", { zone: zoneName(forecast.local_time_zone, getLang()) })}
+            </p>
+          )}
           {forecast.stale && <Banner kind="warning">{t("dep_stale")}</Banner>}
         </section>
       )}

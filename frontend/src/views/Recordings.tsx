@@ -6,6 +6,7 @@ import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, uploadForm } from "../api";
 import { usePlot } from "../components/Graphs";
 import { Banner, Field, FilePick } from "../components/fields";
+import { downloadText, recordingSampleCsv } from "../samples";
 import { fieldErrorText } from "../fieldErrors";
 import { getLang, isMsgKey, t, useLang, type MsgKey } from "../i18n";
 import { flagText } from "../risk";
@@ -124,7 +125,12 @@ function Upload({ vesselId, rows }: { vesselId: string; rows: { label: string; s
   return (
     <section class="card" data-testid="recording-upload">
       <h2>{t("rec_upload_title")}</h2>
-      <p class="muted">{t("rec_upload_help")}</p>
+      <p class="muted">
+        {t("rec_upload_help")}{" "}
+        <button class="btn" type="button" onClick={() => downloadText("recording-sample.csv", recordingSampleCsv())} data-testid="recording-sample">
+          {t("rec_sample")}
+        </button>
+      </p>
       {error && <RefusedFile error={error} />}
       <div class="form-grid">
         <Field field="file" label={t("rec_file")}>
