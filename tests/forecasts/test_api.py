@@ -11,6 +11,7 @@ import threading
 from urllib.parse import parse_qs, urlparse
 
 import pytest
+from zoneinfo import ZoneInfo
 
 from tests.reports import pdftools
 
@@ -225,10 +226,64 @@ def test_issued_at_form_field_checked(factory):
     route = _route(operator, vessel["id"])
     data = csv_forecast(now_hour(), 6, lambda k: 1.0)  # no issued_at line
     assert _upload(operator, vessel["id"], route["id"], data).json()["errors"][0]["field"] == "issued_at"
-    for bad in ("yesterday", "2026-12-16T06:00"):
+    for bad in ("yesterday", "2026-12-16T06:00+09:00"):
         response = _upload(operator, vessel["id"], route["id"], data, issued_at=bad)
         assert response.status_code == 422 and response.json()["errors"][0]["field"] == "issued_at"
     assert _upload(operator, vessel["id"], route["id"], data, issued_at=now_hour().isoformat()).status_code == 201
+
+
+def _utc(text):
+    moment = dt.datetime.fromisoformat(text)
+    return moment.replace(tzinfo=moment.tzinfo or dt.timezone.utc)
+
+
+def help_csv(start, hours, zone, step_h=3):
+    """The CSV the screen's help describes: Japanese header, Excel's times on the route's clock, no offset."""
+    lines = ["時刻,有義波高,平均周期,波向"]
+    for k in range(0, hours + 1, step_h):
+        local = (start + dt.timedelta(hours=k)).astimezone(ZoneInfo(zone))
+        lines.append(f"{local.year}/{local.month}/{local.day} {local.hour}:{local.minute:02d},{1.0 + 0.01 * k:.2f},5.5,45")
+    return ("\r\n".join(lines) + "\r\n").encode()
+
+
+@pytest.mark.parametrize("zone", ["Asia/Tokyo", "Pacific/Auckland"])
+def test_forecast_csv_as_the_help_says_read_on_the_route_clock(factory, zone):
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = _route(operator, vessel["id"], timezone=zone)
+    start = now_hour() - dt.timedelta(hours=1)
+    data = help_csv(start, 48, zone)
+    missing = _upload(operator, vessel["id"], route["id"], data).json()["errors"][0]
+    assert (missing["field"], missing["code"]) == ("issued_at", "forecast_issued_at_missing")
+    # The screen's issue time: "now" on the route's clock, without an offset.
+    issued = start.astimezone(ZoneInfo(zone)).strftime("%Y-%m-%d %H:%M")
+    uploaded = _upload(operator, vessel["id"], route["id"], data, issued_at=issued)
+    assert uploaded.status_code == 201, uploaded.text
+    forecast = uploaded.json()
+    assert forecast["local_time_zone"] == zone and forecast["periods"] == [{"key": "csv_t1", "field": "CSV T1"}]
+    assert _utc(forecast["issued_at"]) == start and _utc(forecast["valid_from"]) == start
+    assert _utc(forecast["valid_until"]) == start + dt.timedelta(hours=48)
+    base = f"/api/v1/vessels/{vessel['id']}/routes/{route['id']}"
+    assert operator.get(f"{base}/forecast").json()["local_time_zone"] == zone
+    plan = operator.get(f"{base}/departures", params={"from": start.isoformat(), "hours": 12}).json()
+    assert len(plan["departures"]) == 12 and plan["forecast"]["local_time_zone"] == zone
+    # Times written with their offset need no zone, and the confirmation says none.
+    aware = _upload(operator, vessel["id"], route["id"], _rising_csv(start)).json()
+    assert aware["local_time_zone"] is None
+
+
+def test_forecast_csv_time_refusal_names_line_column_and_formats(factory):
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = _route(operator, vessel["id"])
+    data = help_csv(now_hour(), 6, "Asia/Tokyo").replace(b"\r\n", b"\r\n22.12.2026 9:00,1,5,45\r\n", 1)
+    response = _upload(operator, vessel["id"], route["id"], data, issued_at=now_hour().isoformat())
+    assert response.status_code == 422 and response.headers["content-type"].startswith("application/problem+json")
+    error = response.json()["errors"][0]
+    assert (error["field"], error["code"]) == ("file", "forecast_not_a_time")
+    assert error["params"]["line"] == 2 and error["params"]["column"] == "時刻"
+    assert error["params"]["value"] == "22.12.2026 9:00" and "yyyy/mm/dd hh:mm" in error["allowed"]
+    assert len(error["params"]["formats"]) == 2
 
 
 def test_grib2_upload_sampled_along_the_waypoints(factory):
@@ -489,7 +544,6 @@ def test_issue_time_and_planning_refusals_carry_codes(factory, app):
         "field": "forecast", "code": "forecast_none", "params": {}, "message": None, "allowed": None}
     data = csv_forecast(now_hour(), 6, lambda k: 1.0)
     for bad, code, params in (("yesterday", "forecast_not_a_time", {"value": "yesterday"}),
-                              ("2026-12-16T06:00", "forecast_time_no_offset", {"value": "2026-12-16T06:00"}),
                               ("1999-12-16T06:00Z", "forecast_time_out_of_range",
                                {"value": "1999-12-16T06:00Z", "min_year": 2000, "max_year": 2100})):
         error = _upload(operator, vessel["id"], route["id"], data, issued_at=bad).json()["errors"][0]
