@@ -5,6 +5,7 @@ from __future__ import annotations
 import datetime as dt
 import json
 from typing import Callable
+from zoneinfo import ZoneInfo
 
 UTC = dt.timezone.utc
 WAYPOINTS = [(31.00, 130.00), (30.90, 130.10), (30.80, 130.20)]
@@ -24,6 +25,15 @@ def csv_forecast(start: dt.datetime, hours: int, hs: Callable[[int], float], t1:
         row = f"{moment.isoformat()},{hs(k):.3f},{(t1 or (lambda _k: 5.0))(k):.3f}"
         lines.append(row + (f",{direction(k):.1f}" if direction else ""))
     return ("\n".join(lines) + "\n").encode()
+
+
+def help_csv(start: dt.datetime, hours: int, zone: str, step_h: int = 3, issued_at: str | None = None) -> bytes:
+    """The CSV the screen's help describes: Japanese header, Excel's times on the route's clock, no offset."""
+    lines = ([] if issued_at is None else [f"# issued_at: {issued_at}"]) + ["時刻,有義波高,平均周期,波向"]
+    for k in range(0, hours + 1, step_h):
+        local = (start + dt.timedelta(hours=k)).astimezone(ZoneInfo(zone))
+        lines.append(f"{local.year}/{local.month}/{local.day} {local.hour}:{local.minute:02d},{1.0 + 0.01 * k:.2f},5.5,45")
+    return ("\r\n".join(lines) + "\r\n").encode()
 
 
 def open_meteo_response(lat: float, lon: float, start: dt.datetime, hours: int, hs: Callable[[int], float],

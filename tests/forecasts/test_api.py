@@ -8,15 +8,15 @@ import datetime as dt
 import http.server
 import json
 import threading
+from zoneinfo import ZoneInfo
 from urllib.parse import parse_qs, urlparse
 
 import pytest
-from zoneinfo import ZoneInfo
 
 from tests.reports import pdftools
 
 from .gribgen import grib2_forecast
-from .makers import WAYPOINTS, csv_forecast, now_hour, open_meteo_response
+from .makers import WAYPOINTS, csv_forecast, help_csv, now_hour, open_meteo_response
 
 ROUTE = {"name": "Satsuma offshore", "length_km": 29.0,
          "waypoints": [{"lat": lat, "lon": lon} for lat, lon in WAYPOINTS]}
@@ -235,15 +235,6 @@ def test_issued_at_form_field_checked(factory):
 def _utc(text):
     moment = dt.datetime.fromisoformat(text)
     return moment.replace(tzinfo=moment.tzinfo or dt.timezone.utc)
-
-
-def help_csv(start, hours, zone, step_h=3):
-    """The CSV the screen's help describes: Japanese header, Excel's times on the route's clock, no offset."""
-    lines = ["時刻,有義波高,平均周期,波向"]
-    for k in range(0, hours + 1, step_h):
-        local = (start + dt.timedelta(hours=k)).astimezone(ZoneInfo(zone))
-        lines.append(f"{local.year}/{local.month}/{local.day} {local.hour}:{local.minute:02d},{1.0 + 0.01 * k:.2f},5.5,45")
-    return ("\r\n".join(lines) + "\r\n").encode()
 
 
 @pytest.mark.parametrize("zone", ["Asia/Tokyo", "Pacific/Auckland"])

@@ -260,7 +260,7 @@ def test_in_file_issue_time_without_offset_in_the_route_zone():
     forecast = parse_forecast(data, "f.csv", [], issued_at=issued, time_zone="Asia/Tokyo")
     assert forecast.issued_at == dt.datetime(2026, 12, 15, 23, 0, tzinfo=UTC)
     assert forecast.local_time_zone == "Asia/Tokyo"
-    aware = "time,H1/3,T1\n2026-12-16T09:00+09:00,1,5\n2026-12-16T12:00+09:00,1,5\n".encode()
+    aware = b"time,H1/3,T1\n2026-12-16T09:00+09:00,1,5\n2026-12-16T12:00+09:00,1,5\n"
     assert parse_forecast(aware, "f.csv", [], issued_at=issued, time_zone="Asia/Tokyo").local_time_zone == "Asia/Tokyo"
 
 

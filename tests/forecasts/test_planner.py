@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import datetime as dt
 import json
+from zoneinfo import ZoneInfo
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -23,7 +24,7 @@ from safespeed.method.errors import InvalidInput
 from safespeed.reports.briefing import briefing_answer
 
 from .gribgen import grib2_forecast
-from .makers import UTC, WAYPOINTS, csv_forecast, now_hour, open_meteo_file, open_meteo_response
+from .makers import UTC, WAYPOINTS, csv_forecast, help_csv, now_hour, open_meteo_file, open_meteo_response
 
 START = dt.datetime(2026, 12, 16, 0, 0, tzinfo=UTC)
 POINTS = sample_route(WAYPOINTS)
@@ -241,6 +242,18 @@ def test_cli_prints_the_briefing_of_each_departure(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "issued" in text and text.count("\n") == 2 + 3
     assert "T1 = the forecast's mean period (m0/m1)" in text
+
+
+def test_cli_reads_the_help_csv_on_the_route_clock_as_the_api_does(tmp_path, capsys):
+    start = now_hour() - dt.timedelta(hours=1)
+    zone = "Pacific/Auckland"
+    path = tmp_path / "f.csv"
+    path.write_bytes(help_csv(start, 24, zone, issued_at=start.astimezone(ZoneInfo(zone)).strftime("%Y/%m/%d %H:%M")))
+    args = _cli_args(path, "--route-km", "29", "--hours", "6", "--from", start.isoformat(), "--json")
+    assert main(args + ["--timezone", zone]) == 0
+    forecast = json.loads(capsys.readouterr().out)["forecast"]
+    assert forecast["local_time_zone"] == zone
+    assert dt.datetime.fromisoformat(forecast["issued_at"]) == start == dt.datetime.fromisoformat(forecast["valid_from"])
 
 
 def test_cli_refuses_a_forecast_issued_in_the_future_as_the_api_does(tmp_path, capsys):

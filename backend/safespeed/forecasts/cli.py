@@ -70,7 +70,9 @@ def _departures(args: argparse.Namespace) -> int:
     try:
         if issued is None and detect_format(data) == "csv":
             issued = issued_from_csv(data)
-        forecast = parse_forecast(data, f"file:{Path(args.forecast).name}", points, issued_at=issued)
+        forecast = parse_forecast(
+            data, f"file:{Path(args.forecast).name}", points, issued_at=issued, time_zone=args.timezone
+        )
     except ForecastError as exc:
         option = {"issued_at": "--issued-at", "waypoints": "--waypoints"}.get(exc.field, "--forecast")
         return _fail(f"{option}: {exc.message}" + (f"; allowed: {exc.allowed}" if exc.allowed else ""))
@@ -125,6 +127,7 @@ def _departures(args: argparse.Namespace) -> int:
             "periods": [
                 {"key": k, "field": PERIOD_KINDS[k].field} for k in sorted({p.period for p in forecast.points})
             ],
+            "local_time_zone": forecast.local_time_zone,
         },
         "from": start.isoformat(),
         "hours": args.hours,
@@ -183,7 +186,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=None,
         help="departure times HH:MM,HH:MM in --timezone; default every hour",
     )
-    p.add_argument("--timezone", default="Asia/Tokyo", help="the timetable's time zone")
+    p.add_argument(
+        "--timezone",
+        default="Asia/Tokyo",
+        help="the route's time zone: the timetable's, and a CSV's times without an offset",
+    )
     p.add_argument("--speed", type=finite("--speed"), default=None, help="crossing speed [kn]; default service")
     p.add_argument("--min-speed", type=finite("--min-speed"), default=DEFAULT_MIN_SPEED_KN, help="minimum speed [kn]")
     p.add_argument(
