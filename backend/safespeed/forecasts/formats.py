@@ -169,8 +169,8 @@ def csv_time(text: str, field: str, where: str, at: dict[str, Any]) -> dt.dateti
     if match:
         year, month, day, hour, minute, second, fraction = match.groups()
         try:
-            whole = (int(v) for v in (year, month, day, hour, minute, second or 0))
-            return dt.datetime(*whole, int((fraction or "").ljust(6, "0")))
+            clock = dt.time(int(hour), int(minute), int(second or 0), int((fraction or "").ljust(6, "0")))
+            return dt.datetime.combine(dt.date(int(year), int(month), int(day)), clock)
         except ValueError:
             pass  # 2026/13/40: no such day
     raise ForecastError(
