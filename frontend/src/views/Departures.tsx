@@ -112,7 +112,9 @@ export function Departures({ id }: { id: string }) {
     try {
       const form = new FormData();
       form.append("file", file);
-      if (issuedAt.trim() && !ownIssue) form.append("issued_at", issuedAt.trim());
+      // Read again here: the pick's own reading may not be done when Load is pressed at once.
+      const own = fileIssueTime(await file.slice(0, 4096).text());
+      if (issuedAt.trim() && !own) form.append("issued_at", issuedAt.trim());
       await postForm<RouteForecast>(`/vessels/${id}/routes/${routeId}/forecast`, form);
       setNotice("dep_loaded");
       await load(routeId, hours);
