@@ -36,7 +36,7 @@ export const FORECAST_MESSAGES = {
     en: "{at}“{value}” is not a date and time (read: 2026-12-16T06:00+09:00, 2026-12-16 06:00, Excel's 2026/12/16 6:00; without an offset in the route's time zone).",
   },
   code_forecast_time_no_offset: { ja: "{at}日時「{value}」に時差（+09:00 や Z）がありません。", en: "{at}the time “{value}” has no UTC offset (+09:00 or Z)." },
-  code_forecast_time_out_of_range: { ja: "日時「{value}」が範囲外です（{min_year}年〜{max_year}年）。", en: "The time “{value}” is out of range (the years {min_year} to {max_year})." },
+  code_forecast_time_out_of_range: { ja: "{at}日時「{value}」が範囲外です（{min_year}年〜{max_year}年）。", en: "{at}the time “{value}” is out of range (the years {min_year} to {max_year})." },
   code_forecast_no_times: { ja: "{at}予報の時刻がありません。", en: "{at}no forecast times." },
   code_forecast_one_time: { ja: "{at}予報の時刻が1つしかありません（2つ以上必要です）。", en: "{at}one forecast time only (at least two are needed)." },
   code_forecast_time_not_increasing: {

@@ -251,6 +251,15 @@ def test_unreadable_time_names_line_column_and_the_formats(value):
     assert "yyyy/mm/dd hh:mm" in error.allowed and any("ISO 8601" in f for f in error.params["formats"])
 
 
+@pytest.mark.parametrize("value", ["0001/1/1 0:00", "0001-01-01T00:00+09:00", "9999-12-31T23:59-05:00", "1999/12/31 23:00"])
+def test_a_time_beyond_any_forecast_is_out_of_range_not_an_overflow(value):
+    data = f"時刻,有義波高,平均周期\n{value},1,5\n2026/12/16 9:00,1,5\n".encode()
+    with pytest.raises(ForecastError) as refused:
+        parse_forecast(data, "f.csv", [], issued_at=REFERENCE, time_zone="Asia/Tokyo")
+    assert (refused.value.code, refused.value.params) == (
+        "forecast_time_out_of_range", {"line": 2, "column": "時刻", "value": value, "min_year": 2000, "max_year": 2100})
+
+
 def test_in_file_issue_time_without_offset_in_the_route_zone():
     from safespeed.forecasts.formats import issued_from_csv
 

@@ -22,11 +22,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from safespeed.analysis.parse import RecordingError, parse_recording
-from safespeed.forecasts.formats import parse_forecast
+from safespeed.forecasts.formats import detect_format, issued_from_csv, parse_forecast
 from safespeed.forecasts.geo import sample_route
 from safespeed.forecasts.series import ForecastError
 from tests.forecasts.gribgen import grib2_forecast
-from tests.forecasts.makers import WAYPOINTS, csv_forecast, open_meteo_file, open_meteo_response
+from tests.forecasts.makers import WAYPOINTS, csv_forecast, help_csv, open_meteo_file, open_meteo_response
 from tests.recordings import synth
 
 FUZZ_EXAMPLES = int(os.environ.get("SAFESPEED_FUZZ_EXAMPLES", "60"))
@@ -52,6 +52,7 @@ OPEN_METEO = open_meteo_file(
     [open_meteo_response(lat, lon, START, 6, lambda k: 1.0 + 0.1 * k, lambda k: 5.0) for lat, lon in WAYPOINTS]
 )
 FORECAST_CSV = csv_forecast(START, 6, lambda k: 1.0 + 0.1 * k, lambda k: 5.0, lambda k: 135.0, issued_at=START)
+HELP_CSV = help_csv(START, 12, "Asia/Tokyo", issued_at="2026/12/22 9:00").decode().encode("cp932")
 CROSSING = synth.crossing(50, 70, seed=7, speed_steps=((35.0, 20.0), (70.0, 24.0)))
 RECORDINGS = {
     "phyphox.csv": synth.phyphox_csv(CROSSING),
@@ -93,7 +94,8 @@ NUMBERS = st.one_of(
 )
 TIMES = st.one_of(
     st.datetimes(min_value=dt.datetime(1, 1, 1), max_value=dt.datetime(9999, 12, 31)).map(lambda t: t.isoformat()),
-    st.sampled_from(["2026-12-22 14:00", "2026/12/22 12:00", "2026-12-22T00:00:00+09:00", "24:00", "T", "Z"]),
+    st.sampled_from(["2026-12-22 14:00", "2026/12/22 12:00", "2026-12-22T00:00:00+09:00", "24:00", "T", "Z",
+                     "2026/1/5 6:00:59.9", "2026/12/31 24:00", "0001/1/1 0:00", "9999/12/31 23:59", "2026/02/30 1:00"]),
 )
 
 
@@ -145,9 +147,13 @@ def _within_cap(parse, *args, **kwargs):
         resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
 
 
-def _forecast(data: bytes) -> None:
+def _forecast(data: bytes, issued_at: dt.datetime | None = None, time_zone: str | None = None) -> None:
+    """As the upload's parse does it: a CSV's own issue time if none is given, times without an offset in
+    the route's zone."""
     try:
-        _within_cap(parse_forecast, data, "fuzz", POINTS, issued_at=None)
+        if issued_at is None and detect_format(data) == "csv":
+            issued_at = issued_from_csv(data)
+        _within_cap(parse_forecast, data, "fuzz", POINTS, issued_at=issued_at, time_zone=time_zone)
     except ForecastError:
         pass
 
@@ -176,6 +182,15 @@ def test_open_meteo(data):
                                                            "wave_period", "direction", "波向", "hs_m", "t1_s"])))
 def test_forecast_csv(data):
     _forecast(data)
+
+
+@FUZZ
+@given(data=st.one_of(mutated(HELP_CSV), csv_text(["時刻", "日時", "有義波高(m)", "平均周期（秒）", "T1 [s]", "波向",
+                                                       "ピーク周期", "有義波周期"]).map(lambda b: b.decode().encode("cp932", "replace"))),
+       issued_at=st.sampled_from([None, dt.datetime(2026, 12, 22, 9, 0), START]),
+       zone=st.sampled_from(["Asia/Tokyo", "Pacific/Chatham", "Europe/London"]))
+def test_forecast_csv_on_the_route_clock(data, issued_at, zone):
+    _forecast(data, issued_at, zone)
 
 
 @pytest.mark.parametrize("name", sorted(RECORDINGS))

@@ -154,6 +154,8 @@ CSV_TIME_FORMATS: tuple[str, ...] = (
     "yyyy/mm/dd hh:mm[:ss] as Excel writes it (2026/12/22 14:00, 2026/1/5 6:00)",
 )
 """The times a CSV may carry; one without a UTC offset is in the route's time zone."""
+CSV_YEARS = (2000, 2100)
+"""The years a CSV's time may be in (as the API's issued_at)."""
 _SLASHED_TIME = re.compile(r"(\d{4})[/-](\d{1,2})[/-](\d{1,2})[ T]+(\d{1,2}):(\d{2})(?::(\d{2})(?:\.(\d{1,6}))?)?")
 
 
@@ -161,25 +163,41 @@ def csv_time(text: str, field: str, where: str, at: dict[str, Any]) -> dt.dateti
     """A CSV's time, naive when written without an offset (in_zone places it). `where` names the place in
     English (`CSV line 3 time`), `at` the same as params (`{"line": 3}`)."""
     value = text.strip()
+    moment = _read_time(value)
+    if moment is None:
+        raise ForecastError(
+            field,
+            f"{where}: {text!r} is not a date and time",
+            " or ".join(CSV_TIME_FORMATS),
+            code="forecast_not_a_time",
+            params={**at, "value": value[:40], "formats": list(CSV_TIME_FORMATS)},
+        )
+    if not CSV_YEARS[0] <= moment.year <= CSV_YEARS[1]:
+        # Year 1 or 9999 would overflow on the way to UTC; no forecast is for such a year.
+        raise ForecastError(
+            field,
+            f"{where}: {text!r} is out of range",
+            f"a date and time in the years {CSV_YEARS[0]} to {CSV_YEARS[1]}",
+            code="forecast_time_out_of_range",
+            params={**at, "value": value[:40], "min_year": CSV_YEARS[0], "max_year": CSV_YEARS[1]},
+        )
+    return moment
+
+
+def _read_time(value: str) -> dt.datetime | None:
     try:
         return dt.datetime.fromisoformat(value)
     except ValueError:
         pass
     match = _SLASHED_TIME.fullmatch(value)
-    if match:
-        year, month, day, hour, minute, second, fraction = match.groups()
-        try:
-            clock = dt.time(int(hour), int(minute), int(second or 0), int((fraction or "").ljust(6, "0")))
-            return dt.datetime.combine(dt.date(int(year), int(month), int(day)), clock)
-        except ValueError:
-            pass  # 2026/13/40: no such day
-    raise ForecastError(
-        field,
-        f"{where}: {text!r} is not a date and time",
-        " or ".join(CSV_TIME_FORMATS),
-        code="forecast_not_a_time",
-        params={**at, "value": value[:40], "formats": list(CSV_TIME_FORMATS)},
-    )
+    if match is None:
+        return None
+    year, month, day, hour, minute, second, fraction = match.groups()
+    try:
+        clock = dt.time(int(hour), int(minute), int(second or 0), int((fraction or "").ljust(6, "0")))
+        return dt.datetime.combine(dt.date(int(year), int(month), int(day)), clock)
+    except ValueError:
+        return None  # 2026/13/40: no such day
 
 
 def in_zone(moment: dt.datetime, time_zone: str | None, field: str, where: str, at: dict[str, Any]) -> dt.datetime:
