@@ -1749,7 +1749,7 @@ export interface components {
       /** Issued At */
       issued_at: string;
       /** Local Time Zone */
-      local_time_zone?: string | null;
+      local_time_zone: string | null;
       /** Max Age H */
       max_age_h: number;
       /** Periods */

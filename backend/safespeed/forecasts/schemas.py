@@ -52,7 +52,7 @@ class ForecastOut(BaseModel):
     (the planner takes every known point's sea for that stretch)."""
     periods: list[ForecastPeriodOut]
     """The period field(s) the forecast gave, which the planner turns into T1."""
-    local_time_zone: str | None = None
+    local_time_zone: str | None
     """The route's time zone (IANA) in which the file's times or the issue time, written without a UTC
     offset, were read; null when every time carried its offset."""
     digest: str
