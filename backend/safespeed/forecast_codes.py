@@ -58,6 +58,10 @@ ForecastErrorCode = Literal[
     "forecast_grib_grid_too_large",
     "forecast_grib_too_many_values",
     "forecast_grib_too_many_steps",
+    "forecast_grib_one_step",
+    "forecast_archive_unreadable",
+    "forecast_too_many_files",
+    "forecast_files_not_grib2",
     "forecast_file_too_costly",
     # the format (field `format`)
     "forecast_format_unknown",

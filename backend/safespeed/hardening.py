@@ -254,7 +254,7 @@ def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
         max_bytes=settings.max_request_body_bytes,
         uploads=(
             (RECORDING_UPLOAD_PATH, settings.max_recording_body_bytes),
-            (FORECAST_UPLOAD_PATH, settings.max_request_body_bytes),
+            (FORECAST_UPLOAD_PATH, settings.max_forecast_body_bytes),
         ),
     )
     app.add_middleware(SecurityHeaders, api_prefix=api_prefix)

@@ -55,6 +55,9 @@ class Settings(BaseSettings):
     max_request_body_bytes: int = Field(default=1_000_000, gt=0)
     max_recording_body_bytes: int = Field(default=65 * 2**20, gt=0)
     """A recording upload (POST /api/v1/vessels/{id}/recordings): the 64 MiB file and its form fields."""
+    max_forecast_body_bytes: int = Field(default=51 * 2**20, gt=0)
+    """A forecast upload (POST …/routes/{id}/forecast): its files (at most 50 MB together, a run's GRIB2
+    steps one to a file) and its form fields."""
     recording_quota_bytes: int = Field(default=10 * 2**30, gt=0)
     """What an organisation's recordings may take in all, counted as uploaded (10 GiB: ~170 of the largest)."""
     forwarded_allow_ips: str = "127.0.0.1"

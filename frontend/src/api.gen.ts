@@ -644,10 +644,9 @@ export interface components {
     Body_upload_forecast: {
       /**
        * File
-       * Format: binary
-       * @description GRIB2, Open-Meteo Marine JSON or CSV (format detected)
+       * @description GRIB2, Open-Meteo Marine JSON or CSV (format detected); repeated, or one zip or tar, for a run's GRIB2 files (one forecast step each, as the services publish them)
        */
-      file: string;
+      file: string[];
       /**
        * Issued At
        * @description the forecast's issue time (JSON and CSV; GRIB2 carries its own)
@@ -1312,6 +1311,11 @@ export interface components {
       messages?: components["schemas"]["BriefingMessagesOut"] | null;
       /** Options */
       options: components["schemas"]["DepartureOptionOut"][];
+      /**
+       * Options Beyond Forecast
+       * @description Slower options were not offered: their longer passage goes beyond the forecast's last time.
+       */
+      options_beyond_forecast?: boolean | null;
       /** Passage Window Min */
       passage_window_min: number;
       /** @description The briefing refused this sea (the method has no basis): no rows, verdict no_basis. */
@@ -1707,7 +1711,7 @@ export interface components {
        * @default invalid
        * @enum {string}
        */
-      code?: "required" | "out_of_range" | "too_short" | "too_long" | "invalid_type" | "invalid_format" | "not_one_of" | "duplicate" | "not_ascending" | "unknown_field" | "method_domain" | "invalid" | "exclusive" | "file_empty" | "file_too_large" | "file_zip_unreadable" | "file_zip_too_large" | "file_zip_no_accelerometer" | "file_zip_too_many_members" | "file_too_costly" | "file_quota_exceeded" | "file_no_table" | "file_no_rows" | "file_unreadable" | "file_not_a_number" | "file_missing_column" | "file_value_missing" | "file_not_a_time" | "file_time_not_increasing" | "file_rate_too_low" | "file_gap" | "file_too_short" | "file_too_few_samples" | "file_too_many_samples" | "file_no_axis" | "file_linear_acceleration" | "file_no_gravity" | "file_unit_unknown" | "file_mixed_units" | "file_speed_out_of_range" | "forecast_file_empty" | "forecast_file_too_large" | "forecast_csv_not_utf8" | "forecast_csv_missing_column" | "forecast_csv_short_line" | "forecast_not_a_number" | "forecast_not_a_time" | "forecast_time_no_offset" | "forecast_time_out_of_range" | "forecast_no_times" | "forecast_one_time" | "forecast_time_not_increasing" | "forecast_wave_height_out_of_range" | "forecast_wave_period_out_of_range" | "forecast_json_invalid" | "forecast_json_empty_list" | "forecast_json_no_hourly" | "forecast_json_provider_error" | "forecast_json_wrong_unit" | "forecast_json_no_position" | "forecast_json_bad_utc_offset" | "forecast_json_no_time_list" | "forecast_json_not_parallel" | "forecast_json_not_a_number" | "forecast_json_points_without_waypoints" | "forecast_json_off_route" | "forecast_grib_cut_short" | "forecast_grib_damaged" | "forecast_grib_edition" | "forecast_grib_no_message" | "forecast_grib_undecodable" | "forecast_grib_grid_type" | "forecast_grib_scanning_mode" | "forecast_grib_grid_too_small" | "forecast_grib_duplicate_field" | "forecast_grib_no_wave_height" | "forecast_grib_several_runs" | "forecast_grib_several_grids" | "forecast_grib_no_mean_period" | "forecast_grib_too_many_messages" | "forecast_grib_grid_too_large" | "forecast_grib_too_many_values" | "forecast_grib_too_many_steps" | "forecast_file_too_costly" | "forecast_format_unknown" | "forecast_issued_at_missing" | "forecast_issued_at_differs" | "forecast_stale" | "forecast_issued_in_future" | "forecast_grib_needs_waypoints" | "forecast_point_outside_grid" | "forecast_point_on_land" | "forecast_none" | "provider_file_too_large" | "provider_needs_waypoints" | "provider_no_file" | "provider_unreachable" | "provider_answer_too_large" | "provider_answer_not_json" | "provider_not_configured" | "provider_upload_only";
+      code?: "required" | "out_of_range" | "too_short" | "too_long" | "invalid_type" | "invalid_format" | "not_one_of" | "duplicate" | "not_ascending" | "unknown_field" | "method_domain" | "invalid" | "exclusive" | "file_empty" | "file_too_large" | "file_zip_unreadable" | "file_zip_too_large" | "file_zip_no_accelerometer" | "file_zip_too_many_members" | "file_too_costly" | "file_quota_exceeded" | "file_no_table" | "file_no_rows" | "file_unreadable" | "file_not_a_number" | "file_missing_column" | "file_value_missing" | "file_not_a_time" | "file_time_not_increasing" | "file_rate_too_low" | "file_gap" | "file_too_short" | "file_too_few_samples" | "file_too_many_samples" | "file_no_axis" | "file_linear_acceleration" | "file_no_gravity" | "file_unit_unknown" | "file_mixed_units" | "file_speed_out_of_range" | "forecast_file_empty" | "forecast_file_too_large" | "forecast_csv_not_utf8" | "forecast_csv_missing_column" | "forecast_csv_short_line" | "forecast_not_a_number" | "forecast_not_a_time" | "forecast_time_no_offset" | "forecast_time_out_of_range" | "forecast_no_times" | "forecast_one_time" | "forecast_time_not_increasing" | "forecast_wave_height_out_of_range" | "forecast_wave_period_out_of_range" | "forecast_json_invalid" | "forecast_json_empty_list" | "forecast_json_no_hourly" | "forecast_json_provider_error" | "forecast_json_wrong_unit" | "forecast_json_no_position" | "forecast_json_bad_utc_offset" | "forecast_json_no_time_list" | "forecast_json_not_parallel" | "forecast_json_not_a_number" | "forecast_json_points_without_waypoints" | "forecast_json_off_route" | "forecast_grib_cut_short" | "forecast_grib_damaged" | "forecast_grib_edition" | "forecast_grib_no_message" | "forecast_grib_undecodable" | "forecast_grib_grid_type" | "forecast_grib_scanning_mode" | "forecast_grib_grid_too_small" | "forecast_grib_duplicate_field" | "forecast_grib_no_wave_height" | "forecast_grib_several_runs" | "forecast_grib_several_grids" | "forecast_grib_no_mean_period" | "forecast_grib_too_many_messages" | "forecast_grib_grid_too_large" | "forecast_grib_too_many_values" | "forecast_grib_too_many_steps" | "forecast_grib_one_step" | "forecast_archive_unreadable" | "forecast_too_many_files" | "forecast_files_not_grib2" | "forecast_file_too_costly" | "forecast_format_unknown" | "forecast_issued_at_missing" | "forecast_issued_at_differs" | "forecast_stale" | "forecast_issued_in_future" | "forecast_grib_needs_waypoints" | "forecast_point_outside_grid" | "forecast_point_on_land" | "forecast_none" | "provider_file_too_large" | "provider_needs_waypoints" | "provider_no_file" | "provider_unreachable" | "provider_answer_too_large" | "provider_answer_not_json" | "provider_not_configured" | "provider_upload_only";
       /** Field */
       field: string;
       /** Message */

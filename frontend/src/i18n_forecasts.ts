@@ -67,7 +67,17 @@ export const FORECAST_MESSAGES = {
   code_forecast_grib_grid_too_small: { ja: "{at}格子が {ni}×{nj} 点しかありません（2×2 点以上必要です）。", en: "{at}a {ni}×{nj} grid (at least 2×2 points are needed)." },
   code_forecast_grib_duplicate_field: { ja: "{at}パラメータ {parameter} の {time} の値が2つあります。", en: "{at}a second field {parameter} for {time}." },
   code_forecast_grib_no_wave_height: { ja: "ファイルに有義波高（GRIB2 10/0/3）がありません。", en: "No significant wave height (GRIB2 10/0/3) in the file." },
-  code_forecast_grib_several_runs: { ja: "初期時刻の異なる予報が混ざっています。1つのファイルには1回分の予報だけを入れてください。", en: "Fields from more than one model run: one run per file." },
+  code_forecast_grib_several_runs: { ja: "初期時刻の異なる予報が混ざっています。1回に送る予報は、同じ初期時刻の1回分だけにしてください。", en: "Fields from more than one model run: send one run's files at a time." },
+  code_forecast_grib_one_step: {
+    ja: "GRIB2の予報時刻が1つ（{time}）しかありません。波浪予報は1ファイルに1時刻で配信されます。同じ初期時刻のファイルをまとめて選ぶか、zip・tarにまとめるか、連結して（cat f000.grib2 f003.grib2 > run.grib2）送ってください。",
+    en: "GRIB2 with one forecast time only ({time}). Wave services publish one step per file: choose the run's files together, put them in one zip or tar, or concatenate them (cat f000.grib2 f003.grib2 > run.grib2).",
+  },
+  code_forecast_archive_unreadable: { ja: "{file} をzip・tarとして読めません（{reason}）。", en: "{file} cannot be read as a zip or tar ({reason})." },
+  code_forecast_too_many_files: { ja: "予報ファイルが多すぎます（{files} 個、上限 {max_files} 個）。", en: "Too many forecast files ({files}; at most {max_files})." },
+  code_forecast_files_not_grib2: {
+    ja: "{files} 個のファイルのうち {file} がGRIB2ではありません。まとめて読めるのは同じ予報のGRIB2ファイルだけです。JSON・CSVは1ファイルで送ってください。",
+    en: "Of {files} files, {file} is not GRIB2: only GRIB2 files of one run are read together. Send a JSON or CSV forecast as one file.",
+  },
   code_forecast_grib_several_grids: { ja: "格子の異なる値が混ざっています。すべての値を同じ格子にしてください。", en: "Fields on different grids: one grid for every field." },
   code_forecast_grib_no_mean_period: { ja: "すべての予報時刻に合成波の周期がありません（風浪・うねり成分の周期は海象全体の周期ではありません）。", en: "No wave period of the total sea at every step (the wind-sea and swell partitions' periods are not the sea's)." },
   code_forecast_grib_too_many_messages: { ja: "GRIB2のメッセージが多すぎます（上限 {max_messages} 件）。", en: "Too many GRIB2 messages (at most {max_messages})." },

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as dt
+import glob
 import json
 import sys
 from pathlib import Path
@@ -17,7 +18,7 @@ from ..method.chart import DEFAULT_MIN_SPEED_KN
 from ..method.errors import InvalidInput
 from ..method_cli import BRIEFING_OPTIONS
 from . import planner
-from .formats import detect_format, issued_from_csv, parse_forecast
+from .formats import detect_format, issued_from_csv, joined_files, parse_forecast
 from .geo import polyline_length_km, sample_route
 from .periods import PERIOD_KINDS
 from .series import ForecastError, check_fresh
@@ -51,6 +52,18 @@ def _moment(parameter: str):
     return parse
 
 
+def _forecast_paths(given: list[str]) -> list[Path] | str:
+    """Each --forecast a file or a glob (`'gfswave.t00z.*.f0??.grib2'`), its matches in name order; the
+    message for one that names nothing."""
+    paths: list[Path] = []
+    for text in given:
+        matches = sorted(glob.glob(text)) if glob.has_magic(text) else [text]
+        if not matches or not all(Path(m).is_file() for m in matches):
+            return f"--forecast: no file {text!r}"
+        paths += [Path(m) for m in matches if Path(m) not in paths]
+    return paths
+
+
 def _fail(message: str) -> int:
     print(f"safespeed: error: {message}", file=sys.stderr)
     return 2
@@ -59,7 +72,9 @@ def _fail(message: str) -> int:
 def _departures(args: argparse.Namespace) -> int:
     from ..reports.briefing import briefing_answer
 
-    data = Path(args.forecast).read_bytes()
+    paths = _forecast_paths(args.forecast)
+    if isinstance(paths, str):
+        return _fail(paths)
     points = sample_route(args.waypoints) if args.waypoints else []
     length_km = (
         args.route_km if args.route_km is not None else (polyline_length_km(args.waypoints) if args.waypoints else None)
@@ -68,9 +83,10 @@ def _departures(args: argparse.Namespace) -> int:
         return _fail("--route-km or --waypoints is needed (the passage time)")
     issued = args.issued_at
     try:
+        data = joined_files([(p.name, p.read_bytes()) for p in paths])
         if issued is None and detect_format(data) == "csv":
             issued = issued_from_csv(data)
-        forecast = parse_forecast(data, f"file:{Path(args.forecast).name}", points, issued_at=issued)
+        forecast = parse_forecast(data, "file:" + ",".join(p.name for p in paths), points, issued_at=issued)
     except ForecastError as exc:
         option = {"issued_at": "--issued-at", "waypoints": "--waypoints"}.get(exc.field, "--forecast")
         return _fail(f"{option}: {exc.message}" + (f"; allowed: {exc.allowed}" if exc.allowed else ""))
@@ -160,7 +176,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "departures", help="departures × seat rows from a wave forecast (GRIB2, Open-Meteo JSON, CSV)"
     )
-    p.add_argument("--forecast", required=True, help="the forecast file (format detected)")
+    p.add_argument(
+        "--forecast",
+        required=True,
+        action="append",
+        help="the forecast file (format detected); repeated, or a quoted glob, for a run's GRIB2 steps",
+    )
     add_hull(p)
     p.add_argument("--service-speed", type=finite("--service-speed"), required=True, help="service speed [kn]")
     p.add_argument("--seat-ss", type=float_list("--seat-ss"), required=True, help="seat-row stations, front first")

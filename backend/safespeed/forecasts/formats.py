@@ -11,9 +11,12 @@ from __future__ import annotations
 import csv
 import dataclasses
 import datetime as dt
+import io
 import json
 import math
+import tarfile
 import threading
+import zipfile
 from collections.abc import Sequence
 from typing import Any
 
@@ -56,6 +59,142 @@ MAX_STEPS = 121
 _ECCODES_LOCK = threading.Lock()
 """Uploads are parsed in the server's thread pool; ecCodes' handles and its definitions cache are not
 promised to be safe across threads, so decoding is serialised (a coastal GPV file decodes in milliseconds)."""
+
+
+# --- several files, archives ----------------------------------------------------------------------
+
+MAX_FORECAST_FILES = 200
+"""Files of one forecast (an upload's, an archive's, a run in the drop directory): wave services publish
+one step to a file, and MAX_STEPS steps are the most a forecast may have."""
+SKIPPED_MEMBERS = (".idx", ".md5", ".txt")
+"""Archive members beside the GRIB2 files that are no forecast: NOMADS' inventories, checksums, notes."""
+
+
+def _archive_kind(data: bytes) -> str | None:
+    if data[:4] in (b"PK\x03\x04", b"PK\x05\x06"):
+        return "zip"
+    if data[:2] == b"\x1f\x8b" or data[257:262] == b"ustar":
+        return "tar"
+    return None
+
+
+def _unreadable(name: str, reason: str) -> ForecastError:
+    return ForecastError(
+        "file",
+        f"{name}: the archive cannot be read ({reason})",
+        "a zip or tar (optionally gzip) of GRIB2 files",
+        code="forecast_archive_unreadable",
+        params={"file": name[:100], "reason": reason[:200]},
+    )
+
+
+def _too_many_files(count: int) -> ForecastError:
+    return ForecastError(
+        "file",
+        f"{count} forecast files (at most {MAX_FORECAST_FILES})",
+        f"at most {MAX_FORECAST_FILES} files",
+        code="forecast_too_many_files",
+        params={"files": count, "max_files": MAX_FORECAST_FILES},
+    )
+
+
+def _too_large(size: int) -> ForecastError:
+    return ForecastError(
+        "file",
+        "the forecast file is too large",
+        f"at most {MAX_FILE_BYTES} bytes",
+        code="forecast_file_too_large",
+        params={"size_bytes": size, "max_bytes": MAX_FILE_BYTES},
+    )
+
+
+def _wanted(member: str) -> bool:
+    base = member.rsplit("/", 1)[-1]
+    return (
+        bool(base)
+        and not base.startswith(".")
+        and not member.startswith("__MACOSX/")
+        and not (base.lower().endswith(SKIPPED_MEMBERS))
+    )
+
+
+def _members(name: str, data: bytes, budget: int) -> list[tuple[str, bytes]]:
+    """An archive's files (directories, hidden files and SKIPPED_MEMBERS left out), within `budget`
+    bytes in all: the sizes the archive declares are checked first, and no member is read past them."""
+    out: list[tuple[str, bytes]] = []
+    total = 0
+    try:
+        if _archive_kind(data) == "zip":
+            with zipfile.ZipFile(io.BytesIO(data)) as archive:
+                infos = [i for i in archive.infolist() if not i.is_dir() and _wanted(i.filename)]
+                if len(infos) > MAX_FORECAST_FILES:
+                    raise _too_many_files(len(infos))
+                for info in infos:
+                    total += info.file_size
+                    if total > budget:
+                        raise _too_large(total)
+                    with archive.open(info) as member:
+                        body = member.read(info.file_size + 1)
+                    if len(body) != info.file_size:
+                        raise _unreadable(name, f"{info.filename}: not the size the archive declares")
+                    out.append((info.filename, body))
+        else:
+            with tarfile.open(fileobj=io.BytesIO(data), mode="r:*") as archive:
+                for entry in archive:
+                    if not entry.isfile() or not _wanted(entry.name):
+                        continue
+                    if len(out) == MAX_FORECAST_FILES:
+                        raise _too_many_files(len(out) + 1)
+                    total += entry.size
+                    if total > budget:
+                        raise _too_large(total)
+                    extracted = archive.extractfile(entry)
+                    out.append((entry.name, b"" if extracted is None else extracted.read(entry.size)))
+    except ForecastError:
+        raise
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, tarfile.TarError, OSError, EOFError, ValueError) as exc:
+        raise _unreadable(name, str(exc) or type(exc).__name__) from None
+    if not out:
+        raise _unreadable(name, "no file in it")
+    return out
+
+
+def joined_files(files: Sequence[tuple[str, bytes]]) -> bytes:
+    """One forecast from several files, each zip or tar opened to its files: one file as it is, or
+    several GRIB2 files (a run's steps, one to a file, as the services publish them) joined as
+    concatenated GRIB2, read as one file (so every cap of one file holds for them together)."""
+    if not files:
+        raise ForecastError(
+            "file", "no forecast file", "a GRIB2, Open-Meteo JSON or CSV forecast", code="forecast_file_empty"
+        )
+    opened: list[tuple[str, bytes]] = []
+    total = 0
+    for name, data in files:
+        if _archive_kind(data) is None:
+            opened.append((name, data))
+            total += len(data)
+        else:
+            members = _members(name, data, MAX_FILE_BYTES - total)
+            if any(_archive_kind(body) for _, body in members):
+                raise _unreadable(name, "an archive inside the archive")
+            opened += members
+            total += sum(len(body) for _, body in members)
+        if total > MAX_FILE_BYTES:
+            raise _too_large(total)
+        if len(opened) > MAX_FORECAST_FILES:
+            raise _too_many_files(len(opened))
+    if len(opened) == 1:
+        return opened[0][1]
+    others = [name for name, data in opened if data[:4] != b"GRIB"]
+    if others:
+        raise ForecastError(
+            "file",
+            f"{len(opened)} files, {others[0]!r} not GRIB2: only GRIB2 files (a run's steps) are read together",
+            "one forecast file, or several GRIB2 files of one run",
+            code="forecast_files_not_grib2",
+            params={"files": len(opened), "file": others[0][:100]},
+        )
+    return b"".join(data for _, data in opened)
 
 
 def detect_format(data: bytes) -> Format:
@@ -787,11 +926,21 @@ def _sample_fields(
             code="forecast_grib_too_many_steps",
             params={"steps": len(hs_times), "max_steps": MAX_STEPS},
         )
+    if len(hs_times) == 1:
+        raise ForecastError(
+            "file",
+            f"GRIB2: one forecast time only ({hs_times[0].isoformat()}); wave services publish one step to a "
+            "file: send the run's files together (the file field repeated, or one zip or tar of them), or "
+            "concatenated (cat f000.grib2 f003.grib2 > run.grib2)",
+            "at least two forecast times of one run",
+            code="forecast_grib_one_step",
+            params={"format": "gpv_grib2", "time": hs_times[0].isoformat()},
+        )
     if len(references) > 1:
         raise ForecastError(
             "file",
             "fields from more than one model run",
-            "one reference time in a file",
+            "one reference time in a forecast",
             code="forecast_grib_several_runs",
             params={"reference_times": sorted(t.isoformat() for t in references)},
         )

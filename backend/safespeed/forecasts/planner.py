@@ -9,10 +9,11 @@ offered only if every sea met on its passage allows it, at the lowest of their s
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import functools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 from zoneinfo import ZoneInfo
@@ -207,10 +208,14 @@ def _each_sea_offers(
     return found
 
 
-def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
+def combine(seas: Sequence[Briefed], beyond: Collection[float] = ()) -> tuple[dict[str, Any], Briefed]:
     """The departure's answer from the briefings of every sea met: per row the most severe status and the
-    lowest speeds, with the sea that binds it; the options every sea allows, at the lowest of their speeds;
+    lowest speeds, with the sea that binds it; the options every sea allows, at the lowest of their speeds
+    (none whose passage is within half a minute of one in `beyond`, passages the forecast does not reach);
     the verdict at least as severe as the most severe briefing's. Returns the answer and that sea."""
+    within = [dataclasses.replace(b, briefing=_within(b.briefing, beyond)) if beyond else b for b in seas]
+    dropped = any(len(a.briefing["options"]) != len(b.briefing["options"]) for a, b in zip(seas, within))
+    seas = within
     worst = max(seas, key=_severity)
     base = worst.briefing
     labels = [r["label"] for r in base["rows"]]
@@ -269,9 +274,20 @@ def combine(seas: Sequence[Briefed]) -> tuple[dict[str, Any], Briefed]:
         "suspend_reason": reason,
         "flags": flags,
         "warnings": warnings_for(flags),
+        "options_beyond_forecast": dropped,
     }
     answer["messages"] = briefing_messages(answer)
     return answer, worst
+
+
+def _within(briefing: dict[str, Any], beyond: Collection[float]) -> dict[str, Any]:
+    """The briefing less its options whose passage the forecast does not reach."""
+    kept = [
+        o
+        for o in briefing["options"]
+        if o.get("passage_min") is None or all(abs(o["passage_min"] - p) > 0.5 for p in beyond)
+    ]
+    return {**briefing, "options": kept}
 
 
 def plan_departure(
@@ -284,6 +300,7 @@ def plan_departure(
     """One departure: every sea met over the passage at the crossing speed and at every slower speed the
     briefing then offers, each briefed, combined row by row. NotCovered if the forecast does not reach."""
     passages = [_passage_min(length_km, crossing_speed_kn)]
+    beyond: set[float] = set()
     for _ in range(MAX_PASSAGE_ROUNDS):
         briefed = []
         for sea in passage_seas(forecast, departure, passages):
@@ -298,13 +315,27 @@ def plan_departure(
                     }
                     headline = Briefed(sea, reading, hs, t1, {"sea": sea_briefed})
                     return Departure(departure, max(passages), [], None, headline, refused, sorted(passages))
-        answer, worst = combine(briefed)
+        answer, worst = combine(briefed, beyond)
         slower = [o["passage_min"] for o in answer["options"] if o.get("passage_min") is not None]
         new = [p for p in slower if all(abs(p - q) > 0.5 for q in passages)]
-        if not new:
+        # A slower option's longer passage the forecast does not reach is not offered (its seas are
+        # unknown); the departure itself stands on the passages the forecast covers.
+        reached = [p for p in new if _covered(forecast, departure, p)]
+        beyond.update(p for p in new if p not in reached)
+        if not reached:
+            if new:
+                answer, worst = combine(briefed, beyond)
             break
-        passages += new
+        passages += reached
     return Departure(departure, max(passages), briefed, answer, worst, None, sorted(passages))
+
+
+def _covered(forecast: RouteForecast, departure: dt.datetime, passage_min: float) -> bool:
+    try:
+        passage_seas(forecast, departure, [passage_min])
+    except NotCovered:
+        return False
+    return True
 
 
 def plan(

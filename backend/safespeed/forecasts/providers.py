@@ -1,9 +1,10 @@
-"""Where an organisation's forecasts come from besides uploads: the newest GRIB2 file in its drop
-directory, or the Open-Meteo Marine service at the installation's configured base URL (one request per
+"""Where an organisation's forecasts come from besides uploads: the newest model run's GRIB2 files in
+its drop directory, or the Open-Meteo Marine service at the installation's configured base URL (one request per
 waypoint). Nothing is fetched unless that URL is configured."""
 
 from __future__ import annotations
 
+import datetime as dt
 import json
 import urllib.parse
 import urllib.request
@@ -33,8 +34,23 @@ class ProviderUnavailable(Exception):
         self.params = dict(params or {})
 
 
-def newest_grib2(directory: Path, organisation: str) -> tuple[bytes, str]:
-    """The most recently modified GRIB2 file of the organisation's drop folder, and its name."""
+def reference_time(head: bytes) -> dt.datetime | None:
+    """The model run (reference time) a GRIB2 file's first message states in its section 1, read from
+    its first bytes; None for a file that is not GRIB2 or says no valid time."""
+    if len(head) < 35 or head[:4] != b"GRIB" or head[7] != 2 or head[20] != 1:
+        return None
+    try:
+        return dt.datetime(
+            int.from_bytes(head[28:30], "big"), head[30], head[31], head[32], head[33], head[34], tzinfo=dt.timezone.utc
+        )
+    except ValueError:
+        return None
+
+
+def newest_run(directory: Path, organisation: str) -> list[tuple[str, bytes]]:
+    """The organisation's drop folder's newest model run: every GRIB2 file whose first message has the
+    latest reference time (the services publish a run one step to a file), in name order. A folder whose
+    files say no reference time gives its most recently modified file alone, for the parser to judge."""
     folder = directory / organisation
     files = (
         [p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in GRIB2_SUFFIXES] if folder.is_dir() else []
@@ -43,17 +59,27 @@ def newest_grib2(directory: Path, organisation: str) -> tuple[bytes, str]:
         raise ProviderUnavailable(
             f"no GRIB2 file in the drop directory for organisation {organisation}", code="provider_no_file"
         )
-    newest = max(files, key=lambda p: (p.stat().st_mtime_ns, p.name))
-    size = newest.stat().st_size
+    runs: dict[dt.datetime, list[Path]] = {}
+    for path in files:
+        with path.open("rb") as handle:
+            reference = reference_time(handle.read(64))
+        if reference is not None:
+            runs.setdefault(reference, []).append(path)
+    chosen = (
+        sorted(runs[max(runs)], key=lambda p: p.name)
+        if runs
+        else [max(files, key=lambda p: (p.stat().st_mtime_ns, p.name))]
+    )
+    size = sum(p.stat().st_size for p in chosen)
     if size > MAX_FILE_BYTES:
         raise ForecastError(
             "file",
-            f"{newest.name} is too large",
+            f"{chosen[0].name} and its run are too large" if len(chosen) > 1 else f"{chosen[0].name} is too large",
             f"at most {MAX_FILE_BYTES} bytes",
             code="provider_file_too_large",
-            params={"file": newest.name, "size_bytes": size, "max_bytes": MAX_FILE_BYTES},
+            params={"file": chosen[0].name, "size_bytes": size, "max_bytes": MAX_FILE_BYTES},
         )
-    return newest.read_bytes(), newest.name
+    return [(p.name, p.read_bytes()) for p in chosen]
 
 
 def open_meteo_url(base_url: str, lat: float, lon: float) -> str:

@@ -72,18 +72,22 @@ async def upload_forecast(
     principal: CurrentPrincipal,
     db: DbSession,
     settings: AppSettings,
-    file: Annotated[UploadFile, File(description="GRIB2, Open-Meteo Marine JSON or CSV (format detected)")],
+    file: Annotated[
+        list[UploadFile],
+        File(
+            description="GRIB2, Open-Meteo Marine JSON or CSV (format detected); repeated, or one zip or tar, "
+            "for a run's GRIB2 files (one forecast step each, as the services publish them)"
+        ),
+    ],
     issued_at: Annotated[
         str | None, Form(description="the forecast's issue time (JSON and CSV; GRIB2 carries its own)")
     ] = None,
 ) -> Any:
     """A forecast for the route, sampled along its waypoints and stored. Refused (422, nothing stored)
     when malformed, when it does not cover the route, or when older than the configured age."""
-    data = await file.read()
+    files = [(part.filename or "forecast", await part.read()) for part in file]
     moment = _moment(issued_at, "issued_at")
-    record = await _in_thread(
-        service.upload_forecast, db, principal, vessel, route_id, data, file.filename or "forecast", moment, settings
-    )
+    record = await _in_thread(service.upload_forecast, db, principal, vessel, route_id, files, moment, settings)
     return service.forecast_view(record, settings, service.utcnow())
 
 

@@ -161,6 +161,8 @@ class DepartureOut(ResponseModel):
     bounding_charts: list[BriefingChartOut] | None = None
     warnings: list[WarningOut] | None = None
     messages: BriefingMessagesOut | None = None
+    options_beyond_forecast: bool | None = None
+    """Slower options were not offered: their longer passage goes beyond the forecast's last time."""
 
 
 class DeparturesOut(BaseModel):

@@ -25,11 +25,11 @@ from ..vessels.voyage_routes import route_of
 from ..voyages import service as route_service
 from ..voyages.routes import briefer
 from . import planner, series
-from .formats import detect_format, issued_from_csv, parse_forecast
+from .formats import detect_format, issued_from_csv, joined_files, parse_forecast
 from .geo import RoutePoint, sample_route
 from .models import PROVIDER_KINDS, ForecastProvider, RouteForecastRecord
 from .periods import PERIOD_KINDS
-from .providers import ProviderUnavailable, fetch_open_meteo, newest_grib2
+from .providers import ProviderUnavailable, fetch_open_meteo, newest_run
 from .series import ForecastError, RouteForecast
 
 
@@ -96,8 +96,13 @@ waits for at most one of theirs."""
 BUSY_RETRY_AFTER_S = 5
 
 
-def _parse(data: bytes, source: str, points: list[RoutePoint], issued_at: dt.datetime | None) -> RouteForecast:
-    """In the parser's process."""
+Files = list[tuple[str, bytes]]
+"""A forecast's files as uploaded (name, bytes): one, several GRIB2 steps, or an archive of them."""
+
+
+def _parse(files: Files, source: str, points: list[RoutePoint], issued_at: dt.datetime | None) -> RouteForecast:
+    """In the parser's process: archives are opened here too, within its limits."""
+    data = joined_files(files)
     if issued_at is None and detect_format(data) == "csv":
         issued_at = issued_from_csv(data)
     return parse_forecast(data, source, points, issued_at=issued_at)
@@ -115,7 +120,7 @@ def too_costly(limits: Limits) -> ForecastError:
 
 
 def read_forecast(
-    organisation_id: uuid.UUID, route: VoyageRoute, data: bytes, source: str, issued_at: dt.datetime | None
+    organisation_id: uuid.UUID, route: VoyageRoute, files: Files, source: str, issued_at: dt.datetime | None
 ) -> RouteForecast:
     """Blocks the calling thread (never the event loop's) for the organisation's turn and while the
     parser's process reads the file."""
@@ -123,7 +128,7 @@ def read_forecast(
     points = sample_route(waypoints) if waypoints else []
     try:
         with TURNS.turn(organisation_id):
-            return PARSER.call(_parse, data, source, points, issued_at)
+            return PARSER.call(_parse, files, source, points, issued_at)
     except Busy:
         raise busy(
             f"The organisation has {WAITING_PER_ORGANISATION + 1} forecast files being read or waiting; "
@@ -178,16 +183,25 @@ def upload_forecast(
     principal: Principal,
     vessel: Vessel,
     route_id: uuid.UUID,
-    data: bytes,
-    filename: str,
+    files: Files,
     issued_at: dt.datetime | None,
     settings: Settings,
     now: dt.datetime | None = None,
 ) -> RouteForecastRecord:
+    """`files`: the upload's files (the form's `file` field, repeated for a run's GRIB2 steps)."""
     require_editor(principal, vessel)
     route = route_of(db, vessel, route_id)
-    forecast = read_forecast(vessel.organisation_id, route, data, f"upload:{filename}", issued_at)
-    return _store(db, principal, vessel, route, forecast, hashlib.sha256(data).hexdigest(), settings, now or utcnow())
+    source = "upload:" + ",".join(name for name, _ in files)
+    forecast = read_forecast(vessel.organisation_id, route, files, source, issued_at)
+    return _store(db, principal, vessel, route, forecast, _digest(files), settings, now or utcnow())
+
+
+def _digest(files: Files) -> str:
+    """One file's SHA-256 as before; several files', of their bytes in the order given."""
+    digest = hashlib.sha256()
+    for _, data in files:
+        digest.update(data)
+    return digest.hexdigest()
 
 
 def pull_forecast(
@@ -209,8 +223,9 @@ def pull_forecast(
                 raise _provider_conflict(
                     "No GRIB2 drop directory is configured on this installation.", "provider_not_configured", kind
                 )
-            data, name = newest_grib2(settings.forecast_grib2_dir, str(vessel.organisation_id))
-            forecast = read_forecast(vessel.organisation_id, route, data, f"gpv_grib2_directory:{name}", None)
+            files = newest_run(settings.forecast_grib2_dir, str(vessel.organisation_id))
+            source = "gpv_grib2_directory:" + ",".join(name for name, _ in files)
+            forecast = read_forecast(vessel.organisation_id, route, files, source, None)
         elif kind == "open_meteo":
             if not settings.forecast_open_meteo_url:
                 raise _provider_conflict(
@@ -226,8 +241,9 @@ def pull_forecast(
                 )
             data = fetch_open_meteo(settings.forecast_open_meteo_url, waypoints, settings.forecast_fetch_timeout_s)
             # The service says nothing of its model run: the forecast is as old as this fetch.
+            files = [("open_meteo.json", data)]
             forecast = read_forecast(
-                vessel.organisation_id, route, data, f"open_meteo:{settings.forecast_open_meteo_url}", now
+                vessel.organisation_id, route, files, f"open_meteo:{settings.forecast_open_meteo_url}", now
             )
         else:
             raise _provider_conflict(
@@ -237,7 +253,7 @@ def pull_forecast(
         raise provider_problem(exc) from None
     except ForecastError as exc:
         raise forecast_problem(exc) from None
-    return _store(db, principal, vessel, route, forecast, hashlib.sha256(data).hexdigest(), settings, now)
+    return _store(db, principal, vessel, route, forecast, _digest(files), settings, now)
 
 
 def latest_forecast(db: Session, route: VoyageRoute) -> RouteForecastRecord | None:
