@@ -15,6 +15,7 @@ import io
 import json
 import os
 import resource
+import tarfile
 import zipfile
 
 import pytest
@@ -22,7 +23,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from safespeed.analysis.parse import RecordingError, parse_recording
-from safespeed.forecasts.formats import parse_forecast
+from safespeed.forecasts.formats import joined_files, parse_forecast
 from safespeed.forecasts.geo import sample_route
 from safespeed.forecasts.series import ForecastError
 from tests.forecasts.gribgen import grib2_forecast
@@ -152,6 +153,31 @@ def _forecast(data: bytes) -> None:
         pass
 
 
+def _forecast_files(files: list[tuple[str, bytes]]) -> None:
+    try:
+        _within_cap(lambda: parse_forecast(joined_files(files), "fuzz", POINTS, issued_at=None))
+    except ForecastError:
+        pass
+
+
+def _archive(kind: str, members: list[tuple[str, bytes]]) -> bytes:
+    buffer = io.BytesIO()
+    if kind == "zip":
+        with zipfile.ZipFile(buffer, "w") as archive:
+            for name, content in members:
+                archive.writestr(name, content)
+    else:
+        with tarfile.open(fileobj=buffer, mode="w:gz" if kind == "tar.gz" else "w") as archive:
+            for name, content in members:
+                info = tarfile.TarInfo(name)
+                info.size = len(content)
+                archive.addfile(info, io.BytesIO(content))
+    return buffer.getvalue()
+
+
+FORECAST_FILES = [GRIB, GRIB[: len(GRIB) // 2], OPEN_METEO, FORECAST_CSV, b""]
+
+
 def _recording(data: bytes, name: str) -> None:
     try:
         _within_cap(parse_recording, data, name)
@@ -202,3 +228,17 @@ def test_recording_zip_built(members):
         for name, content in members:
             archive.writestr(name, content)
     _recording(buffer.getvalue(), "built.zip")
+
+
+@FUZZ
+@given(kind=st.sampled_from(["zip", "tar", "tar.gz"]), data=st.data(),
+       members=st.lists(st.tuples(st.sampled_from(["f000.grib2", "f003.grib2", "a/b/f006.grib2", "f000.grib2.idx",
+                                                   "__MACOSX/._f000", ".hidden", "../x.grib2", "a" * 300]),
+                                  st.sampled_from(FORECAST_FILES)), max_size=4))
+def test_forecast_archive_built_then_mutated(kind, data, members):
+    """A run's files in a zip or tar (the upload's archive), whole or with a few edits, alone or beside a file."""
+    archive = _archive(kind, members)
+    if data.draw(st.booleans()):
+        archive = data.draw(mutated(archive))
+    _forecast_files([("run." + kind, archive), *data.draw(st.lists(st.sampled_from(
+        [("f009.grib2", GRIB), ("notes.csv", FORECAST_CSV)]), max_size=1))])

@@ -17,6 +17,7 @@ import math
 import tarfile
 import threading
 import zipfile
+import zlib
 from collections.abc import Sequence
 from typing import Any
 
@@ -152,7 +153,15 @@ def _members(name: str, data: bytes, budget: int) -> list[tuple[str, bytes]]:
                     out.append((entry.name, b"" if extracted is None else extracted.read(entry.size)))
     except ForecastError:
         raise
-    except (zipfile.BadZipFile, zipfile.LargeZipFile, tarfile.TarError, OSError, EOFError, ValueError) as exc:
+    except (
+        zipfile.BadZipFile,
+        zipfile.LargeZipFile,
+        tarfile.TarError,
+        zlib.error,
+        OSError,
+        EOFError,
+        ValueError,
+    ) as exc:
         raise _unreadable(name, str(exc) or type(exc).__name__) from None
     if not out:
         raise _unreadable(name, "no file in it")
