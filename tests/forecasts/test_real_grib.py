@@ -186,3 +186,27 @@ def test_the_same_two_steps_give_the_same_departures_from_the_cli_and_the_api(fa
     alone = operator.post(f"{url}/forecast", files={"file": run[0]})
     assert alone.status_code == 422, alone.text
     assert alone.json()["errors"][0]["code"] == "forecast_grib_one_step"
+
+
+def test_a_run_over_the_json_body_limit_goes_through_repeated_or_zipped(factory, run, monkeypatch):
+    """Four whole steps are 1.13 MB, beyond the 1 MB limit of JSON bodies (413 before): a forecast upload has
+    its own limit (max_forecast_body_bytes), and is never scanned as JSON."""
+    steps = [*run, *((f"gdaswave.t00z.wcoast.0p16.f00{h}.grib2", _restepped(run[0][1], h)) for h in (6, 9))]
+    assert sum(len(data) for _, data in steps) > 1_100_000
+    monkeypatch.setattr(service, "utcnow", lambda: REFERENCE + dt.timedelta(hours=1))
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = operator.post(f"/api/v1/vessels/{vessel['id']}/routes", json={
+        "name": "Monterey Bay", "length_km": 62.0, "waypoints": [{"lat": lat, "lon": lon} for lat, lon in MONTEREY]})
+    url = f"/api/v1/vessels/{vessel['id']}/routes/{route.json()['id']}/forecast"
+    repeated = operator.post(url, files=[("file", (name, data, "application/octet-stream")) for name, data in steps])
+    assert repeated.status_code == 201, repeated.text
+    assert repeated.json()["valid_until"] == "2021-11-30T09:00:00+00:00"
+    zipped = io.BytesIO()
+    with zipfile.ZipFile(zipped, "w", zipfile.ZIP_DEFLATED) as archive:
+        for name, data in steps:
+            archive.writestr(name, data)
+    as_zip = operator.post(url, files={"file": ("gdaswave.t00z.zip", zipped.getvalue(), "application/zip")})
+    assert as_zip.status_code == 201, as_zip.text
+    assert as_zip.json()["valid_until"] == "2021-11-30T09:00:00+00:00"
+    assert as_zip.json()["digest"] != repeated.json()["digest"]  # the digest is of the bytes sent
