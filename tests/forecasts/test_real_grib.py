@@ -210,3 +210,12 @@ def test_a_run_over_the_json_body_limit_goes_through_repeated_or_zipped(factory,
     assert as_zip.status_code == 201, as_zip.text
     assert as_zip.json()["valid_until"] == "2021-11-30T09:00:00+00:00"
     assert as_zip.json()["digest"] != repeated.json()["digest"]  # the digest is of the bytes sent
+
+
+def test_the_cli_says_which_forecast_option_names_nothing_or_gives_one_step(tmp_path, capsys, run):
+    (tmp_path / run[0][0]).write_bytes(run[0][1])
+    assert main(_cli([tmp_path / "gfswave.*.grib2"])) == 2
+    assert "--forecast: no file" in capsys.readouterr().err
+    assert main(_cli([tmp_path / run[0][0]])) == 2
+    err = capsys.readouterr().err
+    assert "--forecast: GRIB2: one forecast time only (2021-11-30T00:00:00+00:00)" in err and "cat f000" in err
