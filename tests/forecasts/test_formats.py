@@ -231,3 +231,25 @@ def test_malformed_open_meteo_refused(mutate, message):
 def test_not_json_refused():
     with pytest.raises(ForecastError, match="not valid JSON"):
         parse_forecast(b"{nope", "x.json", [], issued_at=REFERENCE)
+
+
+def test_wave_heights_of_a_period_range_beside_swh_are_not_read():
+    """ECMWF's wave stream carries h1012, h1214 … (10/0/3 under product template 4.103, the waves of 10–12 s
+    only) beside swh: they were a "second field 10/0/3" and refused the file."""
+    import eccodes as ec
+
+    from safespeed.forecasts.formats import _grib_messages
+
+    reference = dt.datetime(2026, 12, 22, 0, tzinfo=dt.timezone.utc)
+    whole = grib2_forecast(reference, [0, 3], {3: lambda la, lo, s: 1.5 + 0 * la, 25: lambda la, lo, s: 6.0 + 0 * la})
+    banded = bytearray()
+    for message in _grib_messages(grib2_forecast(reference, [0, 3], {3: lambda la, lo, s: 0.2 + 0 * la})):
+        handle = ec.codes_new_from_message(message)
+        ec.codes_set(handle, "productDefinitionTemplateNumber", 103)
+        ec.codes_set(handle, "typeOfWavePeriodInterval", 7)
+        ec.codes_set(handle, "scaledValueOfLowerWavePeriodLimit", 10)
+        ec.codes_set(handle, "scaledValueOfUpperWavePeriodLimit", 12)
+        banded += ec.codes_get_message(handle)
+        ec.codes_release(handle)
+    forecast = parse_forecast(bytes(banded) + whole, "ecmwf", sample_route(WAYPOINTS))
+    assert forecast.points[0].hs_m == pytest.approx([1.5, 1.5], abs=1e-3)

@@ -38,6 +38,9 @@ PERIOD_PARAMETERS: tuple[tuple[int, str], ...] = (
 )
 """Periods of the total sea only: the wind-sea and swell partitions' (10/0/6 mpww, 10/0/9 mpts, …) are
 not the period of the sea the method takes and are not read."""
+PERIOD_RANGE_TEMPLATES = (103, 104)
+"""Product templates 4.103/4.104: the height of the waves within a period range only (ECMWF's h1012,
+h1214 … beside swh, with the same parameter 10/0/3): no total sea, not read."""
 DIRECTION_PARAMETERS: tuple[int, ...] = (14, 10)
 """Direction of combined wind waves and swell, else the primary wave direction (both: coming from)."""
 COAST_SEARCH_CELLS = 1
@@ -883,6 +886,8 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
                 continue
             parameter = ec.codes_get(handle, "parameterNumber")
             if parameter not in (HS_PARAMETER, *DIRECTION_PARAMETERS, *(p for p, _ in PERIOD_PARAMETERS)):
+                continue
+            if ec.codes_get(handle, "productDefinitionTemplateNumber") in PERIOD_RANGE_TEMPLATES:
                 continue
             references.add(_grib_time(ec.codes_get(handle, "dataDate"), ec.codes_get(handle, "dataTime")))
             valid = _grib_time(ec.codes_get(handle, "validityDate"), ec.codes_get(handle, "validityTime"))
