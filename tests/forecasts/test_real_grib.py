@@ -219,3 +219,20 @@ def test_the_cli_says_which_forecast_option_names_nothing_or_gives_one_step(tmp_
     assert main(_cli([tmp_path / run[0][0]])) == 2
     err = capsys.readouterr().err
     assert "--forecast: GRIB2: one forecast time only (2021-11-30T00:00:00+00:00)" in err and "cat f000" in err
+
+
+def test_a_csv_of_6700_lines_is_read_not_counted_as_json_members(factory):
+    """Issue 25: ~6,700 CSV lines hold 20,000 colons (three a time stamp), past the JSON member cap had the
+    upload body been scanned as JSON ("too many members"); the forecast's own parser reads it."""
+    from .makers import csv_forecast, now_hour
+
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = operator.post(f"/api/v1/vessels/{vessel['id']}/routes", json={"name": "Satsuma", "length_km": 29.0})
+    start = now_hour()
+    data = csv_forecast(start, 6700, lambda k: 1.0, lambda k: 5.0, lambda k: 135.0, issued_at=start)
+    assert data.count(b":") > 20_000
+    stored = operator.post(f"/api/v1/vessels/{vessel['id']}/routes/{route.json()['id']}/forecast",
+                           files={"file": ("long.csv", data, "text/csv")})
+    assert stored.status_code == 201, stored.text
+    assert stored.json()["format"] == "csv"

@@ -184,7 +184,7 @@ export function Departures({ id }: { id: string }) {
             </label>
             <div>
               <label for="f-dep-file">{t("dep_file")}</label>
-              <FilePick id="f-dep-file" accept=".grib2,.grb2,.bin,.json,.csv,.txt" file={file} onFile={setFile} testid="departures-file" />
+              <FilePick id="f-dep-file" accept=".grib2,.grb2,.bin,.json,.csv,.txt,.zip,.tar,.gz,.tgz" file={file} onFile={setFile} testid="departures-file" />
             </div>
             <label>
               {t("dep_issued_at")}
