@@ -236,3 +236,26 @@ def test_a_csv_of_6700_lines_is_read_not_counted_as_json_members(factory):
                            files={"file": ("long.csv", data, "text/csv")})
     assert stored.status_code == 201, stored.text
     assert stored.json()["format"] == "csv"
+
+
+def test_a_published_72_hour_run_of_whole_files_is_read(factory, run, monkeypatch):
+    """25 whole West Coast files, f000 to f072 every 3 h (7 MB, 475 messages): each carries 15 wave fields of
+    which 3 are read. All 15 counted were 13.6 million points, past the 12 million cap of fields decoded
+    (forecast_grib_too_many_values before); the fields read are 2.7 million, parsed in the parser's process
+    within its limits."""
+    steps = [(f"gdaswave.t00z.wcoast.0p16.f{h:03d}.grib2", _restepped(run[0][1], h)) for h in range(0, 73, 3)]
+    tarred = io.BytesIO()
+    with tarfile.open(fileobj=tarred, mode="w") as archive:
+        for name, data in steps:
+            info = tarfile.TarInfo(f"gfs.20211130/00/wave/gridded/{name}")
+            info.size = len(data)
+            archive.addfile(info, io.BytesIO(data))
+    monkeypatch.setattr(service, "utcnow", lambda: REFERENCE + dt.timedelta(hours=1))
+    operator = factory.operator()
+    vessel = factory.vessel(operator)
+    route = operator.post(f"/api/v1/vessels/{vessel['id']}/routes", json={
+        "name": "Monterey Bay", "length_km": 62.0, "waypoints": [{"lat": lat, "lon": lon} for lat, lon in MONTEREY]})
+    stored = operator.post(f"/api/v1/vessels/{vessel['id']}/routes/{route.json()['id']}/forecast",
+                           files={"file": ("gdaswave.t00z.tar", tarred.getvalue(), "application/x-tar")})
+    assert stored.status_code == 201, stored.text
+    assert stored.json()["valid_until"] == "2021-12-03T00:00:00+00:00"

@@ -43,6 +43,8 @@ PERIOD_RANGE_TEMPLATES = (103, 104)
 h1214 … beside swh, with the same parameter 10/0/3): no total sea, not read."""
 DIRECTION_PARAMETERS: tuple[int, ...] = (14, 10)
 """Direction of combined wind waves and swell, else the primary wave direction (both: coming from)."""
+READ_PARAMETERS = frozenset((HS_PARAMETER, *DIRECTION_PARAMETERS, *(p for p, _ in PERIOD_PARAMETERS)))
+"""The wave parameters (10/0/…) read; the rest of a file's fields are skipped without decoding."""
 COAST_SEARCH_CELLS = 1
 """A route point whose grid cell is all land takes the worst sea node within this many cells more."""
 OPEN_METEO_MAX_OFFSET_KM = 30.0
@@ -57,7 +59,9 @@ MAX_GRIB_MESSAGES = 500
 MAX_GRID_POINTS = 1_000_000
 """Points of one field (numberOfDataPoints, Ni × Nj, the values declared in section 5)."""
 MAX_GRID_VALUES = 12_000_000
-"""Points of every wave field (discipline 10) of the file together."""
+"""Points of every wave field read (discipline 10, the parameters below) of the file together: a published
+GFS-Wave file carries 15 wave fields a step (partitions of swell and wind sea besides), of which 3 are read,
+and 25 steps of its West Coast grid would be 13.6 million points were they all counted."""
 MAX_STEPS = 121
 """Forecast times of H1/3: hourly for 5 days (the planner looks 72 h ahead, a forecast may be 12 h old)."""
 _ECCODES_LOCK = threading.Lock()
@@ -705,10 +709,11 @@ def _grib_messages(data: bytes) -> list[bytes]:
 
 
 def _declared_points(message: bytes, byte: int, number: int) -> list[int]:
-    """The points each field of a message declares (one per data representation section), read from its
-    sections: the grid's numberOfDataPoints, Ni × Nj for a latitude/longitude grid (template 3.0), the
-    values of section 5; the largest of them."""
-    fields, grid, at = [], 0, 16
+    """The points each field of a message that would be read declares (one per data representation
+    section; a wave parameter _read_fields reads, by its product section), read from its sections: the
+    grid's numberOfDataPoints, Ni × Nj for a latitude/longitude grid (template 3.0), the values of
+    section 5; the largest of them. Every field's points are held to MAX_GRID_POINTS, read or not."""
+    fields, grid, at, read = [], 0, 16, True
     while at < len(message) - 4:
         size = int.from_bytes(message[at : at + 4], "big")
         if size < 5 or at + size > len(message) - 4:
@@ -726,9 +731,13 @@ def _declared_points(message: bytes, byte: int, number: int) -> list[int]:
             if int.from_bytes(section[12:14], "big") == 0 and size >= 38:
                 grid = max(grid, int.from_bytes(section[30:34], "big") * int.from_bytes(section[34:38], "big"))
             declared = grid
+        elif section[4] == 4 and size >= 11:
+            template, category, parameter = int.from_bytes(section[7:9], "big"), section[9], section[10]
+            read = category == 0 and parameter in READ_PARAMETERS and template not in PERIOD_RANGE_TEMPLATES
         elif section[4] == 5 and size >= 9:
             declared = max(grid, int.from_bytes(section[5:9], "big"))
-            fields.append(declared)
+            if read:
+                fields.append(declared)
         if declared > MAX_GRID_POINTS:
             raise ForecastError(
                 "file",
@@ -885,7 +894,7 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
             if (ec.codes_get(handle, "discipline"), ec.codes_get(handle, "parameterCategory")) != (10, 0):
                 continue
             parameter = ec.codes_get(handle, "parameterNumber")
-            if parameter not in (HS_PARAMETER, *DIRECTION_PARAMETERS, *(p for p, _ in PERIOD_PARAMETERS)):
+            if parameter not in READ_PARAMETERS:
                 continue
             if ec.codes_get(handle, "productDefinitionTemplateNumber") in PERIOD_RANGE_TEMPLATES:
                 continue
