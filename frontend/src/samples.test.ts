@@ -26,6 +26,9 @@ describe("sample files and the issue time", () => {
 
   it("tells files that carry their own issue time", () => {
     expect(fileIssueTime("GRIB\u0000\u0000")).toBe("grib2");
+    expect(fileIssueTime("PK\u0003\u0004", "run.zip")).toBe("grib2");
+    expect(fileIssueTime("\u001f\ufffd", "gfswave.tar.gz")).toBe("grib2");
+    expect(fileIssueTime("time,H1/3,T1\n", "forecast.csv")).toBeNull();
     expect(fileIssueTime("\uFEFF# issued_at: 2026-12-22T06:00+09:00\ntime,H1/3,T1\n")).toBe("csv_comment");
     expect(fileIssueTime("# from JMA\r\n#issued_at:2026/12/22 6:00\r\n時刻,有義波高,平均周期\r\n")).toBe("csv_comment");
     expect(fileIssueTime("時刻,有義波高,平均周期\n# issued_at: 2026-12-22T06:00+09:00\n")).toBeNull();

@@ -78,8 +78,9 @@ export type FileIssueTime = "grib2" | "csv_comment" | null;
 
 /** Whether the chosen file carries its own issue time (GRIB2's reference time, a CSV's `# issued_at:`
  * line), so the form's prefilled "now" is not sent over it. */
-export function fileIssueTime(head: string): FileIssueTime {
-  if (head.startsWith("GRIB")) return "grib2";
+export function fileIssueTime(head: string, name = ""): FileIssueTime {
+  // An archive's files are GRIB2 steps (the only forecast sent as several files).
+  if (head.startsWith("GRIB") || /\.(zip|tar|gz|tgz)$/i.test(name)) return "grib2";
   for (const line of head.replace(/^\uFEFF/, "").split(/\r?\n/)) {
     const s = line.trim();
     if (!s.startsWith("#")) break;

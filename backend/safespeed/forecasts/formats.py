@@ -11,10 +11,14 @@ from __future__ import annotations
 import csv
 import dataclasses
 import datetime as dt
+import io
 import json
 import math
 import re
+import tarfile
 import threading
+import zipfile
+import zlib
 from collections.abc import Sequence
 from typing import Any
 from zoneinfo import ZoneInfo
@@ -36,8 +40,13 @@ PERIOD_PARAMETERS: tuple[tuple[int, str], ...] = (
 )
 """Periods of the total sea only: the wind-sea and swell partitions' (10/0/6 mpww, 10/0/9 mpts, …) are
 not the period of the sea the method takes and are not read."""
+PERIOD_RANGE_TEMPLATES = (103, 104)
+"""Product templates 4.103/4.104: the height of the waves within a period range only (ECMWF's h1012,
+h1214 … beside swh, with the same parameter 10/0/3): no total sea, not read."""
 DIRECTION_PARAMETERS: tuple[int, ...] = (14, 10)
 """Direction of combined wind waves and swell, else the primary wave direction (both: coming from)."""
+READ_PARAMETERS = frozenset((HS_PARAMETER, *DIRECTION_PARAMETERS, *(p for p, _ in PERIOD_PARAMETERS)))
+"""The wave parameters (10/0/…) read; the rest of a file's fields are skipped without decoding."""
 COAST_SEARCH_CELLS = 1
 """A route point whose grid cell is all land takes the worst sea node within this many cells more."""
 OPEN_METEO_MAX_OFFSET_KM = 30.0
@@ -52,12 +61,158 @@ MAX_GRIB_MESSAGES = 500
 MAX_GRID_POINTS = 1_000_000
 """Points of one field (numberOfDataPoints, Ni × Nj, the values declared in section 5)."""
 MAX_GRID_VALUES = 12_000_000
-"""Points of every wave field (discipline 10) of the file together."""
+"""Points of every wave field read (discipline 10, the parameters below) of the file together: a published
+GFS-Wave file carries 15 wave fields a step (partitions of swell and wind sea besides), of which 3 are read,
+and 25 steps of its West Coast grid would be 13.6 million points were they all counted."""
 MAX_STEPS = 121
 """Forecast times of H1/3: hourly for 5 days (the planner looks 72 h ahead, a forecast may be 12 h old)."""
 _ECCODES_LOCK = threading.Lock()
 """Uploads are parsed in the server's thread pool; ecCodes' handles and its definitions cache are not
 promised to be safe across threads, so decoding is serialised (a coastal GPV file decodes in milliseconds)."""
+
+
+# --- several files, archives ----------------------------------------------------------------------
+
+MAX_FORECAST_FILES = 200
+"""Files of one forecast (an upload's, an archive's, a run in the drop directory): wave services publish
+one step to a file, and MAX_STEPS steps are the most a forecast may have."""
+SKIPPED_MEMBERS = (".idx", ".md5", ".txt")
+"""Archive members beside the GRIB2 files that are no forecast: NOMADS' inventories, checksums, notes."""
+
+
+def _archive_kind(data: bytes) -> str | None:
+    if data[:4] in (b"PK\x03\x04", b"PK\x05\x06"):
+        return "zip"
+    if data[:2] == b"\x1f\x8b" or data[257:262] == b"ustar":
+        return "tar"
+    return None
+
+
+def _unreadable(name: str, reason: str) -> ForecastError:
+    return ForecastError(
+        "file",
+        f"{name}: the archive cannot be read ({reason})",
+        "a zip or tar (optionally gzip) of GRIB2 files",
+        code="forecast_archive_unreadable",
+        params={"file": name[:100], "reason": reason[:200]},
+    )
+
+
+def _too_many_files(count: int) -> ForecastError:
+    return ForecastError(
+        "file",
+        f"{count} forecast files (at most {MAX_FORECAST_FILES})",
+        f"at most {MAX_FORECAST_FILES} files",
+        code="forecast_too_many_files",
+        params={"files": count, "max_files": MAX_FORECAST_FILES},
+    )
+
+
+def _too_large(size: int) -> ForecastError:
+    return ForecastError(
+        "file",
+        "the forecast file is too large",
+        f"at most {MAX_FILE_BYTES} bytes",
+        code="forecast_file_too_large",
+        params={"size_bytes": size, "max_bytes": MAX_FILE_BYTES},
+    )
+
+
+def _wanted(member: str) -> bool:
+    base = member.rsplit("/", 1)[-1]
+    return (
+        bool(base)
+        and not base.startswith(".")
+        and not member.startswith("__MACOSX/")
+        and not (base.lower().endswith(SKIPPED_MEMBERS))
+    )
+
+
+def _members(name: str, data: bytes, budget: int) -> list[tuple[str, bytes]]:
+    """An archive's files (directories, hidden files and SKIPPED_MEMBERS left out), within `budget`
+    bytes in all: the sizes the archive declares are checked first, and no member is read past them."""
+    out: list[tuple[str, bytes]] = []
+    total = 0
+    try:
+        if _archive_kind(data) == "zip":
+            with zipfile.ZipFile(io.BytesIO(data)) as archive:
+                infos = [i for i in archive.infolist() if not i.is_dir() and _wanted(i.filename)]
+                if len(infos) > MAX_FORECAST_FILES:
+                    raise _too_many_files(len(infos))
+                for info in infos:
+                    total += info.file_size
+                    if total > budget:
+                        raise _too_large(total)
+                    with archive.open(info) as member:
+                        body = member.read(info.file_size + 1)
+                    if len(body) != info.file_size:
+                        raise _unreadable(name, f"{info.filename}: not the size the archive declares")
+                    out.append((info.filename, body))
+        else:
+            with tarfile.open(fileobj=io.BytesIO(data), mode="r:*") as archive:
+                for entry in archive:
+                    if not entry.isfile() or not _wanted(entry.name):
+                        continue
+                    if len(out) == MAX_FORECAST_FILES:
+                        raise _too_many_files(len(out) + 1)
+                    total += entry.size
+                    if total > budget:
+                        raise _too_large(total)
+                    extracted = archive.extractfile(entry)
+                    out.append((entry.name, b"" if extracted is None else extracted.read(entry.size)))
+    except ForecastError:
+        raise
+    except (
+        zipfile.BadZipFile,
+        zipfile.LargeZipFile,
+        tarfile.TarError,
+        zlib.error,
+        OSError,
+        EOFError,
+        ValueError,
+    ) as exc:
+        raise _unreadable(name, str(exc) or type(exc).__name__) from None
+    if not out:
+        raise _unreadable(name, "no file in it")
+    return out
+
+
+def joined_files(files: Sequence[tuple[str, bytes]]) -> bytes:
+    """One forecast from several files, each zip or tar opened to its files: one file as it is, or
+    several GRIB2 files (a run's steps, one to a file, as the services publish them) joined as
+    concatenated GRIB2, read as one file (so every cap of one file holds for them together)."""
+    if not files:
+        raise ForecastError(
+            "file", "no forecast file", "a GRIB2, Open-Meteo JSON or CSV forecast", code="forecast_file_empty"
+        )
+    opened: list[tuple[str, bytes]] = []
+    total = 0
+    for name, data in files:
+        if _archive_kind(data) is None:
+            opened.append((name, data))
+            total += len(data)
+        else:
+            members = _members(name, data, MAX_FILE_BYTES - total)
+            if any(_archive_kind(body) for _, body in members):
+                raise _unreadable(name, "an archive inside the archive")
+            opened += members
+            total += sum(len(body) for _, body in members)
+        if total > MAX_FILE_BYTES:
+            raise _too_large(total)
+        if len(opened) > MAX_FORECAST_FILES:
+            raise _too_many_files(len(opened))
+    if len(opened) == 1:
+        return opened[0][1]
+    others = [name for name, data in opened if data[:4] != b"GRIB"]
+    if others:
+        raise ForecastError(
+            "file",
+            f"{len(opened)} files, {others[0]!r} not GRIB2: only GRIB2 files (a run's steps) are read together",
+            "one forecast file, or several GRIB2 files of one run",
+            code="forecast_files_not_grib2",
+            params={"files": len(opened), "file": others[0][:100]},
+        )
+    return b"".join(data for _, data in opened)
 
 
 def detect_format(data: bytes) -> Format:
@@ -634,10 +789,11 @@ def _grib_messages(data: bytes) -> list[bytes]:
 
 
 def _declared_points(message: bytes, byte: int, number: int) -> list[int]:
-    """The points each field of a message declares (one per data representation section), read from its
-    sections: the grid's numberOfDataPoints, Ni × Nj for a latitude/longitude grid (template 3.0), the
-    values of section 5; the largest of them."""
-    fields, grid, at = [], 0, 16
+    """The points each field of a message that would be read declares (one per data representation
+    section; a wave parameter _read_fields reads, by its product section), read from its sections: the
+    grid's numberOfDataPoints, Ni × Nj for a latitude/longitude grid (template 3.0), the values of
+    section 5; the largest of them. Every field's points are held to MAX_GRID_POINTS, read or not."""
+    fields, grid, at, read = [], 0, 16, True
     while at < len(message) - 4:
         size = int.from_bytes(message[at : at + 4], "big")
         if size < 5 or at + size > len(message) - 4:
@@ -655,9 +811,13 @@ def _declared_points(message: bytes, byte: int, number: int) -> list[int]:
             if int.from_bytes(section[12:14], "big") == 0 and size >= 38:
                 grid = max(grid, int.from_bytes(section[30:34], "big") * int.from_bytes(section[34:38], "big"))
             declared = grid
+        elif section[4] == 4 and size >= 11:
+            template, category, parameter = int.from_bytes(section[7:9], "big"), section[9], section[10]
+            read = category == 0 and parameter in READ_PARAMETERS and template not in PERIOD_RANGE_TEMPLATES
         elif section[4] == 5 and size >= 9:
             declared = max(grid, int.from_bytes(section[5:9], "big"))
-            fields.append(declared)
+            if read:
+                fields.append(declared)
         if declared > MAX_GRID_POINTS:
             raise ForecastError(
                 "file",
@@ -814,7 +974,9 @@ def _read_fields(ec: Any, data: bytes) -> tuple[dict[tuple[int, dt.datetime], _F
             if (ec.codes_get(handle, "discipline"), ec.codes_get(handle, "parameterCategory")) != (10, 0):
                 continue
             parameter = ec.codes_get(handle, "parameterNumber")
-            if parameter not in (HS_PARAMETER, *DIRECTION_PARAMETERS, *(p for p, _ in PERIOD_PARAMETERS)):
+            if parameter not in READ_PARAMETERS:
+                continue
+            if ec.codes_get(handle, "productDefinitionTemplateNumber") in PERIOD_RANGE_TEMPLATES:
                 continue
             references.add(_grib_time(ec.codes_get(handle, "dataDate"), ec.codes_get(handle, "dataTime")))
             valid = _grib_time(ec.codes_get(handle, "validityDate"), ec.codes_get(handle, "validityTime"))
@@ -867,11 +1029,21 @@ def _sample_fields(
             code="forecast_grib_too_many_steps",
             params={"steps": len(hs_times), "max_steps": MAX_STEPS},
         )
+    if len(hs_times) == 1:
+        raise ForecastError(
+            "file",
+            f"GRIB2: one forecast time only ({hs_times[0].isoformat()}); wave services publish one step to a "
+            "file: send the run's files together (the file field repeated, or one zip or tar of them), or "
+            "concatenated (cat f000.grib2 f003.grib2 > run.grib2)",
+            "at least two forecast times of one run",
+            code="forecast_grib_one_step",
+            params={"format": "gpv_grib2", "time": hs_times[0].isoformat()},
+        )
     if len(references) > 1:
         raise ForecastError(
             "file",
             "fields from more than one model run",
-            "one reference time in a file",
+            "one reference time in a forecast",
             code="forecast_grib_several_runs",
             params={"reference_times": sorted(t.isoformat() for t in references)},
         )

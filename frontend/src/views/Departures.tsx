@@ -100,7 +100,7 @@ export function Departures({ id }: { id: string }) {
 
   const pickFile = async (picked: File | null) => {
     setFile(picked);
-    setOwnIssue(picked ? fileIssueTime(await picked.slice(0, 4096).text()) : null);
+    setOwnIssue(picked ? fileIssueTime(await picked.slice(0, 4096).text(), picked.name) : null);
   };
 
   const upload = async (e: Event) => {
@@ -113,7 +113,7 @@ export function Departures({ id }: { id: string }) {
       const form = new FormData();
       form.append("file", file);
       // Read again here: the pick's own reading may not be done when Load is pressed at once.
-      const own = fileIssueTime(await file.slice(0, 4096).text());
+      const own = fileIssueTime(await file.slice(0, 4096).text(), file.name);
       if (issuedAt.trim() && !own) form.append("issued_at", issuedAt.trim());
       await postForm<RouteForecast>(`/vessels/${id}/routes/${routeId}/forecast`, form);
       setNotice("dep_loaded");
@@ -197,7 +197,7 @@ export function Departures({ id }: { id: string }) {
             </label>
             <div>
               <label for="f-dep-file">{t("dep_file")}</label>
-              <FilePick id="f-dep-file" accept=".grib2,.grb2,.bin,.json,.csv,.txt" file={file} onFile={(f) => void pickFile(f)} testid="departures-file" />
+              <FilePick id="f-dep-file" accept=".grib2,.grb2,.bin,.json,.csv,.txt,.zip,.tar,.gz,.tgz" file={file} onFile={(f) => void pickFile(f)} testid="departures-file" />
             </div>
             {ownIssue ? (
               <p class="muted" data-testid="departures-own-issue">
