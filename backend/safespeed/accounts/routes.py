@@ -27,6 +27,7 @@ from .schemas import (
     UserOut,
     UserPatch,
 )
+from .security import csrf_token_for
 
 router = APIRouter(tags=["accounts"], route_class=AuthorisedFirstRoute)
 
@@ -53,7 +54,7 @@ def me_out(principal: Principal, db=None) -> MeOut:
 def login(body: LoginRequest, request: Request, response: Response, db: DbSession, settings: AppSettings) -> LoginOut:
     client = request.client.host if request.client else "unknown"
     old = request.cookies.get(settings.session_cookie_name)
-    _user, token = service.login(db, settings, body.email, body.password, client, old, body.organisation)
+    user, token = service.login(db, settings, body.email, body.password, client, old, body.organisation)
     response.set_cookie(
         settings.session_cookie_name,
         token,
@@ -63,9 +64,8 @@ def login(body: LoginRequest, request: Request, response: Response, db: DbSessio
         samesite="lax",
         path="/",
     )
-    principal = service.principal_from_session(db, settings, token)
-    assert principal is not None  # the session was made just now
-    return LoginOut(user=me_out(principal, db), csrf_token=principal.csrf_token)
+    principal = service.principal_for_user(user, csrf_token_for(token, settings.secret_key))
+    return LoginOut(user=me_out(principal, db), csrf_token=principal.csrf_token or "")
 
 
 @router.post("/auth/logout", status_code=status.HTTP_204_NO_CONTENT)

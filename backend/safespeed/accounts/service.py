@@ -138,13 +138,15 @@ def _claim_attempt(db: Session, settings: Settings, email: str, client: str) -> 
     attempt = LoginFailure(email=email, client=client, at=now)
     db.add(attempt)
     db.commit()
-    by_email = db.execute(
-        select(func.count()).select_from(LoginFailure).where(LoginFailure.email == email, LoginFailure.at > since)
-    ).scalar_one()
-    by_client = db.execute(
-        select(func.count()).select_from(LoginFailure).where(LoginFailure.client == client, LoginFailure.at > since)
-    ).scalar_one()
-    db.commit()
+    # One statement, and the login goes on in its transaction: under load each round trip to the database
+    # waits for a core, and a login made two dozen of them.
+    recent = select(func.count()).select_from(LoginFailure).where(LoginFailure.at > since)
+    by_email, by_client = db.execute(
+        select(
+            recent.where(LoginFailure.email == email).scalar_subquery(),
+            recent.where(LoginFailure.client == client).scalar_subquery(),
+        )
+    ).one()
     if by_email > settings.login_max_failures_per_email or by_client > settings.login_max_failures_per_client:
         db.execute(delete(LoginFailure).where(LoginFailure.id == attempt.id))
         db.commit()

@@ -28,7 +28,7 @@ def _ready() -> None:
     from ..analysis import analyse  # noqa: F401
 
 
-WORKER = ChildProcess(niceness=0, ready=_ready, limits=LIMITS)
+WORKER = ChildProcess(niceness=5, ready=_ready, limits=LIMITS)
 WAITING_PER_ORGANISATION = 2
 """An organisation's uploads waiting for their turn in an app process, beyond the one in the worker."""
 TURNS = Turns(WAITING_PER_ORGANISATION)
