@@ -75,8 +75,10 @@ def _beside_trickles(url: str, slow_paths: tuple[str, ...], *, same_organisation
             assert attempts == 1 and status_code is None, error
             assert error.startswith(f"timeout: no answer within {DEADLINE_S:g} s"), error
         wait_until(lambda: len(receiver.trickled) >= len(slow_paths), 5, "the receiver was not hung up on")
-        # Held from the request to the hang-up: the deadline.
-        assert all(DEADLINE_S - 0.3 < held_s < DEADLINE_S + 0.5 for _path, held_s in receiver.trickled), receiver.trickled
+        # Held from the request to the hang-up: never past the deadline, and not cut long before it. The
+        # deadline counts from the attempt's start, which a loaded machine's connect can put 0.5 s before
+        # the receiver sees the request (a clean-clone CI run held them 2.46-2.97 s).
+        assert all(0.6 * DEADLINE_S < held_s < DEADLINE_S + 0.5 for _path, held_s in receiver.trickled), receiver.trickled
         return receiver
     finally:
         receiver.close()  # first: it ends the trickles, which an old worker would wait for
