@@ -9,7 +9,7 @@ PYTHON ?= python3
 GENERATORS := .venv-generators
 GENERATORS_STAMP := $(GENERATORS)/.installed
 
-.PHONY: install run lint test bench fuzz clean docs constraints api-types
+.PHONY: install run lint test bench fuzz attack clean docs constraints api-types
 
 # The browser app: npm ci when the lock file changes, a rebuild when its sources do.
 APP := backend/safespeed/static/app/index.html
@@ -64,6 +64,10 @@ bench: install
 FUZZ_EXAMPLES ?= 5000
 fuzz: install
 	SAFESPEED_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest tests/fuzz/test_parsers.py -p no:warnings
+
+# The combined attack of tests/faults/test_hostile_tenant.py, timing-sensitive: on a quiet machine.
+attack: install
+	SAFESPEED_ATTACK=1 $(PY) -m pytest tests/faults/test_hostile_tenant.py
 
 docs: install
 	$(PY) scripts/make_method_docs.py
