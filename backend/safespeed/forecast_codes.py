@@ -38,6 +38,7 @@ ForecastErrorCode = Literal[
     "forecast_json_bad_utc_offset",
     "forecast_json_no_time_list",
     "forecast_json_not_parallel",
+    "forecast_json_missing_variable",
     "forecast_json_not_a_number",
     "forecast_json_points_without_waypoints",
     "forecast_json_off_route",

@@ -54,6 +54,10 @@ export const FORECAST_MESSAGES = {
   code_forecast_json_bad_utc_offset: { ja: "{at}時差の値 {value} が正しくありません（±14時間以内の秒数）。", en: "{at}the UTC offset {value} is wrong (whole seconds within ±14 h)." },
   code_forecast_json_no_time_list: { ja: "{at}予報の時刻の一覧がありません。", en: "{at}no list of forecast times." },
   code_forecast_json_not_parallel: { ja: "{at}{variable}の値の数が時刻の数と合いません。", en: "{at}{variable} does not have one value per forecast time." },
+  code_forecast_json_missing_variable: {
+    ja: "{at}{variable}がありません。有義波高と周期の両方が必要です（うねりや風浪だけの値では読めません）。",
+    en: "{at}no {variable}. Both the total sea's height and period are needed (swell or wind-wave values alone are not read).",
+  },
   code_forecast_json_not_a_number: { ja: "{at}{variable}に数値でない値「{value}」があります。", en: "{at}{variable} holds “{value}”, which is not a number." },
   code_forecast_json_points_without_waypoints: {
     ja: "経由点のない航路に{points}地点分の予報があります。1地点の予報にするか、航路に経由点を登録してください。",

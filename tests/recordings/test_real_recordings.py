@@ -300,6 +300,17 @@ def test_androsensor_log_at_2_hz_is_read_and_refused_for_its_rate():
     assert error.params == {"column": "Time since start in ms", "rate_hz": float(f"{rate:.3g}"), "min_hz": 20.0}
 
 
+# --- the corpus ----------------------------------------------------------------------------------------
+
+
+def test_every_real_recording_is_listed_in_the_provenance_and_none_is_missing():
+    rows = [
+        line for line in (DATA / "PROVENANCE.md").read_text(encoding="utf-8").splitlines() if line.startswith("| `")
+    ]
+    files = sorted(p.name for p in DATA.iterdir() if p.name != "PROVENANCE.md")
+    assert files == sorted(row.split("`")[1] for row in rows) and len(files) == 12
+
+
 # --- through the API ---------------------------------------------------------------------------------
 
 

@@ -570,6 +570,48 @@ def _time(text: str, zone: dt.timezone) -> dt.datetime:
     return (moment.replace(tzinfo=zone) if moment.tzinfo is None else moment).astimezone(dt.timezone.utc)
 
 
+UNIX_TIME_RANGE = (dt.datetime(1970, 1, 1, tzinfo=dt.timezone.utc), dt.datetime(2200, 1, 1, tzinfo=dt.timezone.utc))
+
+
+def _open_meteo_times(raw: Any, zone: dt.timezone, where: str, at: dict[str, Any]) -> list[dt.datetime]:
+    """hourly.time: ISO 8601 local times in the response's utc_offset_seconds (the default), or, with
+    `timeformat=unixtime`, whole seconds since 1970 that are UTC whatever the offset (Open-Meteo's
+    documentation: "all time values are in GMT+0")."""
+    if isinstance(raw, list) and raw and all(isinstance(t, int) and not isinstance(t, bool) for t in raw):
+        low, high = (int(m.timestamp()) for m in UNIX_TIME_RANGE)
+        for t in raw:
+            if not low <= t < high:
+                raise ForecastError(
+                    "file",
+                    f"{where}: hourly.time holds {t}, no time in seconds since 1970",
+                    "Unix times of 1970 to 2199",
+                    code="forecast_not_a_time",
+                    params={**at, "value": str(t)[:40]},
+                )
+        return [dt.datetime.fromtimestamp(t, dt.timezone.utc) for t in raw]
+    if not isinstance(raw, list) or not all(isinstance(t, str) for t in raw):
+        raise ForecastError(
+            "file",
+            f"{where}: hourly.time is not a list of times",
+            "ISO 8601 times, or Unix times (timeformat=unixtime)",
+            code="forecast_json_no_time_list",
+            params=at,
+        )
+    times = []
+    for text in raw:
+        try:
+            times.append(_time(text, zone))
+        except ValueError:
+            raise ForecastError(
+                "file",
+                f"{where}: hourly.time holds a value that is no time",
+                "ISO 8601 times",
+                code="forecast_not_a_time",
+                params={**at, "value": text[:40]},
+            ) from None
+    return times
+
+
 def open_meteo_series(response: Any, where: str, at: dict[str, Any] | None = None) -> PointSeries:
     """One Open-Meteo Marine response (one point): hourly.time in the response's utc_offset_seconds.
     `where` names it in English (`response 2`), `at` the same as params (`{"response": 2}`)."""
@@ -620,29 +662,19 @@ def open_meteo_series(response: Any, where: str, at: dict[str, Any] | None = Non
             params={**at, "value": repr(offset)[:40]},
         )
     zone = dt.timezone(dt.timedelta(seconds=offset))
-    raw_times = hourly.get("time")
-    if not isinstance(raw_times, list) or not all(isinstance(t, str) for t in raw_times):
-        raise ForecastError(
-            "file",
-            f"{where}: hourly.time is not a list of times",
-            "ISO 8601 times",
-            code="forecast_json_no_time_list",
-            params=at,
-        )
-    times = []
-    for text in raw_times:
-        try:
-            times.append(_time(text, zone))
-        except ValueError:
-            raise ForecastError(
-                "file",
-                f"{where}: hourly.time holds a value that is no time",
-                "ISO 8601 times",
-                code="forecast_not_a_time",
-                params={**at, "value": text[:40]},
-            ) from None
+    times = _open_meteo_times(hourly.get("time"), zone, where, at)
     _increasing(times, where, at)
     n = len(times)
+    for name in ("wave_height", "wave_period"):
+        if name not in hourly:
+            # A request for swell (or wind-sea) only: its partitions are not the whole sea.
+            raise ForecastError(
+                "file",
+                f"{where}: no hourly.{name} (the total sea's; swell or wind-wave values alone are not read)",
+                "hourly=wave_height,wave_period in the request",
+                code="forecast_json_missing_variable",
+                params={**at, "variable": f"hourly.{name}"},
+            )
     hs = _number_list(hourly.get("wave_height"), where, at, "wave_height", n, True)
     t1 = _number_list(hourly.get("wave_period"), where, at, "wave_period", n, True)
     dirs = [
