@@ -231,3 +231,40 @@ def long_phyphox_csv(min_bytes: int) -> bytes:
         size += sum(map(len, more)) + len(more)
         n += len(rows)
     return ("\n".join(lines) + "\n").encode()
+
+
+DENSE_SHAPES = ("generic_xyz", "generic_xyz_speed", "physics_toolbox_android", "phyphox_zip")
+
+
+def densest(shape: str, samples: int, max_bytes: int) -> tuple[bytes, str]:
+    """A file of `shape` with as many samples as `samples` and `max_bytes` allow: short numbers at
+    100 Hz, the most samples per byte a real logger writes (a seat's 0.3 G waves on 1 G). For the
+    worker's memory limit: each sample costs the analysis its arrays, each byte only its text."""
+    t = np.arange(samples) / 100.0
+    up_g = 1.0 + 0.3 * np.sin(2 * np.pi * 0.9 * t)
+    side_g = 0.05 * np.random.default_rng(3).standard_normal(samples)
+    if shape == "generic_xyz":
+        header, rows = "t,ax,ay,az", (f"{a:.2f},{x:.2f},0,{z:.2f}" for a, x, z in zip(t, side_g, up_g))
+    elif shape == "generic_xyz_speed":
+        header, rows = "t,ax,ay,az,speed_kn", (f"{a:.2f},{x:.2f},0,{z:.2f},20" for a, x, z in zip(t, side_g, up_g))
+    elif shape == "physics_toolbox_android":
+        header = "time;gFx;gFy;gFz;TgF"
+        rows = (
+            f"{int(a // 3600):02d}:{int(a // 60 % 60):02d}:{int(a % 60):02d}:{round(a % 1 * 1000):03d};"
+            f"{x:.2f};0;{z:.2f};1".replace(".", ",")
+            for a, x, z in zip(t, side_g, up_g)
+        )
+    elif shape == "phyphox_zip":
+        header = '"Time (s)","Acceleration x (m/s^2)","Acceleration y (m/s^2)","Acceleration z (m/s^2)"'
+        rows = (f"{a:.2f},{x * G:.1f},0,{z * G:.2f}" for a, x, z in zip(t, side_g, up_g))
+    else:
+        raise ValueError(shape)
+    text = (header + "\n" + "\n".join(rows) + "\n").encode()
+    if len(text) > max_bytes:
+        text = text[: text.rfind(b"\n", 0, max_bytes) + 1]
+    if shape != "phyphox_zip":
+        return text, f"{shape}.csv"
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("Raw Data.csv", text)
+    return buffer.getvalue(), f"{shape}.zip"

@@ -16,7 +16,7 @@ import zipfile
 import pytest
 
 from safespeed.analysis import Conditions
-from safespeed.analysis.parse import MAX_UNCOMPRESSED_BYTES, MAX_ZIP_MEMBERS
+from safespeed.analysis.parse import MAX_FILE_BYTES, MAX_SAMPLES, MAX_UNCOMPRESSED_BYTES, MAX_ZIP_MEMBERS, RecordingError
 from safespeed.recordings import worker
 
 from . import synth
@@ -114,6 +114,30 @@ def test_the_workers_process_has_the_limits():
     loaded = int(re.search(r"VmSize:\s+(\d+)", open(f"/proc/{pid}/status").read()).group(1)) * 1024
     # Counted from what the process had when the limit was set: it has grown (or given back) a little since.
     assert soft == hard and 0 < soft - loaded <= worker.LIMITS.memory_bytes + 32 * 2**20
+
+
+@pytest.mark.parametrize("shape", synth.DENSE_SHAPES)
+def test_the_largest_file_of_each_shape_is_analysed_within_the_workers_memory(shape):
+    """The most samples the limits let through (MAX_SAMPLES, or as many as 64 MiB hold), in the densest
+    text a logger writes: analysed within LIMITS (480 MiB, under 512 MB), in the worker itself. Before,
+    such files took 700-790 MiB and 640 MiB was the limit."""
+    assert worker.LIMITS.memory_bytes <= 512 * 10**6
+    data, name = synth.densest(shape, MAX_SAMPLES, MAX_FILE_BYTES)
+    assert len(data) <= MAX_FILE_BYTES
+    analysed = worker.analyse_in_worker(data, name, Conditions(None, 5.0, speed_kn=20.0), uuid.uuid4())
+    described = analysed.results["recording"]
+    assert described["samples"] >= 2_400_000 and described["sample_rate_hz"] == 100.0
+    assert analysed.results["legs"]
+
+
+def test_one_sample_more_than_the_analysis_takes_is_refused_by_its_count():
+    data, name = synth.densest("generic_xyz", MAX_SAMPLES + 1, MAX_FILE_BYTES)
+    with pytest.raises(RecordingError) as refused:
+        worker.analyse_in_worker(data, name, Conditions(None, 5.0, speed_kn=20.0), uuid.uuid4())
+    assert (refused.value.code, refused.value.params) == (
+        "file_too_many_samples",
+        {"samples": MAX_SAMPLES + 1, "max_samples": MAX_SAMPLES},
+    )
 
 
 def _analyse(organisation: uuid.UUID, data: bytes, finished: list, name: str) -> None:

@@ -195,8 +195,10 @@ def analyse(recording: Recording, conditions: Conditions) -> dict:
     series_t, series_a, gravity, change = [], [], [], 0.0
     all_down, slam_count = [], 0
     for start, end in recording.repairs.stretches_s:
-        part = (recording.t_s >= start) & (recording.t_s <= end)
-        v = vertical(recording.t_s[part], recording.accel_g[part], recording.sample_rate_hz)
+        # The times increase (parse._repair_time): a stretch is a slice, a view, not a copy.
+        first = int(np.searchsorted(recording.t_s, start, side="left"))
+        stop = int(np.searchsorted(recording.t_s, end, side="right"))
+        v = vertical(recording.t_s[first:stop], recording.accel_g[first:stop], recording.sample_rate_hz)
         cyc = enc.cycles(v)
         legs, source = _legs(recording, conditions, float(v.t_s[0]), float(v.t_s[-1]), notes)
         results += [_leg_result(len(results) + i, leg, source, v, cyc, conditions) for i, leg in enumerate(legs)]

@@ -7,10 +7,13 @@ the column, row and value at fault."""
 
 from __future__ import annotations
 
+import array
+import codecs
 import io
 import re
 import zipfile
 import zlib
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from datetime import date
 from typing import Literal, get_args
@@ -28,7 +31,7 @@ MAX_UNCOMPRESSED_BYTES = MAX_FILE_BYTES
 MAX_ZIP_MEMBERS = 100
 _ZIP_DIRECTORY_ENTRY_BYTES = 1024
 """What one member's entry in the zip's central directory may take (46 bytes, its name, extra and comment)."""
-MAX_SAMPLES = 10_000_000  # e.g. 14 h at 200 Hz
+MAX_SAMPLES = 3_000_000  # 8.3 h at 100 Hz, 4.2 h at 200 Hz: within recordings/worker.LIMITS at any file size
 MIN_RATE_HZ = 20.0
 # A hole of up to MAX_FILLED_GAP_S is bridged by the straight line of the resampling (the wave-scale
 # filter passes nothing shorter than 0.2 s); at a longer one the recording is analysed as separate
@@ -182,12 +185,16 @@ class Recording:
 @dataclass
 class _Table:
     name: str
+    data: bytes
     text: str
+    """`data` decoded"""
     header: list[str]
     separator: str
     decimal_comma: bool
     body_start: int
     """index in `text` where the data begin"""
+    body_offset: int
+    """the same in `data`"""
     header_line: int
     """1-based line number of the header in the file"""
 
@@ -197,18 +204,20 @@ class _Table:
 
     def columns(self, indices: list[int]) -> np.ndarray:
         """The numeric columns, (rows, len(indices)); refused naming the first bad row and value."""
-        body = self.text[self.body_start :]
-        sep = self.separator
+        # The file's own bytes, read where they are: each copy of the body (a slice, a replace, an
+        # encode) costs the file's size again (recordings/worker.LIMITS).
+        body, start = self.data, self.body_offset
         if self.decimal_comma:
-            body = body.replace(",", ".")
-        body = body.replace('"', "")
+            body = body.replace(b",", b".")  # the same length: the body starts where it did
+        if body.find(b'"', start) >= 0:
+            start -= body.count(b'"', 0, start)
+            body = body.replace(b'"', b"")
+        stream = io.BytesIO(body)
+        stream.seek(start)
         try:
-            # Bytes, not a StringIO: that holds the text at 4 bytes a character (~250 MB for a 64 MiB file).
-            values = np.loadtxt(
-                io.BytesIO(body.encode()), delimiter=sep, usecols=indices, ndmin=2, dtype=float, comments=None
-            )
+            values = np.loadtxt(stream, delimiter=self.separator, usecols=indices, ndmin=2, dtype=float, comments=None)
         except (ValueError, IndexError):
-            self._refuse_bad_row(body, indices)
+            self._refuse_bad_row(indices)
             raise RecordingError(
                 f"{self.name}: the data cannot be read as numbers", code="file_unreadable", params={"file": self.name}
             ) from None
@@ -218,8 +227,11 @@ class _Table:
             )
         return values
 
-    def _refuse_bad_row(self, body: str, indices: list[int]) -> None:
-        for offset, line in enumerate(body.splitlines()):
+    def _refuse_bad_row(self, indices: list[int]) -> None:
+        body = self.text[self.body_start :]
+        if self.decimal_comma:
+            body = body.replace(",", ".")
+        for offset, line in enumerate(body.replace('"', "").splitlines()):
             if not line.strip():
                 continue
             cells = line.split(self.separator)
@@ -249,15 +261,16 @@ class _Table:
                     ) from None
 
 
-def _decode(data: bytes) -> str:
+def _decode(data: bytes) -> tuple[str, str]:
+    """The text and the encoding it was read in."""
     try:
-        return data.decode("utf-8-sig")
+        return data.decode("utf-8-sig"), "utf-8-sig"
     except UnicodeDecodeError:
-        return data.decode("latin-1")
+        return data.decode("latin-1"), "latin-1"
 
 
 def _table(name: str, data: bytes) -> _Table:
-    text = _decode(data)
+    text, encoding = _decode(data)
     start, line_no = 0, 1
     # The header is the first non-empty line.
     while start < len(text) and text[start] in "\r\n":
@@ -275,7 +288,9 @@ def _table(name: str, data: bytes) -> _Table:
     first_row = text[end + 1 : first_row_end if first_row_end >= 0 else len(text)]
     # phyphox in a decimal-comma locale writes "1,23" and separates with ";" or a tab.
     decimal_comma = separator != "," and "," in first_row
-    return _Table(name, text, header, separator, decimal_comma, end + 1, line_no)
+    bom = len(codecs.BOM_UTF8) if encoding == "utf-8-sig" and data.startswith(codecs.BOM_UTF8) else 0
+    body_offset = bom + len(text[: end + 1].encode("latin-1" if encoding == "latin-1" else "utf-8"))
+    return _Table(name, data, text, header, separator, decimal_comma, end + 1, body_offset, line_no)
 
 
 # --- the formats -----------------------------------------------------------------------------------
@@ -544,13 +559,22 @@ def _androsensor(table: _Table) -> Recording | None:
 _CLOCK = re.compile(r"(?:(\d{4})-(\d{2})-(\d{2})[ T])?(\d{1,2}):(\d{2}):(\d{2})(?:[:.,](\d{1,6}))?")
 
 
+def _lines(text: str, start: int) -> Iterator[str]:
+    """The lines of `text` from `start`, one at a time."""
+    end = len(text)
+    while start < end:
+        stop = text.find("\n", start)
+        stop = end if stop < 0 else stop
+        yield text[start:stop].rstrip("\r")
+        start = stop + 1
+
+
 def _clock_seconds(table: _Table, column: int) -> tuple[np.ndarray, bool]:
     """Physics Toolbox writes the time of day as HH:MM:SS:mmm (or HH:MM:SS.fff) on Android and the date
     and time, YYYY-MM-DD HH:MM:SS.ffff, on iOS. The seconds, and whether the stamps carry the date."""
-    seconds = []
+    seconds = array.array("d")  # 8 bytes a row; a list of floats takes 32, a list of the lines ~70 more
     first_day = None
-    lines = table.text[table.body_start :].splitlines()
-    for offset, line in enumerate(lines):
+    for offset, line in enumerate(_lines(table.text, table.body_start)):
         if not line.strip():
             continue
         cell = line.split(table.separator)[column].strip().strip('"')
@@ -573,7 +597,8 @@ def _clock_seconds(table: _Table, column: int) -> tuple[np.ndarray, bool]:
         h, m, s, frac = match.groups()[3:]
         fraction = float(f"0.{frac}") if frac else 0.0
         seconds.append((day - first_day) * 86400 + int(h) * 3600 + int(m) * 60 + int(s) + fraction)
-    t = np.asarray(seconds)
+    t = np.array(seconds, dtype=float)
+    del seconds
     dated = bool(first_day)
     if not dated:
         # A crossing past midnight: the clock restarts at 0.
@@ -775,9 +800,10 @@ def _repair_time(t: np.ndarray, accel: np.ndarray, column: str) -> tuple[np.ndar
     # Of the rows with one time stamp the last is kept: a phone logging one reading twice says nothing new,
     # and Physics Toolbox on iOS writes a stamp up to three times with the new reading last.
     keep = np.concatenate([dt > 0, [True]])
+    del dt
     duplicates = int(t.size - keep.sum())
-    rows = np.flatnonzero(keep)
-    t, accel = t[keep], accel[keep]
+    if duplicates:  # a copy of every column otherwise for nothing (recordings/worker.LIMITS)
+        t, accel = t[keep], accel[keep]
     if t.size < 2:
         raise RecordingError(
             "fewer than two samples", code="file_too_few_samples", params={"samples": int(t.size), "min_samples": 2}
@@ -789,7 +815,8 @@ def _repair_time(t: np.ndarray, accel: np.ndarray, column: str) -> tuple[np.ndar
     # median step of jittering stamps is biased, and a phone that stamps at 1 ms with 2-7 ms between
     # samples (Physics Toolbox, Android) would otherwise be said to sample at the rate of its short steps.
     within = dt <= MAX_FILLED_GAP_S
-    rate = 1.0 / float((dt[within] if within.any() else dt).mean())
+    rate = 1.0 / float((dt if within.all() or not within.any() else dt[within]).mean())
+    del within
     if rate < MIN_RATE_HZ:
         raise RecordingError(
             f"column '{column}': sampling rate {rate:.3g} Hz is under {MIN_RATE_HZ:g} Hz",
@@ -805,6 +832,7 @@ def _repair_time(t: np.ndarray, accel: np.ndarray, column: str) -> tuple[np.ndar
     if not kept:
         if long.size:
             i = int(long[0])
+            rows = np.flatnonzero(keep)
             raise RecordingError(
                 f"column '{column}': no stretch of {MIN_DURATION_S:g} s without a gap longer than "
                 f"{MAX_FILLED_GAP_S:g} s (the first: {dt[i]:.3g} s after time {t[i]:.6g} s, row {_first_row(rows[i + 1])})",

@@ -104,10 +104,19 @@ def moving_average(x: np.ndarray, window: int) -> np.ndarray:
         return x.copy()
     csum = np.concatenate([[0.0], np.cumsum(x)])
     half_lo, half_hi = window // 2, window - window // 2
-    idx = np.arange(x.size)
-    lo = np.maximum(idx - half_lo, 0)
-    hi = np.minimum(idx + half_hi, x.size)
-    return (csum[hi] - csum[lo]) / (hi - lo)
+    n = x.size
+    # The full windows without index arrays (three of them would take 24 bytes a sample).
+    out = np.empty(n)
+    first, last = half_lo, n - half_hi
+    if last >= first:
+        np.subtract(csum[window:], csum[: n - window + 1], out=out[first : last + 1])
+        out[first : last + 1] /= window
+        ends = np.concatenate([np.arange(first), np.arange(last + 1, n)])
+    else:
+        ends = np.arange(n)
+    lo, hi = np.maximum(ends - half_lo, 0), np.minimum(ends + half_hi, n)
+    out[ends] = (csum[hi] - csum[lo]) / (hi - lo)
+    return out
 
 
 def _gaussian(x: np.ndarray, sigma_s: float, fs_hz: float) -> np.ndarray:
@@ -191,17 +200,28 @@ def wave_and_slams(a_v: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarra
         previous = signal.sosfiltfilt(sos, _cut(find, spans))
         spans = _slam_spans(find - previous, fs_hz)
     light = _gaussian(a_v, PEAK_SIGMA_S, fs_hz)
-    spans = _settled(spans, np.abs(light - previous), int(np.ceil(SLAM_REACH_S * fs_hz)))
+    off = light - previous
+    np.abs(off, out=off)
+    spans = _settled(spans, off, int(np.ceil(SLAM_REACH_S * fs_hz)))
+    del off
     # The line runs between the previous pass's wave values: the light signal's own there may be on a
     # lobe of hull ringing, which would shift the wave across the whole span.
     cut = _cut(light, spans, previous)
+    del previous
     wave = signal.sosfiltfilt(sos, cut)
-    smooth = signal.sosfiltfilt(signal.butter(4, min(EXTREME_CUTOFF_HZ, 0.4 * fs_hz), fs=fs_hz, output="sos"), cut)
-    extremes = smooth.copy()
-    # Troughs: the smooth signal's where it keeps within TROUGH_TOLERANCE_G of the wave; elsewhere (hull
-    # ringing) the higher of the two. Before a slam strikes, the motion is the wave's own: there both are
-    # the straight line drawn across the slam, and the find signal (no ringing, little vibration) is used.
-    troughs = np.where(np.abs(smooth - wave) <= TROUGH_TOLERANCE_G, smooth, np.maximum(wave, smooth))
+    extremes = signal.sosfiltfilt(signal.butter(4, min(EXTREME_CUTOFF_HZ, 0.4 * fs_hz), fs=fs_hz, output="sos"), cut)
+    del cut
+    # Troughs: the smooth signal's (`extremes` before the slams go in) where it keeps within
+    # TROUGH_TOLERANCE_G of the wave; elsewhere (hull ringing) the higher of the two. Before a slam
+    # strikes, the motion is the wave's own: there both are the straight line drawn across the slam, and
+    # the find signal (no ringing, little vibration) is used.
+    apart = extremes - wave
+    np.abs(apart, out=apart)
+    near = apart <= TROUGH_TOLERANCE_G
+    del apart
+    troughs = np.maximum(wave, extremes)
+    np.copyto(troughs, extremes, where=near)
+    del near
     where = []
     for s, e in spans:
         extremes[s:e] = light[s:e]
@@ -223,21 +243,32 @@ def vertical(t_s: np.ndarray, accel_g: np.ndarray, fs_hz: float) -> Vertical:
     # A long even extension: the filter settles (time constant ≈ 3 s) before it reaches the data,
     # instead of starting from the first sample, waves and all.
     pad = min(accel.shape[0] - 1, int(3.0 / GRAVITY_CUTOFF_HZ * fs_hz))
-    gravity = signal.sosfiltfilt(gravity_sos, accel, axis=0, padtype="even", padlen=pad)
-    norm = np.linalg.norm(gravity, axis=1)
-    direction = gravity / norm[:, None]
+    # Axis by axis, and in place below: a filter over all three axes at once holds several (n, 3)
+    # temporaries, the largest share of an upload's memory (recordings/worker.LIMITS).
+    direction = np.empty_like(accel)
+    for j in range(accel.shape[1]):
+        direction[:, j] = signal.sosfiltfilt(gravity_sos, accel[:, j], padtype="even", padlen=pad)
+    norm = np.sqrt(np.einsum("ij,ij->i", direction, direction))
+    direction /= norm[:, None]
     # The direction comes from the low-pass, the magnitude is the recording's median: the local
     # low-pass also holds the few hundredths of a G that the waves leave in a 20 s window, along the
     # vertical — harmless to the direction, but not to the level of every peak.
     magnitude = float(np.median(norm))
-    a_v = np.einsum("ij,ij->i", accel, direction) / magnitude - 1.0
+    del norm
+    a_v = np.einsum("ij,ij->i", accel, direction)
+    del accel
+    a_v /= magnitude
+    a_v -= 1.0
     # What is left of slow offsets (a phone's per-axis bias projected differently as it turns).
     drift_sos = signal.butter(2, DRIFT_CUTOFF_HZ, fs=fs_hz, output="sos")
     drift_pad = min(a_v.size - 1, int(3.0 / DRIFT_CUTOFF_HZ * fs_hz))
-    a_v = a_v - signal.sosfiltfilt(drift_sos, a_v, padtype="even", padlen=drift_pad)
-    mean_direction = np.median(direction, axis=0)
+    a_v -= signal.sosfiltfilt(drift_sos, a_v, padtype="even", padlen=drift_pad)
+    mean_direction = np.array([np.median(direction[:, j]) for j in range(direction.shape[1])])
     mean_direction /= np.linalg.norm(mean_direction)
-    change = float(np.degrees(np.arccos(np.clip(direction @ mean_direction, -1.0, 1.0)).max()))
+    cosine = direction @ mean_direction
+    del direction
+    change = float(np.degrees(np.arccos(np.clip(cosine.min(), -1.0, 1.0))))
+    del cosine
     light, wave, troughs, extremes, slams = wave_and_slams(a_v, fs_hz)
     heavy = moving_average(wave, round(CROSSING_WINDOW_S * fs_hz))
     return Vertical(

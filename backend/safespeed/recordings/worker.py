@@ -20,7 +20,9 @@ from ..processes import ChildProcess, LimitExceeded, Limits, Turns
 
 # Level 1: CSV of noisy sensor values takes ~16 s per 50 MB at level 6 for 10 % less size.
 GZIP_LEVEL = 1
-LIMITS = Limits(memory_bytes=640 * 2**20, cpu_s=30)
+# 480 MiB (503 MB): a 64 MiB file of the most samples per byte (MAX_SAMPLES of them) takes 440 MiB
+# (tests/recordings/test_costly_uploads.py, the largest shapes).
+LIMITS = Limits(memory_bytes=480 * 2**20, cpu_s=30)
 
 
 def _ready() -> None:
