@@ -3,7 +3,7 @@
 a flood of stateless PDFs and "send again" on the delivery in flight — while another organisation logs
 in, reads its chart and its briefing. Bounded (ATTACK_S), loopback only.
 
-The other organisation keeps every p99 under P99_LIMIT_S (issue 26 asks P99_GOAL_S) and gets no 5xx;
+The other organisation keeps every p99 under P99_LIMIT_S and gets no 5xx;
 the attacker gets refusals (4xx), never a 5xx either. argon2 is cheap here (as in the slow-receiver test): what is measured is waiting
 for the CPU, the pools and the workers, not a login's hashing."""
 
@@ -31,12 +31,8 @@ from tests.recordings.test_costly_uploads import _zip_bomb
 from .conftest import Server
 
 ATTACK_S = 20.0
-P99_GOAL_S = 0.5
-"""Issue 26's bar for the other organisation's p99. Not met on the 2-core machine the suite runs on
-(with the attacker in a process of its own: login 0.47-0.51 s, chart 0.51-0.68 s, briefing 0.22-0.28 s):
-the attacker's cheap requests take the app processes' CPU. Until per-principal request shares exist,
-the test holds the line below, which a lost defence crosses."""
-P99_LIMIT_S = 1.0
+P99_LIMIT_S = 0.5
+"""Issue 26's bar for the other organisation's p99 (login, chart GET, briefing)."""
 
 
 @pytest.fixture
@@ -126,8 +122,8 @@ def _p99(seconds: list[float]) -> float:
     return statistics.quantiles(seconds, n=100, method="inclusive")[98]
 
 
-# Its p99 is near its line on this 2-core machine (one clean-clone run passed, the next failed): out of
-# the default suite so that a loaded machine cannot block a landing; `make attack` runs it.
+# Timing on a shared 2-core machine: out of the default suite so that other load on it cannot block a
+# landing; `make attack` runs it, on a quiet machine.
 @pytest.mark.skipif(os.environ.get("SAFESPEED_ATTACK") != "1", reason="the combined attack: make attack")
 def test_one_organisation_attacking_with_everything_does_not_hold_up_another(fresh_database, attack_env, servers):
     receiver = Receiver(trickle=("/slow",))
@@ -196,4 +192,5 @@ def test_one_organisation_attacking_with_everything_does_not_hold_up_another(fre
     assert attacker_statuses[429] + attacker_statuses[422] > 0, attacker_statuses  # the attack was refused
     p99 = {name: round(_p99(seconds), 3) for name, seconds in timings.items()}
     assert all(len(seconds) >= 20 for seconds in timings.values()), {k: len(v) for k, v in timings.items()}
+    print(f"p99 {p99}, the attacker got {dict(attacker_statuses)}")
     assert all(value < P99_LIMIT_S for value in p99.values()), (p99, attacker_statuses)
