@@ -143,7 +143,7 @@ def settings(database: Engine):
 def child_processes_ready() -> None:
     """The chart engine's and the renderer's processes of this test process started and loaded, as a
     server's are before its /readyz says ready (they serve every app of the process)."""
-    from safespeed.reports.routes import RENDER_PROCESS
+    from safespeed.reports.sheets import RENDER_PROCESS
     from safespeed.vessels.charts import COMPUTE
 
     COMPUTE.start()

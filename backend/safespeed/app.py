@@ -63,7 +63,7 @@ _READY = Query(select(literal_column("1")))
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
-    from .reports.routes import RENDER_PROCESS
+    from .reports.sheets import RENDER_PROCESS
     from .vessels.charts import COMPUTE
 
     worker = _start_event_worker(app)
@@ -161,7 +161,14 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
     app.state.session_factory = session_factory
 
     install_handlers(app)
-    hardening.install(app, settings, API_PREFIX)
+    from .forecasts.routes import UPLOAD_PATH as FORECAST_UPLOAD_PATH
+    from .recordings.routes import UPLOAD_PATH as RECORDING_UPLOAD_PATH
+
+    uploads = (
+        (RECORDING_UPLOAD_PATH, settings.max_recording_body_bytes),
+        (FORECAST_UPLOAD_PATH, settings.max_forecast_body_bytes),
+    )
+    hardening.install(app, settings, API_PREFIX, uploads)
 
     for module in ROUTER_MODULES:
         imported = importlib.import_module(module)
@@ -184,7 +191,7 @@ def create_app(settings: Settings | None = None, *, session_factory: sessionmake
         """Ready to serve: the database answers, and the chart engine's and the renderer's processes have
         loaded (a new process's first chart and first sheet waited a second or more for that). 503
         otherwise, so a proxy sends nothing to this process yet, or takes it out."""
-        from .reports.routes import RENDER_PROCESS
+        from .reports.sheets import RENDER_PROCESS
         from .vessels.charts import COMPUTE
 
         try:

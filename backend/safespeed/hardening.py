@@ -244,19 +244,13 @@ class RequestLimits:
         await self.app(scope, replaying(body, receive), send)
 
 
-def install(app: FastAPI, settings: Settings, api_prefix: str) -> None:
+def install(
+    app: FastAPI, settings: Settings, api_prefix: str, uploads: tuple[tuple[re.Pattern[str], int], ...]
+) -> None:
+    """`uploads`: the paths whose bodies may be larger than settings.max_request_body_bytes, and their
+    limits (the app names them: they are its routes')."""
     # add_middleware wraps what is there, so the innermost goes first.
-    from .forecasts.routes import UPLOAD_PATH as FORECAST_UPLOAD_PATH
-    from .recordings.routes import UPLOAD_PATH as RECORDING_UPLOAD_PATH
-
-    app.add_middleware(
-        RequestLimits,
-        max_bytes=settings.max_request_body_bytes,
-        uploads=(
-            (RECORDING_UPLOAD_PATH, settings.max_recording_body_bytes),
-            (FORECAST_UPLOAD_PATH, settings.max_forecast_body_bytes),
-        ),
-    )
+    app.add_middleware(RequestLimits, max_bytes=settings.max_request_body_bytes, uploads=uploads)
     app.add_middleware(SecurityHeaders, api_prefix=api_prefix)
     if settings.forwarded_allow_ips:
         app.add_middleware(ProxyHeadersMiddleware, trusted_hosts=settings.forwarded_allow_ips)

@@ -38,7 +38,7 @@ def test_admin_manages_a_webhook_and_its_delivery_log(page, server) -> None:
         page.click(".topbar nav a[href='/admin']")
         section = page.locator("[data-testid=webhooks]")
         expect(section).to_contain_text("ウェブフック")
-        page.fill("#f-url", "ftp://example.org/x")
+        page.fill("#f-url", "ftp://example.test/x")
         section.locator("form button[type=submit]").click()
         page.locator("[data-error-for=url]").wait_for()
         assert_accessible(page, "Admin: the webhook form with a field error")

@@ -146,12 +146,12 @@ def test_only_organisation_administrators_manage_webhooks_and_are_refused_before
         assert call.status_code == 404
     assert admin.get(f"{API}/webhooks").json()["total"] == 1
     # Bad bodies from an administrator: 422 at the field, nothing stored.
-    for body, field in (({"url": "ftp://example.org/x", "event_types": ["chart.reissued"]}, "url"),
-                        ({"url": "https://user:pw@example.org/x", "event_types": ["chart.reissued"]}, "url"),
-                        ({"url": "https://example.org/x#frag", "event_types": ["chart.reissued"]}, "url"),
+    for body, field in (({"url": "ftp://example.test/x", "event_types": ["chart.reissued"]}, "url"),
+                        ({"url": "https://user:pw@example.test/x", "event_types": ["chart.reissued"]}, "url"),
+                        ({"url": "https://example.test/x#frag", "event_types": ["chart.reissued"]}, "url"),
                         ({"url": "https:///x", "event_types": ["chart.reissued"]}, "url"),
-                        ({"url": "https://example.org/x", "event_types": []}, "event_types"),
-                        ({"url": "https://example.org/x", "event_types": ["vessel.sunk"]}, "event_types.0")):
+                        ({"url": "https://example.test/x", "event_types": []}, "event_types"),
+                        ({"url": "https://example.test/x", "event_types": ["vessel.sunk"]}, "event_types.0")):
         refused = admin.post(f"{API}/webhooks", json=body)
         assert refused.status_code == 422, (body, refused.text)
         assert refused.json()["errors"][0]["field"] == field, refused.text

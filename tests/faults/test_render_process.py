@@ -1,4 +1,4 @@
-"""The render process of an app process (reports/routes.py) ends with it, however the app process
+"""The render process of an app process (reports/sheets.py) ends with it, however the app process
 ends: after a SIGKILL nothing closes the render queue behind it, and an orphan would stay for good."""
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from safespeed.reports import routes
+from safespeed.reports import sheets
 from safespeed.vessels import charts
 
 API = "/api/v1"
@@ -60,13 +60,13 @@ def test_a_sheet_is_rendered_once_per_etag_in_the_render_process(factory, monkey
     client = factory.token_client(org)
     url = f"{API}/vessels/{vessel['id']}/chart.pdf"
     submitted: list[str] = []
-    real = routes._submit
+    real = sheets._submit
 
     def counted(render, sheet, lang):
         submitted.append(lang)
         return real(render, sheet, lang)
 
-    monkeypatch.setattr(routes, "_submit", counted)
+    monkeypatch.setattr(sheets, "_submit", counted)
     charts.CACHE.clear()
     first = client.get(url)
     assert first.status_code == 200 and first.content.startswith(b"%PDF")
@@ -76,10 +76,10 @@ def test_a_sheet_is_rendered_once_per_etag_in_the_render_process(factory, monkey
     assert charts.CACHE.hits >= hits + 3
     assert client.get(url, params={"lang": "en"}).status_code == 200
     assert submitted == ["ja", "en"], "rendered once per ETag"
-    renderers = routes.RENDER_PROCESS.pids()
+    renderers = sheets.RENDER_PROCESS.pids()
     assert renderers and os.getpid() not in renderers
     own = os.getpriority(os.PRIO_PROCESS, 0)
-    assert all(os.getpriority(os.PRIO_PROCESS, pid) >= own + routes.RENDER_NICENESS or
+    assert all(os.getpriority(os.PRIO_PROCESS, pid) >= own + sheets.RENDER_NICENESS or
                os.getpriority(os.PRIO_PROCESS, pid) == 19 for pid in renderers)
 
 
@@ -210,9 +210,9 @@ def test_the_render_process_is_warm_and_settles_its_collector_as_a_serving_proce
     Python's defaults cost it 33-46 ms per chart render (a full collection every other render)."""
     from safespeed.processes import GC_THRESHOLDS
 
-    routes.RENDER_PROCESS.start()
+    sheets.RENDER_PROCESS.start()
     thresholds, frozen, environments, advances, templates = (
-        routes.RENDER_PROCESS.submit(_renderer_state).result(timeout=120))
+        sheets.RENDER_PROCESS.submit(_renderer_state).result(timeout=120))
     assert thresholds == GC_THRESHOLDS and frozen > 50_000
     assert environments == advances == 1 and templates >= 1
 
@@ -238,7 +238,7 @@ def test_the_chart_engine_runs_in_its_own_process_warm_settled_and_below_the_app
     assert pid != os.getpid()
     own = os.getpriority(os.PRIO_PROCESS, 0)
     assert os.getpriority(os.PRIO_PROCESS, pid) == min(19, own + charts.COMPUTE_NICENESS)
-    assert charts.COMPUTE_NICENESS < routes.RENDER_NICENESS
+    assert charts.COMPUTE_NICENESS < sheets.RENDER_NICENESS
 
 
 @pytest.fixture

@@ -181,7 +181,7 @@ def test_a_viewer_changes_nothing_through_any_operation(factory):
     admin = factory.operator("org_admin", organisation=org)
     editor = factory.operator("editor", organisation=org)
     vessel = factory.vessel(editor)
-    webhook = admin.post(f"{API}/webhooks", json={"url": "https://sms.example.org/hook", "event_types": ["submission.submitted"]})
+    webhook = admin.post(f"{API}/webhooks", json={"url": "https://sms.example.test/hook", "event_types": ["submission.submitted"]})
     assert webhook.status_code == 201, webhook.text
     submission = editor.post(f"{API}/vessels/{vessel['id']}/submissions", json={})
     assert submission.status_code == 201

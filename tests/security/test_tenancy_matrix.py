@@ -36,10 +36,12 @@ def tenants(factory):
     org_a, org_b = factory.organisation("operator"), factory.organisation("operator")
     a, b = factory.operator(organisation=org_a), factory.operator(organisation=org_b)
     reviewer = factory.reviewer()
-    factory.vessel(a, name="A's own ferry")
+    vessel_a = factory.vessel(a, name="A's own ferry")
+    route_a = a.post(f"{API}/vessels/{vessel_a['id']}/routes", json={"name": "A's route", "length_km": 20.0})
+    assert route_a.status_code == 201
     vessel_b1, approved = factory.approved_vessel(b, reviewer)
     vessel_b2 = factory.vessel(b, name="B's second ferry")
-    webhook_b = b.post(f"{API}/webhooks", json={"url": "https://sms.example.org/b", "event_types": ["submission.submitted"]})
+    webhook_b = b.post(f"{API}/webhooks", json={"url": "https://sms.example.test/b", "event_types": ["submission.submitted"]})
     assert webhook_b.status_code == 201
     pending = b.post(f"{API}/vessels/{vessel_b2['id']}/submissions", json={})
     assert pending.status_code == 201
@@ -56,6 +58,12 @@ def tenants(factory):
     return {
         "a_cookie": a,
         "a_token": factory.token_client(org_a, "editor"),
+        "a_editor": factory.operator("editor", organisation=org_a),
+        "a_viewer": factory.operator("viewer", organisation=org_a),
+        "a_token_viewer": factory.token_client(org_a, "viewer"),
+        "a_vessel_id": vessel_a["id"],
+        "a_route_id": route_a.json()["id"],
+        "b_organisation_id": str(org_b.id),
         "b": b,
         "ids": {
             "vessel_id": [vessel_b1["id"], vessel_b2["id"]],
@@ -107,7 +115,12 @@ def _revision_number_param(path: str, name: str) -> bool:
     return name == "number" and "/revisions/" in path
 
 
-@pytest.mark.parametrize("who", ["a_cookie", "a_token"])
+ROLES = ["a_cookie", "a_token", "a_editor", "a_viewer", "a_token_viewer"]
+"""Organisation A as its admin, an editor and a viewer by cookie session, and by an editor's and a viewer's
+token."""
+
+
+@pytest.mark.parametrize("who", ROLES)
 def test_every_operation_on_bs_objects_answers_as_for_a_missing_one(tenants, who):
     client = tenants[who]
     approval_number = tenants["ids"]["number"][0]
@@ -148,7 +161,7 @@ def test_every_operation_on_bs_objects_answers_as_for_a_missing_one(tenants, who
     assert _b_state(tenants) == before
 
 
-@pytest.mark.parametrize("who", ["a_cookie", "a_token"])
+@pytest.mark.parametrize("who", ROLES)
 def test_no_list_or_filter_shows_bs_ids(tenants, who):
     client = tenants[who]
     lists = [path for method, path, params in _operations(client) if method == "GET" and not params and path.startswith(API)]
@@ -165,3 +178,54 @@ def test_no_list_or_filter_shows_bs_ids(tenants, who):
                 assert b_id not in response.text, (who, path, query)
     own = client.get(f"{API}/vessels").json()
     assert [v["name"] for v in own["items"]] == ["A's own ferry"]
+
+
+def _object_queries(client) -> list[tuple[str, str, list[str], list[str]]]:
+    """Each GET whose query names an object by id (a uuid parameter: `route=`, `vessel_id=`, …)."""
+    spec = client.get(f"{API}/openapi.json").json()
+    found = []
+    for path, item in spec["paths"].items():
+        operation = item.get("get")
+        if operation is None:
+            continue
+        parameters = operation.get("parameters", [])
+        named = [p["name"] for p in parameters if p["in"] == "query" and "uuid" in json.dumps(p.get("schema", {}))]
+        if named:
+            found.append(("GET", path, re.findall(r"{(\w+)}", path), named))
+    return found
+
+
+# The other objects a query may name, by parameter: B's, and a made-up one of the same kind.
+QUERY_OBJECTS = {"route": "route_id", "vessel_id": "vessel_id", "organisation_id": None, "after": None}
+
+
+@pytest.mark.parametrize("who", ROLES)
+def test_every_query_that_names_bs_object_answers_as_for_a_missing_one(tenants, who):
+    """A's own vessel with B's route in `route=` (issue 26 showed a reviewer B's route through the chart),
+    the submissions filtered by B's vessel or organisation: the same answer as for ids that exist nowhere,
+    and none of B's ids in it."""
+    client = tenants[who]
+    required = {"hs": "1.0"}  # the briefing's sea
+    queries = _object_queries(client)
+    assert {path for _, path, _, _ in queries} >= {f"{API}/vessels/{{vessel_id}}/chart", f"{API}/submissions"}
+    checked = 0
+    for method, path, params, named in queries:
+        filled = _fill(path, params, {"vessel_id": tenants["a_vessel_id"]})
+        for name in named:
+            kind = QUERY_OBJECTS[name]
+            if name == "after":  # the events feed's cursor: an event id, not an object of B's
+                continue
+            theirs_ids = tenants["ids"][kind] if kind else [tenants["b_organisation_id"]]
+            for theirs_id in theirs_ids:
+                query = {**required, name: theirs_id}
+                theirs = client.request(method, filled, params=query)
+                nowhere = client.request(method, filled, params={**query, name: str(uuid.uuid4())})
+                context = (who, path, name, theirs.status_code, theirs.text[:300])
+                assert theirs.status_code < 500, context
+                assert theirs.status_code == nowhere.status_code, context
+                if theirs.headers["content-type"].startswith("application/"):
+                    assert theirs.content == nowhere.content or theirs.json() == nowhere.json(), context
+                for b_id in tenants["b_ids"]:
+                    assert b_id not in theirs.text, context
+                checked += 1
+    assert checked >= 6, checked

@@ -28,11 +28,11 @@ def test_readyz_is_503_until_the_engine_and_the_renderer_processes_have_loaded(f
     import time
 
     from safespeed.processes import ChildProcess
-    from safespeed.reports import routes
+    from safespeed.reports import sheets
     from safespeed.vessels import charts
 
     loading = ChildProcess(0, ready=functools.partial(time.sleep, 2))
-    monkeypatch.setattr(charts if starting == "COMPUTE" else routes, starting, loading)
+    monkeypatch.setattr(charts if starting == "COMPUTE" else sheets, starting, loading)
     client = factory.anonymous()
     loading.start()
     try:

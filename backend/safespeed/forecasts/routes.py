@@ -11,7 +11,7 @@ from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb, Re
 from ..api_types import file_response
 from ..problems import forbidden, invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
-from ..reports.routes import rendered
+from ..reports.sheets import rendered
 from ..routing import AuthorisedFirstRoute
 from ..vessels.access import require_editor
 from ..vessels.deps import OperatedVessel, OperatedVesselRead

@@ -23,7 +23,7 @@ from ..vessels.models import Vessel, VoyageRoute
 from ..vessels.revisions import particulars_of, revision_of
 from ..vessels.voyage_routes import route_of
 from ..voyages import service as route_service
-from ..voyages.routes import briefer
+from ..voyages.service import briefer
 from . import planner, series
 from .formats import detect_format, issued_from_csv, joined_files, parse_forecast
 from .geo import RoutePoint, sample_route

@@ -18,7 +18,7 @@ The cache (CACHE) holds facts that never change, so nothing in it is ever invali
   ("options", revision id, options key)   → (digest, body) of a chart computed for other options;
   ("estimate", request digest)            → body of an estimate (the digest covers the validated request and
                                              the engine version);
-  ("sheet", ETag)                         → a rendered sheet (PDF or HTML; reports.routes), its ETag
+  ("sheet", ETag)                         → a rendered sheet (PDF or HTML; reports.sheets), its ETag
                                              naming chart digest, approval state, language, format
                                              and renderer version.
 What does change (the current revision, an open submission, who may see the vessel, whether a token
@@ -46,9 +46,7 @@ from typing import Any, TypeVar
 from cachetools import LRUCache
 from sqlalchemy import Integer, Select, Uuid, and_, join, or_, select
 from sqlalchemy.orm import Session, aliased
-from starlette.requests import Request
 
-from ..accounts.deps import principal_with
 from ..accounts.models import Organisation
 from ..accounts.principal import Principal
 from ..engine_identity import ENGINE_VERSION as engine_version
@@ -178,7 +176,7 @@ def _readable_revision(reader: Principal, by_number: bool) -> Any:
     return and_(visible_vessels(reader), readable_revisions(reader), VesselRevision.number == number)
 
 
-_LOOKUP_COLUMNS = (
+LOOKUP_COLUMNS = (
     VesselRevision.id,
     VesselRevision.number,
     _open_submission(Submission.id),
@@ -187,24 +185,24 @@ _LOOKUP_COLUMNS = (
 
 
 @functools.cache
-def _visible_query(inspector: bool) -> Query:
+def visible_query(inspector: bool) -> Query:
     return Query(
         select(Vessel.id).where(Vessel.id == param("vessel_id", Uuid()), visible_vessels(_reader(_kind(inspector))))
     )
 
 
-def _lookup_params(principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> dict[str, Any]:
+def lookup_params(principal: Principal, vessel_id: uuid.UUID, revision_number: int | None) -> dict[str, Any]:
     params: dict[str, Any] = {"organisation_id": principal.organisation_id, "vessel_id": vessel_id}
     if revision_number is not None:
         params["number"] = revision_number
     return params
 
 
-def _found(vessel_id: uuid.UUID, row) -> Found:
+def found_of(vessel_id: uuid.UUID, row) -> Found:
     return Found(vessel_id, row[0], row[1], row[2], row[3])
 
 
-def _unreadable(visible_vessel: object) -> Problem:
+def unreadable(visible_vessel: object) -> Problem:
     """404 for a revision not read: of the revision when the vessel is visible, else of the vessel."""
     return not_found("revision" if visible_vessel else "vessel")
 
@@ -222,7 +220,7 @@ def _sheet_state_columns() -> tuple[Any, ...]:
 
 
 @functools.cache
-def _with_lookup(principal: Query, by_number: bool, sheet: bool) -> Query:
+def with_lookup(principal: Query, by_number: bool, sheet: bool) -> Query:
     """A principal statement (accounts.service) with the lookup joined on: one round trip for who is
     calling and which revision and chart they read (and, for a sheet, its approval state). The tenancy
     rules are built once for each kind of reader, their organisation the caller's column; the caller's
@@ -234,30 +232,8 @@ def _with_lookup(principal: Query, by_number: bool, sheet: bool) -> Query:
         Vessel.id == param("vessel_id", Uuid()), or_(and_(is_inspector, inspector), and_(~is_inspector, operator))
     )
     assert isinstance(principal.statement, Select)
-    columns = _LOOKUP_COLUMNS + (_sheet_state_columns() if sheet else ())
+    columns = LOOKUP_COLUMNS + (_sheet_state_columns() if sheet else ())
     return Query(principal.statement.add_columns(*columns).outerjoin(revisions, on))
-
-
-async def _principal_and_found(
-    request: Request, vessel_id: uuid.UUID, revision_number: int | None, sheet: bool
-) -> tuple[Principal, Found, tuple[Any, ...]]:
-    params = (
-        {"vessel_id": vessel_id} if revision_number is None else {"vessel_id": vessel_id, "number": revision_number}
-    )
-    joined = functools.partial(_with_lookup, by_number=revision_number is not None, sheet=sheet)
-    principal, row = await principal_with(request, joined, **params)
-    if row[0] is None:
-        params = _lookup_params(principal, vessel_id, None)
-        raise _unreadable(await request.app.state.reads.first(_visible_query(principal.is_inspector), **params))
-    return principal, _found(vessel_id, row), row[len(_LOOKUP_COLUMNS) :]
-
-
-async def principal_and_lookup(
-    request: Request, vessel_id: uuid.UUID, revision_number: int | None
-) -> tuple[Principal, Found]:
-    """current_principal() and lookup() in one read: the route that is polled."""
-    principal, found, _ = await _principal_and_found(request, vessel_id, revision_number, sheet=False)
-    return principal, found
 
 
 @dataclass(frozen=True, slots=True)
@@ -269,15 +245,6 @@ class SheetState:
     approval_status: str | None
     time_zone: str
     yellow_rule: str
-
-
-async def principal_and_sheet_state(
-    request: Request, vessel_id: uuid.UUID, revision_number: int | None
-) -> tuple[Principal, Found, SheetState]:
-    """principal_and_lookup() and the sheet's state in the same one read: the sheet routes learn
-    their ETag without building the sheet."""
-    principal, found, state = await _principal_and_found(request, vessel_id, revision_number, sheet=True)
-    return principal, found, SheetState(*state)
 
 
 # --- charts -------------------------------------------------------------------------------------

@@ -11,7 +11,7 @@ from ..api_types import Page, PageParams, is_json, json_body, path_parameter, qu
 from ..method.chart import DEFAULT_BANDS_M
 from ..problems import Problem, invalid
 from ..routing import AuthorisedFirstRoute
-from . import access, charts, engine, service
+from . import access, charts, deps, engine, service
 from .deps import VisibleVesselRead
 from .limit_speed import estimate_limit_speed as briefing_limit_speed
 from .schemas import (
@@ -104,13 +104,13 @@ async def get_chart(request: Request) -> Response:
     """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
     options and warnings. Without options, a submitted revision shows its submitted chart. A chart
     for options is computed, not stored. A warm chart costs one read on the event loop (who is
-    calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
+    calling, which revision, its open submission's chart: deps.principal_and_lookup) and no engine
     run; otherwise the rest of the read runs on a read session (nothing stored), and a cold chart's
     engine run in the chart engine's process. The path, the query and If-None-Match are read by
     hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
     safety-management systems poll."""
     vessel_id, query = await read_by_hand(request, _chart_inputs)
-    principal, found = await charts.principal_and_lookup(request, vessel_id, query.revision)
+    principal, found = await deps.principal_and_lookup(request, vessel_id, query.revision)
     given = {
         "mode": query.mode,
         "criterion": None

@@ -2,7 +2,6 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from collections.abc import Callable
 from typing import Annotated, Any, Literal
 
 import anyio.to_thread
@@ -13,32 +12,18 @@ from .. import __version__
 from ..accounts.deps import DbSession, ReadDb, RenderingPrincipal, VesselEditor
 from ..accounts.models import Organisation
 from ..api_types import Page, PageParams, file_response
-from ..method import SeatRow
-from ..method.briefing import build_briefing
-from ..method.errors import InvalidInput
-from ..problems import invalid, invalid_input_problem
-from ..reports.briefing import MAX_SEAT_ROWS, briefing_answer, render_briefing_pdf, sheet_from_briefing
-from ..reports.routes import etagged_json, sheet_response
+from ..problems import invalid
+from ..reports.briefing import MAX_SEAT_ROWS, render_briefing_pdf, sheet_from_briefing
+from ..reports.sheets import etagged_json, sheet_response
 from ..routing import AuthorisedFirstRoute
-from ..vessels import engine as vessel_engine
 from ..vessels.deps import OperatedVessel, OperatedVesselRead
 from ..vessels.models import Vessel
-from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from ..vessels.schemas import WAVE_HEIGHT_MIN_M
 from ..vessels.voyage_routes import route_of
 from . import service
 from .schemas import BriefingOut, RouteIn, RouteOut
 
 router = APIRouter(tags=["routes and briefing"], route_class=AuthorisedFirstRoute)
-
-BRIEFING_FIELDS = {
-    "hs_m": "hs",
-    "t1_s": "t1",
-    "crossing_speed_kn": "speed",
-    "route_length_km": "route",
-    "service_speed_kn": "particulars.service_speed_kn",
-    "min_speed_kn": "particulars.min_speed_kn",
-}
 
 
 def _routes_page(db: Session, vessel: Vessel, page: PageParams) -> Page[RouteOut]:
@@ -101,64 +86,7 @@ def briefing(
     close at the crossing speed (default: the service speed), what slowing down costs on the route, and
     the verdict: sail, close rows, or suspend (above the chart's top band, or no row open).
     ETag of the answer's bytes; If-None-Match → 304."""
-    return etagged_json(briefing_of(db, vessel, hs, t1, speed, route), if_none_match)
-
-
-def briefing_of(
-    db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None, route: uuid.UUID | None
-) -> dict[str, Any]:
-    """The briefing as the JSON endpoint answers it; the briefing PDF prints exactly this."""
-    return briefer(db, vessel, speed, route)(hs, t1)
-
-
-def briefer(
-    db: Session, vessel: Vessel, speed: float | None, route: uuid.UUID | None
-) -> Callable[[float, float | None], dict[str, Any]]:
-    """The vessel's briefing for any sea (hs, t1), the revision, its charts and the route read once: the
-    departure planner briefs many seas with it. A refused sea raises the 422 Problem."""
-    revision = revision_of(db, vessel)
-    particulars = particulars_of(revision)
-    rows = seat_rows_of(revision)
-    chosen = None if route is None else route_of(db, vessel, route)
-    # A route changes the passage times, not the ceiling: its briefing is bounded by the same charts.
-    ceilings = service.bounding_charts(db, vessel, revision)
-    # What a yellow row means is the operator's rule (the departure planner briefs through here too).
-    yellow_rule = db.get_one(Organisation, vessel.organisation_id).yellow_rule
-    hull = vessel_engine.hull(particulars)
-    seats = [SeatRow(r["ss"], r["label"]) for r in rows]
-    vessel_view = {
-        "id": str(vessel.id),
-        "name": revision.name,
-        "registration_number": revision.registration_number,
-        "revision": revision.number,
-    }
-    route_view = None if chosen is None else RouteOut.model_validate(service.route_view(chosen)).model_dump(mode="json")
-
-    def brief(hs: float, t1: float | None) -> dict[str, Any]:
-        try:
-            result = build_briefing(
-                hull,
-                seats,
-                particulars["service_speed_kn"],
-                hs,
-                t1_s=t1,
-                crossing_speed_kn=speed,
-                route_length_km=None if chosen is None else chosen.length_km,
-                min_speed_kn=particulars["min_speed_kn"],
-                ceilings=ceilings,
-                yellow_rule=yellow_rule,  # type: ignore[arg-type]  # stored from YELLOW_RULES only
-            ).as_dict()
-        except InvalidInput as exc:
-            raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
-        return briefing_answer(
-            result,
-            vessel=vessel_view,
-            service_speed_kn=particulars["service_speed_kn"],
-            min_speed_kn=particulars["min_speed_kn"],
-            route=route_view,
-        )
-
-    return brief
+    return etagged_json(service.briefing_of(db, vessel, hs, t1, speed, route), if_none_match)
 
 
 @router.get(
@@ -196,7 +124,7 @@ async def briefing_pdf(
         )
 
     def read() -> tuple[dict[str, Any], str]:
-        brief = briefing_of(db, vessel, hs, t1, speed, route)
+        brief = service.briefing_of(db, vessel, hs, t1, speed, route)
         return brief, db.get_one(Organisation, vessel.organisation_id).time_zone
 
     brief, time_zone = await anyio.to_thread.run_sync(read)

@@ -2,20 +2,28 @@ from __future__ import annotations
 
 import json
 import uuid
+from collections.abc import Callable
 from typing import Any
 
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
+from ..accounts.models import Organisation
 from ..accounts.principal import Principal
 from ..audit import service as audit
-from ..method.briefing import ChartCeiling
+from ..method import SeatRow
+from ..method.briefing import ChartCeiling, build_briefing
+from ..method.errors import InvalidInput
+from ..problems import invalid_input_problem
+from ..reports.briefing import briefing_answer
 from ..vessels import charts
+from ..vessels import engine as vessel_engine
 from ..vessels.access import require_editor
 from ..vessels.models import Approval, ChartRecord, Vessel, VesselRevision, VoyageRoute
+from ..vessels.revisions import particulars_of, revision_of, seat_rows_of
 from ..vessels.stored_charts import chart_for_revision
 from ..vessels.voyage_routes import route_of
-from .schemas import RouteIn
+from .schemas import RouteIn, RouteOut
 
 
 def route_view(route: VoyageRoute) -> dict[str, Any]:
@@ -111,3 +119,70 @@ def bounding_charts(db: Session, vessel: Vessel, revision: VesselRevision) -> li
     digest, default = default_chart(db, vessel, revision)
     ceilings = [ChartCeiling.from_chart(default, "default", digest=digest, revision=revision.number)]
     return ceilings if approved is None else ceilings + [approved]
+
+
+BRIEFING_FIELDS = {
+    "hs_m": "hs",
+    "t1_s": "t1",
+    "crossing_speed_kn": "speed",
+    "route_length_km": "route",
+    "service_speed_kn": "particulars.service_speed_kn",
+    "min_speed_kn": "particulars.min_speed_kn",
+}
+
+
+def briefing_of(
+    db: Session, vessel: Vessel, hs: float, t1: float | None, speed: float | None, route: uuid.UUID | None
+) -> dict[str, Any]:
+    """The briefing as the JSON endpoint answers it; the briefing PDF prints exactly this."""
+    return briefer(db, vessel, speed, route)(hs, t1)
+
+
+def briefer(
+    db: Session, vessel: Vessel, speed: float | None, route: uuid.UUID | None
+) -> Callable[[float, float | None], dict[str, Any]]:
+    """The vessel's briefing for any sea (hs, t1), the revision, its charts and the route read once: the
+    departure planner briefs many seas with it. A refused sea raises the 422 Problem."""
+    revision = revision_of(db, vessel)
+    particulars = particulars_of(revision)
+    rows = seat_rows_of(revision)
+    chosen = None if route is None else route_of(db, vessel, route)
+    # A route changes the passage times, not the ceiling: its briefing is bounded by the same charts.
+    ceilings = bounding_charts(db, vessel, revision)
+    # What a yellow row means is the operator's rule (the departure planner briefs through here too).
+    yellow_rule = db.get_one(Organisation, vessel.organisation_id).yellow_rule
+    hull = vessel_engine.hull(particulars)
+    seats = [SeatRow(r["ss"], r["label"]) for r in rows]
+    vessel_view = {
+        "id": str(vessel.id),
+        "name": revision.name,
+        "registration_number": revision.registration_number,
+        "revision": revision.number,
+    }
+    route_shown = None if chosen is None else RouteOut.model_validate(route_view(chosen)).model_dump(mode="json")
+
+    def brief(hs: float, t1: float | None) -> dict[str, Any]:
+        try:
+            result = build_briefing(
+                hull,
+                seats,
+                particulars["service_speed_kn"],
+                hs,
+                t1_s=t1,
+                crossing_speed_kn=speed,
+                route_length_km=None if chosen is None else chosen.length_km,
+                min_speed_kn=particulars["min_speed_kn"],
+                ceilings=ceilings,
+                yellow_rule=yellow_rule,  # type: ignore[arg-type]  # stored from YELLOW_RULES only
+            ).as_dict()
+        except InvalidInput as exc:
+            raise invalid_input_problem(exc, BRIEFING_FIELDS) from None
+        return briefing_answer(
+            result,
+            vessel=vessel_view,
+            service_speed_kn=particulars["service_speed_kn"],
+            min_speed_kn=particulars["min_speed_kn"],
+            route=route_shown,
+        )
+
+    return brief

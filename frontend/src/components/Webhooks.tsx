@@ -3,6 +3,7 @@
 import { useEffect, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { t, useLang, type MsgKey } from "../i18n";
+import type { components } from "../api.gen";
 import type { Delivery, Page, Webhook } from "../types";
 import { formatDate } from "../views/VesselEditor";
 import { failureText } from "../fieldErrors";
@@ -17,8 +18,11 @@ export const EVENT_TYPES = [
   "approval.superseded",
   "chart.reissued",
   "recording.added",
-] as const;
-export type EventType = (typeof EVENT_TYPES)[number];
+] as const satisfies readonly EventType[];
+export type EventType = components["schemas"]["WebhookCreate"]["event_types"][number];
+// The form offers every type the API has: the build fails naming a generated type missing above.
+const everyTypeListed: [Exclude<EventType, (typeof EVENT_TYPES)[number]>] extends [never] ? true : never = true;
+void everyTypeListed;
 
 const typeLabel = (type: EventType) => t(`wh_type_${type.replace(".", "_")}` as MsgKey);
 const STATUS_BADGE: Record<Delivery["status"], string> = {
