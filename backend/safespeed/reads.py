@@ -1,32 +1,14 @@
-"""The request path's database reads, the one asynchronous database layer of a process. Two ways in:
+"""The request path's database reads. Two ways in:
 
-- `first` / `execute`: statements built once by the domains' statement builders, compiled once per
-  backend, and run without an ORM session — on asyncpg for PostgreSQL (on the event loop, no
-  worker-thread hop), in a small thread pool of sqlite3 connections for SQLite — so that a warm read
-  of the polled routes (who is calling, which revision and chart) costs one round trip.
-- `session()`: an ORM session for every other read route, on SQLAlchemy's asyncio extension
-  (asyncpg for PostgreSQL, aiosqlite for SQLite). `await session.run(read, *args)` calls the domain's
-  read function read(orm_session, *args) on the event loop (SQLAlchemy's greenlet bridge): the same
-  ORM reads as the writes use, no worker thread, and nothing is committed (the session is closed, so
-  rolled back, at the end of the request). A read function returns response models, not ORM objects
-  whose lazy attributes would be loaded outside it.
+- `first` / `execute`: statements built once by the domains' statement builders (SQLAlchemy Core),
+  compiled once per backend, run without an ORM session (asyncpg for PostgreSQL, a thread pool of
+  sqlite3 connections for SQLite), each its own snapshot: the polled routes' one round trip.
+- `session()`: an ORM session on SQLAlchemy's asyncio extension for every other read route;
+  `await session.run(read, *args)` runs the domain's read function on it, nothing committed.
 
-Why the polled statements do not go through the asyncio extension too: measured on this 2-core
-machine, one small SELECT through an AsyncEngine costs 0.5–0.7 ms of client CPU (greenlet bridge,
-pool checkout, result machinery); asyncpg with the statement compiled in advance costs 0.065 ms,
-psycopg's async connection 0.17 ms.
-The statements are still SQLAlchemy Core (one builder per rule, shared with the ORM paths); only
-their execution is ours. SQLAlchemy's own bind and result processors convert values (UUIDs and
-UTC datetimes on SQLite), so a row here is what the ORM would read.
-
-The statements run outside a transaction (each statement is its own snapshot: the statements that
-must be consistent are single statements). On PostgreSQL a connection that fails is dropped and the read
-retried once on a new one (a database restart leaves the pool stale); a second failure is an
-OperationalError, which the problem handlers turn into 503.
-
-Tests that run each request inside a transaction they roll back pass a session factory: the same
-statements and read functions then run through a session of it (in a worker thread), so the tests
-see their own data; tests of the service as deployed use the real layer."""
+On PostgreSQL a failed connection is dropped and the read retried once. Tests that roll back a
+transaction of their own pass a session factory, and the same statements run through it. Why two
+ways: docs/bench.md."""
 
 from __future__ import annotations
 

@@ -1,36 +1,12 @@
-"""The one read path of a vessel's chart (`GET /vessels/{id}/chart`, the sheet routes) and of a
-stateless estimate (`POST /estimate/chart`), and the one per-process cache behind both.
+"""The chart service's read path: a vessel's chart (`GET /vessels/{id}/chart`, the sheets) and a stateless
+estimate (`POST /estimate/chart`), one per-process cache (CACHE) behind both, and the chart engine's
+process (COMPUTE) that computes cold charts.
 
-Consistency: one statement reads, under the tenancy rule, the revision asked for (or the current
-one) and its open submission's chart; everything after keys off the revision id that statement
-returned, so an edit committing meanwhile can neither mix two revisions in one answer nor file one
-revision's chart under another.
-
-Storage: reads store nothing. A revision's default-options chart is read from the database when it
-is stored (submissions store the chart they submit, approvals.service; `safespeed reissue-charts`
-stores every current draft's after an engine update, stored_charts); otherwise it is computed and
-kept in this process's memory, as a chart for other options always is.
-
-The cache (CACHE) holds facts that never change, so nothing in it is ever invalidated:
-  ("chart", chart id)                     → (digest, body) of a stored chart record (never updated);
-  ("default", revision id)                → (digest, body) of the revision's default-options chart, stored or
-                                             computed (the same bytes: the chart is a function of the revision);
-  ("options", revision id, options key)   → (digest, body) of a chart computed for other options;
-  ("estimate", request digest)            → body of an estimate (the digest covers the validated request and
-                                             the engine version);
-  ("sheet", ETag)                         → a rendered sheet (PDF or HTML; reports.sheets), its ETag
-                                             naming chart digest, approval state, language, format
-                                             and renderer version.
-What does change (the current revision, an open submission, who may see the vessel, whether a token
-is revoked) is read from the database on every request. Eviction: least recently used, bounded by
-the bytes held (CACHE_BYTES per worker process); workers keep their own copies.
-
-Cold charts: the read half runs on the read layer's session (plan_chart); the engine's work and the
-answer's bytes in COMPUTE, the chart engine's process of this app process (processes.ChildProcess),
-never on the event loop, in none of its threads and never inside a database transaction. In threads
-(as before) the engine's Python-level loops took the interpreter from the event loop: during a burst
-of 32 cold sheets, 15-30 % of an app process's samples were there, and the warm JSON API's p99 grew
-from 7 to 41-125 ms. The process answers one chart at a time: a burst queues there."""
+One statement reads, under the tenancy rule, the revision asked for and its open submission's chart;
+everything after keys off the revision id it returned. Reads store nothing. The cache holds only facts
+that never change (a stored chart by id, a revision's default chart, a revision's chart for other
+options, an estimate by request digest, a rendered sheet by ETag), so nothing in it is invalidated;
+least recently used, bounded by CACHE_BYTES. Why the engine runs in a process: docs/bench.md."""
 
 from __future__ import annotations
 
