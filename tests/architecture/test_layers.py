@@ -143,3 +143,31 @@ def test_each_rule_can_fail() -> None:
         "voyages.service imports method_cli: a domain imports no command",
         "voyages.service imports vessels.routes: only the app imports a routes module",
     ]
+
+
+def role_comparisons(source: str) -> list[int]:
+    """Lines that compare a principal's role string (`principal.role == …`, `… in (…, principal.role)`)."""
+    lines = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Compare):
+            operands = [node.left, *node.comparators]
+            for operand in operands:
+                for inner in ast.walk(operand):
+                    if (isinstance(inner, ast.Attribute) and inner.attr == "role" and isinstance(inner.value, ast.Name)
+                            and inner.value.id == "principal"):
+                        lines.append(node.lineno)
+    return sorted(set(lines))
+
+
+def test_no_module_compares_a_principals_role_but_the_principal() -> None:
+    """What a role may do is asked of the principal (accounts/principal.py: can_edit_vessels, …) and
+    stated by the routes' dependencies; services and routes never compare role strings."""
+    found = {
+        str(path.relative_to(PACKAGE)): role_comparisons(path.read_text())
+        for path in sorted(PACKAGE.rglob("*.py"))
+        if path != PACKAGE / "accounts" / "principal.py"
+    }
+    assert {path: lines for path, lines in found.items() if lines} == {}
+    assert role_comparisons('if principal.role != "org_admin":\n    pass\n') == [1]
+    assert role_comparisons('if "system_admin" in (role, principal.role):\n    pass\n') == [1]
+    assert role_comparisons("if principal.can_review:\n    pass\n") == []

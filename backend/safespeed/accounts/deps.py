@@ -146,6 +146,11 @@ Reviewer = _requiring(lambda p: p.can_review, "Only a reviewer of the inspection
 Administrator = _requiring(
     lambda p: p.can_manage_tokens, "Only an organisation administrator manages API tokens and users."
 )
+ProviderAdministrator = _requiring(
+    lambda p: p.can_choose_forecast_provider,
+    "Only an administrator of the operating organisation chooses its forecast provider.",
+)
+AuditReader = _requiring(lambda p: p.can_read_audit, "Only administrators and reviewers read the audit log.")
 LoggedInUser = _requiring(lambda p: p.user_id is not None, "An API token has no password.")
 
 

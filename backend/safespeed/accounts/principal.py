@@ -35,5 +35,17 @@ class Principal:
         return self.user_id is not None and self.role in ("org_admin", "system_admin")
 
     @property
+    def can_manage_system_admins(self) -> bool:
+        return self.role == "system_admin"
+
+    @property
+    def can_choose_forecast_provider(self) -> bool:
+        return self.organisation_kind == "operator" and self.user_id is not None and self.role == "org_admin"
+
+    @property
+    def can_read_audit(self) -> bool:
+        return self.role in ("org_admin", "system_admin", "reviewer")
+
+    @property
     def actor(self) -> str:
         return self.email if self.email else f"token:{self.token_id}"

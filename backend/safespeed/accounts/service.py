@@ -388,7 +388,7 @@ def list_users(db: Session, principal: Principal, limit: int, offset: int) -> tu
 def add_user(db: Session, principal: Principal, email: str, role: str, password: str) -> User:
     """An administrator adds a user to their own organisation, never above their own role."""
     require_user_admin(principal)
-    if role == "system_admin" and principal.role != "system_admin":
+    if role == "system_admin" and not principal.can_manage_system_admins:
         raise forbidden("Only a system administrator makes system administrators.")
     user = create_user(db, organisation_of(db, principal), email, role, password, principal)
     db.commit()
@@ -514,7 +514,7 @@ def update_user(db: Session, principal: Principal, user_id: uuid.UUID, role: str
                 f"role {role!r} does not exist in an {org.kind} organisation",
                 ", ".join(ROLES_BY_ORG_KIND[org.kind]),
             )
-        if "system_admin" in (role, user.role) and principal.role != "system_admin":
+        if "system_admin" in (role, user.role) and not principal.can_manage_system_admins:
             raise forbidden("Only a system administrator makes or changes system administrators.")
         record(
             db,

@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Depends, Query, Request, status
 
 from ..accounts import ratelimit
-from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb, Reviewer, VesselEditor
+from ..accounts.deps import AppSettings, AuditReader, CurrentPrincipal, DbSession, ReadDb, Reviewer, VesselEditor
 from ..api_types import Page, PageParams
 from ..audit import service as audit
 from ..audit.schemas import AuditEntryOut
@@ -117,7 +117,7 @@ def _audit_page(db, principal, page: PageParams, entity_id, entity_type, action,
 
 @router.get("/audit", response_model=Page[AuditEntryOut])
 async def audit_log(
-    principal: CurrentPrincipal,
+    principal: AuditReader,
     db: ReadDb,
     page: Annotated[PageParams, Depends()],
     entity_id: Annotated[str | None, Query(max_length=100)] = None,

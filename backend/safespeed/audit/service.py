@@ -10,7 +10,6 @@ from typing import Any, Protocol
 from sqlalchemy import func, or_, select
 from sqlalchemy.orm import Session
 
-from ..problems import forbidden
 from .models import AuditEntry
 
 
@@ -27,12 +26,11 @@ class Actor(Protocol):
 
 
 class Reader(Actor, Protocol):
-    """Who reads the log: their organisation and role decide which entries."""
+    """Who reads the log (accounts.deps.AuditReader let them in): their organisation and its kind decide
+    which entries."""
 
     @property
     def organisation_id(self) -> uuid.UUID: ...
-    @property
-    def role(self) -> str: ...
     @property
     def is_inspector(self) -> bool: ...
 
@@ -77,8 +75,6 @@ def list_audit(
 ) -> tuple[list[dict[str, Any]], int]:
     """Administrators see their organisation's log; the inspection body also sees every submission
     and approval change (but not the operators' own edits)."""
-    if principal.role not in ("org_admin", "system_admin", "reviewer"):
-        raise forbidden("Only administrators and reviewers read the audit log.")
     where = []
     if principal.is_inspector:
         where.append(

@@ -7,9 +7,9 @@ from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, File, Form, Query, Response, UploadFile, status
 
-from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ReadDb, RenderingPrincipal
+from ..accounts.deps import AppSettings, CurrentPrincipal, DbSession, ProviderAdministrator, ReadDb, RenderingPrincipal
 from ..api_types import file_response
-from ..problems import forbidden, invalid, not_found
+from ..problems import invalid, not_found
 from ..reports.departures import MAX_DEPARTURES, MAX_SEAT_ROWS, render_departures_pdf, sheet_from_departures
 from ..reports.sheets import rendered
 from ..routing import AuthorisedFirstRoute
@@ -154,12 +154,6 @@ def departures(
     return service.departures_view(db, vessel, route_id, _moment(from_, "from"), hours, speed, settings)
 
 
-def provider_admin(principal: CurrentPrincipal) -> None:
-    """Org admins of an operator only: checked before the body is read."""
-    if principal.is_inspector or principal.role != "org_admin" or principal.user_id is None:
-        raise forbidden("Only an administrator of the operating organisation chooses its forecast provider.")
-
-
 @router.get(
     "/vessels/{vessel_id}/routes/{route_id}/departures.pdf",
     response_class=Response,
@@ -203,8 +197,10 @@ async def get_provider(principal: CurrentPrincipal, db: ReadDb, settings: AppSet
     return ProviderOut(kind=kind, available=_available(settings))
 
 
-@router.put("/forecast-provider", response_model=ProviderOut, dependencies=[Depends(provider_admin)])
-def put_provider(body: ProviderIn, principal: CurrentPrincipal, db: DbSession, settings: AppSettings) -> ProviderOut:
+@router.put("/forecast-provider", response_model=ProviderOut)
+def put_provider(
+    body: ProviderIn, principal: ProviderAdministrator, db: DbSession, settings: AppSettings
+) -> ProviderOut:
     """The organisation's forecast provider (org admins); only kinds this installation is configured for."""
     return ProviderOut(kind=service.set_provider(db, principal, body.kind, settings), available=_available(settings))
 

@@ -15,7 +15,7 @@ from sqlalchemy.orm import Session
 from ..accounts.principal import Principal
 from ..audit import service as audit
 from ..db import utcnow
-from ..problems import FieldError, Problem, busy, forbidden, invalid
+from ..problems import FieldError, Problem, busy, invalid
 from ..processes import Busy, ChildProcess, LimitExceeded, Limits, Turns
 from ..settings import Settings
 from ..vessels.access import require_editor
@@ -380,8 +380,7 @@ def provider_kind(db: Session, organisation_id: uuid.UUID) -> str:
 
 
 def set_provider(db: Session, principal: Principal, kind: str, settings: Settings) -> str:
-    if principal.is_inspector or principal.role != "org_admin" or principal.user_id is None:
-        raise forbidden("Only an administrator of the operating organisation chooses its forecast provider.")
+    """The organisation's provider, chosen by its administrator (accounts.deps.ProviderAdministrator)."""
     if kind not in PROVIDER_KINDS:
         raise invalid("kind", f"unknown provider {kind!r}", ", ".join(PROVIDER_KINDS))
     if kind == "gpv_grib2_directory" and settings.forecast_grib2_dir is None:
