@@ -3,7 +3,7 @@ from __future__ import annotations
 import uuid
 from typing import Any
 
-from sqlalchemy import func, select
+from sqlalchemy import ColumnElement, func, select, true
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
@@ -64,12 +64,15 @@ def _submission_changed(
     )
 
 
+def readable_submissions(principal: Principal) -> ColumnElement[bool]:
+    """The inspection body reads every submission made to it; an operator its own organisation's."""
+    return true() if principal.is_inspector else Submission.organisation_id == principal.organisation_id
+
+
 def submission_for_principal(
     db: Session, principal: Principal, submission_id: uuid.UUID, *, for_update: bool = False
 ) -> Submission:
-    query = select(Submission).where(Submission.id == submission_id)
-    if not principal.is_inspector:
-        query = query.where(Submission.organisation_id == principal.organisation_id)
+    query = select(Submission).where(Submission.id == submission_id, readable_submissions(principal))
     if for_update:
         query = query.with_for_update().execution_options(populate_existing=True)
     submission = db.scalar(query)
@@ -258,9 +261,7 @@ def list_submissions(
     vessel_id: uuid.UUID | None,
     organisation_id: uuid.UUID | None = None,
 ) -> tuple[list[Submission], int]:
-    where = []
-    if not principal.is_inspector:
-        where.append(Submission.organisation_id == principal.organisation_id)
+    where = [readable_submissions(principal)]
     if status is not None:
         where.append(Submission.status == status)
     if vessel_id is not None:

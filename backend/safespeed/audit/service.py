@@ -7,7 +7,7 @@ import json
 import uuid
 from typing import Any, Protocol
 
-from sqlalchemy import func, or_, select
+from sqlalchemy import ColumnElement, func, or_, select
 from sqlalchemy.orm import Session
 
 from .models import AuditEntry
@@ -62,6 +62,13 @@ def record(
     )
 
 
+def readable_audit(principal: Reader) -> ColumnElement[bool]:
+    """An organisation's own entries; the inspection body also every submission and approval change (but
+    not the operators' own edits)."""
+    own = AuditEntry.organisation_id == principal.organisation_id
+    return or_(own, AuditEntry.entity_type.in_(("submission", "approval"))) if principal.is_inspector else own
+
+
 def list_audit(
     db: Session,
     principal: Reader,
@@ -75,16 +82,7 @@ def list_audit(
 ) -> tuple[list[dict[str, Any]], int]:
     """Administrators see their organisation's log; the inspection body also sees every submission
     and approval change (but not the operators' own edits)."""
-    where = []
-    if principal.is_inspector:
-        where.append(
-            or_(
-                AuditEntry.organisation_id == principal.organisation_id,
-                AuditEntry.entity_type.in_(("submission", "approval")),
-            )
-        )
-    else:
-        where.append(AuditEntry.organisation_id == principal.organisation_id)
+    where = [readable_audit(principal)]
     if entity_id is not None:
         where.append(AuditEntry.entity_id == entity_id)
     if entity_type is not None:

@@ -17,7 +17,7 @@ from typing import Any, get_args
 from urllib.parse import urlsplit
 
 import idna
-from sqlalchemy import func, insert, or_, select, update
+from sqlalchemy import ColumnElement, func, insert, or_, select, update
 from sqlalchemy.orm import Session
 
 from ..accounts.models import Organisation
@@ -108,7 +108,7 @@ def recording_added(
 # --- the feed ------------------------------------------------------------------------------------
 
 
-def visible_events(principal: Principal):
+def readable_events(principal: Principal) -> ColumnElement[bool]:
     own = Event.organisation_id == principal.organisation_id
     # `= true`, not `IS true`: the former can use the (inspectors, position) index.
     return or_(own, Event.inspectors == True) if principal.is_inspector else own  # noqa: E712
@@ -118,9 +118,9 @@ def feed(
     db: Session, principal: Principal, after: uuid.UUID | None, limit: int
 ) -> tuple[list[dict[str, Any]], uuid.UUID | None]:
     """Events after the cursor (an event id from an earlier page), oldest first."""
-    where = [visible_events(principal)]
+    where = [readable_events(principal)]
     if after is not None:
-        position = db.scalar(select(Event.position).where(Event.id == after, visible_events(principal)))
+        position = db.scalar(select(Event.position).where(Event.id == after, readable_events(principal)))
         if position is None:  # unknown, or another organisation's: the same answer
             raise invalid("after", "not an event id from this feed", "the next_cursor of an earlier page, or nothing")
         where.append(Event.position > position)
@@ -249,7 +249,9 @@ def create_webhook(
     if unknown or not event_types:
         raise invalid("event_types", "unknown or no event types", ", ".join(EVENT_TYPES))
     db.execute(select(Organisation.id).where(Organisation.id == principal.organisation_id).with_for_update())
-    live = db.execute(select(func.count()).select_from(WebhookEndpoint).where(*_live_endpoints(principal))).scalar_one()
+    live = db.execute(
+        select(func.count()).select_from(WebhookEndpoint).where(*readable_webhooks(principal))
+    ).scalar_one()
     if live >= max_endpoints:
         raise conflict(f"The organisation has {live} webhooks, the most allowed ({max_endpoints}); delete one first.")
     secret = new_webhook_secret()
@@ -277,13 +279,14 @@ def create_webhook(
     return endpoint, secret
 
 
-def _live_endpoints(principal: Principal):
+def readable_webhooks(principal: Principal) -> tuple[ColumnElement[bool], ...]:
+    """The organisation's own endpoints that are not deleted."""
     return (WebhookEndpoint.organisation_id == principal.organisation_id, WebhookEndpoint.deleted_at.is_(None))
 
 
 def list_webhooks(db: Session, principal: Principal, limit: int, offset: int) -> tuple[list[WebhookEndpoint], int]:
     require_webhook_admin(principal)
-    where = _live_endpoints(principal)
+    where = readable_webhooks(principal)
     total = db.execute(select(func.count()).select_from(WebhookEndpoint).where(*where)).scalar_one()
     items = db.scalars(
         select(WebhookEndpoint)
@@ -299,7 +302,7 @@ def webhook_for_principal(
     db: Session, principal: Principal, webhook_id: uuid.UUID, *, for_update: bool = False
 ) -> WebhookEndpoint:
     require_webhook_admin(principal)
-    query = select(WebhookEndpoint).where(WebhookEndpoint.id == webhook_id, *_live_endpoints(principal))
+    query = select(WebhookEndpoint).where(WebhookEndpoint.id == webhook_id, *readable_webhooks(principal))
     if for_update:
         query = query.with_for_update().execution_options(populate_existing=True)
     endpoint = db.scalar(query)

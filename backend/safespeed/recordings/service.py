@@ -7,7 +7,7 @@ import uuid
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import delete, func, select
+from sqlalchemy import ColumnElement, delete, func, select, true
 from sqlalchemy.orm import Session
 
 from ..accounts.principal import Principal
@@ -194,7 +194,7 @@ def views(db: Session, recordings: list[Recording]) -> list[dict[str, Any]]:
     return [recording_view(r, legs[r.id], submissions[r.id]) for r in recordings]
 
 
-def _visible(principal: Principal):
+def readable_recordings(principal: Principal) -> ColumnElement[bool]:
     """Inspectors see a vessel's recordings only as evidence attached to a submission made to them (not
     one the operator withdrew: vessels.access.SUBMITTED_FOR_REVIEW)."""
     if principal.is_inspector:
@@ -203,13 +203,13 @@ def _visible(principal: Principal):
             .join(Submission, Submission.id == SubmissionRecording.submission_id)
             .where(Submission.status.in_(SUBMITTED_FOR_REVIEW))
         )
-    return True
+    return true()
 
 
 def list_recordings(
     db: Session, principal: Principal, vessel: Vessel, limit: int, offset: int
 ) -> tuple[list[Recording], int]:
-    query = select(Recording).where(Recording.vessel_id == vessel.id, _visible(principal))
+    query = select(Recording).where(Recording.vessel_id == vessel.id, readable_recordings(principal))
     total = db.execute(select(func.count()).select_from(query.subquery())).scalar_one()
     rows = db.scalars(query.order_by(Recording.created_at.desc(), Recording.id).limit(limit).offset(offset)).all()
     return list(rows), total
@@ -217,7 +217,9 @@ def list_recordings(
 
 def recording_of(db: Session, principal: Principal, vessel: Vessel, recording_id: uuid.UUID) -> Recording:
     recording = db.scalar(
-        select(Recording).where(Recording.id == recording_id, Recording.vessel_id == vessel.id, _visible(principal))
+        select(Recording).where(
+            Recording.id == recording_id, Recording.vessel_id == vessel.id, readable_recordings(principal)
+        )
     )
     if recording is None:
         raise not_found("recording")
@@ -523,7 +525,7 @@ def submission_recordings(db: Session, principal: Principal, submission_id: uuid
         db.scalars(
             select(Recording)
             .join(SubmissionRecording, SubmissionRecording.recording_id == Recording.id)
-            .where(SubmissionRecording.submission_id == submission.id, _visible(principal))
+            .where(SubmissionRecording.submission_id == submission.id, readable_recordings(principal))
             .order_by(SubmissionRecording.attached_at, Recording.id)
         )
     )
@@ -535,7 +537,7 @@ def evidence_summary(db: Session, principal: Principal, vessel: Vessel) -> dict[
     rows = db.execute(
         select(Recording, RecordingLeg)
         .join(RecordingLeg, RecordingLeg.recording_id == Recording.id)
-        .where(Recording.vessel_id == vessel.id, _visible(principal))
+        .where(Recording.vessel_id == vessel.id, readable_recordings(principal))
         .order_by(Recording.ss.desc(), Recording.created_at, RecordingLeg.leg_index)
     ).all()
     stations: dict[float, dict[str, Any]] = {}
