@@ -58,12 +58,15 @@ type Listener = (state: ConnectionState) => void;
 export interface ConnectionState {
   lost: boolean;
   serverError: boolean;
+  /** When the copy shown was fetched, if the answer came from the offline copies (public/sw.js). */
+  keptAt?: string | null;
 }
-let connection: ConnectionState = { lost: false, serverError: false };
+let connection: ConnectionState = { lost: false, serverError: false, keptAt: null };
 const connectionListeners = new Set<Listener>();
 
 function setConnection(next: ConnectionState): void {
-  if (next.lost === connection.lost && next.serverError === connection.serverError) return;
+  next = { keptAt: null, ...next };
+  if (next.lost === connection.lost && next.serverError === connection.serverError && next.keptAt === connection.keptAt) return;
   connection = next;
   connectionListeners.forEach((f) => f(connection));
 }
@@ -114,6 +117,12 @@ async function send(method: string, path: string, body: unknown, opts: RequestOp
     if (e instanceof DOMException && e.name === "AbortError") throw e;
     setConnection({ ...connection, lost: true });
     throw new ApiError("network", 0, null);
+  }
+  // The offline copy of an earlier answer (public/sw.js): the network is gone, the banner says since when.
+  const keptAt = res.headers.get("X-Safespeed-Stored-At");
+  if (keptAt) {
+    setConnection({ lost: true, serverError: false, keptAt });
+    return res;
   }
   // A server error raises the banner; the next foreground success takes it down.
   let serverError = connection.serverError;
@@ -193,6 +202,11 @@ export function uploadForm<T>(path: string, form: FormData, onProgress: (fractio
     };
     xhr.send(form);
   });
+}
+
+/** The offline copies of this browser (public/sw.js) go: at logout, the next user of the tablet sees none. */
+export function forgetOfflineCopies(): void {
+  navigator.serviceWorker?.controller?.postMessage("forget");
 }
 
 export const api = {

@@ -33,6 +33,10 @@ const TABLE = {
   nav_verify: { ja: "承認番号の確認", en: "Verify an approval" },
   // failures
   err_network: { ja: "サーバーに接続できません。ネットワークを確認してください。接続が戻ると自動で再試行します。", en: "Cannot reach the server. Check the network; it retries when the connection is back." },
+  offline_copy: {
+    ja: "ネットワークに接続できません。{time} に保存した資料を表示しています。最新ではありません。保存や送信はできません。",
+    en: "No network. Showing the copy saved at {time}; it may be out of date. Nothing can be saved or sent.",
+  },
   err_server: { ja: "サーバーでエラーが発生しました。時間をおいて再度お試しください。", en: "The server had an error. Please try again in a moment." },
   err_forbidden: { ja: "この操作を行う権限がありません。", en: "You are not allowed to do this." },
   err_not_found: { ja: "見つかりません。", en: "Not found." },

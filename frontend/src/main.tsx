@@ -1,9 +1,9 @@
 import { render } from "preact";
 import { useEffect, useRef, useState } from "preact/hooks";
-import { api, clearServerError, onConnection, setCsrfToken, setUnauthorizedHandler, type ConnectionState } from "./api";
+import { api, clearServerError, forgetOfflineCopies, onConnection, setCsrfToken, setUnauthorizedHandler, type ConnectionState } from "./api";
 import { getLang, setLang, t, useLang } from "./i18n";
 import { confirmLeave, linkClick, match, navigate, setDirty, usePath } from "./router";
-import { setTimeZone, timeZone } from "./time";
+import { formatDate, setTimeZone, timeZone } from "./time";
 import { setYellowRule } from "./yellowRule";
 import { Account, AuditLog } from "./views/Account";
 import type { Me } from "./types";
@@ -32,6 +32,12 @@ function ConnectionBanner() {
     const id = setInterval(() => void fetch("/healthz").then(() => api.get("/me", { quiet: true }).catch(() => undefined), () => undefined), 5000);
     return () => clearInterval(id);
   }, [state.lost]);
+  if (state.lost && state.keptAt)
+    return (
+      <div class="banner banner-warning sticky" role="status" data-testid="offline-copy">
+        {t("offline_copy", { time: formatDate(state.keptAt) })}
+      </div>
+    );
   if (state.lost)
     return (
       <div class="banner banner-error sticky" role="alert" data-testid="connection-lost">
@@ -115,6 +121,7 @@ function App() {
     try {
       await api.post("/auth/logout");
     } finally {
+      forgetOfflineCopies();
       setCsrfToken(null);
       setMe(null);
       navigate("/login");
@@ -222,3 +229,7 @@ function App() {
 }
 
 render(<App />, document.getElementById("app")!);
+
+// Offline copies for the bridge (public/sw.js). Without it (an old browser, a private window) the app
+// works as before, online only.
+if ("serviceWorker" in navigator) void navigator.serviceWorker.register("/sw.js").catch(() => undefined);

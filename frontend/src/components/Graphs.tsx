@@ -3,6 +3,7 @@
 import type Plotly from "plotly.js-basic-dist-min";
 import { useEffect, useRef, useState } from "preact/hooks";
 import { api, ApiError } from "../api";
+import { failureText } from "../fieldErrors";
 import { t, useLang } from "../i18n";
 import { plotText } from "../plotText";
 import type { Acceleration, LimitSpeed, Particulars } from "../types";
@@ -112,7 +113,8 @@ export function Graphs({ particulars, rows, thresholdG }: Props) {
     Promise.all(calls)
       .then(() => setError(null))
       .catch((e) => {
-        if (e instanceof ApiError) setError(e.fieldErrors.map((f) => `${f.field}: ${f.message}`).join("; ") || e.message);
+        // In the user's language, as every other failure (a lost network said as such, not as `network (0)`).
+        if (e instanceof ApiError) setError(failureText(e));
       });
     return () => ctl.abort();
   }, [input]);

@@ -241,6 +241,12 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   const liveCtl = useRef<AbortController | null>(null);
   const lastLive = useRef(0);
 
+  // The saved revision's chart read once (the server's cache answers it), so that the offline copies
+  // (public/sw.js) hold it for the bridge at sea.
+  useEffect(() => {
+    if (id !== null) void api.get(`/vessels/${id}/chart`, { quiet: true }).catch(() => undefined);
+  }, [id]);
+
   // Live chart: debounced, the previous call aborted, so dragging never queues stale answers.
   useEffect(() => {
     const localLive = Object.keys(local).some((k) => k.startsWith("particulars.") || k.startsWith("seat_rows."));
@@ -262,6 +268,14 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
         setLiveErrors({});
       } catch (e) {
         if (e instanceof ApiError && e.kind === "invalid") setLiveErrors(errorsFrom(e));
+        // No network (the bridge at sea): the saved revision's chart, from the offline copies (public/sw.js).
+        else if (e instanceof ApiError && e.kind === "network" && id !== null && !dirtyRef.current) {
+          const kept = await api.get<Chart>(`/vessels/${id}/chart`, { quiet: true }).catch(() => null);
+          if (kept) {
+            setChart(kept.data);
+            setWarnings(kept.data.warnings);
+          }
+        }
       } finally {
         if (liveCtl.current === ctl) setChartBusy(false);
       }
