@@ -150,6 +150,28 @@ def test_physics_toolbox_ios_date_time_stamps_and_repeated_stamps_are_read(monke
     assert kept[1] == (0.316, -0.523, -0.838)
 
 
+def test_physics_toolbox_ios_rows_over_a_minute_give_a_leg():
+    """No public iOS file of a minute without a pause was found (PROVENANCE.md): the real second of rows,
+    written again and again with its stamps running on (its own text, repeats and all), is what a 70 s
+    iOS recording looks like to the reader. It gives one leg at the given speed."""
+    text = _bytes("physics_toolbox_ios_datetime.csv").decode()
+    header, body = text.split("\n", 1)
+    lines = [line for line in body.splitlines() if line]
+    stamps = [datetime.strptime(line.split(",", 1)[0], "%Y-%m-%d %H:%M:%S.%f") for line in lines]
+    span = stamps[-1] - stamps[0] + (stamps[1] - stamps[0] if stamps[1] > stamps[0] else stamps[2] - stamps[0])
+    copies = math.ceil(70.0 / span.total_seconds())
+    out = [header]
+    for k in range(copies):
+        for stamp, line in zip(stamps, lines):
+            moved = (stamp + k * span).strftime("%Y-%m-%d %H:%M:%S.%f")[:-2]  # four digits, as iOS writes
+            out.append(moved + "," + line.split(",", 1)[1])
+    recording = parse_recording(("\n".join(out) + "\n").encode(), "sensor.csv")
+    assert recording.format == "physics-toolbox" and recording.time_base == "date_time"
+    assert recording.duration_s >= 70.0 and recording.repairs.gaps_split == []
+    (leg,) = analyse(recording, Conditions(HULL, 7.6, speed_kn=18.0))["legs"]
+    assert leg["speed_kn"] == 18.0 and leg["speed_source"] == "given" and leg["encounters"] > 0
+
+
 def test_physics_toolbox_ios_stamps_across_midnight_follow_the_date():
     text = (
         "time,gFx,gFy,gFz,gFTotal\n"
