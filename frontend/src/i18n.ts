@@ -3,6 +3,7 @@ import { useEffect, useState } from "preact/hooks";
 import { FORECAST_MESSAGES } from "./i18n_forecasts";
 import { RECORDING_MESSAGES } from "./i18n_recordings";
 import { UX_MESSAGES } from "./i18n_ux";
+import { ISSUE29_MESSAGES } from "./i18n_issue29";
 
 export type Lang = "ja" | "en";
 
@@ -449,6 +450,7 @@ const TABLE = {
   dep_legend_below_min_min_speed: { ja: "最低速力未満：最低速力以下で航行", en: "below minimum: at the minimum speed or less" },
   dep_pdf: { ja: "PDF（朝の打合せ用）", en: "PDF (morning meeting)" },
   ...UX_MESSAGES,
+  ...ISSUE29_MESSAGES,
   ...RECORDING_MESSAGES,
   ...FORECAST_MESSAGES,
   // recordings (issue 15): measured evidence

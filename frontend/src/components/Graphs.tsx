@@ -3,7 +3,8 @@
 import type Plotly from "plotly.js-basic-dist-min";
 import { useEffect, useRef, useState } from "preact/hooks";
 import { api, ApiError } from "../api";
-import { t, useLang } from "../i18n";
+import { getLang, t, useLang, type Lang } from "../i18n";
+import { PLOTLY_JA } from "../i18n_issue29";
 import { plotText } from "../plotText";
 import type { Acceleration, LimitSpeed, Particulars } from "../types";
 import { Field, NumberInput } from "./fields";
@@ -33,7 +34,30 @@ function loadPlotly(): Promise<typeof Plotly> {
   return plotly;
 }
 
-const PLOT_CONFIG: Partial<Plotly.Config> = { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["lasso2d", "select2d"] };
+// The toolbar keeps what a reader of a chart uses (save as PNG, zoom, pan, reset) and nothing that sends
+// the vessel's data anywhere (Plotly's "share" to its cloud is on by default in this build); its tooltips
+// and notices follow the app's language (PLOTLY_JA: the bundled build has no ja locale).
+const PLOT_BUTTONS_REMOVED = [
+  "lasso2d",
+  "select2d",
+  "sendDataToCloud",
+  "hoverClosestCartesian",
+  "hoverCompareCartesian",
+  "toggleSpikelines",
+] as const;
+
+export function plotConfig(lang: Lang): Partial<Plotly.Config> {
+  return {
+    displaylogo: false,
+    responsive: true,
+    showSendToCloud: false,
+    showEditInChartStudio: false,
+    showLink: false,
+    modeBarButtonsToRemove: [...PLOT_BUTTONS_REMOVED] as Plotly.ModeBarDefaultButtons[],
+    locale: lang,
+    locales: { ja: { dictionary: PLOTLY_JA, format: {} } },
+  } as Partial<Plotly.Config>;
+}
 
 export function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial<Plotly.Layout>, onFailure: (failed: boolean) => void) {
   const ref = useRef<HTMLDivElement>(null);
@@ -46,7 +70,7 @@ export function usePlot(data: Partial<Plotly.PlotData>[] | null, layout: Partial
     if (!el || !data) return;
     queue.current = queue.current
       .then(loadPlotly)
-      .then((P) => (alive.current ? P.react(el, data, layout, PLOT_CONFIG) : undefined))
+      .then((P) => (alive.current ? P.react(el, data, layout, plotConfig(getLang())) : undefined))
       .then(
         () => alive.current && onFailure(false),
         () => alive.current && onFailure(true),

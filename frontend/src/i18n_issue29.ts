@@ -1,0 +1,34 @@
+// Messages of issue 29 (one answer on the briefing, the review's outcome where it was clicked, the
+// resubmission, Plotly's toolbar, accessibility), kept apart from i18n.ts so parallel work does not
+// collide. Japanese first, every key in both languages.
+export const ISSUE29_MESSAGES = {
+  skip_to_main: { ja: "本文へ移動", en: "Skip to the main content" },
+  dep_grid_label: { ja: "出航便ごと・座席列ごとの判断表（横にスクロールできます）", en: "Departures by seat row (scrolls sideways)" },
+} as const;
+
+// Plotly's own toolbar and notices in Japanese (the bundled build carries no ja locale): every string of
+// the buttons the app keeps, and the notices they show.
+export const PLOTLY_JA = {
+  "Download plot as a PNG": "グラフを PNG 画像で保存",
+  "Download plot": "グラフを画像で保存",
+  Zoom: "拡大（範囲を選択）",
+  Pan: "移動",
+  "Zoom in": "拡大",
+  "Zoom out": "縮小",
+  Autoscale: "全体を表示",
+  "Reset axes": "軸を元に戻す",
+  Reset: "元に戻す",
+  "Reset view": "表示を元に戻す",
+  "Reset views": "表示を元に戻す",
+  "Double-click to zoom back out": "ダブルクリックで元の表示に戻ります",
+  "Double-click on legend to isolate one trace": "凡例をダブルクリックすると、その線だけを表示します",
+  "Taking snapshot - this may take a few seconds": "画像を作成しています（数秒かかることがあります）",
+  "Preparing image - this may take a few seconds": "画像を作成しています（数秒かかることがあります）",
+  "Image download succeeded": "画像を保存しました",
+  "Sorry, there was a problem downloading your image!": "画像を保存できませんでした",
+  "Click to enter Colorscale title": "色の凡例の題名を入力",
+  "Click to enter X axis title": "横軸の題名を入力",
+  "Click to enter Y axis title": "縦軸の題名を入力",
+  "Click to enter Plot title": "グラフの題名を入力",
+  trace: "系列",
+} as const;
