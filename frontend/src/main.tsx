@@ -166,6 +166,10 @@ function App() {
   const isAdmin = me?.role === "org_admin" || me?.role === "system_admin";
   return (
     <>
+      {/* The first Tab: past the navigation to the page itself (WCAG 2.4.1). */}
+      <a class="skip-link" href="#main" data-testid="skip-link" onClick={skipToMain}>
+        {t("skip_to_main")}
+      </a>
       <header class="topbar">
         <a class="brand" href={me ? homeFor(me) : "/"} onClick={linkClick}>
           <span class="brand-main">{t("app_title")}</span>
@@ -216,9 +220,22 @@ function App() {
       </header>
       <ConnectionBanner />
       {me && <TimeZoneNote />}
-      <main>{page}</main>
+      <main id="main" tabIndex={-1}>
+        {page}
+      </main>
     </>
   );
+}
+
+// The skip link moves focus into the page (the hash alone scrolls, and the router owns the URL).
+function skipToMain(e: MouseEvent): void {
+  e.preventDefault();
+  const main = document.getElementById("main");
+  if (!main) return;
+  const h1 = main.querySelector<HTMLElement>("h1");
+  const target = h1 ?? main;
+  if (target === h1) h1.tabIndex = -1;
+  target.focus();
 }
 
 render(<App />, document.getElementById("app")!);

@@ -111,6 +111,15 @@ interface Props {
   aside?: ComponentChildren;
 }
 
+/** Focuses what `find` returns once it is on the page (tried for a few frames). */
+function focusWhenShown(find: () => HTMLElement | null, tries = 20): void {
+  requestAnimationFrame(() => {
+    const el = find();
+    if (el) el.focus();
+    else if (tries > 1) focusWhenShown(find, tries - 1);
+  });
+}
+
 export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selected, onSelect, errors = {}, readOnly = false, ghostSs, aside }: Props) {
   const svgRef = useRef<SVGSVGElement>(null);
   const rootRef = useRef<HTMLDivElement>(null);
@@ -266,6 +275,9 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
     setPasteError(null);
     setPasteOpen(false);
     setNotice(t("pasted_n", { n: parsed.rows.length }));
+    // The paste box is gone with the button that had focus: go on at the first new row's label, not
+    // <body> (it appears once the parent has rendered the new rows).
+    focusWhenShown(() => rootRef.current?.querySelector<HTMLInputElement>(`tr[data-row-key="${start}"] input[name$=".label"]`) ?? null);
   };
 
   const warnings = readOnly ? [] : layoutWarnings(rows, lppM);
@@ -450,7 +462,7 @@ export function LayoutEditor({ lppM, beamM, rows, onChange: applyChange, selecte
             const base = `seat_rows.${i}`;
             const posError = errors[`${base}.position.value`] ?? errors[`${base}.position`] ?? errors[`${base}.ss`];
             return (
-              <tr key={row.key} class={row.key === selected ? "selected" : ""} data-row-index={i} onClick={() => onSelect?.(row.key)}>
+              <tr key={row.key} class={row.key === selected ? "selected" : ""} data-row-index={i} data-row-key={row.key} onClick={() => onSelect?.(row.key)}>
                 <td class="col-label" data-label={t("row_label")}>
                   {readOnly ? (
                     row.label

@@ -262,7 +262,7 @@ export function Departures({ id }: { id: string }) {
 
       {plan && (
         <section class="card" data-testid="departures-plan">
-          <div class="dep-scroll">
+          <div class="dep-scroll" tabIndex={0} role="region" aria-label={t("dep_grid_label")} data-testid="departures-scroll">
             <table class="dep-grid" data-testid="departures-grid">
               <thead>
                 <tr>
