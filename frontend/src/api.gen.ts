@@ -758,9 +758,18 @@ export interface components {
     };
     /** BriefingMessageOut */
     BriefingMessageOut: {
+      /**
+       * Alternatives
+       * @description The other options in words, in the order of `options`, the recommended one left out.
+       */
+      alternatives: string[];
       /** Bounding Chart */
       bounding_chart: string[];
-      /** Verdict */
+      /**
+       * Verdict
+       * @description The headline: which rows, what speed — the recommended option in one sentence (else the
+       * verdict: every row open at the crossing speed, or suspend).
+       */
       verdict: string;
     };
     /**
@@ -791,6 +800,13 @@ export interface components {
       model_note: string;
       /** Options */
       options: components["schemas"]["SpeedOptionOut"][];
+      /**
+       * Recommended Option
+       * @description The option the briefing leads with, its index in `options`: of the organisation's rule's own
+       * options the fastest (the crossing speed, with the rows it closes, when that can be sailed). None
+       * when the verdict is suspend.
+       */
+      recommended_option: number | null;
       route: components["schemas"]["RouteOut"] | null;
       /** Route Length Km */
       route_length_km: number | null;
@@ -1320,6 +1336,11 @@ export interface components {
       passage_window_min: number;
       /** @description The briefing refused this sea (the method has no basis): no rows, verdict no_basis. */
       problem: components["schemas"]["DepartureProblem"] | null;
+      /**
+       * Recommended Option
+       * @description The option the departure's headline leads with, its index in `options` (as the briefing's).
+       */
+      recommended_option?: number | null;
       /** Route Length Km */
       route_length_km?: number | null;
       /**

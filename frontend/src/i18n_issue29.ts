@@ -2,6 +2,9 @@
 // resubmission, Plotly's toolbar, accessibility), kept apart from i18n.ts so parallel work does not
 // collide. Japanese first, every key in both languages.
 export const ISSUE29_MESSAGES = {
+  briefing_alternatives: { ja: "ほかの選択肢", en: "Other options" },
+  briefing_recommended: { ja: "◎ 推奨", en: "◎ Recommended" },
+  briefing_at_recommended: { ja: "推奨案（{v} ノット以下）で", en: "At the recommended {v} kn or less" },
   skip_to_main: { ja: "本文へ移動", en: "Skip to the main content" },
   dep_grid_label: { ja: "出航便ごと・座席列ごとの判断表（横にスクロールできます）", en: "Departures by seat row (scrolls sideways)" },
 } as const;

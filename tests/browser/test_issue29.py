@@ -14,7 +14,7 @@ from playwright.sync_api import expect
 
 from ..forecasts.makers import WAYPOINTS, csv_forecast, now_hour
 from .conftest import OPERATOR, login
-from .helpers13 import PHONE, Api, axe_violations, new_vessel
+from .helpers13 import PHONE, Api, axe_violations, new_vessel, pdf_text
 
 pytestmark = pytest.mark.browser
 
@@ -139,3 +139,120 @@ def test_focus_goes_to_the_first_pasted_row(context, page, server) -> None:
     expect(page.locator("input[name='seat_rows.1.label']")).to_be_focused()
     expect(page.locator("input[name='seat_rows.1.label']")).to_have_value("B")
     _shot(page, "i29-10-paste-focus", full_page=False)
+
+
+# --- 1: the briefing's one answer -----------------------------------------------------------------
+
+MIN6 = {**PARTICULARS, "min_speed_kn": 6}
+
+
+def _no_space(text: str) -> str:
+    return re.sub(r"\s+", "", text)
+
+
+def _run_briefing(page, speed: str) -> None:
+    page.fill("#f-hs", "1.2")
+    page.fill("#f-t1", "5")
+    page.fill("#f-speed", speed)
+    with page.expect_response(lambda r: "/briefing?" in r.url):
+        page.click("[data-testid=briefing-run]")
+    page.wait_for_selector("[data-testid=briefing-result]")
+
+
+def _shown_closed(page) -> dict[str, bool]:
+    rows = page.locator("[data-testid=briefing-row]")
+    out = {}
+    for i in range(rows.count()):
+        row = rows.nth(i)
+        text = row.locator("[data-testid=briefing-close-cell]").inner_text()
+        assert ("使用禁止" in text) != ("使用可" in text), text
+        out[row.get_attribute("data-label")] = "使用禁止" in text
+    return out
+
+
+def test_briefing_leads_with_the_recommended_option_and_agrees_with_its_tables(context, page, server, tmp_path) -> None:
+    api = Api(context, server.url, OPERATOR)
+    vessel = new_vessel(api, "One Answer Maru", MIN6, ROWS)
+    page.goto(f"{server.url}/vessels/{vessel['id']}/briefing")
+    page.wait_for_selector("[data-testid=briefing]")
+
+    # 1.2 m / 5 s at 30 kn: no row may go 30 kn. The headline is the option to sail, not "close all six".
+    _run_briefing(page, "30")
+    answer = api.get(f"/vessels/{vessel['id']}/briefing?hs=1.2&t1=5&speed=30")
+    rec = answer["recommended_option"]
+    assert rec is not None and answer["options"][rec]["closed_rows"] == ["1", "2", "3", "4", "5"]
+    assert answer["options"][rec]["speed_kn"] == 7.0
+    headline = page.locator("[data-testid=briefing-verdict]")
+    expect(headline).to_have_text(answer["messages"]["ja"]["verdict"])
+    expect(headline).to_contain_text("座席列 1 〜 5 を閉鎖し、7.0 ノット以下で航行する")
+    expect(headline).not_to_contain_text("1 〜 6")
+    # The other option beside it, and the recommended one highlighted in the options table.
+    alternatives = page.locator("[data-testid=briefing-alternative]")
+    expect(alternatives).to_have_count(1)
+    expect(alternatives.first).to_contain_text("全座席列を使用し、6.0 ノット以下")
+    recommended = page.locator("[data-testid=briefing-option][data-recommended=true]")
+    expect(recommended).to_have_count(1)
+    expect(recommended).to_have_attribute("data-speed", "7")
+    expect(recommended).to_contain_text("推奨")
+    assert recommended.evaluate("e => getComputedStyle(e.querySelector('td')).fontWeight") == "700"
+    # The rows table says the same: rows 1-5 closed, row 6 open, at the recommended speed.
+    assert _shown_closed(page) == {"1": True, "2": True, "3": True, "4": True, "5": True, "6": False}
+    expect(page.locator("[data-testid=briefing-close-head]")).to_have_text("推奨案（7.0 ノット以下）で")
+    _shot(page, "i29-01-briefing-30kn-ja")
+
+    # The PDF leads with the same sentence, before its tables, and marks the same option.
+    with page.expect_download() as download:
+        page.click("[data-testid=briefing-pdf-ja]")
+    pdf = tmp_path / "briefing.pdf"
+    download.value.save_as(pdf)
+    text = _no_space(pdf_text(pdf))
+    sentence = _no_space(answer["messages"]["ja"]["verdict"])
+    assert sentence in text, text[:600]
+    assert text.index(sentence) < text.index("表1"), "the headline comes before the tables"
+    assert _no_space("ほかの選択肢：全座席列を使用し、6.0ノット以下") in text
+    assert "◎推奨" in text
+    import subprocess
+
+    subprocess.run(
+        ["pdftoppm", "-png", "-r", "60", "-singlefile", str(pdf), str(SHOTS / "i29-01-briefing-30kn-pdf")], check=True
+    )
+
+    # At 5 kn (below the 6 kn minimum): no "suspend" over rows the table shows open.
+    _run_briefing(page, "5")
+    answer5 = api.get(f"/vessels/{vessel['id']}/briefing?hs=1.2&t1=5&speed=5")
+    expect(headline).to_have_text(answer5["messages"]["ja"]["verdict"])
+    expect(headline).not_to_contain_text("運航中止")
+    expect(headline).to_contain_text("座席列 1 〜 5 を閉鎖し")
+    shown = _shown_closed(page)
+    assert shown["6"] is False and all(shown[label] for label in "12345"), shown
+    assert answer5["verdict"] == "close_rows"
+    _shot(page, "i29-01-briefing-5kn-ja")
+
+    # English: the server's English sentence, the same option marked.
+    _run_briefing(page, "30")
+    page.click("[data-testid=lang-toggle]")
+    expect(headline).to_have_text(answer["messages"]["en"]["verdict"])
+    expect(headline).to_contain_text("Close seat rows 1–5 and sail at 7.0 kn or less")
+    expect(recommended).to_contain_text("Recommended")
+    page.click("[data-testid=lang-toggle]")
+
+
+def test_briefing_at_a_reachable_speed_names_the_rows_to_close_at_it(context, page, server) -> None:
+    api = Api(context, server.url, OPERATOR)
+    vessel = new_vessel(api, "Reachable Maru", PARTICULARS, ROWS)
+    page.goto(f"{server.url}/vessels/{vessel['id']}/briefing")
+    page.fill("#f-hs", "0.8")
+    page.fill("#f-speed", "20")
+    page.click("[data-testid=briefing-run]")
+    answer = api.get(f"/vessels/{vessel['id']}/briefing?hs=0.8&speed=20")
+    rec = answer["options"][answer["recommended_option"]]
+    assert rec["speed_kn"] == 20.0
+    headline = page.locator("[data-testid=briefing-verdict]")
+    expect(headline).to_have_text(answer["messages"]["ja"]["verdict"])
+    expect(headline).to_contain_text("を閉鎖し、予定速力 20 ノットで航行する")
+    # At the crossing speed the table's column is the crossing speed's, and agrees with the headline.
+    expect(page.locator("[data-testid=briefing-close-head]")).to_have_text("20 ノットで")
+    shown = _shown_closed(page)
+    assert {k for k, v in shown.items() if v} == set(rec["closed_rows"])
+    expect(page.locator("[data-testid=briefing-alternative]")).to_have_count(len(answer["options"]) - 1)
+    _shot(page, "i29-01-briefing-20kn-ja")

@@ -136,7 +136,10 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
         row = page.locator(f"[data-testid=briefing-row][data-label='{r['label']}']")
         expect(row).to_have_attribute("data-close", "true" if r["close_at_crossing"] else "false")
         expect(row).to_contain_text("使用禁止" if r["close_at_crossing"] else "使用可")
-    expect(page.locator("[data-testid=briefing-verdict]")).to_contain_text(", ".join(to_close))
+    # The headline is the recommended option (issue 29): here the crossing speed itself, with its rows.
+    expect(page.locator("[data-testid=briefing-verdict]")).to_have_text(expected["messages"]["ja"]["verdict"])
+    rec = expected["options"][expected["recommended_option"]]
+    assert rec["speed_kn"] == 20.0 and rec["closed_rows"] == to_close
     slowest = min(o["speed_kn"] for o in expected["options"])
     options = page.locator("[data-testid=briefing-option]")
     speeds = [float(options.nth(i).get_attribute("data-speed")) for i in range(options.count())]
@@ -160,7 +163,7 @@ def test_risk_routes_and_briefing(context, page, server) -> None:
         assert f.read(5) == b"%PDF-"
 
     page.click("[data-testid=lang-toggle]")
-    expect(page.locator("[data-testid=briefing-verdict]")).to_contain_text("close seat rows")
+    expect(page.locator("[data-testid=briefing-verdict]")).to_contain_text("Close seat rows")
     shot(page, "i6-04-briefing-en")
 
 

@@ -249,3 +249,19 @@ def test_case2_inside_a_band_the_briefing_never_allows_more_than_lower_in_that_b
     higher = build_briefing(hull, seats[1:2], service, 2.0).rows[0]
     assert lower.status == "below_min"
     assert higher.status == "below_min" and higher.max_speed_kn <= lower.max_speed_kn
+
+
+def test_a_crossing_speed_below_the_minimum_keeps_the_rows_that_allow_more():
+    # Issue 29: at 1.2 m / 5 s with a 6 kn minimum, row 6 allows 7.0 kn; a crossing planned at 5 kn
+    # closed nothing more, yet every option was dropped (5 < 6) and the verdict said "suspend: no row
+    # can be used" over a table showing row 6 open.
+    brief = build_briefing(HULL, SEATS, 34.5, 1.2, t1_s=5.0, crossing_speed_kn=5.0, min_speed_kn=6.0).as_dict()
+    assert [r["close_at_crossing"] for r in brief["rows"]] == [True] * 5 + [False]
+    assert brief["verdict"] == "close_rows" and brief["suspend_reason"] is None
+    own = [(o["closed_rows"], o["speed_kn"]) for o in brief["options"] if not o["opens_yellow_rows"]]
+    assert own == [(["1", "2", "3", "4", "5"], 5.0)]
+    # Options whose rows need less than the minimum stay no options: at 30 kn, rows 1-4 closed is none.
+    fast = build_briefing(HULL, SEATS, 34.5, 1.2, t1_s=5.0, crossing_speed_kn=30.0, min_speed_kn=6.0).as_dict()
+    assert [(o["closed_rows"], o["speed_kn"]) for o in fast["options"] if not o["opens_yellow_rows"]] == [
+        (["1", "2", "3", "4", "5"], 7.0)
+    ]

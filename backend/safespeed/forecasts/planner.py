@@ -19,7 +19,7 @@ from typing import Any
 from zoneinfo import ZoneInfo
 
 from ..method.forward import tied_sea_period_s
-from ..reports.briefing import briefing_messages
+from ..reports.briefing import briefing_messages, recommended_option
 from ..vessels.engine import DEPARTURE_FLAG_FIELDS, warnings_for
 from .periods import PERIOD_KINDS, TIED_TEXT, Reading
 from .series import NotCovered, RouteForecast, SeaState, passage_seas
@@ -300,6 +300,8 @@ def combine(seas: Sequence[Briefed], beyond: Collection[float] = ()) -> tuple[di
         "warnings": warnings_for(flags, DEPARTURE_FLAG_FIELDS),
         "options_beyond_forecast": dropped,
     }
+    # The departure's own options: the one it leads with is of these, not of the worst sea's briefing.
+    answer["recommended_option"] = recommended_option(answer)
     answer["messages"] = briefing_messages(answer)
     return answer, worst
 

@@ -164,6 +164,8 @@ class DepartureOut(ResponseModel):
     bounding_charts: list[BriefingChartOut] | None = None
     warnings: list[WarningOut] | None = None
     messages: BriefingMessagesOut | None = None
+    recommended_option: int | None = None
+    """The option the departure's headline leads with, its index in `options` (as the briefing's)."""
     options_beyond_forecast: bool | None = None
     """Slower options were not offered: their longer passage goes beyond the forecast's last time."""
 

@@ -354,16 +354,18 @@ def build_briefing(
     def options_of(rule: YellowRule) -> list[SpeedOption]:
         # Closing the k front rows: every open row must be usable under the rule and stay under the
         # criterion, so the speed is the lowest of theirs (never above the crossing speed); an option
-        # needing less than the minimum speed is no option.
+        # whose rows need less than the minimum speed is no option. A crossing speed planned below the
+        # minimum does not void the rows that allow more: they are sailed at the crossing speed.
         found: list[SpeedOption] = []
         for k in range(len(rows)):
             usable = [sail_speed(r, rule) for r in rows[k:]]
             speeds = [v for v in usable if v is not None]
             if len(speeds) < len(usable):
                 continue
-            speed = min([crossing, *speeds])
+            bound = min(speeds)
+            speed = min(crossing, bound)
             # Closing a row that buys no speed is no option (the fewer rows closed, the better).
-            if speed < minimum or speed <= 0.0 or (found and speed <= found[-1].speed_kn):
+            if bound < minimum or speed <= 0.0 or (found and speed <= found[-1].speed_kn):
                 continue
             # The master sails the speed as printed: the passage is timed at it.
             passage = _passage_min(route, shown_speed_kn(speed, mode))

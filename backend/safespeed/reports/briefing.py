@@ -10,7 +10,7 @@ from the sheet, and the PDF identifier is the sheet's digest.
 from __future__ import annotations
 
 import datetime as dt
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from weasyprint import HTML
@@ -46,6 +46,10 @@ VERDICT_MM = (180.0, 3)
 VERDICT_PT = {False: 10.0, True: 13.0}
 """The verdict's type size (briefing.css), and for a suspension."""
 VALUE_PT = 10.5
+# The other options beside the headline: one line at most, shortened with "…" beyond (the table below
+# lists them all).
+ALTERNATIVES_MM = (180.0, 1)
+ALTERNATIVES_PT = 8.5
 
 
 def _shortened(text: str, box: tuple[float, int], pt: float = VALUE_PT) -> str:
@@ -91,12 +95,30 @@ def briefing_answer(
         "warnings": warnings_for(result["flags"], BRIEFING_FLAG_FIELDS),
         "model_note": MODEL_NOTE,
     }
+    answer["recommended_option"] = recommended_option(answer)
     return {**answer, "messages": briefing_messages(answer)}
+
+
+def recommended_option(briefing: Mapping[str, Any]) -> int | None:
+    """The option the briefing leads with (its index in `options`): of the organisation's rule's own
+    options (under the close rule, not the other rule's one), the fastest — the crossing speed itself,
+    with the rows it closes, when that can be sailed; else the speed nearest to it. None when the
+    verdict is suspend."""
+    if briefing["verdict"] == "suspend":
+        return None
+    own = [
+        i
+        for i, o in enumerate(briefing["options"])
+        if not (o["opens_yellow_rows"] and briefing["yellow_rule"] == "close")
+    ]
+    return max(own, key=lambda i: briefing["options"][i]["speed_kn"]) if own else None
 
 
 # A verdict naming more closed rows than this (long labels, rows that are not one run from the bow) names
 # them by number instead, in runs ("1〜16列目"), so that the verdict box keeps the one-page sheet on one page.
 VERDICT_ROWS_MAX_CHARS = 120
+# An option's rows are named by their first and last label; longer than this, by number ("1〜6列目").
+OPTION_ROWS_MAX_CHARS = 40
 
 
 def _numbered_runs(numbers: list[int], row_label: str, dash: str) -> list[str]:
@@ -121,6 +143,17 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     # The front rows in a run (the usual case) by their first and last, as the options table names them.
     run = closed == labels[: len(closed)] and len(closed) > 2
     numbers_closed = [n for n, r in enumerate(briefing["rows"], start=1) if r["close_at_crossing"]]
+    recommended = recommended_option(briefing)
+
+    def rows_of(names: list[str], lang: str) -> str:
+        # Options close the front rows: the first and the last name them all.
+        dash, comma = (" 〜 ", "、") if lang == "ja" else ("–", ", ")
+        text = names[0] if len(names) == 1 else f"{names[0]}{dash}{names[-1]}"
+        if len(text) > OPTION_ROWS_MAX_CHARS and all(n in labels for n in names):
+            numbers = [labels.index(n) + 1 for n in names]
+            text = comma.join(_numbered_runs(numbers, TEXT[lang]["row_label"], dash))
+        return text
+
     out = {}
     for lang in LANGS:
         b = BRIEFING_TEXT[lang]
@@ -130,6 +163,9 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
                 top=_height(min(c["bands_m"][-1] for c in charts)),
                 m=_num(briefing["min_speed_kn"]),
             )
+        elif recommended is not None and briefing["verdict"] == "close_rows":
+            # The answer to "which rows, what speed": the recommended option, in one sentence.
+            verdict = _option_sentence(briefing, recommended, lang, rows_of, lead=True)
         elif briefing["verdict"] == "close_rows":
             dash, comma = (" 〜 ", "、") if lang == "ja" else ("–", ", ")
             rows = f"{closed[0]}{dash}{closed[-1]}" if run else comma.join(closed)
@@ -138,6 +174,11 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
             verdict = b["verdict_close_rows"].format(v=_num(briefing["crossing_speed_kn"]), rows=rows)
         else:
             verdict = b["verdict_sail"].format(v=_num(briefing["crossing_speed_kn"]))
+        alternatives = [
+            _option_sentence(briefing, i, lang, rows_of, lead=False)
+            for i in range(len(briefing["options"]))
+            if i != recommended and not (briefing["verdict"] == "sail" and i == 0)
+        ]
         first = charts[0]
         bound = [
             b[f"ceiling_{first['source']}"].format(
@@ -145,8 +186,33 @@ def briefing_messages(briefing: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
             )
         ]
         bound += [b["ceiling_also"].format(n=c["approval_number"], r=c["revision"]) for c in charts[1:]]
-        out[lang] = {"verdict": verdict, "bounding_chart": bound}
+        out[lang] = {"verdict": verdict, "alternatives": alternatives, "bounding_chart": bound}
     return out
+
+
+def _option_sentence(
+    briefing: Mapping[str, Any], index: int, lang: str, rows_of: Callable[[list[str], str], str], *, lead: bool
+) -> str:
+    """An option in words: the headline (lead) or one of the alternatives beside it."""
+    b = BRIEFING_TEXT[lang]
+    o = briefing["options"][index]
+    speed = _num(o["speed_kn"], 1)
+    crossing = briefing["crossing_speed_kn"]
+    if o["closed_rows"]:
+        rows = rows_of(o["closed_rows"], lang)
+        text = b["option_close_rows"].format(rows=rows, s=speed)
+    else:
+        text = b["option_all_open"].format(s=speed)
+    if o["opens_yellow_rows"]:
+        text += b["option_yellow_open_other" if briefing["yellow_rule"] == "close" else "option_yellow_open"]
+    if not lead:
+        return text
+    if o["speed_kn"] >= crossing:
+        if o["closed_rows"]:
+            return b["headline_close_at_crossing"].format(rows=rows_of(o["closed_rows"], lang), v=_num(crossing))
+        return b["verdict_sail"].format(v=_num(crossing))
+    text = text[:1].upper() + text[1:]
+    return b["headline_slower"].format(option=text, v=_num(crossing))
 
 
 def sheet_from_briefing(
@@ -249,6 +315,13 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
     # Flags every row has come from the sea or the hull: marked once on the forecast, not on every row.
     common = set.intersection(*(set(r["flags"]) for r in sheet["rows"])) if sheet["rows"] else set()
 
+    recommended = recommended_option(sheet)
+    chosen = None if recommended is None else sheet["options"][recommended]
+    # The rows table says what the headline says: the rows the recommended option closes, at its speed
+    # when that is below the crossing speed (at the crossing speed, the rows to close there).
+    follow = chosen is not None and chosen["speed_kn"] < sheet["crossing_speed_kn"]
+    closed_by_choice = set(chosen["closed_rows"]) if follow and chosen is not None else None
+
     size = _rows_size(len(sheet["rows"]), shrink)
     box_mm = size["height_mm"] - 0.9  # the cells' vertical padding and border
 
@@ -266,7 +339,7 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
                 if row["status"] == "service"
                 else (b["status_suspend"] if row["status"] == "suspend" else _num(row["max_speed_kn"], 1)),
                 "below_min": b["speed_below_min"].format(m=minimum) if row["status"] == "below_min" else None,
-                "close": row["close_at_crossing"],
+                "close": row["close_at_crossing"] if closed_by_choice is None else row["label"] in closed_by_choice,
                 "marks": notes.marks(set(row["flags"]) - common),
             }
         )
@@ -296,8 +369,9 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
             else _num(o["speed_kn"], 1),
             "passage": _minutes(o["passage_min"], b["minutes"]),
             "delay": _minutes(o["delay_min"], b["delay"]),
+            "recommended": i == recommended,
         }
-        for o in sheet["options"]
+        for i, o in enumerate(sheet["options"])
     ]
 
     messages = briefing_messages(sheet)[lang]
@@ -346,13 +420,20 @@ def _view(sheet: Mapping[str, Any], lang: str, shrink: float) -> dict[str, Any]:
         "issued": issued_text,
         "common_marks": notes.marks(common),
         "rows_title": b["rows_title"].format(g=g),
-        "col_close": b["col_close"].format(v=_num(sheet["crossing_speed_kn"])),
+        "col_close": b["col_close_recommended"].format(v=_num(chosen["speed_kn"], 1))
+        if follow and chosen is not None
+        else b["col_close"].format(v=_num(sheet["crossing_speed_kn"])),
         "rows": rows,
         "options": options,
         "no_options": b["no_options_suspend" if sheet["verdict"] == "suspend" else "no_options"].format(g=g),
         "verdict": sheet["verdict"],
         "messages": messages,
         "verdict_text": _shortened(messages["verdict"], VERDICT_MM, VERDICT_PT[sheet["verdict"] == "suspend"]),
+        "alternatives_text": _shortened(
+            f"{b['alternatives']}：" + " ／ ".join(messages["alternatives"]), ALTERNATIVES_MM, ALTERNATIVES_PT
+        )
+        if messages["alternatives"]
+        else None,
         "has_route": route is not None,
         "notes": notes.items,
         "advice": [t["advice_speed"], t["advice_belts"], t["advice_cushions"], t["advice_aft"]],

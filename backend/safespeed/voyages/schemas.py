@@ -159,6 +159,10 @@ class BriefingVesselOut(ResponseModel):
 
 class BriefingMessageOut(ResponseModel):
     verdict: str
+    """The headline: which rows, what speed — the recommended option in one sentence (else the
+    verdict: every row open at the crossing speed, or suspend)."""
+    alternatives: list[str]
+    """The other options in words, in the order of `options`, the recommended one left out."""
     bounding_chart: list[str]
 
 
@@ -183,6 +187,10 @@ class BriefingOut(ResponseModel):
     bounding_charts: list[BriefingChartOut]
     rows: list[BriefingRowOut]
     options: list[SpeedOptionOut]
+    recommended_option: int | None
+    """The option the briefing leads with, its index in `options`: of the organisation's rule's own
+    options the fastest (the crossing speed, with the rows it closes, when that can be sailed). None
+    when the verdict is suspend."""
     flags: Flags
     vessel: BriefingVesselOut
     service_speed_kn: float

@@ -101,7 +101,13 @@ export function Briefing({ id }: { id: string }) {
   if (error && !vessel) return <Banner kind="error">{error}</Banner>;
   if (!vessel) return <p class="muted">{t("loading")}</p>;
   const r = result;
-  const closed = r ? r.rows.filter((row) => row.close_at_crossing).map((row) => row.label) : [];
+  // The recommended option leads; the rows table says what it says: at its speed when that is below the
+  // crossing speed, every row closed when the verdict is suspend.
+  const chosen = r && r.recommended_option !== null ? r.options[r.recommended_option] : null;
+  const follow = r !== null && chosen !== null && chosen.speed_kn < r.crossing_speed_kn;
+  const closedOnScreen = (row: BriefingResult["rows"][number]): boolean =>
+    r?.verdict === "suspend" ? true : follow && chosen ? chosen.closed_rows.includes(row.label) : row.close_at_crossing;
+  const headlineOk = r?.verdict === "sail";
 
   return (
     <div class="briefing" data-testid="briefing">
@@ -189,17 +195,23 @@ export function Briefing({ id }: { id: string }) {
               <span class="tag tag-warning">{t("warning")}</span> {warningText(w)}
             </div>
           ))}
-          <p
-            class={`briefing-verdict ${r.verdict === "suspend" || closed.length ? "verdict-close" : "verdict-ok"}`}
-            data-testid="briefing-verdict"
-            data-verdict={r.verdict}
-          >
-            {r.verdict === "suspend"
-              ? r.messages[getLang()].verdict
-              : closed.length
-                ? t("briefing_close_rows", { rows: closed.join(", "), v: r.crossing_speed_kn })
-                : t("briefing_all_open", { v: r.crossing_speed_kn })}
-          </p>
+          <div class={`briefing-headline ${headlineOk ? "verdict-ok" : r.verdict === "suspend" ? "verdict-close" : "verdict-act"}`} data-testid="briefing-headline">
+            <p class="briefing-verdict" data-testid="briefing-verdict" data-verdict={r.verdict} data-recommended={r.recommended_option ?? undefined}>
+              {r.messages[getLang()].verdict}
+            </p>
+            {r.messages[getLang()].alternatives.length > 0 && (
+              <div class="briefing-alternatives" data-testid="briefing-alternatives">
+                <span class="muted">{t("briefing_alternatives")}</span>
+                <ul>
+                  {r.messages[getLang()].alternatives.map((a, i) => (
+                    <li key={i} data-testid="briefing-alternative">
+                      {a}
+                    </li>
+                  ))}
+                </ul>
+              </div>
+            )}
+          </div>
           {r.messages[getLang()].bounding_chart.map((line, i) => (
             <p key={i} class={r.bounding_chart.approved || i > 0 ? "muted" : "field-warning"} data-testid="briefing-ceiling" data-approved={String(r.bounding_chart.approved)}>
               {line}
@@ -215,12 +227,12 @@ export function Briefing({ id }: { id: string }) {
                 <th>{t("briefing_today")}</th>
                 <th>{t("briefing_chart_cell")}{r.bounding_chart.band_m !== null && ` (${t("band_upto", { h: r.bounding_chart.band_m.toFixed(1) })})`}</th>
                 <th>{t("briefing_max_speed")}</th>
-                <th>{t("briefing_at_crossing", { v: r.crossing_speed_kn })}</th>
+                <th data-testid="briefing-close-head">{follow && chosen ? t("briefing_at_recommended", { v: chosen.speed_kn.toFixed(1) }) : t("briefing_at_crossing", { v: r.crossing_speed_kn })}</th>
               </tr>
             </thead>
             <tbody>
               {r.rows.map((row) => (
-                <tr key={row.label} class={row.close_at_crossing ? "row-closed" : ""} data-testid="briefing-row" data-label={row.label} data-close={String(row.close_at_crossing)} data-status={row.status}>
+                <tr key={row.label} class={closedOnScreen(row) ? "row-closed" : ""} data-testid="briefing-row" data-label={row.label} data-close={String(row.close_at_crossing)} data-shown-close={String(closedOnScreen(row))} data-status={row.status}>
                   <th scope="row">{row.label}</th>
                   <td>{row.ss.toFixed(1)}</td>
                   {/* Above the chart there is no number to act on: the row is suspended. */}
@@ -245,7 +257,7 @@ export function Briefing({ id }: { id: string }) {
                       `${row.max_speed_kn?.toFixed(1)} kn`
                     )}
                   </td>
-                  <td>{row.close_at_crossing ? <strong class="closed-mark">✖ {t("briefing_close")}</strong> : <span>○ {t("briefing_open")}</span>}</td>
+                  <td data-testid="briefing-close-cell">{closedOnScreen(row) ? <strong class="closed-mark">✖ {t("briefing_close")}</strong> : <span>○ {t("briefing_open")}</span>}</td>
                 </tr>
               ))}
             </tbody>
@@ -267,8 +279,20 @@ export function Briefing({ id }: { id: string }) {
                 </thead>
                 <tbody>
                   {r.options.map((o, i) => (
-                    <tr key={i} data-testid="briefing-option" data-speed={o.speed_kn} data-yellow-open={o.opens_yellow_rows ? "true" : undefined}>
+                    <tr
+                      key={i}
+                      class={i === r.recommended_option ? "option-recommended" : ""}
+                      data-testid="briefing-option"
+                      data-speed={o.speed_kn}
+                      data-yellow-open={o.opens_yellow_rows ? "true" : undefined}
+                      data-recommended={i === r.recommended_option ? "true" : undefined}
+                    >
                       <td>
+                        {i === r.recommended_option && (
+                          <span class="tag tag-recommended" data-testid="briefing-option-recommended">
+                            {t("briefing_recommended")}
+                          </span>
+                        )}{" "}
                         {o.closed_rows.length ? o.closed_rows.join(", ") : t("briefing_none_closed")}
                         {o.opens_yellow_rows && (
                           <span class="muted" data-testid="briefing-option-yellow">
