@@ -13,7 +13,7 @@ import pytest
 from playwright.sync_api import expect
 
 from ..forecasts.makers import WAYPOINTS, csv_forecast, now_hour
-from .conftest import OPERATOR, login
+from .conftest import OPERATOR, REVIEWER, login
 from .helpers13 import PHONE, Api, axe_violations, new_vessel, pdf_text
 
 pytestmark = pytest.mark.browser
@@ -256,3 +256,90 @@ def test_briefing_at_a_reachable_speed_names_the_rows_to_close_at_it(context, pa
     assert {k for k, v in shown.items() if v} == set(rec["closed_rows"])
     expect(page.locator("[data-testid=briefing-alternative]")).to_have_count(len(answer["options"]) - 1)
     _shot(page, "i29-01-briefing-20kn-ja")
+
+
+# --- 2: the outcome where the reviewer clicked ----------------------------------------------------
+
+
+def _reviewer_page(browser, server):
+    ctx = browser.new_context(viewport={"width": 1400, "height": 900}, locale="ja-JP")
+    ctx.set_default_timeout(45_000)
+    api = Api(ctx, server.url, REVIEWER)
+    return ctx, api, ctx.new_page()
+
+
+def test_the_reviewer_sees_the_outcome_where_they_clicked(browser, context, server) -> None:
+    op = Api(context, server.url, OPERATOR)
+    vessel = new_vessel(op, "Outcome Maru", PARTICULARS, ROWS)
+    sub = op.post(f"/vessels/{vessel['id']}/submissions", {}, expect=201)
+    rctx, reviewer, rpage = _reviewer_page(browser, server)
+    try:
+        rpage.goto(f"{server.url}/review/{sub['id']}")
+        reject = rpage.locator("[data-testid=reject]")
+        reject.scroll_into_view_if_needed()
+        assert rpage.evaluate("() => document.documentElement.scrollHeight") > 1500, (
+            "a long page: buttons far below the top"
+        )
+        # An empty comment: refused at the comment field, which gets the focus.
+        reject.click()
+        field_error = rpage.locator("[data-error-for=comment]")
+        expect(field_error).to_have_text("差し戻しにはコメントが必要です。")
+        expect(field_error).to_be_in_viewport()
+        expect(rpage.locator("#f-comment")).to_be_focused()
+        expect(rpage.locator("#f-comment")).to_have_attribute("aria-invalid", "true")
+        assert reviewer.get(f"/submissions/{sub['id']}")["status"] == "submitted"
+        _shot(rpage, "i29-02-reject-empty-comment", full_page=False)
+
+        # Approve: the number is said by the buttons, focused, announced as a status.
+        rpage.locator("[data-testid=approve]").click()
+        outcome = rpage.locator("[data-testid=decision-outcome]")
+        number = reviewer.get(f"/submissions/{sub['id']}")["approval"]["number"]
+        expect(outcome).to_have_text(f"第1版を承認しました。承認番号：{number}")
+        expect(outcome).to_have_attribute("role", "status")
+        expect(outcome).to_be_focused()
+        expect(outcome).to_be_in_viewport()
+        _shot(rpage, "i29-02-approved-outcome", full_page=False)
+    finally:
+        rctx.close()
+
+
+# --- 3: a resubmission that says what changed -----------------------------------------------------
+
+
+def test_a_resubmission_shows_the_rejection_and_the_change_and_takes_a_comment(browser, context, page, server) -> None:
+    op = Api(context, server.url, OPERATOR)
+    vessel = new_vessel(op, "Resubmit Maru", PARTICULARS, ROWS)
+    vid = vessel["id"]
+    first = op.post(f"/vessels/{vid}/submissions", {}, expect=201)
+    rctx, reviewer, rpage = _reviewer_page(browser, server)
+    try:
+        reviewer.post(f"/submissions/{first['id']}/reject", {"comment": "基準速度の根拠を示してください。"})
+        op.patch(f"/vessels/{vid}", {"particulars": {**PARTICULARS, "service_speed_kn": 30}})
+
+        # The operator submits revision 2 through a dialog with a comment field.
+        page.goto(f"{server.url}/vessels/{vid}")
+        page.locator("[data-testid=submit]").click()
+        dialog = page.locator("[data-testid=submit-dialog]")
+        expect(dialog).to_be_visible()
+        expect(dialog).to_contain_text("第2版を承認申請")
+        page.fill("#f-submit_comment", "基準速度を実測の 30 ノットに直しました。")
+        _shot(page, "i29-03-submit-dialog", full_page=False)
+        page.locator("[data-testid=submit-confirm]").click()
+        expect(page.locator("h1 .badge[data-status=submitted]")).to_be_visible()
+        expect(dialog).not_to_be_visible()
+        subs = op.get(f"/submissions?vessel_id={vid}")["items"]
+        second = next(s for s in subs if s["revision"] == 2)
+        assert second["comment"] == "基準速度を実測の 30 ノットに直しました。"
+
+        # The reviewer: the last rejection, the submitter's comment, and the change since revision 1.
+        rpage.goto(f"{server.url}/review/{second['id']}")
+        expect(rpage.locator("[data-testid=last-rejection]")).to_contain_text("基準速度の根拠を示してください。")
+        expect(rpage.locator("[data-testid=last-rejection]")).to_contain_text("第1版")
+        expect(rpage.locator("[data-testid=submitter-comment]")).to_contain_text("実測の 30 ノット")
+        diff = rpage.locator("[data-testid=diff]")
+        expect(diff).not_to_contain_text("初回申請")
+        expect(diff).to_contain_text("34.5 → 30")
+        expect(rpage.locator("[data-testid=diff-base]")).to_contain_text("第1版（差し戻し）")
+        _shot(rpage, "i29-03-resubmission-review")
+    finally:
+        rctx.close()

@@ -141,8 +141,8 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True).stdout
     assert VESSEL in text
 
-    page.once("dialog", lambda d: d.accept())
     page.click("[data-testid=submit]")
+    page.click("[data-testid=submit-confirm]")  # the submission dialog (issue 29)
     page.wait_for_selector("h1 .badge[data-status=submitted]")
     shot(page, "04-submitted")
     logout(page)
@@ -190,8 +190,8 @@ def test_operator_and_reviewer_journey(page, server) -> None:
     page.wait_for_selector(".banner-success")
     history = page.locator("[data-testid=history] tbody tr").first
     expect(history).to_contain_text("基準速度 [kn]: 32 → 30")
-    page.once("dialog", lambda d: d.accept())
     page.click("[data-testid=submit]")
+    page.click("[data-testid=submit-confirm]")  # the submission dialog (issue 29)
     page.wait_for_selector("h1 .badge[data-status=submitted]")
     shot(page, "09-revision-2-submitted")
     logout(page)

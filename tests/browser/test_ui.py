@@ -205,15 +205,16 @@ def test_reviewer_rejects_with_a_comment_and_the_operator_sees_it(context, page,
     )
     assert created.status == 201, created.text()
     page.goto(f"{server.url}/vessels/{created.json()['id']}")
-    page.once("dialog", lambda d: d.accept())
     page.click("[data-testid=submit]")
+    page.click("[data-testid=submit-confirm]")  # the submission dialog (issue 29)
     page.wait_for_selector("h1 .badge[data-status=submitted]")
     logout(page)
 
     login(page, server, REVIEWER)
     page.locator("[data-testid=queue] tr[data-vessel='Reject Maru'] a").click()
     page.click("[data-testid=reject]")
-    expect(page.locator(".banner-error")).to_contain_text("コメントが必要")
+    # Refused at the comment field (issue 29), not in a banner at the top of the page.
+    expect(page.locator("[data-error-for=comment]")).to_contain_text("コメントが必要")
     page.fill("#f-comment", "座席Aの位置を確認してください。")
     page.click("[data-testid=reject]")
     page.wait_for_selector("h1 .badge[data-status=rejected]")

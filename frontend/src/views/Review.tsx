@@ -1,6 +1,6 @@
 // JCI reviewer: the submission queue with filters, and one submission with its particulars, layout,
 // chart and the difference from the last approved revision; approve or reject with a comment.
-import { useEffect, useState } from "preact/hooks";
+import { useEffect, useRef, useState } from "preact/hooks";
 import { api, ApiError, qs } from "../api";
 import { ChangeList } from "../components/ChangeList";
 import { ChartDiff } from "../components/ChartDiff";
@@ -155,9 +155,20 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
   const [approvedChart, setApprovedChart] = useState<Chart | null>(null);
   const [comment, setComment] = useState("");
   const [error, setError] = useState<string | null>(null);
-  const [notice, setNotice] = useState<string | null>(null);
   const [busy, setBusy] = useState(false);
   const [reason, setReason] = useState("");
+  // The outcome of a click, shown where the reviewer clicked (by the buttons) and focused there.
+  const [outcome, setOutcome] = useState<{ kind: "success" | "error"; text: string; at: "decide" | "revoke" } | null>(null);
+  const [commentError, setCommentError] = useState<string | undefined>(undefined);
+  const [reasonError, setReasonError] = useState<string | undefined>(undefined);
+  const outcomeRef = useRef<HTMLDivElement>(null);
+  useEffect(() => {
+    if (outcome) outcomeRef.current?.focus();
+  }, [outcome]);
+  // A resubmission: the last rejection before this revision, and the revision the changes are against
+  // when no earlier revision is approved (the previous submission's).
+  const [lastRejection, setLastRejection] = useState<Submission | null>(null);
+  const [baseSub, setBaseSub] = useState<Submission | null>(null);
 
   const load = async () => {
     try {
@@ -166,12 +177,16 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
       const [r, c, hist] = await Promise.all([
         api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${s.revision}`),
         api.get<Chart>(`/vessels/${s.vessel_id}/chart${qs({ revision: s.revision })}`),
-        api.get<Page<Submission>>(`/submissions${qs({ vessel_id: s.vessel_id, status: "approved", limit: 100 })}`),
+        api.get<Page<Submission>>(`/submissions${qs({ vessel_id: s.vessel_id, limit: 100 })}`),
       ]);
       setRev(r.data);
       setChart(c.data);
-      // The last approved revision before this one, whatever its approval's later fate.
-      const prior = hist.data.items.filter((x) => x.revision < s.revision).sort((a, b) => b.revision - a.revision)[0];
+      const earlier = hist.data.items.filter((x) => x.revision < s.revision).sort((a, b) => b.revision - a.revision || b.submitted_at.localeCompare(a.submitted_at));
+      setLastRejection(earlier.find((x) => x.status === "rejected") ?? null);
+      // The last approved revision before this one, whatever its approval's later fate; else the
+      // previous submission's revision (a resubmission after a rejection or a withdrawal).
+      const prior = earlier.find((x) => x.status === "approved") ?? earlier[0];
+      setBaseSub(prior ?? null);
       if (prior) {
         const [pr, pc] = await Promise.all([
           api.get<Revision>(`/vessels/${s.vessel_id}/revisions/${prior.revision}`),
@@ -203,17 +218,25 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
 
   const decide = async (action: "approve" | "reject") => {
     if (action === "reject" && !comment.trim()) {
-      setError(t("reject_needs_comment"));
+      // Refused at the comment field, where the reviewer has to type.
+      setCommentError(t("reject_needs_comment"));
+      document.getElementById("f-comment")?.focus();
       return;
     }
+    setCommentError(undefined);
     setBusy(true);
     setError(null);
     try {
       const res = await api.post<Submission>(`/submissions/${id}/${action}`, { comment: comment.trim() || null });
       setSub(res.data);
-      setNotice(t("decided", { status: t(`status_${res.data.status}` as MsgKey) }));
+      const number = res.data.approval?.number;
+      setOutcome({
+        kind: "success",
+        at: "decide",
+        text: action === "approve" && number ? t("approved_outcome", { n: res.data.revision, number }) : t("rejected_outcome", { n: res.data.revision }),
+      });
     } catch (e) {
-      if (e instanceof ApiError) setError(failureText(e));
+      if (e instanceof ApiError) setOutcome({ kind: "error", at: "decide", text: failureText(e) });
     } finally {
       setBusy(false);
     }
@@ -222,22 +245,38 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
   const revoke = async () => {
     if (!sub?.approval) return;
     if (!reason.trim()) {
-      setError(t("revoke_needs_reason"));
+      setReasonError(t("revoke_needs_reason"));
+      document.getElementById("f-reason")?.focus();
       return;
     }
+    setReasonError(undefined);
     if (!window.confirm(t("revoke_approval_confirm", { number: sub.approval.number }))) return;
     setBusy(true);
     setError(null);
     try {
       await api.post(`/approvals/${encodeURIComponent(sub.approval.number)}/revoke`, { reason: reason.trim() });
       setSub((await api.get<Submission>(`/submissions/${id}`)).data);
-      setNotice(t("decided", { status: t("status_revoked") }));
+      setOutcome({ kind: "success", at: "revoke", text: t("revoked_outcome", { number: sub.approval.number }) });
     } catch (e) {
-      if (e instanceof ApiError) setError(failureText(e));
+      if (e instanceof ApiError) setOutcome({ kind: "error", at: "revoke", text: failureText(e) });
     } finally {
       setBusy(false);
     }
   };
+
+  const outcomeAt = (at: "decide" | "revoke") =>
+    outcome?.at === at && (
+      <div
+        ref={outcomeRef}
+        tabIndex={-1}
+        class={`banner banner-${outcome.kind} decision-outcome`}
+        role={outcome.kind === "error" ? "alert" : "status"}
+        data-testid="decision-outcome"
+        data-kind={outcome.kind}
+      >
+        {outcome.text}
+      </div>
+    );
 
   if (!sub) return error ? <Banner kind="error">{error}</Banner> : <p class="muted">{t("loading")}</p>;
   const canDecide = me.role === "reviewer" && sub.status === "submitted";
@@ -253,7 +292,6 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
           {t("back")}
         </a>
       </header>
-      {notice && <Banner kind="success">{notice}</Banner>}
       {error && <Banner kind="error">{error}</Banner>}
       <p>
         {t("organisation")}: {sub.organisation.name} · {t("submitted_at")}: {formatDate(sub.submitted_at)} ({sub.submitted_by})
@@ -264,6 +302,21 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
           </>
         )}
       </p>
+      {(sub.comment || lastRejection) && (
+        <section class="card resubmission" data-testid="submission-context">
+          {lastRejection && (
+            <p data-testid="last-rejection">
+              <strong>{t("last_rejection", { n: lastRejection.revision, who: lastRejection.reviewed_by ?? "–", when: formatDate(lastRejection.reviewed_at) })}</strong>{" "}
+              {lastRejection.review_comment}
+            </p>
+          )}
+          {sub.comment && (
+            <p data-testid="submitter-comment">
+              <strong>{t("submitter_comment", { who: sub.submitted_by })}</strong> {sub.comment}
+            </p>
+          )}
+        </section>
+      )}
       <section class="card" data-testid="submitted-sheet">
         <h2>{t("submitted_sheet")}</h2>
         <SheetButtons vesselId={sub.vessel_id} name={sub.vessel_name} revision={sub.revision} onError={(e) => setError(failureText(e))} testid="sub-pdf" />
@@ -277,7 +330,7 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
               <tr>
                 <th />
                 <th>{t("this_revision")}</th>
-                {approved && <th>{t("approved_revision")}</th>}
+                {approved && <th>{baseSub && baseSub.status !== "approved" ? t("revision_n", { n: baseSub.revision }) : t("approved_revision")}</th>}
               </tr>
             </thead>
             <tbody>
@@ -308,7 +361,10 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
       )}
       <SubmissionRecordings submissionId={sub.id} />
       <section class="card" data-testid="diff">
-        <h2>{t("diff_title")}</h2>
+        <h2>{baseSub && baseSub.status !== "approved" ? t("diff_title_previous") : t("diff_title")}</h2>
+        {approved && baseSub && baseSub.status !== "approved" && (
+          <p data-testid="diff-base">{t("diff_against_previous", { n: baseSub.revision, status: t(`status_${baseSub.status}` as MsgKey) })}</p>
+        )}
         {approved === undefined ? (
           <p class="muted">{t("loading")}</p>
         ) : approved === null ? (
@@ -325,10 +381,23 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
           )
         )}
       </section>
-      {canDecide && (
-        <section class="card">
-          <Field field="comment" label={t("comment")}>
-            <textarea id="f-comment" rows={3} value={comment} onInput={(e) => setComment((e.currentTarget as HTMLTextAreaElement).value)} />
+      {(canDecide || outcome?.at === "decide") && (
+        <section class="card" data-testid="decision">
+          {outcomeAt("decide")}
+          {canDecide && (
+            <>
+          <Field field="comment" label={t("comment")} error={commentError}>
+            <textarea
+              id="f-comment"
+              rows={3}
+              value={comment}
+              aria-invalid={commentError ? "true" : undefined}
+              aria-describedby={commentError ? "f-comment-error" : undefined}
+              onInput={(e) => {
+                setComment((e.currentTarget as HTMLTextAreaElement).value);
+                setCommentError(undefined);
+              }}
+            />
           </Field>
           <div class="actions">
             <button class="btn btn-primary" disabled={busy} onClick={() => decide("approve")} data-testid="approve">
@@ -338,22 +407,29 @@ export function SubmissionView({ id, me }: { id: string; me: Me }) {
               {t("reject")}
             </button>
           </div>
+            </>
+          )}
         </section>
       )}
+      {outcomeAt("revoke")}
       {me.role === "reviewer" && sub.approval?.status === "valid" && (
         <section class="card">
-          <Field field="reason" label={t("revoke_reason")}>
-            <textarea id="f-reason" rows={2} value={reason} onInput={(e) => setReason((e.currentTarget as HTMLTextAreaElement).value)} />
+          <Field field="reason" label={t("revoke_reason")} error={reasonError}>
+            <textarea
+              id="f-reason"
+              rows={2}
+              value={reason}
+              aria-invalid={reasonError ? "true" : undefined}
+              onInput={(e) => {
+                setReason((e.currentTarget as HTMLTextAreaElement).value);
+                setReasonError(undefined);
+              }}
+            />
           </Field>
           <button class="btn btn-danger" disabled={busy} onClick={revoke} data-testid="revoke">
             {t("revoke_approval")}
           </button>
         </section>
-      )}
-      {sub.comment && (
-        <p>
-          {t("comment")} ({sub.submitted_by}): {sub.comment}
-        </p>
       )}
       {sub.review_comment && (
         <p data-testid="review-comment">

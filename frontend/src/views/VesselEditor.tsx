@@ -327,12 +327,20 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
     }
   };
 
-  const submit = async () => {
+  // 承認を申請 opens a dialog with a comment for the reviewer (the API takes one), not a bare confirm().
+  const submitDialog = useRef<HTMLDialogElement>(null);
+  const [submitComment, setSubmitComment] = useState("");
+  const openSubmit = () => {
+    setSubmitComment("");
+    submitDialog.current?.showModal();
+  };
+  const submit = async (e: Event) => {
+    e.preventDefault();
     if (!vessel?.current_revision) return;
-    if (!window.confirm(t("submit_confirm", { n: vessel.current_revision.number }))) return;
     setBusy(true);
     try {
-      await api.post(`/vessels/${vessel.id}/submissions`, {});
+      await api.post(`/vessels/${vessel.id}/submissions`, { comment: submitComment.trim() || null });
+      submitDialog.current?.close();
       setNotice({ kind: "success", text: t("submitted_ok") });
       await load();
     } catch (e) {
@@ -433,9 +441,37 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
             </a>
           )}
           {vessel && canEdit && (
-            <button class="btn" onClick={submit} disabled={busy || !canSubmit} title={dirty ? t("save_first") : undefined} data-testid="submit">
+            <button class="btn" onClick={openSubmit} disabled={busy || !canSubmit} title={dirty ? t("save_first") : undefined} data-testid="submit" aria-haspopup="dialog">
               {t("submit")}
             </button>
+          )}
+          {vessel && canEdit && (
+            <dialog ref={submitDialog} class="submit-dialog" aria-labelledby="submit-title" data-testid="submit-dialog">
+              <form onSubmit={(e) => void submit(e)}>
+                <h2 id="submit-title">{t("submit_title", { n: vessel.current_revision?.number ?? 1 })}</h2>
+                <p>{t("submit_confirm", { n: vessel.current_revision?.number ?? 1 })}</p>
+                {latestRejection && (
+                  <p class="muted" data-testid="submit-rejection">
+                    {t("rejected_note", { n: latestRejection.revision, who: latestRejection.reviewed_by ?? "", when: formatDate(latestRejection.reviewed_at) })}
+                    <strong class="quote">{latestRejection.review_comment}</strong>
+                  </p>
+                )}
+                <Field field="submit_comment" label={t("submit_comment")}>
+                  <textarea id="f-submit_comment" rows={4} value={submitComment} onInput={(e) => setSubmitComment((e.currentTarget as HTMLTextAreaElement).value)} aria-describedby="submit-comment-help" />
+                </Field>
+                <p class="muted" id="submit-comment-help">
+                  {t("submit_comment_help")}
+                </p>
+                <div class="actions">
+                  <button type="submit" class="btn btn-primary" disabled={busy} data-testid="submit-confirm">
+                    {t("submit_send")}
+                  </button>
+                  <button type="button" class="btn" onClick={() => submitDialog.current?.close()} data-testid="submit-cancel">
+                    {t("cancel")}
+                  </button>
+                </div>
+              </form>
+            </dialog>
           )}
         </div>
       </header>
