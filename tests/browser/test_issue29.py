@@ -14,7 +14,7 @@ from playwright.sync_api import expect
 
 from ..forecasts.makers import WAYPOINTS, csv_forecast, now_hour
 from .conftest import OPERATOR, REVIEWER, login
-from .helpers13 import PHONE, Api, axe_violations, new_vessel, pdf_text
+from .helpers13 import PHONE, Api, assert_accessible, axe_violations, new_vessel, pdf_text
 
 pytestmark = pytest.mark.browser
 
@@ -199,6 +199,7 @@ def test_briefing_leads_with_the_recommended_option_and_agrees_with_its_tables(c
     assert _shown_closed(page) == {"1": True, "2": True, "3": True, "4": True, "5": True, "6": False}
     expect(page.locator("[data-testid=briefing-close-head]")).to_have_text("推奨案（7.0 ノット以下）で")
     _shot(page, "i29-01-briefing-30kn-ja")
+    assert_accessible(page, "the briefing with its recommended option")
 
     # The PDF leads with the same sentence, before its tables, and marks the same option.
     with page.expect_download() as download:
@@ -289,6 +290,7 @@ def test_the_reviewer_sees_the_outcome_where_they_clicked(browser, context, serv
         expect(rpage.locator("#f-comment")).to_have_attribute("aria-invalid", "true")
         assert reviewer.get(f"/submissions/{sub['id']}")["status"] == "submitted"
         _shot(rpage, "i29-02-reject-empty-comment", full_page=False)
+        assert_accessible(rpage, "the refused rejection")
 
         # Approve: the number is said by the buttons, focused, announced as a status.
         rpage.locator("[data-testid=approve]").click()
@@ -299,6 +301,7 @@ def test_the_reviewer_sees_the_outcome_where_they_clicked(browser, context, serv
         expect(outcome).to_be_focused()
         expect(outcome).to_be_in_viewport()
         _shot(rpage, "i29-02-approved-outcome", full_page=False)
+        assert_accessible(rpage, "the submission after approval")
     finally:
         rctx.close()
 
@@ -324,6 +327,7 @@ def test_a_resubmission_shows_the_rejection_and_the_change_and_takes_a_comment(b
         expect(dialog).to_contain_text("第2版を承認申請")
         page.fill("#f-submit_comment", "基準速度を実測の 30 ノットに直しました。")
         _shot(page, "i29-03-submit-dialog", full_page=False)
+        assert_accessible(page, "the submission dialog")
         page.locator("[data-testid=submit-confirm]").click()
         expect(page.locator("h1 .badge[data-status=submitted]")).to_be_visible()
         expect(dialog).not_to_be_visible()
@@ -341,5 +345,6 @@ def test_a_resubmission_shows_the_rejection_and_the_change_and_takes_a_comment(b
         expect(diff).to_contain_text("34.5 → 30")
         expect(rpage.locator("[data-testid=diff-base]")).to_contain_text("第1版（差し戻し）")
         _shot(rpage, "i29-03-resubmission-review")
+        assert_accessible(rpage, "the review of a resubmission")
     finally:
         rctx.close()
