@@ -325,6 +325,14 @@ def test_a_resubmission_shows_the_rejection_and_the_change_and_takes_a_comment(b
         dialog = page.locator("[data-testid=submit-dialog]")
         expect(dialog).to_be_visible()
         expect(dialog).to_contain_text("第2版を承認申請")
+        expect(page.locator("#f-submit_comment")).to_be_attached()
+        # Cancel: nothing sent, the dialog gone from the page, focus back on the button.
+        page.locator("[data-testid=submit-cancel]").click()
+        expect(dialog).to_have_count(0)
+        expect(page.locator("[data-testid=submit]")).to_be_focused()
+        assert len(op.get(f"/submissions?vessel_id={vid}")["items"]) == 1
+        page.locator("[data-testid=submit]").click()
+        expect(dialog).to_be_visible()
         page.fill("#f-submit_comment", "基準速度を実測の 30 ノットに直しました。")
         _shot(page, "i29-03-submit-dialog", full_page=False)
         assert_accessible(page, "the submission dialog")

@@ -328,12 +328,17 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
   };
 
   // 承認を申請 opens a dialog with a comment for the reviewer (the API takes one), not a bare confirm().
+  // On the page only while open (a closed dialog's text would still be the page's text).
   const submitDialog = useRef<HTMLDialogElement>(null);
+  const [submitOpen, setSubmitOpen] = useState(false);
   const [submitComment, setSubmitComment] = useState("");
   const openSubmit = () => {
     setSubmitComment("");
-    submitDialog.current?.showModal();
+    setSubmitOpen(true);
   };
+  useEffect(() => {
+    if (submitOpen && submitDialog.current && !submitDialog.current.open) submitDialog.current.showModal();
+  }, [submitOpen]);
   const submit = async (e: Event) => {
     e.preventDefault();
     if (!vessel?.current_revision) return;
@@ -445,8 +450,8 @@ export function VesselEditor({ id, me }: { id: string | null; me: Me }) {
               {t("submit")}
             </button>
           )}
-          {vessel && canEdit && (
-            <dialog ref={submitDialog} class="submit-dialog" aria-labelledby="submit-title" data-testid="submit-dialog">
+          {vessel && canEdit && submitOpen && (
+            <dialog ref={submitDialog} class="submit-dialog" aria-labelledby="submit-title" data-testid="submit-dialog" onClose={() => setSubmitOpen(false)}>
               <form onSubmit={(e) => void submit(e)}>
                 <h2 id="submit-title">{t("submit_title", { n: vessel.current_revision?.number ?? 1 })}</h2>
                 <p>{t("submit_confirm", { n: vessel.current_revision?.number ?? 1 })}</p>
