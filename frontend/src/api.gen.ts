@@ -213,12 +213,7 @@ export interface paths {
      * Get Chart
      * @description The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
      * options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-     * for options is computed, not stored. A warm chart costs one read on the event loop (who is
-     * calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
-     * run; otherwise the rest of the read runs on a read session (nothing stored), and a cold chart's
-     * engine run in the chart engine's process. The path, the query and If-None-Match are read by
-     * hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
-     * safety-management systems poll.
+     * for options is computed, not stored. ETag of the chart's bytes; If-None-Match → 304.
      */
     get: operations["get_chart"];
   };
@@ -7263,12 +7258,7 @@ export interface operations {
    * Get Chart
    * @description The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
    * options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-   * for options is computed, not stored. A warm chart costs one read on the event loop (who is
-   * calling, which revision, its open submission's chart: charts.principal_and_lookup) and no engine
-   * run; otherwise the rest of the read runs on a read session (nothing stored), and a cold chart's
-   * engine run in the chart engine's process. The path, the query and If-None-Match are read by
-   * hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
-   * safety-management systems poll.
+   * for options is computed, not stored. ETag of the chart's bytes; If-None-Match → 304.
    */
   get_chart: {
     parameters: {

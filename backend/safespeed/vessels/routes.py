@@ -103,12 +103,10 @@ async def _chart_inputs(request: Request) -> tuple[uuid.UUID, ChartQuery]:
 async def get_chart(request: Request) -> Response:
     """The chart of a revision, the same JSON as `safespeed chart --json` plus digest, inputs,
     options and warnings. Without options, a submitted revision shows its submitted chart. A chart
-    for options is computed, not stored. A warm chart costs one read on the event loop (who is
-    calling, which revision, its open submission's chart: deps.principal_and_lookup) and no engine
-    run; otherwise the rest of the read runs on a read session (nothing stored), and a cold chart's
-    engine run in the chart engine's process. The path, the query and If-None-Match are read by
-    hand, not as declared parameters (FastAPI solves each on every request): this is the endpoint
-    safety-management systems poll."""
+    for options is computed, not stored. ETag of the chart's bytes; If-None-Match → 304."""
+    # The endpoint safety-management systems poll: a warm chart costs one read on the event loop (who
+    # is calling, which revision, its open submission's chart) and no engine run. The path, the query and
+    # If-None-Match are read by hand (issue 27 asks for this to go).
     vessel_id, query = await read_by_hand(request, _chart_inputs)
     principal, found = await deps.principal_and_lookup(request, vessel_id, query.revision)
     given = {
