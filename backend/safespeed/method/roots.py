@@ -42,16 +42,21 @@ def refine_root(
     converged by then finish by bisection on their (already tiny) bracket. Only `active` elements need converge."""
     a, b = low.astype(float).copy(), high.astype(float).copy()
     fa, fb = f_low.astype(float).copy(), f_high.astype(float).copy()
+    # An element stops where it has converged: iterating on, a residual of rounding size can push the
+    # next point out of its bracket (to the midpoint) and undo the convergence, as bisection would finish.
+    going = _unconverged(a, b, fb, active, f_tol, x_tol)
     for _ in range(ILLINOIS_STEPS):
+        if not np.any(going):
+            break
         with np.errstate(divide="ignore", invalid="ignore"):
             c = np.where(fb != fa, (a * fb - b * fa) / (fb - fa), 0.5 * (a + b))
         c = np.where((c > np.minimum(a, b)) & (c < np.maximum(a, b)), c, 0.5 * (a + b))
         fc = excess(c)
         crossed = np.sign(fc) != np.sign(fb)
-        a, fa = np.where(crossed, b, a), np.where(crossed, fb, fa * 0.5)
-        b, fb = c, fc
-        if not np.any(_unconverged(a, b, fb, active, f_tol, x_tol)):
-            break
+        new_a, new_fa = np.where(crossed, b, a), np.where(crossed, fb, fa * 0.5)
+        a, fa = np.where(going, new_a, a), np.where(going, new_fa, fa)
+        b, fb = np.where(going, c, b), np.where(going, fc, fb)
+        going = _unconverged(a, b, fb, going, f_tol, x_tol)
     lo, hi = np.minimum(a, b), np.maximum(a, b)
     unconverged = _unconverged(a, b, fb, active, f_tol, x_tol)
     if np.any(unconverged):
