@@ -30,6 +30,7 @@ from .forward import mean_amplitude_g, require_unbroken_sea, tied_sea_period_s
 from .hull import Hull, Hulls
 from .impact import MODEL_RANGE_FLAG, seat_impacts
 from .inverse import MODES, SPEED_REL_TOLERANCE, Mode, limit_speed, limit_wave_height
+from .roots import pick_last
 
 DEFAULT_BANDS_M: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0)
 DEFAULT_MIN_SPEED_KN = 5.0
@@ -392,7 +393,7 @@ def _band_worst(solve, heights: np.ndarray):
     top = _with_previous_edge(top, np.nan)
     heights = _with_previous_edge(np.broadcast_to(heights, shape), 0.0)
     k = np.argmin(rank, axis=-1)
-    pick = lambda a, i: np.take_along_axis(a, i[..., None], -1)[..., 0]  # noqa: E731
+    pick = pick_last
     best, best_top, best_h = pick(rank, k), pick(top, k), pick(heights, k)
     # Parabolic vertex through the lowest sample and its neighbours (the nearest three at either end),
     # kept within the samples either side of the lowest.

@@ -71,7 +71,7 @@ def coefficients(direction: str, fn: np.ndarray, speed_range: SpeedRange = "exte
     if speed_range == "raw":
         return values
     beyond_range = fn > k.FN_DATA_MAX
-    if not np.any(beyond_range):
+    if not beyond_range.any():
         return values
     at_max, slope = _SECANTS[direction]
     beyond = at_max + slope * (fn - k.FN_DATA_MAX)

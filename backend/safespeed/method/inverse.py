@@ -17,7 +17,8 @@ from .criteria import Criterion
 from .errors import InvalidInput, require
 from .forward import SpeedRange, require_unbroken_sea, validate_station
 from .hull import Hull, Hulls, hull_shape, index_hull
-from .roots import first_crossing_bracket, refine_root
+from .peaks import Peaks
+from .roots import first_crossing_bracket, pick_last, refine_root
 
 Mode = Literal["exact", "jci2014"]
 MODES: tuple[str, ...] = ("exact", "jci2014")
@@ -93,25 +94,25 @@ def _limit_speed(
     shape = np.broadcast_shapes(ss_a.shape, hs.shape, service.shape, hull_shape(hull), () if t1 is None else t1.shape)
     speed_range = speed_range_for(mode)
 
-    def peak(speeds: np.ndarray, cell: tuple = (...,)) -> np.ndarray:
-        def per_cell(a: np.ndarray | None) -> np.ndarray | None:
-            return None if a is None else a[cell]
+    # The scans add a last axis (the speeds) to every cell; the refinements evaluate the cells themselves.
+    on_grid = Peaks(index_hull(hull, (..., None)), criterion, mitigation, speed_range)
+    on_cells = Peaks(hull, criterion, mitigation, speed_range)
+    grid_ratios = on_grid.ratios(ss_a[..., None])
+    grid_sea = on_grid.sea(hs[..., None], None if t1 is None else t1[..., None])
 
-        return criterion.peak_g(
-            index_hull(hull, cell), per_cell(ss_a), speeds, per_cell(hs), per_cell(t1), mitigation, speed_range
-        )
+    def peak(speeds: np.ndarray) -> np.ndarray:
+        return on_grid.peak(on_grid.speed(speeds), grid_sea, grid_ratios)
 
     start = require("search_from_kn", search_from_kn, ge=0.0)
     if np.any(start >= service):
         raise InvalidInput("search_from_kn", float(np.max(start)), "below the service speed")
     if mode == "jci2014" and np.any(start > 0.0):
         raise InvalidInput("search_from_kn", float(np.max(start)), "0 in JCI-2014 mode (its grid starts at 0 kn)")
-    grid_cell = (..., None)  # broadcast each cell against the speed grid on a new last axis
-    pick = lambda a, i: np.take_along_axis(a, i[..., None], -1)[..., 0]  # noqa: E731
+    pick = pick_last
     if mode == "jci2014":
         top = np.ceil(service / JCI_GRID_STEP_KN) * JCI_GRID_STEP_KN  # first grid speed at or past service
         grid = np.arange(0.0, float(np.max(top)) + 1e-9, JCI_GRID_STEP_KN)
-        values = np.where(grid <= top[..., None] + 1e-9, peak(grid, grid_cell), -np.inf)
+        values = np.where(grid <= top[..., None] + 1e-9, peak(grid), -np.inf)
         idx, found = first_crossing_bracket(values, criterion.threshold_g)
         prev = np.maximum(idx - 1, 0)
         v0, v1 = pick(values, prev), pick(values, idx)
@@ -126,21 +127,24 @@ def _limit_speed(
         # Screening: a fixed grid per cell, so that a vessel screens alike alone and in a fleet's batch.
         steps = SCREEN_SCAN_STEPS
     grid = start[..., None] + (service - start)[..., None] * np.linspace(0.0, 1.0, steps + 1)
-    values = peak(grid, grid_cell)
+    values = peak(grid)
     grid = np.broadcast_to(grid, values.shape)
     idx, found = first_crossing_bracket(values, criterion.threshold_g)
     prev = np.maximum(idx - 1, 0)
     f_low = pick(values, prev) - criterion.threshold_g
     f_high = pick(values, idx) - criterion.threshold_g
 
-    def excess(speeds: np.ndarray) -> np.ndarray:
-        return peak(speeds) - criterion.threshold_g
-
     if rel_tolerance is None:
         low, high = pick(grid, prev), pick(grid, idx)
         with np.errstate(divide="ignore", invalid="ignore"):
             refined = low - f_low * (high - low) / (f_high - f_low)
     else:
+        cell_ratios = on_cells.ratios(ss_a)
+        cell_sea = on_cells.sea(hs, t1)
+
+        def excess(speeds: np.ndarray) -> np.ndarray:
+            return on_cells.peak(on_cells.speed(speeds), cell_sea, cell_ratios) - criterion.threshold_g
+
         refined = refine_root(
             excess,
             pick(grid, prev),
@@ -169,28 +173,24 @@ def limit_wave_height(
     speed = require("speed_kn", speed_kn, ge=0.0)
     speed_range = speed_range_for(mode)
     grid = np.arange(HS_SCAN_STEP_M, max_hs_m + 1e-9, HS_SCAN_STEP_M)
-    values = criterion.peak_g(
-        index_hull(hull, (..., None)),  # type: ignore[arg-type]  # peak_g broadcasts over a batch of hulls
-        ss_a[..., None],
-        speed[..., None],
-        grid,
-        None,
-        mitigation,
-        speed_range,
-    )
+    on_grid = Peaks(index_hull(hull, (..., None)), criterion, mitigation, speed_range)
+    values = on_grid.peak(on_grid.speed(speed[..., None]), on_grid.sea(grid, None), on_grid.ratios(ss_a[..., None]))
     idx, found = first_crossing_bracket(values, criterion.threshold_g)  # type: ignore[arg-type]  # a built criterion has its threshold
     prev = np.maximum(idx - 1, 0)
     low = np.where(idx == 0, 0.0, grid[prev])
     f_low = np.where(
         idx == 0,
         -criterion.threshold_g,  # type: ignore[operator]  # a built criterion has its threshold
-        np.take_along_axis(values, prev[..., None], -1)[..., 0] - criterion.threshold_g,
+        pick_last(values, prev) - criterion.threshold_g,
     )
-    f_high = np.take_along_axis(values, idx[..., None], -1)[..., 0] - criterion.threshold_g
+    f_high = pick_last(values, idx) - criterion.threshold_g
+
+    on_cells = Peaks(hull, criterion, mitigation, speed_range)
+    cell_speed, cell_ratios = on_cells.speed(speed), on_cells.ratios(ss_a)
 
     def excess(hs: np.ndarray) -> np.ndarray:
         # H = 0 is a calm sea (no acceleration); the forward method itself needs H > 0.
         safe = np.maximum(hs, 1e-12)
-        return criterion.peak_g(hull, ss_a, speed, safe, None, mitigation, speed_range) - criterion.threshold_g  # type: ignore[arg-type]  # peak_g broadcasts over a batch of hulls
+        return on_cells.peak(cell_speed, on_cells.sea(safe, None), cell_ratios) - criterion.threshold_g  # type: ignore[operator]  # a built criterion has its threshold
 
     return np.where(found, refine_root(excess, low, grid[idx], f_low, f_high, found), np.nan)

@@ -15,16 +15,24 @@ X_TOLERANCE = 1e-12
 def first_crossing_bracket(values: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray]:
     """Index of the first grid point at or above the threshold (last axis), and whether there is one."""
     reached = values >= threshold
-    return np.argmax(reached, axis=-1), np.any(reached, axis=-1)
+    return np.argmax(reached, axis=-1), reached.any(axis=-1)
+
+
+def pick_last(a: np.ndarray, i: np.ndarray) -> np.ndarray:
+    """a[..., i] element by element along the last axis (np.take_along_axis, without its index building);
+    a's leading axes broadcast to i's."""
+    n = a.shape[-1]
+    full = np.broadcast_to(a, i.shape + (n,)) if a.shape[:-1] != i.shape else a
+    flat = full.reshape(-1)  # a copy only where `a` was broadcast
+    return flat[np.arange(0, flat.size, n).reshape(i.shape) + i]
 
 
 def _unconverged(
-    a: np.ndarray, b: np.ndarray, fb: np.ndarray, active: np.ndarray, f_tol: float, x_tol: float
+    a: np.ndarray, b: np.ndarray, fb: np.ndarray, active: np.ndarray, f_tol: float, x_tol: float | np.ndarray
 ) -> np.ndarray:
     """Converged: the residual is negligible, or the bracket is (where rounding keeps the residual of
     a function with large terms from getting smaller)."""
-    tiny_bracket = np.abs(b - a) <= x_tol * np.maximum(1.0, np.abs(b))
-    return active & (np.abs(fb) > f_tol) & ~tiny_bracket
+    return active & (np.abs(fb) > f_tol) & (np.abs(b - a) > x_tol * np.maximum(1.0, np.abs(b)))
 
 
 def refine_root(
@@ -35,31 +43,35 @@ def refine_root(
     f_high: np.ndarray,
     active: np.ndarray,
     f_tol: float = ROOT_TOLERANCE,
-    x_tol: float = X_TOLERANCE,
+    x_tol: float | np.ndarray = X_TOLERANCE,
 ) -> np.ndarray:
     """Vectorised Illinois false position for excess(low) < 0 <= excess(high); superlinear, so a
     dozen evaluations reach machine precision where bisection needs forty. Elements that have not
-    converged by then finish by bisection on their (already tiny) bracket. Only `active` elements need converge."""
-    a, b = low.astype(float).copy(), high.astype(float).copy()
-    fa, fb = f_low.astype(float).copy(), f_high.astype(float).copy()
+    converged by then finish by bisection on their (already tiny) bracket. Only `active` elements need
+    converge; x_tol may differ per element."""
+    shape = np.broadcast_shapes(np.shape(low), np.shape(high), np.shape(f_low), np.shape(f_high), np.shape(active))
+    a, b = (np.array(np.broadcast_to(v, shape), dtype=float) for v in (low, high))
+    fa, fb = (np.array(np.broadcast_to(v, shape), dtype=float) for v in (f_low, f_high))
     # An element stops where it has converged: iterating on, a residual of rounding size can push the
     # next point out of its bracket (to the midpoint) and undo the convergence, as bisection would finish.
-    going = _unconverged(a, b, fb, active, f_tol, x_tol)
-    for _ in range(ILLINOIS_STEPS):
-        if not np.any(going):
-            break
-        with np.errstate(divide="ignore", invalid="ignore"):
-            c = np.where(fb != fa, (a * fb - b * fa) / (fb - fa), 0.5 * (a + b))
-        c = np.where((c > np.minimum(a, b)) & (c < np.maximum(a, b)), c, 0.5 * (a + b))
-        fc = excess(c)
-        crossed = np.sign(fc) != np.sign(fb)
-        new_a, new_fa = np.where(crossed, b, a), np.where(crossed, fb, fa * 0.5)
-        a, fa = np.where(going, new_a, a), np.where(going, new_fa, fa)
-        b, fb = np.where(going, c, b), np.where(going, fc, fb)
-        going = _unconverged(a, b, fb, going, f_tol, x_tol)
-    lo, hi = np.minimum(a, b), np.maximum(a, b)
-    unconverged = _unconverged(a, b, fb, active, f_tol, x_tol)
-    if np.any(unconverged):
+    going = _unconverged(a, b, fb, np.broadcast_to(active, shape), f_tol, x_tol)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(ILLINOIS_STEPS):
+            if not going.any():
+                break
+            c = (a * fb - b * fa) / (fb - fa)
+            # Outside the bracket (by rounding) or undefined (fa = fb): the midpoint.
+            c = np.where((c > np.minimum(a, b)) & (c < np.maximum(a, b)), c, 0.5 * (a + b))
+            fc = excess(c)
+            crossed = np.sign(fc) != np.sign(fb)
+            np.copyto(a, b, where=going & crossed)
+            np.copyto(fa, fb, where=going & crossed)
+            np.copyto(fa, fa * 0.5, where=going & ~crossed)
+            np.copyto(b, c, where=going)
+            np.copyto(fb, fc, where=going)
+            going = _unconverged(a, b, fb, going, f_tol, x_tol)
+    if going.any():
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
         f_lo = excess(lo)
         for _ in range(BISECTION_STEPS):
             mid = 0.5 * (lo + hi)
@@ -67,5 +79,5 @@ def refine_root(
             go_low = np.sign(f_mid) != np.sign(f_lo)
             hi = np.where(go_low, mid, hi)
             lo, f_lo = np.where(go_low, lo, mid), np.where(go_low, f_lo, f_mid)
-        b = np.where(unconverged, 0.5 * (lo + hi), b)
+        b = np.where(going, 0.5 * (lo + hi), b)
     return b

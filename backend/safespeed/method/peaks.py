@@ -1,0 +1,120 @@
+"""The inverse problems' inner loop: a criterion's peak [G] (criteria.py) by the forward method
+(forward.py), with what does not change between evaluations taken once.
+
+A search varies one of speed and wave height and keeps the other: the hull's constants, the stations'
+ratios, the speed's Froude polynomials (a wave-height search) and the sea's λ/Lpp (a speed search) are
+computed once, and each evaluation is a couple of dozen numpy operations over all the cells at once.
+The arithmetic is forward.py's, in its order; tests/method/test_engine_vs_reference.py holds the two to
+the same numbers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import constants as k
+from .coefficients import SpeedRange, coefficients
+from .criteria import Criterion
+from .domain import out_of_domain
+from .exposure import expected_max_over_significant
+from .forward import station_ratio
+from .hull import Hull, Hulls
+
+
+@dataclass(frozen=True, slots=True)
+class SpeedPart:
+    speed_kn: np.ndarray
+    fn: np.ndarray
+    bc: tuple[np.ndarray, ...]
+    """The coefficients B, C of the reference hulls per direction of the criterion."""
+
+
+@dataclass(frozen=True, slots=True)
+class SeaPart:
+    hs_m: np.ndarray
+    t1_s: np.ndarray | None
+    x: np.ndarray
+    """λ/Lpp with a new last axis (the reference hulls)."""
+    x_flat: np.ndarray
+    scale: np.ndarray
+    """Mean amplitude per nondimensional amplitude: H/Lpp (or the report's rule without mitigation)."""
+
+
+class Peaks:
+    """Peaks of `criterion` for `hull` (a Hull, or Hulls shaped to broadcast with the cells)."""
+
+    def __init__(self, hull: Hull | Hulls, criterion: Criterion, mitigation: bool, speed_range: SpeedRange) -> None:
+        self.hull = hull
+        self.criterion = criterion
+        self.mitigation = mitigation
+        self.speed_range = speed_range
+        self.lpp = np.asarray(hull.lpp_m, dtype=float)
+        self.root_g_lpp = np.sqrt(k.G_MPS2 * self.lpp)
+        self.lb = (hull.lpp_over_b - k.LB_HULL_B) / (k.LB_HULL_A - k.LB_HULL_B)
+        self.beta = (hull.deadrise_deg - k.BETA_REF_DEG) / (k.BETA_HULL_C_DEG - k.BETA_REF_DEG)
+        self.voyage = criterion.kind == "downward" and criterion.route_length_km is not None
+        if criterion.kind == "downward":
+            per_mean = k.DOWN_SIGNIFICANT_PER_MEAN if self.voyage else k.DOWN_MAX1000_PER_MEAN
+            self.directions: tuple[tuple[str, float], ...] = (("down", per_mean),)
+        elif criterion.kind == "upward":
+            self.directions = (("up", k.UP_MAX1000_PER_MEAN),)
+        else:
+            self.directions = (("down", k.DOWN_MAX1000_PER_MEAN), ("up", k.UP_MAX1000_PER_MEAN))
+
+    def ratios(self, seat_ss: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Station ratio per direction (with the mitigation factor) for the criterion's station."""
+        ss = self.criterion.station(np.asarray(seat_ss, dtype=float))
+        factor = k.IMPACT_MITIGATION_FACTOR if self.mitigation else 1.0
+        return tuple(station_ratio(direction, ss) * factor for direction, _ in self.directions)  # type: ignore[arg-type]  # 'down' or 'up'
+
+    def speed(self, speed_kn: np.ndarray) -> SpeedPart:
+        speed = np.asarray(speed_kn, dtype=float)
+        fn = speed * k.KN_TO_MPS / self.root_g_lpp
+        return SpeedPart(speed, fn, tuple(coefficients(d, fn, self.speed_range) for d, _ in self.directions))
+
+    def sea(self, hs_m: np.ndarray, t1_s: np.ndarray | None) -> SeaPart:
+        hs = np.asarray(hs_m, dtype=float)
+        tied = t1_s is None
+        period = k.TIED_SEA_T1_PER_SQRT_H * np.sqrt(hs) if t1_s is None else t1_s
+        x = k.WAVELENGTH_PER_T1_SQ * period**2 / self.lpp
+        if tied:
+            scale = x / k.K0  # tied sea: H = x·Lpp/K0
+        elif self.mitigation:
+            scale = hs / self.lpp
+        else:
+            # Independent sea, no mitigation: the report's rule, discontinuous at H = 0.9·H_tied.
+            h_tied = (period / k.TIED_SEA_T1_PER_SQRT_H) ** 2
+            scale = np.where(hs < k.IMPACT_MITIGATION_FACTOR * h_tied, hs / self.lpp, hs**2 / (self.lpp * h_tied))
+        return SeaPart(hs, t1_s, x[..., None], x, scale)
+
+    def peak(self, speed: SpeedPart, sea: SeaPart, ratios: tuple[np.ndarray, ...]) -> np.ndarray:
+        """The criterion's peak [G]; a mean amplitude ≤ 0 or not finite raises the domain error (R5)."""
+        result = None
+        for (direction, per_mean), bc, ratio in zip(self.directions, speed.bc, ratios):
+            amplitudes = bc[..., 0::2] * sea.x * np.exp(-bc[..., 1::2] * sea.x)
+            a_hull_a, a_hull_b = amplitudes[..., 0], amplitudes[..., 1]
+            a_hull_c, a_li = amplitudes[..., 2], amplitudes[..., 3]
+            a_lb = a_hull_b + (a_hull_a - a_hull_b) * self.lb
+            deadrise_effect = np.divide(a_hull_c - a_li, a_li, out=np.zeros_like(a_li), where=a_li != 0)
+            mean = a_lb * (1.0 + deadrise_effect * self.beta) * ratio * sea.scale
+            if mean.size and not (mean.min() > 0.0 and mean.max() < np.inf):
+                error = out_of_domain(
+                    self.hull,
+                    direction,
+                    speed.fn,
+                    sea.x_flat,
+                    mean,
+                    self.speed_range,
+                    "hs_m" if sea.t1_s is None else "t1_s",
+                )
+                if error is not None:
+                    raise error
+            value = per_mean * mean
+            result = value if result is None else np.maximum(result, value)
+        assert result is not None
+        if self.voyage:
+            encounters = self.criterion.encounters(speed.speed_kn, sea.hs_m, sea.t1_s)
+            result = result * expected_max_over_significant(encounters)
+        return result
