@@ -29,8 +29,8 @@ from .exposure import encounter_frequency_rad_s
 from .forward import mean_amplitude_g, require_unbroken_sea, tied_sea_period_s
 from .hull import Hull, Hulls
 from .impact import MODEL_RANGE_FLAG, seat_impacts
-from .inverse import MODES, SPEED_REL_TOLERANCE, Mode, limit_speed, limit_wave_height
-from .roots import pick_last
+from .inverse import MODES, Mode, limit_speed, limit_wave_height
+from .solve import solve_band_worst
 
 DEFAULT_BANDS_M: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0)
 DEFAULT_MIN_SPEED_KN = 5.0
@@ -315,9 +315,15 @@ def build_charts(
         group = [k for k, r in enumerate(requests) if (r.band_t1_s is None) == tied]
         if group:
             _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigation, seat_impact)
-    tables = _limit_wave_tables([r.hull for r in requests], criterion=criterion, mitigation=mitigation, mode=mode)
+    # The band worst case of tied seas solves the vessels' limit-wave tables with its cells.
+    rest = [k for k in range(len(requests)) if "table" not in solved[k]]
+    for k, table in zip(
+        rest,
+        _limit_wave_tables([requests[k].hull for k in rest], criterion=criterion, mitigation=mitigation, mode=mode),
+    ):
+        solved[k]["table"] = table
     return [
-        _assemble(r, solved[k], tables[k], mode, criterion, mitigation, over_top_band, rule)
+        _assemble(r, solved[k], solved[k]["table"], mode, criterion, mitigation, over_top_band, rule)
         for k, r in enumerate(requests)
     ]
 
@@ -376,46 +382,6 @@ def band_sample_heights(bands: np.ndarray) -> np.ndarray:
     return lower[..., None] + (bands - lower)[..., None] * steps
 
 
-def _with_previous_edge(a: np.ndarray, first: float) -> np.ndarray:
-    """Prepends to each band's samples the band before's last one (`first` for the first band)."""
-    previous = np.concatenate([np.full(a.shape[:-2] + (1, 1), first), a[..., :-1, -1:]], axis=-2)
-    return np.concatenate([previous, a], axis=-1)
-
-
-def _band_worst(solve, heights: np.ndarray):
-    """Lowest limit over each band: `solve(hs, rel_tolerance)` gives (speed, bracket_top) for heights
-    broadcast to the cells; returns speed, bracket top and the wave height of the lowest limit, per cell."""
-    # The samples only choose where the band's lowest limit is (the scan's brackets, interpolated); the two
-    # candidates (the lowest sample and the parabola's vertex) are then solved to full precision.
-    speed, top = solve(heights, None)
-    shape = speed.shape
-    rank = _with_previous_edge(np.where(np.isnan(speed), np.inf, speed), np.inf)
-    top = _with_previous_edge(top, np.nan)
-    heights = _with_previous_edge(np.broadcast_to(heights, shape), 0.0)
-    k = np.argmin(rank, axis=-1)
-    pick = pick_last
-    best, best_top, best_h = pick(rank, k), pick(top, k), pick(heights, k)
-    # Parabolic vertex through the lowest sample and its neighbours (the nearest three at either end),
-    # kept within the samples either side of the lowest.
-    last = rank.shape[-1] - 1
-    c = np.clip(k, 1, last - 1)
-    h0, h1, h2 = pick(heights, c - 1), pick(heights, c), pick(heights, c + 1)
-    u0, u1, u2 = pick(rank, c - 1), pick(rank, c), pick(rank, c + 1)
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        num = (h1 - h0) ** 2 * (u1 - u2) - (h1 - h2) ** 2 * (u1 - u0)
-        den = (h1 - h0) * (u1 - u2) - (h1 - h2) * (u1 - u0)
-        vertex = h1 - 0.5 * num / den
-    low, high = pick(heights, np.maximum(k - 1, 0)), pick(heights, np.minimum(k + 1, last))
-    usable = np.isfinite(u0) & np.isfinite(u1) & np.isfinite(u2) & np.isfinite(vertex) & (den != 0) & (low > 0)
-    vertex = np.where(usable, np.clip(vertex, low, high), h1)
-    candidates = np.stack([np.where(best_h > 0, best_h, h1), vertex], axis=-1)
-    c_speed, c_top = solve(candidates, SPEED_REL_TOLERANCE)
-    c_rank = np.where(np.isnan(c_speed), np.inf, c_speed)
-    j = np.argmin(c_rank, axis=-1)
-    best, best_top, best_h = pick(c_rank, j), pick(c_top, j), pick(candidates, j)
-    return np.where(np.isinf(best), np.nan, best), best_top, best_h
-
-
 def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigation, seat_impact) -> None:
     """Vessels with the same number of rows and bands as arrays (vessel, row, band): the speed-dependent
     part of the method is evaluated once per vessel and broadcast over its cells."""
@@ -438,22 +404,6 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
         worst_hs = np.broadcast_to(hs, speed.shape)
         samples = hs[cell]
     else:
-
-        def solve(heights: np.ndarray, rel_tolerance: float | None):
-            limits = limit_speed(
-                hulls[cell],
-                ss[cell],
-                heights,
-                service[cell],
-                criterion=criterion,
-                t1_s=None if t1 is None else t1[cell],
-                mitigation=mitigation,
-                mode=mode,
-                search_from_kn=start if np.ndim(start) == 0 else start[cell],  # type: ignore[index]  # start is an array unless 0-d
-                rel_tolerance=rel_tolerance,
-            )
-            return limits.speed_kn, limits.bracket_top_kn
-
         samples = band_sample_heights(np.array([r.bands_m for r in batch]))[:, None, :, :]
         if t1 is not None and not mitigation:
             # The report's rule without mitigation drops ×0.9 at H = 0.9·H_tied: the band's worst sea can
@@ -461,7 +411,23 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
             switch = IMPACT_MITIGATION_FACTOR * (periods / TIED_SEA_T1_PER_SQRT_H) ** 2 * (1.0 - 1e-9)
             switch = np.clip(switch[..., None], samples[..., :1], samples[..., -1:])
             samples = np.sort(np.concatenate([samples, switch], axis=-1), axis=-1)
-        speed, bracket_top, worst_hs = _band_worst(solve, samples)
+        with_table = t1 is None
+        speed, bracket_top, worst_hs, table_hs = solve_band_worst(
+            hulls,
+            ss,
+            samples,
+            service,
+            start,
+            t1,
+            criterion=criterion,
+            mitigation=mitigation,
+            mode=mode,
+            table_ss=_TABLE_SS[None, None, :] if with_table else None,
+            table_speeds=_TABLE_SPEEDS[None, :, None] if with_table else None,
+        )
+        if table_hs is not None:
+            for k, table in zip(indices, _tables_of([r.hull for r in batch], table_hs, _TABLE_SS, _TABLE_SPEEDS)):
+                solved[k]["table"] = table
     impact = None
     if seat_impact:
         # A passenger staying at the service speed: the sampled sea of the band that accelerates the seat
@@ -496,12 +462,12 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
             impacts.in_model_range,
         )
     for n, k in enumerate(indices):
-        solved[k] = {
-            "speed": speed[n],
-            "bracket_top": bracket_top[n],
-            "worst_hs": np.broadcast_to(worst_hs, speed.shape)[n],
-            "impact": None if impact is None else tuple(part[n] for part in impact),
-        }
+        solved[k].update(
+            speed=speed[n],
+            bracket_top=bracket_top[n],
+            worst_hs=np.broadcast_to(worst_hs, speed.shape)[n],
+            impact=None if impact is None else tuple(part[n] for part in impact),
+        )
 
 
 def _maybe(x: float) -> float | None:
@@ -636,6 +602,17 @@ def _limit_wave_tables(
             mitigation=mitigation,
             mode=mode,
         )
+    return _tables_of(hulls, heights, ss_a, speeds)
+
+
+_TABLE_SS = np.asarray(SECOND_TABLE_SS, dtype=float)
+_TABLE_SPEEDS = np.asarray(SECOND_TABLE_SPEEDS_KN, dtype=float)
+
+
+def _tables_of(
+    hulls: Sequence[Hull], heights: np.ndarray, ss_a: np.ndarray, speeds: np.ndarray
+) -> list[LimitWaveTable]:
+    """The tables (with their flags) of limit wave heights (hull, speed, station)."""
     heights_list = heights.tolist()
     tables = []
     for k, hull in enumerate(hulls):

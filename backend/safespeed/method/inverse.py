@@ -191,6 +191,6 @@ def limit_wave_height(
     def excess(hs: np.ndarray) -> np.ndarray:
         # H = 0 is a calm sea (no acceleration); the forward method itself needs H > 0.
         safe = np.maximum(hs, 1e-12)
-        return on_cells.peak(cell_speed, on_cells.sea(safe, None), cell_ratios) - criterion.threshold_g  # type: ignore[operator]  # a built criterion has its threshold
+        return on_cells.peak(cell_speed, on_cells.sea(safe, None), cell_ratios) - criterion.threshold_g
 
     return np.where(found, refine_root(excess, low, grid[idx], f_low, f_high, found), np.nan)

@@ -15,7 +15,7 @@ X_TOLERANCE = 1e-12
 def first_crossing_bracket(values: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray]:
     """Index of the first grid point at or above the threshold (last axis), and whether there is one."""
     reached = values >= threshold
-    return np.argmax(reached, axis=-1), reached.any(axis=-1)
+    return np.argmax(reached, axis=-1), np.asarray(reached.any(axis=-1))
 
 
 def pick_last(a: np.ndarray, i: np.ndarray) -> np.ndarray:
