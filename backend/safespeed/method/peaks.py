@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import constants as k
-from .coefficients import SpeedRange, coefficients
+from .coefficients import _IS_C, _MATRIX, _SECANTS, SpeedRange
 from .criteria import Criterion
 from .domain import out_of_domain
 from .exposure import expected_max_over_significant
@@ -23,12 +23,33 @@ from .forward import station_ratio
 from .hull import Hull, Hulls
 
 
+def _leading(a: np.ndarray, ndim: int) -> np.ndarray:
+    return a.reshape(a.shape + (1,) * ndim)
+
+
+def coefficients_first(direction: str, fn: np.ndarray, speed_range: SpeedRange) -> np.ndarray:
+    """coefficients.coefficients with the eight coefficients on the first axis, not the last: shape
+    (8,) + fn.shape. The same arithmetic; numpy's inner loops then run along the cells, not along
+    eight (a broadcast with a short last axis costs several times more)."""
+    d, e, f, g, h = (_leading(row, fn.ndim) for row in _MATRIX[direction])
+    values = (((d * fn + e) * fn + f) * fn + g) * fn + h
+    if speed_range == "raw":
+        return values
+    beyond_range = fn > k.FN_DATA_MAX
+    if not beyond_range.any():
+        return values
+    at_max, slope = (_leading(a, fn.ndim) for a in _SECANTS[direction])
+    beyond = at_max + slope * (fn - k.FN_DATA_MAX)
+    beyond = np.where(_leading(_IS_C, fn.ndim), np.maximum(beyond, k.C_FLOOR), beyond)
+    return np.where(beyond_range, beyond, values)
+
+
 @dataclass(frozen=True, slots=True)
 class SpeedPart:
     speed_kn: np.ndarray
     fn: np.ndarray
     bc: tuple[np.ndarray, ...]
-    """The coefficients B, C of the reference hulls per direction of the criterion."""
+    """The coefficients B, C of the reference hulls per direction of the criterion (on the first axis)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -36,8 +57,7 @@ class SeaPart:
     hs_m: np.ndarray
     t1_s: np.ndarray | None
     x: np.ndarray
-    """λ/Lpp with a new last axis (the reference hulls)."""
-    x_flat: np.ndarray
+    """λ/Lpp."""
     scale: np.ndarray
     """Mean amplitude per nondimensional amplitude: H/Lpp (or the report's rule without mitigation)."""
 
@@ -72,7 +92,7 @@ class Peaks:
     def speed(self, speed_kn: np.ndarray) -> SpeedPart:
         speed = np.asarray(speed_kn, dtype=float)
         fn = speed * k.KN_TO_MPS / self.root_g_lpp
-        return SpeedPart(speed, fn, tuple(coefficients(d, fn, self.speed_range) for d, _ in self.directions))
+        return SpeedPart(speed, fn, tuple(coefficients_first(d, fn, self.speed_range) for d, _ in self.directions))
 
     def sea(self, hs_m: np.ndarray, t1_s: np.ndarray | None) -> SeaPart:
         hs = np.asarray(hs_m, dtype=float)
@@ -87,15 +107,14 @@ class Peaks:
             # Independent sea, no mitigation: the report's rule, discontinuous at H = 0.9·H_tied.
             h_tied = (period / k.TIED_SEA_T1_PER_SQRT_H) ** 2
             scale = np.where(hs < k.IMPACT_MITIGATION_FACTOR * h_tied, hs / self.lpp, hs**2 / (self.lpp * h_tied))
-        return SeaPart(hs, t1_s, x[..., None], x, scale)
+        return SeaPart(hs, t1_s, x, scale)
 
     def peak(self, speed: SpeedPart, sea: SeaPart, ratios: tuple[np.ndarray, ...]) -> np.ndarray:
         """The criterion's peak [G]; a mean amplitude ≤ 0 or not finite raises the domain error (R5)."""
         result = None
         for (direction, per_mean), bc, ratio in zip(self.directions, speed.bc, ratios):
-            amplitudes = bc[..., 0::2] * sea.x * np.exp(-bc[..., 1::2] * sea.x)
-            a_hull_a, a_hull_b = amplitudes[..., 0], amplitudes[..., 1]
-            a_hull_c, a_li = amplitudes[..., 2], amplitudes[..., 3]
+            amplitudes = bc[0::2] * sea.x * np.exp(-bc[1::2] * sea.x)
+            a_hull_a, a_hull_b, a_hull_c, a_li = amplitudes
             a_lb = a_hull_b + (a_hull_a - a_hull_b) * self.lb
             deadrise_effect = np.divide(a_hull_c - a_li, a_li, out=np.zeros_like(a_li), where=a_li != 0)
             mean = a_lb * (1.0 + deadrise_effect * self.beta) * ratio * sea.scale
@@ -104,7 +123,7 @@ class Peaks:
                     self.hull,
                     direction,
                     speed.fn,
-                    sea.x_flat,
+                    sea.x,
                     mean,
                     self.speed_range,
                     "hs_m" if sea.t1_s is None else "t1_s",
