@@ -23,7 +23,7 @@ from .constants import (
     WAVELENGTH_PER_T1_SQ,
 )
 from .criteria import Criterion
-from .envelope import LIMITS, hull_flags, steep_sea
+from .envelope import LIMITS, hull_flags, steep_sea_scalar
 from .errors import InvalidInput, require
 from .exposure import encounter_frequency_rad_s
 from .forward import mean_amplitude_g, require_unbroken_sea, tied_sea_period_s
@@ -196,7 +196,7 @@ def sea_flags(hs_m: float, t1_s: float) -> list[str]:
         flags.append("t1_s")
     if WAVELENGTH_PER_T1_SQ * t1_s * t1_s > LIMITS["wavelength_m"].high:  # type: ignore[operator]  # these limits have an upper bound
         flags.append("wavelength_m")
-    if steep_sea(hs_m, t1_s):
+    if steep_sea_scalar(hs_m, t1_s):
         flags.append("steep_sea")
     return flags
 
@@ -288,7 +288,7 @@ def build_chart(
 
 
 # Cells solved per vectorised pass in the batch path: bounds the (cells × scan points) temporaries.
-BATCH_CELLS = 16384
+BATCH_CELLS = 4096
 
 
 def build_charts(
@@ -489,6 +489,12 @@ def _assemble(
     band_periods = r.band_periods_s
     band_flags = [base_flags + sea_flags(band, period) for band, period in zip(bands, band_periods)]
     at_service = speed_flags(hull, service)  # the seat impact is the service speed's
+    speed_limit: float = LIMITS["speed_kn"].high  # type: ignore[assignment]  # these limits have an upper bound
+    root_lpp = math.sqrt(hull.lpp_m)
+    band_speed_flags = [
+        (f, f + ["speed_kn"], f + ["froude_extrapolated"], f + ["speed_kn", "froude_extrapolated"]) for f in band_flags
+    ]
+    impact_flags = [(f + at_service + [MODEL_RANGE_FLAG], f + at_service) for f in band_flags]
     voyage = criterion.route_length_km is not None
 
     def below_minimum(speed: float) -> bool:
@@ -517,7 +523,12 @@ def _assemble(
             else:
                 status = "limit"
             evaluated_to = service if speed is None else max(speed, bracket_tops[i][j])
-            flags = band_flags[j] + speed_flags(hull, evaluated_to)
+            # speed_flags(hull, evaluated_to), from the band's four possible lists.
+            flags = list(
+                band_speed_flags[j][
+                    (evaluated_to > speed_limit) + 2 * (evaluated_to * _FN_PER_KN_ROOT_M / root_lpp > FN_DATA_MAX)
+                ]
+            )
             encounters = (
                 None
                 if criterion.route_length_km is None
@@ -538,7 +549,7 @@ def _assemble(
                     _maybe(impact[2][i][j]),
                     _maybe(impact[3][i][j]),
                     impact[4][i][j],
-                    band_flags[j] + at_service + ([] if impact[5][i][j] else [MODEL_RANGE_FLAG]),
+                    list(impact_flags[j][bool(impact[5][i][j])]),
                 )
             )
             cell = Cell(band, status, speed, flags, cell_impact, encounters, worst_hs)
@@ -614,19 +625,21 @@ def _tables_of(
 ) -> list[LimitWaveTable]:
     """The tables (with their flags) of limit wave heights (hull, speed, station)."""
     heights_list = heights.tolist()
+    speeds_list, n_ss = [float(s) for s in speeds], len(ss_a)
     tables = []
     for k, hull in enumerate(hulls):
         base = hull_flags(hull)
         values: list[list[float | None]] = []
         flags: list[list[list[str]]] = []
-        for i, speed in enumerate(speeds):
+        for i, speed in enumerate(speeds_list):
             row_values: list[float | None] = []
             row_flags: list[list[str]] = []
-            for j in range(len(ss_a)):
+            at_speed = base + speed_flags(hull, speed)
+            for j in range(n_ss):
                 value = _maybe(heights_list[k][i][j])
-                cell_flags = base + speed_flags(hull, float(speed))
+                cell_flags = list(at_speed)
                 if value is not None:
-                    cell_flags += sea_flags(value, float(TIED_SEA_T1_PER_SQRT_H * np.sqrt(value)))
+                    cell_flags += sea_flags(value, TIED_SEA_T1_PER_SQRT_H * math.sqrt(value))
                     if value > LIMIT_HS_FLAG_ABOVE_M:
                         cell_flags.append("limit_hs_above_3m")
                 row_values.append(value)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Final
 
@@ -96,6 +97,11 @@ def steep_sea(hs_m, t1_s):
     """Where the sea is steeper than the tank data's tied sea. Both sides use the same λ (g·T1²/2π), so
     this is T1 < 3.86·√H whichever constant λ/T1² is taken as."""
     return np.asarray(t1_s) < TIED_SEA_T1_PER_SQRT_H * np.sqrt(hs_m) * (1.0 - _STEEP_TOLERANCE)
+
+
+def steep_sea_scalar(hs_m: float, t1_s: float) -> bool:
+    """steep_sea for one sea, in plain floats (the same arithmetic): chart flags run per cell."""
+    return t1_s < TIED_SEA_T1_PER_SQRT_H * math.sqrt(hs_m) * (1.0 - _STEEP_TOLERANCE)
 
 
 def hull_flags(hull: Hull) -> list[str]:

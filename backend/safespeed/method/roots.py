@@ -60,15 +60,15 @@ def refine_root(
             if not going.any():
                 break
             c = (a * fb - b * fa) / (fb - fa)
-            # Outside the bracket (by rounding) or undefined (fa = fb): the midpoint.
-            c = np.where((c > np.minimum(a, b)) & (c < np.maximum(a, b)), c, 0.5 * (a + b))
+            # Outside the bracket (by rounding) or undefined (fa = fb): the midpoint. A converged
+            # element is evaluated at its own b again, so that nothing of it changes but a halved fa.
+            c = np.where((c - a) * (c - b) < 0.0, c, 0.5 * (a + b))
+            c = np.where(going, c, b)
             fc = excess(c)
             crossed = np.sign(fc) != np.sign(fb)
-            np.copyto(a, b, where=going & crossed)
-            np.copyto(fa, fb, where=going & crossed)
-            np.copyto(fa, fa * 0.5, where=going & ~crossed)
-            np.copyto(b, c, where=going)
-            np.copyto(fb, fc, where=going)
+            a = np.where(crossed, b, a)
+            fa = np.where(crossed, fb, fa * 0.5)
+            b, fb = c, np.where(going, fc, fb)
             going = _unconverged(a, b, fb, going, f_tol, x_tol)
     if going.any():
         lo, hi = np.minimum(a, b), np.maximum(a, b)

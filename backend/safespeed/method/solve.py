@@ -39,8 +39,11 @@ class _Bracket:
     def __init__(self, values: np.ndarray, threshold: float) -> None:
         self.idx, self.found = first_crossing_bracket(values, threshold)
         self.prev = np.maximum(self.idx - 1, 0)
-        self.f_low = pick_last(values, self.prev) - threshold
-        self.f_high = pick_last(values, self.idx) - threshold
+        n = values.shape[-1]
+        base = np.arange(0, values.size, n).reshape(self.idx.shape)
+        flat = values.reshape(-1)
+        self.f_low = flat[base + self.prev] - threshold
+        self.f_high = flat[base + self.idx] - threshold
 
 
 def _with_previous_edge(a: np.ndarray, first: float) -> np.ndarray:
@@ -55,17 +58,21 @@ def _candidates(speed: np.ndarray, heights: np.ndarray) -> np.ndarray:
     rank = _with_previous_edge(np.where(np.isnan(speed), np.inf, speed), np.inf)
     heights = _with_previous_edge(np.broadcast_to(heights, speed.shape), 0.0)
     k = np.argmin(rank, axis=-1)
-    best_h = pick_last(heights, k)
     last = rank.shape[-1] - 1
-    c = np.clip(k, 1, last - 1)
-    h0, h1, h2 = pick_last(heights, c - 1), pick_last(heights, c), pick_last(heights, c + 1)
-    u0, u1, u2 = pick_last(rank, c - 1), pick_last(rank, c), pick_last(rank, c + 1)
+    # Every pick is from arrays of one shape: one flat offset per cell, then plain indexing.
+    base = np.arange(0, rank.size, last + 1).reshape(k.shape)
+    flat_rank, flat_heights = rank.reshape(-1), heights.reshape(-1)
+    at_k = base + k
+    best_h = flat_heights[at_k]
+    c = base + np.clip(k, 1, last - 1)
+    h0, h1, h2 = flat_heights[c - 1], flat_heights[c], flat_heights[c + 1]
+    u0, u1, u2 = flat_rank[c - 1], flat_rank[c], flat_rank[c + 1]
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         num = (h1 - h0) ** 2 * (u1 - u2) - (h1 - h2) ** 2 * (u1 - u0)
         den = (h1 - h0) * (u1 - u2) - (h1 - h2) * (u1 - u0)
         vertex = h1 - 0.5 * num / den
-    low, high = pick_last(heights, np.maximum(k - 1, 0)), pick_last(heights, np.minimum(k + 1, last))
-    usable = np.isfinite(u0) & np.isfinite(u1) & np.isfinite(u2) & np.isfinite(vertex) & (den != 0) & (low > 0)
+    low, high = flat_heights[np.maximum(at_k - 1, base)], flat_heights[np.minimum(at_k + 1, base + last)]
+    usable = np.isfinite(u0 + u1 + u2 + vertex) & (den != 0) & (low > 0)
     vertex = np.where(usable, np.clip(vertex, low, high), h1)
     return np.stack([np.where(best_h > 0, best_h, h1), vertex], axis=-1)
 
