@@ -48,8 +48,8 @@ def coefficients_first(direction: str, fn: np.ndarray, speed_range: SpeedRange) 
 class SpeedPart:
     speed_kn: np.ndarray
     fn: np.ndarray
-    bc: tuple[np.ndarray, ...]
-    """The coefficients B, C of the reference hulls per direction of the criterion (on the first axis)."""
+    terms: tuple[tuple[np.ndarray, ...], ...]
+    """Per direction of the criterion, the speed's side of the hull's amplitude at the FP (see peak)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,6 +74,7 @@ class Peaks:
         self.root_g_lpp = np.sqrt(k.G_MPS2 * self.lpp)
         self.lb = (hull.lpp_over_b - k.LB_HULL_B) / (k.LB_HULL_A - k.LB_HULL_B)
         self.beta = (hull.deadrise_deg - k.BETA_REF_DEG) / (k.BETA_HULL_C_DEG - k.BETA_REF_DEG)
+        self.one_minus_beta = 1.0 - self.beta
         self.voyage = criterion.kind == "downward" and criterion.route_length_km is not None
         if criterion.kind == "downward":
             per_mean = k.DOWN_SIGNIFICANT_PER_MEAN if self.voyage else k.DOWN_MAX1000_PER_MEAN
@@ -84,15 +85,28 @@ class Peaks:
             self.directions = (("down", k.DOWN_MAX1000_PER_MEAN), ("up", k.UP_MAX1000_PER_MEAN))
 
     def ratios(self, seat_ss: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Station ratio per direction (with the mitigation factor) for the criterion's station."""
+        """Station ratio per direction for the criterion's station, times the mitigation factor and the
+        criterion's statistic per mean amplitude (STEP 8)."""
         ss = self.criterion.station(np.asarray(seat_ss, dtype=float))
         factor = k.IMPACT_MITIGATION_FACTOR if self.mitigation else 1.0
-        return tuple(station_ratio(direction, ss) * factor for direction, _ in self.directions)  # type: ignore[arg-type]  # 'down' or 'up'
+        return tuple(station_ratio(d, ss) * (factor * per_mean) for d, per_mean in self.directions)  # type: ignore[arg-type]  # 'down' or 'up'
 
     def speed(self, speed_kn: np.ndarray) -> SpeedPart:
         speed = np.asarray(speed_kn, dtype=float)
         fn = speed * k.KN_TO_MPS / self.root_g_lpp
-        return SpeedPart(speed, fn, tuple(coefficients_first(d, fn, self.speed_range) for d, _ in self.directions))
+        return SpeedPart(
+            speed, fn, tuple(self._terms(coefficients_first(d, fn, self.speed_range)) for d, _ in self.directions)
+        )
+
+    def _terms(self, bc: np.ndarray) -> tuple[np.ndarray, ...]:
+        """STEP 3–4 regrouped by exponential: with A'_k = B_k·x·exp(−C_k·x),
+        A'(LB) = x·[(1 − lb)·B_B·exp(−C_B·x) + lb·B_A·exp(−C_A·x)] and
+        1 + (A'_C − A'_LI)/A'_LI·β' = (1 − β') + β'·(B_C/B_LI)·exp(−(C_C − C_LI)·x),
+        so an evaluation takes three exponentials of the cells rather than four of hulls × cells."""
+        b_a, c_a, b_b, c_b, b_c, c_c, b_li, c_li = bc
+        with np.errstate(divide="ignore", invalid="ignore"):
+            deadrise = self.beta * (b_c / b_li)
+        return (1.0 - self.lb) * b_b, -c_b, self.lb * b_a, -c_a, deadrise, c_li - c_c
 
     def sea(self, hs_m: np.ndarray, t1_s: np.ndarray | None) -> SeaPart:
         hs = np.asarray(hs_m, dtype=float)
@@ -112,12 +126,10 @@ class Peaks:
     def peak(self, speed: SpeedPart, sea: SeaPart, ratios: tuple[np.ndarray, ...]) -> np.ndarray:
         """The criterion's peak [G]; a mean amplitude ≤ 0 or not finite raises the domain error (R5)."""
         result = None
-        for (direction, per_mean), bc, ratio in zip(self.directions, speed.bc, ratios):
-            amplitudes = bc[0::2] * sea.x * np.exp(-bc[1::2] * sea.x)
-            a_hull_a, a_hull_b, a_hull_c, a_li = amplitudes
-            a_lb = a_hull_b + (a_hull_a - a_hull_b) * self.lb
-            deadrise_effect = np.divide(a_hull_c - a_li, a_li, out=np.zeros_like(a_li), where=a_li != 0)
-            mean = a_lb * (1.0 + deadrise_effect * self.beta) * ratio * sea.scale
+        for (direction, _), (p_b, m_cb, p_a, m_ca, deadrise, m_dc), ratio in zip(self.directions, speed.terms, ratios):
+            x = sea.x
+            a_lb = x * (p_b * np.exp(m_cb * x) + p_a * np.exp(m_ca * x))
+            mean = a_lb * (self.one_minus_beta + deadrise * np.exp(m_dc * x)) * ratio * sea.scale
             if mean.size and not (mean.min() > 0.0 and mean.max() < np.inf):
                 error = out_of_domain(
                     self.hull,
@@ -130,8 +142,7 @@ class Peaks:
                 )
                 if error is not None:
                     raise error
-            value = per_mean * mean
-            result = value if result is None else np.maximum(result, value)
+            result = mean if result is None else np.maximum(result, mean)
         assert result is not None
         if self.voyage:
             encounters = self.criterion.encounters(speed.speed_kn, sea.hs_m, sea.t1_s)
