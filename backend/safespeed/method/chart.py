@@ -331,8 +331,12 @@ def build_charts(
 def _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigation, seat_impact) -> None:
     """Solves every cell of the requests in `group` (all tied seas, or all with band periods)."""
     layouts: dict[tuple[int, int, int], list[int]] = {}
+    counts: dict[tuple[float, ...], int] = {}  # a fleet shares a few band layouts
     for k in group:
-        shape = (len(requests[k].seats), len(requests[k].bands_m), band_sample_count(requests[k].bands_m))
+        bands = tuple(requests[k].bands_m)
+        if bands not in counts:
+            counts[bands] = band_sample_count(bands)
+        shape = (len(requests[k].seats), len(bands), counts[bands])
         layouts.setdefault(shape, []).append(k)
     for members in layouts.values():
         step = max(BATCH_CELLS // (len(requests[members[0]].seats) * len(requests[members[0]].bands_m)), 1)
