@@ -129,7 +129,9 @@ class Peaks:
         for (direction, _), (p_b, m_cb, p_a, m_ca, deadrise, m_dc), ratio in zip(self.directions, speed.terms, ratios):
             x = sea.x
             a_lb = x * (p_b * np.exp(m_cb * x) + p_a * np.exp(m_ca * x))
-            mean = a_lb * (self.one_minus_beta + deadrise * np.exp(m_dc * x)) * ratio * sea.scale
+            # Without the stations (which only scale it by a positive ratio): the domain check runs on
+            # the smaller array, and a chart's rows multiply in once.
+            mean = a_lb * (self.one_minus_beta + deadrise * np.exp(m_dc * x)) * sea.scale
             if mean.size and not (mean.min() > 0.0 and mean.max() < np.inf):
                 error = out_of_domain(
                     self.hull,
@@ -142,6 +144,7 @@ class Peaks:
                 )
                 if error is not None:
                     raise error
+            mean = mean * ratio
             result = mean if result is None else np.maximum(result, mean)
         assert result is not None
         if self.voyage:
