@@ -41,6 +41,14 @@ def require(
     le: float | None = None,
 ) -> np.ndarray:
     """Return `value` as a float array, raising InvalidInput unless every element is in range."""
+    if type(value) is float and (
+        math.isfinite(value)
+        and (gt is None or value > gt)
+        and (ge is None or value >= ge)
+        and (lt is None or value < lt)
+        and (le is None or value <= le)
+    ):
+        return np.asarray(value)  # a plain float in range: what follows would say so, some 20 µs later
     array = _as_float_array(parameter, value)
     bad = np.zeros(array.shape, dtype=bool)
     if gt is not None:
