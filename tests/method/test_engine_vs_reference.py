@@ -63,7 +63,7 @@ def build(engine, cases, **options) -> list[dict | str]:
             request = engine.ChartRequest(engine.Hull(*hull), seats, service, **extra)
             charts.append(engine.build_charts([request], **options)[0].as_dict())
         except (InvalidInput, reference.InvalidInput) as err:
-            charts.append(f"{type(err).__name__}:{err.parameter}")
+            charts.append(f"{type(err).__name__}:{err.parameter}:{err.value!r}:{err.allowed}")
     return charts
 
 
@@ -145,3 +145,15 @@ def test_a_fleet_batch_charts_as_the_reference_batch():
     worst_speed, worst_height, lower = differences(new, old)
     assert not lower and worst_speed <= SPEED_TOLERANCE_KN and worst_height <= HEIGHT_TOLERANCE_M
     print(f"fleet: {len(cases)} charts, max |Δspeed| {worst_speed:.2e} kn, max |Δheight| {worst_height:.2e} m")
+
+
+def test_charts_outside_the_methods_domain_are_refused_naming_the_same_parameter():
+    # JCI-2014 mode's raw quartics past Fn 1.36 (service_speed_kn), and hulls far outside Lpp/B 3–6.
+    cases = random_requests(30, seed=5, fn_max=10.0)
+    cases += [((lpp, lpp / lb, 20.0), SEATS, 40.0, {}) for lpp in (13.0, 25.0) for lb in (0.5, 12.0, 25.0)]
+    for mode in ("jci2014", "exact"):
+        new, old = build(engine, cases, mode=mode), build(reference, cases, mode=mode)
+        assert [c for c in new if isinstance(c, str)] == [c for c in old if isinstance(c, str)]
+        differences(new, old)
+    refused = [c for c in build(engine, cases, mode="jci2014") if isinstance(c, str)]
+    assert {"service_speed_kn", "beam_m"} <= {c.split(":")[1] for c in refused}, refused
