@@ -66,8 +66,11 @@ def refine_root(
             c = np.where(going, c, b)
             fc = excess(c)
             crossed = np.sign(fc) != np.sign(fb)
+            # Anderson–Björck: on the same side again, fa shrinks by 1 − fc/fb (Illinois' ½ where that is
+            # not positive): superlinear of order ~1.7 rather than Illinois' ~1.44.
+            shrink = 1.0 - fc / fb
             a = np.where(crossed, b, a)
-            fa = np.where(crossed, fb, fa * 0.5)
+            fa = np.where(crossed, fb, fa * np.where(shrink > 0.0, shrink, 0.5))
             b, fb = c, np.where(going, fc, fb)
             going = _unconverged(a, b, fb, going, f_tol, x_tol)
     if going.any():
