@@ -27,20 +27,31 @@ def _leading(a: np.ndarray, ndim: int) -> np.ndarray:
     return a.reshape(a.shape + (1,) * ndim)
 
 
+_ROWS: dict[tuple[str, int], tuple[np.ndarray, ...]] = {}
+
+
+def _rows(direction: str, ndim: int) -> tuple[np.ndarray, ...]:
+    """The quartics' five rows, the secants' two and which columns are C, shaped for `ndim` cell axes."""
+    key = (direction, ndim)
+    if key not in _ROWS:
+        arrays = (*_MATRIX[direction], *_SECANTS[direction], _IS_C)
+        _ROWS[key] = tuple(_leading(a, ndim) for a in arrays)
+    return _ROWS[key]
+
+
 def coefficients_first(direction: str, fn: np.ndarray, speed_range: SpeedRange) -> np.ndarray:
     """coefficients.coefficients with the eight coefficients on the first axis, not the last: shape
     (8,) + fn.shape. The same arithmetic; numpy's inner loops then run along the cells, not along
     eight (a broadcast with a short last axis costs several times more)."""
-    d, e, f, g, h = (_leading(row, fn.ndim) for row in _MATRIX[direction])
+    d, e, f, g, h, at_max, slope, is_c = _rows(direction, fn.ndim)
     values = (((d * fn + e) * fn + f) * fn + g) * fn + h
     if speed_range == "raw":
         return values
     beyond_range = fn > k.FN_DATA_MAX
     if not beyond_range.any():
         return values
-    at_max, slope = (_leading(a, fn.ndim) for a in _SECANTS[direction])
     beyond = at_max + slope * (fn - k.FN_DATA_MAX)
-    beyond = np.where(_leading(_IS_C, fn.ndim), np.maximum(beyond, k.C_FLOOR), beyond)
+    beyond = np.where(is_c, np.maximum(beyond, k.C_FLOOR), beyond)
     return np.where(beyond_range, beyond, values)
 
 

@@ -50,11 +50,16 @@ def refine_root(
     converged by then finish by bisection on their (already tiny) bracket. Only `active` elements need
     converge; x_tol may differ per element."""
     shape = np.broadcast_shapes(np.shape(low), np.shape(high), np.shape(f_low), np.shape(f_high), np.shape(active))
-    a, b = (np.array(np.broadcast_to(v, shape), dtype=float) for v in (low, high))
-    fa, fb = (np.array(np.broadcast_to(v, shape), dtype=float) for v in (f_low, f_high))
+
+    def full(v: np.ndarray) -> np.ndarray:
+        return np.array(v if np.shape(v) == shape else np.broadcast_to(v, shape), dtype=float)
+
+    a, b, fa, fb = full(low), full(high), full(f_low), full(f_high)
     # An element stops where it has converged: iterating on, a residual of rounding size can push the
     # next point out of its bracket (to the midpoint) and undo the convergence, as bisection would finish.
-    going = _unconverged(a, b, fb, np.broadcast_to(active, shape), f_tol, x_tol)
+    going = _unconverged(
+        a, b, fb, active if np.shape(active) == shape else np.broadcast_to(active, shape), f_tol, x_tol
+    )
     with np.errstate(divide="ignore", invalid="ignore"):
         for _ in range(ILLINOIS_STEPS):
             if not going.any():

@@ -142,7 +142,11 @@ def solve_band_worst(
     exact_high = start_c + span[cell] * fractions[exact.idx]
     exact_active = exact.found & (exact.idx > 0)
 
-    cell_hull = Hulls(*(_flat(getattr(hull_c, name), shape) for name in ("lpp_m", "beam_m", "deadrise_deg")))
+    # Per problem (flattened, vessel by vessel): which vessel's hull.
+    n_vessels = hulls.lpp_m.size
+    cell_vessel = np.repeat(np.arange(n_vessels), exact.idx.size // n_vessels)
+    fields = [np.asarray(getattr(hulls, name), dtype=float).reshape(-1) for name in ("lpp_m", "beam_m", "deadrise_deg")]
+    cell_hull = Hulls(*(f[cell_vessel] for f in fields))
     cell_ss = _flat(ss[cell], shape)
     cell_h = candidates.reshape(-1)
     n_cells = cell_h.size
@@ -164,13 +168,8 @@ def solve_band_worst(
 
     if t1 is None and with_tables:
         # One set of iterations for both: speed is the unknown of the cells, wave height of the table's.
-        table_hull = Hulls(*(_flat(getattr(hulls, name), table_shape) for name in ("lpp_m", "beam_m", "deadrise_deg")))
-        points = Hulls(
-            *(
-                np.concatenate([getattr(cell_hull, n), getattr(table_hull, n)])
-                for n in ("lpp_m", "beam_m", "deadrise_deg")
-            )
-        )
+        vessel = np.concatenate([cell_vessel, np.repeat(np.arange(n_vessels), table.idx.size // n_vessels)])
+        points = Hulls(*(f[vessel] for f in fields))
         on_points = Peaks(points, criterion, mitigation, speed_range)
         ratios = on_points.ratios(np.concatenate([cell_ss, _flat(t_ss, table_shape)]))
         fixed_speed = np.concatenate([np.zeros(n_cells), _flat(t_speeds, table_shape)])
@@ -227,8 +226,8 @@ def solve_band_worst(
                 np.nan,
             )
 
-    speed = np.where(exact.found, np.where(exact.idx == 0, np.broadcast_to(start_c, shape), cell_roots), np.nan)
-    top = np.where(exact.found, speed, np.broadcast_to(service[cell], shape))
+    speed = np.where(exact.found, np.where(exact.idx == 0, start_c, cell_roots), np.nan)
+    top = np.where(exact.found, speed, service[cell])
     rank = np.where(np.isnan(speed), np.inf, speed)
     j = np.argmin(rank, axis=-1)
     best = pick_last(rank, j)
