@@ -317,10 +317,12 @@ def build_charts(
             _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigation, seat_impact)
     # The band worst case of tied seas solves the vessels' limit-wave tables with its cells.
     rest = [k for k in range(len(requests)) if "table" not in solved[k]]
-    for k, table in zip(
-        rest,
-        _limit_wave_tables([requests[k].hull for k in rest], criterion=criterion, mitigation=mitigation, mode=mode),
-    ):
+    tables = (
+        _limit_wave_tables([requests[k].hull for k in rest], criterion=criterion, mitigation=mitigation, mode=mode)
+        if rest
+        else []
+    )
+    for k, table in zip(rest, tables):
         solved[k]["table"] = table
     return [
         _assemble(r, solved[k], solved[k]["table"], mode, criterion, mitigation, over_top_band, rule)
