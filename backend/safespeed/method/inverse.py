@@ -96,7 +96,6 @@ def _limit_speed(
 
     # The scans add a last axis (the speeds) to every cell; the refinements evaluate the cells themselves.
     on_grid = Peaks(index_hull(hull, (..., None)), criterion, mitigation, speed_range)
-    on_cells = Peaks(hull, criterion, mitigation, speed_range)
     grid_ratios = on_grid.ratios(ss_a[..., None])
     grid_sea = on_grid.sea(hs[..., None], None if t1 is None else t1[..., None])
 
@@ -139,6 +138,7 @@ def _limit_speed(
         with np.errstate(divide="ignore", invalid="ignore"):
             refined = low - f_low * (high - low) / (f_high - f_low)
     else:
+        on_cells = Peaks(hull, criterion, mitigation, speed_range)
         cell_ratios = on_cells.ratios(ss_a)
         cell_sea = on_cells.sea(hs, t1)
 
