@@ -14,7 +14,6 @@ import numpy as np
 
 from ..engine_identity import ENGINE_VERSION
 from .constants import (
-    DOWN_MAX1000_PER_MEAN,
     FN_DATA_MAX,
     G_MPS2,
     IMPACT_MITIGATION_FACTOR,
@@ -26,10 +25,12 @@ from .criteria import Criterion
 from .envelope import LIMITS, hull_flags, steep_sea_scalar
 from .errors import InvalidInput, require
 from .exposure import encounter_frequency_rad_s
-from .forward import mean_amplitude_g, require_unbroken_sea, tied_sea_period_s
+from .forward import require_unbroken_sea, tied_sea_period_s
 from .hull import Hull, Hulls
 from .impact import MODEL_RANGE_FLAG, seat_impacts
 from .inverse import MODES, Mode, limit_speed, limit_wave_height
+from .peaks import Peaks
+from .roots import pick_last
 from .solve import solve_band_worst
 
 DEFAULT_BANDS_M: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0)
@@ -438,25 +439,15 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
     if seat_impact:
         # A passenger staying at the service speed: the sampled sea of the band that accelerates the seat
         # most, with that sea's own period.
-        accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(
-            hulls[cell],  # type: ignore[arg-type]  # broadcasts over hulls
-            "down",
-            ss[cell],
-            service[cell],
-            samples,
-            None if t1 is None else t1[cell],
-            mitigation=mitigation,
+        on_samples = Peaks(hulls[cell], Criterion(), mitigation, "extended")  # the downward 1/1000 maximum
+        accel = on_samples.peak(
+            on_samples.speed(service[cell]),
+            on_samples.sea(samples, None if t1 is None else t1[cell]),
+            on_samples.ratios(ss[cell]),
         )
-        worst = np.argmax(accel, axis=-1)[..., None]
-        accel = np.take_along_axis(accel, worst, -1)[..., 0]
-        if t1 is None:
-            impact_periods = tied_sea_period_s(
-                np.take_along_axis(np.broadcast_to(samples, np.shape(worst)[:-1] + samples.shape[-1:]), worst, -1)[
-                    ..., 0
-                ]
-            )
-        else:
-            impact_periods = periods
+        worst = np.argmax(accel, axis=-1)
+        accel = pick_last(accel, worst)
+        impact_periods = tied_sea_period_s(pick_last(samples, worst)) if t1 is None else periods
         impacts = seat_impacts(accel, encounter_frequency_rad_s(impact_periods, service))
         accel = np.broadcast_to(accel, impacts.lift_off.shape)
         impact = (
