@@ -507,7 +507,8 @@ def _assemble(
         cells: list[Cell] = []
         previous: Cell | None = None
         for j, band in enumerate(bands):
-            speed = _maybe(limit_speeds[i][j])
+            speed = limit_speeds[i][j]
+            speed = speed if speed == speed else None  # _maybe, inline: NaN is the only float unequal to itself
             worst_hs = None if speed is None else worst_heights[i][j]
             if previous is not None and previous.speed_kn is not None:
                 # The method's curve decays for long waves: a higher band never allows more speed.
@@ -633,7 +634,8 @@ def _tables_of(
             row_flags: list[list[str]] = []
             at_speed = base + speed_flags(hull, speed)
             for j in range(n_ss):
-                value = _maybe(heights_list[k][i][j])
+                value = heights_list[k][i][j]
+                value = value if value == value else None  # _maybe, inline
                 cell_flags = list(at_speed)
                 if value is not None:
                     cell_flags += sea_flags(value, TIED_SEA_T1_PER_SQRT_H * math.sqrt(value))
