@@ -14,7 +14,6 @@ import numpy as np
 
 from ..engine_identity import ENGINE_VERSION
 from .constants import (
-    DOWN_MAX1000_PER_MEAN,
     FN_DATA_MAX,
     G_MPS2,
     IMPACT_MITIGATION_FACTOR,
@@ -23,13 +22,16 @@ from .constants import (
     WAVELENGTH_PER_T1_SQ,
 )
 from .criteria import Criterion
-from .envelope import LIMITS, hull_flags, steep_sea
+from .envelope import LIMITS, hull_flags, steep_sea_scalar
 from .errors import InvalidInput, require
 from .exposure import encounter_frequency_rad_s
-from .forward import mean_amplitude_g, require_unbroken_sea, tied_sea_period_s
+from .forward import require_unbroken_sea, tied_sea_period_s
 from .hull import Hull, Hulls
 from .impact import MODEL_RANGE_FLAG, seat_impacts
-from .inverse import MODES, SPEED_REL_TOLERANCE, Mode, limit_speed, limit_wave_height
+from .inverse import MODES, Mode, limit_speed, limit_wave_height
+from .peaks import Peaks
+from .roots import pick_last
+from .solve import solve_band_worst
 
 DEFAULT_BANDS_M: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0)
 DEFAULT_MIN_SPEED_KN = 5.0
@@ -195,7 +197,7 @@ def sea_flags(hs_m: float, t1_s: float) -> list[str]:
         flags.append("t1_s")
     if WAVELENGTH_PER_T1_SQ * t1_s * t1_s > LIMITS["wavelength_m"].high:  # type: ignore[operator]  # these limits have an upper bound
         flags.append("wavelength_m")
-    if steep_sea(hs_m, t1_s):
+    if steep_sea_scalar(hs_m, t1_s):
         flags.append("steep_sea")
     return flags
 
@@ -287,7 +289,7 @@ def build_chart(
 
 
 # Cells solved per vectorised pass in the batch path: bounds the (cells × scan points) temporaries.
-BATCH_CELLS = 16384
+BATCH_CELLS = 4096
 
 
 def build_charts(
@@ -314,9 +316,17 @@ def build_charts(
         group = [k for k, r in enumerate(requests) if (r.band_t1_s is None) == tied]
         if group:
             _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigation, seat_impact)
-    tables = _limit_wave_tables([r.hull for r in requests], criterion=criterion, mitigation=mitigation, mode=mode)
+    # The band worst case of tied seas solves the vessels' limit-wave tables with its cells.
+    rest = [k for k in range(len(requests)) if "table" not in solved[k]]
+    tables = (
+        _limit_wave_tables([requests[k].hull for k in rest], criterion=criterion, mitigation=mitigation, mode=mode)
+        if rest
+        else []
+    )
+    for k, table in zip(rest, tables):
+        solved[k]["table"] = table
     return [
-        _assemble(r, solved[k], tables[k], mode, criterion, mitigation, over_top_band, rule)
+        _assemble(r, solved[k], solved[k]["table"], mode, criterion, mitigation, over_top_band, rule)
         for k, r in enumerate(requests)
     ]
 
@@ -324,8 +334,12 @@ def build_charts(
 def _solve_cells(requests, group, tied, solved, mode, rule, criterion, mitigation, seat_impact) -> None:
     """Solves every cell of the requests in `group` (all tied seas, or all with band periods)."""
     layouts: dict[tuple[int, int, int], list[int]] = {}
+    counts: dict[tuple[float, ...], int] = {}  # a fleet shares a few band layouts
     for k in group:
-        shape = (len(requests[k].seats), len(requests[k].bands_m), band_sample_count(requests[k].bands_m))
+        bands = tuple(requests[k].bands_m)
+        if bands not in counts:
+            counts[bands] = band_sample_count(bands)
+        shape = (len(requests[k].seats), len(bands), counts[bands])
         layouts.setdefault(shape, []).append(k)
     for members in layouts.values():
         step = max(BATCH_CELLS // (len(requests[members[0]].seats) * len(requests[members[0]].bands_m)), 1)
@@ -375,46 +389,6 @@ def band_sample_heights(bands: np.ndarray) -> np.ndarray:
     return lower[..., None] + (bands - lower)[..., None] * steps
 
 
-def _with_previous_edge(a: np.ndarray, first: float) -> np.ndarray:
-    """Prepends to each band's samples the band before's last one (`first` for the first band)."""
-    previous = np.concatenate([np.full(a.shape[:-2] + (1, 1), first), a[..., :-1, -1:]], axis=-2)
-    return np.concatenate([previous, a], axis=-1)
-
-
-def _band_worst(solve, heights: np.ndarray):
-    """Lowest limit over each band: `solve(hs, rel_tolerance)` gives (speed, bracket_top) for heights
-    broadcast to the cells; returns speed, bracket top and the wave height of the lowest limit, per cell."""
-    # The samples only choose where the band's lowest limit is (the scan's brackets, interpolated); the two
-    # candidates (the lowest sample and the parabola's vertex) are then solved to full precision.
-    speed, top = solve(heights, None)
-    shape = speed.shape
-    rank = _with_previous_edge(np.where(np.isnan(speed), np.inf, speed), np.inf)
-    top = _with_previous_edge(top, np.nan)
-    heights = _with_previous_edge(np.broadcast_to(heights, shape), 0.0)
-    k = np.argmin(rank, axis=-1)
-    pick = lambda a, i: np.take_along_axis(a, i[..., None], -1)[..., 0]  # noqa: E731
-    best, best_top, best_h = pick(rank, k), pick(top, k), pick(heights, k)
-    # Parabolic vertex through the lowest sample and its neighbours (the nearest three at either end),
-    # kept within the samples either side of the lowest.
-    last = rank.shape[-1] - 1
-    c = np.clip(k, 1, last - 1)
-    h0, h1, h2 = pick(heights, c - 1), pick(heights, c), pick(heights, c + 1)
-    u0, u1, u2 = pick(rank, c - 1), pick(rank, c), pick(rank, c + 1)
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        num = (h1 - h0) ** 2 * (u1 - u2) - (h1 - h2) ** 2 * (u1 - u0)
-        den = (h1 - h0) * (u1 - u2) - (h1 - h2) * (u1 - u0)
-        vertex = h1 - 0.5 * num / den
-    low, high = pick(heights, np.maximum(k - 1, 0)), pick(heights, np.minimum(k + 1, last))
-    usable = np.isfinite(u0) & np.isfinite(u1) & np.isfinite(u2) & np.isfinite(vertex) & (den != 0) & (low > 0)
-    vertex = np.where(usable, np.clip(vertex, low, high), h1)
-    candidates = np.stack([np.where(best_h > 0, best_h, h1), vertex], axis=-1)
-    c_speed, c_top = solve(candidates, SPEED_REL_TOLERANCE)
-    c_rank = np.where(np.isnan(c_speed), np.inf, c_speed)
-    j = np.argmin(c_rank, axis=-1)
-    best, best_top, best_h = pick(c_rank, j), pick(c_top, j), pick(candidates, j)
-    return np.where(np.isinf(best), np.nan, best), best_top, best_h
-
-
 def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigation, seat_impact) -> None:
     """Vessels with the same number of rows and bands as arrays (vessel, row, band): the speed-dependent
     part of the method is evaluated once per vessel and broadcast over its cells."""
@@ -437,22 +411,6 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
         worst_hs = np.broadcast_to(hs, speed.shape)
         samples = hs[cell]
     else:
-
-        def solve(heights: np.ndarray, rel_tolerance: float | None):
-            limits = limit_speed(
-                hulls[cell],
-                ss[cell],
-                heights,
-                service[cell],
-                criterion=criterion,
-                t1_s=None if t1 is None else t1[cell],
-                mitigation=mitigation,
-                mode=mode,
-                search_from_kn=start if np.ndim(start) == 0 else start[cell],  # type: ignore[index]  # start is an array unless 0-d
-                rel_tolerance=rel_tolerance,
-            )
-            return limits.speed_kn, limits.bracket_top_kn
-
         samples = band_sample_heights(np.array([r.bands_m for r in batch]))[:, None, :, :]
         if t1 is not None and not mitigation:
             # The report's rule without mitigation drops ×0.9 at H = 0.9·H_tied: the band's worst sea can
@@ -460,30 +418,36 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
             switch = IMPACT_MITIGATION_FACTOR * (periods / TIED_SEA_T1_PER_SQRT_H) ** 2 * (1.0 - 1e-9)
             switch = np.clip(switch[..., None], samples[..., :1], samples[..., -1:])
             samples = np.sort(np.concatenate([samples, switch], axis=-1), axis=-1)
-        speed, bracket_top, worst_hs = _band_worst(solve, samples)
+        with_table = t1 is None
+        speed, bracket_top, worst_hs, table_hs = solve_band_worst(
+            hulls,
+            ss,
+            samples,
+            service,
+            start,
+            t1,
+            criterion=criterion,
+            mitigation=mitigation,
+            mode=mode,
+            table_ss=_TABLE_SS[None, None, :] if with_table else None,
+            table_speeds=_TABLE_SPEEDS[None, :, None] if with_table else None,
+        )
+        if table_hs is not None:
+            for k, table in zip(indices, _tables_of([r.hull for r in batch], table_hs, _TABLE_SS, _TABLE_SPEEDS)):
+                solved[k]["table"] = table
     impact = None
     if seat_impact:
         # A passenger staying at the service speed: the sampled sea of the band that accelerates the seat
         # most, with that sea's own period.
-        accel = DOWN_MAX1000_PER_MEAN * mean_amplitude_g(
-            hulls[cell],  # type: ignore[arg-type]  # broadcasts over hulls
-            "down",
-            ss[cell],
-            service[cell],
-            samples,
-            None if t1 is None else t1[cell],
-            mitigation=mitigation,
+        on_samples = Peaks(hulls[cell], Criterion(), mitigation, "extended")  # the downward 1/1000 maximum
+        accel = on_samples.peak(
+            on_samples.speed(service[cell]),
+            on_samples.sea(samples, None if t1 is None else t1[cell]),
+            on_samples.ratios(ss[cell]),
         )
-        worst = np.argmax(accel, axis=-1)[..., None]
-        accel = np.take_along_axis(accel, worst, -1)[..., 0]
-        if t1 is None:
-            impact_periods = tied_sea_period_s(
-                np.take_along_axis(np.broadcast_to(samples, np.shape(worst)[:-1] + samples.shape[-1:]), worst, -1)[
-                    ..., 0
-                ]
-            )
-        else:
-            impact_periods = periods
+        worst = np.argmax(accel, axis=-1)
+        accel = pick_last(accel, worst)
+        impact_periods = tied_sea_period_s(pick_last(samples, worst)) if t1 is None else periods
         impacts = seat_impacts(accel, encounter_frequency_rad_s(impact_periods, service))
         accel = np.broadcast_to(accel, impacts.lift_off.shape)
         impact = (
@@ -495,12 +459,12 @@ def _solve_layout(batch, indices, tied, solved, mode, rule, criterion, mitigatio
             impacts.in_model_range,
         )
     for n, k in enumerate(indices):
-        solved[k] = {
-            "speed": speed[n],
-            "bracket_top": bracket_top[n],
-            "worst_hs": np.broadcast_to(worst_hs, speed.shape)[n],
-            "impact": None if impact is None else tuple(part[n] for part in impact),
-        }
+        solved[k].update(
+            speed=speed[n],
+            bracket_top=bracket_top[n],
+            worst_hs=np.broadcast_to(worst_hs, speed.shape)[n],
+            impact=None if impact is None else tuple(part[n] for part in impact),
+        )
 
 
 def _maybe(x: float) -> float | None:
@@ -522,6 +486,12 @@ def _assemble(
     band_periods = r.band_periods_s
     band_flags = [base_flags + sea_flags(band, period) for band, period in zip(bands, band_periods)]
     at_service = speed_flags(hull, service)  # the seat impact is the service speed's
+    speed_limit: float = LIMITS["speed_kn"].high  # type: ignore[assignment]  # these limits have an upper bound
+    root_lpp = math.sqrt(hull.lpp_m)
+    band_speed_flags = [
+        (f, f + ["speed_kn"], f + ["froude_extrapolated"], f + ["speed_kn", "froude_extrapolated"]) for f in band_flags
+    ]
+    impact_flags = [(f + at_service + [MODEL_RANGE_FLAG], f + at_service) for f in band_flags]
     voyage = criterion.route_length_km is not None
 
     def below_minimum(speed: float) -> bool:
@@ -537,7 +507,8 @@ def _assemble(
         cells: list[Cell] = []
         previous: Cell | None = None
         for j, band in enumerate(bands):
-            speed = _maybe(limit_speeds[i][j])
+            speed = limit_speeds[i][j]
+            speed = speed if speed == speed else None  # _maybe, inline: NaN is the only float unequal to itself
             worst_hs = None if speed is None else worst_heights[i][j]
             if previous is not None and previous.speed_kn is not None:
                 # The method's curve decays for long waves: a higher band never allows more speed.
@@ -550,7 +521,12 @@ def _assemble(
             else:
                 status = "limit"
             evaluated_to = service if speed is None else max(speed, bracket_tops[i][j])
-            flags = band_flags[j] + speed_flags(hull, evaluated_to)
+            # speed_flags(hull, evaluated_to), from the band's four possible lists.
+            flags = list(
+                band_speed_flags[j][
+                    (evaluated_to > speed_limit) + 2 * (evaluated_to * _FN_PER_KN_ROOT_M / root_lpp > FN_DATA_MAX)
+                ]
+            )
             encounters = (
                 None
                 if criterion.route_length_km is None
@@ -571,7 +547,7 @@ def _assemble(
                     _maybe(impact[2][i][j]),
                     _maybe(impact[3][i][j]),
                     impact[4][i][j],
-                    band_flags[j] + at_service + ([] if impact[5][i][j] else [MODEL_RANGE_FLAG]),
+                    list(impact_flags[j][bool(impact[5][i][j])]),
                 )
             )
             cell = Cell(band, status, speed, flags, cell_impact, encounters, worst_hs)
@@ -635,20 +611,34 @@ def _limit_wave_tables(
             mitigation=mitigation,
             mode=mode,
         )
+    return _tables_of(hulls, heights, ss_a, speeds)
+
+
+_TABLE_SS = np.asarray(SECOND_TABLE_SS, dtype=float)
+_TABLE_SPEEDS = np.asarray(SECOND_TABLE_SPEEDS_KN, dtype=float)
+
+
+def _tables_of(
+    hulls: Sequence[Hull], heights: np.ndarray, ss_a: np.ndarray, speeds: np.ndarray
+) -> list[LimitWaveTable]:
+    """The tables (with their flags) of limit wave heights (hull, speed, station)."""
     heights_list = heights.tolist()
+    speeds_list, n_ss = [float(s) for s in speeds], len(ss_a)
     tables = []
     for k, hull in enumerate(hulls):
         base = hull_flags(hull)
         values: list[list[float | None]] = []
         flags: list[list[list[str]]] = []
-        for i, speed in enumerate(speeds):
+        for i, speed in enumerate(speeds_list):
             row_values: list[float | None] = []
             row_flags: list[list[str]] = []
-            for j in range(len(ss_a)):
-                value = _maybe(heights_list[k][i][j])
-                cell_flags = base + speed_flags(hull, float(speed))
+            at_speed = base + speed_flags(hull, speed)
+            for j in range(n_ss):
+                value = heights_list[k][i][j]
+                value = value if value == value else None  # _maybe, inline
+                cell_flags = list(at_speed)
                 if value is not None:
-                    cell_flags += sea_flags(value, float(TIED_SEA_T1_PER_SQRT_H * np.sqrt(value)))
+                    cell_flags += sea_flags(value, TIED_SEA_T1_PER_SQRT_H * math.sqrt(value))
                     if value > LIMIT_HS_FLAG_ABOVE_M:
                         cell_flags.append("limit_hs_above_3m")
                 row_values.append(value)
