@@ -431,6 +431,10 @@ const TABLE = {
   dep_none: { ja: "この航路の予報はまだありません。", en: "No forecast for this route yet." },
   dep_forecast: { ja: "予報：{source}（{format}）発表 {issued}、経過 {age} 時間（上限 {max} 時間）", en: "Forecast: {source} ({format}), issued {issued}, {age} h old (at most {max} h)" },
   dep_valid: { ja: "予報期間 {from} 〜 {until}", en: "Valid {from} to {until}" },
+  dep_expired: {
+    ja: "この予報の期間（{until} まで）は過ぎています。この表は判断に使えません。新しい予報を取り込んでください。",
+    en: "This forecast's period (until {until}) is over: the table is not for deciding. Load a newer one.",
+  },
   dep_stale: { ja: "予報が古いため使用できません。新しい予報を取り込んでください。", en: "The forecast is stale and is not used. Load a newer one." },
   dep_hours: { ja: "表示時間", en: "Hours" },
   dep_departure: { ja: "出航", en: "Departure" },

@@ -133,7 +133,10 @@ def browser():
 
 @pytest.fixture
 def context(browser):
-    ctx = browser.new_context(viewport={"width": 1400, "height": 900}, accept_downloads=True, locale="ja-JP")
+    # The app's service worker (frontend/public/sw.js) answers its requests before Playwright's routes can:
+    # blocked here, and allowed in the offline test's own context.
+    ctx = browser.new_context(viewport={"width": 1400, "height": 900}, accept_downloads=True, locale="ja-JP",
+                              service_workers="block")
     # Generous: the suite shares two cores with everything else `make test` runs.
     ctx.set_default_timeout(45_000)
     expect.set_options(timeout=30_000)

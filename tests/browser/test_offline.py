@@ -26,6 +26,16 @@ def _controlled(page) -> None:
     page.wait_for_function("navigator.serviceWorker.controller !== null", timeout=30_000)
 
 
+@pytest.fixture
+def context(browser):
+    """As conftest's, with the service worker allowed."""
+    ctx = browser.new_context(viewport={"width": 1400, "height": 900}, accept_downloads=True, locale="ja-JP",
+                              service_workers="allow")
+    ctx.set_default_timeout(45_000)
+    yield ctx
+    ctx.close()
+
+
 def test_the_chart_briefing_and_departures_stay_readable_offline(context, page, server, tmp_path) -> None:
     api = f"{server.url}/api/v1"
     manifest = context.request.get(f"{server.url}/manifest.webmanifest")
@@ -44,6 +54,7 @@ def test_the_chart_briefing_and_departures_stay_readable_offline(context, page, 
     uploaded = context.request.post(f"{api}/vessels/{vessel['id']}/routes/{route['id']}/forecast", headers=headers,
                                     multipart={"file": {"name": "forecast.csv", "mimeType": "text/csv", "buffer": forecast}})
     assert uploaded.status == 201, uploaded.text()
+    valid_until = uploaded.json()["valid_until"]
     _controlled(page)
 
     # Online, once: the chart, its PDF, a briefing, the departures.
@@ -92,7 +103,16 @@ def test_the_chart_briefing_and_departures_stay_readable_offline(context, page, 
     expect(page.locator("[data-testid=departures-grid]")).to_be_visible()
     expect(page.locator("[data-testid=departure]")).to_have_count(departures_count)
     expect(page.locator("[data-testid=offline-copy]")).to_be_visible()
+    expect(page.locator("[data-testid=departures-expired]")).to_have_count(0)
     shot(page, "offline-03-departures")
+    # Days at sea later: the copy says its forecast's period is over, and the forecast is old.
+    page.clock.set_fixed_time(dt.datetime.fromisoformat(valid_until) + dt.timedelta(hours=1))
+    page.goto(f"{server.url}/vessels/{vessel['id']}/departures")
+    expired = page.locator("[data-testid=departures-expired]")
+    expect(expired).to_contain_text("この予報の期間")
+    expect(expired).to_contain_text("判断に使えません")
+    expect(page.locator("[data-testid=departures-forecast]")).to_contain_text("予報が古いため使用できません")
+    shot(page, "offline-04-departures-expired")
 
     # What needs the server fails as such: a write is not answered from a copy.
     status = page.evaluate("""async (u) => { try { const r = await fetch(u, {method: 'POST', headers:

@@ -44,6 +44,12 @@ function cellText(row: PlannedDeparture["rows"][number]): string {
   return row.max_speed_kn.toFixed(1);
 }
 
+// The forecast's age now, not when it was fetched: an offline copy (public/sw.js) keeps the server's
+// figure of that moment.
+function ageNow(forecast: RouteForecast): number {
+  return (Date.now() - Date.parse(forecast.issued_at)) / 3_600_000;
+}
+
 export function Departures({ id }: { id: string }) {
   useLang();
   const [vessel, setVessel] = useState<Vessel | null>(null);
@@ -247,7 +253,7 @@ export function Departures({ id }: { id: string }) {
       {forecast && (
         <section class="card" data-testid="departures-forecast">
           <p class="dep-forecast">
-            {t("dep_forecast", { source: forecast.source, format: forecast.format, issued: formatDate(forecast.issued_at), age: forecast.age_h.toFixed(1), max: forecast.max_age_h })}
+            {t("dep_forecast", { source: forecast.source, format: forecast.format, issued: formatDate(forecast.issued_at), age: ageNow(forecast).toFixed(1), max: forecast.max_age_h })}
             <br />
             {t("dep_valid", { from: formatDate(forecast.valid_from), until: formatDate(forecast.valid_until) })}
           </p>
@@ -256,7 +262,12 @@ export function Departures({ id }: { id: string }) {
               {t("dep_local_zone", { zone: zoneName(forecast.local_time_zone, getLang()) })}
             </p>
           )}
-          {forecast.stale && <Banner kind="warning">{t("dep_stale")}</Banner>}
+          {(forecast.stale || ageNow(forecast) > forecast.max_age_h) && <Banner kind="warning">{t("dep_stale")}</Banner>}
+          {Date.now() > Date.parse(forecast.valid_until) && (
+            <p class="banner banner-warning" role="status" data-testid="departures-expired">
+              {t("dep_expired", { until: formatDate(forecast.valid_until) })}
+            </p>
+          )}
         </section>
       )}
 
