@@ -45,8 +45,13 @@ def test_one_organisations_burst_of_sheets_does_not_hold_up_anothers(fresh_datab
     with ThreadPoolExecutor(max_workers=BURST + 1) as pool:
         burst = [pool.submit(ask, "a", i) for i in range(BURST)]
         time.sleep(0.5)  # organisation a's burst has reached the server
+        with lock:
+            done_before = len(finished)  # a's renders over before b asks (more of them on a quiet machine)
         other = pool.submit(ask, "b", 0)
         statuses = [f.result(timeout=120) for f in [*burst, other]]
     assert set(statuses) == {200}, statuses
-    # b waits for a's renders already in the renderer's queue (its share), not for a's whole burst.
-    assert finished.index("b") <= 3, finished
+    # b waits for a's renders already in the renderer's queue (its share, and one being handed over), not
+    # for the rest of a's burst; which the test can tell only while enough of the burst is still waiting.
+    share = 2  # reports.sheets.RENDERS_IN_FLIGHT_PER_ORGANISATION, the behaviour under test
+    assert BURST - done_before >= share + 3, (done_before, finished)
+    assert finished.index("b") <= done_before + share + 1, (done_before, finished)
